@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(swarm VERSION 0.1.0 DESCRIPTION "Cooperative exploration of noisy scalar fields over Cyclone DDS" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SWARM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SWARM_BUILD_TESTS "Build the tests" ON)
+option(SWARM_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:CXX>:-Wno-deprecated-declarations>)
+if(SWARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CycloneDDS REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+# Where the shipped DDS configuration and scenarios live, for the source tree and for installs.
+set(SWARM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+set(SWARM_BIN_DIR "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
+
+include(cmake/SwarmTesting.cmake)
+
+# Libraries, one concept each (docs/ARCHITECTURE.md, "Layout").
+add_subdirectory(idl)            # swarm_idl: generated DDS types
+add_subdirectory(core)           # swarm_core: the pure mathematics
+add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
+add_subdirectory(field_service)  # swarm_field (pure world model) + swarm-field-service
+add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
+add_subdirectory(coordinator)    # swarm_groups (pure protocol) + swarm-coordinator
+add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
+add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion
+add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)
+add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver
+add_subdirectory(launcher)       # swarm_launcher: starts and supervises a run
+add_subdirectory(cli)            # swarm: the user's command
+
+if(SWARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SWARM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The one install step of the project: the Debian 12 packages needed to build, test and run swarm.
+# Idempotent: packages already present are skipped by apt-get; safe to run again.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  cyclonedds-dev cyclonedds-tools          # DDS C API, idlc, ddsperf
+  libeigen3-dev                            # fixed-size linear algebra
+  libspdlog-dev libfmt-dev                 # logging
+  libyaml-cpp-dev                          # scenario files
+  nlohmann-json3-dev                       # --json output
+  libcli11-dev                             # the swarm command line
+  libsqlite3-dev sqlite3                   # the run recorder
+  libcairo2-dev                            # report pictures (PNG/SVG)
+  libgtest-dev libgmock-dev googletest     # tests
+  libbenchmark-dev                         # micro-benchmarks
+  iproute2 nftables procps                 # network-namespace isolation, fault injection
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
