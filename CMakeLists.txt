@@ -49,6 +49,7 @@ add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, messa
 add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)
 add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver
 add_subdirectory(launcher)       # swarm_launcher: starts and supervises a run
+add_subdirectory(analyze)        # swarm_analyze: `swarm analyze` (explorability, N_min, filters)
 add_subdirectory(cli)            # swarm: the user's command
 
 if(SWARM_BUILD_TESTS)
