@@ -1,1 +1,7 @@
-# (filled in as the component lands)
+# swarm_field: the pure world model (fields, noise, latency, World::answer). No DDS, no logging,
+# no clock reads; the field service process is a shell around it.
+add_library(swarm_field STATIC src/field.cpp src/noise.cpp src/latency.cpp src/world.cpp)
+target_include_directories(swarm_field PUBLIC include)
+target_link_libraries(swarm_field PUBLIC swarm_core swarm_messages)
+
+# swarm-field-service (the process): field_service/main.cpp, added by the lead.

@@ -1,0 +1,71 @@
+#include "swarm/field/noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm::field {
+
+const char* to_string(NoiseSpec::Kind k) {
+  switch (k) {
+    case NoiseSpec::Kind::None: return "none";
+    case NoiseSpec::Kind::Gaussian: return "gaussian";
+    case NoiseSpec::Kind::Uniform: return "uniform";
+    case NoiseSpec::Kind::RelativePercent: return "relative";
+  }
+  return "unknown";
+}
+
+const char* to_string(NoiseSpec::Relative r) {
+  return r == NoiseSpec::Relative::Gaussian ? "gaussian" : "uniform";
+}
+
+NoiseModel::NoiseModel(NoiseSpec spec) : spec_(std::move(spec)) {
+  std::stable_sort(spec_.schedule.begin(), spec_.schedule.end(),
+                   [](const NoiseChange& a, const NoiseChange& b) { return a.from_step < b.from_step; });
+}
+
+double NoiseModel::level(std::uint64_t step) const {
+  double lvl = 0.0;
+  switch (spec_.kind) {
+    case NoiseSpec::Kind::None: return 0.0;
+    case NoiseSpec::Kind::Gaussian: lvl = spec_.sigma; break;
+    case NoiseSpec::Kind::Uniform: lvl = spec_.half_width; break;
+    case NoiseSpec::Kind::RelativePercent: lvl = spec_.percent; break;
+  }
+  for (const auto& c : spec_.schedule) {
+    if (c.from_step > step) break;
+    lvl = c.level;
+  }
+  return lvl;
+}
+
+double NoiseModel::sample(double z, std::uint64_t step, Rng& rng) const {
+  const double lvl = level(step);
+  switch (spec_.kind) {
+    case NoiseSpec::Kind::None: return z;
+    case NoiseSpec::Kind::Gaussian: return z + lvl * rng.normal();
+    case NoiseSpec::Kind::Uniform: return z + rng.uniform(-lvl, lvl);
+    case NoiseSpec::Kind::RelativePercent: {
+      const double scale = lvl / 100.0 * std::abs(z);
+      if (spec_.relative == NoiseSpec::Relative::Gaussian) return z + scale * rng.normal();
+      return z + rng.uniform(-scale, scale);
+    }
+  }
+  return z;
+}
+
+double NoiseModel::variance(double z, std::uint64_t step) const {
+  const double lvl = level(step);
+  switch (spec_.kind) {
+    case NoiseSpec::Kind::None: return 0.0;
+    case NoiseSpec::Kind::Gaussian: return lvl * lvl;
+    case NoiseSpec::Kind::Uniform: return lvl * lvl / 3.0;
+    case NoiseSpec::Kind::RelativePercent: {
+      const double scale = lvl / 100.0 * std::abs(z);
+      return spec_.relative == NoiseSpec::Relative::Gaussian ? scale * scale : scale * scale / 3.0;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace swarm::field
