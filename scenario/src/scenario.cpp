@@ -1,0 +1,391 @@
+#include "swarm/scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "swarm/core/random.hpp"
+#include "yaml_reader.hpp"
+
+namespace swarm::scenario {
+
+namespace fs = std::filesystem;
+using detail::MapReader;
+using detail::Range;
+
+namespace {
+
+std::string format_error(const std::string& file, int line, const std::string& key,
+                         const std::string& message) {
+  std::string out = file;
+  if (line > 0) out += ":" + std::to_string(line);
+  out += ": ";
+  if (!key.empty()) out += key + ": ";
+  return out + message;
+}
+
+int dims_of(const std::string& kind) {
+  return (kind == "cylinder3d" || kind == "ellipsoid3d") ? 3 : 2;
+}
+
+// ---- field ----------------------------------------------------------------------------------
+
+field::FieldSpec parse_field(const MapReader& m) {
+  const std::string kind = m.choice("kind", "", field::field_kinds(), "field kind");
+  field::FieldSpec f = field::default_field_spec(kind);
+  const int d = dims_of(kind);
+  if (kind == "bowl") {
+    m.allow({"kind", "center", "weights", "offset"});
+    f.center = m.point("center", f.center, d);
+    f.weights = m.point("weights", f.weights, d);
+    if (f.weights.x() < 0 || f.weights.y() < 0) m.fail_at("weights", "weights must be >= 0");
+    f.offset = m.number("offset", f.offset);
+  } else if (kind == "light") {
+    m.allow({"kind", "source", "scale", "max"});
+    f.light_source = m.point("source", f.light_source, d);
+    f.scale = m.number("scale", f.scale, Range::Positive);
+    f.max_reading = m.number("max", f.max_reading, Range::Positive);
+  } else if (kind == "plume") {
+    m.allow({"kind", "base", "sources"});
+    f.base = m.number("base", f.base);
+    if (m.has("sources")) {
+      f.sources.clear();
+      const auto items = m.sequence("sources");
+      if (items.empty()) m.fail_at("sources", "needs at least one source");
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const MapReader s(items[i], m.key_path("sources") + "[" + std::to_string(i) + "]", m.file());
+        s.allow({"position", "amplitude", "spread"});
+        field::PlumeSource p;
+        p.position = s.required_point("position", d);
+        p.amplitude = s.number("amplitude", p.amplitude, Range::NonNegative);
+        p.spread = s.number("spread", p.spread, Range::Positive);
+        f.sources.push_back(p);
+      }
+    }
+  } else if (kind == "cylinder3d") {
+    m.allow({"kind", "center", "radius", "level"});
+    f.center = m.point("center", f.center, d);
+    f.radius = m.number("radius", f.radius, Range::Positive);
+    f.level = m.number("level", f.level, Range::Positive);
+  } else if (kind == "ellipsoid3d") {
+    m.allow({"kind", "center", "semi_axes", "level"});
+    f.center = m.point("center", f.center, d);
+    f.semi_axes = m.point("semi_axes", f.semi_axes, d);
+    if ((f.semi_axes.array() <= 0.0).any()) m.fail_at("semi_axes", "semi-axes must be > 0");
+    f.level = m.number("level", f.level, Range::Positive);
+  }
+  return f;
+}
+
+// ---- noise ----------------------------------------------------------------------------------
+
+field::NoiseSpec parse_noise(const MapReader& m) {
+  using K = field::NoiseSpec::Kind;
+  field::NoiseSpec n;
+  const std::string kind =
+      m.choice("kind", "", {"none", "gaussian", "uniform", "relative"}, "noise kind");
+  std::string level_key;
+  if (kind == "none") {
+    m.allow({"kind"});
+    n.kind = K::None;
+    return n;
+  }
+  if (kind == "gaussian") {
+    m.allow({"kind", "sigma", "schedule"});
+    n.kind = K::Gaussian;
+    n.sigma = m.required_number("sigma", Range::NonNegative);
+    level_key = "sigma";
+  } else if (kind == "uniform") {
+    m.allow({"kind", "half_width", "schedule"});
+    n.kind = K::Uniform;
+    n.half_width = m.required_number("half_width", Range::NonNegative);
+    level_key = "half_width";
+  } else {
+    m.allow({"kind", "percent", "distribution", "schedule"});
+    n.kind = K::RelativePercent;
+    n.percent = m.required_number("percent", Range::NonNegative);
+    n.relative = m.choice("distribution", "uniform", {"uniform", "gaussian"}, "relative noise distribution") ==
+                         "gaussian"
+                     ? field::NoiseSpec::Relative::Gaussian
+                     : field::NoiseSpec::Relative::Uniform;
+    level_key = "percent";
+  }
+  if (m.has("schedule")) {
+    const auto items = m.sequence("schedule");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const MapReader c(items[i], m.key_path("schedule") + "[" + std::to_string(i) + "]", m.file());
+      c.allow({"from_step", level_key});
+      field::NoiseChange change;
+      if (!c.has("from_step")) c.fail_at("from_step", "required whole number missing");
+      change.from_step = c.unsigned_integer("from_step", 0);
+      change.level = c.required_number(level_key, Range::NonNegative);
+      if (!n.schedule.empty() && change.from_step <= n.schedule.back().from_step)
+        c.fail_at("from_step", "steps must increase (previous change is at step " +
+                                   std::to_string(n.schedule.back().from_step) + ")");
+      n.schedule.push_back(change);
+    }
+  }
+  return n;
+}
+
+// ---- latency --------------------------------------------------------------------------------
+
+field::LatencySpec parse_latency(const MapReader& m) {
+  using K = field::LatencySpec::Kind;
+  field::LatencySpec l;
+  const std::string kind = m.choice("kind", "", {"none", "constant", "uniform", "normal", "lognormal", "pareto"},
+                                    "latency kind");
+  std::vector<std::string> keys = {"kind", "steps", "drop", "cap_ms"};
+  auto also = [&keys](std::initializer_list<const char*> more) {
+    for (const char* k : more) keys.emplace_back(k);
+  };
+  if (kind == "none") {
+    l.kind = K::None;
+  } else if (kind == "constant") {
+    also({"ms"});
+    m.allow(keys);
+    l.kind = K::Constant;
+    l.ms = m.required_number("ms", Range::NonNegative);
+  } else if (kind == "uniform") {
+    also({"min_ms", "max_ms"});
+    m.allow(keys);
+    l.kind = K::Uniform;
+    l.min_ms = m.required_number("min_ms", Range::NonNegative);
+    l.max_ms = m.required_number("max_ms", Range::NonNegative);
+    if (l.max_ms < l.min_ms) m.fail_at("max_ms", "must be >= min_ms");
+  } else if (kind == "normal") {
+    also({"mean_ms", "sd_ms"});
+    m.allow(keys);
+    l.kind = K::Normal;
+    l.mean_ms = m.required_number("mean_ms", Range::NonNegative);
+    l.sd_ms = m.required_number("sd_ms", Range::NonNegative);
+  } else if (kind == "lognormal") {
+    also({"median_ms", "sigma"});
+    m.allow(keys);
+    l.kind = K::LogNormal;
+    l.median_ms = m.required_number("median_ms", Range::Positive);
+    l.sigma = m.required_number("sigma", Range::NonNegative);
+  } else {
+    also({"scale_ms", "alpha"});
+    m.allow(keys);
+    l.kind = K::Pareto;
+    l.scale_ms = m.required_number("scale_ms", Range::Positive);
+    l.alpha = m.required_number("alpha", Range::Positive);
+  }
+  m.allow(keys);
+  l.steps = m.unsigned_integer("steps", 0);
+  l.drop_probability = m.number("drop", 0.0, Range::Probability);
+  l.cap_ms = m.number("cap_ms", 0.0, Range::NonNegative);
+  return l;
+}
+
+// ---- agents, strategy, clock, stop ----------------------------------------------------------
+
+AgentsSpec parse_agents(const MapReader& m, int dims) {
+  m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate"});
+  AgentsSpec a;
+  if (m.has("positions") && m.has("region"))
+    m.fail_at("region", "give either positions or region, not both");
+  if (!m.has("positions") && !m.has("region"))
+    m.fail_here("needs the agents' starts: positions: [[x, y], ...] or region: {min: [...], max: [...]}");
+  if (m.has("positions")) {
+    const auto items = m.sequence("positions");
+    if (items.empty()) m.fail_at("positions", "needs at least one position");
+    for (std::size_t i = 0; i < items.size(); ++i)
+      a.positions.push_back(MapReader::to_point(items[i], m.key_path("positions") + "[" + std::to_string(i) + "]",
+                                                m.file(), dims));
+    a.count = static_cast<int>(a.positions.size());
+  } else {
+    const MapReader r = m.map("region");
+    r.allow({"min", "max"});
+    a.region_min = r.required_point("min", dims);
+    a.region_max = r.required_point("max", dims);
+    for (int k = 0; k < dims; ++k)
+      if (a.region_min[k] > a.region_max[k])
+        r.fail_at("max", "region max must be >= min in every coordinate (coordinate " + std::to_string(k) + ")");
+  }
+  if (m.has("count")) {
+    const std::uint64_t c = m.unsigned_integer("count", 3, 1);
+    if (c > 100000) m.fail_at("count", "at most 100000 agents");
+    if (!a.positions.empty() && c > a.positions.size())
+      m.fail_at("count", "count " + std::to_string(c) + " but only " + std::to_string(a.positions.size()) +
+                             " positions given");
+    a.count = static_cast<int>(c);
+  }
+  a.max_step = m.number("max_step", a.max_step, Range::Positive);
+  a.motion = m.choice("motion", a.motion, {"single_integrator", "unicycle"}, "motion model");
+  if (m.has("max_turn_rate") && a.motion != "unicycle")
+    m.fail_at("max_turn_rate", "applies to motion: unicycle only");
+  a.max_turn_rate = m.number("max_turn_rate", a.max_turn_rate, Range::NonNegative);
+  return a;
+}
+
+// One parser per strategy type; a new type adds a row here and a member to StrategySpec.
+void parse_gradient(const MapReader& m, StrategySpec& s) {
+  m.allow({"type", "step", "perturbation"});
+  s.gradient.step = m.number("step", s.gradient.step, Range::Positive);
+  s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
+}
+
+struct StrategyParser {
+  const char* type;
+  void (*parse)(const MapReader&, StrategySpec&);
+};
+constexpr StrategyParser kStrategies[] = {{"gradient", parse_gradient}};
+
+StrategySpec parse_strategy(const MapReader& m) {
+  std::vector<std::string> types;
+  for (const auto& p : kStrategies) types.emplace_back(p.type);
+  StrategySpec s;
+  s.type = m.choice("type", s.type, types, "strategy type");
+  for (const auto& p : kStrategies)
+    if (s.type == p.type) p.parse(m, s);
+  return s;
+}
+
+ClockSpec parse_clock(const MapReader& m) {
+  m.allow({"mode", "dt", "rate_hz", "step_timeout_s"});
+  ClockSpec c;
+  c.lockstep = m.choice("mode", "lockstep", {"lockstep", "wallclock"}, "clock mode") == "lockstep";
+  c.dt = m.number("dt", c.dt, Range::Positive);
+  c.rate_hz = m.number("rate_hz", c.rate_hz, Range::Positive);
+  c.step_timeout_s = m.number("step_timeout_s", c.step_timeout_s, Range::Positive);
+  return c;
+}
+
+StopSpec parse_stop(const MapReader& m) {
+  m.allow({"max_steps", "value_tolerance", "distance_tolerance", "require"});
+  StopSpec s;
+  s.max_steps = m.unsigned_integer("max_steps", s.max_steps, 1);
+  s.value_tolerance = m.optional_number("value_tolerance", Range::Positive);
+  s.distance_tolerance = m.optional_number("distance_tolerance", Range::Positive);
+  s.require_all = m.choice("require", "any", {"any", "all"}, "stop requirement") == "all";
+  return s;
+}
+
+std::string stem(const std::string& path) { return fs::path(path).stem().string(); }
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string message)
+    : std::runtime_error(format_error(file, line, key, message)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      message_(std::move(message)) {}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(yaml)", e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw ScenarioError(source_name, 0, "", "empty scenario");
+  const MapReader top(root, "", source_name);
+  top.allow({"name", "description", "seed", "field", "noise", "latency", "agents", "strategy", "clock", "stop",
+             "on_agent_exit"});
+
+  Scenario s;
+  s.source_path = source_name;
+  s.text = yaml_text;
+  s.name = top.string("name", stem(source_name));
+  if (s.name.empty()) top.fail_at("name", "must not be empty");
+  s.description = top.string("description", "");
+  s.seed = top.unsigned_integer("seed", s.seed);
+
+  s.world.field = parse_field(top.map("field"));
+  const int dims = dims_of(s.world.field.kind);
+  if (top.has("noise")) s.world.noise = parse_noise(top.map("noise"));
+  if (top.has("latency")) s.world.latency = parse_latency(top.map("latency"));
+  s.agents = parse_agents(top.map("agents"), dims);
+  if (top.has("strategy")) s.strategy = parse_strategy(top.map("strategy"));
+  if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
+  if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
+  s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
+
+  try {
+    (void)field::make_field(s.world.field);  // the last word on the field's parameters
+  } catch (const std::invalid_argument& e) {
+    top.fail_at("field", e.what());
+  }
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, "", "cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path);
+}
+
+std::vector<Vec3> start_positions(const Scenario& s, int count) {
+  if (count < 1) throw ScenarioError(s.source_path, 0, "agents.count", "need at least one agent");
+  std::vector<Vec3> out;
+  if (!s.agents.positions.empty()) {
+    if (static_cast<std::size_t>(count) > s.agents.positions.size())
+      throw ScenarioError(s.source_path, 0, "agents.positions",
+                          std::to_string(count) + " agents but only " + std::to_string(s.agents.positions.size()) +
+                              " positions given");
+    out.assign(s.agents.positions.begin(), s.agents.positions.begin() + count);
+    return out;
+  }
+  constexpr std::uint64_t kStartStream = 0x5354415254ULL;  // "START"
+  for (int i = 0; i < count; ++i) {
+    Rng rng(derive_seed(s.seed, {kStartStream, static_cast<std::uint64_t>(i)}));
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = rng.uniform(s.agents.region_min[k], s.agents.region_max[k]);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<ShippedScenario> list_scenarios(const std::string& dir) {
+  std::vector<ShippedScenario> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
+    ShippedScenario sc;
+    sc.name = e.path().stem().string();
+    sc.path = e.path().string();
+    try {
+      const YAML::Node n = YAML::LoadFile(sc.path);
+      if (n.IsMap() && n["description"] && n["description"].IsScalar()) {
+        const std::string d = n["description"].Scalar();
+        sc.description = d.substr(0, d.find('\n'));
+      }
+    } catch (const std::exception& ex) {
+      sc.description = std::string("(unreadable: ") + ex.what() + ")";
+    }
+    out.push_back(std::move(sc));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+
+std::string resolve_scenario(const std::string& name_or_path, const std::string& dir) {
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return name_or_path;
+  std::vector<std::string> tried = {name_or_path};
+  const bool plain_name = name_or_path.find('/') == std::string::npos;
+  if (plain_name && !name_or_path.empty()) {
+    const std::string file = fs::path(name_or_path).extension() == ".yaml" ? name_or_path : name_or_path + ".yaml";
+    const std::string candidate = (fs::path(dir) / file).string();
+    if (fs::is_regular_file(candidate, ec)) return candidate;
+    tried.push_back(candidate);
+  }
+  std::vector<std::string> names;
+  for (const auto& s : list_scenarios(dir)) names.push_back(s.name);
+  std::string msg = "no such scenario (tried: " + detail::join(tried) + ")";
+  const std::string near = detail::nearest(name_or_path, names);
+  if (!near.empty()) msg += "; did you mean '" + near + "'?";
+  msg += names.empty() ? "; no scenarios in " + dir : "; shipped: " + detail::join(names);
+  throw ScenarioError(name_or_path, 0, "", msg);
+}
+
+}  // namespace swarm::scenario

@@ -1,0 +1,74 @@
+#pragma once
+// Validating access to one YAML mapping of a scenario file: typed getters that name the file,
+// the line and the dotted key on every error, and a check that rejects unknown keys with the
+// nearest valid one. Private to swarm_scenario.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/core/types.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::scenario::detail {
+
+enum class Range { Any, NonNegative, Positive, Probability };
+
+// "a, b, c"
+std::string join(const std::vector<std::string>& words);
+// The closest word of `candidates` to `word` by edit distance, or "" if none is close.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+// "unknown X 'w' (did you mean 'v'?; valid: a, b)"-style text.
+std::string not_one_of(const std::string& what, const std::string& word,
+                       const std::vector<std::string>& valid);
+
+[[noreturn]] void fail(const std::string& file, const YAML::Node& at, const std::string& key,
+                       const std::string& message);
+
+class MapReader {
+ public:
+  // `node` must be a mapping (else ScenarioError at `path`). `path` is its dotted key ("" = root).
+  MapReader(const YAML::Node& node, std::string path, const std::string& file);
+
+  const std::string& path() const { return path_; }
+  std::string key_path(const std::string& key) const;
+  bool has(const std::string& key) const;
+  YAML::Node node(const std::string& key) const;  // undefined if absent
+  const YAML::Node& self() const { return node_; }
+  const std::string& file() const { return file_; }
+
+  // Reject every key not in `allowed` (line of the offending key, nearest valid key suggested).
+  void allow(const std::vector<std::string>& allowed) const;
+
+  [[noreturn]] void fail_at(const std::string& key, const std::string& message) const;
+  [[noreturn]] void fail_here(const std::string& message) const;
+
+  double number(const std::string& key, double def, Range range = Range::Any) const;
+  double required_number(const std::string& key, Range range = Range::Any) const;
+  std::optional<double> optional_number(const std::string& key, Range range = Range::Any) const;
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t def, std::uint64_t min = 0) const;
+  bool boolean(const std::string& key, bool def) const;
+  std::string string(const std::string& key, const std::string& def) const;
+  std::string choice(const std::string& key, const std::string& def,
+                     const std::vector<std::string>& valid, const std::string& what) const;
+  // A point of `dims` (2 or 3) coordinates; a 2D point has z = 0.
+  Vec3 point(const std::string& key, const Vec3& def, int dims) const;
+  Vec3 required_point(const std::string& key, int dims) const;
+  MapReader map(const std::string& key) const;  // key must be present
+  // A sequence (possibly empty); element i's path is key[i].
+  std::vector<YAML::Node> sequence(const std::string& key) const;
+
+  // Conversions of an arbitrary node (path given), shared with sequence elements.
+  static double to_number(const YAML::Node& n, const std::string& path, const std::string& file, Range range);
+  static Vec3 to_point(const YAML::Node& n, const std::string& path, const std::string& file, int dims);
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::string file_;
+};
+
+}  // namespace swarm::scenario::detail
