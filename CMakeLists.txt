@@ -43,6 +43,7 @@ add_subdirectory(core)           # swarm_core: the pure mathematics
 add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
 add_subdirectory(field_service)  # swarm_field (pure world model) + swarm-field-service
 add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
+add_subdirectory(mission)        # swarm_mission: the referee (stop condition, distances to sources)
 add_subdirectory(coordinator)    # swarm_groups (pure protocol) + swarm-coordinator
 add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
 add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion

@@ -1,1 +1,8 @@
-# (filled in as the component lands)
+# swarm_agent: the agent's decision logic, pure (driven by agent/main.cpp over DDS, or by
+# swarm_sim in one process). swarm-agent: the process, one per agent.
+add_library(swarm_agent STATIC src/agent.cpp src/from_scenario.cpp)
+target_include_directories(swarm_agent PUBLIC include)
+target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario)
+
+add_executable(swarm-agent main.cpp)
+target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_runtime)

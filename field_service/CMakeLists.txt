@@ -4,4 +4,7 @@ add_library(swarm_field STATIC src/field.cpp src/noise.cpp src/latency.cpp src/w
 target_include_directories(swarm_field PUBLIC include)
 target_link_libraries(swarm_field PUBLIC swarm_core swarm_messages)
 
-# swarm-field-service (the process): field_service/main.cpp, added by the lead.
+
+
+add_executable(swarm-field-service main.cpp)
+target_link_libraries(swarm-field-service PRIVATE swarm_field swarm_mission swarm_runtime)

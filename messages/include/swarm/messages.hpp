@@ -38,6 +38,7 @@ struct Pose {
 
 struct Reading {
   AgentId agent_id = 0;
+  std::uint32_t incarnation = 0;
   Step step = 0;
   Step deliver_step = 0;
   Vec3 position = Vec3::Zero();

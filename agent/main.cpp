@@ -1,0 +1,282 @@
+// swarm-agent: one agent of the swarm, its own process. A thin shell that wires the pure
+// AgentLogic (swarm_agent) to DDS: it publishes the agent's pose and measurements, receives its
+// own readings from the field service, and acts once per step of the lock-step clock (or at a
+// fixed rate in wall-clock mode).
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "swarm/agent/from_scenario.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/logging.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace {
+using namespace swarm;
+using Clock = std::chrono::steady_clock;
+using msg::Step;
+
+class AgentShell {
+ public:
+  AgentShell(const scenario::Scenario& sc, msg::AgentId id, std::uint32_t incarnation,
+             std::shared_ptr<spdlog::logger> log, std::string run_dir, double world_timeout_s)
+      : sc_(sc),
+        logic_(agent::config_from_scenario(sc, id, incarnation)),
+        log_(std::move(log)),
+        run_dir_(std::move(run_dir)),
+        world_timeout_s_(world_timeout_s),
+        pose_writer_(participant_),
+        measurement_writer_(participant_),
+        events_(participant_),
+        report_(participant_),
+        readings_(participant_, dds::agent_partition(id)),
+        clock_(participant_),
+        peer_poses_(participant_),
+        waitset_(participant_) {
+    waitset_.attach(readings_);
+    waitset_.attach(clock_);
+    waitset_.attach(peer_poses_);
+    runtime::install_stop_handlers([this](int) { participant_.interrupt(); });
+  }
+
+  int run() {
+    const auto& cfg = logic_.config();
+    log_->info("agent {} (incarnation {}) starts at ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
+               cfg.start.x(), cfg.start.y(), cfg.start.z());
+    publish_pose(logic_.initial_pose(0.0));
+    last_world_heard_ = Clock::now();
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
+    auto next_tick = Clock::now() + period;
+    int rc = runtime::kExitOk;
+    while (true) {
+      if (runtime::stop_requested()) { rc = runtime::kExitInterrupted; reason_ = "interrupted"; break; }
+      waitset_.wait(sc_.clock.lockstep ? std::chrono::nanoseconds(std::chrono::milliseconds(50))
+                                       : std::chrono::nanoseconds(std::max<Clock::duration>(Clock::duration::zero(), next_tick - Clock::now())));
+      take_inputs();
+      if (stop_) break;
+      if (world_lost()) {
+        log_->error("lost the field service: no clock for {:.1f} s", world_timeout_s_);
+        rc = runtime::kExitLostWorld;
+        reason_ = "lost_world";
+        break;
+      }
+      if (sc_.clock.lockstep) {
+        // Act at the world's step once the reply to the previous pose is in (or marked lost).
+        while (clock_step_ > acted_ && replied_through_ > acted_) act(clock_step_ > acted_ + 1 ? clock_step_ : acted_ + 1);
+      } else if (Clock::now() >= next_tick && clock_step_ > 0) {
+        act(acted_ + 1);
+        next_tick += period;
+      }
+    }
+    finish();
+    return rc;
+  }
+
+ private:
+  void take_inputs() {
+    const auto& cfg = logic_.config();
+    for (auto& s : readings_.take()) {
+      if (!s.valid) continue;
+      const msg::Reading& r = s.data;
+      if (r.agent_id != cfg.id || r.incarnation != cfg.incarnation) continue;
+      if (r.step >= replied_through_) replied_through_ = r.step + 1;
+      if (r.dropped) { ++dropped_; continue; }
+      if (!std::isfinite(r.value)) {
+        log_->warn("ignoring a reading with a non-finite value at step {}", r.step);
+        continue;
+      }
+      if (sc_.clock.lockstep)
+        buffered_.emplace(std::make_pair(r.deliver_step, r.step), r);
+      else
+        logic_.on_reading(r);
+    }
+    for (auto& s : clock_.take()) {
+      if (!s.valid) {
+        if (!s.alive) world_gone_since_ = Clock::now();
+        continue;
+      }
+      last_world_heard_ = Clock::now();
+      heard_clock_ = true;
+      world_gone_since_.reset();
+      clock_step_ = std::max(clock_step_, s.data.step);
+      if (s.data.stop) {
+        stop_ = true;
+        reason_ = s.data.reason;
+      }
+    }
+    for (auto& s : peer_poses_.take()) {
+      if (!s.valid) continue;
+      if (s.data.agent_id != cfg.id) {
+        logic_.on_peer_pose(s.data);
+        seen_peers_.insert(s.data.agent_id);
+      }
+    }
+    if (!ready_reported_ && seen_peers_.size() + 1 >= static_cast<std::size_t>(sc_.agents.count)) {
+      ready_reported_ = true;
+      ready_s_ = std::chrono::duration<double>(Clock::now() - started_).count();
+      event("agent_ready", fmt::format(R"({{"agent":{},"ready_s":{:.4f}}})", cfg.id, ready_s_));
+      log_->info("matched all {} peers after {:.3f} s", seen_peers_.size(), ready_s_);
+    }
+  }
+
+  bool world_lost() const {
+    // The clock writer left (instance not alive) or the world is silent for too long.
+    if (world_gone_since_ && Clock::now() - *world_gone_since_ > std::chrono::seconds(1)) return true;
+    // Before the first clock, allow the whole start-up of the swarm (the world waits for every
+    // agent's first pose); afterwards, world_timeout_s.
+    const double silent = std::chrono::duration<double>(Clock::now() - last_world_heard_).count();
+    return silent > (heard_clock_ ? world_timeout_s_ : std::max(world_timeout_s_, 90.0));
+  }
+
+  void act(Step k) {
+    // Release the readings whose delivery step has come, oldest first.
+    while (!buffered_.empty() && buffered_.begin()->first.first <= k) {
+      logic_.on_reading(buffered_.begin()->second);
+      buffered_.erase(buffered_.begin());
+    }
+    const double t = static_cast<double>(k) * sc_.clock.dt;
+    agent::StepOutput out = logic_.act(k, t);
+    for (const auto& m : out.measurements) measurement_writer_.write(m);
+    for (const auto& e : out.events) events_.write(e);
+    publish_pose(out.pose);
+    acted_ = k;
+  }
+
+  void publish_pose(const msg::Pose& p) { pose_writer_.write(p); }
+
+  void event(const std::string& kind, const std::string& detail) {
+    msg::Event e;
+    e.source_id = logic_.config().id + 1;  // 0 is the field service
+    e.seq = ++event_seq_;
+    e.step = acted_;
+    e.time_s = runtime::wall_seconds();
+    e.component = "agent";
+    e.kind = kind;
+    e.detail = detail;
+    events_.write(e);
+  }
+
+  void finish() {
+    const auto& cfg = logic_.config();
+    const msg::Pose& p = logic_.pose();
+    log_->info("agent {} ends at step {} ({}) at ({:.3f}, {:.3f}, {:.3f})", cfg.id, acted_, reason_, p.position.x(),
+               p.position.y(), p.position.z());
+    const std::string name = "agent-" + std::to_string(cfg.id);
+    nlohmann::json rep = {
+        {"process", name},
+        {"agent", cfg.id},
+        {"pid", ::getpid()},
+        {"steps", acted_},
+        {"reason", reason_},
+        {"final_position", {p.position.x(), p.position.y(), p.position.z()}},
+        {"mode", msg::to_string(p.mode)},
+        {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
+        {"rss_mb", runtime::rss_mb()},
+        {"topics",
+         {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
+          {"swarm/measurement", {{"written", measurement_writer_.written()}}},
+          {"swarm/reading", {{"received", readings_.received()}, {"dropped", dropped_}}},
+          {"swarm/clock", {{"received", clock_.received()}}},
+          {"swarm/event", {{"written", events_.written() + 1}}}}},
+    };
+    runtime::write_report(run_dir_, name, rep);
+    msg::PublisherReport pr;
+    pr.process = name;
+    pr.pid = static_cast<std::uint32_t>(::getpid());
+    pr.counts = {{"swarm/pose", pose_writer_.written(), peer_poses_.received(), 0},
+                 {"swarm/measurement", measurement_writer_.written(), 0, 0},
+                 {"swarm/reading", 0, readings_.received(), dropped_}};
+    report_.write(pr);
+    event("agent_stopped", fmt::format(R"({{"agent":{},"reason":"{}"}})", cfg.id, reason_));
+  }
+
+  const scenario::Scenario& sc_;
+  agent::AgentLogic logic_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::string run_dir_;
+  double world_timeout_s_;
+  Clock::time_point started_ = Clock::now();
+
+  dds::Participant participant_;
+  dds::Writer<msg::Pose> pose_writer_;
+  dds::Writer<msg::Measurement> measurement_writer_;
+  dds::Writer<msg::Event> events_;
+  dds::Writer<msg::PublisherReport> report_;
+  dds::Reader<msg::Reading> readings_;
+  dds::Reader<msg::Clock> clock_;
+  dds::Reader<msg::Pose> peer_poses_;
+  dds::WaitSet waitset_;
+
+  std::multimap<std::pair<Step, Step>, msg::Reading> buffered_;  // by (deliver_step, step)
+  std::set<msg::AgentId> seen_peers_;
+  Step clock_step_ = 0;
+  Step acted_ = 0;
+  Step replied_through_ = 0;  // replies received for every pose step < this
+  bool stop_ = false;
+  bool heard_clock_ = false;
+  std::string reason_ = "stopped";
+  bool ready_reported_ = false;
+  double ready_s_ = 0.0;
+  std::uint64_t dropped_ = 0, event_seq_ = 0;
+  Clock::time_point last_world_heard_;
+  std::optional<Clock::time_point> world_gone_since_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "swarm-agent: one agent of a swarm, its own process. Publishes its pose and measurements over\n"
+      "DDS, receives its readings from the field service, and runs the scenario's strategy. Started by\n"
+      "`swarm run`; run it yourself (one per container, machine or robot) with the same scenario file.",
+      "swarm-agent"};
+  std::string scenario_path;
+  unsigned id = 0;
+  std::uint32_t incarnation = 0;
+  std::optional<int> agents;
+  std::optional<std::uint64_t> seed;
+  double world_timeout = 10.0;
+  runtime::ProcessFlags flags;
+  app.add_option("--id", id, "this agent's id, 0..agents-1")->required();
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "seed (overrides the scenario)");
+  app.add_option("--incarnation", incarnation, "restart count of this agent (fault runs)")->capture_default_str();
+  app.add_option("--world-timeout", world_timeout, "seconds without the field service's clock before giving up")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  runtime::add_process_flags(app, flags);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : runtime::kExitUsage;
+  }
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
+    const std::string name = "agent-" + std::to_string(id);
+    const std::string uri = runtime::apply_process_flags(flags);
+    log = runtime::setup_logging({name, flags.run_dir + "/" + name + ".log", flags.log_level, true});
+    log->info("swarm-agent pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);
+    AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout);
+    const int rc = shell.run();
+    log->flush();
+    return rc;
+  } catch (const scenario::ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return runtime::kExitUsage;
+  } catch (const std::exception& e) {
+    if (log) {
+      log->critical("{}", e.what());
+      log->flush();
+    } else {
+      std::fprintf(stderr, "error: %s\n", e.what());
+    }
+    return runtime::kExitFailure;
+  }
+}

@@ -1,0 +1,179 @@
+#pragma once
+// RAII over Cyclone DDS entities, and typed readers and writers of swarm's messages.
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarm::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(const std::string& what, dds_return_t rc);
+  dds_return_t code() const { return rc_; }
+
+ private:
+  dds_return_t rc_;
+};
+
+// Throws DdsError when rc (an entity handle or return code) is negative.
+dds_entity_t check(dds_entity_t rc, const char* what);
+
+// Owns one dds_entity_t; deleting it deletes its children.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) { reset(); e_ = std::exchange(o.e_, 0); }
+    return *this;
+  }
+  ~Entity() { reset(); }
+  void reset() { if (e_ > 0) dds_delete(e_); e_ = 0; }
+  dds_entity_t get() const { return e_; }
+  explicit operator bool() const { return e_ > 0; }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+// Which topic a message type travels on, and how (see docs/ARCHITECTURE.md, "Topics and QoS").
+// Specialised in topics.hpp: `static constexpr const char* name;` and `static const dds_qos_t* qos();`
+template <typename M>
+struct Topic;
+
+struct ParticipantOptions {
+  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  // Liveliness lease of the participant: a process that dies or is paused for longer is
+  // declared gone by every peer (its instances become NOT_ALIVE).
+  std::chrono::milliseconds lease{2000};
+};
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& opts = {});
+  dds_entity_t get() const { return p_.get(); }
+  // Topic entity for message type M, created once per participant.
+  dds_entity_t topic(const dds_topic_descriptor_t* desc, const char* name);
+  // Wake up every WaitSet::wait of this participant's wait sets (e.g. from a signal handler
+  // thread). Thread-safe.
+  void interrupt();
+  dds_entity_t guard() const { return guard_.get(); }
+
+ private:
+  Entity p_;
+  Entity guard_;
+  std::vector<std::pair<std::string, dds_entity_t>> topics_;
+};
+
+// A sample as read, with the parts of its sample info that callers use.
+template <typename M>
+struct Sample {
+  M data;
+  bool valid = true;                 // false: instance state change only (no data)
+  bool alive = true;                 // instance is ALIVE
+  dds_instance_handle_t publication = 0;
+  dds_instance_handle_t instance = 0;
+  std::int64_t source_timestamp_ns = 0;
+};
+
+namespace detail {
+// With a non-empty partition, the endpoint lives in its own publisher/subscriber of that
+// partition (e.g. "agent.7" for one agent's readings; "*" matches every partition). The
+// returned pair is {owned entity (endpoint or its publisher/subscriber), endpoint}.
+std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
+                                                  const std::string& partition);
+std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
+                                                  const std::string& partition);
+}  // namespace detail
+
+// The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private).
+template <typename M>
+struct Wire {
+  static const dds_topic_descriptor_t* descriptor();
+  static dds_return_t write(dds_entity_t writer, const M& m);
+  static dds_return_t dispose(dds_entity_t writer, const M& m);
+  static dds_return_t take(dds_entity_t reader, std::vector<Sample<M>>& out, std::size_t max);
+};
+
+template <typename M>
+class Writer {
+ public:
+  explicit Writer(Participant& p, const std::string& partition = {}) {
+    auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(), Topic<M>::name), Topic<M>::qos(), partition);
+    owned_ = Entity(owned);
+    w_ = w;
+  }
+  // Publishes m; throws DdsError on failure.
+  void write(const M& m) {
+    check(Wire<M>::write(w_, m), Topic<M>::name);
+    ++written_;
+  }
+  // Disposes the instance of m (its key), e.g. a group that ended.
+  void dispose(const M& m) { check(Wire<M>::dispose(w_, m), Topic<M>::name); }
+  std::uint64_t written() const { return written_; }
+  std::uint32_t matched_readers() const {
+    dds_publication_matched_status_t st{};
+    dds_get_publication_matched_status(w_, &st);
+    return st.current_count;
+  }
+  dds_entity_t get() const { return w_; }
+
+ private:
+  Entity owned_;
+  dds_entity_t w_ = 0;
+  std::uint64_t written_ = 0;
+};
+
+template <typename M>
+class Reader {
+ public:
+  explicit Reader(Participant& p, const std::string& partition = {}) {
+    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), Topic<M>::name), Topic<M>::qos(), partition);
+    owned_ = Entity(owned);
+    r_ = r;
+  }
+  // Takes up to `max` samples (data and instance-state notifications, e.g. a writer that died).
+  std::vector<Sample<M>> take(std::size_t max = 1024) {
+    std::vector<Sample<M>> out;
+    check(Wire<M>::take(r_, out, max), Topic<M>::name);
+    for (const auto& s : out) received_ += s.valid ? 1 : 0;
+    return out;
+  }
+  std::uint64_t received() const { return received_; }
+  std::uint32_t matched_writers() const {
+    dds_subscription_matched_status_t st{};
+    dds_get_subscription_matched_status(r_, &st);
+    return st.current_count;
+  }
+  dds_entity_t get() const { return r_; }
+
+ private:
+  Entity owned_;
+  dds_entity_t r_ = 0;
+  std::uint64_t received_ = 0;
+};
+
+// Blocks until data arrives on any attached reader, the participant is interrupted, or a timeout.
+class WaitSet {
+ public:
+  explicit WaitSet(Participant& p);
+  template <typename M>
+  void attach(Reader<M>& r) { attach_reader(r.get()); }
+  // Returns true if woken by data or an interrupt, false on timeout.
+  bool wait(std::chrono::nanoseconds timeout);
+
+ private:
+  void attach_reader(dds_entity_t reader);
+  Entity ws_;
+  std::vector<Entity> conditions_;
+};
+
+}  // namespace swarm::dds

@@ -1,0 +1,36 @@
+#pragma once
+// The topic table: every swarm message type, its DDS topic name and its QoS.
+// Why each QoS is what it is: docs/ARCHITECTURE.md, "Topics and QoS".
+#include "swarm/dds/entity.hpp"
+#include "swarm/messages.hpp"
+
+namespace swarm::dds {
+
+#define SWARM_DDS_TOPIC(Type, TopicName)      \
+  template <>                                 \
+  struct Topic<msg::Type> {                   \
+    static constexpr const char* name = TopicName; \
+    static const dds_qos_t* qos();            \
+  };
+
+SWARM_DDS_TOPIC(Pose, "swarm/pose")
+SWARM_DDS_TOPIC(Reading, "swarm/reading")
+SWARM_DDS_TOPIC(Measurement, "swarm/measurement")
+SWARM_DDS_TOPIC(Clock, "swarm/clock")
+SWARM_DDS_TOPIC(GroupMessage, "swarm/group/msg")
+SWARM_DDS_TOPIC(GroupState, "swarm/group/state")
+SWARM_DDS_TOPIC(GroupEstimate, "swarm/group/estimate")
+SWARM_DDS_TOPIC(SwitchRequest, "swarm/switch")
+SWARM_DDS_TOPIC(Event, "swarm/event")
+SWARM_DDS_TOPIC(TargetState, "swarm/target")
+SWARM_DDS_TOPIC(PublisherReport, "swarm/report")
+
+#undef SWARM_DDS_TOPIC
+
+}  // namespace swarm::dds
+
+namespace swarm::dds {
+// The partition one agent's readings travel in, so that each agent receives only its own.
+inline std::string agent_partition(msg::AgentId id) { return "agent." + std::to_string(id); }
+inline constexpr const char* kAllAgentsPartition = "agent.*";
+}  // namespace swarm::dds

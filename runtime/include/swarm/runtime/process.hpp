@@ -1,0 +1,52 @@
+#pragma once
+// What every swarm process (field service, agent, recorder, launcher) shares on its command line
+// and at its end.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+
+namespace swarm::runtime {
+
+// Exit codes of every swarm process (README, "Exit codes").
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,      // runtime error, or the mission did not complete
+  kExitUsage = 2,        // bad flag or scenario: nothing was started
+  kExitLostWorld = 3,    // an agent lost the field service (lock-step cannot go on)
+  kExitInterrupted = 130,
+};
+
+struct ProcessFlags {
+  std::optional<std::string> dds_config;  // --dds-config FILE (else CYCLONEDDS_URI, else shipped)
+  std::string log_level = "info";         // --log-level
+  std::string run_dir = ".";              // --run-dir: logs and the end-of-process report go here
+};
+
+// Adds --dds-config, --log-level and --run-dir to `app`.
+void add_process_flags(CLI::App& app, ProcessFlags& flags);
+
+// A file shipped with swarm (e.g. "deploy/cyclonedds.xml", "scenarios"): looked up under
+// $SWARM_HOME, then ../share/swarm next to the executable, then the source tree it was built from.
+std::string share_path(const std::string& relative);
+
+// Directory of the running executable (where swarm-agent and swarm-field-service live).
+std::string executable_dir();
+
+// Applies ProcessFlags: creates run_dir, exports the DDS config. Returns the DDS URI in use.
+std::string apply_process_flags(const ProcessFlags& flags);
+
+// Writes `report` to run_dir/<name>.report.json atomically (write + rename).
+void write_report(const std::string& run_dir, const std::string& name, const nlohmann::json& report);
+
+}  // namespace swarm::runtime
+
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::runtime {
+// Loads a scenario file and applies the command line's overrides (--agents, --seed).
+// Throws scenario::ScenarioError.
+scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
+                                 std::optional<std::uint64_t> seed);
+}  // namespace swarm::runtime

@@ -1,0 +1,74 @@
+#include "swarm/runtime/process.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "swarm/dds/config.hpp"
+
+namespace swarm::runtime {
+namespace fs = std::filesystem;
+
+void add_process_flags(CLI::App& app, ProcessFlags& flags) {
+  app.add_option("--dds-config", flags.dds_config,
+                 "Cyclone DDS XML config (default: $CYCLONEDDS_URI, else the shipped loopback-only "
+                 "deploy/cyclonedds.xml)");
+  app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--run-dir", flags.run_dir, "folder for this process's log and end-of-run report")
+      ->capture_default_str();
+}
+
+std::string executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+std::string share_path(const std::string& relative) {
+  if (const char* home = std::getenv("SWARM_HOME"); home && *home) {
+    const fs::path p = fs::path(home) / relative;
+    if (fs::exists(p)) return p.string();
+  }
+  const fs::path installed = fs::path(executable_dir()).parent_path() / "share" / "swarm" / relative;
+  if (fs::exists(installed)) return installed.string();
+  return (fs::path(SWARM_SOURCE_DIR) / relative).string();
+}
+
+std::string apply_process_flags(const ProcessFlags& flags) {
+  std::error_code ec;
+  fs::create_directories(flags.run_dir, ec);
+  if (ec) throw std::runtime_error("--run-dir " + flags.run_dir + ": " + ec.message());
+  return dds::use_config(flags.dds_config, share_path("deploy/cyclonedds.xml"));
+}
+
+void write_report(const std::string& run_dir, const std::string& name, const nlohmann::json& report) {
+  const fs::path final_path = fs::path(run_dir) / (name + ".report.json");
+  const fs::path tmp = final_path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << report.dump(2) << '\n';
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, final_path);
+}
+
+}  // namespace swarm::runtime
+
+namespace swarm::runtime {
+scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
+                                 std::optional<std::uint64_t> seed) {
+  scenario::Scenario s = scenario::load_scenario_file(path);
+  if (agents) {
+    if (*agents < 1) throw scenario::ScenarioError(path, 0, "--agents", "must be at least 1");
+    s.agents.count = *agents;
+  }
+  if (seed) s.seed = *seed;
+  (void)scenario::start_positions(s, s.agents.count);  // explicit positions: enough of them?
+  return s;
+}
+}  // namespace swarm::runtime

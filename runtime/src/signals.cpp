@@ -1,0 +1,41 @@
+#include "swarm/runtime/signals.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <thread>
+
+namespace swarm::runtime {
+namespace {
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+}  // namespace
+
+// A dedicated thread waits for the signals with sigwait, so the callback may do anything
+// (not restricted to async-signal-safe calls). All other threads block these signals.
+void install_stop_handlers(std::function<void(int)> on_signal) {
+  ::signal(SIGPIPE, SIG_IGN);
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set, cb = std::move(on_signal)]() mutable {
+    for (;;) {
+      int sig = 0;
+      if (sigwait(&set, &sig) != 0) continue;
+      request_stop(sig);
+      if (cb) cb(sig);
+    }
+  }).detach();
+}
+
+bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }
+int stop_signal() { return g_signal.load(); }
+void request_stop(int sig) {
+  if (sig != 0) g_signal.store(sig);
+  g_stop.store(true);
+}
+
+}  // namespace swarm::runtime
