@@ -73,4 +73,8 @@ class [[nodiscard]] Expected {
 
 inline Error make_error(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
 
+// Success-or-error for steps that return nothing (a filter update, ...).
+using Status = Expected<std::monostate>;
+inline Status ok_status() { return std::monostate{}; }
+
 }  // namespace swarm

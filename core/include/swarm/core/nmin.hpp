@@ -1,0 +1,81 @@
+#pragma once
+// Minimum group size N_min that makes a group's seeking steps coherent (thesis Sec. 4.4.2,
+// Prop. 4.4.3, eq. (44)-(47), Alg. 4.4.4 S.2).
+//
+// Inputs shared by both variants:
+//   sigma    sigma_3, the standard deviation of the reading noise (e.g. sqrt of an estimate from
+//            noise_variance.hpp);
+//   delta_z  |z(r_{k+1}) - z(r_k)|, the field change of one step. No agent knows it: callers pass
+//            an estimate, by convention step size times the estimated gradient norm
+//            (delta_z_estimate()); a filtered difference of readings also works;
+//   p, epsilon, m  the wanted explorable probability, the resolution, and m of Lemma 4.4.2
+//            (model noise sigma_2 = sigma_3 / m).
+//
+// Variants:
+//   Thesis: eq. (47) exactly as printed: N > 16 s^4 / (m^2 ((dz - eps)/erf^-1(p))^4 - 4 s^4).
+//           (It rests on the misprinted eq. (43)/Lemma 4.4.2; note the 4th power hides the sign
+//           of dz - eps, which is flagged.)
+//   Exact (default): from the correct steady-state posterior variance of z of the group's
+//           cooperative Kalman filter (A = I, V = sigma_2^2 I, W = sigma_3^2 I),
+//           P1(N) = -s2^2/2 + (s2/2) sqrt(s2^2 + 4 s3^2 / N) (any formation centred on r_c),
+//           and the coherence condition of eq. (5) with sigma replaced by sqrt(P1), as in the
+//           proof of Prop. 4.4.3: P1(N) < T = ((dz - eps) / (2 erf^-1(p)))^2, which gives
+//           N > s2^2 s3^2 / (T (T + s2^2)). The result is checked by a numerical Riccati
+//           iteration for the actual formation (given, or the default symmetric one).
+// Both are clamped to the observable minimum (3 agents in 2D, 4 in 3D: [z, grad z] needs n + 1
+// non-collinear agents) and, when require_curvature is set in 3D, to N >= 6 and N != 7 (Ch. VII,
+// Prop. 7.2.4); `clamped` and `clamp_reason` say so.
+#include <optional>
+#include <string>
+
+#include "swarm/core/expected.hpp"
+#include "swarm/core/types.hpp"
+
+namespace swarm::core {
+
+enum class NminVariant { Thesis, Exact };
+const char* to_string(NminVariant v);
+
+struct NminInput {
+  double sigma = 0.0;
+  double delta_z = 0.0;
+  double p = 0.9;
+  double epsilon = 0.0;
+  double m = 1.5;
+  int dims = 2;
+  NminVariant variant = NminVariant::Exact;
+  bool require_curvature = false;  // 3D only: the Ch. VII curvature estimate (N >= 6, N != 7)
+  double radius = 1.0;             // formation radius for the numerical check (exact variant)
+  std::optional<MatX> formation;   // dims x N offsets for the numerical check; default symmetric
+};
+
+struct NminResult {
+  int n_min = 0;                // the group size to form (after clamping)
+  int n_unclamped = 0;          // the smallest integer N > bound
+  double bound = 0.0;           // the real-valued right-hand side (N must exceed it)
+  bool clamped = false;
+  int observable_min = 0;
+  std::string clamp_reason;
+  std::string equation;         // which equation produced the bound
+  NminVariant variant = NminVariant::Exact;
+  double sigma_eff_required = 0.0;  // exact: sqrt(T), the largest admissible filtered std
+  double p1_closed_form = 0.0;      // exact: P1(n_min) in closed form
+  double p1_numerical = -1.0;       // exact: P1 of the numerical Riccati for the formation (-1 if not run)
+  std::string warning;              // e.g. dz <= eps under the thesis variant
+};
+
+// N_min for the given inputs. Errors: InvalidArgument (p outside (0,1), sigma < 0, m <= 0, ...),
+// Infeasible (no group size makes the step coherent: dz <= eps under the exact variant, or the
+// thesis's denominator m^2 X^4 - 4 s^4 <= 0).
+Expected<NminResult> compute_nmin(const NminInput& in);
+
+// The documented estimate of |z(r_{k+1}) - z(r_k)|: step size times the estimated gradient norm.
+double delta_z_estimate(double step, double grad_norm_estimate);
+
+// Correct steady-state posterior variance of z for N agents of a centred formation (eq. (43), corrected).
+double posterior_field_variance(int n_agents, double sigma_v, double sigma_w);
+
+// The smallest group size that is observable (2D: 3, 3D: 4, 3D with curvature: 6, skipping 7).
+int observable_minimum(int dims, bool require_curvature = false);
+
+}  // namespace swarm::core
