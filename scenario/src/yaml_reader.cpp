@@ -59,7 +59,9 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
   std::string best;
   std::size_t best_d = std::string::npos;
   for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
+    // A truncation ("gauss" for "gaussian") counts as one edit.
+    const bool prefix = word.size() >= 3 && c.size() > word.size() && c.compare(0, word.size(), word) == 0;
+    const std::size_t d = prefix ? 1 : edit_distance(word, c);
     if (d < best_d) best_d = d, best = c;
   }
   const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);

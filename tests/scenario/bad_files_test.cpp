@@ -1,0 +1,320 @@
+// A table of bad scenario files: each must be rejected naming the file, the line and the key.
+#include <gtest/gtest.h>
+
+#include <ostream>
+
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::scenario {
+namespace {
+
+struct BadFile {
+  const char* name;  // test name
+  const char* yaml;
+  int line;          // 1-based
+  const char* key;   // dotted path
+  const char* says;  // a fragment of the message
+};
+
+void PrintTo(const BadFile& b, std::ostream* os) { *os << b.name; }
+
+// Lines are counted from the first line of each string.
+const BadFile kBadFiles[] = {
+    {"UnknownTopLevelKeySuggestsTheNearest",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 1]]}\n"
+     "noize: {kind: none}\n",
+     3, "noize", "did you mean 'noise'"},
+    {"UnknownFieldKindListsTheValidOnes",
+     "field:\n"
+     "  kind: saddle\n"
+     "agents: {positions: [[0, 0]]}\n",
+     2, "field.kind", "valid: bowl, light, plume, cylinder3d, ellipsoid3d"},
+    {"NegativeSigma",
+     "field: {kind: bowl}\n"
+     "noise:\n"
+     "  kind: gaussian\n"
+     "  sigma: -1\n"
+     "agents: {positions: [[0, 0]]}\n",
+     4, "noise.sigma", "must be >= 0"},
+    {"NegativePercentInTheSchedule",
+     "field: {kind: bowl}\n"
+     "noise:\n"
+     "  kind: relative\n"
+     "  percent: 5\n"
+     "  schedule:\n"
+     "    - {from_step: 80, percent: 30}\n"
+     "    - {from_step: 250, percent: -5}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     7, "noise.schedule[1].percent", "must be >= 0"},
+    {"NegativeRelativePercent",
+     "field: {kind: bowl}\n"
+     "noise: {kind: relative, percent: -5}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     2, "noise.percent", "must be >= 0"},
+    {"ScheduleStepsMustIncrease",
+     "field: {kind: bowl}\n"
+     "noise:\n"
+     "  kind: relative\n"
+     "  percent: 5\n"
+     "  schedule:\n"
+     "    - {from_step: 250, percent: 30}\n"
+     "    - {from_step: 80, percent: 5}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     7, "noise.schedule[1].from_step", "steps must increase"},
+    {"ScheduleLevelKeyMustMatchTheNoiseKind",
+     "field: {kind: bowl}\n"
+     "noise:\n"
+     "  kind: relative\n"
+     "  percent: 5\n"
+     "  schedule: [{from_step: 80, sigma: 30}]\n"
+     "agents: {positions: [[0, 0]]}\n",
+     5, "noise.schedule[0].sigma", "valid: from_step, percent"},
+    {"UnknownNoiseKind",
+     "field: {kind: bowl}\n"
+     "noise: {kind: gauss, sigma: 1}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     2, "noise.kind", "did you mean 'gaussian'"},
+    {"RequiredNoiseLevelMissing",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "noise:\n"
+     "  kind: uniform\n",
+     4, "noise.half_width", "required"},
+    {"NonFiniteNumber",
+     "field: {kind: bowl}\n"
+     "noise: {kind: gaussian, sigma: .inf}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     2, "noise.sigma", "expected a number"},
+    {"DropProbabilityAboveOne",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency:\n"
+     "  kind: constant\n"
+     "  ms: 2\n"
+     "  drop: 1.5\n",
+     6, "latency.drop", "in [0, 1]"},
+    {"NegativeDropProbability",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: none, drop: -0.1}\n",
+     3, "latency.drop", "in [0, 1]"},
+    {"UnknownLatencyKindListsTheValidOnes",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: gaussian, ms: 3}\n",
+     3, "latency.kind", "valid: none, constant, uniform, normal, lognormal, pareto"},
+    {"LatencyParameterOfAnotherKind",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency:\n"
+     "  kind: constant\n"
+     "  ms: 1\n"
+     "  median_ms: 5\n",
+     6, "latency.median_ms", "valid: kind, steps, drop, cap_ms, ms"},
+    {"RequiredLatencyParameterMissing",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: lognormal, sigma: 0.5}\n",
+     3, "latency.median_ms", "required"},
+    {"UniformLatencyMaxBelowMin",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency:\n"
+     "  kind: uniform\n"
+     "  min_ms: 5\n"
+     "  max_ms: 1\n",
+     6, "latency.max_ms", "must be >= min_ms"},
+    {"NegativeLatencySteps",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: constant, ms: 1,\n"
+     "          steps: -1}\n",
+     4, "latency.steps", "expected a whole number"},
+    {"AgentCountBelowOne",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n"
+     "  count: 0\n",
+     4, "agents.count", "must be >= 1"},
+    {"AgentCountNotANumber",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: three\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count", "expected a whole number"},
+    {"MoreAgentsThanPositions",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  positions: [[0, 0], [1, 1]]\n"
+     "  count: 3\n",
+     4, "agents.count", "only 2 positions"},
+    {"AgentsWithoutStarts",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 3\n",
+     3, "agents", "positions"},
+    {"AgentsWithBothPositionsAndRegion",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  positions: [[0, 0]]\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     4, "agents.region", "not both"},
+    {"RegionMinAboveMax",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  region:\n"
+     "    min: [0, 5]\n"
+     "    max: [3, 3]\n",
+     5, "agents.region.max", "coordinate 1"},
+    {"ThreeDimensionalPositionInATwoDimensionalField",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  positions:\n"
+     "    - [0, 0]\n"
+     "    - [1, 1, 1]\n",
+     5, "agents.positions[1]", "expected 2 coordinates"},
+    {"TwoDimensionalCenterInAThreeDimensionalField",
+     "field:\n"
+     "  kind: ellipsoid3d\n"
+     "  center: [0, 0]\n"
+     "agents: {positions: [[4.3, 0, 0]]}\n",
+     3, "field.center", "expected 3 coordinates"},
+    {"CoordinateNotANumber",
+     "field: {kind: bowl, center: [10, ten]}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     1, "field.center[1]", "expected a number"},
+    {"NonPositiveLightScale",
+     "field:\n"
+     "  kind: light\n"
+     "  scale: -1\n"
+     "agents: {positions: [[0, 0]]}\n",
+     3, "field.scale", "must be > 0"},
+    {"PlumeSourceWithoutPosition",
+     "field:\n"
+     "  kind: plume\n"
+     "  sources:\n"
+     "    - {amplitude: 3}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     4, "field.sources[0].position", "required"},
+    {"BowlKeyInALightField",
+     "field:\n"
+     "  kind: light\n"
+     "  weights: [1, 2]\n"
+     "agents: {positions: [[0, 0]]}\n",
+     3, "field.weights", "valid: kind, source, scale, max"},
+    {"MissingFieldSection",
+     "seed: 3\n"
+     "agents: {positions: [[0, 0]]}\n",
+     1, "field", "required section missing"},
+    {"SectionThatIsNotAMapping",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "noise: 5\n",
+     3, "noise", "expected a mapping"},
+    {"ZeroMaxSteps",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "stop: {max_steps: 0}\n",
+     3, "stop.max_steps", "must be >= 1"},
+    {"NegativeDistanceTolerance",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "stop:\n"
+     "  distance_tolerance: -0.5\n",
+     4, "stop.distance_tolerance", "must be > 0"},
+    {"UnknownStopRequirement",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "stop: {require: most}\n",
+     3, "stop.require", "valid: any, all"},
+    {"ZeroTimeStep",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock:\n"
+     "  mode: lockstep\n"
+     "  dt: 0\n",
+     5, "clock.dt", "must be > 0"},
+    {"UnknownClockMode",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock: {mode: realtime}\n",
+     3, "clock.mode", "valid: lockstep, wallclock"},
+    {"UnknownStrategyType",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "strategy: {type: fish}\n",
+     3, "strategy.type", "valid: gradient"},
+    {"MisspelledStrategyParameter",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "strategy:\n"
+     "  type: gradient\n"
+     "  stepp: 0.5\n",
+     5, "strategy.stepp", "did you mean 'step'"},
+    {"UnknownMotionModel",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  positions: [[0, 0]]\n"
+     "  motion: unicycl\n",
+     4, "agents.motion", "did you mean 'unicycle'"},
+    {"TurnRateWithoutUnicycle",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  positions: [[0, 0]]\n"
+     "  max_turn_rate: 0.3\n",
+     4, "agents.max_turn_rate", "unicycle"},
+    {"UnknownAgentExitPolicy",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "on_agent_exit: explode\n",
+     3, "on_agent_exit", "valid: continue, abort"},
+    {"NegativeSeed",
+     "seed: -3\n"
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n",
+     1, "seed", "expected a whole number"},
+    {"KeyGivenTwice",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "seed: 1\n"
+     "seed: 2\n",
+     4, "seed", "given twice"},
+    {"YamlSyntaxError",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]\n"
+     "seed: 1\n",
+     3, "(yaml)", ""},
+    {"DocumentThatIsNotAMapping",
+     "- field\n"
+     "- agents\n",
+     1, "(document)", "expected a mapping"},
+};
+
+class BadScenarioFile : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadScenarioFile, IsRejectedNamingFileLineAndKey) {
+  const BadFile& bad = GetParam();
+  try {
+    (void)parse_scenario(bad.yaml, "bad.yaml");
+    FAIL() << "accepted:\n" << bad.yaml;
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.key(), bad.key) << e.what();
+    EXPECT_EQ(e.line(), bad.line) << e.what();
+    const std::string prefix = "bad.yaml:" + std::to_string(bad.line) + ": " + bad.key + ": ";
+    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+    EXPECT_NE(e.message().find(bad.says), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenario, BadScenarioFile, ::testing::ValuesIn(kBadFiles),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Scenario, AnEmptyFileIsRejected) {
+  EXPECT_THROW((void)parse_scenario("", "empty.yaml"), ScenarioError);
+  EXPECT_THROW((void)parse_scenario("# only a comment\n", "empty.yaml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace swarm::scenario
