@@ -133,49 +133,46 @@ field::NoiseSpec parse_noise(const MapReader& m) {
 
 // ---- latency --------------------------------------------------------------------------------
 
-field::LatencySpec parse_latency(const MapReader& m) {
+// Each latency kind and its required parameters, in the order the docs list them.
+struct LatencyParam {
+  const char* key;
+  double field::LatencySpec::*member;
+  Range range;
+};
+struct LatencyKind {
+  const char* name;
+  field::LatencySpec::Kind kind;
+  std::vector<LatencyParam> params;
+};
+
+const std::vector<LatencyKind>& latency_kinds() {
   using K = field::LatencySpec::Kind;
-  field::LatencySpec l;
-  const std::string kind = m.choice("kind", "", {"none", "constant", "uniform", "normal", "lognormal", "pareto"},
-                                    "latency kind");
-  std::vector<std::string> keys = {"kind", "steps", "drop", "cap_ms"};
-  auto also = [&keys](std::initializer_list<const char*> more) {
-    for (const char* k : more) keys.emplace_back(k);
+  using L = field::LatencySpec;
+  static const std::vector<LatencyKind> kinds = {
+      {"none", K::None, {}},
+      {"constant", K::Constant, {{"ms", &L::ms, Range::NonNegative}}},
+      {"uniform", K::Uniform, {{"min_ms", &L::min_ms, Range::NonNegative}, {"max_ms", &L::max_ms, Range::NonNegative}}},
+      {"normal", K::Normal, {{"mean_ms", &L::mean_ms, Range::NonNegative}, {"sd_ms", &L::sd_ms, Range::NonNegative}}},
+      {"lognormal", K::LogNormal, {{"median_ms", &L::median_ms, Range::Positive}, {"sigma", &L::sigma, Range::NonNegative}}},
+      {"pareto", K::Pareto, {{"scale_ms", &L::scale_ms, Range::Positive}, {"alpha", &L::alpha, Range::Positive}}},
   };
-  if (kind == "none") {
-    l.kind = K::None;
-  } else if (kind == "constant") {
-    also({"ms"});
-    m.allow(keys);
-    l.kind = K::Constant;
-    l.ms = m.required_number("ms", Range::NonNegative);
-  } else if (kind == "uniform") {
-    also({"min_ms", "max_ms"});
-    m.allow(keys);
-    l.kind = K::Uniform;
-    l.min_ms = m.required_number("min_ms", Range::NonNegative);
-    l.max_ms = m.required_number("max_ms", Range::NonNegative);
-    if (l.max_ms < l.min_ms) m.fail_at("max_ms", "must be >= min_ms");
-  } else if (kind == "normal") {
-    also({"mean_ms", "sd_ms"});
-    m.allow(keys);
-    l.kind = K::Normal;
-    l.mean_ms = m.required_number("mean_ms", Range::NonNegative);
-    l.sd_ms = m.required_number("sd_ms", Range::NonNegative);
-  } else if (kind == "lognormal") {
-    also({"median_ms", "sigma"});
-    m.allow(keys);
-    l.kind = K::LogNormal;
-    l.median_ms = m.required_number("median_ms", Range::Positive);
-    l.sigma = m.required_number("sigma", Range::NonNegative);
-  } else {
-    also({"scale_ms", "alpha"});
-    m.allow(keys);
-    l.kind = K::Pareto;
-    l.scale_ms = m.required_number("scale_ms", Range::Positive);
-    l.alpha = m.required_number("alpha", Range::Positive);
-  }
+  return kinds;
+}
+
+field::LatencySpec parse_latency(const MapReader& m) {
+  std::vector<std::string> names;
+  for (const auto& k : latency_kinds()) names.emplace_back(k.name);
+  const std::string name = m.choice("kind", "", names, "latency kind");
+  const LatencyKind& kind = *std::find_if(latency_kinds().begin(), latency_kinds().end(),
+                                          [&name](const LatencyKind& k) { return name == k.name; });
+  std::vector<std::string> keys = {"kind", "steps", "drop", "cap_ms"};
+  for (const auto& p : kind.params) keys.emplace_back(p.key);
   m.allow(keys);
+
+  field::LatencySpec l;
+  l.kind = kind.kind;
+  for (const auto& p : kind.params) l.*p.member = m.required_number(p.key, p.range);
+  if (l.kind == field::LatencySpec::Kind::Uniform && l.max_ms < l.min_ms) m.fail_at("max_ms", "must be >= min_ms");
   l.steps = m.unsigned_integer("steps", 0);
   l.drop_probability = m.number("drop", 0.0, Range::Probability);
   l.cap_ms = m.number("cap_ms", 0.0, Range::NonNegative);
