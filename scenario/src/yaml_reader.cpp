@@ -117,7 +117,7 @@ void MapReader::allow(const std::vector<std::string>& allowed) const {
 void MapReader::fail_at(const std::string& key, const std::string& message) const {
   for (const auto& kv : node_) {
     if (kv.first.Scalar() != key) continue;
-    const int line = line_of(kv.second);
+    const int line = kv.second.IsNull() ? 0 : line_of(kv.second);
     throw ScenarioError(file_, line > 0 ? line : line_of(kv.first), key_path(key), message);
   }
   throw ScenarioError(file_, line_of(node_), key_path(key), message);
@@ -154,24 +154,30 @@ Vec3 MapReader::to_point(const YAML::Node& n, const std::string& path, const std
   return p;
 }
 
+YAML::Node MapReader::value(const std::string& key, const char* expected) const {
+  const YAML::Node n = node(key);
+  if (n.IsNull()) fail_at(key, std::string("expected ") + expected + ", got nothing");
+  return n;
+}
+
 double MapReader::number(const std::string& key, double def, Range range) const {
-  return has(key) ? to_number(node(key), key_path(key), file_, range) : def;
+  return has(key) ? to_number(value(key, "a number"), key_path(key), file_, range) : def;
 }
 
 double MapReader::required_number(const std::string& key, Range range) const {
   if (!has(key)) fail_at(key, "required number missing");
-  return to_number(node(key), key_path(key), file_, range);
+  return to_number(value(key, "a number"), key_path(key), file_, range);
 }
 
 std::optional<double> MapReader::optional_number(const std::string& key, Range range) const {
   if (!has(key)) return std::nullopt;
-  return to_number(node(key), key_path(key), file_, range);
+  return to_number(value(key, "a number"), key_path(key), file_, range);
 }
 
 std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t def,
                                           std::uint64_t min) const {
   if (!has(key)) return def;
-  const YAML::Node n = node(key);
+  const YAML::Node n = value(key, "a whole number");
   std::uint64_t v = 0;
   const std::string s = n.IsScalar() ? n.Scalar() : std::string();
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -183,7 +189,7 @@ std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t 
 
 bool MapReader::boolean(const std::string& key, bool def) const {
   if (!has(key)) return def;
-  const YAML::Node n = node(key);
+  const YAML::Node n = value(key, "true or false");
   bool v = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
     fail(file_, n, key_path(key), "expected true or false, got " + describe(n));
@@ -192,7 +198,7 @@ bool MapReader::boolean(const std::string& key, bool def) const {
 
 std::string MapReader::string(const std::string& key, const std::string& def) const {
   if (!has(key)) return def;
-  const YAML::Node n = node(key);
+  const YAML::Node n = value(key, "text");
   if (!n.IsScalar()) fail(file_, n, key_path(key), "expected text, got " + describe(n));
   return n.Scalar();
 }
@@ -206,21 +212,21 @@ std::string MapReader::choice(const std::string& key, const std::string& def,
 }
 
 Vec3 MapReader::point(const std::string& key, const Vec3& def, int dims) const {
-  return has(key) ? to_point(node(key), key_path(key), file_, dims) : def;
+  return has(key) ? to_point(value(key, "a point"), key_path(key), file_, dims) : def;
 }
 
 Vec3 MapReader::required_point(const std::string& key, int dims) const {
   if (!has(key)) fail_at(key, "required point missing");
-  return to_point(node(key), key_path(key), file_, dims);
+  return to_point(value(key, "a point"), key_path(key), file_, dims);
 }
 
 MapReader MapReader::map(const std::string& key) const {
   if (!has(key)) fail_at(key, "required section missing");
-  return MapReader(node(key), key_path(key), file_);
+  return MapReader(value(key, "a mapping of keys"), key_path(key), file_);
 }
 
 std::vector<YAML::Node> MapReader::sequence(const std::string& key) const {
-  const YAML::Node n = node(key);
+  const YAML::Node n = value(key, "a list");
   if (!n.IsSequence()) fail(file_, n, key_path(key), "expected a list, got " + describe(n));
   std::vector<YAML::Node> out;
   for (const auto& e : n) out.push_back(e);

@@ -66,6 +66,10 @@ class MapReader {
   static Vec3 to_point(const YAML::Node& n, const std::string& path, const std::string& file, int dims);
 
  private:
+  // node(key), which must be present; an empty value ("key:" and nothing) is an error on the
+  // key's own line (yaml-cpp marks an empty value at the next token).
+  YAML::Node value(const std::string& key, const char* expected) const;
+
   YAML::Node node_;
   std::string path_;
   std::string file_;

@@ -280,6 +280,23 @@ const BadFile kBadFiles[] = {
      "seed: 1\n"
      "seed: 2\n",
      4, "seed", "given twice"},
+    {"EmptyValueIsReportedOnItsKeysLine",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "noise:\n"
+     "  kind: gaussian\n"
+     "  sigma:\n",
+     5, "noise.sigma", "expected a number, got nothing"},
+    {"EmptySection",
+     "field:\n"
+     "agents: {positions: [[0, 0]]}\n",
+     1, "field", "expected a mapping of keys, got nothing"},
+    {"FractionalAgentCount",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 2.5\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count", "expected a whole number"},
     {"YamlSyntaxError",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]\n"
