@@ -1,0 +1,73 @@
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "swarm/launcher/run.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::cli {
+
+void add_run(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<launcher::RunOptions>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run a scenario: start the field service and one process per agent, show live progress, stop\n"
+      "cleanly at the end (or on Ctrl-C), print a summary. Everything of the run (logs, reports, the\n"
+      "scenario used, summary.json) goes to the run folder.\n"
+      "Exit code: 0 converged, 1 did not converge or a process failed, 2 bad scenario/flag, 130 interrupted.");
+  run->add_option("scenario", opts->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)")
+      ->required();
+  run->add_option("--agents", opts->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
+  run->add_option("--seed", opts->seed, "seed for noise, latency, starts and perturbations (overrides the scenario)");
+  run->add_option("--out", opts->out_dir, "run folder (default: runs/<scenario>-<date>-<time>-s<seed>)");
+  run->add_flag("--json", opts->json, "print exactly one JSON object on stdout (progress goes to stderr)");
+  run->add_flag("--quiet", opts->quiet, "no progress; processes' warnings go to their files in the run folder");
+  run->add_option("--dds-config", opts->dds_config,
+                  "Cyclone DDS XML config for every process (default: $CYCLONEDDS_URI, else the shipped "
+                  "loopback-only deploy/cyclonedds.xml)");
+  run->add_option("--log-level", opts->log_level, "log level of every process's log file")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  run->add_option("--start-timeout", opts->start_timeout_s, "seconds the world waits for every agent to appear")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  run->callback([opts, &exit_code] {
+    try {
+      const launcher::RunOutcome out = launcher::run_scenario(*opts);
+      if (opts->json)
+        std::cout << out.summary.dump(2) << std::endl;
+      else
+        std::cout << launcher::format_summary(out.summary) << std::flush;
+      exit_code = out.exit_code;
+    } catch (const scenario::ScenarioError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      exit_code = runtime::kExitUsage;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      exit_code = runtime::kExitFailure;
+    }
+  });
+}
+
+void add_scenarios(CLI::App& app, int& exit_code) {
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("scenarios", "List the shipped scenarios, one per line: name, then description.");
+  cmd->add_flag("--json", *json, "a JSON array of {name, path, description}");
+  cmd->callback([json, &exit_code] {
+    const auto list = scenario::list_scenarios(runtime::share_path("scenarios"));
+    if (*json) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& s : list) a.push_back({{"name", s.name}, {"path", s.path}, {"description", s.description}});
+      std::cout << a.dump(2) << std::endl;
+    } else {
+      std::size_t w = 0;
+      for (const auto& s : list) w = std::max(w, s.name.size());
+      for (const auto& s : list) std::printf("%-*s  %s\n", static_cast<int>(w), s.name.c_str(), s.description.c_str());
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,36 @@
+#pragma once
+// `swarm run`: start a field service and N agents for a scenario, watch them, show progress,
+// stop cleanly, and summarise.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace swarm::launcher {
+
+struct RunOptions {
+  std::string scenario;                 // a path or a shipped scenario's name
+  std::optional<int> agents;            // overrides the scenario's count
+  std::optional<std::uint64_t> seed;    // overrides the scenario's seed
+  std::string out_dir;                  // run folder (default: runs/<name>-<time>-s<seed>)
+  bool json = false;                    // stdout: exactly one JSON object
+  bool quiet = false;                   // no progress, children's stderr to files
+  std::optional<std::string> dds_config;
+  std::string log_level = "info";
+  double start_timeout_s = 60.0;
+};
+
+struct RunOutcome {
+  int exit_code = 0;        // 0 converged, 1 not converged or a process failed, 2 bad input, 130 interrupted
+  nlohmann::json summary;   // the `--json` object (also written to RUN_DIR/summary.json)
+};
+
+// Runs a scenario to the end. Throws scenario::ScenarioError on a bad scenario (before anything
+// starts) and std::runtime_error on a launcher failure (after stopping every child).
+RunOutcome run_scenario(const RunOptions& opts);
+
+// Prints the human-readable summary of a run.
+std::string format_summary(const nlohmann::json& summary);
+
+}  // namespace swarm::launcher

@@ -1,0 +1,99 @@
+#include "observer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+namespace swarm::launcher {
+
+Observer::Observer()
+    : poses_reader_(participant_),
+      clock_reader_(participant_),
+      events_reader_(participant_),
+      readings_reader_(participant_, dds::kAllAgentsPartition),
+      groups_reader_(participant_),
+      switch_reader_(participant_),
+      waitset_(participant_) {
+  waitset_.attach(poses_reader_);
+  waitset_.attach(clock_reader_);
+  waitset_.attach(events_reader_);
+  waitset_.attach(readings_reader_);
+  waitset_.attach(groups_reader_);
+  waitset_.attach(switch_reader_);
+}
+
+void Observer::poll(std::chrono::milliseconds timeout) {
+  waitset_.wait(timeout);
+  for (auto& s : clock_reader_.take()) {
+    if (!s.valid) continue;
+    clock_step_ = std::max(clock_step_, s.data.step);
+    if (s.data.stop) {
+      stopped_ = true;
+      stop_reason_ = s.data.reason;
+    }
+  }
+  for (auto& s : poses_reader_.take())
+    if (s.valid) on_pose(s.data);
+  for (auto& s : readings_reader_.take())
+    if (s.valid) on_reading(s.data);
+  for (auto& s : events_reader_.take()) {
+    if (!s.valid) continue;
+    const msg::Event& e = s.data;
+    if (e.kind == "agent_ready") {
+      const auto d = nlohmann::json::parse(e.detail, nullptr, false);
+      if (d.is_object() && d.contains("agent")) ready_s_[d["agent"].get<msg::AgentId>()] = d.value("ready_s", 0.0);
+      if (!all_ready_at_ && expected_agents_ > 0 && ready_s_.size() >= expected_agents_)
+        all_ready_at_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    }
+    events_.push_back(e);
+  }
+  for (auto& s : groups_reader_.take())
+    if (s.valid) on_group_state(s.data);
+  for (auto& s : switch_reader_.take())
+    if (s.valid) switches_.push_back(s.data);
+}
+
+void Observer::on_pose(const msg::Pose& p) {
+  auto it = poses_.find(p.agent_id);
+  if (it != poses_.end() && it->second.incarnation == p.incarnation && p.step < it->second.step)
+    violations_.push_back("agent " + std::to_string(p.agent_id) + ": step went back from " +
+                          std::to_string(it->second.step) + " to " + std::to_string(p.step));
+  poses_[p.agent_id] = p;
+}
+
+void Observer::on_reading(const msg::Reading& r) {
+  ++readings_seen_;
+  if (r.dropped) return;
+  if (r.delivered_time_s + 1e-6 < r.taken_time_s || r.deliver_step < r.step)
+    violations_.push_back("reading of agent " + std::to_string(r.agent_id) + " at step " + std::to_string(r.step) +
+                          " delivered before it was taken");
+  if (!any_reading_ || r.value < best_reading_) best_reading_ = r.value;
+  any_reading_ = true;
+}
+
+void Observer::on_group_state(const msg::GroupState& g) {
+  GroupRecord& rec = groups_[g.group_id];
+  rec.id = g.group_id;
+  if (rec.changes.empty()) rec.formed_step = g.formed_step;
+  rec.members = g.members;
+  rec.n_min = g.n_min;
+  rec.changes.push_back(g.change + " at step " + std::to_string(g.step) + (g.reason.empty() ? "" : ": " + g.reason));
+  if (g.dissolved) {
+    rec.dissolved_step = g.step;
+    for (auto m : g.members)
+      if (member_of_[m] == g.group_id) member_of_.erase(m);
+    return;
+  }
+  for (auto [agent, gid] : std::map<msg::AgentId, msg::GroupId>(member_of_))
+    if (gid == g.group_id && std::find(g.members.begin(), g.members.end(), agent) == g.members.end())
+      member_of_.erase(agent);
+  for (auto m : g.members) {
+    auto it = member_of_.find(m);
+    if (it != member_of_.end() && it->second != g.group_id && !groups_[it->second].dissolved_step)
+      violations_.push_back("agent " + std::to_string(m) + " in groups " + std::to_string(it->second) + " and " +
+                            std::to_string(g.group_id) + " at once");
+    member_of_[m] = g.group_id;
+  }
+}
+
+}  // namespace swarm::launcher

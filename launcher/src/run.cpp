@@ -1,0 +1,358 @@
+#include "swarm/launcher/run.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "observer.hpp"
+#include "swarm/field/world.hpp"
+#include "swarm/launcher/supervisor.hpp"
+#include "swarm/mission/referee.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/logging.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::launcher {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+std::string default_run_dir(const scenario::Scenario& sc) {
+  const std::time_t t = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+  std::string base = "runs/" + sc.name + "-" + stamp + "-s" + std::to_string(sc.seed);
+  std::string dir = base;
+  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
+  return dir;
+}
+
+// Live progress: one line rewritten in place on a terminal, a line every few seconds otherwise.
+class Progress {
+ public:
+  Progress(std::FILE* out, bool enabled) : out_(out), enabled_(enabled), tty_(enabled && ::isatty(::fileno(out))) {}
+  void update(const std::string& line, bool force = false) {
+    if (!enabled_) return;
+    const auto now = SteadyClock::now();
+    const auto every = tty_ ? std::chrono::milliseconds(150) : std::chrono::milliseconds(2000);
+    if (!force && now - last_ < every) return;
+    last_ = now;
+    if (tty_) {
+      std::fprintf(out_, "\r\033[K%s", line.c_str());
+    } else {
+      std::fprintf(out_, "%s\n", line.c_str());
+    }
+    std::fflush(out_);
+    dirty_ = tty_;
+  }
+  void message(const std::string& line) {
+    if (!enabled_) return;
+    if (dirty_) std::fprintf(out_, "\r\033[K");
+    std::fprintf(out_, "%s\n", line.c_str());
+    std::fflush(out_);
+    dirty_ = false;
+  }
+  void done() {
+    if (dirty_) std::fprintf(out_, "\n");
+    dirty_ = false;
+  }
+
+ private:
+  std::FILE* out_;
+  bool enabled_;
+  bool tty_;
+  bool dirty_ = false;
+  SteadyClock::time_point last_{};
+};
+
+std::string progress_line(const Observer& obs, const mission::Referee& ref, std::size_t alive, std::size_t total,
+                          double elapsed) {
+  std::ostringstream s;
+  char buf[64];
+  s << "step " << obs.step() << " | agents " << alive << "/" << total;
+  if (obs.readings_seen() > 0) {
+    std::snprintf(buf, sizeof buf, " | best reading %.3g", obs.best_reading());
+    s << buf;
+  }
+  std::vector<std::pair<msg::AgentId, double>> d;
+  for (const auto& [id, p] : obs.poses()) d.emplace_back(id, ref.distance_to_source(p.position));
+  if (!d.empty()) {
+    s << " | distance to source";
+    if (d.size() <= 6) {
+      for (const auto& [id, dist] : d) {
+        std::snprintf(buf, sizeof buf, " a%u %.2f", id, dist);
+        s << buf;
+      }
+    } else {
+      std::vector<double> v;
+      for (auto& x : d) v.push_back(x.second);
+      std::sort(v.begin(), v.end());
+      std::snprintf(buf, sizeof buf, " min %.2f median %.2f max %.2f", v.front(), v[v.size() / 2], v.back());
+      s << buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, " | %.1f s", elapsed);
+  s << buf;
+  return s.str();
+}
+
+json read_json_file(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) return nullptr;
+  json j = json::parse(f, nullptr, false);
+  return j.is_discarded() ? json(nullptr) : j;
+}
+
+}  // namespace
+
+RunOutcome run_scenario(const RunOptions& opts) {
+  const std::string scenarios_dir = runtime::share_path("scenarios");
+  const std::string path = scenario::resolve_scenario(opts.scenario, scenarios_dir);
+  scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed);
+  const field::World world(sc.world, sc.seed);
+  const mission::Referee referee(sc.stop, world.field());
+  const int n = sc.agents.count;
+
+  const std::string run_dir = opts.out_dir.empty() ? default_run_dir(sc) : opts.out_dir;
+  fs::create_directories(run_dir);
+  const std::string scenario_copy = (fs::path(run_dir) / "scenario.yaml").string();
+  {
+    std::ofstream f(scenario_copy);
+    f << sc.text;
+  }
+  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir};
+  const std::string dds_uri = runtime::apply_process_flags(flags);
+  auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
+  log->info("run {} of scenario {} ({} agents, seed {}), DDS config {}", run_dir, path, n, sc.seed, dds_uri);
+
+  std::FILE* progress_out = opts.json ? stderr : stdout;
+  Progress progress(progress_out, !opts.quiet);
+  runtime::install_stop_handlers();
+
+  Observer observer;
+  observer.expect_agents(static_cast<std::size_t>(n));
+  Supervisor sup;
+  const std::string bin = runtime::executable_dir();
+  const auto common = [&](std::vector<std::string> argv) {
+    for (const std::string& a : {std::string("--scenario"), scenario_copy, std::string("--agents"), std::to_string(n),
+                                 std::string("--seed"), std::to_string(sc.seed), std::string("--run-dir"), run_dir,
+                                 std::string("--log-level"), opts.log_level})
+      argv.push_back(a);
+    return argv;
+  };
+  const auto child = [&](const std::string& name, std::vector<std::string> argv) {
+    ChildSpec c;
+    c.name = name;
+    c.argv = common(std::move(argv));
+    c.stdout_path = run_dir + "/" + name + ".out";
+    c.stderr_path = opts.quiet || opts.json ? run_dir + "/" + name + ".err" : "";
+    c.log_path = run_dir + "/" + name + ".log";
+    return c;
+  };
+
+  const auto t0 = SteadyClock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(SteadyClock::now() - t0).count(); };
+  std::map<std::string, std::string> logs;
+  std::map<std::string, pid_t> pids;
+  auto start = [&](const ChildSpec& c) {
+    pids[c.name] = sup.start(c);
+    logs[c.name] = c.log_path;
+  };
+  start(child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)}));
+  for (int i = 0; i < n; ++i)
+    start(child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)}));
+  progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents, seed " + std::to_string(sc.seed) +
+                   " -> " + run_dir);
+
+  std::vector<ChildExit> exits;
+  std::vector<std::string> failures;
+  bool interrupted = false, aborted = false, field_done = false;
+  std::set<std::string> alive;
+  for (const auto& [name, pid] : pids) alive.insert(name);
+  // Supervise until the field service has ended the mission, or we are told to stop.
+  while (true) {
+    observer.poll(std::chrono::milliseconds(50));
+    for (auto& e : sup.poll()) {
+      alive.erase(e.name);
+      exits.push_back(e);
+      const bool is_field = e.name == "field_service";
+      if (is_field) field_done = true;
+      const bool clean = e.code == 0 && e.signal == 0;  // agents exit 0 only on the world's stop
+      if (!clean) {
+        const std::string what = e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe();
+        failures.push_back(what);
+        log->warn("{}; last lines of its log:\n{}", what, Supervisor::tail(logs[e.name], 5));
+        progress.message("! " + what + "; last lines of " + logs[e.name] + ":\n" + Supervisor::tail(logs[e.name], 5));
+        if (!is_field && sc.on_agent_exit == "abort") aborted = true;
+      }
+    }
+    if (runtime::stop_requested()) { interrupted = true; break; }
+    if (aborted || field_done) break;
+    const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
+    progress.update(progress_line(observer, referee, agents_alive, static_cast<std::size_t>(n), elapsed()));
+  }
+  // Let the agents finish on the world's stop; then make sure nothing is left.
+  if (!interrupted && !aborted) {
+    for (auto& e : sup.wait_all(std::chrono::milliseconds(10000))) {
+      exits.push_back(e);
+      if (e.code != 0 || e.signal != 0) failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
+    }
+  }
+  for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
+  for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
+  progress.update(progress_line(observer, referee, 0, static_cast<std::size_t>(n), elapsed()), true);
+  progress.done();
+
+  // ---- summary ---------------------------------------------------------------------------------
+  const json field_rep = read_json_file(fs::path(run_dir) / "field_service.report.json");
+  json agents = json::array();
+  std::vector<msg::Pose> final_poses;
+  std::uint64_t sent = 0, received = 0, dropped = 0;
+  std::vector<double> rss;
+  const auto add_counts = [&](const json& rep) {
+    if (!rep.is_object() || !rep.contains("topics")) return;
+    for (const auto& [topic, c] : rep["topics"].items()) {
+      sent += c.value("written", 0ULL);
+      received += c.value("received", 0ULL);
+      dropped += c.value("dropped", 0ULL);
+    }
+  };
+  add_counts(field_rep);
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "agent-" + std::to_string(i);
+    const json rep = read_json_file(fs::path(run_dir) / (name + ".report.json"));
+    json a = {{"id", i}, {"pid", pids[name]}};
+    msg::Pose p;
+    p.agent_id = static_cast<msg::AgentId>(i);
+    bool have = false;
+    if (auto it = observer.poses().find(p.agent_id); it != observer.poses().end()) { p = it->second; have = true; }
+    if (rep.is_object()) {
+      const auto& fp = rep["final_position"];
+      p.position = Vec3(fp[0].get<double>(), fp[1].get<double>(), fp[2].get<double>());
+      have = true;
+      a["mode"] = rep.value("mode", "unknown");
+      a["steps"] = rep.value("steps", 0);
+      a["end"] = rep.value("reason", "");
+      a["rss_mb"] = rep.value("rss_mb", 0.0);
+      rss.push_back(rep.value("rss_mb", 0.0));
+      add_counts(rep);
+    } else {
+      a["mode"] = have ? msg::to_string(p.mode) : "unknown";
+      a["end"] = "no report (the process did not finish cleanly)";
+    }
+    a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
+    a["distance_to_source"] = have ? json(referee.distance_to_source(p.position)) : json(nullptr);
+    if (have) final_poses.push_back(p);
+    agents.push_back(a);
+  }
+  const msg::Step steps = field_rep.is_object() ? field_rep.value("steps", observer.step()) : observer.step();
+  const mission::Verdict v = referee.judge(steps, final_poses);
+  const std::string reason = interrupted ? "interrupted"
+                             : aborted   ? "aborted: an agent exited and the scenario says on_agent_exit: abort"
+                             : field_rep.is_object() ? field_rep.value("reason", std::string("unknown"))
+                                                     : (observer.stopped() ? observer.stop_reason() : "field service failed");
+  const bool converged = reason == "converged";
+
+  json switches = json::array();
+  for (const auto& s : observer.switches())
+    switches.push_back({{"step", s.step}, {"agent", s.agent_id}, {"from", msg::to_string(s.from)}, {"to", msg::to_string(s.to)},
+                        {"reason", s.reason}});
+  json groups = json::array();
+  for (const auto& [id, g] : observer.groups())
+    groups.push_back({{"id", id}, {"members", g.members}, {"n_min", g.n_min}, {"formed_step", g.formed_step},
+                      {"dissolved_step", g.dissolved_step ? json(*g.dissolved_step) : json(nullptr)}, {"changes", g.changes}});
+  json faults = json::array();
+  for (const auto& e : observer.events())
+    if (e.kind.rfind("fault", 0) == 0) faults.push_back({{"step", e.step}, {"kind", e.kind}, {"detail", json::parse(e.detail, nullptr, false)}});
+  std::sort(rss.begin(), rss.end());
+
+  json summary = {
+      {"scenario", sc.name},
+      {"scenario_path", path},
+      {"seed", sc.seed},
+      {"steps", steps},
+      {"converged", converged},
+      {"reason", reason},
+      {"final_distance", final_poses.empty() ? json(nullptr) : json(v.min_distance)},
+      {"wall_time_s", elapsed()},
+      {"agents", agents},
+      {"switches", switches},
+      {"groups", groups},
+      {"faults", faults},
+      {"invariant_violations", observer.violations().size()},
+      {"violations", observer.violations()},
+      {"process_failures", failures},
+      {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped}}},
+      {"startup",
+       {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
+        {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},
+        {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(rss.back())}}},
+      {"run_dir", run_dir},
+  };
+  {
+    std::ofstream f(fs::path(run_dir) / "summary.json");
+    f << summary.dump(2) << '\n';
+  }
+  log->info("run ended: {} after {} steps", reason, steps);
+  log->flush();
+
+  RunOutcome out;
+  out.summary = std::move(summary);
+  out.exit_code = interrupted ? runtime::kExitInterrupted : (converged && failures.empty() ? 0 : runtime::kExitFailure);
+  return out;
+}
+
+std::string format_summary(const json& s) {
+  std::ostringstream o;
+  char buf[160];
+  o << "\nscenario " << s["scenario"].get<std::string>() << ", seed " << s["seed"] << ": "
+    << (s["converged"].get<bool>() ? "converged" : "did not converge") << " after " << s["steps"] << " steps ("
+    << s["reason"].get<std::string>() << ")";
+  if (!s["final_distance"].is_null()) {
+    std::snprintf(buf, sizeof buf, ", closest agent %.3f from the source", s["final_distance"].get<double>());
+    o << buf;
+  }
+  std::snprintf(buf, sizeof buf, ", %.1f s wall time\n", s["wall_time_s"].get<double>());
+  o << buf;
+  o << "  agent    pid   mode         steps  final position              distance\n";
+  for (const auto& a : s["agents"]) {
+    std::string pos = "-";
+    if (!a["final_position"].is_null()) {
+      std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", a["final_position"][0].get<double>(),
+                    a["final_position"][1].get<double>(), a["final_position"][2].get<double>());
+      pos = buf;
+    }
+    std::snprintf(buf, sizeof buf, "  %-5d %7d  %-12s %5d  %-26s %s\n", a["id"].get<int>(), a["pid"].get<int>(),
+                  a.value("mode", std::string("?")).c_str(), a.value("steps", 0), pos.c_str(),
+                  a["distance_to_source"].is_null() ? "-" : std::to_string(a["distance_to_source"].get<double>()).c_str());
+    o << buf;
+  }
+  const auto& m = s["messages"];
+  o << "  messages: " << m["sent"] << " sent, " << m["received"] << " received, " << m["dropped"] << " dropped readings\n";
+  const auto& st = s["startup"];
+  if (!st["all_agents_ready_s"].is_null()) {
+    std::snprintf(buf, sizeof buf, "  startup: every agent saw every other after %.3f s; RSS per agent %.1f MB (median)\n",
+                  st["all_agents_ready_s"].get<double>(), st["rss_mb_per_agent_median"].is_null() ? 0.0 : st["rss_mb_per_agent_median"].get<double>());
+    o << buf;
+  }
+  o << "  groups: " << s["groups"].size() << ", switches: " << s["switches"].size() << ", faults: " << s["faults"].size()
+    << ", invariant violations: " << s["invariant_violations"] << "\n";
+  for (const auto& v : s["violations"]) o << "    ! " << v.get<std::string>() << "\n";
+  for (const auto& f : s["process_failures"]) o << "    ! " << f.get<std::string>() << "\n";
+  o << "  run folder: " << s["run_dir"].get<std::string>() << "\n";
+  return o.str();
+}
+
+}  // namespace swarm::launcher
