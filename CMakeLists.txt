@@ -51,6 +51,9 @@ add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (
 add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver
 add_subdirectory(launcher)       # swarm_launcher: starts and supervises a run
 add_subdirectory(analyze)        # swarm_analyze: `swarm analyze` (explorability, N_min, filters)
+add_subdirectory(recorder)       # swarm_recorder (run database) + swarm-recorder
+add_subdirectory(report)         # swarm_report: pictures and summary from a run database
+add_subdirectory(check)          # swarm_check: invariants over a run database
 add_subdirectory(cli)            # swarm: the user's command
 
 if(SWARM_BUILD_TESTS)

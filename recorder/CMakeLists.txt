@@ -1,0 +1,1 @@
+# recorder: filled in by issue 5
