@@ -186,6 +186,7 @@ class GroupMember {
     std::uint32_t n_min = 0;
     double last_heard = 0.0;
     double last_accept_sent = -1e300;
+    double last_withdraw_sent = -1e300;
     bool withdrawing = false;  // we asked the requester to release us (preempted)
   };
   struct Waiting {  // best preempting request while we wait for our release
@@ -198,12 +199,11 @@ class GroupMember {
   };
   struct Group {
     GroupView view;
-    std::map<msg::AgentId, double> grant;  // latest grant time from each member
-    std::set<msg::AgentId> confirmed;      // members from which we heard since they were added
+    std::map<msg::AgentId, double> grant;  // latest grant time (sender's clock) from each member
+    std::map<msg::AgentId, double> added;  // when each member entered our view (pruning grace)
     double last_hb_sent = -1e300;
-    double last_commit_sent = -1e300;
     bool was_leader = false;
-    std::uint64_t request_id = 0;
+    std::uint64_t request_id = 0;  // the request that formed the group
   };
   struct MergeProposal {
     msg::GroupId other_group = 0;
@@ -240,13 +240,18 @@ class GroupMember {
   void drive_pending(double now);
   void finish_pending_commit(double now);
   void finish_pending_refuse(double now, const std::string& why);
-  void leader_maintenance(double now);
-  void adopt_view(msg::GroupId gid, std::uint32_t epoch, std::vector<msg::AgentId> members,
-                  std::uint32_t n_min, double now);
-  void leave_group(double now, GroupEvent::Kind why_kind, const std::string& why, bool cool);
+  void member_tick(double now);
+  void remove_members(const std::vector<msg::AgentId>& gone, double now, const std::string& why);
+  void after_shrink(double now, const std::string& why);
+  void adopt_view(std::uint32_t epoch, std::vector<msg::AgentId> members, std::uint32_t n_min,
+                  double now);
+  void send_heartbeat(double now, std::vector<msg::AgentId> to);
+  void leave_group(double now, GroupEvent::Kind why_kind, const std::string& why);
   void start_recruit(std::uint32_t want, double now, const std::string& why,
                      std::vector<msg::AgentId> preferred, bool merge);
-  void set_cooling_from_grants(double now);
+  void check_silence(double now);
+  std::uint64_t next_request_id();
+  void cool_down();
 
   msg::AgentId self_;
   Config cfg_;
@@ -256,6 +261,7 @@ class GroupMember {
   double available_after_ = 0.0;
   double last_grant_sent_ = -1e300;  // latest Accept/Heartbeat we sent (our promise)
   msg::Step step_ = 0;
+  Vec3 self_pos_ = Vec3::Zero();
   std::uint64_t seq_ = 0;
   std::uint32_t request_counter_ = 0;
 
