@@ -39,6 +39,7 @@ class CooperativeHinf {
   const MatX& gain() const { return k_; }
   double gamma() const { return gamma_; }
   void set_gamma(double g) { gamma_ = g; }
+  void reset(const State& s0, const Cov& p0) { s_ = s0; p_ = p0; }
   const Cov& q() const { return q_; }
 
  private:
