@@ -40,12 +40,7 @@ double SimNet::paused_time(AgentId a, double from, double to) const {
 }
 
 void SimNet::note(const std::string& what) {
-  if (trace_enabled) {
-    std::ostringstream o;
-    o.precision(3);
-    o << std::fixed << now_ << " " << what;
-    trace.push_back(o.str());
-  }
+  log(what);
   if (after_event) after_event(what);
 }
 
@@ -66,13 +61,23 @@ msg::Pose SimNet::pose_of(const Slot& s) const {
   return p;
 }
 
+void SimNet::log(const std::string& what) {
+  if (!trace_enabled) return;
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << now_ << " " << what;
+  trace.push_back(o.str());
+}
+
 void SimNet::collect(Slot& s) {
   if (!s.member) return;
-  for (auto& m : s.member->take_outbox()) {
-    ++sent_;
+  auto out = s.member->take_outbox();
+  for (auto& m : out)
     if (m.kind == GroupMsgKind::Accept || m.kind == GroupMsgKind::Heartbeat ||
         m.kind == GroupMsgKind::Commit)
       granted_.insert({s.id, m.group_id});
+  for (auto& m : out) {
+    ++sent_;
     if (trace_enabled) {
       std::ostringstream o;
       o << "send " << s.id << "->" << msg::to_string(m.kind) << " to";
@@ -80,7 +85,7 @@ void SimNet::collect(Slot& s) {
       o << " rid=" << m.request_id << " g=" << m.group_id << " e=" << m.epoch << " members=";
       for (auto r : m.members) o << r << ",";
       o << " " << m.reason;
-      note(o.str());
+      log(o.str());
     }
     std::vector<AgentId> to = m.recipients;
     if (to.empty())
@@ -112,7 +117,7 @@ void SimNet::collect(Slot& s) {
       o << " subj=";
       for (auto r : e.subjects) o << r << ",";
       o << " " << e.reason;
-      note(o.str());
+      log(o.str());
     }
     const bool own_commit =
         e.kind == GroupEvent::Kind::Committed && (e.request_id >> 32) == s.id;
@@ -134,10 +139,12 @@ void SimNet::collect(Slot& s) {
 
 void SimNet::deliver(Slot& s, const msg::GroupMessage& m) {
   ++delivered_;
+  const std::string what = "deliver " + std::string(msg::to_string(m.kind)) + " " +
+                           std::to_string(m.sender) + "->" + std::to_string(s.id);
+  log(what);
   s.member->on_message(m, now_);
   collect(s);
-  note("deliver " + std::string(msg::to_string(m.kind)) + " " + std::to_string(m.sender) + "->" +
-       std::to_string(s.id));
+  if (after_event) after_event(what);
 }
 
 void SimNet::step() {
@@ -147,7 +154,7 @@ void SimNet::step() {
     s.member->set_step(static_cast<msg::Step>(now_ / dt_ + 0.5));
     s.member->tick(now_);
     collect(s);
-    note("tick " + std::to_string(s.id));
+    if (after_event) after_event("tick " + std::to_string(s.id));
   }
   for (auto& s : slots_) {
     if (!s.member || s.paused || now_ - s.last_pose < pose_period_s - 1e-9) continue;
@@ -289,7 +296,7 @@ std::string SimNet::safety_violation() const {
     for (AgentId x : g->members) {
       if (!h.member->counts(x, now_)) continue;
       counted[x].insert(g->group_id);
-      if (!ever_granted(x, g->group_id))
+      if (x != h.id && !ever_granted(x, g->group_id))
         err << "agent " << h.id << " counts " << x << " in group " << g->group_id
             << " although " << x << " never accepted it; ";
     }

@@ -20,13 +20,16 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
   }
   const long count = env_long("SWARM_GROUPS_SCHEDULES", 2000);
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t requests = 0, committed = 0, refused = 0, failures = 0;
+  std::size_t requests = 0, committed = 0, refused = 0, failures = 0, busy = 0, few = 0, tmo = 0;
   std::uint64_t messages = 0;
   for (long s = 0; s < count; ++s) {
     const auto r = run_schedule(static_cast<std::uint64_t>(s));
     requests += r.requests;
     committed += r.committed;
     refused += r.refused;
+    busy += r.refused_busy;
+    few += r.refused_too_few;
+    tmo += r.refused_timeout;
     messages += r.messages;
     if (!r.ok) {
       ++failures;
@@ -38,7 +41,9 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << count << " schedules in " << secs << " s: " << requests << " requests, "
-            << committed << " committed, " << refused << " refused, " << messages
+            << committed << " committed, " << refused << " refused (" << busy
+            << " asked while busy, " << few << " too few free agents, " << tmo
+            << " timed out), " << messages
             << " messages\n";
   EXPECT_GT(committed, 0u);
 }

@@ -20,6 +20,9 @@ struct ScheduleResult {
   bool ok = true;
   std::string failure;  // first violation, with the time and the event that caused it
   std::size_t requests = 0, committed = 0, refused = 0;
+  std::size_t refused_busy = 0;     // asked while already member / reserved / requesting
+  std::size_t refused_too_few = 0;  // fewer free agents than the observable minimum
+  std::size_t refused_timeout = 0;  // request_timeout reached below the observable minimum
   std::size_t events = 0;
   std::uint64_t messages = 0;
   std::string summary;
@@ -75,8 +78,16 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
     for (auto it = restarts.begin(); it != restarts.end();)
       if (sim.now() >= it->at) { sim.restart(it->agent); it = restarts.erase(it); } else ++it;
     if (rng.uniform() < p_request) {
-      const auto a = pick();
-      sim.request_help(a, 2 + static_cast<std::uint32_t>(rng() % 4), "schedule");  // 2..5
+      // Mostly free agents ask (sometimes several at once, competing for the same neighbours);
+      // sometimes anyone (a member or reserved agent asking is refused at once, with a reason).
+      const int burst = rng.uniform() < 0.3 ? 2 + static_cast<int>(rng() % 3) : 1;
+      for (int b = 0; b < burst; ++b) {
+        std::vector<msg::AgentId> free;
+        for (int i = 1; i <= n; ++i)
+          if (sim.running(i) && sim.agent(i)->role() == Role::Free) free.push_back(i);
+        const auto a = !free.empty() && rng.uniform() < 0.85 ? free[rng() % free.size()] : pick();
+        sim.request_help(a, 2 + static_cast<std::uint32_t>(rng() % 4), "schedule");  // 2..5
+      }
     }
     if (rng.uniform() < p_fault) {
       const auto a = pick();
@@ -140,7 +151,14 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
       res.failure = o.str();
       break;
     }
-    if (r.committed) ++res.committed; else ++res.refused;
+    if (r.committed) {
+      ++res.committed;
+    } else {
+      ++res.refused;
+      if (r.reason.rfind("cannot request", 0) == 0) ++res.refused_busy;
+      else if (r.reason.rfind("no more free", 0) == 0) ++res.refused_too_few;
+      else if (r.reason.rfind("timed out", 0) == 0) ++res.refused_timeout;
+    }
     if (!r.committed && r.reason.empty()) {
       res.ok = false;
       res.failure = "LIVENESS: refusal without a reason";

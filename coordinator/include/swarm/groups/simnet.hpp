@@ -131,7 +131,8 @@ class SimNet {
   const Slot& slot(msg::AgentId a) const { return slots_.at(a - 1); }
   void collect(Slot& s);
   void deliver(Slot& s, const msg::GroupMessage& m);
-  void note(const std::string& what);
+  void note(const std::string& what);  // trace + safety hook
+  void log(const std::string& what);   // trace only
   msg::Pose pose_of(const Slot& s) const;
 
   Config cfg_;
