@@ -154,6 +154,115 @@ TEST(GroupMembership, ARestartedMemberComesBackAsAFreeAgent) {
   EXPECT_EQ(groups.begin()->second.size(), 3u);
 }
 
+TEST(GroupMembership, TwelveAgentsThreeConcurrentRequestsThenAMemberIsKilledAndItsGroupReforms) {
+  CheckedSim s(grid12());
+  s->run_for(1.0);
+  s->request_help(5, 3);
+  s->request_help(6, 3);
+  s->request_help(7, 3);
+  s->run_for(2.0);
+  auto groups = groups_of(s.sim);
+  ASSERT_EQ(groups.size(), 3u);
+  // kill a non-requester member of the first group (SIGKILL: no Leave, no liveliness report)
+  const auto& [gid, members] = *groups.begin();
+  msg::AgentId victim = 0;
+  for (auto a : members)
+    if (a != 5 && a != 6 && a != 7) victim = a;
+  ASSERT_NE(victim, 0u);
+  const auto announced = s->announcements().size();
+  s->crash(victim);
+  s->run_for(3.0);
+  EXPECT_EQ(s.violation, "");
+  groups = groups_of(s.sim);
+  ASSERT_EQ(groups.size(), 3u);
+  ASSERT_TRUE(groups.count(gid));
+  EXPECT_EQ(groups.at(gid).size(), 3u);
+  EXPECT_FALSE(std::count(groups.at(gid).begin(), groups.at(gid).end(), victim));
+  bool lost = false, recruited = false;
+  for (std::size_t i = announced; i < s->announcements().size(); ++i) {
+    const auto& a = s->announcements()[i];
+    if (a.group_id != gid) continue;
+    lost |= a.change == "recruiting" || a.change == "member_lost";
+    recruited |= a.change == "recruited";
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_TRUE(recruited);
+  EXPECT_EQ(s->convergence_violation(), "");
+}
+
+TEST(GroupMembership, AReservedAgentWhoseRequesterCrashesIsFreeAgainWithinALease) {
+  CheckedSim s(line(4));
+  s->run_for(1.0);
+  s->request_help(1, 4);
+  s->step();  // requests delivered, acceptances on their way
+  ASSERT_EQ(s->agent(2)->role(), Role::Reserved);
+  s->crash(1);
+  const Config cfg;
+  s->run_for(cfg.reserve_timeout_s + cfg.lease_s + cfg.clock_margin_s + 0.1);
+  for (msg::AgentId a : {2u, 3u, 4u}) {
+    EXPECT_EQ(s->agent(a)->role(), Role::Free) << a;
+    EXPECT_FALSE(s->agent(a)->quiet(s->now())) << a;
+  }
+  EXPECT_EQ(s.violation, "");
+}
+
+TEST(GroupMember, IgnoresDuplicatesAndSeesARestartInTheSequenceNumber) {
+  Config cfg;
+  GroupMember m(1, cfg);
+  m.tick(0.0);
+  m.tick(1.0);  // quiet period over
+  msg::Pose p;
+  p.agent_id = 2;
+  p.position = Vec3(1, 0, 0);
+  m.on_pose(p, 1.0);
+  msg::GroupMessage r;
+  r.sender = 2;
+  r.seq = 5;
+  r.kind = msg::GroupMsgKind::Request;
+  r.request_id = r.group_id = (2ull << 32) | 1;
+  r.recipients = {1};
+  r.n_min = 3;
+  r.time_s = 1.0;
+  m.on_message(r, 1.0);
+  EXPECT_EQ(m.role(), Role::Reserved);
+  EXPECT_EQ(m.take_outbox().size(), 1u);  // Accept
+  m.on_message(r, 1.01);                  // duplicate: dropped
+  EXPECT_TRUE(m.take_outbox().empty());
+  msg::GroupMessage a = r;  // Abort from the same incarnation releases us at once
+  a.seq = 6;
+  a.kind = msg::GroupMsgKind::Abort;
+  m.on_message(a, 1.02);
+  EXPECT_EQ(m.role(), Role::Free);
+  EXPECT_FALSE(m.quiet(1.02));
+  m.on_message([&] { auto x = r; x.seq = 7; x.time_s = 1.03; return x; }(), 1.03);
+  EXPECT_EQ(m.role(), Role::Reserved);
+  // The requester restarts (incarnation 1 in the high bits): our reservation with its past life
+  // ends, and we wait out our grant to it before promising anything again.
+  msg::GroupMessage hb;
+  hb.sender = 2;
+  hb.seq = (1ull << 32) | 1;
+  hb.kind = msg::GroupMsgKind::Refuse;
+  hb.recipients = {1};
+  m.on_message(hb, 1.05);
+  EXPECT_EQ(m.role(), Role::Free);
+  EXPECT_TRUE(m.quiet(1.05));
+}
+
+TEST(GroupMember, TheSameInputsGiveTheSameOutputs) {
+  auto run = [] {
+    CheckedSim s(grid12(), NetConfig{0.25, 0.05, 0.0005, 0.05}, {}, 99);
+    s->trace_enabled = true;
+    s->run_for(1.0);
+    s->request_help(2, 4);
+    s->request_help(11, 3);
+    s->run_for(0.5);
+    s->crash(3);
+    s->run_for(3.0);
+    return s->trace;
+  };
+  EXPECT_EQ(run(), run());
+}
+
 TEST(GroupLifecycle, DissolveOnSwitchBackFreesEveryMember) {
   CheckedSim s(line(6));
   s->run_for(1.0);
