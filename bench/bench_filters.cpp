@@ -27,28 +27,28 @@ struct Fixture {
   Model2::Cov v = 0.001 * Model2::Cov::Identity();
 };
 
-void BM_KalmanUpdate(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)));
-  swarm::core::CooperativeKalman<2> kf(Model2::State::Zero(), Model2::Cov::Identity());
+// One iteration = one predict + one measurement update of `f`.
+template <typename Filter>
+void run_updates(benchmark::State& state, Filter& f, const Fixture& fx) {
   for (auto _ : state) {
-    kf.predict(f.a, f.h, f.v);
-    auto st = kf.update(f.y, f.geo.c, f.geo.d, f.hv, f.w);
+    f.predict(fx.a, fx.h, fx.v);
+    auto st = f.update(fx.y, fx.geo.c, fx.geo.d, fx.hv, fx.w);
     benchmark::DoNotOptimize(st);
-    benchmark::DoNotOptimize(kf.state().data());
+    benchmark::DoNotOptimize(f.state().data());
   }
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_KalmanUpdate(benchmark::State& state) {
+  Fixture fx(static_cast<int>(state.range(0)));
+  swarm::core::CooperativeKalman<2> kf(Model2::State::Zero(), Model2::Cov::Identity());
+  run_updates(state, kf, fx);
+}
+
 void BM_HinfUpdate(benchmark::State& state) {
-  Fixture f(static_cast<int>(state.range(0)));
+  Fixture fx(static_cast<int>(state.range(0)));
   swarm::core::CooperativeHinf<2> hf(Model2::State::Zero(), 0.01 * Model2::Cov::Identity(), 3.0, Model2::Cov::Identity());
-  for (auto _ : state) {
-    hf.predict(f.a, f.h, f.v);
-    auto st = hf.update(f.y, f.geo.c, f.geo.d, f.hv, f.w);
-    benchmark::DoNotOptimize(st);
-    benchmark::DoNotOptimize(hf.state().data());
-  }
-  state.SetItemsProcessed(state.iterations());
+  run_updates(state, hf, fx);
 }
 
 }  // namespace

@@ -26,6 +26,13 @@ struct BadArgument {
   std::string message;
 };
 
+std::string num(double x) {
+  std::ostringstream o;
+  o.precision(10);
+  o << x;
+  return o.str();
+}
+
 double need(const std::optional<double>& v, const char* flag) {
   if (!v) throw BadArgument{std::string(flag) + " is required"};
   if (!std::isfinite(*v)) throw BadArgument{std::string(flag) + " must be a finite number"};
@@ -33,17 +40,17 @@ double need(const std::optional<double>& v, const char* flag) {
 }
 double need_positive(const std::optional<double>& v, const char* flag) {
   const double x = need(v, flag);
-  if (!(x > 0.0)) throw BadArgument{std::string(flag) + " must be > 0 (got " + std::to_string(x) + ")"};
+  if (!(x > 0.0)) throw BadArgument{std::string(flag) + " must be > 0 (got " + num(x) + ")"};
   return x;
 }
 double need_nonnegative(const std::optional<double>& v, const char* flag) {
   const double x = need(v, flag);
-  if (x < 0.0) throw BadArgument{std::string(flag) + " must be >= 0 (got " + std::to_string(x) + ")"};
+  if (x < 0.0) throw BadArgument{std::string(flag) + " must be >= 0 (got " + num(x) + ")"};
   return x;
 }
 double need_probability(const std::optional<double>& v, const char* flag) {
   const double x = need(v, flag);
-  if (!(x > 0.0 && x < 1.0)) throw BadArgument{std::string(flag) + " must be in (0, 1) (got " + std::to_string(x) + ")"};
+  if (!(x > 0.0 && x < 1.0)) throw BadArgument{std::string(flag) + " must be in (0, 1) (got " + num(x) + ")"};
   return x;
 }
 int need_agents(const std::optional<int>& n, const char* flag, int min_for_geometry) {
@@ -128,7 +135,7 @@ void run_explorability(const ExplorabilityOpts& o) {
     json inv;
     auto put = [&](const char* key, const Expected<double>& v, const char* eq) {
       inv[key] = v ? json(*v) : json(nullptr);
-      t << "  " << key << " (" << eq << ") for p = " << *p << ": " << (v ? std::to_string(*v) : v.error().message) << "\n";
+      t << "  " << key << " (" << eq << ") for p = " << *p << ": " << (v ? num(*v) : v.error().message) << "\n";
     };
     put("max_sigma_seeking", core::max_sigma_seeking(dz, eps, *p), "eq. (5)");
     put("max_sigma_strolling", core::max_sigma_strolling(0.0, eps, *p), "eq. (6), dz = 0");
@@ -210,7 +217,7 @@ void run_nmin(const NminOpts& o) {
     j["p1_closed_form"] = r->p1_closed_form;
     j["p1_numerical"] = r->p1_numerical;
   }
-  t << "N_min (" << core::to_string(in.variant) << " variant, " << r->equation << ")\n"
+  t << "N_min, " << core::to_string(in.variant) << " variant: " << r->equation << "\n"
     << "  delta_z = " << in.delta_z << " (" << dz_source << ")\n"
     << "  bound: N > " << r->bound << "  ->  N_min = " << r->n_min;
   if (r->clamped) t << " (clamped from " << r->n_unclamped << ": " << r->clamp_reason << ")";
@@ -269,8 +276,8 @@ void run_hinf(const HinfOpts& o) {
   t << "Cooperative H-infinity filter, " << n << " agents on a circle of radius " << a << ", A = I, Q = " << q
     << " I, W = " << w << " I, V = " << v << " I\n"
     << "  gamma sufficient (eq. (31), corrected a^2 N / 2): " << g31 << "\n"
-    << "  gamma sufficient (eq. (23), diagonal dominance):  " << (g23 ? std::to_string(*g23) : g23.error().message) << "\n"
-    << "  gamma exact (bisection on eq. (16)-(19)):         " << (gexact ? std::to_string(*gexact) : gexact.error().message) << "\n"
+    << "  gamma sufficient (eq. (23), diagonal dominance):  " << (g23 ? num(*g23) : g23.error().message) << "\n"
+    << "  gamma exact (bisection on eq. (16)-(19)):         " << (gexact ? num(*gexact) : gexact.error().message) << "\n"
     << "  at gamma = " << gused << (gamma ? "" : " (not given: 2 x gamma sufficient)") << ": "
     << (rec.feasible ? "feasible" : "NOT feasible") << "\n";
   if (ps) t << "  P^s diagonal (eq. (32), corrected): " << fmt(*ps) << "\n";

@@ -60,7 +60,7 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
 
   if (in.variant == NminVariant::Thesis) {
     // eq. (47) as printed.
-    r.equation = "eq. (47) as printed (thesis variant, built on the misprinted eq. (43))";
+    r.equation = "eq. (47) as printed (built on the misprinted eq. (43))";
     const double s4 = std::pow(in.sigma, 4);
     const double x4 = std::pow(margin / ep, 4);
     const double denom = in.m * in.m * x4 - 4.0 * s4;

@@ -11,45 +11,42 @@
 //              P_{k+1} = A_k S_k^-1 A_k^T + V_k                (15)
 // If S_k is not positive definite (the filter does not exist at this gamma, Thm 4.2.1 (19)),
 // update() returns ErrorCode::NotPositiveDefinite and leaves the filter unchanged; it never
-// produces NaN.
-#include "swarm/core/expected.hpp"
-#include "swarm/core/information_dynamics.hpp"
+// produces NaN. covariance() is P_k after predict() and S_k^-1 after update().
+#include "swarm/core/cooperative_filter.hpp"
 
 namespace swarm::core {
 
 template <int Dim>
-class CooperativeHinf {
+class CooperativeHinf : public CooperativeFilterBase<Dim> {
  public:
-  using M = Model<Dim>;
-  using State = typename M::State;
-  using Cov = typename M::Cov;
+  using Base = CooperativeFilterBase<Dim>;
+  using M = typename Base::M;
+  using State = typename Base::State;
+  using Cov = typename Base::Cov;
 
   // gamma: the attenuation level of J < gamma^2 (eq. (11)); q: the error weight Q_k.
-  CooperativeHinf(const State& s0, const Cov& p0, double gamma, const Cov& q)
-      : s_(s0), p_(p0), gamma_(gamma), q_(q) {}
+  CooperativeHinf(const State& s0, const Cov& p0, double gamma, const Cov& q) : Base(s0, p0), gamma_(gamma), q_(q) {}
 
-  void predict(const Cov& a, const State& h, const Cov& v);
   Status update(const VecX& y, const typename M::Obs& c, const typename M::HessObs& d,
-                const typename M::HessianVec& hvec, const VecX& w_var);
+                const typename M::HessianVec& hvec, const VecX& w_var) {
+    if (!(gamma_ > 0.0)) return make_error(ErrorCode::InvalidArgument, "gamma must be > 0");
+    return this->measure(y, c, d, hvec, w_var, extra(), kWhat);
+  }
   Status update_full(const VecX& y, const typename M::Obs& c, const typename M::HessObs& d,
-                     const typename M::HessianVec& hvec, const MatX& w);
+                     const typename M::HessianVec& hvec, const MatX& w) {
+    if (!(gamma_ > 0.0)) return make_error(ErrorCode::InvalidArgument, "gamma must be > 0");
+    return this->measure_full(y, c, d, hvec, w, extra(), kWhat);
+  }
 
-  const State& state() const { return s_; }
-  const Cov& covariance() const { return p_; }  // P_k after predict, S_k^-1 after update
-  const MatX& gain() const { return k_; }
   double gamma() const { return gamma_; }
   void set_gamma(double g) { gamma_ = g; }
-  void reset(const State& s0, const Cov& p0) { s_ = s0; p_ = p0; }
   const Cov& q() const { return q_; }
 
  private:
-  Status update_weighted(const VecX& y, const typename M::Obs& c, const typename M::HessObs& d,
-                         const typename M::HessianVec& hvec, const MatX& ctwinv);
-  State s_;
-  Cov p_;
+  static constexpr const char* kWhat = "S_k = P_k^-1 - Q/gamma^2 + C^T W^-1 C (eq. (12))";
+  Cov extra() const { return -q_ / (gamma_ * gamma_); }  // eq. (12): -Q_k / gamma^2
   double gamma_;
   Cov q_;
-  MatX k_;
 };
 
 }  // namespace swarm::core
