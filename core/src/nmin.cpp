@@ -1,7 +1,9 @@
 #include "swarm/core/nmin.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "swarm/core/erf.hpp"
 #include "swarm/core/feasibility.hpp"
@@ -110,6 +112,34 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
     }
   }
   return r;
+}
+
+Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
+                                      NminInput params, NoiseEstimator estimator, const DetrendOptions& detrend) {
+  if (path.cols() < 2 || path.cols() != readings.size())
+    return bad("nmin_from_path needs one path point per reading and at least two of them");
+  auto noise = estimate_noise_variance(readings, path, estimator, detrend);
+  if (!noise) return noise.error();
+  const double step = (path.col(path.cols() - 1) - path.col(path.cols() - 2)).norm();
+  params.sigma = std::sqrt(noise->variance);
+  params.delta_z = delta_z_estimate(step, grad_norm_estimate);
+  auto r = compute_nmin(params);
+  if (!r) return r.error();
+  return NminFromPath{*r, *noise, params.delta_z};
+}
+
+std::vector<int> nearest_group(const MatX& positions, int self, int n_min) {
+  const int n = static_cast<int>(positions.cols());
+  if (self < 0 || self >= n) return {};
+  std::vector<int> others;
+  for (int i = 0; i < n; ++i)
+    if (i != self) others.push_back(i);
+  std::stable_sort(others.begin(), others.end(), [&](int a, int b) {
+    return (positions.col(a) - positions.col(self)).squaredNorm() < (positions.col(b) - positions.col(self)).squaredNorm();
+  });
+  std::vector<int> group{self};
+  for (int i = 0; i < n_min - 1 && i < static_cast<int>(others.size()); ++i) group.push_back(others[i]);
+  return group;
 }
 
 }  // namespace swarm::core

@@ -4,6 +4,7 @@
 
 #include "swarm/core/erf.hpp"
 #include "swarm/core/nmin.hpp"
+#include "swarm/core/random.hpp"
 
 using namespace swarm::core;
 
@@ -113,4 +114,29 @@ TEST(Nmin, RejectsBadInputsAndReportsImpossibleSteps) {
   in.delta_z = 0.6;
   in.sigma = 10.0;  // the thesis's denominator goes negative
   EXPECT_EQ(compute_nmin(in).error().code, swarm::ErrorCode::Infeasible);
+}
+
+TEST(Nmin, FromPathEstimatesNoiseAndFieldChangeThenPicksTheNearestAgents) {
+  // An agent walking through a linear field z = 10 x with unit noise: detrended sigma ~ 1.
+  swarm::Rng rng(3);
+  const int m = 40;
+  swarm::VecX y(m);
+  swarm::MatX path(2, m);
+  for (int j = 0; j < m; ++j) {
+    path.col(j) << 0.1 * j, 0.0;
+    y(j) = 10.0 * 0.1 * j + rng.normal(0.0, 1.0);
+  }
+  NminInput params;
+  params.p = 0.9;
+  params.epsilon = 0.1;
+  params.m = 1.5;
+  const auto r = *nmin_from_path(y, path, 10.0, params);
+  EXPECT_NEAR(r.delta_z, 1.0, 1e-12);
+  EXPECT_NEAR(r.noise.variance, 1.0, 0.5);
+  EXPECT_EQ(r.noise.estimator, NoiseEstimator::Detrended);
+  EXPECT_GE(r.nmin.n_min, 3);
+  swarm::MatX pos(2, 5);
+  pos << 0.0, 5.0, 1.0, -2.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.1;
+  EXPECT_EQ(nearest_group(pos, 0, 3), (std::vector<int>{0, 2, 4}));
+  EXPECT_EQ(nearest_group(pos, 0, 9).size(), 5u);
 }

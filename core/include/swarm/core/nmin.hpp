@@ -27,8 +27,10 @@
 // Prop. 7.2.4); `clamped` and `clamp_reason` say so.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/core/expected.hpp"
+#include "swarm/core/noise_variance.hpp"
 #include "swarm/core/types.hpp"
 
 namespace swarm::core {
@@ -77,5 +79,23 @@ double posterior_field_variance(int n_agents, double sigma_v, double sigma_w);
 
 // The smallest group size that is observable (2D: 3, 3D: 4, 3D with curvature: 6, skipping 7).
 int observable_minimum(int dims, bool require_curvature = false);
+
+// Alg. 4.4.4 S.2 end to end for agent `self`: estimate sigma_3 from its own readings along its
+// path (the chosen estimator, default detrended), take delta_z = |r_M - r_{M-1}| times the
+// estimated gradient norm, and compute N_min with the rest of `params` (its sigma and delta_z are
+// overwritten). Needs at least two path points.
+struct NminFromPath {
+  NminResult nmin;
+  NoiseVarianceEstimate noise;
+  double delta_z = 0.0;
+};
+Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
+                                      NminInput params, NoiseEstimator estimator = NoiseEstimator::Detrended,
+                                      const DetrendOptions& detrend = {});
+
+// Alg. 4.4.4 S.2: agent `self` and its n_min - 1 nearest agents (Euclidean distance between the
+// columns of `positions`; ties broken by index, so every agent computes the same group). Returns
+// all agents when there are fewer than n_min. `self` comes first.
+std::vector<int> nearest_group(const MatX& positions, int self, int n_min);
 
 }  // namespace swarm::core
