@@ -79,9 +79,9 @@ void expect_converges_for_many_seeds(const std::string& name) {
   }
 }
 
-TEST(ShippedDemo, BowlConvergesWellInsideItsStepBudget) { expect_converges_for_many_seeds("bowl"); }
+TEST(ScenarioDemo, BowlConvergesWellInsideItsStepBudget) { expect_converges_for_many_seeds("bowl"); }
 
-TEST(ShippedDemo, BowlWithLatencyStillConvergesInsideItsStepBudget) {
+TEST(ScenarioDemo, BowlWithLatencyStillConvergesInsideItsStepBudget) {
   expect_converges_for_many_seeds("bowl-latency");
 }
 
