@@ -156,6 +156,23 @@ std::vector<msg::GroupState> GroupMember::take_announcements() {
 }
 std::vector<GroupEvent> GroupMember::take_events() { return std::exchange(events_, {}); }
 
+void GroupMember::send_abort(std::vector<AgentId> to, std::uint64_t request_id, msg::GroupId gid,
+                             std::string why, double now) {
+  auto a = make(GroupMsgKind::Abort, std::move(to), now);
+  a.request_id = request_id;
+  a.group_id = gid;
+  a.reason = std::move(why);
+  send(std::move(a));
+}
+
+// Release every candidate of `p` that is asked or has accepted (it may still think it is ours).
+void GroupMember::release_open(const Pending& p, std::string why, double now) {
+  std::vector<AgentId> rel;
+  for (const auto& [id, c] : p.cands)
+    if (c.state == CandState::Asked || c.state == CandState::Accepted) rel.push_back(id);
+  send_abort(std::move(rel), p.request_id, p.group_id, std::move(why), now);
+}
+
 std::uint64_t GroupMember::next_request_id() {
   ++request_counter_;
   return (static_cast<std::uint64_t>(self_) << 32) |
@@ -348,11 +365,42 @@ void GroupMember::accept(AgentId requester, std::uint64_t request_id, msg::Group
   r.last_accept_sent = now;
   reservation_ = r;
   if (waiting_ && waiting_->request_id == request_id) waiting_.reset();
-  auto a = make(GroupMsgKind::Accept, {requester}, now);
-  a.request_id = request_id;
-  a.group_id = gid;
-  a.n_min = n_min;
+  send_accept(now);
+}
+
+// (Re)send our acceptance of the reservation: a grant to its requester.
+void GroupMember::send_accept(double now) {
+  auto& r = *reservation_;
+  r.last_accept_sent = now;
+  auto a = make(GroupMsgKind::Accept, {r.requester}, now);
+  a.request_id = r.request_id;
+  a.group_id = r.group_id;
+  a.n_min = r.n_min;
   send(std::move(a));
+}
+
+// Ask the requester of our reservation to release us (epoch 0: not a member leaving).
+void GroupMember::send_withdraw(double now, std::string why) {
+  auto& r = *reservation_;
+  r.last_withdraw_sent = now;
+  auto l = make(GroupMsgKind::Leave, {r.requester}, now);
+  l.request_id = r.request_id;
+  l.group_id = r.group_id;
+  l.epoch = 0;
+  l.reason = std::move(why);
+  send(std::move(l));
+}
+
+// Our group's view to another group's leader (a merge proposal or answer).
+void GroupMember::send_merge(AgentId to, std::string why, double now) {
+  auto& g = *group_;
+  auto r = make(GroupMsgKind::Merge, {to}, now);
+  r.group_id = g.view.group_id;
+  r.epoch = g.view.epoch;
+  r.members = g.view.members;
+  r.n_min = g.view.n_min;
+  r.reason = std::move(why);
+  send(std::move(r));
 }
 
 void GroupMember::release_reservation(double now, bool cool, const std::string& /*why*/) {
@@ -374,14 +422,7 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
     auto& res = *reservation_;
     if (res.requester == m.sender && res.request_id == m.request_id) {
       res.last_heard = now;
-      if (!res.withdrawing) {
-        res.last_accept_sent = now;
-        auto a = make(GroupMsgKind::Accept, {m.sender}, now);
-        a.request_id = m.request_id;
-        a.group_id = m.group_id;
-        a.n_min = m.n_min;
-        send(std::move(a));
-      }
+      if (!res.withdrawing) send_accept(now);
       return;
     }
     if (res.requester == m.sender && !res.withdrawing) {
@@ -395,17 +436,11 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
       // grant to the younger one has expired).
       if (!res.withdrawing) {
         res.withdrawing = true;
-        auto l = make(GroupMsgKind::Leave, {res.requester}, now);
-        l.request_id = res.request_id;
-        l.group_id = res.group_id;
-        l.epoch = 0;  // epoch 0: withdrawal of an acceptance, not a member leaving
-        l.reason = "preempted by older request " + std::to_string(m.request_id) + " of agent " +
-                   std::to_string(m.sender);
-        send(std::move(l));
-        res.last_withdraw_sent = now;
+        send_withdraw(now, "preempted by older request " + std::to_string(m.request_id) +
+                               " of agent " + std::to_string(m.sender));
       }
       if (!waiting_ || older(m.time_s, m.sender, waiting_->prio_time, waiting_->requester))
-        waiting_ = Waiting{m.sender, m.request_id, m.group_id, m.time_s, m.n_min, now};
+        waiting_ = Waiting{{m.sender, m.request_id, m.group_id, m.time_s, m.n_min}, now};
       else if (waiting_->request_id == m.request_id)
         waiting_->heard = now;
       return;
@@ -486,18 +521,7 @@ void GroupMember::request_help(std::uint32_t n_min, double now, std::string reas
 void GroupMember::start_recruit(std::uint32_t want, double now, const std::string& why,
                                 std::vector<AgentId> preferred, bool merge) {
   if (!group_ || want == 0) return;
-  if (pending_) {  // replace a running recruit: release its candidates
-    std::vector<AgentId> rel;
-    for (auto& [id, c] : pending_->cands)
-      if (c.state == CandState::Asked || c.state == CandState::Accepted) rel.push_back(id);
-    if (!rel.empty()) {
-      auto a = make(GroupMsgKind::Abort, rel, now);
-      a.request_id = pending_->request_id;
-      a.group_id = pending_->group_id;
-      a.reason = "recruit replaced";
-      send(std::move(a));
-    }
-  }
+  if (pending_) release_open(*pending_, "recruit replaced", now);
   Pending p;
   p.request_id = next_request_id();
   p.group_id = group_->view.group_id;
@@ -524,23 +548,14 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
       send_heartbeat(now, {m.sender});
       return;
     }
-    auto a = make(GroupMsgKind::Abort, {m.sender}, now);  // we do not count it: release it
-    a.request_id = m.request_id;
-    a.group_id = m.group_id;
-    a.reason = "request no longer open";
-    send(std::move(a));
+    send_abort({m.sender}, m.request_id, m.group_id, "request no longer open", now);
     return;
   }
   Pending& p = *pending_;
   auto it = p.cands.find(m.sender);
   if (it == p.cands.end()) {
-    if (m.kind == GroupMsgKind::Accept) {
-      auto a = make(GroupMsgKind::Abort, {m.sender}, now);
-      a.request_id = m.request_id;
-      a.group_id = m.group_id;
-      a.reason = "not asked";
-      send(std::move(a));
-    }
+    if (m.kind == GroupMsgKind::Accept)
+      send_abort({m.sender}, m.request_id, m.group_id, "not asked", now);
     return;
   }
   Cand& c = it->second;
@@ -549,11 +564,7 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
     for (auto& [id, x] : p.cands) accepted += x.state == CandState::Accepted;
     if (c.state == CandState::Released || (c.state != CandState::Accepted && accepted >= p.want)) {
       c.state = CandState::Released;
-      auto a = make(GroupMsgKind::Abort, {m.sender}, now);
-      a.request_id = m.request_id;
-      a.group_id = m.group_id;
-      a.reason = "enough members";
-      send(std::move(a));
+      send_abort({m.sender}, m.request_id, m.group_id, "enough members", now);
     } else {
       c.state = CandState::Accepted;
       c.grant_time = std::max(c.grant_time, m.time_s);
@@ -653,13 +664,7 @@ void GroupMember::finish_pending_commit(double now) {
     if (c.state == CandState::Accepted) accepted.push_back(id);
     else if (c.state == CandState::Asked) release.push_back(id);
   }
-  if (!release.empty()) {  // some may have accepted meanwhile: free them
-    auto a = make(GroupMsgKind::Abort, release, now);
-    a.request_id = p.request_id;
-    a.group_id = p.group_id;
-    a.reason = "group complete";
-    send(std::move(a));
-  }
+  send_abort(release, p.request_id, p.group_id, "group complete", now);  // late acceptances
   if (!p.recruit) {
     Group g;
     g.request_id = p.request_id;
@@ -732,16 +737,7 @@ void GroupMember::finish_pending_commit(double now) {
 void GroupMember::finish_pending_refuse(double now, const std::string& why) {
   Pending p = std::move(*pending_);
   pending_.reset();
-  std::vector<AgentId> rel;
-  for (auto& [id, c] : p.cands)
-    if (c.state == CandState::Asked || c.state == CandState::Accepted) rel.push_back(id);
-  if (!rel.empty()) {
-    auto a = make(GroupMsgKind::Abort, rel, now);
-    a.request_id = p.request_id;
-    a.group_id = p.group_id;
-    a.reason = why;
-    send(std::move(a));
-  }
+  release_open(p, why, now);
   if (!p.recruit) {
     role_ = Role::Free;
     GroupEvent e;
@@ -869,11 +865,7 @@ void GroupMember::handle_leave(const GroupMessage& m, double now) {
           leader(now) == self_)
         remove_members({m.sender}, now, "member " + std::to_string(m.sender) + " withdrew");
     }
-    auto a = make(GroupMsgKind::Abort, {m.sender}, now);  // we no longer count it
-    a.request_id = m.request_id;
-    a.group_id = m.group_id;
-    a.reason = "released on withdrawal";
-    send(std::move(a));
+    send_abort({m.sender}, m.request_id, m.group_id, "released on withdrawal", now);
     if (pending_) drive_pending(now);
     return;
   }
@@ -986,13 +978,7 @@ void GroupMember::member_tick(double now) {
     if (now - merge_->started > cfg_.merge_timeout_s) {
       merge_.reset();
     } else if (now - merge_->last_sent >= cfg_.retransmit_s) {
-      auto mm = make(GroupMsgKind::Merge, {merge_->other_leader}, now);
-      mm.group_id = g.view.group_id;
-      mm.epoch = g.view.epoch;
-      mm.members = g.view.members;
-      mm.n_min = g.view.n_min;
-      mm.reason = merge_->reason;
-      send(std::move(mm));
+      send_merge(merge_->other_leader, merge_->reason, now);
       merge_->last_sent = now;
     }
   }
@@ -1002,16 +988,7 @@ void GroupMember::leave_group(double now, GroupEvent::Kind why_kind, const std::
   if (!group_) return;
   emit(why_kind, now, why, {self_});
   if (pending_) {
-    std::vector<AgentId> rel;
-    for (auto& [id, c] : pending_->cands)
-      if (c.state == CandState::Asked || c.state == CandState::Accepted) rel.push_back(id);
-    if (!rel.empty()) {
-      auto a = make(GroupMsgKind::Abort, rel, now);
-      a.request_id = pending_->request_id;
-      a.group_id = pending_->group_id;
-      a.reason = "group left";
-      send(std::move(a));
-    }
+    release_open(*pending_, "group left", now);
     pending_.reset();
   }
   left_groups_[group_->view.group_id] = why_kind == GroupEvent::Kind::Dissolved;
@@ -1073,9 +1050,8 @@ void GroupMember::handle_merge(const GroupMessage& m, double now) {
   if (m.members.empty()) return;
   std::vector<AgentId> theirs = m.members;
   std::sort(theirs.begin(), theirs.end());
-  auto& g = *group_;
   const std::string reason = m.reason.empty() ? "merge" : m.reason;
-  if (self_ < theirs.front()) {  // we survive
+  if (self_ < m.sender) {  // we survive (the sender is the other group's leader)
     const bool running = pending_ && pending_->merge && pending_->preferred == theirs;
     if (!running) {
       emit(GroupEvent::Kind::Merged, now,
@@ -1084,24 +1060,12 @@ void GroupMember::handle_merge(const GroupMessage& m, double now) {
                     "merge with group " + std::to_string(m.group_id) + ": " + reason, theirs, true);
     }
     if (!group_) return;
-    auto r = make(GroupMsgKind::Merge, {m.sender}, now);
-    r.group_id = g.view.group_id;
-    r.epoch = g.view.epoch;
-    r.members = g.view.members;
-    r.n_min = g.view.n_min;
-    r.reason = reason;
-    send(std::move(r));
+    send_merge(m.sender, reason, now);
     merge_.reset();
     return;
   }
   // We are absorbed: tell the survivor our members, then dissolve.
-  auto r = make(GroupMsgKind::Merge, {m.sender}, now);
-  r.group_id = g.view.group_id;
-  r.epoch = g.view.epoch;
-  r.members = g.view.members;
-  r.n_min = g.view.n_min;
-  r.reason = reason;
-  send(std::move(r));
+  send_merge(m.sender, reason, now);
   emit(GroupEvent::Kind::Merged, now, "absorbed into group " + std::to_string(m.group_id), theirs);
   merge_.reset();
   dissolve(now, "merged into group " + std::to_string(m.group_id) + " (" + reason + ")");
@@ -1123,22 +1087,10 @@ void GroupMember::tick(double now) {
         // our acceptance has expired: nobody can count us any more
         release_reservation(now, true, "withdrawal unanswered");
       } else if (now - r.last_withdraw_sent >= cfg_.retransmit_s) {
-        r.last_withdraw_sent = now;
-        auto l = make(GroupMsgKind::Leave, {r.requester}, now);
-        l.request_id = r.request_id;
-        l.group_id = r.group_id;
-        l.epoch = 0;
-        l.reason = "preempted by an older request";
-        send(std::move(l));
+        send_withdraw(now, "preempted by an older request");
       }
     } else if (now - r.last_accept_sent >= cfg_.retransmit_s) {
-      // renew our acceptance (and recover a lost Abort or Commit)
-      r.last_accept_sent = now;
-      auto a = make(GroupMsgKind::Accept, {r.requester}, now);
-      a.request_id = r.request_id;
-      a.group_id = r.group_id;
-      a.n_min = r.n_min;
-      send(std::move(a));
+      send_accept(now);  // renew our acceptance (and recover a lost Abort or Commit)
     }
   }
   if (waiting_ && now - waiting_->heard > cfg_.reserve_timeout_s) waiting_.reset();

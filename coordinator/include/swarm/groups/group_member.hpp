@@ -178,23 +178,20 @@ class GroupMember {
     std::string reason;
     std::map<msg::AgentId, Cand> cands;
   };
-  struct Reservation {
+  struct Ask {  // a request as a candidate sees it
     msg::AgentId requester = 0;
     std::uint64_t request_id = 0;
     msg::GroupId group_id = 0;
     double prio_time = 0.0;
     std::uint32_t n_min = 0;
+  };
+  struct Reservation : Ask {
     double last_heard = 0.0;
     double last_accept_sent = -1e300;
     double last_withdraw_sent = -1e300;
     bool withdrawing = false;  // we asked the requester to release us (preempted)
   };
-  struct Waiting {  // best preempting request while we wait for our release
-    msg::AgentId requester = 0;
-    std::uint64_t request_id = 0;
-    msg::GroupId group_id = 0;
-    double prio_time = 0.0;
-    std::uint32_t n_min = 0;
+  struct Waiting : Ask {  // best preempting request while we wait for our release
     double heard = 0.0;
   };
   struct Group {
@@ -250,6 +247,12 @@ class GroupMember {
   void start_recruit(std::uint32_t want, double now, const std::string& why,
                      std::vector<msg::AgentId> preferred, bool merge);
   void check_silence(double now);
+  void send_abort(std::vector<msg::AgentId> to, std::uint64_t request_id, msg::GroupId gid,
+                  std::string why, double now);
+  void release_open(const Pending& p, std::string why, double now);
+  void send_accept(double now);
+  void send_withdraw(double now, std::string why);
+  void send_merge(msg::AgentId to, std::string why, double now);
   std::uint64_t next_request_id();
   void cool_down();
 
