@@ -4,6 +4,7 @@
 // fixed rate in wall-clock mode).
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <map>
 #include <set>
@@ -40,7 +41,7 @@ class AgentShell {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
     waitset_.attach(peer_poses_);
-    runtime::install_stop_handlers([this](int) { participant_.interrupt(); });
+    runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 
   int run() {
@@ -133,8 +134,8 @@ class AgentShell {
   }
 
   void act(Step k) {
-    // Release the readings whose delivery step has come, oldest first.
-    while (!buffered_.empty() && buffered_.begin()->first.first <= k) {
+    // Release the readings delivered before this step (deliver_step < k), oldest first.
+    while (!buffered_.empty() && buffered_.begin()->first.first < k) {
       logic_.on_reading(buffered_.begin()->second);
       buffered_.erase(buffered_.begin());
     }
@@ -146,7 +147,10 @@ class AgentShell {
     acted_ = k;
   }
 
-  void publish_pose(const msg::Pose& p) { pose_writer_.write(p); }
+  void publish_pose(const msg::Pose& p) {
+    pose_writer_.write(p);
+    if (trajectory_.size() < kMaxTrajectory) trajectory_.push_back({p.position.x(), p.position.y(), p.position.z()});
+  }
 
   void event(const std::string& kind, const std::string& detail) {
     msg::Event e;
@@ -173,6 +177,7 @@ class AgentShell {
         {"steps", acted_},
         {"reason", reason_},
         {"final_position", {p.position.x(), p.position.y(), p.position.z()}},
+        {"trajectory", trajectory_},  // position at every step from 0 (at most kMaxTrajectory)
         {"mode", msg::to_string(p.mode)},
         {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
         {"rss_mb", runtime::rss_mb()},
@@ -211,6 +216,8 @@ class AgentShell {
   dds::Reader<msg::Pose> peer_poses_;
   dds::WaitSet waitset_;
 
+  static constexpr std::size_t kMaxTrajectory = 20000;
+  std::vector<std::array<double, 3>> trajectory_;
   std::multimap<std::pair<Step, Step>, msg::Reading> buffered_;  // by (deliver_step, step)
   std::set<msg::AgentId> seen_peers_;
   Step clock_step_ = 0;
@@ -250,6 +257,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   runtime::add_process_flags(app, flags);
+  runtime::install_stop_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

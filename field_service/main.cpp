@@ -58,7 +58,7 @@ class FieldService {
         report_(participant_),
         waitset_(participant_) {
     waitset_.attach(poses_);
-    runtime::install_stop_handlers([this](int) { participant_.interrupt(); });
+    runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 
   int run() {
@@ -363,6 +363,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   runtime::add_process_flags(app, flags);
+  runtime::install_stop_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

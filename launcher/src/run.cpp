@@ -139,7 +139,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   std::FILE* progress_out = opts.json ? stderr : stdout;
   Progress progress(progress_out, !opts.quiet);
-  runtime::install_stop_handlers();
+  runtime::install_stop_handlers();  // (already done by a main that calls this first)
 
   Observer observer;
   observer.expect_agents(static_cast<std::size_t>(n));
@@ -310,7 +310,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   RunOutcome out;
   out.summary = std::move(summary);
-  out.exit_code = interrupted ? runtime::kExitInterrupted : (converged && failures.empty() ? 0 : runtime::kExitFailure);
+  out.exit_code = interrupted ? runtime::kExitInterrupted : (converged ? runtime::kExitOk : runtime::kExitFailure);
   return out;
 }
 

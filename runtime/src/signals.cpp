@@ -3,17 +3,27 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <mutex>
 #include <thread>
 
 namespace swarm::runtime {
 namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
+std::mutex g_mutex;
+std::function<void(int)> g_callback;
+std::once_flag g_once;
 }  // namespace
+
+void set_stop_callback(std::function<void(int)> on_signal) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_callback = std::move(on_signal);
+}
 
 // A dedicated thread waits for the signals with sigwait, so the callback may do anything
 // (not restricted to async-signal-safe calls). All other threads block these signals.
-void install_stop_handlers(std::function<void(int)> on_signal) {
+void install_stop_handlers() {
+  std::call_once(g_once, [] {
   ::signal(SIGPIPE, SIG_IGN);
   sigset_t set;
   sigemptyset(&set);
@@ -21,14 +31,20 @@ void install_stop_handlers(std::function<void(int)> on_signal) {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  std::thread([set, cb = std::move(on_signal)]() mutable {
+  std::thread([set]() {
     for (;;) {
       int sig = 0;
       if (sigwait(&set, &sig) != 0) continue;
       request_stop(sig);
+      std::function<void(int)> cb;
+      {
+        std::lock_guard<std::mutex> lock(g_mutex);
+        cb = g_callback;
+      }
       if (cb) cb(sig);
     }
   }).detach();
+  });
 }
 
 bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }

@@ -1,7 +1,7 @@
 #pragma once
 // The agent's decision logic: pure (no DDS, no clock, no logging), driven by a transport shell.
 // The DDS shell (agent/main.cpp) and the in-memory simulation (sim/) call it the same way:
-//   1. on_reading() for each own reading whose deliver_step has come (in step order),
+//   1. on_reading() for each own reading delivered before step k (deliver_step < k), oldest first,
 //   2. on_peer_pose() / on_peer_measurement() for what the rest of the swarm published,
 //   3. act(k) once per step: it returns the pose (and messages) to publish for step k.
 #include <cstdint>
@@ -51,7 +51,7 @@ class AgentLogic {
   // The pose at step 0 (the start), published before the first act.
   msg::Pose initial_pose(double time_s) const;
 
-  // An own reading has been delivered (deliver_step <= the step about to be acted).
+  // An own reading has been delivered (deliver_step < the step about to be acted).
   // Readings of other agents or other incarnations are ignored.
   void on_reading(const msg::Reading& r);
   void on_peer_pose(const msg::Pose& p);

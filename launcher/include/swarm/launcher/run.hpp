@@ -22,7 +22,7 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-  int exit_code = 0;        // 0 converged, 1 not converged or a process failed, 2 bad input, 130 interrupted
+  int exit_code = 0;        // 0 converged, 1 not converged (or aborted), 2 bad input, 130 interrupted
   nlohmann::json summary;   // the `--json` object (also written to RUN_DIR/summary.json)
 };
 

@@ -4,9 +4,13 @@
 
 namespace swarm::runtime {
 
-// Installs SIGINT/SIGTERM/SIGHUP handlers that set a flag (and run `on_signal` from a helper
-// thread, e.g. to interrupt a DDS wait set). SIGPIPE is ignored.
-void install_stop_handlers(std::function<void(int)> on_signal = {});
+// Routes SIGINT/SIGTERM/SIGHUP to a helper thread that sets the stop flag (and runs the stop
+// callback, e.g. to interrupt a DDS wait set). SIGPIPE is ignored. Call it first in main, before
+// any thread exists (logging, DDS): threads started later inherit the blocked signal mask, so no
+// other thread takes the default action (termination) on a signal. Idempotent.
+void install_stop_handlers();
+// Sets the function run (on the helper thread) when a stop signal arrives.
+void set_stop_callback(std::function<void(int)> on_signal);
 bool stop_requested();
 int stop_signal();  // the signal that asked us to stop, 0 if none
 void request_stop(int sig = 0);

@@ -1,0 +1,204 @@
+// `swarm run` end to end: a field service and agent processes over Cyclone DDS on loopback.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <set>
+
+#include "swarm/dds/topics.hpp"
+#include "swarm/field/world.hpp"
+#include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "swarm_process.hpp"
+
+using namespace swarm;
+using namespace swarm::testing;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+namespace {
+
+struct Observed {
+  std::vector<msg::Reading> readings;
+};
+
+// Runs `swarm run` while listening to every reading over DDS from this test process.
+json run_and_listen(const std::vector<std::string>& args, const std::string& dir, Observed* seen, int* rc) {
+  dds::Participant p;
+  dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);
+  std::vector<std::string> argv = {bin("swarm"), "run"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (const char* a : {"--json", "--quiet", "--out"}) argv.push_back(a);
+  argv.push_back(dir);
+  std::filesystem::create_directories(dir);
+  Child c = Child::start(argv, dir + ".stdout");
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  for (;;) {
+    if (::waitpid(c.pid, &status, WNOHANG) == c.pid) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(c.pid, SIGKILL);
+      ::waitpid(c.pid, &status, 0);
+      ADD_FAILURE() << "swarm run did not finish in 120 s";
+      break;
+    }
+    for (auto& s : readings.take())
+      if (s.valid && seen) seen->readings.push_back(s.data);
+    std::this_thread::sleep_for(5ms);
+  }
+  for (auto& s : readings.take())
+    if (s.valid && seen) seen->readings.push_back(s.data);
+  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const std::string out = c.output();
+  json j = json::parse(out, nullptr, false);
+  if (j.is_discarded()) ADD_FAILURE() << "stdout is not one JSON object:\n" << out;
+  return j;
+}
+
+}  // namespace
+
+TEST(SwarmRun, BowlDemoReachesTheSourceWithFourProcessesAndLeavesNothingRunning) {
+  const std::string dir = fresh_dir("bowl");
+  Observed seen;
+  int rc = -1;
+  const json s = run_and_listen({"bowl"}, dir, &seen, &rc);
+  ASSERT_EQ(rc, 0) << s.dump(2);
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_LT(s["final_distance"].get<double>(), 0.5);
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
+  for (const char* key : {"scenario", "seed", "steps", "agents", "switches", "groups", "faults", "messages", "run_dir"})
+    EXPECT_TRUE(s.contains(key)) << key;
+
+  std::set<int> pids;
+  for (const auto& a : s["agents"]) pids.insert(a["pid"].get<int>());
+  const json field = read_json(dir + "/field_service.report.json");
+  pids.insert(field["pid"].get<int>());
+  EXPECT_EQ(pids.size(), 4u) << "field service + 3 agents, each its own process";
+  for (int pid : pids) EXPECT_FALSE(alive(pid)) << "pid " << pid << " left running";
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+
+  // Every reading is the field at the pose plus at most 3% relative noise (the scenario's).
+  const scenario::Scenario sc = scenario::load_scenario_file(scenario_path("bowl"));
+  const field::World world(sc.world, sc.seed);
+  ASSERT_GT(seen.readings.size(), 30u);
+  for (const auto& r : seen.readings) {
+    const double z = world.field().value(r.position);
+    EXPECT_LE(std::abs(r.value - z), 0.03 * std::abs(z) + 1e-9) << "agent " << r.agent_id << " step " << r.step;
+    EXPECT_GE(r.delivered_time_s, r.taken_time_s);
+  }
+}
+
+TEST(SwarmRun, InjectedLatencyIsObservedOnEveryReading) {
+  const std::string dir = fresh_dir("latency");
+  Observed seen;
+  int rc = -1;
+  const json s = run_and_listen({"bowl-latency"}, dir, &seen, &rc);
+  ASSERT_EQ(rc, 0) << s.dump(2);
+  std::vector<double> lag_ms;
+  std::size_t dropped = 0;
+  for (const auto& r : seen.readings) {
+    if (r.dropped) { ++dropped; continue; }
+    EXPECT_EQ(r.deliver_step, r.step + 1) << "one whole step of latency";
+    const double lag = (r.delivered_time_s - r.taken_time_s) * 1000.0;
+    EXPECT_GE(lag, r.latency_ms - 0.05) << "delivered before its latency";
+    EXPECT_LE(lag, r.latency_ms + 50.0);
+    lag_ms.push_back(lag);
+  }
+  ASSERT_GT(lag_ms.size(), 50u);
+  std::sort(lag_ms.begin(), lag_ms.end());
+  const double median = lag_ms[lag_ms.size() / 2];
+  EXPECT_GT(median, 4.0);   // log-normal, median 5 ms
+  EXPECT_LT(median, 8.0);
+  EXPECT_EQ(s["messages"]["dropped"].get<std::uint64_t>(), dropped);
+}
+
+TEST(SwarmRun, ProcessesGiveTheSameTrajectoriesAsTheInProcessSimulation) {
+  const std::string dir = fresh_dir("determinism");
+  int rc = -1;
+  const json s = run_and_listen({"bowl-latency", "--seed", "5"}, dir, nullptr, &rc);
+  ASSERT_EQ(rc, 0) << s.dump(2);
+  scenario::Scenario sc = scenario::load_scenario_file(scenario_path("bowl-latency"));
+  sc.seed = 5;
+  const sim::EpisodeResult sim = sim::run_episode(sc);
+  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  for (int i = 0; i < sc.agents.count; ++i) {
+    const json rep = read_json(dir + "/agent-" + std::to_string(i) + ".report.json");
+    const auto& traj = rep["trajectory"];
+    ASSERT_EQ(traj.size(), sim.trajectories[i].size()) << "agent " << i;
+    for (std::size_t k = 0; k < traj.size(); ++k) {
+      EXPECT_EQ(traj[k][0].get<double>(), sim.trajectories[i][k].x()) << "agent " << i << " step " << k;
+      EXPECT_EQ(traj[k][1].get<double>(), sim.trajectories[i][k].y()) << "agent " << i << " step " << k;
+    }
+  }
+}
+
+TEST(SwarmRun, ABadScenarioIsRejectedBeforeAnythingStarts) {
+  const std::string dir = fresh_dir("bad");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/bad.yaml";
+  {
+    std::ofstream f(file);
+    f << "name: bad\nfield: {kind: bowl}\nnoise: {kind: gauss, sigma: 1}\n";
+  }
+  Child c = Child::start({bin("swarm"), "run", file, "--out", dir + "/run"}, dir + "/out.txt");
+  EXPECT_EQ(c.wait(30s), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "no run folder for a rejected scenario";
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
+TEST(SwarmRun, CtrlCStopsEveryProcessAndExits130) {
+  const std::string dir = fresh_dir("interrupt");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/slow.yaml";
+  {
+    std::ofstream f(file);
+    f << "name: slow\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+         "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+         "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+         "stop: {max_steps: 10000, distance_tolerance: 0.01}\n";
+  }
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", dir + "/run"}, dir + "/out.txt");
+  // Wait until the agents run, then interrupt the launcher as a terminal's Ctrl-C would.
+  for (int i = 0; i < 200 && processes_mentioning(dir + "/run").size() < 4; ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_GE(processes_mentioning(dir + "/run").size(), 4u);
+  std::this_thread::sleep_for(1500ms);
+  ::kill(c.pid, SIGINT);
+  EXPECT_EQ(c.wait(30s), 130);
+  EXPECT_TRUE(processes_mentioning(dir + "/run").empty()) << "processes left after Ctrl-C";
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << c.output();
+  EXPECT_EQ(s["reason"], "interrupted");
+  EXPECT_FALSE(s["converged"].get<bool>());
+}
+
+TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
+  const std::string dir = fresh_dir("kill");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/kill.yaml";
+  {
+    std::ofstream f(file);
+    f << "name: kill\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: relative, percent: 1}\n"
+         "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.6}\n"
+         "strategy: {type: gradient, step: 0.5}\nclock: {mode: wallclock, rate_hz: 20}\n"
+         "stop: {max_steps: 2000, distance_tolerance: 0.5}\non_agent_exit: continue\n";
+  }
+  const std::string run = dir + "/run";
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
+  pid_t victim = 0;
+  for (int i = 0; i < 500 && victim == 0; ++i) {
+    if (const auto p = processes_mentioning(run, "--id 1 "); !p.empty()) victim = p.front();
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_NE(victim, 0);
+  std::this_thread::sleep_for(300ms);
+  ::kill(victim, SIGKILL);
+  const int rc = c.wait(60s);
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << c.output();
+  EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(rc, 0) << "on_agent_exit: continue, and the mission completed";
+  ASSERT_EQ(s["process_failures"].size(), 1u);
+  EXPECT_NE(s["process_failures"][0].get<std::string>().find("agent-1"), std::string::npos);
+  EXPECT_NE(s["process_failures"][0].get<std::string>().find("SIGKILL"), std::string::npos);
+  EXPECT_TRUE(processes_mentioning(run).empty());
+}

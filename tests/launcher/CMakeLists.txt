@@ -1,0 +1,1 @@
+swarm_add_test(launcher_tests SOURCES supervisor_test.cpp LIBS swarm_launcher)

@@ -1,0 +1,1 @@
+swarm_add_test(sim_tests SOURCES simulation_test.cpp LIBS swarm_sim)
