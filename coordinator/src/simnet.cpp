@@ -282,44 +282,49 @@ void SimNet::report_lost(AgentId dead) {
 }
 
 std::string SimNet::safety_violation() const {
-  std::map<AgentId, std::set<msg::GroupId>> counted;
-  std::ostringstream err;
+  // Cheap on the common path (called after every event): no streams, no sets unless violated.
+  const std::size_t n = slots_.size();
+  auto& first = scratch_first_;
+  auto& second = scratch_second_;
+  first.assign(n + 1, 0);
+  second.assign(n + 1, 0);
+  std::string err;
+  auto add = [&](AgentId x, msg::GroupId g) {
+    if (x < 1 || x > n || g == 0) return;
+    if (first[x] == 0 || first[x] == g) first[x] = g;
+    else if (second[x] == 0) second[x] = g;
+  };
   for (const auto& h : slots_) {
-    if (!h.member || h.member->role() != Role::Member) continue;
-    auto g = h.member->group();
+    if (!h.member) continue;
+    const Role r = h.member->role();
+    if (r == Role::Reserved) {
+      if (h.member->group()) err += "agent " + std::to_string(h.id) + " is reserved but has a group; ";
+      if (auto g = h.member->reserved_for()) add(h.id, *g);
+      continue;
+    }
+    if (r != Role::Member) continue;
+    const auto g = h.member->group();
     if (!g) {
-      err << "agent " << h.id << " is a member without a group; ";
+      err += "agent " + std::to_string(h.id) + " is a member without a group; ";
       continue;
     }
     if (!std::count(g->members.begin(), g->members.end(), h.id))
-      err << "agent " << h.id << " is not in its own view of group " << g->group_id << "; ";
+      err += "agent " + std::to_string(h.id) + " is not in its own view of group " +
+             std::to_string(g->group_id) + "; ";
     for (AgentId x : g->members) {
       if (!h.member->counts(x, now_)) continue;
-      counted[x].insert(g->group_id);
+      add(x, g->group_id);
       if (x != h.id && !ever_granted(x, g->group_id))
-        err << "agent " << h.id << " counts " << x << " in group " << g->group_id
-            << " although " << x << " never accepted it; ";
+        err += "agent " + std::to_string(h.id) + " counts " + std::to_string(x) + " in group " +
+               std::to_string(g->group_id) + " although " + std::to_string(x) +
+               " never accepted it; ";
     }
   }
-  for (const auto& s : slots_) {
-    std::set<msg::GroupId> in = counted[s.id];
-    std::optional<msg::GroupId> own;
-    if (s.member) {
-      if (s.member->role() == Role::Member && s.member->group()) own = s.member->group()->group_id;
-      if (s.member->role() == Role::Reserved) {
-        if (s.member->group()) err << "agent " << s.id << " is reserved but has a group; ";
-        own = s.member->reserved_for();
-      }
-    }
-    if (own) in.insert(*own);
-    if (in.size() > 1) {
-      err << "agent " << s.id << " belongs to " << in.size() << " groups:";
-      for (auto g : in) err << " " << g;
-      if (own) err << " (own " << *own << ")";
-      err << "; ";
-    }
-  }
-  return err.str();
+  for (std::size_t x = 1; x <= n; ++x)
+    if (second[x] != 0)
+      err += "agent " + std::to_string(x) + " belongs to 2 groups: " + std::to_string(first[x]) +
+             " and " + std::to_string(second[x]) + "; ";
+  return err;
 }
 
 std::string SimNet::convergence_violation() const {

@@ -18,7 +18,7 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
     EXPECT_TRUE(r.ok) << "seed " << replay << ": " << r.failure;
     return;
   }
-  const long count = env_long("SWARM_GROUPS_SCHEDULES", 2000);
+  const long count = env_long("SWARM_GROUPS_SCHEDULES", 3000);
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t requests = 0, committed = 0, refused = 0, failures = 0, busy = 0, few = 0, tmo = 0;
   std::uint64_t messages = 0;

@@ -148,6 +148,7 @@ class SimNet {
   std::vector<msg::GroupState> announcements_;
   std::set<std::pair<msg::AgentId, msg::GroupId>> granted_;
   std::uint64_t sent_ = 0, delivered_ = 0, lost_ = 0;
+  mutable std::vector<msg::GroupId> scratch_first_, scratch_second_;
 };
 
 }  // namespace swarm::groups
