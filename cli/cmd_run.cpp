@@ -16,7 +16,7 @@ void add_run(CLI::App& app, int& exit_code) {
       "Run a scenario: start the field service and one process per agent, show live progress, stop\n"
       "cleanly at the end (or on Ctrl-C), print a summary. Everything of the run (logs, reports, the\n"
       "scenario used, summary.json) goes to the run folder.\n"
-      "Exit code: 0 converged, 1 did not converge or a process failed, 2 bad scenario/flag, 130 interrupted.");
+      "Exit code: 0 converged, 1 did not converge (process failures are listed in the summary), 2 bad scenario/flag, 130 interrupted.");
   run->add_option("scenario", opts->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)")
       ->required();
   run->add_option("--agents", opts->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);

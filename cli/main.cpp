@@ -7,8 +7,10 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "swarm/runtime/signals.hpp"
 
 int main(int argc, char** argv) {
+  swarm::runtime::install_stop_handlers();  // before any thread: see signals.hpp
   CLI::App app{
       "swarm: cooperative exploration of noisy scalar fields by a swarm of agent processes over\n"
       "Cyclone DDS (loopback only by default). Run a scenario, list the shipped ones, or analyse the\n"
