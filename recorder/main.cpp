@@ -1,0 +1,279 @@
+// swarm-recorder: the run's recorder, its own process. Subscribes to every swarm topic (the
+// readings of every agent's partition too) and writes every sample into RUN_DIR/run.db (SQLite,
+// WAL, batched transactions: a SIGKILL leaves the last committed batch readable). On SIGTERM or
+// SIGINT it drains what is still arriving, checks what it stored against what each publisher
+// reported, and writes RUN_DIR/recorder.report.json. Schema: docs/RECORDING.md.
+#include <dds/version.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "swarm/dds/topics.hpp"
+#include "swarm/recorder/run_database.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/logging.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace {
+using namespace swarm;
+using SteadyClock = std::chrono::steady_clock;
+
+// A reader of topic M with the topic's QoS but KEEP_ALL history, so that a busy recorder never
+// has a sample overwritten in its cache (the topics' KEEP_LAST depths are for their consumers).
+template <typename M>
+class TapReader {
+ public:
+  TapReader(dds::Participant& p, dds_entity_t waitset, const std::string& partition = {}) {
+    dds_qos_t* q = dds_create_qos();
+    dds_copy_qos(q, dds::Topic<M>::qos());
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+    auto [owned, r] = dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(), dds::Topic<M>::name), q, partition);
+    dds_delete_qos(q);
+    owned_ = dds::Entity(owned);
+    r_ = r;
+    cond_ = dds::Entity(dds::check(dds_create_readcondition(r_, DDS_ANY_STATE), "create read condition"));
+    dds::check(dds_waitset_attach(waitset, cond_.get(), 0), "attach read condition");
+  }
+  // Takes everything available into the database; returns the number of samples stored.
+  std::size_t drain(recorder::RunDatabase& db) {
+    std::size_t n = 0;
+    for (;;) {
+      buf_.clear();
+      dds::check(dds::Wire<M>::take(r_, buf_, 256), dds::Topic<M>::name);
+      if (buf_.empty()) break;
+      const double now = runtime::wall_seconds();
+      for (const auto& s : buf_)
+        if (s.valid) {
+          db.add(s.data, now);
+          ++n;
+        }
+      if (buf_.size() < 256) break;
+    }
+    received_ += n;
+    return n;
+  }
+  std::uint64_t received() const { return received_; }
+  std::uint32_t matched_writers() const {
+    dds_subscription_matched_status_t st{};
+    dds_get_subscription_matched_status(r_, &st);
+    return st.current_count;
+  }
+
+ private:
+  dds::Entity cond_;
+  dds::Entity owned_;
+  dds_entity_t r_ = 0;
+  std::vector<dds::Sample<M>> buf_;
+  std::uint64_t received_ = 0;
+};
+
+// Faults a scenario plans (a top-level `faults:` list; docs/RECORDING.md, "Faults"), leniently:
+// each item's step (`step` or `at_step`), kind (`kind`, `type` or `action`) and target
+// (`target` or `agent`). Anything else is ignored.
+void add_planned_faults(recorder::RunDatabase& db, const std::string& scenario_text, spdlog::logger& log) {
+  try {
+    const YAML::Node root = YAML::Load(scenario_text);
+    const YAML::Node faults = root["faults"];
+    if (!faults || !faults.IsSequence()) return;
+    for (const auto& f : faults) {
+      if (!f.IsMap()) continue;
+      const auto first = [&](std::initializer_list<const char*> keys) -> YAML::Node {
+        for (const char* k : keys)
+          if (f[k]) return f[k];
+        return YAML::Node();
+      };
+      const YAML::Node step = first({"step", "at_step"}), kind = first({"kind", "type", "action"}),
+                       target = first({"target", "agent"});
+      if (!kind) continue;
+      std::ostringstream detail;
+      detail << YAML::Dump(f);
+      nlohmann::json d = {{"yaml", detail.str()}};
+      db.add_planned_fault(step ? step.as<std::uint64_t>(0) : 0, kind.as<std::string>(""),
+                           target ? target.as<std::string>("") : "", d.dump());
+    }
+  } catch (const std::exception& e) {
+    log.warn("could not read the scenario's faults list: {}", e.what());
+  }
+}
+
+struct Options {
+  std::string scenario_path;
+  std::optional<std::uint64_t> seed;
+  std::string command_line;
+  std::string db_path;  // default RUN_DIR/run.db
+  double drain_quiet_s = 0.3;
+  double drain_max_s = 5.0;
+  // Measured (swarm-recorder-bench): a commit costs about as much as 1000 row inserts, so
+  // batches of 100 ms keep 128 agents at 50 Hz at a small CPU share; a SIGKILL loses <= 100 ms.
+  std::size_t batch_rows = 10000;
+  int batch_ms = 100;
+};
+
+int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr<spdlog::logger> log) {
+  const std::string db_path = o.db_path.empty() ? flags.run_dir + "/run.db" : o.db_path;
+  const bool reopen = std::filesystem::exists(db_path);
+  recorder::RunDatabase db(db_path, reopen ? recorder::RunDatabase::Mode::Open : recorder::RunDatabase::Mode::Create,
+                           {o.batch_rows, std::chrono::milliseconds(o.batch_ms)});
+  if (reopen) {
+    log->warn("{} exists: appending to it (a restarted recorder)", db_path);
+  } else {
+    recorder::RunInfo info;
+    if (!o.scenario_path.empty()) {
+      std::ifstream f(o.scenario_path);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      info.scenario_text = ss.str();
+      info.scenario_name = std::filesystem::path(o.scenario_path).stem().string();
+      try {
+        const auto sc = runtime::load_scenario(o.scenario_path, std::nullopt, o.seed);
+        info.scenario_name = sc.name;
+        info.seed = sc.seed;
+      } catch (const std::exception& e) {
+        log->warn("scenario {}: {} (its text is stored as is)", o.scenario_path, e.what());
+      }
+    }
+    if (o.seed) info.seed = *o.seed;
+    info.command_line = o.command_line;
+    info.swarm_version = SWARM_VERSION;
+    info.dds_version = std::string("Cyclone DDS ") + DDS_VERSION;
+    info.started_wall_s = runtime::wall_seconds();
+    db.begin_run(info);
+    add_planned_faults(db, info.scenario_text, *log);
+    db.flush();
+  }
+
+  dds::Participant participant;
+  dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
+  dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
+  const dds_entity_t ws = waitset.get();
+  TapReader<msg::Pose> poses(participant, ws);
+  TapReader<msg::Reading> readings(participant, ws, dds::kAllAgentsPartition);
+  TapReader<msg::Measurement> measurements(participant, ws);
+  TapReader<msg::Clock> clock(participant, ws);
+  TapReader<msg::GroupMessage> group_messages(participant, ws);
+  TapReader<msg::GroupState> group_states(participant, ws);
+  TapReader<msg::GroupEstimate> estimates(participant, ws);
+  TapReader<msg::SwitchRequest> switches(participant, ws);
+  TapReader<msg::Event> events(participant, ws);
+  TapReader<msg::TargetState> targets(participant, ws);
+  TapReader<msg::PublisherReport> reports(participant, ws);
+  runtime::set_stop_callback([&participant](int) { participant.interrupt(); });
+  const auto drain_all = [&] {
+    return poses.drain(db) + readings.drain(db) + measurements.drain(db) + clock.drain(db) + group_messages.drain(db) +
+           group_states.drain(db) + estimates.drain(db) + switches.drain(db) + events.drain(db) + targets.drain(db) +
+           reports.drain(db);
+  };
+  // Readers exist: tell the launcher it may start the world.
+  {
+    std::ofstream(flags.run_dir + "/recorder.ready") << ::getpid() << "\n";
+  }
+  log->info("recording into {} (pid {})", db_path, ::getpid());
+
+  while (!runtime::stop_requested()) {
+    dds_attach_t xs[4];
+    dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.batch_ms)), "waitset wait");
+    drain_all();
+    db.tick();
+  }
+  // Drain: keep taking until nothing arrived for drain_quiet_s (at most drain_max_s).
+  log->info("stop requested (signal {}): draining", runtime::stop_signal());
+  const auto t0 = SteadyClock::now();
+  auto last_data = t0;
+  while (std::chrono::duration<double>(SteadyClock::now() - t0).count() < o.drain_max_s &&
+         std::chrono::duration<double>(SteadyClock::now() - last_data).count() < o.drain_quiet_s) {
+    if (drain_all() > 0) last_data = SteadyClock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  db.flush();
+
+  const auto completeness = db.check_completeness(recorder::read_report_files(flags.run_dir));
+  const nlohmann::json comp = recorder::completeness_json(completeness);
+  db.end_run(runtime::wall_seconds(), "stopped by signal " + std::to_string(runtime::stop_signal()));
+  nlohmann::json by_writer = nlohmann::json::object();
+  for (const auto& [key, n] : db.counts()) by_writer[key.first][key.second] = n;
+  const nlohmann::json rep = {
+      {"process", "recorder"},
+      {"pid", ::getpid()},
+      {"database", db_path},
+      {"rows", db.rows()},
+      {"commits", db.commits()},
+      {"rss_mb", runtime::rss_mb()},
+      {"topics",
+       {{"swarm/pose", {{"received", poses.received()}}},
+        {"swarm/reading", {{"received", readings.received()}}},
+        {"swarm/measurement", {{"received", measurements.received()}}},
+        {"swarm/clock", {{"received", clock.received()}}},
+        {"swarm/group/msg", {{"received", group_messages.received()}}},
+        {"swarm/group/state", {{"received", group_states.received()}}},
+        {"swarm/group/estimate", {{"received", estimates.received()}}},
+        {"swarm/switch", {{"received", switches.received()}}},
+        {"swarm/event", {{"received", events.received()}}},
+        {"swarm/target", {{"received", targets.received()}}},
+        {"swarm/report", {{"received", reports.received()}}}}},
+      {"by_writer", by_writer},
+      {"completeness", comp},
+  };
+  runtime::write_report(flags.run_dir, "recorder", rep);
+  if (comp["recorded_everything"].get<bool>())
+    log->info("recorded everything: {} rows", db.rows());
+  else
+    for (const auto& m : comp["missing"]) log->warn("missing: {}", m.get<std::string>());
+  std::filesystem::remove(flags.run_dir + "/recorder.ready");
+  return runtime::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "swarm-recorder: records every sample of every swarm topic into RUN_DIR/run.db (SQLite), with the\n"
+      "scenario text, seed, versions and command line. Stops on SIGTERM/SIGINT after draining, then checks\n"
+      "what it stored against what each publisher reported (RUN_DIR/recorder.report.json). Started by\n"
+      "`swarm run`; run it yourself to record a swarm started by hand. Schema: docs/RECORDING.md.",
+      "swarm-recorder"};
+  runtime::install_stop_handlers();  // first, before any thread exists
+  Options o;
+  runtime::ProcessFlags flags;
+  app.add_option("--scenario", o.scenario_path, "scenario YAML file (its text is stored in the database)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seed", o.seed, "the run's seed (overrides the scenario's)");
+  app.add_option("--command-line", o.command_line, "the command line of the run, for the record");
+  app.add_option("--db", o.db_path, "database file (default RUN_DIR/run.db; appended to if it exists)");
+  app.add_option("--batch-rows", o.batch_rows, "commit after this many rows")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--batch-ms", o.batch_ms, "commit at least this often (ms)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--drain-quiet", o.drain_quiet_s, "on stop, drain until nothing arrived for this long (s)")
+      ->capture_default_str();
+  // Accepted so that the launcher can pass every process the same flags.
+  std::optional<int> agents;
+  app.add_option("--agents", agents, "ignored (accepted for symmetry with the other processes)");
+  runtime::add_process_flags(app, flags);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : runtime::kExitUsage;
+  }
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    const std::string uri = runtime::apply_process_flags(flags);
+    log = runtime::setup_logging({"recorder", flags.run_dir + "/recorder.log", flags.log_level, true});
+    log->info("swarm-recorder pid {} (DDS config {})", ::getpid(), uri);
+    const int rc = record(o, flags, log);
+    log->flush();
+    return rc;
+  } catch (const std::exception& e) {
+    if (log) {
+      log->critical("{}", e.what());
+      log->flush();
+    } else {
+      std::fprintf(stderr, "error: %s\n", e.what());
+    }
+    return runtime::kExitFailure;
+  }
+}

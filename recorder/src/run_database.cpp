@@ -1,0 +1,596 @@
+// RunDatabase: prepared statements inside batched transactions, WAL journal (a killed writer
+// leaves the last committed batch readable; see docs/RECORDING.md, "Crash safety").
+#include "swarm/recorder/run_database.hpp"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace swarm::recorder {
+namespace {
+
+std::string ids_json(const std::vector<std::uint32_t>& v) { return nlohmann::json(v).dump(); }
+std::string doubles_json(const std::vector<double>& v) { return nlohmann::json(v).dump(); }
+std::string agent_name(std::uint32_t id) { return "agent-" + std::to_string(id); }
+
+}  // namespace
+
+std::string writer_of(const msg::Pose& m) { return agent_name(m.agent_id); }
+std::string writer_of(const msg::Reading&) { return "field_service"; }
+std::string writer_of(const msg::Measurement& m) { return agent_name(m.agent_id); }
+std::string writer_of(const msg::Clock&) { return "field_service"; }
+std::string writer_of(const msg::GroupMessage& m) { return agent_name(m.sender); }
+std::string writer_of(const msg::GroupState& m) { return agent_name(m.estimator_id); }
+std::string writer_of(const msg::GroupEstimate& m) { return agent_name(m.estimator_id); }
+std::string writer_of(const msg::SwitchRequest& m) { return agent_name(m.agent_id); }
+std::string writer_of(const msg::Event& m) {
+  // Agents use source_id = id + 1 (0 is the field service); other components name themselves.
+  if (m.component == "agent" && m.source_id > 0) return agent_name(m.source_id - 1);
+  if (m.component == "field_service" || (m.component.empty() && m.source_id == 0)) return "field_service";
+  return m.component;
+}
+std::string writer_of(const msg::TargetState&) { return "field_service"; }
+
+RunDatabase::RunDatabase(const std::string& path, Mode mode, Options opts) : path_(path), opts_(opts) {
+  read_only_ = mode == Mode::ReadOnly;
+  if (mode == Mode::Create && std::filesystem::exists(path)) throw DatabaseError(path + ": already exists");
+  if (mode != Mode::Create && !std::filesystem::exists(path)) throw DatabaseError(path + ": no such database");
+  const int flags = mode == Mode::ReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+    const std::string err = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw DatabaseError(path + ": " + err);
+  }
+  sqlite3_busy_timeout(db_, 2000);
+  // A page cache large enough for the indexes' hot pages of a long run (64 MB at most).
+  sqlite3_exec(db_, "PRAGMA cache_size=-65536", nullptr, nullptr, nullptr);
+  try {
+    if (mode == Mode::Create) {
+      exec("PRAGMA journal_mode=WAL");
+      exec("PRAGMA synchronous=NORMAL");
+      exec("BEGIN");
+      exec(schema_sql().c_str());
+      exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
+      exec("COMMIT");
+    } else {
+      sqlite3_stmt* s = nullptr;
+      sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'", -1, &s, nullptr);
+      const bool ok = s && sqlite3_step(s) == SQLITE_ROW && sqlite3_column_int(s, 0) == 1;
+      sqlite3_finalize(s);
+      if (!ok) throw DatabaseError(path + ": not a swarm run database (no `runs` table)");
+      if (mode == Mode::Open) exec("PRAGMA synchronous=NORMAL");
+      sqlite3_stmt* r = nullptr;
+      sqlite3_prepare_v2(db_, "SELECT max(run_id) FROM runs", -1, &r, nullptr);
+      if (r && sqlite3_step(r) == SQLITE_ROW) run_id_ = sqlite3_column_int64(r, 0);
+      sqlite3_finalize(r);
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+RunDatabase::~RunDatabase() {
+  try {
+    flush();
+  } catch (...) {
+  }
+  for (auto& [sql, s] : stmts_) sqlite3_finalize(s);
+  sqlite3_close(db_);
+}
+
+void RunDatabase::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw DatabaseError(path_ + ": " + msg);
+  }
+}
+
+sqlite3_stmt* RunDatabase::prepare(const char* sql) {
+  auto it = stmts_.find(sql);
+  if (it != stmts_.end()) return it->second;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db_, sql, -1, &s, nullptr) != SQLITE_OK)
+    throw DatabaseError(path_ + ": " + sqlite3_errmsg(db_) + " in: " + sql);
+  stmts_.emplace(sql, s);
+  return s;
+}
+
+void RunDatabase::bind_text(sqlite3_stmt* s, int i, const std::string& v) {
+  sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+}
+
+void RunDatabase::step_reset(sqlite3_stmt* s) {
+  const int rc = sqlite3_step(s);
+  sqlite3_reset(s);
+  sqlite3_clear_bindings(s);
+  if (rc != SQLITE_DONE && rc != SQLITE_ROW) throw DatabaseError(path_ + ": " + sqlite3_errmsg(db_));
+}
+
+void RunDatabase::before_row() {
+  if (read_only_) throw DatabaseError(path_ + ": opened read-only");
+  if (!in_tx_) {
+    exec("BEGIN");
+    in_tx_ = true;
+    tx_started_ = std::chrono::steady_clock::now();
+    tx_rows_ = 0;
+  }
+}
+
+void RunDatabase::after_row(const char* topic, const std::string& writer) {
+  ++rows_;
+  ++tx_rows_;
+  if (topic) ++counts_[{topic, writer}];
+  if (tx_rows_ >= opts_.batch_rows || std::chrono::steady_clock::now() - tx_started_ >= opts_.batch_interval) flush();
+}
+
+void RunDatabase::flush() {
+  if (!in_tx_) return;
+  write_agents();
+  exec("COMMIT");
+  in_tx_ = false;
+  ++commits_;
+}
+
+void RunDatabase::write_agents() {
+  auto* a = prepare(
+      "INSERT INTO agents (agent_id, incarnation, first_step, last_step, first_wall_s, last_wall_s) VALUES (?,?,?,?,?,?)"
+      " ON CONFLICT (agent_id, incarnation) DO UPDATE SET last_step = max(last_step, excluded.last_step),"
+      " last_wall_s = excluded.last_wall_s");
+  for (auto& [key, span] : agents_) {
+    if (!span.dirty) continue;
+    sqlite3_bind_int64(a, 1, key.first);
+    sqlite3_bind_int64(a, 2, key.second);
+    sqlite3_bind_int64(a, 3, static_cast<sqlite3_int64>(span.first_step));
+    sqlite3_bind_int64(a, 4, static_cast<sqlite3_int64>(span.last_step));
+    sqlite3_bind_double(a, 5, span.first_wall_s);
+    sqlite3_bind_double(a, 6, span.last_wall_s);
+    step_reset(a);
+    span.dirty = false;
+  }
+}
+
+void RunDatabase::tick() {
+  if (in_tx_ && std::chrono::steady_clock::now() - tx_started_ >= opts_.batch_interval) flush();
+}
+
+void RunDatabase::begin_run(const RunInfo& info) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO runs (scenario_name, scenario_text, seed, command_line, swarm_version, dds_version, sqlite_version,"
+      " started_wall_s) VALUES (?,?,?,?,?,?,?,?)");
+  bind_text(s, 1, info.scenario_name);
+  bind_text(s, 2, info.scenario_text);
+  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(info.seed));
+  bind_text(s, 4, info.command_line);
+  bind_text(s, 5, info.swarm_version);
+  bind_text(s, 6, info.dds_version);
+  bind_text(s, 7, sqlite3_libversion());
+  sqlite3_bind_double(s, 8, info.started_wall_s);
+  step_reset(s);
+  run_id_ = sqlite3_last_insert_rowid(db_);
+  after_row(nullptr, "");
+  flush();  // the run row is there even if the recorder dies at once
+}
+
+void RunDatabase::end_run(double ended_wall_s, const std::string& reason) {
+  before_row();
+  auto* s = prepare("UPDATE runs SET ended_wall_s = ?, end_reason = ? WHERE run_id = ?");
+  sqlite3_bind_double(s, 1, ended_wall_s);
+  bind_text(s, 2, reason);
+  sqlite3_bind_int64(s, 3, run_id_);
+  step_reset(s);
+  after_row(nullptr, "");
+  flush();
+}
+
+void RunDatabase::add(const msg::Pose& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
+      " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.agent_id);
+  sqlite3_bind_int64(s, 2, m.incarnation);
+  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_double(s, 4, m.time_s);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.position[k]);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 8 + k, m.velocity[k]);
+  sqlite3_bind_double(s, 11, m.heading);
+  sqlite3_bind_text(s, 12, msg::to_string(m.mode), -1, SQLITE_STATIC);
+  sqlite3_bind_int64(s, 13, static_cast<sqlite3_int64>(m.group_id));
+  bind_text(s, 14, w);
+  sqlite3_bind_double(s, 15, recv);
+  step_reset(s);
+  // `agents` is written at each commit from this summary (one upsert per agent per batch).
+  auto [it, fresh] = agents_.try_emplace({m.agent_id, m.incarnation});
+  AgentSpan& span = it->second;
+  if (fresh) {
+    span.first_step = span.last_step = m.step;
+    span.first_wall_s = recv;
+  }
+  span.last_step = std::max(span.last_step, m.step);
+  span.last_wall_s = recv;
+  span.dirty = true;
+  after_row("swarm/pose", w);
+}
+
+void RunDatabase::add(const msg::Reading& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
+      " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.agent_id);
+  sqlite3_bind_int64(s, 2, m.incarnation);
+  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.deliver_step));
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.position[k]);
+  sqlite3_bind_double(s, 8, m.value);
+  if (!m.bearings.empty()) bind_text(s, 9, doubles_json(m.bearings));
+  sqlite3_bind_double(s, 10, m.taken_time_s);
+  sqlite3_bind_double(s, 11, m.delivered_time_s);
+  sqlite3_bind_double(s, 12, m.latency_ms);
+  sqlite3_bind_int(s, 13, m.dropped ? 1 : 0);
+  bind_text(s, 14, w);
+  sqlite3_bind_double(s, 15, recv);
+  step_reset(s);
+  after_row("swarm/reading", w);
+}
+
+void RunDatabase::add(const msg::Measurement& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.agent_id);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 3 + k, m.position[k]);
+  sqlite3_bind_double(s, 6, m.value);
+  sqlite3_bind_double(s, 7, m.noise_variance);
+  sqlite3_bind_int64(s, 8, static_cast<sqlite3_int64>(m.group_id));
+  if (!m.bearings.empty()) bind_text(s, 9, doubles_json(m.bearings));
+  bind_text(s, 10, w);
+  sqlite3_bind_double(s, 11, recv);
+  step_reset(s);
+  after_row("swarm/measurement", w);
+}
+
+void RunDatabase::add(const msg::Clock& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.world_id);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_double(s, 3, m.time_s);
+  sqlite3_bind_double(s, 4, m.dt);
+  sqlite3_bind_int64(s, 5, m.live_agents);
+  sqlite3_bind_int(s, 6, m.lockstep ? 1 : 0);
+  sqlite3_bind_int(s, 7, m.stop ? 1 : 0);
+  bind_text(s, 8, m.reason);
+  bind_text(s, 9, w);
+  sqlite3_bind_double(s, 10, recv);
+  step_reset(s);
+  after_row("swarm/clock", w);
+}
+
+void RunDatabase::add(const msg::GroupMessage& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
+      " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.sender);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.seq));
+  sqlite3_bind_text(s, 3, msg::to_string(m.kind), -1, SQLITE_STATIC);
+  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.request_id));
+  sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(m.group_id));
+  sqlite3_bind_int64(s, 6, m.epoch);
+  bind_text(s, 7, ids_json(m.recipients));
+  bind_text(s, 8, ids_json(m.members));
+  sqlite3_bind_int64(s, 9, m.n_min);
+  sqlite3_bind_int64(s, 10, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_double(s, 11, m.time_s);
+  bind_text(s, 12, m.reason);
+  bind_text(s, 13, w);
+  sqlite3_bind_double(s, 14, recv);
+  step_reset(s);
+  after_row("swarm/group/msg", w);
+}
+
+void RunDatabase::add(const msg::GroupState& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step, dissolved,"
+      " change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(m.group_id));
+  sqlite3_bind_int64(s, 2, m.epoch);
+  bind_text(s, 3, ids_json(m.members));
+  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.members.size()));
+  sqlite3_bind_int64(s, 5, m.estimator_id);
+  sqlite3_bind_int64(s, 6, m.n_min);
+  sqlite3_bind_int64(s, 7, static_cast<sqlite3_int64>(m.formed_step));
+  sqlite3_bind_int64(s, 8, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_int(s, 9, m.dissolved ? 1 : 0);
+  bind_text(s, 10, m.change);
+  bind_text(s, 11, m.reason);
+  bind_text(s, 12, w);
+  sqlite3_bind_double(s, 13, recv);
+  step_reset(s);
+  after_row("swarm/group/state", w);
+}
+
+void RunDatabase::add(const msg::GroupEstimate& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO estimates (group_id, step, estimator_id, epoch, cx, cy, cz, value, gx, gy, gz, state, covariance,"
+      " covariance_trace, hessian, targets, snr, filter, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(m.group_id));
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_int64(s, 3, m.estimator_id);
+  sqlite3_bind_int64(s, 4, m.epoch);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.center[k]);
+  sqlite3_bind_double(s, 8, m.value);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 9 + k, m.gradient[k]);
+  bind_text(s, 12, doubles_json(m.state));
+  bind_text(s, 13, doubles_json(m.covariance));
+  // Trace of P: the diagonal of the row-major dim x dim matrix (dim = |state|, or sqrt of |P|).
+  std::size_t dim = m.state.size();
+  if (dim * dim != m.covariance.size()) {
+    dim = 0;
+    while ((dim + 1) * (dim + 1) <= m.covariance.size()) ++dim;
+  }
+  if (dim > 0) {
+    double tr = 0.0;
+    for (std::size_t i = 0; i < dim; ++i) tr += m.covariance[i * dim + i];
+    sqlite3_bind_double(s, 14, tr);
+  }
+  bind_text(s, 15, doubles_json(m.hessian));
+  nlohmann::json targets = nlohmann::json::array();
+  for (const auto& t : m.targets) targets.push_back({{"agent", t.agent_id}, {"position", {t.position.x(), t.position.y(), t.position.z()}}});
+  bind_text(s, 16, targets.dump());
+  sqlite3_bind_double(s, 17, m.snr);
+  bind_text(s, 18, m.filter);
+  bind_text(s, 19, w);
+  sqlite3_bind_double(s, 20, recv);
+  step_reset(s);
+  after_row("swarm/group/estimate", w);
+}
+
+void RunDatabase::add(const msg::SwitchRequest& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.agent_id);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_text(s, 3, msg::to_string(m.from), -1, SQLITE_STATIC);
+  sqlite3_bind_text(s, 4, msg::to_string(m.to), -1, SQLITE_STATIC);
+  sqlite3_bind_int64(s, 5, m.n_min);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 6 + k, m.position[k]);
+  bind_text(s, 9, m.reason);
+  bind_text(s, 10, w);
+  sqlite3_bind_double(s, 11, recv);
+  step_reset(s);
+  after_row("swarm/switch", w);
+}
+
+void RunDatabase::add(const msg::Event& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.source_id);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.seq));
+  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
+  sqlite3_bind_double(s, 4, m.time_s);
+  bind_text(s, 5, m.component);
+  bind_text(s, 6, m.kind);
+  sqlite3_bind_int(s, 7, m.severity);
+  bind_text(s, 8, m.detail);
+  bind_text(s, 9, w);
+  sqlite3_bind_double(s, 10, recv);
+  step_reset(s);
+  if (m.kind.rfind("fault", 0) == 0) {
+    const sqlite3_int64 event_id = sqlite3_last_insert_rowid(db_);
+    // detail {"fault": KIND, "target": NAME, ...} (docs/RECORDING.md, "Faults").
+    const auto d = nlohmann::json::parse(m.detail, nullptr, false);
+    std::string kind = m.kind, target;
+    if (d.is_object()) {
+      if (d.contains("fault") && d["fault"].is_string()) kind = d["fault"].get<std::string>();
+      if (d.contains("target")) target = d["target"].is_string() ? d["target"].get<std::string>() : d["target"].dump();
+    }
+    auto* f = prepare("INSERT INTO faults (origin, step, kind, target, detail, event_id) VALUES ('event',?,?,?,?,?)");
+    sqlite3_bind_int64(f, 1, static_cast<sqlite3_int64>(m.step));
+    bind_text(f, 2, kind);
+    bind_text(f, 3, target);
+    bind_text(f, 4, m.detail);
+    sqlite3_bind_int64(f, 5, event_id);
+    step_reset(f);
+  }
+  after_row("swarm/event", w);
+}
+
+void RunDatabase::add(const msg::TargetState& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO targets (target_id, step, x, y, z, vx, vy, vz, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?)");
+  const std::string w = writer_of(m);
+  sqlite3_bind_int64(s, 1, m.target_id);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 3 + k, m.position[k]);
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 6 + k, m.velocity[k]);
+  bind_text(s, 9, w);
+  sqlite3_bind_double(s, 10, recv);
+  step_reset(s);
+  after_row("swarm/target", w);
+}
+
+void RunDatabase::add(const msg::PublisherReport& m, double recv) {
+  before_row();
+  auto* s = prepare(
+      "INSERT INTO publisher_reports (process, pid, topic, written, received, dropped, recv_wall_s) VALUES (?,?,?,?,?,?,?)");
+  for (const auto& c : m.counts) {
+    bind_text(s, 1, m.process);
+    sqlite3_bind_int64(s, 2, m.pid);
+    bind_text(s, 3, c.topic);
+    sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(c.written));
+    sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(c.received));
+    sqlite3_bind_int64(s, 6, static_cast<sqlite3_int64>(c.dropped));
+    sqlite3_bind_double(s, 7, recv);
+    step_reset(s);
+  }
+  after_row("swarm/report", m.process);
+}
+
+void RunDatabase::add_planned_fault(msg::Step step, const std::string& kind, const std::string& target,
+                                    const std::string& detail_json) {
+  before_row();
+  auto* f = prepare("INSERT INTO faults (origin, step, kind, target, detail) VALUES ('plan',?,?,?,?)");
+  sqlite3_bind_int64(f, 1, static_cast<sqlite3_int64>(step));
+  bind_text(f, 2, kind);
+  bind_text(f, 3, target);
+  bind_text(f, 4, detail_json);
+  step_reset(f);
+  after_row(nullptr, "");
+}
+
+std::vector<Completeness> RunDatabase::check_completeness(const ReportedCounts& extra) {
+  flush();
+  // What was stored, per (topic, writer).
+  static const std::pair<const char*, const char*> tables[] = {
+      {"swarm/pose", "poses"},           {"swarm/reading", "readings"},      {"swarm/measurement", "measurements"},
+      {"swarm/clock", "clock"},          {"swarm/group/msg", "group_messages"}, {"swarm/group/state", "group_states"},
+      {"swarm/group/estimate", "estimates"}, {"swarm/switch", "switches"},  {"swarm/event", "events"},
+      {"swarm/target", "targets"}};
+  std::map<std::pair<std::string, std::string>, Completeness> rows;
+  std::set<std::string> known_topics;
+  for (const auto& [topic, table] : tables) {
+    known_topics.insert(topic);
+    const std::string sql = std::string("SELECT writer, count(*) FROM ") + table + " GROUP BY writer";
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) throw DatabaseError(sqlite3_errmsg(db_));
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      const auto* w = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+      Completeness c;
+      c.topic = topic;
+      c.process = w ? w : "";
+      c.recorded = static_cast<std::uint64_t>(sqlite3_column_int64(s, 1));
+      rows[{c.topic, c.process}] = c;
+    }
+    sqlite3_finalize(s);
+  }
+  // What was published: the PublisherReports (summed over a process's incarnations, i.e. pids),
+  // then report files for (topic, process) pairs the PublisherReports leave out.
+  std::map<std::pair<std::string, std::string>, std::uint64_t> published;
+  {
+    sqlite3_stmt* s = nullptr;
+    const char* sql =
+        "SELECT topic, process, sum(written) FROM (SELECT topic, process, pid, max(written) AS written"
+        " FROM publisher_reports GROUP BY topic, process, pid) GROUP BY topic, process";
+    if (sqlite3_prepare_v2(db_, sql, -1, &s, nullptr) != SQLITE_OK) throw DatabaseError(sqlite3_errmsg(db_));
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      const std::string topic = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+      const std::string process = reinterpret_cast<const char*>(sqlite3_column_text(s, 1));
+      const auto n = static_cast<std::uint64_t>(sqlite3_column_int64(s, 2));
+      if (n > 0) published[{topic, process}] = n;
+    }
+    sqlite3_finalize(s);
+  }
+  for (const auto& [topic, per] : extra)
+    for (const auto& [process, n] : per)
+      if (n > 0 && !published.count({topic, process})) published[{topic, process}] = n;
+  for (const auto& [key, n] : published) {
+    if (!known_topics.count(key.first)) continue;
+    auto& c = rows[key];
+    c.topic = key.first;
+    c.process = key.second;
+    c.published = static_cast<std::int64_t>(n);
+  }
+  std::vector<Completeness> out;
+  for (auto& [key, c] : rows) {
+    if (c.published < 0)
+      c.status = "no_report";
+    else if (c.recorded < static_cast<std::uint64_t>(c.published))
+      c.status = "missing";
+    else if (c.recorded > static_cast<std::uint64_t>(c.published))
+      c.status = "extra";
+    else
+      c.status = "complete";
+    out.push_back(c);
+  }
+  if (!read_only_) {
+    exec("BEGIN");
+    exec("DELETE FROM completeness");
+    auto* s = prepare("INSERT INTO completeness (topic, process, published, recorded, missing, status) VALUES (?,?,?,?,?,?)");
+    for (const auto& c : out) {
+      bind_text(s, 1, c.topic);
+      bind_text(s, 2, c.process);
+      if (c.published >= 0) sqlite3_bind_int64(s, 3, c.published);
+      sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(c.recorded));
+      sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(c.missing()));
+      bind_text(s, 6, c.status);
+      step_reset(s);
+    }
+    exec("COMMIT");
+  }
+  return out;
+}
+
+ReportedCounts read_report_files(const std::string& run_dir) {
+  ReportedCounts out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(run_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string suffix = ".report.json";
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    std::ifstream f(e.path());
+    const auto j = nlohmann::json::parse(f, nullptr, false);
+    if (!j.is_object() || !j.contains("process") || !j["process"].is_string() || !j.contains("topics") ||
+        !j["topics"].is_object())
+      continue;
+    const std::string process = j["process"].get<std::string>();
+    for (const auto& [topic, c] : j["topics"].items())
+      if (c.is_object() && c.contains("written") && c["written"].is_number_unsigned())
+        out[topic][process] += c["written"].get<std::uint64_t>();
+  }
+  return out;
+}
+
+nlohmann::json completeness_json(const std::vector<Completeness>& rows) {
+  nlohmann::json a = nlohmann::json::array(), missing = nlohmann::json::array(), unknown = nlohmann::json::array();
+  bool all = true;
+  for (const auto& c : rows) {
+    a.push_back({{"topic", c.topic},
+                 {"process", c.process},
+                 {"published", c.published >= 0 ? nlohmann::json(c.published) : nlohmann::json(nullptr)},
+                 {"recorded", c.recorded},
+                 {"missing", c.missing()},
+                 {"status", c.status}});
+    if (c.status == "missing") {
+      all = false;
+      missing.push_back(std::to_string(c.missing()) + " of " + std::to_string(c.published) + " " + c.topic +
+                        " samples from " + c.process);
+    } else if (c.status == "no_report") {
+      unknown.push_back(c.topic + " from " + c.process);
+    }
+  }
+  return {{"recorded_everything", all}, {"missing", missing}, {"unverified", unknown}, {"rows", a}};
+}
+
+}  // namespace swarm::recorder
