@@ -27,6 +27,9 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--dds-config", opts->dds_config,
                   "Cyclone DDS XML config for every process (default: $CYCLONEDDS_URI, else the shipped "
                   "loopback-only deploy/cyclonedds.xml)");
+  run->add_option("--domain", opts->domain,
+                  "DDS domain of the run (default: a free one, so that concurrent runs never mix)")
+      ->check(CLI::Range(0, runtime::kMaxDomain));
   run->add_option("--log-level", opts->log_level, "log level of every process's log file")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));

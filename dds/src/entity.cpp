@@ -1,5 +1,6 @@
 #include "swarm/dds/entity.hpp"
 
+#include <atomic>
 #include <cstring>
 
 namespace swarm::dds {
@@ -11,6 +12,12 @@ dds_entity_t check(dds_entity_t rc, const char* what) {
   if (rc < 0) throw DdsError(what, rc);
   return rc;
 }
+
+namespace {
+std::atomic<dds_domainid_t> g_default_domain{0};
+}
+void set_default_domain(dds_domainid_t domain) { g_default_domain.store(domain); }
+dds_domainid_t default_domain() { return g_default_domain.load(); }
 
 Participant::Participant(const ParticipantOptions& opts) {
   dds_qos_t* qos = dds_create_qos();

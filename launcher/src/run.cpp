@@ -132,10 +132,16 @@ RunOutcome run_scenario(const RunOptions& opts) {
     std::ofstream f(scenario_copy);
     f << sc.text;
   }
-  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir};
+  // Every run gets a DDS domain of its own, so concurrent runs on one machine stay apart
+  // (unless the user names one with --domain).
+  std::optional<runtime::DomainLease> lease;
+  if (!opts.domain) lease.emplace();
+  const int domain = opts.domain ? *opts.domain : lease->domain();
+  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir, domain};
   const std::string dds_uri = runtime::apply_process_flags(flags);
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
-  log->info("run {} of scenario {} ({} agents, seed {}), DDS config {}", run_dir, path, n, sc.seed, dds_uri);
+  log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed,
+            domain, dds_uri);
 
   std::FILE* progress_out = opts.json ? stderr : stdout;
   Progress progress(progress_out, !opts.quiet);
@@ -148,7 +154,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const auto common = [&](std::vector<std::string> argv) {
     for (const std::string& a : {std::string("--scenario"), scenario_copy, std::string("--agents"), std::to_string(n),
                                  std::string("--seed"), std::to_string(sc.seed), std::string("--run-dir"), run_dir,
-                                 std::string("--log-level"), opts.log_level})
+                                 std::string("--log-level"), opts.log_level, std::string("--domain"),
+                                 std::to_string(domain)})
       argv.push_back(a);
     return argv;
   };
@@ -299,6 +306,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},
         {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(rss.back())}}},
+      {"dds_domain", domain},
       {"run_dir", run_dir},
   };
   {

@@ -1,5 +1,7 @@
 #include "swarm/runtime/process.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -8,6 +10,7 @@
 #include <stdexcept>
 
 #include "swarm/dds/config.hpp"
+#include "swarm/dds/entity.hpp"
 
 namespace swarm::runtime {
 namespace fs = std::filesystem;
@@ -16,6 +19,8 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
   app.add_option("--dds-config", flags.dds_config,
                  "Cyclone DDS XML config (default: $CYCLONEDDS_URI, else the shipped loopback-only "
                  "deploy/cyclonedds.xml)");
+  app.add_option("--domain", flags.domain, "DDS domain id (default: $SWARM_DDS_DOMAIN, else 0)")
+      ->check(CLI::Range(0, kMaxDomain));
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -43,7 +48,35 @@ std::string apply_process_flags(const ProcessFlags& flags) {
   std::error_code ec;
   fs::create_directories(flags.run_dir, ec);
   if (ec) throw std::runtime_error("--run-dir " + flags.run_dir + ": " + ec.message());
+  int domain = flags.domain;
+  if (domain < 0) {
+    const char* env = std::getenv("SWARM_DDS_DOMAIN");
+    domain = env && *env ? std::atoi(env) : 0;
+    if (domain < 0 || domain > kMaxDomain)
+      throw std::runtime_error("SWARM_DDS_DOMAIN must be 0.." + std::to_string(kMaxDomain));
+  }
+  dds::set_default_domain(static_cast<dds_domainid_t>(domain));
   return dds::use_config(flags.dds_config, share_path("deploy/cyclonedds.xml"));
+}
+
+DomainLease::DomainLease() {
+  for (int d = 1; d <= kMaxDomain; ++d) {
+    const std::string path = "/tmp/swarm-dds-domain-" + std::to_string(d) + ".lock";
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      domain_ = d;
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw std::runtime_error("every DDS domain 1.." + std::to_string(kMaxDomain) +
+                           " is in use by another swarm run on this machine");
+}
+
+DomainLease::~DomainLease() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
 }
 
 void write_report(const std::string& run_dir, const std::string& name, const nlohmann::json& report) {

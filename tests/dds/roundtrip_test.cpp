@@ -5,11 +5,16 @@
 #include <thread>
 
 #include "swarm/dds/topics.hpp"
+#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace std::chrono_literals;
 
 namespace {
+// Each test process takes a DDS domain of its own, so tests running in parallel never mix.
+const runtime::DomainLease kDomain;
+const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
+
 template <typename M>
 M roundtrip(const M& m, const std::string& partition = {}) {
   dds::Participant p;

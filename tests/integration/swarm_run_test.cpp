@@ -7,6 +7,7 @@
 
 #include "swarm/dds/topics.hpp"
 #include "swarm/field/world.hpp"
+#include "swarm/runtime/process.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm_process.hpp"
@@ -24,10 +25,14 @@ struct Observed {
 
 // Runs `swarm run` while listening to every reading over DDS from this test process.
 json run_and_listen(const std::vector<std::string>& args, const std::string& dir, Observed* seen, int* rc) {
-  dds::Participant p;
+  // Listen in the run's own DDS domain: lease one and hand it to swarm run.
+  const runtime::DomainLease domain;
+  dds::Participant p(dds::ParticipantOptions{domain.domain()});
   dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);
   std::vector<std::string> argv = {bin("swarm"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
+  argv.push_back("--domain");
+  argv.push_back(std::to_string(domain.domain()));
   for (const char* a : {"--json", "--quiet", "--out"}) argv.push_back(a);
   argv.push_back(dir);
   std::filesystem::create_directories(dir);

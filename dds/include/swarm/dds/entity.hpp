@@ -49,8 +49,14 @@ class Entity {
 template <typename M>
 struct Topic;
 
+// The DDS domain this process's participants join unless told otherwise: set once from the
+// process's --domain flag (swarm run gives every run its own domain, so that concurrent runs on
+// one machine never see each other).
+void set_default_domain(dds_domainid_t domain);
+dds_domainid_t default_domain();
+
 struct ParticipantOptions {
-  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
   // declared gone by every peer (its instances become NOT_ALIVE).
   std::chrono::milliseconds lease{2000};

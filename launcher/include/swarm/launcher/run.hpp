@@ -17,6 +17,7 @@ struct RunOptions {
   bool json = false;                    // stdout: exactly one JSON object
   bool quiet = false;                   // no progress, children's stderr to files
   std::optional<std::string> dds_config;
+  std::optional<int> domain;            // DDS domain (default: a free one, leased for the run)
   std::string log_level = "info";
   double start_timeout_s = 60.0;
 };

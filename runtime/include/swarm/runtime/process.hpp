@@ -22,9 +22,28 @@ struct ProcessFlags {
   std::optional<std::string> dds_config;  // --dds-config FILE (else CYCLONEDDS_URI, else shipped)
   std::string log_level = "info";         // --log-level
   std::string run_dir = ".";              // --run-dir: logs and the end-of-process report go here
+  int domain = -1;                        // --domain: DDS domain (-1: $SWARM_DDS_DOMAIN, else 0)
 };
 
-// Adds --dds-config, --log-level and --run-dir to `app`.
+// Highest DDS domain id the shipped config leaves room for (ports 7400 + 1000 d + ...).
+inline constexpr int kMaxDomain = 57;
+
+// A DDS domain no other `swarm run` on this machine is using, held (by an flock on
+// /tmp/swarm-dds-domain-<d>.lock) until the returned object is destroyed.
+class DomainLease {
+ public:
+  DomainLease();  // throws std::runtime_error when every domain 1..kMaxDomain is taken
+  ~DomainLease();
+  DomainLease(const DomainLease&) = delete;
+  DomainLease& operator=(const DomainLease&) = delete;
+  int domain() const { return domain_; }
+
+ private:
+  int domain_ = -1;
+  int fd_ = -1;
+};
+
+// Adds --dds-config, --domain, --log-level and --run-dir to `app`.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 // A file shipped with swarm (e.g. "deploy/cyclonedds.xml", "scenarios"): looked up under
@@ -34,7 +53,8 @@ std::string share_path(const std::string& relative);
 // Directory of the running executable (where swarm-agent and swarm-field-service live).
 std::string executable_dir();
 
-// Applies ProcessFlags: creates run_dir, exports the DDS config. Returns the DDS URI in use.
+// Applies ProcessFlags: creates run_dir, exports the DDS config, sets the DDS domain. Returns
+// the DDS URI in use.
 std::string apply_process_flags(const ProcessFlags& flags);
 
 // Writes `report` to run_dir/<name>.report.json atomically (write + rename).
