@@ -574,6 +574,10 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
     if (p.merge && contains(p.preferred, m.sender)) return;  // still dissolving its old group
     c.state = CandState::Refused;
     c.reason = m.reason;
+    // Reserved for an older request, or requesting: it may be free again soon; a member is not.
+    const bool transient =
+        m.reason.rfind("reserved", 0) == 0 || m.reason.rfind("requesting", 0) == 0;
+    c.retry_at = transient ? now + cfg_.candidate_timeout_s : 1e300;
   }
   drive_pending(now);
 }
@@ -608,6 +612,16 @@ void GroupMember::drive_pending(double now) {
       c.first_asked = now;
       p.cands[a] = c;
     }
+    // Still short: ask again those that were only temporarily unavailable.
+    for (auto& [id, c] : p.cands) {
+      if (active + fresh.size() >= p.want) break;
+      if (c.state != CandState::Refused || c.retry_at > now) continue;
+      c.state = CandState::Asked;
+      c.first_asked = now;
+      c.last_sent = -1e300;
+      c.retry_at = 1e300;
+      fresh.push_back(id);
+    }
   }
   // (Re)send the request to everyone asked or accepted (keeps the reservations alive).
   std::vector<AgentId> to;
@@ -641,8 +655,10 @@ void GroupMember::drive_pending(double now) {
   bool exhausted = free_candidates(p, now).empty() && now - p.started >= cfg_.give_up_s;
   for (AgentId a : p.preferred)
     if (!p.cands.count(a)) exhausted = false;
-  for (auto& [id, c] : p.cands)
+  for (auto& [id, c] : p.cands) {
     if (c.state == CandState::Asked && now - c.first_asked < cfg_.give_up_s) exhausted = false;
+    if (c.state == CandState::Refused && c.retry_at < 1e299) exhausted = false;
+  }
   if (p.merge) exhausted = false;
   if (exhausted || now >= p.deadline) {
     if (have >= cfg_.observable_min && (accepted > 0 || !p.recruit))
@@ -857,8 +873,13 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
 void GroupMember::handle_leave(const GroupMessage& m, double now) {
   if (m.epoch == 0) {  // a candidate withdraws its acceptance of one of our requests
     if (pending_ && pending_->request_id == m.request_id) {
+      // Released now; asked again later if still needed (the older request may not keep it).
       auto it = pending_->cands.find(m.sender);
-      if (it != pending_->cands.end()) it->second.state = CandState::Released;
+      if (it != pending_->cands.end()) {
+        it->second.state = CandState::Refused;
+        it->second.reason = m.reason;
+        it->second.retry_at = now + cfg_.candidate_timeout_s;
+      }
     } else if (group_ && group_->view.group_id == m.group_id) {
       group_->grant.erase(m.sender);
       if (role_ == Role::Member && contains(group_->view.members, m.sender) &&

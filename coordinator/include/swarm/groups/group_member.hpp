@@ -161,6 +161,7 @@ class GroupMember {
     double first_asked = 0.0;
     double last_sent = -1e300;
     double grant_time = -1e300;  // sender's time of its latest Accept
+    double retry_at = 1e300;     // refused for now (reserved / requesting): ask again then
     std::string reason;
   };
   // A request for members: our own request for help, or (leader) a recruit / merge for our group.
