@@ -78,6 +78,7 @@ void SimNet::collect(Slot& s) {
       granted_.insert({s.id, m.group_id});
   for (auto& m : out) {
     ++sent_;
+    ++sent_by_kind_[static_cast<std::size_t>(m.kind) % sent_by_kind_.size()];
     if (trace_enabled) {
       std::ostringstream o;
       o << "send " << s.id << "->" << msg::to_string(m.kind) << " to";

@@ -1,6 +1,9 @@
 // Forming groups: Alg. 4.4.4 / 6.3.1 without a central computer.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+
 #include "helpers.hpp"
 
 namespace swarm::groups::testing {
@@ -184,6 +187,48 @@ TEST(GroupFormation, ARestartedAgentStaysQuietForALeaseBeforeJoining) {
   EXPECT_TRUE(s->agent(2)->quiet(s->now()));
   s->run_for(Config{}.lease_s + 0.1);
   EXPECT_FALSE(s->agent(2)->quiet(s->now()));
+}
+
+}  // namespace
+}  // namespace swarm::groups::testing
+
+namespace swarm::groups::testing {
+namespace {
+
+// Time from request to committed group and messages per formation on the simulated network
+// (20 ms steps, delays <= 10 ms, no loss), for 12, 48 and 128 agents with a quarter of them
+// asking at once. Printed for the record; bounded loosely.
+TEST(GroupFormation, FormationTimeAndMessagesStayBoundedAt12_48_128Agents) {
+  for (int n : {12, 48, 128}) {
+    Rng rng(derive_seed(5, {static_cast<std::uint64_t>(n)}));
+    std::vector<Vec3> pos;
+    const double side = std::sqrt(static_cast<double>(n)) * 2.0;
+    for (int i = 0; i < n; ++i) pos.emplace_back(rng.uniform(0, side), rng.uniform(0, side), 0.0);
+    CheckedSim s(pos, NetConfig{}, {}, 5);
+    s->run_for(1.0);
+    const auto before = s->messages_sent() - s->messages_sent(msg::GroupMsgKind::Heartbeat);
+    for (int i = 1; i <= n; i += 4) s->request_help(static_cast<msg::AgentId>(i), 3);
+    s->run_for(4.0);
+    EXPECT_EQ(s.violation, "");
+    std::vector<double> t;
+    std::size_t committed = 0;
+    for (const auto& r : s->requests())
+      if (r.committed) {
+        ++committed;
+        t.push_back(r.end_time_s - r.time_s);
+      }
+    ASSERT_FALSE(t.empty());
+    std::sort(t.begin(), t.end());
+    const double p50 = t[t.size() / 2], p99 = t[std::min(t.size() - 1, t.size() * 99 / 100)];
+    const auto formation =
+        s->messages_sent() - s->messages_sent(msg::GroupMsgKind::Heartbeat) - before;
+    std::cout << n << " agents: " << s->requests().size() << " requests, " << committed
+              << " committed, request->commit p50 " << p50 << " s, p99 " << p99 << " s, "
+              << static_cast<double>(formation) / committed
+              << " protocol messages (not heartbeats) per group formed\n";
+    EXPECT_EQ(committed, s->requests().size());
+    EXPECT_LT(p99, Config{}.request_timeout_s);
+  }
 }
 
 }  // namespace

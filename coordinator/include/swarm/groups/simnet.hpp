@@ -3,6 +3,7 @@
 // reordering), crash and restart of any agent, pauses. One global clock advanced in fixed steps.
 // Used by the protocol tests; reusable by anything that wants to run the protocol without DDS.
 // Everything is a function of the seed and the calls made, so a failing schedule replays.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -94,6 +95,9 @@ class SimNet {
   // (agent, group) pairs for which the agent ever sent a grant (Accept, Heartbeat, Commit).
   bool ever_granted(msg::AgentId a, msg::GroupId g) const { return granted_.count({a, g}) > 0; }
   std::uint64_t messages_sent() const { return sent_; }
+  std::uint64_t messages_sent(msg::GroupMsgKind k) const {
+    return sent_by_kind_[static_cast<std::size_t>(k) % sent_by_kind_.size()];
+  }
   std::uint64_t copies_delivered() const { return delivered_; }
   std::uint64_t copies_lost() const { return lost_; }
   double paused_time(msg::AgentId a, double from, double to) const;
@@ -148,6 +152,7 @@ class SimNet {
   std::vector<msg::GroupState> announcements_;
   std::set<std::pair<msg::AgentId, msg::GroupId>> granted_;
   std::uint64_t sent_ = 0, delivered_ = 0, lost_ = 0;
+  std::array<std::uint64_t, 9> sent_by_kind_{};
   mutable std::vector<msg::GroupId> scratch_first_, scratch_second_;
 };
 
