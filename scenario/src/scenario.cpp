@@ -227,11 +227,83 @@ void parse_gradient(const MapReader& m, StrategySpec& s) {
   s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
 }
 
+void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_phase) {
+  std::vector<std::string> keys = {"type", "step", "perturbation", "mu", "r_c", "snr_memory", "switch_back",
+                                   "filter", "gamma", "Q", "W", "V", "P0", "radius", "coop_step",
+                                   "formation_gain", "nmin"};
+  if (individual_phase)
+    for (const char* k : {"memory", "rho", "epsilon", "z_min", "simplified", "request_delay"}) keys.emplace_back(k);
+  m.allow(keys);
+  s.gradient.step = m.number("step", s.gradient.step, Range::Positive);
+  s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
+  SwitchingParams& w = s.switching;
+  if (individual_phase) {
+    w.memory = static_cast<int>(m.unsigned_integer("memory", w.memory, 1));
+    w.rho = m.number("rho", w.rho, Range::NonNegative);
+    w.epsilon = m.number("epsilon", w.epsilon, Range::NonNegative);
+    w.z_min = m.number("z_min", w.z_min);
+    w.simplified = m.boolean("simplified", !(m.has("rho") || m.has("epsilon")));
+    if (w.simplified && (w.rho > 0 || w.epsilon > 0))
+      m.fail_at("simplified", "the simplified condition (Sec. 6.3.1) is rho = epsilon = 0");
+    w.request_delay = static_cast<int>(m.unsigned_integer("request_delay", 0));
+  }
+  w.switch_back = m.boolean("switch_back", individual_phase);
+  w.mu = m.number("mu", w.mu, Range::Positive);
+  if (w.mu <= 1.0) m.fail_at("mu", "must be > 1 (Alg. 6.2.1)");
+  w.r_c = static_cast<int>(m.unsigned_integer("r_c", m.has("memory") ? w.memory : w.r_c));
+  w.snr_memory = static_cast<int>(m.unsigned_integer("snr_memory", m.has("memory") ? w.memory : w.snr_memory));
+  w.filter = m.choice("filter", w.filter, {"kalman", "hinf"}, "cooperative filter");
+  w.gamma = m.number("gamma", w.gamma, Range::Positive);
+  w.q = m.number("Q", w.q, Range::Positive);
+  w.w = m.number("W", w.w, Range::Positive);
+  w.v = m.number("V", w.v, Range::NonNegative);
+  w.p0 = m.number("P0", w.p0, Range::Positive);
+  w.radius = m.number("radius", w.radius, Range::Positive);
+  w.step = m.number("coop_step", s.gradient.step, Range::Positive);
+  w.formation_gain = m.number("formation_gain", w.formation_gain, Range::Positive);
+  if (w.formation_gain > 1.0) m.fail_at("formation_gain", "must be in (0, 1]");
+  if (m.has("nmin")) {
+    const MapReader n = m.map("nmin");
+    n.allow({"variant", "p", "epsilon", "m", "estimator"});
+    w.nmin.variant = n.choice("variant", w.nmin.variant, {"all", "thesis", "exact"}, "N_min variant");
+    w.nmin.p = n.number("p", w.nmin.p, Range::Probability);
+    if (w.nmin.p <= 0.0 || w.nmin.p >= 1.0) n.fail_at("p", "must be in (0, 1)");
+    w.nmin.epsilon = n.number("epsilon", w.nmin.epsilon, Range::NonNegative);
+    w.nmin.m = n.number("m", w.nmin.m, Range::Positive);
+    w.nmin.estimator = n.choice("estimator", w.nmin.estimator, {"detrended", "sample"}, "noise estimator");
+  }
+}
+
+void parse_switching(const MapReader& m, StrategySpec& s) { parse_switching_keys(m, s, true); }
+void parse_cooperative(const MapReader& m, StrategySpec& s) { parse_switching_keys(m, s, false); }
+
+void parse_fish(const MapReader& m, StrategySpec& s) {
+  std::vector<std::string> keys = {"type", "k", "C", "kp", "spacing", "y_offset", "max_speed"};
+  if (s.type == "fish_two") { keys.emplace_back("epsilon1"); keys.emplace_back("epsilon_back"); }
+  if (s.type == "fish_rigid") keys.emplace_back("kd");
+  m.allow(keys);
+  FishSpec& f = s.fish;
+  if (s.type == "fish_rigid") f.c = 0.0;  // eq. (85): C replaced by the perpendicular feedback
+  f.k = m.number("k", f.k, Range::Positive);
+  f.c = m.number("C", f.c);
+  f.kp = m.number("kp", f.kp, Range::Positive);
+  f.kd = m.number("kd", f.kd, Range::NonNegative);
+  f.spacing = m.number("spacing", f.spacing, Range::Positive);
+  f.epsilon1 = m.number("epsilon1", f.epsilon1, Range::NonNegative);
+  f.epsilon_back = m.number("epsilon_back", f.epsilon_back, Range::NonNegative);
+  if (m.has("epsilon_back") && f.epsilon_back < f.epsilon1) m.fail_at("epsilon_back", "must be >= epsilon1");
+  f.y_offset = m.number("y_offset", f.y_offset);
+  f.max_speed = m.number("max_speed", f.max_speed, Range::NonNegative);
+}
+
 struct StrategyParser {
   const char* type;
   void (*parse)(const MapReader&, StrategySpec&);
 };
-constexpr StrategyParser kStrategies[] = {{"gradient", parse_gradient}};
+constexpr StrategyParser kStrategies[] = {
+    {"gradient", parse_gradient},   {"switching", parse_switching}, {"cooperative", parse_cooperative},
+    {"fish_two", parse_fish},       {"fish_nonrigid", parse_fish},  {"fish_rigid", parse_fish},
+};
 
 StrategySpec parse_strategy(const MapReader& m) {
   std::vector<std::string> types;
@@ -267,6 +339,12 @@ std::string stem(const std::string& path) { return fs::path(path).stem().string(
 
 }  // namespace
 
+std::vector<std::string> strategy_types() {
+  std::vector<std::string> out;
+  for (const auto& p : kStrategies) out.emplace_back(p.type);
+  return out;
+}
+
 ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string message)
     : std::runtime_error(format_error(file, line, key, message)),
       file_(std::move(file)),
@@ -299,7 +377,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("noise")) s.world.noise = parse_noise(top.map("noise"));
   if (top.has("latency")) s.world.latency = parse_latency(top.map("latency"));
   s.agents = parse_agents(top.map("agents"), dims);
-  if (top.has("strategy")) s.strategy = parse_strategy(top.map("strategy"));
+  if (top.has("strategy")) {
+    const MapReader st = top.map("strategy");
+    s.strategy = parse_strategy(st);
+    const std::string& t = s.strategy.type;
+    if (t == "fish_two" && s.agents.count != 2)
+      st.fail_at("type", "fish_two needs exactly 2 agents (agents.count is " + std::to_string(s.agents.count) + ")");
+    if ((t == "fish_nonrigid" || t == "fish_rigid") && s.agents.count < 2)
+      st.fail_at("type", t + " needs at least 2 agents");
+    if (t == "cooperative" && s.agents.count < 3)
+      st.fail_at("type", "a cooperative 2D group needs at least 3 agents ([z, grad z] observable)");
+  }
   if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
   if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");

@@ -252,6 +252,91 @@ const BadFile kBadFiles[] = {
      "  type: gradient\n"
      "  stepp: 0.5\n",
      5, "strategy.stepp", "did you mean 'step'"},
+    {"SwitchingFilterMustBeKalmanOrHinf",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  filter: particle\n",
+     5, "strategy.filter", "valid: kalman, hinf"},
+    {"SwitchingMuMustExceedOne",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy: {type: switching,\n"
+     "           mu: 0.9}\n",
+     4, "strategy.mu", "must be > 1"},
+    {"SwitchingMemoryMustBePositive",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  memory: 0\n",
+     5, "strategy.memory", ">= 1"},
+    {"SimplifiedRazumikhinRefusesRho",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  rho: 0.1\n"
+     "  simplified: true\n",
+     6, "strategy.simplified", "rho = epsilon = 0"},
+    {"NminProbabilityOutsideZeroOne",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  nmin:\n"
+     "    variant: thesis\n"
+     "    p: 1\n",
+     7, "strategy.nmin.p", "(0, 1)"},
+    {"UnknownNminVariant",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  nmin: {variant: thesys}\n",
+     5, "strategy.nmin.variant", "did you mean 'thesis'"},
+    {"CooperativeHasNoRazumikhinMemory",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: cooperative\n"
+     "  memory: 5\n",
+     5, "strategy.memory", "unknown"},
+    {"CooperativeNeedsThreeAgents",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: cooperative\n",
+     4, "strategy.type", "at least 3 agents"},
+    {"FishPairNeedsTwoAgents",
+     "field: {kind: light}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: fish_two\n",
+     4, "strategy.type", "exactly 2 agents"},
+    {"FishGainMustBePositive",
+     "field: {kind: light}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: fish_two\n"
+     "  k: -1\n",
+     5, "strategy.k", "must be > 0"},
+    {"RigidGainOnlyForTheRigidDesign",
+     "field: {kind: light}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: fish_nonrigid\n"
+     "  kd: 1\n",
+     5, "strategy.kd", "unknown"},
+    {"EpsilonBackBelowEpsilon1",
+     "field: {kind: light}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: fish_two\n"
+     "  epsilon1: 0.1\n"
+     "  epsilon_back: 0.05\n",
+     6, "strategy.epsilon_back", "must be >= epsilon1"},
     {"UnknownMotionModel",
      "field: {kind: bowl}\n"
      "agents:\n"

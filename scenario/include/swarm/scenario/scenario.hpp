@@ -27,11 +27,62 @@ struct GradientParams {
   double perturbation = 0.01;  // std of delta, eq. (52)
 };
 
-// One struct per strategy type; later issues add types (and their parameter structs) here.
-struct StrategySpec {
-  std::string type = "gradient";
-  GradientParams gradient;
+// `switching` (individual gradient -> cooperative on the Razumikhin condition, Alg. 6.1.4; back on
+// the SNR, Alg. 6.2.1) and `cooperative` (cooperative from the start). The individual phase uses
+// GradientParams. Keys in docs/SCENARIOS.md.
+struct NminSpec {
+  std::string variant = "all";  // all (every agent joins) | thesis (eq. (102)) | exact (corrected)
+  double p = 0.9;               // explorable probability
+  double epsilon = 50;          // resolution of eq. (102)
+  double m = 1.5;               // sigma_2 = sigma_3 / m
+  std::string estimator = "detrended";  // noise variance: detrended | sample (eq. (101))
 };
+
+struct SwitchingParams {
+  // Razumikhin switch (Alg. 6.1.4); simplified = the rho = epsilon = 0 form of Sec. 6.3.1.
+  int memory = 20;        // r
+  double rho = 0.0;
+  double epsilon = 0.0;
+  double z_min = 0.0;
+  bool simplified = true;
+  int request_delay = 0;  // steps from the request to the first cooperative step
+  // SNR back-switch (Alg. 6.2.1).
+  bool switch_back = true;
+  double mu = 1.3;
+  int r_c = 20;           // reference at T_s + r_c
+  int snr_memory = 20;    // r of eq. (99)
+  // Cooperative filter and formation (eq. (53), Ch. IV).
+  std::string filter = "kalman";  // kalman | hinf
+  double gamma = 3.0;
+  double q = 1.0, w = 0.01, v = 0.01, p0 = 1.0;  // Q = q I, W = w I, V = v I, P_0 = p0 I
+  double radius = 0.2;    // a
+  double step = 0.5;      // delta_1 of the group centre
+  double formation_gain = 1.0;
+  NminSpec nmin;          // Alg. 6.3.1: who answers the call
+};
+
+// Fish-school gradient-free seeking (Sec. 5.3): fish_two, fish_nonrigid, fish_rigid.
+struct FishSpec {
+  double k = 1e-4;         // eq. (54)
+  double c = 0.02;         // C of eq. (54)
+  double kp = 1.0;         // eq. (55)-(56), (77)
+  double kd = 1.0;         // eq. (85), rigid only
+  double spacing = 0.2;    // a
+  double epsilon1 = 0.0;   // circular motion below this perpendicular speed (fish_two)
+  double epsilon_back = 0.0;
+  double y_offset = 0.0;
+  double max_speed = 0.0;  // 0 = unlimited (agents.max_step still applies per step)
+};
+
+// One struct per strategy type; a new type adds a row to the table in scenario.cpp.
+struct StrategySpec {
+  std::string type = "gradient";  // gradient | switching | cooperative | fish_two | fish_nonrigid | fish_rigid
+  GradientParams gradient;        // gradient, and the individual phase of switching
+  SwitchingParams switching;      // switching, cooperative
+  FishSpec fish;                  // fish_*
+};
+// The strategy types, in the order the docs list them.
+std::vector<std::string> strategy_types();
 
 struct ClockSpec {
   bool lockstep = true;

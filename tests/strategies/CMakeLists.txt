@@ -1,0 +1,3 @@
+swarm_add_test(strategies_tests
+  SOURCES switching_test.cpp
+  LIBS swarm_strategies swarm_field swarm_scenario)
