@@ -10,7 +10,7 @@
 namespace swarm::groups::testing {
 namespace {
 
-TEST(GroupSchedulesSoak, SafetyAndLivenessHoldOnManyMoreSeededSchedules) {
+TEST(CoordinatorSoak, SafetyAndLivenessHoldOnManyMoreSeededSchedules) {
   const long count = env_long("SWARM_SOAK_SCHEDULES", 20000);
   const long first = env_long("SWARM_SOAK_FIRST_SEED", 1000000);
   const auto t0 = std::chrono::steady_clock::now();
