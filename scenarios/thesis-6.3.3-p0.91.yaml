@@ -1,0 +1,36 @@
+# thesis-6.3.3-p0.91: self-organisation (Sec. 6.3.3, Alg. 6.3.1) with p = 0.91.
+#
+# Five agents in the light field, step 5 cm. The first agent whose Razumikhin condition fails
+# estimates its noise variance from its own readings (eq. (101), as printed: sample variance) and
+# N_min from eq. (102) as printed (p = 0.91, epsilon = 50, m = 1.5, |z(r_k+1) - z(r_k)| estimated as
+# step times the gradient estimate); it and its N_min - 1 nearest agents form a group (Kalman
+# filter, a = 0.2 m) and the others keep exploring individually.
+# Thesis outcome: N_min = 4.
+name: thesis-6.3.3-p0.91
+description: Thesis Sec. 6.3.3, light field, 5 agents, Alg. 6.3.1 with p = 0.91, epsilon = 50, m = 1.5
+seed: 1
+
+field: {kind: light, source: [2.0, 0.8], scale: 0.5, max: 5000}
+noise: {kind: relative, percent: 10, distribution: gaussian}
+
+agents:
+  count: 5
+  region: {min: [0.2, 0.2], max: [0.8, 1.4]}
+  max_step: 0.3
+
+strategy:
+  type: switching
+  step: 0.05
+  perturbation: 0.05
+  memory: 5
+  request_delay: 1
+  switch_back: false
+  filter: kalman
+  Q: 1
+  W: 0.01
+  V: 0.01
+  radius: 0.2
+  coop_step: 0.05
+  nmin: {variant: thesis, p: 0.91, epsilon: 50, m: 1.5, estimator: sample}
+clock: {mode: lockstep, dt: 0.1}
+stop: {max_steps: 400, distance_tolerance: 0.1, require: any}
