@@ -20,6 +20,7 @@ SimNet::SimNet(std::uint64_t seed, Config cfg, std::vector<Vec3> positions, NetC
     Config c = cfg_;
     c.incarnation = 0;
     s.member = std::make_unique<GroupMember>(s.id, c);
+    s.clock_offset = net_.clock_skew_s * (rng_.uniform() - 0.5);
   }
 }
 
@@ -143,7 +144,7 @@ void SimNet::deliver(Slot& s, const msg::GroupMessage& m) {
   const std::string what = "deliver " + std::string(msg::to_string(m.kind)) + " " +
                            std::to_string(m.sender) + "->" + std::to_string(s.id);
   log(what);
-  s.member->on_message(m, now_);
+  s.member->on_message(m, local(s));
   collect(s);
   if (after_event) after_event(what);
 }
@@ -153,7 +154,7 @@ void SimNet::step() {
   for (auto& s : slots_) {
     if (!s.member || s.paused) continue;
     s.member->set_step(static_cast<msg::Step>(now_ / dt_ + 0.5));
-    s.member->tick(now_);
+    s.member->tick(local(s));
     collect(s);
     if (after_event) after_event("tick " + std::to_string(s.id));
   }
@@ -162,7 +163,7 @@ void SimNet::step() {
     s.last_pose = now_;
     const msg::Pose p = pose_of(s);
     for (auto& o : slots_)
-      if (o.member && !o.paused) o.member->on_pose(p, now_);
+      if (o.member && !o.paused) o.member->on_pose(p, local(o));
   }
   while (!queue_.empty() && queue_.front().at <= now_) {
     std::pop_heap(queue_.begin(), queue_.end(), std::greater<>());
@@ -205,8 +206,8 @@ void SimNet::restart(AgentId a) {
   Config c = cfg_;
   c.incarnation = s.incarnation;
   s.member = std::make_unique<GroupMember>(a, c);
-  s.member->on_pose(pose_of(s), now_);
-  s.member->tick(now_);
+  s.member->on_pose(pose_of(s), local(s));
+  s.member->tick(local(s));
   collect(s);
   note("restart " + std::to_string(a));
 }
@@ -224,7 +225,7 @@ void SimNet::resume(AgentId a) {
   if (!s.member || !s.paused) return;
   s.paused = false;
   s.pauses.back().second = now_;
-  s.member->tick(now_);
+  s.member->tick(local(s));
   collect(s);
   note("resume " + std::to_string(a));
   auto held = std::move(s.held);
@@ -244,7 +245,7 @@ void SimNet::request_help(AgentId a, std::uint32_t n_min, const std::string& rea
   r.n_min = n_min;
   r.time_s = now_;
   requests_.push_back(r);
-  s.member->request_help(n_min, now_, reason);
+  s.member->request_help(n_min, local(s), reason);
   collect(s);
   note("request_help " + std::to_string(a) + " n_min=" + std::to_string(n_min));
 }
@@ -252,7 +253,7 @@ void SimNet::request_help(AgentId a, std::uint32_t n_min, const std::string& rea
 void SimNet::dissolve(AgentId a, const std::string& reason) {
   Slot& s = slot(a);
   if (!s.member || s.paused) return;
-  s.member->dissolve(now_, reason);
+  s.member->dissolve(local(s), reason);
   collect(s);
   note("dissolve " + std::to_string(a));
 }
@@ -260,7 +261,7 @@ void SimNet::dissolve(AgentId a, const std::string& reason) {
 void SimNet::leave(AgentId a, const std::string& reason) {
   Slot& s = slot(a);
   if (!s.member || s.paused) return;
-  s.member->leave(now_, reason);
+  s.member->leave(local(s), reason);
   collect(s);
   note("leave " + std::to_string(a));
 }
@@ -268,7 +269,7 @@ void SimNet::leave(AgentId a, const std::string& reason) {
 void SimNet::request_merge(AgentId a, msg::GroupId other_group, AgentId other_leader) {
   Slot& s = slot(a);
   if (!s.member || s.paused) return;
-  s.member->request_merge(other_group, other_leader, now_, "merge");
+  s.member->request_merge(other_group, other_leader, local(s), "merge");
   collect(s);
   note("request_merge " + std::to_string(a) + " with " + std::to_string(other_leader));
 }
@@ -276,7 +277,7 @@ void SimNet::request_merge(AgentId a, msg::GroupId other_group, AgentId other_le
 void SimNet::report_lost(AgentId dead) {
   for (auto& s : slots_) {
     if (s.id == dead || !s.member || s.paused) continue;
-    s.member->on_peer_lost(dead, now_);
+    s.member->on_peer_lost(dead, local(s));
     collect(s);
   }
   note("report_lost " + std::to_string(dead));
@@ -313,7 +314,7 @@ std::string SimNet::safety_violation() const {
       err += "agent " + std::to_string(h.id) + " is not in its own view of group " +
              std::to_string(g->group_id) + "; ";
     for (AgentId x : g->members) {
-      if (!h.member->counts(x, now_)) continue;
+      if (!h.member->counts(x, local(h))) continue;
       add(x, g->group_id);
       if (x != h.id && !ever_granted(x, g->group_id))
         err += "agent " + std::to_string(h.id) + " counts " + std::to_string(x) + " in group " +
@@ -350,7 +351,7 @@ std::string SimNet::convergence_violation() const {
       auto gb = sb.member->group();
       if (gb->group_id != g->group_id || gb->epoch != g->epoch || gb->members != g->members)
         err << "agents " << a.id << " and " << b << " disagree on group " << g->group_id << "; ";
-      if (!a.member->counts(b, now_))
+      if (!a.member->counts(b, local(a)))
         err << "agent " << a.id << " does not count member " << b << "; ";
     }
   }

@@ -44,6 +44,7 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
   net.delay_min_s = 0.0005;
   net.delay_max_s = rng.uniform(0.001, 0.08);
   const Config cfg = schedule_config();
+  net.clock_skew_s = rng.uniform(0.0, 0.9 * cfg.clock_margin_s);
   SimNet sim(seed, cfg, pos, net);
   sim.trace_enabled = trace;
   std::size_t events = 0;
@@ -178,7 +179,7 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
   if (trace || !res.ok) {
     std::ostringstream o;
     o << "seed " << seed << ": " << n << " agents, loss " << net.loss << ", dup " << net.duplicate
-      << ", delay <= " << net.delay_max_s << " s\n";
+      << ", delay <= " << net.delay_max_s << " s, clock skew <= " << net.clock_skew_s << " s\n";
     if (trace)
       for (const auto& l : sim.trace) o << "  " << l << "\n";
     res.summary = o.str();

@@ -24,6 +24,9 @@ struct NetConfig {
   double duplicate = 0.0;    // probability that a delivered copy is delivered twice
   double delay_min_s = 0.0005;
   double delay_max_s = 0.01;  // delays uniform in [min, max]: copies overtake each other
+  // Each agent's clock is off the true time by a fixed offset uniform in [-skew/2, skew/2]
+  // (drawn at construction). Safety needs skew < Config::clock_margin_s.
+  double clock_skew_s = 0.0;
 };
 
 // One call of request_help and how it ended.
@@ -120,6 +123,7 @@ class SimNet {
     std::unique_ptr<GroupMember> member;  // null while crashed
     bool paused = false;
     double last_pose = -1e300;
+    double clock_offset = 0.0;  // this agent's clock = true time + offset
     std::vector<msg::GroupMessage> held;  // delivered while paused
     std::vector<std::pair<double, double>> pauses;  // [from, to)
   };
@@ -138,6 +142,7 @@ class SimNet {
   void note(const std::string& what);  // trace + safety hook
   void log(const std::string& what);   // trace only
   msg::Pose pose_of(const Slot& s) const;
+  double local(const Slot& s) const { return now_ + s.clock_offset; }
 
   Config cfg_;
   NetConfig net_;
