@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -110,15 +109,18 @@ class GroupMember {
   void on_pose(const msg::Pose& p, double now_s);
   // The transport says a peer died (DDS liveliness lost / process exit).
   void on_peer_lost(msg::AgentId peer, double now_s);
-  // Ask the N_min - 1 nearest free agents to form a group with us (Alg. 4.4.4 S.2).
-  // Ends with a Committed or Refused event within Config::request_timeout_s (+ quiet period).
+  // Ask the N_min - 1 nearest free agents to form a group with us (Alg. 4.4.4 S.2). N_min is
+  // clamped up to Config::observable_min. Ends with a Committed event (group of N_min, or of
+  // all the free agents if fewer, reason says so) or a Refused event with a reason, within
+  // Config::request_timeout_s after the quiet period. Refused at once unless role() == Free.
   void request_help(std::uint32_t n_min, double now_s, std::string reason);
   // Leave our group and tell it to dissolve (switch back to individual, Alg. 6.2.1).
   void dissolve(double now_s, std::string reason);
   // Leave our group alone (the others continue or recruit).
   void leave(double now_s, std::string reason);
-  // Propose to merge our group with another group (whose estimator/leader is other_leader).
-  // The group with the lower leader id survives and recruits the other's members.
+  // Propose to merge our group with another group (whose estimator/leader is other_leader);
+  // only our estimator may propose. The group with the lower leader id survives (whichever
+  // side proposed) and recruits the other's members; the other dissolves. Events: Merged.
   void request_merge(msg::GroupId other_group, msg::AgentId other_leader, double now_s,
                      std::string reason);
   // Timers: heartbeats, leases, retransmits, timeouts. Call every <= heartbeat_interval_s / 2.
@@ -128,7 +130,7 @@ class GroupMember {
 
   // ---- outputs (drained by the caller) ----
   std::vector<msg::GroupMessage> take_outbox();
-  std::vector<msg::GroupState> take_announcements();  // published by the group's leader
+  std::vector<msg::GroupState> take_announcements();  // publish on the GroupState topic
   std::vector<GroupEvent> take_events();
 
   // ---- queries ----
