@@ -182,7 +182,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     db.tick();
   }
   // Drain: keep taking until nothing arrived for drain_quiet_s (at most drain_max_s).
-  log->info("stop requested (signal {}): draining", runtime::stop_signal());
+  log->info("stop requested (signal {}): draining; matched writers: {} pose, {} reading, {} event",
+            runtime::stop_signal(), poses.matched_writers(), readings.matched_writers(), events.matched_writers());
   const auto t0 = SteadyClock::now();
   auto last_data = t0;
   while (std::chrono::duration<double>(SteadyClock::now() - t0).count() < o.drain_max_s &&

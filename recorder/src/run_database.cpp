@@ -552,6 +552,17 @@ std::vector<Completeness> RunDatabase::check_completeness(const ReportedCounts& 
   return out;
 }
 
+std::string resolve_run_db(const std::string& run_db_or_dir) {
+  namespace fs = std::filesystem;
+  const fs::path p(run_db_or_dir);
+  if (fs::is_directory(p)) {
+    if (fs::is_regular_file(p / "run.db")) return (p / "run.db").string();
+    throw DatabaseError(run_db_or_dir + ": no run.db in this folder (was the run recorded?)");
+  }
+  if (fs::is_regular_file(p)) return p.string();
+  throw DatabaseError(run_db_or_dir + ": no such run folder or database");
+}
+
 ReportedCounts read_report_files(const std::string& run_dir) {
   ReportedCounts out;
   std::error_code ec;

@@ -154,6 +154,10 @@ class RunDatabase {
   std::map<std::pair<std::uint32_t, std::uint32_t>, AgentSpan> agents_;  // (agent, incarnation)
 };
 
+// The database of a run given a run folder (its run.db) or the database file itself. Throws
+// DatabaseError when there is none.
+std::string resolve_run_db(const std::string& run_db_or_dir);
+
 // Reads every RUN_DIR/*.report.json ({"process": NAME, "topics": {TOPIC: {"written": N}}}) into
 // ReportedCounts; files that do not parse are skipped.
 ReportedCounts read_report_files(const std::string& run_dir);

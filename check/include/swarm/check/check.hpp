@@ -1,0 +1,39 @@
+#pragma once
+// `swarm check`: invariants over a recorded run (RUN_DIR/run.db, docs/RECORDING.md).
+//   agent_in_two_groups   an agent is a member of two live groups after the same step
+//   group_below_min       a live group has fewer members than its N_min and neither an event nor
+//                         the announcement itself says why
+//   reading_before_taken  a reading delivered (deliver_step / delivered time) before it was taken
+//   step_not_monotonic    an agent's pose steps go back within one incarnation
+//   fault_without_event   a fault the run planned has no fault event recorded
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace swarm::check {
+
+struct Violation {
+  std::string kind;     // one of kViolationKinds
+  std::string message;  // one line, names the agent / group / step
+  std::uint64_t step = 0;
+};
+
+inline const std::vector<std::string>& violation_kinds() {
+  static const std::vector<std::string> k = {"agent_in_two_groups", "group_below_min", "reading_before_taken",
+                                             "step_not_monotonic", "fault_without_event"};
+  return k;
+}
+
+// Checks a run folder or a run.db; throws recorder::DatabaseError if there is no database.
+std::vector<Violation> check_run(const std::string& run_db_or_dir);
+// Checks an open run database.
+std::vector<Violation> check_database(sqlite3* db);
+
+// {"violations": N, "by_kind": {kind: n}, "list": [{kind, step, message}]}
+nlohmann::json to_json(const std::vector<Violation>& v);
+
+}  // namespace swarm::check
