@@ -10,7 +10,7 @@
 # Thesis outcome (mu = 1.1, epsilon = 0.05): several switches (to cooperation at k = 86, 169, 215,
 # back at k = 146, 198, 260) and about 400 steps to the source.
 name: thesis-6.3.2-mu1.1
-description: Thesis Sec. 6.3.2, bowl, 3 agents, noise 5% -> 30% (k=80) -> 5% (k=250), r=20, mu=1.1, eps=0.05
+description: Thesis Sec. 6.3.2, bowl, 3 agents, noise 5% -> 30% (k=80) -> 5% (k=250), r=20, mu=1.1
 seed: 1
 
 field: {kind: bowl, center: [10, 10], weights: [1, 2]}
@@ -32,13 +32,12 @@ strategy:
   step: 0.3            # delta_1 of the individual phase
   perturbation: 0.05
   memory: 20           # r
-  epsilon: 0.05        # Razumikhin epsilon (Sec. 6.3.2 second run); rho = 0
   mu: 1.1
   r_c: 20
   filter: kalman
   Q: 1
   W: 100
-  V: 0.01
+  V: 1
   P0: 100
   radius: 1.0          # a
   coop_step: 0.1       # delta_1 of the group centre

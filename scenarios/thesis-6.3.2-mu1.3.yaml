@@ -37,7 +37,7 @@ strategy:
   filter: kalman
   Q: 1
   W: 100
-  V: 0.01
+  V: 1
   P0: 100
   radius: 1.0          # a
   coop_step: 0.1       # delta_1 of the group centre

@@ -53,12 +53,16 @@ void SnrBackSwitch::start(std::uint64_t t_s) {
   reference_.reset();
 }
 
-double SnrBackSwitch::member_snr_db(const std::deque<std::pair<double, double>>& window, double floor) {
-  double sum = 0.0;
+double SnrBackSwitch::member_snr_db(const std::deque<std::pair<double, double>>& window, double floor,
+                                    bool as_printed) {
+  double sum = 0.0, signal = 0.0, noise = 0.0;
   for (const auto& [y, yhat] : window) {
     const double e = y - yhat;
-    sum += yhat * yhat / std::max(e * e, floor);
+    sum += yhat * yhat / std::max(e * e, floor);  // eq. (99)
+    signal += yhat * yhat;
+    noise += e * e;
   }
+  if (!as_printed) sum = signal / std::max(noise, floor);
   return 10.0 * std::log10(std::max(sum, floor));
 }
 
@@ -69,7 +73,7 @@ bool SnrBackSwitch::push(std::uint64_t k, const std::vector<SnrSample>& members)
     auto& w = windows_[m.agent];
     w.emplace_back(m.y, m.yhat);
     while (static_cast<int>(w.size()) > p_.memory + 1) w.pop_front();
-    total += member_snr_db(w, p_.floor);
+    total += member_snr_db(w, p_.floor, p_.as_printed);
   }
   beta_ = total / static_cast<double>(members.size());
   const std::uint64_t ref_step = t_s_ + static_cast<std::uint64_t>(p_.r_c);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <deque>
 #include <optional>
+#include <cstdio>
+#include <cstdlib>
 
 #include "swarm/core/nmin.hpp"
 #include "swarm/core/random.hpp"
@@ -141,6 +143,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
   std::optional<std::uint64_t> start_at = always ? std::optional<std::uint64_t>(1) : std::nullopt;
   std::vector<int> pending_members;
   std::optional<GroupEstimator> group;
+  std::optional<msg::GroupEstimate> prev_estimate;
   SnrBackSwitch snr(SnrParams{sp.snr_memory, sp.r_c, sp.mu});
   if (always) for (int i = 0; i < n; ++i) pending_members.push_back(i);
 
@@ -151,6 +154,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
       std::vector<msg::AgentId> ids;
       for (int i : members) ids.push_back(i + 1);
       group.emplace(group_params(sp), 1, ids, ids.front());
+      prev_estimate.reset();
       snr.start(k);
       out.to_cooperative.push_back(k);
       out.group_size = static_cast<int>(members.size());
@@ -186,9 +190,16 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
       }
       auto e = group->step(k, ms);
       if (e) {
+        // eq. (100) with the group's prediction before this step's readings (the previous
+        // estimate at the new positions): with N = 3 the posterior fits the readings exactly.
         std::vector<SnrSample> samples;
-        for (const auto& m : ms) samples.push_back({m.agent_id, m.value, GroupEstimator::predicted_reading(*e, m.position)});
+        if (prev_estimate)
+          for (const auto& m : ms) samples.push_back({m.agent_id, m.value, GroupEstimator::predicted_reading(*prev_estimate, m.position)});
+        prev_estimate = *e;
         const bool back = sp.switch_back && snr.push(k, samples);
+        if (std::getenv("SWARM_STRAT_DEBUG"))
+          std::fprintf(stderr, "k=%lu c=(%.2f,%.2f) z=%.2f zt=%.2f g=(%.2f,%.2f) beta=%.2f ref=%.2f\n", (unsigned long)k, e->center.x(), e->center.y(), e->value,
+                       w.field().value(e->center), e->gradient.x(), e->gradient.y(), snr.beta().value_or(0), snr.reference().value_or(0));
         for (int i : members) next[i] = r[i] + clamp(*GroupEstimator::target_of(*e, i + 1) - r[i], s.agents.max_step);
         if (at_source(s, w, e->center, &out.final_distance)) {
           out.converged = true;

@@ -79,7 +79,9 @@ TEST(SnrBackSwitch, SwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
   // r = 20: before the drop each member's beta = 10 log10(21 * 100^2 / 30^2) = 23.68 dB; after
   // j low-noise steps the sum is (21 - j) 11.1 + j 400, which first exceeds 1.3 * 23.68 dB
   // (1203) at j = 3.
-  SnrBackSwitch sw(SnrParams{20, 20, 1.3});
+  SnrParams p{20, 20, 1.3};
+  p.as_printed = true;
+  SnrBackSwitch sw(p);
   sw.start(86);
   std::uint64_t fired = 0;
   for (std::uint64_t k = 86; k < 300 && !fired; ++k)
@@ -87,6 +89,18 @@ TEST(SnrBackSwitch, SwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
   EXPECT_EQ(fired, 252u);
   ASSERT_TRUE(sw.reference());
   EXPECT_NEAR(*sw.reference(), 10 * std::log10(21 * 100.0 * 100.0 / 900.0), 1e-9);
+}
+
+TEST(SnrBackSwitch, RatioOfSumsSwitchesBackWhenTheWindowsNoisePowerHasFallenByMu) {
+  // Default form: 10 log10(sum yhat^2 / sum e^2). Before: 10 log10(100^2 / 30^2) = 10.46 dB; after
+  // j low-noise steps: 10 log10(21 * 100^2 / ((21 - j) 900 + 25 j)) > 1.3 * 10.46 = 13.59 dB first at
+  // j = 12 (13.98 dB; j = 11 gives 13.55 dB).
+  SnrBackSwitch sw(SnrParams{20, 20, 1.3});
+  sw.start(86);
+  std::uint64_t fired = 0;
+  for (std::uint64_t k = 86; k < 300 && !fired; ++k)
+    if (sw.push(k, scripted(k, 250))) fired = k;
+  EXPECT_EQ(fired, 250u + 11u);
 }
 
 TEST(SnrBackSwitch, NeverSwitchesBackBeforeTsPlusRc) {

@@ -14,7 +14,7 @@
 // published GroupEstimate). beta_{i,k} = 10 log10 sum_{xi=0}^{r} yhat^2 / (y - yhat)^2 over the
 // last r + 1 steps (the window may be shorter at the start), bar beta_k = mean over members.
 // The reference is bar beta at step T_s + r_c; for k > T_s + r_c the group switches back when
-// bar beta_k > mu * bar beta_{T_s + r_c}. Every member can run it: it only needs what every member
+// bar beta_k > mu * bar beta_{T_s + r_c} (see SnrParams::as_printed for the form of beta). Every member can run it: it only needs what every member
 // receives (the members' measurements and the GroupEstimate), so no state is lost on takeover.
 #include <cstdint>
 #include <deque>
@@ -56,6 +56,11 @@ struct SnrParams {
   int r_c = 20;        // memory of the super-agent: the reference is taken at T_s + r_c
   double mu = 1.3;     // Alg. 6.2.1
   double floor = 1e-12;  // smallest squared residual (a perfect prediction would divide by 0)
+  // Erratum-style choice: eq. (99) as printed sums per-step ratios yhat^2 / (y - yhat)^2, whose
+  // mean is infinite for noise with a density at 0 (one lucky near-zero residual dominates the
+  // window). The default is the ratio of the sums, sum yhat^2 / sum (y - yhat)^2 (the usual SNR
+  // over the window); as_printed = true gives eq. (99) exactly.
+  bool as_printed = false;
 };
 
 struct SnrSample {
@@ -77,7 +82,8 @@ class SnrBackSwitch {
   const SnrParams& params() const { return p_; }
 
   // beta_{i,k} of eq. (99) for one member's window of (y, yhat).
-  static double member_snr_db(const std::deque<std::pair<double, double>>& window, double floor);
+  static double member_snr_db(const std::deque<std::pair<double, double>>& window, double floor,
+                              bool as_printed = true);
 
  private:
   SnrParams p_;
