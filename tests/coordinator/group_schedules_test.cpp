@@ -23,8 +23,10 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t requests = 0, committed = 0, refused = 0, failures = 0, busy = 0, few = 0, tmo = 0;
   std::uint64_t messages = 0;
+  std::array<std::size_t, 10> kinds{};
   for (long s = 0; s < count; ++s) {
     const auto r = run_schedule(static_cast<std::uint64_t>(s));
+    for (std::size_t k = 0; k < kinds.size(); ++k) kinds[k] += r.kinds[k];
     requests += r.requests;
     committed += r.committed;
     refused += r.refused;
@@ -45,8 +47,14 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
             << committed << " committed, " << refused << " refused (" << busy
             << " asked while busy, " << few << " too few free agents, " << tmo
             << " timed out), " << messages
-            << " messages\n";
+            << " messages\nevents:";
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    std::cout << " " << to_string(static_cast<GroupEvent::Kind>(k)) << "=" << kinds[k];
+  std::cout << "\n";
   EXPECT_GT(committed, 0u);
+  // every path of the protocol is exercised
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    EXPECT_GT(kinds[k], 0u) << to_string(static_cast<GroupEvent::Kind>(k)) << " never happened";
 }
 
 }  // namespace

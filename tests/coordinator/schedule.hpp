@@ -4,6 +4,7 @@
 // crashes (with or without restart), pauses longer or shorter than the lease, dissolves, leaves
 // and merges. Safety is checked after every event; liveness (every request ends) and agreement
 // after the network heals.
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <sstream>
@@ -25,6 +26,7 @@ struct ScheduleResult {
   std::size_t refused_timeout = 0;  // request_timeout reached below the observable minimum
   std::size_t events = 0;
   std::uint64_t messages = 0;
+  std::array<std::size_t, 10> kinds{};  // GroupEvent::Kind counts (coverage)
   std::string summary;
 };
 
@@ -175,6 +177,7 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
     }
   }
   res.events = events;
+  for (const auto& e : sim.events()) ++res.kinds[static_cast<std::size_t>(e.event.kind) % 10];
   res.messages = sim.messages_sent();
   if (trace || !res.ok) {
     std::ostringstream o;
