@@ -102,7 +102,9 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
     const double sw = in.sigma, sv = in.sigma / in.m;
     r.p1_closed_form = posterior_field_variance(r.n_min, sv, sw);
     // Numerical Riccati for the actual formation (its size decides, not the formula's).
-    MatX offsets = in.formation ? *in.formation : default_formation(r.n_min, in.dims, in.radius, in.require_curvature);
+    MatX offsets = in.formation && in.formation->cols() == r.n_min
+                       ? *in.formation
+                       : default_formation(r.n_min, in.dims, in.radius, in.require_curvature);
     if (offsets.rows() == in.dims) {
       const MatX c = observation_matrix_from_offsets(offsets);
       const auto ns = c.cols();

@@ -42,6 +42,7 @@ TEST(ErfInverse, KnownValuesAndEdges) {
   EXPECT_NEAR(erfinv(0.9), 1.1630871536766743, 1e-15);
   EXPECT_NEAR(erfinv(-0.999), -2.3267537655135246, 1e-14);
   EXPECT_EQ(erfinv(0.0), 0.0);
+  EXPECT_NEAR(erfinv(1e-300), 0.88622692545275801 * 1e-300, 1e-315);  // erf^-1(y) ~ sqrt(pi) y / 2
   EXPECT_TRUE(std::isinf(erfinv(1.0)));
   EXPECT_TRUE(std::isnan(erfinv(1.5)));
   EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-14);

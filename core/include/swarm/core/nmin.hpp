@@ -20,8 +20,12 @@
 //           P1(N) = -s2^2/2 + (s2/2) sqrt(s2^2 + 4 s3^2 / N) (any formation centred on r_c),
 //           and the coherence condition of eq. (5) with sigma replaced by sqrt(P1), as in the
 //           proof of Prop. 4.4.3: P1(N) < T = ((dz - eps) / (2 erf^-1(p)))^2, which gives
-//           N > s2^2 s3^2 / (T (T + s2^2)). The result is checked by a numerical Riccati
-//           iteration for the actual formation (given, or the default symmetric one).
+//           N > s2^2 s3^2 / (T (T + s2^2)). With A = I the offsets from the centroid sum to
+//           zero, so C^T C is block-diagonal and P1 does not depend on the geometry of an
+//           observable formation: the closed form is the numerical answer for every formation.
+//           The result is still checked by a numerical Riccati iteration of eq. (42) for the
+//           actual formation (`formation` if it has n_min agents, else the default symmetric
+//           one) and reported as p1_numerical.
 // Both are clamped to the observable minimum (3 agents in 2D, 4 in 3D: [z, grad z] needs n + 1
 // non-collinear agents) and, when require_curvature is set in 3D, to N >= 6 and N != 7 (Ch. VII,
 // Prop. 7.2.4); `clamped` and `clamp_reason` say so.
@@ -48,7 +52,7 @@ struct NminInput {
   NminVariant variant = NminVariant::Exact;
   bool require_curvature = false;  // 3D only: the Ch. VII curvature estimate (N >= 6, N != 7)
   double radius = 1.0;             // formation radius for the numerical check (exact variant)
-  std::optional<MatX> formation;   // dims x N offsets for the numerical check; default symmetric
+  std::optional<MatX> formation;   // dims x n_min offsets for the numerical check; default symmetric
 };
 
 struct NminResult {
