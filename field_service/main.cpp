@@ -97,6 +97,9 @@ class FieldService {
     if (until > now) waitset_.wait(until - now);
     for (auto& s : poses_.take()) on_pose(s);
     flush_due();
+    // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
+    // the current clock every second so that agents can tell a waiting world from a dead one.
+    if (Clock::now() - last_clock_sent_ > std::chrono::seconds(1)) publish_clock(clock_step_, false, "");
   }
 
   void on_pose(const dds::Sample<msg::Pose>& s) {
@@ -107,7 +110,7 @@ class FieldService {
         if (it != agents_.end() && it->second.alive) {
           it->second.alive = false;
           log_->warn("agent {} is gone (its pose writer left or its lease expired)", id);
-          event("agent_lost", current_step_, fmt::format(R"({{"agent":{}}})", id));
+          event("agent_lost", clock_step_, fmt::format(R"({{"agent":{}}})", id));
         }
       }
       return;
@@ -132,7 +135,7 @@ class FieldService {
       a.incarnation = p.incarnation;
       a.joined = false;  // joins the barrier from the next step
       answered_[id] = 0;
-      if (!fresh) event("agent_joined", current_step_, fmt::format(R"({{"agent":{},"incarnation":{}}})", id, p.incarnation));
+      if (!fresh) event("agent_joined", clock_step_, fmt::format(R"({{"agent":{},"incarnation":{}}})", id, p.incarnation));
     }
     a.alive = true;
     a.last_pose_step = p.step;
@@ -215,7 +218,6 @@ class FieldService {
   }
 
   int run_lockstep() {
-    started_lockstep_ = true;
     Step k = 0;
     // Step 0 is over when every agent's start pose has been answered.
     while (!runtime::stop_requested() && !step_done(0)) pump(ms20);
@@ -225,7 +227,6 @@ class FieldService {
       const mission::Verdict v = referee_.judge(k, live_poses());
       if (v.stop) return finish(k, v.reason, runtime::kExitOk);
       ++k;
-      current_step_ = k;
       for (auto& [id, a] : agents_) a.joined = a.joined || a.alive;  // returning agents join
       publish_clock(k, false, "");
       while (!runtime::stop_requested() && !step_done(k)) pump(ms20);
@@ -243,8 +244,7 @@ class FieldService {
         const mission::Verdict v = referee_.judge(k, live_poses());
         if (v.stop) return finish(k, v.reason, runtime::kExitOk);
         ++k;
-        current_step_ = k;
-        publish_clock(k, false, "");
+          publish_clock(k, false, "");
         next += period;
       }
       pump(std::max<Clock::duration>(Clock::duration::zero(), next - Clock::now()));
@@ -252,6 +252,8 @@ class FieldService {
   }
 
   void publish_clock(Step k, bool stop, const std::string& reason) {
+    clock_step_ = k;
+    last_clock_sent_ = Clock::now();
     msg::Clock c;
     c.world_id = 0;
     c.step = k;
@@ -326,8 +328,8 @@ class FieldService {
   double start_timeout_s_;
   std::string run_dir_;
   Clock::time_point started_ = Clock::now();
-  bool started_lockstep_ = false;
-  Step current_step_ = 0;
+  Step clock_step_ = 0;                 // the step of the last clock published
+  Clock::time_point last_clock_sent_{};
 
   dds::Participant participant_;
   dds::Reader<msg::Pose> poses_;

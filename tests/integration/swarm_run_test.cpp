@@ -195,6 +195,13 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
     std::this_thread::sleep_for(10ms);
   }
   ASSERT_NE(victim, 0);
+  // Kill it mid-run: once the world has started stepping.
+  for (int i = 0; i < 1000; ++i) {
+    std::ifstream f(run + "/field_service.log");
+    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (log.find("agents present") != std::string::npos) break;
+    std::this_thread::sleep_for(10ms);
+  }
   std::this_thread::sleep_for(300ms);
   ::kill(victim, SIGKILL);
   const int rc = c.wait(60s);
