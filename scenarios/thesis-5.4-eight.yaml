@@ -21,8 +21,8 @@ agents:
 strategy:
   type: fish_nonrigid
   k: 0.02
-  C: 0.2
-  kp: 1.0
+  C: 0.05
+  kp: 4.0
   spacing: 0.5         # a
 clock: {mode: lockstep, dt: 0.1}
 stop: {max_steps: 1500, distance_tolerance: 1.0, require: any}

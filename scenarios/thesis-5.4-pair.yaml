@@ -14,15 +14,15 @@ field: {kind: light, source: [2.0, 0.8], scale: 0.5, max: 5000}
 noise: {kind: relative, percent: 5, distribution: gaussian}
 
 agents:
-  positions: [[0.4, 0.5], [0.6, 0.5]]
+  positions: [[1.3, 0.4], [1.5, 0.4]]
   max_step: 0.1
 
 strategy:
   type: fish_two
-  k: 0.0002
-  C: 0.05
+  k: 0.0001
+  C: 0.03
   kp: 2.0
   spacing: 0.2         # a
-  epsilon1: 0.2
+  epsilon1: 0.08
 clock: {mode: lockstep, dt: 0.1}
 stop: {max_steps: 600, distance_tolerance: 0.15, require: any}

@@ -13,11 +13,11 @@ description: Thesis Sec. 6.3.1, light field, 3 agents, switching with memory r =
 seed: 1
 
 field: {kind: light, source: [2.0, 0.8], scale: 0.5, max: 5000}
-noise: {kind: relative, percent: 10, distribution: gaussian}
+noise: {kind: relative, percent: 3, distribution: gaussian}
 
 agents:
   count: 3
-  region: {min: [0.2, 0.2], max: [0.6, 1.4]}
+  region: {min: [0.6, 0.4], max: [1.0, 1.2]}
   max_step: 0.3
 
 strategy:

@@ -24,7 +24,7 @@ noise:
 
 agents:
   count: 3
-  region: {min: [-22, -22], max: [-20, -20]}
+  region: {min: [-16, -16], max: [-14, -14]}
   max_step: 0.6
 
 strategy:
@@ -40,6 +40,6 @@ strategy:
   V: 1
   P0: 100
   radius: 1.0          # a
-  coop_step: 0.1       # delta_1 of the group centre
+  coop_step: 0.15      # delta_1 of the group centre
 clock: {mode: lockstep, dt: 0.1}
 stop: {max_steps: 600, distance_tolerance: 0.5, require: any}

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -27,7 +29,7 @@ struct Summary {
 };
 
 Summary sweep(const std::string& name) {
-  const auto s = shipped(name);
+  const auto s = name.find('/') != std::string::npos ? scenario::load_scenario_file(name) : shipped(name);
   std::vector<double> steps, sw, back, nsw, group, nmin, pair;
   Summary out;
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -52,6 +54,13 @@ Summary sweep(const std::string& name) {
               name.c_str(), out.converged, kSeeds, out.steps, out.first_switch, sw.size(), out.first_back, back.size(),
               out.switches, out.group, out.n_min, out.pair_error);
   return out;
+}
+
+// For tuning a scenario file by hand: SWARM_STRATEGIES_SWEEP=path/to.yaml strategies_tests.
+TEST(StrategiesSweep, OfTheFileNamedInTheEnvironment) {
+  const char* f = std::getenv("SWARM_STRATEGIES_SWEEP");
+  if (!f) GTEST_SKIP() << "set SWARM_STRATEGIES_SWEEP=FILE.yaml";
+  (void)sweep(f);
 }
 
 class ShippedThesisScenario : public ::testing::TestWithParam<const char*> {};

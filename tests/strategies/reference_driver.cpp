@@ -108,6 +108,9 @@ EpisodeResult run_fish(const Scenario& s, const field::World& w, std::vector<Vec
       r[i] += clamp(v[i] * s.clock.dt, s.agents.max_step);
       c += r[i] / n;
     }
+    if (std::getenv("SWARM_STRAT_DEBUG") && k % 10 == 0)
+      std::fprintf(stderr, "k=%lu c=(%.3f,%.3f) d=%.3f sep=%.3f mode=%d y0=%.0f\n", (unsigned long)k, c.x(), c.y(),
+                   w.distance_to_source(c), (r[n - 1] - r[0]).norm(), (int)ctl[0].motion(), w.field().value(r[0]));
     if (n == 2 && k > 50) out.max_pair_error = std::max(out.max_pair_error, std::abs((r[1] - r[0]).norm() - s.strategy.fish.spacing));
     out.final_distance = 1e300;
     out.steps = k;
