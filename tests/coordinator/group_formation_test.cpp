@@ -46,9 +46,7 @@ TEST(GroupFormation, Thesis633_NminFourFormsOneGroupOfFour) {
 
 TEST(GroupFormation, ConcurrentRequestsNeverShareAnAgent) {
   // 12 agents on a 4 x 3 grid; agents 5, 6, 7 (neighbours of each other) ask at the same time.
-  std::vector<Vec3> pos;
-  for (int i = 0; i < 12; ++i) pos.emplace_back(i % 4, i / 4, 0.0);
-  CheckedSim s(pos);
+  CheckedSim s(grid(12));
   s->run_for(1.0);
   s->request_help(6, 3);
   s->request_help(7, 3);
@@ -68,13 +66,7 @@ TEST(GroupFormation, ConcurrentRequestsNeverShareAnAgent) {
 
 TEST(GroupFormation, ConcurrentRequestsResolveTheSameWayForTheSameSeed) {
   auto run = [] {
-    std::vector<Vec3> pos;
-    for (int i = 0; i < 12; ++i) pos.emplace_back(i % 4, i / 4, 0.0);
-    NetConfig net;
-    net.loss = 0.2;
-    net.duplicate = 0.05;
-    net.delay_max_s = 0.05;
-    CheckedSim s(pos, net, {}, 42);
+    CheckedSim s(grid(12), lossy(0.2, 0.05, 0.05), {}, 42);
     s->run_for(1.0);
     s->request_help(6, 3);
     s->request_help(7, 3);
@@ -105,9 +97,7 @@ TEST(GroupFormation, OlderRequestPreemptsAReservationOfAYoungerOne) {
 
 TEST(GroupFormation, TooFewFreeAgentsTakesAllOfThemAndSaysSo) {
   CheckedSim s(line(4));
-  s->run_for(1.0);
-  s->request_help(1, 6);
-  s->run_for(3.0);
+  form(s.sim, 1, 6, 3.0);
   EXPECT_EQ(s.violation, "");
   const auto groups = groups_of(s.sim);
   ASSERT_EQ(groups.size(), 1u);
@@ -120,9 +110,7 @@ TEST(GroupFormation, TooFewFreeAgentsTakesAllOfThemAndSaysSo) {
 
 TEST(GroupFormation, BelowTheObservableMinimumTheRequestIsRefusedWithAReason) {
   CheckedSim s(line(2));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(4.0);
+  form(s.sim, 1, 3, 4.0);
   ASSERT_EQ(s->requests().size(), 1u);
   EXPECT_TRUE(s->requests()[0].ended);
   EXPECT_FALSE(s->requests()[0].committed);
@@ -133,9 +121,7 @@ TEST(GroupFormation, BelowTheObservableMinimumTheRequestIsRefusedWithAReason) {
 
 TEST(GroupFormation, NminBelowTheObservableMinimumIsClampedToIt) {
   CheckedSim s(line(5));
-  s->run_for(1.0);
-  s->request_help(3, 2);
-  s->run_for(2.0);
+  form(s.sim, 3, 2, 2.0);
   const auto groups = groups_of(s.sim);
   ASSERT_EQ(groups.size(), 1u);
   EXPECT_EQ(groups.begin()->second.size(), 3u);
@@ -159,14 +145,8 @@ TEST(GroupFormation, AMemberOrRequesterRefusesOthersAndTheRequestMovesOn) {
 }
 
 TEST(GroupFormation, FormsUnderThirtyPercentLossDuplicationAndReordering) {
-  std::vector<Vec3> pos;
-  for (int i = 0; i < 12; ++i) pos.emplace_back(i % 4, i / 4, 0.0);
-  NetConfig net;
-  net.loss = 0.3;
-  net.duplicate = 0.1;
-  net.delay_max_s = 0.08;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    CheckedSim s(pos, net, {}, seed);
+    CheckedSim s(grid(12), lossy(0.3, 0.1, 0.08), {}, seed);
     s->run_for(1.0);
     s->request_help(1, 3);
     s->request_help(12, 4);

@@ -6,19 +6,11 @@
 namespace swarm::groups::testing {
 namespace {
 
-std::vector<Vec3> grid12() {
-  std::vector<Vec3> pos;
-  for (int i = 0; i < 12; ++i) pos.emplace_back(i % 4, i / 4, 0.0);
-  return pos;
-}
-
 const GroupMember& at(SimNet& s, msg::AgentId a) { return *s.agent(a); }
 
 TEST(GroupMembership, ACrashedMemberIsReplacedAndTheGroupAnnouncesIt) {
-  CheckedSim s(grid12());
-  s->run_for(1.0);
-  s->request_help(6, 3);
-  s->run_for(1.0);
+  CheckedSim s(grid(12));
+  form(s.sim, 6, 3);
   auto groups = groups_of(s.sim);
   ASSERT_EQ(groups.size(), 1u);
   const auto gid = groups.begin()->first;
@@ -39,9 +31,7 @@ TEST(GroupMembership, ACrashedMemberIsReplacedAndTheGroupAnnouncesIt) {
 
 TEST(GroupMembership, TheGroupContinuesAtTheObservableMinimumWhenNobodyIsFree) {
   CheckedSim s(line(4));
-  s->run_for(1.0);
-  s->request_help(1, 4);
-  s->run_for(1.0);
+  form(s.sim, 1, 4);
   ASSERT_EQ(groups_of(s.sim).begin()->second.size(), 4u);
   s->crash(4);
   s->run_for(2.0);
@@ -54,9 +44,7 @@ TEST(GroupMembership, TheGroupContinuesAtTheObservableMinimumWhenNobodyIsFree) {
 
 TEST(GroupMembership, TheGroupDissolvesBelowTheObservableMinimumWithNothingToRecruit) {
   CheckedSim s(line(3));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(1.0);
+  form(s.sim, 1, 3);
   ASSERT_EQ(groups_of(s.sim).size(), 1u);
   s->crash(3);
   s->run_for(4.0);
@@ -70,9 +58,7 @@ TEST(GroupMembership, TheGroupDissolvesBelowTheObservableMinimumWithNothingToRec
 
 TEST(GroupMembership, TheEstimatorIsTheLowestIdAndMovesWhenItCrashes) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(2, 3);
-  s->run_for(1.0);
+  form(s.sim, 2, 3);
   auto g = at(s.sim, 2).group();
   ASSERT_TRUE(g);
   const msg::AgentId lowest = g->members.front();
@@ -90,9 +76,7 @@ TEST(GroupMembership, TheEstimatorIsTheLowestIdAndMovesWhenItCrashes) {
 
 TEST(GroupMembership, APeerLostReportRemovesTheMemberAtOnce) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(1.0);
+  form(s.sim, 1, 3);
   s->crash(3);
   s->report_lost(3);
   s->run_for(0.05);  // well inside the lease
@@ -104,9 +88,7 @@ TEST(GroupMembership, APeerLostReportRemovesTheMemberAtOnce) {
 
 TEST(GroupMembership, APausedMemberIsRemovedAndComesBackFree) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(1.0);
+  form(s.sim, 1, 3);
   ASSERT_EQ(at(s.sim, 3).role(), Role::Member);
   const auto gid = at(s.sim, 3).group()->group_id;
   s->pause(3);
@@ -126,9 +108,7 @@ TEST(GroupMembership, APausedMemberIsRemovedAndComesBackFree) {
 
 TEST(GroupMembership, AShortPauseDoesNotRemoveAMember) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(1.0);
+  form(s.sim, 1, 3);
   const auto before = groups_of(s.sim);
   s->pause(2);
   s->run_for(0.2);
@@ -139,9 +119,7 @@ TEST(GroupMembership, AShortPauseDoesNotRemoveAMember) {
 
 TEST(GroupMembership, ARestartedMemberComesBackAsAFreeAgent) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(1, 3);
-  s->run_for(1.0);
+  form(s.sim, 1, 3);
   s->crash(2);
   s->run_for(0.1);
   s->restart(2);  // new incarnation, inside the old lease
@@ -155,7 +133,7 @@ TEST(GroupMembership, ARestartedMemberComesBackAsAFreeAgent) {
 }
 
 TEST(GroupMembership, TwelveAgentsThreeConcurrentRequestsThenAMemberIsKilledAndItsGroupReforms) {
-  CheckedSim s(grid12());
+  CheckedSim s(grid(12));
   s->run_for(1.0);
   s->request_help(5, 3);
   s->request_help(6, 3);
@@ -250,7 +228,7 @@ TEST(GroupMember, IgnoresDuplicatesAndSeesARestartInTheSequenceNumber) {
 
 TEST(GroupMember, TheSameInputsGiveTheSameOutputs) {
   auto run = [] {
-    CheckedSim s(grid12(), NetConfig{0.25, 0.05, 0.0005, 0.05}, {}, 99);
+    CheckedSim s(grid(12), NetConfig{0.25, 0.05, 0.0005, 0.05}, {}, 99);
     s->trace_enabled = true;
     s->run_for(1.0);
     s->request_help(2, 4);
@@ -265,9 +243,7 @@ TEST(GroupMember, TheSameInputsGiveTheSameOutputs) {
 
 TEST(GroupLifecycle, DissolveOnSwitchBackFreesEveryMember) {
   CheckedSim s(line(6));
-  s->run_for(1.0);
-  s->request_help(1, 4);
-  s->run_for(1.0);
+  form(s.sim, 1, 4);
   ASSERT_EQ(groups_of(s.sim).size(), 1u);
   s->dissolve(3, "SNR rose by mu (Alg. 6.2.1)");
   s->run_for(1.0);

@@ -54,6 +54,28 @@ inline std::vector<msg::GroupState> announcements_with(const SimNet& sim, const 
   return out;
 }
 
+// n agents on a grid 4 wide with unit spacing (agent i + 1 at (i % 4, i / 4)).
+inline std::vector<Vec3> grid(int n) {
+  std::vector<Vec3> pos;
+  for (int i = 0; i < n; ++i) pos.emplace_back(i % 4, i / 4, 0.0);
+  return pos;
+}
+
+inline NetConfig lossy(double loss, double duplicate, double delay_max_s) {
+  NetConfig net;
+  net.loss = loss;
+  net.duplicate = duplicate;
+  net.delay_max_s = delay_max_s;
+  return net;
+}
+
+// Let poses spread and the start-up quiet period pass, ask for help, let the group form.
+inline void form(SimNet& sim, msg::AgentId requester, std::uint32_t n_min, double settle_s = 1.0) {
+  sim.run_for(1.0);
+  sim.request_help(requester, n_min);
+  sim.run_for(settle_s);
+}
+
 // Agents on a line at x = 0, 1, 2, ... (distances are unambiguous).
 inline std::vector<Vec3> line(int n, double spacing = 1.0) {
   std::vector<Vec3> p;
