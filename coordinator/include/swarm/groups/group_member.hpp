@@ -22,7 +22,7 @@ struct Config {
   std::uint32_t observable_min = 3;
   // Members broadcast a heartbeat to their group this often.
   double heartbeat_interval_s = 0.1;
-  // A grant (Accept or Heartbeat) from an agent is valid this long after the agent sent it. A
+  // A grant (Accept, Commit or Heartbeat) from an agent is valid this long after it was sent. A
   // holder counts an agent only while it holds a valid grant from it; an agent that leaves a
   // group does not join another until all its grants have expired (plus clock_margin_s).
   double lease_s = 0.5;
