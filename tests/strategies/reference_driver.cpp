@@ -248,6 +248,10 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
                                         sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance
                                                                       : core::NoiseEstimator::Detrended);
         int nm = res ? res->nmin.n_min : n;
+        if (std::getenv("SWARM_STRAT_DEBUG")) {
+          if (res) std::fprintf(stderr, "nmin=%d bound=%.3f sigma^2=%.1f dz=%.1f %s\n", res->nmin.n_min, res->nmin.bound, res->noise.variance, res->delta_z, res->nmin.warning.c_str());
+          else std::fprintf(stderr, "nmin error: %s\n", res.error().message.c_str());
+        }
         out.n_min = nm;
         MatX all(2, n);
         for (int i = 0; i < n; ++i) all.col(i) = r[i].head<2>();
