@@ -1,0 +1,35 @@
+#pragma once
+// `swarm report`: pictures and a summary of a recorded run (RUN_DIR/run.db, docs/RECORDING.md):
+//   trajectories   agents' paths over the field's contour map, sources, switch points, formations
+//   readings       each agent's readings over steps, the groups' filtered values, switch steps
+//   covariance     trace of each group filter's covariance over steps   (only with estimates)
+//   snr            each group's average SNR over steps                  (only with estimates)
+//   summary.json / summary.txt
+// Each picture is a PNG (and an SVG with ReportOptions::svg).
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace swarm::report {
+
+struct ReportOptions {
+  int width = 1000;   // pixels of every picture
+  int height = 750;
+  bool svg = true;    // an SVG beside every PNG
+};
+
+struct ReportResult {
+  std::string out_dir;
+  std::vector<std::string> files;  // every file written (pictures first, then the summaries)
+  nlohmann::json summary;          // also out_dir/summary.json
+  std::string text;                // also out_dir/summary.txt
+};
+
+// Reads a run folder or run.db and writes the report into out_dir (default: RUN_DIR/report,
+// i.e. a `report` folder beside the database). Throws recorder::DatabaseError without a
+// database, std::runtime_error when a file cannot be written.
+ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir = "",
+                         const ReportOptions& opts = {});
+
+}  // namespace swarm::report

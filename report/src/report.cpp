@@ -1,0 +1,381 @@
+// make_report: the pictures of a recorded run (the thesis's Fig. 12-27 kinds) and its summary.
+#include "swarm/report/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "plot.hpp"
+#include "run_data.hpp"
+#include "swarm/field/field.hpp"
+#include "swarm/recorder/run_database.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::report {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kLeft = 80, kRight = 30, kTop = 40, kBottom = 60;
+
+struct Bounds {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  void add(double x, double y) {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  }
+  bool empty() const { return !(x1 >= x0); }
+};
+
+std::unique_ptr<field::Field> field_of(const RunData& r, std::string& why) {
+  if (r.scenario_text.empty()) {
+    why = "no scenario text in the database";
+    return nullptr;
+  }
+  try {
+    return field::make_field(scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml").world.field);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+// Trajectories over the field's contour map (x-y plane; 3D fields drawn without the map).
+void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field::Field* f) {
+  Bounds b;
+  for (const auto& [a, ps] : r.poses)
+    for (const auto& p : ps) b.add(p.x, p.y);
+  std::vector<field::Source> sources;
+  if (f) sources = f->minima();
+  for (const auto& s : sources) b.add(s.position.x(), s.position.y());
+  if (b.empty()) b = Bounds{0, 1, 0, 1};
+  // Pad 8% and keep the aspect ratio of the plot area (equal scales).
+  const double pw = w - kLeft - kRight, ph = h - kTop - kBottom;
+  double cx = (b.x0 + b.x1) / 2, cy = (b.y0 + b.y1) / 2;
+  double sx = std::max(1e-6, (b.x1 - b.x0) * 1.16), sy = std::max(1e-6, (b.y1 - b.y0) * 1.16);
+  if (sx / sy > pw / ph)
+    sy = sx * ph / pw;
+  else
+    sx = sy * pw / ph;
+  const Axes ax(kLeft, kTop, pw, ph, cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2);
+  cairo_save(cr);
+  ax.clip(cr);
+  if (f && f->dims() == 2) {
+    const int nx = 160, ny = std::max(20, static_cast<int>(160 * ph / pw));
+    std::vector<double> g(static_cast<std::size_t>(nx) * ny);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double x = ax.x0() + (ax.x1() - ax.x0()) * i / (nx - 1), y = ax.y0() + (ax.y1() - ax.y0()) * j / (ny - 1);
+        const double v = f->value(Vec3(x, y, 0.0));
+        g[static_cast<std::size_t>(j) * nx + i] = v;
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    // Colour and contour levels on a log scale above the minimum (bowls and wells both read well).
+    const auto scaled = [&](double v) { return std::log1p(std::max(0.0, v - lo)) / std::log1p(std::max(1e-12, hi - lo)); };
+    const double cw = ax.pw() / nx, ch = ax.ph() / ny;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const Rgb c = colormap(scaled(g[static_cast<std::size_t>(j) * nx + i]));
+        set_color(cr, {0.55 + 0.45 * c.r, 0.55 + 0.45 * c.g, 0.55 + 0.45 * c.b});  // pale, so paths stand out
+        cairo_rectangle(cr, ax.px() + i * cw, ax.py() + ax.ph() - (j + 1) * ch, cw + 0.5, ch + 0.5);
+        cairo_fill(cr);
+      }
+    cairo_set_source_rgba(cr, 0.25, 0.25, 0.25, 0.6);
+    cairo_set_line_width(cr, 0.8);
+    for (int k = 1; k <= 12; ++k) contour(cr, ax, g, nx, ny, lo + std::expm1(k / 13.0 * std::log1p(hi - lo)));
+  }
+  // Formations at intervals: members of a group at the same step joined in angular order.
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::pair<double, double>>> formation;  // (step, group)
+  const std::int64_t every = std::max<std::int64_t>(1, r.max_step / 8);
+  for (const auto& [a, ps] : r.poses)
+    for (const auto& p : ps)
+      if (p.group != 0 && p.step % every == 0) formation[{p.step, p.group}].push_back({p.x, p.y});
+  cairo_set_source_rgba(cr, 0.1, 0.1, 0.1, 0.8);
+  cairo_set_line_width(cr, 1.2);
+  const double dash[] = {4.0, 3.0};
+  cairo_set_dash(cr, dash, 2, 0);
+  for (auto& [key, pts] : formation) {
+    if (pts.size() < 2) continue;
+    double mx = 0, my = 0;
+    for (auto& [x, y] : pts) mx += x, my += y;
+    mx /= static_cast<double>(pts.size());
+    my /= static_cast<double>(pts.size());
+    std::sort(pts.begin(), pts.end(), [&](auto& p, auto& q) { return std::atan2(p.second - my, p.first - mx) < std::atan2(q.second - my, q.first - mx); });
+    cairo_move_to(cr, ax.X(pts[0].first), ax.Y(pts[0].second));
+    for (std::size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr, ax.X(pts[i].first), ax.Y(pts[i].second));
+    cairo_close_path(cr);
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+  // Paths, start (open circle) and end (dot) of each agent.
+  std::vector<std::pair<Rgb, std::string>> items;
+  std::size_t ci = 0;
+  for (const auto& [a, ps] : r.poses) {
+    const Rgb c = palette(ci++);
+    items.push_back({c, "agent " + std::to_string(a)});
+    std::vector<double> xs, ys;
+    for (const auto& p : ps) xs.push_back(p.x), ys.push_back(p.y);
+    set_color(cr, c);
+    cairo_set_line_width(cr, 1.8);
+    polyline(cr, ax, xs, ys);
+    if (!ps.empty()) {
+      cairo_set_line_width(cr, 1.5);
+      marker_circle(cr, ax.X(xs.front()), ax.Y(ys.front()), 5, false);
+      marker_circle(cr, ax.X(xs.back()), ax.Y(ys.back()), 4, true);
+    }
+  }
+  // Switch points (triangles) and sources (red stars).
+  for (const auto& s : r.switches) {
+    marker_triangle(cr, ax.X(s.x), ax.Y(s.y), 8);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+  }
+  for (const auto& s : sources) {
+    marker_star(cr, ax.X(s.position.x()), ax.Y(s.position.y()), 10);
+    cairo_set_source_rgb(cr, 0.85, 0.05, 0.05);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+  legend(cr, ax, items);
+  ax.frame(cr, "Trajectories: " + r.scenario_name + " (seed " + std::to_string(r.seed) +
+                   "); o start, * source, triangle switch, dashed formation",
+           "x", "y");
+}
+
+void vertical_switch_lines(cairo_t* cr, const Axes& ax, const RunData& r) {
+  cairo_save(cr);
+  ax.clip(cr);
+  cairo_set_source_rgba(cr, 0.8, 0.1, 0.1, 0.7);
+  cairo_set_line_width(cr, 1.2);
+  const double dash[] = {5.0, 4.0};
+  cairo_set_dash(cr, dash, 2, 0);
+  std::set<std::int64_t> steps;
+  for (const auto& s : r.switches) steps.insert(s.step);
+  for (auto k : steps) {
+    cairo_move_to(cr, ax.X(static_cast<double>(k)), ax.py());
+    cairo_line_to(cr, ax.X(static_cast<double>(k)), ax.py() + ax.ph());
+  }
+  cairo_stroke(cr);
+  cairo_restore(cr);
+}
+
+// Each agent's readings and each group's filtered value over steps; switch steps as lines.
+void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0;
+  const auto span = [&](std::int64_t s, double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v), hi = std::max(hi, v), s0 = std::min(s0, s), s1 = std::max(s1, s);
+  };
+  for (const auto& [a, rs] : r.readings)
+    for (const auto& x : rs) span(x.step, x.value);
+  for (const auto& [g, es] : r.estimates)
+    for (const auto& e : es) span(e.step, e.value);
+  if (s0 > s1) s0 = 0, s1 = 1, lo = 0, hi = 1;
+  const Axes ax(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, static_cast<double>(s0), static_cast<double>(s1),
+                lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo));
+  std::vector<std::pair<Rgb, std::string>> items;
+  cairo_save(cr);
+  ax.clip(cr);
+  std::size_t ci = 0;
+  for (const auto& [a, rs] : r.readings) {
+    const Rgb c = palette(ci++);
+    items.push_back({c, "agent " + std::to_string(a)});
+    std::vector<double> xs, ys;
+    for (const auto& x : rs) xs.push_back(static_cast<double>(x.step)), ys.push_back(x.value);
+    set_color(cr, c, 0.85);
+    cairo_set_line_width(cr, 1.2);
+    polyline(cr, ax, xs, ys);
+  }
+  for (const auto& [g, es] : r.estimates) {
+    items.push_back({{0, 0, 0}, "group " + std::to_string(g) + " filtered"});
+    std::vector<double> xs, ys;
+    for (const auto& e : es) xs.push_back(static_cast<double>(e.step)), ys.push_back(e.value);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 2.5);
+    polyline(cr, ax, xs, ys);
+  }
+  cairo_restore(cr);
+  vertical_switch_lines(cr, ax, r);
+  legend(cr, ax, items);
+  ax.frame(cr, "Readings over steps (dashed red: switches)", "step", "reading");
+}
+
+// One series per group over steps: covariance trace or SNR.
+void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0;
+  for (const auto& [g, es] : r.estimates)
+    for (const auto& e : es) {
+      const double v = trace ? e.trace : e.snr;
+      if (!std::isfinite(v) || (trace && !e.has_trace)) continue;
+      lo = std::min(lo, v), hi = std::max(hi, v), s0 = std::min(s0, e.step), s1 = std::max(s1, e.step);
+    }
+  if (s0 > s1) s0 = 0, s1 = 1, lo = 0, hi = 1;
+  const Axes ax(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, static_cast<double>(s0), static_cast<double>(s1),
+                std::min(0.0, lo), hi + 0.05 * (hi - std::min(0.0, lo)));
+  std::vector<std::pair<Rgb, std::string>> items;
+  cairo_save(cr);
+  ax.clip(cr);
+  std::size_t ci = 0;
+  for (const auto& [g, es] : r.estimates) {
+    const Rgb c = palette(ci++);
+    items.push_back({c, "group " + std::to_string(g)});
+    std::vector<double> xs, ys;
+    for (const auto& e : es) {
+      xs.push_back(static_cast<double>(e.step));
+      ys.push_back(trace ? (e.has_trace ? e.trace : std::nan("")) : e.snr);
+    }
+    set_color(cr, c);
+    cairo_set_line_width(cr, 2);
+    polyline(cr, ax, xs, ys);
+  }
+  cairo_restore(cr);
+  vertical_switch_lines(cr, ax, r);
+  legend(cr, ax, items);
+  ax.frame(cr, trace ? "Trace of the group filter's covariance P_k" : "Average SNR of each group (eq. 99-100)", "step",
+           trace ? "trace P" : "SNR");
+}
+
+json summarise(const RunData& r, const field::Field* f) {
+  json agents = json::array();
+  for (const auto& [a, ps] : r.poses) {
+    double path = 0;
+    for (std::size_t i = 1; i < ps.size(); ++i) path += std::hypot(ps[i].x - ps[i - 1].x, ps[i].y - ps[i - 1].y, ps[i].z - ps[i - 1].z);
+    json j = {{"agent", a}, {"poses", ps.size()}, {"path_length", path}};
+    if (!ps.empty()) {
+      const auto& p = ps.back();
+      j["last_step"] = p.step;
+      j["final_position"] = {p.x, p.y, p.z};
+      j["final_mode"] = p.mode;
+      if (f) j["distance_to_source"] = f->distance_to_minimum(Vec3(p.x, p.y, p.z));
+    }
+    if (auto it = r.readings.find(a); it != r.readings.end()) {
+      j["readings"] = it->second.size();
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& x : it->second) best = std::min(best, x.value);
+      if (std::isfinite(best)) j["min_reading"] = best;
+    }
+    agents.push_back(j);
+  }
+  json switches = json::array();
+  for (const auto& s : r.switches)
+    switches.push_back({{"agent", s.agent}, {"step", s.step}, {"from", s.from}, {"to", s.to}, {"reason", s.reason}});
+  json groups = json::array();
+  for (const auto& [g, es] : r.estimates) {
+    json j = {{"group", g}, {"estimates", es.size()}};
+    if (!es.empty()) {
+      j["first_step"] = es.front().step;
+      j["last_step"] = es.back().step;
+      if (es.back().has_trace) j["final_covariance_trace"] = es.back().trace;
+      j["final_snr"] = es.back().snr;
+    }
+    groups.push_back(j);
+  }
+  return {{"scenario", r.scenario_name},
+          {"seed", r.seed},
+          {"command_line", r.command_line},
+          {"versions", {{"swarm", r.swarm_version}, {"dds", r.dds_version}}},
+          {"steps", r.max_step},
+          {"duration_s", r.ended_wall_s > r.started_wall_s ? json(r.ended_wall_s - r.started_wall_s) : json(nullptr)},
+          {"agents", agents},
+          {"switches", switches},
+          {"groups", r.groups},
+          {"estimates", groups},
+          {"events", r.events},
+          {"faults", r.faults},
+          {"dropped_readings", r.dropped_readings},
+          {"recording",
+           r.has_completeness ? json{{"recorded_everything", r.recorded_everything}, {"missing", r.missing}}
+                              : json{{"recorded_everything", nullptr}, {"missing", json::array()}}}};
+}
+
+std::string text_of(const json& s, const std::vector<std::string>& pictures) {
+  std::ostringstream o;
+  char buf[200];
+  o << "run of " << s["scenario"].get<std::string>() << " (seed " << s["seed"] << "): " << s["steps"] << " steps, "
+    << s["agents"].size() << " agents, " << s["switches"].size() << " switches, " << s["groups"] << " groups, "
+    << s["faults"] << " faults\n";
+  for (const auto& a : s["agents"]) {
+    std::snprintf(buf, sizeof buf, "  agent %-4lld path %8.3f", static_cast<long long>(a["agent"].get<std::int64_t>()),
+                  a["path_length"].get<double>());
+    o << buf;
+    if (a.contains("distance_to_source")) {
+      std::snprintf(buf, sizeof buf, "  final distance to source %.3f", a["distance_to_source"].get<double>());
+      o << buf;
+    }
+    if (a.contains("min_reading")) {
+      std::snprintf(buf, sizeof buf, "  best reading %.4g", a["min_reading"].get<double>());
+      o << buf;
+    }
+    o << "\n";
+  }
+  const auto& rec = s["recording"];
+  if (rec["recorded_everything"].is_null())
+    o << "  recording: not checked (the recorder did not finish)\n";
+  else if (rec["recorded_everything"].get<bool>())
+    o << "  recording: recorded everything\n";
+  else
+    for (const auto& m : rec["missing"]) o << "  recording: missing " << m.get<std::string>() << "\n";
+  for (const auto& p : pictures) o << "  picture: " << p << "\n";
+  return o.str();
+}
+
+}  // namespace
+
+ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir, const ReportOptions& opts) {
+  const std::string db_path = recorder::resolve_run_db(run_db_or_dir);
+  RunData r;
+  {
+    recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
+    r = load_run(db.handle());
+  }
+  ReportResult out;
+  out.out_dir = out_dir.empty() ? (fs::path(db_path).parent_path() / "report").string() : out_dir;
+  std::error_code ec;
+  fs::create_directories(out.out_dir, ec);
+  if (ec) throw std::runtime_error(out.out_dir + ": " + ec.message());
+  std::string why;
+  const auto f = field_of(r, why);
+  const auto base = [&](const char* name) { return (fs::path(out.out_dir) / name).string(); };
+  const int w = opts.width, h = opts.height;
+  render(base("trajectories"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); },
+         out.files);
+  render(base("readings"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); }, out.files);
+  if (!r.estimates.empty()) {
+    render(base("covariance"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true); },
+           out.files);
+    render(base("snr"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false); },
+           out.files);
+  }
+  out.summary = summarise(r, f.get());
+  if (!f) out.summary["field"] = "not drawn: " + why;
+  std::vector<std::string> pictures = out.files;
+  out.summary["pictures"] = pictures;
+  out.text = text_of(out.summary, pictures);
+  const std::string sj = base("summary.json"), st = base("summary.txt");
+  std::ofstream(sj) << out.summary.dump(2) << "\n";
+  std::ofstream(st) << out.text;
+  out.files.push_back(sj);
+  out.files.push_back(st);
+  return out;
+}
+
+}  // namespace swarm::report
