@@ -1,0 +1,170 @@
+// The real swarm-recorder, fed by a tiny DDS publisher in this test, in a DDS domain of its own.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "swarm/dds/topics.hpp"
+#include "swarm/recorder/query.hpp"
+#include "swarm/recorder/run_database.hpp"
+#include "swarm/runtime/process.hpp"
+
+namespace fs = std::filesystem;
+using namespace swarm;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Recorder {
+  pid_t pid = 0;
+  std::string dir;
+  Recorder(const std::string& dir_, int domain) : dir(dir_) {
+    const std::vector<std::string> argv = {std::string(SWARM_BIN_DIR) + "/swarm-recorder",
+                                           "--run-dir", dir,
+                                           "--domain", std::to_string(domain),
+                                           "--scenario", std::string(SWARM_SOURCE_DIR) + "/scenarios/bowl.yaml",
+                                           "--command-line", "recorder_process_test",
+                                           "--batch-ms", "20"};
+    pid = ::fork();
+    if (pid == 0) {
+      std::vector<char*> a;
+      for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+      a.push_back(nullptr);
+      ::execv(a[0], a.data());
+      ::_exit(127);
+    }
+  }
+  ~Recorder() {
+    if (pid > 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+  }
+  bool wait_ready(std::chrono::seconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      if (fs::exists(dir + "/recorder.ready")) return true;
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+  // Signals and waits; returns the wait status (or -1 on timeout).
+  int stop(int sig, std::chrono::seconds timeout) {
+    ::kill(pid, sig);
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        pid = 0;
+        return status;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return -1;
+  }
+};
+
+std::string fresh_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("swarm-recorder-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+template <typename M>
+void wait_matched(dds::Writer<M>& w) {
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (w.matched_readers() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+}
+
+msg::Pose pose(msg::Step k) {
+  msg::Pose p;
+  p.agent_id = 0;
+  p.step = k;
+  p.position = Vec3(0.1 * k, 0.0, 0.0);
+  return p;
+}
+
+}  // namespace
+
+TEST(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
+  runtime::DomainLease lease;
+  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
+  const std::string dir = fresh_dir("all");
+  Recorder rec(dir, lease.domain());
+  ASSERT_TRUE(rec.wait_ready(20s));
+  {
+    dds::Participant p;
+    dds::Writer<msg::Pose> poses(p);
+    dds::Writer<msg::Measurement> measurements(p);
+    dds::Writer<msg::Event> events(p);
+    dds::Writer<msg::PublisherReport> report(p);
+    wait_matched(poses);
+    wait_matched(measurements);
+    wait_matched(events);
+    wait_matched(report);
+    for (msg::Step k = 0; k < 300; ++k) {
+      poses.write(pose(k));
+      msg::Measurement m;
+      m.step = k;
+      measurements.write(m);
+    }
+    events.write(msg::Event{1, 1, 299, 0.0, "agent", "agent_stopped", 0, R"({"agent":0})"});
+    report.write(msg::PublisherReport{"agent-0", static_cast<std::uint32_t>(::getpid()),
+                                      {{"swarm/pose", 300, 0, 0}, {"swarm/measurement", 300, 0, 0}, {"swarm/event", 1, 0, 0}}});
+    std::this_thread::sleep_for(300ms);
+  }
+  const int status = rec.stop(SIGTERM, 20s);
+  ASSERT_NE(status, -1) << "the recorder did not stop on SIGTERM";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::ifstream f(dir + "/recorder.report.json");
+  const auto rep = nlohmann::json::parse(f);
+  EXPECT_TRUE(rep["completeness"]["recorded_everything"].get<bool>()) << rep["completeness"].dump(2);
+  EXPECT_EQ(rep["by_writer"]["swarm/pose"]["agent-0"], 300);
+  recorder::RunDatabase db(dir + "/run.db");
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM poses"), 300);
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM completeness WHERE status = 'complete'"), 3);
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT seed FROM runs"), 7);  // bowl.yaml's
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM runs WHERE ended_wall_s > started_wall_s"), 1);
+  fs::remove_all(dir);
+}
+
+TEST(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
+  runtime::DomainLease lease;
+  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
+  const std::string dir = fresh_dir("kill");
+  Recorder rec(dir, lease.domain());
+  ASSERT_TRUE(rec.wait_ready(20s));
+  dds::Participant p;
+  dds::Writer<msg::Pose> poses(p);
+  wait_matched(poses);
+  // Publish for a while, then kill the recorder while samples are still arriving.
+  msg::Step k = 0;
+  const auto end = std::chrono::steady_clock::now() + 600ms;
+  while (std::chrono::steady_clock::now() < end) {
+    poses.write(pose(k++));
+    if (k % 50 == 0) std::this_thread::sleep_for(2ms);
+  }
+  const int status = rec.stop(SIGKILL, 10s);
+  ASSERT_NE(status, -1);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(dir + "/recorder.report.json"));
+  recorder::RunDatabase db(dir + "/run.db", recorder::RunDatabase::Mode::Open);
+  recorder::Query ic(db.handle(), "PRAGMA integrity_check");
+  ASSERT_TRUE(ic.next());
+  EXPECT_EQ(ic.s(0), "ok");
+  const auto n = recorder::scalar(db.handle(), "SELECT count(*) FROM poses");
+  EXPECT_GT(n, 0);
+  EXPECT_LE(n, static_cast<std::int64_t>(k));
+  // Whole rows of what was published, each once.
+  EXPECT_LT(recorder::scalar(db.handle(), "SELECT max(step) FROM poses"), static_cast<std::int64_t>(k));
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(DISTINCT step) FROM poses"), n);
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM runs"), 1);
+  fs::remove_all(dir);
+}

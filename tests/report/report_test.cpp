@@ -1,0 +1,168 @@
+// swarm report over seeded databases: the pictures exist, have the asked size and are not blank.
+#include <gtest/gtest.h>
+#include <cairo.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "swarm/recorder/run_database.hpp"
+#include "swarm/report/report.hpp"
+
+namespace fs = std::filesystem;
+using namespace swarm;
+using recorder::RunDatabase;
+
+namespace {
+
+std::string bowl_text() {
+  std::ifstream f(std::string(SWARM_SOURCE_DIR) + "/scenarios/bowl.yaml");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct SeededRun {
+  fs::path dir;
+  explicit SeededRun(bool with_groups) {
+    dir = fs::temp_directory_path() / ("swarm-report-test-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+    fs::create_directories(dir);
+    RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Create, {});
+    db.begin_run({"bowl", bowl_text(), 7, "swarm run bowl", "0.1.0", "Cyclone DDS 0.10.2", 1.0});
+    // Three agents walk from (1,1) towards the source (10,10), in a group from step 10.
+    for (msg::Step k = 0; k <= 30; ++k)
+      for (msg::AgentId a = 0; a < 3; ++a) {
+        msg::Pose p;
+        p.agent_id = a;
+        p.step = k;
+        const double t = k / 30.0;
+        p.position = Vec3(1 + 9 * t + 0.5 * std::cos(2.1 * a), 1 + 9 * t + 0.5 * std::sin(2.1 * a), 0);
+        p.group_id = with_groups && k >= 10 ? 1 : 0;
+        p.mode = p.group_id ? msg::Mode::Cooperative : msg::Mode::Individual;
+        db.add(p);
+        msg::Reading r;
+        r.agent_id = a;
+        r.step = k;
+        r.deliver_step = k + 1;
+        r.position = p.position;
+        r.value = std::pow(p.position.x() - 10, 2) + 2 * std::pow(p.position.y() - 10, 2) + 3 * std::sin(k + a);
+        db.add(r);
+        if (with_groups && k >= 10 && a == 0) {
+          msg::GroupEstimate e;
+          e.group_id = 1;
+          e.step = k;
+          e.value = r.value - 2;
+          e.state = {e.value, 0, 0};
+          e.covariance = {4.0 / (k - 9), 0, 0, 0, 1, 0, 0, 0, 1};
+          e.snr = 0.1 * static_cast<double>(k);
+          db.add(e);
+        }
+      }
+    if (with_groups) {
+      msg::SwitchRequest s;
+      s.agent_id = 0;
+      s.step = 10;
+      s.position = Vec3(4, 4, 0);
+      s.from = msg::Mode::Individual;
+      s.to = msg::Mode::Cooperative;
+      db.add(s);
+    }
+    db.end_run(2.0, "done");
+  }
+  ~SeededRun() { fs::remove_all(dir); }
+};
+
+// Width, height and the variance of the grey levels of a PNG.
+struct Png {
+  int w = 0, h = 0;
+  double variance = 0;
+};
+Png read_png(const std::string& path) {
+  cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
+  Png p;
+  if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+    p.w = cairo_image_surface_get_width(s);
+    p.h = cairo_image_surface_get_height(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    const unsigned char* d = cairo_image_surface_get_data(s);
+    double sum = 0, sum2 = 0;
+    for (int y = 0; y < p.h; ++y)
+      for (int x = 0; x < p.w; ++x) {
+        const auto px = *reinterpret_cast<const std::uint32_t*>(d + y * stride + 4 * x);
+        const double g = (((px >> 16) & 255) + ((px >> 8) & 255) + (px & 255)) / 3.0;
+        sum += g;
+        sum2 += g * g;
+      }
+    const double n = static_cast<double>(p.w) * p.h;
+    p.variance = sum2 / n - (sum / n) * (sum / n);
+  }
+  cairo_surface_destroy(s);
+  return p;
+}
+
+bool has(const std::vector<std::string>& files, const std::string& name) {
+  return std::any_of(files.begin(), files.end(), [&](const auto& f) { return fs::path(f).filename() == name; });
+}
+
+}  // namespace
+
+TEST(Report, DrawsEveryPictureAtTheAskedSizeAndNoneIsBlank) {
+  SeededRun run(true);
+  const auto out = report::make_report(run.dir.string(), (run.dir / "pictures").string(), {640, 480, true});
+  for (const char* name : {"trajectories", "readings", "covariance", "snr"}) {
+    const std::string png = (run.dir / "pictures" / (std::string(name) + ".png")).string();
+    ASSERT_TRUE(has(out.files, std::string(name) + ".png")) << name;
+    EXPECT_TRUE(has(out.files, std::string(name) + ".svg")) << name;
+    const Png p = read_png(png);
+    EXPECT_EQ(p.w, 640) << name;
+    EXPECT_EQ(p.h, 480) << name;
+    EXPECT_GT(p.variance, 100.0) << name << " looks blank";
+    EXPECT_GT(fs::file_size(run.dir / "pictures" / (std::string(name) + ".svg")), 1000u) << name;
+  }
+  EXPECT_TRUE(fs::exists(run.dir / "pictures" / "summary.json"));
+  EXPECT_TRUE(fs::exists(run.dir / "pictures" / "summary.txt"));
+}
+
+TEST(Report, TheTrajectoryMapShowsTheFieldAndThePaths) {
+  SeededRun run(false);
+  const auto out = report::make_report((run.dir / "run.db").string(), "", {800, 600, false});
+  EXPECT_EQ(fs::path(out.out_dir), run.dir / "report");  // default: beside the database
+  const Png p = read_png((run.dir / "report" / "trajectories.png").string());
+  EXPECT_EQ(p.w, 800);
+  EXPECT_GT(p.variance, 300.0);  // a contour map, not a white page
+  EXPECT_FALSE(out.summary.contains("field"));  // the field was recreated from the stored scenario
+}
+
+TEST(Report, WithoutGroupsThereAreNoCovarianceOrSnrPictures) {
+  SeededRun run(false);
+  const auto out = report::make_report(run.dir.string(), "", {400, 300, false});
+  EXPECT_TRUE(has(out.files, "trajectories.png"));
+  EXPECT_TRUE(has(out.files, "readings.png"));
+  EXPECT_FALSE(has(out.files, "covariance.png"));
+  EXPECT_FALSE(has(out.files, "snr.png"));
+  EXPECT_FALSE(has(out.files, "trajectories.svg"));
+}
+
+TEST(Report, SummarisesAgentsSwitchesAndGroups) {
+  SeededRun run(true);
+  const auto out = report::make_report(run.dir.string(), "", {400, 300, false});
+  const auto& s = out.summary;
+  EXPECT_EQ(s["scenario"], "bowl");
+  EXPECT_EQ(s["seed"], 7);
+  EXPECT_EQ(s["steps"], 30);
+  ASSERT_EQ(s["agents"].size(), 3u);
+  EXPECT_LT(s["agents"][0]["distance_to_source"].get<double>(), 1.0);
+  EXPECT_EQ(s["switches"].size(), 1u);
+  ASSERT_EQ(s["estimates"].size(), 1u);
+  EXPECT_NEAR(s["estimates"][0]["final_covariance_trace"].get<double>(), 4.0 / 21 + 2, 1e-9);
+  EXPECT_TRUE(s["recording"]["recorded_everything"].is_null());  // no loss check was run
+  EXPECT_NE(out.text.find("run of bowl (seed 7): 30 steps, 3 agents, 1 switches"), std::string::npos) << out.text;
+}
+
+TEST(Report, SaysWhenThereIsNoRunDatabase) {
+  EXPECT_THROW(report::make_report("/nonexistent/run"), recorder::DatabaseError);
+}
