@@ -36,6 +36,10 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--start-timeout", opts->start_timeout_s, "seconds the world waits for every agent to appear")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  run->add_option("--launch-wave", opts->launch_wave,
+                  "agents started at once; the next wave starts when these are discovered")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   run->callback([opts, &exit_code] {
     try {
       const launcher::RunOutcome out = launcher::run_scenario(*opts);

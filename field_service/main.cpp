@@ -80,7 +80,10 @@ class FieldService {
     if (live_count() < expected)
       log_->warn("only {} of {} agents appeared within {:.1f} s; starting with those", live_count(), expected,
                  start_timeout_s_);
-    for (auto& [id, a] : agents_) a.joined = a.alive;
+    for (auto& [id, a] : agents_) {
+      a.joined = a.alive;
+      a.last_heard = Clock::now();  // the step timeout counts from the start, not from step 0
+    }
     log_->info("all {} agents present after {:.3f} s", live_count(), seconds_since(started_));
     return sc_.clock.lockstep ? run_lockstep() : run_wallclock();
   }

@@ -21,8 +21,8 @@ dds_domainid_t default_domain() { return g_default_domain.load(); }
 
 Participant::Participant(const ParticipantOptions& opts) {
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
-                      DDS_MSECS(static_cast<std::int64_t>(opts.lease.count())));
+  if (opts.lease.count() > 0)
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(static_cast<std::int64_t>(opts.lease.count())));
   const dds_entity_t p = dds_create_participant(opts.domain, qos, nullptr);
   dds_delete_qos(qos);
   p_ = Entity(check(p, "create participant (is CYCLONEDDS_URI valid?)"));

@@ -177,11 +177,26 @@ RunOutcome run_scenario(const RunOptions& opts) {
     pids[c.name] = sup.start(c);
     logs[c.name] = c.log_path;
   };
-  start(child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)}));
-  for (int i = 0; i < n; ++i)
-    start(child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)}));
   progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents, seed " + std::to_string(sc.seed) +
                    " -> " + run_dir);
+  start(child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)}));
+  // Start the agents in waves: each wave is discovered (its poses seen by the launcher) before
+  // the next starts. Starting dozens of DDS participants at once on 2 cores makes discovery
+  // traffic (every announcement to every participant index) and CPU contention grow together;
+  // waves keep each discovery round small.
+  const int wave = std::max(1, opts.launch_wave);
+  for (int first = 0; first < n && !runtime::stop_requested(); first += wave) {
+    const int last = std::min(n, first + wave);
+    for (int i = first; i < last; ++i)
+      start(child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)}));
+    const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10);
+    while (static_cast<int>(observer.poses().size()) < last && SteadyClock::now() < wave_deadline &&
+           !runtime::stop_requested()) {
+      observer.poll(std::chrono::milliseconds(20));
+      progress.update("starting agents: " + std::to_string(observer.poses().size()) + "/" + std::to_string(n) +
+                      " discovered");
+    }
+  }
 
   std::vector<ChildExit> exits;
   std::vector<std::string> failures;

@@ -58,8 +58,9 @@ dds_domainid_t default_domain();
 struct ParticipantOptions {
   dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
-  // declared gone by every peer (its instances become NOT_ALIVE).
-  std::chrono::milliseconds lease{2000};
+  // declared gone by every peer (its instances become NOT_ALIVE). 0: the config's
+  // Discovery/LeaseDuration (2 s in the shipped deploy/cyclonedds.xml).
+  std::chrono::milliseconds lease{0};
 };
 
 class Participant {

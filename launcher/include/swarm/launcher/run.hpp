@@ -20,6 +20,7 @@ struct RunOptions {
   std::optional<int> domain;            // DDS domain (default: a free one, leased for the run)
   std::string log_level = "info";
   double start_timeout_s = 60.0;
+  int launch_wave = 8;                  // agents started at once (see run.cpp)
 };
 
 struct RunOutcome {
