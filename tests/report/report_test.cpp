@@ -166,3 +166,23 @@ TEST(Report, SummarisesAgentsSwitchesAndGroups) {
 TEST(Report, SaysWhenThereIsNoRunDatabase) {
   EXPECT_THROW(report::make_report("/nonexistent/run"), recorder::DatabaseError);
 }
+
+TEST(Report, AfterARunGivesTheLossCheckTheViolationCountAndThePictures) {
+  SeededRun run(true);
+  {
+    std::ofstream f(run.dir / "recorder.report.json");
+    f << R"({"completeness":{"recorded_everything":false,"missing":["1 of 34 swarm/pose samples from agent-2"],"unverified":[]}})";
+  }
+  const auto j = report::after_run(run.dir.string(), {400, 300, false});
+  EXPECT_FALSE(j["recording"]["recorded_everything"].get<bool>());
+  EXPECT_EQ(j["recording"]["missing"].size(), 1u);
+  EXPECT_EQ(j["invariant_violations"], 0);
+  EXPECT_EQ(j["pictures"].size(), 4u);
+  EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
+}
+
+TEST(Report, AfterARunWithoutADatabaseSaysSoWithoutThrowing) {
+  const auto j = report::after_run("/nonexistent/run");
+  EXPECT_TRUE(j["invariant_violations"].is_null());
+  EXPECT_EQ(j["errors"].size(), 1u);
+}

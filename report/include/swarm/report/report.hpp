@@ -33,3 +33,16 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
                          const ReportOptions& opts = {});
 
 }  // namespace swarm::report
+
+namespace swarm::report {
+
+// What `swarm run` adds to its summary once the recorder has stopped: the loss check (from
+// RUN_DIR/recorder.report.json, else the database's completeness table), `swarm check` and
+// `swarm report` of RUN_DIR. Never throws; problems go to "errors".
+//   {"recording": {"database", "recorded_everything" (bool or null: not checked), "missing": [..],
+//                  "unverified": [..]},
+//    "invariant_violations": N, "violations": ["kind: message", ...] (first 100),
+//    "report_dir": DIR, "pictures": [PNG paths], "errors": [..]}
+nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts = {});
+
+}  // namespace swarm::report
