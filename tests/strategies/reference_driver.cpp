@@ -241,9 +241,26 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
         in.variant = sp.nmin.variant == "thesis" ? core::NminVariant::Thesis : core::NminVariant::Exact;
         in.radius = sp.radius;
         const std::size_t np = pth.size();
-        const double grad_est = np >= 2 ? std::abs(pth[np - 1].y - pth[np - 2].y) /
-                                              std::max(1e-12, (pth[np - 1].r - pth[np - 2].r).norm())
-                                        : 0.0;
+        // |grad z| estimate: the least-squares slope of the readings against arc length over the
+        // last `memory` + 1 readings (an individual moves along -grad z, so the slope along its
+        // path is |grad z|; a plane fit is ill-conditioned on a nearly straight path). eq. (102)'s
+        // |z(r_k+1) - z(r_k)| is then step times the slope, as nmin_from_path does.
+        double grad_est = 0.0;
+        {
+          const std::size_t m = std::min<std::size_t>(np, static_cast<std::size_t>(sp.memory) + 1);
+          if (m >= 2) {
+            std::vector<double> sv(m, 0.0);
+            for (std::size_t j = 1; j < m; ++j) sv[j] = sv[j - 1] + (pth[np - m + j].r - pth[np - m + j - 1].r).norm();
+            double ms = 0, my = 0;
+            for (std::size_t j = 0; j < m; ++j) { ms += sv[j] / m; my += pth[np - m + j].y / m; }
+            double sxy = 0, sxx = 0;
+            for (std::size_t j = 0; j < m; ++j) {
+              sxy += (sv[j] - ms) * (pth[np - m + j].y - my);
+              sxx += (sv[j] - ms) * (sv[j] - ms);
+            }
+            if (sxx > 0) grad_est = std::abs(sxy / sxx);
+          }
+        }
         auto res = core::nmin_from_path(ys, pos, grad_est, in,
                                         sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance
                                                                       : core::NoiseEstimator::Detrended);
@@ -252,7 +269,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
           if (res) std::fprintf(stderr, "nmin=%d bound=%.3f sigma^2=%.1f dz=%.1f %s\n", res->nmin.n_min, res->nmin.bound, res->noise.variance, res->delta_z, res->nmin.warning.c_str());
           else std::fprintf(stderr, "nmin error: %s\n", res.error().message.c_str());
         }
-        out.n_min = nm;
+        out.n_min = res ? nm : -1;  // -1: no group size suffices (eq. (102) infeasible): everyone joins
         MatX all(2, n);
         for (int i = 0; i < n; ++i) all.col(i) = r[i].head<2>();
         for (int i : core::nearest_group(all, requester, std::min(nm, n))) pending_members.push_back(i);

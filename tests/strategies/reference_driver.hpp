@@ -21,7 +21,7 @@ struct EpisodeResult {
   std::vector<std::uint64_t> requests;        // steps at which an agent asked for cooperation
   std::vector<std::uint64_t> to_individual;   // steps of every switch back
   int group_size = 0;               // members of the (last) group
-  int n_min = 0;                    // N_min computed by the requester (0 if variant all)
+  int n_min = 0;                    // N_min computed by the requester (0 if variant all, -1 if infeasible)
   double max_pair_error = 0.0;      // fish_two: max | |r2 - r1| - a | after the first 50 steps
 };
 
