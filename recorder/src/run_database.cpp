@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 
 namespace swarm::recorder {
@@ -15,6 +16,9 @@ namespace {
 std::string ids_json(const std::vector<std::uint32_t>& v) { return nlohmann::json(v).dump(); }
 std::string doubles_json(const std::vector<double>& v) { return nlohmann::json(v).dump(); }
 std::string agent_name(std::uint32_t id) { return "agent-" + std::to_string(id); }
+std::optional<std::string> json_or_null(const std::vector<double>& v) {
+  return v.empty() ? std::nullopt : std::optional<std::string>(doubles_json(v));
+}
 
 }  // namespace
 
@@ -107,6 +111,32 @@ void RunDatabase::bind_text(sqlite3_stmt* s, int i, const std::string& v) {
   sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
 }
 
+int RunDatabase::bind(sqlite3_stmt* s, int i, const std::string& v) {
+  bind_text(s, i, v);
+  return i + 1;
+}
+int RunDatabase::bind(sqlite3_stmt* s, int i, const char* v) {
+  sqlite3_bind_text(s, i, v, -1, SQLITE_TRANSIENT);
+  return i + 1;
+}
+int RunDatabase::bind(sqlite3_stmt* s, int i, double v) {
+  sqlite3_bind_double(s, i, v);
+  return i + 1;
+}
+int RunDatabase::bind(sqlite3_stmt* s, int i, bool v) { return bind_int(s, i, v ? 1 : 0); }
+int RunDatabase::bind(sqlite3_stmt* s, int i, const Vec3& v) {
+  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, i + k, v[k]);
+  return i + 3;
+}
+int RunDatabase::bind_int(sqlite3_stmt* s, int i, std::int64_t v) {
+  sqlite3_bind_int64(s, i, v);
+  return i + 1;
+}
+int RunDatabase::bind_null(sqlite3_stmt* s, int i) {
+  sqlite3_bind_null(s, i);
+  return i + 1;
+}
+
 void RunDatabase::step_reset(sqlite3_stmt* s) {
   const int rc = sqlite3_step(s);
   sqlite3_reset(s);
@@ -140,19 +170,12 @@ void RunDatabase::flush() {
 }
 
 void RunDatabase::write_agents() {
-  auto* a = prepare(
-      "INSERT INTO agents (agent_id, incarnation, first_step, last_step, first_wall_s, last_wall_s) VALUES (?,?,?,?,?,?)"
-      " ON CONFLICT (agent_id, incarnation) DO UPDATE SET last_step = max(last_step, excluded.last_step),"
-      " last_wall_s = excluded.last_wall_s");
   for (auto& [key, span] : agents_) {
     if (!span.dirty) continue;
-    sqlite3_bind_int64(a, 1, key.first);
-    sqlite3_bind_int64(a, 2, key.second);
-    sqlite3_bind_int64(a, 3, static_cast<sqlite3_int64>(span.first_step));
-    sqlite3_bind_int64(a, 4, static_cast<sqlite3_int64>(span.last_step));
-    sqlite3_bind_double(a, 5, span.first_wall_s);
-    sqlite3_bind_double(a, 6, span.last_wall_s);
-    step_reset(a);
+    insert("INSERT INTO agents (agent_id, incarnation, first_step, last_step, first_wall_s, last_wall_s)"
+           " VALUES (?,?,?,?,?,?) ON CONFLICT (agent_id, incarnation) DO UPDATE SET"
+           " last_step = max(last_step, excluded.last_step), last_wall_s = excluded.last_wall_s",
+           key.first, key.second, span.first_step, span.last_step, span.first_wall_s, span.last_wall_s);
     span.dirty = false;
   }
 }
@@ -163,18 +186,10 @@ void RunDatabase::tick() {
 
 void RunDatabase::begin_run(const RunInfo& info) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO runs (scenario_name, scenario_text, seed, command_line, swarm_version, dds_version, sqlite_version,"
-      " started_wall_s) VALUES (?,?,?,?,?,?,?,?)");
-  bind_text(s, 1, info.scenario_name);
-  bind_text(s, 2, info.scenario_text);
-  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(info.seed));
-  bind_text(s, 4, info.command_line);
-  bind_text(s, 5, info.swarm_version);
-  bind_text(s, 6, info.dds_version);
-  bind_text(s, 7, sqlite3_libversion());
-  sqlite3_bind_double(s, 8, info.started_wall_s);
-  step_reset(s);
+  insert("INSERT INTO runs (scenario_name, scenario_text, seed, command_line, swarm_version, dds_version, sqlite_version,"
+         " started_wall_s) VALUES (?,?,?,?,?,?,?,?)",
+         info.scenario_name, info.scenario_text, info.seed, info.command_line, info.swarm_version, info.dds_version,
+         std::string(sqlite3_libversion()), info.started_wall_s);
   run_id_ = sqlite3_last_insert_rowid(db_);
   after_row(nullptr, "");
   flush();  // the run row is there even if the recorder dies at once
@@ -182,33 +197,18 @@ void RunDatabase::begin_run(const RunInfo& info) {
 
 void RunDatabase::end_run(double ended_wall_s, const std::string& reason) {
   before_row();
-  auto* s = prepare("UPDATE runs SET ended_wall_s = ?, end_reason = ? WHERE run_id = ?");
-  sqlite3_bind_double(s, 1, ended_wall_s);
-  bind_text(s, 2, reason);
-  sqlite3_bind_int64(s, 3, run_id_);
-  step_reset(s);
+  insert("UPDATE runs SET ended_wall_s = ?, end_reason = ? WHERE run_id = ?", ended_wall_s, reason, run_id_);
   after_row(nullptr, "");
   flush();
 }
 
 void RunDatabase::add(const msg::Pose& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
-      " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.agent_id);
-  sqlite3_bind_int64(s, 2, m.incarnation);
-  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_double(s, 4, m.time_s);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.position[k]);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 8 + k, m.velocity[k]);
-  sqlite3_bind_double(s, 11, m.heading);
-  sqlite3_bind_text(s, 12, msg::to_string(m.mode), -1, SQLITE_STATIC);
-  sqlite3_bind_int64(s, 13, static_cast<sqlite3_int64>(m.group_id));
-  bind_text(s, 14, w);
-  sqlite3_bind_double(s, 15, recv);
-  step_reset(s);
+  insert("INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
+         " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+         m.agent_id, m.incarnation, m.step, m.time_s, m.position, m.velocity, m.heading, msg::to_string(m.mode),
+         m.group_id, w, recv);
   // `agents` is written at each commit from this summary (one upsert per agent per batch).
   auto [it, fresh] = agents_.try_emplace({m.agent_id, m.incarnation});
   AgentSpan& span = it->second;
@@ -224,190 +224,94 @@ void RunDatabase::add(const msg::Pose& m, double recv) {
 
 void RunDatabase::add(const msg::Reading& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
-      " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.agent_id);
-  sqlite3_bind_int64(s, 2, m.incarnation);
-  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.deliver_step));
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.position[k]);
-  sqlite3_bind_double(s, 8, m.value);
-  if (!m.bearings.empty()) bind_text(s, 9, doubles_json(m.bearings));
-  sqlite3_bind_double(s, 10, m.taken_time_s);
-  sqlite3_bind_double(s, 11, m.delivered_time_s);
-  sqlite3_bind_double(s, 12, m.latency_ms);
-  sqlite3_bind_int(s, 13, m.dropped ? 1 : 0);
-  bind_text(s, 14, w);
-  sqlite3_bind_double(s, 15, recv);
-  step_reset(s);
+  insert("INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
+         " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+         m.agent_id, m.incarnation, m.step, m.deliver_step, m.position, m.value, json_or_null(m.bearings),
+         m.taken_time_s, m.delivered_time_s, m.latency_ms, m.dropped, w, recv);
   after_row("swarm/reading", w);
 }
 
 void RunDatabase::add(const msg::Measurement& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer, recv_wall_s)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.agent_id);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 3 + k, m.position[k]);
-  sqlite3_bind_double(s, 6, m.value);
-  sqlite3_bind_double(s, 7, m.noise_variance);
-  sqlite3_bind_int64(s, 8, static_cast<sqlite3_int64>(m.group_id));
-  if (!m.bearings.empty()) bind_text(s, 9, doubles_json(m.bearings));
-  bind_text(s, 10, w);
-  sqlite3_bind_double(s, 11, recv);
-  step_reset(s);
+  insert("INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer,"
+         " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?)",
+         m.agent_id, m.step, m.position, m.value, m.noise_variance, m.group_id, json_or_null(m.bearings), w, recv);
   after_row("swarm/measurement", w);
 }
 
 void RunDatabase::add(const msg::Clock& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.world_id);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_double(s, 3, m.time_s);
-  sqlite3_bind_double(s, 4, m.dt);
-  sqlite3_bind_int64(s, 5, m.live_agents);
-  sqlite3_bind_int(s, 6, m.lockstep ? 1 : 0);
-  sqlite3_bind_int(s, 7, m.stop ? 1 : 0);
-  bind_text(s, 8, m.reason);
-  bind_text(s, 9, w);
-  sqlite3_bind_double(s, 10, recv);
-  step_reset(s);
+  insert("INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
+         " VALUES (?,?,?,?,?,?,?,?,?,?)",
+         m.world_id, m.step, m.time_s, m.dt, m.live_agents, m.lockstep, m.stop, m.reason, w, recv);
   after_row("swarm/clock", w);
 }
 
 void RunDatabase::add(const msg::GroupMessage& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
-      " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.sender);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.seq));
-  sqlite3_bind_text(s, 3, msg::to_string(m.kind), -1, SQLITE_STATIC);
-  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.request_id));
-  sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(m.group_id));
-  sqlite3_bind_int64(s, 6, m.epoch);
-  bind_text(s, 7, ids_json(m.recipients));
-  bind_text(s, 8, ids_json(m.members));
-  sqlite3_bind_int64(s, 9, m.n_min);
-  sqlite3_bind_int64(s, 10, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_double(s, 11, m.time_s);
-  bind_text(s, 12, m.reason);
-  bind_text(s, 13, w);
-  sqlite3_bind_double(s, 14, recv);
-  step_reset(s);
+  insert("INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
+         " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+         m.sender, m.seq, msg::to_string(m.kind), m.request_id, m.group_id, m.epoch, ids_json(m.recipients),
+         ids_json(m.members), m.n_min, m.step, m.time_s, m.reason, w, recv);
   after_row("swarm/group/msg", w);
 }
 
 void RunDatabase::add(const msg::GroupState& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step, dissolved,"
-      " change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(m.group_id));
-  sqlite3_bind_int64(s, 2, m.epoch);
-  bind_text(s, 3, ids_json(m.members));
-  sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(m.members.size()));
-  sqlite3_bind_int64(s, 5, m.estimator_id);
-  sqlite3_bind_int64(s, 6, m.n_min);
-  sqlite3_bind_int64(s, 7, static_cast<sqlite3_int64>(m.formed_step));
-  sqlite3_bind_int64(s, 8, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_int(s, 9, m.dissolved ? 1 : 0);
-  bind_text(s, 10, m.change);
-  bind_text(s, 11, m.reason);
-  bind_text(s, 12, w);
-  sqlite3_bind_double(s, 13, recv);
-  step_reset(s);
+  insert("INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step,"
+         " dissolved, change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
+         m.group_id, m.epoch, ids_json(m.members), m.members.size(), m.estimator_id, m.n_min, m.formed_step, m.step,
+         m.dissolved, m.change, m.reason, w, recv);
   after_row("swarm/group/state", w);
 }
 
 void RunDatabase::add(const msg::GroupEstimate& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO estimates (group_id, step, estimator_id, epoch, cx, cy, cz, value, gx, gy, gz, state, covariance,"
-      " covariance_trace, hessian, targets, snr, filter, writer, recv_wall_s)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, static_cast<sqlite3_int64>(m.group_id));
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_int64(s, 3, m.estimator_id);
-  sqlite3_bind_int64(s, 4, m.epoch);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 5 + k, m.center[k]);
-  sqlite3_bind_double(s, 8, m.value);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 9 + k, m.gradient[k]);
-  bind_text(s, 12, doubles_json(m.state));
-  bind_text(s, 13, doubles_json(m.covariance));
   // Trace of P: the diagonal of the row-major dim x dim matrix (dim = |state|, or sqrt of |P|).
   std::size_t dim = m.state.size();
   if (dim * dim != m.covariance.size()) {
     dim = 0;
     while ((dim + 1) * (dim + 1) <= m.covariance.size()) ++dim;
   }
+  std::optional<double> trace;
   if (dim > 0) {
-    double tr = 0.0;
-    for (std::size_t i = 0; i < dim; ++i) tr += m.covariance[i * dim + i];
-    sqlite3_bind_double(s, 14, tr);
+    trace = 0.0;
+    for (std::size_t i = 0; i < dim; ++i) *trace += m.covariance[i * dim + i];
   }
-  bind_text(s, 15, doubles_json(m.hessian));
   nlohmann::json targets = nlohmann::json::array();
-  for (const auto& t : m.targets) targets.push_back({{"agent", t.agent_id}, {"position", {t.position.x(), t.position.y(), t.position.z()}}});
-  bind_text(s, 16, targets.dump());
-  sqlite3_bind_double(s, 17, m.snr);
-  bind_text(s, 18, m.filter);
-  bind_text(s, 19, w);
-  sqlite3_bind_double(s, 20, recv);
-  step_reset(s);
+  for (const auto& t : m.targets)
+    targets.push_back({{"agent", t.agent_id}, {"position", {t.position.x(), t.position.y(), t.position.z()}}});
+  insert("INSERT INTO estimates (group_id, step, estimator_id, epoch, cx, cy, cz, value, gx, gy, gz, state, covariance,"
+         " covariance_trace, hessian, targets, snr, filter, writer, recv_wall_s)"
+         " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+         m.group_id, m.step, m.estimator_id, m.epoch, m.center, m.value, m.gradient, doubles_json(m.state),
+         doubles_json(m.covariance), trace, doubles_json(m.hessian), targets.dump(), m.snr, m.filter, w, recv);
   after_row("swarm/group/estimate", w);
 }
 
 void RunDatabase::add(const msg::SwitchRequest& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.agent_id);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_text(s, 3, msg::to_string(m.from), -1, SQLITE_STATIC);
-  sqlite3_bind_text(s, 4, msg::to_string(m.to), -1, SQLITE_STATIC);
-  sqlite3_bind_int64(s, 5, m.n_min);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 6 + k, m.position[k]);
-  bind_text(s, 9, m.reason);
-  bind_text(s, 10, w);
-  sqlite3_bind_double(s, 11, recv);
-  step_reset(s);
+  insert("INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
+         " VALUES (?,?,?,?,?,?,?,?,?,?,?)",
+         m.agent_id, m.step, msg::to_string(m.from), msg::to_string(m.to), m.n_min, m.position, m.reason, w, recv);
   after_row("swarm/switch", w);
 }
 
 void RunDatabase::add(const msg::Event& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.source_id);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.seq));
-  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(m.step));
-  sqlite3_bind_double(s, 4, m.time_s);
-  bind_text(s, 5, m.component);
-  bind_text(s, 6, m.kind);
-  sqlite3_bind_int(s, 7, m.severity);
-  bind_text(s, 8, m.detail);
-  bind_text(s, 9, w);
-  sqlite3_bind_double(s, 10, recv);
-  step_reset(s);
+  insert("INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
+         " VALUES (?,?,?,?,?,?,?,?,?,?)",
+         m.source_id, m.seq, m.step, m.time_s, m.component, m.kind, m.severity, m.detail, w, recv);
   if (m.kind.rfind("fault", 0) == 0) {
-    const sqlite3_int64 event_id = sqlite3_last_insert_rowid(db_);
+    const std::int64_t event_id = sqlite3_last_insert_rowid(db_);
     // detail {"fault": KIND, "target": NAME, ...} (docs/RECORDING.md, "Faults").
     const auto d = nlohmann::json::parse(m.detail, nullptr, false);
     std::string kind = m.kind, target;
@@ -415,58 +319,34 @@ void RunDatabase::add(const msg::Event& m, double recv) {
       if (d.contains("fault") && d["fault"].is_string()) kind = d["fault"].get<std::string>();
       if (d.contains("target")) target = d["target"].is_string() ? d["target"].get<std::string>() : d["target"].dump();
     }
-    auto* f = prepare("INSERT INTO faults (origin, step, kind, target, detail, event_id) VALUES ('event',?,?,?,?,?)");
-    sqlite3_bind_int64(f, 1, static_cast<sqlite3_int64>(m.step));
-    bind_text(f, 2, kind);
-    bind_text(f, 3, target);
-    bind_text(f, 4, m.detail);
-    sqlite3_bind_int64(f, 5, event_id);
-    step_reset(f);
+    insert("INSERT INTO faults (origin, step, kind, target, detail, event_id) VALUES ('event',?,?,?,?,?)", m.step, kind,
+           target, m.detail, event_id);
   }
   after_row("swarm/event", w);
 }
 
 void RunDatabase::add(const msg::TargetState& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO targets (target_id, step, x, y, z, vx, vy, vz, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?)");
   const std::string w = writer_of(m);
-  sqlite3_bind_int64(s, 1, m.target_id);
-  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(m.step));
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 3 + k, m.position[k]);
-  for (int k = 0; k < 3; ++k) sqlite3_bind_double(s, 6 + k, m.velocity[k]);
-  bind_text(s, 9, w);
-  sqlite3_bind_double(s, 10, recv);
-  step_reset(s);
+  insert("INSERT INTO targets (target_id, step, x, y, z, vx, vy, vz, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?)",
+         m.target_id, m.step, m.position, m.velocity, w, recv);
   after_row("swarm/target", w);
 }
 
 void RunDatabase::add(const msg::PublisherReport& m, double recv) {
   before_row();
-  auto* s = prepare(
-      "INSERT INTO publisher_reports (process, pid, topic, written, received, dropped, recv_wall_s) VALUES (?,?,?,?,?,?,?)");
-  for (const auto& c : m.counts) {
-    bind_text(s, 1, m.process);
-    sqlite3_bind_int64(s, 2, m.pid);
-    bind_text(s, 3, c.topic);
-    sqlite3_bind_int64(s, 4, static_cast<sqlite3_int64>(c.written));
-    sqlite3_bind_int64(s, 5, static_cast<sqlite3_int64>(c.received));
-    sqlite3_bind_int64(s, 6, static_cast<sqlite3_int64>(c.dropped));
-    sqlite3_bind_double(s, 7, recv);
-    step_reset(s);
-  }
+  for (const auto& c : m.counts)
+    insert("INSERT INTO publisher_reports (process, pid, topic, written, received, dropped, recv_wall_s)"
+           " VALUES (?,?,?,?,?,?,?)",
+           m.process, m.pid, c.topic, c.written, c.received, c.dropped, recv);
   after_row("swarm/report", m.process);
 }
 
 void RunDatabase::add_planned_fault(msg::Step step, const std::string& kind, const std::string& target,
                                     const std::string& detail_json) {
   before_row();
-  auto* f = prepare("INSERT INTO faults (origin, step, kind, target, detail) VALUES ('plan',?,?,?,?)");
-  sqlite3_bind_int64(f, 1, static_cast<sqlite3_int64>(step));
-  bind_text(f, 2, kind);
-  bind_text(f, 3, target);
-  bind_text(f, 4, detail_json);
-  step_reset(f);
+  insert("INSERT INTO faults (origin, step, kind, target, detail) VALUES ('plan',?,?,?,?)", step, kind, target,
+         detail_json);
   after_row(nullptr, "");
 }
 

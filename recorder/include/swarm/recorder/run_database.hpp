@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -132,6 +134,31 @@ class RunDatabase {
   void after_row(const char* topic, const std::string& writer);
   void bind_text(sqlite3_stmt* s, int i, const std::string& v);
   void step_reset(sqlite3_stmt* s);
+  // Runs the cached statement `sql` with the values bound in order (a Vec3 binds 3 columns,
+  // an empty optional binds NULL).
+  template <typename... A>
+  void insert(const char* sql, const A&... values) {
+    sqlite3_stmt* s = prepare(sql);
+    int i = 1;
+    ((i = bind(s, i, values)), ...);
+    step_reset(s);
+  }
+  int bind(sqlite3_stmt* s, int i, const std::string& v);
+  int bind(sqlite3_stmt* s, int i, const char* v);
+  int bind(sqlite3_stmt* s, int i, double v);
+  int bind(sqlite3_stmt* s, int i, bool v);
+  int bind(sqlite3_stmt* s, int i, const Vec3& v);
+  int bind_int(sqlite3_stmt* s, int i, std::int64_t v);
+  template <typename T>
+    requires std::is_integral_v<T>
+  int bind(sqlite3_stmt* s, int i, T v) {
+    return bind_int(s, i, static_cast<std::int64_t>(v));
+  }
+  template <typename T>
+  int bind(sqlite3_stmt* s, int i, const std::optional<T>& v) {
+    return v ? bind(s, i, *v) : bind_null(s, i);
+  }
+  int bind_null(sqlite3_stmt* s, int i);
   void write_agents();
 
   struct AgentSpan {
