@@ -143,7 +143,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
     raz.emplace_back(RazumikhinParams{sp.memory, sp.rho, sp.epsilon, sp.z_min, sp.simplified});
   }
   std::vector<int> members;  // indices of the cooperating agents (empty = none)
-  std::optional<std::uint64_t> start_at = always ? std::optional<std::uint64_t>(1) : std::nullopt;
+  std::uint64_t start_at = always ? 1 : 0;  // first cooperative step of a pending group (0 = none)
   std::vector<int> pending_members;
   std::optional<GroupEstimator> group;
   std::optional<msg::GroupEstimate> prev_estimate;
@@ -151,7 +151,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
   if (always) for (int i = 0; i < n; ++i) pending_members.push_back(i);
 
   for (std::uint64_t k = 1; k <= s.stop.max_steps; ++k) {
-    if (start_at && k == *start_at) {
+    if (start_at != 0 && k == start_at) {
       members = pending_members;
       std::sort(members.begin(), members.end());
       std::vector<msg::AgentId> ids;
@@ -161,7 +161,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
       snr.start(k);
       out.to_cooperative.push_back(k);
       out.group_size = static_cast<int>(members.size());
-      start_at.reset();
+      start_at = 0;
     }
     out.final_distance = 1e300;
     std::vector<Vec3> next = r;
@@ -174,7 +174,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
       ind[i].hist.push_back({r[i], y});
       while (ind[i].hist.size() > 3) ind[i].hist.pop_front();
       path[i].push_back({r[i], y});
-      if (!start_at && members.empty() && raz[i].push(k, y) && !requested) {
+      if (start_at == 0 && members.empty() && raz[i].push(k, y) && !requested) {
         requested = true;
         requester = i;
       }
