@@ -75,6 +75,15 @@ std::vector<SnrSample> scripted(std::uint64_t k, std::uint64_t drop) {
   return {{1, 100 + sign * e, 100}, {2, 100 - sign * e, 100}, {3, 100 + sign * e, 100}};
 }
 
+// Starts cooperation at t_s and returns the first step in [t_s, end) at which the switch fires
+// on the scripted residuals (0 if none).
+std::uint64_t first_back_switch(SnrBackSwitch& sw, std::uint64_t t_s, std::uint64_t end, std::uint64_t drop) {
+  sw.start(t_s);
+  for (std::uint64_t k = t_s; k < end; ++k)
+    if (sw.push(k, scripted(k, drop))) return k;
+  return 0;
+}
+
 TEST(SnrBackSwitch, SwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
   // r = 20: before the drop each member's beta = 10 log10(21 * 100^2 / 30^2) = 23.68 dB; after
   // j low-noise steps the sum is (21 - j) 11.1 + j 400, which first exceeds 1.3 * 23.68 dB
@@ -82,11 +91,7 @@ TEST(SnrBackSwitch, SwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
   SnrParams p{20, 20, 1.3};
   p.as_printed = true;
   SnrBackSwitch sw(p);
-  sw.start(86);
-  std::uint64_t fired = 0;
-  for (std::uint64_t k = 86; k < 300 && !fired; ++k)
-    if (sw.push(k, scripted(k, 250))) fired = k;
-  EXPECT_EQ(fired, 252u);
+  EXPECT_EQ(first_back_switch(sw, 86, 300, 250), 252u);
   ASSERT_TRUE(sw.reference());
   EXPECT_NEAR(*sw.reference(), 10 * std::log10(21 * 100.0 * 100.0 / 900.0), 1e-9);
 }
@@ -96,21 +101,13 @@ TEST(SnrBackSwitch, RatioOfSumsSwitchesBackWhenTheWindowsNoisePowerHasFallenByMu
   // j low-noise steps: 10 log10(21 * 100^2 / ((21 - j) 900 + 25 j)) > 1.3 * 10.46 = 13.59 dB first at
   // j = 12 (13.98 dB; j = 11 gives 13.55 dB).
   SnrBackSwitch sw(SnrParams{20, 20, 1.3});
-  sw.start(86);
-  std::uint64_t fired = 0;
-  for (std::uint64_t k = 86; k < 300 && !fired; ++k)
-    if (sw.push(k, scripted(k, 250))) fired = k;
-  EXPECT_EQ(fired, 250u + 11u);
+  EXPECT_EQ(first_back_switch(sw, 86, 300, 250), 250u + 11u);
 }
 
 TEST(SnrBackSwitch, NeverSwitchesBackBeforeTsPlusRc) {
   // The noise drops right away, but the reference is taken at T_s + r_c = 30.
   SnrBackSwitch sw(SnrParams{20, 20, 1.1});
-  sw.start(10);
-  std::uint64_t fired = 0;
-  for (std::uint64_t k = 10; k < 200 && !fired; ++k)
-    if (sw.push(k, scripted(k, 0))) fired = k;
-  EXPECT_EQ(fired, 0u);  // constant SNR after the reference: no rise by mu
+  EXPECT_EQ(first_back_switch(sw, 10, 200, 0), 0u);  // constant SNR after the reference: no rise by mu
 }
 
 TEST(SnrBackSwitch, ConstantNoiseKeepsTheGroupTogether) {
