@@ -63,6 +63,27 @@ TEST(StrategiesSweep, OfTheFileNamedInTheEnvironment) {
   (void)sweep(f);
 }
 
+int successes(const scenario::Scenario& s) {
+  int ok = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) ok += run_episode(s, static_cast<std::uint64_t>(seed)).converged;
+  return ok;
+}
+
+TEST(CooperativeStrategy, AGroupFromTheFirstStepReachesTheLightInAtLeast95PercentOf50Seeds) {
+  auto s = shipped("thesis-6.3.1-r5");
+  s.strategy.type = "cooperative";
+  EXPECT_GE(successes(s), 48);
+  s.strategy.switching.filter = "kalman";
+  EXPECT_GE(successes(s), 48);
+}
+
+TEST(FishRigid, TheRigidSchoolReachesTheBowlMinimumInAtLeast95PercentOf50Seeds) {
+  auto s = shipped("thesis-5.4-eight");
+  s.strategy.type = "fish_rigid";
+  s.strategy.fish.kd = 1.0;
+  EXPECT_GE(successes(s), 48);
+}
+
 class ShippedThesisScenario : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedThesisScenario, ReachesTheSourceInAtLeast95PercentOf50Seeds) {

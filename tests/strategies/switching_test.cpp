@@ -84,7 +84,7 @@ std::uint64_t first_back_switch(SnrBackSwitch& sw, std::uint64_t t_s, std::uint6
   return 0;
 }
 
-TEST(SnrBackSwitch, SwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
+TEST(SnrBackSwitch, AsPrintedSwitchesBackOnTheThirdLowNoiseStepAfterAScriptedDrop) {
   // r = 20: before the drop each member's beta = 10 log10(21 * 100^2 / 30^2) = 23.68 dB; after
   // j low-noise steps the sum is (21 - j) 11.1 + j 400, which first exceeds 1.3 * 23.68 dB
   // (1203) at j = 3.
