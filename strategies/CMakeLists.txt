@@ -5,6 +5,7 @@
 add_library(swarm_strategies STATIC
   src/switching.cpp
   src/group_estimator.cpp
-  src/fish.cpp)
+  src/fish.cpp
+  src/self_organize.cpp)
 target_include_directories(swarm_strategies PUBLIC include)
 target_link_libraries(swarm_strategies PUBLIC swarm_core swarm_messages)

@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "swarm/core/nmin.hpp"
 #include "swarm/core/random.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/strategies/fish.hpp"
 #include "swarm/strategies/group_estimator.hpp"
+#include "swarm/strategies/self_organize.hpp"
 #include "swarm/strategies/switching.hpp"
 
 namespace swarm::strategies::testing {
@@ -234,45 +234,23 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
           ys[j] = pth[j].y;
           pos.col(j) = pth[j].r.head<2>();
         }
-        core::NminInput in;
-        in.p = sp.nmin.p;
-        in.epsilon = sp.nmin.epsilon;
-        in.m = sp.nmin.m;
-        in.variant = sp.nmin.variant == "thesis" ? core::NminVariant::Thesis : core::NminVariant::Exact;
-        in.radius = sp.radius;
-        const std::size_t np = pth.size();
-        // |grad z| estimate: the least-squares slope of the readings against arc length over the
-        // last `memory` + 1 readings (an individual moves along -grad z, so the slope along its
-        // path is |grad z|; a plane fit is ill-conditioned on a nearly straight path). eq. (102)'s
-        // |z(r_k+1) - z(r_k)| is then step times the slope, as nmin_from_path does.
-        double grad_est = 0.0;
-        {
-          const std::size_t m = std::min<std::size_t>(np, static_cast<std::size_t>(sp.memory) + 1);
-          if (m >= 2) {
-            std::vector<double> sv(m, 0.0);
-            for (std::size_t j = 1; j < m; ++j) sv[j] = sv[j - 1] + (pth[np - m + j].r - pth[np - m + j - 1].r).norm();
-            double ms = 0, my = 0;
-            for (std::size_t j = 0; j < m; ++j) { ms += sv[j] / m; my += pth[np - m + j].y / m; }
-            double sxy = 0, sxx = 0;
-            for (std::size_t j = 0; j < m; ++j) {
-              sxy += (sv[j] - ms) * (pth[np - m + j].y - my);
-              sxx += (sv[j] - ms) * (sv[j] - ms);
-            }
-            if (sxx > 0) grad_est = std::abs(sxy / sxx);
-          }
-        }
-        auto res = core::nmin_from_path(ys, pos, grad_est, in,
-                                        sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance
-                                                                      : core::NoiseEstimator::Detrended);
-        int nm = res ? res->nmin.n_min : n;
-        if (std::getenv("SWARM_STRAT_DEBUG")) {
-          if (res) std::fprintf(stderr, "nmin=%d bound=%.3f sigma^2=%.1f dz=%.1f %s\n", res->nmin.n_min, res->nmin.bound, res->noise.variance, res->delta_z, res->nmin.warning.c_str());
-          else std::fprintf(stderr, "nmin error: %s\n", res.error().message.c_str());
-        }
-        out.n_min = res ? nm : -1;  // -1: no group size suffices (eq. (102) infeasible): everyone joins
+        GroupSizing sizing;
+        sizing.p = sp.nmin.p;
+        sizing.epsilon = sp.nmin.epsilon;
+        sizing.m = sp.nmin.m;
+        sizing.variant = sp.nmin.variant == "thesis" ? core::NminVariant::Thesis : core::NminVariant::Exact;
+        sizing.estimator = sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance
+                                                         : core::NoiseEstimator::Detrended;
+        sizing.radius = sp.radius;
+        sizing.slope_window = sp.memory + 1;
         MatX all(2, n);
         for (int i = 0; i < n; ++i) all.col(i) = r[i].head<2>();
-        for (int i : core::nearest_group(all, requester, std::min(nm, n))) pending_members.push_back(i);
+        const GroupChoice choice = choose_group(ys, pos, all, requester, sizing);
+        out.n_min = choice.feasible ? choice.n_min : -1;  // -1: eq. (102) infeasible, everyone joins
+        if (std::getenv("SWARM_STRAT_DEBUG"))
+          std::fprintf(stderr, "nmin=%d slope=%.1f sigma^2=%.1f %s\n", choice.n_min, choice.slope, choice.noise_variance,
+                       choice.why.c_str());
+        pending_members = choice.members;
       }
       start_at = k + 1 + static_cast<std::uint64_t>(sp.request_delay);
     }
