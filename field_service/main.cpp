@@ -368,33 +368,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   runtime::add_process_flags(app, flags);
-  runtime::install_stop_handlers();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : runtime::kExitUsage;
-  }
-  std::shared_ptr<spdlog::logger> log;
-  try {
+  return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({"field", flags.run_dir + "/field_service.log", flags.log_level, true});
     log->info("swarm-field-service pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);
     FieldService svc(std::move(sc), log, start_timeout, flags.run_dir);
-    const int rc = svc.run();
-    log->flush();
-    return rc;
-  } catch (const scenario::ScenarioError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitUsage;
-  } catch (const std::exception& e) {
-    if (log) {
-      log->critical("{}", e.what());
-      log->flush();
-    } else {
-      std::fprintf(stderr, "error: %s\n", e.what());
-    }
-    return runtime::kExitFailure;
-  }
+    return svc.run();
+  });
 }

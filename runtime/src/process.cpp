@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -103,5 +104,38 @@ scenario::Scenario load_scenario(const std::string& path, std::optional<int> age
   if (seed) s.seed = *seed;
   (void)scenario::start_positions(s, s.agents.count);  // explicit positions: enough of them?
   return s;
+}
+}  // namespace swarm::runtime
+
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::runtime {
+int run_process(CLI::App& app, int argc, char** argv,
+                const std::function<int(std::shared_ptr<spdlog::logger>& log)>& body) {
+  install_stop_handlers();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    const int rc = body(log);
+    if (log) log->flush();
+    return rc;
+  } catch (const scenario::ScenarioError& e) {
+    if (log) log->error("{}", e.what());
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    if (log) {
+      log->critical("{}", e.what());
+      log->flush();
+    } else {
+      std::fprintf(stderr, "error: %s\n", e.what());
+    }
+    return kExitFailure;
+  }
 }
 }  // namespace swarm::runtime

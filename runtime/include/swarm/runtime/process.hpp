@@ -70,3 +70,17 @@ namespace swarm::runtime {
 scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
                                  std::optional<std::uint64_t> seed);
 }  // namespace swarm::runtime
+
+#include <functional>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+namespace swarm::runtime {
+// The common frame of every process's main: installs the stop handlers (before any thread),
+// parses argv (--help exits 0, a bad flag exits 2), then runs `body`, catching once: a
+// ScenarioError exits 2, any other exception is logged (to `log`, once body has set it up) and
+// exits 1. `body` returns the process's exit code.
+int run_process(CLI::App& app, int argc, char** argv,
+                const std::function<int(std::shared_ptr<spdlog::logger>& log)>& body);
+}  // namespace swarm::runtime
