@@ -200,6 +200,7 @@ EpisodeResult run_switching(const Scenario& s, const field::World& w, std::vecto
           for (const auto& m : ms) samples.push_back({m.agent_id, m.value, GroupEstimator::predicted_reading(*prev_estimate, m.position)});
         prev_estimate = *e;
         const bool back = sp.switch_back && snr.push(k, samples);
+        if (snr.beta()) group->set_snr(*snr.beta());
         if (std::getenv("SWARM_STRAT_DEBUG"))
           std::fprintf(stderr, "k=%lu c=(%.2f,%.2f) z=%.2f zt=%.2f g=(%.2f,%.2f) beta=%.2f ref=%.2f\n", (unsigned long)k, e->center.x(), e->center.y(), e->value,
                        w.field().value(e->center), e->gradient.x(), e->gradient.y(), snr.beta().value_or(0), snr.reference().value_or(0));

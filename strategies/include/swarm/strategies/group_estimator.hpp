@@ -70,6 +70,9 @@ class GroupEstimator {
   static Expected<GroupEstimator> import_state(const GroupEstimatorParams& p, const msg::GroupEstimate& e,
                                                msg::AgentId new_estimator);
 
+  // The group's mean SNR of this step (SnrBackSwitch::beta()), carried in the published estimate.
+  void set_snr(double beta_db) { last_.snr = beta_db; }
+
   bool initialised() const { return initialised_; }
   const std::vector<msg::AgentId>& members() const { return members_; }
   const GroupEstimatorParams& params() const { return p_; }
