@@ -10,8 +10,10 @@
 // readings before it, (2) y_{k+1} - y_k >= 0 (the negation of "y_{k+1} - p_k < 0").
 //
 // SnrBackSwitch (eq. (99)-(100), Alg. 6.2.1): fed, per step of cooperation, every member's reading
-// y_i and the group's prediction yhat_i = z(r_c) + (r_i - r_c)^T grad z(r_c) (eq. (100), from the
-// published GroupEstimate). beta_{i,k} = 10 log10 sum_{xi=0}^{r} yhat^2 / (y - yhat)^2 over the
+// y_i and the group's prediction yhat_i = z(r_c) + (r_i - r_c)^T grad z(r_c) (eq. (100),
+// GroupEstimator::predicted_reading()). Use the estimate published at the PREVIOUS step at the
+// member's new position (the prediction before the reading): with N = n + 1 members the
+// posterior fits the readings exactly, and with a small W nearly so, which makes the SNR meaningless. beta_{i,k} = 10 log10 sum_{xi=0}^{r} yhat^2 / (y - yhat)^2 over the
 // last r + 1 steps (the window may be shorter at the start), bar beta_k = mean over members.
 // The reference is bar beta at step T_s + r_c; for k > T_s + r_c the group switches back when
 // bar beta_k > mu * bar beta_{T_s + r_c} (see SnrParams::as_printed for the form of beta). Every member can run it: it only needs what every member
