@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <thread>
 
 #include "swarm/dds/topics.hpp"
@@ -175,10 +176,23 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   }
   log->info("recording into {} (pid {})", db_path, ::getpid());
 
+  // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, rewritten when
+  // one is added, so that a launcher can hold back until the recorder has matched them.
+  std::size_t seen_count = 0;
+  const auto write_seen = [&] {
+    std::set<std::string> seen;
+    for (const auto& [key, n] : db.counts()) seen.insert(key.second);
+    if (seen.size() == seen_count) return;
+    seen_count = seen.size();
+    const nlohmann::json j = {{"pid", ::getpid()}, {"processes", seen}};
+    const std::string path = flags.run_dir + "/recorder.seen.json";
+    std::ofstream(path + ".tmp") << j.dump() << "\n";
+    std::filesystem::rename(path + ".tmp", path);
+  };
   while (!runtime::stop_requested()) {
     dds_attach_t xs[4];
     dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.batch_ms)), "waitset wait");
-    drain_all();
+    if (drain_all() > 0) write_seen();
     db.tick();
   }
   // Drain: keep taking until nothing arrived for drain_quiet_s (at most drain_max_s).
