@@ -77,10 +77,14 @@ std::string fresh_dir(const std::string& name) {
   return d.string();
 }
 
+// The writer has matched the recorder's reader. The reader side matches the writer a moment
+// later; a sample sent in between reaches it only through the writer's transient-local history,
+// which for poses is one sample deep. Hence the pause (see docs/RECORDING.md, "Start-up").
 template <typename M>
 void wait_matched(dds::Writer<M>& w) {
   const auto end = std::chrono::steady_clock::now() + 10s;
   while (w.matched_readers() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  std::this_thread::sleep_for(200ms);
 }
 
 msg::Pose pose(msg::Step k) {
