@@ -5,4 +5,4 @@ target_include_directories(swarm_agent PUBLIC include)
 target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario)
 
 add_executable(swarm-agent main.cpp)
-target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_runtime)
+target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_groups_dds swarm_runtime swarm_field)

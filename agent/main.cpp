@@ -1,9 +1,12 @@
 // swarm-agent: one agent of the swarm, its own process. A thin shell that wires the pure
 // AgentLogic (swarm_agent) to DDS: it publishes the agent's pose and measurements, receives its
 // own readings from the field service, and acts once per step of the lock-step clock (or at a
-// fixed rate in wall-clock mode).
+// fixed rate in wall-clock mode). It also embeds the agent's group-formation service (a pure
+// GroupMember wired to DDS by GroupShell, docs/GROUP_FORMATION.md "Over DDS") and publishes its
+// group in Pose.group_id.
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <map>
@@ -11,6 +14,8 @@
 
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/field/field.hpp"
+#include "swarm/groups/group_shell.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
@@ -24,7 +29,8 @@ using msg::Step;
 class AgentShell {
  public:
   AgentShell(const scenario::Scenario& sc, msg::AgentId id, std::uint32_t incarnation,
-             std::shared_ptr<spdlog::logger> log, std::string run_dir, double world_timeout_s)
+             std::shared_ptr<spdlog::logger> log, std::string run_dir, double world_timeout_s,
+             std::optional<groups::ScriptedRequest> scripted)
       : sc_(sc),
         logic_(agent::config_from_scenario(sc, id, incarnation)),
         log_(std::move(log)),
@@ -37,10 +43,19 @@ class AgentShell {
         readings_(participant_, dds::agent_partition(id)),
         clock_(participant_),
         peer_poses_(participant_),
-        waitset_(participant_) {
+        waitset_(participant_),
+        groups_(participant_, id, group_config(sc, incarnation), log_),
+        scripted_(scripted) {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
     waitset_.attach(peer_poses_);
+    groups_.attach(waitset_);
+    groups_.on_event([this](const groups::GroupEvent& e) {
+      event(std::string("group_") + groups::to_string(e.kind),
+            nlohmann::json{{"agent", logic_.config().id}, {"group", e.group_id}, {"epoch", e.epoch},
+                           {"members", e.members}, {"subjects", e.subjects}, {"n_min", e.n_min}, {"reason", e.reason}}
+                .dump());
+    });
     runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 
@@ -55,9 +70,12 @@ class AgentShell {
     int rc = runtime::kExitOk;
     while (true) {
       if (runtime::stop_requested()) { rc = runtime::kExitInterrupted; reason_ = "interrupted"; break; }
-      waitset_.wait(sc_.clock.lockstep ? std::chrono::nanoseconds(std::chrono::milliseconds(50))
-                                       : std::chrono::nanoseconds(std::max<Clock::duration>(Clock::duration::zero(), next_tick - Clock::now())));
+      // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2.
+      const Clock::duration cap = std::chrono::milliseconds(25);
+      waitset_.wait(sc_.clock.lockstep ? std::chrono::nanoseconds(cap)
+                                       : std::chrono::nanoseconds(std::clamp<Clock::duration>(next_tick - Clock::now(), Clock::duration::zero(), cap)));
       take_inputs();
+      groups_.poll(runtime::wall_seconds(), acted_);
       if (stop_) break;
       if (world_lost()) {
         log_->error("lost the field service: no clock for {:.1f} s", world_timeout_s_);
@@ -145,9 +163,25 @@ class AgentShell {
     for (const auto& e : out.events) events_.write(e);
     publish_pose(out.pose);
     acted_ = k;
+    // Scripted request for help (--request-help STEP:NMIN); the switching strategy will call
+    // request_help itself.
+    if (scripted_ && !requested_ && k >= scripted_->step) {
+      requested_ = true;
+      groups_.request_help(scripted_->n_min, runtime::wall_seconds(),
+                           fmt::format("scripted --request-help {}:{}", scripted_->step, scripted_->n_min));
+    }
   }
 
-  void publish_pose(const msg::Pose& p) {
+  static groups::Config group_config(const scenario::Scenario& sc, std::uint32_t incarnation) {
+    groups::Config c;
+    c.incarnation = incarnation;
+    c.observable_min = field::make_field(sc.world.field)->dims() == 3 ? 4 : 3;
+    return c;
+  }
+
+  void publish_pose(msg::Pose p) {
+    p.group_id = groups_.group_id();
+    groups_.on_own_pose(p, runtime::wall_seconds());
     pose_writer_.write(p);
     if (trajectory_.size() < kMaxTrajectory) trajectory_.push_back({p.position.x(), p.position.y(), p.position.z()});
   }
@@ -170,6 +204,12 @@ class AgentShell {
     log_->info("agent {} ends at step {} ({}) at ({:.3f}, {:.3f}, {:.3f})", cfg.id, acted_, reason_, p.position.x(),
                p.position.y(), p.position.z());
     const std::string name = "agent-" + std::to_string(cfg.id);
+    nlohmann::json topics = {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
+                             {"swarm/measurement", {{"written", measurement_writer_.written()}}},
+                             {"swarm/reading", {{"received", readings_.received()}, {"dropped", dropped_}}},
+                             {"swarm/clock", {{"received", clock_.received()}}},
+                             {"swarm/event", {{"written", events_.written() + 1}}}};
+    topics.update(groups_.topics_report());
     nlohmann::json rep = {
         {"process", name},
         {"agent", cfg.id},
@@ -181,12 +221,8 @@ class AgentShell {
         {"mode", msg::to_string(p.mode)},
         {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
         {"rss_mb", runtime::rss_mb()},
-        {"topics",
-         {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
-          {"swarm/measurement", {{"written", measurement_writer_.written()}}},
-          {"swarm/reading", {{"received", readings_.received()}, {"dropped", dropped_}}},
-          {"swarm/clock", {{"received", clock_.received()}}},
-          {"swarm/event", {{"written", events_.written() + 1}}}}},
+        {"topics", topics},
+        {"groups", groups_.groups_report(runtime::wall_seconds())},
     };
     runtime::write_report(run_dir_, name, rep);
     msg::PublisherReport pr;
@@ -194,7 +230,8 @@ class AgentShell {
     pr.pid = static_cast<std::uint32_t>(::getpid());
     pr.counts = {{"swarm/pose", pose_writer_.written(), peer_poses_.received(), 0},
                  {"swarm/measurement", measurement_writer_.written(), 0, 0},
-                 {"swarm/reading", 0, readings_.received(), dropped_}};
+                 {"swarm/reading", 0, readings_.received(), dropped_},
+                 {"swarm/group/msg", groups_.messages_written(), groups_.messages_received(), 0}};
     report_.write(pr);
     event("agent_stopped", fmt::format(R"({{"agent":{},"reason":"{}"}})", cfg.id, reason_));
   }
@@ -215,6 +252,9 @@ class AgentShell {
   dds::Reader<msg::Clock> clock_;
   dds::Reader<msg::Pose> peer_poses_;
   dds::WaitSet waitset_;
+  groups::GroupShell groups_;
+  std::optional<groups::ScriptedRequest> scripted_;
+  bool requested_ = false;
 
   static constexpr std::size_t kMaxTrajectory = 20000;
   std::vector<std::array<double, 3>> trajectory_;
@@ -247,6 +287,7 @@ int main(int argc, char** argv) {
   std::optional<int> agents;
   std::optional<std::uint64_t> seed;
   double world_timeout = 10.0;
+  std::string request_help;
   runtime::ProcessFlags flags;
   app.add_option("--id", id, "this agent's id, 0..agents-1")->required();
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
@@ -256,6 +297,16 @@ int main(int argc, char** argv) {
   app.add_option("--world-timeout", world_timeout, "seconds without the field service's clock before giving up")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--request-help", request_help,
+                 "STEP:NMIN: ask for a group of NMIN agents at step STEP (scripted trigger for tests and fault runs)")
+      ->check([](const std::string& v) {
+        try {
+          groups::parse_scripted_request(v);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   runtime::add_process_flags(app, flags);
   runtime::install_stop_handlers();
   try {
@@ -271,7 +322,9 @@ int main(int argc, char** argv) {
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({name, flags.run_dir + "/" + name + ".log", flags.log_level, true});
     log->info("swarm-agent pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);
-    AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout);
+    std::optional<groups::ScriptedRequest> scripted;
+    if (!request_help.empty()) scripted = groups::parse_scripted_request(request_help);
+    AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout, scripted);
     const int rc = shell.run();
     log->flush();
     return rc;

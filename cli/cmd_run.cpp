@@ -40,7 +40,22 @@ void add_run(CLI::App& app, int& exit_code) {
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  run->callback([opts, &exit_code] {
+  auto agent_args = std::make_shared<std::vector<std::string>>();
+  run->add_option("--agent-arg", *agent_args,
+                  "ID:ARG: pass ARG to agent ID's process (repeatable), e.g. --agent-arg 3:--request-help=20:3")
+      ->check([](const std::string& v) {
+        const auto colon = v.find(':');
+        if (colon == std::string::npos || colon == 0 || colon + 1 == v.size() ||
+            v.find_first_not_of("0123456789") != colon)
+          return std::string("expected ID:ARG, got '" + v + "'");
+        return std::string();
+      })
+      ->allow_extra_args(false);
+  run->callback([opts, agent_args, &exit_code] {
+    for (const auto& a : *agent_args) {
+      const auto colon = a.find(':');
+      opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
+    }
     try {
       const launcher::RunOutcome out = launcher::run_scenario(*opts);
       if (opts->json)

@@ -138,7 +138,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
   if (!opts.domain) lease.emplace();
   const int domain = opts.domain ? *opts.domain : lease->domain();
   runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir, domain};
-  const std::string dds_uri = runtime::apply_process_flags(flags);
+  const bool shipped_config = !opts.dds_config && !std::getenv("CYCLONEDDS_URI");
+  std::string dds_uri = runtime::apply_process_flags(flags);
+  if (shipped_config) {
+    // Size the participant index range to this run: unicast discovery sends every announcement
+    // to every index's port, so 250 indices for a 16-agent run is 15x the traffic it needs. The
+    // run's processes are alone in their domain, so N + a few indices are enough.
+    dds_uri += ",<Discovery><MaxAutoParticipantIndex>" + std::to_string(n + 8) + "</MaxAutoParticipantIndex></Discovery>";
+    ::setenv("CYCLONEDDS_URI", dds_uri.c_str(), 1);
+  }
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
   log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed,
             domain, dds_uri);
@@ -187,8 +195,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const int wave = std::max(1, opts.launch_wave);
   for (int first = 0; first < n && !runtime::stop_requested(); first += wave) {
     const int last = std::min(n, first + wave);
-    for (int i = first; i < last; ++i)
-      start(child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)}));
+    for (int i = first; i < last; ++i) {
+      ChildSpec c = child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)});
+      for (const auto& [who, arg] : opts.agent_args)
+        if (who == i) c.argv.push_back(arg);
+      start(c);
+    }
     const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10);
     while (static_cast<int>(observer.poses().size()) < last && SteadyClock::now() < wave_deadline &&
            !runtime::stop_requested()) {
@@ -242,6 +254,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   json agents = json::array();
   std::vector<msg::Pose> final_poses;
   std::uint64_t sent = 0, received = 0, dropped = 0;
+  std::uint64_t group_sent = 0, group_received = 0;  // group-formation protocol (swarm/group/msg)
   std::vector<double> rss;
   const auto add_counts = [&](const json& rep) {
     if (!rep.is_object() || !rep.contains("topics")) return;
@@ -270,6 +283,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
       a["rss_mb"] = rep.value("rss_mb", 0.0);
       rss.push_back(rep.value("rss_mb", 0.0));
       add_counts(rep);
+      if (rep.contains("topics") && rep["topics"].contains("swarm/group/msg")) {
+        group_sent += rep["topics"]["swarm/group/msg"].value("written", 0ULL);
+        group_received += rep["topics"]["swarm/group/msg"].value("received", 0ULL);
+      }
     } else {
       a["mode"] = have ? msg::to_string(p.mode) : "unknown";
       a["end"] = "no report (the process did not finish cleanly)";
@@ -316,7 +333,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"invariant_violations", observer.violations().size()},
       {"violations", observer.violations()},
       {"process_failures", failures},
-      {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped}}},
+      {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped},
+                    {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
       {"startup",
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},

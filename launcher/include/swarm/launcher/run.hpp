@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace swarm::launcher {
 
@@ -21,6 +23,8 @@ struct RunOptions {
   std::string log_level = "info";
   double start_timeout_s = 60.0;
   int launch_wave = 8;                  // agents started at once (see run.cpp)
+  // Extra arguments for one agent's process (--agent-arg ID:ARG), e.g. {3, "--request-help=20:3"}.
+  std::vector<std::pair<int, std::string>> agent_args;
 };
 
 struct RunOutcome {
