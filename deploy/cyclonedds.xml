@@ -4,7 +4,9 @@
   * bound to the loopback interface only; multicast is off, so discovery uses unicast peers;
   * ParticipantIndex=auto with room for 250 processes per domain (DomainGain widened so that
     indices above 120 do not run into the next domain's ports);
-  * a short participant lease so that a killed or paused process is noticed quickly.
+  * a participant lease of 5 s: a killed or paused process is noticed within it (the group
+    protocol has its own, shorter heartbeats); shorter leases make discovery of many processes
+    on 2 cores much slower (SPDP and liveliness traffic).
   Every swarm process and test loads this file unless --dds-config or CYCLONEDDS_URI says otherwise.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -25,7 +27,7 @@
       <Ports>
         <DomainGain>1000</DomainGain>
       </Ports>
-      <LeaseDuration>2s</LeaseDuration>
+      <LeaseDuration>5s</LeaseDuration>
     </Discovery>
     <Tracing>
       <Verbosity>warning</Verbosity>

@@ -59,7 +59,7 @@ struct ParticipantOptions {
   dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
   // declared gone by every peer (its instances become NOT_ALIVE). 0: the config's
-  // Discovery/LeaseDuration (2 s in the shipped deploy/cyclonedds.xml).
+  // Discovery/LeaseDuration (5 s in the shipped deploy/cyclonedds.xml).
   std::chrono::milliseconds lease{0};
 };
 
