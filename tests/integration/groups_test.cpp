@@ -12,6 +12,7 @@
 
 #include "swarm/dds/topics.hpp"
 #include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
 #include "swarm_process.hpp"
 
 using namespace swarm;
@@ -60,6 +61,35 @@ struct GroupsSeen {
   }
 };
 
+// Three requesters whose neighbourhoods overlap (some agent is among the 3 nearest of two of
+// them) but none of which is among another's 4 nearest: a requester that a faster one reserves
+// first is correctly refused ("not free"), which would make the test's count of groups a race.
+std::set<msg::AgentId> pick_requesters(const std::vector<Vec3>& starts) {
+  const auto n = starts.size();
+  const auto nearest = [&](std::size_t a, std::size_t k) {
+    std::vector<std::size_t> o;
+    for (std::size_t i = 0; i < n; ++i)
+      if (i != a) o.push_back(i);
+    std::sort(o.begin(), o.end(), [&](auto x, auto y) { return (starts[x] - starts[a]).norm() < (starts[y] - starts[a]).norm(); });
+    o.resize(std::min(k, o.size()));
+    return std::set<std::size_t>(o.begin(), o.end());
+  };
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      for (std::size_t c = b + 1; c < n; ++c) {
+        const std::size_t r[3] = {a, b, c};
+        bool apart = true, overlap = false;
+        for (auto x : r)
+          for (auto y : r) {
+            if (x == y) continue;
+            if (nearest(x, 4).count(y)) apart = false;
+            for (auto z : nearest(x, 3)) overlap |= nearest(y, 3).count(z) > 0;
+          }
+        if (apart && overlap) return {msg::AgentId(a), msg::AgentId(b), msg::AgentId(c)};
+      }
+  return {0, 1, 2};
+}
+
 }  // namespace
 
 TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsReplaced) {
@@ -80,7 +110,8 @@ TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsR
   const std::string run = dir + "/run";
   std::vector<std::string> argv = {bin("swarm"), "run", file, "--json", "--quiet", "--out", run,
                                    "--domain", std::to_string(domain.domain())};
-  const std::set<msg::AgentId> requesters = {0, 1, 2};
+  const scenario::Scenario sc = scenario::load_scenario_file(file);
+  const std::set<msg::AgentId> requesters = pick_requesters(scenario::start_positions(sc, sc.agents.count));
   for (auto r : requesters) {
     argv.push_back("--agent-arg");
     argv.push_back(std::to_string(r) + ":--request-help=30:3");
