@@ -40,17 +40,17 @@ int main(int argc, char** argv) {
   app.add_option("--incarnation", incarnation, "restart count of the agent (its Pose.incarnation)")->capture_default_str();
   app.add_option("--lease", lease_s, "group membership lease, seconds")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,
-                 "STEP:NMIN: ask for a group of NMIN when the world's clock reaches STEP (scripted; fault runs)");
+                 "STEP:NMIN: ask for a group of NMIN when the world's clock reaches STEP (scripted; fault runs)")
+      ->check([](const std::string& v) {
+        try {
+          groups::parse_scripted_request(v);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      });
   runtime::add_process_flags(app, flags);
-  runtime::install_stop_handlers();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : runtime::kExitUsage;
-  }
-  std::shared_ptr<spdlog::logger> log;
-  try {
+  return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     std::optional<groups::ScriptedRequest> scripted;
     if (!request_help.empty()) scripted = groups::parse_scripted_request(request_help);
     const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
@@ -102,21 +102,6 @@ int main(int argc, char** argv) {
                            {"reason", reason},
                            {"topics", shell.topics_report()},
                            {"groups", shell.groups_report(now)}});
-    log->flush();
     return rc;
-  } catch (const scenario::ScenarioError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "error: --request-help: %s\n", e.what());
-    return runtime::kExitUsage;
-  } catch (const std::exception& e) {
-    if (log) {
-      log->critical("{}", e.what());
-      log->flush();
-    } else {
-      std::fprintf(stderr, "error: %s\n", e.what());
-    }
-    return runtime::kExitFailure;
-  }
+  });
 }
