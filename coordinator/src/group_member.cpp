@@ -1008,6 +1008,10 @@ void GroupMember::member_tick(double now) {
 void GroupMember::leave_group(double now, GroupEvent::Kind why_kind, const std::string& why) {
   if (!group_) return;
   emit(why_kind, now, why, {self_});
+  // The last member of a group leaving (e.g. removed after a pause): nobody else will announce
+  // the group's end, so we do (otherwise observers see it live, with us in it, forever).
+  if (why_kind != GroupEvent::Kind::Dissolved && group_->view.members == std::vector<AgentId>{self_})
+    announce(now, "dissolved", why, true);
   if (pending_) {
     release_open(*pending_, "group left", now);
     pending_.reset();
