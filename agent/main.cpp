@@ -75,7 +75,9 @@ class AgentShell {
       waitset_.wait(sc_.clock.lockstep ? std::chrono::nanoseconds(cap)
                                        : std::chrono::nanoseconds(std::clamp<Clock::duration>(next_tick - Clock::now(), Clock::duration::zero(), cap)));
       take_inputs();
-      groups_.poll(runtime::wall_seconds(), acted_);
+      // Stamped with the world's step (common to all agents, also in wall-clock mode, where each
+      // agent's own step count runs on its own timer).
+      groups_.poll(runtime::wall_seconds(), std::max(clock_step_, acted_));
       if (stop_) break;
       if (world_lost()) {
         log_->error("lost the field service: no clock for {:.1f} s", world_timeout_s_);
