@@ -6,4 +6,6 @@ namespace swarm::cli {
 void add_run(CLI::App& app, int& exit_code);
 void add_scenarios(CLI::App& app, int& exit_code);
 void add_analyze(CLI::App& app, int& exit_code);
+void add_report(CLI::App& app, int& exit_code);
+void add_check(CLI::App& app, int& exit_code);
 }  // namespace swarm::cli

@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
       "thesis's mathematics.\n\n"
       "  swarm run bowl                      the demo: 3 agents descend the thesis's bowl\n"
       "  swarm scenarios                     the shipped scenarios, one per line\n"
-      "  swarm analyze nmin --sigma 341 ...  N_min and friends (see swarm analyze --help)\n",
+      "  swarm analyze nmin --sigma 341 ...  N_min and friends (see swarm analyze --help)\n"
+      "  swarm report RUN                    pictures of a recorded run\n"
+      "  swarm check RUN                     the invariants of a recorded run\n",
       "swarm"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("swarm ") + SWARM_VERSION);
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   swarm::cli::add_run(app, exit_code);
   swarm::cli::add_scenarios(app, exit_code);
   swarm::cli::add_analyze(app, exit_code);
+  swarm::cli::add_report(app, exit_code);
+  swarm::cli::add_check(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "observer.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/launcher/supervisor.hpp"
 #include "swarm/mission/referee.hpp"
+#include "swarm/report/report.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
@@ -187,6 +189,20 @@ RunOutcome run_scenario(const RunOptions& opts) {
   };
   progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents, seed " + std::to_string(sc.seed) +
                    " -> " + run_dir);
+  // The recorder first, in a supervisor of its own (sup.wait_all waits for the mission's
+  // processes only), and the world once its readers exist (RUN_DIR/recorder.ready).
+  Supervisor recorder_sup;
+  {
+    const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
+    logs[rc.name] = rc.log_path;
+    recorder_sup.start(rc);
+    const auto ready_deadline = SteadyClock::now() + std::chrono::seconds(10);
+    while (!fs::exists(fs::path(run_dir) / "recorder.ready") && SteadyClock::now() < ready_deadline &&
+           !runtime::stop_requested() && recorder_sup.running() > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!fs::exists(fs::path(run_dir) / "recorder.ready"))
+      progress.message("! the recorder is not ready (see " + rc.log_path + "); the run goes on");
+  }
   start(child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)}));
   // Start the agents in waves: each wave is discovered (its poses seen by the launcher) before
   // the next starts. Starting dozens of DDS participants at once on 2 cores makes discovery
@@ -248,6 +264,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
   progress.update(progress_line(observer, referee, 0, static_cast<std::size_t>(n), elapsed()), true);
   progress.done();
+  // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
+  for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
+    if (e.code != 0) failures.push_back("recorder (pid " + std::to_string(e.pid) + ") " + e.describe());
+  const json recorded = report::after_run(run_dir);
+  std::vector<std::string> violations = observer.violations();
+  if (!recorded["invariant_violations"].is_null()) {
+    violations.clear();  // the recorded run's check is the complete one
+    for (const auto& v : recorded["violations"]) violations.push_back(v.get<std::string>());
+  }
 
   // ---- summary ---------------------------------------------------------------------------------
   const json field_rep = read_json_file(fs::path(run_dir) / "field_service.report.json");
@@ -330,8 +355,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"switches", switches},
       {"groups", groups},
       {"faults", faults},
-      {"invariant_violations", observer.violations().size()},
-      {"violations", observer.violations()},
+      {"invariant_violations", recorded["invariant_violations"].is_null() ? json(observer.violations().size())
+                                                                           : recorded["invariant_violations"]},
+      {"violations", violations},
+      {"recording", recorded["recording"]},
+      {"report_dir", recorded["report_dir"]},
+      {"pictures", recorded["pictures"]},
       {"process_failures", failures},
       {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped},
                     {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
@@ -392,6 +421,21 @@ std::string format_summary(const json& s) {
     << ", invariant violations: " << s["invariant_violations"] << "\n";
   for (const auto& v : s["violations"]) o << "    ! " << v.get<std::string>() << "\n";
   for (const auto& f : s["process_failures"]) o << "    ! " << f.get<std::string>() << "\n";
+  if (s.contains("recording")) {
+    const auto& rec = s["recording"];
+    o << "  recording: "
+      << (rec["recorded_everything"].is_null() ? std::string("not checked")
+          : rec["recorded_everything"].get<bool>() ? std::string("recorded everything")
+                                                   : std::string("samples missing"));
+    if (!rec["database"].is_null()) o << " in " << rec["database"].get<std::string>();
+    o << "\n";
+    for (const auto& m : rec["missing"]) o << "    ! missing " << m.get<std::string>() << "\n";
+  }
+  if (s.contains("pictures") && !s["pictures"].empty()) {
+    o << "  pictures:";
+    for (const auto& p : s["pictures"]) o << " " << fs::path(p.get<std::string>()).filename().string();
+    o << " in " << s["report_dir"].get<std::string>() << "\n";
+  }
   o << "  run folder: " << s["run_dir"].get<std::string>() << "\n";
   return o.str();
 }
