@@ -9,6 +9,12 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
     throw scenario::ScenarioError(s.source_path, 0, "--id",
                                   "agent id " + std::to_string(id) + " is outside 0.." +
                                       std::to_string(s.agents.count - 1));
+  if (s.strategy.type != "gradient")
+    throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
+                                  "'" + s.strategy.type +
+                                      "' is validated but not yet run by swarm-agent, which runs 'gradient' "
+                                      "(individual gradient seeking, eq. (49)-(52)); the strategy exists in "
+                                      "swarm_strategies and runs in its in-process driver");
   AgentConfig c;
   c.id = id;
   c.incarnation = incarnation;

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "observer.hpp"
+#include "swarm/agent/from_scenario.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/launcher/supervisor.hpp"
 #include "swarm/mission/referee.hpp"
@@ -123,6 +124,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const std::string scenarios_dir = runtime::share_path("scenarios");
   const std::string path = scenario::resolve_scenario(opts.scenario, scenarios_dir);
   scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed);
+  (void)agent::config_from_scenario(sc, 0);  // what the agents will refuse, refused here before anything starts
   const field::World world(sc.world, sc.seed);
   const mission::Referee referee(sc.stop, world.field());
   const int n = sc.agents.count;

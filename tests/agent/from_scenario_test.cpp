@@ -1,0 +1,37 @@
+// The agent's configuration from a scenario file.
+#include <gtest/gtest.h>
+
+#include "swarm/agent/from_scenario.hpp"
+
+using namespace swarm;
+
+namespace {
+scenario::Scenario shipped(const std::string& name) {
+  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+}  // namespace
+
+TEST(ConfigFromScenario, TakesStartMotionAndGradientParametersFromTheFile) {
+  const scenario::Scenario s = shipped("bowl");
+  const agent::AgentConfig c = agent::config_from_scenario(s, 2);
+  EXPECT_EQ(c.id, 2u);
+  EXPECT_EQ(c.start, scenario::start_positions(s, s.agents.count)[2]);
+  EXPECT_EQ(c.dims, 2);
+  EXPECT_EQ(c.max_step, s.agents.max_step);
+  EXPECT_EQ(c.gradient.step, s.strategy.gradient.step);
+  EXPECT_EQ(c.seed, s.seed);
+}
+
+TEST(ConfigFromScenario, RefusesAnIdOutsideTheSwarm) {
+  EXPECT_THROW(agent::config_from_scenario(shipped("bowl"), 3), scenario::ScenarioError);
+}
+
+TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunYetNamingTheKey) {
+  try {
+    agent::config_from_scenario(shipped("thesis-6.3.2-mu1.3"), 0);
+    FAIL() << "expected a ScenarioError";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_EQ(e.key(), "strategy.type");
+    EXPECT_NE(std::string(e.what()).find("switching"), std::string::npos);
+  }
+}
