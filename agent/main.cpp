@@ -301,14 +301,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,
                  "STEP:NMIN: ask for a group of NMIN agents at step STEP (scripted trigger for tests and fault runs)")
-      ->check([](const std::string& v) {
-        try {
-          groups::parse_scripted_request(v);
-          return std::string();
-        } catch (const std::exception& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(groups::check_scripted_request);
   runtime::add_process_flags(app, flags);
   runtime::install_stop_handlers();
   try {

@@ -41,14 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--lease", lease_s, "group membership lease, seconds")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,
                  "STEP:NMIN: ask for a group of NMIN when the world's clock reaches STEP (scripted; fault runs)")
-      ->check([](const std::string& v) {
-        try {
-          groups::parse_scripted_request(v);
-          return std::string();
-        } catch (const std::exception& e) {
-          return std::string(e.what());
-        }
-      });
+      ->check(groups::check_scripted_request);
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     std::optional<groups::ScriptedRequest> scripted;

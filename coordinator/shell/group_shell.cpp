@@ -10,15 +10,31 @@ ScriptedRequest parse_scripted_request(const std::string& text) {
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
     throw std::invalid_argument("expected STEP:NMIN, got '" + text + "'");
   ScriptedRequest r;
-  std::size_t used = 0;
   const std::string step = text.substr(0, colon), nmin = text.substr(colon + 1);
-  const unsigned long long s = std::stoull(step, &used);
-  if (used != step.size()) throw std::invalid_argument("bad STEP in '" + text + "'");
-  const unsigned long n = std::stoul(nmin, &used);
-  if (used != nmin.size() || n == 0) throw std::invalid_argument("bad NMIN in '" + text + "'");
+  const auto number = [&](const std::string& part, const char* what) {
+    if (part.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument(std::string("bad ") + what + " in '" + text + "' (expected STEP:NMIN)");
+    try {
+      return std::stoull(part);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(std::string("bad ") + what + " in '" + text + "' (expected STEP:NMIN)");
+    }
+  };
+  const unsigned long long s = number(step, "STEP");
+  const unsigned long long n = number(nmin, "NMIN");
+  if (n == 0) throw std::invalid_argument("NMIN must be at least 1 in '" + text + "'");
   r.step = static_cast<msg::Step>(s);
   r.n_min = static_cast<std::uint32_t>(n);
   return r;
+}
+
+std::string check_scripted_request(const std::string& text) {
+  try {
+    parse_scripted_request(text);
+    return {};
+  } catch (const std::exception& e) {
+    return e.what();
+  }
 }
 
 namespace {

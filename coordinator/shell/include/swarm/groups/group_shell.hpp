@@ -27,6 +27,8 @@ struct ScriptedRequest {
   std::uint32_t n_min = 0;
 };
 ScriptedRequest parse_scripted_request(const std::string& text);
+// The same as a CLI11 check: "" if `text` parses, else the reason.
+std::string check_scripted_request(const std::string& text);
 
 class GroupShell {
  public:
