@@ -303,15 +303,7 @@ int main(int argc, char** argv) {
                  "STEP:NMIN: ask for a group of NMIN agents at step STEP (scripted trigger for tests and fault runs)")
       ->check(groups::check_scripted_request);
   runtime::add_process_flags(app, flags);
-  runtime::install_stop_handlers();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : runtime::kExitUsage;
-  }
-  std::shared_ptr<spdlog::logger> log;
-  try {
+  return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
     const std::string name = "agent-" + std::to_string(id);
     const std::string uri = runtime::apply_process_flags(flags);
@@ -320,19 +312,6 @@ int main(int argc, char** argv) {
     std::optional<groups::ScriptedRequest> scripted;
     if (!request_help.empty()) scripted = groups::parse_scripted_request(request_help);
     AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout, scripted);
-    const int rc = shell.run();
-    log->flush();
-    return rc;
-  } catch (const scenario::ScenarioError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitUsage;
-  } catch (const std::exception& e) {
-    if (log) {
-      log->critical("{}", e.what());
-      log->flush();
-    } else {
-      std::fprintf(stderr, "error: %s\n", e.what());
-    }
-    return runtime::kExitFailure;
-  }
+    return shell.run();
+  });
 }

@@ -252,7 +252,6 @@ int main(int argc, char** argv) {
       "what it stored against what each publisher reported (RUN_DIR/recorder.report.json). Started by\n"
       "`swarm run`; run it yourself to record a swarm started by hand. Schema: docs/RECORDING.md.",
       "swarm-recorder"};
-  runtime::install_stop_handlers();  // first, before any thread exists
   Options o;
   runtime::ProcessFlags flags;
   app.add_option("--scenario", o.scenario_path, "scenario YAML file (its text is stored in the database)")
@@ -268,27 +267,10 @@ int main(int argc, char** argv) {
   std::optional<int> agents;
   app.add_option("--agents", agents, "ignored (accepted for symmetry with the other processes)");
   runtime::add_process_flags(app, flags);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : runtime::kExitUsage;
-  }
-  std::shared_ptr<spdlog::logger> log;
-  try {
+  return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({"recorder", flags.run_dir + "/recorder.log", flags.log_level, true});
     log->info("swarm-recorder pid {} (DDS config {})", ::getpid(), uri);
-    const int rc = record(o, flags, log);
-    log->flush();
-    return rc;
-  } catch (const std::exception& e) {
-    if (log) {
-      log->critical("{}", e.what());
-      log->flush();
-    } else {
-      std::fprintf(stderr, "error: %s\n", e.what());
-    }
-    return runtime::kExitFailure;
-  }
+    return record(o, flags, log);
+  });
 }
