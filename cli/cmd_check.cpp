@@ -28,7 +28,7 @@ void add_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print {violations, by_kind, list} as one JSON object");
   cmd->callback([o, &exit_code] {
-    try {
+    exit_code = guarded([&] {
       const auto v = check::check_run(o->run);
       if (o->json) {
         std::cout << check::to_json(v).dump(2) << std::endl;
@@ -42,14 +42,8 @@ void add_check(CLI::App& app, int& exit_code) {
             std::cout << kind << ": ... and " << (n - o->max_per_kind) << " more\n";
         std::cout << (v.empty() ? "no invariant violations" : std::to_string(v.size()) + " invariant violations") << std::endl;
       }
-      exit_code = v.empty() ? runtime::kExitOk : runtime::kExitFailure;
-    } catch (const recorder::DatabaseError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitUsage;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitFailure;
-    }
+      return v.empty() ? runtime::kExitOk : runtime::kExitFailure;
+    });
   });
 }
 

@@ -29,7 +29,7 @@ void add_report(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-svg", o->no_svg, "PNG only");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object");
   cmd->callback([o, &exit_code] {
-    try {
+    exit_code = guarded([&] {
       const report::ReportResult r = report::make_report(o->run, o->out, {o->width, o->height, !o->no_svg});
       if (o->json) {
         nlohmann::json j = r.summary;
@@ -39,14 +39,8 @@ void add_report(CLI::App& app, int& exit_code) {
       } else {
         std::cout << r.text << "  report folder: " << r.out_dir << std::endl;
       }
-      exit_code = runtime::kExitOk;
-    } catch (const recorder::DatabaseError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitUsage;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitFailure;
-    }
+      return runtime::kExitOk;
+    });
   });
 }
 

@@ -45,31 +45,25 @@ void add_run(CLI::App& app, int& exit_code) {
                   "ID:ARG: pass ARG to agent ID's process (repeatable), e.g. --agent-arg 3:--request-help=20:3")
       ->check([](const std::string& v) {
         const auto colon = v.find(':');
-        if (colon == std::string::npos || colon == 0 || colon + 1 == v.size() ||
+        if (colon == std::string::npos || colon == 0 || colon > 9 || colon + 1 == v.size() ||
             v.find_first_not_of("0123456789") != colon)
           return std::string("expected ID:ARG, got '" + v + "'");
         return std::string();
       })
       ->allow_extra_args(false);
   run->callback([opts, agent_args, &exit_code] {
-    for (const auto& a : *agent_args) {
-      const auto colon = a.find(':');
-      opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
-    }
-    try {
+    exit_code = guarded([&] {
+      for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
+        const auto colon = a.find(':');
+        opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
+      }
       const launcher::RunOutcome out = launcher::run_scenario(*opts);
       if (opts->json)
         std::cout << out.summary.dump(2) << std::endl;
       else
         std::cout << launcher::format_summary(out.summary) << std::flush;
-      exit_code = out.exit_code;
-    } catch (const scenario::ScenarioError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitUsage;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = runtime::kExitFailure;
-    }
+      return out.exit_code;
+    });
   });
 }
 

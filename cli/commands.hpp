@@ -1,7 +1,13 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <functional>
+
 namespace swarm::cli {
+// The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
+// DatabaseError prints its message and gives 2, any other exception 1.
+int guarded(const std::function<int()>& body);
+
 // Each adds one subcommand to `app`; its callback sets `exit_code`.
 void add_run(CLI::App& app, int& exit_code);
 void add_scenarios(CLI::App& app, int& exit_code);

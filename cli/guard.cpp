@@ -1,0 +1,25 @@
+#include <cstdio>
+
+#include "commands.hpp"
+#include "swarm/recorder/run_database.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::cli {
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const scenario::ScenarioError& e) {  // a bad scenario or flag: nothing was started
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return runtime::kExitUsage;
+  } catch (const recorder::DatabaseError& e) {  // no such run, or not a run database
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return runtime::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return runtime::kExitFailure;
+  }
+}
+
+}  // namespace swarm::cli
