@@ -14,4 +14,9 @@ void add_scenarios(CLI::App& app, int& exit_code);
 void add_analyze(CLI::App& app, int& exit_code);
 void add_report(CLI::App& app, int& exit_code);
 void add_check(CLI::App& app, int& exit_code);
+void add_sweep(CLI::App& app, int& exit_code);    // cmd_sweep.cpp
+void add_bench(CLI::App& app, int& exit_code);    // cmd_bench.cpp
+void add_fault(CLI::App& app, int& exit_code);    // cmd_fault.cpp
+void add_clean(CLI::App& app, int& exit_code);    // cmd_clean.cpp
+void add_compose(CLI::App& app, int& exit_code);  // cmd_compose.cpp
 }  // namespace swarm::cli

@@ -29,6 +29,11 @@ int main(int argc, char** argv) {
   swarm::cli::add_analyze(app, exit_code);
   swarm::cli::add_report(app, exit_code);
   swarm::cli::add_check(app, exit_code);
+  swarm::cli::add_sweep(app, exit_code);
+  swarm::cli::add_bench(app, exit_code);
+  swarm::cli::add_fault(app, exit_code);
+  swarm::cli::add_clean(app, exit_code);
+  swarm::cli::add_compose(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
