@@ -46,6 +46,7 @@ add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
 add_subdirectory(mission)        # swarm_mission: the referee (stop condition, distances to sources)
 add_subdirectory(coordinator)    # swarm_groups (pure protocol) + swarm-coordinator
 add_subdirectory(strategies)     # swarm_strategies: switching, cooperative group step, fish-school seeking
+add_subdirectory(tracking)       # swarm_tracking: bearings-only target tracking (Sec. 6.4)
 add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
 add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion
 add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)

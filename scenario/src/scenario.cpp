@@ -296,6 +296,52 @@ void parse_fish(const MapReader& m, StrategySpec& s) {
   f.max_speed = m.number("max_speed", f.max_speed, Range::NonNegative);
 }
 
+void parse_track_bearing(const MapReader& m, StrategySpec& s) {
+  m.allow({"type", "target", "sigma_w", "sigma_v", "group_size", "merge", "memory", "K1", "K2", "as_printed",
+           "speed", "cost_weight", "P0_position", "P0_velocity"});
+  TrackSpec& t = s.track;
+  if (m.has("target")) {
+    const MapReader g = m.map("target");
+    g.allow({"position", "velocity", "turn_rate"});
+    t.target.position = g.point("position", t.target.position, 2);
+    t.target.velocity = g.point("velocity", t.target.velocity, 2);
+    t.target.turn_rate = g.number("turn_rate", t.target.turn_rate);
+  }
+  t.sigma_w = m.number("sigma_w", t.sigma_w, Range::Positive);
+  t.sigma_v = m.number("sigma_v", t.sigma_v, Range::NonNegative);
+  t.group_size = static_cast<int>(m.unsigned_integer("group_size", static_cast<std::uint64_t>(t.group_size), 2));
+  t.merge = m.boolean("merge", t.merge);
+  t.memory = static_cast<int>(m.unsigned_integer("memory", static_cast<std::uint64_t>(t.memory), 1));
+  t.k1 = m.number("K1", t.k1);
+  t.k2 = m.number("K2", t.k2, Range::Positive);
+  t.as_printed = m.boolean("as_printed", t.as_printed);
+  t.speed = m.number("speed", t.speed, Range::NonNegative);
+  t.cost_weight = m.number("cost_weight", t.cost_weight, Range::Positive);
+  t.p0_position = m.number("P0_position", t.p0_position, Range::Positive);
+  t.p0_velocity = m.number("P0_velocity", t.p0_velocity, Range::Positive);
+}
+
+void parse_surface_curve(const MapReader& m, StrategySpec& s) {
+  m.allow({"type", "level", "speed", "mu", "level_gain", "side", "normal_offset", "orientation_deg", "smoothing",
+           "V", "W", "P0", "symmetric", "start_direction_deg"});
+  SurfaceCurveSpec& c = s.surface;
+  c.level = m.number("level", c.level);
+  c.speed = m.number("speed", c.speed, Range::Positive);
+  c.mu = m.number("mu", c.mu, Range::Positive);
+  c.level_gain = m.number("level_gain", c.level_gain, Range::Positive);
+  c.side = m.number("side", c.side, Range::Positive);
+  c.normal_offset = m.number("normal_offset", c.normal_offset, Range::Positive);
+  c.orientation = m.number("orientation_deg", c.orientation * 180.0 / 3.14159265358979323846) *
+                  3.14159265358979323846 / 180.0;
+  c.smoothing = m.number("smoothing", c.smoothing, Range::Probability);
+  if (c.smoothing <= 0.0) m.fail_at("smoothing", "must be in (0, 1]");
+  c.q = m.number("V", c.q, Range::NonNegative);
+  c.w = m.number("W", c.w, Range::NonNegative);
+  c.p0 = m.number("P0", c.p0, Range::Positive);
+  c.symmetric = m.boolean("symmetric", c.symmetric);
+  c.start_direction_deg = m.number("start_direction_deg", c.start_direction_deg);
+}
+
 struct StrategyParser {
   const char* type;
   void (*parse)(const MapReader&, StrategySpec&);
@@ -303,6 +349,7 @@ struct StrategyParser {
 constexpr StrategyParser kStrategies[] = {
     {"gradient", parse_gradient},   {"switching", parse_switching}, {"cooperative", parse_cooperative},
     {"fish_two", parse_fish},       {"fish_nonrigid", parse_fish},  {"fish_rigid", parse_fish},
+    {"track_bearing", parse_track_bearing}, {"surface_curve", parse_surface_curve},
 };
 
 StrategySpec parse_strategy(const MapReader& m) {
@@ -387,6 +434,23 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       st.fail_at("type", t + " needs at least 2 agents");
     if (t == "cooperative" && s.agents.count < 3)
       st.fail_at("type", "a cooperative 2D group needs at least 3 agents ([z, grad z] observable)");
+    if (t == "track_bearing") {
+      const int g = s.strategy.track.group_size;
+      if (s.agents.count < 2 || s.agents.count % g != 0)
+        st.fail_at("group_size", "agents.count (" + std::to_string(s.agents.count) +
+                                     ") must be a positive multiple of group_size (" + std::to_string(g) + ")");
+      if (s.strategy.track.merge && s.agents.count == g)
+        st.fail_at("merge", "merging needs more than one group (agents.count = group_size)");
+    }
+    if (t == "surface_curve") {
+      if (dims != 3) st.fail_at("type", "surface_curve needs a 3D field (cylinder3d or ellipsoid3d)");
+      if (s.agents.count < 6)
+        st.fail_at("type", "surface_curve needs N >= 6 agents (Prop. 7.2.4: N - 3 >= 3 in-plane agents); agents.count is " +
+                               std::to_string(s.agents.count));
+      if (s.agents.count == 7 && s.strategy.surface.symmetric)
+        st.fail_at("type", "7 agents in the symmetric Fig. 38 layout violate condition (138) (Prop. 7.2.4); "
+                           "use 6 or >= 8, or symmetric: false");
+    }
   }
   if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
   if (top.has("stop")) s.stop = parse_stop(top.map("stop"));

@@ -74,12 +74,51 @@ struct FishSpec {
   double max_speed = 0.0;  // 0 = unlimited (agents.max_step still applies per step)
 };
 
+// Bearings-only target tracking (Sec. 6.4, swarm_tracking): `track_bearing`. The target is not
+// a field: it is given here; the bearing noise is sigma_w (the scenario's `noise:` is unused).
+struct TargetSpec {
+  Vec3 position = Vec3(3.0, 3.0, 0.0);
+  Vec3 velocity = Vec3(0.1, 0.0, 0.0);  // per second; the thesis's target speed is 0.1
+  double turn_rate = 0.0;               // rad/s (0 = constant velocity, Sec. 6.4.1)
+};
+struct TrackSpec {
+  TargetSpec target;
+  double sigma_w = 0.4;   // bearing noise std, rad (Sec. 6.4.5)
+  double sigma_v = 0.2;   // process noise of the filter's constant-velocity model (Sec. 6.4.5)
+  int group_size = 2;     // agents per group at k = 0 (Alg. 6.4.1: pairs)
+  bool merge = false;     // Alg. 6.4.1: groups merge into one when the cost condition fails
+  int memory = 10;        // r of Alg. 6.4.1
+  double k1 = 0.0, k2 = 1.0;
+  bool as_printed = false;  // S5 as printed (see swarm/tracking/tracking.hpp)
+  double speed = 0.0;     // group speed v of eq. (119), per second; 0 = the target's speed
+  double cost_weight = 1.0;  // M = cost_weight I of eq. (117)
+  double p0_position = 4.0, p0_velocity = 0.04;  // initial EKF covariance (diagonal)
+};
+
+// 3D level-surface curve tracking (Ch. VII, swarm_surface): `surface_curve`.
+struct SurfaceCurveSpec {
+  double level = 20.0;        // C
+  double speed = 0.05;        // length per step of the formation centre (unit speed x dt)
+  double mu = 1.0;            // mu of eq. (130)
+  double level_gain = 0.05;   // f(z) = level_gain (z - C) (assumptions B1-B2)
+  double side = 0.6;          // distance between the in-plane agents (Sec. 7.4)
+  double normal_offset = 0.3; // distance of agents N-2, N-1 from the centre along n
+  double orientation = 0.39269908169872414;  // pi/8 off the principal direction (Sec. 7.4)
+  double smoothing = 0.02;    // weight of a new relative reading in each agent's running mean
+  double q = 1e-4, w = 0.0;   // Kalman V = q I; W = w I (0 = from the noise model)
+  double p0 = 1.0;
+  bool symmetric = true;      // in-plane agents equally spaced (Fig. 38)
+  double start_direction_deg = 30;  // initial heading: degrees above the horizontal in the tangent plane
+};
+
 // One struct per strategy type; a new type adds a row to the table in scenario.cpp.
 struct StrategySpec {
-  std::string type = "gradient";  // gradient | switching | cooperative | fish_two | fish_nonrigid | fish_rigid
+  std::string type = "gradient";  // gradient | switching | cooperative | fish_two | fish_nonrigid | fish_rigid | track_bearing | surface_curve
   GradientParams gradient;        // gradient, and the individual phase of switching
   SwitchingParams switching;      // switching, cooperative
   FishSpec fish;                  // fish_*
+  TrackSpec track;                // track_bearing
+  SurfaceCurveSpec surface;       // surface_curve
 };
 // The strategy types, in the order the docs list them.
 std::vector<std::string> strategy_types();
