@@ -1,8 +1,8 @@
 # swarm_agent: the agent's decision logic, pure (driven by agent/main.cpp over DDS, or by
 # swarm_sim in one process). swarm-agent: the process, one per agent.
-add_library(swarm_agent STATIC src/agent.cpp src/from_scenario.cpp)
+add_library(swarm_agent STATIC src/agent.cpp src/from_scenario.cpp src/membership.cpp)
 target_include_directories(swarm_agent PUBLIC include)
-target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario)
+target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario swarm_strategies swarm_groups PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_groups_dds swarm_runtime swarm_field)

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/agent/membership.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/groups/group_shell.hpp"
@@ -43,14 +44,28 @@ class AgentShell {
         readings_(participant_, dds::agent_partition(id)),
         clock_(participant_),
         peer_poses_(participant_),
+        measurements_(participant_),
+        estimates_(participant_),
+        switches_(participant_),
+        estimate_writer_(participant_),
+        switch_writer_(participant_),
         waitset_(participant_),
-        groups_(participant_, id, group_config(sc, incarnation), log_),
+        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation), log_),
         scripted_(scripted) {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
     waitset_.attach(peer_poses_);
+    if (logic_.uses_peers()) {
+      waitset_.attach(measurements_);
+      waitset_.attach(estimates_);
+      waitset_.attach(switches_);
+    }
     groups_.attach(waitset_);
     groups_.on_event([this](const groups::GroupEvent& e) {
+      if (e.kind == groups::GroupEvent::Kind::Refused) {
+        ++refused_;
+        refusal_ = e.reason;
+      }
       event(std::string("group_") + groups::to_string(e.kind),
             nlohmann::json{{"agent", logic_.config().id}, {"group", e.group_id}, {"epoch", e.epoch},
                            {"members", e.members}, {"subjects", e.subjects}, {"n_min", e.n_min}, {"reason", e.reason}}
@@ -61,8 +76,8 @@ class AgentShell {
 
   int run() {
     const auto& cfg = logic_.config();
-    log_->info("agent {} (incarnation {}) starts at ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
-               cfg.start.x(), cfg.start.y(), cfg.start.z());
+    log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
+               agent::to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
     publish_pose(logic_.initial_pose(0.0));
     last_world_heard_ = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
@@ -78,6 +93,7 @@ class AgentShell {
       // Stamped with the world's step (common to all agents, also in wall-clock mode, where each
       // agent's own step count runs on its own timer).
       groups_.poll(runtime::wall_seconds(), std::max(clock_step_, acted_));
+      logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
       if (stop_) break;
       if (world_lost()) {
         log_->error("lost the field service: no clock for {:.1f} s", world_timeout_s_);
@@ -87,9 +103,10 @@ class AgentShell {
       }
       if (sc_.clock.lockstep) {
         // Act at the world's step once the reply to the previous pose is in (or marked lost).
-        while (clock_step_ > acted_ && replied_through_ > acted_) act(clock_step_ > acted_ + 1 ? clock_step_ : acted_ + 1);
+        while (clock_step_ > acted_ && replied_through_ > acted_)
+          if (!act(pending_ ? *pending_ : (clock_step_ > acted_ + 1 ? clock_step_ : acted_ + 1), false)) break;
       } else if (Clock::now() >= next_tick && clock_step_ > 0) {
-        act(acted_ + 1);
+        act(acted_ + 1, true);
         next_tick += period;
       }
     }
@@ -129,13 +146,27 @@ class AgentShell {
         reason_ = s.data.reason;
       }
     }
+    bool peers_changed = false;
     for (auto& s : peer_poses_.take()) {
-      if (!s.valid) continue;
+      if (!s.valid) {
+        // A peer whose pose instance is no longer alive (its process died or left): a waiting
+        // step stops waiting for it.
+        if (!s.alive) peers_changed |= live_peers_.erase(s.data.agent_id) > 0;
+        continue;
+      }
       if (s.data.agent_id != cfg.id) {
         logic_.on_peer_pose(s.data);
         seen_peers_.insert(s.data.agent_id);
+        peers_changed |= live_peers_.insert(s.data.agent_id).second;
       }
     }
+    if (peers_changed) logic_.set_live_peers(live_peers_);
+    for (auto& s : measurements_.take())
+      if (s.valid && s.data.agent_id != cfg.id) logic_.on_peer_measurement(s.data);
+    for (auto& s : estimates_.take())
+      if (s.valid && s.data.estimator_id != cfg.id) logic_.on_group_estimate(s.data);
+    for (auto& s : switches_.take())
+      if (s.valid && s.data.agent_id != cfg.id) logic_.on_switch(s.data);
     if (!ready_reported_ && seen_peers_.size() + 1 >= static_cast<std::size_t>(sc_.agents.count)) {
       ready_reported_ = true;
       ready_s_ = std::chrono::duration<double>(Clock::now() - started_).count();
@@ -153,32 +184,62 @@ class AgentShell {
     return silent > (heard_clock_ ? world_timeout_s_ : std::max(world_timeout_s_, 90.0));
   }
 
-  void act(Step k) {
-    // Release the readings delivered before this step (deliver_step < k), oldest first.
-    while (!buffered_.empty() && buffered_.begin()->first.first < k) {
-      logic_.on_reading(buffered_.begin()->second);
-      buffered_.erase(buffered_.begin());
+  // Advance step k; true once its pose is out. A strategy that uses its peers' data of step k-1
+  // waits for it (lock-step); after clock.step_timeout_s of waiting it goes on with what it has.
+  bool act(Step k, bool force) {
+    if (!pending_ || *pending_ != k) {
+      // Release the readings delivered before this step (deliver_step < k), oldest first.
+      while (!buffered_.empty() && buffered_.begin()->first.first < k) {
+        logic_.on_reading(buffered_.begin()->second);
+        buffered_.erase(buffered_.begin());
+      }
+      pending_ = k;
+      wait_started_ = Clock::now();
+      wait_warned_ = false;
+    }
+    const double waited = std::chrono::duration<double>(Clock::now() - wait_started_).count();
+    if (!force && waited > sc_.clock.step_timeout_s) {
+      force = true;
+      ++forced_steps_;
+      log_->warn("step {}: gave up waiting after {:.1f} s for {}; acting on what has arrived", k, waited, waiting_for_);
+      event("step_forced", nlohmann::json{{"agent", logic_.config().id}, {"step", k}, {"waited_s", waited},
+                                          {"waiting_for", waiting_for_}}.dump());
     }
     const double t = static_cast<double>(k) * sc_.clock.dt;
-    agent::StepOutput out = logic_.act(k, t);
-    for (const auto& m : out.measurements) measurement_writer_.write(m);
-    for (const auto& e : out.events) events_.write(e);
-    publish_pose(out.pose);
+    agent::Progress pr = logic_.advance(k, t, force);
+    publish(pr.out);
+    if (!pr.done) {
+      waiting_for_ = pr.waiting_for;
+      if (!wait_warned_ && waited > 1.0) {
+        wait_warned_ = true;
+        log_->info("step {}: waiting for {}", k, pr.waiting_for);
+      }
+      return false;
+    }
+    pending_.reset();
+    publish_pose(pr.out.pose);
     acted_ = k;
-    // Scripted request for help (--request-help STEP:NMIN); the switching strategy will call
-    // request_help itself.
+    // Scripted request for help (--request-help STEP:NMIN, for tests and fault runs); the
+    // switching strategy asks through the logic (StepOutput::help).
     if (scripted_ && !requested_ && k >= scripted_->step) {
       requested_ = true;
       groups_.request_help(scripted_->n_min, runtime::wall_seconds(),
                            fmt::format("scripted --request-help {}:{}", scripted_->step, scripted_->n_min));
     }
+    return true;
   }
 
-  static groups::Config group_config(const scenario::Scenario& sc, std::uint32_t incarnation) {
-    groups::Config c;
-    c.incarnation = incarnation;
-    c.observable_min = field::make_field(sc.world.field)->dims() == 3 ? 4 : 3;
-    return c;
+  void publish(agent::StepOutput& out) {
+    for (const auto& m : out.measurements) measurement_writer_.write(m);
+    for (const auto& e : out.estimates) estimate_writer_.write(e);
+    for (const auto& s : out.switches) {
+      switch_writer_.write(s);
+      log_->info("switch at step {}: {} -> {} ({})", s.step, msg::to_string(s.from), msg::to_string(s.to), s.reason);
+    }
+    for (const auto& e : out.events) event(e.kind, e.detail);
+    if (out.help) groups_.request_help(out.help->n_min, runtime::wall_seconds(), out.help->reason);
+    if (out.dissolve) groups_.dissolve(runtime::wall_seconds(), "SNR back-switch (Alg. 6.2.1)");
+    if (out.help || out.dissolve) logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
   }
 
   void publish_pose(msg::Pose p) {
@@ -207,7 +268,9 @@ class AgentShell {
                p.position.y(), p.position.z());
     const std::string name = "agent-" + std::to_string(cfg.id);
     nlohmann::json topics = {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
-                             {"swarm/measurement", {{"written", measurement_writer_.written()}}},
+                             {"swarm/measurement", {{"written", measurement_writer_.written()}, {"received", measurements_.received()}}},
+                             {"swarm/group/estimate", {{"written", estimate_writer_.written()}, {"received", estimates_.received()}}},
+                             {"swarm/switch", {{"written", switch_writer_.written()}, {"received", switches_.received()}}},
                              {"swarm/reading", {{"received", readings_.received()}, {"dropped", dropped_}}},
                              {"swarm/clock", {{"received", clock_.received()}}},
                              {"swarm/event", {{"written", events_.written() + 1}}}};
@@ -221,6 +284,9 @@ class AgentShell {
         {"final_position", {p.position.x(), p.position.y(), p.position.z()}},
         {"trajectory", trajectory_},  // position at every step from 0 (at most kMaxTrajectory)
         {"mode", msg::to_string(p.mode)},
+        {"strategy", agent::to_string(cfg.strategy)},
+        {"forced_steps", forced_steps_},
+        {"n_min", logic_.last_n_min()},
         {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
         {"rss_mb", runtime::rss_mb()},
         {"topics", topics},
@@ -253,10 +319,23 @@ class AgentShell {
   dds::Reader<msg::Reading> readings_;
   dds::Reader<msg::Clock> clock_;
   dds::Reader<msg::Pose> peer_poses_;
+  dds::Reader<msg::Measurement> measurements_;
+  dds::Reader<msg::GroupEstimate> estimates_;
+  dds::Reader<msg::SwitchRequest> switches_;
+  dds::Writer<msg::GroupEstimate> estimate_writer_;
+  dds::Writer<msg::SwitchRequest> switch_writer_;
   dds::WaitSet waitset_;
   groups::GroupShell groups_;
   std::optional<groups::ScriptedRequest> scripted_;
   bool requested_ = false;
+  std::set<msg::AgentId> live_peers_;
+  std::uint64_t refused_ = 0;
+  std::string refusal_;
+  std::optional<Step> pending_;  // the step being advanced (waiting for peers' data)
+  Clock::time_point wait_started_;
+  bool wait_warned_ = false;
+  std::string waiting_for_;
+  std::uint64_t forced_steps_ = 0;
 
   static constexpr std::size_t kMaxTrajectory = 20000;
   std::vector<std::array<double, 3>> trajectory_;

@@ -1,17 +1,252 @@
+// swarm sweep: one scenario over many seeds, in process (both cores) or as real DDS runs.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "swarm/agent/from_scenario.hpp"
+#include "swarm/launcher/run.hpp"
 #include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+#include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
 
 namespace swarm::cli {
+namespace {
 
-// Placeholder registration (being implemented in this session): refuses with exit code 2.
+struct EpisodeSummary {
+  std::uint64_t seed = 0;
+  bool converged = false;
+  std::uint64_t steps = 0;
+  double final_distance = 0.0;
+  std::vector<std::uint64_t> to_cooperative, to_individual;
+  std::vector<std::size_t> group_sizes;
+  std::string error;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json dist(const std::vector<double>& v) {
+  if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
+  return {{"n", v.size()}, {"median", quantile(v, 0.5)}, {"p90", quantile(v, 0.9)},
+          {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed) {
+  scenario::Scenario s = base;
+  s.seed = seed;
+  EpisodeSummary e;
+  e.seed = seed;
+  try {
+    sim::EpisodeOptions o;
+    o.record_trajectories = false;
+    const sim::EpisodeResult r = sim::run_episode(s, o);
+    e.converged = r.converged;
+    e.steps = r.steps;
+    e.final_distance = r.final_distance;
+    e.to_cooperative = sim::cooperation_steps(r);
+    e.to_individual = sim::back_switch_steps(r);
+    for (const auto& g : r.groups)
+      if (g.kind == "committed") e.group_sizes.push_back(g.members.size());
+  } catch (const std::exception& ex) {
+    e.error = ex.what();
+  }
+  return e;
+}
+
+EpisodeSummary run_dds(const std::string& scenario, std::uint64_t seed, std::optional<int> agents) {
+  launcher::RunOptions o;
+  o.scenario = scenario;
+  o.seed = seed;
+  o.agents = agents;
+  o.json = true;
+  o.quiet = true;
+  EpisodeSummary e;
+  e.seed = seed;
+  try {
+    const launcher::RunOutcome r = launcher::run_scenario(o);
+    const auto& j = r.summary;
+    e.converged = j.value("converged", false);
+    e.steps = j.value("steps", 0ULL);
+    e.final_distance = j.value("final_distance", 0.0);
+    if (j.contains("switches"))
+      for (const auto& s : j["switches"]) {
+        const std::string from = s.value("from", ""), to = s.value("to", "");
+        const std::uint64_t st = s.value("step", 0ULL);
+        if (from == "individual" && to == "cooperative" && (e.to_cooperative.empty() || e.to_cooperative.back() != st))
+          e.to_cooperative.push_back(st);
+        if (from == "cooperative" && to == "individual" && (e.to_individual.empty() || e.to_individual.back() != st))
+          e.to_individual.push_back(st);
+      }
+    if (j.contains("groups"))
+      for (const auto& g : j["groups"])
+        if (g.contains("members")) e.group_sizes.push_back(g["members"].size());
+    if (r.exit_code == runtime::kExitInterrupted) e.error = "interrupted";
+  } catch (const std::exception& ex) {
+    e.error = ex.what();
+  }
+  return e;
+}
+
+}  // namespace
+
 void add_sweep(CLI::App& app, int& exit_code) {
-  CLI::App* cmd = app.add_subcommand("sweep", "(not available yet)");
-  cmd->allow_extras();
-  cmd->callback([&exit_code] {
-    std::fprintf(stderr, "error: swarm sweep is not available in this build\n");
-    exit_code = runtime::kExitUsage;
+  struct Opts {
+    std::string scenario;
+    std::uint64_t seeds = 50;
+    std::uint64_t first_seed = 1;
+    std::string mode = "inprocess";
+    unsigned jobs = 0;
+    std::optional<int> agents;
+    bool json = false;
+    bool quiet = false;
+    bool episodes = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run one scenario over many seeds and summarise: success rate, steps to the source (median, p90),\n"
+      "the steps of the switches to cooperation and back, group sizes, and the speed of the sweep.\n"
+      "In process (default) runs the same agent and protocol code as the processes, on an in-memory bus,\n"
+      "on every core; --mode dds starts a real multi-process `swarm run` per seed (slow, one at a time).\n"
+      "In lock-step both modes give the same trajectories for the same seed.\n\n"
+      "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
+      "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
+      "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");
+  cmd->add_option("scenario", o->scenario, "a shipped scenario's name (swarm scenarios) or a YAML file")->required();
+  cmd->add_option("--seeds", o->seeds, "number of episodes (seeds first-seed, first-seed+1, ...)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
+  cmd->add_option("--first-seed", o->first_seed, "seed of the first episode")->capture_default_str();
+  cmd->add_option("--mode", o->mode, "inprocess | dds")->capture_default_str()->check(CLI::IsMember({"inprocess", "dds"}));
+  cmd->add_option("--jobs", o->jobs, "threads for --mode inprocess (0: one per core)")->capture_default_str();
+  cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", o->json, "print one JSON object on stdout");
+  cmd->add_flag("--quiet", o->quiet, "no progress bar");
+  cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
+  cmd->callback([o, &exit_code] {
+    exit_code = guarded([&] {
+      const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
+      scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt);
+      // Bad scenario parameters for the agent logic show here, before any episode runs.
+      for (int id = 0; id < sc.agents.count; ++id) (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
+      const std::size_t n = o->seeds;
+      std::vector<EpisodeSummary> results(n);
+      std::atomic<std::size_t> next{0}, finished{0};
+      const bool dds = o->mode == "dds";
+      const unsigned jobs = dds ? 1u : (o->jobs ? o->jobs : std::max(1u, std::thread::hardware_concurrency()));
+      const bool bar = !o->quiet && ::isatty(2);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::mutex print;
+      const auto progress = [&](bool final) {
+        const std::size_t f = finished.load();
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const int width = 30;
+        const int filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(f) / static_cast<double>(n));
+        std::fprintf(stderr, "\r[%s%s] %zu/%zu episodes, %.1f s%s", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), f, n, el, final ? "\n" : "");
+      };
+      const auto worker = [&] {
+        for (;;) {
+          const std::size_t i = next.fetch_add(1);
+          if (i >= n || runtime::stop_requested()) return;
+          const std::uint64_t seed = o->first_seed + i;
+          results[i] = dds ? run_dds(path, seed, o->agents) : run_inprocess(sc, seed);
+          const std::size_t f = finished.fetch_add(1) + 1;
+          if (bar && (dds || f % 256 == 0)) {
+            std::lock_guard<std::mutex> l(print);
+            progress(false);
+          }
+        }
+      };
+      std::vector<std::thread> pool;
+      for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+      for (auto& t : pool) t.join();
+      if (bar) progress(true);
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (runtime::stop_requested()) return runtime::kExitInterrupted;
+
+      std::vector<double> steps, coop, back, groups, dist_end;
+      std::size_t ok = 0, failed = 0;
+      std::vector<std::string> errors;
+      for (const auto& r : results) {
+        if (!r.error.empty()) {
+          ++failed;
+          if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
+          continue;
+        }
+        ok += r.converged;
+        if (r.converged) steps.push_back(static_cast<double>(r.steps));
+        if (!r.to_cooperative.empty()) coop.push_back(static_cast<double>(r.to_cooperative.front()));
+        if (!r.to_individual.empty()) back.push_back(static_cast<double>(r.to_individual.front()));
+        for (auto g : r.group_sizes) groups.push_back(static_cast<double>(g));
+        dist_end.push_back(r.final_distance);
+      }
+      const std::size_t ran = n - failed;
+      nlohmann::json j = {
+          {"scenario", sc.name},
+          {"mode", o->mode},
+          {"episodes", n},
+          {"first_seed", o->first_seed},
+          {"failed", failed},
+          {"errors", errors},
+          {"converged", ok},
+          {"success_rate", ran ? static_cast<double>(ok) / static_cast<double>(ran) : 0.0},
+          {"steps_to_source", dist(steps)},
+          {"first_switch_to_cooperative", dist(coop)},
+          {"first_switch_back", dist(back)},
+          {"group_size", dist(groups)},
+          {"final_distance", dist(dist_end)},
+          {"elapsed_s", elapsed},
+          {"jobs", jobs},
+          {"episodes_per_min", elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0},
+      };
+      if (o->episodes && o->json) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& r : results)
+          list.push_back({{"seed", r.seed}, {"converged", r.converged}, {"steps", r.steps},
+                          {"final_distance", r.final_distance}, {"to_cooperative", r.to_cooperative},
+                          {"to_individual", r.to_individual}, {"error", r.error}});
+        j["list"] = list;
+      }
+      if (o->json) {
+        std::cout << j.dump(2) << std::endl;
+      } else {
+        const auto fmt = [](const nlohmann::json& d) {
+          if (d["n"] == 0) return std::string("-");
+          char b[128];
+          std::snprintf(b, sizeof b, "median %.1f, p90 %.1f (%d episodes)", d["median"].get<double>(), d["p90"].get<double>(),
+                        d["n"].get<int>());
+          return std::string(b);
+        };
+        std::printf("%s: %zu/%zu reached the source (%.1f%%), %s mode, %u jobs\n", sc.name.c_str(), ok, ran,
+                    100.0 * j["success_rate"].get<double>(), o->mode.c_str(), jobs);
+        std::printf("  steps to the source:         %s\n", fmt(j["steps_to_source"]).c_str());
+        std::printf("  first switch to cooperation: %s\n", fmt(j["first_switch_to_cooperative"]).c_str());
+        std::printf("  first switch back:           %s\n", fmt(j["first_switch_back"]).c_str());
+        std::printf("  group size:                  %s\n", fmt(j["group_size"]).c_str());
+        std::printf("  %.2f s, %.0f episodes/min\n", elapsed, j["episodes_per_min"].get<double>());
+        for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
+      }
+      return failed ? runtime::kExitFailure : runtime::kExitOk;
+    });
   });
 }
 

@@ -3,4 +3,4 @@
 # for tests and Monte Carlo sweeps.
 add_library(swarm_sim STATIC src/simulation.cpp)
 target_include_directories(swarm_sim PUBLIC include)
-target_link_libraries(swarm_sim PUBLIC swarm_agent swarm_field swarm_mission swarm_scenario)
+target_link_libraries(swarm_sim PUBLIC swarm_agent swarm_field swarm_mission swarm_scenario swarm_groups)

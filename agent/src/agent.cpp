@@ -1,11 +1,30 @@
 #include "swarm/agent/agent.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 namespace swarm::agent {
 namespace {
 constexpr std::uint64_t kPerturbationStream = 0xA6E47;
+constexpr std::size_t kKeepSteps = 8;  // recent poses / measurements / estimates kept per source
+
+template <class Map>
+void prune(Map& m, std::size_t keep) {
+  while (m.size() > keep) m.erase(m.begin());
+}
+}  // namespace
+
+const char* to_string(Strategy s) {
+  switch (s) {
+    case Strategy::Gradient: return "gradient";
+    case Strategy::Switching: return "switching";
+    case Strategy::Cooperative: return "cooperative";
+    case Strategy::Fish: return "fish";
+  }
+  return "?";
 }
 
 std::optional<Vec3> gradient_from_three(const Vec3& r0, double y0, const Vec3& r1, double y1,
@@ -41,12 +60,29 @@ AgentLogic::AgentLogic(const AgentConfig& cfg)
   if (!(cfg.max_step > 0.0)) throw std::invalid_argument("AgentConfig.max_step must be > 0");
   if (!(cfg.gradient.step > 0.0)) throw std::invalid_argument("gradient step (delta_1) must be > 0");
   if (!(cfg.dt > 0.0)) throw std::invalid_argument("AgentConfig.dt must be > 0");
+  if (cfg.agent_count < 1) throw std::invalid_argument("AgentConfig.agent_count must be >= 1");
+  if (cfg.strategy == Strategy::Switching || cfg.strategy == Strategy::Cooperative) {
+    if (cfg.dims != 2) throw std::invalid_argument("the cooperative strategies run on 2D fields");
+    if (cfg.switching.request_delay < 0) throw std::invalid_argument("request_delay must be >= 0");
+    raz_.emplace(cfg.switching.razumikhin);
+  }
+  if (cfg.strategy == Strategy::Fish) {
+    if (cfg.dims != 2) throw std::invalid_argument("fish-school seeking runs on 2D fields");
+    fish_.emplace(cfg.fish, static_cast<int>(cfg.id), cfg.agent_count);
+    mode_ = msg::Mode::GradientFree;
+  }
   pose_.agent_id = cfg.id;
   pose_.incarnation = cfg.incarnation;
   pose_.step = 0;
   pose_.position = cfg.start;
   if (cfg.dims == 2) pose_.position.z() = 0.0;
-  pose_.mode = msg::Mode::Individual;
+  // Cooperative from the start: agent 0 asks everyone at step 0 (its pose says so), and the
+  // group cooperates from step 1 (Sec. 6.3's cooperative runs).
+  if (cfg.strategy == Strategy::Cooperative && cfg.id == 0 && cfg.incarnation == 0) {
+    mode_ = msg::Mode::Requesting;
+    request_step_ = 0;
+  }
+  pose_.mode = mode_;
 }
 
 msg::Pose AgentLogic::initial_pose(double time_s) const {
@@ -56,11 +92,19 @@ msg::Pose AgentLogic::initial_pose(double time_s) const {
   return p;
 }
 
+// ---- inputs ----
+
 void AgentLogic::on_reading(const msg::Reading& r) {
   if (r.agent_id != cfg_.id || r.incarnation != cfg_.incarnation || r.dropped) return;
+  if (!std::isfinite(r.value)) return;
   if (!history_.empty() && r.step <= history_.back().step) return;  // stale or duplicate
-  history_.push_back(Sample{r.step, r.position, r.value});
+  const Sample s{r.step, r.position, r.value};
+  history_.push_back(s);
   while (history_.size() > 3) history_.pop_front();
+  own_by_step_[r.step] = s;
+  prune(own_by_step_, kKeepSteps);
+  fresh_.push_back(s);
+  if (mode_ == msg::Mode::Individual || mode_ == msg::Mode::Requesting) path_.push_back(s);
   msg::Measurement m;
   m.agent_id = cfg_.id;
   m.step = r.step;
@@ -70,8 +114,309 @@ void AgentLogic::on_reading(const msg::Reading& r) {
   pending_.push_back(std::move(m));
 }
 
-void AgentLogic::on_peer_pose(const msg::Pose&) {}
-void AgentLogic::on_peer_measurement(const msg::Measurement&) {}
+void AgentLogic::on_peer_pose(const msg::Pose& p) {
+  if (p.agent_id == cfg_.id) return;
+  auto& m = peers_[p.agent_id];
+  if (!m.empty() && p.incarnation < m.rbegin()->second.incarnation) return;  // an older life
+  m[p.step] = p;
+  prune(m, kKeepSteps);
+}
+
+void AgentLogic::on_peer_measurement(const msg::Measurement& m) {
+  // Kept whatever our group: a member's measurement can arrive before we learn we are a member.
+  if (m.group_id == 0) return;
+  if (!measurements_.empty() && m.step + kKeepSteps < measurements_.rbegin()->first) return;
+  measurements_[m.step][m.agent_id] = m;
+  prune(measurements_, kKeepSteps);
+}
+
+void AgentLogic::on_group_estimate(const msg::GroupEstimate& e) {
+  auto& g = estimates_[e.group_id];
+  g[e.step] = e;
+  prune(g, kKeepSteps);
+  // At most a few other groups' estimates (a group we may be about to join).
+  for (auto it = estimates_.begin(); estimates_.size() > 4 && it != estimates_.end();)
+    it = (group_ && it->first == group_->group_id) || it->first == e.group_id ? std::next(it) : estimates_.erase(it);
+}
+
+void AgentLogic::on_switch(const msg::SwitchRequest& s) {
+  if (s.from == msg::Mode::Requesting) {
+    resolved_.insert({s.agent_id, s.step});
+    while (resolved_.size() > 64) resolved_.erase(resolved_.begin());
+  }
+}
+
+void AgentLogic::on_membership(const Membership& m) { membership_ = m; }
+
+// ---- helpers ----
+
+const msg::Pose* AgentLogic::peer_pose_at(msg::AgentId id, msg::Step s) const {
+  const auto it = peers_.find(id);
+  if (it == peers_.end() || it->second.empty()) return nullptr;
+  auto jt = it->second.upper_bound(s);  // first pose after s
+  if (jt == it->second.begin()) return nullptr;
+  return &std::prev(jt)->second;
+}
+
+bool AgentLogic::gate(msg::Step k, std::string* why) const {
+  // Lock-step: the data of step k-1 that this step may use must all be in (ARCHITECTURE.md,
+  // "Strategies"): every live peer's pose k-1, and the outcome of every request made at k-1.
+  for (const msg::AgentId p : live_peers_) {
+    const msg::Pose* q = peer_pose_at(p, k - 1);
+    const auto it = peers_.find(p);
+    if (it == peers_.end() || it->second.rbegin()->first + 1 < k) {
+      *why = "the pose of step " + std::to_string(k - 1) + " of agent " + std::to_string(p);
+      return false;
+    }
+    if (q && q->step == k - 1 && q->mode == msg::Mode::Requesting) {
+      const bool i_asked_too = mode_ == msg::Mode::Requesting && request_step_ == k - 1;
+      if (i_asked_too && p > cfg_.id) continue;  // the lower id goes first; p will give way
+      if (!resolved_.count({p, k - 1})) {
+        *why = "the outcome of agent " + std::to_string(p) + "'s request for help at step " + std::to_string(k - 1);
+        return false;
+      }
+    }
+  }
+  if (membership_.role == Membership::Role::Reserved) {
+    *why = "the group request this agent accepted (Commit or Abort)";
+    return false;
+  }
+  return true;
+}
+
+void AgentLogic::event(Progress& pr, const std::string& kind, const std::string& detail) {
+  msg::Event e;
+  e.source_id = cfg_.id + 1;
+  e.step = step_;
+  e.component = "agent";
+  e.kind = kind;
+  e.detail = detail;
+  pr.out.events.push_back(std::move(e));
+}
+
+void AgentLogic::emit_switch(Progress& pr, msg::Step s, msg::Mode from, msg::Mode to, const std::string& reason) {
+  msg::SwitchRequest sw;
+  sw.agent_id = cfg_.id;
+  sw.step = s;
+  sw.from = from;
+  sw.to = to;
+  sw.n_min = last_n_min_;
+  sw.position = pose_.position;
+  sw.reason = reason;
+  if (from == msg::Mode::Requesting) on_switch(sw);
+  pr.out.switches.push_back(std::move(sw));
+}
+
+HelpRequest AgentLogic::size_request() {
+  HelpRequest h;
+  const auto all = static_cast<std::uint32_t>(cfg_.agent_count);
+  if (cfg_.strategy == Strategy::Cooperative || cfg_.switching.nmin_all) {
+    h.n_min = all;
+    h.reason = "every agent joins (n_min: all)";
+    return h;
+  }
+  // Alg. 6.3.1 S.4: N_min from this agent's own readings along its path.
+  VecX ys(static_cast<Eigen::Index>(path_.size()));
+  MatX path(2, static_cast<Eigen::Index>(path_.size()));
+  for (std::size_t j = 0; j < path_.size(); ++j) {
+    ys[static_cast<Eigen::Index>(j)] = path_[j].value;
+    path.col(static_cast<Eigen::Index>(j)) = path_[j].position.head<2>();
+  }
+  std::vector<Vec2> pos{pose_.position.head<2>()};
+  for (const auto& [id, poses] : peers_)
+    if (const msg::Pose* q = peer_pose_at(id, step_ - 1)) pos.push_back(q->position.head<2>());
+  MatX all_pos(2, static_cast<Eigen::Index>(pos.size()));
+  for (std::size_t j = 0; j < pos.size(); ++j) all_pos.col(static_cast<Eigen::Index>(j)) = pos[j];
+  const strategies::GroupChoice c = strategies::choose_group(ys, path, all_pos, 0, cfg_.switching.sizing);
+  if (c.feasible) {
+    h.n_min = static_cast<std::uint32_t>(c.n_min);
+    h.reason = "N_min " + std::to_string(c.n_min) + " (eq. (102), |grad z| ~ " + std::to_string(c.slope) +
+               ", sigma^2 ~ " + std::to_string(c.noise_variance) + ")";
+  } else {
+    h.n_min = all;
+    h.reason = "N_min not feasible (" + c.why + "): every agent joins";
+  }
+  return h;
+}
+
+void AgentLogic::become_individual() {
+  if (group_) left_groups_.insert(group_->group_id);
+  mode_ = msg::Mode::Individual;
+  group_.reset();
+  estimator_.reset();
+  snr_.reset();
+  snr_back_ = false;
+  history_.clear();
+  fresh_.clear();
+  if (raz_) raz_->reset();
+  measurements_.clear();
+  estimates_.clear();
+}
+
+void AgentLogic::start_cooperation(msg::Step k, Progress& pr) {
+  mode_ = msg::Mode::Cooperative;
+  snr_.emplace(cfg_.switching.snr);
+  snr_->start(k - 1);  // T_s: the step of the first cooperative measurement
+  snr_back_ = false;
+  fresh_.clear();
+  emit_switch(pr, k, msg::Mode::Individual, msg::Mode::Cooperative,
+              "group " + std::to_string(group_->group_id) + " of " + std::to_string(group_->members.size()) +
+                  " (n_min " + std::to_string(group_->n_min) + ")");
+}
+
+void AgentLogic::adopt_estimator(msg::Step k, Progress& pr) {
+  const auto& members = group_->members;
+  if (estimator_ && estimator_->members() == members) return;
+  if (members.size() < 3) {
+    estimator_.reset();
+    return;
+  }
+  // Continue from the newest estimate of this group (ours or the previous estimator's), with the
+  // current members: a member that left drops out, a new one enters at its present position.
+  const msg::GroupEstimate* last = nullptr;
+  const auto& mine = estimates_[group_->group_id];
+  for (auto it = mine.rbegin(); it != mine.rend(); ++it)
+    if (!it->second.state.empty()) { last = &it->second; break; }
+  bool imported = false;
+  if (last) {
+    msg::GroupEstimate e = *last;
+    e.targets.clear();
+    for (const msg::AgentId a : members) {
+      std::optional<Vec3> t = strategies::GroupEstimator::target_of(*last, a);
+      if (!t) {
+        if (a == cfg_.id) t = pose_.position;
+        else if (const msg::Pose* q = peer_pose_at(a, k - 1)) t = q->position;
+        else t = pose_.position;
+      }
+      e.targets.push_back(msg::FormationTarget{a, *t});
+    }
+    auto g = strategies::GroupEstimator::import_state(cfg_.switching.group, e, cfg_.id);
+    if (g) {
+      const bool takeover = last->estimator_id != cfg_.id;
+      estimator_.emplace(std::move(*g));
+      imported = true;
+      if (takeover)
+        event(pr, "estimator_takeover",
+              nlohmann::json{{"agent", cfg_.id}, {"group", group_->group_id}, {"from_step", last->step},
+                             {"previous_estimator", last->estimator_id}, {"members", members}}
+                  .dump());
+    }
+  }
+  if (!imported) estimator_.emplace(cfg_.switching.group, group_->group_id, members, cfg_.id);
+}
+
+// ---- the step ----
+
+bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move) {
+  const msg::GroupId gid = group_->group_id;
+  const auto& members = group_->members;
+  if (phase_ == Phase::Gated) {  // A: our measurement of step k-1
+    msg::Measurement m;
+    m.agent_id = cfg_.id;
+    m.step = k - 1;
+    m.group_id = gid;
+    const auto it = own_by_step_.find(k - 1);
+    if (it != own_by_step_.end()) {
+      m.position = it->second.position;
+      m.value = it->second.value;
+    } else {
+      m.position = pose_.position;
+      m.missing = true;
+    }
+    pending_.clear();
+    measurements_[k - 1][cfg_.id] = m;
+    prune(measurements_, kKeepSteps);
+    pr.out.measurements.push_back(std::move(m));
+    phase_ = Phase::Measured;
+  }
+  if (phase_ == Phase::Measured) {  // B: every member's measurement; the estimator's filter step
+    std::map<msg::AgentId, msg::Measurement> have;
+    for (const auto& [a, m] : measurements_[k - 1])
+      if (m.group_id == gid && std::binary_search(members.begin(), members.end(), a)) have.emplace(a, m);
+    std::vector<msg::AgentId> lacking;
+    for (const msg::AgentId a : members)
+      if (!have.count(a)) lacking.push_back(a);
+    if (!lacking.empty() && !force) {
+      pr.waiting_for = "the measurement of step " + std::to_string(k - 1) + " of member " + std::to_string(lacking.front());
+      return false;
+    }
+    std::vector<msg::Measurement> ms;
+    bool complete = lacking.empty();
+    for (const auto& [a, m] : have) {
+      if (m.missing) complete = false;
+      else ms.push_back(m);
+    }
+    // The SNR back-switch (eq. (99)-(100)), in every member: the prediction made before these
+    // readings (the estimate of the previous step at the new positions).
+    const msg::GroupEstimate* prev = nullptr;
+    const auto& mine = estimates_[gid];
+    for (auto it = mine.rbegin(); it != mine.rend(); ++it)
+      if (it->first < k - 1 && !it->second.state.empty()) { prev = &it->second; break; }
+    std::vector<strategies::SnrSample> samples;
+    if (prev)
+      for (const auto& m : ms)
+        samples.push_back({m.agent_id, m.value, strategies::GroupEstimator::predicted_reading(*prev, m.position)});
+    snr_back_ = snr_ && snr_->push(k - 1, samples) && cfg_.switching.switch_back;
+    if (group_->estimator == cfg_.id) {
+      adopt_estimator(k, pr);
+      msg::GroupEstimate e;
+      bool stepped = false;
+      if (estimator_ && complete) {
+        auto r = estimator_->step(k - 1, ms);
+        if (r) {
+          e = *r;
+          stepped = true;
+        } else {
+          event(pr, "group_step_skipped",
+                nlohmann::json{{"group", gid}, {"step", k - 1}, {"why", r.error().message}}.dump());
+        }
+      }
+      if (!stepped) {
+        // Hold: the filter keeps its state and every member stays where it is this step.
+        if (estimator_) e = estimator_->export_state();
+        e.group_id = gid;
+        e.step = k - 1;
+        e.targets.clear();
+        for (const msg::AgentId a : members) {
+          Vec3 at = pose_.position;
+          if (const auto it = have.find(a); it != have.end()) at = it->second.position;
+          e.targets.push_back(msg::FormationTarget{a, at});
+        }
+      }
+      e.estimator_id = cfg_.id;
+      e.epoch = group_->epoch;
+      if (snr_ && snr_->beta()) {
+        e.snr = *snr_->beta();
+        if (estimator_) estimator_->set_snr(e.snr);
+      }
+      e.dissolve = snr_back_;
+      on_group_estimate(e);
+      pr.out.estimates.push_back(std::move(e));
+    } else {
+      estimator_.reset();
+    }
+    phase_ = Phase::Estimated;
+  }
+  // C: move to our target in the estimate of step k-1.
+  const msg::GroupEstimate* e = nullptr;
+  const auto& mine = estimates_[gid];
+  if (const auto it = mine.find(k - 1); it != mine.end()) e = &it->second;
+  if (!e && !force) {
+    pr.waiting_for = "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator);
+    return false;
+  }
+  if (!e && !mine.empty()) e = &mine.rbegin()->second;
+  *move = Vec3::Zero();
+  if (e)
+    if (const auto t = strategies::GroupEstimator::target_of(*e, cfg_.id)) *move = *t - pose_.position;
+  if (e && e->dissolve) {
+    const std::string why = "SNR back-switch at step " + std::to_string(e->step) + " (beta " + std::to_string(e->snr) + " dB)";
+    become_individual();
+    emit_switch(pr, k, msg::Mode::Cooperative, msg::Mode::Individual, why);
+    pr.out.dissolve = true;
+  }
+  return true;
+}
 
 Vec3 AgentLogic::estimate_gradient() {
   const auto perturb = [&]() {
@@ -97,6 +442,31 @@ Vec3 AgentLogic::estimate_gradient() {
   return Vec3::Zero();
 }
 
+Vec3 AgentLogic::individual_move() {
+  const Vec3 g = estimate_gradient();
+  if (history_.size() >= 2 && g.norm() > 0.0) {
+    last_gradient_ = g;
+    return -cfg_.gradient.step * g / g.norm();  // eq. (49)
+  }
+  // Fewer than two readings: no gradient yet. Take an exploratory step in a seeded random
+  // direction so that the next readings span a direction.
+  Vec3 d(rng_.normal(), rng_.normal(), cfg_.dims == 3 ? rng_.normal() : 0.0);
+  if (d.norm() > 0.0) return cfg_.gradient.step * d / d.norm();
+  return Vec3::Zero();
+}
+
+Vec3 AgentLogic::fish_move() {
+  // Sec. 5.3: own reading, neighbours' positions on the line (agents id-1 and id+1) at step k-1.
+  if (history_.empty()) return Vec3::Zero();
+  strategies::FishNeighbours nb;
+  if (cfg_.id > 0)
+    if (const msg::Pose* q = peer_pose_at(cfg_.id - 1, step_ - 1)) nb.left = q->position;
+  if (static_cast<int>(cfg_.id) + 1 < cfg_.agent_count)
+    if (const msg::Pose* q = peer_pose_at(cfg_.id + 1, step_ - 1)) nb.right = q->position;
+  const Vec3 v = fish_->step(history_.back().value, pose_.position, nb);
+  return v * cfg_.dt;
+}
+
 Vec3 AgentLogic::limit_motion(const Vec3& move) {
   Vec3 m = move;
   if (cfg_.dims == 2) m.z() = 0.0;
@@ -115,29 +485,134 @@ Vec3 AgentLogic::limit_motion(const Vec3& move) {
   return m;
 }
 
-StepOutput AgentLogic::act(msg::Step k, double time_s) {
-  StepOutput out;
-  Vec3 move = Vec3::Zero();
-  const Vec3 g = estimate_gradient();
-  if (history_.size() >= 2 && g.norm() > 0.0) {
-    last_gradient_ = g;
-    move = -cfg_.gradient.step * g / g.norm();  // eq. (49)
-  } else {
-    // Fewer than two readings: no gradient yet. Take an exploratory step in a seeded random
-    // direction so that the next readings span a direction.
-    Vec3 d(rng_.normal(), rng_.normal(), cfg_.dims == 3 ? rng_.normal() : 0.0);
-    if (d.norm() > 0.0) move = cfg_.gradient.step * d / d.norm();
-  }
-  move = limit_motion(move);
+void AgentLogic::finish_step(msg::Step k, double time_s, const Vec3& move, Progress& pr) {
+  const Vec3 m = limit_motion(move);
   pose_.step = k;
   pose_.time_s = time_s;
-  pose_.position += move;
-  pose_.velocity = move / cfg_.dt;
-  if (move.head<2>().norm() > 0.0) pose_.heading = std::atan2(move.y(), move.x());
-  out.pose = pose_;
-  out.measurements = std::move(pending_);
+  pose_.position += m;
+  pose_.velocity = m / cfg_.dt;
+  if (m.head<2>().norm() > 0.0) pose_.heading = std::atan2(m.y(), m.x());
+  pose_.mode = mode_;
+  pose_.group_id = (mode_ == msg::Mode::Cooperative && group_) ? group_->group_id : 0;
+  for (auto& x : pending_) pr.out.measurements.push_back(std::move(x));
   pending_.clear();
-  return out;
+  phase_ = Phase::Done;
+  pr.done = true;
+  pr.out.pose = pose_;
+}
+
+Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
+  Progress pr;
+  if (step_ != k) {
+    step_ = k;
+    phase_ = Phase::Begin;
+  } else if (phase_ == Phase::Done) {
+    pr.done = true;
+    pr.out.pose = pose_;
+    return pr;
+  }
+  if (phase_ == Phase::Begin) {
+    if (!force && uses_peers() && !gate(k, &pr.waiting_for)) return pr;
+    phase_ = Phase::Gated;
+    // Our pose k-1 said Requesting: go ahead, or give way to a lower id that asked at the same step.
+    if (mode_ == msg::Mode::Requesting && !asked_) {
+      std::optional<msg::AgentId> lower;
+      for (const auto& [id, poses] : peers_) {
+        const msg::Pose* q = peer_pose_at(id, request_step_);
+        if (id < cfg_.id && q && q->step == request_step_ && q->mode == msg::Mode::Requesting) {
+          lower = id;
+          break;
+        }
+      }
+      if (lower) {
+        mode_ = msg::Mode::Individual;
+        if (raz_) raz_->reset();
+        emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual,
+                    "agent " + std::to_string(*lower) + " asked at the same step");
+      } else {
+        pr.out.help = size_request();
+        last_n_min_ = pr.out.help->n_min;
+        asked_ = true;
+        refused_at_ask_ = membership_.refused;
+        event(pr, "help_requested",
+              nlohmann::json{{"agent", cfg_.id}, {"step", request_step_}, {"n_min", last_n_min_},
+                             {"reason", pr.out.help->reason}}
+                  .dump());
+        if (!force) {
+          pr.waiting_for = "the group-formation service to take the request";
+          return pr;
+        }
+      }
+    }
+  }
+  // Our request: committed, refused, or still running.
+  if (mode_ == msg::Mode::Requesting && asked_) {
+    if (membership_.role == Membership::Role::Member && !left_groups_.count(membership_.group_id)) {
+      asked_ = false;
+      mode_ = msg::Mode::Individual;
+      group_ = membership_;
+      coop_start_ = k + static_cast<msg::Step>(cfg_.switching.request_delay);
+      emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Cooperative,
+                  "group " + std::to_string(membership_.group_id) + " of " + std::to_string(membership_.members.size()));
+    } else if (membership_.refused > refused_at_ask_) {
+      asked_ = false;
+      mode_ = msg::Mode::Individual;
+      if (raz_) raz_->reset();
+      emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual, "refused: " + membership_.refusal);
+    } else if (!force) {
+      pr.waiting_for = "the outcome of this agent's request for help of step " + std::to_string(request_step_);
+      return pr;
+    }
+  }
+  // Membership: join a group that formed around us, follow its changes, leave when it is gone.
+  if (raz_ && mode_ != msg::Mode::Requesting) {
+    const bool member = membership_.role == Membership::Role::Member && !left_groups_.count(membership_.group_id);
+    if (member && !group_) {
+      group_ = membership_;
+      coop_start_ = k + static_cast<msg::Step>(cfg_.switching.request_delay);
+    } else if (member && group_->group_id == membership_.group_id) {
+      group_ = membership_;
+    } else if (group_ && !member) {
+      const bool was = mode_ == msg::Mode::Cooperative;
+      become_individual();
+      if (was) emit_switch(pr, k, msg::Mode::Cooperative, msg::Mode::Individual, "no longer in the group");
+    }
+    if (group_ && mode_ != msg::Mode::Cooperative && k >= coop_start_) start_cooperation(k, pr);
+  }
+
+  Vec3 move = Vec3::Zero();
+  if (mode_ == msg::Mode::Cooperative) {
+    if (!cooperative_step(k, force, pr, &move)) return pr;
+  } else if (fish_) {
+    move = fish_move();
+    fresh_.clear();
+  } else {
+    move = individual_move();
+    // Alg. 6.1.4: the Razumikhin condition on the readings that arrived since the last step. One
+    // group at a time (as in the thesis's runs): no request while a peer cooperates.
+    bool fired = false;
+    if (raz_)
+      for (const Sample& s : fresh_) fired = raz_->push(s.step, s.value) || fired;
+    fresh_.clear();
+    if (fired && mode_ == msg::Mode::Individual && !group_ && cfg_.strategy == Strategy::Switching) {
+      bool peer_cooperating = false;
+      for (const auto& [id, poses] : peers_)
+        if (const msg::Pose* q = peer_pose_at(id, k - 1))
+          peer_cooperating |= q->group_id != 0 || q->mode == msg::Mode::Cooperative;
+      if (!peer_cooperating) {
+        mode_ = msg::Mode::Requesting;
+        request_step_ = k;
+        asked_ = false;
+      }
+    }
+  }
+  finish_step(k, time_s, move, pr);
+  return pr;
+}
+
+StepOutput AgentLogic::act(msg::Step k, double time_s) {
+  Progress p = advance(k, time_s, true);
+  return std::move(p.out);
 }
 
 }  // namespace swarm::agent

@@ -3,29 +3,93 @@
 #include "swarm/field/field.hpp"
 
 namespace swarm::agent {
+namespace {
+
+SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
+  SwitchingConfig c;
+  c.razumikhin = strategies::RazumikhinParams{sp.memory, sp.rho, sp.epsilon, sp.z_min, sp.simplified};
+  c.switch_back = sp.switch_back;
+  c.snr.memory = sp.snr_memory;
+  c.snr.r_c = sp.r_c;
+  c.snr.mu = sp.mu;
+  c.group.filter = sp.filter == "hinf" ? strategies::FilterKind::Hinf : strategies::FilterKind::Kalman;
+  c.group.gamma = sp.gamma;
+  c.group.q = sp.q;
+  c.group.w = sp.w;
+  c.group.v = sp.v;
+  c.group.p0 = sp.p0;
+  c.group.radius = sp.radius;
+  c.group.step = sp.step;
+  c.group.formation_gain = sp.formation_gain;
+  c.nmin_all = sp.nmin.variant == "all";
+  c.sizing.variant = sp.nmin.variant == "exact" ? core::NminVariant::Exact : core::NminVariant::Thesis;
+  c.sizing.p = sp.nmin.p;
+  c.sizing.epsilon = sp.nmin.epsilon;
+  c.sizing.m = sp.nmin.m;
+  c.sizing.estimator =
+      sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance : core::NoiseEstimator::Detrended;
+  c.sizing.radius = sp.radius;
+  c.sizing.slope_window = sp.memory + 1;
+  c.request_delay = sp.request_delay;
+  return c;
+}
+
+strategies::FishParams fish_config(const scenario::StrategySpec& s) {
+  strategies::FishParams p;
+  const auto& f = s.fish;
+  p.design = s.type == "fish_two"     ? strategies::FishDesign::TwoAgent
+             : s.type == "fish_rigid" ? strategies::FishDesign::Rigid
+                                      : strategies::FishDesign::NonRigid;
+  p.k = f.k;
+  p.c = f.c;
+  p.kp = f.kp;
+  p.kd = f.kd;
+  p.spacing = f.spacing;
+  p.epsilon1 = f.epsilon1;
+  p.epsilon_back = f.epsilon_back;
+  p.y_offset = f.y_offset;
+  p.max_speed = f.max_speed;
+  return p;
+}
+
+}  // namespace
 
 AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, std::uint32_t incarnation) {
   if (id >= static_cast<msg::AgentId>(s.agents.count))
     throw scenario::ScenarioError(s.source_path, 0, "--id",
                                   "agent id " + std::to_string(id) + " is outside 0.." +
                                       std::to_string(s.agents.count - 1));
-  if (s.strategy.type != "gradient")
-    throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
-                                  "'" + s.strategy.type +
-                                      "' is validated but not yet run by swarm-agent, which runs 'gradient' "
-                                      "(individual gradient seeking, eq. (49)-(52)); the strategy exists in "
-                                      "swarm_strategies and runs in its in-process driver");
   AgentConfig c;
+  const std::string& type = s.strategy.type;
+  if (type == "gradient") c.strategy = Strategy::Gradient;
+  else if (type == "switching") c.strategy = Strategy::Switching;
+  else if (type == "cooperative") c.strategy = Strategy::Cooperative;
+  else if (type.rfind("fish_", 0) == 0) c.strategy = Strategy::Fish;
+  else
+    throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
+                                  "'" + type + "' is not run by swarm-agent, which runs gradient, switching, "
+                                  "cooperative, fish_two, fish_nonrigid and fish_rigid");
   c.id = id;
   c.incarnation = incarnation;
   c.start = scenario::start_positions(s, s.agents.count)[id];
   c.dims = field::make_field(s.world.field)->dims();
+  c.agent_count = s.agents.count;
+  if (c.strategy != Strategy::Gradient && c.dims != 2)
+    throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
+                                  "'" + type + "' runs on 2D fields; this field is 3D");
+  if (c.strategy == Strategy::Fish && type == "fish_two" && s.agents.count != 2)
+    throw scenario::ScenarioError(s.source_path, 0, "agents.count", "fish_two needs exactly 2 agents");
+  if ((c.strategy == Strategy::Cooperative || c.strategy == Strategy::Switching) && s.agents.count < 3)
+    throw scenario::ScenarioError(s.source_path, 0, "agents.count",
+                                  "'" + type + "' needs at least 3 agents ([z, grad z] observable in 2D)");
   c.max_step = s.agents.max_step;
   c.motion = s.agents.motion == "unicycle" ? Motion::Unicycle : Motion::SingleIntegrator;
   c.max_turn_rate = s.agents.max_turn_rate;
   c.dt = s.clock.dt;
   c.gradient.step = s.strategy.gradient.step;
   c.gradient.perturbation = s.strategy.gradient.perturbation;
+  c.switching = switching_config(s.strategy.switching);
+  c.fish = fish_config(s.strategy);
   c.seed = s.seed;
   return c;
 }

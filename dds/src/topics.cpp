@@ -112,6 +112,7 @@ void conv(const msg::Measurement& m, swarm_msg_Measurement& w, Scratch&) {
   w.noise_variance = m.noise_variance;
   w.group_id = m.group_id;
   w.bearings = seq_of<dds_sequence_double>(m.bearings);
+  w.missing = m.missing;
 }
 void conv(const swarm_msg_Measurement& w, msg::Measurement& m) {
   m.agent_id = w.agent_id;
@@ -121,6 +122,7 @@ void conv(const swarm_msg_Measurement& w, msg::Measurement& m) {
   m.noise_variance = w.noise_variance;
   m.group_id = w.group_id;
   m.bearings = vec_of<double>(w.bearings);
+  m.missing = w.missing;
 }
 
 void conv(const msg::Clock& m, swarm_msg_Clock& w, Scratch&) {
@@ -214,6 +216,7 @@ void conv(const msg::GroupEstimate& m, swarm_msg_GroupEstimate& w, Scratch& s) {
   w.targets = seq_of<dds_sequence_swarm_msg_FormationTarget>(s.targets);
   w.snr = m.snr;
   w.filter = cstr(m.filter);
+  w.dissolve = m.dissolve;
 }
 void conv(const swarm_msg_GroupEstimate& w, msg::GroupEstimate& m) {
   m.group_id = w.group_id;
@@ -232,6 +235,7 @@ void conv(const swarm_msg_GroupEstimate& w, msg::GroupEstimate& m) {
       m.targets.push_back(msg::FormationTarget{w.targets._buffer[i].agent_id, from_wire(w.targets._buffer[i].position)});
   m.snr = w.snr;
   m.filter = str(w.filter);
+  m.dissolve = w.dissolve;
 }
 
 void conv(const msg::SwitchRequest& m, swarm_msg_SwitchRequest& w, Scratch&) {

@@ -1,31 +1,160 @@
 #include "swarm/sim/simulation.hpp"
 
+#include <algorithm>
 #include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
 
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/agent/membership.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/mission/referee.hpp"
 
 namespace swarm::sim {
+namespace {
+
+// The group-formation protocol of every agent on one in-memory bus with a virtual clock.
+class GroupBus {
+ public:
+  GroupBus(int n, int dims, EpisodeResult& out) : out_(out) {
+    for (int i = 0; i < n; ++i)
+      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(dims, 0));
+    refused_.assign(static_cast<std::size_t>(n), 0);
+    refusal_.assign(static_cast<std::size_t>(n), "");
+  }
+  double now() const { return now_; }
+  void set_step(msg::Step k) {
+    step_ = k;
+    for (auto& m : members_) m.set_step(k);
+  }
+  // Advance the clock to t, ticking every kTick while any agent is in the protocol.
+  void advance_to(double t) {
+    while (now_ + kTick <= t) {
+      now_ += kTick;
+      if (active()) tick();
+    }
+    if (t > now_) now_ = t;
+  }
+  // One slice of protocol time (a waiting step lets the protocol run).
+  void slice() {
+    now_ += kTick;
+    tick();
+  }
+  void on_pose(const msg::Pose& p) {
+    for (auto& m : members_) m.on_pose(p, now_);
+  }
+  void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason) {
+    members_[i].request_help(n_min, now_, reason);
+    flush();
+  }
+  void dissolve(std::size_t i, const std::string& reason) {
+    members_[i].dissolve(now_, reason);
+    flush();
+  }
+  agent::Membership membership(std::size_t i) const {
+    return agent::membership_of(members_[i], refused_[i], refusal_[i]);
+  }
+  msg::GroupId group_id(std::size_t i) const {
+    const auto g = members_[i].group();
+    return g && members_[i].role() == groups::Role::Member ? g->group_id : 0;
+  }
+
+ private:
+  static constexpr double kTick = 0.02;
+  bool active() const {
+    for (const auto& m : members_)
+      if (m.role() != groups::Role::Free || m.group()) return true;
+    return false;
+  }
+  void tick() {
+    for (auto& m : members_) m.tick(now_);
+    flush();
+  }
+  // Deliver every outbox at once, in id order, until the bus is quiet.
+  void flush() {
+    for (int round = 0; round < 1000; ++round) {
+      bool any = false;
+      for (std::size_t i = 0; i < members_.size(); ++i) {
+        for (auto& ev : members_[i].take_events()) record(i, ev);
+        members_[i].take_announcements();
+        auto box = members_[i].take_outbox();
+        if (box.empty()) continue;
+        any = true;
+        out_.protocol_messages += box.size();
+        for (const auto& m : box)
+          for (auto& peer : members_) peer.on_message(m, now_);
+      }
+      if (!any) return;
+    }
+    throw std::runtime_error("group-formation messages did not settle on the in-memory bus");
+  }
+  void record(std::size_t i, const groups::GroupEvent& e) {
+    using K = groups::GroupEvent::Kind;
+    if (e.kind == K::Refused) {
+      ++refused_[i];
+      refusal_[i] = e.reason;
+    }
+    // One record per group change: the requester's Committed, the leader's other changes.
+    const bool leader_view = !e.members.empty() && e.members.front() == static_cast<msg::AgentId>(i);
+    if (e.kind == K::Committed || e.kind == K::Refused || ((e.kind == K::Dissolved || e.kind == K::MemberLost ||
+                                                             e.kind == K::Recruited || e.kind == K::Merged) &&
+                                                            leader_view)) {
+      if (e.kind == K::Committed && !out_.groups.empty()) {
+        const auto& last = out_.groups.back();
+        if (last.kind == "committed" && last.group_id == e.group_id) return;  // every member reports it
+      }
+      out_.groups.push_back(GroupRecord{step_, static_cast<msg::AgentId>(i), groups::to_string(e.kind), e.group_id,
+                                        e.members, e.n_min, e.reason});
+    }
+  }
+
+  EpisodeResult& out_;
+  std::vector<groups::GroupMember> members_;
+  std::vector<std::uint64_t> refused_;
+  std::vector<std::string> refusal_;
+  double now_ = 0.0;
+  msg::Step step_ = 0;
+};
+
+}  // namespace
 
 EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opts) {
   const field::World world(s.world, s.seed);
   const mission::Referee referee(s.stop, world.field());
   const int n = s.agents.count;
+  const auto N = static_cast<std::size_t>(n);
   std::vector<agent::AgentLogic> agents;
-  agents.reserve(static_cast<std::size_t>(n));
+  agents.reserve(N);
   for (int i = 0; i < n; ++i) agents.emplace_back(agent::config_from_scenario(s, static_cast<msg::AgentId>(i)));
-
-  // The in-memory bus: readings wait per agent for their delivery step; poses of the last step
-  // go to every peer.
-  std::vector<std::multimap<std::pair<msg::Step, msg::Step>, msg::Reading>> inbox(static_cast<std::size_t>(n));
-  std::vector<msg::Pose> poses(static_cast<std::size_t>(n));
+  const bool peers = agents.front().uses_peers();
   EpisodeResult out;
-  if (opts.record_trajectories) out.trajectories.resize(static_cast<std::size_t>(n));
+  if (opts.record_trajectories) out.trajectories.resize(N);
+  std::optional<GroupBus> bus;
+  if (peers) {
+    bus.emplace(n, agents.front().config().dims, out);
+    for (std::size_t i = 0; i < N; ++i) {
+      std::set<msg::AgentId> live;
+      for (int j = 0; j < n; ++j)
+        if (static_cast<std::size_t>(j) != i) live.insert(static_cast<msg::AgentId>(j));
+      agents[i].set_live_peers(std::move(live));
+    }
+  }
 
-  const auto publish_pose = [&](std::size_t i, const msg::Pose& p) {
+  // The in-memory bus: readings wait per agent for their delivery step; everything else is
+  // delivered to every peer at once.
+  std::vector<std::multimap<std::pair<msg::Step, msg::Step>, msg::Reading>> inbox(N);
+  std::vector<msg::Pose> poses(N);
+
+  const auto publish_pose = [&](std::size_t i, msg::Pose p) {
+    if (bus) p.group_id = bus->group_id(i);
     poses[i] = p;
     if (opts.record_trajectories) out.trajectories[i].push_back(p.position);
+    if (peers) {
+      for (std::size_t j = 0; j < N; ++j)
+        if (j != i) agents[j].on_peer_pose(p);
+      bus->on_pose(p);
+    }
     const field::Answer a = world.answer(p, static_cast<double>(p.step) * s.clock.dt);
     ++out.readings;
     if (a.dropped) { ++out.dropped; return; }
@@ -33,9 +162,39 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     r.incarnation = p.incarnation;
     inbox[i].emplace(std::make_pair(r.deliver_step, r.step), r);
   };
-  for (std::size_t i = 0; i < agents.size(); ++i) publish_pose(i, agents[i].initial_pose(0.0));
+  const auto route = [&](std::size_t i, agent::StepOutput& o) {
+    bool any = false;
+    for (const auto& m : o.measurements) {
+      any = true;
+      for (std::size_t j = 0; j < N; ++j)
+        if (j != i) agents[j].on_peer_measurement(m);
+    }
+    for (const auto& e : o.estimates) {
+      any = true;
+      ++out.estimates;
+      for (std::size_t j = 0; j < N; ++j)
+        if (j != i) agents[j].on_group_estimate(e);
+    }
+    for (const auto& sw : o.switches) {
+      any = true;
+      out.switches.push_back(sw);
+      for (std::size_t j = 0; j < N; ++j)
+        if (j != i) agents[j].on_switch(sw);
+    }
+    if (o.help) {
+      any = true;
+      bus->request_help(i, o.help->n_min, o.help->reason);
+    }
+    if (o.dissolve) {
+      any = true;
+      bus->dissolve(i, "SNR back-switch (Alg. 6.2.1)");
+    }
+    return any;
+  };
+  for (std::size_t i = 0; i < N; ++i) publish_pose(i, agents[i].initial_pose(0.0));
 
   msg::Step k = 0;
+  std::vector<char> done(N);
   for (;;) {
     const mission::Verdict v = referee.judge(k, poses);
     if (v.stop) {
@@ -46,21 +205,64 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
       break;
     }
     ++k;
-    const std::vector<msg::Pose> last = poses;
-    for (std::size_t i = 0; i < agents.size(); ++i) {
+    const double t = static_cast<double>(k) * s.clock.dt;
+    for (std::size_t i = 0; i < N; ++i) {
       auto& box = inbox[i];
       while (!box.empty() && box.begin()->first.first < k) {
         agents[i].on_reading(box.begin()->second);
         box.erase(box.begin());
       }
-      for (std::size_t j = 0; j < last.size(); ++j)
-        if (j != i) agents[i].on_peer_pose(last[j]);
-      const agent::StepOutput o = agents[i].act(k, static_cast<double>(k) * s.clock.dt);
-      publish_pose(i, o.pose);
+    }
+    if (!peers) {
+      for (std::size_t i = 0; i < N; ++i) publish_pose(i, agents[i].act(k, t).pose);
+      continue;
+    }
+    bus->set_step(k);
+    bus->advance_to(t);
+    std::fill(done.begin(), done.end(), 0);
+    std::size_t remaining = N;
+    const double wait_started = bus->now();
+    while (remaining > 0) {
+      bool progressed = false;
+      std::string waiting;
+      for (std::size_t i = 0; i < N; ++i) {
+        if (done[i]) continue;
+        agents[i].on_membership(bus->membership(i));
+        agent::Progress pr = agents[i].advance(k, t, false);
+        progressed |= route(i, pr.out);
+        if (pr.done) {
+          done[i] = 1;
+          --remaining;
+          progressed = true;
+          publish_pose(i, pr.out.pose);
+        } else if (waiting.empty()) {
+          waiting = "agent " + std::to_string(i) + " waits for " + pr.waiting_for;
+        }
+      }
+      if (remaining == 0 || progressed) continue;
+      bus->slice();  // nobody can move: let the protocol run
+      if (bus->now() - wait_started > opts.stall_timeout_s)
+        throw std::runtime_error("the swarm stalled at step " + std::to_string(k) + ": " + waiting);
     }
   }
   out.final_poses = poses;
   return out;
+}
+
+std::vector<msg::Step> cooperation_steps(const EpisodeResult& r) {
+  std::vector<msg::Step> v;
+  for (const auto& s : r.switches)
+    if (s.from == msg::Mode::Individual && s.to == msg::Mode::Cooperative && (v.empty() || v.back() != s.step))
+      v.push_back(s.step);
+  return v;
+}
+
+std::vector<msg::Step> back_switch_steps(const EpisodeResult& r) {
+  std::vector<msg::Step> v;
+  for (const auto& s : r.switches)
+    if (s.from == msg::Mode::Cooperative && s.to == msg::Mode::Individual && (v.empty() || v.back() != s.step))
+      v.push_back(s.step);
+  return v;
 }
 
 }  // namespace swarm::sim

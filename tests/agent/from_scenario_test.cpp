@@ -26,12 +26,22 @@ TEST(ConfigFromScenario, RefusesAnIdOutsideTheSwarm) {
   EXPECT_THROW(agent::config_from_scenario(shipped("bowl"), 3), scenario::ScenarioError);
 }
 
-TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunYetNamingTheKey) {
+TEST(ConfigFromScenario, MapsEveryStrategyTheAgentRuns) {
+  EXPECT_EQ(agent::config_from_scenario(shipped("thesis-6.3.2-mu1.3"), 0).strategy, agent::Strategy::Switching);
+  EXPECT_EQ(agent::config_from_scenario(shipped("thesis-5.4-pair"), 1).strategy, agent::Strategy::Fish);
+  EXPECT_EQ(agent::config_from_scenario(shipped("thesis-5.4-eight"), 7).strategy, agent::Strategy::Fish);
+  const agent::AgentConfig c = agent::config_from_scenario(shipped("thesis-6.3.1-r20"), 2);
+  EXPECT_EQ(c.strategy, agent::Strategy::Switching);
+  EXPECT_EQ(c.switching.razumikhin.memory, 20);
+  EXPECT_EQ(c.agent_count, 3);
+}
+
+TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunNamingTheKey) {
   try {
-    agent::config_from_scenario(shipped("thesis-6.3.2-mu1.3"), 0);
+    agent::config_from_scenario(shipped("thesis-6.4.5-pair"), 0);
     FAIL() << "expected a ScenarioError";
   } catch (const scenario::ScenarioError& e) {
     EXPECT_EQ(e.key(), "strategy.type");
-    EXPECT_NE(std::string(e.what()).find("switching"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("track_bearing"), std::string::npos);
   }
 }

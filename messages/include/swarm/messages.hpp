@@ -17,6 +17,7 @@ enum class Mode : std::int32_t {
   Tracking,
   LevelSurface,
   Stopped,
+  Requesting,  // asked for help at this step; individual until the request ends
 };
 const char* to_string(Mode m);
 
@@ -58,6 +59,7 @@ struct Measurement {
   double noise_variance = 0.0;
   GroupId group_id = 0;
   std::vector<double> bearings;
+  bool missing = false;  // cooperative step: the reading of `step` did not arrive
 };
 
 struct Clock {
@@ -131,6 +133,7 @@ struct GroupEstimate {
   std::vector<FormationTarget> targets;
   double snr = 0.0;
   std::string filter;
+  bool dissolve = false;  // the SNR back-switch fired at `step`
 };
 
 struct SwitchRequest {
@@ -183,6 +186,7 @@ inline const char* to_string(Mode m) {
     case Mode::Tracking: return "tracking";
     case Mode::LevelSurface: return "level_surface";
     case Mode::Stopped: return "stopped";
+    case Mode::Requesting: return "requesting";
   }
   return "unknown";
 }

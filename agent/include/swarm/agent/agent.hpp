@@ -1,22 +1,46 @@
 #pragma once
 // The agent's decision logic: pure (no DDS, no clock, no logging), driven by a transport shell.
-// The DDS shell (agent/main.cpp) and the in-memory simulation (sim/) call it the same way:
+// The DDS shell (agent/main.cpp) and the in-memory simulation (sim/) drive it the same way:
 //   1. on_reading() for each own reading delivered before step k (deliver_step < k), oldest first,
-//   2. on_peer_pose() / on_peer_measurement() for what the rest of the swarm published,
-//   3. act(k) once per step: it returns the pose (and messages) to publish for step k.
+//   2. on_peer_pose() / on_peer_measurement() / on_group_estimate() / on_switch() for what the
+//      rest of the swarm published, and on_membership() for what the group-formation service
+//      (a groups::GroupMember beside the logic) says about this agent,
+//   3. advance(k) until it says done: it returns, step by step, what to publish. A strategy that
+//      uses peers' data of step k-1 (switching, cooperative, fish) waits for that data: advance()
+//      returns done = false and names what it waits for; the shell calls it again when new input
+//      arrives. With force = true (wall-clock mode, or a shell that gave up waiting) it never
+//      waits and uses the latest data it has. act(k) = advance(k, force = true) in one call.
+//
+// Strategies (scenario strategy.type): gradient (eq. (49)-(52)), switching (Alg. 6.1.4 / 6.2.1 with
+// Alg. 6.3.1's N_min), cooperative (eq. (53) from step 1), fish_two / fish_nonrigid / fish_rigid
+// (Sec. 5.3). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
+//   A. every member publishes its measurement of step k-1 (its reading at pose k-1, or missing);
+//   B. every member waits for all members' measurements of k-1 and feeds the SNR back-switch; the
+//      estimator (the group's lowest id, from the protocol) runs the group filter and publishes
+//      the GroupEstimate of step k-1, with every member's target and the dissolve flag;
+//   C. every member waits for that estimate and moves to its target.
+// Every member imports each estimate, so a new estimator continues with the same filter state.
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "swarm/core/random.hpp"
 #include "swarm/core/types.hpp"
 #include "swarm/messages.hpp"
+#include "swarm/strategies/fish.hpp"
+#include "swarm/strategies/group_estimator.hpp"
+#include "swarm/strategies/self_organize.hpp"
+#include "swarm/strategies/switching.hpp"
 
 namespace swarm::agent {
 
 enum class Motion { SingleIntegrator, Unicycle };
+enum class Strategy { Gradient, Switching, Cooperative, Fish };
+const char* to_string(Strategy s);
 
 struct GradientSeeking {
   double step = 0.5;           // delta_1 in eq. (49)
@@ -25,23 +49,67 @@ struct GradientSeeking {
   double singular_tol = 1e-3;
 };
 
+struct SwitchingConfig {
+  strategies::RazumikhinParams razumikhin;
+  bool switch_back = true;
+  strategies::SnrParams snr;
+  strategies::GroupEstimatorParams group;
+  bool nmin_all = true;            // Alg. 6.1.4 as in Sec. 6.3.1-6.3.2: every agent joins
+  strategies::GroupSizing sizing;  // Alg. 6.3.1 S.4 otherwise
+  int request_delay = 0;           // steps from the request to the first cooperative step
+};
+
 struct AgentConfig {
   msg::AgentId id = 0;
   std::uint32_t incarnation = 0;
   Vec3 start = Vec3::Zero();
   int dims = 2;                 // 2 or 3: the field's dimension
+  int agent_count = 1;          // agents in the swarm (fish line index = id; N_min "all")
   double max_step = 0.5;        // largest move per step
   Motion motion = Motion::SingleIntegrator;
   double max_turn_rate = 0.0;   // radians per step (unicycle)
   double dt = 0.1;              // seconds per step (velocity = move / dt)
+  Strategy strategy = Strategy::Gradient;
   GradientSeeking gradient;
+  SwitchingConfig switching;    // switching, cooperative
+  strategies::FishParams fish;  // fish
   std::uint64_t seed = 1;
 };
 
+// What the group-formation service says about this agent (groups::GroupMember's role and view).
+struct Membership {
+  enum class Role { Free, Requesting, Reserved, Member };
+  Role role = Role::Free;
+  msg::GroupId group_id = 0;
+  std::uint32_t epoch = 0;
+  std::vector<msg::AgentId> members;  // sorted
+  msg::AgentId estimator = 0;
+  std::uint32_t n_min = 0;
+  std::string refusal;       // reason of this agent's last refused request
+  std::uint64_t refused = 0;  // how many of this agent's requests were refused so far
+  bool operator==(const Membership&) const = default;
+};
+
+// The logic asks its group-formation service for help (Alg. 6.3.1 S.4).
+struct HelpRequest {
+  std::uint32_t n_min = 0;
+  std::string reason;
+};
+
 struct StepOutput {
-  msg::Pose pose;                          // always
-  std::vector<msg::Measurement> measurements;  // readings received since the last act, shared
-  std::vector<msg::Event> events;
+  msg::Pose pose;                              // when done
+  std::vector<msg::Measurement> measurements;  // to publish on swarm/measurement
+  std::vector<msg::GroupEstimate> estimates;   // to publish on swarm/group/estimate
+  std::vector<msg::SwitchRequest> switches;    // to publish on swarm/switch
+  std::vector<msg::Event> events;              // kind + detail; the shell stamps source and seq
+  std::optional<HelpRequest> help;             // give to the group-formation service
+  bool dissolve = false;                       // tell the group-formation service: dissolve
+};
+
+struct Progress {
+  bool done = false;
+  std::string waiting_for;  // when not done
+  StepOutput out;           // what this call produced (publish it now, even when not done)
 };
 
 class AgentLogic {
@@ -56,14 +124,24 @@ class AgentLogic {
   void on_reading(const msg::Reading& r);
   void on_peer_pose(const msg::Pose& p);
   void on_peer_measurement(const msg::Measurement& m);
+  void on_group_estimate(const msg::GroupEstimate& e);
+  void on_switch(const msg::SwitchRequest& s);
+  void on_membership(const Membership& m);
+  // Peers whose data a waiting step needs (live agents other than this one). Default: none are
+  // known, and a waiting step waits only for what the strategy names explicitly.
+  void set_live_peers(std::set<msg::AgentId> peers) { live_peers_ = std::move(peers); }
 
-  // Decide and take the move of step k (k >= 1).
+  // Decide and take the move of step k (k >= 1); see the header comment.
+  Progress advance(msg::Step k, double time_s, bool force);
   StepOutput act(msg::Step k, double time_s);
 
   const msg::Pose& pose() const { return pose_; }
   const AgentConfig& config() const { return cfg_; }
+  bool uses_peers() const { return cfg_.strategy != Strategy::Gradient; }
   // The most recent gradient estimate (eq. (50)-(52)), if any.
   std::optional<Vec3> last_gradient() const { return last_gradient_; }
+  // The N_min of this agent's last request (0 = none), for summaries.
+  std::uint32_t last_n_min() const { return last_n_min_; }
 
  private:
   struct Sample {
@@ -71,16 +149,57 @@ class AgentLogic {
     Vec3 position;
     double value;
   };
+  enum class Phase { Begin, Gated, Measured, Estimated, Done };
   Vec3 estimate_gradient();
+  Vec3 individual_move();
+  Vec3 fish_move();
   Vec3 limit_motion(const Vec3& move);
+  bool gate(msg::Step k, std::string* why) const;
+  const msg::Pose* peer_pose_at(msg::AgentId id, msg::Step s) const;
+  void start_step(msg::Step k);
+  void finish_step(msg::Step k, double time_s, const Vec3& move, Progress& pr);
+  void event(Progress& pr, const std::string& kind, const std::string& detail);
+  void emit_switch(Progress& pr, msg::Step s, msg::Mode from, msg::Mode to, const std::string& reason);
+  HelpRequest size_request();
+  bool cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move);
+  void become_individual();
+  void start_cooperation(msg::Step k, Progress& pr);
+  void adopt_estimator(msg::Step k, Progress& pr);
 
   AgentConfig cfg_;
   msg::Pose pose_;
   Rng rng_;
-  std::deque<Sample> history_;  // own readings, newest last (at most 3 kept)
+  std::deque<Sample> history_;  // own readings since the last reset, newest last (3 kept)
+  std::vector<Sample> path_;    // individual readings (N_min's noise and slope estimates)
+  std::map<msg::Step, Sample> own_by_step_;  // own readings by pose step (recent ones)
   std::vector<msg::Measurement> pending_;
   std::optional<Vec3> last_gradient_;
-  std::uint64_t event_seq_ = 0;
+  std::set<msg::AgentId> live_peers_;
+  std::map<msg::AgentId, std::map<msg::Step, msg::Pose>> peers_;  // recent poses per peer
+  std::map<msg::Step, std::map<msg::AgentId, msg::Measurement>> measurements_;  // of any group
+  std::map<msg::GroupId, std::map<msg::Step, msg::GroupEstimate>> estimates_;
+  std::set<std::pair<msg::AgentId, msg::Step>> resolved_;  // (requester, request step) ended
+
+  // Step state.
+  msg::Step step_ = 0;
+  Phase phase_ = Phase::Done;
+
+  // Mode machine.
+  msg::Mode mode_ = msg::Mode::Individual;
+  std::optional<strategies::RazumikhinSwitch> raz_;
+  msg::Step request_step_ = 0;  // step whose pose said Requesting
+  bool asked_ = false;          // the help request went to the group-formation service
+  std::uint64_t refused_at_ask_ = 0;
+  std::set<msg::GroupId> left_groups_;  // groups we left: never adopted again
+  std::vector<Sample> fresh_;   // readings released since the last step (Razumikhin input)
+  bool snr_back_ = false;       // the SNR back-switch fired at the last measured step
+  Membership membership_;
+  std::optional<Membership> group_;  // the group we cooperate in (or are about to)
+  msg::Step coop_start_ = 0;         // first cooperative step of group_
+  std::optional<strategies::GroupEstimator> estimator_;
+  std::optional<strategies::SnrBackSwitch> snr_;
+  std::uint32_t last_n_min_ = 0;
+  std::optional<strategies::FishController> fish_;
 };
 
 // Eq. (50)-(51): the gradient at r_k from the readings at r_k, r_k-1, r_k-2, in the plane of

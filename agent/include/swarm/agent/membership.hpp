@@ -1,0 +1,17 @@
+#pragma once
+// What a GroupMember (the group-formation protocol beside the logic) tells AgentLogic, as one
+// value: used the same way by the DDS shell (agent/main.cpp) and the in-process simulation.
+#include "swarm/agent/agent.hpp"
+#include "swarm/groups/group_member.hpp"
+
+namespace swarm::agent {
+
+// The member's role and, when it is in a group, the group's view (members, estimator = the
+// protocol's leader). refused / refusal: the count and last reason of this agent's refused
+// requests (from the Refused events the caller drained).
+Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
+
+// Protocol configuration for an agent of a scenario (observable minimum 3 in 2D, 4 in 3D).
+groups::Config group_config(int dims, std::uint32_t incarnation);
+
+}  // namespace swarm::agent

@@ -1,0 +1,32 @@
+#include "swarm/agent/membership.hpp"
+
+namespace swarm::agent {
+
+Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal) {
+  Membership out;
+  switch (m.role()) {
+    case groups::Role::Free: out.role = Membership::Role::Free; break;
+    case groups::Role::Requesting: out.role = Membership::Role::Requesting; break;
+    case groups::Role::Reserved: out.role = Membership::Role::Reserved; break;
+    case groups::Role::Member: out.role = Membership::Role::Member; break;
+  }
+  if (const auto g = m.group(); g && m.role() == groups::Role::Member) {
+    out.group_id = g->group_id;
+    out.epoch = g->epoch;
+    out.members = g->members;
+    out.estimator = g->estimator;
+    out.n_min = g->n_min;
+  }
+  out.refused = refused;
+  out.refusal = refusal;
+  return out;
+}
+
+groups::Config group_config(int dims, std::uint32_t incarnation) {
+  groups::Config c;
+  c.incarnation = incarnation;
+  c.observable_min = dims == 3 ? 4 : 3;
+  return c;
+}
+
+}  // namespace swarm::agent
