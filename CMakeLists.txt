@@ -41,28 +41,28 @@ include(cmake/SwarmTesting.cmake)
 add_subdirectory(idl)            # swarm_idl: generated DDS types
 add_subdirectory(core)           # swarm_core: the pure mathematics
 add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
+add_subdirectory(faults)         # swarm_faults: fault plans, schedule, transport rules (pure)
 add_subdirectory(field_service)  # swarm_field (pure world model) + swarm-field-service
 add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
 add_subdirectory(mission)        # swarm_mission: the referee (stop condition, distances to sources)
 add_subdirectory(coordinator)    # swarm_groups (pure protocol) + swarm-coordinator
 add_subdirectory(strategies)     # swarm_strategies: switching, cooperative group step, fish-school seeking
 add_subdirectory(tracking)       # swarm_tracking: bearings-only target tracking (Sec. 6.4)
+add_subdirectory(surface)        # swarm_surface: 3D level-surface curve tracking (Ch. VII)
 add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
 add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion
 add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)
 add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver
+add_subdirectory(isolation)      # swarm_isolation: network namespaces per process, nft faults, compose files
 add_subdirectory(launcher)       # swarm_launcher: starts and supervises a run
 add_subdirectory(analyze)        # swarm_analyze: `swarm analyze` (explorability, N_min, filters)
 add_subdirectory(recorder)       # swarm_recorder (run database) + swarm-recorder
 add_subdirectory(report)         # swarm_report: pictures and summary from a run database
 add_subdirectory(check)          # swarm_check: invariants over a run database
+add_subdirectory(bench)          # swarm_bench (`swarm bench`), swarm-bench-raw; bench_core if SWARM_BUILD_BENCH
 add_subdirectory(cli)            # swarm: the user's command
 
 if(SWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(SWARM_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
 endif()

@@ -5,13 +5,14 @@
 #include <fstream>
 #include <thread>
 
+#include "swarm/runtime/faults.hpp"
 #include "swarm/runtime/signals.hpp"
 
 namespace swarm::runtime {
 
 double wall_seconds() {
   using namespace std::chrono;
-  return duration<double>(system_clock::now().time_since_epoch()).count();
+  return duration<double>(system_clock::now().time_since_epoch()).count() + clock_offset_s();  // + a skew fault
 }
 
 void sleep_until(SteadyClock::time_point t) {

@@ -12,6 +12,7 @@
 
 #include "swarm/dds/config.hpp"
 #include "swarm/dds/entity.hpp"
+#include "swarm/runtime/faults.hpp"
 
 namespace swarm::runtime {
 namespace fs = std::filesystem;
@@ -27,6 +28,8 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--run-dir", flags.run_dir, "folder for this process's log and end-of-run report")
       ->capture_default_str();
+  app.add_option("--faults", flags.faults_file,
+                 "fault rules of this process (JSON, watched; written by `swarm run`, docs/FAULTS.md)");
 }
 
 std::string executable_dir() {
@@ -57,6 +60,7 @@ std::string apply_process_flags(const ProcessFlags& flags) {
       throw std::runtime_error("SWARM_DDS_DOMAIN must be 0.." + std::to_string(kMaxDomain));
   }
   dds::set_default_domain(static_cast<dds_domainid_t>(domain));
+  if (!flags.faults_file.empty()) watch_fault_file(flags.faults_file);
   return dds::use_config(flags.dds_config, share_path("deploy/cyclonedds.xml"));
 }
 

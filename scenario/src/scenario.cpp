@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "swarm/core/random.hpp"
+#include "faults_section.hpp"
 #include "yaml_reader.hpp"
 
 namespace swarm::scenario {
@@ -409,7 +410,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (!root.IsDefined() || root.IsNull()) throw ScenarioError(source_name, 0, "", "empty scenario");
   const MapReader top(root, "", source_name);
   top.allow({"name", "description", "seed", "field", "noise", "latency", "agents", "strategy", "clock", "stop",
-             "on_agent_exit"});
+             "on_agent_exit", "faults", "script"});
 
   Scenario s;
   s.source_path = source_name;
@@ -455,6 +456,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
   if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
+  detail::parse_faults_section(top, s);
 
   try {
     (void)field::make_field(s.world.field);  // the last word on the field's parameters

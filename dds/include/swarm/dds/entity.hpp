@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "swarm/dds/fault_gate.hpp"
+
 namespace swarm::dds {
 
 class DdsError : public std::runtime_error {
@@ -118,11 +120,34 @@ class Writer {
     owned_ = Entity(owned);
     w_ = w;
   }
-  // Publishes m; throws DdsError on failure.
+  // Publishes m; throws DdsError on failure. The fault layer (fault_gate.hpp) may drop or delay it.
   void write(const M& m) {
+    if (detail::faults_active()) [[unlikely]] {
+      const faults::Decision d = detail::decide_write(Topic<M>::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
+      if (d.drop) {
+        ++fault_dropped_;
+        if constexpr (!detail::has_drop_marker<M>) return;  // not sent: not counted as written
+        else {
+          M marker = m;
+          marker.dropped = true;
+          check(Wire<M>::write(w_, marker), Topic<M>::name);
+          ++written_;
+          return;
+        }
+      }
+      if (d.delay_ms > 0) {
+        detail::defer(d.delay_ms, [w = w_, copy = m] { (void)Wire<M>::write(w, copy); });
+        ++written_;
+        ++fault_delayed_;
+        return;
+      }
+    }
     check(Wire<M>::write(w_, m), Topic<M>::name);
     ++written_;
   }
+  // Samples the fault layer dropped / delayed.
+  std::uint64_t fault_dropped() const { return fault_dropped_; }
+  std::uint64_t fault_delayed() const { return fault_delayed_; }
   // Disposes the instance of m (its key), e.g. a group that ended.
   void dispose(const M& m) { check(Wire<M>::dispose(w_, m), Topic<M>::name); }
   std::uint64_t written() const { return written_; }
@@ -137,6 +162,7 @@ class Writer {
   Entity owned_;
   dds_entity_t w_ = 0;
   std::uint64_t written_ = 0;
+  std::uint64_t fault_dropped_ = 0, fault_delayed_ = 0;
 };
 
 template <typename M>
@@ -151,9 +177,19 @@ class Reader {
   std::vector<Sample<M>> take(std::size_t max = 1024) {
     std::vector<Sample<M>> out;
     check(Wire<M>::take(r_, out, max), Topic<M>::name);
+    if (detail::faults_active()) [[unlikely]] {
+      // A partition: samples from agents on the other side never reach this process.
+      std::erase_if(out, [this](const Sample<M>& s) {
+        const bool hide = s.valid && detail::ignore_read(Topic<M>::name, detail::sender_of(s.data), detail::step_of(s.data));
+        fault_ignored_ += hide ? 1 : 0;
+        return hide;
+      });
+    }
     for (const auto& s : out) received_ += s.valid ? 1 : 0;
     return out;
   }
+  // Samples the fault layer hid (a partition).
+  std::uint64_t fault_ignored() const { return fault_ignored_; }
   std::uint64_t received() const { return received_; }
   std::uint32_t matched_writers() const {
     dds_subscription_matched_status_t st{};
@@ -166,6 +202,7 @@ class Reader {
   Entity owned_;
   dds_entity_t r_ = 0;
   std::uint64_t received_ = 0;
+  std::uint64_t fault_ignored_ = 0;
 };
 
 // Blocks until data arrives on any attached reader, the participant is interrupted, or a timeout.

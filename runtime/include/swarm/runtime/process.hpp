@@ -23,6 +23,7 @@ struct ProcessFlags {
   std::string log_level = "info";         // --log-level
   std::string run_dir = ".";              // --run-dir: logs and the end-of-process report go here
   int domain = -1;                        // --domain: DDS domain (-1: $SWARM_DDS_DOMAIN, else 0)
+  std::string faults_file;                // --faults FILE: this process's fault rules (runtime/faults.hpp)
 };
 
 // Highest DDS domain id the shipped config leaves room for (ports 7400 + 1000 d + ...).
@@ -43,7 +44,7 @@ class DomainLease {
   int fd_ = -1;
 };
 
-// Adds --dds-config, --domain, --log-level and --run-dir to `app`.
+// Adds --dds-config, --domain, --log-level, --run-dir and --faults to `app`.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 // A file shipped with swarm (e.g. "deploy/cyclonedds.xml", "scenarios"): looked up under
@@ -53,7 +54,8 @@ std::string share_path(const std::string& relative);
 // Directory of the running executable (where swarm-agent and swarm-field-service live).
 std::string executable_dir();
 
-// Applies ProcessFlags: creates run_dir, exports the DDS config, sets the DDS domain. Returns
+// Applies ProcessFlags: creates run_dir, exports the DDS config, sets the DDS domain, watches the
+// --faults file. Returns
 // the DDS URI in use.
 std::string apply_process_flags(const ProcessFlags& flags);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swarm/core/types.hpp"
+#include "swarm/faults/fault.hpp"
 #include "swarm/field/world.hpp"
 
 namespace swarm::scenario {
@@ -146,6 +147,8 @@ struct Scenario {
   ClockSpec clock;
   StopSpec stop;
   std::string on_agent_exit = "continue";  // or "abort"
+  std::vector<faults::Fault> faults;        // `faults:` (docs/FAULTS.md)
+  std::vector<faults::ScriptedHelp> script; // `script:` scripted requests for help
 };
 
 // A rejected scenario. what() = "FILE:LINE: KEY: MESSAGE" (line 1-based; ":LINE" left out when

@@ -1,0 +1,36 @@
+#pragma once
+// Which faults fire at world step k / run time t: deterministic, in plan order, each once. A
+// fault that lasts (a pause with a duration, a restart, a drop/delay/partition window) queues its
+// follow-up when it fires: the resume, the new incarnation's start, the window's end.
+#include <cstddef>
+#include <vector>
+
+#include "swarm/faults/fault.hpp"
+
+namespace swarm::faults {
+
+struct Firing {
+  std::size_t index = 0;  // into Schedule::faults(): planned faults first, then added ones
+  Fault fault;            // follow_up = true for the end of a pause / restart / window
+  std::size_t origin = 0; // the fault a follow-up belongs to (its own index otherwise)
+};
+
+class Schedule {
+ public:
+  explicit Schedule(std::vector<Fault> planned = {});
+  // A fault to fire as soon as due() is next called at or after its step/time; returns its index.
+  std::size_t add(Fault f);
+  // Everything due at world step `step` and run time `t_s` (seconds since the run started) that
+  // has not fired yet, in index order; follow-ups are queued relative to (step, t_s).
+  std::vector<Firing> due(msg::Step step, double t_s);
+  // Faults not fired yet (planned, added and follow-ups).
+  std::size_t pending() const;
+  const std::vector<Fault>& faults() const { return faults_; }
+
+ private:
+  std::vector<Fault> faults_;
+  std::vector<std::size_t> origin_;
+  std::vector<bool> fired_;
+};
+
+}  // namespace swarm::faults

@@ -1,0 +1,307 @@
+#include "injector.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "swarm/runtime/clock.hpp"
+
+namespace swarm::launcher {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using faults::Kind;
+
+namespace {
+constexpr std::uint32_t kLauncherSourceId = 0xFFFFFFF0u;  // swarm/event source of the launcher
+constexpr double kResolveTimeoutS = 30.0;  // a group_* target that never appears: give up
+
+bool is_transport(Kind k) { return k == Kind::Drop || k == Kind::Delay || k == Kind::Partition; }
+
+void write_atomically(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+  }
+  fs::rename(tmp, p);
+}
+}  // namespace
+
+FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
+                             dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks)
+    : agents_(agents),
+      seed_(seed),
+      run_dir_(std::move(run_dir)),
+      log_(std::move(log)),
+      hooks_(std::move(hooks)),
+      events_(participant),
+      schedule_(planned) {
+  fs::create_directories(fs::path(run_dir_) / "faults");
+  fs::create_directories(fs::path(run_dir_) / "control");
+  write_atomically(fs::path(run_dir_) / "control" / "launcher.json",
+                   json{{"pid", ::getpid()}, {"agents", agents_}}.dump() + "\n");
+  // Transport faults at a known step go into the files before anything starts: the processes
+  // then apply them from exactly that step (the sample's own step), whatever the launcher sees.
+  for (std::size_t i = 0; i < planned.size(); ++i) {
+    const faults::Fault& f = planned[i];
+    if (!is_transport(f.kind) || !f.at_step || !f.steps) continue;
+    preinstalled_.insert(i);
+    for (const auto& p : processes())
+      for (auto& r : faults::rules_for(f, i, p, agents_, *f.at_step, 0.0)) files_[p].rules.push_back(r);
+  }
+  for (const auto& [p, pf] : files_) write_file(p);
+  for (const auto& f : planned) log_->info("fault planned: {}", faults::describe(f));
+}
+
+FaultInjector::~FaultInjector() {
+  std::error_code ec;
+  fs::remove(fs::path(run_dir_) / "control" / "launcher.json", ec);
+}
+
+std::string FaultInjector::fault_file(const std::string& process) const {
+  return (fs::path(run_dir_) / "faults" / (process + ".json")).string();
+}
+
+std::vector<std::string> FaultInjector::processes() const {
+  std::vector<std::string> out = {faults::kFieldService};
+  for (int i = 0; i < agents_; ++i) out.push_back("agent-" + std::to_string(i));
+  return out;
+}
+
+void FaultInjector::write_file(const std::string& process) {
+  faults::ProcessFaults& pf = files_[process];
+  pf.seed = seed_;
+  write_atomically(fault_file(process), faults::to_json(pf).dump(1) + "\n");
+}
+
+void FaultInjector::event(const std::string& kind, msg::Step step, json detail) {
+  msg::Event e;
+  e.source_id = kLauncherSourceId;
+  e.seq = ++event_seq_;
+  e.step = step;
+  e.time_s = runtime::wall_seconds();
+  e.component = "launcher";
+  e.kind = kind;
+  e.severity = kind == "fault_not_injected" ? 2 : 1;
+  e.detail = detail.dump();
+  events_.write(e);
+}
+
+FaultInjector::Resolved FaultInjector::resolve(const std::string& target, const Observer& obs) const {
+  if (target == faults::kGroupEstimator || target == faults::kGroupMember) {
+    // The first live group (lowest id); its estimator is its lowest-id member (the leader,
+    // docs/GROUP_FORMATION.md "Grants"), its "member" the highest-id other one.
+    for (const auto& [id, g] : obs.groups()) {
+      if (g.dissolved_step || g.members.size() < 2) continue;
+      const auto [lo, hi] = std::minmax_element(g.members.begin(), g.members.end());
+      return {"agent-" + std::to_string(target == faults::kGroupEstimator ? *lo : *hi), ""};
+    }
+    return {"", "no group has formed yet"};
+  }
+  return {target, ""};
+}
+
+void FaultInjector::poll(const Observer& obs) {
+  if (!mission_start_wall_ && obs.step() >= 1) mission_start_wall_ = runtime::wall_seconds();
+  const double t = mission_start_wall_ ? runtime::wall_seconds() - *mission_start_wall_ : -1.0;
+  take_commands(obs);
+  for (const auto& f : schedule_.due(obs.step(), t)) {
+    waiting_since_.erase(f.index);
+    fire(f, obs, t);
+  }
+  // Faults whose group target had not formed: try again.
+  std::vector<faults::Firing> retry;
+  for (const auto& [i, since] : waiting_since_) retry.push_back({i, schedule_.faults()[i], i});
+  for (const auto& f : retry) fire(f, obs, t);
+}
+
+void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, double t_s) {
+  const faults::Fault& f = firing.fault;
+  const msg::Step step = obs.step();
+  const bool live = live_replies_.count(firing.origin) > 0;
+  json detail = {{"fault", faults::to_string(f.kind)}, {"index", firing.origin}, {"description", faults::describe(f)},
+                 {"origin", live ? "live" : "scenario"}, {"run_time_s", t_s}};
+  if (!f.target.empty()) detail["target"] = f.target;
+  const auto finish_reply = [&](bool ok, const std::string& error) {
+    auto it = live_replies_.find(firing.index);
+    if (it == live_replies_.end()) return;
+    json r = {{"ok", ok}, {"step", step}, {"fault", faults::to_json(f)}, {"description", faults::describe(f)}};
+    if (!ok) r["error"] = error;
+    if (detail.contains("process")) r["process"] = detail["process"];
+    reply(it->second, r);
+    live_replies_.erase(it);
+  };
+
+  if (f.follow_up) {
+    // The end of something that lasts.
+    const std::string process = resolved_.count(firing.origin) ? resolved_[firing.origin] : std::string();
+    json d = detail;
+    d["of"] = faults::to_string(f.kind);
+    if (!process.empty()) d["process"] = process;
+    switch (f.kind) {
+      case Kind::Resume: {
+        d["fault"] = "resume";
+        if (const auto pid = hooks_.pid_of(process)) ::kill(*pid, SIGCONT);
+        paused_.erase(process);
+        log_->info("fault ended: {} resumed", process);
+        break;
+      }
+      case Kind::Restart: {
+        d["fault"] = "start";
+        const std::uint32_t inc = ++incarnation_[process];
+        const pid_t pid = hooks_.start_again(process, inc);
+        d["pid"] = pid;
+        d["incarnation"] = inc;
+        log_->info("fault: {} started again (incarnation {}, pid {})", process, inc, pid);
+        break;
+      }
+      default:
+        d["fault"] = "window_end";
+        log_->info("fault window ended: {}", faults::describe(f));
+        break;
+    }
+    event("fault_ended", step, d);
+    return;
+  }
+
+  switch (f.kind) {
+    case Kind::Kill:
+    case Kind::Pause:
+    case Kind::Resume:
+    case Kind::Restart:
+    case Kind::Skew: {
+      const Resolved r = resolve(f.target, obs);
+      if (r.process.empty()) {
+        // A role that does not exist yet: wait for it (a group forms), up to a limit.
+        const double now = runtime::wall_seconds();
+        auto [it, inserted] = waiting_since_.emplace(firing.index, now);
+        if (now - it->second < kResolveTimeoutS) return;
+        waiting_since_.erase(it);
+        json d = detail;
+        d["fault"] = "none";
+        d["planned"] = faults::to_string(f.kind);
+        d["reason"] = r.why;
+        event("fault_not_injected", step, d);
+        log_->warn("fault not injected: {}: {}", faults::describe(f), r.why);
+        finish_reply(false, r.why);
+        return;
+      }
+      waiting_since_.erase(firing.index);
+      resolved_[firing.index] = r.process;
+      detail["process"] = r.process;
+      if (f.kind == Kind::Skew) {
+        files_[r.process].clock_offset_s = f.offset_s;
+        write_file(r.process);
+        detail["offset_s"] = f.offset_s;
+        break;
+      }
+      const auto pid = hooks_.pid_of(r.process);
+      if (!pid) {
+        json d = detail;
+        d["fault"] = "none";
+        d["planned"] = faults::to_string(f.kind);
+        d["reason"] = r.process + " is not running";
+        event("fault_not_injected", step, d);
+        log_->warn("fault not injected: {}: {} is not running", faults::describe(f), r.process);
+        finish_reply(false, r.process + " is not running");
+        return;
+      }
+      detail["pid"] = *pid;
+      if (f.kind == Kind::Kill || f.kind == Kind::Restart) {
+        killed_.insert({r.process, *pid});
+        ::kill(*pid, SIGKILL);
+      } else if (f.kind == Kind::Pause) {
+        ::kill(*pid, SIGSTOP);
+        paused_.insert(r.process);
+        detail["duration_s"] = f.duration_s;
+      } else {
+        ::kill(*pid, SIGCONT);
+        paused_.erase(r.process);
+      }
+      break;
+    }
+    case Kind::Drop:
+    case Kind::Delay:
+    case Kind::Partition: {
+      if (!preinstalled_.count(firing.index)) {
+        // Live or time-based: from the next step (or now) on.
+        for (const auto& p : processes()) {
+          const auto rules = faults::rules_for(f, firing.index, p, agents_, step + 1, runtime::wall_seconds());
+          if (rules.empty()) continue;
+          for (const auto& r : rules) files_[p].rules.push_back(r);
+          write_file(p);
+        }
+        detail["from_step"] = step + 1;
+      } else {
+        detail["from_step"] = *f.at_step;
+      }
+      if (f.kind == Kind::Partition) detail["agents"] = f.agents;
+      else detail["topic"] = f.topic;
+      break;
+    }
+  }
+  log_->info("fault injected at step {}: {}{}", step, faults::describe(f),
+             detail.contains("process") ? " -> " + detail["process"].get<std::string>() : "");
+  fired_.push_back(detail);
+  event("fault_injected", step, detail);
+  finish_reply(true, "");
+}
+
+void FaultInjector::take_commands(const Observer& obs) {
+  const fs::path dir = fs::path(run_dir_) / "control";
+  std::error_code ec;
+  std::vector<fs::path> cmds;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("cmd-", 0) == 0 && e.path().extension() == ".json") cmds.push_back(e.path());
+  }
+  std::sort(cmds.begin(), cmds.end());
+  for (const auto& p : cmds) {
+    std::ifstream in(p);
+    const json j = json::parse(in, nullptr, false);
+    in.close();
+    fs::remove(p, ec);
+    const std::string reply_path = j.is_object() && j.contains("reply") && j["reply"].is_string()
+                                       ? j["reply"].get<std::string>()
+                                       : (dir / ("reply-" + p.stem().string() + ".json")).string();
+    try {
+      if (!j.is_object() || !j.contains("fault")) throw std::invalid_argument("a command is {\"fault\": {...}}");
+      faults::Fault f = faults::fault_from_json(j["fault"]);
+      f.at_time_s.reset();
+      f.at_step = 0;  // live: now
+      if (const auto e = faults::validate(f, agents_))
+        throw std::invalid_argument((e->key.empty() ? "" : e->key + ": ") + e->message);
+      const std::size_t i = schedule_.add(f);
+      live_replies_[i] = reply_path;
+      log_->info("live fault command: {}", faults::describe(f));
+    } catch (const std::exception& e) {
+      reply(reply_path, {{"ok", false}, {"error", e.what()}, {"step", obs.step()}});
+    }
+  }
+}
+
+void FaultInjector::reply(const std::string& reply_path, const json& j) {
+  std::error_code ec;
+  try {
+    write_atomically(reply_path, j.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    log_->warn("cannot answer a fault command at {}: {}", reply_path, e.what());
+  }
+}
+
+bool FaultInjector::caused(const ChildExit& e) const { return killed_.count({e.name, e.pid}) > 0; }
+
+void FaultInjector::finish() {
+  for (const auto& p : paused_)
+    if (const auto pid = hooks_.pid_of(p)) ::kill(*pid, SIGCONT);
+  paused_.clear();
+  for (const auto& [i, path] : live_replies_)
+    reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});
+  live_replies_.clear();
+}
+
+}  // namespace swarm::launcher

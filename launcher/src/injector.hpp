@@ -1,0 +1,84 @@
+#pragma once
+// The launcher's fault injector (docs/FAULTS.md): fires the scenario's `faults:` and the live
+// commands of `swarm fault RUN ...` at their step or time, on the run's processes (signals) and
+// in their transport (RUN_DIR/faults/<process>.json, watched by each process), and publishes
+// every injected fault as a swarm/event (kind fault_injected / fault_ended / fault_not_injected).
+#include <sys/types.h>
+
+#include <spdlog/spdlog.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "observer.hpp"
+#include "swarm/faults/schedule.hpp"
+#include "swarm/faults/transport.hpp"
+#include "swarm/launcher/supervisor.hpp"
+
+namespace swarm::launcher {
+
+class FaultInjector {
+ public:
+  using StartAgain = std::function<pid_t(const std::string& process, std::uint32_t incarnation)>;
+  struct Hooks {
+    std::function<std::optional<pid_t>(const std::string& process)> pid_of;  // running pid, if any
+    // Start `process` again (a new incarnation for an agent); returns its pid.
+    StartAgain start_again;
+  };
+  // `planned` are the scenario's faults (validated against `agents`).
+  FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
+                dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks);
+  ~FaultInjector();
+  void set_start_again(StartAgain f) { hooks_.start_again = std::move(f); }
+
+  // RUN_DIR/faults/<process>.json: the --faults file of a process.
+  std::string fault_file(const std::string& process) const;
+  // Fires what is due and takes the live commands (RUN_DIR/control/); call every loop iteration.
+  void poll(const Observer& obs);
+  // An exit this injector caused (kill, restart): not a failure of the run.
+  bool caused(const ChildExit& e) const;
+  // Continues every process it paused, answers pending commands; call before stopping the run.
+  void finish();
+  // The faults fired: [{index, kind, target, process, step, time_s, origin}].
+  const nlohmann::json& fired() const { return fired_; }
+
+ private:
+  struct Resolved {
+    std::string process;  // "agent-3", "field_service", "recorder"
+    std::string why;      // "" or why it could not be resolved
+  };
+  Resolved resolve(const std::string& target, const Observer& obs) const;
+  void fire(const faults::Firing& f, const Observer& obs, double t_s);
+  void take_commands(const Observer& obs);
+  void reply(const std::string& reply_path, const nlohmann::json& j);
+  void write_file(const std::string& process);
+  void event(const std::string& kind, msg::Step step, nlohmann::json detail);
+  std::vector<std::string> processes() const;
+
+  int agents_;
+  std::uint64_t seed_;
+  std::string run_dir_;
+  std::shared_ptr<spdlog::logger> log_;
+  Hooks hooks_;
+  dds::Writer<msg::Event> events_;
+  std::uint64_t event_seq_ = 0;
+  faults::Schedule schedule_;
+  std::set<std::size_t> preinstalled_;                // transport faults already in the files
+  std::map<std::string, faults::ProcessFaults> files_;  // by process
+  std::map<std::size_t, std::string> resolved_;        // fault index -> process it hit
+  std::map<std::size_t, std::string> live_replies_;    // fault index -> reply file of its command
+  std::map<std::size_t, double> waiting_since_;        // faults whose target does not resolve yet
+  std::set<std::pair<std::string, pid_t>> killed_;     // exits we caused
+  std::set<std::string> paused_;
+  std::map<std::string, std::uint32_t> incarnation_;
+  std::optional<double> mission_start_wall_;           // wall time the world's step 1 was seen
+  nlohmann::json fired_ = nlohmann::json::array();
+};
+
+}  // namespace swarm::launcher
