@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "swarm/isolation/netns.hpp"
 #include "swarm/launcher/run.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/scenario/scenario.hpp"
@@ -40,6 +41,13 @@ void add_run(CLI::App& app, int& exit_code) {
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  run->add_option("--isolation", opts->isolation,
+                  "none: every process on this machine's loopback (default). netns: every process (agents, field\n"
+                  "service, recorder, and the launcher's observer) in a network namespace of its own, joined by a\n"
+                  "bridge in a namespace of its own, with a generated DDS config each; needs root; everything is\n"
+                  "removed at the end, on Ctrl-C, and by `swarm clean` after a crash (docs/DEPLOYMENT.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "netns"}));
   auto agent_args = std::make_shared<std::vector<std::string>>();
   run->add_option("--agent-arg", *agent_args,
                   "ID:ARG: pass ARG to agent ID's process (repeatable), e.g. --agent-arg 3:--request-help=20:3")
@@ -53,6 +61,16 @@ void add_run(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   run->callback([opts, agent_args, &exit_code] {
     exit_code = guarded([&] {
+      if (opts->isolation == "netns") {
+        if (opts->dds_config) {
+          std::fprintf(stderr, "error: --isolation netns generates every process's DDS config; drop --dds-config\n");
+          return static_cast<int>(runtime::kExitUsage);
+        }
+        if (const std::string why = isolation::unavailable_reason(); !why.empty()) {
+          std::fprintf(stderr, "error: --isolation netns: %s\n", why.c_str());
+          return static_cast<int>(runtime::kExitUsage);
+        }
+      }
       for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
         const auto colon = a.find(':');
         opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));

@@ -26,6 +26,8 @@ class Observer {
   Observer();
   // Waits up to `timeout` for samples and takes everything available.
   void poll(std::chrono::milliseconds timeout);
+  // Its DDS participant (the fault injector publishes its events on it).
+  dds::Participant& participant() { return participant_; }
 
   msg::Step step() const { return clock_step_; }
   bool stopped() const { return stopped_; }

@@ -13,9 +13,11 @@
 #include <sstream>
 #include <thread>
 
+#include "injector.hpp"
 #include "observer.hpp"
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/field/world.hpp"
+#include "swarm/isolation/netns.hpp"
 #include "swarm/launcher/supervisor.hpp"
 #include "swarm/mission/referee.hpp"
 #include "swarm/report/report.hpp"
@@ -159,8 +161,42 @@ RunOutcome run_scenario(const RunOptions& opts) {
   Progress progress(progress_out, !opts.quiet);
   runtime::install_stop_handlers();  // (already done by a main that calls this first)
 
+  // A crashed launcher's namespaces (see `swarm clean`) go first.
+  if (::geteuid() == 0) {
+    const isolation::CleanResult cleaned = isolation::clean_leftovers();
+    if (!cleaned.removed_namespaces.empty())
+      log->warn("removed {} network namespaces left by a launcher that died", cleaned.removed_namespaces.size());
+    for (const auto& e : cleaned.errors) log->warn("leftover: {}", e);
+  }
+  // --isolation netns: one network namespace per process (isolation/netns.hpp). The launcher stays
+  // in the host's namespace; only its DDS observer joins one of its own ("observer").
+  if (opts.isolation != "none" && opts.isolation != "netns")
+    throw std::invalid_argument("--isolation must be none or netns, not '" + opts.isolation + "'");
+  if (opts.isolation == "netns" && opts.dds_config)
+    throw std::invalid_argument("--isolation netns generates every process's DDS config; it cannot be combined with --dds-config");
+  std::optional<isolation::RunNetwork> netns;
+  std::optional<isolation::NetnsGuard> in_observer_netns;
+  if (opts.isolation == "netns") {
+    netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
+    ::setenv("CYCLONEDDS_URI", netns->uri_of("observer").c_str(), 1);
+    log->info("isolation netns: prefix {}, {} namespaces set up in {:.3f} s (state {})", netns->net->prefix(),
+              netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
+    in_observer_netns.emplace(netns->net->netns_path("observer"));
+  }
   Observer observer;
+  in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
+  // Faults (scenario `faults:`, live `swarm fault`): each process watches RUN_DIR/faults/NAME.json.
+  for (std::size_t i = 0; i < sc.faults.size(); ++i)
+    if (const auto e = faults::validate(sc.faults[i], n))
+      throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
+  std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
+  FaultInjector injector(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
+                         {[&](const std::string& name) -> std::optional<pid_t> {
+                            const auto it = fault_pids.find(name);
+                            return it == fault_pids.end() ? std::nullopt : std::optional<pid_t>(it->second);
+                          },
+                          nullptr});
   Supervisor sup;
   const std::string bin = runtime::executable_dir();
   const auto common = [&](std::vector<std::string> argv) {
@@ -178,6 +214,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
     c.stdout_path = run_dir + "/" + name + ".out";
     c.stderr_path = opts.quiet || opts.json ? run_dir + "/" + name + ".err" : "";
     c.log_path = run_dir + "/" + name + ".log";
+    if (name != "recorder") c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
+    if (netns) {
+      c.netns_path = netns->net->netns_path(name);
+      c.env.push_back("CYCLONEDDS_URI=" + netns->uri_of(name));
+    }
     return c;
   };
 
@@ -186,7 +227,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   std::map<std::string, std::string> logs;
   std::map<std::string, pid_t> pids;
   auto start = [&](const ChildSpec& c) {
-    pids[c.name] = sup.start(c);
+    pids[c.name] = fault_pids[c.name] = sup.start(c);
     logs[c.name] = c.log_path;
   };
   progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents, seed " + std::to_string(sc.seed) +
@@ -197,7 +238,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   {
     const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
     logs[rc.name] = rc.log_path;
-    recorder_sup.start(rc);
+    fault_pids[rc.name] = recorder_sup.start(rc);
     const auto ready_deadline = SteadyClock::now() + std::chrono::seconds(10);
     while (!fs::exists(fs::path(run_dir) / "recorder.ready") && SteadyClock::now() < ready_deadline &&
            !runtime::stop_requested() && recorder_sup.running() > 0)
@@ -217,6 +258,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
       ChildSpec c = child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)});
       for (const auto& [who, arg] : opts.agent_args)
         if (who == i) c.argv.push_back(arg);
+      for (const auto& h : sc.script)  // scenario `script:` requests for help
+        if (h.agent == static_cast<msg::AgentId>(i))
+          c.argv.push_back("--request-help=" + std::to_string(h.step) + ":" + std::to_string(h.n_min));
       start(c);
     }
     const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10);
@@ -233,16 +277,32 @@ RunOutcome run_scenario(const RunOptions& opts) {
   bool interrupted = false, aborted = false, field_done = false;
   std::set<std::string> alive;
   for (const auto& [name, pid] : pids) alive.insert(name);
+  injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
+    if (name == "recorder") {  // reopens run.db and appends
+      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
+      return fault_pids[name] = recorder_sup.start(rc);
+    }
+    const std::string id = name.substr(name.find('-') + 1);
+    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
+    for (const auto& [who, arg] : opts.agent_args)
+      if (std::to_string(who) == id) c.argv.push_back(arg);
+    start(c);
+    alive.insert(name);
+    return pids[name];
+  });
   // Supervise until the field service has ended the mission, or we are told to stop.
   while (true) {
     observer.poll(std::chrono::milliseconds(50));
+    injector.poll(observer);
     for (auto& e : sup.poll()) {
-      alive.erase(e.name);
+      if (fault_pids[e.name] == e.pid) alive.erase(e.name);  // (not a restarted agent's old incarnation)
       exits.push_back(e);
       const bool is_field = e.name == "field_service";
       if (is_field) field_done = true;
       const bool clean = e.code == 0 && e.signal == 0;  // agents exit 0 only on the world's stop
-      if (!clean) {
+      if (!clean && injector.caused(e)) {
+        log->info("{} (pid {}) {}: an injected fault", e.name, e.pid, e.describe());
+      } else if (!clean) {
         const std::string what = e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe();
         failures.push_back(what);
         log->warn("{}; last lines of its log:\n{}", what, Supervisor::tail(logs[e.name], 5));
@@ -255,11 +315,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
     const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
     progress.update(progress_line(observer, referee, agents_alive, static_cast<std::size_t>(n), elapsed()));
   }
+  injector.finish();  // continue what a fault paused, so that it can stop
   // Let the agents finish on the world's stop; then make sure nothing is left.
   if (!interrupted && !aborted) {
     for (auto& e : sup.wait_all(std::chrono::milliseconds(10000))) {
       exits.push_back(e);
-      if (e.code != 0 || e.signal != 0) failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
+      if ((e.code != 0 || e.signal != 0) && !injector.caused(e)) failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
     }
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
@@ -268,7 +329,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
   for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
-    if (e.code != 0) failures.push_back("recorder (pid " + std::to_string(e.pid) + ") " + e.describe());
+    if (e.code != 0 && !injector.caused(e)) failures.push_back("recorder (pid " + std::to_string(e.pid) + ") " + e.describe());
+  json isolation_summary = {{"mode", opts.isolation}};
+  if (netns) {  // every process has ended: remove the namespaces now (and measure it)
+    const std::vector<std::string> left = netns->net->teardown();
+    for (const auto& ns : left) failures.push_back("network namespace " + ns + " could not be removed (swarm clean)");
+    isolation_summary.update({{"prefix", netns->net->prefix()}, {"namespaces", netns->net->members().size() + 1},
+                              {"setup_s", netns->net->setup_seconds()}, {"teardown_s", netns->net->teardown_seconds()}});
+    log->info("isolation netns: torn down in {:.3f} s", netns->net->teardown_seconds());
+  }
   const json recorded = report::after_run(run_dir);
   std::vector<std::string> violations = observer.violations();
   if (!recorded["invariant_violations"].is_null()) {
@@ -370,6 +439,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},
         {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(rss.back())}}},
+      {"isolation", isolation_summary},
       {"dds_domain", domain},
       {"run_dir", run_dir},
   };

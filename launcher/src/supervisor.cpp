@@ -1,6 +1,7 @@
 #include "swarm/launcher/supervisor.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -31,9 +32,35 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   std::vector<char*> argv;
   for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child's environment and namespace are prepared here: between fork and exec the child of
+  // a multi-threaded process may only make system calls.
+  std::vector<std::string> env_s;
+  std::vector<char*> envp;
+  if (!spec.env.empty()) {
+    for (char** e = environ; *e; ++e) {
+      const std::string kv = *e;
+      const std::string key = kv.substr(0, kv.find('='));
+      bool overridden = false;
+      for (const auto& o : spec.env) overridden = overridden || o.substr(0, o.find('=')) == key;
+      if (!overridden) env_s.push_back(kv);
+    }
+    for (const auto& o : spec.env) env_s.push_back(o);
+    for (auto& kv : env_s) envp.push_back(kv.data());
+    envp.push_back(nullptr);
+  }
+  int ns_fd = -1;
+  if (!spec.netns_path.empty()) {
+    ns_fd = ::open(spec.netns_path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (ns_fd < 0)
+      throw std::runtime_error("cannot open network namespace " + spec.netns_path + " for " + spec.name + ": " +
+                               std::strerror(errno));
+  }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed for " + spec.name + ": " + std::strerror(errno));
+  if (pid < 0) {
+    if (ns_fd >= 0) ::close(ns_fd);
+    throw std::runtime_error("fork failed for " + spec.name + ": " + std::strerror(errno));
+  }
   if (pid == 0) {
     // Child: own process group; die with the launcher; default signal mask and handlers.
     ::setpgid(0, 0);
@@ -53,11 +80,18 @@ pid_t Supervisor::start(const ChildSpec& spec) {
     }
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) { ::dup2(devnull, STDIN_FILENO); ::close(devnull); }
-    ::execv(argv[0], argv.data());
+    if (ns_fd >= 0 && ::setns(ns_fd, CLONE_NEWNET) != 0) {
+      static const char msg[] = "cannot enter the child's network namespace (setns)\n";
+      (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
+      ::_exit(127);
+    }
+    if (envp.empty()) ::execv(argv[0], argv.data());
+    else ::execve(argv[0], argv.data(), envp.data());
     const std::string msg = "cannot start " + spec.argv[0] + ": " + std::strerror(errno) + "\n";
     (void)!::write(STDERR_FILENO, msg.data(), msg.size());
     ::_exit(127);
   }
+  if (ns_fd >= 0) ::close(ns_fd);
   ::setpgid(pid, pid);  // also from the parent, so it holds before the child runs
   children_.push_back(Child{spec, pid, true, false});
   return pid;

@@ -25,6 +25,10 @@ struct RunOptions {
   int launch_wave = 8;                  // agents started at once (see run.cpp)
   // Extra arguments for one agent's process (--agent-arg ID:ARG), e.g. {3, "--request-help=20:3"}.
   std::vector<std::pair<int, std::string>> agent_args;
+  // "none": every process in the host's network namespace, DDS on loopback (the default).
+  // "netns": every process (and the launcher's observer) in a network namespace of its own,
+  // joined by a bridge, each with a generated Cyclone config (isolation/, docs/DEPLOYMENT.md).
+  std::string isolation = "none";
 };
 
 struct RunOutcome {

@@ -17,6 +17,8 @@ struct ChildSpec {
   std::string stdout_path;        // where the child's stdout goes
   std::string stderr_path;        // empty: inherit the launcher's stderr
   std::string log_path;           // the child's own log (for the last lines on a failure)
+  std::string netns_path;         // non-empty: the child runs in this network namespace (/run/netns/NAME)
+  std::vector<std::string> env;   // "NAME=VALUE" set for the child only (e.g. its CYCLONEDDS_URI)
 };
 
 struct ChildExit {

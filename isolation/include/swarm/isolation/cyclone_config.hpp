@@ -1,0 +1,28 @@
+#pragma once
+// The Cyclone DDS configuration of one isolated process (a network namespace here, a container
+// for compose): the shipped deploy/cyclonedds.xml with its interface, its unicast peers and its
+// participant-index range replaced, so that every other setting (no multicast, DontRoute,
+// DomainGain, the 5 s lease, tracing) stays exactly the shipped one.
+#include <string>
+#include <vector>
+
+namespace swarm::isolation {
+
+struct CycloneSettings {
+  std::string interface = "eth0";   // the namespace's (or container's) one network interface
+  std::vector<std::string> peers;   // unicast peers: addresses or host names (compose service names)
+  // One process per namespace or container: every process gets participant index 0 of its own
+  // address, so a few indices (for a tool run beside it, e.g. ddsperf) are enough. Unicast
+  // discovery sends every announcement to every index's port of every peer, so this is the
+  // traffic knob.
+  int max_participant_index = 3;
+};
+
+// `base_xml` is the text of deploy/cyclonedds.xml. Throws std::runtime_error if it lacks the
+// elements to replace (NetworkInterface, Peers, MaxAutoParticipantIndex).
+std::string cyclone_config(const std::string& base_xml, const CycloneSettings& s);
+
+// Reads a file into a string (throws std::runtime_error naming the file).
+std::string read_text_file(const std::string& path);
+
+}  // namespace swarm::isolation

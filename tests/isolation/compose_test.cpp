@@ -1,0 +1,85 @@
+// `swarm compose`'s file parses as YAML, has one service per process, and every service's Cyclone
+// config lists exactly the other services as unicast peers.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <regex>
+#include <set>
+
+#include "swarm/isolation/compose.hpp"
+#include "swarm/isolation/cyclone_config.hpp"
+
+using namespace swarm::isolation;
+
+namespace {
+std::string shipped() { return read_text_file(std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds.xml"); }
+std::set<std::string> peers_of(const std::string& xml) {
+  std::set<std::string> p;
+  const std::regex re(R"(<Peer address=\"([^\"]+)\")");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), re); it != std::sregex_iterator(); ++it) p.insert((*it)[1]);
+  return p;
+}
+}  // namespace
+
+TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderWithPeersByServiceName) {
+  ComposeOptions o;
+  o.agents = 5;
+  const YAML::Node doc = YAML::Load(compose_yaml(o, shipped()));
+  ASSERT_TRUE(doc["services"].IsMap());
+  std::set<std::string> names;
+  for (const auto& kv : doc["services"]) names.insert(kv.first.as<std::string>());
+  std::set<std::string> expected{"recorder", "field-service"};
+  for (int i = 0; i < 5; ++i) expected.insert("agent-" + std::to_string(i));
+  EXPECT_EQ(names, expected);
+  for (const auto& kv : doc["services"]) {
+    const std::string name = kv.first.as<std::string>();
+    const YAML::Node s = kv.second;
+    const std::string xml = s["environment"]["CYCLONEDDS_URI"].as<std::string>();
+    std::set<std::string> others = names;
+    others.erase(name);
+    EXPECT_EQ(peers_of(xml), others) << name << ": its peers are every other service";
+    EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << name;
+    EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" />"), std::string::npos) << name;
+    EXPECT_EQ(xml.rfind("<CycloneDDS", 0), 0u) << name << ": inline XML, as CYCLONEDDS_URI accepts";
+    EXPECT_EQ(s["hostname"].as<std::string>(), name);
+    EXPECT_EQ(s["networks"][0].as<std::string>(), "swarm");
+    const YAML::Node cmd = s["command"];
+    ASSERT_TRUE(cmd.IsSequence());
+    const std::string exe = cmd[0].as<std::string>();
+    if (name == "recorder") EXPECT_EQ(exe, "swarm-recorder");
+    else if (name == "field-service") EXPECT_EQ(exe, "swarm-field-service");
+    else {
+      EXPECT_EQ(exe, "swarm-agent");
+      std::vector<std::string> argv;
+      for (const auto& a : cmd) argv.push_back(a.as<std::string>());
+      const auto id = std::find(argv.begin(), argv.end(), "--id");
+      ASSERT_NE(id, argv.end());
+      EXPECT_EQ("agent-" + *(id + 1), name) << "each agent service runs its own id";
+    }
+  }
+  EXPECT_TRUE(doc["networks"]["swarm"]["internal"].as<bool>());
+  // Exactly one service builds the image.
+  int builds = 0;
+  for (const auto& kv : doc["services"]) builds += kv.second["build"] ? 1 : 0;
+  EXPECT_EQ(builds, 1);
+}
+
+TEST(Compose, ServicesStartInOrderAndShareTheScenarioAndRunFolder) {
+  ComposeOptions o;
+  o.agents = 2;
+  const YAML::Node doc = YAML::Load(compose_yaml(o, shipped()));
+  EXPECT_FALSE(doc["services"]["recorder"]["depends_on"]);
+  EXPECT_EQ(doc["services"]["field-service"]["depends_on"][0].as<std::string>(), "recorder");
+  EXPECT_EQ(doc["services"]["agent-1"]["depends_on"][0].as<std::string>(), "agent-0");
+  for (const auto& kv : doc["services"]) {
+    EXPECT_EQ(kv.second["volumes"][0].as<std::string>(), "scenario.yaml:/swarm/scenario.yaml:ro");
+    EXPECT_EQ(kv.second["volumes"][1].as<std::string>(), "./run:/swarm/run");
+  }
+}
+
+TEST(Compose, RefusesAnImpossibleAgentCount) {
+  ComposeOptions o;
+  o.agents = 0;
+  EXPECT_THROW(compose_yaml(o, shipped()), std::invalid_argument);
+}

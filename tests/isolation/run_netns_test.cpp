@@ -1,0 +1,194 @@
+// `swarm run --isolation netns` end to end (root): every process in a namespace of its own gives
+// the same lock-step trajectories as the in-process simulation, and nothing of the run's network
+// is left after the end, after Ctrl-C, and after SIGKILL of the launcher followed by `swarm clean`
+// or by the next `swarm run`.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "../integration/swarm_process.hpp"
+#include "swarm/isolation/command.hpp"
+#include "swarm/isolation/netns.hpp"
+#include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
+
+using namespace swarm;
+using namespace swarm::testing;
+using namespace std::chrono_literals;
+using nlohmann::json;
+using isolation::run_command;
+
+namespace {
+
+struct Host {
+  std::set<std::string> links;
+  std::string ruleset;
+  static Host take() {
+    Host h;
+    std::istringstream in(run_command("ip", {"-o", "link", "show"}).output);
+    for (std::string line; std::getline(in, line);) {
+      const auto a = line.find(": "), b = line.find(':', a + 2);
+      if (a != std::string::npos && b != std::string::npos) h.links.insert(line.substr(a + 2, b - a - 2));
+    }
+    h.ruleset = run_command("nft", {"list", "ruleset"}).output;
+    return h;
+  }
+};
+
+std::vector<std::string> netns_named(const std::string& prefix) {
+  std::vector<std::string> out;
+  std::istringstream in(run_command("ip", {"netns", "list"}).output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix + "-", 0) == 0) out.push_back(line.substr(0, line.find(' ')));
+  return out;
+}
+
+// The run's prefix, from RUN_DIR/isolation.json (written once its network is up).
+std::string wait_for_prefix(const std::string& run_dir, std::chrono::seconds timeout = 30s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream f(run_dir + "/isolation.json");
+    const json j = json::parse(f, nullptr, false);
+    if (!j.is_discarded() && j.contains("prefix")) return j["prefix"].get<std::string>();
+    std::this_thread::sleep_for(20ms);
+  }
+  return {};
+}
+
+// A wall-clock scenario that runs until it is stopped.
+std::string endless_scenario(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/endless.yaml";
+  std::ofstream f(file);
+  f << "name: endless\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+       "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+       "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+       "stop: {max_steps: 100000, distance_tolerance: 0.01}\n";
+  return file;
+}
+
+// Starts an endless isolated run and waits until its 5 processes run; returns the launcher and prefix.
+std::pair<Child, std::string> start_endless(const std::string& dir) {
+  const std::string file = endless_scenario(dir);
+  Child c = Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
+                         dir + "/out.txt");
+  const std::string prefix = wait_for_prefix(dir + "/run");
+  for (int i = 0; i < 500 && processes_mentioning(dir + "/run").size() < 5; ++i) std::this_thread::sleep_for(20ms);
+  return {c, prefix};
+}
+
+class IsolatedRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const std::string why = isolation::unavailable_reason(); !why.empty()) GTEST_SKIP() << why;
+    before_ = Host::take();
+  }
+  // Nothing of the run's network is left, and the host's network is as it was.
+  void expect_nothing_left(const std::string& prefix) {
+    EXPECT_TRUE(netns_named(prefix).empty()) << "namespaces left: " << run_command("ip", {"netns", "list"}).output;
+    const Host after = Host::take();
+    EXPECT_EQ(after.links, before_.links) << "the host's interfaces changed";
+    EXPECT_EQ(after.ruleset, before_.ruleset) << "the host's nft ruleset changed";
+    EXPECT_FALSE(std::filesystem::exists(isolation::default_state_dir() + "/" + prefix + ".json")) << "state file left";
+  }
+  Host before_;
+};
+
+}  // namespace
+
+TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLeavesNothing) {
+  const std::string dir = fresh_dir("netns-bowl");
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir}, dir + ".stdout");
+  const int rc = c.wait(120s);
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << c.output();
+  ASSERT_EQ(rc, 0) << s.dump(2);
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
+  EXPECT_EQ(s["isolation"]["mode"], "netns");
+  EXPECT_EQ(s["isolation"]["namespaces"].get<int>(), 3 + 3 + 1) << "3 agents, field service, recorder, observer, switch";
+  EXPECT_TRUE(s["recording"]["recorded_everything"].get<bool>()) << s["recording"].dump(2);
+  std::printf("[ measure ] swarm run bowl --isolation netns: setup %.3f s, teardown %.3f s, wall %.2f s\n",
+              s["isolation"]["setup_s"].get<double>(), s["isolation"]["teardown_s"].get<double>(),
+              s["wall_time_s"].get<double>());
+
+  const scenario::Scenario sc = scenario::load_scenario_file(scenario_path("bowl"));
+  const sim::EpisodeResult sim = sim::run_episode(sc);
+  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  for (int i = 0; i < sc.agents.count; ++i) {
+    const json rep = read_json(dir + "/agent-" + std::to_string(i) + ".report.json");
+    const auto& traj = rep["trajectory"];
+    ASSERT_EQ(traj.size(), sim.trajectories[i].size()) << "agent " << i;
+    for (std::size_t k = 0; k < traj.size(); ++k) {
+      EXPECT_EQ(traj[k][0].get<double>(), sim.trajectories[i][k].x()) << "agent " << i << " step " << k;
+      EXPECT_EQ(traj[k][1].get<double>(), sim.trajectories[i][k].y()) << "agent " << i << " step " << k;
+    }
+    // It really ran in its namespace, with its generated config.
+    std::ifstream log(dir + "/agent-" + std::to_string(i) + ".log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("dds/agent-" + std::to_string(i) + ".xml"), std::string::npos) << "agent " << i;
+  }
+  const json iso = read_json(dir + "/isolation.json");
+  std::set<std::string> addresses;
+  for (const auto& m : iso["members"]) addresses.insert(m["address"].get<std::string>());
+  EXPECT_EQ(addresses.size(), 6u) << "one address per process";
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+  expect_nothing_left(iso["prefix"].get<std::string>());
+}
+
+TEST_F(IsolatedRun, CtrlCRemovesEveryNamespace) {
+  const std::string dir = fresh_dir("netns-interrupt");
+  auto [c, prefix] = start_endless(dir);
+  ASSERT_FALSE(prefix.empty());
+  EXPECT_EQ(netns_named(prefix).size(), 7u) << "switch, observer, recorder, field service, 3 agents";
+  EXPECT_GE(processes_mentioning(dir + "/run").size(), 5u);
+  std::this_thread::sleep_for(1000ms);
+  ::kill(c.pid, SIGINT);
+  EXPECT_EQ(c.wait(30s), 130);
+  EXPECT_TRUE(processes_mentioning(dir + "/run").empty());
+  expect_nothing_left(prefix);
+}
+
+TEST_F(IsolatedRun, AfterSigkillOfTheLauncherSwarmCleanRemovesTheLeftovers) {
+  const std::string dir = fresh_dir("netns-kill-clean");
+  auto [c, prefix] = start_endless(dir);
+  ASSERT_FALSE(prefix.empty());
+  ::kill(c.pid, SIGKILL);
+  c.wait(10s);
+  for (int i = 0; i < 250 && !processes_mentioning(dir + "/run").empty(); ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_TRUE(processes_mentioning(dir + "/run").empty()) << "the children die with the launcher";
+  ASSERT_EQ(netns_named(prefix).size(), 7u) << "a killed launcher leaves its namespaces (what swarm clean is for)";
+  Child clean = Child::start({bin("swarm"), "clean", "--json"}, dir + "/clean.txt");
+  EXPECT_EQ(clean.wait(30s), 0) << clean.output();
+  const json r = json::parse(clean.output(), nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << clean.output();
+  std::set<std::string> removed;
+  for (const auto& n : r["removed_namespaces"]) removed.insert(n.get<std::string>());
+  for (const auto& n : {"switch", "observer", "recorder", "field_service", "agent-0", "agent-1", "agent-2"})
+    EXPECT_TRUE(removed.count(prefix + "-" + n)) << n;
+  expect_nothing_left(prefix);
+}
+
+TEST_F(IsolatedRun, AfterSigkillOfTheLauncherTheNextRunRemovesTheLeftovers) {
+  const std::string dir = fresh_dir("netns-kill-next");
+  auto [c, prefix] = start_endless(dir);
+  ASSERT_FALSE(prefix.empty());
+  ::kill(c.pid, SIGKILL);
+  c.wait(10s);
+  ASSERT_EQ(netns_named(prefix).size(), 7u);
+  Child next = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir + "/next"},
+                            dir + "/next.txt");
+  EXPECT_EQ(next.wait(120s), 0) << next.output();
+  expect_nothing_left(prefix);
+  expect_nothing_left(wait_for_prefix(dir + "/next", 1s));
+}
+
+TEST_F(IsolatedRun, IsolationAndAnExplicitDdsConfigAreRefusedTogether) {
+  const std::string dir = fresh_dir("netns-refuse");
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--dds-config",
+                          std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds.xml", "--out", dir},
+                         dir + ".stdout");
+  EXPECT_EQ(c.wait(30s), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
