@@ -1,3 +1,18 @@
+# swarm_bench: `swarm bench` as a library (cli/cmd_bench.cpp is its shell): swarm's figures beside
+# raw Cyclone DDS, measured in the same run (README "Performance").
+add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp)
+target_include_directories(swarm_bench PUBLIC include)
+target_link_libraries(swarm_bench
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE swarm_launcher swarm_runtime swarm_dds)
+
+# swarm-bench-raw: the raw DDS baseline (C API and the generated types only).
+add_executable(swarm-bench-raw raw_dds.cpp)
+target_link_libraries(swarm-bench-raw PRIVATE swarm_idl)
+
 # Micro-benchmarks of the pure core.
-add_executable(bench_core bench_filters.cpp)
-target_link_libraries(bench_core PRIVATE swarm_core benchmark::benchmark)
+if(SWARM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_core bench_filters.cpp)
+  target_link_libraries(bench_core PRIVATE swarm_core benchmark::benchmark)
+endif()

@@ -1,0 +1,490 @@
+#include "swarm/bench/bench.hpp"
+
+#include <dds/version.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "probes.hpp"
+#include "stats.hpp"
+#include "swarm/launcher/run.hpp"
+#include "swarm/launcher/supervisor.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::bench {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+json read_json(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) return nullptr;
+  json j = json::parse(f, nullptr, false);
+  return j.is_discarded() ? json(nullptr) : j;
+}
+
+// The last line of a file that parses as a JSON object (a tool's result line).
+json last_json_line(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  json last = nullptr;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    json j = json::parse(line, nullptr, false);
+    if (!j.is_discarded()) last = j;
+  }
+  return last;
+}
+
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double l = 0.0;
+  f >> l;
+  return l;
+}
+
+json ratio(double swarm, double raw) { return raw > 0.0 ? json(swarm / raw) : json(nullptr); }
+
+// Everything the benchmarks share: where runs go, where the executables are, which DDS
+// configuration every process gets.
+class Bench {
+ public:
+  explicit Bench(const BenchOptions& o) : opts_(o) {
+    if (opts_.out_dir.empty()) {
+      const std::time_t t = std::time(nullptr);
+      char stamp[32];
+      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+      opts_.out_dir = std::string("runs/bench-") + stamp;
+    }
+    dir_ = opts_.out_dir;
+    fs::create_directories(dir_);
+    bin_ = runtime::executable_dir();
+    if (const char* u = std::getenv("CYCLONEDDS_URI"); u && *u) user_uri_ = u;
+    shipped_uri_ = "file://" + runtime::share_path("deploy/cyclonedds.xml");
+  }
+
+  bool want(const std::string& what) const { return opts_.only.empty() || opts_.only.count(what) > 0; }
+  void say(const std::string& s) const {
+    if (opts_.progress) opts_.progress(s);
+  }
+  const BenchOptions& opts() const { return opts_; }
+  const fs::path& dir() const { return dir_; }
+
+  // The DDS config of the bench's own participants and children: the user's, or the shipped one
+  // with the index range narrowed to what a run of `processes` needs (as `swarm run` does).
+  std::string uri_for(int processes) const {
+    if (user_uri_) return *user_uri_;
+    return shipped_uri_ + ",<Discovery><MaxAutoParticipantIndex>" + std::to_string(processes + 8) +
+           "</MaxAutoParticipantIndex></Discovery>";
+  }
+  void export_uri(int processes) const { ::setenv("CYCLONEDDS_URI", uri_for(processes).c_str(), 1); }
+  // `swarm run` narrows the shipped config itself when CYCLONEDDS_URI is not set.
+  void reset_uri_for_run() const {
+    if (user_uri_) ::setenv("CYCLONEDDS_URI", user_uri_->c_str(), 1);
+    else ::unsetenv("CYCLONEDDS_URI");
+  }
+
+  std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps,
+                       double latency_ms) const {
+    const double side = std::max(2.0, std::sqrt(agents / 3.0));
+    const fs::path p = dir_ / (name + ".yaml");
+    std::ofstream f(p);
+    f << "# written by swarm bench\n"
+      << "name: " << name << "\n"
+      << "description: swarm bench, " << agents << " agents\n"
+      << "seed: 1\n"
+      << "field: {kind: bowl, center: [10, 10], weights: [1, 2]}\n"
+      << "noise: {kind: none}\n"
+      << "latency: {kind: constant, ms: " << latency_ms << "}\n"
+      << "agents: {count: " << agents << ", region: {min: [0, 0], max: [" << side << ", " << side
+      << "]}, max_step: 0.01}\n"
+      << "strategy: {type: gradient, step: 0.001, perturbation: 0.0001}\n"
+      << "clock: " << clock << "\n"
+      << "stop: {max_steps: " << max_steps << ", distance_tolerance: 0.0001}\n"
+      << "on_agent_exit: continue\n";
+    return p.string();
+  }
+
+  launcher::ChildSpec child(const std::string& name, std::vector<std::string> argv, int processes) const {
+    launcher::ChildSpec c;
+    c.name = name;
+    c.argv = std::move(argv);
+    c.stdout_path = (dir_ / (name + ".out")).string();
+    c.stderr_path = (dir_ / (name + ".err")).string();
+    c.env = {"CYCLONEDDS_URI=" + uri_for(processes)};
+    return c;
+  }
+
+  // ---- raw Cyclone DDS --------------------------------------------------------------------------
+  json raw_pingpong(int count) const {
+    runtime::DomainLease lease;
+    const std::string d = std::to_string(lease.domain());
+    launcher::Supervisor sup;
+    sup.start(child("raw-pong", {bin_ + "/swarm-bench-raw", "pong", "--domain", d}, 2));
+    const std::string out = (dir_ / "raw-ping.out").string();
+    fs::remove(out);
+    sup.start(child("raw-ping", {bin_ + "/swarm-bench-raw", "ping", "--domain", d, "--count", std::to_string(count)}, 2));
+    for (const auto deadline = Clock::now() + std::chrono::seconds(120); Clock::now() < deadline;) {
+      bool ping_done = false;
+      for (const auto& e : sup.poll()) ping_done = ping_done || e.name == "raw-ping";
+      if (ping_done || runtime::stop_requested()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    sup.stop_all(std::chrono::milliseconds(2000));
+    json r = last_json_line(out);
+    if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping.err)");
+    return r;
+  }
+
+  // N plain-DDS processes that must each see every other's transient-local sample, all started at once.
+  json raw_mesh(int n, double timeout_s) const {
+    runtime::DomainLease lease;
+    const std::string d = std::to_string(lease.domain());
+    const fs::path mdir = dir_ / ("raw-mesh-" + std::to_string(n));
+    fs::create_directories(mdir);
+    for (const auto& e : fs::directory_iterator(mdir)) fs::remove(e.path());
+    launcher::Supervisor sup;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      launcher::ChildSpec c = child("raw-mesh", {bin_ + "/swarm-bench-raw", "mesh", "--domain", d, "--n", std::to_string(n),
+                                                 "--id", std::to_string(i), "--ready-file",
+                                                 (mdir / (std::to_string(i) + ".ready")).string()},
+                                    n);
+      c.stdout_path = c.stderr_path = (mdir / "mesh.log").string();
+      sup.start(c);
+    }
+    int ready = 0;
+    double ready_s = 0.0;
+    while (since(t0) < timeout_s && !runtime::stop_requested()) {
+      ready = 0;
+      for (int i = 0; i < n; ++i) ready += fs::exists(mdir / (std::to_string(i) + ".ready")) ? 1 : 0;
+      if (ready == n) { ready_s = since(t0); break; }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    std::vector<double> rss;
+    for (int i = 0; i < n; ++i) {
+      const json j = read_json(mdir / (std::to_string(i) + ".ready"));
+      if (j.is_object()) rss.push_back(j.value("rss_mb", 0.0));
+    }
+    sup.stop_all(std::chrono::milliseconds(3000));
+    return {{"processes", n}, {"ready_s", ready == n ? json(ready_s) : json(nullptr)}, {"ready", ready},
+            {"timeout_s", timeout_s}, {"rss_mb", rss.empty() ? json(nullptr) : json(quantile(rss, 0.5))}};
+  }
+
+  // ---- swarm: the field service answering one probe agent ----------------------------------------
+  RoundTrips field_service_round_trips(const std::string& name, double latency_ms, int samples, int warmup) const {
+    runtime::DomainLease lease;
+    const std::string sc = scenario(name, 1, "{mode: wallclock, rate_hz: 1}", 1000000, latency_ms);
+    const fs::path run_dir = dir_ / name;
+    fs::create_directories(run_dir);
+    launcher::Supervisor sup;
+    sup.start(child(name + "-field_service",
+                    {bin_ + "/swarm-field-service", "--scenario", sc, "--agents", "1", "--seed", "1", "--run-dir",
+                     run_dir.string(), "--log-level", "info", "--domain", std::to_string(lease.domain()),
+                     "--start-timeout", "60"},
+                    2));
+    export_uri(2);
+    RoundTrips r;
+    try {
+      r = pose_reading_round_trips(lease.domain(), samples, warmup, latency_ms);
+    } catch (...) {
+      sup.stop_all(std::chrono::milliseconds(3000));
+      throw;
+    }
+    sup.stop_all(std::chrono::milliseconds(5000));
+    return r;
+  }
+
+  // ---- swarm run --------------------------------------------------------------------------------
+  launcher::RunOutcome run(const std::string& scenario_path, const std::string& name, std::optional<int> domain) const {
+    launcher::RunOptions o;
+    o.scenario = scenario_path;
+    o.out_dir = (dir_ / name).string();
+    fs::remove_all(o.out_dir);
+    o.json = true;
+    o.quiet = true;
+    o.start_timeout_s = 170.0;
+    o.domain = domain;
+    reset_uri_for_run();
+    launcher::RunOutcome out = launcher::run_scenario(o);
+    reset_uri_for_run();
+    return out;
+  }
+
+  const std::string& bin() const { return bin_; }
+
+ private:
+  BenchOptions opts_;
+  fs::path dir_;
+  std::string bin_;
+  std::optional<std::string> user_uri_;
+  std::string shipped_uri_;
+};
+
+// Seconds of the day of a log line's "YYYY-MM-DDTHH:MM:SS.ffffff" stamp.
+std::optional<double> stamp_seconds(const std::string& line) {
+  static const std::regex re(R"(^\d{4}-\d{2}-\d{2}T(\d{2}):(\d{2}):(\d{2}\.\d+))");
+  std::smatch m;
+  if (!std::regex_search(line, m, re)) return std::nullopt;
+  return std::stod(m[1]) * 3600.0 + std::stod(m[2]) * 60.0 + std::stod(m[3]);
+}
+
+// Steps per second of a lock-step run: the field service's steps between "all agents present"
+// (the clock starts) and "stop at step K", from its log.
+json lockstep_rate(const fs::path& run_dir) {
+  std::ifstream f(run_dir / "field_service.log");
+  std::string line;
+  std::optional<double> t_start, t_stop;
+  long steps = -1;
+  static const std::regex stop_re(R"(stop at step (\d+))");
+  while (std::getline(f, line)) {
+    if (!t_start && line.find("agents present after") != std::string::npos) t_start = stamp_seconds(line);
+    std::smatch m;
+    if (std::regex_search(line, m, stop_re)) {
+      t_stop = stamp_seconds(line);
+      steps = std::stol(m[1]);
+    }
+  }
+  if (!t_start || !t_stop || steps <= 0) return nullptr;
+  double dt = *t_stop - *t_start;
+  if (dt < 0) dt += 86400.0;
+  return dt > 0 ? json(static_cast<double>(steps) / dt) : json(nullptr);
+}
+
+json startup_of(const json& summary) {
+  const json& st = summary["startup"];
+  return {{"ready_s", st["all_agents_ready_s"]}, {"rss_mb", st["rss_mb_per_agent_median"]},
+          {"rss_mb_max", st["rss_mb_per_agent_max"]}, {"process_failures", summary["process_failures"].size()}};
+}
+
+}  // namespace
+
+json run_bench(const BenchOptions& options) {
+  Bench b(options);
+  const bool quick = options.quick;
+  json result = {{"quick", quick},
+                 {"machine",
+                  {{"cores", std::thread::hardware_concurrency()}, {"cyclonedds", DDS_VERSION},
+                   {"load_average_at_start", load_average()}}},
+                 {"bench_dir", b.dir().string()}};
+  const auto t_all = Clock::now();
+
+  // (a) pose -> reading round trip, beside raw DDS ping-pong.
+  json raw = nullptr;
+  if (b.want("roundtrip") || b.want("latency")) {
+    b.say("raw Cyclone DDS ping-pong (two processes, reliable) ...");
+    raw = b.raw_pingpong(quick ? 500 : 5000);
+    result["raw_roundtrip_us"] = {{"median", raw["median_us"]}, {"p99", raw["p99_us"]}, {"samples", raw["samples"]}};
+  }
+  if (b.want("roundtrip")) {
+    b.say("pose -> reading round trip through swarm-field-service ...");
+    const RoundTrips rt = b.field_service_round_trips("roundtrip", 0.0, quick ? 500 : 5000, quick ? 50 : 200);
+    const double med = quantile(rt.rtt_us, 0.5), p99 = quantile(rt.rtt_us, 0.99);
+    result["roundtrip_us"] = {{"median", med}, {"p99", p99}, {"samples", rt.rtt_us.size()}, {"lost", rt.lost}};
+    result["ratio_median"] = ratio(med, raw["median_us"].get<double>());
+    result["ratio_p99"] = ratio(p99, raw["p99_us"].get<double>());
+  }
+
+  // (b) injected latency accuracy.
+  if (b.want("latency")) {
+    json lat = json::object();
+    for (const double ms : quick ? std::vector<double>{1.0} : std::vector<double>{1.0, 5.0, 50.0}) {
+      b.say("injected latency " + std::to_string(static_cast<int>(ms)) + " ms ...");
+      const int n = quick ? 100 : (ms >= 50.0 ? 100 : 500);
+      const RoundTrips rt = b.field_service_round_trips("latency-" + std::to_string(static_cast<int>(ms)) + "ms", ms, n, 10);
+      std::vector<double> err;
+      for (double us : rt.rtt_us) err.push_back(std::abs(us - ms * 1000.0));
+      lat[std::to_string(static_cast<int>(ms)) + "ms"] = {
+          {"configured_ms", ms},
+          {"abs_error_us", {{"p50", quantile(err, 0.5)}, {"p99", quantile(err, 0.99)}}},
+          {"field_service_timer_error_us", {{"p50", quantile(rt.sched_err_us, 0.5)}, {"p99", quantile(rt.sched_err_us, 0.99)}}},
+          {"samples", rt.rtt_us.size()},
+          {"lost", rt.lost}};
+    }
+    result["latency_accuracy"] = lat;
+  }
+
+  // (c) lock-step steps per second, and (e) start-up and RSS, from the same runs.
+  json lockstep = json::object(), startup = json::object();
+  if (b.want("lockstep") || b.want("startup")) {
+    std::vector<std::pair<int, int>> runs;  // agents, steps
+    if (quick) runs = {{3, 100}, {16, 100}};
+    else {
+      if (b.want("lockstep")) runs = {{3, 500}, {16, 300}, {64, 100}, {128, 50}};
+      if (b.want("startup")) {
+        if (!b.want("lockstep")) runs = {{16, 5}, {64, 5}, {128, 5}};
+        runs.push_back({200, 5});
+      }
+    }
+    for (const auto& [n, steps] : runs) {
+      if (runtime::stop_requested()) break;
+      b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + std::to_string(steps) + " steps ...");
+      const std::string name = "lockstep-" + std::to_string(n);
+      const double load0 = load_average();
+      const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps, 0.0), name, std::nullopt);
+      const json& s = out.summary;
+      const std::string key = std::to_string(n);
+      if (b.want("lockstep") && n != 200)
+        lockstep[key] = {{"agents", n}, {"steps", s["steps"]}, {"steps_per_s", lockstep_rate(b.dir() / name)},
+                         {"reason", s["reason"]}, {"load_average_before", load0}};
+      if (b.want("startup") && n != 3) startup[key] = startup_of(s);
+    }
+  }
+  if (!lockstep.empty()) result["lockstep"] = lockstep;
+
+  // Raw DDS start-up beside (e): the same "everyone sees everyone's sample" pattern.
+  if (!startup.empty()) {
+    for (auto& [key, v] : startup.items()) {
+      if (runtime::stop_requested()) break;
+      const int n = std::stoi(key);
+      b.say("raw Cyclone DDS: " + key + " processes, each matching every other's sample ...");
+      const json r = b.raw_mesh(n, quick ? 20.0 : 60.0);
+      v["raw"] = r;
+      v["ratio_ready"] = v["ready_s"].is_number() && r["ready_s"].is_number()
+                             ? ratio(v["ready_s"].get<double>(), r["ready_s"].get<double>())
+                             : json(nullptr);
+      v["ratio_rss"] = v["rss_mb"].is_number() && r["rss_mb"].is_number()
+                           ? ratio(v["rss_mb"].get<double>(), r["rss_mb"].get<double>())
+                           : json(nullptr);
+    }
+    result["startup"] = startup;
+  }
+
+  // (d) wall-clock deadline misses.
+  if (b.want("wallclock")) {
+    json wall = json::object();
+    const int n = quick ? 8 : 128;
+    for (const double hz : quick ? std::vector<double>{10.0} : std::vector<double>{10.0, 50.0}) {
+      if (runtime::stop_requested()) break;
+      const int steps = quick ? 30 : static_cast<int>(hz * 10.0);  // 10 s of stepping
+      b.say("swarm run: " + std::to_string(n) + " agents, wall clock " + std::to_string(static_cast<int>(hz)) + " Hz ...");
+      const std::string name = "wallclock-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(hz)) + "hz";
+      runtime::DomainLease lease;
+      const std::string sc = b.scenario(name, n, "{mode: wallclock, rate_hz: " + std::to_string(hz) + "}", steps, 0.0);
+      b.export_uri(n + 3);
+      DeadlineObserver obs(lease.domain(), 1.0 / hz);
+      const auto out = b.run(sc, name, lease.domain());
+      const DeadlineMisses m = obs.finish();
+      const double per10k = m.agent_steps ? 1e4 * static_cast<double>(m.misses()) / static_cast<double>(m.agent_steps) : 0.0;
+      wall[std::to_string(static_cast<int>(hz)) + "hz"] = {
+          {"agents", n}, {"rate_hz", hz}, {"agent_steps", m.agent_steps}, {"misses", m.misses()},
+          {"misses_per_10k", m.agent_steps ? json(per10k) : json(nullptr)},
+          {"late_reply", m.late_reply}, {"no_reply", m.no_reply}, {"late_tick", m.late_tick},
+          {"agents_seen", m.agents}, {"ready_s", out.summary["startup"]["all_agents_ready_s"]}};
+    }
+    result["wallclock"] = wall;
+  }
+
+  // (f) group formation: coordinator/tools/formation_bench.py (request -> committed).
+  if (b.want("formation") && !quick) {
+    json form = json::object();
+    for (const int n : {48, 128}) {
+      if (runtime::stop_requested()) break;
+      b.say("group formation: " + std::to_string(n) + " agents (coordinator/tools/formation_bench.py) ...");
+      const fs::path out = b.dir() / ("formation-" + std::to_string(n));
+      fs::create_directories(out);
+      const std::string log = (out / "formation_bench.out").string();
+      b.reset_uri_for_run();
+      const std::string cmd = "SWARM_BIN='" + b.bin() + "' python3 '" +
+                              runtime::share_path("coordinator/tools/formation_bench.py") + "' " + std::to_string(n) +
+                              " 5 '" + out.string() + "' > '" + log + "' 2>&1";
+      const int rc = std::system(cmd.c_str());
+      const json r = last_json_line(log);
+      if (!r.is_object()) {
+        form[std::to_string(n)] = {{"error", "formation_bench.py exited with " + std::to_string(rc) + "; see " + log}};
+        continue;
+      }
+      form[std::to_string(n)] = {{"agents", n},
+                                 {"request_to_commit_ms", {{"p50", r["latency_ms_p50"]}, {"p99", r["latency_ms_p99"]}}},
+                                 {"requests", r["requests"]},
+                                 {"results", r["results"]},
+                                 {"ready_s", r["all_ready_s"]}};
+    }
+    result["formation"] = form;
+  }
+  result["machine"]["load_average_at_end"] = load_average();
+  result["wall_time_s"] = since(t_all);
+  return result;
+}
+
+namespace {
+std::string num(const json& v, const char* fmt = "%.3g") {
+  if (!v.is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v.get<double>());
+  return buf;
+}
+}  // namespace
+
+std::string format_bench(const json& r) {
+  std::ostringstream o;
+  char line[256];
+  const auto row = [&](const std::string& what, const std::string& swarm, const std::string& raw, const std::string& ratio,
+                       const std::string& target) {
+    std::snprintf(line, sizeof line, "%-44s %-18s %-18s %-8s %s\n", what.c_str(), swarm.c_str(), raw.c_str(), ratio.c_str(),
+                  target.c_str());
+    o << line;
+  };
+  o << "swarm bench" << (r.value("quick", false) ? " --quick" : "") << ": " << r["machine"]["cores"] << " cores, Cyclone DDS "
+    << r["machine"]["cyclonedds"].get<std::string>() << ", load average " << num(r["machine"]["load_average_at_start"], "%.1f")
+    << " -> " << num(r["machine"]["load_average_at_end"], "%.1f") << " (figures on a shared machine are noisy)\n\n";
+  row("figure", "swarm", "raw DDS", "ratio", "target");
+  if (r.contains("roundtrip_us")) {
+    const auto& s = r["roundtrip_us"];
+    const auto& w = r["raw_roundtrip_us"];
+    row("(a) pose->reading round trip median, us", num(s["median"], "%.1f"), num(w["median"], "%.1f"), num(r["ratio_median"], "%.2f"), "ratio <= 2");
+    row("    p99, us", num(s["p99"], "%.1f"), num(w["p99"], "%.1f"), num(r["ratio_p99"], "%.2f"), "");
+  }
+  if (r.contains("latency_accuracy"))
+    for (const auto& [k, v] : r["latency_accuracy"].items()) {
+      row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"),
+          "floor " + num(r["raw_roundtrip_us"]["median"], "%.0f"), "", "");
+      row("    p99, us (field service timer alone p99)",
+          num(v["abs_error_us"]["p99"], "%.0f") + " (" + num(v["field_service_timer_error_us"]["p99"], "%.0f") + ")",
+          "floor " + num(r["raw_roundtrip_us"]["p99"], "%.0f"), "", "p99 < 300 us");
+    }
+  if (r.contains("lockstep"))
+    for (const auto& [k, v] : r["lockstep"].items())
+      row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"), "n/a", "", k == "16" ? ">= 1000" : "");
+  if (r.contains("wallclock"))
+    for (const auto& [k, v] : r["wallclock"].items())
+      row("(d) deadline misses /10k agent-steps, " + std::to_string(v["agents"].get<int>()) + " agents " + k,
+          num(v["misses_per_10k"], "%.1f") + " (" + std::to_string(v["agent_steps"].get<std::uint64_t>()) + ")", "n/a", "",
+          k == "10hz" ? "0 at 10 Hz" : "");
+  if (r.contains("startup"))
+    for (const auto& [k, v] : r["startup"].items()) {
+      const json raw = v.value("raw", json::object());
+      row("(e) start-up ready_s, " + k + " processes", num(v["ready_s"], "%.2f"),
+          raw.contains("ready_s") && raw["ready_s"].is_number() ? num(raw["ready_s"], "%.2f")
+                                                                : "not all in " + num(raw.value("timeout_s", json(0.0)), "%.0f") + " s",
+          num(v["ratio_ready"], "%.1f"), k == "128" ? "<= 10 s" : k == "200" ? "<= 20 s" : "");
+      row("    rss_mb per agent (median)", num(v["rss_mb"], "%.1f"), num(raw.value("rss_mb", json(nullptr)), "%.1f"),
+          num(v["ratio_rss"], "%.2f"), "< 12 MB");
+    }
+  if (r.contains("formation"))
+    for (const auto& [k, v] : r["formation"].items()) {
+      if (v.contains("error")) { row("(f) group formation, " + k + " agents", "error", "n/a", "", v["error"].get<std::string>()); continue; }
+      row("(f) request->commit p50 / p99 ms, " + k + " agents",
+          num(v["request_to_commit_ms"]["p50"], "%.0f") + " / " + num(v["request_to_commit_ms"]["p99"], "%.0f"), "n/a", "", "");
+    }
+  o << "\nruns and logs: " << r["bench_dir"].get<std::string>() << " (" << num(r["wall_time_s"], "%.0f") << " s)\n";
+  return o.str();
+}
+
+}  // namespace swarm::bench
