@@ -1,0 +1,37 @@
+# thesis-7.4-cylinder: six agents find the level surface C = 20 of a cylindrical field and track
+# a line of curvature on it (Sec. 7.4, Fig. 39 and 41).
+#
+# z = 20 (x^2 + y^2) / 4.5^2: the level surface C = 20 is the cylinder of radius 4.5 about the z
+# axis; the formation centre starts at (4.3, 0, 0), "-0.2 off the desired level surface". Six
+# agents in the Fig. 38 layout: three in the tangent plane 0.6 apart (a triangle), two on the
+# normal line, one at the centre; the in-plane agent 1 kept pi/8 from the estimated principal
+# direction. 5% i.i.d. Gaussian noise. The tracked line of curvature is the one of larger
+# |kappa|: a horizontal circle of the cylinder. The thesis gives no speed, gains or start
+# heading: speed 0.05 per step, mu = 1, f(z) = 0.02 (z - C), heading 30 degrees above the
+# horizontal.
+# Thesis outcome (Fig. 39, 41): the centre converges to C = 20 and follows a circle; the
+# principal-direction error stays within +-20 degrees.
+name: thesis-7.4-cylinder
+description: Thesis Sec. 7.4 (Fig. 39, 41), six agents track a line of curvature on the cylinder z = 20
+seed: 1
+
+field: {kind: cylinder3d, center: [0, 0, 0], radius: 4.5, level: 20}
+noise: {kind: relative, percent: 5, distribution: gaussian}
+agents:
+  count: 6
+  region: {min: [4.3, 0, 0], max: [4.3, 0, 0]}  # the formation centre's start
+
+strategy:
+  type: surface_curve
+  level: 20
+  speed: 0.05
+  mu: 1
+  level_gain: 0.02
+  side: 0.6
+  normal_offset: 0.3
+  orientation_deg: 22.5
+  smoothing: 0.01
+  start_direction_deg: 30
+
+clock: {dt: 0.1}
+stop: {max_steps: 800}

@@ -1,0 +1,34 @@
+# thesis-7.4-ellipsoid: six agents find the level surface C = 20 of an ellipsoidal field and
+# track a line of curvature on it (Sec. 7.4, Fig. 40 and 41).
+#
+# z = 20 ((x/4.5)^2 + (y/3.5)^2 + (z/6)^2): the level surface C = 20 is the ellipsoid with those
+# semi-axes; the centre starts at (4.3, 0, 0), 0.2 inside it. The thesis gives no semi-axes: ours
+# make the horizontal ellipse through the start the line of curvature of larger |kappa| along its
+# whole length (the longest axis vertical keeps the umbilics off it). Layout, noise and gains as
+# thesis-7.4-cylinder.
+# Thesis outcome (Fig. 40, 41): the centre converges to C = 20 and follows the line of curvature;
+# the principal-direction error stays within +-20 degrees.
+name: thesis-7.4-ellipsoid
+description: Thesis Sec. 7.4 (Fig. 40, 41), six agents track a line of curvature on an ellipsoid z = 20
+seed: 1
+
+field: {kind: ellipsoid3d, center: [0, 0, 0], semi_axes: [4.5, 3.5, 6], level: 20}
+noise: {kind: relative, percent: 5, distribution: gaussian}
+agents:
+  count: 6
+  region: {min: [4.3, 0, 0], max: [4.3, 0, 0]}  # the formation centre's start
+
+strategy:
+  type: surface_curve
+  level: 20
+  speed: 0.05
+  mu: 1
+  level_gain: 0.02
+  side: 0.6
+  normal_offset: 0.3
+  orientation_deg: 22.5
+  smoothing: 0.01
+  start_direction_deg: 30
+
+clock: {dt: 0.1}
+stop: {max_steps: 800}

@@ -1,0 +1,109 @@
+// The in-process 3D episodes of the shipped Sec. 7.4 scenarios.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "swarm/scenario/scenario.hpp"
+#include "swarm/surface/episode.hpp"
+
+namespace swarm::surface {
+namespace {
+
+scenario::Scenario shipped(const std::string& name) {
+  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+constexpr int kSeeds = 5;
+constexpr std::size_t kSettle = 300;  // steps (15 length units at 0.05 per step)
+
+struct Summary {
+  double level_error = 0.0;   // median over steps after settling of |z(r_c) - C|
+  double max_level_error = 0.0;
+  double within20 = 0.0;      // fraction of steps after settling with |direction error| <= 20 deg
+  double median_abs_dir = 0.0;
+};
+
+Summary summarise(const SurfaceEpisode& e, double level) {
+  std::vector<double> lv, dv;
+  Summary s;
+  int in = 0;
+  for (std::size_t k = kSettle; k < e.steps.size(); ++k) {
+    lv.push_back(std::abs(e.centre_value[k] - level));
+    dv.push_back(std::abs(e.direction_error[k]));
+    if (std::abs(e.direction_error[k]) <= 20.0) ++in;
+    s.max_level_error = std::max(s.max_level_error, lv.back());
+  }
+  s.level_error = median(lv);
+  s.median_abs_dir = median(dv);
+  s.within20 = static_cast<double>(in) / static_cast<double>(lv.size());
+  return s;
+}
+
+void check_scenario(const std::string& name) {
+  const auto sc = shipped(name);
+  std::vector<double> lev, maxlev, within, dir;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const auto e = run_episode(sc, static_cast<std::uint64_t>(seed));
+    ASSERT_EQ(e.steps.size(), sc.stop.max_steps);
+    const Summary s = summarise(e, sc.strategy.surface.level);
+    lev.push_back(s.level_error);
+    maxlev.push_back(s.max_level_error);
+    within.push_back(s.within20);
+    dir.push_back(s.median_abs_dir);
+  }
+  std::printf("[measured] %s over %d seeds, after step %zu: median |z(r_c) - C| %.3f (max %.3f), "
+              "fraction of steps with |direction error| <= 20 deg %.3f, median |direction error| %.1f deg\n",
+              name.c_str(), kSeeds, kSettle, median(lev), median(maxlev), median(within), median(dir));
+  // z(r_c) starts 1.7 below C = 20 (0.2 off the surface) and settles within 0.5 (2.5% of C,
+  // half the 5% noise of one reading); the direction error within 20 degrees on most steps.
+  EXPECT_LT(median(lev), 0.5);
+  EXPECT_GT(median(within), 0.8);
+}
+
+TEST(SurfaceScenarios, CylinderSettlesOnLevelCAndTracksTheLineOfCurvature) { check_scenario("thesis-7.4-cylinder"); }
+TEST(SurfaceScenarios, EllipsoidSettlesOnLevelCAndTracksTheLineOfCurvature) { check_scenario("thesis-7.4-ellipsoid"); }
+
+TEST(SurfaceEpisode, IsDeterministicForASeed) {
+  const auto sc = shipped("thesis-7.4-cylinder");
+  auto s = sc;
+  s.stop.max_steps = 100;
+  const auto a = run_episode(s, 2), b = run_episode(s, 2), c = run_episode(s, 3);
+  EXPECT_EQ(a.centre_value, b.centre_value);
+  EXPECT_EQ(a.direction_error, b.direction_error);
+  EXPECT_NE(a.centre_value, c.centre_value);
+}
+
+TEST(SurfaceEpisode, RefusesSevenSymmetricAgentsWithTheConditionInTheMessage) {
+  auto s = shipped("thesis-7.4-cylinder");
+  s.agents.count = 7;
+  try {
+    (void)run_episode(s, 1);
+    FAIL() << "7 symmetric agents accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(138)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SurfaceEpisode, ScenarioParserRefusesTooFewAgentsForSurfaceCurve) {
+  const std::string text = R"(field: {kind: cylinder3d, center: [0, 0, 0], radius: 4.5, level: 20}
+agents: {count: 5, region: {min: [4.3, 0, 0], max: [4.3, 0, 0]}}
+strategy: {type: surface_curve}
+)";
+  try {
+    (void)scenario::parse_scenario(text, "five.yaml");
+    FAIL() << "5 agents accepted";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("N >= 6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("five.yaml:3"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace swarm::surface
