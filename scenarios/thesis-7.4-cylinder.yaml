@@ -7,8 +7,11 @@
 # normal line, one at the centre; the in-plane agent 1 kept pi/8 from the estimated principal
 # direction. 5% i.i.d. Gaussian noise. The tracked line of curvature is the one of larger
 # |kappa|: a horizontal circle of the cylinder. The thesis gives no speed, gains or start
-# heading: speed 0.05 per step, mu = 1, f(z) = 0.02 (z - C), heading 30 degrees above the
-# horizontal.
+# heading: speed 0.05 per step, mu = 2, f(z) = 0.2 (z - C), heading 30 degrees above the
+# horizontal. The level offset an error d in kappa_n holds is d / (gain |grad z|) (eq. (133) at
+# rest), so the gain is large enough for a 0.2 error in kappa_n to cost 0.1 in z; V = 0.01 lets
+# the filter's z follow the readings (with V = 1e-4 a small error in the tangential gradient
+# biases z by ~2 as the centre moves).
 # Thesis outcome (Fig. 39, 41): the centre converges to C = 20 and follows a circle; the
 # principal-direction error stays within +-20 degrees.
 name: thesis-7.4-cylinder
@@ -25,12 +28,13 @@ strategy:
   type: surface_curve
   level: 20
   speed: 0.05
-  mu: 1
-  level_gain: 0.02
+  mu: 2
+  level_gain: 0.2
   side: 0.6
   normal_offset: 0.3
   orientation_deg: 22.5
   smoothing: 0.01
+  V: 0.01
   start_direction_deg: 30
 
 clock: {dt: 0.1}

@@ -22,12 +22,13 @@ strategy:
   type: surface_curve
   level: 20
   speed: 0.05
-  mu: 1
-  level_gain: 0.02
+  mu: 2
+  level_gain: 0.2
   side: 0.6
   normal_offset: 0.3
   orientation_deg: 22.5
   smoothing: 0.01
+  V: 0.01
   start_direction_deg: 30
 
 clock: {dt: 0.1}

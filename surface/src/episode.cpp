@@ -2,6 +2,7 @@
 #include "swarm/surface/episode.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <stdexcept>
 
 #include "swarm/core/kalman.hpp"
@@ -105,8 +106,11 @@ SurfaceEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
   nat.b = nat.c.cross(nat.a);
   Vec3 x1 = horiz;  // principal direction estimate until Taubin has one
   Mat3 hess = Mat3::Zero();
-  std::vector<Smoother> height(static_cast<std::size_t>(m));
-  Smoother h33s, dgs;
+  Eigen::Matrix<double, 5, 5> info = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+  Vec3 ref1 = Vec3::Zero();
+  std::vector<double> slot_angle(static_cast<std::size_t>(2 * m), 0.0), slot_radius(static_cast<std::size_t>(2 * m), 0.0);
+  Smoother h33s, dgs, kgs;
   double last_grad = kf.state().tail<3>().norm();
   std::vector<Vec3> history = {rc, rc, rc};  // r_{c,k-2}, r_{c,k-1}, r_{c,k}
   double kappa_g = 0.0;
@@ -116,7 +120,11 @@ SurfaceEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
     // Formation about rc, turned `orientation` from the principal direction x1 about nhat.
     x1 = tangent_part(x1, nhat).normalized();
     const Vec3 x2e = nhat.cross(x1);
-    const Vec3 e1 = std::cos(p.orientation) * x1 + std::sin(p.orientation) * x2e;
+    // Sec. 7.4: agent 1 at pi/8 from the estimated principal direction, on alternate sides
+    // (+pi/8 on even steps, -pi/8 on odd ones; see the slot fit below).
+    const int parity = static_cast<int>(k % 2);
+    const double orient = parity == 0 ? p.orientation : -p.orientation;
+    const Vec3 e1 = std::cos(orient) * x1 + std::sin(orient) * x2e;
     const Vec3 e2 = nhat.cross(e1);
     const Vec3 prev_rc = history[1];
     if (k > 0) {
@@ -137,17 +145,76 @@ SurfaceEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
       const Vec3 nn = grad / gnorm;
       nhat = nn;
     }
-    // Alg. 7.2.1: surface points from the averaged heights of the in-plane agents.
-    std::vector<Vec3> surf, plane;
+    // Alg. 7.2.1, the search along n: agent i's height below the level surface Gamma(r_c) of the
+    // centre agent's reading is (y_i - y_N) / |grad z|. One reading is far too noisy for curvature
+    // (5% of C = 20 is 0.11 in height against a curvature signal of 0.013), so the heights are
+    // accumulated over steps, with forgetting (1 - smoothing), in a least-squares fit of
+    //   s(phi) = rho (a cos phi + b sin phi) + rho^2 / 2 (c0 + c1 cos 2 phi + c2 sin 2 phi),
+    // phi the agent's angle in a tangent basis transported along the path. The tilt (a, b) is
+    // there because three in-plane agents at 120 degrees cannot tell a tilt of their plane (the
+    // filter's gradient error) from the anisotropic curvature: on that lattice cos 2 theta_i =
+    // cos theta_i, and since the Hessian input of the filter comes from these heights, the two
+    // errors feed each other. Alternating the pi/8 offset between the two sides of the principal
+    // direction (+pi/8 on even steps, -pi/8 on odd ones) samples 2 (N - 3) directions, on which
+    // the model is identifiable. Alg. 7.2.1 then runs on the 2 (N - 3) tilt-free surface points
+    // r'_j of the current and the previous step's agent directions.
+    // Transport the reference tangent basis of the fit to the new tangent plane (minimal
+    // rotation), so that data of different steps describe the same quadratic form while the
+    // principal frame turns slowly against it (a vertical-anchored basis measured worse).
+    ref1 = tangent_part(ref1, nhat);
+    if (ref1.norm() < 1e-6) ref1 = tangent_part(x1, nhat);
+    ref1.normalize();
+    const Vec3 ref2 = nhat.cross(ref1);
+    const double forget = 1.0 - p.smoothing;
+    info *= forget;
+    rhs *= forget;
     for (int i = 0; i < m; ++i) {
-      plane.push_back(pos[static_cast<std::size_t>(i)]);
-      const double h = height[static_cast<std::size_t>(i)].push((y[i] - zc) / std::max(gnorm, 1e-9), p.smoothing);
-      surf.push_back(pos[static_cast<std::size_t>(i)] - h * nhat);
+      const std::size_t j = static_cast<std::size_t>(parity * m + i);
+      const Vec3 d = pos[static_cast<std::size_t>(i)] - rc;
+      const double rho = d.norm();
+      const double ph = std::atan2(d.dot(ref2), d.dot(ref1));  // angle in the transported basis
+      slot_angle[j] = std::atan2(d.dot(e2), d.dot(e1)) + orient;  // body angle about x1
+      slot_radius[j] = rho;
+      Eigen::Matrix<double, 5, 1> row;
+      row << rho * std::cos(ph), rho * std::sin(ph), 0.5 * rho * rho, 0.5 * rho * rho * std::cos(2 * ph),
+          0.5 * rho * rho * std::sin(2 * ph);
+      const double surface_height = -(y[i] - y[n - 1]) / std::max(gnorm, 1e-9);  // of Gamma(r_c) above agent i
+      info += row * row.transpose();
+      rhs += row * surface_height;
+    }
+    // The model's coefficients (a tiny ridge keeps the first steps, with too few directions, finite).
+    const Eigen::Matrix<double, 5, 1> coef =
+        (info + 1e-6 * Eigen::Matrix<double, 5, 5>::Identity()).ldlt().solve(rhs);
+    auto model_height = [&](double body_angle, double rho) {  // tilt-free height at a body angle
+      const Vec3 dir = std::cos(body_angle - orient) * e1 + std::sin(body_angle - orient) * e2;
+      const double ph = std::atan2(dir.dot(ref2), dir.dot(ref1));
+      return 0.5 * rho * rho * (coef[2] + coef[3] * std::cos(2 * ph) + coef[4] * std::sin(2 * ph));
+    };
+    const bool have_fit = k >= 1;
+    std::vector<Vec3> surf, plane;
+    for (int j = 0; j < (have_fit ? 2 * m : m); ++j) {
+      const std::size_t js = static_cast<std::size_t>(have_fit ? j : parity * m + j);
+      const double ph = slot_angle[js], rho = slot_radius[js];
+      const Vec3 dir = std::cos(ph - orient) * e1 + std::sin(ph - orient) * e2;  // body angle ph about x1
+      const Vec3 rj = rc + rho * dir;
+      const double sj = model_height(ph, rho);
+      plane.push_back(rj);
+      surf.push_back(rj + sj * nhat);
+    }
+    // Alg. 7.2.1 wants the points counter-clockwise about n (S.1 faces).
+    {
+      std::vector<std::size_t> order(plane.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      auto ang = [&](std::size_t i) { const Vec3 d = plane[i] - rc; return std::atan2(d.dot(x2e), d.dot(x1)); };
+      std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return ang(l) < ang(r); });
+      std::vector<Vec3> p2, s2;
+      for (auto i : order) { p2.push_back(plane[i]); s2.push_back(surf[i]); }
+      plane.swap(p2);
+      surf.swap(s2);
     }
     const auto te = taubin_estimate(rc, plane, surf, nhat);
     double kn = 0.0, k1n = 0.0;
     if (te) {
-      nhat = te->normal;
       kn = te->kappa1;
       k1n = te->kappa2;
       if (te->directions_unique) x1 = te->t1;
@@ -159,7 +226,7 @@ SurfaceEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
     const Vec3 next = rc + p.speed * nat.a;
     if (k >= 2) {
       const auto ge = geodesic_curvature(history[0], history[1], rc, next, kn, x2);
-      if (ge) kappa_g = ge->kappa_g_signed;
+      if (ge) kappa_g = kgs.push(ge->kappa_g_signed, p.smoothing);  // running mean: one step's turn is mostly the mu term's
     }
     // eq. (151)-(154): the Hessian for the next filter step.
     const double h33 = h33s.push(h33_from_normal_agents(y[n - 3], y[n - 1], y[n - 2], pos[static_cast<std::size_t>(n - 3)],

@@ -68,6 +68,38 @@ void check_scenario(const std::string& name) {
 }
 
 TEST(SurfaceScenarios, CylinderSettlesOnLevelCAndTracksTheLineOfCurvature) { check_scenario("thesis-7.4-cylinder"); }
+
+// Without noise the estimates are exact up to discretisation: the centre holds C and the
+// estimated principal direction is the true one, on both surfaces (the pipeline itself, with the
+// noise out of the way).
+TEST(SurfaceScenarios, WithoutNoiseTheCentreHoldsLevelCAndTheDirectionIsExact) {
+  for (const std::string name : {"thesis-7.4-cylinder", "thesis-7.4-ellipsoid"}) {
+    auto sc = shipped(name);
+    sc.world.noise.percent = 0.0;
+    const Summary s = summarise(run_episode(sc, 1), sc.strategy.surface.level);
+    EXPECT_LT(s.max_level_error, 0.1) << name;
+    EXPECT_LT(s.median_abs_dir, 5.0) << name;
+    EXPECT_GT(s.within20, 0.99) << name;
+  }
+}
+
+// With 1% noise the direction error stays within 20 degrees on most steps after settling.
+TEST(SurfaceScenarios, WithOnePercentNoiseTheDirectionErrorStaysWithinTwentyDegrees) {
+  for (const std::string name : {"thesis-7.4-cylinder", "thesis-7.4-ellipsoid"}) {
+    auto sc = shipped(name);
+    sc.world.noise.percent = 1.0;
+    std::vector<double> lev, within;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      const Summary s = summarise(run_episode(sc, static_cast<std::uint64_t>(seed)), sc.strategy.surface.level);
+      lev.push_back(s.level_error);
+      within.push_back(s.within20);
+    }
+    std::printf("[measured] %s with 1%% noise: median |z(r_c) - C| %.3f, fraction within 20 deg %.3f\n", name.c_str(),
+                median(lev), median(within));
+    EXPECT_LT(median(lev), 0.2) << name;
+    EXPECT_GT(median(within), 0.8) << name;
+  }
+}
 TEST(SurfaceScenarios, EllipsoidSettlesOnLevelCAndTracksTheLineOfCurvature) { check_scenario("thesis-7.4-ellipsoid"); }
 
 TEST(SurfaceEpisode, IsDeterministicForASeed) {

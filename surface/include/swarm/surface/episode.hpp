@@ -6,16 +6,19 @@
 // Per step k: the N agents sit in the Fig. 38 layout about the centre r_c (ideal formation
 // control, as Sec. 7.2.2 assumes: "we assume that all such formation control goals have been
 // achieved"), the in-plane agents turned `orientation` (pi/8) from the estimated principal
-// direction of kappa^1 about the estimated normal; each takes a noisy reading (the scenario's
-// noise, drawn from derive_seed(seed, {agent, k})); the 3D cooperative Kalman filter
-// (core::CooperativeKalman<3>, eq. (42)) updates [z, grad z] at r_c with the Hessian of the last
-// step as its input; each in-plane agent's height above the level surface through r_c,
-// (y_i - z_c) / |grad z|, is averaged over steps (running mean with weight `smoothing`: one
-// step's readings are far too noisy for curvature, see the README of this folder) and gives the
-// surface point r'_i = r_i - h_i n (the search of Alg. 7.2.1); Alg. 7.2.1 gives the principal
-// frame and curvatures, Alg. 7.2.3 the geodesic curvature, eq. (151)-(154) the Hessian; the
-// steering law eq. (130) with f(z) = level_gain (z - C), alpha = x1 . X1, turns the centre's
-// frame, which advances `speed` per step.
+// direction of kappa^1 about the filter's normal, on alternate sides on even and odd steps; each
+// takes a noisy reading (the scenario's noise, drawn from derive_seed(seed, {agent, k})); the 3D
+// cooperative Kalman filter (core::CooperativeKalman<3>, eq. (42)) updates [z, grad z] at r_c with
+// the Hessian of the last step as its input, and its gradient gives the normal n; each in-plane
+// agent's height below the level surface of the centre agent's reading, (y_i - y_N) / |grad z|
+// (the search of Alg. 7.2.1), enters a least-squares fit with forgetting (1 - smoothing) of a
+// tilt plus a quadratic form (one step's readings are far too noisy for curvature; the tilt term
+// separates the filter's normal error from the anisotropic curvature, which three agents at 120
+// degrees cannot tell apart, see episode.cpp); Alg. 7.2.1 on the fitted, tilt-free surface points
+// of the current and previous agent directions gives the principal frame and curvatures,
+// Alg. 7.2.3 the geodesic curvature (running mean), eq. (151)-(154) the Hessian; the steering law
+// eq. (130) with f(z) = level_gain (z - C), alpha = x1 . X1, turns the centre's frame, which
+// advances `speed` per step.
 #include <cstdint>
 #include <vector>
 
