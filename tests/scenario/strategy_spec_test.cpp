@@ -14,7 +14,8 @@ Scenario shipped(const std::string& name) {
 
 TEST(ScenarioStrategy, ListsEveryStrategyType) {
   EXPECT_EQ(strategy_types(), (std::vector<std::string>{"gradient", "switching", "cooperative", "fish_two",
-                                                        "fish_nonrigid", "fish_rigid"}));
+                                                        "fish_nonrigid", "fish_rigid", "track_bearing",
+                                                        "surface_curve"}));
 }
 
 TEST(ScenarioStrategy, SwitchingDefaultsAreTheSimplifiedRazumikhinWithKalman) {
