@@ -16,10 +16,13 @@
 #include "commands.hpp"
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/launcher/run.hpp"
+#include "swarm/report/mission.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm/surface/episode.hpp"
+#include "swarm/tracking/episode.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -105,21 +108,215 @@ EpisodeSummary run_dds(const std::string& scenario, std::uint64_t seed, std::opt
   return e;
 }
 
+
+// ---- Missions that run as in-process episodes of their own library (no agent processes yet) --
+// track_bearing (swarm_tracking, Sec. 6.4) and surface_curve (swarm_surface, Ch. VII): each
+// episode reports the figures the thesis reports for that mission.
+struct MissionSummary {
+  std::uint64_t seed = 0;
+  std::string error;
+  // track_bearing
+  double final_distance = 0.0;        // group-target distance at the last step
+  double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
+  double final_estimate_error = 0.0;  // at the last step
+  std::vector<std::uint64_t> merge_steps;
+  // surface_curve, after `settle` steps
+  double level_error = 0.0;      // median |z(r_c) - C|
+  double max_level_error = 0.0;
+  double direction_error = 0.0;  // median |principal-direction error|, degrees
+  double within20 = 0.0;         // fraction of steps with |direction error| <= 20 degrees
+};
+
+bool is_mission(const std::string& type) { return type == "track_bearing" || type == "surface_curve"; }
+
+MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed, std::uint64_t settle) {
+  scenario::Scenario s = base;
+  s.seed = seed;
+  MissionSummary m;
+  m.seed = seed;
+  try {
+    if (s.strategy.type == "track_bearing") {
+      const tracking::TrackEpisode e = tracking::run_episode(s, seed);
+      if (e.distance.empty()) throw std::runtime_error("the episode ran no step");
+      m.final_distance = e.distance.back();
+      const std::size_t n = e.position_error.size();
+      double sum = 0.0;
+      for (std::size_t k = n / 2; k < n; ++k) sum += e.position_error[k];
+      m.estimate_error = sum / static_cast<double>(n - n / 2);
+      m.final_estimate_error = e.position_error.back();
+      m.merge_steps = e.merge_steps;
+    } else {
+      const surface::SurfaceEpisode e = surface::run_episode(s, seed);
+      if (e.steps.size() <= settle)
+        throw std::runtime_error("the episode has " + std::to_string(e.steps.size()) + " steps, not more than --settle " +
+                                 std::to_string(settle));
+      std::vector<double> lv, dv;
+      std::size_t in = 0;
+      for (std::size_t k = settle; k < e.steps.size(); ++k) {
+        lv.push_back(std::abs(e.centre_value[k] - s.strategy.surface.level));
+        dv.push_back(std::abs(e.direction_error[k]));
+        in += dv.back() <= 20.0;
+      }
+      m.level_error = quantile(lv, 0.5);
+      m.max_level_error = *std::max_element(lv.begin(), lv.end());
+      m.direction_error = quantile(dv, 0.5);
+      m.within20 = static_cast<double>(in) / static_cast<double>(dv.size());
+    }
+  } catch (const std::exception& ex) {
+    m.error = ex.what();
+  }
+  return m;
+}
+
+struct SweepOptions {
+  std::string scenario;
+  std::uint64_t seeds = 50;
+  std::uint64_t first_seed = 1;
+  std::string mode = "inprocess";
+  unsigned jobs = 0;
+  std::optional<int> agents;
+  bool json = false;
+  bool quiet = false;
+  bool episodes = false;
+  std::uint64_t settle = 300;
+  std::string picture;  // missions: pictures of the first seed's episode into this folder
+};
+// The in-process sweep of a mission: episodes on every core, figures per episode, one summary.
+runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const SweepOptions& o) {
+  if (o.mode != "inprocess") {
+    std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
+                 sc.strategy.type.c_str(), o.mode.c_str());
+    return runtime::kExitUsage;
+  }
+  const bool track = sc.strategy.type == "track_bearing";
+  const std::size_t n = o.seeds;
+  std::vector<MissionSummary> results(n);
+  std::atomic<std::size_t> next{0};
+  const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n || runtime::stop_requested()) return;
+      results[i] = run_mission(sc, o.first_seed + i, o.settle);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (runtime::stop_requested()) return runtime::kExitInterrupted;
+
+  std::vector<double> fd, ee, fee, merge, merged, lev, maxlev, dir, within;
+  std::size_t failed = 0;
+  std::vector<std::string> errors;
+  for (const auto& r : results) {
+    if (!r.error.empty()) {
+      ++failed;
+      if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
+      continue;
+    }
+    if (track) {
+      fd.push_back(r.final_distance);
+      ee.push_back(r.estimate_error);
+      fee.push_back(r.final_estimate_error);
+      merged.push_back(r.merge_steps.empty() ? 0.0 : 1.0);
+      if (!r.merge_steps.empty()) merge.push_back(static_cast<double>(r.merge_steps.front()));
+    } else {
+      lev.push_back(r.level_error);
+      maxlev.push_back(r.max_level_error);
+      dir.push_back(r.direction_error);
+      within.push_back(r.within20);
+    }
+  }
+  nlohmann::json j = {{"scenario", sc.name}, {"mode", o.mode},        {"mission", sc.strategy.type},
+                      {"episodes", n},       {"first_seed", o.first_seed}, {"failed", failed},
+                      {"errors", errors}};
+  if (track) {
+    j["final_distance"] = dist(fd);
+    j["estimate_error"] = dist(ee);
+    j["final_estimate_error"] = dist(fee);
+    j["merged"] = static_cast<std::size_t>(std::count(merged.begin(), merged.end(), 1.0));
+    j["first_merge_step"] = dist(merge);
+  } else {
+    j["settle_steps"] = o.settle;
+    j["level"] = sc.strategy.surface.level;
+    j["level_error"] = dist(lev);
+    j["max_level_error"] = dist(maxlev);
+    j["direction_error_deg"] = dist(dir);
+    j["fraction_within_20deg"] = dist(within);
+  }
+  if (!o.picture.empty()) {
+    // The first seed's episode again (deterministic: the same one the figures above counted).
+    scenario::Scenario s1 = sc;
+    s1.seed = o.first_seed;
+    const std::string title = sc.name + " seed " + std::to_string(o.first_seed);
+    const std::vector<std::string> files =
+        track ? report::tracking_pictures(tracking::run_episode(s1, o.first_seed), o.picture, title)
+              : report::surface_pictures(surface::run_episode(s1, o.first_seed), s1, o.picture, title);
+    j["pictures"] = files;
+  }
+  j["elapsed_s"] = elapsed;
+  j["jobs"] = jobs;
+  j["episodes_per_min"] = elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0;
+  if (o.episodes && o.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& r : results) {
+      nlohmann::json e = {{"seed", r.seed}, {"error", r.error}};
+      if (track) {
+        e["final_distance"] = r.final_distance;
+        e["estimate_error"] = r.estimate_error;
+        e["final_estimate_error"] = r.final_estimate_error;
+        e["merge_steps"] = r.merge_steps;
+      } else {
+        e["level_error"] = r.level_error;
+        e["max_level_error"] = r.max_level_error;
+        e["direction_error_deg"] = r.direction_error;
+        e["fraction_within_20deg"] = r.within20;
+      }
+      list.push_back(e);
+    }
+    j["list"] = list;
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    const auto fmt = [](const nlohmann::json& d, const char* unit) {
+      if (d["n"] == 0) return std::string("-");
+      char b[160];
+      std::snprintf(b, sizeof b, "median %.3g%s, p90 %.3g%s (%d episodes)", d["median"].get<double>(), unit,
+                    d["p90"].get<double>(), unit, d["n"].get<int>());
+      return std::string(b);
+    };
+    const std::size_t ran = n - failed;
+    std::printf("%s: %zu/%zu episodes ran, %s mission, %s mode, %u jobs\n", sc.name.c_str(), ran, n,
+                sc.strategy.type.c_str(), o.mode.c_str(), jobs);
+    if (track) {
+      std::printf("  final group-target distance: %s\n", fmt(j["final_distance"], "").c_str());
+      std::printf("  estimate error (2nd half):   %s\n", fmt(j["estimate_error"], "").c_str());
+      std::printf("  final estimate error:        %s\n", fmt(j["final_estimate_error"], "").c_str());
+      std::printf("  merged:                      %zu/%zu episodes; first merge step %s\n", j["merged"].get<std::size_t>(),
+                  ran, fmt(j["first_merge_step"], "").c_str());
+    } else {
+      std::printf("  after step %llu, |z(r_c) - C| (C = %g): %s\n", static_cast<unsigned long long>(o.settle),
+                  sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
+      std::printf("  max |z(r_c) - C|:            %s\n", fmt(j["max_level_error"], "").c_str());
+      std::printf("  |direction error|:           %s\n", fmt(j["direction_error_deg"], " deg").c_str());
+      std::printf("  fraction within +-20 deg:    %s\n", fmt(j["fraction_within_20deg"], "").c_str());
+    }
+    std::printf("  %.2f s, %.0f episodes/min\n", elapsed, j["episodes_per_min"].get<double>());
+    for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
+    if (j.contains("pictures"))
+      for (const auto& f : j["pictures"]) std::printf("  picture: %s\n", f.get<std::string>().c_str());
+  }
+  return failed ? runtime::kExitFailure : runtime::kExitOk;
+}
+
 }  // namespace
 
 void add_sweep(CLI::App& app, int& exit_code) {
-  struct Opts {
-    std::string scenario;
-    std::uint64_t seeds = 50;
-    std::uint64_t first_seed = 1;
-    std::string mode = "inprocess";
-    unsigned jobs = 0;
-    std::optional<int> agents;
-    bool json = false;
-    bool quiet = false;
-    bool episodes = false;
-  };
-  auto o = std::make_shared<Opts>();
+
+  auto o = std::make_shared<SweepOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
       "Run one scenario over many seeds and summarise: success rate, steps to the source (median, p90),\n"
@@ -129,6 +326,11 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "In lock-step both modes give the same trajectories for the same seed.\n\n"
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
+      "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) run in process only, as episodes of\n"
+      "their own libraries, and report their own figures: group-target distance, estimate error and merge\n"
+      "steps; level error and principal-direction error after --settle steps.\n"
+      "  swarm sweep thesis-6.4.5-four --seeds 20\n"
+      "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
       "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");
   cmd->add_option("scenario", o->scenario, "a shipped scenario's name (swarm scenarios) or a YAML file")->required();
   cmd->add_option("--seeds", o->seeds, "number of episodes (seeds first-seed, first-seed+1, ...)")
@@ -141,10 +343,20 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
+  cmd->add_option("--settle", o->settle, "surface_curve: steps before the level and direction figures count")
+      ->capture_default_str();
+  cmd->add_option("--picture", o->picture,
+                  "track_bearing, surface_curve: draw the first seed's episode into this folder (PNG)");
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt);
+      if (is_mission(sc.strategy.type)) return sweep_mission(sc, *o);
+      if (!o->picture.empty()) {
+        std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
+                             "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());
+        return runtime::kExitUsage;
+      }
       // Bad scenario parameters for the agent logic show here, before any episode runs.
       for (int id = 0; id < sc.agents.count; ++id) (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
       const std::size_t n = o->seeds;

@@ -1,0 +1,36 @@
+#pragma once
+// Pictures of the in-process missions (no run database: their agents have no process yet):
+//   track_bearing (Sec. 6.4, swarm_tracking)
+//     tracking_paths      target path, the groups' estimates and centres, agents' end positions,
+//                         merge points (Fig. 30-33 kinds)
+//     tracking_distance   group-target distance and estimate error over steps, merge steps
+//   surface_curve (Ch. VII, swarm_surface)
+//     surface_views       the level surface C and the centre's path in three projected views
+//                         (x-y, x-z, y-z slices through the path's mean; Fig. 39-40 kinds)
+//     surface_value       z(r_c) (true and the filter's) over steps, with C
+//     surface_direction   principal-direction error over steps with +-20 degrees (Fig. 41)
+// Each picture is base + ".png" (and ".svg" with svg). Throws std::runtime_error when a file
+// cannot be written.
+#include <string>
+#include <vector>
+
+#include "swarm/scenario/scenario.hpp"
+#include "swarm/surface/episode.hpp"
+#include "swarm/tracking/episode.hpp"
+
+namespace swarm::report {
+
+struct MissionPictureOptions {
+  int width = 1000;
+  int height = 750;
+  bool svg = false;
+};
+
+// Writes into out_dir (created); returns the files written.
+std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, const std::string& out_dir,
+                                           const std::string& title, const MissionPictureOptions& o = {});
+std::vector<std::string> surface_pictures(const surface::SurfaceEpisode& e, const scenario::Scenario& s,
+                                          const std::string& out_dir, const std::string& title,
+                                          const MissionPictureOptions& o = {});
+
+}  // namespace swarm::report

@@ -1,0 +1,275 @@
+// Pictures of the in-process missions: bearings-only tracking and 3D level-surface tracking.
+#include "swarm/report/mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "plot.hpp"
+#include "swarm/field/field.hpp"
+
+namespace swarm::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kLeft = 80, kRight = 30, kTop = 40, kBottom = 60;
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  void add(double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  void pad(double f) {
+    if (!(hi >= lo)) lo = 0, hi = 1;
+    const double d = std::max(1e-6, hi - lo);
+    lo -= f * d;
+    hi += f * d;
+  }
+};
+
+// Equal-scale axes over the x and y ranges in the pixel rectangle.
+Axes equal_axes(double px, double py, double pw, double ph, Range x, Range y) {
+  x.pad(0.08);
+  y.pad(0.08);
+  double cx = (x.lo + x.hi) / 2, cy = (y.lo + y.hi) / 2, sx = x.hi - x.lo, sy = y.hi - y.lo;
+  if (sx / sy > pw / ph)
+    sy = sx * ph / pw;
+  else
+    sx = sy * pw / ph;
+  return Axes(px, py, pw, ph, cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2);
+}
+
+void white(cairo_t* cr, int w, int h) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_rectangle(cr, 0, 0, w, h);
+  cairo_fill(cr);
+}
+
+void vline(cairo_t* cr, const Axes& ax, double x) {
+  cairo_move_to(cr, ax.X(x), ax.py());
+  cairo_line_to(cr, ax.X(x), ax.py() + ax.ph());
+  cairo_stroke(cr);
+}
+void hline(cairo_t* cr, const Axes& ax, double y) {
+  cairo_move_to(cr, ax.px(), ax.Y(y));
+  cairo_line_to(cr, ax.px() + ax.pw(), ax.Y(y));
+  cairo_stroke(cr);
+}
+
+// A series over steps: values per step (NaN skipped).
+Axes step_axes(int w, int h, std::size_t n, const std::vector<const std::vector<double>*>& series, double extra_lo,
+               double extra_hi) {
+  Range y;
+  for (const auto* s : series)
+    for (double v : *s) y.add(v);
+  y.add(extra_lo);
+  y.add(extra_hi);
+  y.pad(0.05);
+  return Axes(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, 0, static_cast<double>(std::max<std::size_t>(n, 2) - 1),
+              y.lo, y.hi);
+}
+
+std::vector<double> steps_of(std::size_t n) {
+  std::vector<double> xs(n);
+  for (std::size_t k = 0; k < n; ++k) xs[k] = static_cast<double>(k);
+  return xs;
+}
+
+}  // namespace
+
+std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, const std::string& out_dir,
+                                           const std::string& title, const MissionPictureOptions& o) {
+  fs::create_directories(out_dir);
+  std::vector<std::string> files;
+  const auto base = [&](const char* n) { return (fs::path(out_dir) / n).string(); };
+  render(base("tracking_paths"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
+    white(cr, w, h);
+    Range x, y;
+    std::size_t max_groups = 0;
+    for (const auto& s : e.steps) {
+      x.add(s.target.x()), y.add(s.target.y());
+      for (const auto& g : s.groups) x.add(g.centre.x()), y.add(g.centre.y()), x.add(g.estimate.x()), y.add(g.estimate.y());
+      for (const auto& a : s.agents) x.add(a.x()), y.add(a.y());
+      max_groups = std::max(max_groups, s.groups.size());
+    }
+    const Axes ax = equal_axes(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, x, y);
+    cairo_save(cr);
+    ax.clip(cr);
+    // Target path (black), each group slot's estimate (thin, dashed) and centre (thick).
+    std::vector<double> tx, ty;
+    for (const auto& s : e.steps) tx.push_back(s.target.x()), ty.push_back(s.target.y());
+    set_color(cr, {0, 0, 0});
+    cairo_set_line_width(cr, 2.5);
+    polyline(cr, ax, tx, ty);
+    std::vector<std::pair<Rgb, std::string>> items = {{{0, 0, 0}, "target"}};
+    for (std::size_t gi = 0; gi < max_groups; ++gi) {
+      std::vector<double> cx, cy, ex, ey;
+      for (const auto& s : e.steps) {
+        if (gi >= s.groups.size()) {
+          if (!cx.empty()) cx.push_back(std::nan("")), cy.push_back(std::nan("")), ex.push_back(std::nan("")), ey.push_back(std::nan(""));
+          continue;
+        }
+        const auto& g = s.groups[gi];
+        cx.push_back(g.centre.x()), cy.push_back(g.centre.y()), ex.push_back(g.estimate.x()), ey.push_back(g.estimate.y());
+      }
+      const Rgb c = palette(gi);
+      set_color(cr, c, 0.8);
+      cairo_set_line_width(cr, 1.0);
+      const double dash[] = {4.0, 3.0};
+      cairo_set_dash(cr, dash, 2, 0);
+      polyline(cr, ax, ex, ey);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_line_width(cr, 2.0);
+      polyline(cr, ax, cx, cy);
+      items.push_back({c, "group " + std::to_string(gi)});
+    }
+    // Agents at the end (dots), target at the end (star), merge points (open circles).
+    if (!e.steps.empty()) {
+      set_color(cr, {0.2, 0.2, 0.2});
+      for (const auto& a : e.steps.back().agents) marker_circle(cr, ax.X(a.x()), ax.Y(a.y()), 3.5, true);
+      set_color(cr, {0.85, 0.1, 0.1});
+      marker_star(cr, ax.X(tx.back()), ax.Y(ty.back()), 9);
+      for (auto m : e.merge_steps)
+        if (m < e.steps.size())
+          for (const auto& g : e.steps[m].groups) {
+            set_color(cr, {0, 0, 0});
+            cairo_set_line_width(cr, 1.5);
+            marker_circle(cr, ax.X(g.centre.x()), ax.Y(g.centre.y()), 7, false);
+          }
+    }
+    cairo_restore(cr);
+    ax.frame(cr, title + ": target (black), group centres (thick), estimates (dashed)", "x", "y");
+    legend(cr, ax, items);
+  }, files);
+  render(base("tracking_distance"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
+    white(cr, w, h);
+    const Axes ax = step_axes(w, h, e.distance.size(), {&e.distance, &e.position_error}, 0.0, 0.0);
+    const auto xs = steps_of(e.distance.size());
+    cairo_save(cr);
+    ax.clip(cr);
+    set_color(cr, palette(0));
+    cairo_set_line_width(cr, 2.0);
+    polyline(cr, ax, xs, e.distance);
+    set_color(cr, palette(1));
+    polyline(cr, ax, xs, e.position_error);
+    set_color(cr, {0.3, 0.3, 0.3}, 0.7);
+    cairo_set_line_width(cr, 1.0);
+    for (auto m : e.merge_steps) vline(cr, ax, static_cast<double>(m));
+    cairo_restore(cr);
+    ax.frame(cr, title + ": group-target distance and estimate error", "step", "distance");
+    legend(cr, ax, {{palette(0), "|r_c - r_T|"}, {palette(1), "|estimate - r_T|"}, {{0.3, 0.3, 0.3}, "merge"}});
+  }, files);
+  return files;
+}
+
+std::vector<std::string> surface_pictures(const surface::SurfaceEpisode& e, const scenario::Scenario& s,
+                                          const std::string& out_dir, const std::string& title,
+                                          const MissionPictureOptions& o) {
+  fs::create_directories(out_dir);
+  std::vector<std::string> files;
+  const auto base = [&](const char* n) { return (fs::path(out_dir) / n).string(); };
+  const auto field = field::make_field(s.world.field);
+  const double level = s.strategy.surface.level;
+  Vec3 mean = Vec3::Zero();
+  for (const auto& st : e.steps) mean += st.centre;
+  if (!e.steps.empty()) mean /= static_cast<double>(e.steps.size());
+  render(base("surface_views"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
+    white(cr, w, h);
+    // Three panels side by side: (x, y) at z = mean z, (x, z) at y = mean y, (y, z) at x = mean x.
+    const int axes_ij[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    const char* names = "xyz";
+    const double gap = 70, pw = (w - kLeft - kRight - 2 * gap) / 3.0, ph = h - kTop - kBottom - 40;
+    for (int panel = 0; panel < 3; ++panel) {
+      const int a = axes_ij[panel][0], b = axes_ij[panel][1], c = 3 - a - b;
+      Range ra, rb;
+      for (const auto& st : e.steps) ra.add(st.centre[a]), rb.add(st.centre[b]);
+      ra.pad(0.3);
+      rb.pad(0.3);
+      const Axes ax = equal_axes(kLeft + panel * (pw + gap), kTop + 20, pw, ph, ra, rb);
+      cairo_save(cr);
+      ax.clip(cr);
+      const int nx = 120, ny = 120;
+      std::vector<double> g(static_cast<std::size_t>(nx) * ny);
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          Vec3 p = mean;
+          p[a] = ax.x0() + (ax.x1() - ax.x0()) * i / (nx - 1);
+          p[b] = ax.y0() + (ax.y1() - ax.y0()) * j / (ny - 1);
+          g[static_cast<std::size_t>(j) * nx + i] = field->value(p);
+        }
+      set_color(cr, {0.35, 0.35, 0.35});
+      cairo_set_line_width(cr, 1.5);
+      contour(cr, ax, g, nx, ny, level);
+      std::vector<double> xs, ys;
+      for (const auto& st : e.steps) xs.push_back(st.centre[a]), ys.push_back(st.centre[b]);
+      set_color(cr, palette(0));
+      cairo_set_line_width(cr, 2.2);
+      polyline(cr, ax, xs, ys);
+      if (!xs.empty()) {
+        marker_circle(cr, ax.X(xs.front()), ax.Y(ys.front()), 5, false);
+        marker_circle(cr, ax.X(xs.back()), ax.Y(ys.back()), 4, true);
+        // The formation at the end: in-plane agents joined, normal-line agents as triangles.
+        const auto& ag = e.steps.back().agents;
+        const std::size_t m = ag.size() >= 3 ? ag.size() - 3 : 0;
+        set_color(cr, {0.1, 0.1, 0.1});
+        cairo_set_line_width(cr, 1.2);
+        for (std::size_t i = 0; i < m; ++i) {
+          cairo_line_to(cr, ax.X(ag[i][a]), ax.Y(ag[i][b]));
+        }
+        if (m > 0) cairo_close_path(cr), cairo_stroke(cr);
+        for (std::size_t i = m; i < ag.size(); ++i) marker_triangle(cr, ax.X(ag[i][a]), ax.Y(ag[i][b]), 4);
+      }
+      cairo_restore(cr);
+      char t[96];
+      std::snprintf(t, sizeof t, "%c-%c at %c = %.2f", names[a], names[b], names[c], mean[c]);
+      ax.frame(cr, t, std::string(1, names[a]), std::string(1, names[b]));
+    }
+    set_color(cr, {0, 0, 0});
+    text(cr, w / 2.0, 22, title + ": level surface z = " + std::to_string(static_cast<int>(std::lround(level))) +
+                              " (grey) and the centre's path (blue)", 14, 0.5);
+  }, files);
+  render(base("surface_value"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
+    white(cr, w, h);
+    std::vector<double> est;
+    for (const auto& st : e.steps) est.push_back(st.estimated_value);
+    const Axes ax = step_axes(w, h, e.centre_value.size(), {&e.centre_value, &est}, level, level);
+    const auto xs = steps_of(e.centre_value.size());
+    cairo_save(cr);
+    ax.clip(cr);
+    set_color(cr, {0.5, 0.5, 0.5});
+    cairo_set_line_width(cr, 1.0);
+    hline(cr, ax, level);
+    set_color(cr, palette(1), 0.7);
+    cairo_set_line_width(cr, 1.0);
+    polyline(cr, ax, xs, est);
+    set_color(cr, palette(0));
+    cairo_set_line_width(cr, 2.0);
+    polyline(cr, ax, xs, e.centre_value);
+    cairo_restore(cr);
+    ax.frame(cr, title + ": field value at the formation centre", "step", "z(r_c)");
+    legend(cr, ax, {{palette(0), "true z(r_c)"}, {palette(1), "filter's z"}, {{0.5, 0.5, 0.5}, "C"}});
+  }, files);
+  render(base("surface_direction"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
+    white(cr, w, h);
+    const Axes ax(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, 0,
+                  static_cast<double>(std::max<std::size_t>(e.direction_error.size(), 2) - 1), -90, 90);
+    const auto xs = steps_of(e.direction_error.size());
+    cairo_save(cr);
+    ax.clip(cr);
+    set_color(cr, {0.5, 0.5, 0.5});
+    cairo_set_line_width(cr, 1.0);
+    hline(cr, ax, 20);
+    hline(cr, ax, -20);
+    set_color(cr, palette(0));
+    cairo_set_line_width(cr, 1.5);
+    polyline(cr, ax, xs, e.direction_error);
+    cairo_restore(cr);
+    ax.frame(cr, title + ": principal-direction error beta - beta hat (Fig. 41)", "step", "degrees");
+    legend(cr, ax, {{palette(0), "beta - beta hat"}, {{0.5, 0.5, 0.5}, "+-20 deg"}});
+  }, files);
+  return files;
+}
+
+}  // namespace swarm::report
