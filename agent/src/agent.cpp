@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -230,8 +231,10 @@ HelpRequest AgentLogic::size_request() {
   const strategies::GroupChoice c = strategies::choose_group(ys, path, all_pos, 0, cfg_.switching.sizing);
   if (c.feasible) {
     h.n_min = static_cast<std::uint32_t>(c.n_min);
-    h.reason = "N_min " + std::to_string(c.n_min) + " (eq. (102), |grad z| ~ " + std::to_string(c.slope) +
-               ", sigma^2 ~ " + std::to_string(c.noise_variance) + ")";
+    char why[160];
+    std::snprintf(why, sizeof why, "N_min %d (N > %.4f; sigma %.1f, |dz| %.1f)", c.n_min, c.bound,
+                  std::sqrt(c.noise_variance), c.delta_z);
+    h.reason = why;
   } else {
     h.n_min = all;
     h.reason = "N_min not feasible (" + c.why + "): every agent joins";

@@ -30,6 +30,8 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
       sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance : core::NoiseEstimator::Detrended;
   c.sizing.radius = sp.radius;
   c.sizing.slope_window = sp.memory + 1;
+  c.sizing.delta_z = sp.nmin.delta_z == "reading_difference" ? core::DeltaZEstimate::ReadingDifference
+                                                             : core::DeltaZEstimate::StepTimesGradient;
   c.request_delay = sp.request_delay;
   return c;
 }

@@ -35,6 +35,10 @@ const char* to_string(NminVariant v) { return v == NminVariant::Thesis ? "thesis
 
 double delta_z_estimate(double step, double grad_norm_estimate) { return std::fabs(step * grad_norm_estimate); }
 
+const char* to_string(DeltaZEstimate d) {
+  return d == DeltaZEstimate::ReadingDifference ? "reading_difference" : "step_gradient";
+}
+
 double posterior_field_variance(int n_agents, double sigma_v, double sigma_w) {
   const double s2 = sigma_v * sigma_v, s3 = sigma_w * sigma_w;
   return -0.5 * s2 + 0.5 * sigma_v * std::sqrt(s2 + 4.0 * s3 / n_agents);
@@ -70,7 +74,8 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
       r.warning = "delta_z <= epsilon: eq. (47)'s 4th power hides the sign; no group makes this step coherent";
     if (!(denom > 0.0))
       return make_error(ErrorCode::Infeasible,
-                        "eq. (47): m^2 ((dz - eps)/erf^-1(p))^4 <= 4 sigma^4, no group size suffices");
+                        "eq. (47): m^2 ((dz - eps)/erf^-1(p))^4 <= 4 sigma^4 (dz " + std::to_string(in.delta_z) +
+                            ", sigma " + std::to_string(in.sigma) + "), no group size suffices");
     r.bound = 16.0 * s4 / denom;
   } else {
     r.equation = "exact: correct steady-state Kalman posterior variance (eq. (43) corrected) in eq. (5)";
@@ -117,14 +122,17 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
 }
 
 Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
-                                      NminInput params, NoiseEstimator estimator, const DetrendOptions& detrend) {
+                                      NminInput params, NoiseEstimator estimator, const DetrendOptions& detrend,
+                                      DeltaZEstimate delta_z) {
   if (path.cols() < 2 || path.cols() != readings.size())
     return bad("nmin_from_path needs one path point per reading and at least two of them");
   auto noise = estimate_noise_variance(readings, path, estimator, detrend);
   if (!noise) return noise.error();
   const double step = (path.col(path.cols() - 1) - path.col(path.cols() - 2)).norm();
   params.sigma = std::sqrt(noise->variance);
-  params.delta_z = delta_z_estimate(step, grad_norm_estimate);
+  const Eigen::Index last = readings.size() - 1;
+  params.delta_z = delta_z == DeltaZEstimate::ReadingDifference ? std::fabs(readings[last] - readings[last - 1])
+                                                                : delta_z_estimate(step, grad_norm_estimate);
   auto r = compute_nmin(params);
   if (!r) return r.error();
   return NminFromPath{*r, *noise, params.delta_z};

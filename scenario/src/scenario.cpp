@@ -265,13 +265,15 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
   if (w.formation_gain > 1.0) m.fail_at("formation_gain", "must be in (0, 1]");
   if (m.has("nmin")) {
     const MapReader n = m.map("nmin");
-    n.allow({"variant", "p", "epsilon", "m", "estimator"});
+    n.allow({"variant", "p", "epsilon", "m", "estimator", "delta_z"});
     w.nmin.variant = n.choice("variant", w.nmin.variant, {"all", "thesis", "exact"}, "N_min variant");
     w.nmin.p = n.number("p", w.nmin.p, Range::Probability);
     if (w.nmin.p <= 0.0 || w.nmin.p >= 1.0) n.fail_at("p", "must be in (0, 1)");
     w.nmin.epsilon = n.number("epsilon", w.nmin.epsilon, Range::NonNegative);
     w.nmin.m = n.number("m", w.nmin.m, Range::Positive);
     w.nmin.estimator = n.choice("estimator", w.nmin.estimator, {"detrended", "sample"}, "noise estimator");
+    w.nmin.delta_z = n.choice("delta_z", w.nmin.delta_z, {"step_gradient", "reading_difference"},
+                              "estimate of |z(r_k+1) - z(r_k)|");
   }
 }
 

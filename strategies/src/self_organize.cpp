@@ -29,12 +29,14 @@ GroupChoice choose_group(const VecX& readings, const MatX& path, const MatX& pos
   in.radius = sizing.radius;
   in.dims = static_cast<int>(positions.rows());
   const int n = static_cast<int>(positions.cols());
-  const auto res = core::nmin_from_path(readings, path, out.slope, in, sizing.estimator);
+  const auto res = core::nmin_from_path(readings, path, out.slope, in, sizing.estimator, {}, sizing.delta_z);
   int size = n;
   if (res) {
     out.feasible = true;
     out.n_min = res->nmin.n_min;
     out.noise_variance = res->noise.variance;
+    out.delta_z = res->delta_z;
+    out.bound = res->nmin.bound;
     size = std::min(out.n_min, n);
   } else {
     out.why = res.error().message;

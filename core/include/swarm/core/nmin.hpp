@@ -78,6 +78,15 @@ Expected<NminResult> compute_nmin(const NminInput& in);
 // The documented estimate of |z(r_{k+1}) - z(r_k)|: step size times the estimated gradient norm.
 double delta_z_estimate(double step, double grad_norm_estimate);
 
+// How nmin_from_path estimates |z(r_{k+1}) - z(r_k)| of eq. (47)/(102), which no agent knows.
+//   StepTimesGradient: |r_M - r_{M-1}| times the estimated gradient norm (the default);
+//   ReadingDifference: |y(r_M) - y(r_{M-1})|, the difference of the last two noisy readings. This
+//     is what the thesis's Sec. 6.3.3 experiment must have used (its 5 cm step changed the light
+//     field by far less than the ~620 its figures imply); it is noise-dominated, so N_min varies
+//     from trial to trial.
+enum class DeltaZEstimate { StepTimesGradient, ReadingDifference };
+const char* to_string(DeltaZEstimate d);
+
 // Correct steady-state posterior variance of z for N agents of a centred formation (eq. (43), corrected).
 double posterior_field_variance(int n_agents, double sigma_v, double sigma_w);
 
@@ -95,7 +104,8 @@ struct NminFromPath {
 };
 Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
                                       NminInput params, NoiseEstimator estimator = NoiseEstimator::Detrended,
-                                      const DetrendOptions& detrend = {});
+                                      const DetrendOptions& detrend = {},
+                                      DeltaZEstimate delta_z = DeltaZEstimate::StepTimesGradient);
 
 // Alg. 4.4.4 S.2: agent `self` and its n_min - 1 nearest agents (Euclidean distance between the
 // columns of `positions`; ties broken by index, so every agent computes the same group). Returns

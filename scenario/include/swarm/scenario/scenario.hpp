@@ -37,6 +37,7 @@ struct NminSpec {
   double epsilon = 50;          // resolution of eq. (102)
   double m = 1.5;               // sigma_2 = sigma_3 / m
   std::string estimator = "detrended";  // noise variance: detrended | sample (eq. (101))
+  std::string delta_z = "step_gradient";  // |z(r_k+1) - z(r_k)|: step_gradient | reading_difference
 };
 
 struct SwitchingParams {

@@ -26,6 +26,7 @@ struct GroupSizing {
   core::NoiseEstimator estimator = core::NoiseEstimator::Detrended;
   double radius = 0.2;    // formation radius for core's numerical check
   int slope_window = 21;  // readings in the |grad z| slope (memory r + 1)
+  core::DeltaZEstimate delta_z = core::DeltaZEstimate::StepTimesGradient;  // |z(r_k+1) - z(r_k)|
 };
 
 struct GroupChoice {
@@ -34,6 +35,8 @@ struct GroupChoice {
   std::vector<int> members;     // column indices of `positions`, self first
   double slope = 0.0;           // the |grad z| estimate
   double noise_variance = 0.0;  // the sigma_3^2 estimate (when feasible)
+  double delta_z = 0.0;         // the |z(r_k+1) - z(r_k)| estimate (when feasible)
+  double bound = 0.0;           // N_min > bound (eq. (102) or the exact form), before clamping
   std::string why;              // the error when not feasible
 };
 
