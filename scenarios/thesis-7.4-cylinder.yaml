@@ -14,6 +14,9 @@
 # biases z by ~2 as the centre moves).
 # Thesis outcome (Fig. 39, 41): the centre converges to C = 20 and follows a circle; the
 # principal-direction error stays within +-20 degrees.
+# Measured (swarm sweep thesis-7.4-cylinder --seeds 20, after step 300): median |z(r_c) - C|
+# 0.34 (settles), median |direction error| 36 degrees, 33% of steps within +-20: NOT the thesis's
+# +-20 at 5% noise (one reading's noise is 8x the curvature's height signal); 1% noise reaches it.
 name: thesis-7.4-cylinder
 description: Thesis Sec. 7.4 (Fig. 39, 41), six agents track a line of curvature on the cylinder z = 20
 seed: 1

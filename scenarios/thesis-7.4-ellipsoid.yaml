@@ -8,6 +8,9 @@
 # thesis-7.4-cylinder.
 # Thesis outcome (Fig. 40, 41): the centre converges to C = 20 and follows the line of curvature;
 # the principal-direction error stays within +-20 degrees.
+# Measured (swarm sweep thesis-7.4-ellipsoid --seeds 20, after step 300): median |z(r_c) - C|
+# 0.28 (settles), median |direction error| 35 degrees, 32% of steps within +-20: NOT the
+# thesis's +-20 at 5% noise; 1% noise reaches it.
 name: thesis-7.4-ellipsoid
 description: Thesis Sec. 7.4 (Fig. 40, 41), six agents track a line of curvature on an ellipsoid z = 20
 seed: 1
