@@ -9,6 +9,13 @@
 //       one participant of N: writes one transient-local sample keyed by I and, once it has seen
 //       the other N-1, writes F ({"ready_s","rss_mb"}); then idles until SIGTERM. The start-up
 //       pattern of `swarm run` (every process matches every other's pose), in plain DDS.
+//   swarm-bench-raw world --domain D --n N --count K [--rate-hz R]
+//       the lock-step pattern in plain DDS: writes tick k on bench/tick (transient-local), waits for
+//       the pose of step k from each of the N `agent` processes, then writes tick k+1; prints
+//       {"steps_per_s","steps","rss_mb"}. With --rate-hz R the ticks come every 1/R s instead (the
+//       wall-clock pattern) and a reply of step k that is not in before tick k+1 is a miss; prints
+//       {"agent_steps","misses","misses_per_10k"}.
+//   swarm-bench-raw agent --domain D --id I     answers every tick k with its pose of step k
 //
 // Reliable QoS throughout; ping/pong keep last 1, volatile; mesh keep last 1, transient-local.
 // The DDS configuration is CYCLONEDDS_URI (swarm bench exports the shipped loopback-only file).
@@ -67,12 +74,13 @@ struct Args {
   int n = 2;
   int id = 0;
   std::string ready_file;
+  double rate_hz = 0.0;
 };
 
 Args parse(int argc, char** argv) {
   Args a;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: swarm-bench-raw ping|pong|mesh --domain D [--count K] [--n N --id I --ready-file F]\n");
+    std::fprintf(stderr, "usage: swarm-bench-raw ping|pong|mesh|world|agent --domain D [--count K] [--n N --id I --ready-file F] [--rate-hz R]\n");
     std::exit(2);
   }
   a.mode = argv[1];
@@ -84,13 +92,14 @@ Args parse(int argc, char** argv) {
     else if (k == "--n") a.n = std::atoi(v.c_str());
     else if (k == "--id") a.id = std::atoi(v.c_str());
     else if (k == "--ready-file") a.ready_file = v;
+    else if (k == "--rate-hz") a.rate_hz = std::atof(v.c_str());
     else {
       std::fprintf(stderr, "swarm-bench-raw: unknown option %s\n", k.c_str());
       std::exit(2);
     }
   }
-  if (a.mode != "ping" && a.mode != "pong" && a.mode != "mesh") {
-    std::fprintf(stderr, "swarm-bench-raw: mode must be ping, pong or mesh, not %s\n", a.mode.c_str());
+  if (a.mode != "ping" && a.mode != "pong" && a.mode != "mesh" && a.mode != "world" && a.mode != "agent") {
+    std::fprintf(stderr, "swarm-bench-raw: mode must be ping, pong, mesh, world or agent, not %s\n", a.mode.c_str());
     std::exit(2);
   }
   return a;
@@ -223,6 +232,119 @@ int run_mesh(const Args& a) {
   dds_delete(pp);
   return 0;
 }
+// The lock-step and wall-clock patterns: one world, N agents. Ticks keep last 1 transient-local
+// (a late agent sees the current step, as with swarm/clock); poses keep last 1 per agent (keyed).
+struct Tick {
+  dds_entity_t pp, ticks, poses, ws;
+};
+Tick open_tick_topics(int domain, bool world) {
+  Tick t{};
+  t.pp = ok(dds_create_participant(domain, nullptr, nullptr), "participant");
+  dds_qos_t* tl = make_qos(true);
+  dds_qos_t* vol = make_qos(false);
+  const dds_entity_t ttick = ok(dds_create_topic(t.pp, &swarm_msg_Pose_desc, "bench/tick", tl, nullptr), "topic");
+  const dds_entity_t tpose = ok(dds_create_topic(t.pp, &swarm_msg_Pose_desc, "bench/step", vol, nullptr), "topic");
+  t.ticks = world ? ok(dds_create_writer(t.pp, ttick, tl, nullptr), "writer") : ok(dds_create_reader(t.pp, ttick, tl, nullptr), "reader");
+  t.poses = world ? ok(dds_create_reader(t.pp, tpose, vol, nullptr), "reader") : ok(dds_create_writer(t.pp, tpose, vol, nullptr), "writer");
+  dds_delete_qos(tl);
+  dds_delete_qos(vol);
+  t.ws = ok(dds_create_waitset(t.pp), "waitset");
+  const dds_entity_t rd = world ? t.poses : t.ticks;
+  ok(dds_waitset_attach(t.ws, ok(dds_create_readcondition(rd, DDS_ANY_STATE), "readcondition"), 0), "attach");
+  return t;
+}
+
+int run_agent(const Args& a) {
+  const Tick t = open_tick_topics(a.domain, false);
+  swarm_msg_Pose me;
+  std::memset(&me, 0, sizeof me);
+  me.agent_id = static_cast<uint32_t>(a.id);
+  while (!g_stop) {
+    dds_waitset_wait(t.ws, nullptr, 0, DDS_MSECS(100));
+    swarm_msg_Pose tick;
+    void* samples[1] = {&tick};
+    dds_sample_info_t info[1];
+    while (dds_take(t.ticks, samples, info, 1, 1) > 0) {
+      if (!info[0].valid_data) continue;
+      me.step = tick.step;
+      dds_write(t.poses, &me);
+    }
+  }
+  dds_delete(t.pp);
+  return 0;
+}
+
+int run_world(const Args& a) {
+  const Tick t = open_tick_topics(a.domain, true);
+  swarm_msg_Pose tick;
+  std::memset(&tick, 0, sizeof tick);
+  // Step 0 is the start-up: re-sent until every agent has answered it (not timed).
+  std::set<uint32_t> answered;
+  const auto take_replies = [&](uint64_t step, std::set<uint32_t>& who) {
+    swarm_msg_Pose p;
+    void* samples[1] = {&p};
+    dds_sample_info_t info[1];
+    while (dds_take(t.poses, samples, info, 1, 1) > 0)
+      if (info[0].valid_data && p.step == step) who.insert(p.agent_id);
+  };
+  const auto start_deadline = Clock::now() + std::chrono::seconds(120);
+  // (An agent that gets tick 0 before its writer has matched this reader answers into the void.)
+  auto resend = Clock::now();
+  while (static_cast<int>(answered.size()) < a.n) {
+    if (g_stop || Clock::now() > start_deadline) {
+      std::fprintf(stderr, "swarm-bench-raw: only %zu of %d agents answered step 0 (%s)\n", answered.size(), a.n,
+                   g_stop ? "stopped" : "120 s");
+      return 1;
+    }
+    if (Clock::now() >= resend) {
+      dds_write(t.ticks, &tick);
+      resend = Clock::now() + std::chrono::milliseconds(200);
+    }
+    dds_waitset_wait(t.ws, nullptr, 0, DDS_MSECS(50));
+    take_replies(0, answered);
+  }
+  if (a.rate_hz <= 0.0) {  // lock-step: as fast as the slowest agent
+    const auto t0 = Clock::now();
+    int k = 1;
+    for (; k <= a.count && !g_stop; ++k) {
+      tick.step = static_cast<uint64_t>(k);
+      dds_write(t.ticks, &tick);
+      std::set<uint32_t> got;
+      const auto limit = Clock::now() + std::chrono::seconds(10);
+      while (static_cast<int>(got.size()) < a.n && Clock::now() < limit && !g_stop) {
+        dds_waitset_wait(t.ws, nullptr, 0, DDS_MSECS(100));
+        take_replies(tick.step, got);
+      }
+      if (static_cast<int>(got.size()) < a.n) {
+        std::fprintf(stderr, "swarm-bench-raw: step %d: %zu of %d agents answered within 10 s\n", k, got.size(), a.n);
+        return 1;
+      }
+    }
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("{\"steps_per_s\": %.2f, \"steps\": %d, \"agents\": %d, \"rss_mb\": %.2f}\n", (k - 1) / s, k - 1, a.n, rss_mb());
+  } else {  // wall clock: a tick every period, whoever is late
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.rate_hz));
+    long misses = 0, judged = 0;
+    auto next = Clock::now();
+    for (int k = 1; k <= a.count && !g_stop; ++k) {
+      tick.step = static_cast<uint64_t>(k);
+      dds_write(t.ticks, &tick);
+      next += period;
+      std::set<uint32_t> got;
+      while (Clock::now() < next) {
+        const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now()).count();
+        dds_waitset_wait(t.ws, nullptr, 0, left > 0 ? left : 0);
+        take_replies(tick.step, got);
+      }
+      judged += a.n;
+      misses += a.n - static_cast<long>(got.size());
+    }
+    std::printf("{\"agent_steps\": %ld, \"misses\": %ld, \"misses_per_10k\": %.2f, \"agents\": %d, \"rate_hz\": %.1f}\n", judged,
+                misses, judged ? 1e4 * static_cast<double>(misses) / static_cast<double>(judged) : 0.0, a.n, a.rate_hz);
+  }
+  dds_delete(t.pp);
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -233,5 +355,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   if (a.mode == "pong") return run_pong(a);
   if (a.mode == "ping") return run_ping(a);
+  if (a.mode == "world") return run_world(a);
+  if (a.mode == "agent") return run_agent(a);
   return run_mesh(a);
 }

@@ -187,6 +187,35 @@ class Bench {
             {"timeout_s", timeout_s}, {"rss_mb", rss.empty() ? json(nullptr) : json(quantile(rss, 0.5))}};
   }
 
+  // One raw `world` and N raw `agent` processes: the lock-step pattern (rate_hz 0) or the
+  // wall-clock one, in plain DDS. Returns the world's result line (or {"error": ...}).
+  json raw_world(int n, int steps, double rate_hz) const {
+    runtime::DomainLease lease;
+    const std::string d = std::to_string(lease.domain());
+    const std::string tag = "raw-world-" + std::to_string(n) + (rate_hz > 0 ? "-" + std::to_string(static_cast<int>(rate_hz)) + "hz" : "");
+    launcher::Supervisor sup;
+    for (int i = 0; i < n; ++i) {
+      launcher::ChildSpec c = child(tag + "-agent", {bin_ + "/swarm-bench-raw", "agent", "--domain", d, "--id", std::to_string(i)}, n + 1);
+      c.name = tag + "-agent-" + std::to_string(i);
+      c.stdout_path = c.stderr_path = (dir_ / (tag + "-agents.log")).string();
+      sup.start(c);
+    }
+    const std::string out = (dir_ / (tag + ".out")).string();
+    fs::remove(out);
+    std::vector<std::string> argv = {bin_ + "/swarm-bench-raw", "world", "--domain", d, "--n", std::to_string(n), "--count", std::to_string(steps)};
+    if (rate_hz > 0) argv.insert(argv.end(), {"--rate-hz", std::to_string(rate_hz)});
+    sup.start(child(tag, argv, n + 1));
+    for (const auto deadline = Clock::now() + std::chrono::seconds(300); Clock::now() < deadline;) {
+      bool done = false;
+      for (const auto& e : sup.poll()) done = done || e.name == tag;
+      if (done || runtime::stop_requested()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    sup.stop_all(std::chrono::milliseconds(3000));
+    const json r = last_json_line(out);
+    return r.is_object() ? r : json{{"error", "swarm-bench-raw world gave no result (see " + out + " and " + tag + ".err)"}};
+  }
+
   // ---- swarm: the field service answering one probe agent ----------------------------------------
   RoundTrips field_service_round_trips(const std::string& name, double latency_ms, int samples, int warmup) const {
     runtime::DomainLease lease;
@@ -340,9 +369,18 @@ json run_bench(const BenchOptions& options) {
       const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps, 0.0), name, std::nullopt);
       const json& s = out.summary;
       const std::string key = std::to_string(n);
-      if (b.want("lockstep") && n != 200)
-        lockstep[key] = {{"agents", n}, {"steps", s["steps"]}, {"steps_per_s", lockstep_rate(b.dir() / name)},
+      if (b.want("lockstep") && n != 200) {
+        const json rate = lockstep_rate(b.dir() / name);
+        b.say("raw Cyclone DDS lock-step: 1 world + " + key + " agent processes ...");
+        const json raw = b.raw_world(n, quick ? 300 : 1000, 0.0);
+        lockstep[key] = {{"agents", n}, {"steps", s["steps"]}, {"steps_per_s", rate},
+                         {"raw_steps_per_s", raw.value("steps_per_s", json(nullptr))},
+                         {"ratio", rate.is_number() && raw.value("steps_per_s", json(nullptr)).is_number()
+                                       ? ratio(rate.get<double>(), raw["steps_per_s"].get<double>())
+                                       : json(nullptr)},
                          {"reason", s["reason"]}, {"load_average_before", load0}};
+        if (raw.contains("error")) lockstep[key]["raw_error"] = raw["error"];
+      }
       if (b.want("startup") && n != 3) startup[key] = startup_of(s);
     }
   }
@@ -382,11 +420,16 @@ json run_bench(const BenchOptions& options) {
       const auto out = b.run(sc, name, lease.domain());
       const DeadlineMisses m = obs.finish();
       const double per10k = m.agent_steps ? 1e4 * static_cast<double>(m.misses()) / static_cast<double>(m.agent_steps) : 0.0;
+      b.say("raw Cyclone DDS wall clock: 1 world + " + std::to_string(n) + " agent processes at " + std::to_string(static_cast<int>(hz)) + " Hz ...");
+      const json raw = b.raw_world(n, steps, hz);
       wall[std::to_string(static_cast<int>(hz)) + "hz"] = {
           {"agents", n}, {"rate_hz", hz}, {"agent_steps", m.agent_steps}, {"misses", m.misses()},
           {"misses_per_10k", m.agent_steps ? json(per10k) : json(nullptr)},
           {"late_reply", m.late_reply}, {"no_reply", m.no_reply}, {"late_tick", m.late_tick},
-          {"agents_seen", m.agents}, {"ready_s", out.summary["startup"]["all_agents_ready_s"]}};
+          {"agents_seen", m.agents}, {"ready_s", out.summary["startup"]["all_agents_ready_s"]},
+          {"raw_misses_per_10k", raw.value("misses_per_10k", json(nullptr))},
+          {"raw_agent_steps", raw.value("agent_steps", json(nullptr))}};
+      if (raw.contains("error")) wall[std::to_string(static_cast<int>(hz)) + "hz"]["raw_error"] = raw["error"];
     }
     result["wallclock"] = wall;
   }
@@ -461,11 +504,13 @@ std::string format_bench(const json& r) {
     }
   if (r.contains("lockstep"))
     for (const auto& [k, v] : r["lockstep"].items())
-      row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"), "n/a", "", k == "16" ? ">= 1000" : "");
+      row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"), num(v.value("raw_steps_per_s", json(nullptr)), "%.1f"),
+          num(v.value("ratio", json(nullptr)), "%.2f"), k == "16" ? ">= 1000" : "");
   if (r.contains("wallclock"))
     for (const auto& [k, v] : r["wallclock"].items())
       row("(d) deadline misses /10k agent-steps, " + std::to_string(v["agents"].get<int>()) + " agents " + k,
-          num(v["misses_per_10k"], "%.1f") + " (" + std::to_string(v["agent_steps"].get<std::uint64_t>()) + ")", "n/a", "",
+          num(v["misses_per_10k"], "%.1f") + " (" + std::to_string(v["agent_steps"].get<std::uint64_t>()) + ")",
+          num(v.value("raw_misses_per_10k", json(nullptr)), "%.1f"), "",
           k == "10hz" ? "0 at 10 Hz" : "");
   if (r.contains("startup"))
     for (const auto& [k, v] : r["startup"].items()) {

@@ -102,7 +102,8 @@ DeadlineMisses DeadlineObserver::finish() {
       if (it->first == 0 || next == steps.end()) continue;  // the start pose and the last step
       ++m.agent_steps;
       const auto prev = std::prev(it);
-      if (prev->first + 1 == it->first && it->second - prev->second > period_ns * 3 / 2) ++m.late_tick;
+      // (Pose 0 is written at start-up, before the world's clock runs: the gap 0 -> 1 is no tick.)
+      if (prev->first != 0 && prev->first + 1 == it->first && it->second - prev->second > period_ns * 3 / 2) ++m.late_tick;
       const auto& rs = reading_at[agent];
       const auto r = rs.find(it->first);
       if (r == rs.end()) ++m.no_reply;
