@@ -68,8 +68,12 @@ const std::vector<std::string>& faultable_topics() {
 }
 
 const std::vector<std::string>& partition_topics() {
-  static const std::vector<std::string> t = {"swarm/pose", "swarm/measurement", "swarm/group/msg",
-                                             "swarm/group/estimate", "swarm/switch"};
+  // Not swarm/pose: in lock-step every agent waits for the pose of each live peer (the step
+  // barrier that keeps runs reproducible, docs/ARCHITECTURE.md), so hiding poses would stall
+  // every step for clock.step_timeout_s. A partition cuts what agents cooperate over; the nft
+  // partition of --isolation netns cuts every packet (docs/FAULTS.md).
+  static const std::vector<std::string> t = {"swarm/measurement", "swarm/group/msg", "swarm/group/estimate",
+                                             "swarm/switch"};
   return t;
 }
 

@@ -1,6 +1,8 @@
 #include "swarm/faults/schedule.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace swarm::faults {
 
@@ -57,6 +59,24 @@ std::vector<Firing> Schedule::due(msg::Step step, double t_s) {
   }
   std::sort(out.begin(), out.end(), [](const Firing& a, const Firing& b) { return a.index < b.index; });
   return out;
+}
+
+void Schedule::set_time(std::size_t index, double at_time_s) {
+  if (index >= faults_.size() || fired_[index])
+    throw std::out_of_range("fault " + std::to_string(index) + (index >= faults_.size() ? " does not exist" : " has fired"));
+  faults_[index].at_step.reset();
+  faults_[index].at_time_s = at_time_s;
+}
+
+std::optional<std::size_t> Schedule::follow_up_of(std::size_t index) const {
+  for (std::size_t i = index + 1; i < faults_.size(); ++i)
+    if (faults_[i].follow_up && origin_[i] == index) return i;
+  return std::nullopt;
+}
+
+void Schedule::cancel(std::size_t index) {
+  if (index >= faults_.size()) throw std::out_of_range("fault " + std::to_string(index) + " does not exist");
+  fired_[index] = true;
 }
 
 std::size_t Schedule::pending() const { return static_cast<std::size_t>(std::count(fired_.begin(), fired_.end(), false)); }

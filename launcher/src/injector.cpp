@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "swarm/runtime/clock.hpp"
 
@@ -39,6 +40,7 @@ FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std
       log_(std::move(log)),
       hooks_(std::move(hooks)),
       events_(participant),
+      report_(participant),
       schedule_(planned) {
   fs::create_directories(fs::path(run_dir_) / "faults");
   fs::create_directories(fs::path(run_dir_) / "control");
@@ -54,6 +56,15 @@ FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std
       for (auto& r : faults::rules_for(f, i, p, agents_, *f.at_step, 0.0)) files_[p].rules.push_back(r);
   }
   for (const auto& [p, pf] : files_) write_file(p);
+  // The schedule runs on launcher time (follow-ups of faults fired before the world's step 1, a
+  // pause's resume, must still come after their duration); `time_s` counts from step 1, so those
+  // faults wait until it is seen.
+  created_wall_ = runtime::wall_seconds();
+  for (std::size_t i = 0; i < planned.size(); ++i)
+    if (planned[i].at_time_s) {
+      held_[i] = *planned[i].at_time_s;
+      schedule_.set_time(i, std::numeric_limits<double>::infinity());
+    }
   for (const auto& f : planned) log_->info("fault planned: {}", faults::describe(f));
 }
 
@@ -106,10 +117,15 @@ FaultInjector::Resolved FaultInjector::resolve(const std::string& target, const 
 }
 
 void FaultInjector::poll(const Observer& obs) {
-  if (!mission_start_wall_ && obs.step() >= 1) mission_start_wall_ = runtime::wall_seconds();
-  const double t = mission_start_wall_ ? runtime::wall_seconds() - *mission_start_wall_ : -1.0;
+  const double now = runtime::wall_seconds();
+  if (!mission_start_wall_ && obs.step() >= 1) {
+    mission_start_wall_ = now;
+    for (const auto& [i, at] : held_) schedule_.set_time(i, now - created_wall_ + at);
+    held_.clear();
+  }
+  const double t = mission_start_wall_ ? now - *mission_start_wall_ : -1.0;  // run time (events)
   take_commands(obs);
-  for (const auto& f : schedule_.due(obs.step(), t)) {
+  for (const auto& f : schedule_.due(obs.step(), now - created_wall_)) {
     waiting_since_.erase(f.index);
     fire(f, obs, t);
   }
@@ -122,14 +138,21 @@ void FaultInjector::poll(const Observer& obs) {
 void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, double t_s) {
   const faults::Fault& f = firing.fault;
   const msg::Step step = obs.step();
-  const bool live = live_replies_.count(firing.origin) > 0;
-  json detail = {{"fault", faults::to_string(f.kind)}, {"index", firing.origin}, {"description", faults::describe(f)},
+  const bool live = live_.count(firing.origin) > 0;
+  faults::Fault shown = f;  // live faults and ends happen now: describe them at the step they fire
+  if (live || f.follow_up) {
+    shown.at_time_s.reset();
+    shown.at_step = step;
+  }
+  json detail = {{"fault", faults::to_string(f.kind)}, {"index", firing.origin}, {"description", faults::describe(shown)},
                  {"origin", live ? "live" : "scenario"}, {"run_time_s", t_s}};
   if (!f.target.empty()) detail["target"] = f.target;
   const auto finish_reply = [&](bool ok, const std::string& error) {
     auto it = live_replies_.find(firing.index);
     if (it == live_replies_.end()) return;
-    json r = {{"ok", ok}, {"step", step}, {"fault", faults::to_json(f)}, {"description", faults::describe(f)}};
+    faults::Fault now_f = f;  // a live fault fires now: describe it at the step it fired
+    now_f.at_step = step;
+    json r = {{"ok", ok}, {"step", step}, {"fault", faults::to_json(now_f)}, {"description", faults::describe(now_f)}};
     if (!ok) r["error"] = error;
     if (detail.contains("process")) r["process"] = detail["process"];
     reply(it->second, r);
@@ -175,12 +198,16 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Restart:
     case Kind::Skew: {
       const Resolved r = resolve(f.target, obs);
+      // A pause's resume / a restart's new start counts from when the signal is really sent.
+      const auto follow_up = schedule_.follow_up_of(firing.index);
       if (r.process.empty()) {
         // A role that does not exist yet: wait for it (a group forms), up to a limit.
         const double now = runtime::wall_seconds();
         auto [it, inserted] = waiting_since_.emplace(firing.index, now);
+        if (follow_up) schedule_.set_time(*follow_up, std::numeric_limits<double>::infinity());
         if (now - it->second < kResolveTimeoutS) return;
         waiting_since_.erase(it);
+        if (follow_up) schedule_.cancel(*follow_up);
         json d = detail;
         d["fault"] = "none";
         d["planned"] = faults::to_string(f.kind);
@@ -190,7 +217,9 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         finish_reply(false, r.why);
         return;
       }
-      waiting_since_.erase(firing.index);
+      if (waiting_since_.erase(firing.index) && follow_up)
+        schedule_.set_time(*follow_up, runtime::wall_seconds() - created_wall_ +
+                                           (f.kind == Kind::Restart ? f.after_s : f.duration_s));
       resolved_[firing.index] = r.process;
       detail["process"] = r.process;
       if (f.kind == Kind::Skew) {
@@ -207,6 +236,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         d["reason"] = r.process + " is not running";
         event("fault_not_injected", step, d);
         log_->warn("fault not injected: {}: {} is not running", faults::describe(f), r.process);
+        if (follow_up) schedule_.cancel(*follow_up);
         finish_reply(false, r.process + " is not running");
         return;
       }
@@ -277,6 +307,7 @@ void FaultInjector::take_commands(const Observer& obs) {
         throw std::invalid_argument((e->key.empty() ? "" : e->key + ": ") + e->message);
       const std::size_t i = schedule_.add(f);
       live_replies_[i] = reply_path;
+      live_.insert(i);
       log_->info("live fault command: {}", faults::describe(f));
     } catch (const std::exception& e) {
       reply(reply_path, {{"ok", false}, {"error", e.what()}, {"step", obs.step()}});
@@ -302,6 +333,11 @@ void FaultInjector::finish() {
   for (const auto& [i, path] : live_replies_)
     reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});
   live_replies_.clear();
+  msg::PublisherReport pr;
+  pr.process = "launcher";  // the writer name the recorder gives component "launcher"
+  pr.pid = static_cast<std::uint32_t>(::getpid());
+  pr.counts = {{"swarm/event", events_.written(), 0, 0}};
+  report_.write(pr);
 }
 
 }  // namespace swarm::launcher

@@ -43,7 +43,8 @@ class FaultInjector {
   void poll(const Observer& obs);
   // An exit this injector caused (kill, restart): not a failure of the run.
   bool caused(const ChildExit& e) const;
-  // Continues every process it paused, answers pending commands; call before stopping the run.
+  // Continues every process it paused, answers pending commands and reports the launcher's
+  // swarm/event count (swarm/report, for the recorder's loss check); call before stopping the run.
   void finish();
   // The faults fired: [{index, kind, target, process, step, time_s, origin}].
   const nlohmann::json& fired() const { return fired_; }
@@ -67,16 +68,20 @@ class FaultInjector {
   std::shared_ptr<spdlog::logger> log_;
   Hooks hooks_;
   dds::Writer<msg::Event> events_;
+  dds::Writer<msg::PublisherReport> report_;
   std::uint64_t event_seq_ = 0;
   faults::Schedule schedule_;
   std::set<std::size_t> preinstalled_;                // transport faults already in the files
   std::map<std::string, faults::ProcessFaults> files_;  // by process
   std::map<std::size_t, std::string> resolved_;        // fault index -> process it hit
   std::map<std::size_t, std::string> live_replies_;    // fault index -> reply file of its command
+  std::set<std::size_t> live_;                         // faults that came from swarm fault
   std::map<std::size_t, double> waiting_since_;        // faults whose target does not resolve yet
   std::set<std::pair<std::string, pid_t>> killed_;     // exits we caused
   std::set<std::string> paused_;
   std::map<std::string, std::uint32_t> incarnation_;
+  double created_wall_ = 0;                            // the schedule's time 0 (launcher time)
+  std::map<std::size_t, double> held_;                 // planned time_s faults until step 1 is seen
   std::optional<double> mission_start_wall_;           // wall time the world's step 1 was seen
   nlohmann::json fired_ = nlohmann::json::array();
 };

@@ -1,6 +1,8 @@
 // The schedule: what fires at step k / time t, once, in plan order, with follow-ups.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "swarm/faults/schedule.hpp"
 
 using namespace swarm;
@@ -117,4 +119,42 @@ TEST(Schedule, TheSamePlanGivesTheSameFiringsWhateverTheCallPattern) {
   std::sort(fb.begin(), fb.end());
   EXPECT_EQ(fa, fb);
   EXPECT_EQ(a.pending(), 0u);
+}
+
+TEST(Schedule, AHeldFaultFiresOnlyAtTheTimeItIsMovedTo) {
+  Fault f = at_step(Kind::Pause, 0);
+  f.at_step.reset();
+  f.at_time_s = 1.0;  // 1 s after the world's step 1, which is not known yet
+  f.duration_s = 2.0;
+  Schedule s({f});
+  s.set_time(0, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(s.due(0, 50.0).empty());
+  s.set_time(0, 7.5 + 1.0);  // step 1 seen at launcher time 7.5
+  EXPECT_TRUE(s.due(3, 8.0).empty());
+  const auto fired = s.due(9, 8.5);
+  ASSERT_EQ(fired.size(), 1u);
+  EXPECT_EQ(kinds(s.due(20, 10.49)), std::vector<Kind>{}) << "the resume is 2 s after the pause fired";
+  EXPECT_EQ(kinds(s.due(21, 10.5)), std::vector<Kind>{Kind::Resume});
+  EXPECT_THROW(s.set_time(0, 1.0), std::out_of_range) << "it has fired";
+  EXPECT_THROW(s.set_time(9, 1.0), std::out_of_range);
+}
+
+TEST(Schedule, AFollowUpCanBeFoundMovedAndCancelled) {
+  Fault r = at_step(Kind::Restart, 5);
+  r.after_s = 0.5;
+  Schedule s({r, at_step(Kind::Kill, 5, "agent-2")});
+  EXPECT_FALSE(s.follow_up_of(0)) << "nothing queued before it fires";
+  ASSERT_EQ(s.due(5, 10.0).size(), 2u);
+  const auto fu = s.follow_up_of(0);
+  ASSERT_TRUE(fu);
+  EXPECT_FALSE(s.follow_up_of(1)) << "a kill has no follow-up";
+  // The target resolved only later: the new incarnation comes after_s after the real kill.
+  s.set_time(*fu, 20.0 + 0.5);
+  EXPECT_TRUE(s.due(6, 10.5).empty());
+  EXPECT_EQ(s.due(7, 20.5).size(), 1u);
+  Schedule t({r});
+  (void)t.due(5, 0.0);
+  t.cancel(*t.follow_up_of(0));
+  EXPECT_EQ(t.pending(), 0u);
+  EXPECT_TRUE(t.due(100, 100.0).empty());
 }

@@ -107,7 +107,8 @@ TEST(Transport, APartitionCutsExactlyTheTrafficBetweenTheTwoSides) {
       const bool cut = (self <= 1) != (from <= 1);
       for (const auto& topic : partition_topics())
         EXPECT_EQ(ignore_on_read(pf, sample(topic.c_str(), from, 20)), cut) << self << " <- " << from << " " << topic;
-      EXPECT_FALSE(ignore_on_read(pf, sample("swarm/pose", from, 55))) << "healed at step 55";
+      EXPECT_FALSE(ignore_on_read(pf, sample("swarm/group/msg", from, 55))) << "healed at step 55";
+      EXPECT_FALSE(ignore_on_read(pf, sample("swarm/pose", from, 20))) << "poses pass (the lock-step barrier)";
       EXPECT_FALSE(ignore_on_read(pf, sample("swarm/reading", from, 20))) << "the world is not partitioned";
     }
   }

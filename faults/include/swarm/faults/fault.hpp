@@ -58,7 +58,8 @@ std::vector<std::string> keys_of(Kind k);
 // by normalize_topic. swarm/event, swarm/clock, swarm/report and swarm/group/state are not:
 // the run's record and the lock-step barrier must not be faulted from inside.
 const std::vector<std::string>& faultable_topics();
-// Topics a partition cuts between agents (peer-to-peer traffic).
+// Topics a partition cuts between agents: the cooperation traffic (group protocol, measurements,
+// estimates, switches); poses stay visible (the lock-step barrier waits for them).
 const std::vector<std::string>& partition_topics();
 // "reading" -> "swarm/reading"; "" when it is not a faultable topic.
 std::string normalize_topic(const std::string& name);

@@ -3,6 +3,7 @@
 // fault that lasts (a pause with a duration, a restart, a drop/delay/partition window) queues its
 // follow-up when it fires: the resume, the new incarnation's start, the window's end.
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "swarm/faults/fault.hpp"
@@ -23,6 +24,14 @@ class Schedule {
   // Everything due at world step `step` and run time `t_s` (seconds since the run started) that
   // has not fired yet, in index order; follow-ups are queued relative to (step, t_s).
   std::vector<Firing> due(msg::Step step, double t_s);
+  // Moves a fault that has not fired to run time `at_time_s` (its step, if any, is dropped): the
+  // launcher holds planned `time_s` faults at +infinity until the world's step 1 fixes their
+  // origin. Throws std::out_of_range for an index that does not exist or has fired.
+  void set_time(std::size_t index, double at_time_s);
+  // The follow-up queued when fault `index` fired (its resume, new start or window end), if any.
+  std::optional<std::size_t> follow_up_of(std::size_t index) const;
+  // A fault that will not fire (its target never resolved): never due, not pending.
+  void cancel(std::size_t index);
   // Faults not fired yet (planned, added and follow-ups).
   std::size_t pending() const;
   const std::vector<Fault>& faults() const { return faults_; }
