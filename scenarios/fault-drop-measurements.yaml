@@ -1,0 +1,51 @@
+# fault-drop-measurements: lose 20% of the agents' sensor readings for 100 steps.
+#
+# The setting (every fault-* scenario): thesis-6.3.2-mu1.3 (Sec. 6.3.2, the bowl, noise 5% -> 30%
+# at k = 80 -> 5% at k = 250) with five agents instead of three. Without faults the five ask for
+# help at k = 85, cooperate as one group of five (n_min: all) from k = 86, switch back on the SNR
+# at k = 268 and the run converges at k = 284 (seed 1, over DDS). Every fault fires inside the
+# cooperative phase; docs/FAULTS.md has the measured recovery times and the command.
+#
+# Fault: from step 100 to step 199 the field service's transport drops 20% of the samples of
+# swarm/reading (each agent's measurement of the field), drawn deterministically from the seed.
+# In lock-step a dropped reading is still delivered as a "dropped" marker, so nobody waits for it.
+# Expected: a member without its reading sends its measurement as missing; the estimator then
+# holds the filter (state kept, the formation stands still for that step: ~67% of the steps with
+# five members), so the group advances more slowly but stays formed; the mission converges later
+# than without the fault; zero invariant violations.
+name: fault-drop-measurements
+description: Fault run, bowl, 5 agents (thesis-6.3.2-mu1.3 setting), drop 20% of swarm/reading for steps 100-199
+seed: 1
+
+field: {kind: bowl, center: [10, 10], weights: [1, 2]}
+noise:
+  kind: relative
+  percent: 5
+  distribution: uniform
+  schedule:
+    - {from_step: 80, percent: 30}
+    - {from_step: 250, percent: 5}
+
+agents:
+  count: 5
+  region: {min: [-16, -16], max: [-14, -14]}
+  max_step: 0.6
+
+strategy:
+  type: switching
+  step: 0.3
+  perturbation: 0.05
+  memory: 20
+  mu: 1.3
+  r_c: 20
+  filter: kalman
+  Q: 1
+  W: 100
+  V: 1
+  P0: 100
+  radius: 1.0
+  coop_step: 0.15
+clock: {mode: lockstep, dt: 0.1}
+stop: {max_steps: 600, distance_tolerance: 0.5, require: any}
+faults:
+  - {kind: drop, step: 100, topic: reading, fraction: 0.2, steps: 100}
