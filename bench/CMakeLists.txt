@@ -16,3 +16,15 @@ if(SWARM_BUILD_BENCH)
   add_executable(bench_core bench_filters.cpp)
   target_link_libraries(bench_core PRIVATE swarm_core benchmark::benchmark)
 endif()
+
+# CI runs `swarm bench --quick --json` to check that it works and that every key is there
+# (no timing assertions). enable_testing() here because bench/ is added before tests/.
+if(SWARM_BUILD_TESTS)
+  enable_testing()
+  swarm_add_test(bench_tests
+    SOURCES tests/bench_quick_test.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS integration
+    TIMEOUT 180)
+  add_dependencies(bench_tests swarm swarm-bench-raw swarm-agent swarm-field-service swarm-recorder)
+endif()

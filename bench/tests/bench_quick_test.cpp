@@ -1,0 +1,103 @@
+// `swarm bench --quick --json` as CI runs it: it works, prints one JSON object with every figure
+// of issue 8 that the quick subset measures, and each figure is a sane number. No timing
+// assertions: these are benchmarks on a shared machine, not timed tests.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Runs a shell command; its exit code and stdout.
+std::pair<int, std::string> run(const std::string& cmd) {
+  std::string out;
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return {-1, out};
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = ::pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// Pids of live processes whose command line mentions `needle`.
+int processes_mentioning(const std::string& needle) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == ::getpid()) continue;
+    std::ifstream f(e.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (cmd.find(needle) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+// A finite number > lo and < hi at `path` ("a/b/c") in j; fails naming the path otherwise.
+void expect_number(const json& j, const std::string& path, double lo, double hi) {
+  const json* v = &j;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t slash = path.find('/', start);
+    const std::string key = path.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    ASSERT_TRUE(v->is_object() && v->contains(key)) << "the JSON has no key " << path << " (at " << key << ")";
+    v = &(*v)[key];
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  ASSERT_TRUE(v->is_number()) << path << " is not a number: " << v->dump();
+  const double x = v->get<double>();
+  EXPECT_TRUE(std::isfinite(x) && x > lo && x < hi) << path << " = " << x << " is outside (" << lo << ", " << hi << ")";
+}
+
+TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNothingRunning) {
+  const fs::path out = fs::temp_directory_path() / ("swarm-test-bench-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto [rc, stdout_text] =
+      run("'" SWARM_BIN_DIR "/swarm' bench --quick --json --out '" + out.string() + "' 2>'" + out.string() + ".err'");
+  ASSERT_EQ(rc, 0) << "swarm bench --quick --json failed; see " << out << ".err";
+  const json r = json::parse(stdout_text, nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << "stdout is not one JSON object:\n" << stdout_text;
+
+  // (a) round trip beside the raw ping-pong.
+  expect_number(r, "roundtrip_us/median", 0.0, 1e6);
+  expect_number(r, "roundtrip_us/p99", 0.0, 1e7);
+  expect_number(r, "raw_roundtrip_us/median", 0.0, 1e6);
+  expect_number(r, "raw_roundtrip_us/p99", 0.0, 1e7);
+  expect_number(r, "ratio_median", 0.0, 1e4);
+  EXPECT_LE(r["roundtrip_us"]["median"].get<double>(), r["roundtrip_us"]["p99"].get<double>());
+  // (b) injected latency accuracy (quick: 1 ms only).
+  expect_number(r, "latency_accuracy/1ms/abs_error_us/p50", -1e-9, 1e6);
+  expect_number(r, "latency_accuracy/1ms/abs_error_us/p99", -1e-9, 1e7);
+  // (c) lock-step steps per second, swarm and raw, for 3 and 16 agents.
+  for (const char* n : {"3", "16"}) {
+    expect_number(r, std::string("lockstep/") + n + "/steps_per_s", 0.0, 1e6);
+    expect_number(r, std::string("lockstep/") + n + "/raw_steps_per_s", 0.0, 1e6);
+    expect_number(r, std::string("lockstep/") + n + "/ratio", 0.0, 1e4);
+  }
+  // (d) wall-clock deadline misses (quick: 8 agents at 10 Hz), swarm and raw.
+  expect_number(r, "wallclock/10hz/misses_per_10k", -1e-9, 1e4 + 1);
+  expect_number(r, "wallclock/10hz/raw_misses_per_10k", -1e-9, 1e4 + 1);
+  expect_number(r, "wallclock/10hz/agent_steps", 0.0, 1e9);
+  // (e) start-up and RSS per agent, swarm and raw, for 16 processes.
+  expect_number(r, "startup/16/ready_s", 0.0, 600.0);
+  expect_number(r, "startup/16/rss_mb", 1.0, 1000.0);
+  expect_number(r, "startup/16/raw/ready_s", 0.0, 600.0);
+  expect_number(r, "startup/16/raw/rss_mb", 1.0, 1000.0);
+  expect_number(r, "startup/16/ratio_ready", 0.0, 1e4);
+  expect_number(r, "machine/cores", 0.0, 1e4);
+
+  EXPECT_EQ(processes_mentioning(out.string()), 0) << "a process of the bench is still running";
+  fs::remove_all(out);
+  fs::remove(out.string() + ".err");
+}
+
+}  // namespace
