@@ -7,7 +7,15 @@
   * a participant lease of 5 s: a killed or paused process is noticed within it (the group
     protocol has its own, shorter heartbeats); shorter leases make discovery of many processes
     on 2 cores much slower (SPDP and liveliness traffic).
-  Every swarm process and test loads this file unless --dds-config or CYCLONEDDS_URI says otherwise.
+  * a heartbeat interval of 1 s instead of Cyclone's 100 ms: while processes keep appearing, every
+    reliable (discovery) writer has unacknowledged data and heartbeats every matched reader, one
+    unicast datagram each, which answers with an ACKNACK: about 2 N^2 datagrams per interval for
+    N processes. Measured with swarm-bench-raw mesh (N processes started at once, each waiting for
+    every other's sample; README "Performance"): 48 processes 12.9 s, 18.6 CPU-s, 700 k datagrams
+    at 100 ms; 5.6 s, 7.2 CPU-s, 100 k datagrams at 1 s. 64 processes: not ready within 40 s at
+    100 ms; 11.6 s at 1 s. Writers still piggyback heartbeats on data, so steady traffic is acked
+    at once; only the repair of a lost packet (none seen on loopback) can wait up to 1 s.
+  Every swarm process and test loads this file unless the dds-config option or CYCLONEDDS_URI says otherwise.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
@@ -29,6 +37,9 @@
       </Ports>
       <LeaseDuration>5s</LeaseDuration>
     </Discovery>
+    <Internal>
+      <HeartbeatInterval>1s</HeartbeatInterval>
+    </Internal>
     <Tracing>
       <Verbosity>warning</Verbosity>
     </Tracing>
