@@ -183,7 +183,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
               netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
     in_observer_netns.emplace(netns->net->netns_path("observer"));
   }
-  Observer observer;
+  // The observer (and the injector's writers on its participant) must go before the namespaces:
+  // Cyclone wakes its receive threads through the participant's own interface, and a participant
+  // whose namespace has lost its veth never finishes dds_delete (a hang at the end and on Ctrl-C).
+  std::optional<Observer> observer_holder;
+  observer_holder.emplace();
+  Observer& observer = *observer_holder;
   in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
   // Faults (scenario `faults:`, live `swarm fault`): each process watches RUN_DIR/faults/NAME.json.
@@ -191,12 +196,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (const auto e = faults::validate(sc.faults[i], n))
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
-  FaultInjector injector(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
-                         {[&](const std::string& name) -> std::optional<pid_t> {
-                            const auto it = fault_pids.find(name);
-                            return it == fault_pids.end() ? std::nullopt : std::optional<pid_t>(it->second);
-                          },
-                          nullptr});
+  std::optional<FaultInjector> injector_holder;
+  injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
+                          FaultInjector::Hooks{[&](const std::string& name) -> std::optional<pid_t> {
+                                                 const auto it = fault_pids.find(name);
+                                                 return it == fault_pids.end() ? std::nullopt
+                                                                               : std::optional<pid_t>(it->second);
+                                               },
+                                               nullptr});
+  FaultInjector& injector = *injector_holder;
   Supervisor sup;
   const std::string bin = runtime::executable_dir();
   const auto common = [&](std::vector<std::string> argv) {
@@ -331,13 +339,6 @@ RunOutcome run_scenario(const RunOptions& opts) {
   for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
     if (e.code != 0 && !injector.caused(e)) failures.push_back("recorder (pid " + std::to_string(e.pid) + ") " + e.describe());
   json isolation_summary = {{"mode", opts.isolation}};
-  if (netns) {  // every process has ended: remove the namespaces now (and measure it)
-    const std::vector<std::string> left = netns->net->teardown();
-    for (const auto& ns : left) failures.push_back("network namespace " + ns + " could not be removed (swarm clean)");
-    isolation_summary.update({{"prefix", netns->net->prefix()}, {"namespaces", netns->net->members().size() + 1},
-                              {"setup_s", netns->net->setup_seconds()}, {"teardown_s", netns->net->teardown_seconds()}});
-    log->info("isolation netns: torn down in {:.3f} s", netns->net->teardown_seconds());
-  }
   const json recorded = report::after_run(run_dir);
   std::vector<std::string> violations = observer.violations();
   if (!recorded["invariant_violations"].is_null()) {
@@ -443,6 +444,16 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"dds_domain", domain},
       {"run_dir", run_dir},
   };
+  injector_holder.reset();
+  observer_holder.reset();
+  if (netns) {  // every process and participant has ended: remove the namespaces now (and measure it)
+    const std::vector<std::string> left = netns->net->teardown();
+    for (const auto& ns : left)
+      summary["process_failures"].push_back("network namespace " + ns + " could not be removed (swarm clean)");
+    summary["isolation"].update({{"prefix", netns->net->prefix()}, {"namespaces", netns->net->members().size() + 1},
+                                 {"setup_s", netns->net->setup_seconds()}, {"teardown_s", netns->net->teardown_seconds()}});
+    log->info("isolation netns: torn down in {:.3f} s", netns->net->teardown_seconds());
+  }
   {
     std::ofstream f(fs::path(run_dir) / "summary.json");
     f << summary.dump(2) << '\n';
