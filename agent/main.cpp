@@ -237,7 +237,7 @@ class AgentShell {
       log_->info("switch at step {}: {} -> {} ({})", s.step, msg::to_string(s.from), msg::to_string(s.to), s.reason);
     }
     for (const auto& e : out.events) event(e.kind, e.detail);
-    if (out.help) groups_.request_help(out.help->n_min, runtime::wall_seconds(), out.help->reason);
+    if (out.help) groups_.request_help(out.help->n_min, runtime::wall_seconds(), out.help->reason, out.help->candidates);
     if (out.dissolve) groups_.dissolve(runtime::wall_seconds(), "SNR back-switch (Alg. 6.2.1)");
     if (out.help || out.dissolve) logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
   }

@@ -223,12 +223,18 @@ HelpRequest AgentLogic::size_request() {
     ys[static_cast<Eigen::Index>(j)] = path_[j].value;
     path.col(static_cast<Eigen::Index>(j)) = path_[j].position.head<2>();
   }
+  // The free peers where they were at step k-1 (not the latest poses: those depend on timing).
   std::vector<Vec2> pos{pose_.position.head<2>()};
+  std::vector<msg::AgentId> ids{cfg_.id};
   for (const auto& [id, poses] : peers_)
-    if (const msg::Pose* q = peer_pose_at(id, step_ - 1)) pos.push_back(q->position.head<2>());
+    if (const msg::Pose* q = peer_pose_at(id, step_ - 1); q && q->group_id == 0 && (q->mode == msg::Mode::Individual || q->mode == msg::Mode::Starting)) {
+      pos.push_back(q->position.head<2>());
+      ids.push_back(id);
+    }
   MatX all_pos(2, static_cast<Eigen::Index>(pos.size()));
   for (std::size_t j = 0; j < pos.size(); ++j) all_pos.col(static_cast<Eigen::Index>(j)) = pos[j];
   const strategies::GroupChoice c = strategies::choose_group(ys, path, all_pos, 0, cfg_.switching.sizing);
+  for (std::size_t j = 1; j < c.members.size(); ++j) h.candidates.push_back(ids[static_cast<std::size_t>(c.members[j])]);
   if (c.feasible) {
     h.n_min = static_cast<std::uint32_t>(c.n_min);
     char why[160];

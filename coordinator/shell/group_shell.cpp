@@ -84,7 +84,7 @@ void GroupShell::poll(double now_s, msg::Step step) {
   flush(now_s);
 }
 
-void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string reason) {
+void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred) {
   log_->info("group protocol: asking for help (N_min {}): {}", n_min, reason);
   RequestRecord r;
   r.at_s = now_s;
@@ -92,7 +92,7 @@ void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string rea
   r.reason = reason;
   r.sent_at_request = msg_writer_.written();
   requests_.push_back(std::move(r));
-  member_.request_help(n_min, now_s, std::move(reason));
+  member_.request_help(n_min, now_s, std::move(reason), std::move(preferred));
   flush(now_s);
 }
 

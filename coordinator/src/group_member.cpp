@@ -487,7 +487,7 @@ void GroupMember::handle_abort(const GroupMessage& m, double now) {
 // ---------------------------------------------------------------------------------------------
 // requester side
 
-void GroupMember::request_help(std::uint32_t n_min, double now, std::string reason) {
+void GroupMember::request_help(std::uint32_t n_min, double now, std::string reason, std::vector<AgentId> preferred) {
   boot(now);
   check_silence(now);
   if (role_ != Role::Free) {
@@ -506,6 +506,7 @@ void GroupMember::request_help(std::uint32_t n_min, double now, std::string reas
   p.started = std::max(now, available_after_);
   p.deadline = p.started + cfg_.request_timeout_s;
   p.reason = std::move(reason);
+  p.preferred = std::move(preferred);
   if (n != n_min)
     p.reason += " (N_min " + std::to_string(n_min) + " clamped to the observable minimum " +
                 std::to_string(cfg_.observable_min) + ")";

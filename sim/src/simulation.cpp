@@ -44,8 +44,8 @@ class GroupBus {
   void on_pose(const msg::Pose& p) {
     for (auto& m : members_) m.on_pose(p, now_);
   }
-  void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason) {
-    members_[i].request_help(n_min, now_, reason);
+  void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason, std::vector<msg::AgentId> preferred) {
+    members_[i].request_help(n_min, now_, reason, std::move(preferred));
     flush();
   }
   void dissolve(std::size_t i, const std::string& reason) {
@@ -183,7 +183,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     }
     if (o.help) {
       any = true;
-      bus->request_help(i, o.help->n_min, o.help->reason);
+      bus->request_help(i, o.help->n_min, o.help->reason, o.help->candidates);
     }
     if (o.dissolve) {
       any = true;

@@ -94,6 +94,7 @@ struct Membership {
 struct HelpRequest {
   std::uint32_t n_min = 0;
   std::string reason;
+  std::vector<msg::AgentId> candidates;  // the N_min - 1 nearest free agents at step k-1, nearest first
 };
 
 struct StepOutput {

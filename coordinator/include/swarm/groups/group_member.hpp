@@ -113,7 +113,10 @@ class GroupMember {
   // clamped up to Config::observable_min. Ends with a Committed event (group of N_min, or of
   // all the free agents if fewer, reason says so) or a Refused event with a reason, within
   // Config::request_timeout_s after the quiet period. Refused at once unless role() == Free.
-  void request_help(std::uint32_t n_min, double now_s, std::string reason);
+  // `preferred`: agents to ask first (the caller's own choice of the nearest, made from the
+  // poses of one step, so that which pose arrived last cannot change the group); the nearest
+  // free agents by the latest poses fill in for any that refuse or are missing.
+  void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
   // Leave our group and tell it to dissolve (switch back to individual, Alg. 6.2.1).
   void dissolve(double now_s, std::string reason);
   // Leave our group alone (the others continue or recruit).

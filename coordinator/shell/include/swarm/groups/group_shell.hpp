@@ -47,7 +47,7 @@ class GroupShell {
   // Our own pose, without waiting for its DDS echo (the shell still gets the echo).
   void on_own_pose(const msg::Pose& p, double now_s);
   // Scripted or strategy-driven request for help; the outcome is logged and kept for the report.
-  void request_help(std::uint32_t n_min, double now_s, std::string reason);
+  void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
   void dissolve(double now_s, std::string reason);
   void leave(double now_s, std::string reason);
 
