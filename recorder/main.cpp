@@ -95,8 +95,10 @@ void add_planned_faults(recorder::RunDatabase& db, const std::string& scenario_t
       std::ostringstream detail;
       detail << YAML::Dump(f);
       nlohmann::json d = {{"yaml", detail.str()}};
-      db.add_planned_fault(step ? step.as<std::uint64_t>(0) : 0, kind.as<std::string>(""),
-                           target ? target.as<std::string>("") : "", d.dump());
+      // The target when it is one name; a missing key or a list (a partition's sides) is no
+      // single target (not the string "null"), so any event of the kind matches.
+      const std::string who = target && target.IsScalar() ? target.as<std::string>("") : "";
+      db.add_planned_fault(step && step.IsScalar() ? step.as<std::uint64_t>(0) : 0, kind.as<std::string>(""), who, d.dump());
     }
   } catch (const std::exception& e) {
     log.warn("could not read the scenario's faults list: {}", e.what());
