@@ -286,8 +286,10 @@ int Network::drop(const std::string& name, double fraction, const std::vector<st
     for (const char* w : {"ip", "daddr"}) args.push_back(w);
     args.push_back(set);
   }
-  for (const char* w : {"numgen", "random", "mod", "1000", "<"}) args.push_back(w);
-  args.push_back(std::to_string(permille));
+  if (permille < 1000) {  // (numgen's values are 0..999: "< 1000" is out of nft's range; all is no test)
+    for (const char* w : {"numgen", "random", "mod", "1000", "<"}) args.push_back(w);
+    args.push_back(std::to_string(permille));
+  }
   for (const char* w : {"counter", "drop"}) args.push_back(w);
   const CommandResult r = run_command("nft", args, {}, netns_path(name));
   check(r, "nft add rule (drop in " + member(name).netns + ")");
