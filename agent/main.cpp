@@ -185,7 +185,9 @@ class AgentShell {
   }
 
   // Advance step k; true once its pose is out. A strategy that uses its peers' data of step k-1
-  // waits for it (lock-step); after clock.step_timeout_s of waiting it goes on with what it has.
+  // waits for it (lock-step); after half of clock.step_timeout_s of waiting it goes on with what
+  // it has (half: well before the world would declare it dead, a full step_timeout_s after the
+  // clock of this step).
   bool act(Step k, bool force) {
     if (!pending_ || *pending_ != k) {
       // Release the readings delivered before this step (deliver_step < k), oldest first.
@@ -198,7 +200,7 @@ class AgentShell {
       wait_warned_ = false;
     }
     const double waited = std::chrono::duration<double>(Clock::now() - wait_started_).count();
-    if (!force && waited > sc_.clock.step_timeout_s) {
+    if (!force && waited > 0.5 * sc_.clock.step_timeout_s) {
       force = true;
       ++forced_steps_;
       log_->warn("step {}: gave up waiting after {:.1f} s for {}; acting on what has arrived", k, waited, waiting_for_);

@@ -209,7 +209,9 @@ class FieldService {
       const bool posed = a.last_pose_step >= k;
       const bool replied = answered_[id] > k;
       if (posed && replied) continue;
-      if (!posed && now - a.last_heard > timeout) {
+      // Silent since its last pose or since this step's clock, whichever is later: a step that
+      // waited for a dead agent must not count against the live ones.
+      if (!posed && now - std::max(a.last_heard, step_started_) > timeout) {
         a.alive = false;
         log_->warn("agent {} silent for {:.1f} s at step {}: declared dead", id, sc_.clock.step_timeout_s, k);
         event("agent_timeout", k, fmt::format(R"({{"agent":{},"timeout_s":{}}})", id, sc_.clock.step_timeout_s));
@@ -219,6 +221,8 @@ class FieldService {
     }
     return done;
   }
+
+  Clock::time_point step_started_{};  // lock-step: when the clock of the current step went out
 
   int run_lockstep() {
     Step k = 0;
@@ -232,6 +236,7 @@ class FieldService {
       ++k;
       for (auto& [id, a] : agents_) a.joined = a.joined || a.alive;  // returning agents join
       publish_clock(k, false, "");
+      step_started_ = Clock::now();
       while (!runtime::stop_requested() && !step_done(k)) pump(ms20);
     }
   }

@@ -83,7 +83,7 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
          "stop: {max_steps: 400, distance_tolerance: 0.25, require: any}\non_agent_exit: continue\n";
   }
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{domain.domain()});
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::GroupEstimate> estimates(p);
   dds::Reader<msg::Event> events(p);
   std::vector<json> takeovers;
