@@ -50,7 +50,7 @@ class AgentShell {
         estimate_writer_(participant_),
         switch_writer_(participant_),
         waitset_(participant_),
-        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation), log_),
+        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation, sc_.clock.lockstep), log_),
         scripted_(scripted) {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
@@ -78,6 +78,11 @@ class AgentShell {
     const auto& cfg = logic_.config();
     log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
                agent::to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
+    if (!wait_for_group_topic()) {
+      reason_ = "interrupted";
+      finish();
+      return runtime::kExitInterrupted;
+    }
     publish_pose(logic_.initial_pose(0.0));
     last_world_heard_ = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
@@ -173,6 +178,35 @@ class AgentShell {
       event("agent_ready", fmt::format(R"({{"agent":{},"ready_s":{:.4f}}})", cfg.id, ready_s_));
       log_->info("matched all {} peers after {:.3f} s", seen_peers_.size(), ready_s_);
     }
+  }
+
+  // Before the first pose (which the world waits for): with a strategy that forms groups, wait
+  // until our group-message reader has matched every agent's group writer (ours included), so
+  // that a request for help at step 0 reaches every candidate. Discovery of this topic can lag
+  // behind the pose topic's on a loaded machine (a lost discovery packet waits for the next
+  // heartbeat, deploy/cyclonedds.xml); a request sent before it completes is lost. A restarted
+  // agent joins a running world and does not wait; after kGroupTopicWaitS it goes on regardless.
+  // False if interrupted.
+  bool wait_for_group_topic() {
+    const auto& cfg = logic_.config();
+    const bool forms_groups = logic_.uses_peers() || scripted_.has_value();
+    if (!forms_groups || cfg.incarnation > 0) return true;
+    const auto need = static_cast<std::uint32_t>(sc_.agents.count);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(kGroupTopicWaitS);
+    while (groups_.matched_writers() < need) {
+      if (runtime::stop_requested()) return false;
+      if (Clock::now() >= deadline) {
+        log_->warn("the group topic matched {} of {} agents' writers after {:.0f} s; starting anyway",
+                   groups_.matched_writers(), need, kGroupTopicWaitS);
+        return true;
+      }
+      waitset_.wait(std::chrono::milliseconds(10));
+      take_inputs();
+      groups_.poll(runtime::wall_seconds(), 0);
+    }
+    log_->debug("group topic matched {} writers after {:.3f} s", groups_.matched_writers(),
+                std::chrono::duration<double>(Clock::now() - started_).count());
+    return true;
   }
 
   bool world_lost() const {
@@ -340,6 +374,7 @@ class AgentShell {
   std::uint64_t forced_steps_ = 0;
 
   static constexpr std::size_t kMaxTrajectory = 20000;
+  static constexpr double kGroupTopicWaitS = 10.0;
   std::vector<std::array<double, 3>> trajectory_;
   std::multimap<std::pair<Step, Step>, msg::Reading> buffered_;  // by (deliver_step, step)
   std::set<msg::AgentId> seen_peers_;

@@ -567,7 +567,11 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
       asked_ = false;
       mode_ = msg::Mode::Individual;
       if (raz_) raz_->reset();
-      emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual, "refused: " + membership_.refusal);
+      // The cooperative strategy has no individual phase to fall back on: it asks again from
+      // this step's pose (a refusal at start-up, e.g. candidates not yet reachable, is not final).
+      ask_again_ = cfg_.strategy == Strategy::Cooperative;
+      emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual,
+                  "refused: " + membership_.refusal + (ask_again_ ? "; asking again at step " + std::to_string(k) : ""));
     } else if (!force) {
       pr.waiting_for = "the outcome of this agent's request for help of step " + std::to_string(request_step_);
       return pr;
@@ -615,6 +619,12 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
       }
     }
   }
+  if (ask_again_ && mode_ == msg::Mode::Individual && !group_) {
+    mode_ = msg::Mode::Requesting;
+    request_step_ = k;
+    asked_ = false;
+  }
+  ask_again_ = false;
   finish_step(k, time_s, move, pr);
   return pr;
 }

@@ -22,10 +22,13 @@ Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, co
   return out;
 }
 
-groups::Config group_config(int dims, std::uint32_t incarnation) {
+groups::Config group_config(int dims, std::uint32_t incarnation, bool lockstep) {
   groups::Config c;
   c.incarnation = incarnation;
   c.observable_min = dims == 3 ? 4 : 3;
+  // Lock-step: the requester's own choice of candidates is waited for (below the agent's forced
+  // step at half of the default step_timeout_s), so the group does not depend on timing.
+  if (lockstep) c.preferred_timeout_s = 1.5;
   return c;
 }
 

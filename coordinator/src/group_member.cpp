@@ -583,6 +583,11 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
   drive_pending(now);
 }
 
+double GroupMember::answer_wait(const Pending& p, AgentId candidate) const {
+  if (cfg_.preferred_timeout_s > cfg_.candidate_timeout_s && contains(p.preferred, candidate)) return cfg_.preferred_timeout_s;
+  return cfg_.candidate_timeout_s;
+}
+
 void GroupMember::drive_pending(double now) {
   if (!pending_) return;
   Pending& p = *pending_;
@@ -595,7 +600,7 @@ void GroupMember::drive_pending(double now) {
   std::uint32_t accepted = 0, active = 0;
   for (auto& [id, c] : p.cands) {
     if (c.state == CandState::Accepted) ++accepted, ++active;
-    if (c.state == CandState::Asked && now - c.first_asked < cfg_.candidate_timeout_s) ++active;
+    if (c.state == CandState::Asked && now - c.first_asked < answer_wait(p, id)) ++active;
   }
   // Ask more: preferred first, then the nearest free agents.
   std::vector<AgentId> fresh;
@@ -657,7 +662,7 @@ void GroupMember::drive_pending(double now) {
   for (AgentId a : p.preferred)
     if (!p.cands.count(a)) exhausted = false;
   for (auto& [id, c] : p.cands) {
-    if (c.state == CandState::Asked && now - c.first_asked < cfg_.give_up_s) exhausted = false;
+    if (c.state == CandState::Asked && now - c.first_asked < std::max(cfg_.give_up_s, answer_wait(p, id))) exhausted = false;
     if (c.state == CandState::Refused && c.retry_at < 1e299) exhausted = false;
   }
   if (p.merge) exhausted = false;

@@ -236,7 +236,7 @@ void SimNet::resume(AgentId a) {
   }
 }
 
-void SimNet::request_help(AgentId a, std::uint32_t n_min, const std::string& reason) {
+void SimNet::request_help(AgentId a, std::uint32_t n_min, const std::string& reason, std::vector<AgentId> preferred) {
   Slot& s = slot(a);
   if (!s.member || s.paused) return;
   RequestRecord r;
@@ -245,7 +245,7 @@ void SimNet::request_help(AgentId a, std::uint32_t n_min, const std::string& rea
   r.n_min = n_min;
   r.time_s = now_;
   requests_.push_back(r);
-  s.member->request_help(n_min, local(s), reason);
+  s.member->request_help(n_min, local(s), reason, std::move(preferred));
   collect(s);
   note("request_help " + std::to_string(a) + " n_min=" + std::to_string(n_min));
 }

@@ -19,7 +19,7 @@ class GroupBus {
  public:
   GroupBus(int n, int dims, EpisodeResult& out) : out_(out) {
     for (int i = 0; i < n; ++i)
-      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(dims, 0));
+      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(dims, 0, true));  // the in-process run is lock-step
     refused_.assign(static_cast<std::size_t>(n), 0);
     refusal_.assign(static_cast<std::size_t>(n), "");
   }

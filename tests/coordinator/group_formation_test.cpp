@@ -211,5 +211,33 @@ TEST(GroupFormation, FormationTimeAndMessagesStayBoundedAt12_48_128Agents) {
   }
 }
 
+
+// A preferred candidate (the requester's own choice) that is slow to answer: by default the
+// request moves on to the next nearest free agent after candidate_timeout_s; with
+// preferred_timeout_s (lock-step runs) it waits for it, so the group does not depend on timing.
+std::vector<msg::AgentId> group_with_a_slow_preferred_candidate(Config cfg) {
+  CheckedSim s(line(5), {}, cfg);
+  s->run_for(1.0);
+  s->request_help(1, 3, "help", {2, 3});
+  s->pause(3);  // e.g. descheduled on a loaded machine, for less than a lease
+  s->run_for(0.45);
+  s->resume(3);
+  s->run_for(2.0);
+  EXPECT_EQ(s.violation, "");
+  const auto groups = groups_of(s.sim);
+  EXPECT_EQ(groups.size(), 1u);
+  return groups.empty() ? std::vector<msg::AgentId>{} : groups.begin()->second;
+}
+
+TEST(GroupFormation, ASlowPreferredCandidateIsReplacedAfterTheCandidateTimeout) {
+  EXPECT_EQ(group_with_a_slow_preferred_candidate(Config{}), (std::vector<msg::AgentId>{1, 2, 4}));
+}
+
+TEST(GroupFormation, WithAPreferredTimeoutASlowPreferredCandidateIsWaitedFor) {
+  Config cfg;
+  cfg.preferred_timeout_s = 1.5;
+  EXPECT_EQ(group_with_a_slow_preferred_candidate(cfg), (std::vector<msg::AgentId>{1, 2, 3}));
+}
+
 }  // namespace
 }  // namespace swarm::groups::testing

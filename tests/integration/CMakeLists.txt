@@ -2,7 +2,7 @@
 # nothing of its run is left running.
 swarm_add_test(integration_tests
   SOURCES swarm_run_test.cpp groups_test.cpp strategies_test.cpp
-  LIBS swarm_dds swarm_runtime swarm_field swarm_scenario swarm_sim nlohmann_json::nlohmann_json
+  LIBS swarm_dds swarm_runtime swarm_field swarm_scenario swarm_sim swarm_recorder nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)
-add_dependencies(integration_tests swarm swarm-agent swarm-field-service swarm-coordinator)
+add_dependencies(integration_tests swarm swarm-agent swarm-field-service swarm-coordinator swarm-recorder)

@@ -6,7 +6,8 @@
 #include <fstream>
 #include <map>
 
-#include "swarm/dds/topics.hpp"
+#include "swarm/recorder/query.hpp"
+#include "swarm/recorder/run_database.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
@@ -64,11 +65,13 @@ TEST(SwitchingOverDds, ProcessesGiveTheSameTrajectoriesSwitchesAndGroupAsTheInPr
 }
 
 TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) {
-  // Four agents cooperate from the first step (Sec. 6.3.1's light field); once the group's
-  // estimates flow, the member computing them is killed with SIGKILL. Another member must take
-  // over from the last published estimate: the next estimate comes from a different member, for
-  // the next steps, with the covariance continuing (not restarted from P0), and the group of
-  // three reaches the light.
+  // Four agents cooperate from the first step (Sec. 6.3.1's light field); at step 20 the launcher
+  // kills the member computing the group's estimates (the fault target group_estimator) with
+  // SIGKILL. Another member must take over from the last published estimate: the next estimate
+  // comes from a different member, for a later step, with the covariance continuing (not
+  // restarted from P0), and the group of three reaches the light. Everything is read from the
+  // recorded run (run.db), whose recorder is matched before the first step, so no estimate can
+  // be missed by a late observer.
   const std::string dir = fresh_dir("estimator-kill");
   std::filesystem::create_directories(dir);
   const std::string file = dir + "/coop.yaml";
@@ -80,71 +83,60 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
          "agents: {count: 4, region: {min: [-1.5, -1.5], max: [-1.0, -1.0]}, max_step: 0.3}\n"
          "strategy: {type: cooperative, step: 0.05, filter: kalman, Q: 1, W: 0.01, V: 0.01, P0: 1, radius: 0.2, coop_step: 0.05}\n"
          "clock: {mode: lockstep, dt: 0.1, step_timeout_s: 8}\n"
-         "stop: {max_steps: 400, distance_tolerance: 0.25, require: any}\non_agent_exit: continue\n";
+         "stop: {max_steps: 400, distance_tolerance: 0.25, require: any}\non_agent_exit: continue\n"
+         "faults:\n  - {kind: kill, step: 20, target: group_estimator}\n";
   }
-  const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
-  dds::Reader<msg::GroupEstimate> estimates(p);
-  dds::Reader<msg::Event> events(p);
-  std::vector<json> takeovers;
-  const auto take_events = [&] {
-    for (auto& e : events.take())
-      if (e.valid && e.data.kind == "estimator_takeover") takeovers.push_back(json::parse(e.data.detail));
-  };
   const std::string run = dir + "/run";
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain", std::to_string(domain.domain())},
-                         dir + "/out.txt");
-  std::vector<msg::GroupEstimate> seen;
-  std::size_t samples = 0;
-  std::optional<msg::AgentId> victim;
-  std::uint64_t killed_after = 0;
-  int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
-  while (::waitpid(c.pid, &status, WNOHANG) != c.pid) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "swarm run did not finish";
-    for (auto& e : estimates.take()) {
-      ++samples;
-      if (e.valid && !e.data.state.empty()) seen.push_back(e.data);
-    }
-    if (!victim && seen.size() >= 5) {
-      victim = seen.back().estimator_id;
-      killed_after = seen.back().step;
-      const auto pids = processes_mentioning(run, "--id " + std::to_string(*victim) + " ");
-      ASSERT_EQ(pids.size(), 1u);
-      ::kill(pids.front(), SIGKILL);
-    }
-    take_events();
-    std::this_thread::sleep_for(2ms);
-  }
-  take_events();
-  for (auto& e : estimates.take())
-    if (e.valid && !e.data.state.empty()) seen.push_back(e.data);
-  ASSERT_TRUE(victim.has_value()) << "no group estimates seen (" << samples << " samples)";
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
+  const int rc = c.wait(180s);
   const json s = json::parse(c.output(), nullptr, false);
-  ASSERT_FALSE(s.is_discarded()) << c.output();
+  ASSERT_FALSE(s.is_discarded()) << "exit " << rc << ": " << c.output();
+  ASSERT_EQ(rc, 0) << s.dump(2);
   EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
-  // The last estimate of the victim and the first of its successor.
-  const msg::GroupEstimate* before = nullptr;
-  const msg::GroupEstimate* after = nullptr;
-  for (const auto& e : seen) {
-    if (e.estimator_id == *victim && (!before || e.step > before->step)) before = &e;
-    if (e.estimator_id != *victim && e.step > killed_after && (!after || e.step < after->step)) after = &e;
+  ASSERT_EQ(s["faults"].size(), 1u) << s["faults"].dump(2);
+  ASSERT_EQ(s["faults"][0]["kind"], "fault_injected") << s["faults"].dump(2);
+  const std::string process = s["faults"][0]["detail"]["process"].get<std::string>();
+  ASSERT_EQ(process.rfind("agent-", 0), 0u) << process;
+  const auto victim = static_cast<msg::AgentId>(std::stoul(process.substr(6)));
+
+  recorder::RunDatabase rdb(recorder::resolve_run_db(run), recorder::RunDatabase::Mode::ReadOnly);
+  struct Estimate {
+    std::int64_t step;
+    msg::AgentId estimator;
+    std::int64_t group;
+    double p00;  // the field value's variance, P(0, 0)
+  };
+  std::vector<Estimate> seen;
+  {
+    recorder::Query q(rdb.handle(),
+                      "SELECT step, estimator_id, group_id, json_extract(covariance, '$[0]') FROM estimates "
+                      "WHERE covariance IS NOT NULL AND json_array_length(covariance) > 0 ORDER BY step");
+    while (q.next()) seen.push_back({q.i(0), static_cast<msg::AgentId>(q.i(1)), q.i(2), q.d(3)});
   }
-  ASSERT_NE(before, nullptr);
+  // The last estimate of the victim and the first of its successor.
+  const Estimate* before = nullptr;
+  const Estimate* after = nullptr;
+  for (const auto& e : seen) {
+    if (e.estimator == victim && (!before || e.step > before->step)) before = &e;
+    if (e.estimator != victim && before && e.step > before->step && (!after || e.step < after->step)) after = &e;
+  }
+  ASSERT_NE(before, nullptr) << "the victim agent-" << victim << " published no estimate (" << seen.size() << " recorded)";
   ASSERT_NE(after, nullptr) << "no other member published an estimate after the kill";
-  EXPECT_NE(after->estimator_id, *victim);
-  EXPECT_EQ(after->group_id, before->group_id);
+  EXPECT_GE(before->step, 15) << "the estimates flowed before the kill at step 20";
+  EXPECT_EQ(after->group, before->group);
   // Continuity: the successor imported the victim's last published estimate (its event says
   // which), its first estimate is for a later step, and the field-value variance carries on at
   // the scale it had reached.
+  std::vector<json> takeovers;
+  {
+    recorder::Query q(rdb.handle(), "SELECT detail FROM events WHERE kind = 'estimator_takeover' ORDER BY recv_wall_s");
+    while (q.next()) takeovers.push_back(json::parse(q.s(0)));
+  }
   ASSERT_EQ(takeovers.size(), 1u);
-  EXPECT_EQ(takeovers[0]["previous_estimator"].get<msg::AgentId>(), *victim);
-  EXPECT_EQ(takeovers[0]["agent"].get<msg::AgentId>(), after->estimator_id);
-  EXPECT_EQ(takeovers[0]["from_step"].get<std::uint64_t>(), before->step);
-  EXPECT_GT(after->step, before->step);
+  EXPECT_EQ(takeovers[0]["previous_estimator"].get<msg::AgentId>(), victim);
+  EXPECT_EQ(takeovers[0]["agent"].get<msg::AgentId>(), after->estimator);
+  EXPECT_EQ(takeovers[0]["from_step"].get<std::int64_t>(), before->step);
   EXPECT_LE(after->step, before->step + 15) << "the takeover took too many steps";
-  ASSERT_FALSE(after->covariance.empty());
-  ASSERT_FALSE(before->covariance.empty());
-  EXPECT_LT(after->covariance[0], 3.0 * before->covariance[0] + 1e-9) << "the successor restarted the filter";
+  EXPECT_LT(after->p00, 3.0 * before->p00 + 1e-9) << "the successor restarted the filter";
   EXPECT_TRUE(processes_mentioning(run).empty());
 }

@@ -190,6 +190,7 @@ class AgentLogic {
   std::optional<strategies::RazumikhinSwitch> raz_;
   msg::Step request_step_ = 0;  // step whose pose said Requesting
   bool asked_ = false;          // the help request went to the group-formation service
+  bool ask_again_ = false;      // cooperative strategy: refused, so ask again at this step's pose
   std::uint64_t refused_at_ask_ = 0;
   std::set<msg::GroupId> left_groups_;  // groups we left: never adopted again
   std::vector<Sample> fresh_;   // readings released since the last step (Razumikhin input)

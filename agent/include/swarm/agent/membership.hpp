@@ -11,7 +11,8 @@ namespace swarm::agent {
 // requests (from the Refused events the caller drained).
 Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
 
-// Protocol configuration for an agent of a scenario (observable minimum 3 in 2D, 4 in 3D).
-groups::Config group_config(int dims, std::uint32_t incarnation);
+// Protocol configuration for an agent of a scenario (observable minimum 3 in 2D, 4 in 3D; in
+// lock-step runs the requester waits longer for the candidates it chose, preferred_timeout_s).
+groups::Config group_config(int dims, std::uint32_t incarnation, bool lockstep);
 
 }  // namespace swarm::agent

@@ -34,6 +34,11 @@ struct Config {
   // A candidate that has not answered after this long is not waited for: the next nearest free
   // agent is asked as well (the first one stays asked and may still accept).
   double candidate_timeout_s = 0.3;
+  // The same for the requester's preferred candidates (its own choice, e.g. its nearest free
+  // agents at the previous step), if longer. Lock-step runs set it (agent::group_config) so that
+  // a slow answer on a loaded machine cannot change who joins: the group is then the one an
+  // in-process run forms, at the cost of waiting up to this long for a candidate that is gone.
+  double preferred_timeout_s = 0.0;
   // After this long a request may commit with fewer than N_min members if no other free agent
   // is known (Alg. 4.4.4, "if N < N_min").
   double give_up_s = 1.0;
@@ -226,6 +231,8 @@ class GroupMember {
   bool grant_valid(msg::AgentId a, double now) const;
   msg::AgentId leader(double now) const;
   std::vector<msg::AgentId> free_candidates(const Pending& p, double now) const;
+  // How long an asked candidate counts as about to answer (preferred_timeout_s or candidate_timeout_s).
+  double answer_wait(const Pending& p, msg::AgentId candidate) const;
   Vec3 reference_position() const;
 
   void handle_request(const msg::GroupMessage& m, double now);

@@ -73,7 +73,8 @@ class SimNet {
   void restart(msg::AgentId a);
   void pause(msg::AgentId a);
   void resume(msg::AgentId a);
-  void request_help(msg::AgentId a, std::uint32_t n_min, const std::string& reason = "help");
+  void request_help(msg::AgentId a, std::uint32_t n_min, const std::string& reason = "help",
+                    std::vector<msg::AgentId> preferred = {});
   void dissolve(msg::AgentId a, const std::string& reason = "switch back");
   void leave(msg::AgentId a, const std::string& reason = "leave");
   void request_merge(msg::AgentId a, msg::GroupId other_group, msg::AgentId other_leader);

@@ -61,6 +61,8 @@ class GroupShell {
   // The report's "groups" section: requests (with request-to-commit latency), events, role.
   nlohmann::json groups_report(double now_s) const;
   std::uint64_t messages_written() const { return msg_writer_.written(); }
+  // Group-message writers our reader has matched (every agent's group shell, ours included).
+  std::uint32_t matched_writers() const { return msg_reader_.matched_writers(); }
   std::uint64_t messages_received() const { return received_; }
 
  private:
