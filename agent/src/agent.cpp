@@ -10,11 +10,19 @@
 namespace swarm::agent {
 namespace {
 constexpr std::uint64_t kPerturbationStream = 0xA6E47;
-constexpr std::size_t kKeepSteps = 8;  // recent poses / measurements / estimates kept per source
 
-template <class Map>
-void prune(Map& m, std::size_t keep) {
-  while (m.size() > keep) m.erase(m.begin());
+const msg::Measurement* of_agent(const std::vector<msg::Measurement>& ms, msg::AgentId a) {
+  for (const auto& m : ms)
+    if (m.agent_id == a) return &m;
+  return nullptr;
+}
+void set_of_agent(std::vector<msg::Measurement>& ms, const msg::Measurement& m) {
+  for (auto& x : ms)
+    if (x.agent_id == m.agent_id) {
+      x = m;
+      return;
+    }
+  ms.push_back(m);
 }
 }  // namespace
 
@@ -102,8 +110,7 @@ void AgentLogic::on_reading(const msg::Reading& r) {
   const Sample s{r.step, r.position, r.value};
   history_.push_back(s);
   while (history_.size() > 3) history_.pop_front();
-  own_by_step_[r.step] = s;
-  prune(own_by_step_, kKeepSteps);
+  if (Sample* slot = own_by_step_.put(r.step)) *slot = s;
   fresh_.push_back(s);
   if (mode_ == msg::Mode::Individual || mode_ == msg::Mode::Requesting) path_.push_back(s);
   msg::Measurement m;
@@ -118,23 +125,24 @@ void AgentLogic::on_reading(const msg::Reading& r) {
 void AgentLogic::on_peer_pose(const msg::Pose& p) {
   if (p.agent_id == cfg_.id) return;
   auto& m = peers_[p.agent_id];
-  if (!m.empty() && p.incarnation < m.rbegin()->second.incarnation) return;  // an older life
-  m[p.step] = p;
-  prune(m, kKeepSteps);
+  if (!m.empty() && p.incarnation < m.newest()->value.incarnation) return;  // an older life
+  if (msg::Pose* slot = m.put(p.step)) *slot = p;
 }
 
 void AgentLogic::on_peer_measurement(const msg::Measurement& m) {
   // Kept whatever our group: a member's measurement can arrive before we learn we are a member.
   if (m.group_id == 0) return;
-  if (!measurements_.empty() && m.step + kKeepSteps < measurements_.rbegin()->first) return;
-  measurements_[m.step][m.agent_id] = m;
-  prune(measurements_, kKeepSteps);
+  if (!measurements_.empty() && m.step + kKeepSteps < measurements_.newest()->step) return;
+  bool fresh = false;
+  if (StepMeasurements* slot = measurements_.put(m.step, &fresh)) {
+    if (fresh) slot->clear();
+    set_of_agent(*slot, m);
+  }
 }
 
 void AgentLogic::on_group_estimate(const msg::GroupEstimate& e) {
   auto& g = estimates_[e.group_id];
-  g[e.step] = e;
-  prune(g, kKeepSteps);
+  if (msg::GroupEstimate* slot = g.put(e.step)) *slot = e;
   // At most a few other groups' estimates (a group we may be about to join).
   for (auto it = estimates_.begin(); estimates_.size() > 4 && it != estimates_.end();)
     it = (group_ && it->first == group_->group_id) || it->first == e.group_id ? std::next(it) : estimates_.erase(it);
@@ -153,33 +161,32 @@ void AgentLogic::on_membership(const Membership& m) { membership_ = m; }
 
 const msg::Pose* AgentLogic::peer_pose_at(msg::AgentId id, msg::Step s) const {
   const auto it = peers_.find(id);
-  if (it == peers_.end() || it->second.empty()) return nullptr;
-  auto jt = it->second.upper_bound(s);  // first pose after s
-  if (jt == it->second.begin()) return nullptr;
-  return &std::prev(jt)->second;
+  if (it == peers_.end()) return nullptr;
+  const auto* e = it->second.at_or_before(s);
+  return e ? &e->value : nullptr;
 }
 
-bool AgentLogic::gate(msg::Step k, std::string* why) const {
+bool AgentLogic::gate(msg::Step k, Progress& pr) const {
   // Lock-step: the data of step k-1 that this step may use must all be in (ARCHITECTURE.md,
   // "Strategies"): every live peer's pose k-1, and the outcome of every request made at k-1.
   for (const msg::AgentId p : live_peers_) {
     const msg::Pose* q = peer_pose_at(p, k - 1);
     const auto it = peers_.find(p);
-    if (it == peers_.end() || it->second.rbegin()->first + 1 < k) {
-      *why = "the pose of step " + std::to_string(k - 1) + " of agent " + std::to_string(p);
+    if (it == peers_.end() || it->second.empty() || it->second.newest()->step + 1 < k) {
+      describe_wait(pr, [&] { return "the pose of step " + std::to_string(k - 1) + " of agent " + std::to_string(p); });
       return false;
     }
     if (q && q->step == k - 1 && q->mode == msg::Mode::Requesting) {
       const bool i_asked_too = mode_ == msg::Mode::Requesting && request_step_ == k - 1;
       if (i_asked_too && p > cfg_.id) continue;  // the lower id goes first; p will give way
       if (!resolved_.count({p, k - 1})) {
-        *why = "the outcome of agent " + std::to_string(p) + "'s request for help at step " + std::to_string(k - 1);
+        describe_wait(pr, [&] { return "the outcome of agent " + std::to_string(p) + "'s request for help at step " + std::to_string(k - 1); });
         return false;
       }
     }
   }
   if (membership_.role == Membership::Role::Reserved) {
-    *why = "the group request this agent accepted (Commit or Abort)";
+    describe_wait(pr, [] { return std::string("the group request this agent accepted (Commit or Abort)"); });
     return false;
   }
   return true;
@@ -282,10 +289,9 @@ void AgentLogic::adopt_estimator(msg::Step k, Progress& pr) {
   }
   // Continue from the newest estimate of this group (ours or the previous estimator's), with the
   // current members: a member that left drops out, a new one enters at its present position.
-  const msg::GroupEstimate* last = nullptr;
   const auto& mine = estimates_[group_->group_id];
-  for (auto it = mine.rbegin(); it != mine.rend(); ++it)
-    if (!it->second.state.empty()) { last = &it->second; break; }
+  const auto* newest = mine.newest_where(~msg::Step{0}, [](const msg::GroupEstimate& e) { return !e.state.empty(); });
+  const msg::GroupEstimate* last = newest ? &newest->value : nullptr;
   bool imported = false;
   if (last) {
     msg::GroupEstimate e = *last;
@@ -324,44 +330,52 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
     m.agent_id = cfg_.id;
     m.step = k - 1;
     m.group_id = gid;
-    const auto it = own_by_step_.find(k - 1);
-    if (it != own_by_step_.end()) {
-      m.position = it->second.position;
-      m.value = it->second.value;
+    if (const Sample* own = own_by_step_.find(k - 1)) {
+      m.position = own->position;
+      m.value = own->value;
     } else {
       m.position = pose_.position;
       m.missing = true;
     }
     pending_.clear();
-    measurements_[k - 1][cfg_.id] = m;
-    prune(measurements_, kKeepSteps);
+    bool fresh = false;
+    if (StepMeasurements* slot = measurements_.put(k - 1, &fresh)) {
+      if (fresh) slot->clear();
+      set_of_agent(*slot, m);
+    }
     pr.out.measurements.push_back(std::move(m));
     phase_ = Phase::Measured;
   }
   if (phase_ == Phase::Measured) {  // B: every member's measurement; the estimator's filter step
-    std::map<msg::AgentId, msg::Measurement> have;
-    for (const auto& [a, m] : measurements_[k - 1])
-      if (m.group_id == gid && std::binary_search(members.begin(), members.end(), a)) have.emplace(a, m);
-    std::vector<msg::AgentId> lacking;
-    for (const msg::AgentId a : members)
-      if (!have.count(a)) lacking.push_back(a);
-    if (!lacking.empty() && !force) {
-      pr.waiting_for = "the measurement of step " + std::to_string(k - 1) + " of member " + std::to_string(lacking.front());
+    // The members' measurements of step k-1, in member (id) order.
+    static const StepMeasurements kNone;
+    const StepMeasurements* step_ms = measurements_.find(k - 1);
+    const StepMeasurements& all = step_ms ? *step_ms : kNone;
+    std::vector<msg::Measurement>& have = coop_have_;
+    have.clear();
+    std::optional<msg::AgentId> lacking;
+    for (const msg::AgentId a : members) {
+      const msg::Measurement* m = of_agent(all, a);
+      if (m && m->group_id == gid) have.push_back(*m);
+      else if (!lacking) lacking = a;
+    }
+    if (lacking && !force) {
+      describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of member " + std::to_string(*lacking); });
       return false;
     }
-    std::vector<msg::Measurement> ms;
-    bool complete = lacking.empty();
-    for (const auto& [a, m] : have) {
+    std::vector<msg::Measurement>& ms = coop_ms_;
+    ms.clear();
+    bool complete = !lacking;
+    for (const auto& m : have) {
       if (m.missing) complete = false;
       else ms.push_back(m);
     }
     // The SNR back-switch (eq. (99)-(100)), in every member: the prediction made before these
     // readings (the estimate of the previous step at the new positions).
-    const msg::GroupEstimate* prev = nullptr;
-    const auto& mine = estimates_[gid];
-    for (auto it = mine.rbegin(); it != mine.rend(); ++it)
-      if (it->first < k - 1 && !it->second.state.empty()) { prev = &it->second; break; }
-    std::vector<strategies::SnrSample> samples;
+    const auto* prev_entry = estimates_[gid].newest_where(k - 1, [](const msg::GroupEstimate& e) { return !e.state.empty(); });
+    const msg::GroupEstimate* prev = prev_entry ? &prev_entry->value : nullptr;
+    std::vector<strategies::SnrSample>& samples = coop_samples_;
+    samples.clear();
     if (prev)
       for (const auto& m : ms)
         samples.push_back({m.agent_id, m.value, strategies::GroupEstimator::predicted_reading(*prev, m.position)});
@@ -388,7 +402,7 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
         e.targets.clear();
         for (const msg::AgentId a : members) {
           Vec3 at = pose_.position;
-          if (const auto it = have.find(a); it != have.end()) at = it->second.position;
+          if (const msg::Measurement* m = of_agent(have, a)) at = m->position;
           e.targets.push_back(msg::FormationTarget{a, at});
         }
       }
@@ -407,14 +421,13 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
     phase_ = Phase::Estimated;
   }
   // C: move to our target in the estimate of step k-1.
-  const msg::GroupEstimate* e = nullptr;
   const auto& mine = estimates_[gid];
-  if (const auto it = mine.find(k - 1); it != mine.end()) e = &it->second;
+  const msg::GroupEstimate* e = mine.find(k - 1);
   if (!e && !force) {
-    pr.waiting_for = "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator);
+    describe_wait(pr, [&] { return "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator); });
     return false;
   }
-  if (!e && !mine.empty()) e = &mine.rbegin()->second;
+  if (!e && !mine.empty()) e = &mine.newest()->value;
   *move = Vec3::Zero();
   if (e)
     if (const auto t = strategies::GroupEstimator::target_of(*e, cfg_.id)) *move = *t - pose_.position;
@@ -512,16 +525,30 @@ void AgentLogic::finish_step(msg::Step k, double time_s, const Vec3& move, Progr
 
 Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
   Progress pr;
+  advance(k, time_s, force, pr);
+  return pr;
+}
+
+void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
+  pr.done = false;
+  pr.waiting_for.clear();
+  StepOutput& o = pr.out;
+  o.measurements.clear();
+  o.estimates.clear();
+  o.switches.clear();
+  o.events.clear();
+  o.help.reset();
+  o.dissolve = false;
   if (step_ != k) {
     step_ = k;
     phase_ = Phase::Begin;
   } else if (phase_ == Phase::Done) {
     pr.done = true;
     pr.out.pose = pose_;
-    return pr;
+    return;
   }
   if (phase_ == Phase::Begin) {
-    if (!force && uses_peers() && !gate(k, &pr.waiting_for)) return pr;
+    if (!force && uses_peers() && !gate(k, pr)) return;
     phase_ = Phase::Gated;
     // Our pose k-1 said Requesting: go ahead, or give way to a lower id that asked at the same step.
     if (mode_ == msg::Mode::Requesting && !asked_) {
@@ -548,8 +575,8 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
                              {"reason", pr.out.help->reason}}
                   .dump());
         if (!force) {
-          pr.waiting_for = "the group-formation service to take the request";
-          return pr;
+          describe_wait(pr, [] { return std::string("the group-formation service to take the request"); });
+          return;
         }
       }
     }
@@ -573,8 +600,8 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
       emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual,
                   "refused: " + membership_.refusal + (ask_again_ ? "; asking again at step " + std::to_string(k) : ""));
     } else if (!force) {
-      pr.waiting_for = "the outcome of this agent's request for help of step " + std::to_string(request_step_);
-      return pr;
+      describe_wait(pr, [&] { return "the outcome of this agent's request for help of step " + std::to_string(request_step_); });
+      return;
     }
   }
   // Membership: join a group that formed around us, follow its changes, leave when it is gone.
@@ -595,7 +622,7 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
 
   Vec3 move = Vec3::Zero();
   if (mode_ == msg::Mode::Cooperative) {
-    if (!cooperative_step(k, force, pr, &move)) return pr;
+    if (!cooperative_step(k, force, pr, &move)) return;
   } else if (fish_) {
     move = fish_move();
     fresh_.clear();
@@ -626,11 +653,12 @@ Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {
   }
   ask_again_ = false;
   finish_step(k, time_s, move, pr);
-  return pr;
+  return;
 }
 
 StepOutput AgentLogic::act(msg::Step k, double time_s) {
-  Progress p = advance(k, time_s, true);
+  Progress p;
+  advance(k, time_s, true, p);
   return std::move(p.out);
 }
 

@@ -4,22 +4,32 @@ namespace swarm::agent {
 
 Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal) {
   Membership out;
+  assign_membership(out, m, refused, refusal);
+  return out;
+}
+
+void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal) {
   switch (m.role()) {
     case groups::Role::Free: out.role = Membership::Role::Free; break;
     case groups::Role::Requesting: out.role = Membership::Role::Requesting; break;
     case groups::Role::Reserved: out.role = Membership::Role::Reserved; break;
     case groups::Role::Member: out.role = Membership::Role::Member; break;
   }
-  if (const auto g = m.group(); g && m.role() == groups::Role::Member) {
+  if (const groups::GroupView* g = m.group_view()) {
     out.group_id = g->group_id;
     out.epoch = g->epoch;
     out.members = g->members;
-    out.estimator = g->estimator;
+    out.estimator = m.group_estimator();
     out.n_min = g->n_min;
+  } else {
+    out.group_id = 0;
+    out.epoch = 0;
+    out.members.clear();
+    out.estimator = 0;
+    out.n_min = 0;
   }
   out.refused = refused;
   out.refusal = refusal;
-  return out;
 }
 
 groups::Config group_config(int dims, std::uint32_t incarnation, bool lockstep) {

@@ -31,7 +31,15 @@ Expected<Mat> spd_inverse(const Mat& m, const char* what) {
   Eigen::LLT<Mat> llt(m);
   if (llt.info() != Eigen::Success || !m.allFinite())
     return make_error(ErrorCode::NotPositiveDefinite, std::string(what) + " is not positive definite");
-  Mat inv = llt.solve(Mat::Identity(m.rows(), m.cols()));
+  // Column by column: for these small fixed sizes the vector solves are inlined, where a solve
+  // with a matrix right-hand side goes through Eigen's general blocked kernel (5x slower).
+  Mat inv(m.rows(), m.cols());
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    typename Mat::ColXpr col = inv.col(j);
+    col.setZero();
+    col[j] = 1.0;
+    llt.solveInPlace(col);
+  }
   inv = 0.5 * (inv + inv.transpose()).eval();
   if (!inv.allFinite()) return make_error(ErrorCode::NotPositiveDefinite, std::string(what) + " is numerically singular");
   return inv;

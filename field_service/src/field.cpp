@@ -122,7 +122,8 @@ class CylinderField final : public Field {
   }
   int dims() const override { return 3; }
   std::vector<Source> minima() const override { return {Source{c_, 0.0}}; }
-  double distance_to_minimum(const Vec3& r) const override {
+  using Field::distance_to_minimum;
+  double distance_to_minimum(const Vec3& r, const std::vector<Source>&) const override {
     const Vec3 d = r - c_;
     return std::hypot(d.x(), d.y());
   }
@@ -158,10 +159,10 @@ void require_positive(double v, const char* what) {
 
 }  // namespace
 
-double Field::distance_to_minimum(const Vec3& r) const {
+double Field::distance_to_minimum(const Vec3& r, const std::vector<Source>& minima) const {
   double best = std::numeric_limits<double>::infinity();
   const Vec3 q = dims() == 2 ? planar(r) : r;
-  for (const auto& m : minima()) {
+  for (const auto& m : minima) {
     const Vec3 p = dims() == 2 ? planar(m.position) : m.position;
     best = std::min(best, (q - p).norm());
   }

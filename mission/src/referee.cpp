@@ -6,9 +6,9 @@
 namespace swarm::mission {
 
 Referee::Referee(const scenario::StopSpec& stop, const field::Field& field)
-    : stop_(stop), field_(field), z_min_(field.z_min()) {}
+    : stop_(stop), field_(field), minima_(field.minima()), z_min_(field.z_min()) {}
 
-double Referee::distance_to_source(const Vec3& r) const { return field_.distance_to_minimum(r); }
+double Referee::distance_to_source(const Vec3& r) const { return field_.distance_to_minimum(r, minima_); }
 
 bool Referee::at_source(const Vec3& r) const {
   if (!stop_.value_tolerance && !stop_.distance_tolerance) return false;

@@ -22,6 +22,7 @@ class GroupBus {
       members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(dims, 0, true));  // the in-process run is lock-step
     refused_.assign(static_cast<std::size_t>(n), 0);
     refusal_.assign(static_cast<std::size_t>(n), "");
+    memberships_.resize(static_cast<std::size_t>(n));
   }
   double now() const { return now_; }
   void set_step(msg::Step k) {
@@ -52,19 +53,22 @@ class GroupBus {
     members_[i].dissolve(now_, reason);
     flush();
   }
-  agent::Membership membership(std::size_t i) const {
-    return agent::membership_of(members_[i], refused_[i], refusal_[i]);
+  const agent::Membership& membership(std::size_t i) {
+    agent::assign_membership(memberships_[i], members_[i], refused_[i], refusal_[i]);
+    return memberships_[i];
   }
   msg::GroupId group_id(std::size_t i) const {
-    const auto g = members_[i].group();
+    const groups::GroupView* g = members_[i].group_view();
     return g && members_[i].role() == groups::Role::Member ? g->group_id : 0;
   }
 
  private:
-  static constexpr double kTick = 0.02;
+  // Half the heartbeat interval (the protocol's requirement, group_member.hpp), and no more than
+  // Config::clock_margin_s (tick period plus skew; there is no skew here).
+  static constexpr double kTick = 0.05;
   bool active() const {
     for (const auto& m : members_)
-      if (m.role() != groups::Role::Free || m.group()) return true;
+      if (m.role() != groups::Role::Free || m.group_view()) return true;
     return false;
   }
   void tick() {
@@ -113,6 +117,7 @@ class GroupBus {
   std::vector<groups::GroupMember> members_;
   std::vector<std::uint64_t> refused_;
   std::vector<std::string> refusal_;
+  std::vector<agent::Membership> memberships_;
   double now_ = 0.0;
   msg::Step step_ = 0;
 };
@@ -126,7 +131,10 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
   const auto N = static_cast<std::size_t>(n);
   std::vector<agent::AgentLogic> agents;
   agents.reserve(N);
-  for (int i = 0; i < n; ++i) agents.emplace_back(agent::config_from_scenario(s, static_cast<msg::AgentId>(i)));
+  for (int i = 0; i < n; ++i) {
+    agents.emplace_back(agent::config_from_scenario(s, static_cast<msg::AgentId>(i)));
+    agents.back().set_describe_waits(false);  // only a stall (below) says what it waited for
+  }
   const bool peers = agents.front().uses_peers();
   EpisodeResult out;
   if (opts.record_trajectories) out.trajectories.resize(N);
@@ -143,7 +151,10 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
 
   // The in-memory bus: readings wait per agent for their delivery step; everything else is
   // delivered to every peer at once.
-  std::vector<std::multimap<std::pair<msg::Step, msg::Step>, msg::Reading>> inbox(N);
+  // Per agent, ordered by (deliver_step, step), equal keys in arrival order (a sorted vector:
+  // it holds a reading or two, and keeps its storage from step to step).
+  std::vector<std::vector<msg::Reading>> inbox(N);
+  const auto key = [](const msg::Reading& r) { return std::make_pair(r.deliver_step, r.step); };
   std::vector<msg::Pose> poses(N);
 
   const auto publish_pose = [&](std::size_t i, msg::Pose p) {
@@ -160,7 +171,9 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     if (a.dropped) { ++out.dropped; return; }
     msg::Reading r = a.reading;
     r.incarnation = p.incarnation;
-    inbox[i].emplace(std::make_pair(r.deliver_step, r.step), r);
+    auto& box = inbox[i];
+    box.insert(std::upper_bound(box.begin(), box.end(), r, [&](const msg::Reading& a, const msg::Reading& b) { return key(a) < key(b); }),
+               std::move(r));
   };
   const auto route = [&](std::size_t i, agent::StepOutput& o) {
     bool any = false;
@@ -195,6 +208,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
 
   msg::Step k = 0;
   std::vector<char> done(N);
+  std::vector<agent::Progress> progress(N);  // reused: their vectors keep their storage
   for (;;) {
     const mission::Verdict v = referee.judge(k, poses);
     if (v.stop) {
@@ -208,10 +222,9 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     const double t = static_cast<double>(k) * s.clock.dt;
     for (std::size_t i = 0; i < N; ++i) {
       auto& box = inbox[i];
-      while (!box.empty() && box.begin()->first.first < k) {
-        agents[i].on_reading(box.begin()->second);
-        box.erase(box.begin());
-      }
+      std::size_t used = 0;
+      while (used < box.size() && box[used].deliver_step < k) agents[i].on_reading(box[used++]);
+      box.erase(box.begin(), box.begin() + static_cast<std::ptrdiff_t>(used));
     }
     if (!peers) {
       for (std::size_t i = 0; i < N; ++i) publish_pose(i, agents[i].act(k, t).pose);
@@ -224,25 +237,32 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     const double wait_started = bus->now();
     while (remaining > 0) {
       bool progressed = false;
-      std::string waiting;
       for (std::size_t i = 0; i < N; ++i) {
         if (done[i]) continue;
         agents[i].on_membership(bus->membership(i));
-        agent::Progress pr = agents[i].advance(k, t, false);
+        agent::Progress& pr = progress[i];
+        agents[i].advance(k, t, false, pr);
         progressed |= route(i, pr.out);
         if (pr.done) {
           done[i] = 1;
           --remaining;
           progressed = true;
           publish_pose(i, pr.out.pose);
-        } else if (waiting.empty()) {
-          waiting = "agent " + std::to_string(i) + " waits for " + pr.waiting_for;
         }
       }
       if (remaining == 0 || progressed) continue;
       bus->slice();  // nobody can move: let the protocol run
-      if (bus->now() - wait_started > opts.stall_timeout_s)
+      if (bus->now() - wait_started > opts.stall_timeout_s) {
+        // Ask the first waiting agent again, in words (the step is idempotent while waiting).
+        std::string waiting;
+        for (std::size_t i = 0; i < N && waiting.empty(); ++i)
+          if (!done[i]) {
+            agents[i].set_describe_waits(true);
+            agents[i].advance(k, t, false, progress[i]);
+            waiting = "agent " + std::to_string(i) + " waits for " + progress[i].waiting_for;
+          }
         throw std::runtime_error("the swarm stalled at step " + std::to_string(k) + ": " + waiting);
+      }
     }
   }
   out.final_poses = poses;

@@ -85,11 +85,13 @@ Expected<msg::GroupEstimate> GroupEstimator::step(msg::Step k, const std::vector
   if (grad.norm() > 0) next -= p_.step * grad / grad.norm();  // eq. (53)
 
   // Jacobi formation step (eq. (37)-(41)).
-  const MatX desired = core::regular_polygon(n, p_.radius, p_.phase);
-  const core::FormationController fc(desired, core::FormationGains{});
+  if (desired_jacobi_.cols() != n - 1) {
+    const core::FormationController fc(core::regular_polygon(n, p_.radius, p_.phase), core::FormationGains{});
+    desired_jacobi_ = fc.desired_jacobi();
+  }
   MatX jac = core::to_jacobi(MatX(r));
   jac.col(0) = next;
-  jac.rightCols(n - 1) += p_.formation_gain * (fc.desired_jacobi() - jac.rightCols(n - 1));
+  jac.rightCols(n - 1) += p_.formation_gain * (desired_jacobi_ - jac.rightCols(n - 1));
   const MatX targets = core::from_jacobi(jac);
 
   msg::GroupEstimate e;

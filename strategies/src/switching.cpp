@@ -53,7 +53,7 @@ void SnrBackSwitch::start(std::uint64_t t_s) {
   reference_.reset();
 }
 
-double SnrBackSwitch::member_snr_db(const std::deque<std::pair<double, double>>& window, double floor,
+double SnrBackSwitch::member_snr_db(const std::vector<std::pair<double, double>>& window, double floor,
                                     bool as_printed) {
   double sum = 0.0, signal = 0.0, noise = 0.0;
   for (const auto& [y, yhat] : window) {
@@ -72,7 +72,8 @@ bool SnrBackSwitch::push(std::uint64_t k, const std::vector<SnrSample>& members)
   for (const auto& m : members) {
     auto& w = windows_[m.agent];
     w.emplace_back(m.y, m.yhat);
-    while (static_cast<int>(w.size()) > p_.memory + 1) w.pop_front();
+    if (const auto keep = static_cast<std::size_t>(p_.memory + 1); w.size() > keep)
+      w.erase(w.begin(), w.end() - static_cast<std::ptrdiff_t>(keep));
     total += member_snr_db(w, p_.floor, p_.as_printed);
   }
   beta_ = total / static_cast<double>(members.size());

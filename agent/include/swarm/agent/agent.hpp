@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/agent/step_window.hpp"
 #include "swarm/core/random.hpp"
 #include "swarm/core/types.hpp"
 #include "swarm/messages.hpp"
@@ -134,7 +135,12 @@ class AgentLogic {
 
   // Decide and take the move of step k (k >= 1); see the header comment.
   Progress advance(msg::Step k, double time_s, bool force);
+  // The same into `pr` (cleared first; its vectors keep their storage: the in-process run).
+  void advance(msg::Step k, double time_s, bool force, Progress& pr);
   StepOutput act(msg::Step k, double time_s);
+  // Whether a waiting step says in words what it waits for (Progress::waiting_for; default on).
+  // Off, waiting_for is a fixed placeholder and a step builds no strings (Monte Carlo sweeps).
+  void set_describe_waits(bool on) { describe_waits_ = on; }
 
   const msg::Pose& pose() const { return pose_; }
   const AgentConfig& config() const { return cfg_; }
@@ -155,7 +161,13 @@ class AgentLogic {
   Vec3 individual_move();
   Vec3 fish_move();
   Vec3 limit_motion(const Vec3& move);
-  bool gate(msg::Step k, std::string* why) const;
+  bool gate(msg::Step k, Progress& pr) const;
+  template <class Describe>
+  void describe_wait(Progress& pr, Describe&& describe) const {
+    if (describe_waits_) pr.waiting_for = describe();
+    else pr.waiting_for = kUndescribedWait;
+  }
+  static constexpr const char* kUndescribedWait = "(undescribed)";
   const msg::Pose* peer_pose_at(msg::AgentId id, msg::Step s) const;
   void start_step(msg::Step k);
   void finish_step(msg::Step k, double time_s, const Vec3& move, Progress& pr);
@@ -168,17 +180,24 @@ class AgentLogic {
   void adopt_estimator(msg::Step k, Progress& pr);
 
   AgentConfig cfg_;
+  bool describe_waits_ = true;
   msg::Pose pose_;
   Rng rng_;
   std::deque<Sample> history_;  // own readings since the last reset, newest last (3 kept)
   std::vector<Sample> path_;    // individual readings (N_min's noise and slope estimates)
-  std::map<msg::Step, Sample> own_by_step_;  // own readings by pose step (recent ones)
+  static constexpr std::size_t kKeepSteps = 8;  // recent poses / measurements / estimates kept per source
+  // One step's measurements of group members (at most one per agent).
+  using StepMeasurements = std::vector<msg::Measurement>;
+  StepWindow<Sample, kKeepSteps> own_by_step_;  // own readings by pose step (recent ones)
   std::vector<msg::Measurement> pending_;
   std::optional<Vec3> last_gradient_;
   std::set<msg::AgentId> live_peers_;
-  std::map<msg::AgentId, std::map<msg::Step, msg::Pose>> peers_;  // recent poses per peer
-  std::map<msg::Step, std::map<msg::AgentId, msg::Measurement>> measurements_;  // of any group
-  std::map<msg::GroupId, std::map<msg::Step, msg::GroupEstimate>> estimates_;
+  std::map<msg::AgentId, StepWindow<msg::Pose, kKeepSteps>> peers_;  // recent poses per peer
+  StepWindow<StepMeasurements, kKeepSteps> measurements_;            // of any group
+  std::map<msg::GroupId, StepWindow<msg::GroupEstimate, kKeepSteps>> estimates_;
+  // Scratch of the cooperative step (kept to reuse their storage).
+  std::vector<msg::Measurement> coop_have_, coop_ms_;
+  std::vector<strategies::SnrSample> coop_samples_;
   std::set<std::pair<msg::AgentId, msg::Step>> resolved_;  // (requester, request step) ended
 
   // Step state.

@@ -10,6 +10,8 @@ namespace swarm::agent {
 // protocol's leader). refused / refusal: the count and last reason of this agent's refused
 // requests (from the Refused events the caller drained).
 Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
+// The same into an existing object (reusing its storage: the in-process run asks every round).
+void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
 
 // Protocol configuration for an agent of a scenario (observable minimum 3 in 2D, 4 in 3D; in
 // lock-step runs the requester waits longer for the candidates it chose, preferred_timeout_s).

@@ -33,7 +33,9 @@ class Field {
   virtual std::string kind() const = 0;
   // Distance from r to the nearest point of the minimum set (default: nearest of minima(), in
   // the field's dims() coordinates). cylinder3d overrides it with the distance to its axis.
-  virtual double distance_to_minimum(const Vec3& r) const;
+  double distance_to_minimum(const Vec3& r) const { return distance_to_minimum(r, minima()); }
+  // The same with minima() computed once by the caller (the referee judges every step).
+  virtual double distance_to_minimum(const Vec3& r, const std::vector<Source>& minima) const;
   // The range a sensor can report (light: [0, max_reading]); noisy readings are clamped to it
   // by World. Default: unbounded.
   virtual std::pair<double, double> reading_range() const;

@@ -32,6 +32,7 @@ class Referee {
  private:
   scenario::StopSpec stop_;
   const field::Field& field_;
+  std::vector<field::Source> minima_;  // computed once (a plume's are found by descent)
   double z_min_;
 };
 

@@ -95,6 +95,7 @@ class GroupEstimator {
   std::optional<core::CooperativeKalman<2>> kalman_;
   std::optional<core::CooperativeHinf<2>> hinf_;
   msg::GroupEstimate last_;
+  MatX desired_jacobi_;  // the regular polygon's Jacobi vectors (fixed for these members)
 };
 
 }  // namespace swarm::strategies

@@ -84,13 +84,13 @@ class SnrBackSwitch {
   const SnrParams& params() const { return p_; }
 
   // beta_{i,k} of eq. (99) for one member's window of (y, yhat).
-  static double member_snr_db(const std::deque<std::pair<double, double>>& window, double floor,
+  static double member_snr_db(const std::vector<std::pair<double, double>>& window, double floor,
                               bool as_printed = true);
 
  private:
   SnrParams p_;
   std::uint64_t t_s_ = 0;
-  std::map<std::uint32_t, std::deque<std::pair<double, double>>> windows_;
+  std::map<std::uint32_t, std::vector<std::pair<double, double>>> windows_;  // oldest first
   std::optional<double> beta_, reference_;
 };
 
