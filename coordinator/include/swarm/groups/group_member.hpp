@@ -145,6 +145,9 @@ class GroupMember {
   msg::AgentId id() const { return self_; }
   Role role() const { return role_; }
   std::optional<GroupView> group() const;
+  // The same view without a copy (nullptr unless a member); its estimator is group_estimator().
+  const GroupView* group_view() const { return group_ && role_ == Role::Member ? &group_->view : nullptr; }
+  msg::AgentId group_estimator() const { return leader(last_tick_); }
   // The group this agent is promised to while Reserved (the request's group id).
   std::optional<msg::GroupId> reserved_for() const;
   // True if this agent, as a member of its group, counts `agent` as a member at time now_s:
