@@ -58,6 +58,13 @@ class FieldService {
         report_(participant_),
         waitset_(participant_) {
     waitset_.attach(poses_);
+    // The scenario's agents' reading writers now, not at their first reading: discovery (the
+    // recorder's, the agents') then runs while the agents start, and the first readings are not
+    // left to a late match. An agent id beyond the scenario's count gets its writer when it appears.
+    for (int i = 0; i < sc_.agents.count; ++i) {
+      const auto id = static_cast<AgentId>(i);
+      reading_writers_[id] = std::make_unique<dds::Writer<msg::Reading>>(participant_, dds::agent_partition(id));
+    }
     runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 

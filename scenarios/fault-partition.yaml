@@ -46,10 +46,7 @@ strategy:
   P0: 100
   radius: 1.0
   coop_step: 0.15
-# step_timeout_s 8 > the DDS lease (5 s, deploy/cyclonedds.xml): a killed agent is then always found
-# gone by its lease first; with the default 5 s the field service may time it out instead, and it
-# then times out every other agent at the next step as well (see docs/FAULTS.md, Not done).
-clock: {mode: lockstep, dt: 0.1, step_timeout_s: 8}
+clock: {mode: lockstep, dt: 0.1}
 stop: {max_steps: 600, distance_tolerance: 0.5, require: any}
 faults:
   - {kind: partition, step: 120, agents: [0, 1], steps: 50}

@@ -272,6 +272,7 @@ void AgentLogic::become_individual() {
 void AgentLogic::start_cooperation(msg::Step k, Progress& pr) {
   mode_ = msg::Mode::Cooperative;
   snr_.emplace(cfg_.switching.snr);
+  snr_step_ = ~msg::Step{0};
   snr_->start(k - 1);  // T_s: the step of the first cooperative measurement
   snr_back_ = false;
   fresh_.clear();
@@ -379,7 +380,12 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
     if (prev)
       for (const auto& m : ms)
         samples.push_back({m.agent_id, m.value, strategies::GroupEstimator::predicted_reading(*prev, m.position)});
-    snr_back_ = snr_ && snr_->push(k - 1, samples) && cfg_.switching.switch_back;
+    // Once per step (phase B can run again, below, when this agent becomes the estimator).
+    if (snr_step_ != k - 1) {
+      snr_step_ = k - 1;
+      snr_back_ = snr_ && snr_->push(k - 1, samples) && cfg_.switching.switch_back;
+    }
+    computed_estimate_ = group_->estimator == cfg_.id;
     if (group_->estimator == cfg_.id) {
       adopt_estimator(k, pr);
       msg::GroupEstimate e;
@@ -423,6 +429,12 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
   // C: move to our target in the estimate of step k-1.
   const auto& mine = estimates_[gid];
   const msg::GroupEstimate* e = mine.find(k - 1);
+  if (!e && group_->estimator == cfg_.id && !computed_estimate_) {
+    // We passed B as a plain member, and the group's view has since made us the estimator (the
+    // previous one left before publishing step k-1): compute it ourselves rather than wait.
+    phase_ = Phase::Measured;
+    return cooperative_step(k, force, pr, move);
+  }
   if (!e && !force) {
     describe_wait(pr, [&] { return "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator); });
     return false;

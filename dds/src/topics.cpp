@@ -17,10 +17,15 @@ dds_qos_t* make_qos(Durability d, int depth) {
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(q, d == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
                                                          : DDS_DURABILITY_VOLATILE);
-  if (depth <= 0)
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-  else
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  const dds_history_kind_t kind = depth <= 0 ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
+  const int32_t keep = depth <= 0 ? DDS_LENGTH_UNLIMITED : depth;
+  dds_qset_history(q, kind, keep);
+  // What a transient-local writer keeps for a reader that matches late (the recorder, a restarted
+  // process) is set by the durability-service history, not the history above; Cyclone's default
+  // is the last sample per instance only, so a late match lost every earlier one (seen as
+  // recordings short of the first poses, readings and events in --isolation netns runs).
+  if (d == Durability::TransientLocal)
+    dds_qset_durability_service(q, 0, kind, keep, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   // A process that dies leaves its instances NOT_ALIVE_DISPOSED (autodispose), which the
   // readers use to tell a departed agent from a silent one.
   dds_qset_writer_data_lifecycle(q, true);

@@ -82,7 +82,7 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
          "noise: {kind: relative, percent: 3, distribution: gaussian}\n"
          "agents: {count: 4, region: {min: [-1.5, -1.5], max: [-1.0, -1.0]}, max_step: 0.3}\n"
          "strategy: {type: cooperative, step: 0.05, filter: kalman, Q: 1, W: 0.01, V: 0.01, P0: 1, radius: 0.2, coop_step: 0.05}\n"
-         "clock: {mode: lockstep, dt: 0.1, step_timeout_s: 8}\n"
+         "clock: {mode: lockstep, dt: 0.1}\n"
          "stop: {max_steps: 400, distance_tolerance: 0.25, require: any}\non_agent_exit: continue\n"
          "faults:\n  - {kind: kill, step: 20, target: group_estimator}\n";
   }

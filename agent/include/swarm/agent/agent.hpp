@@ -214,6 +214,8 @@ class AgentLogic {
   std::set<msg::GroupId> left_groups_;  // groups we left: never adopted again
   std::vector<Sample> fresh_;   // readings released since the last step (Razumikhin input)
   bool snr_back_ = false;       // the SNR back-switch fired at the last measured step
+  msg::Step snr_step_ = ~msg::Step{0};  // the step whose samples the SNR back-switch has
+  bool computed_estimate_ = false;      // phase B of this step ran as the group's estimator
   Membership membership_;
   std::optional<Membership> group_;  // the group we cooperate in (or are about to)
   msg::Step coop_start_ = 0;         // first cooperative step of group_
