@@ -31,6 +31,7 @@ struct Opts {
   double fraction = 1.0;
   double delay_ms = 0.0;
   std::vector<unsigned> agents;
+  std::string layer = "transport";
   double offset_s = 0.0;
   double timeout_s = 35.0;
   bool json = false;
@@ -54,7 +55,9 @@ void add_fault(CLI::App& app, int& exit_code) {
       "  restart TARGET [--after S]  SIGKILL, then a new incarnation after S seconds (agents, recorder)\n"
       "  drop --topic T --fraction F (--steps N | --for S)   drop a share of one topic's samples\n"
       "  delay --topic T --ms M (--steps N | --for S)        hold one topic's samples M ms\n"
-      "  partition --agents 0,1 (--steps N | --for S)        cut these agents off from the rest\n"
+      "  partition --agents 0,1 (--steps N | --for S) [--layer network]\n"
+      "                              cut these agents off from the rest (network: nft between the\n"
+      "                              namespaces of an --isolation netns run, every packet)\n"
       "  skew TARGET --offset S      shift an agent's clock by S seconds (0 undoes it)\n"
       "TARGET: agent-N, field_service, recorder, group_member or group_estimator (the first live group's).\n"
       "Topics: reading, measurement, pose, group/msg, group/estimate, switch, target.\n"
@@ -71,6 +74,8 @@ void add_fault(CLI::App& app, int& exit_code) {
   cmd->add_option("--fraction", o->fraction, "drop: share of samples dropped, (0, 1]")->capture_default_str();
   cmd->add_option("--ms", o->delay_ms, "delay: milliseconds");
   cmd->add_option("--agents", o->agents, "partition: the agents cut off from the rest")->delimiter(',');
+  cmd->add_option("--layer", o->layer, "partition: transport (swarm's readers) or network (nft; --isolation netns runs)")
+      ->capture_default_str();
   cmd->add_option("--offset", o->offset_s, "skew: seconds added to the agent's clock");
   cmd->add_option("--timeout", o->timeout_s, "seconds to wait for the launcher's answer")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the launcher's answer as one JSON object");
@@ -87,6 +92,7 @@ void add_fault(CLI::App& app, int& exit_code) {
       f.delay_ms = o->delay_ms;
       f.offset_s = o->offset_s;
       for (auto a : o->agents) f.agents.push_back(a);
+      f.layer = o->layer;
       f.duration_s = o->for_s;
       const fs::path control = fs::path(o->run) / "control";
       std::ifstream lf(control / "launcher.json");
@@ -99,7 +105,8 @@ void add_fault(CLI::App& app, int& exit_code) {
       if (const auto e = faults::validate(f, launcher.value("agents", 0))) {
         const std::map<std::string, std::string> flag = {{"target", "TARGET"}, {"duration_s", "--for"}, {"steps", "--steps"},
                                                          {"after_s", "--after"}, {"topic", "--topic"}, {"fraction", "--fraction"},
-                                                         {"delay_ms", "--ms"}, {"agents", "--agents"}, {"offset_s", "--offset"}};
+                                                         {"delay_ms", "--ms"}, {"agents", "--agents"}, {"offset_s", "--offset"},
+                                                         {"layer", "--layer"}};
         const auto it = flag.find(e->key);
         return fail((it != flag.end() ? it->second + ": " : "") + e->message, runtime::kExitUsage);
       }

@@ -54,7 +54,7 @@ std::vector<std::string> keys_of(Kind k) {
     case Kind::Restart: return {"target", "after_s"};
     case Kind::Drop: return {"topic", "fraction", "steps", "duration_s"};
     case Kind::Delay: return {"topic", "delay_ms", "steps", "duration_s"};
-    case Kind::Partition: return {"agents", "steps", "duration_s"};
+    case Kind::Partition: return {"agents", "steps", "duration_s", "layer"};
     case Kind::Skew: return {"target", "offset_s"};
   }
   return {};
@@ -143,7 +143,11 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
     }
     if (static_cast<int>(seen.size()) >= agents)
       return FaultError{"agents", "lists every agent: a partition needs someone on the other side"};
+    if (f.layer != "transport" && f.layer != "network")
+      return FaultError{"layer", "'" + f.layer + "' is not a partition layer: transport (default) or network (nft, --isolation netns)"};
   }
+  if (f.kind != Kind::Partition && f.layer != "transport")
+    return FaultError{"layer", "only a partition has a layer (transport or network)"};
   if (f.kind == Kind::Skew && !(std::isfinite(f.offset_s) && std::abs(f.offset_s) <= 3600.0))
     return FaultError{"offset_s", "must be a number of seconds in [-3600, 3600]"};
   return std::nullopt;
@@ -159,7 +163,10 @@ nlohmann::json to_json(const Fault& f) {
     case Kind::Restart: j["after_s"] = f.after_s; break;
     case Kind::Drop: j["topic"] = f.topic; j["fraction"] = f.fraction; break;
     case Kind::Delay: j["topic"] = f.topic; j["delay_ms"] = f.delay_ms; break;
-    case Kind::Partition: j["agents"] = f.agents; break;
+    case Kind::Partition:
+      j["agents"] = f.agents;
+      if (f.layer != "transport") j["layer"] = f.layer;
+      break;
     case Kind::Skew: j["offset_s"] = f.offset_s; break;
     default: break;
   }
@@ -208,6 +215,10 @@ Fault fault_from_json(const nlohmann::json& j) {
   if (j.contains("fraction")) f.fraction = num("fraction");
   if (j.contains("delay_ms")) f.delay_ms = num("delay_ms");
   if (j.contains("offset_s")) f.offset_s = num("offset_s");
+  if (j.contains("layer")) {
+    if (!j["layer"].is_string()) throw std::invalid_argument("layer: must be a string");
+    f.layer = j["layer"].get<std::string>();
+  }
   if (j.contains("agents")) {
     if (!j["agents"].is_array()) throw std::invalid_argument("agents: must be a list of agent ids");
     for (const auto& a : j["agents"]) {
@@ -228,6 +239,7 @@ std::string describe(const Fault& f) {
       s << " agents {";
       for (std::size_t i = 0; i < f.agents.size(); ++i) s << (i ? "," : "") << f.agents[i];
       s << "} from the rest";
+      if (f.layer == "network") s << " (network: nft)";
       break;
     }
     case Kind::Skew: s << " " << f.target << " by " << fmt_num(f.offset_s) << " s"; break;

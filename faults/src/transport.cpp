@@ -79,6 +79,7 @@ std::vector<Rule> rules_for(const Fault& f, std::uint64_t id, const std::string&
     return {r};
   }
   if (f.kind == Kind::Partition) {
+    if (f.layer == "network") return {};  // nft in the namespaces (the launcher), not here
     const auto self = agent_of(process);
     if (!self) return {};
     r.action = Action::Ignore;

@@ -184,6 +184,10 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       }
       default:
         d["fault"] = "window_end";
+        if (f.kind == Kind::Partition && f.layer == "network" && network_cut_.erase(firing.origin) && hooks_.heal_network) {
+          d["layer"] = "network";
+          d["dropped_packets"] = hooks_.heal_network();
+        }
         log_->info("fault window ended: {}", faults::describe(f));
         break;
     }
@@ -257,6 +261,30 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Drop:
     case Kind::Delay:
     case Kind::Partition: {
+      if (f.kind == Kind::Partition && f.layer == "network") {
+        // nft in the namespaces: from now, for every packet (not only the cooperation topics).
+        if (!hooks_.partition_network) {
+          json d = detail;
+          d["fault"] = "none";
+          d["planned"] = "partition";
+          d["reason"] = "a network-layer partition needs swarm run --isolation netns";
+          event("fault_not_injected", step, d);
+          log_->warn("fault not injected: {}: needs --isolation netns", faults::describe(f));
+          if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
+          finish_reply(false, d["reason"].get<std::string>());
+          return;
+        }
+        std::vector<std::string> a, b;
+        for (int i = 0; i < agents_; ++i)
+          (std::find(f.agents.begin(), f.agents.end(), static_cast<msg::AgentId>(i)) != f.agents.end() ? a : b)
+              .push_back("agent-" + std::to_string(i));
+        hooks_.partition_network(a, b);
+        network_cut_.insert(firing.index);
+        detail["layer"] = "network";
+        detail["agents"] = f.agents;
+        detail["from_step"] = step;
+        break;
+      }
       if (!preinstalled_.count(firing.index)) {
         // Live or time-based: from the next step (or now) on.
         for (const auto& p : processes()) {

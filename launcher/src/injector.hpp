@@ -30,12 +30,21 @@ class FaultInjector {
     std::function<std::optional<pid_t>(const std::string& process)> pid_of;  // running pid, if any
     // Start `process` again (a new incarnation for an agent); returns its pid.
     StartAgain start_again;
+    // Network-layer partitions (`layer: network`, set with --isolation netns): cut every packet
+    // between the processes of `a` and those of `b`; heal every cut and return the packets the
+    // rules dropped. Unset: such a fault is not injected.
+    std::function<void(const std::vector<std::string>& a, const std::vector<std::string>& b)> partition_network;
+    std::function<std::uint64_t()> heal_network;
   };
   // `planned` are the scenario's faults (validated against `agents`).
   FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
                 dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks);
   ~FaultInjector();
   void set_start_again(StartAgain f) { hooks_.start_again = std::move(f); }
+  void set_network_hooks(decltype(Hooks::partition_network) cut, decltype(Hooks::heal_network) heal) {
+    hooks_.partition_network = std::move(cut);
+    hooks_.heal_network = std::move(heal);
+  }
 
   // RUN_DIR/faults/<process>.json: the --faults file of a process.
   std::string fault_file(const std::string& process) const;
@@ -67,6 +76,7 @@ class FaultInjector {
   std::string run_dir_;
   std::shared_ptr<spdlog::logger> log_;
   Hooks hooks_;
+  std::set<std::size_t> network_cut_;  // network-layer partitions in force (schedule index)
   dds::Writer<msg::Event> events_;
   dds::Writer<msg::PublisherReport> report_;
   std::uint64_t event_seq_ = 0;

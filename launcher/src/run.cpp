@@ -195,6 +195,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
   for (std::size_t i = 0; i < sc.faults.size(); ++i)
     if (const auto e = faults::validate(sc.faults[i], n))
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
+    else if (sc.faults[i].layer == "network" && !netns)
+      throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "].layer",
+                                    "a network-layer partition cuts packets between network namespaces: run with --isolation netns");
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
   std::optional<FaultInjector> injector_holder;
   injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
@@ -203,8 +206,18 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                                  return it == fault_pids.end() ? std::nullopt
                                                                                : std::optional<pid_t>(it->second);
                                                },
-                                               nullptr});
+                                               nullptr, nullptr, nullptr});
   FaultInjector& injector = *injector_holder;
+  if (netns) {
+    injector.set_network_hooks(
+        [&](const std::vector<std::string>& a, const std::vector<std::string>& b) { netns->net->partition(a, b); },
+        [&]() -> std::uint64_t {
+          std::uint64_t dropped = 0;
+          for (const auto& m : netns->net->members()) dropped += netns->net->dropped_packets(m.name);
+          netns->net->heal();
+          return dropped;
+        });
+  }
   Supervisor sup;
   const std::string bin = runtime::executable_dir();
   const auto common = [&](std::vector<std::string> argv) {

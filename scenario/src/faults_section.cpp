@@ -26,6 +26,7 @@ faults::Fault parse_fault(const MapReader& m, int agents) {
   f.fraction = m.number("fraction", f.fraction);
   f.delay_ms = m.number("delay_ms", f.delay_ms);
   f.offset_s = m.number("offset_s", f.offset_s);
+  f.layer = m.string("layer", f.layer);
   if (m.has("agents")) {
     const auto items = m.sequence("agents");
     for (std::size_t i = 0; i < items.size(); ++i) {

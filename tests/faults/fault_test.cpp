@@ -95,6 +95,25 @@ TEST(Fault, APartitionNeedsAgentsOnBothSides) {
   EXPECT_EQ(key_of(f, 4), "agents");
 }
 
+TEST(Fault, APartitionIsCutAtTheTransportOrTheNetworkLayerAndTheLayerRoundTrips) {
+  Fault f;
+  f.kind = Kind::Partition;
+  f.at_step = 5;
+  f.steps = 50;
+  f.agents = {0};
+  EXPECT_EQ(f.layer, "transport");
+  f.layer = "network";
+  EXPECT_EQ(key_of(f, 3), "");
+  EXPECT_NE(describe(f).find("network"), std::string::npos) << describe(f);
+  const Fault back = fault_from_json(to_json(f));
+  EXPECT_EQ(back.layer, "network");
+  f.layer = "wire";
+  EXPECT_EQ(key_of(f, 3), "layer");
+  // Only a partition has a layer.
+  EXPECT_THROW(fault_from_json(nlohmann::json{{"kind", "drop"}, {"step", 1}, {"steps", 2}, {"topic", "reading"}, {"layer", "network"}}),
+               std::invalid_argument);
+}
+
 TEST(Fault, TopicsAreNormalisedToTheirFullNames) {
   EXPECT_EQ(normalize_topic("reading"), "swarm/reading");
   EXPECT_EQ(normalize_topic("group/msg"), "swarm/group/msg");

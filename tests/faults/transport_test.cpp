@@ -92,6 +92,16 @@ TEST(Transport, ADelayHoldsSamplesOfItsTopic) {
   EXPECT_EQ(on_write(pf, sample("swarm/measurement", 2, 30)).delay_ms, 0.0);
 }
 
+TEST(Transport, ANetworkLayerPartitionLeavesTheTransportAlone) {
+  Fault f;
+  f.kind = Kind::Partition;
+  f.at_step = 5;
+  f.steps = 10;
+  f.agents = {0};
+  f.layer = "network";
+  for (const std::string p : {"agent-0", "agent-1", "field_service"}) EXPECT_TRUE(rules_for(f, 0, p, 3, 5, 0.0).empty()) << p;
+}
+
 TEST(Transport, APartitionCutsExactlyTheTrafficBetweenTheTwoSides) {
   Fault f;
   f.kind = Kind::Partition;

@@ -137,6 +137,61 @@ TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLe
   expect_nothing_left(iso["prefix"].get<std::string>());
 }
 
+TEST_F(IsolatedRun, ANetworkPartitionDropsPacketsBetweenTheSidesForItsWindowAndIsHealed) {
+  // Agent 0 is cut from agents 1 and 2 by nft in their namespaces for steps 5-19. Gradient
+  // agents do not wait for each other, so the lock-step run is unchanged (the same trajectories
+  // as in process), while the rules drop the DDS traffic between the sides.
+  const std::string dir = fresh_dir("netns-partition");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/bowl-partition.yaml";
+  {
+    std::ifstream in(scenario_path("bowl"));
+    std::ofstream out(file);
+    out << in.rdbuf() << "\nfaults:\n  - {kind: partition, agents: [0], step: 5, steps: 15, layer: network}\n";
+  }
+  Child c = Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
+                         dir + "/out.txt");
+  const int rc = c.wait(120s);
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << c.output();
+  ASSERT_EQ(rc, 0) << s.dump(2);
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0) << s["violations"].dump(2);
+  ASSERT_EQ(s["faults"].size(), 2u) << s["faults"].dump(2);
+  const json& cut = s["faults"][0];
+  const json& healed = s["faults"][1];
+  EXPECT_EQ(cut["kind"], "fault_injected");
+  EXPECT_EQ(cut["detail"]["layer"], "network");
+  EXPECT_EQ(healed["kind"], "fault_ended");
+  EXPECT_EQ(healed["detail"]["layer"], "network");
+  ASSERT_TRUE(healed["detail"].contains("dropped_packets")) << healed.dump(2);
+  EXPECT_GT(healed["detail"]["dropped_packets"].get<std::uint64_t>(), 0u) << "nft dropped nothing between the sides";
+  std::printf("[ measure ] network partition of agent 0 for 15 steps: %llu packets dropped by nft\n",
+              static_cast<unsigned long long>(healed["detail"]["dropped_packets"].get<std::uint64_t>()));
+  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
+  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+  expect_nothing_left(read_json(dir + "/run/isolation.json")["prefix"].get<std::string>());
+}
+
+TEST(IsolatedRunOptions, ANetworkPartitionWithoutNamespacesIsRefusedBeforeAnythingStarts) {
+  const std::string dir = fresh_dir("netns-partition-refused");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/bowl-partition.yaml";
+  {
+    std::ifstream in(scenario_path("bowl"));
+    std::ofstream out(file);
+    out << in.rdbuf() << "\nfaults:\n  - {kind: partition, agents: [0], step: 5, steps: 15, layer: network}\n";
+  }
+  // (through a shell, for the error on stderr)
+  Child c = Child::start({"/bin/sh", "-c", bin("swarm") + " run " + file + " --quiet --out " + dir + "/run 2>&1"}, dir + "/out.txt");
+  const int rc = c.wait(60s);
+  EXPECT_EQ(rc, 2) << c.output();
+  EXPECT_NE(c.output().find("--isolation netns"), std::string::npos) << c.output();
+  EXPECT_NE(c.output().find("faults[0].layer"), std::string::npos) << c.output();
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
 TEST_F(IsolatedRun, CtrlCRemovesEveryNamespace) {
   const std::string dir = fresh_dir("netns-interrupt");
   auto [c, prefix] = start_endless(dir);

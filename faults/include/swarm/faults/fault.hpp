@@ -47,6 +47,10 @@ struct Fault {
   double fraction = 1.0;              // drop: share of samples dropped, (0, 1]
   double delay_ms = 0.0;              // delay
   std::vector<msg::AgentId> agents;   // partition: one side (the rest is the other)
+  // partition: "transport" (default: swarm's readers ignore the other side's cooperation topics,
+  // docs/FAULTS.md) or "network" (every packet between the sides' namespaces is dropped by nft;
+  // needs `swarm run --isolation netns`).
+  std::string layer = "transport";
   double offset_s = 0.0;              // skew
   bool follow_up = false;             // internal: the end of a pause/restart/window (Schedule)
 };
