@@ -31,9 +31,9 @@ class AgentShell {
  public:
   AgentShell(const scenario::Scenario& sc, msg::AgentId id, std::uint32_t incarnation,
              std::shared_ptr<spdlog::logger> log, std::string run_dir, double world_timeout_s,
-             std::optional<groups::ScriptedRequest> scripted)
+             std::optional<groups::ScriptedRequest> scripted, std::optional<Vec3> start_at)
       : sc_(sc),
-        logic_(agent::config_from_scenario(sc, id, incarnation)),
+        logic_(config(sc, id, incarnation, start_at)),
         log_(std::move(log)),
         run_dir_(std::move(run_dir)),
         world_timeout_s_(world_timeout_s),
@@ -120,6 +120,13 @@ class AgentShell {
   }
 
  private:
+  static agent::AgentConfig config(const scenario::Scenario& sc, msg::AgentId id, std::uint32_t incarnation,
+                                   const std::optional<Vec3>& start_at) {
+    agent::AgentConfig c = agent::config_from_scenario(sc, id, incarnation);
+    if (start_at) c.start = *start_at;
+    return c;
+  }
+
   void take_inputs() {
     const auto& cfg = logic_.config();
     for (auto& s : readings_.take()) {
@@ -406,6 +413,7 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   double world_timeout = 10.0;
   std::string request_help;
+  std::vector<double> start_at;
   runtime::ProcessFlags flags;
   app.add_option("--id", id, "this agent's id, 0..agents-1")->required();
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
@@ -418,6 +426,10 @@ int main(int argc, char** argv) {
   app.add_option("--request-help", request_help,
                  "STEP:NMIN: ask for a group of NMIN agents at step STEP (scripted trigger for tests and fault runs)")
       ->check(groups::check_scripted_request);
+  app.add_option("--start-at", start_at,
+                 "X,Y[,Z]: start here instead of the scenario's start (a restarted agent resumes where it was)")
+      ->delimiter(',')
+      ->expected(2, 3);
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
@@ -427,7 +439,13 @@ int main(int argc, char** argv) {
     log->info("swarm-agent pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);
     std::optional<groups::ScriptedRequest> scripted;
     if (!request_help.empty()) scripted = groups::parse_scripted_request(request_help);
-    AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout, scripted);
+    std::optional<Vec3> at;
+    if (!start_at.empty()) {
+      for (double v : start_at)
+        if (!std::isfinite(v)) throw std::invalid_argument("--start-at: coordinates must be finite numbers");
+      at = Vec3(start_at[0], start_at[1], start_at.size() > 2 ? start_at[2] : 0.0);
+    }
+    AgentShell shell(sc, id, incarnation, log, flags.run_dir, world_timeout, scripted, at);
     return shell.run();
   });
 }

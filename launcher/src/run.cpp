@@ -305,6 +305,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
     }
     const std::string id = name.substr(name.find('-') + 1);
     ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
+    // A restarted process, not a new robot: it resumes where its last pose put it.
+    if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
+      const Vec3& p = it->second.position;
+      c.argv.push_back(fmt::format("--start-at={:.17g},{:.17g},{:.17g}", p.x(), p.y(), p.z()));
+    }
     for (const auto& [who, arg] : opts.agent_args)
       if (std::to_string(who) == id) c.argv.push_back(arg);
     start(c);

@@ -5,6 +5,7 @@
 // ([ measure ] lines, docs/FAULTS.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -225,6 +226,21 @@ TEST(FaultRuns, LiveFaultCommandsPauseRestartSkewAndDelayARunningSwarmAndAreReco
   for (const auto& f : r.summary["faults"]) EXPECT_EQ(f["detail"]["origin"], "live") << f.dump();
   // The restarted agent is a new incarnation that the world counts again.
   EXPECT_GT(count(run_dir, "SELECT count(*) FROM poses WHERE agent_id = 4 AND incarnation = 1"), 0);
+  // ... and resumes where the process died (a process restart, not a new robot at the start):
+  // its first pose is within one step (max_step 0.6) of the last one of incarnation 0, far from
+  // the scenario's start region ([-16, -14]^2, about 10 away by then).
+  {
+    recorder::RunDatabase db(recorder::resolve_run_db(run_dir), recorder::RunDatabase::Mode::ReadOnly);
+    recorder::Query q(db.handle(),
+                      "SELECT (SELECT x FROM poses WHERE agent_id = 4 AND incarnation = 0 ORDER BY step DESC LIMIT 1),"
+                      " (SELECT y FROM poses WHERE agent_id = 4 AND incarnation = 0 ORDER BY step DESC LIMIT 1),"
+                      " (SELECT x FROM poses WHERE agent_id = 4 AND incarnation = 1 ORDER BY step LIMIT 1),"
+                      " (SELECT y FROM poses WHERE agent_id = 4 AND incarnation = 1 ORDER BY step LIMIT 1)");
+    ASSERT_TRUE(q.next());
+    EXPECT_LT(std::hypot(q.d(2) - q.d(0), q.d(3) - q.d(1)), 0.6 + 1e-9)
+        << "incarnation 1 starts at (" << q.d(2) << ", " << q.d(3) << "), incarnation 0 ended at (" << q.d(0) << ", "
+        << q.d(1) << ")";
+  }
   EXPECT_TRUE(std::filesystem::exists(run_dir + "/agent-4.report.json")) << "the new incarnation ended cleanly";
   EXPECT_FALSE(std::filesystem::exists(run_dir + "/control/launcher.json")) << "no live run after the end";
   for (int i = 0; i < 5; ++i) {
