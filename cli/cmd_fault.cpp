@@ -54,6 +54,8 @@ void add_fault(CLI::App& app, int& exit_code) {
       "  resume TARGET               SIGCONT\n"
       "  restart TARGET [--after S]  SIGKILL, then a new incarnation after S seconds (agents, recorder)\n"
       "  drop --topic T --fraction F (--steps N | --for S)   drop a share of one topic's samples\n"
+      "  drop TARGET --layer network --fraction F (--steps N | --for S)\n"
+      "                              drop a share of every packet TARGET sends (nft; --isolation netns)\n"
       "  delay --topic T --ms M (--steps N | --for S)        hold one topic's samples M ms\n"
       "  partition --agents 0,1 (--steps N | --for S) [--layer network]\n"
       "                              cut these agents off from the rest (network: nft between the\n"
@@ -74,7 +76,7 @@ void add_fault(CLI::App& app, int& exit_code) {
   cmd->add_option("--fraction", o->fraction, "drop: share of samples dropped, (0, 1]")->capture_default_str();
   cmd->add_option("--ms", o->delay_ms, "delay: milliseconds");
   cmd->add_option("--agents", o->agents, "partition: the agents cut off from the rest")->delimiter(',');
-  cmd->add_option("--layer", o->layer, "partition: transport (swarm's readers) or network (nft; --isolation netns runs)")
+  cmd->add_option("--layer", o->layer, "partition, drop: transport (swarm's readers and writers) or network (nft; --isolation netns runs)")
       ->capture_default_str();
   cmd->add_option("--offset", o->offset_s, "skew: seconds added to the agent's clock");
   cmd->add_option("--timeout", o->timeout_s, "seconds to wait for the launcher's answer")->capture_default_str();

@@ -52,7 +52,7 @@ std::vector<std::string> keys_of(Kind k) {
     case Kind::Resume: return {"target"};
     case Kind::Pause: return {"target", "duration_s"};
     case Kind::Restart: return {"target", "after_s"};
-    case Kind::Drop: return {"topic", "fraction", "steps", "duration_s"};
+    case Kind::Drop: return {"topic", "fraction", "steps", "duration_s", "layer", "target"};
     case Kind::Delay: return {"topic", "delay_ms", "steps", "duration_s"};
     case Kind::Partition: return {"agents", "steps", "duration_s", "layer"};
     case Kind::Skew: return {"target", "offset_s"};
@@ -122,7 +122,20 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
     if (by_steps && *f.steps == 0) return FaultError{"steps", "must be at least 1"};
     if (!std::isfinite(f.duration_s) || f.duration_s < 0) return FaultError{"duration_s", "must be > 0"};
   }
-  if (f.kind == Kind::Drop || f.kind == Kind::Delay) {
+  if (f.kind == Kind::Drop && f.layer == "network") {
+    // nft in the target's namespace: a share of every packet it sends, whatever the topic.
+    if (!f.topic.empty()) return FaultError{"topic", "a network-layer drop cuts packets, not one topic's samples: name a target, not a topic"};
+    const auto a = agent_of(f.target);
+    if (!a && f.target != kFieldService && f.target != kRecorder)
+      return FaultError{"target", "a network-layer drop names the process whose packets are dropped: agent-N, field_service or recorder"};
+    if (a && static_cast<int>(*a) >= agents)
+      return FaultError{"target", f.target + ": the run has agents 0.." + std::to_string(agents - 1)};
+  } else if (f.kind == Kind::Drop && f.layer != "transport") {
+    return FaultError{"layer", "'" + f.layer + "' is not a drop layer: transport (default) or network (nft, --isolation netns)"};
+  } else if (f.kind == Kind::Drop && !f.target.empty()) {
+    return FaultError{"target", "a drop at the transport layer names a topic, not a target (a target is for layer: network)"};
+  }
+  if ((f.kind == Kind::Drop && f.layer == "transport") || f.kind == Kind::Delay) {
     std::string valid;
     for (const auto& t : faultable_topics()) valid += (valid.empty() ? "" : ", ") + t;
     if (f.topic.empty()) return FaultError{"topic", "names the topic (" + valid + ")"};
@@ -146,8 +159,8 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
     if (f.layer != "transport" && f.layer != "network")
       return FaultError{"layer", "'" + f.layer + "' is not a partition layer: transport (default) or network (nft, --isolation netns)"};
   }
-  if (f.kind != Kind::Partition && f.layer != "transport")
-    return FaultError{"layer", "only a partition has a layer (transport or network)"};
+  if (f.kind != Kind::Partition && f.kind != Kind::Drop && f.layer != "transport")
+    return FaultError{"layer", "only a partition or a drop has a layer (transport or network)"};
   if (f.kind == Kind::Skew && !(std::isfinite(f.offset_s) && std::abs(f.offset_s) <= 3600.0))
     return FaultError{"offset_s", "must be a number of seconds in [-3600, 3600]"};
   return std::nullopt;
@@ -161,7 +174,15 @@ nlohmann::json to_json(const Fault& f) {
   switch (f.kind) {
     case Kind::Pause: j["duration_s"] = f.duration_s; break;
     case Kind::Restart: j["after_s"] = f.after_s; break;
-    case Kind::Drop: j["topic"] = f.topic; j["fraction"] = f.fraction; break;
+    case Kind::Drop:
+      j["fraction"] = f.fraction;
+      if (f.layer == "network") {
+        j["layer"] = f.layer;
+        j["target"] = f.target;
+      } else {
+        j["topic"] = f.topic;
+      }
+      break;
     case Kind::Delay: j["topic"] = f.topic; j["delay_ms"] = f.delay_ms; break;
     case Kind::Partition:
       j["agents"] = f.agents;
@@ -233,7 +254,10 @@ std::string describe(const Fault& f) {
   std::ostringstream s;
   s << to_string(f.kind);
   switch (f.kind) {
-    case Kind::Drop: s << " " << fmt_num(f.fraction * 100) << "% of " << f.topic; break;
+    case Kind::Drop:
+      if (f.layer == "network") s << " " << fmt_num(f.fraction * 100) << "% of " << f.target << "'s packets (network: nft)";
+      else s << " " << fmt_num(f.fraction * 100) << "% of " << f.topic;
+      break;
     case Kind::Delay: s << " " << f.topic << " by " << fmt_num(f.delay_ms) << " ms"; break;
     case Kind::Partition: {
       s << " agents {";

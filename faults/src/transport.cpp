@@ -71,6 +71,7 @@ std::vector<Rule> rules_for(const Fault& f, std::uint64_t id, const std::string&
     r.from_time_s = from_wall_s;
     r.to_time_s = from_wall_s + f.duration_s;
   }
+  if (f.kind == Kind::Drop && f.layer == "network") return {};  // nft (the launcher), not here
   if (f.kind == Kind::Drop || f.kind == Kind::Delay) {
     r.action = f.kind == Kind::Drop ? Action::Drop : Action::Delay;
     r.topics = {normalize_topic(f.topic).empty() ? f.topic : normalize_topic(f.topic)};

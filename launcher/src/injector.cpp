@@ -188,6 +188,12 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
           d["layer"] = "network";
           d["dropped_packets"] = hooks_.heal_network();
         }
+        if (const auto it = network_drops_.find(firing.origin); f.kind == Kind::Drop && it != network_drops_.end()) {
+          d["layer"] = "network";
+          d["process"] = f.target;
+          d["dropped_packets"] = hooks_.remove_drop_network(f.target, it->second);
+          network_drops_.erase(it);
+        }
         log_->info("fault window ended: {}", faults::describe(f));
         break;
     }
@@ -261,18 +267,26 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Drop:
     case Kind::Delay:
     case Kind::Partition: {
-      if (f.kind == Kind::Partition && f.layer == "network") {
+      if (f.layer == "network") {
         // nft in the namespaces: from now, for every packet (not only the cooperation topics).
         if (!hooks_.partition_network) {
           json d = detail;
           d["fault"] = "none";
-          d["planned"] = "partition";
-          d["reason"] = "a network-layer partition needs swarm run --isolation netns";
+          d["planned"] = faults::to_string(f.kind);
+          d["reason"] = "a network-layer fault needs swarm run --isolation netns";
           event("fault_not_injected", step, d);
           log_->warn("fault not injected: {}: needs --isolation netns", faults::describe(f));
           if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
           finish_reply(false, d["reason"].get<std::string>());
           return;
+        }
+        detail["layer"] = "network";
+        detail["from_step"] = step;
+        if (f.kind == Kind::Drop) {
+          network_drops_[firing.index] = hooks_.drop_network(f.target, f.fraction);
+          detail["process"] = f.target;
+          detail["fraction"] = f.fraction;
+          break;
         }
         std::vector<std::string> a, b;
         for (int i = 0; i < agents_; ++i)
@@ -280,9 +294,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
               .push_back("agent-" + std::to_string(i));
         hooks_.partition_network(a, b);
         network_cut_.insert(firing.index);
-        detail["layer"] = "network";
         detail["agents"] = f.agents;
-        detail["from_step"] = step;
         break;
       }
       if (!preinstalled_.count(firing.index)) {

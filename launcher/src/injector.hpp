@@ -35,15 +35,22 @@ class FaultInjector {
     // rules dropped. Unset: such a fault is not injected.
     std::function<void(const std::vector<std::string>& a, const std::vector<std::string>& b)> partition_network;
     std::function<std::uint64_t()> heal_network;
+    // Network-layer drops: drop `fraction` of `process`'s outgoing packets (returns a handle);
+    // remove that rule and return the packets dropped in that namespace.
+    std::function<int(const std::string& process, double fraction)> drop_network;
+    std::function<std::uint64_t(const std::string& process, int handle)> remove_drop_network;
   };
   // `planned` are the scenario's faults (validated against `agents`).
   FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
                 dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks);
   ~FaultInjector();
   void set_start_again(StartAgain f) { hooks_.start_again = std::move(f); }
-  void set_network_hooks(decltype(Hooks::partition_network) cut, decltype(Hooks::heal_network) heal) {
+  void set_network_hooks(decltype(Hooks::partition_network) cut, decltype(Hooks::heal_network) heal,
+                         decltype(Hooks::drop_network) drop, decltype(Hooks::remove_drop_network) undrop) {
     hooks_.partition_network = std::move(cut);
     hooks_.heal_network = std::move(heal);
+    hooks_.drop_network = std::move(drop);
+    hooks_.remove_drop_network = std::move(undrop);
   }
 
   // RUN_DIR/faults/<process>.json: the --faults file of a process.
@@ -77,6 +84,7 @@ class FaultInjector {
   std::shared_ptr<spdlog::logger> log_;
   Hooks hooks_;
   std::set<std::size_t> network_cut_;  // network-layer partitions in force (schedule index)
+  std::map<std::size_t, int> network_drops_;  // network-layer drops in force: schedule index -> nft handle
   dds::Writer<msg::Event> events_;
   dds::Writer<msg::PublisherReport> report_;
   std::uint64_t event_seq_ = 0;

@@ -197,7 +197,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
     else if (sc.faults[i].layer == "network" && !netns)
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "].layer",
-                                    "a network-layer partition cuts packets between network namespaces: run with --isolation netns");
+                                    "a network-layer fault drops packets in the processes' network namespaces: run with --isolation netns");
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
   std::optional<FaultInjector> injector_holder;
   injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
@@ -206,7 +206,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                                  return it == fault_pids.end() ? std::nullopt
                                                                                : std::optional<pid_t>(it->second);
                                                },
-                                               nullptr, nullptr, nullptr});
+                                               nullptr, nullptr, nullptr, nullptr, nullptr});
   FaultInjector& injector = *injector_holder;
   if (netns) {
     injector.set_network_hooks(
@@ -215,6 +215,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
           std::uint64_t dropped = 0;
           for (const auto& m : netns->net->members()) dropped += netns->net->dropped_packets(m.name);
           netns->net->heal();
+          return dropped;
+        },
+        [&](const std::string& process, double fraction) { return netns->net->drop(process, fraction); },
+        [&](const std::string& process, int handle) -> std::uint64_t {
+          const std::uint64_t dropped = netns->net->dropped_packets(process);
+          netns->net->remove_drop(process, handle);
           return dropped;
         });
   }

@@ -109,9 +109,36 @@ TEST(Fault, APartitionIsCutAtTheTransportOrTheNetworkLayerAndTheLayerRoundTrips)
   EXPECT_EQ(back.layer, "network");
   f.layer = "wire";
   EXPECT_EQ(key_of(f, 3), "layer");
-  // Only a partition has a layer.
-  EXPECT_THROW(fault_from_json(nlohmann::json{{"kind", "drop"}, {"step", 1}, {"steps", 2}, {"topic", "reading"}, {"layer", "network"}}),
+  // A kill has no layer.
+  EXPECT_THROW(fault_from_json(nlohmann::json{{"kind", "kill"}, {"step", 1}, {"target", "agent-0"}, {"layer", "network"}}),
                std::invalid_argument);
+}
+
+TEST(Fault, ANetworkDropNamesTheProcessWhosePacketsItDropsNotATopic) {
+  Fault f;
+  f.kind = Kind::Drop;
+  f.at_step = 5;
+  f.steps = 10;
+  f.fraction = 0.3;
+  f.layer = "network";
+  f.target = "agent-1";
+  EXPECT_EQ(key_of(f, 3), "");
+  const Fault back = fault_from_json(to_json(f));
+  EXPECT_EQ(back.layer, "network");
+  EXPECT_EQ(back.target, "agent-1");
+  EXPECT_NE(describe(f).find("agent-1's packets"), std::string::npos) << describe(f);
+  f.topic = "swarm/reading";
+  EXPECT_EQ(key_of(f, 3), "topic");
+  f.topic.clear();
+  f.target = "agent-7";
+  EXPECT_EQ(key_of(f, 3), "target");
+  f.target = "group_member";
+  EXPECT_EQ(key_of(f, 3), "target");
+  // At the transport layer a drop names a topic, not a target.
+  f.layer = "transport";
+  f.target = "agent-1";
+  f.topic = "swarm/reading";
+  EXPECT_EQ(key_of(f, 3), "target");
 }
 
 TEST(Fault, TopicsAreNormalisedToTheirFullNames) {

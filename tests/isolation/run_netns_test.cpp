@@ -137,39 +137,55 @@ TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLe
   expect_nothing_left(iso["prefix"].get<std::string>());
 }
 
-TEST_F(IsolatedRun, ANetworkPartitionDropsPacketsBetweenTheSidesForItsWindowAndIsHealed) {
-  // Agent 0 is cut from agents 1 and 2 by nft in their namespaces for steps 5-19. Gradient
-  // agents do not wait for each other, so the lock-step run is unchanged (the same trajectories
-  // as in process), while the rules drop the DDS traffic between the sides.
+TEST_F(IsolatedRun, NetworkPartitionsAndDropsCutPacketsForTheirWindowAndAreRemoved) {
+  // Wall-clock at 20 Hz (a lock-step bowl run is over in a fraction of a second, before the
+  // launcher's observer sees step 5): agent 0 is cut from agents 1 and 2 by nft in their
+  // namespaces for steps 10-29, and 30% of agent 2's packets are dropped for steps 15-34. The
+  // windows are shorter than the DDS lease, so every agent stays known and the run goes on.
   const std::string dir = fresh_dir("netns-partition");
   std::filesystem::create_directories(dir);
   const std::string file = dir + "/bowl-partition.yaml";
   {
-    std::ifstream in(scenario_path("bowl"));
     std::ofstream out(file);
-    out << in.rdbuf() << "\nfaults:\n  - {kind: partition, agents: [0], step: 5, steps: 15, layer: network}\n";
+    out << "name: bowl-partition\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+           "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+           "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 20}\n"
+           "stop: {max_steps: 60, distance_tolerance: 0.01}\n"
+           "faults:\n  - {kind: partition, agents: [0], step: 10, steps: 20, layer: network}\n"
+           "  - {kind: drop, target: agent-2, fraction: 0.3, step: 15, steps: 20, layer: network}\n";
   }
   Child c = Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
                          dir + "/out.txt");
   const int rc = c.wait(120s);
   const json s = json::parse(c.output(), nullptr, false);
   ASSERT_FALSE(s.is_discarded()) << c.output();
-  ASSERT_EQ(rc, 0) << s.dump(2);
-  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_EQ(s["reason"], "max_steps") << s.dump(2);
+  EXPECT_TRUE(s["process_failures"].empty()) << s.dump(2);
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0) << s["violations"].dump(2);
-  ASSERT_EQ(s["faults"].size(), 2u) << s["faults"].dump(2);
-  const json& cut = s["faults"][0];
-  const json& healed = s["faults"][1];
-  EXPECT_EQ(cut["kind"], "fault_injected");
-  EXPECT_EQ(cut["detail"]["layer"], "network");
-  EXPECT_EQ(healed["kind"], "fault_ended");
-  EXPECT_EQ(healed["detail"]["layer"], "network");
-  ASSERT_TRUE(healed["detail"].contains("dropped_packets")) << healed.dump(2);
-  EXPECT_GT(healed["detail"]["dropped_packets"].get<std::uint64_t>(), 0u) << "nft dropped nothing between the sides";
-  std::printf("[ measure ] network partition of agent 0 for 15 steps: %llu packets dropped by nft\n",
-              static_cast<unsigned long long>(healed["detail"]["dropped_packets"].get<std::uint64_t>()));
-  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
-  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  EXPECT_EQ(rc, 1) << "a run that stops at max_steps exits 1 (did not converge)";
+  ASSERT_EQ(s["faults"].size(), 4u) << s["faults"].dump(2);
+  std::map<std::string, std::uint64_t> dropped;  // fault kind -> packets dropped in its window
+  std::map<std::string, std::pair<std::int64_t, std::int64_t>> window;  // fault kind -> (cut, healed) steps
+  for (const auto& f : s["faults"]) {
+    EXPECT_EQ(f["detail"]["layer"], "network") << f.dump(2);
+    if (f["kind"] == "fault_ended") {
+      ASSERT_TRUE(f["detail"].contains("dropped_packets")) << f.dump(2);
+      dropped[f["detail"]["of"].get<std::string>()] = f["detail"]["dropped_packets"].get<std::uint64_t>();
+      window[f["detail"]["of"].get<std::string>()].second = f["step"].get<std::int64_t>();
+    } else {
+      EXPECT_EQ(f["kind"], "fault_injected") << f.dump(2);
+      window[f["detail"]["fault"].get<std::string>()].first = f["step"].get<std::int64_t>();
+    }
+  }
+  EXPECT_GE(window["partition"].first, 10);
+  EXPECT_GE(window["partition"].second - window["partition"].first, 20);
+  EXPECT_GT(dropped["partition"], 0u) << "nft dropped nothing between the sides";
+  EXPECT_GT(dropped["drop"], 0u) << "nft dropped none of agent-2's packets";
+  std::printf("[ measure ] nft, 20 Hz: partition of agent 0 for steps %lld-%lld dropped %llu packets; 30%% of agent 2's "
+              "for steps %lld-%lld: %llu\n",
+              static_cast<long long>(window["partition"].first), static_cast<long long>(window["partition"].second),
+              static_cast<unsigned long long>(dropped["partition"]), static_cast<long long>(window["drop"].first),
+              static_cast<long long>(window["drop"].second), static_cast<unsigned long long>(dropped["drop"]));
   EXPECT_TRUE(processes_mentioning(dir).empty());
   expect_nothing_left(read_json(dir + "/run/isolation.json")["prefix"].get<std::string>());
 }

@@ -49,7 +49,8 @@ struct Fault {
   std::vector<msg::AgentId> agents;   // partition: one side (the rest is the other)
   // partition: "transport" (default: swarm's readers ignore the other side's cooperation topics,
   // docs/FAULTS.md) or "network" (every packet between the sides' namespaces is dropped by nft;
-  // needs `swarm run --isolation netns`).
+  // needs `swarm run --isolation netns`). drop: "transport" (a share of one topic's samples) or
+  // "network" (a share of every packet `target` sends, by nft in its namespace).
   std::string layer = "transport";
   double offset_s = 0.0;              // skew
   bool follow_up = false;             // internal: the end of a pause/restart/window (Schedule)
