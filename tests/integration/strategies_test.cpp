@@ -30,17 +30,7 @@ TEST(SwitchingOverDds, ProcessesGiveTheSameTrajectoriesSwitchesAndGroupAsTheInPr
   const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(scenario_path("thesis-6.3.3-p0.90")));
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
   EXPECT_EQ(s["converged"].get<bool>(), sim.converged);
-  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) {
-    const json rep = read_json(dir + "/agent-" + std::to_string(i) + ".report.json");
-    const auto& traj = rep["trajectory"];
-    EXPECT_EQ(traj.size(), sim.trajectories[i].size()) << "agent " << i;
-    for (std::size_t k = 0; k < std::min(traj.size(), sim.trajectories[i].size()); ++k)
-      if (traj[k][0].get<double>() != sim.trajectories[i][k].x() || traj[k][1].get<double>() != sim.trajectories[i][k].y()) {
-        ADD_FAILURE() << "agent " << i << " leaves the in-process trajectory at step " << k << ": (" << traj[k][0] << ", "
-                      << traj[k][1] << ") instead of (" << sim.trajectories[i][k].x() << ", " << sim.trajectories[i][k].y() << ")";
-        break;
-      }
-  }
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(dir, i, sim.trajectories[i]), "");
   // The same switches (agent, step, direction) ...
   std::multiset<std::tuple<std::uint32_t, std::uint64_t, std::string, std::string>> dds_sw, sim_sw;
   for (const auto& w : s["switches"])

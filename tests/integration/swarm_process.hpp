@@ -5,12 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -99,6 +100,26 @@ struct Child {
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   return nlohmann::json::parse(f);
+}
+
+// "" if agent `agent`'s trajectory in RUN_DIR/agent-N.report.json (a process's, over DDS) is
+// `expected` (an in-process run's: positions with .x() and .y()) exactly, step by step; else
+// where and how it differs.
+template <class Trajectory>
+std::string trajectory_difference(const std::string& run_dir, std::size_t agent, const Trajectory& expected) {
+  const nlohmann::json rep = read_json(run_dir + "/agent-" + std::to_string(agent) + ".report.json");
+  const auto& traj = rep["trajectory"];
+  std::ostringstream out;
+  for (std::size_t k = 0; k < std::min(traj.size(), expected.size()); ++k)
+    if (traj[k][0].get<double>() != expected[k].x() || traj[k][1].get<double>() != expected[k].y()) {
+      out.precision(17);
+      out << "agent " << agent << " leaves the in-process trajectory at step " << k << ": (" << traj[k][0].get<double>()
+          << ", " << traj[k][1].get<double>() << ") instead of (" << expected[k].x() << ", " << expected[k].y() << ")";
+      return out.str();
+    }
+  if (traj.size() != expected.size())
+    out << "agent " << agent << ": " << traj.size() << " positions over DDS, " << expected.size() << " in process";
+  return out.str();
 }
 
 }  // namespace swarm::testing

@@ -126,15 +126,8 @@ TEST(SwarmRun, ProcessesGiveTheSameTrajectoriesAsTheInProcessSimulation) {
   sc.seed = 5;
   const sim::EpisodeResult sim = sim::run_episode(sc);
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
-  for (int i = 0; i < sc.agents.count; ++i) {
-    const json rep = read_json(dir + "/agent-" + std::to_string(i) + ".report.json");
-    const auto& traj = rep["trajectory"];
-    ASSERT_EQ(traj.size(), sim.trajectories[i].size()) << "agent " << i;
-    for (std::size_t k = 0; k < traj.size(); ++k) {
-      EXPECT_EQ(traj[k][0].get<double>(), sim.trajectories[i][k].x()) << "agent " << i << " step " << k;
-      EXPECT_EQ(traj[k][1].get<double>(), sim.trajectories[i][k].y()) << "agent " << i << " step " << k;
-    }
-  }
+  for (int i = 0; i < sc.agents.count; ++i)
+    EXPECT_EQ(trajectory_difference(dir, static_cast<std::size_t>(i), sim.trajectories[i]), "");
 }
 
 TEST(SwarmRun, ABadScenarioIsRejectedBeforeAnythingStarts) {

@@ -117,13 +117,7 @@ TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLe
   const sim::EpisodeResult sim = sim::run_episode(sc);
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
   for (int i = 0; i < sc.agents.count; ++i) {
-    const json rep = read_json(dir + "/agent-" + std::to_string(i) + ".report.json");
-    const auto& traj = rep["trajectory"];
-    ASSERT_EQ(traj.size(), sim.trajectories[i].size()) << "agent " << i;
-    for (std::size_t k = 0; k < traj.size(); ++k) {
-      EXPECT_EQ(traj[k][0].get<double>(), sim.trajectories[i][k].x()) << "agent " << i << " step " << k;
-      EXPECT_EQ(traj[k][1].get<double>(), sim.trajectories[i][k].y()) << "agent " << i << " step " << k;
-    }
+    EXPECT_EQ(trajectory_difference(dir, static_cast<std::size_t>(i), sim.trajectories[i]), "");
     // It really ran in its namespace, with its generated config.
     std::ifstream log(dir + "/agent-" + std::to_string(i) + ".log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
