@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -50,6 +51,22 @@ nlohmann::json dist(const std::vector<double>& v) {
   if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
   return {{"n", v.size()}, {"median", quantile(v, 0.5)}, {"p90", quantile(v, 0.9)},
           {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+// Runs `worker` on `jobs` threads and waits for all of them.
+void run_on_threads(unsigned jobs, const std::function<void()>& worker) {
+  std::vector<std::thread> pool;
+  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+}
+
+// True (and counted in `failed`, the first five kept in `errors`) if episode `r` did not run.
+template <class Result>
+bool did_not_run(const Result& r, std::size_t& failed, std::vector<std::string>& errors) {
+  if (r.error.empty()) return false;
+  ++failed;
+  if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
+  return true;
 }
 
 EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed) {
@@ -201,9 +218,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const SweepOptions
       results[i] = run_mission(sc, o.first_seed + i, o.settle);
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  run_on_threads(jobs, worker);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (runtime::stop_requested()) return runtime::kExitInterrupted;
 
@@ -211,11 +226,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const SweepOptions
   std::size_t failed = 0;
   std::vector<std::string> errors;
   for (const auto& r : results) {
-    if (!r.error.empty()) {
-      ++failed;
-      if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
-      continue;
-    }
+    if (did_not_run(r, failed, errors)) continue;
     if (track) {
       fd.push_back(r.final_distance);
       ee.push_back(r.estimate_error);
@@ -388,9 +399,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
           }
         }
       };
-      std::vector<std::thread> pool;
-      for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-      for (auto& t : pool) t.join();
+      run_on_threads(jobs, worker);
       if (bar) progress(true);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (runtime::stop_requested()) return runtime::kExitInterrupted;
@@ -399,11 +408,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
       std::size_t ok = 0, failed = 0;
       std::vector<std::string> errors;
       for (const auto& r : results) {
-        if (!r.error.empty()) {
-          ++failed;
-          if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
-          continue;
-        }
+        if (did_not_run(r, failed, errors)) continue;
         ok += r.converged;
         if (r.converged) steps.push_back(static_cast<double>(r.steps));
         if (!r.to_cooperative.empty()) coop.push_back(static_cast<double>(r.to_cooperative.front()));
