@@ -184,15 +184,21 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       }
       default:
         d["fault"] = "window_end";
-        if (f.kind == Kind::Partition && f.layer == "network" && network_cut_.erase(firing.origin) && hooks_.heal_network) {
-          d["layer"] = "network";
-          d["dropped_packets"] = hooks_.heal_network();
-        }
-        if (const auto it = network_drops_.find(firing.origin); f.kind == Kind::Drop && it != network_drops_.end()) {
-          d["layer"] = "network";
-          d["process"] = f.target;
-          d["dropped_packets"] = hooks_.remove_drop_network(f.target, it->second);
-          network_drops_.erase(it);
+        try {
+          if (f.kind == Kind::Partition && f.layer == "network" && network_cut_.erase(firing.origin) && hooks_.heal_network) {
+            d["layer"] = "network";
+            d["dropped_packets"] = hooks_.heal_network();
+          }
+          if (const auto it = network_drops_.find(firing.origin); f.kind == Kind::Drop && it != network_drops_.end()) {
+            d["layer"] = "network";
+            d["process"] = f.target;
+            const int handle = it->second;
+            network_drops_.erase(it);
+            d["dropped_packets"] = hooks_.remove_drop_network(f.target, handle);
+          }
+        } catch (const std::exception& e) {  // nft failed: say so; the namespaces go at the end anyway
+          d["error"] = std::string("nft: ") + e.what();
+          log_->warn("fault window end: {}: nft: {}", faults::describe(f), e.what());
         }
         log_->info("fault window ended: {}", faults::describe(f));
         break;
@@ -269,31 +275,36 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Partition: {
       if (f.layer == "network") {
         // nft in the namespaces: from now, for every packet (not only the cooperation topics).
-        if (!hooks_.partition_network) {
+        const auto not_injected = [&](const std::string& why) {
           json d = detail;
           d["fault"] = "none";
           d["planned"] = faults::to_string(f.kind);
-          d["reason"] = "a network-layer fault needs swarm run --isolation netns";
+          d["reason"] = why;
           event("fault_not_injected", step, d);
-          log_->warn("fault not injected: {}: needs --isolation netns", faults::describe(f));
+          log_->warn("fault not injected: {}: {}", faults::describe(f), why);
           if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
-          finish_reply(false, d["reason"].get<std::string>());
-          return;
-        }
+          finish_reply(false, why);
+        };
+        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns");
         detail["layer"] = "network";
         detail["from_step"] = step;
-        if (f.kind == Kind::Drop) {
-          network_drops_[firing.index] = hooks_.drop_network(f.target, f.fraction);
-          detail["process"] = f.target;
-          detail["fraction"] = f.fraction;
-          break;
+        try {
+          if (f.kind == Kind::Drop) {
+            network_drops_[firing.index] = hooks_.drop_network(f.target, f.fraction);
+            detail["process"] = f.target;
+            detail["fraction"] = f.fraction;
+            break;
+          }
+          std::vector<std::string> a, b;
+          for (int i = 0; i < agents_; ++i)
+            (std::find(f.agents.begin(), f.agents.end(), static_cast<msg::AgentId>(i)) != f.agents.end() ? a : b)
+                .push_back("agent-" + std::to_string(i));
+          hooks_.partition_network(a, b);
+          network_cut_.insert(firing.index);
+        } catch (const std::exception& e) {  // nft failed: the run goes on without this fault
+          network_cut_.erase(firing.index);
+          return not_injected(std::string("nft: ") + e.what());
         }
-        std::vector<std::string> a, b;
-        for (int i = 0; i < agents_; ++i)
-          (std::find(f.agents.begin(), f.agents.end(), static_cast<msg::AgentId>(i)) != f.agents.end() ? a : b)
-              .push_back("agent-" + std::to_string(i));
-        hooks_.partition_network(a, b);
-        network_cut_.insert(firing.index);
         detail["agents"] = f.agents;
         break;
       }
