@@ -3,7 +3,6 @@
 // WAL, batched transactions: a SIGKILL leaves the last committed batch readable). On SIGTERM or
 // SIGINT it drains what is still arriving, checks what it stored against what each publisher
 // reported, and writes RUN_DIR/recorder.report.json. Schema: docs/RECORDING.md.
-#include <algorithm>
 #include <dds/version.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -203,25 +202,9 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
             runtime::stop_signal(), poses.matched_writers(), readings.matched_writers(), events.matched_writers());
   const auto t0 = SteadyClock::now();
   auto last_data = t0;
-  const auto since = [](SteadyClock::time_point t) { return std::chrono::duration<double>(SteadyClock::now() - t).count(); };
-  // Quiet, but short of what the publishers reported: a sample a late-matched reader gets from a
-  // writer's history (transient-local) can take a heartbeat interval (1 s, deploy/cyclonedds.xml)
-  // to be repaired. Wait for it up to kIncompleteGraceS more (within drain_max_s).
-  constexpr double kIncompleteGraceS = 1.5;
-  bool grace = false;
-  while (since(t0) < o.drain_max_s) {
+  while (std::chrono::duration<double>(SteadyClock::now() - t0).count() < o.drain_max_s &&
+         std::chrono::duration<double>(SteadyClock::now() - last_data).count() < o.drain_quiet_s) {
     if (drain_all() > 0) last_data = SteadyClock::now();
-    if (since(last_data) >= o.drain_quiet_s) {
-      if (grace && since(last_data) >= o.drain_quiet_s + kIncompleteGraceS) break;
-      if (!grace) {
-        db.flush();
-        const auto c = db.check_completeness(recorder::read_report_files(flags.run_dir));
-        const bool short_of_reports = std::any_of(c.begin(), c.end(), [](const recorder::Completeness& x) { return x.missing() > 0; });
-        if (!short_of_reports) break;
-        grace = true;
-        log->info("drained but short of the publishers' reports: waiting up to {:.1f} s for late samples", kIncompleteGraceS);
-      }
-    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   db.flush();

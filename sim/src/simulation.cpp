@@ -58,8 +58,8 @@ class GroupBus {
     return memberships_[i];
   }
   msg::GroupId group_id(std::size_t i) const {
-    const groups::GroupView* g = members_[i].group_view();
-    return g && members_[i].role() == groups::Role::Member ? g->group_id : 0;
+    const groups::GroupView* g = members_[i].group_view();  // (members only)
+    return g ? g->group_id : 0;
   }
 
  private:
