@@ -229,6 +229,7 @@ int run_mesh(const Args& a) {
       }
     }
   }
+  if (!ready) std::fprintf(stderr, "swarm-bench-raw mesh %d: saw %zu of %d others\n", a.id, seen.size(), a.n - 1);
   dds_delete(pp);
   return 0;
 }

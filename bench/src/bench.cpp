@@ -18,6 +18,7 @@
 
 #include "probes.hpp"
 #include "stats.hpp"
+#include "swarm/dds/config.hpp"
 #include "swarm/launcher/run.hpp"
 #include "swarm/launcher/supervisor.hpp"
 #include "swarm/runtime/process.hpp"
@@ -90,8 +91,7 @@ class Bench {
   // with the index range narrowed to what a run of `processes` needs (as `swarm run` does).
   std::string uri_for(int processes) const {
     if (user_uri_) return *user_uri_;
-    return shipped_uri_ + ",<Discovery><MaxAutoParticipantIndex>" + std::to_string(processes + 8) +
-           "</MaxAutoParticipantIndex></Discovery>";
+    return shipped_uri_ + "," + dds::sizing_fragment(processes);
   }
   void export_uri(int processes) const { ::setenv("CYCLONEDDS_URI", uri_for(processes).c_str(), 1); }
   // `swarm run` narrows the shipped config itself when CYCLONEDDS_URI is not set.
@@ -357,8 +357,10 @@ json run_bench(const BenchOptions& options) {
     else {
       if (b.want("lockstep")) runs = {{3, 500}, {16, 300}, {64, 100}, {128, 50}};
       if (b.want("startup")) {
-        if (!b.want("lockstep")) runs = {{16, 5}, {64, 5}, {128, 5}};
-        runs.push_back({200, 5});
+        // Long enough for every agent to see every other's pose before its last step (the world
+        // steps once it has every agent's first pose, not once the agents have met).
+        if (!b.want("lockstep")) runs = {{16, 100}, {64, 60}, {128, 40}};
+        runs.push_back({200, 30});
       }
     }
     for (const auto& [n, steps] : runs) {

@@ -1,5 +1,6 @@
 #include "swarm/dds/config.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -28,6 +29,24 @@ std::string use_config(const std::optional<std::string>& explicit_path, const st
   }
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   return uri;
+}
+
+int lease_for_processes(int processes) {
+  if (processes <= kLargeRunProcesses) return 5;
+  return std::min(30, std::max(5, processes / 6));
+}
+
+std::string large_run_fragment(int processes) {
+  if (processes <= kLargeRunProcesses) return "";
+  return "<Discovery><LeaseDuration>" + std::to_string(lease_for_processes(processes)) +
+         "s</LeaseDuration></Discovery><Internal><HeartbeatInterval>4s</HeartbeatInterval>"
+         "<MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>";
+}
+
+std::string sizing_fragment(int processes) {
+  if (processes < 1) throw std::invalid_argument("sizing_fragment: processes must be positive");
+  return "<Discovery><MaxAutoParticipantIndex>" + std::to_string(std::min(250, processes + 8)) +
+         "</MaxAutoParticipantIndex></Discovery>" + large_run_fragment(processes);
 }
 
 }  // namespace swarm::dds

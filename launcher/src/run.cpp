@@ -16,6 +16,7 @@
 #include "injector.hpp"
 #include "observer.hpp"
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/dds/config.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/isolation/netns.hpp"
 #include "swarm/launcher/supervisor.hpp"
@@ -147,10 +148,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const bool shipped_config = !opts.dds_config && !std::getenv("CYCLONEDDS_URI");
   std::string dds_uri = runtime::apply_process_flags(flags);
   if (shipped_config) {
-    // Size the participant index range to this run: unicast discovery sends every announcement
-    // to every index's port, so 250 indices for a 16-agent run is 15x the traffic it needs. The
-    // run's processes are alone in their domain, so N + a few indices are enough.
-    dds_uri += ",<Discovery><MaxAutoParticipantIndex>" + std::to_string(n + 8) + "</MaxAutoParticipantIndex></Discovery>";
+    // Size the config to this run (its processes are alone in their domain): the index range,
+    // and for large runs the lease and heartbeats (dds::sizing_fragment).
+    dds_uri += "," + dds::sizing_fragment(n + 3);  // agents, field service, recorder, launcher
     ::setenv("CYCLONEDDS_URI", dds_uri.c_str(), 1);
   }
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
@@ -176,9 +176,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
     throw std::invalid_argument("--isolation netns generates every process's DDS config; it cannot be combined with --dds-config");
   std::optional<isolation::RunNetwork> netns;
   std::optional<isolation::NetnsGuard> in_observer_netns;
+  // A member's generated config (one participant index per namespace), and a large run's lease
+  // and heartbeats.
+  const auto netns_uri = [&netns, large = dds::large_run_fragment(n + 3)](const std::string& member) {
+    const std::string u = netns->uri_of(member);
+    return large.empty() ? u : u + "," + large;
+  };
   if (opts.isolation == "netns") {
     netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
-    ::setenv("CYCLONEDDS_URI", netns->uri_of("observer").c_str(), 1);
+    ::setenv("CYCLONEDDS_URI", netns_uri("observer").c_str(), 1);
     log->info("isolation netns: prefix {}, {} namespaces set up in {:.3f} s (state {})", netns->net->prefix(),
               netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
     in_observer_netns.emplace(netns->net->netns_path("observer"));
@@ -244,7 +250,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (name != "recorder") c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
     if (netns) {
       c.netns_path = netns->net->netns_path(name);
-      c.env.push_back("CYCLONEDDS_URI=" + netns->uri_of(name));
+      c.env.push_back("CYCLONEDDS_URI=" + netns_uri(name));
     }
     return c;
   };
