@@ -10,7 +10,9 @@
 #include <array>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/agent/membership.hpp"
@@ -38,27 +40,24 @@ class AgentShell {
         run_dir_(std::move(run_dir)),
         world_timeout_s_(world_timeout_s),
         pose_writer_(participant_),
-        measurement_writer_(participant_),
         events_(participant_),
         report_(participant_),
         readings_(participant_, dds::agent_partition(id)),
         clock_(participant_),
         peer_poses_(participant_),
-        measurements_(participant_),
-        estimates_(participant_),
-        switches_(participant_),
-        estimate_writer_(participant_),
-        switch_writer_(participant_),
+        measurement_writer_(participant_),
         waitset_(participant_),
-        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation, sc_.clock.lockstep), log_),
+        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation, sc_.clock.lockstep), log_,
+                groups::GroupShell::Poses::FedByCaller),
         scripted_(scripted) {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
     waitset_.attach(peer_poses_);
     if (logic_.uses_peers()) {
-      waitset_.attach(measurements_);
-      waitset_.attach(estimates_);
-      waitset_.attach(switches_);
+      coop_.emplace(participant_);
+      waitset_.attach(coop_->measurements);
+      waitset_.attach(coop_->estimates);
+      waitset_.attach(coop_->switches);
     }
     groups_.attach(waitset_);
     groups_.on_event([this](const groups::GroupEvent& e) {
@@ -101,7 +100,8 @@ class AgentShell {
       logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
       if (stop_) break;
       if (world_lost()) {
-        log_->error("lost the field service: no clock for {:.1f} s", world_timeout_s_);
+        log_->error("lost the field service: no clock for {:.1f} s{}", world_allowance_s(),
+                    clock_step_ > 0 ? "" : " before the world's first step");
         rc = runtime::kExitLostWorld;
         reason_ = "lost_world";
         break;
@@ -150,7 +150,6 @@ class AgentShell {
         continue;
       }
       last_world_heard_ = Clock::now();
-      heard_clock_ = true;
       world_gone_since_.reset();
       clock_step_ = std::max(clock_step_, s.data.step);
       if (s.data.stop) {
@@ -159,7 +158,9 @@ class AgentShell {
       }
     }
     bool peers_changed = false;
+    const double now_s = runtime::wall_seconds();
     for (auto& s : peer_poses_.take()) {
+      groups_.on_pose_sample(s, now_s);
       if (!s.valid) {
         // A peer whose pose instance is no longer alive (its process died or left): a waiting
         // step stops waiting for it.
@@ -173,12 +174,14 @@ class AgentShell {
       }
     }
     if (peers_changed) logic_.set_live_peers(live_peers_);
-    for (auto& s : measurements_.take())
-      if (s.valid && s.data.agent_id != cfg.id) logic_.on_peer_measurement(s.data);
-    for (auto& s : estimates_.take())
-      if (s.valid && s.data.estimator_id != cfg.id) logic_.on_group_estimate(s.data);
-    for (auto& s : switches_.take())
-      if (s.valid && s.data.agent_id != cfg.id) logic_.on_switch(s.data);
+    if (coop_) {
+      for (auto& s : coop_->measurements.take())
+        if (s.valid && s.data.agent_id != cfg.id) logic_.on_peer_measurement(s.data);
+      for (auto& s : coop_->estimates.take())
+        if (s.valid && s.data.estimator_id != cfg.id) logic_.on_group_estimate(s.data);
+      for (auto& s : coop_->switches.take())
+        if (s.valid && s.data.agent_id != cfg.id) logic_.on_switch(s.data);
+    }
     if (!ready_reported_ && seen_peers_.size() + 1 >= static_cast<std::size_t>(sc_.agents.count)) {
       ready_reported_ = true;
       ready_s_ = std::chrono::duration<double>(Clock::now() - started_).count();
@@ -216,13 +219,18 @@ class AgentShell {
     return true;
   }
 
+  // How long the field service may be silent (or its clock writer gone) before the agent gives
+  // up. Until the world's first step: the whole start-up of the swarm (the world waits up to its
+  // start timeout for every agent's first pose, and in a run of a hundred processes discovery
+  // traffic can hold up the clock's once-a-second repeats, or a peer's lease, for seconds; an
+  // agent that gave up then would never be seen). From the first step on: world_timeout_s, and
+  // 1 s after the clock writer left.
+  double world_allowance_s() const { return clock_step_ > 0 ? world_timeout_s_ : std::max(world_timeout_s_, 90.0); }
   bool world_lost() const {
-    // The clock writer left (instance not alive) or the world is silent for too long.
-    if (world_gone_since_ && Clock::now() - *world_gone_since_ > std::chrono::seconds(1)) return true;
-    // Before the first clock, allow the whole start-up of the swarm (the world waits for every
-    // agent's first pose); afterwards, world_timeout_s.
-    const double silent = std::chrono::duration<double>(Clock::now() - last_world_heard_).count();
-    return silent > (heard_clock_ ? world_timeout_s_ : std::max(world_timeout_s_, 90.0));
+    const auto allowance = std::chrono::duration<double>(world_allowance_s());
+    if (world_gone_since_ && Clock::now() - *world_gone_since_ > (clock_step_ > 0 ? std::chrono::duration<double>(1.0) : allowance))
+      return true;
+    return Clock::now() - last_world_heard_ > allowance;
   }
 
   // Advance step k; true once its pose is out. A strategy that uses its peers' data of step k-1
@@ -273,10 +281,12 @@ class AgentShell {
   }
 
   void publish(agent::StepOutput& out) {
+    if (!coop_ && (!out.estimates.empty() || !out.switches.empty()))
+      throw std::logic_error("a gradient agent produced a group estimate or a switch");
     for (const auto& m : out.measurements) measurement_writer_.write(m);
-    for (const auto& e : out.estimates) estimate_writer_.write(e);
+    for (const auto& e : out.estimates) coop_->estimate_writer.write(e);
     for (const auto& s : out.switches) {
-      switch_writer_.write(s);
+      coop_->switch_writer.write(s);
       log_->info("switch at step {}: {} -> {} ({})", s.step, msg::to_string(s.from), msg::to_string(s.to), s.reason);
     }
     for (const auto& e : out.events) event(e.kind, e.detail);
@@ -311,9 +321,9 @@ class AgentShell {
                p.position.y(), p.position.z());
     const std::string name = "agent-" + std::to_string(cfg.id);
     nlohmann::json topics = {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
-                             {"swarm/measurement", {{"written", measurement_writer_.written()}, {"received", measurements_.received()}}},
-                             {"swarm/group/estimate", {{"written", estimate_writer_.written()}, {"received", estimates_.received()}}},
-                             {"swarm/switch", {{"written", switch_writer_.written()}, {"received", switches_.received()}}},
+                             {"swarm/measurement", {{"written", measurement_writer_.written()}, {"received", coop_ ? coop_->measurements.received() : 0}}},
+                             {"swarm/group/estimate", {{"written", coop_ ? coop_->estimate_writer.written() : 0}, {"received", coop_ ? coop_->estimates.received() : 0}}},
+                             {"swarm/switch", {{"written", coop_ ? coop_->switch_writer.written() : 0}, {"received", coop_ ? coop_->switches.received() : 0}}},
                              {"swarm/reading", {{"received", readings_.received()}, {"dropped", dropped_}}},
                              {"swarm/clock", {{"received", clock_.received()}}},
                              {"swarm/event", {{"written", events_.written() + 1}}}};
@@ -356,17 +366,26 @@ class AgentShell {
 
   dds::Participant participant_;
   dds::Writer<msg::Pose> pose_writer_;
-  dds::Writer<msg::Measurement> measurement_writer_;
   dds::Writer<msg::Event> events_;
   dds::Writer<msg::PublisherReport> report_;
   dds::Reader<msg::Reading> readings_;
   dds::Reader<msg::Clock> clock_;
   dds::Reader<msg::Pose> peer_poses_;
-  dds::Reader<msg::Measurement> measurements_;
-  dds::Reader<msg::GroupEstimate> estimates_;
-  dds::Reader<msg::SwitchRequest> switches_;
-  dds::Writer<msg::GroupEstimate> estimate_writer_;
-  dds::Writer<msg::SwitchRequest> switch_writer_;
+  // Every agent publishes its readings as measurements (the recording's field samples). Reading
+  // peers' measurements, and the group estimates and switches, only a strategy that uses peers
+  // does (not gradient): an endpoint that is never used still costs discovery with every process
+  // of the run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs
+  // short of.
+  dds::Writer<msg::Measurement> measurement_writer_;
+  struct CoopEndpoints {
+    explicit CoopEndpoints(dds::Participant& p) : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
+    dds::Reader<msg::Measurement> measurements;
+    dds::Reader<msg::GroupEstimate> estimates;
+    dds::Reader<msg::SwitchRequest> switches;
+    dds::Writer<msg::GroupEstimate> estimate_writer;
+    dds::Writer<msg::SwitchRequest> switch_writer;
+  };
+  std::optional<CoopEndpoints> coop_;
   dds::WaitSet waitset_;
   groups::GroupShell groups_;
   std::optional<groups::ScriptedRequest> scripted_;
@@ -389,7 +408,6 @@ class AgentShell {
   Step acted_ = 0;
   Step replied_through_ = 0;  // replies received for every pose step < this
   bool stop_ = false;
-  bool heard_clock_ = false;
   std::string reason_ = "stopped";
   bool ready_reported_ = false;
   double ready_s_ = 0.0;
@@ -420,7 +438,7 @@ int main(int argc, char** argv) {
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (overrides the scenario)");
   app.add_option("--incarnation", incarnation, "restart count of this agent (fault runs)")->capture_default_str();
-  app.add_option("--world-timeout", world_timeout, "seconds without the field service's clock before giving up")
+  app.add_option("--world-timeout", world_timeout, "seconds without the field service's clock before giving up, from the world's first step on (before it: this or 90 s, whichever is longer, for the start-up of a large swarm)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,

@@ -45,28 +45,39 @@ nlohmann::json event_json(const GroupEvent& e) {
 constexpr std::size_t kMaxEvents = 200;
 }  // namespace
 
-GroupShell::GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log)
-    : member_(self, cfg), log_(std::move(log)), msg_reader_(p), msg_writer_(p), state_writer_(p), poses_(p) {}
+GroupShell::GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log,
+                       Poses poses)
+    : member_(self, cfg), log_(std::move(log)), msg_reader_(p), msg_writer_(p), state_writer_(p) {
+  if (poses == Poses::OwnReader) poses_.emplace(p);
+}
 
 void GroupShell::attach(dds::WaitSet& ws) {
   ws.attach(msg_reader_);
-  ws.attach(poses_);
+  if (poses_) ws.attach(*poses_);
 }
 
 void GroupShell::on_own_pose(const msg::Pose& p, double now_s) { member_.on_pose(p, now_s); }
 
+void GroupShell::on_pose_sample(const dds::Sample<msg::Pose>& s, double now_s) {
+  if (s.valid) {
+    member_.on_pose(s.data, now_s);
+  } else if (!s.alive) {
+    log_->info("group protocol: agent {} lost (DDS liveliness)", s.data.agent_id);
+    member_.on_peer_lost(s.data.agent_id, now_s);
+  }
+  fed_since_tick_ = true;
+}
+
 void GroupShell::poll(double now_s, msg::Step step) {
   member_.set_step(step);
   bool any = false;
-  for (auto& s : poses_.take()) {
-    if (s.valid) {
-      member_.on_pose(s.data, now_s);
-    } else if (!s.alive) {
-      log_->info("group protocol: agent {} lost (DDS liveliness)", s.data.agent_id);
-      member_.on_peer_lost(s.data.agent_id, now_s);
+  if (poses_)
+    for (auto& s : poses_->take()) {
+      on_pose_sample(s, now_s);
+      any = true;
     }
-    any = true;
-  }
+  any |= fed_since_tick_;
+  fed_since_tick_ = false;
   for (auto& s : msg_reader_.take()) {
     if (!s.valid) continue;
     if (s.data.sender != member_.id()) {

@@ -27,7 +27,7 @@ struct Observed {
 json run_and_listen(const std::vector<std::string>& args, const std::string& dir, Observed* seen, int* rc) {
   // Listen in the run's own DDS domain: lease one and hand it to swarm run.
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{domain.domain()});
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);
   std::vector<std::string> argv = {bin("swarm"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
@@ -206,4 +206,41 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
   EXPECT_NE(s["process_failures"][0].get<std::string>().find("agent-1"), std::string::npos);
   EXPECT_NE(s["process_failures"][0].get<std::string>().find("SIGKILL"), std::string::npos);
   EXPECT_TRUE(processes_mentioning(run).empty());
+}
+
+// In a run of a hundred processes, the field service's once-a-second clock can be held up for
+// longer than --world-timeout while the swarm is still starting; an agent that gave up then was
+// never seen by the world. Before the world's first step, an agent waits 90 s.
+TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeout) {
+  const std::string dir = fresh_dir("startwait");
+  std::filesystem::create_directories(dir);
+  const runtime::DomainLease domain;
+  const std::vector<std::string> common = {"--scenario", scenario_path("bowl"), "--agents", "2", "--run-dir", dir,
+                                           "--domain", std::to_string(domain.domain())};
+  auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    return argv;
+  };
+  // The world waits for two agents; only agent 0 comes.
+  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
+  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0", "--world-timeout", "1"}), dir + "/agent.out");
+  struct Cleanup {
+    Child *a, *b;
+    ~Cleanup() {
+      for (Child* c : {a, b}) {
+        ::kill(c->pid, SIGCONT);
+        ::kill(c->pid, SIGTERM);
+        c->wait(10s);
+      }
+    }
+  } cleanup{&agent, &field};
+  // Let the agent hear the waiting world's clock (step 0), then silence the world for 3 s.
+  std::this_thread::sleep_for(3s);
+  int status = 0;
+  ASSERT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0) << "the agent exited before the world went silent";
+  ::kill(field.pid, SIGSTOP);
+  std::this_thread::sleep_for(3s);
+  EXPECT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0)
+      << "the agent gave up on a world that had not started (exit " << WEXITSTATUS(status) << ")";
+  ::kill(field.pid, SIGCONT);
 }

@@ -33,8 +33,14 @@ std::string check_scripted_request(const std::string& text);
 class GroupShell {
  public:
   using EventSink = std::function<void(const GroupEvent&)>;
-  // Creates the GroupMessage reader/writer, the GroupState writer and a Pose reader on `p`.
-  GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log);
+  // Where the shell's pose samples come from: a Pose reader of its own, or the caller, which
+  // already reads every pose (an agent) and hands each sample to on_pose_sample. One reader per
+  // process instead of two halves the pose topic's matches, which in a run of a hundred agent
+  // processes is discovery work that every process does with every other.
+  enum class Poses { OwnReader, FedByCaller };
+  // Creates the GroupMessage reader/writer, the GroupState writer and (OwnReader) a Pose reader on `p`.
+  GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log,
+             Poses poses = Poses::OwnReader);
 
   // Attach the shell's readers, so that protocol traffic wakes the caller's loop.
   void attach(dds::WaitSet& ws);
@@ -46,6 +52,8 @@ class GroupShell {
   void poll(double now_s, msg::Step step);
   // Our own pose, without waiting for its DDS echo (the shell still gets the echo).
   void on_own_pose(const msg::Pose& p, double now_s);
+  // Poses::FedByCaller: every sample of the pose topic, our own echo and not-alive notices included.
+  void on_pose_sample(const dds::Sample<msg::Pose>& s, double now_s);
   // Scripted or strategy-driven request for help; the outcome is logged and kept for the report.
   void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
   void dissolve(double now_s, std::string reason);
@@ -74,8 +82,9 @@ class GroupShell {
   dds::Reader<msg::GroupMessage> msg_reader_;
   dds::Writer<msg::GroupMessage> msg_writer_;
   dds::Writer<msg::GroupState> state_writer_;
-  dds::Reader<msg::Pose> poses_;
+  std::optional<dds::Reader<msg::Pose>> poses_;
   double last_tick_ = -1e300;
+  bool fed_since_tick_ = false;  // a pose came in since the last poll
   std::uint64_t received_ = 0;
   std::map<std::string, std::uint64_t> sent_by_kind_, received_by_kind_;
 
