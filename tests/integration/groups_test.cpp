@@ -105,7 +105,7 @@ TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsR
          "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n";
   }
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{domain.domain()});
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::GroupState> states(p);
   const std::string run = dir + "/run";
   std::vector<std::string> argv = {bin("swarm"), "run", file, "--json", "--quiet", "--out", run,
