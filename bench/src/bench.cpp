@@ -88,7 +88,7 @@ class Bench {
   const fs::path& dir() const { return dir_; }
 
   // The DDS config of the bench's own participants and children: the user's, or the shipped one
-  // with the index range narrowed to what a run of `processes` needs (as `swarm run` does).
+  // sized to a run of `processes` (dds::sizing_fragment, as `swarm run` does).
   std::string uri_for(int processes) const {
     if (user_uri_) return *user_uri_;
     return shipped_uri_ + "," + dds::sizing_fragment(processes);
