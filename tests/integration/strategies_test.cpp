@@ -3,6 +3,7 @@
 // estimate with the filter's state intact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 
@@ -125,7 +126,17 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
   ASSERT_EQ(takeovers.size(), 1u);
   EXPECT_EQ(takeovers[0]["previous_estimator"].get<msg::AgentId>(), victim);
   EXPECT_EQ(takeovers[0]["agent"].get<msg::AgentId>(), after->estimator);
-  EXPECT_EQ(takeovers[0]["from_step"].get<std::int64_t>(), before->step);
+  // The successor continues from the newest estimate it received. The kill at step 20 lands while
+  // the victim publishes its estimate of step 19, and a writer sends to each reader in turn over
+  // unicast, so a SIGKILL in between can leave the recorder with that estimate and the successor
+  // without it (seen in CI: 19 recorded, 18 imported). It is then the one before, never older:
+  // every earlier estimate was sent a whole step before the kill.
+  const std::int64_t from = takeovers[0]["from_step"].get<std::int64_t>();
+  EXPECT_LE(from, before->step);
+  EXPECT_GE(from, before->step - 1) << "the successor imported an old estimate";
+  EXPECT_TRUE(std::any_of(seen.begin(), seen.end(),
+                          [&](const Estimate& e) { return e.estimator == victim && e.step == from; }))
+      << "the successor imported step " << from << ", which the victim never published";
   EXPECT_LE(after->step, before->step + 15) << "the takeover took too many steps";
   EXPECT_LT(after->p00, 3.0 * before->p00 + 1e-9) << "the successor restarted the filter";
   EXPECT_TRUE(processes_mentioning(run).empty());
