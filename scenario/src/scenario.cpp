@@ -456,6 +456,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     }
   }
   if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
+  if (s.strategy.type == "track_bearing") {  // the world moves the target and hands out its bearings
+    const TrackSpec& t = s.strategy.track;
+    s.world.target = field::MovingTarget{t.target.position.head<2>(), t.target.velocity.head<2>(), t.target.turn_rate,
+                                         t.sigma_w, s.clock.dt};
+  }
   if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
   detail::parse_faults_section(top, s);

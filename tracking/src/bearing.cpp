@@ -1,23 +1,15 @@
 // Bearings, the EKF and the Fisher information (thesis Sec. 6.4.1-6.4.3.1, eq. (103)-(115)).
 #include <cmath>
 
+#include "swarm/field/target.hpp"
 #include "swarm/tracking/tracking.hpp"
 
 namespace swarm::tracking {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+// One definition of the angle conventions, shared with the world that hands out the bearings.
+double wrap_angle(double a) { return field::wrap_pi(a); }
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
-
-double bearing(const Vec2& target, const Vec2& agent) {
-  return std::atan2(target.y() - agent.y(), target.x() - agent.x());  // eq. (103)
-}
+double bearing(const Vec2& target, const Vec2& agent) { return field::bearing_to(target, agent); }  // eq. (103)
 
 VecX bearings(const Vec4& s, const std::vector<Vec2>& agents) {
   VecX h(static_cast<Eigen::Index>(agents.size()));

@@ -3,10 +3,12 @@
 // service process asks it to answer each pose and does the timing itself.
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "swarm/field/field.hpp"
 #include "swarm/field/latency.hpp"
 #include "swarm/field/noise.hpp"
+#include "swarm/field/target.hpp"
 #include "swarm/messages.hpp"
 
 namespace swarm::field {
@@ -15,6 +17,8 @@ struct WorldSpec {
   FieldSpec field;
   NoiseSpec noise;
   LatencySpec latency;
+  // Bearings-only tracking (Sec. 6.4): a target whose bearing every reading carries.
+  std::optional<MovingTarget> target;
 };
 
 struct Answer {
@@ -26,6 +30,7 @@ struct Answer {
 // Random streams of derive_seed(seed, {agent_id, incarnation, step, stream}).
 inline constexpr std::uint64_t kNoiseStream = 1;
 inline constexpr std::uint64_t kLatencyStream = 2;
+inline constexpr std::uint64_t kBearingStream = 3;
 
 class World {
  public:
@@ -45,8 +50,13 @@ class World {
   //   latency_ms = delay_ms       = the sampled delay;
   //   delivered_time_s            = now_s + delay_ms / 1000 (planned; the service overwrites it
   //                                 with the actual time when it publishes);
-  //   dropped                     = the drop decision (a dropped reading is never delivered).
+  //   dropped                     = the drop decision (a dropped reading is never delivered);
+  //   bearings                    = with a target: { wrap(bearing to the target at step + w) },
+  //                                 w ~ N(0, sigma_w^2) (eq. (103)); empty otherwise.
   Answer answer(const msg::Pose& pose, double now_s) const;
+
+  // The target's true state at step k (for the recording), if the world has a target.
+  std::optional<msg::TargetState> target_at(msg::Step k) const;
 
   // Distance of r to the nearest minimum of the field (for progress and stop conditions).
   double distance_to_source(const Vec3& r) const { return field_->distance_to_minimum(r); }
