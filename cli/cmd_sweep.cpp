@@ -126,9 +126,10 @@ EpisodeSummary run_dds(const std::string& scenario, std::uint64_t seed, std::opt
 }
 
 
-// ---- Missions that run as in-process episodes of their own library (no agent processes yet) --
-// track_bearing (swarm_tracking, Sec. 6.4) and surface_curve (swarm_surface, Ch. VII): each
-// episode reports the figures the thesis reports for that mission.
+// ---- Missions swept as in-process episodes of their own library --------------------------------
+// track_bearing (swarm_tracking, Sec. 6.4; its agents also run as processes under `swarm run`)
+// and surface_curve (swarm_surface, Ch. VII; in process only): each episode reports the figures
+// the thesis reports for that mission.
 struct MissionSummary {
   std::uint64_t seed = 0;
   std::string error;
@@ -153,15 +154,11 @@ MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed, s
   m.seed = seed;
   try {
     if (s.strategy.type == "track_bearing") {
-      const tracking::TrackEpisode e = tracking::run_episode(s, seed);
-      if (e.distance.empty()) throw std::runtime_error("the episode ran no step");
-      m.final_distance = e.distance.back();
-      const std::size_t n = e.position_error.size();
-      double sum = 0.0;
-      for (std::size_t k = n / 2; k < n; ++k) sum += e.position_error[k];
-      m.estimate_error = sum / static_cast<double>(n - n / 2);
-      m.final_estimate_error = e.position_error.back();
-      m.merge_steps = e.merge_steps;
+      const tracking::TrackFigures f = tracking::figures(tracking::run_episode(s, seed));
+      m.final_distance = f.final_distance;
+      m.estimate_error = f.estimate_error;
+      m.final_estimate_error = f.final_estimate_error;
+      m.merge_steps = f.merge_steps;
     } else {
       const surface::SurfaceEpisode e = surface::run_episode(s, seed);
       if (e.steps.size() <= settle)
@@ -201,8 +198,12 @@ struct SweepOptions {
 // The in-process sweep of a mission: episodes on every core, figures per episode, one summary.
 runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const SweepOptions& o) {
   if (o.mode != "inprocess") {
-    std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
-                 sc.strategy.type.c_str(), o.mode.c_str());
+    if (sc.strategy.type == "track_bearing")
+      std::fprintf(stderr, "error: a track_bearing sweep runs the mission's in-process episodes: drop --mode %s (one "
+                           "multi-process run of it is `swarm run`)\n", o.mode.c_str());
+    else
+      std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
+                   sc.strategy.type.c_str(), o.mode.c_str());
     return runtime::kExitUsage;
   }
   const bool track = sc.strategy.type == "track_bearing";
@@ -337,9 +338,10 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "In lock-step both modes give the same trajectories for the same seed.\n\n"
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
-      "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) run in process only, as episodes of\n"
-      "their own libraries, and report their own figures: group-target distance, estimate error and merge\n"
-      "steps; level error and principal-direction error after --settle steps.\n"
+      "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) sweep as in-process episodes of their\n"
+      "own libraries (track_bearing's with the team code its agent processes run under `swarm run`), and\n"
+      "report their own figures: group-target distance, estimate error and merge steps; level error and\n"
+      "principal-direction error after --settle steps.\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
       "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");

@@ -5,36 +5,14 @@
 #include <stdexcept>
 
 #include "swarm/core/random.hpp"
+#include "swarm/field/target.hpp"
+#include "swarm/tracking/team.hpp"
 
 namespace swarm::tracking {
 
 namespace {
 
 constexpr std::uint64_t kBearingStream = 0x4245415249ULL;  // "BEARI"
-
-struct Group {
-  std::vector<int> members;
-  Vec2 centre;
-  BearingEkf ekf{Vec4::Zero(), Mat4::Identity()};
-  bool initialised = false;
-  MergeCondition merge;
-};
-
-Vec4 move_target(const Vec4& s, double turn_rate, double T) {
-  Vec4 out = s;
-  if (turn_rate == 0.0) {
-    out.head<2>() += T * s.tail<2>();
-    return out;
-  }
-  // Coordinated turn: the velocity rotates at turn_rate, the position follows the arc exactly.
-  const double w = turn_rate, c = std::cos(w * T), sn = std::sin(w * T);
-  const double vx = s[2], vy = s[3];
-  out[0] = s[0] + (vx * sn - vy * (1.0 - c)) / w;
-  out[1] = s[1] + (vx * (1.0 - c) + vy * sn) / w;
-  out[2] = vx * c - vy * sn;
-  out[3] = vx * sn + vy * c;
-  return out;
-}
 
 Vec2 step_towards(const Vec2& from, const Vec2& to, double max_step) {
   const Vec2 d = to - from;
@@ -44,8 +22,39 @@ Vec2 step_towards(const Vec2& from, const Vec2& to, double max_step) {
 
 }  // namespace
 
+TrackFigures figures(const TrackEpisode& e) {
+  if (e.distance.empty() || e.position_error.size() != e.distance.size())
+    throw std::invalid_argument("a tracking episode without steps has no figures");
+  TrackFigures f;
+  f.final_distance = e.distance.back();
+  const std::size_t n = e.position_error.size();
+  double sum = 0.0;
+  for (std::size_t k = n / 2; k < n; ++k) sum += e.position_error[k];
+  f.estimate_error = sum / static_cast<double>(n - n / 2);
+  f.final_estimate_error = e.position_error.back();
+  f.merge_steps = e.merge_steps;
+  return f;
+}
+
+TeamParams team_params(const scenario::Scenario& s) {
+  const scenario::TrackSpec& p = s.strategy.track;
+  TeamParams t;
+  t.agents = s.agents.count;
+  t.group_size = p.group_size;
+  t.merge = p.merge;
+  t.merge_params = MergeParams{p.memory, p.k1, p.k2, p.as_printed};
+  t.dt = s.clock.dt;
+  t.sigma_w = p.sigma_w;
+  t.sigma_v = p.sigma_v;
+  t.step = (p.speed > 0.0 ? p.speed : p.target.velocity.head<2>().norm()) * s.clock.dt;  // v per step
+  t.cost_weight = p.cost_weight;
+  t.p0_position = p.p0_position;
+  t.p0_velocity = p.p0_velocity;
+  return t;
+}
+
 TrackEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
-  if (s.strategy.type != "track_bearing")
+  if (s.strategy.type != "track_bearing" || !s.world.target)
     throw std::invalid_argument("tracking::run_episode needs strategy type track_bearing, not " + s.strategy.type);
   const scenario::TrackSpec& p = s.strategy.track;
   const double T = s.clock.dt;
@@ -53,91 +62,32 @@ TrackEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
   const auto starts = scenario::start_positions(s, n);
   std::vector<Vec2> agents;
   for (const auto& a : starts) agents.emplace_back(a.head<2>());
-
-  Vec4 target;
-  target << p.target.position.x(), p.target.position.y(), p.target.velocity.x(), p.target.velocity.y();
-  const double v = (p.speed > 0.0 ? p.speed : target.tail<2>().norm()) * T;  // per step
   const Mat2 m = p.cost_weight * Mat2::Identity();
-  const Mat4 f = transition(T);
-  const Mat4 q = process_noise(T, p.sigma_v);
-  Mat4 p0 = Mat4::Zero();
-  p0.diagonal() << p.p0_position, p.p0_position, p.p0_velocity, p.p0_velocity;
-  const MergeParams mp{p.memory, p.k1, p.k2, p.as_printed};
-
-  std::vector<Group> groups;
-  for (int g = 0; g < n / p.group_size; ++g) {
-    Group gr;
-    gr.merge = MergeCondition(mp);
-    Vec2 c = Vec2::Zero();
-    for (int i = 0; i < p.group_size; ++i) {
-      gr.members.push_back(g * p.group_size + i);
-      c += agents[static_cast<std::size_t>(g * p.group_size + i)];
-    }
-    gr.centre = c / p.group_size;
-    groups.push_back(std::move(gr));
-  }
+  TrackTeam team(team_params(s), agents);
 
   TrackEpisode out;
+  std::vector<TeamBearing> bs(static_cast<std::size_t>(n));
   for (std::uint64_t k = 0; k < s.stop.max_steps; ++k) {
-    if (k > 0) target = move_target(target, p.target.turn_rate, T);
+    const Vec4 target = field::target_state(*s.world.target, static_cast<double>(k) * T);
     // S1: every agent's bearing, eq. (103).
-    VecX theta(n);
     for (int i = 0; i < n; ++i) {
       Rng rng(derive_seed(seed, {kBearingStream, static_cast<std::uint64_t>(i), k}));
-      theta[i] = wrap_angle(bearing(target.head<2>(), agents[static_cast<std::size_t>(i)]) + p.sigma_w * rng.normal());
+      bs[static_cast<std::size_t>(i)] = {i, agents[static_cast<std::size_t>(i)],
+                                         wrap_angle(bearing(target.head<2>(), agents[static_cast<std::size_t>(i)]) +
+                                                    p.sigma_w * rng.normal())};
     }
-    bool merge_now = false;
-    for (auto& g : groups) {
-      std::vector<Vec2> pos;
-      VecX y(static_cast<Eigen::Index>(g.members.size()));
-      for (std::size_t j = 0; j < g.members.size(); ++j) {
-        pos.push_back(agents[static_cast<std::size_t>(g.members[j])]);
-        y[static_cast<Eigen::Index>(j)] = theta[g.members[j]];
+    // S2-S7 for every group; then each agent steps (at most agents.max_step) towards its slot.
+    if (team.step(bs)) out.merge_steps.push_back(k);
+    for (int i = 0; i < n; ++i)
+      if (const auto slot = team.slot_of(i)) {
+        auto& a = agents[static_cast<std::size_t>(i)];
+        a = step_towards(a, *slot, s.agents.max_step);
       }
-      // S2: the EKF (eq. (108)).
-      if (!g.initialised) {
-        const auto fix = triangulate(pos, y);
-        Vec4 s0 = Vec4::Zero();
-        s0.head<2>() = fix ? *fix : Vec2(g.centre + 5.0 * Vec2(std::cos(y[0]), std::sin(y[0])));
-        g.ekf.reset(s0, p0);
-        g.initialised = true;
-      } else {
-        g.ekf.predict(f, q);
-      }
-      (void)g.ekf.update(pos, y, p.sigma_w);  // on error the prediction stands
-      // S3: cost eq. (117) and motion eq. (119).
-      const Vec2 rt = g.ekf.state().head<2>();
-      const double cost = tracking_cost(g.centre, rt, m);
-      if (p.merge && groups.size() > 1 && g.merge.push(cost)) merge_now = true;  // S4-S7
-      g.centre = group_step(g.centre, rt, v);
-      const auto slots = formation_slots(rt, g.centre, static_cast<int>(g.members.size()));
-      if (slots)
-        for (std::size_t j = 0; j < g.members.size(); ++j) {
-          auto& a = agents[static_cast<std::size_t>(g.members[j])];
-          a = step_towards(a, (*slots)[j], s.agents.max_step);
-        }
-    }
-    if (merge_now) {
-      Group all;
-      all.merge = MergeCondition(mp);
-      all.initialised = true;
-      all.ekf = groups.front().ekf;
-      Vec2 c = Vec2::Zero();
-      for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-        if (gi > 0) all.ekf = fuse(all.ekf, groups[gi].ekf);
-        c += groups[gi].centre;
-        for (int a : groups[gi].members) all.members.push_back(a);
-      }
-      all.centre = c / static_cast<double>(groups.size());
-      groups.clear();
-      groups.push_back(std::move(all));
-      out.merge_steps.push_back(k);
-    }
     TrackStep st;
     st.k = k;
     st.target = target;
     st.agents = agents;
-    for (const auto& g : groups) {
+    for (const auto& g : team.groups()) {
       GroupState gs;
       gs.members = g.members;
       gs.centre = g.centre;

@@ -2,19 +2,21 @@
 // In-process episode of bearings-only tracking (thesis Sec. 6.4.5, Alg. 6.4.1) over a Scenario
 // with strategy `track_bearing`: pure and deterministic for (scenario, seed); no DDS, no clock.
 //
-// Per step k (T = clock.dt): the target moves (constant velocity, or turning at turn_rate); each
-// agent takes a bearing (eq. (103), w ~ N(0, sigma_w^2), drawn from derive_seed(seed, {agent, k}));
-// each group runs its EKF on its members' bearings (eq. (108)); its centre moves by eq. (119)
-// towards the estimate at speed v; its members move (at most agents.max_step per step) towards
-// the optimal one-sided formation slots about the estimate (eq. (116), perpendicular for pairs);
-// with merge: true each group feeds its cost eq. (117) to the Alg. 6.4.1 condition, and when any
-// group asks (S7) all groups merge into one group of all agents (centre = mean of the centres,
-// filter = covariance intersection of the groups' filters). The first EKF state of a group is
-// the least-squares fix of its first bearings with zero velocity.
+// Per step k (T = clock.dt): the target is at field::target_state(k T) (constant velocity, or
+// turning at turn_rate); each agent takes a bearing (eq. (103), w ~ N(0, sigma_w^2), drawn from
+// derive_seed(seed, {agent, k})); the TrackTeam (team.hpp, the code the agent processes run)
+// steps every group: its EKF on its members' bearings (eq. (108)), its centre by eq. (119)
+// towards the estimate at speed v, the optimal one-sided formation slots about the estimate
+// (eq. (116), perpendicular for pairs) and, with merge: true, the Alg. 6.4.1 condition that
+// merges all groups into one; each agent then moves (at most agents.max_step) to its slot. The
+// agent processes act one step later than this (a step acts on the readings of the step
+// before), so `swarm run` and this episode are alike, not equal; the in-process simulation
+// (swarm_sim) gives the processes' trajectories exactly.
 #include <cstdint>
 #include <vector>
 
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/tracking/team.hpp"
 #include "swarm/tracking/tracking.hpp"
 
 namespace swarm::tracking {
@@ -44,6 +46,20 @@ struct TrackEpisode {
   std::vector<double> position_error;  // |estimated - true target position| per step
   std::vector<double> speed_estimate;  // |estimated velocity| per step
 };
+
+// The figures the thesis reports for a tracking run (Sec. 6.4.5), of group 0 (or the merged group).
+struct TrackFigures {
+  double final_distance = 0.0;        // group-target distance at the last step
+  double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
+  double final_estimate_error = 0.0;  // at the last step
+  std::vector<std::uint64_t> merge_steps;
+};
+// Throws std::invalid_argument for an episode without steps.
+TrackFigures figures(const TrackEpisode& e);
+
+// The team of a track_bearing scenario (the group speed v of eq. (119) per step: strategy.speed,
+// or the target's speed, times clock.dt).
+TeamParams team_params(const scenario::Scenario& s);
 
 // Throws std::invalid_argument when the scenario's strategy is not track_bearing.
 TrackEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed);
