@@ -32,6 +32,7 @@ const char* to_string(Strategy s) {
     case Strategy::Switching: return "switching";
     case Strategy::Cooperative: return "cooperative";
     case Strategy::Fish: return "fish";
+    case Strategy::Tracking: return "tracking";
   }
   return "?";
 }
@@ -80,6 +81,13 @@ AgentLogic::AgentLogic(const AgentConfig& cfg)
     fish_.emplace(cfg.fish, static_cast<int>(cfg.id), cfg.agent_count);
     mode_ = msg::Mode::GradientFree;
   }
+  if (cfg.strategy == Strategy::Tracking) {
+    if (cfg.dims != 2) throw std::invalid_argument("bearings-only tracking runs in the plane (a 2D field)");
+    if (cfg.tracking.team.agents != cfg.agent_count)
+      throw std::invalid_argument("the tracking team's agents must be the swarm's agent_count");
+    team_.emplace(cfg.tracking.team, cfg.tracking.starts);  // checks the team's parameters
+    mode_ = msg::Mode::Tracking;
+  }
   pose_.agent_id = cfg.id;
   pose_.incarnation = cfg.incarnation;
   pose_.step = 0;
@@ -107,6 +115,14 @@ void AgentLogic::on_reading(const msg::Reading& r) {
   if (r.agent_id != cfg_.id || r.incarnation != cfg_.incarnation || r.dropped) return;
   if (!std::isfinite(r.value)) return;
   if (!history_.empty() && r.step <= history_.back().step) return;  // stale or duplicate
+  if (team_) {  // tracking: the reading's bearing is what counts; it is shared in the step (A)
+    if (r.bearings.empty() || !std::isfinite(r.bearings.front())) return;
+    const Sample s{r.step, r.position, r.bearings.front()};
+    history_.push_back(s);
+    while (history_.size() > 3) history_.pop_front();
+    if (Sample* slot = own_by_step_.put(r.step)) *slot = s;
+    return;
+  }
   const Sample s{r.step, r.position, r.value};
   history_.push_back(s);
   while (history_.size() > 3) history_.pop_front();
@@ -156,6 +172,13 @@ void AgentLogic::on_switch(const msg::SwitchRequest& s) {
 }
 
 void AgentLogic::on_membership(const Membership& m) { membership_ = m; }
+
+void AgentLogic::set_live_peers(std::set<msg::AgentId> peers) {
+  for (const msg::AgentId p : live_peers_)
+    if (!peers.count(p)) gone_peers_.insert(p);
+  for (const msg::AgentId p : peers) gone_peers_.erase(p);
+  live_peers_ = std::move(peers);
+}
 
 // ---- helpers ----
 
@@ -452,6 +475,92 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
   return true;
 }
 
+bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move) {
+  const int self = static_cast<int>(cfg_.id);
+  if (phase_ == Phase::Gated) {  // A: our bearing of step k-1, for every agent's team
+    msg::Measurement m;
+    m.agent_id = cfg_.id;
+    m.step = k - 1;
+    m.group_id = team_->group_of(self).id;
+    if (const Sample* own = own_by_step_.find(k - 1)) {
+      m.position = own->position;
+      m.value = own->value;
+      m.bearings = {own->value};
+    } else {
+      m.position = pose_.position;
+      m.missing = true;
+    }
+    bool fresh = false;
+    if (StepMeasurements* slot = measurements_.put(k - 1, &fresh)) {
+      if (fresh) slot->clear();
+      set_of_agent(*slot, m);
+    }
+    pr.out.measurements.push_back(std::move(m));
+    phase_ = Phase::Measured;
+  }
+  if (phase_ == Phase::Measured) {  // B: every live agent's bearing of k-1; the team's step
+    static const StepMeasurements kNone;
+    const StepMeasurements* step_ms = measurements_.find(k - 1);
+    const StepMeasurements& all = step_ms ? *step_ms : kNone;
+    // Whose bearing this step waits for: every agent of the team but those known to be gone. A
+    // peer not seen yet is waited for at the start (steps 1 and 2: its pose can reach us after the
+    // world's clock); one never seen by then is not in this run.
+    const auto live = [&](msg::AgentId a) {
+      if (a == cfg_.id || live_peers_.count(a)) return true;
+      if (gone_peers_.count(a)) return false;
+      return !peers_.count(a) && k <= 2;
+    };
+    team_bearings_.clear();
+    for (msg::AgentId a = 0; a < static_cast<msg::AgentId>(cfg_.agent_count); ++a) {
+      const msg::Measurement* m = of_agent(all, a);
+      if (!m && live(a) && !force) {
+        describe_wait(pr, [&] { return "the bearing of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
+        return false;
+      }
+      if (m && !m->missing && !m->bearings.empty())  // in id order: every agent steps the same team
+        team_bearings_.push_back({static_cast<int>(a), m->position.head<2>(), m->bearings.front()});
+    }
+    const std::uint32_t before = team_->group_of(self).id;
+    if (team_->step(team_bearings_)) {
+      const tracking::TeamGroup& g = team_->group_of(self);
+      event(pr, "groups_merged",
+            nlohmann::json{{"agent", cfg_.id}, {"step", k - 1}, {"group", g.id}, {"previous_group", before},
+                           {"members", g.members}}
+                .dump());
+    }
+    // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
+    const tracking::TeamGroup& g = team_->group_of(self);
+    int reporter = -1;
+    for (const int a : g.members)
+      if (live(static_cast<msg::AgentId>(a))) {
+        reporter = a;
+        break;
+      }
+    if (reporter == self && g.initialised) {
+      msg::GroupEstimate e;
+      e.group_id = g.id;
+      e.step = k - 1;
+      e.estimator_id = cfg_.id;
+      e.center = Vec3(g.centre.x(), g.centre.y(), 0.0);
+      e.value = g.cost;  // eq. (117)
+      const tracking::Vec4& st = g.ekf.state();
+      const tracking::Mat4& cov = g.ekf.covariance();
+      e.state.assign(st.data(), st.data() + 4);
+      e.covariance.assign(cov.data(), cov.data() + 16);
+      e.filter = "ekf";
+      for (std::size_t j = 0; j < g.members.size() && j < g.slots.size(); ++j)
+        e.targets.push_back(msg::FormationTarget{static_cast<msg::AgentId>(g.members[j]),
+                                                 Vec3(g.slots[j].x(), g.slots[j].y(), 0.0)});
+      pr.out.estimates.push_back(std::move(e));
+    }
+    phase_ = Phase::Estimated;
+  }
+  // C: to our slot of the formation (limit_motion keeps it within max_step).
+  *move = Vec3::Zero();
+  if (const auto slot = team_->slot_of(self)) move->head<2>() = *slot - pose_.position.head<2>();
+  return true;
+}
+
 Vec3 AgentLogic::estimate_gradient() {
   const auto perturb = [&]() {
     Vec3 d(rng_.normal(), rng_.normal(), cfg_.dims == 3 ? rng_.normal() : 0.0);
@@ -635,6 +744,8 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
   Vec3 move = Vec3::Zero();
   if (mode_ == msg::Mode::Cooperative) {
     if (!cooperative_step(k, force, pr, &move)) return;
+  } else if (team_) {
+    if (!tracking_step(k, force, pr, &move)) return;
   } else if (fish_) {
     move = fish_move();
     fresh_.clear();

@@ -1,6 +1,7 @@
 #include "swarm/agent/from_scenario.hpp"
 
 #include "swarm/field/field.hpp"
+#include "swarm/tracking/episode.hpp"
 
 namespace swarm::agent {
 namespace {
@@ -67,10 +68,11 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
   else if (type == "switching") c.strategy = Strategy::Switching;
   else if (type == "cooperative") c.strategy = Strategy::Cooperative;
   else if (type.rfind("fish_", 0) == 0) c.strategy = Strategy::Fish;
+  else if (type == "track_bearing") c.strategy = Strategy::Tracking;
   else
     throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
                                   "'" + type + "' is not run by swarm-agent, which runs gradient, switching, "
-                                  "cooperative, fish_two, fish_nonrigid and fish_rigid");
+                                  "cooperative, fish_two, fish_nonrigid, fish_rigid and track_bearing");
   c.id = id;
   c.incarnation = incarnation;
   c.start = scenario::start_positions(s, s.agents.count)[id];
@@ -92,6 +94,10 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
   c.gradient.perturbation = s.strategy.gradient.perturbation;
   c.switching = switching_config(s.strategy.switching);
   c.fish = fish_config(s.strategy);
+  if (c.strategy == Strategy::Tracking) {
+    c.tracking.team = tracking::team_params(s);
+    for (const Vec3& p : scenario::start_positions(s, s.agents.count)) c.tracking.starts.emplace_back(p.head<2>());
+  }
   c.seed = s.seed;
   return c;
 }

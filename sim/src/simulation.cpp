@@ -188,6 +188,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
       for (std::size_t j = 0; j < N; ++j)
         if (j != i) agents[j].on_group_estimate(e);
     }
+    for (const auto& e : o.events) out.events.push_back(e);
     for (const auto& sw : o.switches) {
       any = true;
       out.switches.push_back(sw);

@@ -36,12 +36,24 @@ TEST(ConfigFromScenario, MapsEveryStrategyTheAgentRuns) {
   EXPECT_EQ(c.agent_count, 3);
 }
 
+TEST(ConfigFromScenario, ATrackingScenarioGivesEveryAgentTheWholeTeam) {
+  const agent::AgentConfig c = agent::config_from_scenario(shipped("thesis-6.4.5-switching"), 3);
+  EXPECT_EQ(c.strategy, agent::Strategy::Tracking);
+  EXPECT_EQ(c.tracking.team.agents, 4);
+  EXPECT_EQ(c.tracking.team.group_size, 2);
+  EXPECT_TRUE(c.tracking.team.merge);
+  EXPECT_EQ(c.tracking.team.merge_params.memory, 20);
+  EXPECT_DOUBLE_EQ(c.tracking.team.step, 0.1 * 0.1);  // the target's speed 0.1 times dt 0.1
+  ASSERT_EQ(c.tracking.starts.size(), 4u);
+  EXPECT_DOUBLE_EQ(c.tracking.starts[2].x(), 1.5);
+}
+
 TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunNamingTheKey) {
   try {
-    agent::config_from_scenario(shipped("thesis-6.4.5-pair"), 0);
+    agent::config_from_scenario(shipped("thesis-7.4-cylinder"), 0);
     FAIL() << "expected a ScenarioError";
   } catch (const scenario::ScenarioError& e) {
     EXPECT_EQ(e.key(), "strategy.type");
-    EXPECT_NE(std::string(e.what()).find("track_bearing"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("surface_curve"), std::string::npos);
   }
 }

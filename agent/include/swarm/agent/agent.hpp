@@ -13,7 +13,11 @@
 //
 // Strategies (scenario strategy.type): gradient (eq. (49)-(52)), switching (Alg. 6.1.4 / 6.2.1 with
 // Alg. 6.3.1's N_min), cooperative (eq. (53) from step 1), fish_two / fish_nonrigid / fish_rigid
-// (Sec. 5.3). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
+// (Sec. 5.3), tracking (Sec. 6.4: each reading carries a bearing to the target; every agent
+// publishes its bearing of step k-1 as a measurement, waits for every live agent's, and steps the
+// whole tracking::TrackTeam itself, so all agents hold the same groups, filters and merges; the
+// lowest live member of each group publishes the group's estimate for the record; the agent
+// moves to its formation slot). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
 //   A. every member publishes its measurement of step k-1 (its reading at pose k-1, or missing);
 //   B. every member waits for all members' measurements of k-1 and feeds the SNR back-switch; the
 //      estimator (the group's lowest id, from the protocol) runs the group filter and publishes
@@ -36,11 +40,12 @@
 #include "swarm/strategies/group_estimator.hpp"
 #include "swarm/strategies/self_organize.hpp"
 #include "swarm/strategies/switching.hpp"
+#include "swarm/tracking/team.hpp"
 
 namespace swarm::agent {
 
 enum class Motion { SingleIntegrator, Unicycle };
-enum class Strategy { Gradient, Switching, Cooperative, Fish };
+enum class Strategy { Gradient, Switching, Cooperative, Fish, Tracking };
 const char* to_string(Strategy s);
 
 struct GradientSeeking {
@@ -60,6 +65,12 @@ struct SwitchingConfig {
   int request_delay = 0;           // steps from the request to the first cooperative step
 };
 
+// Bearings-only tracking (Sec. 6.4, Alg. 6.4.1): every agent keeps the whole team.
+struct TrackingConfig {
+  tracking::TeamParams team;
+  std::vector<Vec2> starts;  // every agent's start (the groups' first centres)
+};
+
 struct AgentConfig {
   msg::AgentId id = 0;
   std::uint32_t incarnation = 0;
@@ -74,6 +85,7 @@ struct AgentConfig {
   GradientSeeking gradient;
   SwitchingConfig switching;    // switching, cooperative
   strategies::FishParams fish;  // fish
+  TrackingConfig tracking;      // tracking
   std::uint64_t seed = 1;
 };
 
@@ -131,7 +143,8 @@ class AgentLogic {
   void on_membership(const Membership& m);
   // Peers whose data a waiting step needs (live agents other than this one). Default: none are
   // known, and a waiting step waits only for what the strategy names explicitly.
-  void set_live_peers(std::set<msg::AgentId> peers) { live_peers_ = std::move(peers); }
+  // A peer that leaves the set counts as gone until it is live again.
+  void set_live_peers(std::set<msg::AgentId> peers);
 
   // Decide and take the move of step k (k >= 1); see the header comment.
   Progress advance(msg::Step k, double time_s, bool force);
@@ -175,6 +188,7 @@ class AgentLogic {
   void emit_switch(Progress& pr, msg::Step s, msg::Mode from, msg::Mode to, const std::string& reason);
   HelpRequest size_request();
   bool cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move);
+  bool tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   void become_individual();
   void start_cooperation(msg::Step k, Progress& pr);
   void adopt_estimator(msg::Step k, Progress& pr);
@@ -192,6 +206,7 @@ class AgentLogic {
   std::vector<msg::Measurement> pending_;
   std::optional<Vec3> last_gradient_;
   std::set<msg::AgentId> live_peers_;
+  std::set<msg::AgentId> gone_peers_;  // were live, are not (dead, or between incarnations)
   std::map<msg::AgentId, StepWindow<msg::Pose, kKeepSteps>> peers_;  // recent poses per peer
   StepWindow<StepMeasurements, kKeepSteps> measurements_;            // of any group
   std::map<msg::GroupId, StepWindow<msg::GroupEstimate, kKeepSteps>> estimates_;
@@ -223,6 +238,8 @@ class AgentLogic {
   std::optional<strategies::SnrBackSwitch> snr_;
   std::uint32_t last_n_min_ = 0;
   std::optional<strategies::FishController> fish_;
+  std::optional<tracking::TrackTeam> team_;
+  std::vector<tracking::TeamBearing> team_bearings_;  // scratch of the tracking step
 };
 
 // Eq. (50)-(51): the gradient at r_k from the readings at r_k, r_k-1, r_k-2, in the plane of

@@ -47,6 +47,7 @@ struct EpisodeResult {
   std::vector<GroupRecord> groups;           // Committed / Dissolved events (one per group)
   std::uint64_t protocol_messages = 0;       // group-formation messages sent
   std::uint64_t estimates = 0;               // group estimates published
+  std::vector<msg::Event> events;            // the agents' events (help_requested, groups_merged, ...)
 };
 
 // Throws std::runtime_error if the swarm stalls (an agent waits for data nobody will send).

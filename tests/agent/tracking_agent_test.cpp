@@ -1,0 +1,94 @@
+// The tracking agent (Sec. 6.4) at the edges of a distributed run: whose bearing a step waits for
+// when peers have not been seen yet, or have gone.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "swarm/agent/agent.hpp"
+#include "swarm/agent/from_scenario.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+using namespace swarm;
+using namespace swarm::agent;
+
+namespace {
+
+constexpr const char* kScenario = R"(
+name: pairs
+seed: 4
+field: {kind: bowl}
+agents: {count: 4, positions: [[-1.5, 0], [-0.5, 0], [1.5, 0], [2.5, 0]], max_step: 0.05}
+strategy: {type: track_bearing, target: {position: [3, 4], velocity: [0.1, 0]}, group_size: 2, merge: true}
+)";
+
+msg::Reading bearing_reading(msg::AgentId a, msg::Step k, const Vec3& at, double theta) {
+  msg::Reading r;
+  r.agent_id = a;
+  r.step = k;
+  r.deliver_step = k;
+  r.position = at;
+  r.bearings = {theta};
+  return r;
+}
+
+msg::Measurement bearing_of(msg::AgentId a, msg::Step k, double theta) {
+  msg::Measurement m;
+  m.agent_id = a;
+  m.step = k;
+  m.group_id = a / 2 + 1;
+  m.bearings = {theta};
+  m.value = theta;
+  return m;
+}
+
+struct Agent0 {
+  AgentLogic logic;
+  Agent0() : logic(config_from_scenario(scenario::parse_scenario(kScenario, "pairs"), 0)) {
+    logic.on_reading(bearing_reading(0, 0, logic.pose().position, 1.0));
+  }
+};
+
+TEST(TrackingAgent, AtTheStartItWaitsForTeammatesItHasNotSeenYet) {
+  // The world starts step 1 once every agent has posed; a peer's pose may still be on its way to
+  // us. Stepping the team without its bearing would give this agent a team unlike the others'.
+  Agent0 a;
+  a.logic.set_live_peers({1, 2});  // agent 3 not seen yet
+  Progress p = a.logic.advance(1, 0.1, false);
+  // The gate first waits for the live peers' poses of step 0.
+  for (msg::AgentId id : {1u, 2u}) {
+    msg::Pose q;
+    q.agent_id = id;
+    a.logic.on_peer_pose(q);
+  }
+  p = a.logic.advance(1, 0.1, false);
+  ASSERT_FALSE(p.done);
+  ASSERT_EQ(p.out.measurements.size(), 1u) << "its own bearing of step 0 goes out first";
+  EXPECT_EQ(p.out.measurements[0].bearings, std::vector<double>{1.0});
+  for (msg::AgentId id : {1u, 2u}) a.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+  p = a.logic.advance(1, 0.1, false);
+  EXPECT_FALSE(p.done);
+  EXPECT_NE(p.waiting_for.find("agent 3"), std::string::npos) << p.waiting_for;
+  a.logic.on_peer_measurement(bearing_of(3, 0, 1.2));
+  p = a.logic.advance(1, 0.1, false);
+  EXPECT_TRUE(p.done) << p.waiting_for;
+  ASSERT_EQ(p.out.estimates.size(), 1u) << "agent 0, its pair's lowest member, publishes the pair's estimate";
+  EXPECT_EQ(p.out.estimates[0].group_id, 1u);
+  EXPECT_EQ(p.out.estimates[0].state.size(), 4u);
+}
+
+TEST(TrackingAgent, ItStopsWaitingForATeammateThatIsGone) {
+  Agent0 a;
+  a.logic.set_live_peers({1, 2, 3});
+  for (msg::AgentId id : {1u, 2u, 3u}) {
+    msg::Pose q;
+    q.agent_id = id;
+    a.logic.on_peer_pose(q);
+  }
+  a.logic.set_live_peers({1, 2});  // agent 3 died
+  Progress p = a.logic.advance(1, 0.1, false);
+  for (msg::AgentId id : {1u, 2u}) a.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+  p = a.logic.advance(1, 0.1, false);
+  EXPECT_TRUE(p.done) << "waiting for " << p.waiting_for;
+}
+
+}  // namespace

@@ -1,0 +1,76 @@
+// Bearings-only tracking (Sec. 6.4.5) with the agent logic in one process (swarm_sim): the agents
+// step the tracking team on each other's bearings and reach what the mission's own episode
+// (tracking::run_episode) reaches. Figures are printed for the notes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "swarm/field/target.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "swarm/tracking/episode.hpp"
+
+using namespace swarm;
+
+namespace {
+
+scenario::Scenario shipped(const std::string& name) {
+  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? -1.0 : v[v.size() / 2];
+}
+
+// The distance from the agents' centroid to the true target at the last step.
+double final_distance(const scenario::Scenario& s, const sim::EpisodeResult& r) {
+  Vec2 c = Vec2::Zero();
+  for (const auto& t : r.trajectories) c += t.back().head<2>();
+  c /= static_cast<double>(r.trajectories.size());
+  const auto target = field::target_state(*s.world.target, static_cast<double>(r.steps) * s.clock.dt);
+  return (c - target.head<2>()).norm();
+}
+
+TEST(TrackingInProcess, EveryAgentMergesAtTheSameStepAndTheSwarmFollowsTheTargetLikeTheEpisode) {
+  constexpr int kSeeds = 9;
+  std::vector<double> sim_merge, episode_merge, sim_distance, episode_distance;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    scenario::Scenario s = shipped("thesis-6.4.5-switching");
+    s.seed = static_cast<std::uint64_t>(seed);
+    const sim::EpisodeResult r = sim::run_episode(s);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.steps, s.stop.max_steps) << "a tracking run runs its course";
+    std::multiset<std::uint64_t> merges;
+    for (const auto& e : r.events)
+      if (e.kind == "groups_merged") merges.insert(nlohmann::json::parse(e.detail)["step"].get<std::uint64_t>());
+    ASSERT_EQ(merges.size(), 4u) << "seed " << seed << ": every one of the 4 agents merges once";
+    EXPECT_EQ(merges.count(*merges.begin()), 4u) << "seed " << seed << ": at the same step";
+    sim_merge.push_back(static_cast<double>(*merges.begin()));
+    sim_distance.push_back(final_distance(s, r));
+    const tracking::TrackEpisode e = tracking::run_episode(s, s.seed);
+    ASSERT_FALSE(e.merge_steps.empty());
+    episode_merge.push_back(static_cast<double>(e.merge_steps.front()));
+    Vec2 c = Vec2::Zero();
+    for (const auto& a : e.steps.back().agents) c += a;
+    episode_distance.push_back((c / 4.0 - e.steps.back().target.head<2>()).norm());
+  }
+  std::printf("[measured] switching, %d seeds: merge step median %.0f (episode %.0f), final agents-target distance "
+              "median %.3f (episode %.3f)\n",
+              kSeeds, median(sim_merge), median(episode_merge), median(sim_distance), median(episode_distance));
+  EXPECT_NEAR(median(sim_merge), median(episode_merge), 10.0);
+  EXPECT_NEAR(median(sim_distance), median(episode_distance), 0.5);
+}
+
+TEST(TrackingInProcess, APairWithoutMergeNeverMerges) {
+  scenario::Scenario s = shipped("thesis-6.4.5-pair");
+  s.stop.max_steps = 100;
+  const sim::EpisodeResult r = sim::run_episode(s);
+  for (const auto& e : r.events) EXPECT_NE(e.kind, "groups_merged");
+  EXPECT_GT(r.estimates, 90u) << "one estimate per step from the pair's lower member";
+}
+
+}  // namespace
