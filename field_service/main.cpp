@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -44,13 +45,14 @@ struct PendingReply {
 class FieldService {
  public:
   FieldService(scenario::Scenario sc, std::shared_ptr<spdlog::logger> log, double start_timeout_s,
-               std::string run_dir)
+               std::string run_dir, double recorder_wait_s)
       : sc_(std::move(sc)),
         log_(std::move(log)),
         world_(sc_.world, sc_.seed),
         referee_(sc_.stop, world_.field()),
         start_timeout_s_(start_timeout_s),
         run_dir_(std::move(run_dir)),
+        recorder_wait_s_(recorder_wait_s),
         participant_(),
         poses_(participant_),
         clock_writer_(participant_),
@@ -65,6 +67,7 @@ class FieldService {
       const auto id = static_cast<AgentId>(i);
       reading_writers_[id] = std::make_unique<dds::Writer<msg::Reading>>(participant_, dds::agent_partition(id));
     }
+    if (sc_.world.target) targets_.emplace(participant_);  // tracking: the target's true path, for the record
     runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 
@@ -92,6 +95,8 @@ class FieldService {
       a.last_heard = Clock::now();  // the step timeout counts from the start, not from step 0
     }
     log_->info("all {} agents present after {:.3f} s", live_count(), seconds_since(started_));
+    if (recorder_wait_s_ > 0.0) wait_for_recorder();
+    if (runtime::stop_requested()) return finish(0, "interrupted", runtime::kExitInterrupted);
     return sc_.clock.lockstep ? run_lockstep() : run_wallclock();
   }
 
@@ -235,6 +240,7 @@ class FieldService {
     Step k = 0;
     // Step 0 is over when every agent's start pose has been answered.
     while (!runtime::stop_requested() && !step_done(0)) pump(ms20);
+    publish_target(0);  // now that every agent (and the recorder, which the launcher starts first) is here
     for (;;) {
       if (runtime::stop_requested()) return finish(k, "interrupted", runtime::kExitInterrupted);
       if (live_count() == 0) return finish(k, "all_agents_lost", runtime::kExitFailure);
@@ -243,6 +249,7 @@ class FieldService {
       ++k;
       for (auto& [id, a] : agents_) a.joined = a.joined || a.alive;  // returning agents join
       publish_clock(k, false, "");
+      publish_target(k);
       step_started_ = Clock::now();
       while (!runtime::stop_requested() && !step_done(k)) pump(ms20);
     }
@@ -252,6 +259,7 @@ class FieldService {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
     auto next = Clock::now();
     Step k = 0;
+    publish_target(0);
     for (;;) {
       if (runtime::stop_requested()) return finish(k, "interrupted", runtime::kExitInterrupted);
       if (live_count() == 0) return finish(k, "all_agents_lost", runtime::kExitFailure);
@@ -259,7 +267,8 @@ class FieldService {
         const mission::Verdict v = referee_.judge(k, live_poses());
         if (v.stop) return finish(k, v.reason, runtime::kExitOk);
         ++k;
-          publish_clock(k, false, "");
+        publish_clock(k, false, "");
+        publish_target(k);
         next += period;
       }
       pump(std::max<Clock::duration>(Clock::duration::zero(), next - Clock::now()));
@@ -279,6 +288,48 @@ class FieldService {
     c.stop = stop;
     c.reason = reason;
     clock_writer_.write(c);
+  }
+
+  // The start-up gate of a recorded run (docs/RECORDING.md): the world's first step waits until the
+  // recorder has stored a sample of every agent present (RUN_DIR/recorder.seen.json), so that a
+  // late discovery between the recorder and one agent cannot lose that agent's run. Poses are
+  // answered meanwhile. After recorder_wait_s the run goes on, with a warning naming who is unseen.
+  void wait_for_recorder() {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(recorder_wait_s_));
+    const std::string path = run_dir_ + "/recorder.seen.json";
+    std::vector<AgentId> unseen;
+    while (!runtime::stop_requested()) {
+      std::set<std::string> seen;
+      {
+        std::ifstream f(path);
+        const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
+        if (j.is_object() && j.contains("processes") && j["processes"].is_array())
+          for (const auto& p : j["processes"])
+            if (p.is_string()) seen.insert(p.get<std::string>());
+      }
+      unseen.clear();
+      for (const auto& [id, a] : agents_)
+        if (a.alive && !seen.count("agent-" + std::to_string(id))) unseen.push_back(id);
+      if (unseen.empty()) {
+        log_->info("the recorder has every agent after {:.3f} s", seconds_since(started_));
+        return;
+      }
+      if (Clock::now() >= deadline) break;
+      pump(ms20);
+    }
+    if (runtime::stop_requested()) return;
+    std::string who;
+    for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
+    log_->warn("the recorder has not stored a sample of agent(s) {} after {:.1f} s; the world starts without "
+               "waiting longer (their first samples may be missing from the recording)",
+               who, recorder_wait_s_);
+  }
+
+  // Tracking: the target's true state at step k (the state its bearings of step k were taken of).
+  void publish_target(Step k) {
+    if (!targets_) return;
+    if (const auto t = world_.target_at(k)) targets_->write(*t);
   }
 
   void event(const std::string& kind, Step k, const std::string& detail, int severity = 0) {
@@ -323,6 +374,7 @@ class FieldService {
           {"swarm/clock", {{"written", clock_writer_.written()}}},
           {"swarm/event", {{"written", events_.written()}}}}},
     };
+    if (targets_) rep["topics"]["swarm/target"] = {{"written", targets_->written()}};
     runtime::write_report(run_dir_, "field_service", rep);
     msg::PublisherReport pr;
     pr.process = "field_service";
@@ -330,6 +382,7 @@ class FieldService {
     pr.counts = {{"swarm/reading", readings_written_, 0, dropped_},
                  {"swarm/clock", clock_writer_.written(), 0, 0},
                  {"swarm/pose", 0, poses_received_, 0}};
+    if (targets_) pr.counts.push_back({"swarm/target", targets_->written(), 0, 0});
     report_.write(pr);
     return code;
   }
@@ -342,6 +395,7 @@ class FieldService {
   mission::Referee referee_;
   double start_timeout_s_;
   std::string run_dir_;
+  double recorder_wait_s_;  // 0: no recorder to wait for
   Clock::time_point started_ = Clock::now();
   Step clock_step_ = 0;                 // the step of the last clock published
   Clock::time_point last_clock_sent_{};
@@ -351,6 +405,7 @@ class FieldService {
   dds::Writer<msg::Clock> clock_writer_;
   dds::Writer<msg::Event> events_;
   dds::Writer<msg::PublisherReport> report_;
+  std::optional<dds::Writer<msg::TargetState>> targets_;
   dds::WaitSet waitset_;
   std::map<AgentId, std::unique_ptr<dds::Writer<msg::Reading>>> reading_writers_;
 
@@ -372,6 +427,7 @@ int main(int argc, char** argv) {
   std::optional<int> agents;
   std::optional<std::uint64_t> seed;
   double start_timeout = 60.0;
+  double recorder_wait = 0.0;
   runtime::ProcessFlags flags;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
@@ -379,13 +435,18 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", start_timeout, "seconds to wait for every agent's first pose")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--wait-for-recorder", recorder_wait,
+                 "before the first step, wait up to this many seconds until the recorder has stored a sample of "
+                 "every agent (RUN_DIR/recorder.seen.json); 0 = no recorder (swarm run passes it)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({"field", flags.run_dir + "/field_service.log", flags.log_level, true});
     log->info("swarm-field-service pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);
-    FieldService svc(std::move(sc), log, start_timeout, flags.run_dir);
+    FieldService svc(std::move(sc), log, start_timeout, flags.run_dir, recorder_wait);
     return svc.run();
   });
 }

@@ -279,7 +279,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (!fs::exists(fs::path(run_dir) / "recorder.ready"))
       progress.message("! the recorder is not ready (see " + rc.log_path + "); the run goes on");
   }
-  start(child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)}));
+  {
+    ChildSpec world = child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)});
+    // The world's first step waits (at most 10 s) until the recorder has every agent.
+    if (fs::exists(fs::path(run_dir) / "recorder.ready")) world.argv.insert(world.argv.end(), {"--wait-for-recorder", "10"});
+    start(world);
+  }
   // Start the agents in waves: each wave is discovered (its poses seen by the launcher) before
   // the next starts. Starting dozens of DDS participants at once on 2 cores makes discovery
   // traffic (every announcement to every participant index) and CPU contention grow together;
