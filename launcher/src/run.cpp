@@ -83,11 +83,26 @@ class Progress {
   SteadyClock::time_point last_{};
 };
 
-std::string progress_line(const Observer& obs, const mission::Referee& ref, std::size_t alive, std::size_t total,
-                          double elapsed) {
+// A tracking run (Sec. 6.4) shows how far the agents' centre is from the target; the others, the
+// best reading and each agent's distance to the source.
+std::string progress_line(const Observer& obs, const mission::Referee& ref, const scenario::Scenario& sc,
+                          std::size_t alive, std::size_t total, double elapsed) {
   std::ostringstream s;
   char buf[64];
   s << "step " << obs.step() << " | agents " << alive << "/" << total;
+  if (sc.world.target) {
+    if (!obs.poses().empty()) {
+      Vec2 c = Vec2::Zero();
+      for (const auto& [id, p] : obs.poses()) c += p.position.head<2>();
+      c /= static_cast<double>(obs.poses().size());
+      const auto t = field::target_state(*sc.world.target, static_cast<double>(obs.step()) * sc.clock.dt);
+      std::snprintf(buf, sizeof buf, " | agents' centre %.2f from the target", (c - t.head<2>()).norm());
+      s << buf;
+    }
+    std::snprintf(buf, sizeof buf, " | %.1f s", elapsed);
+    s << buf;
+    return s.str();
+  }
   if (obs.readings_seen() > 0) {
     std::snprintf(buf, sizeof buf, " | best reading %.3g", obs.best_reading());
     s << buf;
@@ -356,7 +371,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (runtime::stop_requested()) { interrupted = true; break; }
     if (aborted || field_done) break;
     const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
-    progress.update(progress_line(observer, referee, agents_alive, static_cast<std::size_t>(n), elapsed()));
+    progress.update(progress_line(observer, referee, sc, agents_alive, static_cast<std::size_t>(n), elapsed()));
   }
   injector.finish();  // continue what a fault paused, so that it can stop
   // Let the agents finish on the world's stop; then make sure nothing is left.
@@ -368,7 +383,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
-  progress.update(progress_line(observer, referee, 0, static_cast<std::size_t>(n), elapsed()), true);
+  progress.update(progress_line(observer, referee, sc, 0, static_cast<std::size_t>(n), elapsed()), true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
   for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
@@ -424,7 +439,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       a["end"] = "no report (the process did not finish cleanly)";
     }
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] = have ? json(referee.distance_to_source(p.position)) : json(nullptr);
+    a["distance_to_source"] = have && !sc.world.target ? json(referee.distance_to_source(p.position)) : json(nullptr);
     if (have) final_poses.push_back(p);
     agents.push_back(a);
   }
@@ -435,6 +450,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
                              : field_rep.is_object() ? field_rep.value("reason", std::string("unknown"))
                                                      : (observer.stopped() ? observer.stop_reason() : "field service failed");
   const bool converged = reason == "converged";
+  // A mission without a source to reach (tracking, Sec. 6.4) succeeds by running its course.
+  const bool tracking = sc.world.target.has_value();
+  const bool succeeded = converged || (tracking && reason == "max_steps");
 
   json switches = json::array();
   for (const auto& s : observer.switches())
@@ -456,7 +474,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"steps", steps},
       {"converged", converged},
       {"reason", reason},
-      {"final_distance", final_poses.empty() ? json(nullptr) : json(v.min_distance)},
+      {"final_distance", final_poses.empty() || tracking ? json(nullptr) : json(v.min_distance)},
       {"wall_time_s", elapsed()},
       {"agents", agents},
       {"switches", switches},
@@ -479,6 +497,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"dds_domain", domain},
       {"run_dir", run_dir},
   };
+  if (tracking) summary["tracking"] = recorded.contains("tracking") ? recorded["tracking"] : json(nullptr);
   injector_holder.reset();
   observer_holder.reset();
   if (netns) {  // every process and participant has ended: remove the namespaces now (and measure it)
@@ -498,16 +517,17 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   RunOutcome out;
   out.summary = std::move(summary);
-  out.exit_code = interrupted ? runtime::kExitInterrupted : (converged ? runtime::kExitOk : runtime::kExitFailure);
+  out.exit_code = interrupted ? runtime::kExitInterrupted : (succeeded ? runtime::kExitOk : runtime::kExitFailure);
   return out;
 }
 
 std::string format_summary(const json& s) {
   std::ostringstream o;
   char buf[160];
+  const bool tracking = s.contains("tracking");
   o << "\nscenario " << s["scenario"].get<std::string>() << ", seed " << s["seed"] << ": "
-    << (s["converged"].get<bool>() ? "converged" : "did not converge") << " after " << s["steps"] << " steps ("
-    << s["reason"].get<std::string>() << ")";
+    << (tracking ? "tracked the target for " : s["converged"].get<bool>() ? "converged after " : "did not converge after ")
+    << s["steps"] << " steps (" << s["reason"].get<std::string>() << ")";
   if (!s["final_distance"].is_null()) {
     std::snprintf(buf, sizeof buf, ", closest agent %.3f from the source", s["final_distance"].get<double>());
     o << buf;
@@ -548,6 +568,20 @@ std::string format_summary(const json& s) {
     if (!rec["database"].is_null()) o << " in " << rec["database"].get<std::string>();
     o << "\n";
     for (const auto& m : rec["missing"]) o << "    ! missing " << m.get<std::string>() << "\n";
+  }
+  if (tracking && s["tracking"].is_object()) {
+    const auto& t = s["tracking"];
+    const auto& fe = t["final_estimate"];
+    const auto& ft = t["final_target"];
+    std::snprintf(buf, sizeof buf, "  tracking: target at (%.3f, %.3f), estimated (%.3f, %.3f) moving (%.3f, %.3f)\n",
+                  ft[0].get<double>(), ft[1].get<double>(), fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(),
+                  fe[3].get<double>());
+    o << buf;
+    std::snprintf(buf, sizeof buf, "            group-target distance %.3f, estimate error %.3f (second half's mean); merges: ",
+                  t["final_distance"].get<double>(), t["estimate_error_second_half"].get<double>());
+    o << buf << (t["merge_steps"].empty() ? std::string("none") : "at steps " + t["merge_steps"].dump()) << "\n";
+  } else if (tracking) {
+    o << "  tracking: no figures (the recording has no target or no group estimate)\n";
   }
   if (s.contains("pictures") && !s["pictures"].empty()) {
     o << "  pictures:";

@@ -8,11 +8,14 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "plot.hpp"
 #include "run_data.hpp"
+#include "swarm/report/mission.hpp"
+#include "tracking_run.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/recorder/run_database.hpp"
 #include "swarm/scenario/scenario.hpp"
@@ -327,6 +330,20 @@ std::string text_of(const json& s, const std::vector<std::string>& pictures) {
     }
     o << "\n";
   }
+  if (s.contains("tracking")) {
+    const auto& t = s["tracking"];
+    std::snprintf(buf, sizeof buf,
+                  "  tracking: group-target distance %.3f at the end, estimate error %.3f (mean over the second half), "
+                  "%.3f at the end\n",
+                  t["final_distance"].get<double>(), t["estimate_error_second_half"].get<double>(),
+                  t["final_estimate_error"].get<double>());
+    o << buf;
+    const auto& fe = t["final_estimate"];
+    std::snprintf(buf, sizeof buf, "  estimated target (%.3f, %.3f) moving (%.3f, %.3f); merges at steps %s\n",
+                  fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(), fe[3].get<double>(),
+                  t["merge_steps"].empty() ? "none" : t["merge_steps"].dump().c_str());
+    o << buf;
+  }
   const auto& rec = s["recording"];
   if (rec["recorded_everything"].is_null())
     o << "  recording: not checked (the recorder did not finish)\n";
@@ -343,9 +360,11 @@ std::string text_of(const json& s, const std::vector<std::string>& pictures) {
 ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir, const ReportOptions& opts) {
   const std::string db_path = recorder::resolve_run_db(run_db_or_dir);
   RunData r;
+  std::optional<tracking::TrackEpisode> track;
   {
     recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
     r = load_run(db.handle());
+    track = tracking_run(db.handle());
   }
   ReportResult out;
   out.out_dir = out_dir.empty() ? (fs::path(db_path).parent_path() / "report").string() : out_dir;
@@ -356,16 +375,25 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   const auto f = field_of(r, why);
   const auto base = [&](const char* name) { return (fs::path(out.out_dir) / name).string(); };
   const int w = opts.width, h = opts.height;
-  render(base("trajectories"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); },
-         out.files);
-  render(base("readings"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); }, out.files);
+  if (!track) {  // a tracking run's readings carry bearings; its field is not read
+    render(base("trajectories"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); },
+           out.files);
+    render(base("readings"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); }, out.files);
+  }
   if (!r.estimates.empty()) {
     render(base("covariance"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true); },
            out.files);
-    render(base("snr"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false); },
-           out.files);
+    if (!track)
+      render(base("snr"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false); },
+             out.files);
+  }
+  if (track) {  // a tracking run (Sec. 6.4): the pictures and figures of an in-process episode
+    for (auto& file : tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")",
+                                        MissionPictureOptions{w, h, opts.svg}))
+      out.files.push_back(std::move(file));
   }
   out.summary = summarise(r, f.get());
+  if (track) out.summary["tracking"] = tracking_summary(*track);
   if (!f) out.summary["field"] = "not drawn: " + why;
   std::vector<std::string> pictures = out.files;
   out.summary["pictures"] = pictures;

@@ -1,11 +1,15 @@
 // The strategies across processes: the switching strategy with its groups over real DDS gives
 // the in-process trajectories, and a group survives the SIGKILL of the member computing its
-// estimate with the filter's state intact.
+// estimate with the filter's state intact; a tracking swarm (Sec. 6.4) gives the in-process
+// trajectories and merge.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <set>
 
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
@@ -139,5 +143,59 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
       << "the successor imported step " << from << ", which the victim never published";
   EXPECT_LE(after->step, before->step + 15) << "the takeover took too many steps";
   EXPECT_LT(after->p00, 3.0 * before->p00 + 1e-9) << "the successor restarted the filter";
+  EXPECT_TRUE(processes_mentioning(run).empty());
+}
+
+TEST(TrackingOverDds, ProcessesTrackTheTargetWithTheInProcessTrajectoriesAndMergeAtTheSameStep) {
+  // Sec. 6.4.5's switching trial (Fig. 32-34) over real DDS: the field service moves the target
+  // and hands each agent process its noisy bearing; every agent steps the whole tracking team on
+  // the bearings the others publish; the two pairs merge into one group of four (Alg. 6.4.1).
+  // Lock-step: the same trajectories and merge step as the in-process simulation, and a
+  // recording that `swarm report` draws.
+  const std::string dir = fresh_dir("tracking-determinism");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/tracking.yaml";
+  {
+    std::ifstream in(scenario_path("thesis-6.4.5-switching"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string stop = "stop: {max_steps: 500}";
+    ASSERT_NE(text.find(stop), std::string::npos);
+    text.replace(text.find(stop), stop.size(), "stop: {max_steps: 80}");
+    std::ofstream(file) << text;
+  }
+  const std::string run = dir + "/run";
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
+  const int rc = c.wait(180s);
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << "exit " << rc << ": " << c.output();
+  ASSERT_EQ(rc, 0) << "a tracking run that runs its course succeeds: " << s.dump(2);
+  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
+  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(run, i, sim.trajectories[i]), "");
+  // Every agent merged at the same step in process; the processes report that step.
+  std::set<std::uint64_t> sim_merges;
+  std::size_t merge_events = 0;
+  for (const auto& e : sim.events)
+    if (e.kind == "groups_merged") {
+      ++merge_events;
+      sim_merges.insert(json::parse(e.detail)["step"].get<std::uint64_t>());
+    }
+  ASSERT_EQ(sim_merges.size(), 1u) << "one merge, the same step in every agent";
+  EXPECT_EQ(merge_events, 4u);
+  const json& t = s["tracking"];
+  ASSERT_TRUE(t.is_object()) << s.dump(2);
+  EXPECT_EQ(t["merge_steps"].get<std::vector<std::uint64_t>>(), std::vector<std::uint64_t>(sim_merges.begin(), sim_merges.end()));
+  ASSERT_EQ(t["groups_at_end"].size(), 1u);
+  EXPECT_EQ(t["groups_at_end"][0]["members"].size(), 4u);
+  EXPECT_LT(t["final_distance"].get<double>(), t["over_steps"][0]["distance"].get<double>()) << "the group closed in";
+  // The recording holds the target's path (steps 0..80) and the groups' estimates; the report drew them.
+  recorder::RunDatabase rdb(recorder::resolve_run_db(run), recorder::RunDatabase::Mode::ReadOnly);
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(DISTINCT step) FROM targets"), 81);
+  EXPECT_GT(recorder::scalar(rdb.handle(), "SELECT count(*) FROM estimates WHERE filter = 'ekf'"), 79);
+  bool paths = false;
+  for (const auto& p : s["pictures"]) paths |= p.get<std::string>().find("tracking_paths.png") != std::string::npos;
+  EXPECT_TRUE(paths) << s["pictures"].dump();
+  EXPECT_EQ(s["recording"]["recorded_everything"], true) << s["recording"].dump(2);
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
   EXPECT_TRUE(processes_mentioning(run).empty());
 }

@@ -4,6 +4,10 @@
 //   readings       each agent's readings over steps, the groups' filtered values, switch steps
 //   covariance     trace of each group filter's covariance over steps   (only with estimates)
 //   snr            each group's average SNR over steps                  (only with estimates)
+//   tracking runs (a recorded swarm/target, Sec. 6.4) instead of trajectories, readings and snr:
+//   tracking_paths, tracking_distance (as `swarm sweep --picture`, report/mission.hpp), and a
+//   "tracking" object in the summary (figures, final true and estimated target, merge steps,
+//   group-target distance over steps)
 //   summary.json / summary.txt
 // Each picture is a PNG (and an SVG with ReportOptions::svg).
 #include <nlohmann/json.hpp>
@@ -42,7 +46,8 @@ namespace swarm::report {
 //   {"recording": {"database", "recorded_everything" (bool or null: not checked), "missing": [..],
 //                  "unverified": [..]},
 //    "invariant_violations": N, "violations": ["kind: message", ...] (first 100),
-//    "report_dir": DIR, "pictures": [PNG paths], "errors": [..]}
+//    "report_dir": DIR, "pictures": [PNG paths], "errors": [..],
+//    "tracking": {..} (tracking runs only: make_report's summary "tracking")}
 nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts = {});
 
 }  // namespace swarm::report
