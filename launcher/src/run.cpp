@@ -148,6 +148,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const int n = sc.agents.count;
 
   const std::string run_dir = opts.out_dir.empty() ? default_run_dir(sc) : opts.out_dir;
+  // A second run would be appended to the first one's database (the recorder appends, for its own
+  // restarts) and mix two runs' steps: refuse before anything starts.
+  if (fs::exists(fs::path(run_dir) / "run.db"))
+    throw scenario::ScenarioError("swarm run", 0, "--out",
+                                  run_dir + " already holds a run (run.db): choose another folder or remove this one");
   fs::create_directories(run_dir);
   const std::string scenario_copy = (fs::path(run_dir) / "scenario.yaml").string();
   {

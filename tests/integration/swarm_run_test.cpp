@@ -144,6 +144,22 @@ TEST(SwarmRun, ABadScenarioIsRejectedBeforeAnythingStarts) {
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }
 
+TEST(SwarmRun, AFolderThatAlreadyHoldsARunIsRefusedAndLeftAsItWas) {
+  // The recorder appends to an existing run.db (its own restarts do that); a second run into the
+  // same folder would mix two runs' steps in one database.
+  const std::string dir = fresh_dir("out-taken");
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir + "/run.db") << "the first run"; }
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--out", dir}, dir + ".stdout");
+  EXPECT_EQ(c.wait(30s), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/scenario.yaml")) << "nothing was written into it";
+  std::ifstream db(dir + "/run.db");
+  std::string text;
+  std::getline(db, text);
+  EXPECT_EQ(text, "the first run");
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
 TEST(SwarmRun, CtrlCStopsEveryProcessAndExits130) {
   const std::string dir = fresh_dir("interrupt");
   std::filesystem::create_directories(dir);
