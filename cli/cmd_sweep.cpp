@@ -91,11 +91,18 @@ EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed)
   return e;
 }
 
-EpisodeSummary run_dds(const std::string& scenario, std::uint64_t seed, std::optional<int> agents) {
+// The run folder of seed `seed` under `runs_dir` ("" = swarm run's default, runs/<name>-<time>-s<seed>).
+std::string run_folder(const std::string& runs_dir, const std::string& name, std::uint64_t seed) {
+  return runs_dir.empty() ? std::string() : runs_dir + "/" + name + "-s" + std::to_string(seed);
+}
+
+EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std::uint64_t seed,
+                       std::optional<int> agents, const std::string& runs_dir) {
   launcher::RunOptions o;
   o.scenario = scenario;
   o.seed = seed;
   o.agents = agents;
+  o.out_dir = run_folder(runs_dir, name, seed);
   o.json = true;
   o.quiet = true;
   EpisodeSummary e;
@@ -194,32 +201,73 @@ struct SweepOptions {
   bool episodes = false;
   std::uint64_t settle = 300;
   std::string picture;  // missions: pictures of the first seed's episode into this folder
+  std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
 };
-// The in-process sweep of a mission: episodes on every core, figures per episode, one summary.
-runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const SweepOptions& o) {
-  if (o.mode != "inprocess") {
-    if (sc.strategy.type == "track_bearing")
-      std::fprintf(stderr, "error: a track_bearing sweep runs the mission's in-process episodes: drop --mode %s (one "
-                           "multi-process run of it is `swarm run`)\n", o.mode.c_str());
-    else
-      std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
-                   sc.strategy.type.c_str(), o.mode.c_str());
+// A track_bearing mission as one real multi-process `swarm run` (its summary's "tracking" figures).
+MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
+                               std::optional<int> agents, const std::string& runs_dir) {
+  launcher::RunOptions o;
+  o.scenario = path;
+  o.seed = seed;
+  o.agents = agents;
+  o.out_dir = run_folder(runs_dir, name, seed);
+  o.json = true;
+  o.quiet = true;
+  MissionSummary m;
+  m.seed = seed;
+  try {
+    const launcher::RunOutcome r = launcher::run_scenario(o);
+    const auto& j = r.summary;
+    const nlohmann::json t = j.value("tracking", nlohmann::json());
+    if (r.exit_code == runtime::kExitInterrupted) {
+      m.error = "interrupted";
+    } else if (r.exit_code != runtime::kExitOk || !t.is_object()) {
+      m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " + std::to_string(r.exit_code) +
+                (t.is_object() ? "" : ", no tracking figures") + "), see " + j.value("run_dir", std::string("its run folder"));
+    } else {
+      m.final_distance = t.value("final_distance", 0.0);
+      m.estimate_error = t.value("estimate_error_second_half", 0.0);
+      m.final_estimate_error = t.value("final_estimate_error", 0.0);
+      m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
+    }
+  } catch (const std::exception& ex) {
+    m.error = ex.what();
+  }
+  return m;
+}
+
+// The sweep of a mission: in-process episodes on every core, or (track_bearing) one `swarm run`
+// per seed; figures per episode, one summary.
+runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string& path, const SweepOptions& o) {
+  const bool track = sc.strategy.type == "track_bearing";
+  const bool dds = o.mode == "dds";
+  if (dds && !track) {
+    std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
+                 sc.strategy.type.c_str(), o.mode.c_str());
     return runtime::kExitUsage;
   }
-  const bool track = sc.strategy.type == "track_bearing";
+  if (dds && !o.picture.empty()) {
+    std::fprintf(stderr, "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
+                         "its run folder (swarm report)\n");
+    return runtime::kExitUsage;
+  }
   const std::size_t n = o.seeds;
   std::vector<MissionSummary> results(n);
   std::atomic<std::size_t> next{0};
-  const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = dds ? 1u : (o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency()));
   const auto t0 = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n || runtime::stop_requested()) return;
-      results[i] = run_mission(sc, o.first_seed + i, o.settle);
+      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir)
+                       : run_mission(sc, o.first_seed + i, o.settle);
+      if (dds && !o.quiet && !o.json)
+        std::fprintf(stderr, "\rswarm run %zu/%zu done", i + 1, n), std::fflush(stderr);
     }
   };
   run_on_threads(jobs, worker);
+  if (dds && !o.quiet && !o.json) std::fputc('\n', stderr);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (runtime::stop_requested()) return runtime::kExitInterrupted;
 
@@ -339,10 +387,11 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
       "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) sweep as in-process episodes of their\n"
-      "own libraries (track_bearing's with the team code its agent processes run under `swarm run`), and\n"
-      "report their own figures: group-target distance, estimate error and merge steps; level error and\n"
-      "principal-direction error after --settle steps.\n"
+      "own libraries, and report their own figures: group-target distance, estimate error and merge steps;\n"
+      "level error and principal-direction error after --settle steps. track_bearing also sweeps as real\n"
+      "runs (--mode dds: its agent processes run the same tracking team).\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
+      "  swarm sweep thesis-6.4.5-switching --seeds 5 --mode dds\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
       "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");
   cmd->add_option("scenario", o->scenario, "a shipped scenario's name (swarm scenarios) or a YAML file")->required();
@@ -351,6 +400,9 @@ void add_sweep(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   cmd->add_option("--first-seed", o->first_seed, "seed of the first episode")->capture_default_str();
   cmd->add_option("--mode", o->mode, "inprocess | dds")->capture_default_str()->check(CLI::IsMember({"inprocess", "dds"}));
+  cmd->add_option("--runs-dir", o->runs_dir,
+                  "--mode dds: put each run's folder here, as DIR/<scenario>-s<seed> (default: swarm run's, "
+                  "runs/<scenario>-<date>-<time>-s<seed>)");
   cmd->add_option("--jobs", o->jobs, "threads for --mode inprocess (0: one per core)")->capture_default_str();
   cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
@@ -364,7 +416,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt);
-      if (is_mission(sc.strategy.type)) return sweep_mission(sc, *o);
+      if (is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
       if (!o->picture.empty()) {
         std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
                              "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());
@@ -393,7 +445,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
           const std::size_t i = next.fetch_add(1);
           if (i >= n || runtime::stop_requested()) return;
           const std::uint64_t seed = o->first_seed + i;
-          results[i] = dds ? run_dds(path, seed, o->agents) : run_inprocess(sc, seed);
+          results[i] = dds ? run_dds(path, sc.name, seed, o->agents, o->runs_dir) : run_inprocess(sc, seed);
           const std::size_t f = finished.fetch_add(1) + 1;
           if (bar && (dds || f % 256 == 0)) {
             std::lock_guard<std::mutex> l(print);

@@ -78,3 +78,20 @@ TEST(SwarmSweep, ATrackingScenarioReportsItsOwnFigures) {
   EXPECT_EQ(s["final_distance"]["n"].get<int>(), 3);
   EXPECT_EQ(s["estimate_error"]["n"].get<int>(), 3);
 }
+
+TEST(SwarmSweep, ATrackingScenarioAlsoSweepsAsRealRunsButA3DOneOnlyInProcess) {
+  int rc = -1;
+  const std::string runs = fresh_dir("sweep-track-dds-runs");
+  const json s = sweep({"thesis-6.4.5-pair", "--seeds", "2", "--mode", "dds", "--json", "--quiet", "--runs-dir", runs},
+                       "sweep-track-dds", &rc);
+  ASSERT_FALSE(s.is_discarded());
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(s["failed"].get<int>(), 0) << s["errors"].dump();
+  EXPECT_EQ(s["mode"], "dds");
+  EXPECT_EQ(s["final_distance"]["n"].get<int>(), 2);
+  EXPECT_GT(s["final_distance"]["median"].get<double>(), 0.0);
+  for (const char* seed : {"1", "2"})  // each run's folder, with its report
+    EXPECT_TRUE(std::filesystem::exists(runs + "/thesis-6.4.5-pair-s" + std::string(seed) + "/report/tracking_paths.png"));
+  sweep({"thesis-7.4-cylinder", "--seeds", "1", "--mode", "dds", "--quiet"}, "sweep-surface-dds", &rc);
+  EXPECT_EQ(rc, 2);
+}
