@@ -164,7 +164,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   std::optional<runtime::DomainLease> lease;
   if (!opts.domain) lease.emplace();
   const int domain = opts.domain ? *opts.domain : lease->domain();
-  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir, domain};
+  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir, domain, {}};  // each child gets its own --faults
   const bool shipped_config = !opts.dds_config && !std::getenv("CYCLONEDDS_URI");
   std::string dds_uri = runtime::apply_process_flags(flags);
   if (shipped_config) {

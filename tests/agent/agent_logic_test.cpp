@@ -97,7 +97,9 @@ TEST(AgentLogic, UnicycleTurnsAtMostItsTurnRate) {
   for (msg::Step k = 1; k <= 30; ++k) {
     a.on_reading(reading_at(p, bowl(p.position)));
     p = a.act(k, 0).pose;
-    if (k > 1) EXPECT_LE(std::abs(std::remainder(p.heading - heading, 2 * M_PI)), 0.2 + 1e-9);
+    if (k > 1) {
+      EXPECT_LE(std::abs(std::remainder(p.heading - heading, 2 * M_PI)), 0.2 + 1e-9);
+    }
     heading = p.heading;
   }
 }

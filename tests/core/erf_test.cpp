@@ -32,7 +32,9 @@ TEST(ErfInverse, ErfcInverseKeepsRelativeAccuracyInTheFarTail) {
   for (double x = 0.01; x < 26.5; x *= 1.07) {
     const double q = std::erfc(x);
     EXPECT_NEAR(erfcinv(q), x, 1e-12 * x) << "x=" << x;
-    if (x < 3.0) EXPECT_NEAR(erfcinv(2.0 - q), -x, 1e-12 * x + 1e-16 / std::exp(-x * x)) << "x=" << x;
+    if (x < 3.0) {
+      EXPECT_NEAR(erfcinv(2.0 - q), -x, 1e-12 * x + 1e-16 / std::exp(-x * x)) << "x=" << x;
+    }
   }
   EXPECT_NEAR(erfcinv(1e-300), 26.209469960516554, 1e-12 * 26.2);
 }

@@ -42,8 +42,12 @@ TEST(Supervisor, ReportsExitCodesAndSignals) {
   const auto exits = s.wait_all(5s);
   ASSERT_EQ(exits.size(), 3u);
   for (const auto& e : exits) {
-    if (e.name == "ok") EXPECT_EQ(e.describe(), "exited with code 0");
-    if (e.name == "bad") EXPECT_EQ(e.code, 3);
+    if (e.name == "ok") {
+      EXPECT_EQ(e.describe(), "exited with code 0");
+    }
+    if (e.name == "bad") {
+      EXPECT_EQ(e.code, 3);
+    }
     if (e.name == "killed") {
       EXPECT_EQ(e.signal, SIGKILL);
       EXPECT_NE(e.describe().find("SIGKILL"), std::string::npos);

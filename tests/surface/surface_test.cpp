@@ -156,7 +156,9 @@ TEST(Surface, TaubinDegradesGracefullyWithNoise) {
     EXPECT_LT(err, 3.0 * 2.0 * sigma / rho2 + 2e-3) << "sigma = " << sigma;
     EXPECT_GT(err, last);  // monotone in the noise
     last = err;
-    if (sigma <= 1e-3) EXPECT_LT(derr, 15.0) << "sigma = " << sigma;
+    if (sigma <= 1e-3) {
+      EXPECT_LT(derr, 15.0) << "sigma = " << sigma;
+    }
   }
 }
 
