@@ -1,5 +1,6 @@
 #pragma once
-// Pictures of the in-process missions (no run database: their agents have no process yet):
+// Pictures of the missions' episodes: an in-process episode (swarm sweep --picture), or a recorded
+// tracking run read back as one (report/src/tracking_run.hpp, swarm report):
 //   track_bearing (Sec. 6.4, swarm_tracking)
 //     tracking_paths      target path, the groups' estimates and centres, agents' end positions,
 //                         merge points (Fig. 30-33 kinds)
