@@ -8,8 +8,9 @@
 # Thesis outcome (Fig. 30): the group closes in, the formation shrinks as it does, the estimates
 # (green dots) scatter more than with four agents (Fig. 31).
 # Measured by tests/tracking (TrackingScenarios.*): see docs/SCENARIOS.md, "track_bearing".
-# Measured (swarm sweep thesis-6.4.5-pair --seeds 20): final group-target distance median 4.14,
-# estimate error (mean over the second half) median 0.50.
+# Measured over 20 seeds, in process (swarm sweep thesis-6.4.5-pair --seeds 20) / over processes
+# (the same with --mode dds): final group-target distance median 4.14 / 4.12, estimate error
+# (mean over the second half) median 0.50 / 0.58.
 name: thesis-6.4.5-pair
 description: Thesis Sec. 6.4.5 (Fig. 30), one pair tracks a target at speed 0.1, sigma_w = 0.4
 seed: 1

@@ -8,8 +8,11 @@
 # intersection) and track as one group in the optimal four-agent formation.
 # Thesis outcome: the switch at step k = 65; the four-agent group's speed estimate approaches the
 # target's 0.1 (Fig. 33); the group-target distance converges (Fig. 34).
-# Measured (swarm sweep thesis-6.4.5-switching --seeds 20): merged in 20/20, first merge step
-# median 25 (thesis: 65), final group-target distance median 3.74, estimate error median 0.40.
+# Measured over 20 seeds, in process (swarm sweep thesis-6.4.5-switching --seeds 20) / over
+# processes (the same with --mode dds): merged in 20/20 / 20/20, first merge step median 25 / 21
+# (thesis: 65), final group-target distance median 3.74 / 3.73, estimate error median 0.40 / 0.41.
+# The processes merge a few steps earlier: their world draws other noise, and an agent acts on
+# the bearings of the step before.
 name: thesis-6.4.5-switching
 description: Thesis Sec. 6.4.5 (Fig. 32-34), two pairs merge into a four-agent group (Alg. 6.4.1)
 seed: 1
