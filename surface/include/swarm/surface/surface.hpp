@@ -119,4 +119,7 @@ void advance(Vec3& r, Frame& natural, const SteeringControl& c, double ds);
 // f(z) = gain (z - C): satisfies B1-B2 (B3's barriers at z_min, z_max are not needed near C).
 inline double level_feedback(double z, double level, double gain) { return gain * (z - level); }
 
+// The part of v in the plane normal to the unit vector n.
+inline Vec3 tangent_part(const Vec3& v, const Vec3& n) { return v - v.dot(n) * n; }
+
 }  // namespace swarm::surface
