@@ -291,9 +291,10 @@ class FieldService {
   }
 
   // The start-up gate of a recorded run (docs/RECORDING.md): the world's first step waits until the
-  // recorder has stored a sample of every agent present (RUN_DIR/recorder.seen.json), so that a
-  // late discovery between the recorder and one agent cannot lose that agent's run. Poses are
-  // answered meanwhile. After recorder_wait_s the run goes on, with a warning naming who is unseen.
+  // recorder has stored a pose of every agent present (RUN_DIR/recorder.seen.json "poses_from"),
+  // so that a late discovery between the recorder and one agent cannot lose that agent's run.
+  // Poses are answered meanwhile. After recorder_wait_s the run goes on, with a warning naming
+  // who is unseen.
   void wait_for_recorder() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(recorder_wait_s_));
@@ -304,8 +305,8 @@ class FieldService {
       {
         std::ifstream f(path);
         const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
-        if (j.is_object() && j.contains("processes") && j["processes"].is_array())
-          for (const auto& p : j["processes"])
+        if (j.is_object() && j.contains("poses_from") && j["poses_from"].is_array())
+          for (const auto& p : j["poses_from"])
             if (p.is_string()) seen.insert(p.get<std::string>());
       }
       unseen.clear();
@@ -321,7 +322,7 @@ class FieldService {
     if (runtime::stop_requested()) return;
     std::string who;
     for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
-    log_->warn("the recorder has not stored a sample of agent(s) {} after {:.1f} s; the world starts without "
+    log_->warn("the recorder has not stored a pose of agent(s) {} after {:.1f} s; the world starts without "
                "waiting longer (their first samples may be missing from the recording)",
                who, recorder_wait_s_);
   }
@@ -436,7 +437,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--wait-for-recorder", recorder_wait,
-                 "before the first step, wait up to this many seconds until the recorder has stored a sample of "
+                 "before the first step, wait up to this many seconds until the recorder has stored a pose of "
                  "every agent (RUN_DIR/recorder.seen.json); 0 = no recorder (swarm run passes it)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

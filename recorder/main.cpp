@@ -178,15 +178,20 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   }
   log->info("recording into {} (pid {})", db_path, ::getpid());
 
-  // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, rewritten when
-  // one is added, so that a launcher can hold back until the recorder has matched them.
-  std::size_t seen_count = 0;
+  // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, and those whose
+  // poses it has, rewritten when one is added, so that a launcher (or the world) can hold back
+  // until the recorder has matched them.
+  std::size_t seen_count = 0, posed_count = 0;
   const auto write_seen = [&] {
-    std::set<std::string> seen;
-    for (const auto& [key, n] : db.counts()) seen.insert(key.second);
-    if (seen.size() == seen_count) return;
+    std::set<std::string> seen, posed;
+    for (const auto& [key, n] : db.counts()) {
+      seen.insert(key.second);
+      if (key.first == "swarm/pose") posed.insert(key.second);
+    }
+    if (seen.size() == seen_count && posed.size() == posed_count) return;
     seen_count = seen.size();
-    const nlohmann::json j = {{"pid", ::getpid()}, {"processes", seen}};
+    posed_count = posed.size();
+    const nlohmann::json j = {{"pid", ::getpid()}, {"processes", seen}, {"poses_from", posed}};
     const std::string path = flags.run_dir + "/recorder.seen.json";
     std::ofstream(path + ".tmp") << j.dump() << "\n";
     std::filesystem::rename(path + ".tmp", path);
