@@ -14,17 +14,7 @@ namespace swarm::surface {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint64_t kReadingStream = 0x5355524641ULL;  // "SURFA"
-
-
-double signed_angle_deg(const Vec3& from, const Vec3& to, const Vec3& n) {
-  double a = std::atan2(from.cross(to).dot(n), from.dot(to));  // (-pi, pi]
-  // Directions, not vectors: fold to (-pi/2, pi/2].
-  if (a > kPi / 2) a -= kPi;
-  if (a <= -kPi / 2) a += kPi;
-  return a * 180.0 / kPi;
-}
 
 }  // namespace
 
@@ -59,7 +49,7 @@ SurfaceEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
     st.true_value = field->value(r.centre);
     st.estimated_value = r.estimated_value;
     const TaubinEstimate truth = true_principal(*field, r.centre);
-    st.direction_error_deg = signed_angle_deg(truth.t1, tangent_part(r.x1, truth.normal), truth.normal);
+    st.direction_error_deg = direction_error_deg(truth, r.x1);
     st.kappa1 = r.kappa1;
     st.kappa2 = r.kappa2;
     st.true_kappa1 = truth.kappa1;

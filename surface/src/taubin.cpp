@@ -153,6 +153,15 @@ Mat3 numerical_hessian(const field::Field& f, const Vec3& r, double h) {
   return 0.5 * (hs + hs.transpose());
 }
 
+double direction_error_deg(const TaubinEstimate& truth, const Vec3& x1) {
+  const Vec3& n = truth.normal;
+  const Vec3 to = tangent_part(x1, n);
+  double a = std::atan2(truth.t1.cross(to).dot(n), truth.t1.dot(to));  // (-pi, pi]
+  if (a > kPi / 2) a -= kPi;
+  if (a <= -kPi / 2) a += kPi;
+  return a * 180.0 / kPi;
+}
+
 TaubinEstimate true_principal(const field::Field& f, const Vec3& r) {
   const Vec3 g = f.gradient(r);
   const Vec3 n = g.normalized();

@@ -182,6 +182,9 @@ void SurfaceTeam::step(const VecX& y) {
   last_.centre = rc_;
   last_.agents = pos;
   last_.estimated_value = zc;
+  last_.gradient = grad;
+  last_.covariance = kf_->covariance();
+  last_.hessian = hess_;
   last_.normal = nhat_;
   last_.x1 = x1_;
   last_.kappa1 = kn;

@@ -68,6 +68,10 @@ Expected<Vec3> search_level(const field::Field& f, const Vec3& r, const Vec3& n,
 // The true principal frame of the level surface of f through r (from the Hessian of f by
 // central differences of its gradient): the same conventions as TaubinEstimate.
 TaubinEstimate true_principal(const field::Field& f, const Vec3& r);
+// The error of an estimated principal direction x1 of kappa^1 against `truth`: the signed angle
+// about the true normal from truth.t1 to x1's tangent part, in degrees, folded to (-90, 90]
+// (directions, not vectors). The quantity of Fig. 41.
+double direction_error_deg(const TaubinEstimate& truth, const Vec3& x1);
 // The Hessian of f at r by central differences of the analytic gradient (step h).
 Mat3 numerical_hessian(const field::Field& f, const Vec3& r, double h = 1e-4);
 
