@@ -2,7 +2,7 @@
 # swarm_sim in one process). swarm-agent: the process, one per agent.
 add_library(swarm_agent STATIC src/agent.cpp src/from_scenario.cpp src/membership.cpp)
 target_include_directories(swarm_agent PUBLIC include)
-target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario swarm_strategies swarm_groups swarm_tracking PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario swarm_strategies swarm_groups swarm_tracking swarm_surface PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(swarm-agent main.cpp)
 target_link_libraries(swarm-agent PRIVATE swarm_agent swarm_groups_dds swarm_runtime swarm_field)

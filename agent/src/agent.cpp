@@ -33,6 +33,7 @@ const char* to_string(Strategy s) {
     case Strategy::Cooperative: return "cooperative";
     case Strategy::Fish: return "fish";
     case Strategy::Tracking: return "tracking";
+    case Strategy::Surface: return "surface";
   }
   return "?";
 }
@@ -81,6 +82,11 @@ AgentLogic::AgentLogic(const AgentConfig& cfg)
     fish_.emplace(cfg.fish, static_cast<int>(cfg.id), cfg.agent_count);
     mode_ = msg::Mode::GradientFree;
   }
+  if (cfg.strategy == Strategy::Surface) {
+    if (cfg.dims != 3) throw std::invalid_argument("level-surface curve tracking runs on a 3D field");
+    surface_.emplace(cfg.surface.spec, cfg.agent_count, cfg.surface.centre, cfg.surface.noise);  // checks the layout
+    mode_ = msg::Mode::LevelSurface;
+  }
   if (cfg.strategy == Strategy::Tracking) {
     if (cfg.dims != 2) throw std::invalid_argument("bearings-only tracking runs in the plane (a 2D field)");
     if (cfg.tracking.team.agents != cfg.agent_count)
@@ -115,9 +121,9 @@ void AgentLogic::on_reading(const msg::Reading& r) {
   if (r.agent_id != cfg_.id || r.incarnation != cfg_.incarnation || r.dropped) return;
   if (!std::isfinite(r.value)) return;
   if (!history_.empty() && r.step <= history_.back().step) return;  // stale or duplicate
-  if (team_) {  // tracking: the reading's bearing is what counts; it is shared in the step (A)
-    if (r.bearings.empty() || !std::isfinite(r.bearings.front())) return;
-    const Sample s{r.step, r.position, r.bearings.front()};
+  if (team_ || surface_) {  // the team strategies share their reading in the step (A); tracking's is the bearing
+    if (team_ && (r.bearings.empty() || !std::isfinite(r.bearings.front()))) return;
+    const Sample s{r.step, r.position, team_ ? r.bearings.front() : r.value};
     history_.push_back(s);
     while (history_.size() > 3) history_.pop_front();
     if (Sample* slot = own_by_step_.put(r.step)) *slot = s;
@@ -475,51 +481,72 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
   return true;
 }
 
+// ---- the team strategies (tracking, surface): every agent steps the same team ----
+
+void AgentLogic::share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr) {
+  msg::Measurement m;
+  m.agent_id = cfg_.id;
+  m.step = k - 1;
+  m.group_id = gid;
+  if (const Sample* own = own_by_step_.find(k - 1)) {
+    m.position = own->position;
+    m.value = own->value;
+    if (team_) m.bearings = {own->value};  // tracking: the sample's value is the bearing
+  } else {
+    m.position = pose_.position;
+    m.missing = true;
+  }
+  bool fresh = false;
+  if (StepMeasurements* slot = measurements_.put(k - 1, &fresh)) {
+    if (fresh) slot->clear();
+    set_of_agent(*slot, m);
+  }
+  pr.out.measurements.push_back(std::move(m));
+}
+
+bool AgentLogic::team_member_live(msg::AgentId a, msg::Step k) const {
+  // Every agent of the team but those known to be gone. A peer not seen yet is waited for at the
+  // start (steps 1 and 2: its pose can reach us after the world's clock); one never seen by then
+  // is not in this run.
+  if (a == cfg_.id || live_peers_.count(a)) return true;
+  if (gone_peers_.count(a)) return false;
+  return !peers_.count(a) && k <= 2;
+}
+
+bool AgentLogic::team_measurements(msg::Step k, bool force, Progress& pr) {
+  static const StepMeasurements kNone;
+  const StepMeasurements* step_ms = measurements_.find(k - 1);
+  const StepMeasurements& all = step_ms ? *step_ms : kNone;
+  team_have_.assign(static_cast<std::size_t>(cfg_.agent_count), nullptr);
+  for (msg::AgentId a = 0; a < static_cast<msg::AgentId>(cfg_.agent_count); ++a) {
+    const msg::Measurement* m = of_agent(all, a);
+    if (!m && team_member_live(a, k) && !force) {
+      describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
+      return false;
+    }
+    if (m && !m->missing) team_have_[a] = m;
+  }
+  return true;
+}
+
+int AgentLogic::lowest_live(const std::vector<int>& members, msg::Step k) const {
+  for (const int a : members)
+    if (team_member_live(static_cast<msg::AgentId>(a), k)) return a;
+  return -1;
+}
+
 bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move) {
   const int self = static_cast<int>(cfg_.id);
   if (phase_ == Phase::Gated) {  // A: our bearing of step k-1, for every agent's team
-    msg::Measurement m;
-    m.agent_id = cfg_.id;
-    m.step = k - 1;
-    m.group_id = team_->group_of(self).id;
-    if (const Sample* own = own_by_step_.find(k - 1)) {
-      m.position = own->position;
-      m.value = own->value;
-      m.bearings = {own->value};
-    } else {
-      m.position = pose_.position;
-      m.missing = true;
-    }
-    bool fresh = false;
-    if (StepMeasurements* slot = measurements_.put(k - 1, &fresh)) {
-      if (fresh) slot->clear();
-      set_of_agent(*slot, m);
-    }
-    pr.out.measurements.push_back(std::move(m));
+    share_own_reading(k, team_->group_of(self).id, pr);
     phase_ = Phase::Measured;
   }
   if (phase_ == Phase::Measured) {  // B: every live agent's bearing of k-1; the team's step
-    static const StepMeasurements kNone;
-    const StepMeasurements* step_ms = measurements_.find(k - 1);
-    const StepMeasurements& all = step_ms ? *step_ms : kNone;
-    // Whose bearing this step waits for: every agent of the team but those known to be gone. A
-    // peer not seen yet is waited for at the start (steps 1 and 2: its pose can reach us after the
-    // world's clock); one never seen by then is not in this run.
-    const auto live = [&](msg::AgentId a) {
-      if (a == cfg_.id || live_peers_.count(a)) return true;
-      if (gone_peers_.count(a)) return false;
-      return !peers_.count(a) && k <= 2;
-    };
+    if (!team_measurements(k, force, pr)) return false;
     team_bearings_.clear();
-    for (msg::AgentId a = 0; a < static_cast<msg::AgentId>(cfg_.agent_count); ++a) {
-      const msg::Measurement* m = of_agent(all, a);
-      if (!m && live(a) && !force) {
-        describe_wait(pr, [&] { return "the bearing of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
-        return false;
-      }
-      if (m && !m->missing && !m->bearings.empty())  // in id order: every agent steps the same team
+    for (std::size_t a = 0; a < team_have_.size(); ++a)  // in id order: every agent steps the same team
+      if (const msg::Measurement* m = team_have_[a]; m && !m->bearings.empty())
         team_bearings_.push_back({static_cast<int>(a), m->position.head<2>(), m->bearings.front()});
-    }
     const std::uint32_t before = team_->group_of(self).id;
     if (team_->step(team_bearings_)) {
       const tracking::TeamGroup& g = team_->group_of(self);
@@ -530,13 +557,7 @@ bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move
     }
     // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
     const tracking::TeamGroup& g = team_->group_of(self);
-    int reporter = -1;
-    for (const int a : g.members)
-      if (live(static_cast<msg::AgentId>(a))) {
-        reporter = a;
-        break;
-      }
-    if (reporter == self && g.initialised) {
+    if (lowest_live(g.members, k) == self && g.initialised) {
       msg::GroupEstimate e;
       e.group_id = g.id;
       e.step = k - 1;
@@ -558,6 +579,53 @@ bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move
   // C: to our slot of the formation (limit_motion keeps it within max_step).
   *move = Vec3::Zero();
   if (const auto slot = team_->slot_of(self)) move->head<2>() = *slot - pose_.position.head<2>();
+  return true;
+}
+
+bool AgentLogic::surface_step(msg::Step k, bool force, Progress& pr) {
+  const int self = static_cast<int>(cfg_.id);
+  if (phase_ == Phase::Gated) {  // A: our reading of step k-1 (taken at our slot of the formation)
+    share_own_reading(k, 1, pr);
+    phase_ = Phase::Measured;
+  }
+  if (phase_ == Phase::Measured) {  // B: every agent's reading of k-1; the team's step
+    if (!team_measurements(k, force, pr)) return false;
+    std::string lacking;
+    for (std::size_t a = 0; a < team_have_.size(); ++a)
+      if (!team_have_[a]) lacking += (lacking.empty() ? "" : ", ") + std::to_string(a);
+    if (!lacking.empty()) {
+      // Prop. 7.2.4 needs all N readings of a step: without one the formation holds this step.
+      event(pr, "surface_step_skipped",
+            nlohmann::json{{"agent", cfg_.id}, {"step", k - 1}, {"missing", lacking}}.dump());
+    } else {
+      VecX y(cfg_.agent_count);
+      for (std::size_t a = 0; a < team_have_.size(); ++a) y[static_cast<Eigen::Index>(a)] = team_have_[a]->value;
+      surface_->step(y);
+      std::vector<int> all(static_cast<std::size_t>(cfg_.agent_count));
+      for (std::size_t a = 0; a < all.size(); ++a) all[a] = static_cast<int>(a);
+      if (lowest_live(all, k) == self) {  // the record of the run: what the team estimated
+        const surface::SurfaceRecord& r = surface_->last();
+        msg::GroupEstimate e;
+        e.group_id = 1;
+        e.step = k - 1;
+        e.estimator_id = cfg_.id;
+        e.center = r.centre;
+        e.value = r.estimated_value;
+        e.gradient = r.gradient;
+        e.state = {r.estimated_value, r.gradient.x(), r.gradient.y(), r.gradient.z(), r.x1.x(), r.x1.y(),
+                   r.x1.z(),          r.kappa1,       r.kappa2,       r.kappa_g};
+        e.covariance.assign(r.covariance.data(), r.covariance.data() + 16);
+        e.hessian.assign(r.hessian.data(), r.hessian.data() + 9);
+        e.filter = "surface";
+        for (std::size_t a = 0; a < surface_->formation().size(); ++a)
+          e.targets.push_back(msg::FormationTarget{static_cast<msg::AgentId>(a), surface_->formation()[a]});
+        pr.out.estimates.push_back(std::move(e));
+      }
+    }
+    phase_ = Phase::Estimated;
+  }
+  // C: to our slot of the next formation, exactly (the ideal formation control of Sec. 7.2.2).
+  place_at_ = surface_->formation()[static_cast<std::size_t>(self)];
   return true;
 }
 
@@ -629,10 +697,17 @@ Vec3 AgentLogic::limit_motion(const Vec3& move) {
 }
 
 void AgentLogic::finish_step(msg::Step k, double time_s, const Vec3& move, Progress& pr) {
-  const Vec3 m = limit_motion(move);
+  // The surface strategy places the agent on its formation slot (no max_step: Sec. 7.2.2 assumes
+  // the formation control achieved); every other strategy moves by at most max_step.
+  const Vec3 m = place_at_ ? Vec3(*place_at_ - pose_.position) : limit_motion(move);
+  if (place_at_) {
+    pose_.position = *place_at_;
+    place_at_.reset();
+  } else {
+    pose_.position += m;
+  }
   pose_.step = k;
   pose_.time_s = time_s;
-  pose_.position += m;
   pose_.velocity = m / cfg_.dt;
   if (m.head<2>().norm() > 0.0) pose_.heading = std::atan2(m.y(), m.x());
   pose_.mode = mode_;
@@ -746,6 +821,8 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
     if (!cooperative_step(k, force, pr, &move)) return;
   } else if (team_) {
     if (!tracking_step(k, force, pr, &move)) return;
+  } else if (surface_) {
+    if (!surface_step(k, force, pr)) return;
   } else if (fish_) {
     move = fish_move();
     fresh_.clear();

@@ -69,16 +69,17 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
   else if (type == "cooperative") c.strategy = Strategy::Cooperative;
   else if (type.rfind("fish_", 0) == 0) c.strategy = Strategy::Fish;
   else if (type == "track_bearing") c.strategy = Strategy::Tracking;
+  else if (type == "surface_curve") c.strategy = Strategy::Surface;
   else
     throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
                                   "'" + type + "' is not run by swarm-agent, which runs gradient, switching, "
-                                  "cooperative, fish_two, fish_nonrigid, fish_rigid and track_bearing");
+                                  "cooperative, fish_two, fish_nonrigid, fish_rigid, track_bearing and surface_curve");
   c.id = id;
   c.incarnation = incarnation;
   c.start = scenario::start_positions(s, s.agents.count)[id];
   c.dims = field::make_field(s.world.field)->dims();
   c.agent_count = s.agents.count;
-  if (c.strategy != Strategy::Gradient && c.dims != 2)
+  if (c.strategy != Strategy::Gradient && c.strategy != Strategy::Surface && c.dims != 2)
     throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
                                   "'" + type + "' runs on 2D fields; this field is 3D");
   if (c.strategy == Strategy::Fish && type == "fish_two" && s.agents.count != 2)
@@ -94,6 +95,19 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
   c.gradient.perturbation = s.strategy.gradient.perturbation;
   c.switching = switching_config(s.strategy.switching);
   c.fish = fish_config(s.strategy);
+  if (c.strategy == Strategy::Surface) {
+    // Every agent starts on its slot of the first (world-axes) Fig. 38 formation about the mean
+    // of the scenario's start positions (agents.region gives the centre's start).
+    c.surface.spec = s.strategy.surface;
+    c.surface.noise = s.world.noise;
+    for (const Vec3& p : scenario::start_positions(s, s.agents.count)) c.surface.centre += p;
+    c.surface.centre /= s.agents.count;
+    try {
+      c.start = surface::SurfaceTeam(c.surface.spec, s.agents.count, c.surface.centre, c.surface.noise).formation()[id];
+    } catch (const std::invalid_argument& e) {
+      throw scenario::ScenarioError(s.source_path, 0, "agents.count", e.what());
+    }
+  }
   if (c.strategy == Strategy::Tracking) {
     c.tracking.team = tracking::team_params(s);
     for (const Vec3& p : scenario::start_positions(s, s.agents.count)) c.tracking.starts.emplace_back(p.head<2>());

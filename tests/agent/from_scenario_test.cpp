@@ -48,12 +48,24 @@ TEST(ConfigFromScenario, ATrackingScenarioGivesEveryAgentTheWholeTeam) {
   EXPECT_DOUBLE_EQ(c.tracking.starts[2].x(), 1.5);
 }
 
+TEST(ConfigFromScenario, ASurfaceScenarioStartsEveryAgentOnItsSlotOfTheFirstFormation) {
+  const scenario::Scenario s = shipped("thesis-7.4-cylinder");
+  const agent::AgentConfig centre = agent::config_from_scenario(s, 5);
+  EXPECT_EQ(centre.strategy, agent::Strategy::Surface);
+  EXPECT_EQ(centre.dims, 3);
+  EXPECT_NEAR((centre.start - Vec3(4.3, 0, 0)).norm(), 0.0, 1e-12) << "agent N sits at the centre";
+  const agent::AgentConfig above = agent::config_from_scenario(s, 4);
+  EXPECT_NEAR((above.start - Vec3(4.3, 0, 0.3)).norm(), 0.0, 1e-12) << "agent N-1 on the normal line (z at k = 0)";
+}
+
 TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunNamingTheKey) {
+  scenario::Scenario s = shipped("bowl");
+  s.strategy.type = "levitate";  // every type the scenario parser accepts is run; a new one must be added here
   try {
-    agent::config_from_scenario(shipped("thesis-7.4-cylinder"), 0);
+    agent::config_from_scenario(s, 0);
     FAIL() << "expected a ScenarioError";
   } catch (const scenario::ScenarioError& e) {
     EXPECT_EQ(e.key(), "strategy.type");
-    EXPECT_NE(std::string(e.what()).find("surface_curve"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("levitate"), std::string::npos);
   }
 }

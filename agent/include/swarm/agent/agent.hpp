@@ -17,7 +17,9 @@
 // publishes its bearing of step k-1 as a measurement, waits for every live agent's, and steps the
 // whole tracking::TrackTeam itself, so all agents hold the same groups, filters and merges; the
 // lowest live member of each group publishes the group's estimate for the record; the agent
-// moves to its formation slot). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
+// moves to its formation slot), surface (Ch. VII, 3D: the same protocol with each agent's field
+// reading, every agent stepping the whole surface::SurfaceTeam and taking its slot of the next
+// Fig. 38 formation exactly). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
 //   A. every member publishes its measurement of step k-1 (its reading at pose k-1, or missing);
 //   B. every member waits for all members' measurements of k-1 and feeds the SNR back-switch; the
 //      estimator (the group's lowest id, from the protocol) runs the group filter and publishes
@@ -40,12 +42,13 @@
 #include "swarm/strategies/group_estimator.hpp"
 #include "swarm/strategies/self_organize.hpp"
 #include "swarm/strategies/switching.hpp"
+#include "swarm/surface/team.hpp"
 #include "swarm/tracking/team.hpp"
 
 namespace swarm::agent {
 
 enum class Motion { SingleIntegrator, Unicycle };
-enum class Strategy { Gradient, Switching, Cooperative, Fish, Tracking };
+enum class Strategy { Gradient, Switching, Cooperative, Fish, Tracking, Surface };
 const char* to_string(Strategy s);
 
 struct GradientSeeking {
@@ -71,6 +74,13 @@ struct TrackingConfig {
   std::vector<Vec2> starts;  // every agent's start (the groups' first centres)
 };
 
+// 3D level-surface curve tracking (Ch. VII, Sec. 7.4): every agent keeps the whole formation.
+struct SurfaceConfig {
+  scenario::SurfaceCurveSpec spec;
+  Vec3 centre = Vec3::Zero();  // the formation centre's start
+  field::NoiseSpec noise;      // the filter's W (when spec.w is 0)
+};
+
 struct AgentConfig {
   msg::AgentId id = 0;
   std::uint32_t incarnation = 0;
@@ -86,6 +96,7 @@ struct AgentConfig {
   SwitchingConfig switching;    // switching, cooperative
   strategies::FishParams fish;  // fish
   TrackingConfig tracking;      // tracking
+  SurfaceConfig surface;        // surface
   std::uint64_t seed = 1;
 };
 
@@ -189,6 +200,11 @@ class AgentLogic {
   HelpRequest size_request();
   bool cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   bool tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move);
+  bool surface_step(msg::Step k, bool force, Progress& pr);
+  void share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr);
+  bool team_member_live(msg::AgentId a, msg::Step k) const;
+  bool team_measurements(msg::Step k, bool force, Progress& pr);  // fills team_have_; false while waiting
+  int lowest_live(const std::vector<int>& members, msg::Step k) const;
   void become_individual();
   void start_cooperation(msg::Step k, Progress& pr);
   void adopt_estimator(msg::Step k, Progress& pr);
@@ -240,6 +256,9 @@ class AgentLogic {
   std::optional<strategies::FishController> fish_;
   std::optional<tracking::TrackTeam> team_;
   std::vector<tracking::TeamBearing> team_bearings_;  // scratch of the tracking step
+  std::optional<surface::SurfaceTeam> surface_;
+  std::vector<const msg::Measurement*> team_have_;  // per agent, its measurement of k-1 (team strategies)
+  std::optional<Vec3> place_at_;                    // surface: this step's position, exactly
 };
 
 // Eq. (50)-(51): the gradient at r_k from the readings at r_k, r_k-1, r_k-2, in the plane of

@@ -1,0 +1,59 @@
+// 3D level-surface curve tracking (Sec. 7.4) with the agent logic in one process (swarm_sim):
+// every agent steps the same surface team on the others' readings and takes its slot of the
+// Fig. 38 formation; the swarm settles on the level C as the mission's own episode does.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "swarm/field/field.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "swarm/surface/episode.hpp"
+
+using namespace swarm;
+
+namespace {
+
+scenario::Scenario shipped(const std::string& name) {
+  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? -1.0 : v[v.size() / 2];
+}
+
+TEST(SurfaceInProcess, TheAgentsKeepTheFormationAndSettleOnTheLevelLikeTheEpisode) {
+  constexpr int kSeeds = 5;
+  constexpr std::size_t kSettle = 300;
+  for (const char* name : {"thesis-7.4-cylinder", "thesis-7.4-ellipsoid"}) {
+    std::vector<double> sim_level, episode_level;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      scenario::Scenario s = shipped(name);
+      s.seed = static_cast<std::uint64_t>(seed);
+      const sim::EpisodeResult r = sim::run_episode(s);
+      ASSERT_EQ(r.steps, s.stop.max_steps) << name << " seed " << seed;
+      for (const auto& e : r.events) EXPECT_NE(e.kind, "surface_step_skipped") << e.detail;
+      const auto field = field::make_field(s.world.field);
+      // The centre agent (the last) is the formation's centre r_c.
+      const auto& centre = r.trajectories.back();
+      std::vector<double> lv;
+      for (std::size_t k = kSettle; k < centre.size(); ++k) lv.push_back(std::abs(field->value(centre[k]) - s.strategy.surface.level));
+      sim_level.push_back(median(lv));
+      // The formation is the Fig. 38 one: the two normal agents and the centre on a line.
+      const Vec3 a = r.trajectories[s.agents.count - 3].back(), b = r.trajectories[s.agents.count - 2].back();
+      EXPECT_NEAR((a - centre.back()).cross(b - centre.back()).norm(), 0.0, 1e-9);
+      const surface::SurfaceEpisode e = surface::run_episode(s, s.seed);
+      std::vector<double> ev;
+      for (std::size_t k = kSettle; k < e.centre_value.size(); ++k) ev.push_back(std::abs(e.centre_value[k] - s.strategy.surface.level));
+      episode_level.push_back(median(ev));
+    }
+    std::printf("[measured] %s, %d seeds, after step %zu: median |z(r_c) - C| %.3f (episode %.3f)\n", name, kSeeds,
+                kSettle, median(sim_level), median(episode_level));
+    EXPECT_LT(median(sim_level), 1.0) << name << ": the swarm settles near the level C";
+    EXPECT_NEAR(median(sim_level), median(episode_level), 0.5) << name;
+  }
+}
+
+}  // namespace
