@@ -133,10 +133,10 @@ EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std
 }
 
 
-// ---- Missions swept as in-process episodes of their own library --------------------------------
-// track_bearing (swarm_tracking, Sec. 6.4; its agents also run as processes under `swarm run`)
-// and surface_curve (swarm_surface, Ch. VII; in process only): each episode reports the figures
-// the thesis reports for that mission.
+// ---- Missions swept as in-process episodes of their own library, or as real runs ---------------
+// track_bearing (swarm_tracking, Sec. 6.4) and surface_curve (swarm_surface, Ch. VII), whose
+// agents also run as processes under `swarm run`: each episode reports the figures the thesis
+// reports for that mission.
 struct MissionSummary {
   std::uint64_t seed = 0;
   std::string error;
@@ -203,9 +203,10 @@ struct SweepOptions {
   std::string picture;  // missions: pictures of the first seed's episode into this folder
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
 };
-// A track_bearing mission as one real multi-process `swarm run` (its summary's "tracking" figures).
+// A mission as one real multi-process `swarm run`: its summary's "tracking" figures, or its
+// "surface" figures (over the run's second half, not --settle).
 MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
-                               std::optional<int> agents, const std::string& runs_dir) {
+                               std::optional<int> agents, const std::string& runs_dir, bool track) {
   launcher::RunOptions o;
   o.scenario = path;
   o.seed = seed;
@@ -218,17 +219,22 @@ MissionSummary run_mission_dds(const std::string& path, const std::string& name,
   try {
     const launcher::RunOutcome r = launcher::run_scenario(o);
     const auto& j = r.summary;
-    const nlohmann::json t = j.value("tracking", nlohmann::json());
+    const nlohmann::json t = j.value(track ? "tracking" : "surface", nlohmann::json());
     if (r.exit_code == runtime::kExitInterrupted) {
       m.error = "interrupted";
     } else if (r.exit_code != runtime::kExitOk || !t.is_object()) {
       m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " + std::to_string(r.exit_code) +
-                (t.is_object() ? "" : ", no tracking figures") + "), see " + j.value("run_dir", std::string("its run folder"));
-    } else {
+                (t.is_object() ? "" : ", no mission figures") + "), see " + j.value("run_dir", std::string("its run folder"));
+    } else if (track) {
       m.final_distance = t.value("final_distance", 0.0);
       m.estimate_error = t.value("estimate_error_second_half", 0.0);
       m.final_estimate_error = t.value("final_estimate_error", 0.0);
       m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
+    } else {
+      m.level_error = t.value("level_error_median", 0.0);
+      m.max_level_error = t.value("level_error_max", 0.0);
+      m.direction_error = t.value("direction_error_deg_median", 0.0);
+      m.within20 = t.value("fraction_within_20deg", 0.0);
     }
   } catch (const std::exception& ex) {
     m.error = ex.what();
@@ -241,11 +247,6 @@ MissionSummary run_mission_dds(const std::string& path, const std::string& name,
 runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string& path, const SweepOptions& o) {
   const bool track = sc.strategy.type == "track_bearing";
   const bool dds = o.mode == "dds";
-  if (dds && !track) {
-    std::fprintf(stderr, "error: strategy %s runs in process only (its agents have no process yet): drop --mode %s\n",
-                 sc.strategy.type.c_str(), o.mode.c_str());
-    return runtime::kExitUsage;
-  }
   if (dds && !o.picture.empty()) {
     std::fprintf(stderr, "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
                          "its run folder (swarm report)\n");
@@ -260,10 +261,11 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n || runtime::stop_requested()) return;
-      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir)
+      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir, track)
                        : run_mission(sc, o.first_seed + i, o.settle);
       if (dds && !o.quiet && !o.json)
-        std::fprintf(stderr, "\rswarm run %zu/%zu done", i + 1, n), std::fflush(stderr);
+        std::fprintf(stderr, "%sswarm run %zu/%zu done", ::isatty(STDERR_FILENO) ? "\r" : (i ? "\n" : ""), i + 1, n),
+            std::fflush(stderr);
     }
   };
   run_on_threads(jobs, worker);
@@ -299,7 +301,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     j["merged"] = static_cast<std::size_t>(std::count(merged.begin(), merged.end(), 1.0));
     j["first_merge_step"] = dist(merge);
   } else {
-    j["settle_steps"] = o.settle;
+    j["settle_steps"] = dds ? nlohmann::json("second half of each run") : nlohmann::json(o.settle);
     j["level"] = sc.strategy.surface.level;
     j["level_error"] = dist(lev);
     j["max_level_error"] = dist(maxlev);
@@ -358,8 +360,11 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
       std::printf("  merged:                      %zu/%zu episodes; first merge step %s\n", j["merged"].get<std::size_t>(),
                   ran, fmt(j["first_merge_step"], "").c_str());
     } else {
-      std::printf("  after step %llu, |z(r_c) - C| (C = %g): %s\n", static_cast<unsigned long long>(o.settle),
-                  sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
+      if (dds)
+        std::printf("  second half, |z(r_c) - C| (C = %g): %s\n", sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
+      else
+        std::printf("  after step %llu, |z(r_c) - C| (C = %g): %s\n", static_cast<unsigned long long>(o.settle),
+                    sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
       std::printf("  max |z(r_c) - C|:            %s\n", fmt(j["max_level_error"], "").c_str());
       std::printf("  |direction error|:           %s\n", fmt(j["direction_error_deg"], " deg").c_str());
       std::printf("  fraction within +-20 deg:    %s\n", fmt(j["fraction_within_20deg"], "").c_str());
@@ -388,8 +393,9 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
       "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) sweep as in-process episodes of their\n"
       "own libraries, and report their own figures: group-target distance, estimate error and merge steps;\n"
-      "level error and principal-direction error after --settle steps. track_bearing also sweeps as real\n"
-      "runs (--mode dds: its agent processes run the same tracking team).\n"
+      "level error and principal-direction error after --settle steps. Both also sweep as real runs\n"
+      "(--mode dds: their agent processes run the same team code; a 3D run's figures are over its second\n"
+      "half, not --settle).\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
       "  swarm sweep thesis-6.4.5-switching --seeds 5 --mode dds\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"

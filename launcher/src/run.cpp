@@ -90,6 +90,18 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
   std::ostringstream s;
   char buf[64];
   s << "step " << obs.step() << " | agents " << alive << "/" << total;
+  if (sc.strategy.type == "surface_curve") {
+    // The formation's centre agent (the last) is r_c: the field there against the level C.
+    const auto it = obs.poses().find(static_cast<msg::AgentId>(sc.agents.count - 1));
+    if (it != obs.poses().end()) {
+      std::snprintf(buf, sizeof buf, " | z at the centre %.3g (level %g)", ref.field().value(it->second.position),
+                    sc.strategy.surface.level);
+      s << buf;
+    }
+    std::snprintf(buf, sizeof buf, " | %.1f s", elapsed);
+    s << buf;
+    return s.str();
+  }
   if (sc.world.target) {
     if (!obs.poses().empty()) {
       Vec2 c = Vec2::Zero();
@@ -444,7 +456,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
       a["end"] = "no report (the process did not finish cleanly)";
     }
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] = have && !sc.world.target ? json(referee.distance_to_source(p.position)) : json(nullptr);
+    a["distance_to_source"] =
+        have && !sc.world.target && sc.strategy.type != "surface_curve" ? json(referee.distance_to_source(p.position)) : json(nullptr);
     if (have) final_poses.push_back(p);
     agents.push_back(a);
   }
@@ -455,9 +468,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
                              : field_rep.is_object() ? field_rep.value("reason", std::string("unknown"))
                                                      : (observer.stopped() ? observer.stop_reason() : "field service failed");
   const bool converged = reason == "converged";
-  // A mission without a source to reach (tracking, Sec. 6.4) succeeds by running its course.
+  // A mission without a source to reach (tracking, Sec. 6.4; a level surface, Ch. VII) succeeds
+  // by running its course.
   const bool tracking = sc.world.target.has_value();
-  const bool succeeded = converged || (tracking && reason == "max_steps");
+  const bool surface = sc.strategy.type == "surface_curve";
+  const bool succeeded = converged || ((tracking || surface) && reason == "max_steps");
 
   json switches = json::array();
   for (const auto& s : observer.switches())
@@ -479,7 +494,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"steps", steps},
       {"converged", converged},
       {"reason", reason},
-      {"final_distance", final_poses.empty() || tracking ? json(nullptr) : json(v.min_distance)},
+      {"final_distance", final_poses.empty() || tracking || surface ? json(nullptr) : json(v.min_distance)},
       {"wall_time_s", elapsed()},
       {"agents", agents},
       {"switches", switches},
@@ -503,6 +518,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"run_dir", run_dir},
   };
   if (tracking) summary["tracking"] = recorded.contains("tracking") ? recorded["tracking"] : json(nullptr);
+  if (surface) summary["surface"] = recorded.contains("surface") ? recorded["surface"] : json(nullptr);
   injector_holder.reset();
   observer_holder.reset();
   if (netns) {  // every process and participant has ended: remove the namespaces now (and measure it)
@@ -529,9 +545,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
 std::string format_summary(const json& s) {
   std::ostringstream o;
   char buf[160];
-  const bool tracking = s.contains("tracking");
+  const bool tracking = s.contains("tracking"), surface = s.contains("surface");
   o << "\nscenario " << s["scenario"].get<std::string>() << ", seed " << s["seed"] << ": "
-    << (tracking ? "tracked the target for " : s["converged"].get<bool>() ? "converged after " : "did not converge after ")
+    << (tracking  ? "tracked the target for "
+        : surface ? "tracked the level surface for "
+        : s["converged"].get<bool>() ? "converged after "
+                                     : "did not converge after ")
     << s["steps"] << " steps (" << s["reason"].get<std::string>() << ")";
   if (!s["final_distance"].is_null()) {
     std::snprintf(buf, sizeof buf, ", closest agent %.3f from the source", s["final_distance"].get<double>());
@@ -587,6 +606,18 @@ std::string format_summary(const json& s) {
     o << buf << (t["merge_steps"].empty() ? std::string("none") : "at steps " + t["merge_steps"].dump()) << "\n";
   } else if (tracking) {
     o << "  tracking: no figures (the recording has no target or no group estimate)\n";
+  }
+  if (surface && s["surface"].is_object()) {
+    const auto& t = s["surface"];
+    std::snprintf(buf, sizeof buf,
+                  "  level surface C = %g, from step %lld: |z(r_c) - C| median %.3f (max %.3f); principal direction "
+                  "off by %.1f deg (median), %.0f%% of steps within 20 deg\n",
+                  t["level"].get<double>(), static_cast<long long>(t["from_step"].get<std::int64_t>()),
+                  t["level_error_median"].get<double>(), t["level_error_max"].get<double>(),
+                  t["direction_error_deg_median"].get<double>(), 100.0 * t["fraction_within_20deg"].get<double>());
+    o << buf;
+  } else if (surface) {
+    o << "  level surface: no figures (the recording has no surface estimate)\n";
   }
   if (s.contains("pictures") && !s["pictures"].empty()) {
     o << "  pictures:";

@@ -47,7 +47,8 @@ nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts) 
   try {
     const ReportResult r = make_report(db, "", opts);
     out["report_dir"] = r.out_dir;
-    if (r.summary.contains("tracking")) out["tracking"] = r.summary["tracking"];
+    for (const char* mission : {"tracking", "surface"})
+      if (r.summary.contains(mission)) out[mission] = r.summary[mission];
     for (const auto& f : r.files)
       if (fs::path(f).extension() == ".png") out["pictures"].push_back(f);
   } catch (const std::exception& e) {

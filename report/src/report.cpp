@@ -15,6 +15,7 @@
 #include "plot.hpp"
 #include "run_data.hpp"
 #include "swarm/report/mission.hpp"
+#include "surface_run.hpp"
 #include "tracking_run.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/recorder/run_database.hpp"
@@ -344,6 +345,16 @@ std::string text_of(const json& s, const std::vector<std::string>& pictures) {
                   t["merge_steps"].empty() ? "none" : t["merge_steps"].dump().c_str());
     o << buf;
   }
+  if (s.contains("surface")) {
+    const auto& t = s["surface"];
+    std::snprintf(buf, sizeof buf,
+                  "  level surface C = %g from step %lld: |z(r_c) - C| median %.3f (max %.3f), principal-direction "
+                  "error median %.1f deg, %.0f%% of steps within 20 deg\n",
+                  t["level"].get<double>(), static_cast<long long>(t["from_step"].get<std::int64_t>()),
+                  t["level_error_median"].get<double>(), t["level_error_max"].get<double>(),
+                  t["direction_error_deg_median"].get<double>(), 100.0 * t["fraction_within_20deg"].get<double>());
+    o << buf;
+  }
   const auto& rec = s["recording"];
   if (rec["recorded_everything"].is_null())
     o << "  recording: not checked (the recorder did not finish)\n";
@@ -361,10 +372,17 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   const std::string db_path = recorder::resolve_run_db(run_db_or_dir);
   RunData r;
   std::optional<tracking::TrackEpisode> track;
+  std::optional<surface::SurfaceEpisode> surf;
+  std::optional<scenario::Scenario> surf_scenario;
   {
     recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
     r = load_run(db.handle());
     track = tracking_run(db.handle());
+    std::string ignored;
+    if (const auto fld = track ? nullptr : field_of(r, ignored); fld && fld->dims() == 3) {
+      surf = surface_run(db.handle(), *fld);
+      if (surf) surf_scenario = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
+    }
   }
   ReportResult out;
   out.out_dir = out_dir.empty() ? (fs::path(db_path).parent_path() / "report").string() : out_dir;
@@ -383,9 +401,15 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (!r.estimates.empty()) {
     render(base("covariance"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true); },
            out.files);
-    if (!track)
+    if (!track && !surf)
       render(base("snr"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false); },
              out.files);
+  }
+  if (surf) {  // a 3D level-surface run (Ch. VII): the pictures and figures of an in-process episode
+    for (auto& file : surface_pictures(*surf, *surf_scenario, out.out_dir,
+                                       r.scenario_name + " (seed " + std::to_string(r.seed) + ")",
+                                       MissionPictureOptions{w, h, opts.svg}))
+      out.files.push_back(std::move(file));
   }
   if (track) {  // a tracking run (Sec. 6.4): the pictures and figures of an in-process episode
     for (auto& file : tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")",
@@ -394,6 +418,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   }
   out.summary = summarise(r, f.get());
   if (track) out.summary["tracking"] = tracking_summary(*track);
+  if (surf) out.summary["surface"] = surface_summary(*surf, surf_scenario->strategy.surface.level);
   if (!f) out.summary["field"] = "not drawn: " + why;
   std::vector<std::string> pictures = out.files;
   out.summary["pictures"] = pictures;

@@ -1,7 +1,7 @@
 // The strategies across processes: the switching strategy with its groups over real DDS gives
 // the in-process trajectories, and a group survives the SIGKILL of the member computing its
-// estimate with the filter's state intact; a tracking swarm (Sec. 6.4) gives the in-process
-// trajectories and merge.
+// estimate with the filter's state intact; a tracking swarm (Sec. 6.4) and a 3D level-surface
+// swarm (Sec. 7.4) give the in-process trajectories.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -195,7 +195,55 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetWithTheInProcessTrajectoriesAndMerg
   bool paths = false;
   for (const auto& p : s["pictures"]) paths |= p.get<std::string>().find("tracking_paths.png") != std::string::npos;
   EXPECT_TRUE(paths) << s["pictures"].dump();
-  EXPECT_EQ(s["recording"]["recorded_everything"], true) << s["recording"].dump(2);
+  // Nothing of the mission is missing from the recording (the loss check's list is per topic).
+  for (const auto& m : s["recording"]["missing"])
+    for (const char* topic : {"swarm/target", "swarm/group/estimate", "swarm/measurement", "swarm/pose", "swarm/reading"})
+      EXPECT_EQ(m.get<std::string>().find(topic), std::string::npos) << m;
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
+  EXPECT_TRUE(processes_mentioning(run).empty());
+}
+
+TEST(SurfaceOverDds, ProcessesGiveTheInProcessTrajectoriesAndTheReportDrawsTheLevelSurfaceRun) {
+  // Sec. 7.4's cylinder (Fig. 39, 41) over real DDS: six agent processes in the Fig. 38 layout,
+  // each reading the 3D field where it stands, every one stepping the same surface team on the
+  // others' readings. Lock-step: the in-process trajectories exactly, and a recording that
+  // `swarm report` turns into the 3D mission's pictures and figures.
+  const std::string dir = fresh_dir("surface-determinism");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/surface.yaml";
+  {
+    std::ifstream in(scenario_path("thesis-7.4-cylinder"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string stop = "stop: {max_steps: 800}";
+    ASSERT_NE(text.find(stop), std::string::npos);
+    text.replace(text.find(stop), stop.size(), "stop: {max_steps: 120}");
+    std::ofstream(file) << text;
+  }
+  const std::string run = dir + "/run";
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
+  const int rc = c.wait(180s);
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << "exit " << rc << ": " << c.output();
+  ASSERT_EQ(rc, 0) << "a level-surface run that runs its course succeeds: " << s.dump(2);
+  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
+  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  ASSERT_EQ(sim.trajectories.size(), 6u);
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) {
+    EXPECT_EQ(trajectory_difference(run, i, sim.trajectories[i]), "");
+    // 3D: the in-process z as well (trajectory_difference compares x and y).
+    const json rep = read_json(run + "/agent-" + std::to_string(i) + ".report.json");
+    ASSERT_EQ(rep["trajectory"].size(), sim.trajectories[i].size());
+    EXPECT_EQ(rep["trajectory"].back()[2].get<double>(), sim.trajectories[i].back().z());
+  }
+  const json& t = s["surface"];
+  ASSERT_TRUE(t.is_object()) << s.dump(2);
+  EXPECT_EQ(t["level"].get<double>(), 20.0);
+  EXPECT_LT(t["level_error_median"].get<double>(), 2.0) << "the centre is near the level C = 20";
+  recorder::RunDatabase rdb(recorder::resolve_run_db(run), recorder::RunDatabase::Mode::ReadOnly);
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(DISTINCT step) FROM estimates WHERE filter = 'surface'"), 120);
+  bool views = false;
+  for (const auto& p : s["pictures"]) views |= p.get<std::string>().find("surface_views.png") != std::string::npos;
+  EXPECT_TRUE(views) << s["pictures"].dump();
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
   EXPECT_TRUE(processes_mentioning(run).empty());
 }

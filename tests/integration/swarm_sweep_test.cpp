@@ -79,7 +79,7 @@ TEST(SwarmSweep, ATrackingScenarioReportsItsOwnFigures) {
   EXPECT_EQ(s["estimate_error"]["n"].get<int>(), 3);
 }
 
-TEST(SwarmSweep, ATrackingScenarioAlsoSweepsAsRealRunsButA3DOneOnlyInProcess) {
+TEST(SwarmSweep, ATrackingScenarioAlsoSweepsAsRealRuns) {
   int rc = -1;
   const std::string runs = fresh_dir("sweep-track-dds-runs");
   const json s = sweep({"thesis-6.4.5-pair", "--seeds", "2", "--mode", "dds", "--json", "--quiet", "--runs-dir", runs},
@@ -92,6 +92,6 @@ TEST(SwarmSweep, ATrackingScenarioAlsoSweepsAsRealRunsButA3DOneOnlyInProcess) {
   EXPECT_GT(s["final_distance"]["median"].get<double>(), 0.0);
   for (const char* seed : {"1", "2"})  // each run's folder, with its report
     EXPECT_TRUE(std::filesystem::exists(runs + "/thesis-6.4.5-pair-s" + std::string(seed) + "/report/tracking_paths.png"));
-  sweep({"thesis-7.4-cylinder", "--seeds", "1", "--mode", "dds", "--quiet"}, "sweep-surface-dds", &rc);
-  EXPECT_EQ(rc, 2);
+  sweep({"thesis-6.4.5-pair", "--seeds", "1", "--mode", "dds", "--picture", runs + "/pics"}, "sweep-track-dds-pic", &rc);
+  EXPECT_EQ(rc, 2) << "--picture draws in-process episodes only";
 }

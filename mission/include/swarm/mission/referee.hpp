@@ -26,6 +26,7 @@ class Referee {
   // Judges step k from the poses of the live agents (at step k).
   Verdict judge(msg::Step k, const std::vector<msg::Pose>& poses) const;
   double distance_to_source(const Vec3& r) const;
+  const field::Field& field() const { return field_; }
   // Whether one position satisfies every tolerance the scenario gives.
   bool at_source(const Vec3& r) const;
 
