@@ -91,24 +91,26 @@ EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed)
   return e;
 }
 
-// The run folder of seed `seed` under `runs_dir` ("" = swarm run's default, runs/<name>-<time>-s<seed>).
-std::string run_folder(const std::string& runs_dir, const std::string& name, std::uint64_t seed) {
-  return runs_dir.empty() ? std::string() : runs_dir + "/" + name + "-s" + std::to_string(seed);
-}
-
-EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std::uint64_t seed,
-                       std::optional<int> agents, const std::string& runs_dir) {
+// One quiet `swarm run` of seed `seed`, its folder under `runs_dir` as <name>-s<seed> ("" =
+// swarm run's default, runs/<name>-<time>-s<seed>).
+launcher::RunOptions dds_run(const std::string& scenario, const std::string& name, std::uint64_t seed,
+                             std::optional<int> agents, const std::string& runs_dir) {
   launcher::RunOptions o;
   o.scenario = scenario;
   o.seed = seed;
   o.agents = agents;
-  o.out_dir = run_folder(runs_dir, name, seed);
+  o.out_dir = runs_dir.empty() ? std::string() : runs_dir + "/" + name + "-s" + std::to_string(seed);
   o.json = true;
   o.quiet = true;
+  return o;
+}
+
+EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std::uint64_t seed,
+                       std::optional<int> agents, const std::string& runs_dir) {
   EpisodeSummary e;
   e.seed = seed;
   try {
-    const launcher::RunOutcome r = launcher::run_scenario(o);
+    const launcher::RunOutcome r = launcher::run_scenario(dds_run(scenario, name, seed, agents, runs_dir));
     const auto& j = r.summary;
     e.converged = j.value("converged", false);
     e.steps = j.value("steps", 0ULL);
@@ -207,17 +209,10 @@ struct SweepOptions {
 // "surface" figures (over the run's second half, not --settle).
 MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
                                std::optional<int> agents, const std::string& runs_dir, bool track) {
-  launcher::RunOptions o;
-  o.scenario = path;
-  o.seed = seed;
-  o.agents = agents;
-  o.out_dir = run_folder(runs_dir, name, seed);
-  o.json = true;
-  o.quiet = true;
   MissionSummary m;
   m.seed = seed;
   try {
-    const launcher::RunOutcome r = launcher::run_scenario(o);
+    const launcher::RunOutcome r = launcher::run_scenario(dds_run(path, name, seed, agents, runs_dir));
     const auto& j = r.summary;
     const nlohmann::json t = j.value(track ? "tracking" : "surface", nlohmann::json());
     if (r.exit_code == runtime::kExitInterrupted) {

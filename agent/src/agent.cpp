@@ -356,24 +356,8 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
   const msg::GroupId gid = group_->group_id;
   const auto& members = group_->members;
   if (phase_ == Phase::Gated) {  // A: our measurement of step k-1
-    msg::Measurement m;
-    m.agent_id = cfg_.id;
-    m.step = k - 1;
-    m.group_id = gid;
-    if (const Sample* own = own_by_step_.find(k - 1)) {
-      m.position = own->position;
-      m.value = own->value;
-    } else {
-      m.position = pose_.position;
-      m.missing = true;
-    }
     pending_.clear();
-    bool fresh = false;
-    if (StepMeasurements* slot = measurements_.put(k - 1, &fresh)) {
-      if (fresh) slot->clear();
-      set_of_agent(*slot, m);
-    }
-    pr.out.measurements.push_back(std::move(m));
+    share_own_reading(k, gid, pr);
     phase_ = Phase::Measured;
   }
   if (phase_ == Phase::Measured) {  // B: every member's measurement; the estimator's filter step
@@ -483,6 +467,8 @@ bool AgentLogic::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* m
 
 // ---- the team strategies (tracking, surface): every agent steps the same team ----
 
+// Phase A of a cooperative or team step: our reading of step k-1 as a measurement (marked
+// missing when it did not arrive), kept and published.
 void AgentLogic::share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr) {
   msg::Measurement m;
   m.agent_id = cfg_.id;

@@ -593,32 +593,7 @@ std::string format_summary(const json& s) {
     o << "\n";
     for (const auto& m : rec["missing"]) o << "    ! missing " << m.get<std::string>() << "\n";
   }
-  if (tracking && s["tracking"].is_object()) {
-    const auto& t = s["tracking"];
-    const auto& fe = t["final_estimate"];
-    const auto& ft = t["final_target"];
-    std::snprintf(buf, sizeof buf, "  tracking: target at (%.3f, %.3f), estimated (%.3f, %.3f) moving (%.3f, %.3f)\n",
-                  ft[0].get<double>(), ft[1].get<double>(), fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(),
-                  fe[3].get<double>());
-    o << buf;
-    std::snprintf(buf, sizeof buf, "            group-target distance %.3f, estimate error %.3f (second half's mean); merges: ",
-                  t["final_distance"].get<double>(), t["estimate_error_second_half"].get<double>());
-    o << buf << (t["merge_steps"].empty() ? std::string("none") : "at steps " + t["merge_steps"].dump()) << "\n";
-  } else if (tracking) {
-    o << "  tracking: no figures (the recording has no target or no group estimate)\n";
-  }
-  if (surface && s["surface"].is_object()) {
-    const auto& t = s["surface"];
-    std::snprintf(buf, sizeof buf,
-                  "  level surface C = %g, from step %lld: |z(r_c) - C| median %.3f (max %.3f); principal direction "
-                  "off by %.1f deg (median), %.0f%% of steps within 20 deg\n",
-                  t["level"].get<double>(), static_cast<long long>(t["from_step"].get<std::int64_t>()),
-                  t["level_error_median"].get<double>(), t["level_error_max"].get<double>(),
-                  t["direction_error_deg_median"].get<double>(), 100.0 * t["fraction_within_20deg"].get<double>());
-    o << buf;
-  } else if (surface) {
-    o << "  level surface: no figures (the recording has no surface estimate)\n";
-  }
+  o << report::mission_text(s);
   if (s.contains("pictures") && !s["pictures"].empty()) {
     o << "  pictures:";
     for (const auto& p : s["pictures"]) o << " " << fs::path(p.get<std::string>()).filename().string();

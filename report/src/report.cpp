@@ -331,30 +331,7 @@ std::string text_of(const json& s, const std::vector<std::string>& pictures) {
     }
     o << "\n";
   }
-  if (s.contains("tracking")) {
-    const auto& t = s["tracking"];
-    std::snprintf(buf, sizeof buf,
-                  "  tracking: group-target distance %.3f at the end, estimate error %.3f (mean over the second half), "
-                  "%.3f at the end\n",
-                  t["final_distance"].get<double>(), t["estimate_error_second_half"].get<double>(),
-                  t["final_estimate_error"].get<double>());
-    o << buf;
-    const auto& fe = t["final_estimate"];
-    std::snprintf(buf, sizeof buf, "  estimated target (%.3f, %.3f) moving (%.3f, %.3f); merges at steps %s\n",
-                  fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(), fe[3].get<double>(),
-                  t["merge_steps"].empty() ? "none" : t["merge_steps"].dump().c_str());
-    o << buf;
-  }
-  if (s.contains("surface")) {
-    const auto& t = s["surface"];
-    std::snprintf(buf, sizeof buf,
-                  "  level surface C = %g from step %lld: |z(r_c) - C| median %.3f (max %.3f), principal-direction "
-                  "error median %.1f deg, %.0f%% of steps within 20 deg\n",
-                  t["level"].get<double>(), static_cast<long long>(t["from_step"].get<std::int64_t>()),
-                  t["level_error_median"].get<double>(), t["level_error_max"].get<double>(),
-                  t["direction_error_deg_median"].get<double>(), 100.0 * t["fraction_within_20deg"].get<double>());
-    o << buf;
-  }
+  o << mission_text(s);
   const auto& rec = s["recording"];
   if (rec["recorded_everything"].is_null())
     o << "  recording: not checked (the recorder did not finish)\n";
@@ -367,6 +344,41 @@ std::string text_of(const json& s, const std::vector<std::string>& pictures) {
 }
 
 }  // namespace
+
+std::string mission_text(const nlohmann::json& s) {
+  std::ostringstream o;
+  char buf[240];
+  if (s.contains("tracking") && s["tracking"].is_object()) {
+    const auto& t = s["tracking"];
+    const auto& fe = t["final_estimate"];
+    const auto& ft = t["final_target"];
+    std::snprintf(buf, sizeof buf, "  tracking: target at (%.3f, %.3f), estimated (%.3f, %.3f) moving (%.3f, %.3f)\n",
+                  ft[0].get<double>(), ft[1].get<double>(), fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(),
+                  fe[3].get<double>());
+    o << buf;
+    std::snprintf(buf, sizeof buf,
+                  "            group-target distance %.3f, estimate error %.3f (second half's mean), %.3f at the end; "
+                  "merges: ",
+                  t["final_distance"].get<double>(), t["estimate_error_second_half"].get<double>(),
+                  t["final_estimate_error"].get<double>());
+    o << buf << (t["merge_steps"].empty() ? std::string("none") : "at steps " + t["merge_steps"].dump()) << "\n";
+  } else if (s.contains("tracking")) {
+    o << "  tracking: no figures (the recording has no target or no group estimate)\n";
+  }
+  if (s.contains("surface") && s["surface"].is_object()) {
+    const auto& t = s["surface"];
+    std::snprintf(buf, sizeof buf,
+                  "  level surface C = %g, from step %lld: |z(r_c) - C| median %.3f (max %.3f); principal direction "
+                  "off by %.1f deg (median), %.0f%% of steps within 20 deg\n",
+                  t["level"].get<double>(), static_cast<long long>(t["from_step"].get<std::int64_t>()),
+                  t["level_error_median"].get<double>(), t["level_error_max"].get<double>(),
+                  t["direction_error_deg_median"].get<double>(), 100.0 * t["fraction_within_20deg"].get<double>());
+    o << buf;
+  } else if (s.contains("surface")) {
+    o << "  level surface: no figures (the recording has no surface estimate)\n";
+  }
+  return o.str();
+}
 
 ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir, const ReportOptions& opts) {
   const std::string db_path = recorder::resolve_run_db(run_db_or_dir);

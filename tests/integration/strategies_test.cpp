@@ -146,29 +146,45 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
   EXPECT_TRUE(processes_mentioning(run).empty());
 }
 
+// `swarm run --json` of a shipped scenario with its `stop` line replaced by max_steps `steps`.
+struct ShortRun {
+  std::string file, run, output;
+  int rc = -1;
+  json summary;
+};
+ShortRun run_shortened(const std::string& scenario, const std::string& stop, int steps, const std::string& name) {
+  ShortRun r;
+  const std::string dir = fresh_dir(name);
+  std::filesystem::create_directories(dir);
+  r.file = dir + "/" + scenario + ".yaml";
+  r.run = dir + "/run";
+  std::ifstream in(scenario_path(scenario));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find(stop) == std::string::npos) {
+    r.output = scenario + " has no line '" + stop + "'";
+    r.summary = json(json::value_t::discarded);  // the caller's first check fails and says why
+    return r;
+  }
+  text.replace(text.find(stop), stop.size(), "stop: {max_steps: " + std::to_string(steps) + "}");
+  std::ofstream(r.file) << text;
+  Child c = Child::start({bin("swarm"), "run", r.file, "--json", "--quiet", "--out", r.run}, dir + "/out.txt");
+  r.rc = c.wait(180s);
+  r.output = c.output();
+  r.summary = json::parse(r.output, nullptr, false);
+  return r;
+}
+
 TEST(TrackingOverDds, ProcessesTrackTheTargetWithTheInProcessTrajectoriesAndMergeAtTheSameStep) {
   // Sec. 6.4.5's switching trial (Fig. 32-34) over real DDS: the field service moves the target
   // and hands each agent process its noisy bearing; every agent steps the whole tracking team on
   // the bearings the others publish; the two pairs merge into one group of four (Alg. 6.4.1).
   // Lock-step: the same trajectories and merge step as the in-process simulation, and a
   // recording that `swarm report` draws.
-  const std::string dir = fresh_dir("tracking-determinism");
-  std::filesystem::create_directories(dir);
-  const std::string file = dir + "/tracking.yaml";
-  {
-    std::ifstream in(scenario_path("thesis-6.4.5-switching"));
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string stop = "stop: {max_steps: 500}";
-    ASSERT_NE(text.find(stop), std::string::npos);
-    text.replace(text.find(stop), stop.size(), "stop: {max_steps: 80}");
-    std::ofstream(file) << text;
-  }
-  const std::string run = dir + "/run";
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
-  const int rc = c.wait(180s);
-  const json s = json::parse(c.output(), nullptr, false);
-  ASSERT_FALSE(s.is_discarded()) << "exit " << rc << ": " << c.output();
-  ASSERT_EQ(rc, 0) << "a tracking run that runs its course succeeds: " << s.dump(2);
+  const ShortRun r = run_shortened("thesis-6.4.5-switching", "stop: {max_steps: 500}", 80, "tracking-determinism");
+  const std::string &file = r.file, &run = r.run;
+  const json& s = r.summary;
+  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
+  ASSERT_EQ(r.rc, 0) << "a tracking run that runs its course succeeds: " << s.dump(2);
   const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
   for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(run, i, sim.trajectories[i]), "");
@@ -208,23 +224,11 @@ TEST(SurfaceOverDds, ProcessesGiveTheInProcessTrajectoriesAndTheReportDrawsTheLe
   // each reading the 3D field where it stands, every one stepping the same surface team on the
   // others' readings. Lock-step: the in-process trajectories exactly, and a recording that
   // `swarm report` turns into the 3D mission's pictures and figures.
-  const std::string dir = fresh_dir("surface-determinism");
-  std::filesystem::create_directories(dir);
-  const std::string file = dir + "/surface.yaml";
-  {
-    std::ifstream in(scenario_path("thesis-7.4-cylinder"));
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string stop = "stop: {max_steps: 800}";
-    ASSERT_NE(text.find(stop), std::string::npos);
-    text.replace(text.find(stop), stop.size(), "stop: {max_steps: 120}");
-    std::ofstream(file) << text;
-  }
-  const std::string run = dir + "/run";
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
-  const int rc = c.wait(180s);
-  const json s = json::parse(c.output(), nullptr, false);
-  ASSERT_FALSE(s.is_discarded()) << "exit " << rc << ": " << c.output();
-  ASSERT_EQ(rc, 0) << "a level-surface run that runs its course succeeds: " << s.dump(2);
+  const ShortRun r = run_shortened("thesis-7.4-cylinder", "stop: {max_steps: 800}", 120, "surface-determinism");
+  const std::string &file = r.file, &run = r.run;
+  const json& s = r.summary;
+  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
+  ASSERT_EQ(r.rc, 0) << "a level-surface run that runs its course succeeds: " << s.dump(2);
   const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
   ASSERT_EQ(sim.trajectories.size(), 6u);

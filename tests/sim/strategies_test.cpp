@@ -9,23 +9,15 @@
 #include <vector>
 
 #include "swarm/sim/simulation.hpp"
+#include "shipped.hpp"
 
 using namespace swarm;
+using swarm::testing::median;
+using swarm::testing::shipped;
 
 namespace {
 
 constexpr int kSeeds = 50;
-
-scenario::Scenario shipped(const std::string& name) {
-  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // The first committed group's N_min and size (0 when none formed).
 std::pair<std::uint32_t, std::size_t> first_group(const sim::EpisodeResult& r) {

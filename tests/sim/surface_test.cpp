@@ -10,19 +10,13 @@
 #include "swarm/field/field.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/episode.hpp"
+#include "shipped.hpp"
 
 using namespace swarm;
+using swarm::testing::median;
+using swarm::testing::shipped;
 
 namespace {
-
-scenario::Scenario shipped(const std::string& name) {
-  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? -1.0 : v[v.size() / 2];
-}
 
 TEST(SurfaceInProcess, TheAgentsKeepTheFormationAndSettleOnTheLevelLikeTheEpisode) {
   constexpr int kSeeds = 5;

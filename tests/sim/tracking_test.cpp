@@ -12,19 +12,13 @@
 #include "swarm/field/target.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/tracking/episode.hpp"
+#include "shipped.hpp"
 
 using namespace swarm;
+using swarm::testing::median;
+using swarm::testing::shipped;
 
 namespace {
-
-scenario::Scenario shipped(const std::string& name) {
-  return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? -1.0 : v[v.size() / 2];
-}
 
 // The distance from the agents' centroid to the true target at the last step.
 double final_distance(const scenario::Scenario& s, const sim::EpisodeResult& r) {

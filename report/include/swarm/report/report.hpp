@@ -36,6 +36,11 @@ struct ReportResult {
 ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir = "",
                          const ReportOptions& opts = {});
 
+// The summary lines of a mission run (its "tracking" or "surface" object, as make_report and
+// `swarm run` put it; null when the recording had no figures), each starting with two spaces and
+// ending in a newline; "" for other runs.
+std::string mission_text(const nlohmann::json& summary);
+
 }  // namespace swarm::report
 
 namespace swarm::report {
