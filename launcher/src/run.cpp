@@ -344,7 +344,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   std::vector<ChildExit> exits;
   std::vector<std::string> failures;
-  bool interrupted = false, aborted = false, field_done = false;
+  bool interrupted = false, aborted = false, field_done = false, none_started = false;
   std::set<std::string> alive;
   for (const auto& [name, pid] : pids) alive.insert(name);
   injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
@@ -388,11 +388,17 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (runtime::stop_requested()) { interrupted = true; break; }
     if (aborted || field_done) break;
     const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
+    if (agents_alive == 0 && observer.step() == 0 && !observer.stopped()) {
+      // Every agent process died before the world's first step (a binary that does not start, a
+      // bad flag): the world would wait out its start timeout for nobody.
+      none_started = true;
+      break;
+    }
     progress.update(progress_line(observer, referee, sc, agents_alive, static_cast<std::size_t>(n), elapsed()));
   }
   injector.finish();  // continue what a fault paused, so that it can stop
   // Let the agents finish on the world's stop; then make sure nothing is left.
-  if (!interrupted && !aborted) {
+  if (!interrupted && !aborted && !none_started) {
     for (auto& e : sup.wait_all(std::chrono::milliseconds(10000))) {
       exits.push_back(e);
       if ((e.code != 0 || e.signal != 0) && !injector.caused(e)) failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
@@ -463,8 +469,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   const msg::Step steps = field_rep.is_object() ? field_rep.value("steps", observer.step()) : observer.step();
   const mission::Verdict v = referee.judge(steps, final_poses);
-  const std::string reason = interrupted ? "interrupted"
-                             : aborted   ? "aborted: an agent exited and the scenario says on_agent_exit: abort"
+  const std::string reason = interrupted    ? "interrupted"
+                             : none_started ? "aborted: every agent process exited before the world's first step"
+                             : aborted      ? "aborted: an agent exited and the scenario says on_agent_exit: abort"
                              : field_rep.is_object() ? field_rep.value("reason", std::string("unknown"))
                                                      : (observer.stopped() ? observer.stop_reason() : "field service failed");
   const bool converged = reason == "converged";

@@ -160,6 +160,25 @@ TEST(SwarmRun, AFolderThatAlreadyHoldsARunIsRefusedAndLeftAsItWas) {
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }
 
+TEST(SwarmRun, AgentsThatAllDieBeforeTheFirstStepEndTheRunAtOnce) {
+  // Every agent process exits at start (here: a flag it refuses). The run ends then, naming why,
+  // instead of leaving the world to wait out its start timeout (60 s) for nobody.
+  const std::string dir = fresh_dir("none-started");
+  const auto t0 = std::chrono::steady_clock::now();
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--json", "--quiet", "--out", dir, "--agent-arg", "0:--no-such-flag",
+                          "--agent-arg", "1:--no-such-flag", "--agent-arg", "2:--no-such-flag"},
+                         dir + ".stdout");
+  const int rc = c.wait(90s);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json s = json::parse(c.output(), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << c.output();
+  EXPECT_EQ(rc, 1);
+  EXPECT_EQ(s["reason"], "aborted: every agent process exited before the world's first step");
+  EXPECT_EQ(s["process_failures"].size(), 3u) << s["process_failures"].dump(2);
+  EXPECT_LT(took, 40.0) << "the run did not wait for the world's 60 s start timeout";
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
 TEST(SwarmRun, CtrlCStopsEveryProcessAndExits130) {
   const std::string dir = fresh_dir("interrupt");
   std::filesystem::create_directories(dir);
