@@ -77,7 +77,7 @@ class AgentShell {
     const auto& cfg = logic_.config();
     log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
                agent::to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
-    if (!wait_for_group_topic()) {
+    if (!wait_for_peers()) {
       reason_ = "interrupted";
       finish();
       return runtime::kExitInterrupted;
@@ -190,31 +190,38 @@ class AgentShell {
     }
   }
 
-  // Before the first pose (which the world waits for): with a strategy that forms groups, wait
-  // until our group-message reader has matched every agent's group writer (ours included), so
-  // that a request for help at step 0 reaches every candidate. Discovery of this topic can lag
-  // behind the pose topic's on a loaded machine (a lost discovery packet waits for the next
-  // heartbeat, deploy/cyclonedds.xml); a request sent before it completes is lost. A restarted
-  // agent joins a running world and does not wait; after kGroupTopicWaitS it goes on regardless.
-  // False if interrupted.
-  bool wait_for_group_topic() {
+  // Before the first pose (which the world waits for): with a strategy that uses peers, wait until
+  // our readers have matched every agent's writers (ours included) of the topics the strategy
+  // waits on: group messages (a request for help at step 0 must reach every candidate), poses and
+  // measurements (a team strategy steps on every live agent's measurement, and a peer that it has
+  // not seen yet once the world runs at hundreds of steps a second could be left out of a step by
+  // this agent and not by the others). Discovery of one topic can lag behind another's on a loaded
+  // machine (a lost discovery packet waits for the next heartbeat, deploy/cyclonedds.xml). A
+  // restarted agent joins a running world and does not wait; after kPeerWaitS it goes on
+  // regardless. False if interrupted.
+  bool wait_for_peers() {
     const auto& cfg = logic_.config();
     const bool forms_groups = logic_.uses_peers() || scripted_.has_value();
     if (!forms_groups || cfg.incarnation > 0) return true;
     const auto need = static_cast<std::uint32_t>(sc_.agents.count);
-    const auto deadline = Clock::now() + std::chrono::duration<double>(kGroupTopicWaitS);
-    while (groups_.matched_writers() < need) {
+    const auto matched = [&] {
+      return std::min({groups_.matched_writers(), peer_poses_.matched_writers(),
+                       coop_ ? coop_->measurements.matched_writers() : need});
+    };
+    const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
+    while (matched() < need) {
       if (runtime::stop_requested()) return false;
       if (Clock::now() >= deadline) {
-        log_->warn("the group topic matched {} of {} agents' writers after {:.0f} s; starting anyway",
-                   groups_.matched_writers(), need, kGroupTopicWaitS);
+        log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers; starting anyway",
+                   kPeerWaitS, groups_.matched_writers(), need, peer_poses_.matched_writers(),
+                   coop_ ? coop_->measurements.matched_writers() : need);
         return true;
       }
       waitset_.wait(std::chrono::milliseconds(10));
       take_inputs();
       groups_.poll(runtime::wall_seconds(), 0);
     }
-    log_->debug("group topic matched {} writers after {:.3f} s", groups_.matched_writers(),
+    log_->debug("matched every agent's group, pose and measurement writers after {:.3f} s",
                 std::chrono::duration<double>(Clock::now() - started_).count());
     return true;
   }
@@ -400,7 +407,7 @@ class AgentShell {
   std::uint64_t forced_steps_ = 0;
 
   static constexpr std::size_t kMaxTrajectory = 20000;
-  static constexpr double kGroupTopicWaitS = 10.0;
+  static constexpr double kPeerWaitS = 10.0;
   std::vector<std::array<double, 3>> trajectory_;
   std::multimap<std::pair<Step, Step>, msg::Reading> buffered_;  // by (deliver_step, step)
   std::set<msg::AgentId> seen_peers_;

@@ -490,13 +490,14 @@ void AgentLogic::share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr) 
   pr.out.measurements.push_back(std::move(m));
 }
 
-bool AgentLogic::team_member_live(msg::AgentId a, msg::Step k) const {
-  // Every agent of the team but those known to be gone. A peer not seen yet is waited for at the
-  // start (steps 1 and 2: its pose can reach us after the world's clock); one never seen by then
-  // is not in this run.
+bool AgentLogic::team_member_live(msg::AgentId a) const {
+  // Every agent of the team but those known to be gone: a peer not seen yet is waited for too (its
+  // pose can reach us after the world's clock; the shell waits for every peer's writers before
+  // the first pose, so only a peer that never started stays unseen: the shell forces that step,
+  // and team_measurements then counts the peer as gone). Leaving a peer out of a step would give
+  // this agent a team unlike the others'.
   if (a == cfg_.id || live_peers_.count(a)) return true;
-  if (gone_peers_.count(a)) return false;
-  return !peers_.count(a) && k <= 2;
+  return !gone_peers_.count(a);
 }
 
 bool AgentLogic::team_measurements(msg::Step k, bool force, Progress& pr) {
@@ -506,18 +507,21 @@ bool AgentLogic::team_measurements(msg::Step k, bool force, Progress& pr) {
   team_have_.assign(static_cast<std::size_t>(cfg_.agent_count), nullptr);
   for (msg::AgentId a = 0; a < static_cast<msg::AgentId>(cfg_.agent_count); ++a) {
     const msg::Measurement* m = of_agent(all, a);
-    if (!m && team_member_live(a, k) && !force) {
-      describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
-      return false;
+    if (!m && team_member_live(a)) {
+      if (!force) {
+        describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
+        return false;
+      }
+      if (a != cfg_.id && !peers_.count(a)) gone_peers_.insert(a);  // never seen, even when a step had to be forced
     }
     if (m && !m->missing) team_have_[a] = m;
   }
   return true;
 }
 
-int AgentLogic::lowest_live(const std::vector<int>& members, msg::Step k) const {
+int AgentLogic::lowest_live(const std::vector<int>& members) const {
   for (const int a : members)
-    if (team_member_live(static_cast<msg::AgentId>(a), k)) return a;
+    if (team_member_live(static_cast<msg::AgentId>(a))) return a;
   return -1;
 }
 
@@ -543,7 +547,7 @@ bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move
     }
     // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
     const tracking::TeamGroup& g = team_->group_of(self);
-    if (lowest_live(g.members, k) == self && g.initialised) {
+    if (lowest_live(g.members) == self && g.initialised) {
       msg::GroupEstimate e;
       e.group_id = g.id;
       e.step = k - 1;
@@ -589,7 +593,7 @@ bool AgentLogic::surface_step(msg::Step k, bool force, Progress& pr) {
       surface_->step(y);
       std::vector<int> all(static_cast<std::size_t>(cfg_.agent_count));
       for (std::size_t a = 0; a < all.size(); ++a) all[a] = static_cast<int>(a);
-      if (lowest_live(all, k) == self) {  // the record of the run: what the team estimated
+      if (lowest_live(all) == self) {  // the record of the run: what the team estimated
         const surface::SurfaceRecord& r = surface_->last();
         msg::GroupEstimate e;
         e.group_id = 1;

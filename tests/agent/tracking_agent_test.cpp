@@ -76,6 +76,35 @@ TEST(TrackingAgent, AtTheStartItWaitsForTeammatesItHasNotSeenYet) {
   EXPECT_EQ(p.out.estimates[0].state.size(), 4u);
 }
 
+TEST(TrackingAgent, ATeammateNeverSeenEvenByAForcedStepIsNotWaitedForAgain) {
+  // A peer that never started: the shell forces the step it blocks (after half the step
+  // timeout); from then on the agent no longer waits for it, rather than forcing every step.
+  Agent0 a;
+  a.logic.set_live_peers({1, 2});
+  for (msg::AgentId id : {1u, 2u}) {
+    msg::Pose q;
+    q.agent_id = id;
+    a.logic.on_peer_pose(q);
+  }
+  Progress p = a.logic.advance(1, 0.1, false);
+  for (msg::AgentId id : {1u, 2u}) a.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+  p = a.logic.advance(1, 0.1, false);
+  ASSERT_FALSE(p.done) << "agent 3, never seen, is waited for";
+  p = a.logic.advance(1, 0.1, true);  // the shell forces the step
+  ASSERT_TRUE(p.done);
+  for (msg::AgentId id : {1u, 2u}) {
+    msg::Pose q;
+    q.agent_id = id;
+    q.step = 1;
+    a.logic.on_peer_pose(q);
+  }
+  a.logic.on_reading(bearing_reading(0, 1, a.logic.pose().position, 1.0));
+  p = a.logic.advance(2, 0.2, false);
+  for (msg::AgentId id : {1u, 2u}) a.logic.on_peer_measurement(bearing_of(id, 1, 1.1));
+  p = a.logic.advance(2, 0.2, false);
+  EXPECT_TRUE(p.done) << "still waiting for " << p.waiting_for;
+}
+
 TEST(TrackingAgent, ItStopsWaitingForATeammateThatIsGone) {
   Agent0 a;
   a.logic.set_live_peers({1, 2, 3});

@@ -202,9 +202,9 @@ class AgentLogic {
   bool tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   bool surface_step(msg::Step k, bool force, Progress& pr);
   void share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr);
-  bool team_member_live(msg::AgentId a, msg::Step k) const;
+  bool team_member_live(msg::AgentId a) const;
   bool team_measurements(msg::Step k, bool force, Progress& pr);  // fills team_have_; false while waiting
-  int lowest_live(const std::vector<int>& members, msg::Step k) const;
+  int lowest_live(const std::vector<int>& members) const;
   void become_individual();
   void start_cooperation(msg::Step k, Progress& pr);
   void adopt_estimator(msg::Step k, Progress& pr);
