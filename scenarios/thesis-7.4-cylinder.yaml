@@ -12,11 +12,18 @@
 # rest), so the gain is large enough for a 0.2 error in kappa_n to cost 0.1 in z; V = 0.01 lets
 # the filter's z follow the readings (with V = 1e-4 a small error in the tangential gradient
 # biases z by ~2 as the centre moves).
+# One reading's noise is 8x the curvature's height signal across the formation, so the curvature
+# fit keeps a long memory: smoothing 0.001 (about 1000 steps). The cylinder's principal frame
+# does not change along its circle, so a long memory costs nothing; the run is 2000 steps (3.5
+# laps) so that the second half is settled. With smoothing 0.01 and 800 steps the direction
+# error was 36 degrees (median), 33% of steps within +-20.
 # Thesis outcome (Fig. 39, 41): the centre converges to C = 20 and follows a circle; the
 # principal-direction error stays within +-20 degrees.
-# Measured (swarm sweep thesis-7.4-cylinder --seeds 20, after step 300): median |z(r_c) - C|
-# 0.34 (settles), median |direction error| 36 degrees, 33% of steps within +-20: NOT the thesis's
-# +-20 at 5% noise (one reading's noise is 8x the curvature's height signal); 1% noise reaches it.
+# Measured over 20 seeds after step 1000, in process (swarm sweep thesis-7.4-cylinder --seeds 20
+# --settle 1000) / over processes (--mode dds, each run's second half): median |z(r_c) - C|
+# 0.19 / 0.20, median |direction error| 6.7 / 6.6 degrees, 99.6% / 97.8% of steps within +-20
+# (the thesis's band, at its 5% noise). Not every seed: over processes 5 of 20 runs keep fewer
+# than half their steps within +-20 (p90 of the direction error 31 degrees).
 name: thesis-7.4-cylinder
 description: Thesis Sec. 7.4 (Fig. 39, 41), six agents track a line of curvature on the cylinder z = 20
 seed: 1
@@ -36,9 +43,9 @@ strategy:
   side: 0.6
   normal_offset: 0.3
   orientation_deg: 22.5
-  smoothing: 0.01
+  smoothing: 0.001
   V: 0.01
   start_direction_deg: 30
 
 clock: {dt: 0.1}
-stop: {max_steps: 800}
+stop: {max_steps: 2000}

@@ -8,9 +8,12 @@
 # thesis-7.4-cylinder.
 # Thesis outcome (Fig. 40, 41): the centre converges to C = 20 and follows the line of curvature;
 # the principal-direction error stays within +-20 degrees.
-# Measured (swarm sweep thesis-7.4-ellipsoid --seeds 20, after step 300): median |z(r_c) - C|
-# 0.28 (settles), median |direction error| 35 degrees, 32% of steps within +-20: NOT the
-# thesis's +-20 at 5% noise; 1% noise reaches it.
+# Measured over 20 seeds, in process (swarm sweep thesis-7.4-ellipsoid --seeds 20, after step
+# 300): median |z(r_c) - C| 0.28 (settles), median |direction error| 35 degrees, 32% of steps
+# within +-20; over processes (the same with --mode dds, over each run's second half): 0.31, 34
+# degrees, 26%. NOT the thesis's +-20 at 5% noise: the principal frame turns along the path, so
+# the curvature fit cannot keep the long memory that settles the cylinder (smoothing 0.001 and
+# 2000 steps give 25 degrees here); 1% noise reaches it.
 name: thesis-7.4-ellipsoid
 description: Thesis Sec. 7.4 (Fig. 40, 41), six agents track a line of curvature on an ellipsoid z = 20
 seed: 1

@@ -224,7 +224,7 @@ TEST(SurfaceOverDds, ProcessesGiveTheInProcessTrajectoriesAndTheReportDrawsTheLe
   // each reading the 3D field where it stands, every one stepping the same surface team on the
   // others' readings. Lock-step: the in-process trajectories exactly, and a recording that
   // `swarm report` turns into the 3D mission's pictures and figures.
-  const ShortRun r = run_shortened("thesis-7.4-cylinder", "stop: {max_steps: 800}", 120, "surface-determinism");
+  const ShortRun r = run_shortened("thesis-7.4-cylinder", "stop: {max_steps: 2000}", 120, "surface-determinism");
   const std::string &file = r.file, &run = r.run;
   const json& s = r.summary;
   ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
