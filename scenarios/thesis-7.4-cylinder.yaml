@@ -21,9 +21,9 @@
 # principal-direction error stays within +-20 degrees.
 # Measured over 20 seeds after step 1000, in process (swarm sweep thesis-7.4-cylinder --seeds 20
 # --settle 1000) / over processes (--mode dds, each run's second half): median |z(r_c) - C|
-# 0.19 / 0.20, median |direction error| 6.7 / 6.6 degrees, 99.6% / 97.8% of steps within +-20
-# (the thesis's band, at its 5% noise). Not every seed: over processes 5 of 20 runs keep fewer
-# than half their steps within +-20 (p90 of the direction error 31 degrees).
+# 0.19 / 0.20, median |direction error| 6.7 / 6.6 degrees; the median run keeps 99.6% / 97.8%
+# of its steps within +-20 (the thesis's band, at its 5% noise). Not every run: over processes 5
+# of 20 keep fewer than half their steps within +-20 (p90 of the direction error 31 degrees).
 name: thesis-7.4-cylinder
 description: Thesis Sec. 7.4 (Fig. 39, 41), six agents track a line of curvature on the cylinder z = 20
 seed: 1

@@ -75,8 +75,8 @@ TEST(SurfaceScenarios, CylinderSettlesOnLevelCWithFivePercentNoise) { check_scen
 
 // Fig. 41 at the thesis's 5% noise: on the cylinder, whose principal frame is constant along the
 // tracked circle, the curvature fit's long memory (smoothing 0.001) keeps the principal-direction
-// error within +-20 degrees once it has settled (measured over 20 seeds after step 1000: 99.6% of
-// steps, median 6.7 degrees).
+// error within +-20 degrees once it has settled (measured over 20 seeds after step 1000: the
+// median seed keeps 99.6% of its steps within, median error 6.7 degrees).
 TEST(SurfaceScenarios, CylinderTracksTheLineOfCurvatureWithinTwentyDegreesAtFivePercentNoise) {
   const auto sc = shipped("thesis-7.4-cylinder");
   std::vector<double> within, dir;
