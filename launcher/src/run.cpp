@@ -83,8 +83,9 @@ class Progress {
   SteadyClock::time_point last_{};
 };
 
-// A tracking run (Sec. 6.4) shows how far the agents' centre is from the target; the others, the
-// best reading and each agent's distance to the source.
+// A tracking run (Sec. 6.4) shows how far the agents' centre is from the target, a level-surface
+// run (Ch. VII) the field at the formation's centre against C; the others, the best reading and
+// each agent's distance to the source.
 std::string progress_line(const Observer& obs, const mission::Referee& ref, const scenario::Scenario& sc,
                           std::size_t alive, std::size_t total, double elapsed) {
   std::ostringstream s;
