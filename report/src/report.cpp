@@ -386,13 +386,15 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   std::optional<tracking::TrackEpisode> track;
   std::optional<surface::SurfaceEpisode> surf;
   std::optional<scenario::Scenario> surf_scenario;
+  std::string why;
+  std::unique_ptr<field::Field> f;
   {
     recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
     r = load_run(db.handle());
+    f = field_of(r, why);
     track = tracking_run(db.handle());
-    std::string ignored;
-    if (const auto fld = track ? nullptr : field_of(r, ignored); fld && fld->dims() == 3) {
-      surf = surface_run(db.handle(), *fld);
+    if (!track && f && f->dims() == 3) {
+      surf = surface_run(db.handle(), *f);
       if (surf) surf_scenario = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
     }
   }
@@ -401,8 +403,6 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   std::error_code ec;
   fs::create_directories(out.out_dir, ec);
   if (ec) throw std::runtime_error(out.out_dir + ": " + ec.message());
-  std::string why;
-  const auto f = field_of(r, why);
   const auto base = [&](const char* name) { return (fs::path(out.out_dir) / name).string(); };
   const int w = opts.width, h = opts.height;
   if (!track) {  // a tracking run's readings carry bearings; its field is not read
