@@ -375,14 +375,14 @@ dds_return_t take_impl(dds_entity_t reader, std::vector<Sample<M>>& out, std::si
 // QoS table (docs/ARCHITECTURE.md explains each line). Depth 0 = KEEP_ALL.
 SWARM_DDS_WIRE(Pose, TransientLocal, 8)           // latest poses per agent; late joiners get them
 SWARM_DDS_WIRE(Reading, TransientLocal, 16)       // per agent; survives a late reader match
-SWARM_DDS_WIRE(Measurement, Volatile, 32)         // per agent; group members need every one
+SWARM_DDS_WIRE(Measurement, TransientLocal, 32)   // per agent; group members and the recorder need every one
 SWARM_DDS_WIRE(Clock, TransientLocal, 8)          // the current step (and a few before it)
 SWARM_DDS_WIRE(GroupMessage, Volatile, 0)         // protocol traffic: keep all, protocol dedups
 SWARM_DDS_WIRE(GroupState, TransientLocal, 1)     // committed membership per group
-SWARM_DDS_WIRE(GroupEstimate, TransientLocal, 1)  // last filter state per group (takeover)
+SWARM_DDS_WIRE(GroupEstimate, TransientLocal, 8)  // filter states per group (takeover: the newest)
 SWARM_DDS_WIRE(SwitchRequest, TransientLocal, 4)  // per agent
 SWARM_DDS_WIRE(Event, TransientLocal, 0)          // the run's log: keep all, late recorder gets them
-SWARM_DDS_WIRE(TargetState, Volatile, 4)
+SWARM_DDS_WIRE(TargetState, TransientLocal, 8)    // for the recorder, which may match late
 SWARM_DDS_WIRE(PublisherReport, TransientLocal, 1)
 
 #undef SWARM_DDS_WIRE
