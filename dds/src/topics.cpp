@@ -375,7 +375,7 @@ dds_return_t take_impl(dds_entity_t reader, std::vector<Sample<M>>& out, std::si
 // QoS table (docs/ARCHITECTURE.md explains each line). Depth 0 = KEEP_ALL.
 SWARM_DDS_WIRE(Pose, TransientLocal, 8)           // latest poses per agent; late joiners get them
 SWARM_DDS_WIRE(Reading, TransientLocal, 16)       // per agent; survives a late reader match
-SWARM_DDS_WIRE(Measurement, TransientLocal, 32)   // per agent; group members and the recorder need every one
+SWARM_DDS_WIRE(Measurement, Volatile, 32)         // per agent; group members need every one
 SWARM_DDS_WIRE(Clock, TransientLocal, 8)          // the current step (and a few before it)
 SWARM_DDS_WIRE(GroupMessage, Volatile, 0)         // protocol traffic: keep all, protocol dedups
 SWARM_DDS_WIRE(GroupState, TransientLocal, 1)     // committed membership per group
