@@ -47,7 +47,7 @@ class AgentShell {
         peer_poses_(participant_),
         measurement_writer_(participant_),
         waitset_(participant_),
-        groups_(participant_, id, agent::group_config(logic_.config().dims, incarnation, sc_.clock.lockstep), log_,
+        groups_(participant_, id, agent::group_config(logic_.config(), sc_.clock.lockstep), log_,
                 groups::GroupShell::Poses::FedByCaller),
         scripted_(scripted) {
     waitset_.attach(readings_);
@@ -299,7 +299,8 @@ class AgentShell {
     for (const auto& e : out.events) event(e.kind, e.detail);
     if (out.help) groups_.request_help(out.help->n_min, runtime::wall_seconds(), out.help->reason, out.help->candidates);
     if (out.dissolve) groups_.dissolve(runtime::wall_seconds(), "SNR back-switch (Alg. 6.2.1)");
-    if (out.help || out.dissolve) logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
+    if (out.merge) groups_.request_merge(out.merge->other_group, out.merge->other_leader, runtime::wall_seconds(), out.merge->reason);
+    if (out.help || out.dissolve || out.merge) logic_.on_membership(agent::membership_of(groups_.member(), refused_, refusal_));
   }
 
   void publish_pose(msg::Pose p) {

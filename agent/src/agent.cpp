@@ -525,6 +525,75 @@ int AgentLogic::lowest_live(const std::vector<int>& members) const {
   return -1;
 }
 
+std::vector<msg::AgentId> AgentLogic::live_members(const std::vector<int>& members) const {
+  std::vector<msg::AgentId> live;
+  for (const int a : members)
+    if (team_member_live(static_cast<msg::AgentId>(a))) live.push_back(static_cast<msg::AgentId>(a));
+  std::sort(live.begin(), live.end());
+  return live;
+}
+
+namespace {
+// The service's group holds every one of `live` (and, a dead member's lease not yet expired,
+// perhaps more).
+bool committed_with(const Membership& m, const std::vector<msg::AgentId>& live) {
+  return m.role == Membership::Role::Member && std::includes(m.members.begin(), m.members.end(), live.begin(), live.end());
+}
+}  // namespace
+
+bool AgentLogic::tracking_group_committed(bool force, Progress& pr) {
+  // Alg. 6.4.1 starts with pairs: the group-formation service commits each one, its lowest live
+  // member asking for the others (its preferred candidates, so that the pair is the scenario's).
+  const std::vector<msg::AgentId> live = live_members(team_->group_of(static_cast<int>(cfg_.id)).members);
+  if (live.size() < 2 || committed_with(membership_, live)) return true;
+  if (live.front() == cfg_.id && membership_.role == Membership::Role::Free && (!asked_ || membership_.refused > refused_at_ask_)) {
+    HelpRequest h;
+    h.n_min = static_cast<std::uint32_t>(live.size());
+    h.reason = "Alg. 6.4.1: a tracking group of " + std::to_string(live.size());
+    for (const msg::AgentId a : live)
+      if (a != cfg_.id) h.candidates.push_back(a);
+    pr.out.help = std::move(h);
+    asked_ = true;
+    refused_at_ask_ = membership_.refused;
+  }
+  if (force) return true;  // the team's groups stand without the service's commit
+  describe_wait(pr, [&] {
+    std::string who;
+    for (const msg::AgentId a : live) who += (who.empty() ? "" : ", ") + std::to_string(a);
+    return "the group-formation service to commit the tracking group {" + who + "}";
+  });
+  return false;
+}
+
+bool AgentLogic::tracking_merge_committed(msg::Step k, bool force, Progress& pr) {
+  // Alg. 6.4.1 S7 through the group-formation service: the leader of the group with the lowest
+  // members proposes a merge to each other group's leader in turn (the protocol's merge keeps the
+  // group whose leader has the lower id and recruits the other's members); every agent merges
+  // its team once the service's group holds all of them.
+  std::vector<int> everyone;
+  for (const auto& g : team_->groups()) everyone.insert(everyone.end(), g.members.begin(), g.members.end());
+  const std::vector<msg::AgentId> live = live_members(everyone);
+  if (committed_with(membership_, live)) return true;
+  if (!live.empty() && live.front() == cfg_.id && membership_.role == Membership::Role::Member) {
+    for (const auto& g : team_->groups()) {
+      const std::vector<msg::AgentId> theirs = live_members(g.members);
+      if (theirs.empty() || committed_with(membership_, theirs)) continue;  // ours, or absorbed already
+      const auto pose = peers_.find(theirs.front());
+      const msg::GroupId gid = pose != peers_.end() && pose->second.newest() ? pose->second.newest()->value.group_id : 0;
+      if (gid == 0) break;  // not in a group (yet): nothing to merge with this step
+      const auto asked = merge_asked_.find(gid);
+      if (asked == merge_asked_.end() || k >= asked->second + 10) {  // again after 10 steps
+        pr.out.merge = MergeRequest{gid, theirs.front(), "Alg. 6.4.1: the merge condition failed at step " + std::to_string(k - 1)};
+        merge_asked_[gid] = k;
+      }
+      break;  // one group at a time (the protocol runs one merge proposal)
+    }
+  }
+  if (force) return false;  // not merged at this step; the team tries again at the next
+  describe_wait(pr, [&] { return "the group-formation service to merge the tracking groups (Alg. 6.4.1)"; });
+  return false;
+}
+
 bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move) {
   const int self = static_cast<int>(cfg_.id);
   if (phase_ == Phase::Gated) {  // A: our bearing of step k-1, for every agent's team
@@ -533,17 +602,28 @@ bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move
   }
   if (phase_ == Phase::Measured) {  // B: every live agent's bearing of k-1; the team's step
     if (!team_measurements(k, force, pr)) return false;
+    if (!tracking_group_committed(force, pr)) return false;
     team_bearings_.clear();
     for (std::size_t a = 0; a < team_have_.size(); ++a)  // in id order: every agent steps the same team
       if (const msg::Measurement* m = team_have_[a]; m && !m->bearings.empty())
         team_bearings_.push_back({static_cast<int>(a), m->position.head<2>(), m->bearings.front()});
-    const std::uint32_t before = team_->group_of(self).id;
-    if (team_->step(team_bearings_)) {
-      const tracking::TeamGroup& g = team_->group_of(self);
-      event(pr, "groups_merged",
-            nlohmann::json{{"agent", cfg_.id}, {"step", k - 1}, {"group", g.id}, {"previous_group", before},
-                           {"members", g.members}}
-                .dump());
+    if (team_->step(team_bearings_)) merge_due_ = true;
+    phase_ = Phase::Merging;
+  }
+  if (phase_ == Phase::Merging) {  // B': the merge of Alg. 6.4.1, once the service committed it
+    if (merge_due_ && team_->groups().size() > 1) {
+      const std::uint32_t before = team_->group_of(self).id;
+      if (!tracking_merge_committed(k, force, pr)) {
+        if (!force) return false;
+      } else {
+        const tracking::TeamGroup& g = team_->merge_all();
+        event(pr, "groups_merged",
+              nlohmann::json{{"agent", cfg_.id}, {"step", k - 1}, {"group", g.id}, {"previous_group", before},
+                             {"members", g.members}, {"service_group", membership_.group_id}}
+                  .dump());
+        merge_due_ = false;
+        merge_asked_.clear();
+      }
     }
     // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
     const tracking::TeamGroup& g = team_->group_of(self);
@@ -724,6 +804,7 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
   o.switches.clear();
   o.events.clear();
   o.help.reset();
+  o.merge.reset();
   o.dissolve = false;
   if (step_ != k) {
     step_ = k;

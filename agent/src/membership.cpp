@@ -32,10 +32,10 @@ void assign_membership(Membership& out, const groups::GroupMember& m, std::uint6
   out.refusal = refusal;
 }
 
-groups::Config group_config(int dims, std::uint32_t incarnation, bool lockstep) {
+groups::Config group_config(const AgentConfig& agent, bool lockstep) {
   groups::Config c;
-  c.incarnation = incarnation;
-  c.observable_min = dims == 3 ? 4 : 3;
+  c.incarnation = agent.incarnation;
+  c.observable_min = agent.strategy == Strategy::Tracking ? 2 : agent.dims == 3 ? 4 : 3;
   // Lock-step: the requester's own choice of candidates is waited for (below the agent's forced
   // step at half of the default step_timeout_s), so the group does not depend on timing.
   if (lockstep) c.preferred_timeout_s = 1.5;

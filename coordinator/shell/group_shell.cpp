@@ -112,6 +112,12 @@ void GroupShell::dissolve(double now_s, std::string reason) {
   flush(now_s);
 }
 
+void GroupShell::request_merge(msg::GroupId other_group, msg::AgentId other_leader, double now_s, std::string reason) {
+  log_->info("group protocol: proposing to merge group {} (leader {}): {}", other_group, other_leader, reason);
+  member_.request_merge(other_group, other_leader, now_s, std::move(reason));
+  flush(now_s);
+}
+
 void GroupShell::leave(double now_s, std::string reason) {
   member_.leave(now_s, std::move(reason));
   flush(now_s);

@@ -17,9 +17,10 @@ namespace {
 // The group-formation protocol of every agent on one in-memory bus with a virtual clock.
 class GroupBus {
  public:
-  GroupBus(int n, int dims, EpisodeResult& out) : out_(out) {
-    for (int i = 0; i < n; ++i)
-      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(dims, 0, true));  // the in-process run is lock-step
+  GroupBus(const std::vector<agent::AgentLogic>& agents, EpisodeResult& out) : out_(out) {
+    const auto n = static_cast<int>(agents.size());
+    for (int i = 0; i < n; ++i)  // the in-process run is lock-step
+      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(agents[static_cast<std::size_t>(i)].config(), true));
     refused_.assign(static_cast<std::size_t>(n), 0);
     refusal_.assign(static_cast<std::size_t>(n), "");
     memberships_.resize(static_cast<std::size_t>(n));
@@ -51,6 +52,10 @@ class GroupBus {
   }
   void dissolve(std::size_t i, const std::string& reason) {
     members_[i].dissolve(now_, reason);
+    flush();
+  }
+  void request_merge(std::size_t i, const agent::MergeRequest& m) {
+    members_[i].request_merge(m.other_group, m.other_leader, now_, m.reason);
     flush();
   }
   const agent::Membership& membership(std::size_t i) {
@@ -140,7 +145,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
   if (opts.record_trajectories) out.trajectories.resize(N);
   std::optional<GroupBus> bus;
   if (peers) {
-    bus.emplace(n, agents.front().config().dims, out);
+    bus.emplace(agents, out);
     for (std::size_t i = 0; i < N; ++i) {
       std::set<msg::AgentId> live;
       for (int j = 0; j < n; ++j)
@@ -202,6 +207,10 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     if (o.dissolve) {
       any = true;
       bus->dissolve(i, "SNR back-switch (Alg. 6.2.1)");
+    }
+    if (o.merge) {
+      any = true;
+      bus->request_merge(i, *o.merge);
     }
     return any;
   };

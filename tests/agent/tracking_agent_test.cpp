@@ -41,12 +41,34 @@ msg::Measurement bearing_of(msg::AgentId a, msg::Step k, double theta) {
   return m;
 }
 
+// What the group-formation service says once it has committed agent 0's pair.
+Membership pair_of_0_and_1() {
+  Membership m;
+  m.role = Membership::Role::Member;
+  m.group_id = 7;
+  m.members = {0, 1};
+  m.estimator = 0;
+  m.n_min = 2;
+  return m;
+}
+
 struct Agent0 {
   AgentLogic logic;
-  Agent0() : logic(config_from_scenario(scenario::parse_scenario(kScenario, "pairs"), 0)) {
+  explicit Agent0(bool paired = true) : logic(config_from_scenario(scenario::parse_scenario(kScenario, "pairs"), 0)) {
     logic.on_reading(bearing_reading(0, 0, logic.pose().position, 1.0));
+    if (paired) logic.on_membership(pair_of_0_and_1());
   }
 };
+
+void pose_of(AgentLogic& logic, std::initializer_list<msg::AgentId> ids, msg::Step k = 0, msg::GroupId gid = 0) {
+  for (msg::AgentId id : ids) {
+    msg::Pose q;
+    q.agent_id = id;
+    q.step = k;
+    q.group_id = gid;
+    logic.on_peer_pose(q);
+  }
+}
 
 TEST(TrackingAgent, AtTheStartItWaitsForTeammatesItHasNotSeenYet) {
   // The world starts step 1 once every agent has posed; a peer's pose may still be on its way to
@@ -120,4 +142,45 @@ TEST(TrackingAgent, ItStopsWaitingForATeammateThatIsGone) {
   EXPECT_TRUE(p.done) << "waiting for " << p.waiting_for;
 }
 
+TEST(TrackingAgent, ThePairsLowestMemberAsksTheGroupFormationServiceForItsPartnerAndBothWaitForTheCommit) {
+  // Alg. 6.4.1 starts with pairs, and the pairs are the service's groups: agent 0 asks for agent
+  // 1 (its preferred candidate); neither steps the team until the service has committed the pair.
+  Agent0 a(false);
+  a.logic.set_live_peers({1, 2, 3});
+  pose_of(a.logic, {1, 2, 3});
+  Progress p = a.logic.advance(1, 0.1, false);
+  for (msg::AgentId id : {1u, 2u, 3u}) a.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+  p = a.logic.advance(1, 0.1, false);
+  ASSERT_FALSE(p.done);
+  ASSERT_TRUE(p.out.help.has_value()) << "the lowest member asks";
+  EXPECT_EQ(p.out.help->n_min, 2u);
+  EXPECT_EQ(p.out.help->candidates, std::vector<msg::AgentId>{1});
+  EXPECT_NE(p.waiting_for.find("commit the tracking group {0, 1}"), std::string::npos) << p.waiting_for;
+  Membership requesting;
+  requesting.role = Membership::Role::Requesting;
+  a.logic.on_membership(requesting);
+  p = a.logic.advance(1, 0.1, false);
+  EXPECT_FALSE(p.done);
+  EXPECT_FALSE(p.out.help.has_value()) << "asked once";
+  a.logic.on_membership(pair_of_0_and_1());
+  p = a.logic.advance(1, 0.1, false);
+  EXPECT_TRUE(p.done) << p.waiting_for;
+  EXPECT_EQ(p.out.estimates.size(), 1u);
+
+  // Its partner does not ask: it waits to be recruited.
+  AgentLogic b(config_from_scenario(scenario::parse_scenario(kScenario, "pairs"), 1));
+  b.on_reading(bearing_reading(1, 0, b.pose().position, 1.1));
+  b.set_live_peers({0, 2, 3});
+  pose_of(b, {0, 2, 3});
+  p = b.advance(1, 0.1, false);
+  for (msg::AgentId id : {0u, 2u, 3u}) b.on_peer_measurement(bearing_of(id, 0, 1.0));
+  p = b.advance(1, 0.1, false);
+  EXPECT_FALSE(p.done);
+  EXPECT_FALSE(p.out.help.has_value());
+  // A forced step goes on with the team's pair (the service's commit comes later).
+  p = b.advance(1, 0.1, true);
+  EXPECT_TRUE(p.done);
+}
+
 }  // namespace
+

@@ -174,10 +174,11 @@ ShortRun run_shortened(const std::string& scenario, const std::string& stop, int
   return r;
 }
 
-TEST(TrackingOverDds, ProcessesTrackTheTargetWithTheInProcessTrajectoriesAndMergeAtTheSameStep) {
+TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughTheGroupFormationService) {
   // Sec. 6.4.5's switching trial (Fig. 32-34) over real DDS: the field service moves the target
   // and hands each agent process its noisy bearing; every agent steps the whole tracking team on
-  // the bearings the others publish; the two pairs merge into one group of four (Alg. 6.4.1).
+  // the bearings the others publish; the group-formation service commits the two pairs and then
+  // merges them into one group of four (Alg. 6.4.1).
   // Lock-step: the same trajectories and merge step as the in-process simulation, and a
   // recording that `swarm report` draws.
   const ShortRun r = run_shortened("thesis-6.4.5-switching", "stop: {max_steps: 500}", 80, "tracking-determinism");
@@ -208,6 +209,16 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetWithTheInProcessTrajectoriesAndMerg
   recorder::RunDatabase rdb(recorder::resolve_run_db(run), recorder::RunDatabase::Mode::ReadOnly);
   EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(DISTINCT step) FROM targets"), 81);
   EXPECT_GT(recorder::scalar(rdb.handle(), "SELECT count(*) FROM estimates WHERE filter = 'ekf'"), 79);
+  // The group-formation service committed the two pairs, and then the merge into one group of
+  // four at the step the agents merged their teams (its events, from the agent processes).
+  EXPECT_EQ(recorder::scalar(rdb.handle(),
+                             "SELECT count(DISTINCT json_extract(detail, '$.members')) FROM events WHERE kind = 'group_committed'"),
+            2);
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM events WHERE kind = 'group_merged' AND step BETWEEN " +
+                                               std::to_string(*sim_merges.begin()) + " AND " +
+                                               std::to_string(*sim_merges.begin() + 1) +
+                                               " AND json_array_length(json_extract(detail, '$.members')) = 4"),
+            1);
   bool paths = false;
   for (const auto& p : s["pictures"]) paths |= p.get<std::string>().find("tracking_paths.png") != std::string::npos;
   EXPECT_TRUE(paths) << s["pictures"].dump();

@@ -29,7 +29,7 @@ double final_distance(const scenario::Scenario& s, const sim::EpisodeResult& r) 
   return (c - target.head<2>()).norm();
 }
 
-TEST(TrackingInProcess, EveryAgentMergesAtTheSameStepAndTheSwarmFollowsTheTargetLikeTheEpisode) {
+TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMergesAtThatStepLikeTheEpisode) {
   constexpr int kSeeds = 9;
   std::vector<double> sim_merge, episode_merge, sim_distance, episode_distance;
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -43,6 +43,19 @@ TEST(TrackingInProcess, EveryAgentMergesAtTheSameStepAndTheSwarmFollowsTheTarget
       if (e.kind == "groups_merged") merges.insert(nlohmann::json::parse(e.detail)["step"].get<std::uint64_t>());
     ASSERT_EQ(merges.size(), 4u) << "seed " << seed << ": every one of the 4 agents merges once";
     EXPECT_EQ(merges.count(*merges.begin()), 4u) << "seed " << seed << ": at the same step";
+    // The groups are the group-formation service's: it committed both pairs at the first step,
+    // and the merge (Alg. 6.4.1 S7) at the step the agents merged their teams.
+    std::string log;
+    bool pairs = false, merged = false;
+    std::set<std::vector<msg::AgentId>> at_first;
+    for (const auto& g : r.groups) {
+      log += std::to_string(g.step) + " " + g.kind + " {" + std::to_string(g.members.size()) + "}; ";
+      if (g.step == 1 && g.kind == "committed") at_first.insert(g.members);
+      if (g.step == *merges.begin() + 1 && g.members == std::vector<msg::AgentId>{0, 1, 2, 3}) merged = true;
+    }
+    pairs = at_first == std::set<std::vector<msg::AgentId>>{{0, 1}, {2, 3}};
+    EXPECT_TRUE(pairs) << "seed " << seed << ": " << log;
+    EXPECT_TRUE(merged) << "seed " << seed << ": merged at " << *merges.begin() << ": " << log;
     sim_merge.push_back(static_cast<double>(*merges.begin()));
     sim_distance.push_back(final_distance(s, r));
     const tracking::TrackEpisode e = tracking::run_episode(s, s.seed);

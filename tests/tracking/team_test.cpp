@@ -104,7 +104,10 @@ TEST(TrackTeam, PairsMergeIntoOneGroupWhenTheCostStopsFalling) {
   TrackTeam team(p, at);
   std::vector<int> merged_at;
   for (int k = 0; k < 12; ++k)
-    if (team.step(exact(Vec2(2, 4 + 0.5 * k), at))) merged_at.push_back(k);
+    if (team.step(exact(Vec2(2, 4 + 0.5 * k), at))) {
+      merged_at.push_back(k);
+      team.merge_all();
+    }
   ASSERT_EQ(merged_at.size(), 1u) << "one merge, then a single group";
   EXPECT_EQ(merged_at[0], 3);  // memory full at k = 2 (armed), the rise at k = 3 completes it
   ASSERT_EQ(team.groups().size(), 1u);
@@ -113,6 +116,24 @@ TEST(TrackTeam, PairsMergeIntoOneGroupWhenTheCostStopsFalling) {
   EXPECT_EQ(g.id, 3u);  // the next free id after groups 1 and 2
   EXPECT_NEAR((g.centre - Vec2(2, 0)).norm(), 0.0, 1e-12);  // the mean of the pairs' centres
   EXPECT_EQ(&team.group_of(0), &team.group_of(3));
+  EXPECT_THROW(team.merge_all(), std::logic_error);
+}
+
+TEST(TrackTeam, AFailedConditionIsReportedButTheGroupsMergeOnlyWhenTheCallerSaysSo) {
+  // An agent process merges once the group-formation service has committed the merged group:
+  // until then the pairs go on as they were, each with its own filter and formation.
+  const std::vector<Vec2> at{Vec2(-1, 0), Vec2(1, 0), Vec2(3, 0), Vec2(5, 0)};
+  TeamParams p = pairs(4, true);
+  p.step = 0.0;
+  TrackTeam team(p, at);
+  int failed = 0;
+  for (int k = 0; k < 6; ++k) failed += team.step(exact(Vec2(2, 4 + 0.5 * k), at)) ? 1 : 0;
+  EXPECT_GE(failed, 1);
+  ASSERT_EQ(team.groups().size(), 2u) << "nothing merged by itself";
+  const Vec2 mean = 0.5 * (team.groups()[0].centre + team.groups()[1].centre);
+  const TeamGroup& g = team.merge_all();
+  EXPECT_EQ(g.members, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_NEAR((g.centre - mean).norm(), 0.0, 1e-12);
 }
 
 }  // namespace

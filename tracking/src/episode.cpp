@@ -77,7 +77,10 @@ TrackEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed) {
                                                     p.sigma_w * rng.normal())};
     }
     // S2-S7 for every group; then each agent steps (at most agents.max_step) towards its slot.
-    if (team.step(bs)) out.merge_steps.push_back(k);
+    if (team.step(bs)) {  // no group-formation service here: the groups merge at once
+      team.merge_all();
+      out.merge_steps.push_back(k);
+    }
     for (int i = 0; i < n; ++i)
       if (const auto slot = team.slot_of(i)) {
         auto& a = agents[static_cast<std::size_t>(i)];

@@ -89,7 +89,11 @@ bool TrackTeam::step(const std::vector<TeamBearing>& bearings) {
     if (slots) g.slots = *slots;
     else g.slots.clear();  // no heading: the members stay this step
   }
-  if (!merge_now) return false;
+  return merge_now;
+}
+
+const TeamGroup& TrackTeam::merge_all() {
+  if (groups_.size() < 2) throw std::logic_error("tracking team: a single group cannot merge");
   TeamGroup all;
   all.id = next_id_++;
   all.merge = MergeCondition(p_.merge_params);
@@ -109,7 +113,7 @@ bool TrackTeam::step(const std::vector<TeamBearing>& bearings) {
   if (all.slots.size() != all.members.size()) all.slots.clear();
   groups_.clear();
   groups_.push_back(std::move(all));
-  return true;
+  return groups_.front();
 }
 
 }  // namespace swarm::tracking

@@ -16,7 +16,10 @@
 // (Sec. 5.3), tracking (Sec. 6.4: each reading carries a bearing to the target; every agent
 // publishes its bearing of step k-1 as a measurement, waits for every live agent's, and steps the
 // whole tracking::TrackTeam itself, so all agents hold the same groups, filters and merges; the
-// lowest live member of each group publishes the group's estimate for the record; the agent
+// groups are the group-formation service's: each group's lowest member asks for its pair at the
+// first step, and when Alg. 6.4.1's condition fails the leader of the lowest group asks the
+// service to merge the others into it, and the team merges once the service has committed that;
+// the lowest live member of each group publishes the group's estimate for the record; the agent
 // moves to its formation slot), surface (Ch. VII, 3D: the same protocol with each agent's field
 // reading, every agent stepping the whole surface::SurfaceTeam and taking its slot of the next
 // Fig. 38 formation exactly). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
@@ -121,6 +124,14 @@ struct HelpRequest {
   std::vector<msg::AgentId> candidates;  // the N_min - 1 nearest free agents at step k-1, nearest first
 };
 
+// The logic asks its group-formation service to merge its group with another (tracking,
+// Alg. 6.4.1 S7; only the leader of the surviving group asks: groups::GroupMember::request_merge).
+struct MergeRequest {
+  msg::GroupId other_group = 0;
+  msg::AgentId other_leader = 0;
+  std::string reason;
+};
+
 struct StepOutput {
   msg::Pose pose;                              // when done
   std::vector<msg::Measurement> measurements;  // to publish on swarm/measurement
@@ -128,6 +139,7 @@ struct StepOutput {
   std::vector<msg::SwitchRequest> switches;    // to publish on swarm/switch
   std::vector<msg::Event> events;              // kind + detail; the shell stamps source and seq
   std::optional<HelpRequest> help;             // give to the group-formation service
+  std::optional<MergeRequest> merge;           // give to the group-formation service
   bool dissolve = false;                       // tell the group-formation service: dissolve
 };
 
@@ -180,7 +192,7 @@ class AgentLogic {
     Vec3 position;
     double value;
   };
-  enum class Phase { Begin, Gated, Measured, Estimated, Done };
+  enum class Phase { Begin, Gated, Measured, Merging, Estimated, Done };  // Merging: tracking only
   Vec3 estimate_gradient();
   Vec3 individual_move();
   Vec3 fish_move();
@@ -200,6 +212,9 @@ class AgentLogic {
   HelpRequest size_request();
   bool cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   bool tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move);
+  bool tracking_group_committed(bool force, Progress& pr);  // false while waiting
+  bool tracking_merge_committed(msg::Step k, bool force, Progress& pr);  // false while waiting
+  std::vector<msg::AgentId> live_members(const std::vector<int>& members) const;  // sorted
   bool surface_step(msg::Step k, bool force, Progress& pr);
   void share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr);
   bool team_member_live(msg::AgentId a) const;
@@ -256,6 +271,8 @@ class AgentLogic {
   std::optional<strategies::FishController> fish_;
   std::optional<tracking::TrackTeam> team_;
   std::vector<tracking::TeamBearing> team_bearings_;  // scratch of the tracking step
+  bool merge_due_ = false;  // Alg. 6.4.1's condition failed; the team merges once the service has
+  std::map<msg::GroupId, msg::Step> merge_asked_;  // (survivor's leader) groups asked to merge, when
   std::optional<surface::SurfaceTeam> surface_;
   std::vector<const msg::Measurement*> team_have_;  // per agent, its measurement of k-1 (team strategies)
   std::optional<Vec3> place_at_;                    // surface: this step's position, exactly

@@ -3,11 +3,12 @@
 // in-process episode (episode.hpp) and every agent process (swarm_agent's Tracking strategy)
 // run this same code. Fed the bearings of one step, it runs for each group S1-S3 (the EKF of
 // eq. (108), the cost eq. (117), the centre's step eq. (119), the one-sided optimal formation
-// slots eq. (116)) and S4-S7 (the merge condition); when any group's condition fails, all groups
-// merge into one (centre = mean of the centres, filter = covariance intersection of the groups'
-// filters). Agents that see the same bearings keep identical teams, so every agent of a
-// distributed run knows every group's state without an estimator role (docs/ARCHITECTURE.md,
-// "Tracking").
+// slots eq. (116)) and S4-S7 (the merge condition). When any group's condition fails, step()
+// says so and the caller merges all groups into one with merge_all() (centre = mean of the
+// centres, filter = covariance intersection of the groups' filters): the in-process episode at
+// once, an agent process once the group-formation service has committed the merged group.
+// Agents that see the same bearings keep identical teams, so every agent of a distributed run
+// knows every group's state without an estimator role (docs/ARCHITECTURE.md, "Strategies").
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -55,8 +56,12 @@ class TrackTeam {
 
   // One step with the bearings of that step (any subset of the agents, each at most once; a
   // member without a bearing, lost or dead, drops out of this step's update, and a group without
-  // any only predicts). Returns true when the groups merged at this step.
+  // any only predicts). Returns true when the merge condition of Alg. 6.4.1 failed in a group
+  // at this step (S4-S7): the caller then merges the groups (merge_all). Nothing merges by itself.
   bool step(const std::vector<TeamBearing>& bearings);
+  // Merge every group into one (Alg. 6.4.1 S7) and return it. Throws std::logic_error when there
+  // is a single group already. The merged group keeps its members' last slots until its first step.
+  const TeamGroup& merge_all();
 
   const std::vector<TeamGroup>& groups() const { return groups_; }
   const TeamGroup& group_of(int agent) const;
