@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -147,6 +148,7 @@ struct MissionSummary {
   double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
   double final_estimate_error = 0.0;  // at the last step
   std::vector<std::uint64_t> merge_steps;
+  std::vector<tracking::TargetFigures> targets;  // per target (more than one: the figures above are target 0's)
   // surface_curve, after `settle` steps
   double level_error = 0.0;      // median |z(r_c) - C|
   double max_level_error = 0.0;
@@ -168,6 +170,7 @@ MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed, s
       m.estimate_error = f.estimate_error;
       m.final_estimate_error = f.final_estimate_error;
       m.merge_steps = f.merge_steps;
+      m.targets = f.targets;
     } else {
       const surface::SurfaceEpisode e = surface::run_episode(s, seed);
       if (e.steps.size() <= settle)
@@ -225,6 +228,9 @@ MissionSummary run_mission_dds(const std::string& path, const std::string& name,
       m.estimate_error = t.value("estimate_error_second_half", 0.0);
       m.final_estimate_error = t.value("final_estimate_error", 0.0);
       m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
+      for (const auto& x : t.value("targets", nlohmann::json::array()))
+        m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
+                                                    x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});
     } else {
       m.level_error = t.value("level_error_median", 0.0);
       m.max_level_error = t.value("level_error_max", 0.0);
@@ -269,6 +275,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
   if (runtime::stop_requested()) return runtime::kExitInterrupted;
 
   std::vector<double> fd, ee, fee, merge, merged, lev, maxlev, dir, within;
+  std::map<int, std::pair<std::vector<double>, std::vector<double>>> per_target;  // final distance, estimate error
   std::size_t failed = 0;
   std::vector<std::string> errors;
   for (const auto& r : results) {
@@ -279,6 +286,10 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
       fee.push_back(r.final_estimate_error);
       merged.push_back(r.merge_steps.empty() ? 0.0 : 1.0);
       if (!r.merge_steps.empty()) merge.push_back(static_cast<double>(r.merge_steps.front()));
+      for (const auto& t : r.targets) {
+        per_target[t.target].first.push_back(t.final_distance);
+        per_target[t.target].second.push_back(t.estimate_error);
+      }
     } else {
       lev.push_back(r.level_error);
       maxlev.push_back(r.max_level_error);
@@ -295,6 +306,12 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     j["final_estimate_error"] = dist(fee);
     j["merged"] = static_cast<std::size_t>(std::count(merged.begin(), merged.end(), 1.0));
     j["first_merge_step"] = dist(merge);
+    if (per_target.size() > 1) {  // the figures above are target 0's
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& [t, v] : per_target)
+        a.push_back({{"target", t}, {"final_distance", dist(v.first)}, {"estimate_error", dist(v.second)}});
+      j["targets"] = a;
+    }
   } else {
     j["settle_steps"] = dds ? nlohmann::json("second half of each run") : nlohmann::json(o.settle);
     j["level"] = sc.strategy.surface.level;
@@ -325,6 +342,12 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
         e["estimate_error"] = r.estimate_error;
         e["final_estimate_error"] = r.final_estimate_error;
         e["merge_steps"] = r.merge_steps;
+        if (r.targets.size() > 1) {
+          nlohmann::json a = nlohmann::json::array();
+          for (const auto& t : r.targets)
+            a.push_back({{"target", t.target}, {"final_distance", t.final_distance}, {"estimate_error", t.estimate_error}});
+          e["targets"] = a;
+        }
       } else {
         e["level_error"] = r.level_error;
         e["max_level_error"] = r.max_level_error;
@@ -354,6 +377,12 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
       std::printf("  final estimate error:        %s\n", fmt(j["final_estimate_error"], "").c_str());
       std::printf("  merged:                      %zu/%zu episodes; first merge step %s\n", j["merged"].get<std::size_t>(),
                   ran, fmt(j["first_merge_step"], "").c_str());
+      if (j.contains("targets")) {
+        std::printf("  (the figures above are target 0's)\n");
+        for (const auto& t : j["targets"])
+          std::printf("  target %d: final distance %s; estimate error %s\n", t["target"].get<int>(),
+                      fmt(t["final_distance"], "").c_str(), fmt(t["estimate_error"], "").c_str());
+      }
     } else {
       if (dds)
         std::printf("  second half, |z(r_c) - C| (C = %g): %s\n", sc.strategy.surface.level, fmt(j["level_error"], "").c_str());

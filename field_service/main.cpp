@@ -67,7 +67,7 @@ class FieldService {
       const auto id = static_cast<AgentId>(i);
       reading_writers_[id] = std::make_unique<dds::Writer<msg::Reading>>(participant_, dds::agent_partition(id));
     }
-    if (sc_.world.target) targets_.emplace(participant_);  // tracking: the target's true path, for the record
+    if (!sc_.world.targets.empty()) targets_.emplace(participant_);  // tracking: the targets' true paths, for the record
     runtime::set_stop_callback([this](int) { participant_.interrupt(); });
   }
 
@@ -330,7 +330,7 @@ class FieldService {
   // Tracking: the target's true state at step k (the state its bearings of step k were taken of).
   void publish_target(Step k) {
     if (!targets_) return;
-    if (const auto t = world_.target_at(k)) targets_->write(*t);
+    for (const auto& t : world_.targets_at(k)) targets_->write(t);
   }
 
   void event(const std::string& kind, Step k, const std::string& detail, int severity = 0) {

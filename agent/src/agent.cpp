@@ -122,7 +122,12 @@ void AgentLogic::on_reading(const msg::Reading& r) {
   if (!std::isfinite(r.value)) return;
   if (!history_.empty() && r.step <= history_.back().step) return;  // stale or duplicate
   if (team_ || surface_) {  // the team strategies share their reading in the step (A); tracking's is the bearing
-    if (team_ && (r.bearings.empty() || !std::isfinite(r.bearings.front()))) return;
+    if (team_) {  // one finite bearing per target, or the reading counts as lost
+      if (static_cast<int>(r.bearings.size()) != team_->params().targets) return;
+      for (const double b : r.bearings)
+        if (!std::isfinite(b)) return;
+      if (auto* slot = own_bearings_.put(r.step)) *slot = r.bearings;
+    }
     const Sample s{r.step, r.position, team_ ? r.bearings.front() : r.value};
     history_.push_back(s);
     while (history_.size() > 3) history_.pop_front();
@@ -477,7 +482,9 @@ void AgentLogic::share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr) 
   if (const Sample* own = own_by_step_.find(k - 1)) {
     m.position = own->position;
     m.value = own->value;
-    if (team_) m.bearings = {own->value};  // tracking: the sample's value is the bearing
+    if (team_) {  // tracking: the bearings (one per target)
+      if (const auto* b = own_bearings_.find(k - 1)) m.bearings = *b;
+    }
   } else {
     m.position = pose_.position;
     m.missing = true;
@@ -565,21 +572,27 @@ bool AgentLogic::tracking_group_committed(bool force, Progress& pr) {
   return false;
 }
 
-bool AgentLogic::tracking_merge_committed(msg::Step k, bool force, Progress& pr) {
-  // Alg. 6.4.1 S7 through the group-formation service: the leader of the group with the lowest
-  // members proposes a merge to each other group's leader in turn (the protocol's merge keeps the
-  // group whose leader has the lower id and recruits the other's members); every agent merges
-  // its team once the service's group holds all of them.
-  std::vector<int> everyone;
-  for (const auto& g : team_->groups()) everyone.insert(everyone.end(), g.members.begin(), g.members.end());
-  const std::vector<msg::AgentId> live = live_members(everyone);
+std::vector<int> AgentLogic::members_of_target(int target) const {
+  std::vector<int> out;
+  for (const auto& g : team_->groups())
+    if (g.target == target) out.insert(out.end(), g.members.begin(), g.members.end());
+  return out;
+}
+
+bool AgentLogic::tracking_merge_committed(int target, msg::Step k, bool force, Progress& pr) {
+  // Alg. 6.4.1 S7 through the group-formation service: the leader of the target's group with the
+  // lowest members proposes a merge to each other group's leader of that target in turn (the
+  // protocol's merge keeps the group whose leader has the lower id and recruits the other's
+  // members). Its members wait until the service's group holds all of them.
+  const std::vector<msg::AgentId> live = live_members(members_of_target(target));
   if (committed_with(membership_, live)) return true;
   if (!live.empty() && live.front() == cfg_.id && membership_.role == Membership::Role::Member) {
     for (const auto& g : team_->groups()) {
+      if (g.target != target) continue;
       const std::vector<msg::AgentId> theirs = live_members(g.members);
       if (theirs.empty() || committed_with(membership_, theirs)) continue;  // ours, or absorbed already
-      const auto pose = peers_.find(theirs.front());
-      const msg::GroupId gid = pose != peers_.end() && pose->second.newest() ? pose->second.newest()->value.group_id : 0;
+      const msg::Pose* pose = peer_pose_at(theirs.front(), k - 1);
+      const msg::GroupId gid = pose ? pose->group_id : 0;
       if (gid == 0) break;  // not in a group (yet): nothing to merge with this step
       const auto asked = merge_asked_.find(gid);
       if (asked == merge_asked_.end() || k >= asked->second + 10) {  // again after 10 steps
@@ -589,42 +602,65 @@ bool AgentLogic::tracking_merge_committed(msg::Step k, bool force, Progress& pr)
       break;  // one group at a time (the protocol runs one merge proposal)
     }
   }
-  if (force) return false;  // not merged at this step; the team tries again at the next
-  describe_wait(pr, [&] { return "the group-formation service to merge the tracking groups (Alg. 6.4.1)"; });
+  if (force) return false;  // the team merges at a later step, once the service has
+  describe_wait(pr, [&] { return "the group-formation service to merge the groups of target " + std::to_string(target) + " (Alg. 6.4.1)"; });
   return false;
+}
+
+bool AgentLogic::merge_visible(int target, msg::Step k) const {
+  // Every agent decides from the same data, the poses of step k-1 (the gate has them all): the
+  // service has merged the target's groups when all their live members were in one group.
+  const std::vector<msg::AgentId> live = live_members(members_of_target(target));
+  msg::GroupId common = 0;
+  for (const msg::AgentId a : live) {
+    const msg::Pose* p = a == cfg_.id ? &pose_ : peer_pose_at(a, k - 1);
+    const msg::GroupId gid = p ? p->group_id : 0;
+    if (gid == 0 || (common != 0 && gid != common)) return false;
+    common = gid;
+  }
+  return live.size() >= 2;
 }
 
 bool AgentLogic::tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move) {
   const int self = static_cast<int>(cfg_.id);
-  if (phase_ == Phase::Gated) {  // A: our bearing of step k-1, for every agent's team
+  if (phase_ == Phase::Gated) {  // A: our bearings of step k-1, for every agent's team
     share_own_reading(k, team_->group_of(self).id, pr);
     phase_ = Phase::Measured;
   }
-  if (phase_ == Phase::Measured) {  // B: every live agent's bearing of k-1; the team's step
+  if (phase_ == Phase::Measured) {  // B: every live agent's bearings of k-1; the team's step
     if (!team_measurements(k, force, pr)) return false;
+    // The merges the service committed during the last step (S7), before this step's update.
+    for (auto it = merge_due_.begin(); it != merge_due_.end();) {
+      if (!merge_visible(it->first, k)) {
+        ++it;
+        continue;
+      }
+      const std::uint32_t before = team_->group_of(self).id;
+      const tracking::TeamGroup& g = team_->merge(it->first);
+      event(pr, "groups_merged",
+            nlohmann::json{{"agent", cfg_.id}, {"step", it->second}, {"merged_before_step", k - 1}, {"target", g.target},
+                           {"group", g.id}, {"previous_group", before}, {"members", g.members},
+                           {"service_group", pose_.group_id}}
+                .dump());
+      it = merge_due_.erase(it);
+      merge_asked_.clear();
+    }
     if (!tracking_group_committed(force, pr)) return false;
     team_bearings_.clear();
+    const auto targets = static_cast<std::size_t>(team_->params().targets);
     for (std::size_t a = 0; a < team_have_.size(); ++a)  // in id order: every agent steps the same team
-      if (const msg::Measurement* m = team_have_[a]; m && !m->bearings.empty())
-        team_bearings_.push_back({static_cast<int>(a), m->position.head<2>(), m->bearings.front()});
-    if (team_->step(team_bearings_)) merge_due_ = true;
+      if (const msg::Measurement* m = team_have_[a]; m && m->bearings.size() == targets)
+        for (std::size_t j = 0; j < targets; ++j)
+          if (std::isfinite(m->bearings[j]))
+            team_bearings_.push_back({static_cast<int>(a), m->position.head<2>(), m->bearings[j], static_cast<int>(j)});
+    if (team_->step(team_bearings_))
+      for (const int t : team_->due()) merge_due_.emplace(t, k - 1);
     phase_ = Phase::Merging;
   }
-  if (phase_ == Phase::Merging) {  // B': the merge of Alg. 6.4.1, once the service committed it
-    if (merge_due_ && team_->groups().size() > 1) {
-      const std::uint32_t before = team_->group_of(self).id;
-      if (!tracking_merge_committed(k, force, pr)) {
-        if (!force) return false;
-      } else {
-        const tracking::TeamGroup& g = team_->merge_all();
-        event(pr, "groups_merged",
-              nlohmann::json{{"agent", cfg_.id}, {"step", k - 1}, {"group", g.id}, {"previous_group", before},
-                             {"members", g.members}, {"service_group", membership_.group_id}}
-                  .dump());
-        merge_due_ = false;
-        merge_asked_.clear();
-      }
-    }
+  if (phase_ == Phase::Merging) {  // B': our group's merge (S7): wait until the service has committed it
+    const int mine = team_->group_of(self).target;
+    if (const auto due = merge_due_.find(mine); due != merge_due_.end() && !tracking_merge_committed(mine, k, force, pr) && !force)
+      return false;
     // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
     const tracking::TeamGroup& g = team_->group_of(self);
     if (lowest_live(g.members) == self && g.initialised) {
@@ -781,7 +817,10 @@ void AgentLogic::finish_step(msg::Step k, double time_s, const Vec3& move, Progr
   pose_.velocity = m / cfg_.dt;
   if (m.head<2>().norm() > 0.0) pose_.heading = std::atan2(m.y(), m.x());
   pose_.mode = mode_;
-  pose_.group_id = (mode_ == msg::Mode::Cooperative && group_) ? group_->group_id : 0;
+  if (mode_ == msg::Mode::Tracking)  // the service's group (the shells stamp the same on the wire)
+    pose_.group_id = membership_.role == Membership::Role::Member ? membership_.group_id : 0;
+  else
+    pose_.group_id = (mode_ == msg::Mode::Cooperative && group_) ? group_->group_id : 0;
   for (auto& x : pending_) pr.out.measurements.push_back(std::move(x));
   pending_.clear();
   phase_ = Phase::Done;

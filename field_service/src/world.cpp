@@ -33,26 +33,30 @@ Answer World::answer(const msg::Pose& pose, double now_s) const {
   a.reading.delivered_time_s = now_s + lat.ms / 1000.0;
   a.reading.latency_ms = lat.ms;
   a.reading.dropped = lat.dropped;
-  if (spec_.target) {
+  if (!spec_.targets.empty()) {
     Rng bearing_rng(derive_seed(seed_, {pose.agent_id, pose.incarnation, pose.step, kBearingStream}));
-    const TargetVec t = target_state(*spec_.target, static_cast<double>(pose.step) * spec_.target->dt);
-    a.reading.bearings = {
-        wrap_pi(bearing_to(t.head<2>(), pose.position.head<2>()) + spec_.target->sigma_w * bearing_rng.normal())};
+    for (const MovingTarget& m : spec_.targets) {
+      const TargetVec t = target_state(m, static_cast<double>(pose.step) * m.dt);
+      a.reading.bearings.push_back(wrap_pi(bearing_to(t.head<2>(), pose.position.head<2>()) + m.sigma_w * bearing_rng.normal()));
+    }
   }
   a.delay_ms = lat.ms;
   a.dropped = lat.dropped;
   return a;
 }
 
-std::optional<msg::TargetState> World::target_at(msg::Step k) const {
-  if (!spec_.target) return std::nullopt;
-  const TargetVec t = target_state(*spec_.target, static_cast<double>(k) * spec_.target->dt);
-  msg::TargetState s;
-  s.target_id = 0;
-  s.step = k;
-  s.position = Vec3(t[0], t[1], 0.0);
-  s.velocity = Vec3(t[2], t[3], 0.0);
-  return s;
+std::vector<msg::TargetState> World::targets_at(msg::Step k) const {
+  std::vector<msg::TargetState> out;
+  for (std::size_t i = 0; i < spec_.targets.size(); ++i) {
+    const TargetVec t = target_state(spec_.targets[i], static_cast<double>(k) * spec_.targets[i].dt);
+    msg::TargetState s;
+    s.target_id = static_cast<std::uint32_t>(i);
+    s.step = k;
+    s.position = Vec3(t[0], t[1], 0.0);
+    s.velocity = Vec3(t[2], t[3], 0.0);
+    out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace swarm::field

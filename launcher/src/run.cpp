@@ -103,13 +103,21 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
     s << buf;
     return s.str();
   }
-  if (sc.world.target) {
-    if (!obs.poses().empty()) {
-      Vec2 c = Vec2::Zero();
-      for (const auto& [id, p] : obs.poses()) c += p.position.head<2>();
-      c /= static_cast<double>(obs.poses().size());
-      const auto t = field::target_state(*sc.world.target, static_cast<double>(obs.step()) * sc.clock.dt);
-      std::snprintf(buf, sizeof buf, " | agents' centre %.2f from the target", (c - t.head<2>()).norm());
+  if (!sc.world.targets.empty()) {
+    // Per target, the centre of the agents whose groups track it.
+    const std::size_t nt = sc.world.targets.size();
+    std::vector<Vec2> c(nt, Vec2::Zero());
+    std::vector<int> n(nt, 0);
+    for (const auto& [id, p] : obs.poses()) {
+      const auto t = static_cast<std::size_t>(sc.strategy.track.target_of_agent(static_cast<int>(id)));
+      c[t] += p.position.head<2>();
+      ++n[t];
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (n[t] == 0) continue;
+      const auto x = field::target_state(sc.world.targets[t], static_cast<double>(obs.step()) * sc.clock.dt);
+      if (nt == 1) std::snprintf(buf, sizeof buf, " | agents' centre %.2f from the target", (c[t] / n[t] - x.head<2>()).norm());
+      else std::snprintf(buf, sizeof buf, " | target %zu: centre %.2f away", t, (c[t] / n[t] - x.head<2>()).norm());
       s << buf;
     }
     std::snprintf(buf, sizeof buf, " | %.1f s", elapsed);
@@ -464,7 +472,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     }
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
     a["distance_to_source"] =
-        have && !sc.world.target && sc.strategy.type != "surface_curve" ? json(referee.distance_to_source(p.position)) : json(nullptr);
+        have && sc.world.targets.empty() && sc.strategy.type != "surface_curve" ? json(referee.distance_to_source(p.position)) : json(nullptr);
     if (have) final_poses.push_back(p);
     agents.push_back(a);
   }
@@ -478,7 +486,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const bool converged = reason == "converged";
   // A mission without a source to reach (tracking, Sec. 6.4; a level surface, Ch. VII) succeeds
   // by running its course.
-  const bool tracking = sc.world.target.has_value();
+  const bool tracking = !sc.world.targets.empty();
   const bool surface = sc.strategy.type == "surface_curve";
   const bool succeeded = converged || ((tracking || surface) && reason == "max_steps");
 

@@ -87,32 +87,36 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
   render(base("tracking_paths"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
     white(cr, w, h);
     Range x, y;
-    std::size_t max_groups = 0;
+    std::vector<std::pair<std::uint32_t, int>> ids;  // (group id, its target), in order of appearance
     for (const auto& s : e.steps) {
-      x.add(s.target.x()), y.add(s.target.y());
-      for (const auto& g : s.groups) x.add(g.centre.x()), y.add(g.centre.y()), x.add(g.estimate.x()), y.add(g.estimate.y());
+      for (const auto& t : s.targets) x.add(t.x()), y.add(t.y());
+      for (const auto& g : s.groups) {
+        x.add(g.centre.x()), y.add(g.centre.y()), x.add(g.estimate.x()), y.add(g.estimate.y());
+        if (std::none_of(ids.begin(), ids.end(), [&](const auto& i) { return i.first == g.id; })) ids.emplace_back(g.id, g.target);
+      }
       for (const auto& a : s.agents) x.add(a.x()), y.add(a.y());
-      max_groups = std::max(max_groups, s.groups.size());
     }
     const Axes ax = equal_axes(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, x, y);
     cairo_save(cr);
     ax.clip(cr);
-    // Target path (black), each group slot's estimate (thin, dashed) and centre (thick).
-    std::vector<double> tx, ty;
-    for (const auto& s : e.steps) tx.push_back(s.target.x()), ty.push_back(s.target.y());
+    // Target paths (black), each group slot's estimate (thin, dashed) and centre (thick).
+    const std::size_t nt = e.steps.empty() ? 0 : e.steps.front().targets.size();
+    std::vector<std::vector<double>> tx(nt), ty(nt);
+    for (const auto& s : e.steps)
+      for (std::size_t t = 0; t < nt && t < s.targets.size(); ++t) tx[t].push_back(s.targets[t].x()), ty[t].push_back(s.targets[t].y());
     set_color(cr, {0, 0, 0});
     cairo_set_line_width(cr, 2.5);
-    polyline(cr, ax, tx, ty);
-    std::vector<std::pair<Rgb, std::string>> items = {{{0, 0, 0}, "target"}};
-    for (std::size_t gi = 0; gi < max_groups; ++gi) {
+    for (std::size_t t = 0; t < nt; ++t) polyline(cr, ax, tx[t], ty[t]);
+    std::vector<std::pair<Rgb, std::string>> items = {{{0, 0, 0}, nt == 1 ? "target" : "targets"}};
+    for (std::size_t gi = 0; gi < ids.size(); ++gi) {  // each group by its id: a merged group is a new one
       std::vector<double> cx, cy, ex, ey;
       for (const auto& s : e.steps) {
-        if (gi >= s.groups.size()) {
+        const auto g = std::find_if(s.groups.begin(), s.groups.end(), [&](const auto& x) { return x.id == ids[gi].first; });
+        if (g == s.groups.end()) {
           if (!cx.empty()) cx.push_back(std::nan("")), cy.push_back(std::nan("")), ex.push_back(std::nan("")), ey.push_back(std::nan(""));
           continue;
         }
-        const auto& g = s.groups[gi];
-        cx.push_back(g.centre.x()), cy.push_back(g.centre.y()), ex.push_back(g.estimate.x()), ey.push_back(g.estimate.y());
+        cx.push_back(g->centre.x()), cy.push_back(g->centre.y()), ex.push_back(g->estimate.x()), ey.push_back(g->estimate.y());
       }
       const Rgb c = palette(gi);
       set_color(cr, c, 0.8);
@@ -123,14 +127,15 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
       cairo_set_dash(cr, nullptr, 0, 0);
       cairo_set_line_width(cr, 2.0);
       polyline(cr, ax, cx, cy);
-      items.push_back({c, "group " + std::to_string(gi)});
+      items.push_back({c, "group " + std::to_string(ids[gi].first) + (nt > 1 ? " (target " + std::to_string(ids[gi].second) + ")" : "")});
     }
     // Agents at the end (dots), target at the end (star), merge points (open circles).
     if (!e.steps.empty()) {
       set_color(cr, {0.2, 0.2, 0.2});
       for (const auto& a : e.steps.back().agents) marker_circle(cr, ax.X(a.x()), ax.Y(a.y()), 3.5, true);
       set_color(cr, {0.85, 0.1, 0.1});
-      marker_star(cr, ax.X(tx.back()), ax.Y(ty.back()), 9);
+      for (std::size_t t = 0; t < nt; ++t)
+        if (!tx[t].empty()) marker_star(cr, ax.X(tx[t].back()), ax.Y(ty[t].back()), 9);
       for (auto m : e.merge_steps)
         if (m < e.steps.size())
           for (const auto& g : e.steps[m].groups) {
@@ -140,7 +145,7 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
           }
     }
     cairo_restore(cr);
-    ax.frame(cr, title + ": target (black), group centres (thick), estimates (dashed)", "x", "y");
+    ax.frame(cr, title + (nt == 1 ? ": target (black)" : ": targets (black)") + ", group centres (thick), estimates (dashed)", "x", "y");
     legend(cr, ax, items);
   }, files);
   render(base("tracking_distance"), o.width, o.height, o.svg, [&](cairo_t* cr, int w, int h) {
@@ -158,7 +163,7 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
     cairo_set_line_width(cr, 1.0);
     for (auto m : e.merge_steps) vline(cr, ax, static_cast<double>(m));
     cairo_restore(cr);
-    ax.frame(cr, title + ": group-target distance and estimate error", "step", "distance");
+    ax.frame(cr, title + ": group-target distance and estimate error (the first group, target 0)", "step", "distance");
     legend(cr, ax, {{palette(0), "|r_c - r_T|"}, {palette(1), "|estimate - r_T|"}, {{0.3, 0.3, 0.3}, "merge"}});
   }, files);
   return files;

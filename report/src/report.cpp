@@ -392,10 +392,18 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
     recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
     r = load_run(db.handle());
     f = field_of(r, why);
-    track = tracking_run(db.handle());
+    // The run's scenario, when it still parses (it says which target a tracking group tracks,
+    // and a level-surface run's level).
+    std::optional<scenario::Scenario> sc;
+    try {
+      if (!r.scenario_text.empty()) sc = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
+    } catch (const std::exception&) {
+    }
+    track = tracking_run(db.handle(), sc && sc->strategy.type == "track_bearing" ? &sc->strategy.track : nullptr);
     if (!track && f && f->dims() == 3) {
       surf = surface_run(db.handle(), *f);
-      if (surf) surf_scenario = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
+      if (surf && sc) surf_scenario = std::move(sc);
+      else if (surf) surf_scenario = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");  // says why it does not parse
     }
   }
   ReportResult out;

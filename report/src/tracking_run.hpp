@@ -14,9 +14,10 @@ struct sqlite3;
 namespace swarm::report {
 
 // Nothing when the run has no target (it was not a tracking run). Step s of the episode holds
-// the target at s, the groups' estimates of s (computed from the bearings of s, at step s + 1)
-// and the agents where they moved at step s + 1, as in tracking::run_episode.
-std::optional<tracking::TrackEpisode> tracking_run(sqlite3* db);
+// the targets at s, the groups' estimates of s (computed from the bearings of s, at step s + 1)
+// and the agents where they moved at step s + 1, as in tracking::run_episode. `spec` (the run's
+// strategy) says which target a group tracks (its first member's); without it, target 0.
+std::optional<tracking::TrackEpisode> tracking_run(sqlite3* db, const scenario::TrackSpec* spec = nullptr);
 
 // The summary's "tracking" object: the figures of tracking::figures, the true and estimated
 // target state at the end, the groups at the end, and the group-target distance and estimate

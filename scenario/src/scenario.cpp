@@ -300,15 +300,25 @@ void parse_fish(const MapReader& m, StrategySpec& s) {
 }
 
 void parse_track_bearing(const MapReader& m, StrategySpec& s) {
-  m.allow({"type", "target", "sigma_w", "sigma_v", "group_size", "merge", "memory", "K1", "K2", "as_printed",
+  m.allow({"type", "target", "targets", "sigma_w", "sigma_v", "group_size", "merge", "memory", "K1", "K2", "as_printed",
            "speed", "cost_weight", "P0_position", "P0_velocity"});
   TrackSpec& t = s.track;
-  if (m.has("target")) {
-    const MapReader g = m.map("target");
+  const auto target_of = [](const MapReader& g) {
     g.allow({"position", "velocity", "turn_rate"});
-    t.target.position = g.point("position", t.target.position, 2);
-    t.target.velocity = g.point("velocity", t.target.velocity, 2);
-    t.target.turn_rate = g.number("turn_rate", t.target.turn_rate);
+    TargetSpec ts;
+    ts.position = g.point("position", ts.position, 2);
+    ts.velocity = g.point("velocity", ts.velocity, 2);
+    ts.turn_rate = g.number("turn_rate", ts.turn_rate);
+    return ts;
+  };
+  if (m.has("target") && m.has("targets")) m.fail_at("targets", "give either target (one) or targets (a list), not both");
+  if (m.has("target")) t.targets = {target_of(m.map("target"))};
+  if (m.has("targets")) {
+    const auto items = m.sequence("targets");
+    if (items.empty() || items.size() > 16) m.fail_at("targets", "a list of 1 to 16 targets, each {position, velocity, turn_rate}");
+    t.targets.clear();
+    for (std::size_t i = 0; i < items.size(); ++i)
+      t.targets.push_back(target_of(MapReader(items[i], m.key_path("targets") + "[" + std::to_string(i) + "]", m.file())));
   }
   t.sigma_w = m.number("sigma_w", t.sigma_w, Range::Positive);
   t.sigma_v = m.number("sigma_v", t.sigma_v, Range::NonNegative);
@@ -442,8 +452,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       if (s.agents.count < 2 || s.agents.count % g != 0)
         st.fail_at("group_size", "agents.count (" + std::to_string(s.agents.count) +
                                      ") must be a positive multiple of group_size (" + std::to_string(g) + ")");
-      if (s.strategy.track.merge && s.agents.count == g)
-        st.fail_at("merge", "merging needs more than one group (agents.count = group_size)");
+      const int groups = s.agents.count / g, targets = static_cast<int>(s.strategy.track.targets.size());
+      if (groups < targets)
+        st.fail_at("targets", std::to_string(targets) + " targets for " + std::to_string(groups) +
+                                  " groups: every target needs a group (group g tracks target g mod " + std::to_string(targets) + ")");
+      if (s.strategy.track.merge && groups <= targets)
+        st.fail_at("merge", "merging needs two groups on one target (" + std::to_string(groups) + " groups for " +
+                                std::to_string(targets) + (targets == 1 ? " target)" : " targets)"));
     }
     if (t == "surface_curve") {
       if (dims != 3) st.fail_at("type", "surface_curve needs a 3D field (cylinder3d or ellipsoid3d)");
@@ -458,8 +473,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
   if (s.strategy.type == "track_bearing") {  // the world moves the target and hands out its bearings
     const TrackSpec& t = s.strategy.track;
-    s.world.target = field::MovingTarget{t.target.position.head<2>(), t.target.velocity.head<2>(), t.target.turn_rate,
-                                         t.sigma_w, s.clock.dt};
+    for (const TargetSpec& ts : t.targets)
+      s.world.targets.push_back(
+          field::MovingTarget{ts.position.head<2>(), ts.velocity.head<2>(), ts.turn_rate, t.sigma_w, s.clock.dt});
   }
   if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");

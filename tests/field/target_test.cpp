@@ -34,7 +34,7 @@ TEST(MovingTarget, BearingsAreInTheRightQuadrantAndWrapped) {
 
 WorldSpec tracking_world(double sigma_w) {
   WorldSpec w;
-  w.target = MovingTarget{Vec2(3, 4), Vec2(0.1, 0.0), 0.0, sigma_w, 0.1};
+  w.targets = {MovingTarget{Vec2(3, 4), Vec2(0.1, 0.0), 0.0, sigma_w, 0.1}};
   return w;
 }
 
@@ -52,14 +52,36 @@ TEST(WorldWithATarget, EveryReadingCarriesTheBearingToTheTargetAtItsStep) {
   ASSERT_EQ(a.reading.bearings.size(), 1u);
   // At step 10 (t = 1 s) the target is at (3.1, 4).
   EXPECT_NEAR(a.reading.bearings[0], std::atan2(4.0, 4.1), 1e-9);
-  const auto t = quiet.target_at(10);
-  ASSERT_TRUE(t.has_value());
-  EXPECT_NEAR(t->position.x(), 3.1, 1e-12);
-  EXPECT_NEAR(t->velocity.x(), 0.1, 1e-12);
+  const auto t = quiet.targets_at(10);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t[0].position.x(), 3.1, 1e-12);
+  EXPECT_NEAR(t[0].velocity.x(), 0.1, 1e-12);
   // Without a target: no bearings and no target.
   const World plain(WorldSpec{}, 5);
   EXPECT_TRUE(plain.answer(pose_at(1, 10, Vec3(-1, 0, 0)), 0.0).reading.bearings.empty());
-  EXPECT_FALSE(plain.target_at(10).has_value());
+  EXPECT_TRUE(plain.targets_at(10).empty());
+}
+
+TEST(WorldWithTargets, EveryReadingCarriesOneBearingPerTargetInTheTargetsOrder) {
+  WorldSpec spec = tracking_world(1e-12);
+  spec.targets.push_back(MovingTarget{Vec2(-2, -3), Vec2(0.0, 0.2), 0.0, 1e-12, 0.1});
+  const World w(spec, 5);
+  const Answer a = w.answer(pose_at(1, 10, Vec3(-1, 0, 0)), 0.0);
+  ASSERT_EQ(a.reading.bearings.size(), 2u);
+  EXPECT_NEAR(a.reading.bearings[0], std::atan2(4.0, 4.1), 1e-9);    // (3.1, 4) at step 10
+  EXPECT_NEAR(a.reading.bearings[1], std::atan2(-2.8, -1.0), 1e-9);  // (-2, -2.8)
+  const auto t = w.targets_at(10);
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[1].target_id, 1u);
+  EXPECT_NEAR(t[1].position.y(), -2.8, 1e-12);
+  // The first target's bearing is the one a world with that target alone hands out.
+  const World one(tracking_world(0.4), 5), two([] {
+    WorldSpec s = tracking_world(0.4);
+    s.targets.push_back(MovingTarget{Vec2(-2, -3), Vec2(0.0, 0.2), 0.0, 0.4, 0.1});
+    return s;
+  }(), 5);
+  EXPECT_EQ(one.answer(pose_at(1, 3, Vec3::Zero()), 0.0).reading.bearings[0],
+            two.answer(pose_at(1, 3, Vec3::Zero()), 0.0).reading.bearings[0]);
 }
 
 TEST(WorldWithATarget, BearingNoiseHasTheConfiguredSpreadAndDependsOnlyOnAgentAndStep) {
@@ -68,7 +90,7 @@ TEST(WorldWithATarget, BearingNoiseHasTheConfiguredSpreadAndDependsOnlyOnAgentAn
   std::vector<double> err;
   for (msg::Step k = 0; k < 4000; ++k) {
     const Vec3 at(0, -2, 0);
-    const double truth = bearing_to(target_state(*w.spec().target, 0.1 * static_cast<double>(k)).head<2>(), at.head<2>());
+    const double truth = bearing_to(target_state(w.spec().targets[0], 0.1 * static_cast<double>(k)).head<2>(), at.head<2>());
     const Answer a = w.answer(pose_at(2, k, at), 0.0);
     err.push_back(wrap_pi(a.reading.bearings[0] - truth));
     EXPECT_EQ(a.reading.bearings, w.answer(pose_at(2, k, at), 7.0).reading.bearings);  // not the time

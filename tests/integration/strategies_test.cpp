@@ -230,6 +230,37 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughT
   EXPECT_TRUE(processes_mentioning(run).empty());
 }
 
+TEST(TrackingOverDds, TwoTargetsAreTrackedByTheirOwnPairsWhichMergePerTargetThroughTheService) {
+  // tracking-two-targets over real DDS: eight agent processes, every reading with a bearing of
+  // each target; the service commits four pairs and merges each target's two pairs at that
+  // target's own step. Lock-step: the in-process trajectories exactly.
+  const ShortRun r = run_shortened("tracking-two-targets", "stop: {max_steps: 500}", 60, "two-targets");
+  const json& s = r.summary;
+  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
+  ASSERT_EQ(r.rc, 0) << s.dump(2);
+  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(r.file));
+  ASSERT_EQ(sim.trajectories.size(), 8u);
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(r.run, i, sim.trajectories[i]), "");
+  const json& t = s["tracking"];
+  ASSERT_TRUE(t.is_object()) << s.dump(2);
+  EXPECT_EQ(t["merge_steps"].size(), 2u) << t.dump(2);
+  ASSERT_EQ(t["groups_at_end"].size(), 2u) << t.dump(2);
+  std::set<int> tracked;
+  for (const auto& g : t["groups_at_end"]) {
+    tracked.insert(g["target"].get<int>());
+    EXPECT_EQ(g["members"].size(), 4u);
+  }
+  EXPECT_EQ(tracked, (std::set<int>{0, 1}));
+  recorder::RunDatabase rdb(recorder::resolve_run_db(r.run), recorder::RunDatabase::Mode::ReadOnly);
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM (SELECT DISTINCT target_id, step FROM targets)"), 2 * 61);
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM events WHERE kind = 'group_merged' AND "
+                                           "json_array_length(json_extract(detail, '$.members')) = 4"),
+            2)
+      << "the service merged each target's pairs";
+  EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
+  EXPECT_TRUE(processes_mentioning(r.run).empty());
+}
+
 TEST(SurfaceOverDds, ProcessesGiveTheInProcessTrajectoriesAndTheReportDrawsTheLevelSurfaceRun) {
   // Sec. 7.4's cylinder (Fig. 39, 41) over real DDS: six agent processes in the Fig. 38 layout,
   // each reading the 3D field where it stands, every one stepping the same surface team on the

@@ -382,6 +382,45 @@ const BadFile kBadFiles[] = {
      "  count: 2.5\n"
      "  region: {min: [0, 0], max: [1, 1]}\n",
      3, "agents.count", "expected a whole number"},
+    {"TrackingWithBothTargetAndTargets",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  target: {position: [3, 4]}\n"
+     "  targets: [{position: [3, 4]}]\n",
+     6, "strategy.targets", "either target (one) or targets (a list), not both"},
+    {"TrackingWithAnEmptyTargetList",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  targets: []\n",
+     5, "strategy.targets", "a list of 1 to 16 targets"},
+    {"TrackingTargetWithAnUnknownKey",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  targets:\n"
+     "    - {position: [3, 4]}\n"
+     "    - {position: [3, 4], speed: 2}\n",
+     7, "strategy.targets[1].speed", "unknown key 'speed'"},
+    {"MoreTargetsThanGroups",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  targets: [{position: [3, 4]}, {position: [-3, 4]}]\n",
+     5, "strategy.targets", "2 targets for 1 groups: every target needs a group"},
+    {"MergingWithOneGroupPerTarget",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [2, 0], [3, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  targets: [{position: [3, 4]}, {position: [-3, 4]}]\n"
+     "  merge: true\n",
+     6, "strategy.merge", "merging needs two groups on one target (2 groups for 2 targets)"},
     {"YamlSyntaxError",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]\n"

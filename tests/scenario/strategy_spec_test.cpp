@@ -87,4 +87,23 @@ TEST(ScenarioStrategy, ShippedThesisRunsCarryTheThesisParameters) {
 }
 
 }  // namespace
+TEST(ScenarioStrategy, TrackingTakesOneTargetOrAListAndAssignsGroupsToTargetsInTurn) {
+  const Scenario one = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0]]}\n"
+                                      "strategy: {type: track_bearing, target: {position: [3, 4], velocity: [0.1, 0]}}\n",
+                                      "s.yaml");
+  ASSERT_EQ(one.world.targets.size(), 1u);
+  EXPECT_EQ(one.world.targets[0].position, Vec2(3, 4));
+  const Scenario two = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [2, 0], [3, 0], [4, 0], [5, 0]]}\n"
+      "strategy:\n  type: track_bearing\n  targets:\n    - {position: [3, 4]}\n    - {position: [-2, -5], velocity: [0, 0.2], turn_rate: 0.1}\n",
+      "s.yaml");
+  ASSERT_EQ(two.world.targets.size(), 2u);
+  EXPECT_EQ(two.world.targets[1].velocity, Vec2(0, 0.2));
+  EXPECT_DOUBLE_EQ(two.world.targets[1].turn_rate, 0.1);
+  // Group g (agents 2g, 2g + 1) tracks target g mod 2.
+  std::vector<int> of;
+  for (int a = 0; a < 6; ++a) of.push_back(two.strategy.track.target_of_agent(a));
+  EXPECT_EQ(of, (std::vector<int>{0, 0, 1, 1, 0, 0}));
+}
+
 }  // namespace swarm::scenario

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -25,7 +26,7 @@ double final_distance(const scenario::Scenario& s, const sim::EpisodeResult& r) 
   Vec2 c = Vec2::Zero();
   for (const auto& t : r.trajectories) c += t.back().head<2>();
   c /= static_cast<double>(r.trajectories.size());
-  const auto target = field::target_state(*s.world.target, static_cast<double>(r.steps) * s.clock.dt);
+  const auto target = field::target_state(s.world.targets[0], static_cast<double>(r.steps) * s.clock.dt);
   return (c - target.head<2>()).norm();
 }
 
@@ -63,7 +64,7 @@ TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMerge
     episode_merge.push_back(static_cast<double>(e.merge_steps.front()));
     Vec2 c = Vec2::Zero();
     for (const auto& a : e.steps.back().agents) c += a;
-    episode_distance.push_back((c / 4.0 - e.steps.back().target.head<2>()).norm());
+    episode_distance.push_back((c / 4.0 - e.steps.back().targets[0].head<2>()).norm());
   }
   std::printf("[measured] switching, %d seeds: merge step median %.0f (episode %.0f), final agents-target distance "
               "median %.3f (episode %.3f)\n",
@@ -78,6 +79,42 @@ TEST(TrackingInProcess, APairWithoutMergeNeverMerges) {
   const sim::EpisodeResult r = sim::run_episode(s);
   for (const auto& e : r.events) EXPECT_NE(e.kind, "groups_merged");
   EXPECT_GT(r.estimates, 90u) << "one estimate per step from the pair's lower member";
+}
+
+TEST(TrackingInProcess, WithTwoTargetsEachTargetsPairsMergeOnTheirOwnAndEveryGroupEndsNearItsTarget) {
+  // tracking-two-targets: the service commits four pairs, then merges the pairs of each target
+  // into a group of four at that target's own step; the two groups of four end near their targets.
+  const scenario::Scenario s = shipped("tracking-two-targets");
+  const sim::EpisodeResult r = sim::run_episode(s);
+  std::map<int, std::set<std::uint64_t>> merged_at;  // target -> steps
+  std::map<int, std::vector<int>> members;
+  for (const auto& e : r.events)
+    if (e.kind == "groups_merged") {
+      const auto d = nlohmann::json::parse(e.detail);
+      merged_at[d["target"].get<int>()].insert(d["step"].get<std::uint64_t>());
+      members[d["target"].get<int>()] = d["members"].get<std::vector<int>>();
+    }
+  ASSERT_EQ(merged_at.size(), 2u);
+  EXPECT_EQ(merged_at[0].size(), 1u) << "every agent merges target 0's pairs at the same step";
+  EXPECT_EQ(merged_at[1].size(), 1u);
+  EXPECT_EQ(members[0], (std::vector<int>{0, 1, 4, 5}));
+  EXPECT_EQ(members[1], (std::vector<int>{2, 3, 6, 7}));
+  std::set<std::vector<msg::AgentId>> committed;
+  for (const auto& g : r.groups)
+    if (g.kind == "committed") committed.insert(g.members);
+  EXPECT_EQ(committed, (std::set<std::vector<msg::AgentId>>{{0, 1}, {2, 3}, {4, 5}, {6, 7}}));
+  const tracking::TrackEpisode e = tracking::run_episode(s, s.seed);
+  for (int t = 0; t < 2; ++t) {
+    Vec2 c = Vec2::Zero();
+    for (const int a : members[t]) c += r.trajectories[static_cast<std::size_t>(a)].back().head<2>();
+    const auto truth = field::target_state(s.world.targets[static_cast<std::size_t>(t)], static_cast<double>(r.steps) * s.clock.dt);
+    const double d = (c / 4.0 - truth.head<2>()).norm();
+    std::printf("[measured] two targets: target %d merged at step %llu, final agents-target distance %.3f\n", t,
+                static_cast<unsigned long long>(*merged_at[t].begin()), d);
+    EXPECT_LT(d, 4.5) << "target " << t;
+    EXPECT_GT(d, 3.0) << "the group keeps its distance (eq. (119) stops short of the target)";
+  }
+  ASSERT_EQ(e.steps.back().groups.size(), 2u) << "the episode merges the same way";
 }
 
 }  // namespace

@@ -106,7 +106,7 @@ TEST(TrackTeam, PairsMergeIntoOneGroupWhenTheCostStopsFalling) {
   for (int k = 0; k < 12; ++k)
     if (team.step(exact(Vec2(2, 4 + 0.5 * k), at))) {
       merged_at.push_back(k);
-      team.merge_all();
+      for (const int t : team.due()) team.merge(t);
     }
   ASSERT_EQ(merged_at.size(), 1u) << "one merge, then a single group";
   EXPECT_EQ(merged_at[0], 3);  // memory full at k = 2 (armed), the rise at k = 3 completes it
@@ -116,7 +116,7 @@ TEST(TrackTeam, PairsMergeIntoOneGroupWhenTheCostStopsFalling) {
   EXPECT_EQ(g.id, 3u);  // the next free id after groups 1 and 2
   EXPECT_NEAR((g.centre - Vec2(2, 0)).norm(), 0.0, 1e-12);  // the mean of the pairs' centres
   EXPECT_EQ(&team.group_of(0), &team.group_of(3));
-  EXPECT_THROW(team.merge_all(), std::logic_error);
+  EXPECT_THROW(team.merge(0), std::logic_error);
 }
 
 TEST(TrackTeam, AFailedConditionIsReportedButTheGroupsMergeOnlyWhenTheCallerSaysSo) {
@@ -131,9 +131,55 @@ TEST(TrackTeam, AFailedConditionIsReportedButTheGroupsMergeOnlyWhenTheCallerSays
   EXPECT_GE(failed, 1);
   ASSERT_EQ(team.groups().size(), 2u) << "nothing merged by itself";
   const Vec2 mean = 0.5 * (team.groups()[0].centre + team.groups()[1].centre);
-  const TeamGroup& g = team.merge_all();
+  EXPECT_EQ(team.due(), std::vector<int>{0});
+  const TeamGroup& g = team.merge(0);
   EXPECT_EQ(g.members, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_NEAR((g.centre - mean).norm(), 0.0, 1e-12);
+}
+
+TEST(TrackTeam, WithTwoTargetsEachGroupTracksItsOwnAndOnlyThatTargetsGroupsMerge) {
+  // Four pairs, two targets: pairs 0 and 2 track target 0, pairs 1 and 3 target 1, each on its
+  // members' bearings of its own target. Target 1 recedes from its still pairs (v = 0), so only
+  // its condition of Alg. 6.4.1 fails, and merging it leaves target 0's pairs as they were.
+  std::vector<Vec2> at;
+  for (int i = 0; i < 8; ++i) at.emplace_back(-3.5 + i, 0.0);
+  TeamParams p = pairs(8, true);
+  p.targets = 2;
+  p.step = 0.0;
+  TrackTeam team(p, at);
+  ASSERT_EQ(team.groups().size(), 4u);
+  EXPECT_EQ(team.group_of(0).target, 0);
+  EXPECT_EQ(team.group_of(2).target, 1);
+  EXPECT_EQ(team.group_of(4).target, 0);
+  const auto both = [&](int k) {
+    std::vector<TeamBearing> b;
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      b.push_back({static_cast<int>(i), at[i], bearing(Vec2(0, 4), at[i]), 0});                 // target 0 stays
+      b.push_back({static_cast<int>(i), at[i], bearing(Vec2(1, -4 - 0.5 * k), at[i]), 1});  // target 1 recedes
+    }
+    return b;
+  };
+  std::vector<int> due;
+  for (int k = 0; k < 12 && due.empty(); ++k)
+    if (team.step(both(k))) due = team.due();
+  ASSERT_EQ(due, std::vector<int>{1}) << "only the receding target's pairs";
+  // Each pair's estimate is its own target (exact bearings).
+  EXPECT_LT((team.group_of(0).ekf.state().head<2>() - Vec2(0, 4)).norm(), 0.2);
+  EXPECT_LT(team.group_of(2).ekf.state().head<2>().y(), -4.0);
+  const TeamGroup& g = team.merge(1);
+  EXPECT_EQ(g.members, (std::vector<int>{2, 3, 6, 7}));
+  EXPECT_EQ(g.target, 1);
+  ASSERT_EQ(team.groups().size(), 3u);
+  EXPECT_EQ(team.group_of(0).members, (std::vector<int>{0, 1}));
+  EXPECT_EQ(team.group_of(4).members, (std::vector<int>{4, 5}));
+  EXPECT_THROW(team.merge(1), std::logic_error) << "target 1 has one group now";
+  EXPECT_THROW(TrackTeam([&] {
+                 TeamParams q = pairs(2);
+                 q.targets = 2;
+                 return q;
+               }(), {Vec2(0, 0), Vec2(1, 0)}),
+               std::invalid_argument)
+      << "two targets for one group";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The groups of a tracking swarm (Alg. 6.4.1); see team.hpp.
 #include "swarm/tracking/team.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,6 +12,9 @@ TrackTeam::TrackTeam(const TeamParams& p, const std::vector<Vec2>& starts) : p_(
   if (p.group_size < 2 || p.agents < p.group_size || p.agents % p.group_size != 0)
     throw std::invalid_argument("tracking team: agents (" + std::to_string(p.agents) +
                                 ") must be a positive multiple of group_size (" + std::to_string(p.group_size) + " >= 2)");
+  if (p.targets < 1 || p.agents / p.group_size < p.targets)
+    throw std::invalid_argument("tracking team: " + std::to_string(p.targets) + " targets for " +
+                                std::to_string(p.agents / p.group_size) + " groups (every target needs a group)");
   if (static_cast<int>(starts.size()) != p.agents)
     throw std::invalid_argument("tracking team: " + std::to_string(starts.size()) + " start positions for " +
                                 std::to_string(p.agents) + " agents");
@@ -24,6 +28,7 @@ TrackTeam::TrackTeam(const TeamParams& p, const std::vector<Vec2>& starts) : p_(
   for (int g = 0; g < p.agents / p.group_size; ++g) {
     TeamGroup gr;
     gr.id = next_id_++;
+    gr.target = g % p.targets;
     gr.merge = MergeCondition(p.merge_params);
     Vec2 c = Vec2::Zero();
     for (int i = 0; i < p.group_size; ++i) {
@@ -52,13 +57,15 @@ std::optional<Vec2> TrackTeam::slot_of(int agent) const {
 bool TrackTeam::step(const std::vector<TeamBearing>& bearings) {
   ++steps_;
   const Mat2 m = p_.cost_weight * Mat2::Identity();
-  bool merge_now = false;
+  due_.clear();
+  std::vector<int> groups_of(static_cast<std::size_t>(p_.targets), 0);
+  for (const auto& g : groups_) ++groups_of[static_cast<std::size_t>(g.target)];
   for (auto& g : groups_) {
     std::vector<Vec2> pos;
     std::vector<double> ys;
     for (const int a : g.members)
       for (const auto& b : bearings)
-        if (b.agent == a) {
+        if (b.agent == a && b.target == g.target) {
           pos.push_back(b.position);
           ys.push_back(b.theta);
           break;
@@ -83,23 +90,33 @@ bool TrackTeam::step(const std::vector<TeamBearing>& bearings) {
     // S3: cost eq. (117) and motion eq. (119), then the members' slots (eq. (116)).
     const Vec2 rt = g.ekf.state().head<2>();
     g.cost = tracking_cost(g.centre, rt, m);
-    if (p_.merge && groups_.size() > 1 && g.merge.push(g.cost)) merge_now = true;  // S4-S7
+    if (p_.merge && groups_of[static_cast<std::size_t>(g.target)] > 1 && g.merge.push(g.cost) &&  // S4-S7
+        std::find(due_.begin(), due_.end(), g.target) == due_.end())
+      due_.push_back(g.target);
     g.centre = group_step(g.centre, rt, p_.step);
     const auto slots = formation_slots(rt, g.centre, static_cast<int>(g.members.size()));
     if (slots) g.slots = *slots;
     else g.slots.clear();  // no heading: the members stay this step
   }
-  return merge_now;
+  std::sort(due_.begin(), due_.end());
+  return !due_.empty();
 }
 
-const TeamGroup& TrackTeam::merge_all() {
-  if (groups_.size() < 2) throw std::logic_error("tracking team: a single group cannot merge");
+const TeamGroup& TrackTeam::merge(int target) {
+  std::vector<std::size_t> of;
+  for (std::size_t i = 0; i < groups_.size(); ++i)
+    if (groups_[i].target == target) of.push_back(i);
+  if (of.size() < 2)
+    throw std::logic_error("tracking team: target " + std::to_string(target) + " has " + std::to_string(of.size()) +
+                           " group(s); merging needs two");
   TeamGroup all;
   all.id = next_id_++;
+  all.target = target;
   all.merge = MergeCondition(p_.merge_params);
   Vec2 c = Vec2::Zero();
   bool any = false;
-  for (const auto& g : groups_) {
+  for (const std::size_t i : of) {
+    const TeamGroup& g = groups_[i];
     if (g.initialised) {
       all.ekf = any ? fuse(all.ekf, g.ekf) : g.ekf;
       any = true;
@@ -109,11 +126,11 @@ const TeamGroup& TrackTeam::merge_all() {
     for (const auto& s : g.slots) all.slots.push_back(s);  // until the merged group's first step
   }
   all.initialised = any;
-  all.centre = c / static_cast<double>(groups_.size());
+  all.centre = c / static_cast<double>(of.size());
   if (all.slots.size() != all.members.size()) all.slots.clear();
-  groups_.clear();
-  groups_.push_back(std::move(all));
-  return groups_.front();
+  for (auto i = of.rbegin(); std::next(i) != of.rend(); ++i) groups_.erase(groups_.begin() + static_cast<std::ptrdiff_t>(*i));
+  groups_[of.front()] = std::move(all);
+  return groups_[of.front()];
 }
 
 }  // namespace swarm::tracking

@@ -17,8 +17,10 @@
 // publishes its bearing of step k-1 as a measurement, waits for every live agent's, and steps the
 // whole tracking::TrackTeam itself, so all agents hold the same groups, filters and merges; the
 // groups are the group-formation service's: each group's lowest member asks for its pair at the
-// first step, and when Alg. 6.4.1's condition fails the leader of the lowest group asks the
-// service to merge the others into it, and the team merges once the service has committed that;
+// first step; when Alg. 6.4.1's condition fails for a target's groups, their members wait while
+// the leader of the lowest of them asks the service to merge the others into it, and every agent
+// merges those groups in its team at the next step, once every member's pose shows the merged
+// group (one bearing per target; group g tracks target g mod targets);
 // the lowest live member of each group publishes the group's estimate for the record; the agent
 // moves to its formation slot), surface (Ch. VII, 3D: the same protocol with each agent's field
 // reading, every agent stepping the whole surface::SurfaceTeam and taking its slot of the next
@@ -213,7 +215,9 @@ class AgentLogic {
   bool cooperative_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   bool tracking_step(msg::Step k, bool force, Progress& pr, Vec3* move);
   bool tracking_group_committed(bool force, Progress& pr);  // false while waiting
-  bool tracking_merge_committed(msg::Step k, bool force, Progress& pr);  // false while waiting
+  bool tracking_merge_committed(int target, msg::Step k, bool force, Progress& pr);  // false while waiting
+  bool merge_visible(int target, msg::Step k) const;
+  std::vector<int> members_of_target(int target) const;
   std::vector<msg::AgentId> live_members(const std::vector<int>& members) const;  // sorted
   bool surface_step(msg::Step k, bool force, Progress& pr);
   void share_own_reading(msg::Step k, msg::GroupId gid, Progress& pr);
@@ -271,8 +275,11 @@ class AgentLogic {
   std::optional<strategies::FishController> fish_;
   std::optional<tracking::TrackTeam> team_;
   std::vector<tracking::TeamBearing> team_bearings_;  // scratch of the tracking step
-  bool merge_due_ = false;  // Alg. 6.4.1's condition failed; the team merges once the service has
+  // Targets whose groups' Alg. 6.4.1 condition failed (-> the step of the bearings it failed on);
+  // the team merges them once every member's pose shows the service's merged group.
+  std::map<int, msg::Step> merge_due_;
   std::map<msg::GroupId, msg::Step> merge_asked_;  // (survivor's leader) groups asked to merge, when
+  StepWindow<std::vector<double>, kKeepSteps> own_bearings_;  // tracking: own bearings by pose step
   std::optional<surface::SurfaceTeam> surface_;
   std::vector<const msg::Measurement*> team_have_;  // per agent, its measurement of k-1 (team strategies)
   std::optional<Vec3> place_at_;                    // surface: this step's position, exactly

@@ -17,8 +17,8 @@ struct WorldSpec {
   FieldSpec field;
   NoiseSpec noise;
   LatencySpec latency;
-  // Bearings-only tracking (Sec. 6.4): a target whose bearing every reading carries.
-  std::optional<MovingTarget> target;
+  // Bearings-only tracking (Sec. 6.4): the targets whose bearings every reading carries.
+  std::vector<MovingTarget> targets;
 };
 
 struct Answer {
@@ -51,12 +51,12 @@ class World {
   //   delivered_time_s            = now_s + delay_ms / 1000 (planned; the service overwrites it
   //                                 with the actual time when it publishes);
   //   dropped                     = the drop decision (a dropped reading is never delivered);
-  //   bearings                    = with a target: { wrap(bearing to the target at step + w) },
-  //                                 w ~ N(0, sigma_w^2) (eq. (103)); empty otherwise.
+  //   bearings                    = per target, in order: wrap(bearing to the target at step
+  //                                 + w), w ~ N(0, sigma_w^2) (eq. (103)); empty without targets.
   Answer answer(const msg::Pose& pose, double now_s) const;
 
-  // The target's true state at step k (for the recording), if the world has a target.
-  std::optional<msg::TargetState> target_at(msg::Step k) const;
+  // The targets' true states at step k (for the recording; target_id = index), none without targets.
+  std::vector<msg::TargetState> targets_at(msg::Step k) const;
 
   // Distance of r to the nearest minimum of the field (for progress and stop conditions).
   double distance_to_source(const Vec3& r) const { return field_->distance_to_minimum(r); }

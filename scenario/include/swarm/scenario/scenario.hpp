@@ -84,7 +84,11 @@ struct TargetSpec {
   double turn_rate = 0.0;               // rad/s (0 = constant velocity, Sec. 6.4.1)
 };
 struct TrackSpec {
-  TargetSpec target;
+  // One or more targets (`target:`, or `targets:` as a list). Group g (agents g*group_size ..)
+  // tracks target g mod targets.size(); groups merge only with groups of the same target.
+  std::vector<TargetSpec> targets{TargetSpec{}};
+  // The target that agent `agent`'s group tracks (from the start of the run).
+  int target_of_agent(int agent) const { return (agent / group_size) % static_cast<int>(targets.size()); }
   double sigma_w = 0.4;   // bearing noise std, rad (Sec. 6.4.5)
   double sigma_v = 0.2;   // process noise of the filter's constant-velocity model (Sec. 6.4.5)
   int group_size = 2;     // agents per group at k = 0 (Alg. 6.4.1: pairs)

@@ -2,13 +2,14 @@
 // In-process episode of bearings-only tracking (thesis Sec. 6.4.5, Alg. 6.4.1) over a Scenario
 // with strategy `track_bearing`: pure and deterministic for (scenario, seed); no DDS, no clock.
 //
-// Per step k (T = clock.dt): the target is at field::target_state(k T) (constant velocity, or
-// turning at turn_rate); each agent takes a bearing (eq. (103), w ~ N(0, sigma_w^2), drawn from
-// derive_seed(seed, {agent, k})); the TrackTeam (team.hpp, the code the agent processes run)
-// steps every group: its EKF on its members' bearings (eq. (108)), its centre by eq. (119)
+// Per step k (T = clock.dt): each target is at field::target_state(k T) (constant velocity, or
+// turning at turn_rate); each agent takes a bearing of every target (eq. (103), w ~ N(0,
+// sigma_w^2), drawn from derive_seed(seed, {agent, k})); the TrackTeam (team.hpp, the code the
+// agent processes run) steps every group: its EKF on its members' bearings of its target
+// (eq. (108)), its centre by eq. (119)
 // towards the estimate at speed v, the optimal one-sided formation slots about the estimate
 // (eq. (116), perpendicular for pairs) and, with merge: true, the Alg. 6.4.1 condition that
-// merges all groups into one; each agent then moves (at most agents.max_step) to its slot. The
+// merges all groups of a target into one; each agent then moves (at most agents.max_step) to its slot. The
 // agent processes act one step later than this (a step acts on the readings of the step
 // before), so `swarm run` and this episode are alike, not equal; the in-process simulation
 // (swarm_sim) gives the processes' trajectories exactly.
@@ -22,18 +23,20 @@
 namespace swarm::tracking {
 
 struct GroupState {
+  std::uint32_t id = 0;      // the team's group id (a merged group has a new one)
   std::vector<int> members;  // agent indices
+  int target = 0;            // the target it tracks
   Vec2 centre = Vec2::Zero();
   Vec4 estimate = Vec4::Zero();
   Mat4 covariance = Mat4::Identity();
   double cost = 0.0;        // eq. (117) with the estimated target position
-  double distance = 0.0;    // |r_c - r_T| (true target)
+  double distance = 0.0;    // |r_c - r_T| (its true target)
   double nees = 0.0;        // of the estimate against the true target state
 };
 
 struct TrackStep {
   std::uint64_t k = 0;
-  Vec4 target = Vec4::Zero();  // true state
+  std::vector<Vec4> targets;  // true states, in the world's order
   std::vector<Vec2> agents;
   std::vector<GroupState> groups;
 };
@@ -41,24 +44,33 @@ struct TrackStep {
 struct TrackEpisode {
   std::vector<TrackStep> steps;
   std::vector<std::uint64_t> merge_steps;  // steps at which groups merged
-  // Convenience series (group 0, or the merged group once there is one).
+  // Convenience series (the first group, which tracks target 0, or the group it merged into).
   std::vector<double> distance;        // group-target distance per step
   std::vector<double> position_error;  // |estimated - true target position| per step
   std::vector<double> speed_estimate;  // |estimated velocity| per step
 };
 
-// The figures the thesis reports for a tracking run (Sec. 6.4.5), of group 0 (or the merged group).
+// The same figures for one target, of its group with the lowest id (or the group it merged into).
+struct TargetFigures {
+  int target = 0;
+  double final_distance = 0.0;
+  double estimate_error = 0.0;
+  double final_estimate_error = 0.0;
+};
+// The figures the thesis reports for a tracking run (Sec. 6.4.5), of the first group (target 0),
+// and per target.
 struct TrackFigures {
   double final_distance = 0.0;        // group-target distance at the last step
   double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
   double final_estimate_error = 0.0;  // at the last step
   std::vector<std::uint64_t> merge_steps;
+  std::vector<TargetFigures> targets;  // one per target, in the world's order
 };
 // Throws std::invalid_argument for an episode without steps.
 TrackFigures figures(const TrackEpisode& e);
 
 // The team of a track_bearing scenario (the group speed v of eq. (119) per step: strategy.speed,
-// or the target's speed, times clock.dt).
+// or the fastest target's speed, times clock.dt).
 TeamParams team_params(const scenario::Scenario& s);
 
 // Throws std::invalid_argument when the scenario's strategy is not track_bearing.
