@@ -4,16 +4,18 @@
 # z = 20 ((x/4.5)^2 + (y/3.5)^2 + (z/6)^2): the level surface C = 20 is the ellipsoid with those
 # semi-axes; the centre starts at (4.3, 0, 0), 0.2 inside it. The thesis gives no semi-axes: ours
 # make the horizontal ellipse through the start the line of curvature of larger |kappa| along its
-# whole length (the longest axis vertical keeps the umbilics off it). Layout, noise and gains as
-# thesis-7.4-cylinder.
+# whole length (the longest axis vertical keeps the umbilics off it). Noise and gains as
+# thesis-7.4-cylinder. DEPARTS FROM THE THESIS: the in-plane agents are 1.5 apart, not 0.6. On this
+# ellipsoid the curvature's height differences across a 0.6 triangle are well below the 5% noise
+# of one reading, and the principal frame turns along the path, so the curvature fit cannot
+# average for long: at 0.6 the median |direction error| is 35 degrees and 32% of steps are within
+# +-20 (in process, 20 seeds). The height signal grows with the square of the side (6x at 1.5).
 # Thesis outcome (Fig. 40, 41): the centre converges to C = 20 and follows the line of curvature;
 # the principal-direction error stays within +-20 degrees.
 # Measured over 20 seeds, in process (swarm sweep thesis-7.4-ellipsoid --seeds 20, after step
-# 300): median |z(r_c) - C| 0.28 (settles), median |direction error| 35 degrees, 32% of steps
-# within +-20; over processes (the same with --mode dds, over each run's second half): 0.31, 34
-# degrees, 26%. NOT the thesis's +-20 at 5% noise: the principal frame turns along the path, so
-# the curvature fit cannot keep the long memory that settles the cylinder (smoothing 0.001 and
-# 2000 steps give 25 degrees here); 1% noise reaches it.
+# 300): median |z(r_c) - C| 0.20 (settles), median |direction error| 6.6 degrees, the median run
+# keeps 99% of its steps within +-20 (the worst 79%); over processes (the same with --mode dds,
+# over each run's second half): 0.19, 6.9 degrees, the median run 100% within (the worst 76%).
 name: thesis-7.4-ellipsoid
 description: Thesis Sec. 7.4 (Fig. 40, 41), six agents track a line of curvature on an ellipsoid z = 20
 seed: 1
@@ -30,7 +32,7 @@ strategy:
   speed: 0.05
   mu: 2
   level_gain: 0.2
-  side: 0.6
+  side: 1.5  # the thesis's 0.6 gives 35 degrees at 5% noise (see above)
   normal_offset: 0.3
   orientation_deg: 22.5
   smoothing: 0.01

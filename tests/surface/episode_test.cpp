@@ -62,40 +62,48 @@ void check_scenario(const std::string& name) {
               "fraction of steps with |direction error| <= 20 deg %.3f, median |direction error| %.1f deg\n",
               name.c_str(), kSeeds, kSettle, median(lev), median(maxlev), median(within), median(dir));
   // z(r_c) starts 1.7 below C = 20 (0.2 off the surface) and settles within 0.5 (2.5% of C,
-  // half the 5% noise of one reading). The direction after step 300: on the ellipsoid, whose
-  // principal frame turns along the path, the thesis's +-20 degrees is NOT reached at 5% noise
-  // (measured: about a third of the steps within 20 degrees; the curvature's height signal across
-  // the 0.6 formation is ~0.013 against ~0.11 of noise per reading); the cylinder reaches it
-  // after settling (the next test), and both reach it at 1% noise (below).
+  // half the 5% noise of one reading). The direction: check_direction below.
   EXPECT_LT(median(lev), 0.5);
   EXPECT_GT(median(within), 0.2) << "the direction tracking got worse than measured";
 }
 
 TEST(SurfaceScenarios, CylinderSettlesOnLevelCWithFivePercentNoise) { check_scenario("thesis-7.4-cylinder"); }
 
-// Fig. 41 at the thesis's 5% noise: on the cylinder, whose principal frame is constant along the
-// tracked circle, the curvature fit's long memory (smoothing 0.001) keeps the principal-direction
-// error within +-20 degrees once it has settled (measured over 20 seeds after step 1000: the
-// median seed keeps 99.6% of its steps within, median error 6.7 degrees).
-TEST(SurfaceScenarios, CylinderTracksTheLineOfCurvatureWithinTwentyDegreesAtFivePercentNoise) {
-  const auto sc = shipped("thesis-7.4-cylinder");
+// Fig. 41 at the thesis's 5% noise: the principal-direction error of the median seed stays within
+// +-20 degrees on most steps once the curvature fit has settled.
+void check_direction(const std::string& name, std::size_t settle) {
+  const auto sc = shipped(name);
   std::vector<double> within, dir;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     const auto e = run_episode(sc, static_cast<std::uint64_t>(seed));
-    ASSERT_GT(e.steps.size(), 1500u);
+    ASSERT_GT(e.steps.size(), settle + 400);
     std::size_t in = 0, n = 0;
     std::vector<double> dv;
-    for (std::size_t k = 1000; k < e.steps.size(); ++k, ++n) {
+    for (std::size_t k = settle; k < e.steps.size(); ++k, ++n) {
       dv.push_back(std::abs(e.direction_error[k]));
       in += dv.back() <= 20.0;
     }
     within.push_back(static_cast<double>(in) / static_cast<double>(n));
     dir.push_back(median(dv));
   }
-  std::printf("[measured] thesis-7.4-cylinder over %d seeds after step 1000: fraction within 20 deg %.3f, median "
-              "|direction error| %.1f deg\n", kSeeds, median(within), median(dir));
-  EXPECT_GT(median(within), 0.9);
-  EXPECT_LT(median(dir), 20.0);
+  std::printf("[measured] %s over %d seeds after step %zu: fraction within 20 deg %.3f, median "
+              "|direction error| %.1f deg\n", name.c_str(), kSeeds, settle, median(within), median(dir));
+  EXPECT_GT(median(within), 0.9) << name;
+  EXPECT_LT(median(dir), 20.0) << name;
+}
+
+// On the cylinder, whose principal frame is constant along the tracked circle, the curvature
+// fit's long memory (smoothing 0.001) gets there (measured over 20 seeds after step 1000: the
+// median seed keeps 99.6% of its steps within, median error 6.7 degrees).
+TEST(SurfaceScenarios, CylinderTracksTheLineOfCurvatureWithinTwentyDegreesAtFivePercentNoise) {
+  check_direction("thesis-7.4-cylinder", 1000);
+}
+
+// On the ellipsoid the frame turns along the path, and the formation's side is 1.5 rather than
+// the thesis's 0.6 (thesis-7.4-ellipsoid says why): measured over 20 seeds after step 300, the
+// median seed keeps 99% of its steps within, median error 6.6 degrees (35 degrees at side 0.6).
+TEST(SurfaceScenarios, EllipsoidTracksTheLineOfCurvatureWithinTwentyDegreesAtFivePercentNoise) {
+  check_direction("thesis-7.4-ellipsoid", 300);
 }
 
 // Without noise the estimates are exact up to discretisation: the centre holds C and the
