@@ -13,18 +13,18 @@
 //
 // Strategies (scenario strategy.type): gradient (eq. (49)-(52)), switching (Alg. 6.1.4 / 6.2.1 with
 // Alg. 6.3.1's N_min), cooperative (eq. (53) from step 1), fish_two / fish_nonrigid / fish_rigid
-// (Sec. 5.3), tracking (Sec. 6.4: each reading carries a bearing to the target; every agent
-// publishes its bearing of step k-1 as a measurement, waits for every live agent's, and steps the
+// (Sec. 5.3), tracking (Sec. 6.4: each reading carries a bearing of each target; every agent
+// publishes its bearings of step k-1 as a measurement, waits for every live agent's, and steps the
 // whole tracking::TrackTeam itself, so all agents hold the same groups, filters and merges; the
 // groups are the group-formation service's: each group's lowest member asks for its pair at the
 // first step; when Alg. 6.4.1's condition fails for a target's groups, their members wait while
 // the leader of the lowest of them asks the service to merge the others into it, and every agent
 // merges those groups in its team at the next step, once every member's pose shows the merged
-// group (one bearing per target; group g tracks target g mod targets);
-// the lowest live member of each group publishes the group's estimate for the record; the agent
-// moves to its formation slot), surface (Ch. VII, 3D: the same protocol with each agent's field
-// reading, every agent stepping the whole surface::SurfaceTeam and taking its slot of the next
-// Fig. 38 formation exactly). The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
+// group (group g tracks target g mod targets); the lowest live member of each group publishes
+// the group's estimate for the record; the agent moves to its formation slot), surface (Ch. VII,
+// 3D: the same protocol with each agent's field reading, every agent stepping the whole
+// surface::SurfaceTeam and taking its slot of the next Fig. 38 formation exactly).
+// The step protocol of a cooperative step k (docs/ARCHITECTURE.md, "Strategies"):
 //   A. every member publishes its measurement of step k-1 (its reading at pose k-1, or missing);
 //   B. every member waits for all members' measurements of k-1 and feeds the SNR back-switch; the
 //      estimator (the group's lowest id, from the protocol) runs the group filter and publishes
