@@ -13,6 +13,7 @@ std::optional<tracking::TrackEpisode> tracking_run(sqlite3* db, const scenario::
   using recorder::Query;
   std::map<std::int64_t, std::vector<tracking::Vec4>> targets;  // step -> by target_id
   {
+    // target_id < 16: a scenario has at most 16 targets; a stray id from a faulty peer is not one.
     Query q(db, "SELECT step, target_id, x, y, vx, vy FROM targets WHERE target_id < 16 ORDER BY step, id");
     while (q.next()) {
       auto& at = targets[q.i(0)];
