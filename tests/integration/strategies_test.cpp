@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "swarm/recorder/query.hpp"
@@ -174,6 +175,24 @@ ShortRun run_shortened(const std::string& scenario, const std::string& stop, int
   return r;
 }
 
+// A shortened run that succeeded (`succeeds` says what success means for it), and whose agents
+// took the in-process simulation's trajectories exactly (x and y) over as many steps: the
+// simulation, or nothing after a failure that says why.
+std::optional<sim::EpisodeResult> ran_like_in_process(const ShortRun& r, const char* succeeds) {
+  if (r.summary.is_discarded()) {
+    ADD_FAILURE() << "exit " << r.rc << ": " << r.output;
+    return std::nullopt;
+  }
+  if (r.rc != 0) {
+    ADD_FAILURE() << succeeds << " (exit " << r.rc << "): " << r.summary.dump(2);
+    return std::nullopt;
+  }
+  sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(r.file));
+  EXPECT_EQ(r.summary["steps"].get<std::uint64_t>(), sim.steps);
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(r.run, i, sim.trajectories[i]), "");
+  return sim;
+}
+
 TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughTheGroupFormationService) {
   // Sec. 6.4.5's switching trial (Fig. 32-34) over real DDS: the field service moves the target
   // and hands each agent process its noisy bearing; every agent steps the whole tracking team on
@@ -182,13 +201,11 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughT
   // Lock-step: the same trajectories and merge step as the in-process simulation, and a
   // recording that `swarm report` draws.
   const ShortRun r = run_shortened("thesis-6.4.5-switching", "stop: {max_steps: 500}", 80, "tracking-determinism");
-  const std::string &file = r.file, &run = r.run;
+  const std::string& run = r.run;
   const json& s = r.summary;
-  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
-  ASSERT_EQ(r.rc, 0) << "a tracking run that runs its course succeeds: " << s.dump(2);
-  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
-  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
-  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(run, i, sim.trajectories[i]), "");
+  const auto in_process = ran_like_in_process(r, "a tracking run that runs its course succeeds");
+  ASSERT_TRUE(in_process);
+  const sim::EpisodeResult& sim = *in_process;
   // Every agent merged at the same step in process; the processes report that step.
   std::set<std::uint64_t> sim_merges;
   std::size_t merge_events = 0;
@@ -236,11 +253,9 @@ TEST(TrackingOverDds, TwoTargetsAreTrackedByTheirOwnPairsWhichMergePerTargetThro
   // target's own step. Lock-step: the in-process trajectories exactly.
   const ShortRun r = run_shortened("tracking-two-targets", "stop: {max_steps: 500}", 60, "two-targets");
   const json& s = r.summary;
-  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
-  ASSERT_EQ(r.rc, 0) << s.dump(2);
-  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(r.file));
-  ASSERT_EQ(sim.trajectories.size(), 8u);
-  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(r.run, i, sim.trajectories[i]), "");
+  const auto sim = ran_like_in_process(r, "a tracking run that runs its course succeeds");
+  ASSERT_TRUE(sim);
+  ASSERT_EQ(sim->trajectories.size(), 8u);
   const json& t = s["tracking"];
   ASSERT_TRUE(t.is_object()) << s.dump(2);
   EXPECT_EQ(t["merge_steps"].size(), 2u) << t.dump(2);
@@ -267,16 +282,14 @@ TEST(SurfaceOverDds, ProcessesGiveTheInProcessTrajectoriesAndTheReportDrawsTheLe
   // others' readings. Lock-step: the in-process trajectories exactly, and a recording that
   // `swarm report` turns into the 3D mission's pictures and figures.
   const ShortRun r = run_shortened("thesis-7.4-cylinder", "stop: {max_steps: 2000}", 120, "surface-determinism");
-  const std::string &file = r.file, &run = r.run;
+  const std::string& run = r.run;
   const json& s = r.summary;
-  ASSERT_FALSE(s.is_discarded()) << "exit " << r.rc << ": " << r.output;
-  ASSERT_EQ(r.rc, 0) << "a level-surface run that runs its course succeeds: " << s.dump(2);
-  const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(file));
-  EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
+  const auto in_process = ran_like_in_process(r, "a level-surface run that runs its course succeeds");
+  ASSERT_TRUE(in_process);
+  const sim::EpisodeResult& sim = *in_process;
   ASSERT_EQ(sim.trajectories.size(), 6u);
   for (std::size_t i = 0; i < sim.trajectories.size(); ++i) {
-    EXPECT_EQ(trajectory_difference(run, i, sim.trajectories[i]), "");
-    // 3D: the in-process z as well (trajectory_difference compares x and y).
+    // 3D: the in-process z as well (ran_like_in_process compared x and y).
     const json rep = read_json(run + "/agent-" + std::to_string(i) + ".report.json");
     ASSERT_EQ(rep["trajectory"].size(), sim.trajectories[i].size());
     EXPECT_EQ(rep["trajectory"].back()[2].get<double>(), sim.trajectories[i].back().z());
