@@ -326,6 +326,28 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (fs::exists(fs::path(run_dir) / "recorder.ready")) world.argv.insert(world.argv.end(), {"--wait-for-recorder", "10"});
     start(world);
   }
+  std::vector<ChildExit> exits;
+  std::vector<std::string> failures;
+  bool interrupted = false, aborted = false, field_done = false, none_started = false;
+  std::set<std::string> alive;
+  injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
+    if (name == "recorder") {  // reopens run.db and appends
+      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
+      return fault_pids[name] = recorder_sup.start(rc);
+    }
+    const std::string id = name.substr(name.find('-') + 1);
+    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
+    // A restarted process, not a new robot: it resumes where its last pose put it.
+    if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
+      const Vec3& p = it->second.position;
+      c.argv.push_back(fmt::format("--start-at={:.17g},{:.17g},{:.17g}", p.x(), p.y(), p.z()));
+    }
+    for (const auto& [who, arg] : opts.agent_args)
+      if (std::to_string(who) == id) c.argv.push_back(arg);
+    start(c);
+    alive.insert(name);
+    return pids[name];
+  });
   // Start the agents in waves: each wave is discovered (its poses seen by the launcher) before
   // the next starts. Starting dozens of DDS participants at once on 2 cores makes discovery
   // traffic (every announcement to every participant index) and CPU contention grow together;
@@ -346,34 +368,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
     while (static_cast<int>(observer.poses().size()) < last && SteadyClock::now() < wave_deadline &&
            !runtime::stop_requested()) {
       observer.poll(std::chrono::milliseconds(20));
+      // The world may already be stepping (it waits for the recorder, not for us): a fault at
+      // step k must fire at k, not once the last wave is seen (seen: step 268 for a kill at 120).
+      injector.poll(observer);
       progress.update("starting agents: " + std::to_string(observer.poses().size()) + "/" + std::to_string(n) +
                       " discovered");
     }
   }
 
-  std::vector<ChildExit> exits;
-  std::vector<std::string> failures;
-  bool interrupted = false, aborted = false, field_done = false, none_started = false;
-  std::set<std::string> alive;
   for (const auto& [name, pid] : pids) alive.insert(name);
-  injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
-    if (name == "recorder") {  // reopens run.db and appends
-      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
-      return fault_pids[name] = recorder_sup.start(rc);
-    }
-    const std::string id = name.substr(name.find('-') + 1);
-    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
-    // A restarted process, not a new robot: it resumes where its last pose put it.
-    if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
-      const Vec3& p = it->second.position;
-      c.argv.push_back(fmt::format("--start-at={:.17g},{:.17g},{:.17g}", p.x(), p.y(), p.z()));
-    }
-    for (const auto& [who, arg] : opts.agent_args)
-      if (std::to_string(who) == id) c.argv.push_back(arg);
-    start(c);
-    alive.insert(name);
-    return pids[name];
-  });
   // Supervise until the field service has ended the mission, or we are told to stop.
   while (true) {
     observer.poll(std::chrono::milliseconds(50));
