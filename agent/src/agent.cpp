@@ -182,7 +182,10 @@ void AgentLogic::on_switch(const msg::SwitchRequest& s) {
   }
 }
 
-void AgentLogic::on_membership(const Membership& m) { membership_ = m; }
+void AgentLogic::on_membership(const Membership& m) {
+  membership_ = m;
+  if (left_group_ && !left(m)) left_group_.reset();
+}
 
 void AgentLogic::set_live_peers(std::set<msg::AgentId> peers) {
   for (const msg::AgentId p : live_peers_)
@@ -198,6 +201,10 @@ const msg::Pose* AgentLogic::peer_pose_at(msg::AgentId id, msg::Step s) const {
   if (it == peers_.end()) return nullptr;
   const auto* e = it->second.at_or_before(s);
   return e ? &e->value : nullptr;
+}
+
+bool AgentLogic::left(const Membership& m) const {
+  return left_group_ && m.role == Membership::Role::Member && m.group_id == *left_group_;
 }
 
 bool AgentLogic::gate(msg::Step k, Progress& pr) const {
@@ -290,7 +297,8 @@ HelpRequest AgentLogic::size_request() {
 }
 
 void AgentLogic::become_individual() {
-  if (group_) left_groups_.insert(group_->group_id);
+  if (group_ && membership_.role == Membership::Role::Member && membership_.group_id == group_->group_id)
+    left_group_ = group_->group_id;
   mode_ = msg::Mode::Individual;
   group_.reset();
   estimator_.reset();
@@ -889,7 +897,7 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
   }
   // Our request: committed, refused, or still running.
   if (mode_ == msg::Mode::Requesting && asked_) {
-    if (membership_.role == Membership::Role::Member && !left_groups_.count(membership_.group_id)) {
+    if (membership_.role == Membership::Role::Member && !left(membership_)) {
       asked_ = false;
       mode_ = msg::Mode::Individual;
       group_ = membership_;
@@ -912,7 +920,7 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
   }
   // Membership: join a group that formed around us, follow its changes, leave when it is gone.
   if (raz_ && mode_ != msg::Mode::Requesting) {
-    const bool member = membership_.role == Membership::Role::Member && !left_groups_.count(membership_.group_id);
+    const bool member = membership_.role == Membership::Role::Member && !left(membership_);
     if (member && !group_) {
       group_ = membership_;
       coop_start_ = k + static_cast<msg::Step>(cfg_.switching.request_delay);

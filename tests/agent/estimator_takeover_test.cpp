@@ -1,6 +1,7 @@
-// The cooperative step when the estimator leaves mid-step: a member that already passed the
+// The cooperative step when the group's view changes under it: a member that already passed the
 // measurement phase and is then made the estimator by the group's new view computes the step's
-// estimate itself (from the previous estimator's published state) instead of waiting for it.
+// estimate itself (from the previous estimator's published state) instead of waiting for it; an
+// agent whose side of a split dissolved cooperates again when the other side recruits it back.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -31,6 +32,7 @@ struct Bus {
   std::vector<AgentLogic> agents;
   std::set<msg::AgentId> live{0, 1, 2, 3};
   Membership view;
+  std::map<msg::AgentId, Membership> views;  // an agent's own view, where it differs from `view`
   std::vector<msg::GroupEstimate> estimates;
 
   Bus() {
@@ -68,7 +70,7 @@ struct Bus {
   // One call of advance for agent i; routes what it produced. True once its step is done.
   bool advance(msg::AgentId i, msg::Step k, std::string* waiting = nullptr) {
     AgentLogic& a = agents[i];
-    a.on_membership(view);
+    a.on_membership(views.count(i) ? views[i] : view);
     Progress pr = a.advance(k, 0.1 * static_cast<double>(k), false);
     for (const auto& m : pr.out.measurements)
       for (auto& b : agents)
@@ -135,4 +137,34 @@ TEST(EstimatorTakeover, AMemberMadeEstimatorAfterItsMeasurementPhaseComputesTheE
   for (msg::Step s = k + 1; s <= k + 3; ++s) bus.step(s);
   EXPECT_EQ(bus.estimates.back().estimator_id, 1u);
   EXPECT_EQ(bus.estimates.back().step, k + 2);
+}
+
+TEST(EstimatorTakeover, AnAgentWhoseSideOfASplitDissolvedCooperatesAgainWhenTheOtherSideRecruitsIt) {
+  Bus bus;
+  for (msg::Step k = 1; k <= 4; ++k) bus.step(k);
+  ASSERT_EQ(bus.agents[0].pose().mode, msg::Mode::Cooperative);
+
+  // A partition: agents 0 and 1 are below the minimum and dissolve their side (the service says
+  // Free); agents 2 and 3 keep group 7 (epoch 2) with agent 2 as its estimator.
+  Membership free;
+  bus.views[0] = bus.views[1] = free;
+  bus.view.epoch = 2;
+  bus.view.members = {2, 3};
+  bus.view.estimator = 2;
+  for (msg::Step k = 5; k <= 7; ++k) bus.step(k);
+  EXPECT_EQ(bus.agents[0].pose().mode, msg::Mode::Individual);
+  EXPECT_EQ(bus.agents[1].pose().mode, msg::Mode::Individual);
+  EXPECT_EQ(bus.estimates.back().estimator_id, 2u);
+
+  // The heal: agent 2, the leader of group 7, recruits 0 and 1 back (epoch 3, the same group id).
+  // Every member now needs 0's and 1's measurements at every step; bus.step fails if one waits.
+  bus.views.clear();
+  bus.view.epoch = 3;
+  bus.view.members = {0, 1, 2, 3};
+  bus.view.estimator = 0;
+  for (msg::Step k = 8; k <= 11; ++k) bus.step(k);
+  EXPECT_EQ(bus.agents[0].pose().mode, msg::Mode::Cooperative) << "agent 0 left group 7 once, and is in it again";
+  EXPECT_EQ(bus.agents[1].pose().mode, msg::Mode::Cooperative);
+  EXPECT_EQ(bus.estimates.back().step, 10u);
+  EXPECT_EQ(bus.estimates.back().targets.size(), 4u);
 }

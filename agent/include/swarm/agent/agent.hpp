@@ -261,7 +261,13 @@ class AgentLogic {
   bool asked_ = false;          // the help request went to the group-formation service
   bool ask_again_ = false;      // cooperative strategy: refused, so ask again at this step's pose
   std::uint64_t refused_at_ask_ = 0;
-  std::set<msg::GroupId> left_groups_;  // groups we left: never adopted again
+  // The group we left while the protocol still listed us in it (the SNR back-switch, before the
+  // shell's dissolve reached the protocol): that stale view is not adopted again. Once the
+  // protocol shows anything else, a membership of that group is its new decision (the leader
+  // recruited us back, e.g. after a healed partition; ignoring that left the group waiting for
+  // our measurement at every step).
+  std::optional<msg::GroupId> left_group_;
+  bool left(const Membership& m) const;
   std::vector<Sample> fresh_;   // readings released since the last step (Razumikhin input)
   bool snr_back_ = false;       // the SNR back-switch fired at the last measured step
   msg::Step snr_step_ = ~msg::Step{0};  // the step whose samples the SNR back-switch has
