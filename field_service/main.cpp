@@ -103,14 +103,21 @@ class FieldService {
  private:
   using Ms = std::chrono::milliseconds;
   static constexpr Ms ms20{20};
+  static constexpr std::chrono::microseconds kSpin{300};
 
   // One pass of I/O: take poses, answer them, publish replies that are due. Waits at most `wait`.
+  // A delayed reply is waited for in the waitset until kSpin before it is due and then spun for
+  // (at most kSpin of CPU per due time): a waitset timeout wakes 100-400 us late on a busy 2-core
+  // machine, the spin a few us.
   void pump(Clock::duration wait) {
     const auto now = Clock::now();
     auto until = now + wait;
-    if (!pending_.empty()) until = std::min(until, pending_.top().due);
+    if (!pending_.empty()) until = std::min(until, pending_.top().due - kSpin);
     if (until > now) waitset_.wait(until - now);
     for (auto& s : poses_.take()) on_pose(s);
+    if (!pending_.empty() && pending_.top().due - Clock::now() <= kSpin)
+      while (Clock::now() < pending_.top().due) {
+      }
     flush_due();
     // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
     // the current clock every second so that agents can tell a waiting world from a dead one.
@@ -157,13 +164,23 @@ class FieldService {
     a.last_pose = p;
     a.last_heard = Clock::now();
     ++poses_received_;
-    answer(p);
+    answer(p, s.source_timestamp_ns);
   }
 
-  void answer(const msg::Pose& p) {
+  // A delayed reading is due `delay` after the agent published its pose (the DDS source
+  // timestamp; the same machine's clock), and counts as taken then: the time the pose spent in
+  // transit and in our reader counts toward the delay instead of adding to it. At most the whole
+  // delay: a pose that waited for discovery (a late match) is answered as if it had just arrived.
+  void answer(const msg::Pose& p, std::int64_t published_ns) {
+    // (The system clock, as DDS stamps it; runtime::wall_seconds() carries a skew fault's offset.)
+    const std::int64_t now_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     const field::Answer ans = world_.answer(p, runtime::wall_seconds());
+    const double delay_s = ans.delay_ms / 1000.0;
+    const double age_s = published_ns > 0 ? std::clamp(static_cast<double>(now_ns - published_ns) * 1e-9, 0.0, delay_s) : 0.0;
     msg::Reading r = ans.reading;
     r.incarnation = p.incarnation;
+    r.taken_time_s -= age_s;
     if (ans.dropped) {
       ++dropped_;
       if (!sc_.clock.lockstep) return;  // lost: never delivered
@@ -173,12 +190,11 @@ class FieldService {
       publish_reading(r);
       return;
     }
-    if (ans.delay_ms <= 0.0) {
+    const double wait_s = delay_s - age_s;
+    if (wait_s <= 0.0) {
       publish_reading(r);
     } else {
-      pending_.push(PendingReply{Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                    std::chrono::duration<double, std::milli>(ans.delay_ms)),
-                                 r});
+      pending_.push(PendingReply{Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s)), r});
     }
   }
 
