@@ -3,8 +3,11 @@
 // (swarm::msg::Pose and Reading) that swarm's topics carry, so that every swarm figure can be
 // printed beside the figure of the same pattern in plain DDS, measured in the same run.
 //
-//   swarm-bench-raw pong --domain D               answers every Pose on bench/ping with a Reading on bench/pong
-//   swarm-bench-raw ping --domain D --count K     K round trips; prints {"median_us","p99_us","samples","rss_mb"}
+//   swarm-bench-raw pong --domain D [--delay-ms L]  answers every Pose on bench/ping with a Reading on bench/pong
+//       (with L: L ms after the Pose arrived, sleeping until then, as a hand-written delay node would)
+//   swarm-bench-raw ping --domain D --count K [--delay-ms L]
+//       K round trips; prints {"median_us","p99_us","samples","rss_mb"} and, with L, the error of the
+//       round trip against L: {"abs_error_p50_us","abs_error_p99_us"}
 //   swarm-bench-raw mesh --domain D --n N --id I --ready-file F
 //       one participant of N: writes one transient-local sample keyed by I and, once it has seen
 //       the other N-1, writes F ({"ready_s","rss_mb"}); then idles until SIGTERM. The start-up
@@ -26,12 +29,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "swarm.h"
@@ -75,6 +80,7 @@ struct Args {
   int id = 0;
   std::string ready_file;
   double rate_hz = 0.0;
+  double delay_ms = 0.0;
 };
 
 Args parse(int argc, char** argv) {
@@ -93,6 +99,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--id") a.id = std::atoi(v.c_str());
     else if (k == "--ready-file") a.ready_file = v;
     else if (k == "--rate-hz") a.rate_hz = std::atof(v.c_str());
+    else if (k == "--delay-ms") a.delay_ms = std::atof(v.c_str());
     else {
       std::fprintf(stderr, "swarm-bench-raw: unknown option %s\n", k.c_str());
       std::exit(2);
@@ -125,6 +132,9 @@ int run_pong(const Args& a) {
     dds_sample_info_t info[1];
     while (dds_take(rd, samples, info, 1, 1) > 0) {
       if (!info[0].valid_data) continue;
+      if (a.delay_ms > 0.0)
+        std::this_thread::sleep_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                         std::chrono::duration<double, std::milli>(a.delay_ms)));
       reply.agent_id = pose.agent_id;
       reply.step = pose.step;
       reply.position = pose.position;
@@ -163,7 +173,7 @@ int run_ping(const Args& a) {
   }
   swarm_msg_Pose pose;
   std::memset(&pose, 0, sizeof pose);
-  std::vector<double> rtt;
+  std::vector<double> rtt, err;
   rtt.reserve(static_cast<std::size_t>(a.count));
   int lost = 0;
   for (int k = 0; k < a.warmup + a.count && !g_stop; ++k) {
@@ -182,14 +192,19 @@ int run_ping(const Args& a) {
     }
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     if (!got) ++lost;
-    else if (k >= a.warmup) rtt.push_back(us);
+    else if (k >= a.warmup) {
+      rtt.push_back(us);
+      err.push_back(std::abs(us - a.delay_ms * 1000.0));
+    }
   }
   std::sort(rtt.begin(), rtt.end());
-  const auto pct = [&](double p) {
-    return rtt.empty() ? 0.0 : rtt[std::min(rtt.size() - 1, static_cast<std::size_t>(p * static_cast<double>(rtt.size())))];
+  std::sort(err.begin(), err.end());
+  const auto pct = [](const std::vector<double>& v, double p) {
+    return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
   };
-  std::printf("{\"median_us\": %.2f, \"p99_us\": %.2f, \"samples\": %zu, \"lost\": %d, \"rss_mb\": %.2f}\n", pct(0.5),
-              pct(0.99), rtt.size(), lost, rss_mb());
+  std::printf("{\"median_us\": %.2f, \"p99_us\": %.2f, \"abs_error_p50_us\": %.2f, \"abs_error_p99_us\": %.2f, "
+              "\"samples\": %zu, \"lost\": %d, \"rss_mb\": %.2f}\n",
+              pct(rtt, 0.5), pct(rtt, 0.99), pct(err, 0.5), pct(err, 0.99), rtt.size(), lost, rss_mb());
   dds_delete(pp);
   return rtt.empty() ? 1 : 0;
 }

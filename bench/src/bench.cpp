@@ -132,14 +132,19 @@ class Bench {
   }
 
   // ---- raw Cyclone DDS --------------------------------------------------------------------------
-  json raw_pingpong(int count) const {
+  // With delay_ms: the pong sleeps that long before it answers (the injected-latency pattern, (b)).
+  json raw_pingpong(int count, double delay_ms = 0.0) const {
     runtime::DomainLease lease;
     const std::string d = std::to_string(lease.domain());
     launcher::Supervisor sup;
-    sup.start(child("raw-pong", {bin_ + "/swarm-bench-raw", "pong", "--domain", d}, 2));
+    const std::string delay = std::to_string(delay_ms);
+    sup.start(child("raw-pong", {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay}, 2));
     const std::string out = (dir_ / "raw-ping.out").string();
     fs::remove(out);
-    sup.start(child("raw-ping", {bin_ + "/swarm-bench-raw", "ping", "--domain", d, "--count", std::to_string(count)}, 2));
+    std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping", "--domain", d, "--count", std::to_string(count),
+                                     "--delay-ms", delay};
+    if (delay_ms > 0.0) ping.insert(ping.end(), {"--warmup", "10"});
+    sup.start(child("raw-ping", ping, 2));
     for (const auto deadline = Clock::now() + std::chrono::seconds(120); Clock::now() < deadline;) {
       bool ping_done = false;
       for (const auto& e : sup.poll()) ping_done = ping_done || e.name == "raw-ping";
@@ -339,9 +344,11 @@ json run_bench(const BenchOptions& options) {
       const RoundTrips rt = b.field_service_round_trips("latency-" + std::to_string(static_cast<int>(ms)) + "ms", ms, n, 10);
       std::vector<double> err;
       for (double us : rt.rtt_us) err.push_back(std::abs(us - ms * 1000.0));
+      const json raw_delay = b.raw_pingpong(n, ms);
       lat[std::to_string(static_cast<int>(ms)) + "ms"] = {
           {"configured_ms", ms},
           {"abs_error_us", {{"p50", quantile(err, 0.5)}, {"p99", quantile(err, 0.99)}}},
+          {"raw_abs_error_us", {{"p50", raw_delay["abs_error_p50_us"]}, {"p99", raw_delay["abs_error_p99_us"]}}},
           {"field_service_timer_error_us", {{"p50", quantile(rt.sched_err_us, 0.5)}, {"p99", quantile(rt.sched_err_us, 0.99)}}},
           {"samples", rt.rtt_us.size()},
           {"lost", rt.lost}};
@@ -498,11 +505,12 @@ std::string format_bench(const json& r) {
   }
   if (r.contains("latency_accuracy"))
     for (const auto& [k, v] : r["latency_accuracy"].items()) {
-      row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"),
-          "floor " + num(r["raw_roundtrip_us"]["median"], "%.0f"), "", "");
-      row("    p99, us (field service timer alone p99)",
-          num(v["abs_error_us"]["p99"], "%.0f") + " (" + num(v["field_service_timer_error_us"]["p99"], "%.0f") + ")",
-          "floor " + num(r["raw_roundtrip_us"]["p99"], "%.0f"), "", "p99 < 300 us");
+      // raw: a pong that sleeps the latency before it answers.
+      const auto raw_err = [&](const char* q) { return num(v.value("raw_abs_error_us", json::object()).value(q, json(nullptr)), "%.0f"); };
+      row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"), raw_err("p50"), "", "");
+      row("    p99, us (the world's own lateness p99)",
+          num(v["abs_error_us"]["p99"], "%.0f") + " (" + num(v["field_service_timer_error_us"]["p99"], "%.0f") + ")", raw_err("p99"),
+          "", "p99 < 300 us");
     }
   if (r.contains("lockstep"))
     for (const auto& [k, v] : r["lockstep"].items())

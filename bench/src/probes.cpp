@@ -52,7 +52,9 @@ RoundTrips pose_reading_round_trips(int domain, int samples, int warmup, double 
     if (!r) { ++out.lost; continue; }
     if (i <= warmup) continue;
     out.rtt_us.push_back(us);
-    out.sched_err_us.push_back(std::abs((r->delivered_time_s - r->taken_time_s) * 1e6 - configured_ms * 1e3));
+    // The world's own lateness: when it published the reading against when it was due (the pose's
+    // publication, stamped just before the write, plus the configured latency).
+    out.sched_err_us.push_back(std::abs((r->delivered_time_s - pose.time_s) * 1e6 - configured_ms * 1e3));
   }
   return out;
 }

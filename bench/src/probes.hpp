@@ -10,7 +10,7 @@ namespace swarm::bench {
 
 struct RoundTrips {
   std::vector<double> rtt_us;        // pose written -> its reading taken, per sample
-  std::vector<double> sched_err_us;  // |field service's delivered - taken - configured| (its own stamps)
+  std::vector<double> sched_err_us;  // |reading published - (pose published + configured)| (the world's lateness)
   int lost = 0;                      // no reading within 2 s + the configured latency
 };
 

@@ -77,6 +77,8 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
   // (b) injected latency accuracy (quick: 1 ms only).
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p50", -1e-9, 1e6);
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p99", -1e-9, 1e7);
+  expect_number(r, "latency_accuracy/1ms/raw_abs_error_us/p50", -1e-9, 1e6);
+  expect_number(r, "latency_accuracy/1ms/raw_abs_error_us/p99", -1e-9, 1e7);
   // (c) lock-step steps per second, swarm and raw, for 3 and 16 agents.
   for (const char* n : {"3", "16"}) {
     expect_number(r, std::string("lockstep/") + n + "/steps_per_s", 0.0, 1e6);
