@@ -138,22 +138,24 @@ class Bench {
     const std::string d = std::to_string(lease.domain());
     launcher::Supervisor sup;
     const std::string delay = std::to_string(delay_ms);
-    sup.start(child("raw-pong", {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay}, 2));
-    const std::string out = (dir_ / "raw-ping.out").string();
+    // Each pattern keeps its own logs: raw-ping.out, raw-ping-5ms.out, ...
+    const std::string tag = delay_ms > 0.0 ? "-" + std::to_string(static_cast<int>(delay_ms)) + "ms" : "";
+    sup.start(child("raw-pong" + tag, {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay}, 2));
+    const std::string out = (dir_ / ("raw-ping" + tag + ".out")).string();
     fs::remove(out);
     std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping", "--domain", d, "--count", std::to_string(count),
                                      "--delay-ms", delay};
     if (delay_ms > 0.0) ping.insert(ping.end(), {"--warmup", "10"});
-    sup.start(child("raw-ping", ping, 2));
+    sup.start(child("raw-ping" + tag, ping, 2));
     for (const auto deadline = Clock::now() + std::chrono::seconds(120); Clock::now() < deadline;) {
       bool ping_done = false;
-      for (const auto& e : sup.poll()) ping_done = ping_done || e.name == "raw-ping";
+      for (const auto& e : sup.poll()) ping_done = ping_done || e.name == "raw-ping" + tag;
       if (ping_done || runtime::stop_requested()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     sup.stop_all(std::chrono::milliseconds(2000));
     json r = last_json_line(out);
-    if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping.err)");
+    if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping" + tag + ".err)");
     return r;
   }
 
@@ -348,7 +350,8 @@ json run_bench(const BenchOptions& options) {
       lat[std::to_string(static_cast<int>(ms)) + "ms"] = {
           {"configured_ms", ms},
           {"abs_error_us", {{"p50", quantile(err, 0.5)}, {"p99", quantile(err, 0.99)}}},
-          {"raw_abs_error_us", {{"p50", raw_delay["abs_error_p50_us"]}, {"p99", raw_delay["abs_error_p99_us"]}}},
+          {"raw_abs_error_us",
+           {{"p50", raw_delay.value("abs_error_p50_us", json(nullptr))}, {"p99", raw_delay.value("abs_error_p99_us", json(nullptr))}}},
           {"field_service_timer_error_us", {{"p50", quantile(rt.sched_err_us, 0.5)}, {"p99", quantile(rt.sched_err_us, 0.99)}}},
           {"samples", rt.rtt_us.size()},
           {"lost", rt.lost}};
