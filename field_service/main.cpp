@@ -307,15 +307,21 @@ class FieldService {
   }
 
   // The start-up gate of a recorded run (docs/RECORDING.md): the world's first step waits until the
-  // recorder has stored a pose of every agent present (RUN_DIR/recorder.seen.json "poses_from"),
-  // so that a late discovery between the recorder and one agent cannot lose that agent's run.
-  // Poses are answered meanwhile. After recorder_wait_s the run goes on, with a warning naming
-  // who is unseen.
+  // recorder has stored a pose of every agent present (RUN_DIR/recorder.seen.json "poses_from")
+  // and one of our clock samples ("clock_from"; the heartbeat below publishes one every second)
+  // and of our readings for every agent we have answered ("readings_for": one reading writer per
+  // agent), so that a late discovery between the recorder and one agent, or one of our writers,
+  // cannot lose that writer's first steps (seen in CI and here: "1 of 36 swarm/clock samples" and
+  // "1 of 102 swarm/reading samples from field_service", a writer matched after more steps than
+  // its transient-local depth). Poses are answered meanwhile. After recorder_wait_s the run goes
+  // on, with a warning naming who is unseen.
   void wait_for_recorder() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(recorder_wait_s_));
     const std::string path = run_dir_ + "/recorder.seen.json";
     std::vector<AgentId> unseen;
+    std::set<AgentId> read;
+    bool clock_seen = false;
     while (!runtime::stop_requested()) {
       std::set<std::string> seen;
       {
@@ -324,11 +330,20 @@ class FieldService {
         if (j.is_object() && j.contains("poses_from") && j["poses_from"].is_array())
           for (const auto& p : j["poses_from"])
             if (p.is_string()) seen.insert(p.get<std::string>());
+        if (j.is_object() && j.contains("clock_from") && j["clock_from"].is_array())
+          for (const auto& p : j["clock_from"]) clock_seen = clock_seen || p == "field_service";
+        read.clear();
+        if (j.is_object() && j.contains("readings_for") && j["readings_for"].is_array())
+          for (const auto& a : j["readings_for"])
+            if (a.is_number_unsigned()) read.insert(a.get<AgentId>());
       }
       unseen.clear();
-      for (const auto& [id, a] : agents_)
-        if (a.alive && !seen.count("agent-" + std::to_string(id))) unseen.push_back(id);
-      if (unseen.empty()) {
+      for (const auto& [id, a] : agents_) {
+        const auto answered = answered_.find(id);
+        const bool reading_out = answered != answered_.end() && answered->second > 0;  // (a wall-clock drop sends none)
+        if (a.alive && (!seen.count("agent-" + std::to_string(id)) || (reading_out && !read.count(id)))) unseen.push_back(id);
+      }
+      if (unseen.empty() && clock_seen) {
         log_->info("the recorder has every agent after {:.3f} s", seconds_since(started_));
         return;
       }
@@ -338,9 +353,14 @@ class FieldService {
     if (runtime::stop_requested()) return;
     std::string who;
     for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
-    log_->warn("the recorder has not stored a pose of agent(s) {} after {:.1f} s; the world starts without "
-               "waiting longer (their first samples may be missing from the recording)",
-               who, recorder_wait_s_);
+    if (!unseen.empty())
+      log_->warn("the recorder has not stored a pose of agent(s) {}, or our reading for it, after {:.1f} s; the world "
+                 "starts without waiting longer (their first samples may be missing from the recording)",
+                 who, recorder_wait_s_);
+    if (!clock_seen)
+      log_->warn("the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
+                 "waiting longer (its first steps may be missing from the recording)",
+                 recorder_wait_s_);
   }
 
   // Tracking: the target's true state at step k (the state its bearings of step k were taken of).

@@ -52,6 +52,7 @@ class TapReader {
       for (const auto& s : buf_)
         if (s.valid) {
           db.add(s.data, now);
+          if constexpr (requires { s.data.agent_id; }) agents_.insert(s.data.agent_id);
           ++n;
         }
       if (buf_.size() < 256) break;
@@ -60,6 +61,8 @@ class TapReader {
     return n;
   }
   std::uint64_t received() const { return received_; }
+  // The agents (agent_id) of the samples stored so far, for topics keyed by agent.
+  const std::set<msg::AgentId>& agents() const { return agents_; }
   std::uint32_t matched_writers() const {
     dds_subscription_matched_status_t st{};
     dds_get_subscription_matched_status(r_, &st);
@@ -72,6 +75,7 @@ class TapReader {
   dds_entity_t r_ = 0;
   std::vector<dds::Sample<M>> buf_;
   std::uint64_t received_ = 0;
+  std::set<msg::AgentId> agents_;
 };
 
 // Faults a scenario plans (a top-level `faults:` list; docs/RECORDING.md, "Faults"), leniently:
@@ -181,17 +185,23 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, and those whose
   // poses it has, rewritten when one is added, so that a launcher (or the world) can hold back
   // until the recorder has matched them.
-  std::size_t seen_count = 0, posed_count = 0;
+  std::size_t seen_count = 0, posed_count = 0, clocked_count = 0, readings_count = 0;
   const auto write_seen = [&] {
-    std::set<std::string> seen, posed;
+    std::set<std::string> seen, posed, clocked;
     for (const auto& [key, n] : db.counts()) {
       seen.insert(key.second);
       if (key.first == "swarm/pose") posed.insert(key.second);
+      if (key.first == "swarm/clock") clocked.insert(key.second);
     }
-    if (seen.size() == seen_count && posed.size() == posed_count) return;
+    if (seen.size() == seen_count && posed.size() == posed_count && clocked.size() == clocked_count &&
+        readings.agents().size() == readings_count)
+      return;
     seen_count = seen.size();
     posed_count = posed.size();
-    const nlohmann::json j = {{"pid", ::getpid()}, {"processes", seen}, {"poses_from", posed}};
+    clocked_count = clocked.size();
+    readings_count = readings.agents().size();
+    const nlohmann::json j = {{"pid", ::getpid()},       {"processes", seen},    {"poses_from", posed},
+                              {"clock_from", clocked}, {"readings_for", readings.agents()}};
     const std::string path = flags.run_dir + "/recorder.seen.json";
     std::ofstream(path + ".tmp") << j.dump() << "\n";
     std::filesystem::rename(path + ".tmp", path);
