@@ -139,6 +139,47 @@ TEST(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
   fs::remove_all(dir);
 }
 
+// recorder.seen.json is what the world's start-up gate reads: whose poses and clock samples the
+// recorder has, and which agents it has a reading for (each in its own partition, its own writer).
+TEST(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored) {
+  runtime::DomainLease lease;
+  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
+  const std::string dir = fresh_dir("seen");
+  Recorder rec(dir, lease.domain());
+  ASSERT_TRUE(rec.wait_ready(20s));
+  nlohmann::json seen;
+  {
+    dds::Participant p;
+    dds::Writer<msg::Pose> poses(p);
+    dds::Writer<msg::Clock> clock(p);
+    dds::Writer<msg::Reading> reading_3(p, dds::agent_partition(3));
+    wait_matched(poses);
+    wait_matched(clock);
+    wait_matched(reading_3);
+    poses.write(pose(0));
+    clock.write(msg::Clock{});
+    msg::Reading r;
+    r.agent_id = 3;
+    reading_3.write(r);
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < end) {
+      std::ifstream f(dir + "/recorder.seen.json");
+      seen = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
+      if (seen.is_object() && seen.value("readings_for", nlohmann::json::array()).size() == 1 &&
+          seen.value("clock_from", nlohmann::json::array()).size() == 1 && seen.value("poses_from", nlohmann::json::array()).size() == 1)
+        break;
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+  ASSERT_TRUE(seen.is_object());
+  EXPECT_EQ(seen["readings_for"], nlohmann::json::array({3})) << seen.dump();
+  // The recorder names a sample's process by its content: a clock is the world's, a pose its agent's.
+  EXPECT_EQ(seen["clock_from"], nlohmann::json::array({"field_service"})) << seen.dump();
+  EXPECT_EQ(seen["poses_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
+  EXPECT_NE(rec.stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
+  fs::remove_all(dir);
+}
+
 TEST(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
   runtime::DomainLease lease;
   dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
