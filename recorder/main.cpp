@@ -182,9 +182,9 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   }
   log->info("recording into {} (pid {})", db_path, ::getpid());
 
-  // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, and those whose
-  // poses it has, rewritten when one is added, so that a launcher (or the world) can hold back
-  // until the recorder has matched them.
+  // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, those whose
+  // poses and clock samples it has, and the agents it has a reading for, rewritten when one is
+  // added, so that a launcher (or the world) can hold back until the recorder has matched them.
   std::size_t seen_count = 0, posed_count = 0, clocked_count = 0, readings_count = 0;
   const auto write_seen = [&] {
     std::set<std::string> seen, posed, clocked;
