@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "swarm/dds/topics.hpp"
@@ -97,12 +98,21 @@ msg::Pose pose(msg::Step k) {
 
 }  // namespace
 
-TEST(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
+// Each test: a recorder of its own in a DDS domain of its own, ready, writing into a fresh folder.
+class RecorderProcess : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
+    dir = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    rec.emplace(dir, lease.domain());
+    ASSERT_TRUE(rec->wait_ready(20s));
+  }
   runtime::DomainLease lease;
-  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
-  const std::string dir = fresh_dir("all");
-  Recorder rec(dir, lease.domain());
-  ASSERT_TRUE(rec.wait_ready(20s));
+  std::string dir;
+  std::optional<Recorder> rec;
+};
+
+TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
   {
     dds::Participant p;
     dds::Writer<msg::Pose> poses(p);
@@ -124,7 +134,7 @@ TEST(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
                                       {{"swarm/pose", 300, 0, 0}, {"swarm/measurement", 300, 0, 0}, {"swarm/event", 1, 0, 0}}});
     std::this_thread::sleep_for(300ms);
   }
-  const int status = rec.stop(SIGTERM, 20s);
+  const int status = rec->stop(SIGTERM, 20s);
   ASSERT_NE(status, -1) << "the recorder did not stop on SIGTERM";
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   std::ifstream f(dir + "/recorder.report.json");
@@ -141,12 +151,7 @@ TEST(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
 
 // recorder.seen.json is what the world's start-up gate reads: whose poses and clock samples the
 // recorder has, and which agents it has a reading for (each in its own partition, its own writer).
-TEST(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored) {
-  runtime::DomainLease lease;
-  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
-  const std::string dir = fresh_dir("seen");
-  Recorder rec(dir, lease.domain());
-  ASSERT_TRUE(rec.wait_ready(20s));
+TEST_F(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored) {
   nlohmann::json seen;
   {
     dds::Participant p;
@@ -176,16 +181,11 @@ TEST(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored) 
   // The recorder names a sample's process by its content: a clock is the world's, a pose its agent's.
   EXPECT_EQ(seen["clock_from"], nlohmann::json::array({"field_service"})) << seen.dump();
   EXPECT_EQ(seen["poses_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
-  EXPECT_NE(rec.stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
+  EXPECT_NE(rec->stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
   fs::remove_all(dir);
 }
 
-TEST(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
-  runtime::DomainLease lease;
-  dds::set_default_domain(static_cast<dds_domainid_t>(lease.domain()));
-  const std::string dir = fresh_dir("kill");
-  Recorder rec(dir, lease.domain());
-  ASSERT_TRUE(rec.wait_ready(20s));
+TEST_F(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
   dds::Participant p;
   dds::Writer<msg::Pose> poses(p);
   wait_matched(poses);
@@ -196,7 +196,7 @@ TEST(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
     poses.write(pose(k++));
     if (k % 50 == 0) std::this_thread::sleep_for(2ms);
   }
-  const int status = rec.stop(SIGKILL, 10s);
+  const int status = rec->stop(SIGKILL, 10s);
   ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_FALSE(fs::exists(dir + "/recorder.report.json"));
