@@ -139,7 +139,7 @@ TEST(EstimatorTakeover, AMemberMadeEstimatorAfterItsMeasurementPhaseComputesTheE
   EXPECT_EQ(bus.estimates.back().step, k + 2);
 }
 
-TEST(EstimatorTakeover, AnAgentWhoseSideOfASplitDissolvedCooperatesAgainWhenTheOtherSideRecruitsIt) {
+TEST(CooperativeMembership, AnAgentWhoseSideOfASplitDissolvedCooperatesAgainWhenTheOtherSideRecruitsIt) {
   Bus bus;
   for (msg::Step k = 1; k <= 4; ++k) bus.step(k);
   ASSERT_EQ(bus.agents[0].pose().mode, msg::Mode::Cooperative);
