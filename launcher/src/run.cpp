@@ -368,9 +368,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
     while (static_cast<int>(observer.poses().size()) < last && SteadyClock::now() < wave_deadline &&
            !runtime::stop_requested()) {
       observer.poll(std::chrono::milliseconds(20));
-      // The world may already be stepping (it waits for the recorder, not for us): a fault at
-      // step k must fire at k, not once the last wave is seen (seen: step 268 for a kill at 120).
-      injector.poll(observer);
+      // The world may already be stepping (it waits for the recorder, not for us): a planned fault
+      // at step k must fire at k, not once the last wave is seen (seen: step 268 for a kill at 120).
+      // Live commands still wait for the whole swarm: a pause taken now stopped an agent that
+      // was still being discovered, and the run crawled (seen in CI).
+      injector.poll(observer, false);
       progress.update("starting agents: " + std::to_string(observer.poses().size()) + "/" + std::to_string(n) +
                       " discovered");
     }
