@@ -36,17 +36,27 @@ int lease_for_processes(int processes) {
   return std::min(30, std::max(5, processes / 6));
 }
 
-std::string large_run_fragment(int processes) {
-  if (processes <= kLargeRunProcesses) return "";
+int heartbeat_ms_for_processes(int processes) {
+  if (processes > kLargeRunProcesses) return 4000;
+  if (processes <= 20) return 100;
+  // 100 ms x (processes / 20)^2: the discovery heartbeats of one interval are about 2 N^2
+  // datagrams, so this keeps their rate where it is at 20 processes.
+  return 100 * processes * processes / 400;
+}
+
+std::string timing_fragment(int processes) {
+  if (processes < 1) throw std::invalid_argument("timing_fragment: processes must be positive");
+  const std::string heartbeat = "<HeartbeatInterval>" + std::to_string(heartbeat_ms_for_processes(processes)) + "ms</HeartbeatInterval>";
+  if (processes <= kLargeRunProcesses) return "<Internal>" + heartbeat + "</Internal>";
   return "<Discovery><LeaseDuration>" + std::to_string(lease_for_processes(processes)) +
-         "s</LeaseDuration></Discovery><Internal><HeartbeatInterval>4s</HeartbeatInterval>"
+         "s</LeaseDuration></Discovery><Internal>" + heartbeat +
          "<MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>";
 }
 
 std::string sizing_fragment(int processes) {
   if (processes < 1) throw std::invalid_argument("sizing_fragment: processes must be positive");
   return "<Discovery><MaxAutoParticipantIndex>" + std::to_string(std::min(250, processes + 8)) +
-         "</MaxAutoParticipantIndex></Discovery>" + large_run_fragment(processes);
+         "</MaxAutoParticipantIndex></Discovery>" + timing_fragment(processes);
 }
 
 }  // namespace swarm::dds

@@ -217,11 +217,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
     throw std::invalid_argument("--isolation netns generates every process's DDS config; it cannot be combined with --dds-config");
   std::optional<isolation::RunNetwork> netns;
   std::optional<isolation::NetnsGuard> in_observer_netns;
-  // A member's generated config (one participant index per namespace), and a large run's lease
-  // and heartbeats.
-  const auto netns_uri = [&netns, large = dds::large_run_fragment(n + 3)](const std::string& member) {
-    const std::string u = netns->uri_of(member);
-    return large.empty() ? u : u + "," + large;
+  // A member's generated config (one participant index per namespace), and the run's heartbeat
+  // (and a large run's lease).
+  const auto netns_uri = [&netns, timing = dds::timing_fragment(n + 3)](const std::string& member) {
+    return netns->uri_of(member) + "," + timing;
   };
   if (opts.isolation == "netns") {
     netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
