@@ -15,6 +15,9 @@
     at 100 ms; 5.6 s, 7.2 CPU-s, 100 k datagrams at 1 s. 64 processes: not ready within 40 s at
     100 ms; 11.6 s at 1 s. Writers still piggyback heartbeats on data, so steady traffic is acked
     at once; only the repair of a lost packet (none seen on loopback) can wait up to 1 s.
+    `swarm run` replaces it with one sized to the run (100 ms up to 20 processes, then growing
+    with the square of the run; dds::heartbeat_ms_for_processes): 1 s costs a 16-agent run 2-3 s
+    of start-up, because a discovery packet that arrives before its sender is known waits for it.
   Every swarm process and test loads this file unless the dds-config option or CYCLONEDDS_URI says otherwise.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
