@@ -44,15 +44,16 @@ class AgentShell {
         report_(participant_),
         readings_(participant_, dds::agent_partition(id)),
         clock_(participant_),
-        peer_poses_(participant_),
+        peer_poses_(participant_, logic_.uses_peers()),
         measurement_writer_(participant_),
         waitset_(participant_),
         groups_(participant_, id, agent::group_config(logic_.config(), sc_.clock.lockstep), log_,
-                groups::GroupShell::Poses::FedByCaller),
+                groups::GroupShell::Poses::FedByCaller,
+                logic_.uses_peers() ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish),
         scripted_(scripted) {
     waitset_.attach(readings_);
     waitset_.attach(clock_);
-    waitset_.attach(peer_poses_);
+    peer_poses_.attach(waitset_);
     if (logic_.uses_peers()) {
       coop_.emplace(participant_);
       waitset_.attach(coop_->measurements);
@@ -328,7 +329,7 @@ class AgentShell {
     log_->info("agent {} ends at step {} ({}) at ({:.3f}, {:.3f}, {:.3f})", cfg.id, acted_, reason_, p.position.x(),
                p.position.y(), p.position.z());
     const std::string name = "agent-" + std::to_string(cfg.id);
-    nlohmann::json topics = {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", peer_poses_.received()}}},
+    nlohmann::json topics = {{"swarm/pose", {{"written", pose_writer_.written()}, {"received", 0}}},
                              {"swarm/measurement", {{"written", measurement_writer_.written()}, {"received", coop_ ? coop_->measurements.received() : 0}}},
                              {"swarm/group/estimate", {{"written", coop_ ? coop_->estimate_writer.written() : 0}, {"received", coop_ ? coop_->estimates.received() : 0}}},
                              {"swarm/switch", {{"written", coop_ ? coop_->switch_writer.written() : 0}, {"received", coop_ ? coop_->switches.received() : 0}}},
@@ -336,6 +337,7 @@ class AgentShell {
                              {"swarm/clock", {{"received", clock_.received()}}},
                              {"swarm/event", {{"written", events_.written() + 1}}}};
     topics.update(groups_.topics_report());
+    topics[peer_poses_.topic()]["received"] = peer_poses_.received();
     nlohmann::json rep = {
         {"process", name},
         {"agent", cfg.id},
@@ -357,7 +359,7 @@ class AgentShell {
     msg::PublisherReport pr;
     pr.process = name;
     pr.pid = static_cast<std::uint32_t>(::getpid());
-    pr.counts = {{"swarm/pose", pose_writer_.written(), peer_poses_.received(), 0},
+    pr.counts = {{"swarm/pose", pose_writer_.written(), logic_.uses_peers() ? peer_poses_.received() : 0, 0},
                  {"swarm/measurement", measurement_writer_.written(), 0, 0},
                  {"swarm/reading", 0, readings_.received(), dropped_},
                  {"swarm/group/msg", groups_.messages_written(), groups_.messages_received(), 0}};
@@ -378,7 +380,29 @@ class AgentShell {
   dds::Writer<msg::PublisherReport> report_;
   dds::Reader<msg::Reading> readings_;
   dds::Reader<msg::Clock> clock_;
-  dds::Reader<msg::Pose> peer_poses_;
+  // Peers' poses: every step's (swarm/pose) for a strategy that uses its peers; otherwise only
+  // their presence (swarm/presence, a few times a second), which is all the group service needs
+  // to pick candidates. A gradient agent of a 128-agent run no longer takes 127 poses a step.
+  class PeerPoses {
+   public:
+    PeerPoses(dds::Participant& p, bool every_step) {
+      if (every_step) every_step_.emplace(p);
+      else presence_.emplace(p);
+    }
+    void attach(dds::WaitSet& ws) {
+      if (every_step_) ws.attach(*every_step_);
+      else ws.attach(*presence_);
+    }
+    std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
+    std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
+    std::uint32_t matched_writers() const { return every_step_ ? every_step_->matched_writers() : presence_->matched_writers(); }
+    const char* topic() const { return every_step_ ? dds::Topic<msg::Pose>::name : dds::PresenceTopic::name; }
+
+   private:
+    std::optional<dds::Reader<msg::Pose>> every_step_;
+    std::optional<dds::Reader<msg::Pose, dds::PresenceTopic>> presence_;
+  };
+  PeerPoses peer_poses_;
   // Every agent publishes its readings as measurements (the recording's field samples). Reading
   // peers' measurements, and the group estimates and switches, only a strategy that uses peers
   // does (not gradient): an endpoint that is never used still costs discovery with every process

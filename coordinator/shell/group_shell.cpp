@@ -46,9 +46,10 @@ constexpr std::size_t kMaxEvents = 200;
 }  // namespace
 
 GroupShell::GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log,
-                       Poses poses)
-    : member_(self, cfg), log_(std::move(log)), msg_reader_(p), msg_writer_(p), state_writer_(p) {
+                       Poses poses, Presence presence)
+    : member_(self, cfg), log_(std::move(log)), msg_reader_(p), msg_writer_(p), state_writer_(p), self_(self) {
   if (poses == Poses::OwnReader) poses_.emplace(p);
+  if (presence == Presence::Publish) presence_writer_.emplace(p);
 }
 
 void GroupShell::attach(dds::WaitSet& ws) {
@@ -56,7 +57,14 @@ void GroupShell::attach(dds::WaitSet& ws) {
   if (poses_) ws.attach(*poses_);
 }
 
-void GroupShell::on_own_pose(const msg::Pose& p, double now_s) { member_.on_pose(p, now_s); }
+void GroupShell::on_own_pose(const msg::Pose& p, double now_s) {
+  member_.on_pose(p, now_s);
+  publish_presence(p, now_s);
+}
+
+void GroupShell::publish_presence(const msg::Pose& p, double now_s) {
+  if (presence_writer_ && presence_.due(p, now_s)) presence_writer_->write(p);
+}
 
 void GroupShell::on_pose_sample(const dds::Sample<msg::Pose>& s, double now_s) {
   if (s.valid) {
@@ -74,6 +82,8 @@ void GroupShell::poll(double now_s, msg::Step step) {
   if (poses_)
     for (auto& s : poses_->take()) {
       on_pose_sample(s, now_s);
+      // The coordinator's agent publishes only swarm/pose: its presence comes from here.
+      if (s.valid && s.data.agent_id == self_) publish_presence(s.data, now_s);
       any = true;
     }
   any |= fed_since_tick_;
@@ -158,7 +168,8 @@ nlohmann::json GroupShell::topics_report() const {
             {"received", received_},
             {"sent_by_kind", sent_by_kind_},
             {"received_by_kind", received_by_kind_}}},
-          {"swarm/group/state", {{"written", state_writer_.written()}}}};
+          {"swarm/group/state", {{"written", state_writer_.written()}}},
+          {"swarm/presence", {{"written", presence_writer_ ? presence_writer_->written() : 0}}}};
 }
 
 nlohmann::json GroupShell::groups_report(double now_s) const {

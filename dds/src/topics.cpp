@@ -387,4 +387,10 @@ SWARM_DDS_WIRE(PublisherReport, TransientLocal, 1)
 
 #undef SWARM_DDS_WIRE
 
+// The latest presence per agent (a late joiner gets every agent's current one).
+const dds_qos_t* PresenceTopic::qos() {
+  static const dds_qos_t* q = make_qos(Durability::TransientLocal, 1);
+  return q;
+}
+
 }  // namespace swarm::dds

@@ -112,25 +112,27 @@ struct Wire {
   static dds_return_t take(dds_entity_t reader, std::vector<Sample<M>>& out, std::size_t max);
 };
 
-template <typename M>
+// T: the topic (name and QoS); by default M's own (topics.hpp). Another T carries the same type
+// under another name (PresenceTopic).
+template <typename M, typename T = Topic<M>>
 class Writer {
  public:
   explicit Writer(Participant& p, const std::string& partition = {}) {
-    auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(), Topic<M>::name), Topic<M>::qos(), partition);
+    auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     w_ = w;
   }
   // Publishes m; throws DdsError on failure. The fault layer (fault_gate.hpp) may drop or delay it.
   void write(const M& m) {
     if (detail::faults_active()) [[unlikely]] {
-      const faults::Decision d = detail::decide_write(Topic<M>::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
+      const faults::Decision d = detail::decide_write(T::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
       if (d.drop) {
         ++fault_dropped_;
         if constexpr (!detail::has_drop_marker<M>) return;  // not sent: not counted as written
         else {
           M marker = m;
           marker.dropped = true;
-          check(Wire<M>::write(w_, marker), Topic<M>::name);
+          check(Wire<M>::write(w_, marker), T::name);
           ++written_;
           return;
         }
@@ -142,14 +144,14 @@ class Writer {
         return;
       }
     }
-    check(Wire<M>::write(w_, m), Topic<M>::name);
+    check(Wire<M>::write(w_, m), T::name);
     ++written_;
   }
   // Samples the fault layer dropped / delayed.
   std::uint64_t fault_dropped() const { return fault_dropped_; }
   std::uint64_t fault_delayed() const { return fault_delayed_; }
   // Disposes the instance of m (its key), e.g. a group that ended.
-  void dispose(const M& m) { check(Wire<M>::dispose(w_, m), Topic<M>::name); }
+  void dispose(const M& m) { check(Wire<M>::dispose(w_, m), T::name); }
   std::uint64_t written() const { return written_; }
   std::uint32_t matched_readers() const {
     dds_publication_matched_status_t st{};
@@ -165,22 +167,22 @@ class Writer {
   std::uint64_t fault_dropped_ = 0, fault_delayed_ = 0;
 };
 
-template <typename M>
+template <typename M, typename T = Topic<M>>
 class Reader {
  public:
   explicit Reader(Participant& p, const std::string& partition = {}) {
-    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), Topic<M>::name), Topic<M>::qos(), partition);
+    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     r_ = r;
   }
   // Takes up to `max` samples (data and instance-state notifications, e.g. a writer that died).
   std::vector<Sample<M>> take(std::size_t max = 1024) {
     std::vector<Sample<M>> out;
-    check(Wire<M>::take(r_, out, max), Topic<M>::name);
+    check(Wire<M>::take(r_, out, max), T::name);
     if (detail::faults_active()) [[unlikely]] {
       // A partition: samples from agents on the other side never reach this process.
       std::erase_if(out, [this](const Sample<M>& s) {
-        const bool hide = s.valid && detail::ignore_read(Topic<M>::name, detail::sender_of(s.data), detail::step_of(s.data));
+        const bool hide = s.valid && detail::ignore_read(T::name, detail::sender_of(s.data), detail::step_of(s.data));
         fault_ignored_ += hide ? 1 : 0;
         return hide;
       });
@@ -209,8 +211,8 @@ class Reader {
 class WaitSet {
  public:
   explicit WaitSet(Participant& p);
-  template <typename M>
-  void attach(Reader<M>& r) { attach_reader(r.get()); }
+  template <typename M, typename T>
+  void attach(Reader<M, T>& r) { attach_reader(r.get()); }
   // Returns true if woken by data or an interrupt, false on timeout.
   bool wait(std::chrono::nanoseconds timeout);
 

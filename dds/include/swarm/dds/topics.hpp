@@ -27,6 +27,16 @@ SWARM_DDS_TOPIC(PublisherReport, "swarm/report")
 
 #undef SWARM_DDS_TOPIC
 
+// An agent's pose at a lower rate (groups::PresenceSchedule says when), for peers that only need
+// to know where everyone is: the group service of a gradient agent picks its nearest free agents
+// from it. Readers of every step's pose (the field service, the recorder, cooperating peers) read
+// swarm/pose. With 128 agents, every agent taking 127 poses a step was most of a run's traffic
+// (README "Performance" (d)). Not recorded: its samples are copies of poses the recorder has.
+struct PresenceTopic {
+  static constexpr const char* name = "swarm/presence";
+  static const dds_qos_t* qos();
+};
+
 }  // namespace swarm::dds
 
 namespace swarm::dds {

@@ -17,6 +17,7 @@
 
 #include "swarm/dds/topics.hpp"
 #include "swarm/groups/group_member.hpp"
+#include "swarm/groups/presence.hpp"
 
 namespace swarm::groups {
 
@@ -38,9 +39,15 @@ class GroupShell {
   // process instead of two halves the pose topic's matches, which in a run of a hundred agent
   // processes is discovery work that every process does with every other.
   enum class Poses { OwnReader, FedByCaller };
-  // Creates the GroupMessage reader/writer, the GroupState writer and (OwnReader) a Pose reader on `p`.
+  // Whether the shell republishes its agent's pose on swarm/presence (dds::PresenceTopic, when:
+  // PresenceSchedule), for peers that read presence instead of every step's pose: its own poses
+  // (on_own_pose) and, with Poses::OwnReader, those of its agent that its reader takes (the
+  // coordinator of an agent that publishes only swarm/pose).
+  enum class Presence { Publish, None };
+  // Creates the GroupMessage reader/writer, the GroupState writer, (OwnReader) a Pose reader and
+  // (Publish) a presence writer on `p`.
   GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log,
-             Poses poses = Poses::OwnReader);
+             Poses poses = Poses::OwnReader, Presence presence = Presence::Publish);
 
   // Attach the shell's readers, so that protocol traffic wakes the caller's loop.
   void attach(dds::WaitSet& ws);
@@ -50,9 +57,11 @@ class GroupShell {
   // Feed every pending sample, tick (at most every tick_period_s unless a sample came in),
   // publish what came out. Call at least every 50 ms with the wall clock (runtime::wall_seconds).
   void poll(double now_s, msg::Step step);
-  // Our own pose, without waiting for its DDS echo (the shell still gets the echo).
+  // Our own pose, without waiting for its DDS echo (the shell still gets the echo); with
+  // Presence::Publish, also published as presence when it is due.
   void on_own_pose(const msg::Pose& p, double now_s);
-  // Poses::FedByCaller: every sample of the pose topic, our own echo and not-alive notices included.
+  // Poses::FedByCaller: every sample of the pose (or presence) topic the caller reads, our own
+  // echo and not-alive notices included.
   void on_pose_sample(const dds::Sample<msg::Pose>& s, double now_s);
   // Scripted or strategy-driven request for help; the outcome is logged and kept for the report.
   void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
@@ -66,7 +75,7 @@ class GroupShell {
   const GroupMember& member() const { return member_; }
 
   // {"swarm/group/msg": {written, received, sent_by_kind, received_by_kind},
-  //  "swarm/group/state": {written}} for the report's "topics".
+  //  "swarm/group/state": {written}, "swarm/presence": {written}} for the report's "topics".
   nlohmann::json topics_report() const;
   // The report's "groups" section: requests (with request-to-commit latency), events, role.
   nlohmann::json groups_report(double now_s) const;
@@ -77,6 +86,7 @@ class GroupShell {
 
  private:
   void flush(double now_s);
+  void publish_presence(const msg::Pose& p, double now_s);
 
   GroupMember member_;
   std::shared_ptr<spdlog::logger> log_;
@@ -85,6 +95,9 @@ class GroupShell {
   dds::Writer<msg::GroupMessage> msg_writer_;
   dds::Writer<msg::GroupState> state_writer_;
   std::optional<dds::Reader<msg::Pose>> poses_;
+  std::optional<dds::Writer<msg::Pose, dds::PresenceTopic>> presence_writer_;
+  PresenceSchedule presence_;
+  msg::AgentId self_;
   double last_tick_ = -1e300;
   bool fed_since_tick_ = false;  // a pose came in since the last poll
   std::uint64_t received_ = 0;
