@@ -86,14 +86,17 @@ class AgentShell {
     publish_pose(logic_.initial_pose(0.0));
     last_world_heard_ = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
-    auto next_tick = Clock::now() + period;
+    // Wall clock: the agent's own timer, started by the world's first step.
+    std::optional<Clock::time_point> next_tick;
     int rc = runtime::kExitOk;
     while (true) {
       if (runtime::stop_requested()) { rc = runtime::kExitInterrupted; reason_ = "interrupted"; break; }
-      // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2.
+      // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2. (Until
+      // the world's first step there is no tick to wake for: a wait of zero there made every
+      // agent of a wall-clock run spin through the whole start-up.)
       const Clock::duration cap = std::chrono::milliseconds(25);
-      waitset_.wait(sc_.clock.lockstep ? std::chrono::nanoseconds(cap)
-                                       : std::chrono::nanoseconds(std::clamp<Clock::duration>(next_tick - Clock::now(), Clock::duration::zero(), cap)));
+      waitset_.wait(std::chrono::nanoseconds(
+          next_tick ? std::clamp<Clock::duration>(*next_tick - Clock::now(), Clock::duration::zero(), cap) : cap));
       take_inputs();
       // Stamped with the world's step (common to all agents, also in wall-clock mode, where each
       // agent's own step count runs on its own timer).
@@ -111,9 +114,20 @@ class AgentShell {
         // Act at the world's step once the reply to the previous pose is in (or marked lost).
         while (clock_step_ > acted_ && replied_through_ > acted_)
           if (!act(pending_ ? *pending_ : (clock_step_ > acted_ + 1 ? clock_step_ : acted_ + 1), false)) break;
-      } else if (Clock::now() >= next_tick && clock_step_ > 0) {
-        act(acted_ + 1, true);
-        next_tick += period;
+      } else if (clock_step_ > 0) {
+        const auto now = Clock::now();
+        if (!next_tick) next_tick = now;
+        if (now >= *next_tick) {
+          act(acted_ + 1, true);
+          // A step more than a period late is not caught up on with a burst of steps (that
+          // would flood the world and the peers exactly when the machine is short of time):
+          // the timer starts again from now.
+          *next_tick += period;
+          if (now - *next_tick > period) {
+            ++late_steps_;
+            *next_tick = now + period;
+          }
+        }
       }
     }
     finish();
@@ -349,6 +363,7 @@ class AgentShell {
         {"mode", msg::to_string(p.mode)},
         {"strategy", agent::to_string(cfg.strategy)},
         {"forced_steps", forced_steps_},
+        {"late_steps", late_steps_},
         {"n_min", logic_.last_n_min()},
         {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
         {"rss_mb", runtime::rss_mb()},
@@ -430,6 +445,7 @@ class AgentShell {
   bool wait_warned_ = false;
   std::string waiting_for_;
   std::uint64_t forced_steps_ = 0;
+  std::uint64_t late_steps_ = 0;  // wall clock: steps whose timer had fallen behind by more than a period
 
   static constexpr std::size_t kMaxTrajectory = 20000;
   static constexpr double kPeerWaitS = 10.0;
