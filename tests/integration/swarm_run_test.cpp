@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <iterator>
+#include <map>
+#include <sstream>
 #include <set>
 
 #include "swarm/dds/topics.hpp"
@@ -278,4 +281,80 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   EXPECT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0)
       << "the agent gave up on a world that had not started (exit " << WEXITSTATUS(status) << ")";
   ::kill(field.pid, SIGCONT);
+}
+
+namespace {
+// CPU seconds (user + system) a process has used so far, from /proc/PID/stat.
+double cpu_seconds(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  const std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
+  std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};
+  if (fields.size() < 13) return -1.0;
+  return static_cast<double>(std::stoll(fields[11]) + std::stoll(fields[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+}  // namespace
+
+// A wall-clock agent's timer starts at the world's first step. Before, it ran from the agent's
+// own start: while the world waited for the others, the agent's tick was overdue, it waited with
+// a timeout of zero (one core spent spinning per agent, which slowed a large start-up by
+// minutes), and at the first step it caught up with a burst of steps published at once.
+TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWithoutABurst) {
+  const std::string dir = fresh_dir("wallclock-start");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/wall.yaml";
+  {
+    std::ofstream f(file);
+    f << "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+         "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+         "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+         "stop: {max_steps: 10000, distance_tolerance: 0.01}\n";
+  }
+  const runtime::DomainLease domain;
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Reader<msg::Pose> poses(p);
+  const std::vector<std::string> common = {"--scenario", file, "--run-dir", dir, "--domain", std::to_string(domain.domain())};
+  auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    return argv;
+  };
+  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
+  Child first = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent0.out");
+  Child second;
+  struct Cleanup {
+    std::vector<Child*> children;
+    ~Cleanup() {
+      for (Child* c : children)
+        if (c->pid > 0) {
+          ::kill(c->pid, SIGTERM);
+          c->wait(10s);
+        }
+    }
+  } cleanup{{&first, &second, &field}};
+
+  // 1. The world waits for agent 1, which is not there: agent 0 waits too, without using the CPU.
+  std::this_thread::sleep_for(1s);
+  const double cpu0 = cpu_seconds(first.pid);
+  std::this_thread::sleep_for(2s);
+  const double waiting_cpu = cpu_seconds(first.pid) - cpu0;
+  ASSERT_GE(cpu0, 0.0);
+  // (Measured: 0.01 CPU-s now; 0.3 before, on an idle machine.)
+  EXPECT_LT(waiting_cpu, 0.15) << "agent 0 used " << waiting_cpu << " CPU-s in 2 s of waiting for the world";
+
+  // 2. Agent 1 comes, the world starts: agent 0's steps come one per period, not all at once.
+  second = Child::start(with({bin("swarm-agent"), "--id", "1"}), dir + "/agent1.out");
+  std::map<msg::Step, std::int64_t> published;  // agent 0: step -> its pose's source timestamp
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (published.size() < 12 && std::chrono::steady_clock::now() < deadline) {
+    for (auto& s : poses.take())
+      if (s.valid && s.data.agent_id == 0 && s.data.step > 0) published.try_emplace(s.data.step, s.source_timestamp_ns);
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GE(published.size(), 12u) << "agent 0 did not step";
+  // Every step from the first arrived (a burst of more than the pose topic's history of 8 at
+  // once would have overrun this reader), and they were spread over their periods.
+  for (msg::Step k = 1; k <= 11; ++k) ASSERT_TRUE(published.count(k)) << "agent 0's pose of step " << k << " never arrived";
+  const double first_ten_s = static_cast<double>(published.at(11) - published.at(1)) * 1e-9;
+  EXPECT_GT(first_ten_s, 0.7) << "steps 1-11 of agent 0 came within " << first_ten_s << " s (10 periods are 1 s)";
+  EXPECT_LT(first_ten_s, 3.0);
 }
