@@ -94,16 +94,12 @@ std::set<msg::AgentId> pick_requesters(const std::vector<Vec3>& starts) {
 
 TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsReplaced) {
   const std::string dir = fresh_dir("groups");
-  std::filesystem::create_directories(dir);
-  const std::string file = dir + "/groups.yaml";
-  {
-    std::ofstream f(file);
-    // Wall clock at 10 Hz, agents barely moving, no reachable stop: the test ends the run.
-    f << "name: groups12\nseed: 7\nfield: {kind: bowl}\nnoise: {kind: none}\n"
-         "agents: {count: 12, region: {min: [0, 0], max: [2, 2]}, max_step: 0.01}\n"
-         "strategy: {type: gradient, step: 0.001}\nclock: {mode: wallclock, rate_hz: 10}\n"
-         "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n";
-  }
+  // Wall clock at 10 Hz, agents barely moving, no reachable stop: the test ends the run.
+  const std::string file = write_scenario(dir, "groups",
+                                          "name: groups12\nseed: 7\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+                                          "agents: {count: 12, region: {min: [0, 0], max: [2, 2]}, max_step: 0.01}\n"
+                                          "strategy: {type: gradient, step: 0.001}\nclock: {mode: wallclock, rate_hz: 10}\n"
+                                          "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n");
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::GroupState> states(p);

@@ -27,6 +27,14 @@ inline std::string fresh_dir(const std::string& name) {
   return d.string();
 }
 
+// Writes `yaml` to DIR/NAME.yaml (creating DIR) and returns its path: a test's own scenario.
+inline std::string write_scenario(const std::string& dir, const std::string& name, const std::string& yaml) {
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name + ".yaml";
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 inline bool alive(pid_t pid) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
   if (!f) return false;

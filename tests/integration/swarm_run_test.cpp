@@ -301,15 +301,11 @@ double cpu_seconds(pid_t pid) {
 // minutes), and at the first step it caught up with a burst of steps published at once.
 TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWithoutABurst) {
   const std::string dir = fresh_dir("wallclock-start");
-  std::filesystem::create_directories(dir);
-  const std::string file = dir + "/wall.yaml";
-  {
-    std::ofstream f(file);
-    f << "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
-         "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
-         "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
-         "stop: {max_steps: 10000, distance_tolerance: 0.01}\n";
-  }
+  const std::string file = write_scenario(dir, "wall",
+                                          "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+                                          "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+                                          "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+                                          "stop: {max_steps: 10000, distance_tolerance: 0.01}\n");
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Pose> poses(p);
