@@ -116,7 +116,7 @@ FaultInjector::Resolved FaultInjector::resolve(const std::string& target, const 
   return {target, ""};
 }
 
-void FaultInjector::poll(const Observer& obs, bool commands) {
+void FaultInjector::poll(const Observer& obs, bool live_commands) {
   const double now = runtime::wall_seconds();
   if (!mission_start_wall_ && obs.step() >= 1) {
     mission_start_wall_ = now;
@@ -124,7 +124,7 @@ void FaultInjector::poll(const Observer& obs, bool commands) {
     held_.clear();
   }
   const double t = mission_start_wall_ ? now - *mission_start_wall_ : -1.0;  // run time (events)
-  if (commands) take_commands(obs);
+  if (live_commands) take_commands(obs);
   for (const auto& f : schedule_.due(obs.step(), now - created_wall_)) {
     waiting_since_.erase(f.index);
     fire(f, obs, t);

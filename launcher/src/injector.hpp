@@ -56,8 +56,8 @@ class FaultInjector {
   // RUN_DIR/faults/<process>.json: the --faults file of a process.
   std::string fault_file(const std::string& process) const;
   // Fires what is due and takes the live commands (RUN_DIR/control/); call every loop iteration.
-  // take_commands false: planned faults only; live commands (`swarm fault`) wait in their folder.
-  void poll(const Observer& obs, bool take_commands = true);
+  // live_commands false: planned faults only; live commands (`swarm fault`) wait in their folder.
+  void poll(const Observer& obs, bool live_commands = true);
   // An exit this injector caused (kill, restart): not a failure of the run.
   bool caused(const ChildExit& e) const;
   // Continues every process it paused, answers pending commands and reports the launcher's

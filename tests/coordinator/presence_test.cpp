@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "swarm/groups/group_member.hpp"
 #include "swarm/groups/presence.hpp"
 
 using namespace swarm;
@@ -40,8 +41,8 @@ TEST(Presence, ASlowRunPublishesAtLeastTwiceASecondSoThatPeersNeverSeeAStalePosi
   EXPECT_EQ(published(s, 10, 0.25), (std::vector<msg::Step>{0, 2, 4, 5, 7, 9, 10}));
   PresenceSchedule one_hz;
   EXPECT_EQ(published(one_hz, 3, 1.0), (std::vector<msg::Step>{0, 1, 2, 3}));
-  const double stale_s = 1.0;  // groups::Config::pose_stale_s
-  EXPECT_LT(PresenceSchedule::kMaxGapS, stale_s);
+  // A peer's position is used to pick candidates only while it is fresher than pose_stale_s.
+  EXPECT_LT(PresenceSchedule::kMaxGapS, groups::Config{}.pose_stale_s);
 }
 
 TEST(Presence, JoiningAGroupOrChangingModeIsPublishedAtOnce) {
