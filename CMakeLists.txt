@@ -50,6 +50,7 @@ add_subdirectory(strategies)     # swarm_strategies: switching, cooperative grou
 add_subdirectory(tracking)       # swarm_tracking: bearings-only target tracking (Sec. 6.4)
 add_subdirectory(surface)        # swarm_surface: 3D level-surface curve tracking (Ch. VII)
 add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
+add_subdirectory(driver)         # swarm_driver: the agent's and the world's step drivers (pure)
 add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion
 add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)
 add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver

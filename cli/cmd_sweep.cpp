@@ -22,9 +22,9 @@
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/field/world.hpp"
+#include "swarm/report/mission_record.hpp"
 #include "swarm/sim/simulation.hpp"
-#include "swarm/surface/episode.hpp"
-#include "swarm/tracking/episode.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -78,14 +78,18 @@ EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed)
   try {
     sim::EpisodeOptions o;
     o.record_trajectories = false;
+    o.record_mission = false;
     const sim::EpisodeResult r = sim::run_episode(s, o);
     e.converged = r.converged;
     e.steps = r.steps;
     e.final_distance = r.final_distance;
     e.to_cooperative = sim::cooperation_steps(r);
     e.to_individual = sim::back_switch_steps(r);
+    // Each group's size when it formed, in the order of group ids (as `swarm run` lists them).
+    std::map<msg::GroupId, std::size_t> sizes;
     for (const auto& g : r.groups)
-      if (g.kind == "committed") e.group_sizes.push_back(g.members.size());
+      if (g.kind == "committed") sizes.emplace(g.group_id, g.members.size());
+    for (const auto& [id, size] : sizes) e.group_sizes.push_back(size);
   } catch (const std::exception& ex) {
     e.error = ex.what();
   }
@@ -116,15 +120,18 @@ EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std
     e.converged = j.value("converged", false);
     e.steps = j.value("steps", 0ULL);
     e.final_distance = j.value("final_distance", 0.0);
+    // The distinct steps of the switches to cooperation and back, in order (as sim's).
     if (j.contains("switches"))
       for (const auto& s : j["switches"]) {
         const std::string from = s.value("from", ""), to = s.value("to", "");
         const std::uint64_t st = s.value("step", 0ULL);
-        if (from == "individual" && to == "cooperative" && (e.to_cooperative.empty() || e.to_cooperative.back() != st))
-          e.to_cooperative.push_back(st);
-        if (from == "cooperative" && to == "individual" && (e.to_individual.empty() || e.to_individual.back() != st))
-          e.to_individual.push_back(st);
+        if (from == "individual" && to == "cooperative") e.to_cooperative.push_back(st);
+        if (from == "cooperative" && to == "individual") e.to_individual.push_back(st);
       }
+    for (auto* v : {&e.to_cooperative, &e.to_individual}) {
+      std::sort(v->begin(), v->end());
+      v->erase(std::unique(v->begin(), v->end()), v->end());
+    }
     if (j.contains("groups"))
       for (const auto& g : j["groups"])
         if (g.contains("members")) e.group_sizes.push_back(g["members"].size());
@@ -136,10 +143,11 @@ EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std
 }
 
 
-// ---- Missions swept as in-process episodes of their own library, or as real runs ---------------
-// track_bearing (swarm_tracking, Sec. 6.4) and surface_curve (swarm_surface, Ch. VII), whose
-// agents also run as processes under `swarm run`: each episode reports the figures the thesis
-// reports for that mission.
+// ---- Missions: track_bearing (Sec. 6.4) and surface_curve (Ch. VII) ----------------------------
+// Each episode, in process (sim::run_episode, the processes' drivers on the in-memory bus) or as a
+// real `swarm run`, reports the figures the thesis reports for that mission. Both modes make
+// them with the same functions from the same kind of record (report/mission_record.hpp): what the
+// agents and the world published, read from the bus or from run.db.
 struct MissionSummary {
   std::uint64_t seed = 0;
   std::string error;
@@ -149,7 +157,7 @@ struct MissionSummary {
   double final_estimate_error = 0.0;  // at the last step
   std::vector<std::uint64_t> merge_steps;
   std::vector<tracking::TargetFigures> targets;  // per target (more than one: the figures above are target 0's)
-  // surface_curve, after `settle` steps
+  // surface_curve, over the second half of the run
   double level_error = 0.0;      // median |z(r_c) - C|
   double max_level_error = 0.0;
   double direction_error = 0.0;  // median |principal-direction error|, degrees
@@ -158,36 +166,55 @@ struct MissionSummary {
 
 bool is_mission(const std::string& type) { return type == "track_bearing" || type == "surface_curve"; }
 
-MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed, std::uint64_t settle) {
+// A mission's figures from the summary's "tracking" or "surface" object (report::tracking_summary,
+// report::surface_summary), the same for both modes.
+void read_mission_figures(const nlohmann::json& t, bool track, MissionSummary& m) {
+  if (track) {
+    m.final_distance = t.value("final_distance", 0.0);
+    m.estimate_error = t.value("estimate_error_second_half", 0.0);
+    m.final_estimate_error = t.value("final_estimate_error", 0.0);
+    m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
+    for (const auto& x : t.value("targets", nlohmann::json::array()))
+      m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
+                                                  x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});
+  } else {
+    m.level_error = t.value("level_error_median", 0.0);
+    m.max_level_error = t.value("level_error_max", 0.0);
+    m.direction_error = t.value("direction_error_deg_median", 0.0);
+    m.within20 = t.value("fraction_within_20deg", 0.0);
+  }
+}
+
+// The episode the pictures and figures are made of (nullopt when the run published none).
+struct MissionEpisodes {
+  std::optional<tracking::TrackEpisode> track;
+  std::optional<surface::SurfaceEpisode> surface;
+};
+MissionEpisodes mission_episodes(const scenario::Scenario& s) {
+  const sim::EpisodeResult r = sim::run_episode(s);
+  const report::MissionRecord rec = report::mission_record(r);
+  MissionEpisodes e;
+  if (s.strategy.type == "track_bearing") {
+    e.track = report::tracking_episode(rec, &s.strategy.track);
+  } else {
+    const field::World world(s.world, s.seed);
+    e.surface = report::surface_episode(rec, world.field());
+  }
+  return e;
+}
+
+MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed) {
   scenario::Scenario s = base;
   s.seed = seed;
   MissionSummary m;
   m.seed = seed;
   try {
-    if (s.strategy.type == "track_bearing") {
-      const tracking::TrackFigures f = tracking::figures(tracking::run_episode(s, seed));
-      m.final_distance = f.final_distance;
-      m.estimate_error = f.estimate_error;
-      m.final_estimate_error = f.final_estimate_error;
-      m.merge_steps = f.merge_steps;
-      m.targets = f.targets;
-    } else {
-      const surface::SurfaceEpisode e = surface::run_episode(s, seed);
-      if (e.steps.size() <= settle)
-        throw std::runtime_error("the episode has " + std::to_string(e.steps.size()) + " steps, not more than --settle " +
-                                 std::to_string(settle));
-      std::vector<double> lv, dv;
-      std::size_t in = 0;
-      for (std::size_t k = settle; k < e.steps.size(); ++k) {
-        lv.push_back(std::abs(e.centre_value[k] - s.strategy.surface.level));
-        dv.push_back(std::abs(e.direction_error[k]));
-        in += dv.back() <= 20.0;
-      }
-      m.level_error = quantile(lv, 0.5);
-      m.max_level_error = *std::max_element(lv.begin(), lv.end());
-      m.direction_error = quantile(dv, 0.5);
-      m.within20 = static_cast<double>(in) / static_cast<double>(dv.size());
-    }
+    const bool track = s.strategy.type == "track_bearing";
+    const MissionEpisodes e = mission_episodes(s);
+    if (track && !e.track) throw std::runtime_error("the episode published no tracking estimate");
+    if (!track && !e.surface) throw std::runtime_error("the episode published no surface estimate");
+    read_mission_figures(track ? report::tracking_summary(*e.track) : report::surface_summary(*e.surface, s.strategy.surface.level),
+                         track, m);
   } catch (const std::exception& ex) {
     m.error = ex.what();
   }
@@ -204,12 +231,10 @@ struct SweepOptions {
   bool json = false;
   bool quiet = false;
   bool episodes = false;
-  std::uint64_t settle = 300;
   std::string picture;  // missions: pictures of the first seed's episode into this folder
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
 };
-// A mission as one real multi-process `swarm run`: its summary's "tracking" figures, or its
-// "surface" figures (over the run's second half, not --settle).
+// A mission as one real multi-process `swarm run`: its summary's "tracking" or "surface" figures.
 MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
                                std::optional<int> agents, const std::string& runs_dir, bool track) {
   MissionSummary m;
@@ -223,19 +248,8 @@ MissionSummary run_mission_dds(const std::string& path, const std::string& name,
     } else if (r.exit_code != runtime::kExitOk || !t.is_object()) {
       m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " + std::to_string(r.exit_code) +
                 (t.is_object() ? "" : ", no mission figures") + "), see " + j.value("run_dir", std::string("its run folder"));
-    } else if (track) {
-      m.final_distance = t.value("final_distance", 0.0);
-      m.estimate_error = t.value("estimate_error_second_half", 0.0);
-      m.final_estimate_error = t.value("final_estimate_error", 0.0);
-      m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
-      for (const auto& x : t.value("targets", nlohmann::json::array()))
-        m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
-                                                    x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});
     } else {
-      m.level_error = t.value("level_error_median", 0.0);
-      m.max_level_error = t.value("level_error_max", 0.0);
-      m.direction_error = t.value("direction_error_deg_median", 0.0);
-      m.within20 = t.value("fraction_within_20deg", 0.0);
+      read_mission_figures(t, track, m);
     }
   } catch (const std::exception& ex) {
     m.error = ex.what();
@@ -263,7 +277,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
       const std::size_t i = next.fetch_add(1);
       if (i >= n || runtime::stop_requested()) return;
       results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir, track)
-                       : run_mission(sc, o.first_seed + i, o.settle);
+                       : run_mission(sc, o.first_seed + i);
       if (dds && !o.quiet && !o.json)
         std::fprintf(stderr, "%sswarm run %zu/%zu done", ::isatty(STDERR_FILENO) ? "\r" : (i ? "\n" : ""), i + 1, n),
             std::fflush(stderr);
@@ -313,7 +327,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
       j["targets"] = a;
     }
   } else {
-    j["settle_steps"] = dds ? nlohmann::json("second half of each run") : nlohmann::json(o.settle);
+    j["settle_steps"] = "second half of each run";
     j["level"] = sc.strategy.surface.level;
     j["level_error"] = dist(lev);
     j["max_level_error"] = dist(maxlev);
@@ -325,9 +339,10 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     scenario::Scenario s1 = sc;
     s1.seed = o.first_seed;
     const std::string title = sc.name + " seed " + std::to_string(o.first_seed);
-    const std::vector<std::string> files =
-        track ? report::tracking_pictures(tracking::run_episode(s1, o.first_seed), o.picture, title)
-              : report::surface_pictures(surface::run_episode(s1, o.first_seed), s1, o.picture, title);
+    const MissionEpisodes e = mission_episodes(s1);
+    std::vector<std::string> files;
+    if (e.track) files = report::tracking_pictures(*e.track, o.picture, title);
+    else if (e.surface) files = report::surface_pictures(*e.surface, s1, o.picture, title);
     j["pictures"] = files;
   }
   j["elapsed_s"] = elapsed;
@@ -384,11 +399,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
                       fmt(t["final_distance"], "").c_str(), fmt(t["estimate_error"], "").c_str());
       }
     } else {
-      if (dds)
-        std::printf("  second half, |z(r_c) - C| (C = %g): %s\n", sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
-      else
-        std::printf("  after step %llu, |z(r_c) - C| (C = %g): %s\n", static_cast<unsigned long long>(o.settle),
-                    sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
+      std::printf("  second half, |z(r_c) - C| (C = %g): %s\n", sc.strategy.surface.level, fmt(j["level_error"], "").c_str());
       std::printf("  max |z(r_c) - C|:            %s\n", fmt(j["max_level_error"], "").c_str());
       std::printf("  |direction error|:           %s\n", fmt(j["direction_error_deg"], " deg").c_str());
       std::printf("  fraction within +-20 deg:    %s\n", fmt(j["fraction_within_20deg"], "").c_str());
@@ -415,11 +426,9 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "In lock-step both modes give the same trajectories for the same seed.\n\n"
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
-      "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) sweep as in-process episodes of their\n"
-      "own libraries, and report their own figures: group-target distance, estimate error and merge steps;\n"
-      "level error and principal-direction error after --settle steps. Both also sweep as real runs\n"
-      "(--mode dds: their agent processes run the same team code; a 3D run's figures are over its second\n"
-      "half, not --settle).\n"
+      "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) report their own figures, made the same\n"
+      "way in both modes from what the agents published: group-target distance, estimate error and merge\n"
+      "steps; level error and principal-direction error over the second half of each run.\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
       "  swarm sweep thesis-6.4.5-switching --seeds 5 --mode dds\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
@@ -438,8 +447,6 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
-  cmd->add_option("--settle", o->settle, "surface_curve: steps before the level and direction figures count")
-      ->capture_default_str();
   cmd->add_option("--picture", o->picture,
                   "track_bearing, surface_curve: draw the first seed's episode into this folder (PNG)");
   cmd->callback([o, &exit_code] {
@@ -524,7 +531,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
         for (const auto& r : results)
           list.push_back({{"seed", r.seed}, {"converged", r.converged}, {"steps", r.steps},
                           {"final_distance", r.final_distance}, {"to_cooperative", r.to_cooperative},
-                          {"to_individual", r.to_individual}, {"error", r.error}});
+                          {"to_individual", r.to_individual}, {"group_sizes", r.group_sizes}, {"error", r.error}});
         j["list"] = list;
       }
       if (o->json) {

@@ -10,6 +10,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <type_traits>
 #include <sstream>
 #include <set>
 #include <thread>
@@ -51,7 +53,8 @@ class TapReader {
       const double now = runtime::wall_seconds();
       for (const auto& s : buf_)
         if (s.valid) {
-          db.add(s.data, now);
+          if constexpr (std::is_same_v<M, msg::PublisherReport>) db.add(s.data, now);
+          else db.add(s.data, now, writer_of(s.publication));
           if constexpr (requires { s.data.agent_id; }) agents_.insert(s.data.agent_id);
           ++n;
         }
@@ -61,6 +64,14 @@ class TapReader {
     return n;
   }
   std::uint64_t received() const { return received_; }
+  // Who wrote through `publication`: the identity its writer announced (a swarm process's name,
+  // dds::writer_identity), once per writer; empty when it announced none (the database then
+  // names the writer from the sample, recorder::writer_of).
+  const std::string& writer_of(dds_instance_handle_t publication) {
+    auto it = writers_.find(publication);
+    if (it == writers_.end()) it = writers_.emplace(publication, dds::writer_identity(r_, publication)).first;
+    return it->second;
+  }
   // The agents (agent_id) of the samples stored so far, for topics keyed by agent.
   const std::set<msg::AgentId>& agents() const { return agents_; }
   std::uint32_t matched_writers() const {
@@ -74,6 +85,7 @@ class TapReader {
   dds::Entity owned_;
   dds_entity_t r_ = 0;
   std::vector<dds::Sample<M>> buf_;
+  std::map<dds_instance_handle_t, std::string> writers_;
   std::uint64_t received_ = 0;
   std::set<msg::AgentId> agents_;
 };

@@ -926,7 +926,11 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
       coop_start_ = k + static_cast<msg::Step>(cfg_.switching.request_delay);
     } else if (member && group_->group_id == membership_.group_id) {
       group_ = membership_;
-    } else if (group_ && !member) {
+    } else if (group_ && !member && (phase_ == Phase::Gated || mode_ != msg::Mode::Cooperative)) {
+      // Leaving takes effect when a step starts, never in the middle of a cooperative one: a
+      // member that hears mid-step that its group is gone (another member's Dissolve after the
+      // SNR back-switch, whose decision travels in the estimate of step k-1) still completes
+      // the step on the data the others use. When the news arrives then cannot change the run.
       const bool was = mode_ == msg::Mode::Cooperative;
       become_individual();
       if (was) emit_switch(pr, k, msg::Mode::Cooperative, msg::Mode::Individual, "no longer in the group");

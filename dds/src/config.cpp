@@ -8,7 +8,7 @@
 namespace swarm::dds {
 namespace fs = std::filesystem;
 
-std::string use_config(const std::optional<std::string>& explicit_path, const std::string& default_path) {
+std::string resolve_config(const std::optional<std::string>& explicit_path, const std::string& default_path) {
   std::string uri;
   if (explicit_path && !explicit_path->empty()) {
     const std::string& p = *explicit_path;
@@ -27,6 +27,11 @@ std::string use_config(const std::optional<std::string>& explicit_path, const st
                                "); pass --dds-config FILE or set CYCLONEDDS_URI");
     uri = "file://" + p;
   }
+  return uri;
+}
+
+std::string use_config(const std::optional<std::string>& explicit_path, const std::string& default_path) {
+  std::string uri = resolve_config(explicit_path, default_path);
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   return uri;
 }

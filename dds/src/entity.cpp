@@ -1,5 +1,7 @@
 #include "swarm/dds/entity.hpp"
 
+#include <string>
+
 #include <atomic>
 #include <cstring>
 
@@ -19,7 +21,11 @@ std::atomic<dds_domainid_t> g_default_domain{0};
 void set_default_domain(dds_domainid_t domain) { g_default_domain.store(domain); }
 dds_domainid_t default_domain() { return g_default_domain.load(); }
 
-Participant::Participant(const ParticipantOptions& opts) {
+Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity) {
+  if (!opts.config.empty()) {
+    const std::string what = "create DDS domain " + std::to_string(opts.domain) + " with the run's configuration";
+    domain_ = Entity(check(dds_create_domain(opts.domain, opts.config.c_str()), what.c_str()));
+  }
   dds_qos_t* qos = dds_create_qos();
   if (opts.lease.count() > 0)
     dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(static_cast<std::int64_t>(opts.lease.count())));
@@ -39,6 +45,21 @@ dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const char* 
 
 void Participant::interrupt() { dds_set_guardcondition(guard_.get(), true); }
 
+std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication) {
+  if (publication == 0) return {};
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (!ep) return {};
+  std::string id;
+  void* data = nullptr;
+  std::size_t size = 0;
+  if (ep->qos && dds_qget_userdata(ep->qos, &data, &size) && data) {
+    id.assign(static_cast<const char*>(data), size);
+    dds_free(data);
+  }
+  dds_builtintopic_free_endpoint(ep);
+  return id;
+}
+
 namespace detail {
 namespace {
 dds_entity_t partition_parent(Participant& p, const std::string& partition, bool publisher) {
@@ -53,14 +74,16 @@ dds_entity_t partition_parent(Participant& p, const std::string& partition, bool
 
 std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition) {
-  if (partition.empty()) {
-    const dds_entity_t w = check(dds_create_writer(p.get(), topic, qos, nullptr), "create writer");
-    return {w, w};
-  }
-  const dds_entity_t pub = partition_parent(p, partition, true);
-  const dds_entity_t w = dds_create_writer(pub, topic, qos, nullptr);
-  if (w < 0) dds_delete(pub);
-  return {pub, check(w, "create writer")};
+  dds_qos_t* q = dds_create_qos();
+  if (qos) dds_copy_qos(q, qos);
+  if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
+  dds_entity_t parent = p.get(), pub = 0;
+  if (!partition.empty()) parent = pub = partition_parent(p, partition, true);
+  const dds_entity_t w = dds_create_writer(parent, topic, q, nullptr);
+  dds_delete_qos(q);
+  if (w < 0 && pub) dds_delete(pub);
+  check(w, "create writer");
+  return {pub ? pub : w, w};
 }
 
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,

@@ -6,8 +6,9 @@
 
 namespace swarm::launcher {
 
-Observer::Observer()
-    : poses_reader_(participant_),
+Observer::Observer(const dds::ParticipantOptions& p)
+    : participant_(p),
+      poses_reader_(participant_),
       clock_reader_(participant_),
       events_reader_(participant_),
       readings_reader_(participant_, dds::kAllAgentsPartition),

@@ -23,7 +23,8 @@ struct GroupRecord {
 
 class Observer {
  public:
-  Observer();
+  // A participant of its own, in the run's domain with the run's configuration.
+  explicit Observer(const dds::ParticipantOptions& p);
   // Waits up to `timeout` for samples and takes everything available.
   void poll(std::chrono::milliseconds timeout);
   // Its DDS participant (the fault injector publishes its events on it).

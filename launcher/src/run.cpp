@@ -185,14 +185,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
   std::optional<runtime::DomainLease> lease;
   if (!opts.domain) lease.emplace();
   const int domain = opts.domain ? *opts.domain : lease->domain();
-  runtime::ProcessFlags flags{opts.dds_config, opts.log_level, run_dir, domain, {}};  // each child gets its own --faults
+  // This run's DDS configuration: given to every child (CYCLONEDDS_URI in its environment) and to
+  // the observer's participant explicitly, never through this process's environment, so that
+  // runs started one after another in one process (swarm sweep --mode dds) each get their own.
   const bool shipped_config = !opts.dds_config && !std::getenv("CYCLONEDDS_URI");
-  std::string dds_uri = runtime::apply_process_flags(flags);
+  std::string dds_uri = dds::resolve_config(opts.dds_config, runtime::share_path("deploy/cyclonedds.xml"));
   if (shipped_config) {
     // Size the config to this run (its processes are alone in their domain): the index range,
     // and for large runs the lease and heartbeats (dds::sizing_fragment).
     dds_uri += "," + dds::sizing_fragment(n + 3);  // agents, field service, recorder, launcher
-    ::setenv("CYCLONEDDS_URI", dds_uri.c_str(), 1);
   }
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
   log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed,
@@ -224,7 +225,6 @@ RunOutcome run_scenario(const RunOptions& opts) {
   };
   if (opts.isolation == "netns") {
     netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
-    ::setenv("CYCLONEDDS_URI", netns_uri("observer").c_str(), 1);
     log->info("isolation netns: prefix {}, {} namespaces set up in {:.3f} s (state {})", netns->net->prefix(),
               netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
     in_observer_netns.emplace(netns->net->netns_path("observer"));
@@ -233,7 +233,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // Cyclone wakes its receive threads through the participant's own interface, and a participant
   // whose namespace has lost its veth never finishes dds_delete (a hang at the end and on Ctrl-C).
   std::optional<Observer> observer_holder;
-  observer_holder.emplace();
+  observer_holder.emplace(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain), {}, netns ? netns_uri("observer") : dds_uri});
   Observer& observer = *observer_holder;
   in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
@@ -291,6 +291,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (netns) {
       c.netns_path = netns->net->netns_path(name);
       c.env.push_back("CYCLONEDDS_URI=" + netns_uri(name));
+    } else {
+      c.env.push_back("CYCLONEDDS_URI=" + dds_uri);
     }
     return c;
   };

@@ -202,9 +202,9 @@ void RunDatabase::end_run(double ended_wall_s, const std::string& reason) {
   flush();
 }
 
-void RunDatabase::add(const msg::Pose& m, double recv) {
+void RunDatabase::add(const msg::Pose& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
          " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
          m.agent_id, m.incarnation, m.step, m.time_s, m.position, m.velocity, m.heading, msg::to_string(m.mode),
@@ -222,9 +222,9 @@ void RunDatabase::add(const msg::Pose& m, double recv) {
   after_row("swarm/pose", w);
 }
 
-void RunDatabase::add(const msg::Reading& m, double recv) {
+void RunDatabase::add(const msg::Reading& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
          " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
          m.agent_id, m.incarnation, m.step, m.deliver_step, m.position, m.value, json_or_null(m.bearings),
@@ -232,27 +232,27 @@ void RunDatabase::add(const msg::Reading& m, double recv) {
   after_row("swarm/reading", w);
 }
 
-void RunDatabase::add(const msg::Measurement& m, double recv) {
+void RunDatabase::add(const msg::Measurement& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer,"
          " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?)",
          m.agent_id, m.step, m.position, m.value, m.noise_variance, m.group_id, json_or_null(m.bearings), w, recv);
   after_row("swarm/measurement", w);
 }
 
-void RunDatabase::add(const msg::Clock& m, double recv) {
+void RunDatabase::add(const msg::Clock& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
          " VALUES (?,?,?,?,?,?,?,?,?,?)",
          m.world_id, m.step, m.time_s, m.dt, m.live_agents, m.lockstep, m.stop, m.reason, w, recv);
   after_row("swarm/clock", w);
 }
 
-void RunDatabase::add(const msg::GroupMessage& m, double recv) {
+void RunDatabase::add(const msg::GroupMessage& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
          " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
          m.sender, m.seq, msg::to_string(m.kind), m.request_id, m.group_id, m.epoch, ids_json(m.recipients),
@@ -260,9 +260,9 @@ void RunDatabase::add(const msg::GroupMessage& m, double recv) {
   after_row("swarm/group/msg", w);
 }
 
-void RunDatabase::add(const msg::GroupState& m, double recv) {
+void RunDatabase::add(const msg::GroupState& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step,"
          " dissolved, change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
          m.group_id, m.epoch, ids_json(m.members), m.members.size(), m.estimator_id, m.n_min, m.formed_step, m.step,
@@ -270,9 +270,9 @@ void RunDatabase::add(const msg::GroupState& m, double recv) {
   after_row("swarm/group/state", w);
 }
 
-void RunDatabase::add(const msg::GroupEstimate& m, double recv) {
+void RunDatabase::add(const msg::GroupEstimate& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   // Trace of P: the diagonal of the row-major dim x dim matrix (dim = |state|, or sqrt of |P|).
   std::size_t dim = m.state.size();
   if (dim * dim != m.covariance.size()) {
@@ -295,18 +295,18 @@ void RunDatabase::add(const msg::GroupEstimate& m, double recv) {
   after_row("swarm/group/estimate", w);
 }
 
-void RunDatabase::add(const msg::SwitchRequest& m, double recv) {
+void RunDatabase::add(const msg::SwitchRequest& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
          " VALUES (?,?,?,?,?,?,?,?,?,?,?)",
          m.agent_id, m.step, msg::to_string(m.from), msg::to_string(m.to), m.n_min, m.position, m.reason, w, recv);
   after_row("swarm/switch", w);
 }
 
-void RunDatabase::add(const msg::Event& m, double recv) {
+void RunDatabase::add(const msg::Event& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
          " VALUES (?,?,?,?,?,?,?,?,?,?)",
          m.source_id, m.seq, m.step, m.time_s, m.component, m.kind, m.severity, m.detail, w, recv);
@@ -325,9 +325,9 @@ void RunDatabase::add(const msg::Event& m, double recv) {
   after_row("swarm/event", w);
 }
 
-void RunDatabase::add(const msg::TargetState& m, double recv) {
+void RunDatabase::add(const msg::TargetState& m, double recv, const std::string& writer) {
   before_row();
-  const std::string w = writer_of(m);
+  const std::string w = writer.empty() ? writer_of(m) : writer;
   insert("INSERT INTO targets (target_id, step, x, y, z, vx, vy, vz, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?)",
          m.target_id, m.step, m.position, m.velocity, w, recv);
   after_row("swarm/target", w);

@@ -6,8 +6,13 @@
 #include <set>
 #include <stdexcept>
 
+#include <deque>
+#include <random>
+
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/agent/membership.hpp"
+#include "swarm/driver/agent_driver.hpp"
+#include "swarm/driver/world_driver.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/mission/referee.hpp"
 
@@ -17,10 +22,12 @@ namespace {
 // The group-formation protocol of every agent on one in-memory bus with a virtual clock.
 class GroupBus {
  public:
-  GroupBus(const std::vector<agent::AgentLogic>& agents, EpisodeResult& out) : out_(out) {
+  // defer: the requests' messages wait for the next flush() (the end of a round) instead of going
+  // out at once, as the protocol's topic and the data topics are apart over DDS.
+  GroupBus(const std::vector<driver::AgentDriver>& agents, EpisodeResult& out, bool defer) : out_(out), defer_(defer) {
     const auto n = static_cast<int>(agents.size());
     for (int i = 0; i < n; ++i)  // the in-process run is lock-step
-      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(agents[static_cast<std::size_t>(i)].config(), true));
+      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(agents[static_cast<std::size_t>(i)].logic().config(), true));
     refused_.assign(static_cast<std::size_t>(n), 0);
     refusal_.assign(static_cast<std::size_t>(n), "");
     memberships_.resize(static_cast<std::size_t>(n));
@@ -48,15 +55,15 @@ class GroupBus {
   }
   void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason, std::vector<msg::AgentId> preferred) {
     members_[i].request_help(n_min, now_, reason, std::move(preferred));
-    flush();
+    if (!defer_) flush();
   }
   void dissolve(std::size_t i, const std::string& reason) {
     members_[i].dissolve(now_, reason);
-    flush();
+    if (!defer_) flush();
   }
   void request_merge(std::size_t i, const agent::MergeRequest& m) {
     members_[i].request_merge(m.other_group, m.other_leader, now_, m.reason);
-    flush();
+    if (!defer_) flush();
   }
   const agent::Membership& membership(std::size_t i) {
     agent::assign_membership(memberships_[i], members_[i], refused_[i], refusal_[i]);
@@ -65,6 +72,25 @@ class GroupBus {
   msg::GroupId group_id(std::size_t i) const {
     const groups::GroupView* g = members_[i].group_view();  // (members only)
     return g ? g->group_id : 0;
+  }
+  // Deliver every outbox at once, in id order, until the bus is quiet. True if anything was sent.
+  bool flush() {
+    bool sent = false;
+    for (int round = 0; round < 1000; ++round) {
+      bool any = false;
+      for (std::size_t i = 0; i < members_.size(); ++i) {
+        for (auto& ev : members_[i].take_events()) record(i, ev);
+        members_[i].take_announcements();
+        auto box = members_[i].take_outbox();
+        if (box.empty()) continue;
+        any = sent = true;
+        out_.protocol_messages += box.size();
+        for (const auto& m : box)
+          for (auto& peer : members_) peer.on_message(m, now_);
+      }
+      if (!any) return sent;
+    }
+    throw std::runtime_error("group-formation messages did not settle on the in-memory bus");
   }
 
  private:
@@ -79,24 +105,6 @@ class GroupBus {
   void tick() {
     for (auto& m : members_) m.tick(now_);
     flush();
-  }
-  // Deliver every outbox at once, in id order, until the bus is quiet.
-  void flush() {
-    for (int round = 0; round < 1000; ++round) {
-      bool any = false;
-      for (std::size_t i = 0; i < members_.size(); ++i) {
-        for (auto& ev : members_[i].take_events()) record(i, ev);
-        members_[i].take_announcements();
-        auto box = members_[i].take_outbox();
-        if (box.empty()) continue;
-        any = true;
-        out_.protocol_messages += box.size();
-        for (const auto& m : box)
-          for (auto& peer : members_) peer.on_message(m, now_);
-      }
-      if (!any) return;
-    }
-    throw std::runtime_error("group-formation messages did not settle on the in-memory bus");
   }
   void record(std::size_t i, const groups::GroupEvent& e) {
     using K = groups::GroupEvent::Kind;
@@ -119,6 +127,7 @@ class GroupBus {
   }
 
   EpisodeResult& out_;
+  bool defer_ = false;
   std::vector<groups::GroupMember> members_;
   std::vector<std::uint64_t> refused_;
   std::vector<std::string> refusal_;
@@ -129,170 +138,224 @@ class GroupBus {
 
 }  // namespace
 
+namespace {
+
+// One agent's port on the in-memory bus: what it publishes reaches every peer's driver at once
+// (and the world, the protocol and the episode's record); its group-formation service is its
+// GroupMember on the bus.
+class Swarm;
+
+class BusAgentPort final : public driver::AgentPort {
+ public:
+  BusAgentPort(Swarm& swarm, std::size_t i) : swarm_(swarm), i_(i) {}
+  void publish_pose(const msg::Pose& p) override;
+  void publish_measurement(const msg::Measurement& m) override;
+  void publish_estimate(const msg::GroupEstimate& e) override;
+  void publish_switch(const msg::SwitchRequest& s) override;
+  void publish_event(const msg::Event& e) override;
+  void request_help(const agent::HelpRequest& h) override;
+  void dissolve(const std::string& reason) override;
+  void request_merge(const agent::MergeRequest& m) override;
+  const agent::Membership& membership() override;
+  msg::GroupId group_id() override;
+
+ private:
+  Swarm& swarm_;
+  std::size_t i_;
+};
+
+// The whole swarm on the bus: the world's driver, one driver per agent, the protocol.
+class Swarm final : public driver::WorldPort {
+ public:
+  Swarm(const scenario::Scenario& s, const EpisodeOptions& opts, EpisodeResult& out)
+      : s_(s),
+        opts_(opts),
+        out_(out),
+        world_(s.world, s.seed),
+        referee_(s.stop, world_.field()),
+        world_driver_(world_, referee_, {s.agents.count, true, s.clock.dt, s.clock.step_timeout_s}, *this) {
+    const auto n = static_cast<std::size_t>(s.agents.count);
+    drivers_.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ports_.emplace_back(*this, i);
+      drivers_.emplace_back(agent::config_from_scenario(s, static_cast<msg::AgentId>(i)),
+                            driver::AgentDriverConfig{true, s.clock.dt, s.clock.step_timeout_s}, ports_.back());
+      drivers_.back().logic().set_describe_waits(false);  // only a stall (below) says what it waited for
+    }
+    peers_ = drivers_.front().logic().uses_peers();
+    if (peers_) bus_.emplace(drivers_, out_, opts.delivery_seed != 0);
+    if (opts.record_trajectories) out_.trajectories.resize(n);
+    poses_.resize(n);
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[i] = i;
+    if (opts.delivery_seed != 0) rng_.seed(opts.delivery_seed);
+  }
+
+  void run() {
+    for (auto& d : drivers_) d.start(0.0);
+    world_driver_.begin(now());
+    for (;;) {
+      world_driver_.poll(now());
+      if (world_driver_.stopped()) break;
+      const msg::Step k = world_driver_.step();
+      step_ = k;
+      if (bus_) {
+        bus_->set_step(k);
+        bus_->advance_to(static_cast<double>(k) * s_.clock.dt);
+      }
+      const double wait_started = now();
+      for (;;) {
+        if (opts_.delivery_seed != 0) std::shuffle(order_.begin(), order_.end(), rng_);
+        bool progressed = false;
+        for (const std::size_t i : order_) progressed = drivers_[i].poll(now()) || progressed;
+        if (bus_ && opts_.delivery_seed != 0) progressed = bus_->flush() || progressed;
+        if (all_acted(k)) break;
+        if (progressed) continue;
+        if (!bus_) throw std::runtime_error("an agent did not act at step " + std::to_string(k));
+        bus_->slice();  // nobody can move: let the protocol (and the forced-step timer) run
+        if (now() - wait_started > opts_.stall_timeout_s) stalled(k);
+      }
+    }
+    const mission::Verdict v = world_driver_.judge_now();
+    out_.steps = world_driver_.step();
+    out_.converged = !world_driver_.failed() && v.converged;
+    out_.reason = world_driver_.stop_reason();
+    out_.final_distance = v.min_distance;
+    out_.final_poses = poses_;
+    for (const auto& d : drivers_) out_.forced_steps += d.forced_steps();
+  }
+
+  // ---- driver::WorldPort ----
+  void publish_clock(const msg::Clock& c) override {
+    for (auto& d : drivers_) d.on_clock(c.step, c.stop, c.reason);
+  }
+  void send_reading(const msg::Reading& r, double) override {
+    ++out_.readings;
+    if (r.dropped) ++out_.dropped;
+    drivers_[r.agent_id].on_reading(r);
+    world_driver_.reading_sent(r);
+  }
+  void publish_target(const msg::TargetState& t) override {
+    if (opts_.record_mission) out_.targets.push_back(t);
+  }
+  void publish_event(const msg::Event& e) override { out_.events.push_back(e); }
+  double world_time_s() override { return static_cast<double>(step_) * s_.clock.dt; }
+
+  // ---- what the agents' ports do ----
+  void agent_pose(std::size_t i, const msg::Pose& p) {
+    poses_[i] = p;
+    if (opts_.record_trajectories) out_.trajectories[i].push_back(p.position);
+    if (peers_) {
+      for (std::size_t j = 0; j < drivers_.size(); ++j)
+        if (j != i) drivers_[j].on_peer_pose(p);
+      bus_->on_pose(p);
+    }
+    world_driver_.on_pose(p, now());
+  }
+  void agent_measurement(std::size_t i, const msg::Measurement& m) {
+    if (!peers_) return;
+    for (std::size_t j = 0; j < drivers_.size(); ++j)
+      if (j != i) drivers_[j].on_peer_measurement(m);
+  }
+  void agent_estimate(std::size_t i, const msg::GroupEstimate& e) {
+    ++out_.estimates;
+    if (opts_.record_mission) out_.estimate_log.push_back(e);
+    for (std::size_t j = 0; j < drivers_.size(); ++j)
+      if (j != i) drivers_[j].on_group_estimate(e);
+  }
+  void agent_switch(std::size_t i, const msg::SwitchRequest& s) {
+    out_.switches.push_back(s);
+    for (std::size_t j = 0; j < drivers_.size(); ++j)
+      if (j != i) drivers_[j].on_switch(s);
+  }
+  void agent_event(const msg::Event& e) { out_.events.push_back(e); }
+  GroupBus* bus() { return bus_ ? &*bus_ : nullptr; }
+  const agent::Membership& free_membership() const { return free_; }
+
+ private:
+  double now() const { return bus_ ? bus_->now() : static_cast<double>(step_) * s_.clock.dt; }
+  bool all_acted(msg::Step k) const {
+    for (const auto& d : drivers_)
+      if (d.acted() < k) return false;
+    return true;
+  }
+  [[noreturn]] void stalled(msg::Step k) {
+    // Ask the first waiting agent again, in words (the step is idempotent while waiting).
+    for (std::size_t i = 0; i < drivers_.size(); ++i)
+      if (drivers_[i].acted() < k) {
+        drivers_[i].logic().set_describe_waits(true);
+        drivers_[i].poll(now());
+        throw std::runtime_error("the swarm stalled at step " + std::to_string(k) + ": agent " + std::to_string(i) +
+                                 " waits for " + drivers_[i].waiting_for());
+      }
+    throw std::runtime_error("the swarm stalled at step " + std::to_string(k));
+  }
+
+  const scenario::Scenario& s_;
+  const EpisodeOptions& opts_;
+  EpisodeResult& out_;
+  field::World world_;
+  mission::Referee referee_;
+  driver::WorldDriver world_driver_;
+  std::deque<BusAgentPort> ports_;  // stable addresses: each driver holds its port
+  std::vector<driver::AgentDriver> drivers_;
+  std::optional<GroupBus> bus_;
+  bool peers_ = false;
+  std::vector<msg::Pose> poses_;
+  std::vector<std::size_t> order_;
+  std::mt19937_64 rng_;
+  msg::Step step_ = 0;
+  agent::Membership free_;
+};
+
+void BusAgentPort::publish_pose(const msg::Pose& p) { swarm_.agent_pose(i_, p); }
+void BusAgentPort::publish_measurement(const msg::Measurement& m) { swarm_.agent_measurement(i_, m); }
+void BusAgentPort::publish_estimate(const msg::GroupEstimate& e) { swarm_.agent_estimate(i_, e); }
+void BusAgentPort::publish_switch(const msg::SwitchRequest& s) { swarm_.agent_switch(i_, s); }
+void BusAgentPort::publish_event(const msg::Event& e) { swarm_.agent_event(e); }
+void BusAgentPort::request_help(const agent::HelpRequest& h) {
+  if (GroupBus* b = swarm_.bus()) b->request_help(i_, h.n_min, h.reason, h.candidates);
+}
+void BusAgentPort::dissolve(const std::string& reason) {
+  if (GroupBus* b = swarm_.bus()) b->dissolve(i_, reason);
+}
+void BusAgentPort::request_merge(const agent::MergeRequest& m) {
+  if (GroupBus* b = swarm_.bus()) b->request_merge(i_, m);
+}
+const agent::Membership& BusAgentPort::membership() {
+  GroupBus* b = swarm_.bus();
+  return b ? b->membership(i_) : swarm_.free_membership();
+}
+msg::GroupId BusAgentPort::group_id() {
+  GroupBus* b = swarm_.bus();
+  return b ? b->group_id(i_) : 0;
+}
+
+}  // namespace
+
 EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opts) {
-  const field::World world(s.world, s.seed);
-  const mission::Referee referee(s.stop, world.field());
-  const int n = s.agents.count;
-  const auto N = static_cast<std::size_t>(n);
-  std::vector<agent::AgentLogic> agents;
-  agents.reserve(N);
-  for (int i = 0; i < n; ++i) {
-    agents.emplace_back(agent::config_from_scenario(s, static_cast<msg::AgentId>(i)));
-    agents.back().set_describe_waits(false);  // only a stall (below) says what it waited for
-  }
-  const bool peers = agents.front().uses_peers();
   EpisodeResult out;
-  if (opts.record_trajectories) out.trajectories.resize(N);
-  std::optional<GroupBus> bus;
-  if (peers) {
-    bus.emplace(agents, out);
-    for (std::size_t i = 0; i < N; ++i) {
-      std::set<msg::AgentId> live;
-      for (int j = 0; j < n; ++j)
-        if (static_cast<std::size_t>(j) != i) live.insert(static_cast<msg::AgentId>(j));
-      agents[i].set_live_peers(std::move(live));
-    }
-  }
-
-  // The in-memory bus: readings wait per agent for their delivery step; everything else is
-  // delivered to every peer at once.
-  // Per agent, ordered by (deliver_step, step), equal keys in arrival order (a sorted vector:
-  // it holds a reading or two, and keeps its storage from step to step).
-  std::vector<std::vector<msg::Reading>> inbox(N);
-  const auto key = [](const msg::Reading& r) { return std::make_pair(r.deliver_step, r.step); };
-  std::vector<msg::Pose> poses(N);
-
-  const auto publish_pose = [&](std::size_t i, msg::Pose p) {
-    if (bus) p.group_id = bus->group_id(i);
-    poses[i] = p;
-    if (opts.record_trajectories) out.trajectories[i].push_back(p.position);
-    if (peers) {
-      for (std::size_t j = 0; j < N; ++j)
-        if (j != i) agents[j].on_peer_pose(p);
-      bus->on_pose(p);
-    }
-    const field::Answer a = world.answer(p, static_cast<double>(p.step) * s.clock.dt);
-    ++out.readings;
-    if (a.dropped) { ++out.dropped; return; }
-    msg::Reading r = a.reading;
-    r.incarnation = p.incarnation;
-    auto& box = inbox[i];
-    box.insert(std::upper_bound(box.begin(), box.end(), r, [&](const msg::Reading& a, const msg::Reading& b) { return key(a) < key(b); }),
-               std::move(r));
-  };
-  const auto route = [&](std::size_t i, agent::StepOutput& o) {
-    bool any = false;
-    for (const auto& m : o.measurements) {
-      any = true;
-      for (std::size_t j = 0; j < N; ++j)
-        if (j != i) agents[j].on_peer_measurement(m);
-    }
-    for (const auto& e : o.estimates) {
-      any = true;
-      ++out.estimates;
-      for (std::size_t j = 0; j < N; ++j)
-        if (j != i) agents[j].on_group_estimate(e);
-    }
-    for (const auto& e : o.events) out.events.push_back(e);
-    for (const auto& sw : o.switches) {
-      any = true;
-      out.switches.push_back(sw);
-      for (std::size_t j = 0; j < N; ++j)
-        if (j != i) agents[j].on_switch(sw);
-    }
-    if (o.help) {
-      any = true;
-      bus->request_help(i, o.help->n_min, o.help->reason, o.help->candidates);
-    }
-    if (o.dissolve) {
-      any = true;
-      bus->dissolve(i, "SNR back-switch (Alg. 6.2.1)");
-    }
-    if (o.merge) {
-      any = true;
-      bus->request_merge(i, *o.merge);
-    }
-    return any;
-  };
-  for (std::size_t i = 0; i < N; ++i) publish_pose(i, agents[i].initial_pose(0.0));
-
-  msg::Step k = 0;
-  std::vector<char> done(N);
-  std::vector<agent::Progress> progress(N);  // reused: their vectors keep their storage
-  for (;;) {
-    const mission::Verdict v = referee.judge(k, poses);
-    if (v.stop) {
-      out.steps = k;
-      out.converged = v.converged;
-      out.reason = v.reason;
-      out.final_distance = v.min_distance;
-      break;
-    }
-    ++k;
-    const double t = static_cast<double>(k) * s.clock.dt;
-    for (std::size_t i = 0; i < N; ++i) {
-      auto& box = inbox[i];
-      std::size_t used = 0;
-      while (used < box.size() && box[used].deliver_step < k) agents[i].on_reading(box[used++]);
-      box.erase(box.begin(), box.begin() + static_cast<std::ptrdiff_t>(used));
-    }
-    if (!peers) {
-      for (std::size_t i = 0; i < N; ++i) publish_pose(i, agents[i].act(k, t).pose);
-      continue;
-    }
-    bus->set_step(k);
-    bus->advance_to(t);
-    std::fill(done.begin(), done.end(), 0);
-    std::size_t remaining = N;
-    const double wait_started = bus->now();
-    while (remaining > 0) {
-      bool progressed = false;
-      for (std::size_t i = 0; i < N; ++i) {
-        if (done[i]) continue;
-        agents[i].on_membership(bus->membership(i));
-        agent::Progress& pr = progress[i];
-        agents[i].advance(k, t, false, pr);
-        progressed |= route(i, pr.out);
-        if (pr.done) {
-          done[i] = 1;
-          --remaining;
-          progressed = true;
-          publish_pose(i, pr.out.pose);
-        }
-      }
-      if (remaining == 0 || progressed) continue;
-      bus->slice();  // nobody can move: let the protocol run
-      if (bus->now() - wait_started > opts.stall_timeout_s) {
-        // Ask the first waiting agent again, in words (the step is idempotent while waiting).
-        std::string waiting;
-        for (std::size_t i = 0; i < N && waiting.empty(); ++i)
-          if (!done[i]) {
-            agents[i].set_describe_waits(true);
-            agents[i].advance(k, t, false, progress[i]);
-            waiting = "agent " + std::to_string(i) + " waits for " + progress[i].waiting_for;
-          }
-        throw std::runtime_error("the swarm stalled at step " + std::to_string(k) + ": " + waiting);
-      }
-    }
-  }
-  out.final_poses = poses;
+  Swarm swarm(s, opts, out);
+  swarm.run();
   return out;
 }
 
-std::vector<msg::Step> cooperation_steps(const EpisodeResult& r) {
+namespace {
+// The distinct steps of the switches from `from` to `to` (any from: nullopt), in order.
+std::vector<msg::Step> switch_steps(const EpisodeResult& r, std::optional<msg::Mode> from, std::optional<msg::Mode> to) {
   std::vector<msg::Step> v;
   for (const auto& s : r.switches)
-    if (s.from == msg::Mode::Individual && s.to == msg::Mode::Cooperative && (v.empty() || v.back() != s.step))
-      v.push_back(s.step);
+    if ((!from || s.from == *from) && (!to || s.to == *to)) v.push_back(s.step);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
   return v;
+}
+}  // namespace
+
+std::vector<msg::Step> cooperation_steps(const EpisodeResult& r) {
+  return switch_steps(r, msg::Mode::Individual, msg::Mode::Cooperative);
 }
 
-std::vector<msg::Step> back_switch_steps(const EpisodeResult& r) {
-  std::vector<msg::Step> v;
-  for (const auto& s : r.switches)
-    if (s.from == msg::Mode::Cooperative && s.to == msg::Mode::Individual && (v.empty() || v.back() != s.step))
-      v.push_back(s.step);
-  return v;
-}
+std::vector<msg::Step> back_switch_steps(const EpisodeResult& r) { return switch_steps(r, msg::Mode::Cooperative, msg::Mode::Individual); }
 
 }  // namespace swarm::sim

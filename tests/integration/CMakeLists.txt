@@ -6,3 +6,12 @@ swarm_add_test(integration_tests
   LABELS integration
   TIMEOUT 300)
 add_dependencies(integration_tests swarm swarm-agent swarm-field-service swarm-coordinator swarm-recorder)
+
+# One path (docs/ARCHITECTURE.md): every shipped lock-step scenario, over DDS and in process,
+# episode by episode; ten runs of one seed beside a CPU hog. Long: the soak label.
+swarm_add_test(one_path_tests
+  SOURCES one_path_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS soak
+  TIMEOUT 1800)
+add_dependencies(one_path_tests swarm swarm-agent swarm-field-service swarm-recorder)

@@ -1,6 +1,6 @@
 // Bearings-only tracking (Sec. 6.4.5) with the agent logic in one process (swarm_sim): the agents
-// step the tracking team on each other's bearings and reach what the mission's own episode
-// (tracking::run_episode) reaches. Figures are printed for the notes.
+// step the tracking team on each other's bearings, and the group-formation service commits their
+// pairs and the merge. Figures are printed for the notes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,6 @@
 
 #include "swarm/field/target.hpp"
 #include "swarm/sim/simulation.hpp"
-#include "swarm/tracking/episode.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
@@ -30,9 +29,9 @@ double final_distance(const scenario::Scenario& s, const sim::EpisodeResult& r) 
   return (c - target.head<2>()).norm();
 }
 
-TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMergesAtThatStepLikeTheEpisode) {
+TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMergesAtThatStep) {
   constexpr int kSeeds = 9;
-  std::vector<double> sim_merge, episode_merge, sim_distance, episode_distance;
+  std::vector<double> sim_merge, sim_distance;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     scenario::Scenario s = shipped("thesis-6.4.5-switching");
     s.seed = static_cast<std::uint64_t>(seed);
@@ -59,18 +58,13 @@ TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMerge
     EXPECT_TRUE(merged) << "seed " << seed << ": merged at " << *merges.begin() << ": " << log;
     sim_merge.push_back(static_cast<double>(*merges.begin()));
     sim_distance.push_back(final_distance(s, r));
-    const tracking::TrackEpisode e = tracking::run_episode(s, s.seed);
-    ASSERT_FALSE(e.merge_steps.empty());
-    episode_merge.push_back(static_cast<double>(e.merge_steps.front()));
-    Vec2 c = Vec2::Zero();
-    for (const auto& a : e.steps.back().agents) c += a;
-    episode_distance.push_back((c / 4.0 - e.steps.back().targets[0].head<2>()).norm());
   }
-  std::printf("[measured] switching, %d seeds: merge step median %.0f (episode %.0f), final agents-target distance "
-              "median %.3f (episode %.3f)\n",
-              kSeeds, median(sim_merge), median(episode_merge), median(sim_distance), median(episode_distance));
-  EXPECT_NEAR(median(sim_merge), median(episode_merge), 10.0);
-  EXPECT_NEAR(median(sim_distance), median(episode_distance), 0.5);
+  std::printf("[measured] switching, %d seeds: merge step median %.0f, final agents-target distance median %.3f\n",
+              kSeeds, median(sim_merge), median(sim_distance));
+  // Sec. 6.4.5: the pairs merge early in the run (the thesis's one run: near step 65; here the
+  // merge condition fails sooner, MISSION.md), and the group then holds its distance.
+  EXPECT_LT(median(sim_merge), 100.0);
+  EXPECT_LT(median(sim_distance), 4.5);
 }
 
 TEST(TrackingInProcess, APairWithoutMergeNeverMerges) {
@@ -103,7 +97,6 @@ TEST(TrackingInProcess, WithTwoTargetsEachTargetsPairsMergeOnTheirOwnAndEveryGro
   for (const auto& g : r.groups)
     if (g.kind == "committed") committed.insert(g.members);
   EXPECT_EQ(committed, (std::set<std::vector<msg::AgentId>>{{0, 1}, {2, 3}, {4, 5}, {6, 7}}));
-  const tracking::TrackEpisode e = tracking::run_episode(s, s.seed);
   for (int t = 0; t < 2; ++t) {
     Vec2 c = Vec2::Zero();
     for (const int a : members[t]) c += r.trajectories[static_cast<std::size_t>(a)].back().head<2>();
@@ -114,7 +107,6 @@ TEST(TrackingInProcess, WithTwoTargetsEachTargetsPairsMergeOnTheirOwnAndEveryGro
     EXPECT_LT(d, 4.5) << "target " << t;
     EXPECT_GT(d, 3.0) << "the group keeps its distance (eq. (119) stops short of the target)";
   }
-  ASSERT_EQ(e.steps.back().groups.size(), 2u) << "the episode merges the same way";
 }
 
 }  // namespace

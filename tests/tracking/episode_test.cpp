@@ -1,11 +1,14 @@
-// The in-process tracking episodes of the shipped Sec. 6.4.5 scenarios.
+// The shipped Sec. 6.4.5 scenarios on the product path: the agents' drivers on the in-memory bus
+// (swarm_sim), their published estimates read into a tracking episode as a recorded run's are.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
 
+#include "swarm/report/mission_record.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
 #include "swarm/tracking/episode.hpp"
 
 namespace swarm::tracking {
@@ -13,6 +16,13 @@ namespace {
 
 scenario::Scenario shipped(const std::string& name) {
   return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+TrackEpisode run_episode(scenario::Scenario s, std::uint64_t seed) {
+  s.seed = seed;
+  auto e = report::tracking_episode(report::mission_record(sim::run_episode(s)), &s.strategy.track);
+  if (!e) throw std::runtime_error("seed " + std::to_string(seed) + ": the run published no tracking estimate");
+  return *e;
 }
 
 double median(std::vector<double> v) {
@@ -33,12 +43,6 @@ TEST(TrackingEpisode, IsDeterministicForASeedAndDiffersAcrossSeeds) {
   EXPECT_EQ(a.distance, b.distance);
   EXPECT_EQ(a.merge_steps, b.merge_steps);
   EXPECT_NE(a.position_error, c.position_error);
-}
-
-TEST(TrackingEpisode, RefusesOtherStrategies) {
-  auto s = shipped("thesis-6.4.5-pair");
-  s.strategy.type = "gradient";
-  EXPECT_THROW(run_episode(s, 1), std::invalid_argument);
 }
 
 // Fig. 30 / 31: pair and four-agent group close in and the distance settles; four agents

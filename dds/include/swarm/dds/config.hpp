@@ -8,8 +8,12 @@
 namespace swarm::dds {
 
 // Decides the config (explicit flag > CYCLONEDDS_URI > `default_path`, the shipped file) and
-// exports CYCLONEDDS_URI so that the DDS domain this process creates (and any child it starts)
-// uses it. Returns the URI. Throws std::runtime_error when a named file does not exist.
+// returns its URI, changing nothing. Throws std::runtime_error when a named file does not exist.
+std::string resolve_config(const std::optional<std::string>& explicit_path, const std::string& default_path);
+
+// resolve_config, then exports CYCLONEDDS_URI so that the DDS domain this process creates uses
+// it: for a process that runs one run (the agent, the field service, the recorder); a process
+// that starts runs passes each run's config explicitly instead (ParticipantOptions::config).
 std::string use_config(const std::optional<std::string>& explicit_path, const std::string& default_path);
 
 // What a run of `processes` DDS participants in a domain of their own changes in the shipped

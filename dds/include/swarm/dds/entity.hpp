@@ -63,6 +63,15 @@ struct ParticipantOptions {
   // declared gone by every peer (its instances become NOT_ALIVE). 0: the config's
   // Discovery/LeaseDuration (5 s in the shipped deploy/cyclonedds.xml).
   std::chrono::milliseconds lease{0};
+  // The Cyclone configuration of this participant's domain (a file:// URI, inline XML, or a
+  // comma-separated list of them, as CYCLONEDDS_URI takes), instead of the process's
+  // CYCLONEDDS_URI: a process that runs several runs one after another (swarm sweep --mode dds)
+  // passes each run's own. Empty: the environment's.
+  std::string config;
+  // The process this participant speaks for ("agent-3", "field_service", ...), carried in the
+  // USER_DATA of every writer it creates, so that a reader can tell who wrote a sample from its
+  // publication handle (writer_identity) instead of trusting the sample's own fields.
+  std::string identity;
 };
 
 class Participant {
@@ -75,8 +84,11 @@ class Participant {
   // thread). Thread-safe.
   void interrupt();
   dds_entity_t guard() const { return guard_.get(); }
+  const std::string& identity() const { return identity_; }
 
  private:
+  std::string identity_;
+  Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
   Entity guard_;
   std::vector<std::pair<std::string, dds_entity_t>> topics_;
@@ -92,6 +104,10 @@ struct Sample {
   dds_instance_handle_t instance = 0;
   std::int64_t source_timestamp_ns = 0;
 };
+
+// The identity (ParticipantOptions::identity) of the writer of publication `publication` that
+// `reader` has matched; empty when the writer announced none or is not matched (any more).
+std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication);
 
 namespace detail {
 // With a non-empty partition, the endpoint lives in its own publisher/subscriber of that

@@ -94,16 +94,16 @@ class RunDatabase {
 
   // One row per sample. recv_wall_s: when the recorder took it (wall seconds). A Pose also
   // maintains `agents` (one row per agent incarnation).
-  void add(const msg::Pose& m, double recv_wall_s = 0.0);
-  void add(const msg::Reading& m, double recv_wall_s = 0.0);
-  void add(const msg::Measurement& m, double recv_wall_s = 0.0);
-  void add(const msg::Clock& m, double recv_wall_s = 0.0);
-  void add(const msg::GroupMessage& m, double recv_wall_s = 0.0);
-  void add(const msg::GroupState& m, double recv_wall_s = 0.0);
-  void add(const msg::GroupEstimate& m, double recv_wall_s = 0.0);
-  void add(const msg::SwitchRequest& m, double recv_wall_s = 0.0);
-  void add(const msg::Event& m, double recv_wall_s = 0.0);  // kinds "fault*" also go to `faults`
-  void add(const msg::TargetState& m, double recv_wall_s = 0.0);
+  void add(const msg::Pose& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::Reading& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::Measurement& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::Clock& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::GroupMessage& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::GroupState& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::GroupEstimate& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::SwitchRequest& m, double recv_wall_s = 0.0, const std::string& writer = {});
+  void add(const msg::Event& m, double recv_wall_s = 0.0, const std::string& writer = {});  // kinds "fault*" also go to `faults`
+  void add(const msg::TargetState& m, double recv_wall_s = 0.0, const std::string& writer = {});
   void add(const msg::PublisherReport& m, double recv_wall_s = 0.0);
   // A fault the run planned to inject (e.g. from the scenario's faults: list); `swarm check`
   // expects an event for each.

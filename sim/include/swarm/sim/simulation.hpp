@@ -1,15 +1,12 @@
 #pragma once
-// One episode of a scenario in one process, with the lock-step semantics of a DDS run:
-//   step 0: every agent's start pose is answered by the world;
-//   step k: each agent is given its readings whose deliver_step < k (oldest first) and what its
-//           peers published (poses, measurements, group estimates, switches), and advances
-//           until it is done; an agent that waits for its peers' data of step k-1 is called
-//           again once they have published (docs/ARCHITECTURE.md, "Strategies"); the world
-//           answers every pose; the referee judges the poses of step k.
-// The group-formation protocol runs as one groups::GroupMember per agent on an in-memory bus
-// with a virtual clock (messages delivered at once, in a fixed order), driven exactly as the
-// DDS shell drives it. Dropped readings are never delivered. The noise of a reading depends only
-// on (seed, agent, incarnation, step), so this gives the trajectories of `swarm run` exactly.
+// One episode of a scenario in one process: the drivers of the processes (swarm_driver: one
+// AgentDriver per agent, the WorldDriver) wired to an in-memory bus instead of DDS. Everything an
+// agent publishes reaches every peer's driver at once; the world answers every pose at once; the
+// group-formation protocol runs as one groups::GroupMember per agent on the bus with a virtual
+// clock (messages delivered at once, in a fixed order), and that clock is also the drivers' time
+// (a step that waits for data nobody sends is forced after half of clock.step_timeout_s, as in a
+// process). The noise of a reading depends only on (seed, agent, incarnation, step), so in
+// lock-step this gives the trajectories of `swarm run` exactly (docs/ARCHITECTURE.md, "One path").
 #include <string>
 #include <vector>
 
@@ -22,6 +19,15 @@ struct EpisodeOptions {
   bool record_trajectories = true;
   // Virtual seconds the protocol may take to settle a step before the episode is declared stalled.
   double stall_timeout_s = 30.0;
+  // 0: the agents act in id order and protocol messages go out at once. Otherwise the seed of a
+  // shuffled order: every round polls the agents in a new random order, and protocol messages
+  // wait for the end of the round (over DDS the protocol's topic and the data topics are apart,
+  // so a member may read a peer's estimate before or after that peer's group messages). A run
+  // must not depend on it (tests/sim/order_test.cpp).
+  std::uint64_t delivery_seed = 0;
+  // Keep every published group estimate and the targets' true states (EpisodeResult::estimate_log,
+  // targets): the figures of tracking and level-surface runs come from them.
+  bool record_mission = true;
 };
 
 // A group change as the agents saw it (Committed, Dissolved, MemberLost, ...).
@@ -47,7 +53,10 @@ struct EpisodeResult {
   std::vector<GroupRecord> groups;           // Committed / Dissolved events (one per group)
   std::uint64_t protocol_messages = 0;       // group-formation messages sent
   std::uint64_t estimates = 0;               // group estimates published
-  std::vector<msg::Event> events;            // the agents' events (help_requested, groups_merged, ...)
+  std::vector<msg::Event> events;            // the agents' and the world's events (help_requested, ...)
+  std::uint64_t forced_steps = 0;            // steps an agent had to force (data that never came)
+  std::vector<msg::GroupEstimate> estimate_log;  // every estimate published, in order (record_mission)
+  std::vector<msg::TargetState> targets;         // the targets' true states per step (record_mission)
 };
 
 // Throws std::runtime_error if the swarm stalls (an agent waits for data nobody will send).

@@ -1,18 +1,8 @@
 #pragma once
-// In-process episode of bearings-only tracking (thesis Sec. 6.4.5, Alg. 6.4.1) over a Scenario
-// with strategy `track_bearing`: pure and deterministic for (scenario, seed); no DDS, no clock.
-//
-// Per step k (T = clock.dt): each target is at field::target_state(k T) (constant velocity, or
-// turning at turn_rate); each agent takes a bearing of every target (eq. (103), w ~ N(0,
-// sigma_w^2), drawn from derive_seed(seed, {agent, k})); the TrackTeam (team.hpp, the code the
-// agent processes run) steps every group: its EKF on its members' bearings of its target
-// (eq. (108)), its centre by eq. (119)
-// towards the estimate at speed v, the optimal one-sided formation slots about the estimate
-// (eq. (116), perpendicular for pairs) and, with merge: true, the Alg. 6.4.1 condition that
-// merges all groups of a target into one; each agent then moves (at most agents.max_step) to its slot. The
-// agent processes act one step later than this (a step acts on the readings of the step
-// before), so `swarm run` and this episode are alike, not equal; the in-process simulation
-// (swarm_sim) gives the processes' trajectories exactly.
+// A bearings-only tracking episode (thesis Sec. 6.4.5, Alg. 6.4.1) as its figures are made: per
+// step, the targets' true states, the agents, and every group's centre and EKF estimate. A run
+// (over DDS or in process, swarm_sim) is read into one by report::tracking_episode from what its
+// agents published; figures() gives the numbers the thesis reports.
 #include <cstdint>
 #include <vector>
 
@@ -73,7 +63,5 @@ TrackFigures figures(const TrackEpisode& e);
 // or the fastest target's speed, times clock.dt).
 TeamParams team_params(const scenario::Scenario& s);
 
-// Throws std::invalid_argument when the scenario's strategy is not track_bearing.
-TrackEpisode run_episode(const scenario::Scenario& s, std::uint64_t seed);
 
 }  // namespace swarm::tracking

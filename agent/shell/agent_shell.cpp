@@ -1,0 +1,412 @@
+#include "swarm/agent/agent_shell.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "swarm/agent/from_scenario.hpp"
+#include "swarm/agent/membership.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::agent {
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t kMaxTrajectory = 20000;
+constexpr double kPeerWaitS = 10.0;
+
+AgentConfig config_of(const scenario::Scenario& sc, const AgentShellOptions& o) {
+  AgentConfig c = config_from_scenario(sc, o.id, o.incarnation);
+  if (o.start_at) c.start = *o.start_at;
+  return c;
+}
+
+// Peers' poses: every step's (swarm/pose) for a strategy that uses its peers; otherwise only
+// their presence (swarm/presence, a few times a second), which is all the group service needs
+// to pick candidates. A gradient agent of a 128-agent run does not take 127 poses a step.
+class PeerPoses {
+ public:
+  PeerPoses(dds::Participant& p, bool every_step) {
+    if (every_step) every_step_.emplace(p);
+    else presence_.emplace(p);
+  }
+  void attach(dds::WaitSet& ws) {
+    if (every_step_) ws.attach(*every_step_);
+    else ws.attach(*presence_);
+  }
+  std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
+  std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
+  std::uint32_t matched_writers() const { return every_step_ ? every_step_->matched_writers() : presence_->matched_writers(); }
+  const char* topic() const { return every_step_ ? dds::Topic<msg::Pose>::name : dds::PresenceTopic::name; }
+
+ private:
+  std::optional<dds::Reader<msg::Pose>> every_step_;
+  std::optional<dds::Reader<msg::Pose, dds::PresenceTopic>> presence_;
+};
+
+// Reading peers' measurements, group estimates and switches only a strategy that uses peers does
+// (not gradient): an endpoint that is never used still costs discovery with every process of the
+// run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs short of.
+struct CoopEndpoints {
+  explicit CoopEndpoints(dds::Participant& p) : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
+  dds::Reader<msg::Measurement> measurements;
+  dds::Reader<msg::GroupEstimate> estimates;
+  dds::Reader<msg::SwitchRequest> switches;
+  dds::Writer<msg::GroupEstimate> estimate_writer;
+  dds::Writer<msg::SwitchRequest> switch_writer;
+};
+}  // namespace
+
+struct AgentShell::Endpoints {
+  Endpoints(const scenario::Scenario& sc, const AgentShellOptions& o, const AgentConfig& cfg, bool peers,
+            std::shared_ptr<spdlog::logger> log)
+      : participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id)}),
+        pose_writer(participant),
+        events(participant),
+        report(participant),
+        readings(participant, dds::agent_partition(o.id)),
+        clock(participant),
+        peer_poses(participant, peers),
+        measurement_writer(participant),
+        waitset(participant),
+        groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log), groups::GroupShell::Poses::FedByCaller,
+               peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
+    waitset.attach(readings);
+    waitset.attach(clock);
+    peer_poses.attach(waitset);
+    if (peers) {
+      coop.emplace(participant);
+      waitset.attach(coop->measurements);
+      waitset.attach(coop->estimates);
+      waitset.attach(coop->switches);
+    }
+    groups.attach(waitset);
+  }
+  dds::Participant participant;
+  dds::Writer<msg::Pose> pose_writer;
+  dds::Writer<msg::Event> events;
+  dds::Writer<msg::PublisherReport> report;
+  dds::Reader<msg::Reading> readings;
+  dds::Reader<msg::Clock> clock;
+  PeerPoses peer_poses;
+  // Every agent publishes its readings as measurements (the recording's field samples).
+  dds::Writer<msg::Measurement> measurement_writer;
+  std::optional<CoopEndpoints> coop;
+  dds::WaitSet waitset;
+  groups::GroupShell groups;
+  std::uint64_t readings_rejected = 0;
+};
+
+AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o, std::shared_ptr<spdlog::logger> log)
+    : sc_(sc), o_(o), log_(std::move(log)) {
+  const AgentConfig cfg = config_of(sc, o);
+  driver_.emplace(cfg, driver::AgentDriverConfig{sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s},
+                  static_cast<driver::AgentPort&>(*this));
+  const bool peers = driver_->logic().uses_peers();
+  dds_ = std::make_unique<Endpoints>(sc, o, cfg, peers, log_);
+  dds_->groups.on_event([this](const groups::GroupEvent& e) {
+    if (e.kind == groups::GroupEvent::Kind::Refused) {
+      ++refused_;
+      refusal_ = e.reason;
+    }
+    event(std::string("group_") + groups::to_string(e.kind),
+          nlohmann::json{{"agent", o_.id}, {"group", e.group_id}, {"epoch", e.epoch}, {"members", e.members},
+                         {"subjects", e.subjects}, {"n_min", e.n_min}, {"reason", e.reason}}
+              .dump());
+  });
+  runtime::set_stop_callback([this](int) { dds_->participant.interrupt(); });
+}
+
+AgentShell::~AgentShell() = default;
+
+double AgentShell::now_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+int AgentShell::run() {
+  const auto& cfg = driver_->logic().config();
+  log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
+             to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
+  if (!wait_for_peers()) {
+    reason_ = "interrupted";
+    finish();
+    return runtime::kExitInterrupted;
+  }
+  driver_->start(0.0);
+  last_world_heard_ = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
+  // Wall clock: the agent's own timer, started by the world's first step.
+  std::optional<Clock::time_point> next_tick;
+  int rc = runtime::kExitOk;
+  while (true) {
+    if (runtime::stop_requested()) {
+      rc = runtime::kExitInterrupted;
+      reason_ = "interrupted";
+      break;
+    }
+    // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2. (Until
+    // the world's first step there is no tick to wake for.)
+    const Clock::duration cap = std::chrono::milliseconds(25);
+    dds_->waitset.wait(std::chrono::nanoseconds(
+        next_tick ? std::clamp<Clock::duration>(*next_tick - Clock::now(), Clock::duration::zero(), cap) : cap));
+    take_inputs();
+    // Stamped with the world's step (common to all agents, also in wall-clock mode, where each
+    // agent's own step count runs on its own timer).
+    dds_->groups.poll(runtime::wall_seconds(), std::max(driver_->clock_step(), driver_->acted()));
+    if (driver_->stop_requested()) {
+      reason_ = driver_->stop_reason();
+      break;
+    }
+    if (world_lost()) {
+      log_->error("lost the field service: no clock for {:.1f} s{}", world_allowance_s(),
+                  driver_->clock_step() > 0 ? "" : " before the world's first step");
+      rc = runtime::kExitLostWorld;
+      reason_ = "lost_world";
+      break;
+    }
+    if (sc_.clock.lockstep) {
+      driver_->poll(now_s());
+    } else if (driver_->clock_step() > 0) {
+      driver_->refresh_membership();
+      const auto now = Clock::now();
+      if (!next_tick) next_tick = now;
+      if (now >= *next_tick) {
+        driver_->tick(now_s());
+        // A step more than a period late is not caught up on with a burst of steps (that would
+        // flood the world and the peers exactly when the machine is short of time): the timer
+        // starts again from now.
+        *next_tick += period;
+        if (now - *next_tick > period) {
+          ++late_steps_;
+          *next_tick = now + period;
+        }
+      }
+    }
+    log_notices();
+    // Scripted request for help (--request-help STEP:NMIN, for tests and fault runs); the
+    // switching strategy asks through its logic.
+    if (o_.scripted && !requested_ && driver_->acted() >= o_.scripted->step) {
+      requested_ = true;
+      dds_->groups.request_help(o_.scripted->n_min, runtime::wall_seconds(),
+                                fmt::format("scripted --request-help {}:{}", o_.scripted->step, o_.scripted->n_min));
+    }
+  }
+  finish();
+  return rc;
+}
+
+void AgentShell::log_notices() {
+  for (const auto& n : driver_->take_notices()) {
+    if (n.kind == driver::DriverNotice::Kind::Forced)
+      log_->warn("step {}: gave up waiting after {:.1f} s for {}; acting on what has arrived", n.step, n.waited_s, n.waiting_for);
+    else
+      log_->info("step {}: waiting for {}", n.step, n.waiting_for);
+  }
+}
+
+void AgentShell::take_inputs() {
+  for (auto& s : dds_->readings.take()) {
+    if (!s.valid) continue;
+    const auto v = driver_->on_reading(s.data);
+    if (v == driver::AgentDriver::ReadingVerdict::NotFinite) {
+      ++dds_->readings_rejected;
+      log_->warn("ignoring a reading with a non-finite value at step {}", s.data.step);
+    } else if (v == driver::AgentDriver::ReadingVerdict::NotOurs) {
+      ++dds_->readings_rejected;
+    }
+  }
+  for (auto& s : dds_->clock.take()) {
+    if (!s.valid) {
+      if (!s.alive) world_gone_since_ = Clock::now();
+      continue;
+    }
+    last_world_heard_ = Clock::now();
+    world_gone_since_.reset();
+    driver_->on_clock(s.data.step, s.data.stop, s.data.reason);
+  }
+  const double wall = runtime::wall_seconds();
+  for (auto& s : dds_->peer_poses.take()) {
+    dds_->groups.on_pose_sample(s, wall);
+    if (!s.valid) {
+      // A peer whose pose instance is no longer alive (its process died or left).
+      if (!s.alive) driver_->on_peer_gone(s.data.agent_id);
+      continue;
+    }
+    driver_->on_peer_pose(s.data);
+  }
+  if (dds_->coop) {
+    for (auto& s : dds_->coop->measurements.take())
+      if (s.valid) driver_->on_peer_measurement(s.data);
+    for (auto& s : dds_->coop->estimates.take())
+      if (s.valid) driver_->on_group_estimate(s.data);
+    for (auto& s : dds_->coop->switches.take())
+      if (s.valid) driver_->on_switch(s.data);
+  }
+  if (!ready_reported_ && driver_->seen_peers() + 1 >= static_cast<std::size_t>(sc_.agents.count)) {
+    ready_reported_ = true;
+    ready_s_ = now_s();
+    event("agent_ready", nlohmann::json{{"agent", o_.id}, {"ready_s", ready_s_}}.dump());
+    log_->info("matched all {} peers after {:.3f} s", driver_->seen_peers(), ready_s_);
+  }
+}
+
+// Before the first pose (which the world waits for): with a strategy that uses peers, wait until
+// our readers have matched every agent's writers (ours included) of the topics the strategy
+// waits on: group messages (a request for help at step 0 must reach every candidate), poses and
+// measurements (a team strategy steps on every live agent's measurement; a peer it has not seen
+// yet once the world runs at hundreds of steps a second could be left out of a step by this agent
+// and not by the others). A restarted agent joins a running world and does not wait; after
+// kPeerWaitS it goes on regardless. False if interrupted.
+bool AgentShell::wait_for_peers() {
+  const bool forms_groups = driver_->logic().uses_peers() || o_.scripted.has_value();
+  if (!forms_groups || o_.incarnation > 0) return true;
+  const auto need = static_cast<std::uint32_t>(sc_.agents.count);
+  const auto measurement_writers = [&] { return dds_->coop ? dds_->coop->measurements.matched_writers() : need; };
+  const auto matched = [&] {
+    return std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
+  };
+  const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
+  while (matched() < need) {
+    if (runtime::stop_requested()) return false;
+    if (Clock::now() >= deadline) {
+      log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers; starting anyway",
+                 kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers());
+      return true;
+    }
+    dds_->waitset.wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+  log_->debug("matched every agent's group, pose and measurement writers after {:.3f} s", now_s());
+  return true;
+}
+
+// How long the field service may be silent (or its clock writer gone) before the agent gives
+// up. Until the world's first step: the whole start-up of the swarm (the world waits up to its
+// start timeout for every agent's first pose, and in a run of a hundred processes discovery
+// traffic can hold up the clock's once-a-second repeats, or a peer's lease, for seconds). From
+// the first step on: world_timeout_s, and 1 s after the clock writer left.
+double AgentShell::world_allowance_s() const {
+  return driver_->clock_step() > 0 ? o_.world_timeout_s : std::max(o_.world_timeout_s, 90.0);
+}
+
+bool AgentShell::world_lost() const {
+  const auto allowance = std::chrono::duration<double>(world_allowance_s());
+  if (world_gone_since_ &&
+      Clock::now() - *world_gone_since_ > (driver_->clock_step() > 0 ? std::chrono::duration<double>(1.0) : allowance))
+    return true;
+  return Clock::now() - last_world_heard_ > allowance;
+}
+
+// ---- driver::AgentPort ----
+
+void AgentShell::publish_pose(const msg::Pose& p) {
+  dds_->groups.on_own_pose(p, runtime::wall_seconds());
+  dds_->pose_writer.write(p);
+  if (trajectory_.size() < kMaxTrajectory) trajectory_.push_back({p.position.x(), p.position.y(), p.position.z()});
+}
+
+void AgentShell::publish_measurement(const msg::Measurement& m) { dds_->measurement_writer.write(m); }
+
+void AgentShell::publish_estimate(const msg::GroupEstimate& e) {
+  if (!dds_->coop) throw std::logic_error("a gradient agent produced a group estimate");
+  dds_->coop->estimate_writer.write(e);
+}
+
+void AgentShell::publish_switch(const msg::SwitchRequest& s) {
+  if (!dds_->coop) throw std::logic_error("a gradient agent produced a switch");
+  dds_->coop->switch_writer.write(s);
+  log_->info("switch at step {}: {} -> {} ({})", s.step, msg::to_string(s.from), msg::to_string(s.to), s.reason);
+}
+
+void AgentShell::publish_event(const msg::Event& e) {
+  msg::Event out = e;
+  out.source_id = o_.id + 1;  // 0 is the field service
+  out.seq = ++event_seq_;
+  out.time_s = runtime::wall_seconds();
+  out.component = "agent";
+  dds_->events.write(out);
+}
+
+void AgentShell::event(const std::string& kind, const std::string& detail) {
+  msg::Event e;
+  e.step = driver_ ? driver_->acted() : 0;
+  e.kind = kind;
+  e.detail = detail;
+  publish_event(e);
+}
+
+void AgentShell::request_help(const agent::HelpRequest& h) {
+  dds_->groups.request_help(h.n_min, runtime::wall_seconds(), h.reason, h.candidates);
+}
+
+void AgentShell::dissolve(const std::string& reason) { dds_->groups.dissolve(runtime::wall_seconds(), reason); }
+
+void AgentShell::request_merge(const agent::MergeRequest& m) {
+  dds_->groups.request_merge(m.other_group, m.other_leader, runtime::wall_seconds(), m.reason);
+}
+
+const agent::Membership& AgentShell::membership() {
+  assign_membership(membership_, dds_->groups.member(), refused_, refusal_);
+  return membership_;
+}
+
+msg::GroupId AgentShell::group_id() { return dds_->groups.group_id(); }
+
+// ---- the end ----
+
+void AgentShell::finish() {
+  const auto& logic = driver_->logic();
+  const auto& cfg = logic.config();
+  const msg::Pose& p = logic.pose();
+  const msg::Step acted = driver_->acted();
+  log_->info("agent {} ends at step {} ({}) at ({:.3f}, {:.3f}, {:.3f})", cfg.id, acted, reason_, p.position.x(),
+             p.position.y(), p.position.z());
+  const std::string name = "agent-" + std::to_string(cfg.id);
+  auto& d = *dds_;
+  const auto& coop = d.coop;
+  nlohmann::json topics = {
+      {"swarm/pose", {{"written", d.pose_writer.written()}, {"received", 0}}},
+      {"swarm/measurement", {{"written", d.measurement_writer.written()}, {"received", coop ? coop->measurements.received() : 0}}},
+      {"swarm/group/estimate", {{"written", coop ? coop->estimate_writer.written() : 0}, {"received", coop ? coop->estimates.received() : 0}}},
+      {"swarm/switch", {{"written", coop ? coop->switch_writer.written() : 0}, {"received", coop ? coop->switches.received() : 0}}},
+      {"swarm/reading", {{"received", d.readings.received()}, {"dropped", driver_->drop_markers()}, {"rejected", d.readings_rejected}}},
+      {"swarm/clock", {{"received", d.clock.received()}}},
+      {"swarm/event", {{"written", d.events.written() + 1}}}};
+  topics.update(d.groups.topics_report());
+  topics[d.peer_poses.topic()]["received"] = d.peer_poses.received();
+  nlohmann::json rep = {
+      {"process", name},
+      {"agent", cfg.id},
+      {"pid", ::getpid()},
+      {"steps", acted},
+      {"reason", reason_},
+      {"final_position", {p.position.x(), p.position.y(), p.position.z()}},
+      {"trajectory", trajectory_},  // position at every step from 0 (at most kMaxTrajectory)
+      {"mode", msg::to_string(p.mode)},
+      {"strategy", to_string(cfg.strategy)},
+      {"forced_steps", driver_->forced_steps()},
+      {"late_steps", late_steps_},
+      {"n_min", logic.last_n_min()},
+      {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
+      {"rss_mb", runtime::rss_mb()},
+      {"topics", topics},
+      {"groups", d.groups.groups_report(runtime::wall_seconds())},
+  };
+  runtime::write_report(o_.run_dir, name, rep);
+  msg::PublisherReport pr;
+  pr.process = name;
+  pr.pid = static_cast<std::uint32_t>(::getpid());
+  pr.counts = {{"swarm/pose", d.pose_writer.written(), logic.uses_peers() ? d.peer_poses.received() : 0, 0},
+               {"swarm/measurement", d.measurement_writer.written(), 0, 0},
+               {"swarm/reading", 0, d.readings.received(), driver_->drop_markers()},
+               {"swarm/group/msg", d.groups.messages_written(), d.groups.messages_received(), 0}};
+  d.report.write(pr);
+  event("agent_stopped", nlohmann::json{{"agent", cfg.id}, {"reason", reason_}}.dump());
+}
+
+}  // namespace swarm::agent

@@ -1,0 +1,83 @@
+#pragma once
+// AgentShell: one agent over DDS. It owns the agent's DDS endpoints and its group-formation
+// service (GroupShell), and is the AgentPort of the agent's pure driver (swarm_driver's
+// AgentDriver, the same driver the in-memory simulation runs): samples in, the driver decides,
+// what it publishes goes out. Everything that is about time and the wire lives here: waiting on
+// the DDS wait set, discovery before the first pose, the wall-clock timer, losing the world, and
+// the process's report. swarm-agent's main only parses flags and runs it.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "swarm/driver/agent_driver.hpp"
+#include "swarm/groups/group_shell.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::agent {
+
+struct AgentShellOptions {
+  msg::AgentId id = 0;
+  std::uint32_t incarnation = 0;
+  std::string run_dir = ".";
+  double world_timeout_s = 10.0;                   // no clock for this long (from the first step): give up
+  std::optional<groups::ScriptedRequest> scripted;  // --request-help STEP:NMIN
+  std::optional<Vec3> start_at;                     // --start-at (a restarted agent resumes where it was)
+};
+
+class AgentShell final : private driver::AgentPort {
+ public:
+  AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o, std::shared_ptr<spdlog::logger> log);
+  ~AgentShell() override;
+  AgentShell(const AgentShell&) = delete;
+  AgentShell& operator=(const AgentShell&) = delete;
+
+  // Runs until the world stops the run, the world is lost, or a stop is requested; returns the
+  // process's exit code (runtime::ExitCode).
+  int run();
+
+ private:
+  // driver::AgentPort
+  void publish_pose(const msg::Pose& p) override;
+  void publish_measurement(const msg::Measurement& m) override;
+  void publish_estimate(const msg::GroupEstimate& e) override;
+  void publish_switch(const msg::SwitchRequest& s) override;
+  void publish_event(const msg::Event& e) override;
+  void request_help(const agent::HelpRequest& h) override;
+  void dissolve(const std::string& reason) override;
+  void request_merge(const agent::MergeRequest& m) override;
+  const agent::Membership& membership() override;
+  msg::GroupId group_id() override;
+
+  struct Endpoints;
+  void take_inputs();
+  bool wait_for_peers();
+  bool world_lost() const;
+  double world_allowance_s() const;
+  double now_s() const;
+  void log_notices();
+  void event(const std::string& kind, const std::string& detail);
+  void finish();
+
+  const scenario::Scenario& sc_;
+  AgentShellOptions o_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::unique_ptr<Endpoints> dds_;
+  std::optional<driver::AgentDriver> driver_;
+  agent::Membership membership_;
+  std::uint64_t refused_ = 0;
+  std::string refusal_;
+  bool requested_ = false;
+  std::uint64_t event_seq_ = 0, late_steps_ = 0;
+  bool ready_reported_ = false;
+  double ready_s_ = 0.0;
+  std::string reason_ = "stopped";
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_world_heard_ = started_;
+  std::optional<std::chrono::steady_clock::time_point> world_gone_since_;
+  std::vector<std::array<double, 3>> trajectory_;
+};
+
+}  // namespace swarm::agent

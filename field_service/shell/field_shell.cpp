@@ -1,0 +1,349 @@
+#include "swarm/field/field_shell.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <queue>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "swarm/dds/topics.hpp"
+#include "swarm/driver/world_driver.hpp"
+#include "swarm/field/world.hpp"
+#include "swarm/mission/referee.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::field {
+namespace {
+using Clock = std::chrono::steady_clock;
+using msg::AgentId;
+using msg::Step;
+using Ms = std::chrono::milliseconds;
+constexpr Ms kPumpWait{20};
+constexpr std::chrono::microseconds kSpin{300};
+
+struct PendingReply {
+  Clock::time_point due;
+  msg::Reading reading;
+  bool operator>(const PendingReply& o) const { return due > o.due; }
+};
+
+std::int64_t system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+struct FieldShell::Impl final : driver::WorldPort {
+  Impl(scenario::Scenario s, const FieldShellOptions& opts, std::shared_ptr<spdlog::logger> l)
+      : sc(std::move(s)),
+        o(opts),
+        log(std::move(l)),
+        world(sc.world, sc.seed),
+        referee(sc.stop, world.field()),
+        driver(world, referee, {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s}, *this),
+        participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "field_service"}),
+        poses(participant),
+        clock_writer(participant),
+        events(participant),
+        report(participant),
+        waitset(participant) {
+    waitset.attach(poses);
+    // The scenario's agents' reading writers now, not at their first reading: discovery (the
+    // recorder's, the agents') then runs while the agents start, and the first readings are not
+    // left to a late match.
+    for (int i = 0; i < sc.agents.count; ++i) {
+      const auto id = static_cast<AgentId>(i);
+      reading_writers[id] = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(id));
+    }
+    if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
+    runtime::set_stop_callback([this](int) { participant.interrupt(); });
+  }
+
+  double now_s() const { return std::chrono::duration<double>(Clock::now() - started).count(); }
+
+  // ---- driver::WorldPort ----
+  void publish_clock(const msg::Clock& c) override {
+    last_clock_sent = Clock::now();
+    clock_writer.write(c);
+  }
+  void send_reading(const msg::Reading& r, double delay_s) override {
+    if (delay_s <= 0.0) {
+      publish_reading(r);
+      return;
+    }
+    pending.push(PendingReply{Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)), r});
+  }
+  void publish_target(const msg::TargetState& t) override { targets->write(t); }
+  void publish_event(const msg::Event& e) override {
+    msg::Event out = e;
+    out.source_id = 0;
+    out.seq = ++event_seq;
+    out.time_s = runtime::wall_seconds();
+    out.component = "field_service";
+    if (out.kind == "agent_timeout")
+      log->warn("an agent was silent for {:.1f} s at step {}: declared dead ({})", sc.clock.step_timeout_s, out.step, out.detail);
+    events.write(out);
+  }
+  // (The system clock, as DDS stamps it; runtime::wall_seconds() carries a skew fault's offset.)
+  double world_time_s() override { return runtime::wall_seconds(); }
+
+  void event(const std::string& kind, Step k, const std::string& detail) {
+    msg::Event e;
+    e.step = k;
+    e.kind = kind;
+    e.detail = detail;
+    publish_event(e);
+  }
+
+  void publish_reading(msg::Reading r) {
+    r.delivered_time_s = runtime::wall_seconds();
+    auto& w = reading_writers[r.agent_id];
+    if (!w) w = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(r.agent_id));
+    w->write(r);
+    ++readings_written;
+    driver.reading_sent(r);
+  }
+
+  void flush_due() {
+    const auto now = Clock::now();
+    while (!pending.empty() && pending.top().due <= now) {
+      msg::Reading r = pending.top().reading;
+      pending.pop();
+      publish_reading(r);
+    }
+  }
+
+  void on_pose(const dds::Sample<msg::Pose>& s) {
+    if (!s.valid) {
+      if (!s.alive && driver.on_agent_gone(s.data.agent_id))
+        log->warn("agent {} is gone (its pose writer left or its lease expired)", s.data.agent_id);
+      return;
+    }
+    // A delayed reading is due its delay after the agent published its pose (the DDS source
+    // timestamp; the same machine's clock), and counts as taken then: the time the pose spent in
+    // transit and in our reader counts toward the delay instead of adding to it.
+    const double age_s = s.source_timestamp_ns > 0 ? static_cast<double>(system_now_ns() - s.source_timestamp_ns) * 1e-9 : 0.0;
+    using V = driver::WorldDriver::PoseVerdict;
+    switch (driver.on_pose(s.data, now_s(), age_s)) {
+      case V::Answered: ++poses_received; break;
+      case V::Rejoined:
+        ++poses_received;
+        log->info("agent {} is back (incarnation {})", s.data.agent_id, s.data.incarnation);
+        break;
+      case V::UnknownAgent:
+        ++poses_rejected;
+        log->warn("ignoring pose from agent {}: the scenario has agents 0..{}", s.data.agent_id, sc.agents.count - 1);
+        break;
+      case V::NotFinite:
+        ++poses_rejected;
+        log->warn("ignoring pose of agent {} at step {}: position is not finite", s.data.agent_id, s.data.step);
+        break;
+      case V::StaleIncarnation:
+      case V::Duplicate: break;
+    }
+  }
+
+  // One pass of I/O: take poses, answer them, publish replies that are due. Waits at most `wait`.
+  // A delayed reply is waited for in the waitset until kSpin before it is due and then spun for
+  // (at most kSpin of CPU per due time): a waitset timeout wakes 100-400 us late on a busy 2-core
+  // machine, the spin a few us.
+  void pump(Clock::duration wait) {
+    const auto now = Clock::now();
+    auto until = now + wait;
+    if (!pending.empty()) until = std::min(until, pending.top().due - kSpin);
+    if (until > now) waitset.wait(until - now);
+    for (auto& s : poses.take()) on_pose(s);
+    if (!pending.empty() && pending.top().due - Clock::now() <= kSpin)
+      while (Clock::now() < pending.top().due) {
+      }
+    flush_due();
+    // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
+    // the current clock every second so that agents can tell a waiting world from a dead one.
+    if (Clock::now() - last_clock_sent > std::chrono::seconds(1)) driver.heartbeat();
+  }
+
+  int run() {
+    const auto expected = static_cast<std::size_t>(sc.agents.count);
+    log->info("world: field {} (dims {}), {} agents expected, {} clock, seed {}", world.field().kind(), world.field().dims(),
+              expected, sc.clock.lockstep ? "lock-step" : "wall-clock", sc.seed);
+    driver.heartbeat();  // the clock of step 0
+    event("world_started", 0, "{}");
+    // Start-up: every expected agent announces itself with its step-0 pose.
+    const auto start_deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+    while (!runtime::stop_requested() && driver.live_count() < expected && Clock::now() < start_deadline) pump(kPumpWait);
+    if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
+    if (driver.live_count() == 0) {
+      log->error("no agent appeared within {:.1f} s", o.start_timeout_s);
+      return finish("no_agents", runtime::kExitFailure);
+    }
+    if (driver.live_count() < expected)
+      log->warn("only {} of {} agents appeared within {:.1f} s; starting with those", driver.live_count(), expected,
+                o.start_timeout_s);
+    log->info("all {} agents present after {:.3f} s", driver.live_count(), now_s());
+    if (o.recorder_wait_s > 0.0) wait_for_recorder();
+    if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
+    driver.begin(now_s());
+    if (sc.clock.lockstep) {
+      while (!runtime::stop_requested() && !driver.stopped()) {
+        driver.poll(now_s());
+        if (!driver.stopped()) pump(kPumpWait);
+      }
+    } else {
+      const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.clock.rate_hz));
+      auto next = Clock::now();
+      while (!runtime::stop_requested() && !driver.stopped()) {
+        if (Clock::now() >= next) {
+          driver.tick(now_s());
+          next += period;
+        }
+        if (!driver.stopped()) pump(std::max<Clock::duration>(Clock::duration::zero(), next - Clock::now()));
+      }
+    }
+    if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
+    return finish(driver.stop_reason(), driver.failed() ? runtime::kExitFailure : runtime::kExitOk);
+  }
+
+  // The start-up gate of a recorded run (docs/RECORDING.md): the world's first step waits until the
+  // recorder has stored a pose of every agent present (RUN_DIR/recorder.seen.json "poses_from")
+  // and one of our clock samples ("clock_from"; the heartbeat publishes one every second) and of
+  // our readings for every agent we have answered ("readings_for": one reading writer per agent),
+  // so that a late discovery between the recorder and one agent, or one of our writers, cannot
+  // lose that writer's first steps (a writer matched after more steps than its transient-local
+  // depth). Poses are answered meanwhile. After recorder_wait_s the run goes on, with a warning
+  // naming who is unseen.
+  void wait_for_recorder() {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
+    const std::string path = o.run_dir + "/recorder.seen.json";
+    std::vector<AgentId> unseen;
+    std::set<AgentId> read;
+    bool clock_seen = false;
+    while (!runtime::stop_requested()) {
+      std::set<std::string> seen;
+      {
+        std::ifstream f(path);
+        const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
+        if (j.is_object() && j.contains("poses_from") && j["poses_from"].is_array())
+          for (const auto& p : j["poses_from"])
+            if (p.is_string()) seen.insert(p.get<std::string>());
+        if (j.is_object() && j.contains("clock_from") && j["clock_from"].is_array())
+          for (const auto& p : j["clock_from"]) clock_seen = clock_seen || p == "field_service";
+        read.clear();
+        if (j.is_object() && j.contains("readings_for") && j["readings_for"].is_array())
+          for (const auto& a : j["readings_for"])
+            if (a.is_number_unsigned()) read.insert(a.get<AgentId>());
+      }
+      unseen.clear();
+      for (const AgentId id : driver.live_agents()) {
+        const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
+        if (!seen.count("agent-" + std::to_string(id)) || (reading_out && !read.count(id))) unseen.push_back(id);
+      }
+      if (unseen.empty() && clock_seen) {
+        log->info("the recorder has every agent after {:.3f} s", now_s());
+        return;
+      }
+      if (Clock::now() >= deadline) break;
+      pump(kPumpWait);
+    }
+    if (runtime::stop_requested()) return;
+    std::string who;
+    for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
+    if (!unseen.empty())
+      log->warn("the recorder has not stored a pose of agent(s) {}, or our reading for it, after {:.1f} s; the world "
+                "starts without waiting longer (their first samples may be missing from the recording)",
+                who, o.recorder_wait_s);
+    if (!clock_seen)
+      log->warn("the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
+                "waiting longer (its first steps may be missing from the recording)",
+                o.recorder_wait_s);
+  }
+
+  int finish(const std::string& reason, int code) {
+    // Deliver what is still in flight, then tell everyone to stop.
+    while (!pending.empty()) {
+      std::this_thread::sleep_until(pending.top().due);
+      flush_due();
+    }
+    const Step k = driver.step();
+    if (driver.stopped()) driver.publish_stop();
+    else {
+      msg::Clock c;
+      c.step = k;
+      c.dt = sc.clock.dt;
+      c.time_s = sc.clock.lockstep ? static_cast<double>(k) * sc.clock.dt : runtime::wall_seconds();
+      c.live_agents = static_cast<std::uint32_t>(driver.live_count());
+      c.lockstep = sc.clock.lockstep;
+      c.stop = true;
+      c.reason = reason;
+      publish_clock(c);
+    }
+    const mission::Verdict v = driver.judge_now();
+    log->info("stop at step {}: {} (closest agent {:.3f} from the source)", k, reason, v.min_distance);
+    event("world_stopped", k, nlohmann::json{{"reason", reason}, {"min_distance", v.min_distance}}.dump());
+    // Give agents a moment to see the stop before this participant goes away.
+    const auto deadline = Clock::now() + std::chrono::seconds(3);
+    while (driver.live_count() > 0 && Clock::now() < deadline) {
+      waitset.wait(Ms(20));
+      for (auto& s : poses.take())
+        if (!s.valid && !s.alive) driver.on_agent_gone(s.data.agent_id);
+    }
+    nlohmann::json rep = {
+        {"process", "field_service"},
+        {"pid", ::getpid()},
+        {"steps", k},
+        {"reason", reason},
+        {"rss_mb", runtime::rss_mb()},
+        {"topics",
+         {{"swarm/pose", {{"received", poses_received}, {"rejected", poses_rejected}}},
+          {"swarm/reading", {{"written", readings_written}, {"dropped", driver.drops()}}},
+          {"swarm/clock", {{"written", clock_writer.written()}}},
+          {"swarm/event", {{"written", events.written()}}}}},
+    };
+    if (targets) rep["topics"]["swarm/target"] = {{"written", targets->written()}};
+    runtime::write_report(o.run_dir, "field_service", rep);
+    msg::PublisherReport pr;
+    pr.process = "field_service";
+    pr.pid = static_cast<std::uint32_t>(::getpid());
+    pr.counts = {{"swarm/reading", readings_written, 0, driver.drops()},
+                 {"swarm/clock", clock_writer.written(), 0, 0},
+                 {"swarm/pose", 0, poses_received, 0}};
+    if (targets) pr.counts.push_back({"swarm/target", targets->written(), 0, 0});
+    report.write(pr);
+    return code;
+  }
+
+  scenario::Scenario sc;
+  FieldShellOptions o;
+  std::shared_ptr<spdlog::logger> log;
+  World world;
+  mission::Referee referee;
+  driver::WorldDriver driver;
+  Clock::time_point started = Clock::now();
+  Clock::time_point last_clock_sent{};
+
+  dds::Participant participant;
+  dds::Reader<msg::Pose> poses;
+  dds::Writer<msg::Clock> clock_writer;
+  dds::Writer<msg::Event> events;
+  dds::Writer<msg::PublisherReport> report;
+  std::optional<dds::Writer<msg::TargetState>> targets;
+  dds::WaitSet waitset;
+  std::map<AgentId, std::unique_ptr<dds::Writer<msg::Reading>>> reading_writers;
+  std::priority_queue<PendingReply, std::vector<PendingReply>, std::greater<>> pending;
+  std::uint64_t poses_received = 0, poses_rejected = 0, readings_written = 0, event_seq = 0;
+};
+
+FieldShell::FieldShell(scenario::Scenario sc, const FieldShellOptions& o, std::shared_ptr<spdlog::logger> log)
+    : impl_(std::make_unique<Impl>(std::move(sc), o, std::move(log))) {}
+FieldShell::~FieldShell() = default;
+int FieldShell::run() { return impl_->run(); }
+
+}  // namespace swarm::field

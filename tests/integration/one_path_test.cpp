@@ -1,0 +1,157 @@
+// One path: the agents that run as processes over DDS are the agents of the in-process sweep,
+// driven by the same drivers (swarm_driver), so in lock-step a seed gives one result on both
+// paths and on every run, however the machine schedules the processes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <filesystem>
+
+#include "swarm_process.hpp"
+
+using namespace swarm::testing;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+namespace {
+
+json run_swarm(const std::vector<std::string>& args, const std::string& dir, int* rc, std::chrono::seconds timeout) {
+  std::vector<std::string> argv = {bin("swarm")};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::filesystem::create_directories(dir);
+  Child c = Child::start(argv, dir + "/out.json");
+  *rc = c.wait(timeout);
+  return json::parse(c.output(), nullptr, false);
+}
+
+// "" when a and b are equal: the same keys, strings and booleans equal, numbers within 1e-9
+// (relative to their size, or absolute below 1).
+std::string difference(const json& a, const json& b, const std::string& where) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    if (std::abs(x - y) <= 1e-9 * std::max(1.0, std::max(std::abs(x), std::abs(y)))) return "";
+    return where + ": " + a.dump() + " in process, " + b.dump() + " over DDS";
+  }
+  if (a.type() != b.type()) return where + ": " + a.dump() + " in process, " + b.dump() + " over DDS";
+  if (a.is_array()) {
+    if (a.size() != b.size()) return where + ": " + a.dump() + " in process, " + b.dump() + " over DDS";
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (auto d = difference(a[i], b[i], where + "[" + std::to_string(i) + "]"); !d.empty()) return d;
+    return "";
+  }
+  if (a.is_object()) {
+    for (const auto& [k, v] : a.items()) {
+      if (!b.contains(k)) return where + "." + k + ": missing over DDS";
+      if (auto d = difference(v, b[k], where + "." + k); !d.empty()) return d;
+    }
+    for (const auto& [k, v] : b.items())
+      if (!a.contains(k)) return where + "." + k + ": missing in process";
+    return "";
+  }
+  return a == b ? "" : where + ": " + a.dump() + " in process, " + b.dump() + " over DDS";
+}
+
+// A process that keeps one core busy for as long as it lives.
+struct CpuHog {
+  pid_t pid = ::fork();
+  CpuHog() {
+    if (pid == 0) {
+      volatile std::uint64_t x = 0;
+      for (;;) x = x + 1;
+    }
+  }
+  ~CpuHog() {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
+};
+
+struct Case {
+  const char* scenario;
+  int seeds;
+};
+
+class OnePath : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+// `swarm sweep S --seeds N --mode dds --episodes` and the same in process: per-episode figures
+// equal, every field. (The fault-* scenarios are left out: they kill, pause and partition
+// processes at wall-clock moments that an in-process episode does not have.)
+TEST_P(OnePath, TheSweepOverDdsGivesTheInProcessSweepEpisodeByEpisode) {
+  const Case c = GetParam();
+  const std::string dir = fresh_dir(std::string("one-path-") + c.scenario);
+  const std::string seeds = std::to_string(c.seeds);
+  int rc_in = -1, rc_dds = -1;
+  const json in = run_swarm({"sweep", c.scenario, "--seeds", seeds, "--json", "--quiet", "--episodes"}, dir + "/in", &rc_in, 300s);
+  const json dds = run_swarm({"sweep", c.scenario, "--seeds", seeds, "--json", "--quiet", "--episodes", "--mode", "dds",
+                              "--runs-dir", dir + "/runs"},
+                             dir + "/dds", &rc_dds, 1500s);
+  ASSERT_FALSE(in.is_discarded());
+  ASSERT_FALSE(dds.is_discarded());
+  EXPECT_EQ(rc_in, 0) << in.dump();
+  EXPECT_EQ(rc_dds, 0) << dds.dump();
+  EXPECT_EQ(in["failed"].get<int>(), 0) << in["errors"].dump();
+  EXPECT_EQ(dds["failed"].get<int>(), 0) << dds["errors"].dump();
+  ASSERT_EQ(in["list"].size(), static_cast<std::size_t>(c.seeds));
+  EXPECT_EQ(difference(in["list"], dds["list"], "list"), "");
+  // Every run recorded everything its publishers wrote.
+  for (const auto& run : std::filesystem::directory_iterator(dir + "/runs")) {
+    const json s = read_json((run.path() / "summary.json").string());
+    EXPECT_TRUE(s["recording"]["recorded_everything"].get<bool>()) << run.path() << ": " << s["recording"]["missing"].dump();
+    EXPECT_EQ(s["invariant_violations"].get<int>(), 0) << run.path() << ": " << s["violations"].dump();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ShippedScenarios, OnePath,
+    ::testing::Values(Case{"bowl", 5}, Case{"bowl-latency", 5}, Case{"thesis-5.4-pair", 5}, Case{"thesis-5.4-eight", 2},
+                      Case{"thesis-6.3.1-r5", 5}, Case{"thesis-6.3.1-r10", 5}, Case{"thesis-6.3.1-r20", 5},
+                      Case{"thesis-6.3.1-r60", 5}, Case{"thesis-6.3.2-mu1.1", 5}, Case{"thesis-6.3.2-mu1.3", 5},
+                      Case{"thesis-6.3.3-p0.90", 5}, Case{"thesis-6.3.3-p0.91", 5}, Case{"thesis-6.4.5-pair", 3},
+                      Case{"thesis-6.4.5-four", 3}, Case{"thesis-6.4.5-switching", 3}, Case{"tracking-two-targets", 3},
+                      Case{"thesis-7.4-cylinder", 2}, Case{"thesis-7.4-ellipsoid", 2}),
+    [](const ::testing::TestParamInfo<Case>& i) {
+      std::string n = i.param.scenario;
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+// Ten `swarm run`s of one seed, with a process keeping a core busy beside them: one result (the
+// run that used to part at its switch back to individual exploration).
+TEST(OnePathRepeat, TenRunsOfOneSeedGiveOneResultBesideACpuHog) {
+  CpuHog hog;
+  ASSERT_GT(hog.pid, 0);
+  const std::string dir = fresh_dir("one-path-ten");
+  json first;
+  std::vector<json> trajectories;
+  for (int i = 0; i < 10; ++i) {
+    int rc = -1;
+    const std::string out = dir + "/run-" + std::to_string(i);
+    const json s = run_swarm({"run", "thesis-6.3.2-mu1.3", "--seed", "1", "--json", "--quiet", "--out", out + "/run"}, out, &rc, 300s);
+    ASSERT_FALSE(s.is_discarded()) << "run " << i;
+    EXPECT_EQ(rc, 0) << "run " << i << ": " << s.dump();
+    EXPECT_TRUE(s["recording"]["recorded_everything"].get<bool>()) << "run " << i << ": " << s["recording"]["missing"].dump();
+    json result = {{"steps", s["steps"]}, {"final_distance", s["final_distance"]}, {"switches", s["switches"]}};
+    // The switches, whatever order the launcher saw the agents of one step publish them in.
+    std::vector<std::tuple<std::uint64_t, int, std::string, std::string>> sw;
+    for (const auto& x : s["switches"]) sw.emplace_back(x["step"], x["agent"], x["from"], x["to"]);
+    std::sort(sw.begin(), sw.end());
+    result["switches"] = sw;
+    json traj = json::array();
+    for (int a = 0; a < 3; ++a) traj.push_back(read_json(out + "/run/agent-" + std::to_string(a) + ".report.json")["trajectory"]);
+    if (i == 0) {
+      first = result;
+      trajectories.push_back(traj);
+      continue;
+    }
+    EXPECT_EQ(result["steps"], first["steps"]) << "run " << i;
+    EXPECT_EQ(result["final_distance"], first["final_distance"]) << "run " << i;
+    EXPECT_EQ(traj, trajectories.front()) << "run " << i << " took other trajectories";
+  }
+}
