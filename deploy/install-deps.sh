@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest     # tests
   libbenchmark-dev                         # micro-benchmarks
   iproute2 nftables procps                 # network-namespace isolation, fault injection
+  libfastrtps-dev fastddsgen               # interop tests: another vendor's DDS (Fast DDS 2.9) reads a run
 )
 
 missing=()

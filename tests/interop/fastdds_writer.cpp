@@ -1,0 +1,115 @@
+// swarm-fastdds-writer: a Fast DDS 2.9 program that writes into a swarm run from outside, with
+// nothing but the IDL (fastddsgen) and the shipped profile: N events on swarm/event from source
+// SOURCE (component "fastdds", kind "interop_probe", detail {"n": i}), then the PublisherReport
+// that tells swarm's recorder how many it wrote (so that the run's completeness check counts
+// them as complete). Both with swarm's own QoS (transient-local, so a recorder that matches
+// later still gets them). Stays until SIGTERM, then waits for every reader to acknowledge.
+//
+//   swarm-fastdds-writer --profile deploy/fastdds.xml --domain D --events N --source SOURCE
+//                        [--ready FILE] [--participant-id I]
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "fastdds_common.hpp"
+#include "swarmPubSubTypes.h"
+
+namespace {
+using namespace swarm::interop;
+namespace sm = swarm::msg;
+
+struct Args {
+  std::string profile, ready;
+  int participant_id = -1;
+  int domain = -1, events = 3;
+  std::uint32_t source = 0;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+    const std::string v = argv[++i];
+    if (k == "--profile") a.profile = v;
+    else if (k == "--domain") a.domain = std::stoi(v);
+    else if (k == "--participant-id") a.participant_id = std::stoi(v);
+    else if (k == "--events") a.events = std::stoi(v);
+    else if (k == "--source") a.source = static_cast<std::uint32_t>(std::stoul(v));
+    else if (k == "--ready") a.ready = v;
+    else throw std::invalid_argument("unknown option " + k);
+  }
+  if (a.profile.empty() || a.domain < 0 || a.events < 0) throw std::invalid_argument("--profile and --domain are required");
+  return a;
+}
+
+template <class PubSub>
+fdds::DataWriter* writer(fdds::DomainParticipant* p, fdds::Publisher* pub, const char* name, const TopicQos& q) {
+  fdds::TypeSupport type(new PubSub());
+  type.register_type(p);
+  fdds::Topic* topic = p->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw std::runtime_error(std::string("cannot create topic ") + name);
+  fdds::DataWriter* w = pub->create_datawriter(topic, writer_qos(pub->get_default_datawriter_qos(), q));
+  if (!w) throw std::runtime_error(std::string("cannot create a writer of ") + name);
+  return w;
+}
+
+int run(const Args& a) {
+  fdds::DomainParticipant* p = join(a.profile, a.domain, a.participant_id);
+  fdds::Publisher* pub = p->create_publisher(p->get_default_publisher_qos());
+  // dds/src/topics.cpp: swarm/event transient-local KEEP_ALL, swarm/report transient-local depth 1.
+  fdds::DataWriter* events = writer<sm::EventPubSubType>(p, pub, "swarm/event", {Durability::TransientLocal, 0});
+  fdds::DataWriter* reports = writer<sm::PublisherReportPubSubType>(p, pub, "swarm/report", {Durability::TransientLocal, 1});
+  for (int i = 0; i < a.events; ++i) {
+    sm::Event e;
+    e.source_id(a.source);
+    e.seq(static_cast<std::uint64_t>(i));
+    e.component("fastdds");
+    e.kind("interop_probe");
+    e.severity(0);
+    e.detail("{\"n\":" + std::to_string(i) + "}");
+    if (events->write(&e) != true) throw std::runtime_error("writing an event failed");
+  }
+  sm::PublisherReport r;
+  r.process("fastdds");
+  r.pid(static_cast<std::uint32_t>(::getpid()));
+  sm::TopicCount c;
+  c.topic("swarm/event");
+  c.written(static_cast<std::uint64_t>(a.events));
+  r.counts().push_back(c);
+  if (reports->write(&r) != true) throw std::runtime_error("writing the publisher report failed");
+  if (!a.ready.empty()) std::ofstream(a.ready) << "ready\n";
+  std::cerr << "swarm-fastdds-writer: wrote " << a.events << " events and a report in domain " << a.domain << "\n";
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  events->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  reports->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  install_stop_handlers();
+  Args a;
+  try {
+    a = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "swarm-fastdds-writer: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::cerr << "swarm-fastdds-writer: " << e.what() << "\n";
+    return 1;
+  }
+}
