@@ -33,8 +33,8 @@ foreach(prog reader writer)
 endforeach()
 
 swarm_add_test(interop_tests
-  SOURCES fastdds_interop_test.cpp
-  LIBS swarm_runtime nlohmann_json::nlohmann_json SQLite::SQLite3
+  SOURCES fastdds_interop_test.cpp idl_bounds_test.cpp
+  LIBS swarm_dds swarm_idl swarm_runtime nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS integration
   TIMEOUT 180)
 target_compile_definitions(interop_tests PRIVATE SWARM_INTEROP_BIN_DIR="${SWARM_INTEROP_BIN_DIR}")

@@ -154,6 +154,7 @@ class Tap : public fdds::DataReaderListener {
     ever_matched = st.total_count;
   }
   virtual std::vector<json> rows() = 0;
+  virtual std::size_t size() = 0;
 };
 
 template <class PubSub>
@@ -168,6 +169,10 @@ class TypedTap : public Tap {
         std::lock_guard<std::mutex> l(mu_);
         samples_.push_back(s);
       }
+  }
+  std::size_t size() override {
+    std::lock_guard<std::mutex> l(mu_);
+    return samples_.size();
   }
   std::vector<json> rows() override {
     std::lock_guard<std::mutex> l(mu_);
@@ -212,6 +217,16 @@ std::vector<json> load_table(sqlite3* db, const Spec& s) {
   }
   sqlite3_finalize(st);
   return out;
+}
+
+std::size_t count_rows(sqlite3* db, const char* table) {
+  const std::string sql = std::string("SELECT count(*) FROM ") + table;
+  sqlite3_stmt* st = nullptr;
+  std::size_t n = 0;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+    n = static_cast<std::size_t>(sqlite3_column_int64(st, 0));
+  sqlite3_finalize(st);
+  return n;
 }
 
 Comparison compare(const Spec& s, const std::vector<json>& received, const std::vector<json>& recorded) {
@@ -350,21 +365,32 @@ int run(const Args& a) {
   std::cerr << "swarm-fastdds-reader: reading " << taps.size() << " topics in domain " << a.domain << "\n";
 
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  // The run is over: what its writers sent before they left has arrived once they are unmatched
-  // (a writer that is deleted lingers until its readers acknowledged everything).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  // The run is over and run.db complete. What is still on its way has arrived once every topic
+  // has as many samples as the recorder stored, or once the run's writers are unmatched (swarm's
+  // processes are, at the latest, when their 5 s lease ends); at most 10 s.
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(a.run_db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
+    throw std::runtime_error(a.run_db + ": " + (db ? sqlite3_errmsg(db) : "cannot open"));
+  const auto stop_time = std::chrono::steady_clock::now();
+  const auto deadline = stop_time + std::chrono::seconds(10);
+  const auto caught_up = [&] {
+    bool writers_left = false, all_in = true;
+    for (const auto& t : taps) {
+      writers_left = writers_left || t->matched > 0;
+      all_in = all_in && t->size() >= count_rows(db, t->spec.table);
+    }
+    return all_in || !writers_left;
+  };
+  while (!caught_up() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const auto any_matched = [&taps] {
     for (const auto& t : taps)
       if (t->matched > 0) return true;
     return false;
   };
-  while (any_matched() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   json report = {{"topics", json::object()}};
   report["writers_still_matched"] = any_matched();
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(a.run_db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
-    throw std::runtime_error(a.run_db + ": " + (db ? sqlite3_errmsg(db) : "cannot open"));
+  report["drain_wait_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stop_time).count();
   Comparison total;
   for (const auto& t : taps) {
     const Comparison c = compare(t->spec, t->rows(), load_table(db, t->spec));

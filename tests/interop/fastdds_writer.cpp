@@ -3,7 +3,7 @@
 // SOURCE (component "fastdds", kind "interop_probe", detail {"n": i}), then the PublisherReport
 // that tells swarm's recorder how many it wrote (so that the run's completeness check counts
 // them as complete). Both with swarm's own QoS (transient-local, so a recorder that matches
-// later still gets them). Stays until SIGTERM, then waits for every reader to acknowledge.
+// later still gets them). Stays until SIGTERM, so that readers that match late get them.
 //
 //   swarm-fastdds-writer --profile deploy/fastdds.xml --domain D --events N --source SOURCE
 //                        [--ready FILE] [--participant-id I]
@@ -88,8 +88,6 @@ int run(const Args& a) {
   if (!a.ready.empty()) std::ofstream(a.ready) << "ready\n";
   std::cerr << "swarm-fastdds-writer: wrote " << a.events << " events and a report in domain " << a.domain << "\n";
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  events->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-  reports->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
   return 0;
