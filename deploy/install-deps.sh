@@ -16,7 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest     # tests
   libbenchmark-dev                         # micro-benchmarks
   iproute2 nftables procps                 # network-namespace isolation, fault injection
-  libfastrtps-dev fastddsgen               # interop tests: another vendor's DDS (Fast DDS 2.9) reads a run
+  libfastrtps-dev fastddsgen default-jre-headless  # interop tests: Fast DDS 2.9 and its IDL compiler (Java)
 )
 
 missing=()
