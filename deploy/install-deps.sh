@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest     # tests
   libbenchmark-dev                         # micro-benchmarks
   iproute2 nftables procps                 # network-namespace isolation, fault injection
+  libfastrtps-dev fastddsgen default-jre-headless  # interop tests: Fast DDS 2.9 and its IDL compiler (Java)
 )
 
 missing=()
