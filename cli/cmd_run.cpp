@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "swarm/isolation/netns.hpp"
@@ -59,7 +61,12 @@ void add_run(CLI::App& app, int& exit_code) {
         return std::string();
       })
       ->allow_extra_args(false);
-  run->callback([opts, agent_args, &exit_code] {
+  auto exports = std::make_shared<std::vector<std::string>>();
+  run->add_option("--export", *exports,
+                  "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see\n"
+                  "`swarm export --help`")
+      ->check(CLI::IsMember({"mcap", "csv"}));
+  run->callback([opts, agent_args, exports, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
         if (opts->dds_config) {
@@ -75,11 +82,29 @@ void add_run(CLI::App& app, int& exit_code) {
         const auto colon = a.find(':');
         opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
       }
-      const launcher::RunOutcome out = launcher::run_scenario(*opts);
-      if (opts->json)
+      launcher::RunOutcome out = launcher::run_scenario(*opts);
+      // --export: after the run, from its run.db; a failed export makes the run's exit code 1.
+      std::vector<std::string> lines;
+      for (const auto& f : *exports) {
+        try {
+          exporter::ExportOptions eo;
+          eo.library = std::string("swarm ") + SWARM_VERSION;
+          const auto r = exporter::export_run(out.summary.value("run_dir", ""), exporter::parse_format(f), eo);
+          out.summary["export"][f] = {{"path", r.path}, {"bytes", r.bytes}, {"messages", r.messages}};
+          lines.push_back("  export " + export_line(r));
+        } catch (const std::exception& e) {
+          out.summary["export"][f] = {{"error", e.what()}};
+          lines.push_back(std::string("  export ") + f + " failed: " + e.what());
+          if (out.exit_code == runtime::kExitOk) out.exit_code = runtime::kExitFailure;
+        }
+      }
+      if (opts->json) {
         std::cout << out.summary.dump(2) << std::endl;
-      else
-        std::cout << launcher::format_summary(out.summary) << std::flush;
+      } else {
+        std::cout << launcher::format_summary(out.summary);
+        for (const auto& l : lines) std::cout << l << "\n";
+        std::cout << std::flush;
+      }
       return out.exit_code;
     });
   });

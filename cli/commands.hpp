@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
+
+#include "swarm/export/run_export.hpp"
 
 namespace swarm::cli {
 // The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
@@ -19,4 +22,8 @@ void add_bench(CLI::App& app, int& exit_code);    // cmd_bench.cpp
 void add_fault(CLI::App& app, int& exit_code);    // cmd_fault.cpp
 void add_clean(CLI::App& app, int& exit_code);    // cmd_clean.cpp
 void add_compose(CLI::App& app, int& exit_code);  // cmd_compose.cpp
+void add_export(CLI::App& app, int& exit_code);   // cmd_export.cpp
+
+// One line on what an export wrote: "mcap: PATH (1.2 MB, N messages on M channels)".
+std::string export_line(const exporter::ExportResult& r);
 }  // namespace swarm::cli

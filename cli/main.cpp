@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
       "  swarm scenarios                     the shipped scenarios, one per line\n"
       "  swarm analyze nmin --sigma 341 ...  N_min and friends (see swarm analyze --help)\n"
       "  swarm report RUN                    pictures of a recorded run\n"
-      "  swarm check RUN                     the invariants of a recorded run\n",
+      "  swarm check RUN                     the invariants of a recorded run\n"
+      "  swarm export RUN --format mcap      a recorded run for Foxglove (or --format csv, for pandas)\n",
       "swarm"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("swarm ") + SWARM_VERSION);
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   swarm::cli::add_fault(app, exit_code);
   swarm::cli::add_clean(app, exit_code);
   swarm::cli::add_compose(app, exit_code);
+  swarm::cli::add_export(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
