@@ -29,8 +29,8 @@ void add_export(CLI::App& app, int& exit_code) {
       "Export a recorded run (its run.db) to a standard format.\n"
       "  mcap: one file for Foxglove, PlotJuggler and the MCAP tools: one JSON-schema channel per topic\n"
       "        (per agent for poses, readings and measurements: /swarm/agent_<id>/pose), log time = when\n"
-      "        the recorder took the sample, publish time = its simulation time; chunked, indexed, with a\n"
-      "        summary (default RUN/run.mcap).\n"
+      "        the recorder took the sample, publish time = the world clock's time at its step; chunked,\n"
+      "        indexed, with a summary (default RUN/run.mcap).\n"
       "  csv:  one file per topic with a header row, for pandas (pose.csv, reading.csv, ..., event.csv),\n"
       "        plus run.csv, agent.csv, fault.csv, publisher_report.csv, completeness.csv (default RUN/csv/).\n"
       "Exit code: 0 written, 1 failure (e.g. the output cannot be written), 2 no such run or a bad flag.");

@@ -31,19 +31,18 @@ struct TopicTable {
   const char* name;         // short name: CSV file, MCAP topic's last part
   const char* schema_name;  // MCAP schema name (ROS 2 style, as the interop issue names types)
   bool per_agent;           // one MCAP channel per agent_id
-  const char* time_column;  // the sample's own simulation time; nullptr: the clock's at its step
 };
 constexpr TopicTable kTopics[] = {
-    {"poses", "swarm/pose", "pose", "swarm_msgs/msg/Pose", true, "time_s"},
-    {"readings", "swarm/reading", "reading", "swarm_msgs/msg/Reading", true, "taken_time_s"},
-    {"measurements", "swarm/measurement", "measurement", "swarm_msgs/msg/Measurement", true, nullptr},
-    {"clock", "swarm/clock", "clock", "swarm_msgs/msg/Clock", false, "time_s"},
-    {"group_messages", "swarm/group/msg", "group_msg", "swarm_msgs/msg/GroupMessage", false, "time_s"},
-    {"group_states", "swarm/group/state", "group_state", "swarm_msgs/msg/GroupState", false, nullptr},
-    {"estimates", "swarm/group/estimate", "group_estimate", "swarm_msgs/msg/GroupEstimate", false, nullptr},
-    {"switches", "swarm/switch", "switch", "swarm_msgs/msg/SwitchRequest", false, nullptr},
-    {"events", "swarm/event", "event", "swarm_msgs/msg/Event", false, "time_s"},
-    {"targets", "swarm/target", "target", "swarm_msgs/msg/TargetState", false, nullptr},
+    {"poses", "swarm/pose", "pose", "swarm_msgs/msg/Pose", true},
+    {"readings", "swarm/reading", "reading", "swarm_msgs/msg/Reading", true},
+    {"measurements", "swarm/measurement", "measurement", "swarm_msgs/msg/Measurement", true},
+    {"clock", "swarm/clock", "clock", "swarm_msgs/msg/Clock", false},
+    {"group_messages", "swarm/group/msg", "group_msg", "swarm_msgs/msg/GroupMessage", false},
+    {"group_states", "swarm/group/state", "group_state", "swarm_msgs/msg/GroupState", false},
+    {"estimates", "swarm/group/estimate", "group_estimate", "swarm_msgs/msg/GroupEstimate", false},
+    {"switches", "swarm/switch", "switch", "swarm_msgs/msg/SwitchRequest", false},
+    {"events", "swarm/event", "event", "swarm_msgs/msg/Event", false},
+    {"targets", "swarm/target", "target", "swarm_msgs/msg/TargetState", false},
 };
 // Tables that are not a topic's, exported to CSV beside the topics' files.
 constexpr std::pair<const char*, const char*> kOtherTables[] = {
@@ -139,7 +138,9 @@ std::map<std::string, std::string> row_text(const Query& q, const std::vector<Co
   return m;
 }
 
-// The simulation time of a step: the world clock's time at that step, else step x dt.
+// The world's time at a step: the clock's time_s at that step (simulation time in lock-step, wall
+// time otherwise: idl/swarm.idl), else step x dt. The samples' own time fields are not used for
+// this: events and group messages carry the sender's wall clock, poses the agent's clock.
 class SimClock {
  public:
   explicit SimClock(sqlite3* db) {
@@ -165,7 +166,7 @@ struct Cursor {
   const TopicTable* t = nullptr;
   std::vector<Column> cols;
   std::unique_ptr<Query> q;
-  int agent_col = -1, time_col = -1, step_col = -1, recv_col = -1;
+  int agent_col = -1, step_col = -1, recv_col = -1;
   std::map<std::int64_t, std::uint16_t> channel_of_agent;
   std::uint16_t channel = 0;
   bool has_row = false;
@@ -230,7 +231,6 @@ ExportResult export_mcap(const std::string& run, const ExportOptions& opts) {
       c.t = &t;
       c.cols = columns_of(h, t.table);
       c.agent_col = t.per_agent ? column_index(c.cols, "agent_id") : -1;
-      c.time_col = column_index(c.cols, t.time_column);
       c.step_col = column_index(c.cols, "step");
       c.recv_col = column_index(c.cols, "recv_wall_s");
       const std::uint16_t schema = w.add_schema(t.schema_name, "jsonschema", json_schema(t, c.cols));
@@ -289,12 +289,10 @@ ExportResult export_mcap(const std::string& run, const ExportOptions& opts) {
       }
       std::uint16_t channel = c.channel;
       if (c.agent_col >= 0) channel = c.channel_of_agent.at(q.i(c.agent_col));
-      // publish_time: the sample's simulation time (its own, or the clock's at its step); the
-      // log time when it has neither (the specification's rule for an unknown publish time).
+      // publish_time: the world's time at the sample's step, one clock for every channel; the
+      // log time without a step or a clock (the specification's rule for an unknown one).
       std::uint64_t publish = c.log_time;
-      if (c.time_col >= 0 && !q.null(c.time_col))
-        publish = to_ns(q.d(c.time_col));
-      else if (c.step_col >= 0 && !q.null(c.step_col))
+      if (c.step_col >= 0 && !q.null(c.step_col))
         if (const auto t = clock.at(q.i(c.step_col))) publish = to_ns(*t);
       w.write_message(channel, ++sequence[channel], c.log_time, publish,
                       msg.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));

@@ -76,7 +76,7 @@ void make_run(const fs::path& dir) {
   db.add(e, wall += 0.001);
   msg::Event ev;
   ev.step = 3;
-  ev.time_s = 0.3;
+  ev.time_s = wall;  // events carry the sender's wall clock
   ev.component = "launcher";
   ev.kind = "fault_injected";
   ev.detail = kDetail;
@@ -159,7 +159,7 @@ TEST(ExportMcap, HasOneChannelPerAgentForPerAgentTopicsAndOnePerOtherTopicWithTh
   EXPECT_EQ(r.messages, 23U);
 }
 
-TEST(ExportMcap, MessagesAreJsonRowsInLogTimeOrderWithSimulationTimeAsPublishTime) {
+TEST(ExportMcap, MessagesAreJsonRowsInLogTimeOrderWithTheWorldsTimeAtTheirStepAsPublishTime) {
   TempDir tmp;
   make_run(tmp.path);
   const auto r = exporter::export_mcap(tmp.path.string(), {"", "swarm", 1 << 20});
@@ -191,7 +191,7 @@ TEST(ExportMcap, MessagesAreJsonRowsInLogTimeOrderWithSimulationTimeAsPublishTim
     if (j.contains("kind") && j["kind"] == "fault_injected") {
       saw_event = true;
       EXPECT_EQ(j["detail"], nlohmann::json::parse(kDetail)) << "a JSON column is a JSON value";
-      EXPECT_EQ(pub, 300'000'000U) << "the event's own time_s";
+      EXPECT_EQ(pub, 300'000'000U) << "the world clock's time at the event's step, not its own wall time";
     }
     if (j.contains("covariance")) {
       saw_estimate = true;

@@ -90,6 +90,14 @@ for (const c of reader.channelsById.values()) {
 check(JSON.stringify([...byTopic.keys()].sort()) === JSON.stringify([...expected.keys()].sort()),
       `one channel per topic (and agent): got ${[...byTopic.keys()].sort().join(" ")}, expected ${[...expected.keys()].sort().join(" ")}`);
 
+// The times: log_time is the recorder's recv_wall_s, publish_time the world clock's time at the
+// sample's step (step x dt where the clock has no sample of that step).
+const clockAt = new Map(sql("SELECT step, min(time_s) AS t FROM clock GROUP BY step").map((r) => [r.step, r.t]));
+const dt = (sql("SELECT min(dt) AS dt FROM clock WHERE dt > 0")[0] ?? {}).dt;
+const ns = (s) => BigInt(Math.round(s * 1e9));
+const near = (a, b) => (a > b ? a - b : b - a) <= 1000n;  // within 1 us (double rounding)
+let badLog = 0, badPublish = 0;
+
 const counts = new Map();
 const idsRead = new Map();
 let lastLog = -1n, ordered = true, read = 0, badJson = 0;
@@ -104,6 +112,11 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
     const table = ch.metadata.get("table");
     if (!idsRead.has(table)) idsRead.set(table, []);
     idsRead.get(table).push(row.id);
+    if (row.recv_wall_s !== undefined && !near(m.logTime, ns(row.recv_wall_s))) badLog++;
+    if (row.step !== undefined) {
+      const t = clockAt.get(row.step) ?? (dt ? row.step * dt : undefined);
+      if (t !== undefined && !near(m.publishTime, ns(t))) badPublish++;
+    }
   }
   read++;
 }
@@ -111,6 +124,8 @@ check(read === dbRows, `every message read back: ${read} of ${dbRows}`);
 check(stats && Number(stats.messageCount) === read, "Statistics counts the messages");
 check(ordered, "readMessages gives log-time order");
 check(badJson === 0, `every message is JSON (${badJson} not)`);
+check(badLog === 0, `log_time is the row's recv_wall_s (${badLog} messages not)`);
+check(badPublish === 0, `publish_time is the world clock's time at the row's step (${badPublish} messages not)`);
 for (const [topic, n] of expected) {
   check(counts.get(topic) === n, `${topic}: ${counts.get(topic) ?? 0} messages, run.db has ${n}`);
   check(stats && Number(stats.channelMessageCounts.get(byTopic.get(topic))) === n, `${topic}: Statistics count`);
