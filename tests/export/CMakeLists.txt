@@ -15,12 +15,20 @@ if(SWARM_NODE AND SWARM_NPM)
            WORKING_DIRECTORY "${node_dir}")
   set_tests_properties(ExportNode.InstallsTheOfficialMcapReader PROPERTIES
     FIXTURES_SETUP export_node LABELS integration TIMEOUT 300)
-  add_test(NAME ExportRoundTrip.ABowlRunExportedToMcapAndCsvReadsBackWholeInTheOfficialReader
-           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/export_roundtrip.sh" $<TARGET_FILE:swarm> "${node_dir}"
-                   "${CMAKE_CURRENT_BINARY_DIR}/roundtrip" bowl)
-  set_tests_properties(ExportRoundTrip.ABowlRunExportedToMcapAndCsvReadsBackWholeInTheOfficialReader PROPERTIES
-    FIXTURES_REQUIRED export_node LABELS integration TIMEOUT 180
-    ENVIRONMENT "CYCLONEDDS_URI=file://${SWARM_SOURCE_DIR}/deploy/cyclonedds.xml")
+  # bowl: poses, readings, measurements, clock, events; thesis-6.3.2-mu1.3 adds a group (group
+  # messages, states, estimates with their JSON arrays) and switches.
+  foreach(pair "ABowlRunExportedToMcapAndCsvReadsBackWholeInTheOfficialReader:bowl"
+               "AGroupRunExportedToMcapAndCsvReadsBackWholeInTheOfficialReader:thesis-6.3.2-mu1.3")
+    string(REPLACE ":" ";" pair "${pair}")
+    list(GET pair 0 name)
+    list(GET pair 1 scenario)
+    add_test(NAME ExportRoundTrip.${name}
+             COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/export_roundtrip.sh" $<TARGET_FILE:swarm> "${node_dir}"
+                     "${CMAKE_CURRENT_BINARY_DIR}/roundtrip-${scenario}" ${scenario})
+    set_tests_properties(ExportRoundTrip.${name} PROPERTIES
+      FIXTURES_REQUIRED export_node LABELS integration TIMEOUT 180
+      ENVIRONMENT "CYCLONEDDS_URI=file://${SWARM_SOURCE_DIR}/deploy/cyclonedds.xml")
+  endforeach()
 else()
   message(WARNING "node/npm not found: the MCAP round-trip test through @mcap/core is not built")
 endif()
