@@ -93,12 +93,6 @@ class Bench {
     if (user_uri_) return *user_uri_;
     return shipped_uri_ + "," + dds::sizing_fragment(processes);
   }
-  void export_uri(int processes) const { ::setenv("CYCLONEDDS_URI", uri_for(processes).c_str(), 1); }
-  // `swarm run` narrows the shipped config itself when CYCLONEDDS_URI is not set.
-  void reset_uri_for_run() const {
-    if (user_uri_) ::setenv("CYCLONEDDS_URI", user_uri_->c_str(), 1);
-    else ::unsetenv("CYCLONEDDS_URI");
-  }
 
   std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps,
                        double latency_ms) const {
@@ -235,10 +229,9 @@ class Bench {
                      run_dir.string(), "--log-level", "info", "--domain", std::to_string(lease.domain()),
                      "--start-timeout", "60"},
                     2));
-    export_uri(2);
     RoundTrips r;
     try {
-      r = pose_reading_round_trips(lease.domain(), samples, warmup, latency_ms);
+      r = pose_reading_round_trips(lease.domain(), uri_for(2), samples, warmup, latency_ms);
     } catch (...) {
       sup.stop_all(std::chrono::milliseconds(3000));
       throw;
@@ -257,10 +250,8 @@ class Bench {
     o.quiet = true;
     o.start_timeout_s = 170.0;
     o.domain = domain;
-    reset_uri_for_run();
-    launcher::RunOutcome out = launcher::run_scenario(o);
-    reset_uri_for_run();
-    return out;
+    // (`swarm run` sizes the shipped config itself when CYCLONEDDS_URI is not set.)
+    return launcher::run_scenario(o);
   }
 
   const std::string& bin() const { return bin_; }
@@ -427,8 +418,7 @@ json run_bench(const BenchOptions& options) {
       const std::string name = "wallclock-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(hz)) + "hz";
       runtime::DomainLease lease;
       const std::string sc = b.scenario(name, n, "{mode: wallclock, rate_hz: " + std::to_string(hz) + "}", steps, 0.0);
-      b.export_uri(n + 3);
-      DeadlineObserver obs(lease.domain(), 1.0 / hz);
+      DeadlineObserver obs(lease.domain(), b.uri_for(n + 3), 1.0 / hz);
       const auto out = b.run(sc, name, lease.domain());
       const DeadlineMisses m = obs.finish();
       const double per10k = m.agent_steps ? 1e4 * static_cast<double>(m.misses()) / static_cast<double>(m.agent_steps) : 0.0;
@@ -455,7 +445,6 @@ json run_bench(const BenchOptions& options) {
       const fs::path out = b.dir() / ("formation-" + std::to_string(n));
       fs::create_directories(out);
       const std::string log = (out / "formation_bench.out").string();
-      b.reset_uri_for_run();
       const std::string cmd = "SWARM_BIN='" + b.bin() + "' python3 '" +
                               runtime::share_path("coordinator/tools/formation_bench.py") + "' " + std::to_string(n) +
                               " 5 '" + out.string() + "' > '" + log + "' 2>&1";

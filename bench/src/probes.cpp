@@ -11,9 +11,10 @@
 namespace swarm::bench {
 using Clock = std::chrono::steady_clock;
 
-RoundTrips pose_reading_round_trips(int domain, int samples, int warmup, double configured_ms) {
+RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms) {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain);
+  po.config = dds_config;
   dds::Participant p(po);
   dds::Writer<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::agent_partition(0));
@@ -59,7 +60,8 @@ RoundTrips pose_reading_round_trips(int domain, int samples, int warmup, double 
   return out;
 }
 
-DeadlineObserver::DeadlineObserver(int domain, double period_s) : domain_(domain), period_s_(period_s) {
+DeadlineObserver::DeadlineObserver(int domain, std::string dds_config, double period_s)
+    : dds_config_(std::move(dds_config)), domain_(domain), period_s_(period_s) {
   thread_ = std::thread([this] { loop(); });
   while (!ready_) std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
@@ -72,6 +74,7 @@ DeadlineObserver::~DeadlineObserver() {
 void DeadlineObserver::loop() {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain_);
+  po.config = dds_config_;
   dds::Participant p(po);
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);

@@ -17,7 +17,7 @@ struct RoundTrips {
 // Acts as agent 0 of a one-agent world whose field service runs in `domain`: writes a pose, waits
 // for its reading, `warmup + samples` times. Throws std::runtime_error when the field service
 // never answers the first pose (within 30 s).
-RoundTrips pose_reading_round_trips(int domain, int samples, int warmup, double configured_ms);
+RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms);
 
 struct DeadlineMisses {
   std::uint64_t agent_steps = 0;  // agent-steps judged (the last step of each agent is not)
@@ -33,7 +33,7 @@ struct DeadlineMisses {
 // observer's own scheduling delays do not count.
 class DeadlineObserver {
  public:
-  DeadlineObserver(int domain, double period_s);
+  DeadlineObserver(int domain, std::string dds_config, double period_s);
   ~DeadlineObserver();
   DeadlineObserver(const DeadlineObserver&) = delete;
   DeadlineObserver& operator=(const DeadlineObserver&) = delete;
@@ -41,6 +41,7 @@ class DeadlineObserver {
 
  private:
   void loop();
+  std::string dds_config_;
   int domain_;
   double period_s_;
   std::atomic<bool> stop_{false};

@@ -23,8 +23,13 @@ dds_domainid_t default_domain() { return g_default_domain.load(); }
 
 Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity) {
   if (!opts.config.empty()) {
-    const std::string what = "create DDS domain " + std::to_string(opts.domain) + " with the run's configuration";
-    domain_ = Entity(check(dds_create_domain(opts.domain, opts.config.c_str()), what.c_str()));
+    // A domain this process already has (another participant of the same run, e.g. a bench's
+    // probe beside the run's observer) keeps the configuration it was created with.
+    const dds_entity_t d = dds_create_domain(opts.domain, opts.config.c_str());
+    if (d != DDS_RETCODE_PRECONDITION_NOT_MET) {
+      const std::string what = "create DDS domain " + std::to_string(opts.domain) + " with the run's configuration";
+      domain_ = Entity(check(d, what.c_str()));
+    }
   }
   dds_qos_t* qos = dds_create_qos();
   if (opts.lease.count() > 0)

@@ -75,6 +75,8 @@ struct Case {
   int seeds;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << ", " << c.seeds << " seeds"; }
+
 class OnePath : public ::testing::TestWithParam<Case> {};
 
 }  // namespace

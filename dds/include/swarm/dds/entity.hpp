@@ -66,7 +66,8 @@ struct ParticipantOptions {
   // The Cyclone configuration of this participant's domain (a file:// URI, inline XML, or a
   // comma-separated list of them, as CYCLONEDDS_URI takes), instead of the process's
   // CYCLONEDDS_URI: a process that runs several runs one after another (swarm sweep --mode dds)
-  // passes each run's own. Empty: the environment's.
+  // passes each run's own. Empty: the environment's. (A domain that this process has already
+  // created keeps its configuration.)
   std::string config;
   // The process this participant speaks for ("agent-3", "field_service", ...), carried in the
   // USER_DATA of every writer it creates, so that a reader can tell who wrote a sample from its
