@@ -102,7 +102,11 @@ scenario::Scenario load_scenario(const std::string& path, std::optional<int> age
                                  std::optional<std::uint64_t> seed) {
   scenario::Scenario s = scenario::load_scenario_file(path);
   if (agents) {
-    if (*agents < 1) throw scenario::ScenarioError(path, 0, "--agents", "must be at least 1");
+    if (*agents < 1 || *agents > scenario::kMaxAgents)
+      throw scenario::ScenarioError(path, 0, "--agents",
+                                    "must be in [1, " + std::to_string(scenario::kMaxAgents) + "] (" +
+                                        std::to_string(scenario::kMaxParticipantsPerDomain) +
+                                        " DDS participants per domain), got " + std::to_string(*agents));
     s.agents.count = *agents;
   }
   if (seed) s.seed = *seed;

@@ -172,11 +172,16 @@ field::LatencySpec parse_latency(const MapReader& m) {
 
   field::LatencySpec l;
   l.kind = kind.kind;
-  for (const auto& p : kind.params) l.*p.member = m.required_number(p.key, p.range);
+  for (const auto& p : kind.params) {
+    l.*p.member = m.required_number(p.key, p.range);
+    // The milliseconds of a delay (not the shape parameters sigma, alpha) a run can wait out.
+    if (std::string(p.key).ends_with("_ms") || std::string(p.key) == "ms")
+      l.*p.member = m.number_in(p.key, 0.0, 0.0, kMaxLatencyMs, p.range == Range::Positive);
+  }
   if (l.kind == field::LatencySpec::Kind::Uniform && l.max_ms < l.min_ms) m.fail_at("max_ms", "must be >= min_ms");
-  l.steps = m.unsigned_integer("steps", 0);
+  l.steps = m.unsigned_integer("steps", 0, 0, kMaxWindowSteps);
   l.drop_probability = m.number("drop", 0.0, Range::Probability);
-  l.cap_ms = m.number("cap_ms", 0.0, Range::NonNegative);
+  l.cap_ms = m.number_in("cap_ms", 0.0, 0.0, kMaxLatencyMs);
   return l;
 }
 
@@ -192,6 +197,10 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   if (m.has("positions")) {
     const auto items = m.sequence("positions");
     if (items.empty()) m.fail_at("positions", "needs at least one position");
+    if (items.size() > static_cast<std::size_t>(kMaxAgents))
+      m.fail_at("positions", "at most " + std::to_string(kMaxAgents) + " agents (" +
+                                 std::to_string(kMaxParticipantsPerDomain) + " DDS participants per domain), got " +
+                                 std::to_string(items.size()) + " positions");
     for (std::size_t i = 0; i < items.size(); ++i)
       a.positions.push_back(MapReader::to_point(items[i], m.key_path("positions") + "[" + std::to_string(i) + "]",
                                                 m.file(), dims));
@@ -207,7 +216,11 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   }
   if (m.has("count")) {
     const std::uint64_t c = m.unsigned_integer("count", 3, 1);
-    if (c > 100000) m.fail_at("count", "at most 100000 agents");
+    if (c > static_cast<std::uint64_t>(kMaxAgents))
+      m.fail_at("count", "at most " + std::to_string(kMaxAgents) + " agents (a DDS domain holds " +
+                             std::to_string(kMaxParticipantsPerDomain) + " participants, " +
+                             std::to_string(kProcessesBesideAgents) +
+                             " of them the field service, the recorder and the launcher), got " + std::to_string(c));
     if (!a.positions.empty() && c > a.positions.size())
       m.fail_at("count", "count " + std::to_string(c) + " but only " + std::to_string(a.positions.size()) +
                              " positions given");
@@ -239,20 +252,21 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
   s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
   SwitchingParams& w = s.switching;
   if (individual_phase) {
-    w.memory = static_cast<int>(m.unsigned_integer("memory", w.memory, 1));
+    w.memory = static_cast<int>(m.unsigned_integer("memory", w.memory, 1, kMaxWindowSteps));
     w.rho = m.number("rho", w.rho, Range::NonNegative);
     w.epsilon = m.number("epsilon", w.epsilon, Range::NonNegative);
     w.z_min = m.number("z_min", w.z_min);
     w.simplified = m.boolean("simplified", !(m.has("rho") || m.has("epsilon")));
     if (w.simplified && (w.rho > 0 || w.epsilon > 0))
       m.fail_at("simplified", "the simplified condition (Sec. 6.3.1) is rho = epsilon = 0");
-    w.request_delay = static_cast<int>(m.unsigned_integer("request_delay", 0));
+    w.request_delay = static_cast<int>(m.unsigned_integer("request_delay", 0, 0, kMaxWindowSteps));
   }
   w.switch_back = m.boolean("switch_back", individual_phase);
   w.mu = m.number("mu", w.mu, Range::Positive);
   if (w.mu <= 1.0) m.fail_at("mu", "must be > 1 (Alg. 6.2.1)");
-  w.r_c = static_cast<int>(m.unsigned_integer("r_c", m.has("memory") ? w.memory : w.r_c));
-  w.snr_memory = static_cast<int>(m.unsigned_integer("snr_memory", m.has("memory") ? w.memory : w.snr_memory));
+  w.r_c = static_cast<int>(m.unsigned_integer("r_c", m.has("memory") ? w.memory : w.r_c, 0, kMaxWindowSteps));
+  w.snr_memory = static_cast<int>(
+      m.unsigned_integer("snr_memory", m.has("memory") ? w.memory : w.snr_memory, 0, kMaxWindowSteps));
   w.filter = m.choice("filter", w.filter, {"kalman", "hinf"}, "cooperative filter");
   w.gamma = m.number("gamma", w.gamma, Range::Positive);
   w.q = m.number("Q", w.q, Range::Positive);
@@ -322,9 +336,10 @@ void parse_track_bearing(const MapReader& m, StrategySpec& s) {
   }
   t.sigma_w = m.number("sigma_w", t.sigma_w, Range::Positive);
   t.sigma_v = m.number("sigma_v", t.sigma_v, Range::NonNegative);
-  t.group_size = static_cast<int>(m.unsigned_integer("group_size", static_cast<std::uint64_t>(t.group_size), 2));
+  t.group_size = static_cast<int>(
+      m.unsigned_integer("group_size", static_cast<std::uint64_t>(t.group_size), 2, static_cast<std::uint64_t>(kMaxAgents)));
   t.merge = m.boolean("merge", t.merge);
-  t.memory = static_cast<int>(m.unsigned_integer("memory", static_cast<std::uint64_t>(t.memory), 1));
+  t.memory = static_cast<int>(m.unsigned_integer("memory", static_cast<std::uint64_t>(t.memory), 1, kMaxWindowSteps));
   t.k1 = m.number("K1", t.k1);
   t.k2 = m.number("K2", t.k2, Range::Positive);
   t.as_printed = m.boolean("as_printed", t.as_printed);
@@ -379,16 +394,16 @@ ClockSpec parse_clock(const MapReader& m) {
   m.allow({"mode", "dt", "rate_hz", "step_timeout_s"});
   ClockSpec c;
   c.lockstep = m.choice("mode", "lockstep", {"lockstep", "wallclock"}, "clock mode") == "lockstep";
-  c.dt = m.number("dt", c.dt, Range::Positive);
-  c.rate_hz = m.number("rate_hz", c.rate_hz, Range::Positive);
-  c.step_timeout_s = m.number("step_timeout_s", c.step_timeout_s, Range::Positive);
+  c.dt = m.number_in("dt", c.dt, 0.0, kMaxDt, true);
+  c.rate_hz = m.number_in("rate_hz", c.rate_hz, kMinRateHz, kMaxRateHz);
+  c.step_timeout_s = m.number_in("step_timeout_s", c.step_timeout_s, kMinStepTimeoutS, kMaxStepTimeoutS);
   return c;
 }
 
 StopSpec parse_stop(const MapReader& m) {
   m.allow({"max_steps", "value_tolerance", "distance_tolerance", "require"});
   StopSpec s;
-  s.max_steps = m.unsigned_integer("max_steps", s.max_steps, 1);
+  s.max_steps = m.unsigned_integer("max_steps", s.max_steps, 1, kMaxSteps);
   s.value_tolerance = m.optional_number("value_tolerance", Range::Positive);
   s.distance_tolerance = m.optional_number("distance_tolerance", Range::Positive);
   s.require_all = m.choice("require", "any", {"any", "all"}, "stop requirement") == "all";
@@ -415,7 +430,14 @@ ScenarioError::ScenarioError(std::string file, int line, std::string key, std::s
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    // A second document (after `---`) would be ignored: refuse it rather than run half a file.
+    if (docs.size() > 1) {
+      const int line = docs[1].Mark().line >= 0 ? docs[1].Mark().line + 1 : 0;
+      throw ScenarioError(source_name, line, "(yaml)",
+                          "a scenario is one YAML document; a second one (after ---) starts here");
+    }
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(yaml)", e.msg);
   }

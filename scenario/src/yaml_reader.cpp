@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 namespace swarm::scenario::detail {
@@ -175,15 +176,32 @@ std::optional<double> MapReader::optional_number(const std::string& key, Range r
 }
 
 std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t def,
-                                          std::uint64_t min) const {
+                                          std::uint64_t min, std::uint64_t max) const {
   if (!has(key)) return def;
   const YAML::Node n = value(key, "a whole number");
   std::uint64_t v = 0;
   const std::string s = n.IsScalar() ? n.Scalar() : std::string();
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  const std::string range = max == UINT64_MAX ? ">= " + std::to_string(min)
+                                              : "in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+  if (digits && ec == std::errc::result_out_of_range)
+    fail(file_, n, key_path(key), "must be " + range + ", got " + s);
   if (!n.IsScalar() || s.empty() || ec != std::errc() || end != s.data() + s.size())
-    fail(file_, n, key_path(key), "expected a whole number >= " + std::to_string(min) + ", got " + describe(n));
-  if (v < min) fail(file_, n, key_path(key), "must be >= " + std::to_string(min) + ", got " + s);
+    fail(file_, n, key_path(key), "expected a whole number " + range + ", got " + describe(n));
+  if (v < min || v > max) fail(file_, n, key_path(key), "must be " + range + ", got " + s);
+  return v;
+}
+
+double MapReader::number_in(const std::string& key, double def, double lo, double hi, bool lo_open) const {
+  if (!has(key)) return def;
+  const YAML::Node n = value(key, "a number");
+  const double v = to_number(n, key_path(key), file_, Range::Any);
+  if ((lo_open ? v <= lo : v < lo) || v > hi) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+    fail(file_, n, key_path(key), std::string("must be in ") + range + ", got " + n.Scalar());
+  }
   return v;
 }
 

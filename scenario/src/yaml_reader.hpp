@@ -49,7 +49,11 @@ class MapReader {
   double number(const std::string& key, double def, Range range = Range::Any) const;
   double required_number(const std::string& key, Range range = Range::Any) const;
   std::optional<double> optional_number(const std::string& key, Range range = Range::Any) const;
-  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t def, std::uint64_t min = 0) const;
+  // A whole number in [min, max] (a value that does not fit std::uint64_t is out of range too).
+  std::uint64_t unsigned_integer(const std::string& key, std::uint64_t def, std::uint64_t min = 0,
+                                 std::uint64_t max = UINT64_MAX) const;
+  // A number in [lo, hi] ((lo, hi] when lo_open): the range a run can execute.
+  double number_in(const std::string& key, double def, double lo, double hi, bool lo_open = false) const;
   bool boolean(const std::string& key, bool def) const;
   std::string string(const std::string& key, const std::string& def) const;
   std::string choice(const std::string& key, const std::string& def,

@@ -216,7 +216,7 @@ const BadFile kBadFiles[] = {
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]}\n"
      "stop: {max_steps: 0}\n",
-     3, "stop.max_steps", "must be >= 1"},
+     3, "stop.max_steps", "must be in [1, 10000000], got 0"},
     {"NegativeDistanceTolerance",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]}\n"
@@ -234,7 +234,7 @@ const BadFile kBadFiles[] = {
      "clock:\n"
      "  mode: lockstep\n"
      "  dt: 0\n",
-     5, "clock.dt", "must be > 0"},
+     5, "clock.dt", "must be in (0, 60], got 0"},
     {"UnknownClockMode",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]}\n"
@@ -271,7 +271,7 @@ const BadFile kBadFiles[] = {
      "strategy:\n"
      "  type: switching\n"
      "  memory: 0\n",
-     5, "strategy.memory", ">= 1"},
+     5, "strategy.memory", "must be in [1, 100000], got 0"},
     {"SimplifiedRazumikhinRefusesRho",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
@@ -426,6 +426,101 @@ const BadFile kBadFiles[] = {
      "agents: {positions: [[0, 0]]\n"
      "seed: 1\n",
      3, "(yaml)", ""},
+    // Values that parse but that no run can execute (a range per key, docs/SCENARIOS.md "Ranges").
+    {"MemoryOfTwoToTheSixtyFourMinusOne",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  memory: 18446744073709551615\n",
+     5, "strategy.memory", "must be in [1, 100000], got 18446744073709551615"},
+    {"MemoryBeyondSixtyFourBits",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  memory: 99999999999999999999999\n",
+     5, "strategy.memory", "must be in [1, 100000]"},
+    {"ReferenceStepBeyondTheWindowRange",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  r_c: 100001\n",
+     5, "strategy.r_c", "must be in [0, 100000]"},
+    {"RequestDelayOfAMillionSteps",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  request_delay: 1000000\n",
+     5, "strategy.request_delay", "must be in [0, 100000]"},
+    {"TrackingMemoryBeyondTheWindowRange",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0]]}\n"
+     "strategy:\n"
+     "  type: track_bearing\n"
+     "  memory: 4294967297\n",
+     5, "strategy.memory", "must be in [1, 100000]"},
+    {"TimeStepOfTenToTheThreeHundred",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock:\n"
+     "  dt: 1e300\n",
+     4, "clock.dt", "must be in (0, 60], got 1e300"},
+    {"WallClockRateAboveAKilohertz",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock: {mode: wallclock, rate_hz: 1e6}\n",
+     3, "clock.rate_hz", "must be in [0.01, 1000]"},
+    {"WallClockRateOfAStepPerCentury",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock: {mode: wallclock, rate_hz: 3e-10}\n",
+     3, "clock.rate_hz", "must be in [0.01, 1000]"},
+    {"StepTimeoutOfAMicrosecond",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "clock: {step_timeout_s: 1e-6}\n",
+     3, "clock.step_timeout_s", "must be in [0.1, 3600]"},
+    {"MaxStepsBeyondWhatARunCanTake",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "stop: {max_steps: 18446744073709551615}\n",
+     3, "stop.max_steps", "must be in [1, 10000000]"},
+    {"LatencyOfElevenDays",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: constant, ms: 1e9}\n",
+     3, "latency.ms", "must be in [0, 60000]"},
+    {"LatencyCapBeyondAMinute",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: pareto, scale_ms: 5, alpha: 2, cap_ms: 1e12}\n",
+     3, "latency.cap_ms", "must be in [0, 60000]"},
+    {"LatencyStepsBeyondTheWindowRange",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "latency: {kind: none, steps: 1000000}\n",
+     3, "latency.steps", "must be in [0, 100000]"},
+    {"MoreAgentsThanADdsDomainHolds",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 100000\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count", "at most 247 agents (a DDS domain holds 250 participants"},
+    {"OneAgentMoreThanADdsDomainHolds",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 248\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count", "at most 247 agents"},
+    {"ASecondYamlDocument",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "---\n"
+     "seed: 2\n",
+     4, "(yaml)", "a scenario is one YAML document"},
     {"DocumentThatIsNotAMapping",
      "- field\n"
      "- agents\n",
@@ -451,6 +546,24 @@ TEST_P(BadScenarioFile, IsRejectedNamingFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(Scenario, BadScenarioFile, ::testing::ValuesIn(kBadFiles),
                          [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Scenario, TheLargestRangesARunCanExecuteAreAccepted) {
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\n"
+      "agents: {count: 247, region: {min: [0, 0], max: [1, 1]}}\n"
+      "clock: {dt: 60, step_timeout_s: 3600}\n"
+      "stop: {max_steps: 10000000}\n"
+      "latency: {kind: constant, ms: 60000, steps: 100000}\n",
+      "edge.yaml");
+  EXPECT_EQ(s.agents.count, kMaxAgents);
+  EXPECT_EQ(kMaxAgents + kProcessesBesideAgents, kMaxParticipantsPerDomain);
+  EXPECT_EQ(s.clock.dt, kMaxDt);
+  EXPECT_EQ(s.stop.max_steps, kMaxSteps);
+}
+
+TEST(Scenario, ALeadingDocumentMarkerIsOneDocument) {
+  EXPECT_NO_THROW((void)parse_scenario("---\nfield: {kind: bowl}\nagents: {positions: [[0, 0]]}\n", "one.yaml"));
+}
 
 TEST(Scenario, AnEmptyFileIsRejected) {
   EXPECT_THROW((void)parse_scenario("", "empty.yaml"), ScenarioError);

@@ -13,6 +13,26 @@
 
 namespace swarm::scenario {
 
+// The ranges a run can execute: a value outside them is rejected when the file is parsed (exit 2
+// before anything starts), not found out by a process mid-run. docs/SCENARIOS.md, "Ranges".
+// * Agents: one DDS participant each, beside the field service, the recorder and the launcher's
+//   observer, in a domain of the shipped config's 250 participant indices
+//   (deploy/cyclonedds.xml MaxAutoParticipantIndex; dds::sizing_fragment never raises it).
+inline constexpr int kMaxParticipantsPerDomain = 250;
+inline constexpr int kProcessesBesideAgents = 3;
+inline constexpr int kMaxAgents = kMaxParticipantsPerDomain - kProcessesBesideAgents;
+// * Steps: 10^7 steps are 11 hours at the 258 steps/s measured for 16 agents (README,
+//   Performance), and k * dt stays exact to a micro-second (dt <= kMaxDt).
+inline constexpr std::uint64_t kMaxSteps = 10'000'000;
+// * Windows and delays counted in steps (memory, r_c, snr_memory, request_delay, latency steps).
+inline constexpr std::uint64_t kMaxWindowSteps = 100'000;
+// * Seconds per step: the in-process protocol clock ticks every 0.05 s of virtual time, so a
+//   step of 60 s is 1,200 ticks (1e300 s was a loop that never ended).
+inline constexpr double kMaxDt = 60.0;
+inline constexpr double kMinRateHz = 0.01, kMaxRateHz = 1000.0;        // wall-clock mode
+inline constexpr double kMinStepTimeoutS = 0.1, kMaxStepTimeoutS = 3600.0;
+inline constexpr double kMaxLatencyMs = 60'000.0;                        // every latency parameter
+
 struct AgentsSpec {
   int count = 3;
   std::vector<Vec3> positions;  // explicit starts, or
