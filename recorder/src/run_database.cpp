@@ -62,10 +62,22 @@ RunDatabase::RunDatabase(const std::string& path, Mode mode, Options opts) : pat
       exec("COMMIT");
     } else {
       sqlite3_stmt* s = nullptr;
-      sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'", -1, &s, nullptr);
-      const bool ok = s && sqlite3_step(s) == SQLITE_ROW && sqlite3_column_int(s, 0) == 1;
+      const int prc =
+          sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'", -1, &s, nullptr);
+      const int src = prc == SQLITE_OK ? sqlite3_step(s) : prc;
+      const bool ok = src == SQLITE_ROW && sqlite3_column_int(s, 0) == 1;
       sqlite3_finalize(s);
+      if (src != SQLITE_ROW)  // not a database, or one cut short before its schema's pages
+        throw DatabaseError(path + ": cannot be read as SQLite, truncated or damaged (" + sqlite3_errmsg(db_) + ")");
       if (!ok) throw DatabaseError(path + ": not a swarm run database (no `runs` table)");
+      sqlite3_stmt* v = nullptr;
+      int version = 0;
+      if (sqlite3_prepare_v2(db_, "PRAGMA user_version", -1, &v, nullptr) == SQLITE_OK && sqlite3_step(v) == SQLITE_ROW)
+        version = sqlite3_column_int(v, 0);
+      sqlite3_finalize(v);
+      if (version > kSchemaVersion)
+        throw DatabaseError(path + ": schema version " + std::to_string(version) + " is newer than this swarm's (" +
+                            std::to_string(kSchemaVersion) + "): read it with the swarm that recorded it");
       if (mode == Mode::Open) exec("PRAGMA synchronous=NORMAL");
       sqlite3_stmt* r = nullptr;
       sqlite3_prepare_v2(db_, "SELECT max(run_id) FROM runs", -1, &r, nullptr);
