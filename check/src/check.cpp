@@ -193,10 +193,21 @@ std::vector<Violation> check_database(sqlite3* db) {
   return out;
 }
 
-std::vector<Violation> check_run(const std::string& run_db_or_dir) {
-  recorder::RunDatabase db(recorder::resolve_run_db(run_db_or_dir), recorder::RunDatabase::Mode::ReadOnly);
-  return check_database(db.handle());
+Judgement judge_run(const std::string& run_db_or_dir) {
+  const std::string path = recorder::resolve_run_db(run_db_or_dir);
+  recorder::RunDatabase db(path, recorder::RunDatabase::Mode::ReadOnly);
+  Judgement j;
+  j.integrity = recorder::inspect(db.handle());
+  if (!j.integrity.readable) {
+    std::string why;
+    for (const auto& p : j.integrity.problems) why += (why.empty() ? "" : "; ") + p;
+    throw recorder::DatabaseError(path + ": cannot be judged: " + why);
+  }
+  j.violations = check_database(db.handle());
+  return j;
 }
+
+std::vector<Violation> check_run(const std::string& run_db_or_dir) { return judge_run(run_db_or_dir).violations; }
 
 json to_json(const std::vector<Violation>& v) {
   json by_kind = json::object();
@@ -207,6 +218,12 @@ json to_json(const std::vector<Violation>& v) {
     list.push_back({{"kind", x.kind}, {"step", x.step}, {"message", x.message}});
   }
   return {{"violations", v.size()}, {"by_kind", by_kind}, {"list", list}};
+}
+
+json to_json(const Judgement& j) {
+  json out = to_json(j.violations);
+  out["database"] = recorder::to_json(j.integrity);
+  return out;
 }
 
 }  // namespace swarm::check

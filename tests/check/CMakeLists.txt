@@ -1,1 +1,1 @@
-swarm_add_test(check_test SOURCES check_test.cpp LIBS swarm_check swarm_recorder)
+swarm_add_test(check_test SOURCES check_test.cpp LIBS swarm_check swarm_recorder SQLite::SQLite3)

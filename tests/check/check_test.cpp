@@ -7,6 +7,8 @@
 #include <functional>
 
 #include "swarm/check/check.hpp"
+#include <sqlite3.h>
+
 #include "swarm/recorder/run_database.hpp"
 
 namespace fs = std::filesystem;
@@ -164,4 +166,60 @@ TEST(Check, EveryKindIsCountedInTheJson) {
   });
   const auto j = check::to_json(s.v);
   for (const auto& k : check::violation_kinds()) EXPECT_GE(j["by_kind"][k].get<int>(), 1) << k;
+}
+
+// ---- what the database lets the check judge -----------------------------------------------------
+
+namespace {
+struct SeededFile {
+  fs::path dir;
+  explicit SeededFile(bool finished) {
+    dir = fs::temp_directory_path() / ("swarm-check-judge-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+    fs::create_directories(dir);
+    RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Create, {});
+    clean_run(db);
+    if (finished) db.end_run(1.0, "done");
+  }
+  ~SeededFile() { fs::remove_all(dir); }
+  void sql(const std::string& s) const {
+    RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Open);
+    ASSERT_EQ(sqlite3_exec(db.handle(), s.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  }
+};
+}  // namespace
+
+TEST(Check, AFinishedRunIsJudgedWhole) {
+  SeededFile f(true);
+  const auto j = check::judge_run(f.dir.string());
+  EXPECT_TRUE(j.violations.empty());
+  EXPECT_TRUE(j.integrity.finished);
+  EXPECT_TRUE(check::to_json(j)["database"]["problems"].empty());
+}
+
+TEST(Check, ARunWithoutItsEndMarkerIsJudgedAsIncomplete) {
+  SeededFile f(false);
+  const auto j = check::judge_run(f.dir.string());
+  EXPECT_TRUE(j.violations.empty());
+  EXPECT_FALSE(j.integrity.finished);
+  EXPECT_EQ(j.integrity.last_step, 19);
+  EXPECT_FALSE(check::to_json(j)["database"]["finished"].get<bool>());
+}
+
+TEST(Check, GroupMembersThatDoNotParseCannotBeJudged) {
+  SeededFile f(true);
+  f.sql("UPDATE group_states SET members = '[0,1' WHERE epoch = 1");
+  try {
+    (void)check::judge_run(f.dir.string());
+    FAIL() << "judged a run whose group members do not parse";
+  } catch (const recorder::DatabaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be judged"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("group_states.members"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Check, ADatabaseOfANewerSchemaCannotBeJudged) {
+  SeededFile f(true);
+  f.sql("PRAGMA user_version = 99");
+  EXPECT_THROW((void)check::judge_run(f.dir.string()), recorder::DatabaseError);
 }

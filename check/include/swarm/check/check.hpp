@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/recorder/integrity.hpp"
+
 struct sqlite3;
 
 namespace swarm::check {
@@ -28,12 +30,25 @@ inline const std::vector<std::string>& violation_kinds() {
   return k;
 }
 
-// Checks a run folder or a run.db; throws recorder::DatabaseError if there is no database.
+// The invariants of a run and what the database let the check see.
+struct Judgement {
+  std::vector<Violation> violations;
+  // integrity.finished false: the violations are those of the steps recorded (up to
+  // integrity.last_step); the rest of the run was not recorded, so it cannot be called clean.
+  recorder::Integrity integrity;
+};
+// Checks a run folder or a run.db. Throws recorder::DatabaseError if there is no database or
+// one that cannot be judged (recorder::inspect: damaged, truncated, a newer schema, no run row,
+// rows that do not parse).
+Judgement judge_run(const std::string& run_db_or_dir);
+// judge_run's violations.
 std::vector<Violation> check_run(const std::string& run_db_or_dir);
 // Checks an open run database.
 std::vector<Violation> check_database(sqlite3* db);
 
 // {"violations": N, "by_kind": {kind: n}, "list": [{kind, step, message}]}
 nlohmann::json to_json(const std::vector<Violation>& v);
+// to_json(j.violations) and "database": recorder::to_json(j.integrity).
+nlohmann::json to_json(const Judgement& j);
 
 }  // namespace swarm::check
