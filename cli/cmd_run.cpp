@@ -62,14 +62,11 @@ void add_run(CLI::App& app, int& exit_code) {
   run->callback([opts, agent_args, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
-        if (opts->dds_config) {
-          std::fprintf(stderr, "error: --isolation netns generates every process's DDS config; drop --dds-config\n");
-          return static_cast<int>(runtime::kExitUsage);
-        }
-        if (const std::string why = isolation::unavailable_reason(); !why.empty()) {
-          std::fprintf(stderr, "error: --isolation netns: %s\n", why.c_str());
-          return static_cast<int>(runtime::kExitUsage);
-        }
+        if (opts->dds_config)
+          throw scenario::ScenarioError("swarm run", 0, "--isolation",
+                                        "netns generates every process's DDS config; drop --dds-config");
+        if (const std::string why = isolation::unavailable_reason(); !why.empty())
+          throw scenario::ScenarioError("swarm run", 0, "--isolation", "netns: " + why);
       }
       for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
         const auto colon = a.find(':');
@@ -81,7 +78,7 @@ void add_run(CLI::App& app, int& exit_code) {
       else
         std::cout << launcher::format_summary(out.summary) << std::flush;
       return out.exit_code;
-    });
+    }, opts->json);
   });
 }
 

@@ -5,8 +5,11 @@
 
 namespace swarm::cli {
 // The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
-// DatabaseError prints its message and gives 2, any other exception 1.
-int guarded(const std::function<int()>& body);
+// DatabaseError prints its message and gives 2, any other exception 1. With `json` (the
+// command's --json), the error is also printed on stdout as the command's one JSON object:
+// {"error": {"kind": "bad_input" | "bad_database" | "failure", "message": ..., and for a
+// scenario error "file", "line", "key", "reason"}, "exit_code": N}.
+int guarded(const std::function<int()>& body, bool json = false);
 
 // Each adds one subcommand to `app`; its callback sets `exit_code`.
 void add_run(CLI::App& app, int& exit_code);

@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "swarm/recorder/run_database.hpp"
@@ -6,19 +8,31 @@
 #include "swarm/scenario/scenario.hpp"
 
 namespace swarm::cli {
+namespace {
 
-int guarded(const std::function<int()>& body) {
+nlohmann::json error_json(const std::string& kind, const std::string& message, int exit_code) {
+  return {{"error", {{"kind", kind}, {"message", message}}}, {"exit_code", exit_code}};
+}
+
+}  // namespace
+
+int guarded(const std::function<int()>& body, bool json) {
+  // With --json, stdout gets exactly one object: the command's, or this one on an error.
+  const auto fail = [json](nlohmann::json j, const char* what) {
+    std::fprintf(stderr, "error: %s\n", what);
+    if (json) std::cout << j.dump(2) << std::endl;
+    return j["exit_code"].get<int>();
+  };
   try {
     return body();
   } catch (const scenario::ScenarioError& e) {  // a bad scenario or flag: nothing was started
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitUsage;
+    nlohmann::json j = error_json("bad_input", e.what(), runtime::kExitUsage);
+    j["error"].update({{"file", e.file()}, {"line", e.line()}, {"key", e.key()}, {"reason", e.message()}});
+    return fail(std::move(j), e.what());
   } catch (const recorder::DatabaseError& e) {  // no such run, or not a run database
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitUsage;
+    return fail(error_json("bad_database", e.what(), runtime::kExitUsage), e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return runtime::kExitFailure;
+    return fail(error_json("failure", e.what(), runtime::kExitFailure), e.what());
   }
 }
 

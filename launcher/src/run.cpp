@@ -19,7 +19,9 @@
 #include "swarm/dds/config.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/isolation/netns.hpp"
+#include "swarm/launcher/preflight.hpp"
 #include "swarm/launcher/supervisor.hpp"
+#include "swarm/launcher/verdict.hpp"
 #include "swarm/mission/referee.hpp"
 #include "swarm/report/report.hpp"
 #include "swarm/runtime/clock.hpp"
@@ -174,7 +176,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   if (fs::exists(fs::path(run_dir) / "run.db"))
     throw scenario::ScenarioError("swarm run", 0, "--out",
                                   run_dir + " already holds a run (run.db): choose another folder or remove this one");
-  fs::create_directories(run_dir);
+  // Writable, and room for the run's estimated size (preflight.hpp): refused before anything starts.
+  prepare_out_dir(run_dir, estimated_run_bytes(n, sc.stop.max_steps));
   const std::string scenario_copy = (fs::path(run_dir) / "scenario.yaml").string();
   {
     std::ofstream f(scenario_copy);
@@ -325,7 +328,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (fs::exists(fs::path(run_dir) / "recorder.ready")) world.argv.insert(world.argv.end(), {"--wait-for-recorder", "10"});
     start(world);
   }
-  std::vector<ChildExit> exits;
+  std::vector<ChildExit> exits, recorder_exits;
   std::vector<std::string> failures;
   bool interrupted = false, aborted = false, field_done = false, none_started = false;
   std::set<std::string> alive;
@@ -398,6 +401,14 @@ RunOutcome run_scenario(const RunOptions& opts) {
         if (!is_field && sc.on_agent_exit == "abort") aborted = true;
       }
     }
+    for (auto& e : recorder_sup.poll()) {  // the record of the rest of the run is lost (verdict.hpp)
+      recorder_exits.push_back(e);
+      if (!injector.caused(e)) {
+        log->error("the recorder (pid {}) {}: the run is no longer recorded", e.pid, e.describe());
+        progress.message("! the recorder (pid " + std::to_string(e.pid) + ") " + e.describe() +
+                         ": the run is no longer recorded; it will exit 1");
+      }
+    }
     if (runtime::stop_requested()) { interrupted = true; break; }
     if (aborted || field_done) break;
     const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
@@ -422,10 +433,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
   progress.update(progress_line(observer, referee, sc, 0, static_cast<std::size_t>(n), elapsed()), true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
-  for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
-    if (e.code != 0 && !injector.caused(e)) failures.push_back("recorder (pid " + std::to_string(e.pid) + ") " + e.describe());
+  for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000))) recorder_exits.push_back(e);
   json isolation_summary = {{"mode", opts.isolation}};
   const json recorded = report::after_run(run_dir);
+  const std::vector<std::string> lost =
+      recording_losses(recorder_exits, [&](const ChildExit& e) { return injector.caused(e); }, recorded);
+  for (const auto& l : lost) log->error("lost: {}", l);
+  json recording = recorded["recording"];
+  recording["lost"] = lost;
+  recording["complete"] = lost.empty();
   std::vector<std::string> violations = observer.violations();
   if (!recorded["invariant_violations"].is_null()) {
     violations.clear();  // the recorded run's check is the complete one
@@ -523,7 +539,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"invariant_violations", recorded["invariant_violations"].is_null() ? json(observer.violations().size())
                                                                            : recorded["invariant_violations"]},
       {"violations", violations},
-      {"recording", recorded["recording"]},
+      {"recording", recording},
       {"report_dir", recorded["report_dir"]},
       {"pictures", recorded["pictures"]},
       {"process_failures", failures},
@@ -558,7 +574,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   RunOutcome out;
   out.summary = std::move(summary);
-  out.exit_code = interrupted ? runtime::kExitInterrupted : (succeeded ? runtime::kExitOk : runtime::kExitFailure);
+  // A run whose record lost data is not a success, whatever the mission did (verdict.hpp).
+  out.exit_code = interrupted ? runtime::kExitInterrupted
+                              : (succeeded && lost.empty() ? runtime::kExitOk : runtime::kExitFailure);
   return out;
 }
 
@@ -603,16 +621,7 @@ std::string format_summary(const json& s) {
     << ", invariant violations: " << s["invariant_violations"] << "\n";
   for (const auto& v : s["violations"]) o << "    ! " << v.get<std::string>() << "\n";
   for (const auto& f : s["process_failures"]) o << "    ! " << f.get<std::string>() << "\n";
-  if (s.contains("recording")) {
-    const auto& rec = s["recording"];
-    o << "  recording: "
-      << (rec["recorded_everything"].is_null() ? std::string("not checked")
-          : rec["recorded_everything"].get<bool>() ? std::string("recorded everything")
-                                                   : std::string("samples missing"));
-    if (!rec["database"].is_null()) o << " in " << rec["database"].get<std::string>();
-    o << "\n";
-    for (const auto& m : rec["missing"]) o << "    ! missing " << m.get<std::string>() << "\n";
-  }
+  if (s.contains("recording")) o << recording_text(s["recording"]);
   o << report::mission_text(s);
   if (s.contains("pictures") && !s["pictures"].empty()) {
     o << "  pictures:";

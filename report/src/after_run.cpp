@@ -2,6 +2,7 @@
 #include <fstream>
 
 #include "swarm/check/check.hpp"
+#include "swarm/recorder/integrity.hpp"
 #include "swarm/recorder/run_database.hpp"
 #include "swarm/report/report.hpp"
 
@@ -11,7 +12,7 @@ nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts) 
   namespace fs = std::filesystem;
   using json = nlohmann::json;
   json out = {{"recording", {{"database", nullptr}, {"recorded_everything", nullptr}, {"missing", json::array()},
-                             {"unverified", json::array()}}},
+                             {"unverified", json::array()}, {"integrity", nullptr}}},
               {"invariant_violations", nullptr},
               {"violations", json::array()},
               {"report_dir", nullptr},
@@ -24,6 +25,13 @@ nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts) 
   } catch (const std::exception& e) {
     out["errors"].push_back(e.what());
     return out;
+  }
+  // What the database itself lacks (no end-of-run marker, damage, rows that do not parse).
+  try {
+    recorder::RunDatabase rdb(db, recorder::RunDatabase::Mode::ReadOnly);
+    out["recording"]["integrity"] = recorder::to_json(recorder::inspect(rdb.handle()));
+  } catch (const std::exception& e) {
+    out["recording"]["integrity"] = {{"readable", false}, {"finished", false}, {"problems", {e.what()}}};
   }
   // The loss check: the recorder's own report, else what it left in the database.
   {

@@ -1,1 +1,1 @@
-swarm_add_test(launcher_tests SOURCES supervisor_test.cpp LIBS swarm_launcher)
+swarm_add_test(launcher_tests SOURCES supervisor_test.cpp preflight_test.cpp verdict_test.cpp LIBS swarm_launcher swarm_scenario)

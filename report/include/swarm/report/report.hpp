@@ -49,7 +49,7 @@ namespace swarm::report {
 // RUN_DIR/recorder.report.json, else the database's completeness table), `swarm check` and
 // `swarm report` of RUN_DIR. Never throws; problems go to "errors".
 //   {"recording": {"database", "recorded_everything" (bool or null: not checked), "missing": [..],
-//                  "unverified": [..]},
+//                  "unverified": [..], "integrity": recorder::to_json(recorder::inspect(run.db))},
 //    "invariant_violations": N, "violations": ["kind: message", ...] (first 100),
 //    "report_dir": DIR, "pictures": [PNG paths], "errors": [..],
 //    "tracking": {..} (tracking runs only: make_report's summary "tracking")}
