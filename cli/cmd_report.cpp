@@ -21,7 +21,8 @@ void add_report(CLI::App& app, int& exit_code) {
       "Draw the pictures of a recorded run and summarise it: trajectories over the field's contour map\n"
       "(sources, switch points, formations), readings and the groups' filtered values over steps, the\n"
       "trace of the group filter's covariance and the average SNR (when groups estimated). PNG and SVG.\n"
-      "Exit code: 0 written, 1 failure, 2 no such run.");
+      "Exit code: 0 written, 1 failure or an incomplete run (drawn as far as it was recorded), 2 no such\n"
+      "run or one that cannot be read (damaged, truncated, a newer schema, rows that do not parse).");
   cmd->add_option("run", o->run, "a run folder (runs/...) or its run.db")->required();
   cmd->add_option("--out", o->out, "where to write (default: RUN/report)");
   cmd->add_option("--width", o->width, "picture width in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
@@ -39,8 +40,8 @@ void add_report(CLI::App& app, int& exit_code) {
       } else {
         std::cout << r.text << "  report folder: " << r.out_dir << std::endl;
       }
-      return runtime::kExitOk;
-    });
+      return r.summary["database"].value("finished", true) ? runtime::kExitOk : runtime::kExitFailure;
+    }, o->json);
   });
 }
 

@@ -18,6 +18,7 @@
 #include "surface_run.hpp"
 #include "tracking_run.hpp"
 #include "swarm/field/field.hpp"
+#include "swarm/recorder/integrity.hpp"
 #include "swarm/recorder/run_database.hpp"
 #include "swarm/scenario/scenario.hpp"
 
@@ -388,8 +389,15 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   std::optional<scenario::Scenario> surf_scenario;
   std::string why;
   std::unique_ptr<field::Field> f;
+  recorder::Integrity integrity;
   {
     recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
+    integrity = recorder::inspect(db.handle());
+    if (!integrity.readable) {
+      std::string why;
+      for (const auto& p : integrity.problems) why += (why.empty() ? "" : "; ") + p;
+      throw recorder::DatabaseError(db_path + ": cannot be reported: " + why);
+    }
     r = load_run(db.handle());
     f = field_of(r, why);
     // The run's scenario, when it still parses (it says which target a tracking group tracks,
@@ -442,7 +450,9 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (!f) out.summary["field"] = "not drawn: " + why;
   std::vector<std::string> pictures = out.files;
   out.summary["pictures"] = pictures;
+  out.summary["database"] = recorder::to_json(integrity);
   out.text = text_of(out.summary, pictures);
+  for (const auto& p : integrity.problems) out.text += "  ! database: " + p + "\n";
   const std::string sj = base("summary.json"), st = base("summary.txt");
   std::ofstream(sj) << out.summary.dump(2) << "\n";
   std::ofstream(st) << out.text;

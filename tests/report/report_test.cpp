@@ -1,6 +1,7 @@
 // swarm report over seeded databases: the pictures exist, have the asked size and are not blank.
 #include <gtest/gtest.h>
 #include <cairo.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -185,4 +186,38 @@ TEST(Report, AfterARunWithoutADatabaseSaysSoWithoutThrowing) {
   const auto j = report::after_run("/nonexistent/run");
   EXPECT_TRUE(j["invariant_violations"].is_null());
   EXPECT_EQ(j["errors"].size(), 1u);
+}
+
+namespace {
+void sql(const fs::path& dir, const std::string& s) {
+  RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Open);
+  ASSERT_EQ(sqlite3_exec(db.handle(), s.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+}
+}  // namespace
+
+TEST(Report, AnIncompleteRunIsDrawnAndSaysItIsIncomplete) {
+  SeededRun run(false);
+  sql(run.dir, "UPDATE runs SET ended_wall_s = NULL");
+  const auto out = report::make_report(run.dir.string(), "", {400, 300, false});
+  EXPECT_FALSE(out.summary["database"]["finished"].get<bool>());
+  EXPECT_NE(out.text.find("! database: incomplete: the run has no end-of-run marker"), std::string::npos) << out.text;
+  EXPECT_TRUE(has(out.files, "trajectories.png"));
+}
+
+TEST(Report, ACovarianceThatDoesNotParseIsRefused) {
+  SeededRun run(true);
+  sql(run.dir, "UPDATE estimates SET covariance = '[1, 2' WHERE step = 12");
+  try {
+    (void)report::make_report(run.dir.string(), "", {400, 300, false});
+    FAIL() << "reported a run whose covariance does not parse";
+  } catch (const recorder::DatabaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimates.covariance"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Report, AfterARunWithoutItsEndMarkerTheRecordingSaysIncomplete) {
+  SeededRun run(false);
+  sql(run.dir, "UPDATE runs SET ended_wall_s = NULL");
+  const auto j = report::after_run(run.dir.string(), {400, 300, false});
+  EXPECT_FALSE(j["recording"]["integrity"]["finished"].get<bool>());
 }
