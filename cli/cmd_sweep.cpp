@@ -78,6 +78,7 @@ EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed)
   try {
     sim::EpisodeOptions o;
     o.record_trajectories = false;
+    o.stop_requested = runtime::stop_requested;  // Ctrl-C ends a long episode, not only the next one
     const sim::EpisodeResult r = sim::run_episode(s, o);
     e.converged = r.converged;
     e.steps = r.steps;
@@ -547,7 +548,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
         for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
       }
       return failed ? runtime::kExitFailure : runtime::kExitOk;
-    });
+    }, o->json);
   });
 }
 

@@ -219,7 +219,14 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
   msg::Step k = 0;
   std::vector<char> done(N);
   std::vector<agent::Progress> progress(N);  // reused: their vectors keep their storage
+  const auto interrupted = [&] {
+    if (!opts.stop_requested || !opts.stop_requested()) return false;
+    out.steps = k;
+    out.reason = "interrupted";
+    return true;
+  };
   for (;;) {
+    if (interrupted()) break;
     const mission::Verdict v = referee.judge(k, poses);
     if (v.stop) {
       out.steps = k;
@@ -246,6 +253,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     std::size_t remaining = N;
     const double wait_started = bus->now();
     while (remaining > 0) {
+      if (interrupted()) break;
       bool progressed = false;
       for (std::size_t i = 0; i < N; ++i) {
         if (done[i]) continue;

@@ -69,3 +69,22 @@ TEST(Simulation, StopsAtMaxStepsWhenTheToleranceIsUnreachable) {
   EXPECT_EQ(r.reason, "max_steps");
   EXPECT_EQ(r.steps, 20u);
 }
+
+namespace {
+int g_polls = 0;
+bool stop_after_ten_polls() { return ++g_polls > 10; }
+}  // namespace
+
+TEST(Simulation, AStopRequestEndsTheEpisodeWhereItIs) {
+  scenario::Scenario s = shipped("bowl");
+  s.stop.distance_tolerance = 1e-9;
+  s.stop.max_steps = 1000000;
+  sim::EpisodeOptions o;
+  o.record_trajectories = false;
+  o.stop_requested = stop_after_ten_polls;
+  g_polls = 0;
+  const auto r = sim::run_episode(s, o);
+  EXPECT_EQ(r.reason, "interrupted");
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.steps, 10u);
+}

@@ -22,6 +22,9 @@ struct EpisodeOptions {
   bool record_trajectories = true;
   // Virtual seconds the protocol may take to settle a step before the episode is declared stalled.
   double stall_timeout_s = 30.0;
+  // Polled once per step and per protocol slice (e.g. runtime::stop_requested): true ends the
+  // episode where it is, with reason "interrupted".
+  bool (*stop_requested)() = nullptr;
 };
 
 // A group change as the agents saw it (Committed, Dissolved, MemberLost, ...).
