@@ -1,7 +1,7 @@
 # Real processes over real DDS on loopback. Each test kills what it starts and checks that
 # nothing of its run is left running.
 swarm_add_test(integration_tests
-  SOURCES swarm_run_test.cpp groups_test.cpp strategies_test.cpp swarm_sweep_test.cpp
+  SOURCES swarm_run_test.cpp groups_test.cpp strategies_test.cpp swarm_sweep_test.cpp lost_data_test.cpp
   LIBS swarm_dds swarm_runtime swarm_field swarm_scenario swarm_sim swarm_recorder nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)
