@@ -194,7 +194,9 @@ class Swarm final : public driver::WorldPort {
   void run() {
     for (auto& d : drivers_) d.start(0.0);
     world_driver_.begin(now());
+    bool interrupted = false;
     for (;;) {
+      if ((interrupted = stop_requested())) break;
       world_driver_.poll(now());
       if (world_driver_.stopped()) break;
       const msg::Step k = world_driver_.step();
@@ -205,6 +207,7 @@ class Swarm final : public driver::WorldPort {
       }
       const double wait_started = now();
       for (;;) {
+        if ((interrupted = stop_requested())) break;
         if (opts_.delivery_seed != 0) std::shuffle(order_.begin(), order_.end(), rng_);
         bool progressed = false;
         for (const std::size_t i : order_) progressed = drivers_[i].poll(now()) || progressed;
@@ -218,8 +221,8 @@ class Swarm final : public driver::WorldPort {
     }
     const mission::Verdict v = world_driver_.judge_now();
     out_.steps = world_driver_.step();
-    out_.converged = !world_driver_.failed() && v.converged;
-    out_.reason = world_driver_.stop_reason();
+    out_.converged = !interrupted && !world_driver_.failed() && v.converged;
+    out_.reason = interrupted ? "interrupted" : world_driver_.stop_reason();
     out_.final_distance = v.min_distance;
     out_.final_poses = poses_;
     for (const auto& d : drivers_) out_.forced_steps += d.forced_steps();
@@ -274,6 +277,7 @@ class Swarm final : public driver::WorldPort {
 
  private:
   double now() const { return bus_ ? bus_->now() : static_cast<double>(step_) * s_.clock.dt; }
+  bool stop_requested() const { return opts_.stop_requested && opts_.stop_requested(); }
   bool all_acted(msg::Step k) const {
     for (const auto& d : drivers_)
       if (d.acted() < k) return false;

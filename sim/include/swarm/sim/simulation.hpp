@@ -28,6 +28,9 @@ struct EpisodeOptions {
   // Keep every published group estimate and the targets' true states (EpisodeResult::estimate_log,
   // targets): the figures of tracking and level-surface runs come from them.
   bool record_mission = true;
+  // Polled once per step and per protocol slice (e.g. runtime::stop_requested): true ends the
+  // episode where it is, with reason "interrupted".
+  bool (*stop_requested)() = nullptr;
 };
 
 // A group change as the agents saw it (Committed, Dissolved, MemberLost, ...).
