@@ -190,6 +190,7 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
     for (const auto& e : o.estimates) {
       any = true;
       ++out.estimates;
+      if (opts.record_estimates) out.estimate_log.push_back(e);
       for (std::size_t j = 0; j < N; ++j)
         if (j != i) agents[j].on_group_estimate(e);
     }

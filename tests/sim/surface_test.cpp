@@ -8,8 +8,10 @@
 #include <cstdio>
 
 #include "swarm/field/field.hpp"
+#include "swarm/field/world.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/episode.hpp"
+#include "swarm/surface/team.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
@@ -47,6 +49,42 @@ TEST(SurfaceInProcess, TheAgentsKeepTheFormationAndSettleOnTheLevelLikeTheEpisod
                 kSettle, median(sim_level), median(episode_level));
     EXPECT_LT(median(sim_level), 1.0) << name << ": the swarm settles near the level C";
     EXPECT_NEAR(median(sim_level), median(episode_level), 0.5) << name;
+  }
+}
+
+// The agents' path is one surface::SurfaceTeam fed the world's readings of its formation: the
+// published estimate of step k is that team's record of step k, to the bit. (So the separate
+// episode, surface::run_episode, differs from the product path only in its noise stream.)
+TEST(SurfaceInProcess, ThePublishedEstimatesAreOneTeamFedTheWorldsReadings) {
+  for (const char* name : {"thesis-7.4-cylinder", "thesis-7.4-ellipsoid"}) {
+    scenario::Scenario s = shipped(name);
+    s.seed = 3;
+    s.stop.max_steps = 120;
+    sim::EpisodeOptions o;
+    o.record_estimates = true;
+    const sim::EpisodeResult r = sim::run_episode(s, o);
+    ASSERT_EQ(r.estimate_log.size(), s.stop.max_steps) << name << ": one estimate per step";
+
+    const field::World world(s.world, s.seed);
+    Vec3 rc = Vec3::Zero();
+    for (const auto& a : scenario::start_positions(s, s.agents.count)) rc += a;
+    surface::SurfaceTeam team(s.strategy.surface, s.agents.count, rc / s.agents.count, s.world.noise);
+    VecX y(s.agents.count);
+    for (const msg::GroupEstimate& e : r.estimate_log) {
+      for (int i = 0; i < s.agents.count; ++i) {
+        msg::Pose p;
+        p.agent_id = static_cast<msg::AgentId>(i);
+        p.step = e.step;
+        p.position = team.formation()[static_cast<std::size_t>(i)];
+        y[i] = world.answer(p, 0.0).reading.value;
+      }
+      team.step(y);
+      const surface::SurfaceRecord& t = team.last();
+      ASSERT_EQ(e.step, t.k) << name;
+      ASSERT_EQ(e.center, t.centre) << name << " step " << e.step;
+      ASSERT_EQ(Vec3(e.state[4], e.state[5], e.state[6]), t.x1) << name << " step " << e.step;
+      ASSERT_EQ(e.value, t.estimated_value) << name << " step " << e.step;
+    }
   }
 }
 

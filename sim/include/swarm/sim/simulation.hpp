@@ -20,6 +20,9 @@ namespace swarm::sim {
 
 struct EpisodeOptions {
   bool record_trajectories = true;
+  // Keep every group estimate the agents published (EpisodeResult::estimate_log), e.g. the
+  // surface team's per-step record (filter "surface").
+  bool record_estimates = false;
   // Virtual seconds the protocol may take to settle a step before the episode is declared stalled.
   double stall_timeout_s = 30.0;
 };
@@ -47,6 +50,7 @@ struct EpisodeResult {
   std::vector<GroupRecord> groups;           // Committed / Dissolved events (one per group)
   std::uint64_t protocol_messages = 0;       // group-formation messages sent
   std::uint64_t estimates = 0;               // group estimates published
+  std::vector<msg::GroupEstimate> estimate_log;  // the estimates, in publication order (record_estimates)
   std::vector<msg::Event> events;            // the agents' events (help_requested, groups_merged, ...)
 };
 
