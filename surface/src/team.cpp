@@ -40,6 +40,9 @@ std::vector<Vec3> SurfaceTeam::place(const Vec3& c, const Vec3& e1, const Vec3& 
   return pos;
 }
 
+// The noise variance of each reading, evaluated at `y`: the filter's predicted readings, not the
+// noisy readings themselves (with relative noise a reading's own value would weight the high
+// readings less than the low ones and bias the filter's z and the curvature fit down).
 VecX SurfaceTeam::variances(const VecX& y) const {
   VecX w(y.size());
   for (Eigen::Index i = 0; i < y.size(); ++i) w[i] = p_.w > 0.0 ? p_.w : std::max(noise_.variance(y[i], k_), 1e-6);
@@ -64,8 +67,9 @@ void SurfaceTeam::step(const VecX& y) {
     throw std::invalid_argument("surface team: " + std::to_string(y.size()) + " readings for " + std::to_string(n_) + " agents");
   for (int i = 0; i < n_; ++i) pts_.col(i) = pos_[static_cast<std::size_t>(i)];
   auto geo = core::group_geometry<3>(pts_);
-  const VecX w = variances(y);
+  VecX w;
   if (k_ == 0) {
+    w = variances(VecX::Constant(n_, y.mean()));  // no prediction yet: the formation's mean reading
     const MatX cw = geo.c.transpose() * w.cwiseInverse().asDiagonal() * geo.c;
     const core::Model3::State s0 = cw.ldlt().solve(geo.c.transpose() * w.cwiseInverse().asDiagonal() * y);
     kf_.emplace(s0, p_.p0 * core::Model3::Cov::Identity());
@@ -86,6 +90,7 @@ void SurfaceTeam::step(const VecX& y) {
   } else {
     const Vec3 dr = rc_ - prev_rc_;
     kf_->predict(core::transition_matrix<3>(dr), core::hessian_input<3>(hess_, dr), p_.q * core::Model3::Cov::Identity());
+    w = variances(VecX(geo.c * kf_->state() + geo.d * core::hessian_vec<3>(hess_)));  // eq. (42)'s prediction
     (void)kf_->update(y, geo.c, geo.d, core::hessian_vec<3>(hess_), w);  // eq. (42); on error the prediction stands
   }
   const std::vector<Vec3>& pos = pos_;
@@ -94,17 +99,46 @@ void SurfaceTeam::step(const VecX& y) {
   const Vec3 grad = kf_->state().tail<3>();
   const double gnorm = grad.norm();
   if (gnorm > 1e-9) nhat_ = grad / gnorm;
-  // Alg. 7.2.1, the search along n: agent i's height below the level surface Gamma(r_c) of the
-  // centre agent's reading is (y_i - y_N) / |grad z|, accumulated over steps with forgetting in a
-  // least-squares fit of s(phi) = rho (a cos phi + b sin phi) + rho^2 / 2 (c0 + c1 cos 2 phi +
-  // c2 sin 2 phi) in a tangent basis transported along the path (minimal rotation).
+  // The level z(r_c) of Gamma(r_c) (Alg. 7.2.1): a scalar Kalman filter on the centre agent's
+  // readings, z_k = z_{k-1} + grad z . (r_c,k - r_c,k-1) with the filter's gradient (eq. (120)
+  // integrated over the step) and the filter's process noise V. The single reading y_N of the
+  // step is as noisy as each in-plane reading; subtracted from all three, its noise went whole
+  // into c0, the mean curvature, whose sign decides which principal direction has the larger
+  // |kappa| (on the cylinder, kappa^2 = 0: a c0 of the wrong sign swaps the lines of curvature).
+  if (level_var_ < 0.0) {
+    level_ = y[n_ - 1];
+    level_var_ = w[n_ - 1];
+  } else {
+    level_ += level_grad_.dot(rc_ - prev_rc_);
+    level_var_ += p_.q;
+    const double gain = level_var_ / (level_var_ + w[n_ - 1]);
+    level_ += gain * (y[n_ - 1] - level_);
+    level_var_ *= 1.0 - gain;
+  }
+  level_grad_ = grad;
+  // Alg. 7.2.1, the search along n: agent i's height below Gamma(r_c) is (y_i - z(r_c)) / |grad z|.
+  // The heights of every step enter a fit of s(phi) = rho (a cos phi + b sin phi) + rho^2 / 2 (c0 +
+  // c1 cos 2 phi + c2 sin 2 phi) in a tangent basis transported along the path (minimal rotation),
+  // as a Kalman filter on [a, b, c0, c1, c2] with forgetting (1 - smoothing) on all five and the
+  // tilt (a, b) a random walk as well: the tilt is the angle between the plane the agents were
+  // placed in (the previous step's n) and the tangent plane, which moves with the filter's normal
+  // by about sqrt(V) / |grad z| per step. Three agents at 120 degrees cannot tell a tilt from the
+  // cos 2 phi part of the heights (the alternate sides of the formation separate them over two
+  // steps), so a tilt held constant over the fit's memory aliases the normal's wander into the
+  // principal direction. The readings' noise enters with its covariance: the in-plane agents' own
+  // variances and that of the level's estimate, common to all three.
   ref1_ = tangent_part(ref1_, nhat_);
   if (ref1_.norm() < 1e-6) ref1_ = tangent_part(x1_, nhat_);
   ref1_.normalize();
   const Vec3 ref2 = nhat_.cross(ref1_);
   const double forget = 1.0 - p_.smoothing;
-  info_ *= forget;
-  rhs_ *= forget;
+  const double g2 = std::max(gnorm * gnorm, 1e-18);
+  fit_cov_ /= forget;
+  fit_cov_(0, 0) += p_.q / g2;
+  fit_cov_(1, 1) += p_.q / g2;
+  MatX rows(m_, 5);
+  VecX heights(m_);
+  MatX noise = MatX::Constant(m_, m_, level_var_ / g2);
   for (int i = 0; i < m_; ++i) {
     const std::size_t j = static_cast<std::size_t>(parity_ * m_ + i);
     const Vec3 d = pos[static_cast<std::size_t>(i)] - rc_;
@@ -115,12 +149,19 @@ void SurfaceTeam::step(const VecX& y) {
     Eigen::Matrix<double, 5, 1> row;
     row << rho * std::cos(ph), rho * std::sin(ph), 0.5 * rho * rho, 0.5 * rho * rho * std::cos(2 * ph),
         0.5 * rho * rho * std::sin(2 * ph);
-    const double surface_height = -(y[i] - y[n_ - 1]) / std::max(gnorm, 1e-9);  // of Gamma(r_c) above agent i
-    info_ += row * row.transpose();
-    rhs_ += row * surface_height;
+    rows.row(i) = row.transpose();
+    heights[i] = -(y[i] - level_) / std::max(gnorm, 1e-9);  // of Gamma(r_c) above agent i
+    noise(i, i) += w[i] / g2;
   }
-  // The model's coefficients (a tiny ridge keeps the first steps, with too few directions, finite).
-  const Eigen::Matrix<double, 5, 1> coef = (info_ + 1e-6 * Eigen::Matrix<double, 5, 5>::Identity()).ldlt().solve(rhs_);
+  {
+    const MatX innovation_cov = rows * fit_cov_ * rows.transpose() + noise;
+    const MatX gain = fit_cov_ * rows.transpose() * innovation_cov.ldlt().solve(MatX::Identity(m_, m_));
+    fit_ += gain * (heights - rows * fit_);
+    const Eigen::Matrix<double, 5, 5> ikh = Eigen::Matrix<double, 5, 5>::Identity() - gain * rows;
+    fit_cov_ = ikh * fit_cov_ * ikh.transpose() + gain * noise * gain.transpose();  // Joseph form
+    fit_cov_ = (0.5 * (fit_cov_ + fit_cov_.transpose())).eval();
+  }
+  const Eigen::Matrix<double, 5, 1>& coef = fit_;
   auto model_height = [&](double body_angle, double rho) {  // tilt-free height at a body angle
     const Vec3 dir = std::cos(body_angle - orient_) * e1_ + std::sin(body_angle - orient_) * e2_;
     const double ph = std::atan2(dir.dot(ref2), dir.dot(ref1_));

@@ -69,8 +69,12 @@ class SurfaceTeam {
   Frame nat_;
   Vec3 x1_ = Vec3::UnitX();
   Mat3 hess_ = Mat3::Zero();
-  Eigen::Matrix<double, 5, 5> info_ = Eigen::Matrix<double, 5, 5>::Zero();
-  Eigen::Matrix<double, 5, 1> rhs_ = Eigen::Matrix<double, 5, 1>::Zero();
+  // The curvature fit [a, b, c0, c1, c2] (see step()) and its covariance.
+  Eigen::Matrix<double, 5, 1> fit_ = Eigen::Matrix<double, 5, 1>::Zero();
+  Eigen::Matrix<double, 5, 5> fit_cov_ = 1e6 * Eigen::Matrix<double, 5, 5>::Identity();
+  // The level z(r_c) of Gamma(r_c): the centre agent's readings along its path (see step()).
+  double level_ = 0.0, level_var_ = -1.0;  // level_var_ < 0: no reading yet
+  Vec3 level_grad_ = Vec3::Zero();         // the filter's gradient of the previous step
   Vec3 ref1_ = Vec3::Zero();
   std::vector<double> slot_angle_, slot_radius_;
   struct Smoother {

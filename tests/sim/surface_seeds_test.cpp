@@ -1,4 +1,4 @@
-// 3D level-surface curve tracking (Sec. 7.4) on the product path over many seeds: the agent logic
+// 3D level-surface curve tracking (Sec. 7.4) on the product path over 20 seeds: the agent logic
 // (every agent stepping the same surface team on the others' readings) run by sim::run_episode,
 // which gives the trajectories of `swarm run` in lock-step. The figures are the ones `swarm
 // report` gives for a surface run (report/src/surface_run.cpp): per published estimate (one per
@@ -67,14 +67,6 @@ RunFigures product_path(const scenario::Scenario& s, const field::Field& f) {
     centres.push_back(e.center);
     errors.push_back(surface::direction_error_deg(surface::true_principal(f, e.center), Vec3(e.state[4], e.state[5], e.state[6])));
   }
-  if (const char* t = std::getenv("SWARM_SURFACE_TRACE"); t && std::atoi(t) == static_cast<int>(s.seed))
-    for (std::size_t k = 0; k < centres.size(); k += 25) {
-      const auto& e = r.estimate_log[k];
-      const auto tp = surface::true_principal(f, e.center);
-      const Vec3 g(e.gradient);
-      std::printf("TRACE %s k %zu err %.1f c %.2f %.2f %.2f z %.2f nerr %.2f k1 %.3f k2 %.3f kg %.3f\n", s.name.c_str(), k, errors[k], e.center.x(), e.center.y(), e.center.z(), e.value,
-                  std::acos(std::min(1.0, g.normalized().dot(tp.normal))) * 180 / M_PI, e.state[7], e.state[8], e.state[9]);
-    }
   EXPECT_EQ(centres.size(), s.stop.max_steps) << s.name << " seed " << s.seed << ": a step without an estimate";
   return figures(centres, errors, f, s.strategy.surface.level);
 }
@@ -114,7 +106,7 @@ int seeds() {
   return e ? std::max(1, std::atoi(e)) : 20;
 }
 
-void check(const std::string& name) {
+Distribution measure(const std::string& name) {
   const scenario::Scenario base = shipped(name);
   const auto f = field::make_field(base.world.field);
   Distribution prod, epi;
@@ -135,11 +127,39 @@ void check(const std::string& name) {
   }
   prod.print("product path (sim::run_episode)", name);
   if (compare) epi.print("episode (surface::run_episode)", name);
+  return prod;
 }
 
-TEST(SurfaceProductPath, MeasureBothShippedScenarios) {
-  check("thesis-7.4-cylinder");
-  check("thesis-7.4-ellipsoid");
+std::size_t runs_within(const Distribution& d, double fraction) {
+  return static_cast<std::size_t>(std::count_if(d.within.begin(), d.within.end(), [&](double w) { return w >= fraction; }));
+}
+
+// Issue 16's target for Sec. 7.4 (Fig. 41, the thesis's +-20 degrees at 5% noise): the median run
+// keeps at least 90% of its second half's steps within +-20 degrees with a median error of at
+// most 10 degrees; and the tail, seed by seed, within the tolerances below (measured over 40 seeds
+// on the product path, see docs/SCENARIOS.md).
+TEST(SurfaceProductPath, CylinderTracksItsCircleWithinTwentyDegreesOverManySeeds) {
+  const Distribution d = measure("thesis-7.4-cylinder");
+  EXPECT_LE(median(d.direction), 10.0);
+  EXPECT_GE(median(d.within), 0.9);
+  // Measured: every one of 40 runs at least 95.8% within, median error at most 9.6 degrees.
+  EXPECT_GE(runs_within(d, 0.9), d.within.size() * 9 / 10) << "runs with at least 90% of their steps within +-20";
+  EXPECT_LE(Distribution::q(d.direction, 1.0), 15.0) << "the worst run's median error";
+  EXPECT_LT(median(d.level), 0.3) << "median |z(r_c) - C|";
+  // The tracked line is a horizontal circle: the centre's height stays bounded (before the fix,
+  // runs that swapped the lines of curvature climbed the cylinder to |height| 44).
+  EXPECT_LT(Distribution::q(d.height, 1.0), 30.0);
+}
+
+TEST(SurfaceProductPath, EllipsoidTracksItsLineOfCurvatureWithinTwentyDegreesOverManySeeds) {
+  const Distribution d = measure("thesis-7.4-ellipsoid");
+  EXPECT_LE(median(d.direction), 10.0);
+  EXPECT_GE(median(d.within), 0.9);
+  // Measured: 32 of 40 runs at least 90% within, the worst 74.8%; the worst median error 11.3.
+  EXPECT_GE(runs_within(d, 0.9), d.within.size() * 7 / 10) << "runs with at least 90% of their steps within +-20";
+  EXPECT_GE(Distribution::q(d.within, 0.0), 0.6) << "the worst run's fraction within +-20";
+  EXPECT_LE(Distribution::q(d.direction, 1.0), 15.0) << "the worst run's median error";
+  EXPECT_LT(median(d.level), 0.3) << "median |z(r_c) - C|";
 }
 
 }  // namespace
