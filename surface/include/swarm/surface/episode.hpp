@@ -11,9 +11,9 @@
 // cooperative Kalman filter (core::CooperativeKalman<3>, eq. (42)) updates [z, grad z] at r_c with
 // the Hessian of the last step as its input, and its gradient gives the normal n; each in-plane
 // agent's height below the level surface of the centre agent's reading, (y_i - y_N) / |grad z|
-// (the search of Alg. 7.2.1), enters a least-squares fit with forgetting (1 - smoothing) of a
-// tilt plus a quadratic form (one step's readings are far too noisy for curvature; the tilt term
-// separates the filter's normal error from the anisotropic curvature, which three agents at 120
+// (the search of Alg. 7.2.1; y_N smoothed along the path, see team.cpp), enters a fit with
+// forgetting (1 - smoothing) of a tilt (a random walk) plus a quadratic form (one step's
+// readings are far too noisy for curvature; the tilt term separates the filter's normal error from the anisotropic curvature, which three agents at 120
 // degrees cannot tell apart, see episode.cpp); Alg. 7.2.1 on the fitted, tilt-free surface points
 // of the current and previous agent directions gives the principal frame and curvatures,
 // Alg. 7.2.3 the geodesic curvature (running mean), eq. (151)-(154) the Hessian; the steering law
