@@ -1,11 +1,15 @@
-// The in-process 3D episodes of the shipped Sec. 7.4 scenarios.
+// The shipped Sec. 7.4 scenarios on the product path: the agents' drivers on the in-memory bus
+// (swarm_sim), their published surface estimates read into an episode as a recorded run's are.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include "swarm/field/world.hpp"
+#include "swarm/report/mission_record.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
 #include "swarm/surface/episode.hpp"
 
 namespace swarm::surface {
@@ -13,6 +17,14 @@ namespace {
 
 scenario::Scenario shipped(const std::string& name) {
   return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+SurfaceEpisode run_episode(scenario::Scenario s, std::uint64_t seed) {
+  s.seed = seed;
+  const field::World world(s.world, s.seed);
+  auto e = report::surface_episode(report::mission_record(sim::run_episode(s)), world.field());
+  if (!e) throw std::runtime_error("seed " + std::to_string(seed) + ": the run published no surface estimate");
+  return *e;
 }
 
 double median(std::vector<double> v) {
