@@ -20,7 +20,15 @@ void add_run(CLI::App& app, int& exit_code) {
       "Exit code: 0 converged, 1 did not converge (process failures are listed in the summary), 2 bad scenario/flag, 130 interrupted.");
   run->add_option("scenario", opts->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)")
       ->required();
-  run->add_option("--agents", opts->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
+  run->add_option("--agents", opts->agents,
+                  "number of agents (overrides the scenario); at most " + std::to_string(launcher::kMaxAgentsPerDomain) +
+                      " with the shipped DDS config")
+      ->check(whole_number(1, 100000));
+  auto flags = std::make_shared<ScenarioFlags>();
+  add_scenario_flags(*run, *flags);
+  auto dry_run = std::make_shared<bool>(false);
+  run->add_flag("--dry-run", *dry_run,
+                "check everything and print what would start (processes, agents, DDS domain, run folder); start nothing");
   run->add_option("--seed", opts->seed, "seed for noise, latency, starts and perturbations (overrides the scenario)");
   run->add_option("--out", opts->out_dir, "run folder (default: runs/<scenario>-<date>-<time>-s<seed>)");
   run->add_flag("--json", opts->json, "print exactly one JSON object on stdout (progress goes to stderr)");
@@ -59,7 +67,7 @@ void add_run(CLI::App& app, int& exit_code) {
         return std::string();
       })
       ->allow_extra_args(false);
-  run->callback([opts, agent_args, &exit_code] {
+  run->callback([opts, agent_args, flags, dry_run, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
         if (opts->dds_config) {
@@ -74,6 +82,13 @@ void add_run(CLI::App& app, int& exit_code) {
       for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
         const auto colon = a.find(':');
         opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
+      }
+      opts->sets = flags->all();
+      const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
+      if (*dry_run) {
+        if (opts->json) std::cout << launcher::plan_json(plan).dump(2) << std::endl;
+        else std::cout << launcher::format_plan(plan) << std::flush;
+        return static_cast<int>(runtime::kExitOk);
       }
       const launcher::RunOutcome out = launcher::run_scenario(*opts);
       if (opts->json)

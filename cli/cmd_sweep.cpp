@@ -95,9 +95,10 @@ EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed)
 // One quiet `swarm run` of seed `seed`, its folder under `runs_dir` as <name>-s<seed> ("" =
 // swarm run's default, runs/<name>-<time>-s<seed>).
 launcher::RunOptions dds_run(const std::string& scenario, const std::string& name, std::uint64_t seed,
-                             std::optional<int> agents, const std::string& runs_dir) {
+                             std::optional<int> agents, const std::string& runs_dir, const std::vector<std::string>& sets) {
   launcher::RunOptions o;
   o.scenario = scenario;
+  o.sets = sets;
   o.seed = seed;
   o.agents = agents;
   o.out_dir = runs_dir.empty() ? std::string() : runs_dir + "/" + name + "-s" + std::to_string(seed);
@@ -107,11 +108,11 @@ launcher::RunOptions dds_run(const std::string& scenario, const std::string& nam
 }
 
 EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std::uint64_t seed,
-                       std::optional<int> agents, const std::string& runs_dir) {
+                       std::optional<int> agents, const std::string& runs_dir, const std::vector<std::string>& sets) {
   EpisodeSummary e;
   e.seed = seed;
   try {
-    const launcher::RunOutcome r = launcher::run_scenario(dds_run(scenario, name, seed, agents, runs_dir));
+    const launcher::RunOutcome r = launcher::run_scenario(dds_run(scenario, name, seed, agents, runs_dir, sets));
     const auto& j = r.summary;
     e.converged = j.value("converged", false);
     e.steps = j.value("steps", 0ULL);
@@ -207,15 +208,17 @@ struct SweepOptions {
   std::uint64_t settle = 300;
   std::string picture;  // missions: pictures of the first seed's episode into this folder
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
+  ScenarioFlags flags;  // --set, --max-steps
 };
 // A mission as one real multi-process `swarm run`: its summary's "tracking" figures, or its
 // "surface" figures (over the run's second half, not --settle).
 MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
-                               std::optional<int> agents, const std::string& runs_dir, bool track) {
+                               std::optional<int> agents, const std::string& runs_dir, bool track,
+                               const std::vector<std::string>& sets) {
   MissionSummary m;
   m.seed = seed;
   try {
-    const launcher::RunOutcome r = launcher::run_scenario(dds_run(path, name, seed, agents, runs_dir));
+    const launcher::RunOutcome r = launcher::run_scenario(dds_run(path, name, seed, agents, runs_dir, sets));
     const auto& j = r.summary;
     const nlohmann::json t = j.value(track ? "tracking" : "surface", nlohmann::json());
     if (r.exit_code == runtime::kExitInterrupted) {
@@ -262,7 +265,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n || runtime::stop_requested()) return;
-      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir, track)
+      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir, track, o.flags.all())
                        : run_mission(sc, o.first_seed + i, o.settle);
       if (dds && !o.quiet && !o.json)
         std::fprintf(stderr, "%sswarm run %zu/%zu done", ::isatty(STDERR_FILENO) ? "\r" : (i ? "\n" : ""), i + 1, n),
@@ -434,7 +437,8 @@ void add_sweep(CLI::App& app, int& exit_code) {
                   "--mode dds: put each run's folder here, as DIR/<scenario>-s<seed> (default: swarm run's, "
                   "runs/<scenario>-<date>-<time>-s<seed>)");
   cmd->add_option("--jobs", o->jobs, "threads for --mode inprocess (0: one per core)")->capture_default_str();
-  cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
+  cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(whole_number(1, 100000));
+  add_scenario_flags(*cmd, o->flags);
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
@@ -445,7 +449,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
-      scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt);
+      scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt, o->flags.all());
       if (is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
       if (!o->picture.empty()) {
         std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
@@ -475,7 +479,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
           const std::size_t i = next.fetch_add(1);
           if (i >= n || runtime::stop_requested()) return;
           const std::uint64_t seed = o->first_seed + i;
-          results[i] = dds ? run_dds(path, sc.name, seed, o->agents, o->runs_dir) : run_inprocess(sc, seed);
+          results[i] = dds ? run_dds(path, sc.name, seed, o->agents, o->runs_dir, o->flags.all()) : run_inprocess(sc, seed);
           const std::size_t f = finished.fetch_add(1) + 1;
           if (bar && (dds || f % 256 == 0)) {
             std::lock_guard<std::mutex> l(print);

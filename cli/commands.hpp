@@ -1,12 +1,31 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace swarm::cli {
 // The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
 // DatabaseError prints its message and gives 2, any other exception 1.
 int guarded(const std::function<int()>& body);
+
+// The scenario overrides of run, sweep and validate (flags.cpp): --set KEY.PATH=VALUE
+// (repeatable) and --max-steps N, a shortcut for --set stop.max_steps=N.
+struct ScenarioFlags {
+  std::vector<std::string> sets;
+  std::uint64_t max_steps = 0;  // 0: the scenario's
+  std::vector<std::string> all() const;  // the --set texts, then stop.max_steps=N
+};
+void add_scenario_flags(CLI::App& cmd, ScenarioFlags& flags);
+// A whole number in [min, max], refused in plain words ("--agents: must be a whole number from
+// 1 to 100000, got 0").
+CLI::Validator whole_number(std::uint64_t min, std::uint64_t max);
+// For a command line that CLI11 refused for arguments it did not expect: "swarm run: unknown
+// option --agent (did you mean --agents?)" for the first unknown option of the (nested)
+// subcommand given, or "" when every option is known.
+std::string suggest_option(const CLI::App& app, int argc, char** argv);
 
 // Each adds one subcommand to `app`; its callback sets `exit_code`.
 void add_run(CLI::App& app, int& exit_code);
@@ -19,4 +38,7 @@ void add_bench(CLI::App& app, int& exit_code);    // cmd_bench.cpp
 void add_fault(CLI::App& app, int& exit_code);    // cmd_fault.cpp
 void add_clean(CLI::App& app, int& exit_code);    // cmd_clean.cpp
 void add_compose(CLI::App& app, int& exit_code);  // cmd_compose.cpp
+void add_validate(CLI::App& app, int& exit_code); // cmd_validate.cpp
+void add_runs(CLI::App& app, int& exit_code);     // cmd_runs.cpp
+void add_completion(CLI::App& app, int& exit_code);  // cmd_completion.cpp
 }  // namespace swarm::cli

@@ -11,7 +11,7 @@ int guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const scenario::ScenarioError& e) {  // a bad scenario or flag: nothing was started
-    std::fprintf(stderr, "error: %s\n", e.what());
+    for (const auto& one : e.errors()) std::fprintf(stderr, "error: %s\n", one.what());
     return runtime::kExitUsage;
   } catch (const recorder::DatabaseError& e) {  // no such run, or not a run database
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       "Cyclone DDS (loopback only by default). Run a scenario, list the shipped ones, or analyse the\n"
       "thesis's mathematics.\n\n"
       "  swarm run bowl                      the demo: 3 agents descend the thesis's bowl\n"
+      "  swarm validate FILE                 every error of a scenario file, before a run\n"
       "  swarm scenarios                     the shipped scenarios, one per line\n"
       "  swarm analyze nmin --sigma 341 ...  N_min and friends (see swarm analyze --help)\n"
       "  swarm report RUN                    pictures of a recorded run\n"
@@ -34,9 +35,27 @@ int main(int argc, char** argv) {
   swarm::cli::add_fault(app, exit_code);
   swarm::cli::add_clean(app, exit_code);
   swarm::cli::add_compose(app, exit_code);
+  swarm::cli::add_validate(app, exit_code);
+  swarm::cli::add_runs(app, exit_code);
+  swarm::cli::add_completion(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0) {
+      const bool unexpected = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr;
+      if (const std::string hint = unexpected ? swarm::cli::suggest_option(app, argc, argv) : std::string(); !hint.empty()) {
+        std::fprintf(stderr, "error: %s\n", hint.c_str());
+        return 2;
+      }
+      if (argc == 1) {  // `swarm` alone
+        std::string names;
+        for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+          names += (names.empty() ? "" : ", ") + sub->get_name();
+        std::fprintf(stderr, "swarm: give a command: %s\n(swarm --help explains them; swarm run bowl is the demo)\n",
+                     names.c_str());
+        return 2;
+      }
+    }
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }

@@ -40,6 +40,14 @@ std::string inline_xml(const std::string& xml) {
   return o;
 }
 
+// A bind mount's host side as compose reads it: a path (./x, ../x, /x, ~/x); a bare word would
+// be the name of a volume (which the file does not declare).
+std::string host_path(const std::string& p) {
+  if (p.rfind("./", 0) == 0 || p.rfind("../", 0) == 0 || p.rfind("/", 0) == 0 || p.rfind("~", 0) == 0 || p == ".")
+    return p;
+  return "./" + p;
+}
+
 constexpr const char* kScenarioInContainer = "/swarm/scenario.yaml";
 constexpr const char* kRunDirInContainer = "/swarm/run";
 
@@ -96,8 +104,8 @@ std::string compose_yaml(const ComposeOptions& o, const std::string& base_xml) {
       << "    environment:\n"
       << "      CYCLONEDDS_URI: " << q(inline_xml(cyclone_config(base_xml, cs))) << "\n"
       << "    volumes:\n"
-      << "      - " << q(o.scenario_file + ":" + kScenarioInContainer + ":ro") << "\n"
-      << "      - " << q(o.runs_dir + ":" + kRunDirInContainer) << "\n"
+      << "      - " << q(host_path(o.scenario_file) + ":" + kScenarioInContainer + ":ro") << "\n"
+      << "      - " << q(host_path(o.runs_dir) + ":" + kRunDirInContainer) << "\n"
       << "    networks: [swarm]\n";
     if (s.name == "recorder") y << "    stop_grace_period: 30s\n";
     else y << "    depends_on: [" << services[k - 1].name << "]\n";

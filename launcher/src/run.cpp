@@ -87,10 +87,10 @@ class Progress {
 // run (Ch. VII) the field at the formation's centre against C; the others, the best reading and
 // each agent's distance to the source.
 std::string progress_line(const Observer& obs, const mission::Referee& ref, const scenario::Scenario& sc,
-                          std::size_t alive, std::size_t total, double elapsed) {
+                          const std::string& agents, double elapsed) {
   std::ostringstream s;
   char buf[64];
-  s << "step " << obs.step() << " | agents " << alive << "/" << total;
+  s << "step " << obs.step() << " | " << agents;
   if (sc.strategy.type == "surface_curve") {
     // The formation's centre agent (the last) is r_c: the field there against the level C.
     const auto it = obs.poses().find(static_cast<msg::AgentId>(sc.agents.count - 1));
@@ -150,6 +150,20 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
   return s.str();
 }
 
+// How each agent's last process ended (a restarted agent counts once, by its last incarnation).
+AgentEnds agent_ends(const std::vector<ChildExit>& exits) {
+  std::map<std::string, const ChildExit*> last;
+  for (const auto& e : exits)
+    if (e.name.rfind("agent-", 0) == 0) last[e.name] = &e;
+  AgentEnds ends;
+  for (const auto& [name, e] : last) {
+    if (e->code == 0 && e->signal == 0) ++ends.finished;
+    else if (e->expected) ++ends.stopped;
+    else ++ends.failed;
+  }
+  return ends;
+}
+
 json read_json_file(const fs::path& p) {
   std::ifstream f(p);
   if (!f) return nullptr;
@@ -157,12 +171,24 @@ json read_json_file(const fs::path& p) {
   return j.is_discarded() ? json(nullptr) : j;
 }
 
+// "ids 0, 3-499" from sorted ids.
+std::string id_ranges(const std::vector<int>& ids) {
+  std::string out = ids.size() == 1 ? "id " : "ids ";
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    out += (i ? ", " : "") + std::to_string(ids[i]) + (j > i ? "-" + std::to_string(ids[j]) : "");
+    i = j + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 RunOutcome run_scenario(const RunOptions& opts) {
   const std::string scenarios_dir = runtime::share_path("scenarios");
   const std::string path = scenario::resolve_scenario(opts.scenario, scenarios_dir);
-  scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed);
+  scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed, opts.sets);
   (void)agent::config_from_scenario(sc, 0);  // what the agents will refuse, refused here before anything starts
   const field::World world(sc.world, sc.seed);
   const mission::Referee referee(sc.stop, world.field());
@@ -372,8 +398,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       // Live commands still wait for the whole swarm: a pause taken now stopped an agent that
       // was still being discovered, and the run crawled (seen in CI).
       injector.poll(observer, false);
-      progress.update("starting agents: " + std::to_string(observer.poses().size()) + "/" + std::to_string(n) +
-                      " discovered");
+      progress.update(startup_progress(observer.poses().size(), static_cast<std::size_t>(n), elapsed()));
     }
   }
 
@@ -407,7 +432,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
       none_started = true;
       break;
     }
-    progress.update(progress_line(observer, referee, sc, agents_alive, static_cast<std::size_t>(n), elapsed()));
+    progress.update(progress_line(observer, referee, sc, "agents " + std::to_string(agents_alive) + "/" + std::to_string(n),
+                                  elapsed()));
   }
   injector.finish();  // continue what a fault paused, so that it can stop
   // Let the agents finish on the world's stop; then make sure nothing is left.
@@ -419,7 +445,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
-  progress.update(progress_line(observer, referee, sc, 0, static_cast<std::size_t>(n), elapsed()), true);
+  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits), static_cast<std::size_t>(n)),
+                                elapsed()), true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
   for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000)))
@@ -579,7 +606,15 @@ std::string format_summary(const json& s) {
   std::snprintf(buf, sizeof buf, ", %.1f s wall time\n", s["wall_time_s"].get<double>());
   o << buf;
   o << "  agent    pid   mode         steps  final position              distance\n";
+  // Agents with nothing to show (no pose seen, no report) are counted, not listed: an interrupted
+  // start of 500 agents is two lines, not 500 rows of "unknown".
+  std::vector<int> never_started, silent;
   for (const auto& a : s["agents"]) {
+    if (!a["final_position"].is_null() || a.value("mode", std::string()) != "unknown") continue;
+    (a.value("pid", 0) == 0 ? never_started : silent).push_back(a["id"].get<int>());
+  }
+  for (const auto& a : s["agents"]) {
+    if (a["final_position"].is_null() && a.value("mode", std::string()) == "unknown") continue;
     std::string pos = "-";
     if (!a["final_position"].is_null()) {
       std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", a["final_position"][0].get<double>(),
@@ -591,6 +626,12 @@ std::string format_summary(const json& s) {
                   a["distance_to_source"].is_null() ? "-" : std::to_string(a["distance_to_source"].get<double>()).c_str());
     o << buf;
   }
+  if (!never_started.empty())
+    o << "  " << never_started.size() << (never_started.size() == 1 ? " agent" : " agents") << " never started ("
+      << id_ranges(never_started) << ")\n";
+  if (!silent.empty())
+    o << "  " << silent.size() << (silent.size() == 1 ? " agent" : " agents")
+      << " started but sent no pose and wrote no report (" << id_ranges(silent) << ")\n";
   const auto& m = s["messages"];
   o << "  messages: " << m["sent"] << " sent, " << m["received"] << " received, " << m["dropped"] << " dropped readings\n";
   const auto& st = s["startup"];

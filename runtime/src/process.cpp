@@ -99,8 +99,10 @@ void write_report(const std::string& run_dir, const std::string& name, const nlo
 
 namespace swarm::runtime {
 scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
-                                 std::optional<std::uint64_t> seed) {
-  scenario::Scenario s = scenario::load_scenario_file(path);
+                                 std::optional<std::uint64_t> seed, const std::vector<std::string>& sets) {
+  std::vector<scenario::Override> overrides;
+  for (const auto& text : sets) overrides.push_back(scenario::parse_override(text));
+  scenario::Scenario s = scenario::load_scenario_file(path, overrides);
   if (agents) {
     if (*agents < 1) throw scenario::ScenarioError(path, 0, "--agents", "must be at least 1");
     s.agents.count = *agents;

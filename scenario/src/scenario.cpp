@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <sstream>
 
@@ -57,7 +58,7 @@ field::FieldSpec parse_field(const MapReader& m) {
       const auto items = m.sequence("sources");
       if (items.empty()) m.fail_at("sources", "needs at least one source");
       for (std::size_t i = 0; i < items.size(); ++i) {
-        const MapReader s(items[i], m.key_path("sources") + "[" + std::to_string(i) + "]", m.file());
+        const MapReader s(items[i], m.key_path("sources") + "[" + std::to_string(i) + "]", m.file(), m.errors());
         s.allow({"position", "amplitude", "spread"});
         field::PlumeSource p;
         p.position = s.required_point("position", d);
@@ -117,7 +118,7 @@ field::NoiseSpec parse_noise(const MapReader& m) {
   if (m.has("schedule")) {
     const auto items = m.sequence("schedule");
     for (std::size_t i = 0; i < items.size(); ++i) {
-      const MapReader c(items[i], m.key_path("schedule") + "[" + std::to_string(i) + "]", m.file());
+      const MapReader c(items[i], m.key_path("schedule") + "[" + std::to_string(i) + "]", m.file(), m.errors());
       c.allow({"from_step", level_key});
       field::NoiseChange change;
       if (!c.has("from_step")) c.fail_at("from_step", "required whole number missing");
@@ -318,7 +319,7 @@ void parse_track_bearing(const MapReader& m, StrategySpec& s) {
     if (items.empty() || items.size() > 16) m.fail_at("targets", "a list of 1 to 16 targets, each {position, velocity, turn_rate}");
     t.targets.clear();
     for (std::size_t i = 0; i < items.size(); ++i)
-      t.targets.push_back(target_of(MapReader(items[i], m.key_path("targets") + "[" + std::to_string(i) + "]", m.file())));
+      t.targets.push_back(target_of(MapReader(items[i], m.key_path("targets") + "[" + std::to_string(i) + "]", m.file(), m.errors())));
   }
   t.sigma_w = m.number("sigma_w", t.sigma_w, Range::Positive);
   t.sigma_v = m.number("sigma_v", t.sigma_v, Range::NonNegative);
@@ -397,6 +398,78 @@ StopSpec parse_stop(const MapReader& m) {
 
 std::string stem(const std::string& path) { return fs::path(path).stem().string(); }
 
+// A copy of `n` without the marks of the text it was read from: an overridden value has no line
+// in the file, so its errors name the key alone.
+YAML::Node unmarked(const YAML::Node& n) {
+  if (n.IsScalar()) return YAML::Node(n.Scalar());
+  YAML::Node out;
+  if (n.IsSequence()) {
+    out = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& e : n) out.push_back(unmarked(e));
+  } else if (n.IsMap()) {
+    out = YAML::Node(YAML::NodeType::Map);
+    for (const auto& kv : n) out[kv.first.Scalar()] = unmarked(kv.second);
+  }
+  return out;
+}
+
+// Sets o.path in `root` to o.value (see Override).
+void apply_override(YAML::Node& root, const Override& o) {
+  const auto bad = [&o](const std::string& why) { return ScenarioError("--set", 0, o.path, why); };
+  YAML::Node value;
+  try {
+    value = unmarked(YAML::Load(o.value));
+  } catch (const YAML::Exception& e) {
+    throw bad("the value '" + o.value + "' is not YAML: " + e.msg);
+  }
+  // Steps of the path: a key, or a key followed by [i] indexes.
+  struct Step {
+    std::string key;
+    std::optional<std::size_t> index;
+  };
+  std::vector<Step> steps;
+  std::string done;
+  for (std::size_t at = 0; at <= o.path.size();) {
+    const std::size_t dot = std::min(o.path.find('.', at), o.path.size());
+    std::string part = o.path.substr(at, dot - at);
+    at = dot + 1;
+    const std::size_t open = part.find('[');
+    const std::string key = part.substr(0, open);
+    if (key.empty()) throw bad("expected KEY.PATH=VALUE with keys separated by dots");
+    steps.push_back({key, std::nullopt});
+    for (std::size_t p = open; p != std::string::npos; p = part.find('[', p + 1)) {
+      const std::size_t close = part.find(']', p);
+      const std::string digits = close == std::string::npos ? "" : part.substr(p + 1, close - p - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+        throw bad("a list element is KEY[INDEX], e.g. faults[0]");
+      steps.push_back({"", std::stoul(digits)});
+    }
+  }
+  YAML::Node cur;
+  cur.reset(root);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const Step& st = steps[k];
+    const bool last = k + 1 == steps.size();
+    YAML::Node next;
+    if (st.index) {
+      if (!cur.IsSequence() || *st.index >= cur.size())
+        throw bad(done + " has no element " + std::to_string(*st.index) +
+                  (cur.IsSequence() ? " (it has " + std::to_string(cur.size()) + ")" : " (it is not a list)"));
+      done += "[" + std::to_string(*st.index) + "]";
+      if (last) { cur[*st.index] = value; return; }
+      next.reset(cur[*st.index]);
+    } else {
+      if (!cur.IsMap() && !cur.IsNull())
+        throw bad((done.empty() ? std::string("the document") : done) + " is not a mapping of keys");
+      done += (done.empty() ? "" : ".") + st.key;
+      if (last) { cur[st.key] = value; return; }
+      if (!cur[st.key]) cur[st.key] = YAML::Node(steps[k + 1].index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+      next.reset(cur[st.key]);
+    }
+    cur.reset(next);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> strategy_types() {
@@ -412,7 +485,35 @@ ScenarioError::ScenarioError(std::string file, int line, std::string key, std::s
       key_(std::move(key)),
       message_(std::move(message)) {}
 
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
+namespace {
+std::string joined_what(const std::vector<ScenarioError>& errors) {
+  std::string out;
+  for (const auto& e : errors) out += (out.empty() ? "" : "\n") + std::string(e.what());
+  return out;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(const std::vector<ScenarioError>& errors)
+    : std::runtime_error(joined_what(errors)),
+      file_(errors.at(0).file()),
+      line_(errors.at(0).line()),
+      key_(errors.at(0).key()),
+      message_(errors.at(0).message()),
+      all_(errors) {}
+
+std::vector<ScenarioError> ScenarioError::errors() const {
+  return all_.empty() ? std::vector<ScenarioError>{*this} : all_;
+}
+
+Override parse_override(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set", 0, "", "expected KEY.PATH=VALUE (e.g. stop.max_steps=50), got '" + text + "'");
+  return Override{text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        const std::vector<Override>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -420,26 +521,41 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     throw ScenarioError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(yaml)", e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) throw ScenarioError(source_name, 0, "", "empty scenario");
-  const MapReader top(root, "", source_name);
+  for (const Override& o : overrides) apply_override(root, o);
+  // Each part below is checked on its own, so that one run of `swarm validate` names every error
+  // (detail::Errors); a check that depends on another part runs only when that part is good.
+  detail::Errors errors;
+  const MapReader top(root, "", source_name, &errors);
   top.allow({"name", "description", "seed", "field", "noise", "latency", "agents", "strategy", "clock", "stop",
              "on_agent_exit", "faults", "script"});
 
   Scenario s;
   s.source_path = source_name;
-  s.text = yaml_text;
-  s.name = top.string("name", stem(source_name));
-  if (s.name.empty()) top.fail_at("name", "must not be empty");
+  if (overrides.empty()) {
+    s.text = yaml_text;
+  } else {
+    YAML::Emitter out;
+    out << root;
+    s.text = "# " + source_name + " with --set";
+    for (const Override& o : overrides) s.text += " " + o.path + "=" + o.value;
+    s.text += "\n" + std::string(out.c_str()) + "\n";
+  }
+  errors.collect([&] {
+    s.name = top.string("name", stem(source_name));
+    if (s.name.empty()) top.fail_at("name", "must not be empty");
+  });
   s.description = top.string("description", "");
   s.seed = top.unsigned_integer("seed", s.seed);
 
-  s.world.field = parse_field(top.map("field"));
+  const bool field_ok = errors.collect([&] { s.world.field = parse_field(top.map("field")); });
   const int dims = dims_of(s.world.field.kind);
-  if (top.has("noise")) s.world.noise = parse_noise(top.map("noise"));
-  if (top.has("latency")) s.world.latency = parse_latency(top.map("latency"));
-  s.agents = parse_agents(top.map("agents"), dims);
-  if (top.has("strategy")) {
+  if (top.has("noise")) errors.collect([&] { s.world.noise = parse_noise(top.map("noise")); });
+  if (top.has("latency")) errors.collect([&] { s.world.latency = parse_latency(top.map("latency")); });
+  const bool agents_ok = field_ok && errors.collect([&] { s.agents = parse_agents(top.map("agents"), dims); });
+  if (top.has("strategy")) errors.collect([&] {
     const MapReader st = top.map("strategy");
     s.strategy = parse_strategy(st);
+    if (!agents_ok) return;  // the checks below are about the agents
     const std::string& t = s.strategy.type;
     if (t == "fish_two" && s.agents.count != 2)
       st.fail_at("type", "fish_two needs exactly 2 agents (agents.count is " + std::to_string(s.agents.count) + ")");
@@ -469,32 +585,35 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         st.fail_at("type", "7 agents in the symmetric Fig. 38 layout violate condition (138) (Prop. 7.2.4); "
                            "use 6 or >= 8, or symmetric: false");
     }
-  }
-  if (top.has("clock")) s.clock = parse_clock(top.map("clock"));
+  });
+  if (top.has("clock")) errors.collect([&] { s.clock = parse_clock(top.map("clock")); });
   if (s.strategy.type == "track_bearing") {  // the world moves the target and hands out its bearings
     const TrackSpec& t = s.strategy.track;
     for (const TargetSpec& ts : t.targets)
       s.world.targets.push_back(
           field::MovingTarget{ts.position.head<2>(), ts.velocity.head<2>(), ts.turn_rate, t.sigma_w, s.clock.dt});
   }
-  if (top.has("stop")) s.stop = parse_stop(top.map("stop"));
+  if (top.has("stop")) errors.collect([&] { s.stop = parse_stop(top.map("stop")); });
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
-  detail::parse_faults_section(top, s);
+  if (agents_ok) errors.collect([&] { detail::parse_faults_section(top, s); });  // agent ids are checked
 
-  try {
-    (void)field::make_field(s.world.field);  // the last word on the field's parameters
-  } catch (const std::invalid_argument& e) {
-    top.fail_at("field", e.what());
-  }
+  if (field_ok) errors.collect([&] {
+    try {
+      (void)field::make_field(s.world.field);  // the last word on the field's parameters
+    } catch (const std::invalid_argument& e) {
+      top.fail_at("field", e.what());
+    }
+  });
+  errors.throw_if_any();
   return s;
 }
 
-Scenario load_scenario_file(const std::string& path) {
+Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, 0, "", "cannot read the file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scenario(text.str(), path);
+  return parse_scenario(text.str(), path, overrides);
 }
 
 std::vector<Vec3> start_positions(const Scenario& s, int count) {

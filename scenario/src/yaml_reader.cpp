@@ -81,8 +81,23 @@ void fail(const std::string& file, const YAML::Node& at, const std::string& key,
   throw ScenarioError(file, line_of(at), key, message);
 }
 
-MapReader::MapReader(const YAML::Node& node, std::string path, const std::string& file)
-    : node_(node), path_(std::move(path)), file_(file) {
+bool Errors::collect(const std::function<void()>& part) {
+  const std::size_t before = list_.size();
+  try {
+    part();
+  } catch (const ScenarioError& e) {
+    for (const auto& one : e.errors()) list_.push_back(one);
+  }
+  return list_.size() == before;
+}
+
+void Errors::throw_if_any() const {
+  if (list_.size() == 1) throw list_.front();
+  if (!list_.empty()) throw ScenarioError(list_);
+}
+
+MapReader::MapReader(const YAML::Node& node, std::string path, const std::string& file, Errors* errors)
+    : node_(node), path_(std::move(path)), file_(file), errors_(errors) {
   if (!node_.IsMap())
     fail(file_, node_, path_.empty() ? std::string("(document)") : path_,
          "expected a mapping of keys, got " + describe(node_));
@@ -109,8 +124,11 @@ YAML::Node MapReader::node(const std::string& key) const {
 void MapReader::allow(const std::vector<std::string>& allowed) const {
   for (const auto& kv : node_) {
     const std::string& k = kv.first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      fail(file_, kv.first, key_path(k), not_one_of("key", k, allowed));
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      const ScenarioError e(file_, line_of(kv.first), key_path(k), not_one_of("key", k, allowed));
+      if (errors_ == nullptr) throw e;
+      errors_->add(e);
+    }
   }
 }
 
@@ -161,7 +179,8 @@ YAML::Node MapReader::value(const std::string& key, const char* expected) const 
 }
 
 double MapReader::number(const std::string& key, double def, Range range) const {
-  return has(key) ? to_number(value(key, "a number"), key_path(key), file_, range) : def;
+  if (!has(key)) return def;
+  return recorded(def, [&] { return to_number(value(key, "a number"), key_path(key), file_, range); });
 }
 
 double MapReader::required_number(const std::string& key, Range range) const {
@@ -171,48 +190,64 @@ double MapReader::required_number(const std::string& key, Range range) const {
 
 std::optional<double> MapReader::optional_number(const std::string& key, Range range) const {
   if (!has(key)) return std::nullopt;
-  return to_number(value(key, "a number"), key_path(key), file_, range);
+  return recorded(std::optional<double>(), [&] {
+    return std::optional<double>(to_number(value(key, "a number"), key_path(key), file_, range));
+  });
 }
 
 std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t def,
                                           std::uint64_t min) const {
   if (!has(key)) return def;
-  const YAML::Node n = value(key, "a whole number");
-  std::uint64_t v = 0;
-  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (!n.IsScalar() || s.empty() || ec != std::errc() || end != s.data() + s.size())
-    fail(file_, n, key_path(key), "expected a whole number >= " + std::to_string(min) + ", got " + describe(n));
-  if (v < min) fail(file_, n, key_path(key), "must be >= " + std::to_string(min) + ", got " + s);
-  return v;
+  return recorded(def, [&] {
+    const YAML::Node n = value(key, "a whole number");
+    std::uint64_t v = 0;
+    const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (!n.IsScalar() || s.empty() || ec != std::errc() || end != s.data() + s.size())
+      fail(file_, n, key_path(key), "expected a whole number >= " + std::to_string(min) + ", got " + describe(n));
+    if (v < min) fail(file_, n, key_path(key), "must be >= " + std::to_string(min) + ", got " + s);
+    return v;
+  });
 }
 
 bool MapReader::boolean(const std::string& key, bool def) const {
   if (!has(key)) return def;
-  const YAML::Node n = value(key, "true or false");
-  bool v = false;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
-    fail(file_, n, key_path(key), "expected true or false, got " + describe(n));
-  return v;
+  return recorded(def, [&] {
+    const YAML::Node n = value(key, "true or false");
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+      fail(file_, n, key_path(key), "expected true or false, got " + describe(n));
+    return v;
+  });
 }
 
-std::string MapReader::string(const std::string& key, const std::string& def) const {
+std::string MapReader::text(const std::string& key, const std::string& def) const {
   if (!has(key)) return def;
   const YAML::Node n = value(key, "text");
   if (!n.IsScalar()) fail(file_, n, key_path(key), "expected text, got " + describe(n));
   return n.Scalar();
 }
 
+std::string MapReader::string(const std::string& key, const std::string& def) const {
+  return recorded(def, [&] { return text(key, def); });
+}
+
 std::string MapReader::choice(const std::string& key, const std::string& def,
                               const std::vector<std::string>& valid, const std::string& what) const {
-  const std::string v = string(key, def);
-  if (std::find(valid.begin(), valid.end(), v) == valid.end())
-    fail(file_, node(key), key_path(key), not_one_of(what, v, valid));
-  return v;
+  const auto get = [&] {
+    const std::string v = text(key, def);
+    if (std::find(valid.begin(), valid.end(), v) == valid.end())
+      fail(file_, node(key), key_path(key), not_one_of(what, v, valid));
+    return v;
+  };
+  // A default that is no valid choice (a required kind) cannot stand in: that throws.
+  if (std::find(valid.begin(), valid.end(), def) == valid.end()) return get();
+  return recorded(def, get);
 }
 
 Vec3 MapReader::point(const std::string& key, const Vec3& def, int dims) const {
-  return has(key) ? to_point(value(key, "a point"), key_path(key), file_, dims) : def;
+  if (!has(key)) return def;
+  return recorded(def, [&] { return to_point(value(key, "a point"), key_path(key), file_, dims); });
 }
 
 Vec3 MapReader::required_point(const std::string& key, int dims) const {
@@ -222,7 +257,7 @@ Vec3 MapReader::required_point(const std::string& key, int dims) const {
 
 MapReader MapReader::map(const std::string& key) const {
   if (!has(key)) fail_at(key, "required section missing");
-  return MapReader(value(key, "a mapping of keys"), key_path(key), file_);
+  return MapReader(value(key, "a mapping of keys"), key_path(key), file_, errors_);
 }
 
 std::vector<YAML::Node> MapReader::sequence(const std::string& key) const {

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -28,10 +29,28 @@ std::string not_one_of(const std::string& what, const std::string& word,
 [[noreturn]] void fail(const std::string& file, const YAML::Node& at, const std::string& key,
                        const std::string& message);
 
+// The errors of one file, collected so that all of them are reported at once. A MapReader given
+// an Errors records a bad value and goes on with the key's default, and records every unknown
+// key; what cannot go on (a required key missing, an unknown kind, a cross-key check) throws, and
+// collect() records it and abandons that part alone.
+class Errors {
+ public:
+  void add(const ScenarioError& e) { list_.push_back(e); }
+  // Runs `part`; records the ScenarioError that ends it. True if it ran to its end and recorded nothing.
+  bool collect(const std::function<void()>& part);
+  std::size_t size() const { return list_.size(); }
+  // One ScenarioError holding every error recorded (nothing happens when there is none).
+  void throw_if_any() const;
+
+ private:
+  std::vector<ScenarioError> list_;
+};
+
 class MapReader {
  public:
   // `node` must be a mapping (else ScenarioError at `path`). `path` is its dotted key ("" = root).
-  MapReader(const YAML::Node& node, std::string path, const std::string& file);
+  // With `errors`, bad values and unknown keys are recorded there (see Errors), else thrown.
+  MapReader(const YAML::Node& node, std::string path, const std::string& file, Errors* errors = nullptr);
 
   const std::string& path() const { return path_; }
   std::string key_path(const std::string& key) const;
@@ -39,6 +58,7 @@ class MapReader {
   YAML::Node node(const std::string& key) const;  // undefined if absent
   const YAML::Node& self() const { return node_; }
   const std::string& file() const { return file_; }
+  Errors* errors() const { return errors_; }
 
   // Reject every key not in `allowed` (line of the offending key, nearest valid key suggested).
   void allow(const std::vector<std::string>& allowed) const;
@@ -57,7 +77,7 @@ class MapReader {
   // A point of `dims` (2 or 3) coordinates; a 2D point has z = 0.
   Vec3 point(const std::string& key, const Vec3& def, int dims) const;
   Vec3 required_point(const std::string& key, int dims) const;
-  MapReader map(const std::string& key) const;  // key must be present
+  MapReader map(const std::string& key) const;  // key must be present; shares errors()
   // A sequence (possibly empty); element i's path is key[i].
   std::vector<YAML::Node> sequence(const std::string& key) const;
 
@@ -69,10 +89,23 @@ class MapReader {
   // node(key), which must be present; an empty value ("key:" and nothing) is an error on the
   // key's own line (yaml-cpp marks an empty value at the next token).
   YAML::Node value(const std::string& key, const char* expected) const;
+  // get(), or with errors_: def after recording the ScenarioError that get() threw.
+  template <class T, class Get>
+  T recorded(T def, Get get) const {
+    if (errors_ == nullptr) return get();
+    try {
+      return get();
+    } catch (const ScenarioError& e) {
+      errors_->add(e);
+      return def;
+    }
+  }
+  std::string text(const std::string& key, const std::string& def) const;  // string() that throws
 
   YAML::Node node_;
   std::string path_;
   std::string file_;
+  Errors* errors_ = nullptr;
 };
 
 }  // namespace swarm::scenario::detail

@@ -73,8 +73,42 @@ TEST(Compose, ServicesStartInOrderAndShareTheScenarioAndRunFolder) {
   EXPECT_EQ(doc["services"]["field-service"]["depends_on"][0].as<std::string>(), "recorder");
   EXPECT_EQ(doc["services"]["agent-1"]["depends_on"][0].as<std::string>(), "agent-0");
   for (const auto& kv : doc["services"]) {
-    EXPECT_EQ(kv.second["volumes"][0].as<std::string>(), "scenario.yaml:/swarm/scenario.yaml:ro");
+    EXPECT_EQ(kv.second["volumes"][0].as<std::string>(), "./scenario.yaml:/swarm/scenario.yaml:ro");
     EXPECT_EQ(kv.second["volumes"][1].as<std::string>(), "./run:/swarm/run");
+  }
+}
+
+// Compose reads a short-syntax volume "SOURCE:TARGET[:MODE]" as a bind mount only when SOURCE is
+// a path (./, ../, /, ~); a bare word is the name of a volume, which must then be declared under
+// the top-level `volumes:` (else `docker compose` refuses the file). The JSON schema cannot tell
+// the two apart (both are strings), so this checks it.
+TEST(Compose, EveryVolumeIsABindMountOfAPathOrADeclaredVolume) {
+  for (const std::string scenario_file : {"scenario.yaml", "./scenario.yaml", "/abs/scenario.yaml"}) {
+    ComposeOptions o;
+    o.agents = 2;
+    o.scenario_file = scenario_file;
+    const YAML::Node doc = YAML::Load(compose_yaml(o, shipped()));
+    for (const auto& kv : doc["services"]) {
+      ASSERT_TRUE(kv.second["volumes"].IsSequence());
+      for (const auto& v : kv.second["volumes"]) {
+        const std::string spec = v.as<std::string>();
+        const auto colon = spec.find(':');
+        ASSERT_NE(colon, std::string::npos) << spec;
+        const std::string source = spec.substr(0, colon);
+        const std::string rest = spec.substr(colon + 1);
+        const bool path = source.rfind("./", 0) == 0 || source.rfind("../", 0) == 0 || source.rfind('/', 0) == 0 ||
+                          source.rfind('~', 0) == 0;
+        const bool declared = doc["volumes"] && doc["volumes"][source];
+        EXPECT_TRUE(path || declared) << kv.first << ": '" << spec << "' mounts a volume named '" << source
+                                      << "' that the file does not declare";
+        EXPECT_EQ(rest.rfind('/', 0), 0u) << spec << ": the target is an absolute path in the container";
+        const auto mode = rest.find(':');
+        if (mode != std::string::npos) {
+          EXPECT_TRUE(rest.substr(mode + 1) == "ro" || rest.substr(mode + 1) == "rw") << spec;
+        }
+      }
+    }
+    EXPECT_EQ(doc["services"]["agent-0"]["volumes"][0].as<std::string>().rfind(scenario_file.front() == '/' ? "/abs/" : "./", 0), 0u);
   }
 }
 

@@ -128,7 +128,7 @@ TEST(FaultRuns, PausingTheFieldServiceForTwoSecondsHoldsTheWorldAndKeepsTheGroup
 }
 
 TEST(FaultRuns, DroppingAFifthOfTheReadingsForOneHundredStepsDropsThemOnlyInTheWindow) {
-  const SwarmRun r = swarm_run("fault-drop-measurements", fresh_dir("fault-drop-measurements"));
+  const SwarmRun r = swarm_run("fault-drop-readings", fresh_dir("fault-drop-readings"));
   expect_mission_completed(r);
   EXPECT_EQ(fault_events(r.summary), (std::multiset<std::string>{"fault_injected:drop", "fault_ended:window_end"}));
   // Lock-step delivers a dropped reading as a marker (readings.dropped = 1).
@@ -139,7 +139,7 @@ TEST(FaultRuns, DroppingAFifthOfTheReadingsForOneHundredStepsDropsThemOnlyInTheW
   EXPECT_EQ(count(r.dir, "SELECT count(*) FROM readings WHERE dropped = 1 AND (step < 100 OR step > 199)"), 0);
   // The group holds through the missing readings and stays formed.
   EXPECT_FALSE(any_contains(group_changes(r.summary), "lease expired")) << r.summary["groups"].dump(2);
-  std::printf("[ measure ] fault-drop-measurements: %.0f of %.0f readings dropped in steps 100-199 (%.1f%%), "
+  std::printf("[ measure ] fault-drop-readings: %.0f of %.0f readings dropped in steps 100-199 (%.1f%%), "
               "converged after %d steps\n",
               dropped, in_window, 100 * dropped / in_window, r.summary["steps"].get<int>());
 }

@@ -10,7 +10,9 @@ namespace swarm::isolation {
 
 struct ComposeOptions {
   int agents = 3;
-  std::string scenario_file = "scenario.yaml";  // mounted into every service, relative to the compose file
+  // Bind-mounted into every service; relative to the compose file ("./" is added to a bare name,
+  // which compose would read as a named volume).
+  std::string scenario_file = "./scenario.yaml";
   std::string image = "swarm:latest";
   std::string dockerfile = "deploy/Dockerfile";  // for `build:`
   std::string build_context = ".";               // relative to the compose file

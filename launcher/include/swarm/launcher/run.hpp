@@ -15,6 +15,7 @@ struct RunOptions {
   std::string scenario;                 // a path or a shipped scenario's name
   std::optional<int> agents;            // overrides the scenario's count
   std::optional<std::uint64_t> seed;    // overrides the scenario's seed
+  std::vector<std::string> sets;        // `--set KEY.PATH=VALUE` overrides (scenario::Override)
   std::string out_dir;                  // run folder (default: runs/<name>-<time>-s<seed>)
   bool json = false;                    // stdout: exactly one JSON object
   bool quiet = false;                   // no progress, children's stderr to files
@@ -40,7 +41,44 @@ struct RunOutcome {
 // starts) and std::runtime_error on a launcher failure (after stopping every child).
 RunOutcome run_scenario(const RunOptions& opts);
 
-// Prints the human-readable summary of a run.
+// Prints the human-readable summary of a run. Agents without a pose or a report (an interrupted
+// start) are one line per kind, not a row each.
 std::string format_summary(const nlohmann::json& summary);
+
+// The shipped DDS config (deploy/cyclonedds.xml) has room for 250 participants per domain
+// (MaxAutoParticipantIndex); a run takes one per agent, the field service, the recorder and the
+// launcher's observer. With --dds-config the user's config decides.
+inline constexpr int kDomainParticipants = 250;
+inline constexpr int kMaxAgentsPerDomain = kDomainParticipants - 3;
+
+// What `swarm run` would start, checked before anything starts: the scenario (with --set,
+// --agents, --seed), what the agents would refuse, and the room in a DDS domain. Throws
+// scenario::ScenarioError. `swarm run --dry-run` prints it.
+struct RunPlan {
+  std::string scenario_path;
+  std::string name;
+  std::uint64_t seed = 0;
+  int agents = 0;
+  std::string strategy, field;
+  std::uint64_t max_steps = 0;
+  std::string domain;                  // "7", or how a free one is chosen
+  std::string run_dir;                 // --out, or the pattern of the default
+  std::vector<std::string> processes;  // in start order
+  std::string isolation;
+};
+RunPlan plan_run(const RunOptions& opts);
+nlohmann::json plan_json(const RunPlan& plan);
+std::string format_plan(const RunPlan& plan);
+
+// The live progress's texts (contained here so that tests can read them).
+// Start-up: "starting agents: 12/48 discovered, 3.1 s, about 9 s left" (no estimate before the
+// first agent is discovered).
+std::string startup_progress(std::size_t discovered, std::size_t total, double seconds);
+// The agents' part of the last progress line, from how their processes ended: "agents: 3/3
+// finished", "agents: 2/3 finished, 1 failed", "agents: 0/3 finished, 3 stopped".
+struct AgentEnds {
+  std::size_t finished = 0, failed = 0, stopped = 0;  // exit 0; exit != 0 or a signal; stopped by us
+};
+std::string final_agents_text(const AgentEnds& ends, std::size_t total);
 
 }  // namespace swarm::launcher

@@ -67,10 +67,10 @@ void write_report(const std::string& run_dir, const std::string& name, const nlo
 #include "swarm/scenario/scenario.hpp"
 
 namespace swarm::runtime {
-// Loads a scenario file and applies the command line's overrides (--agents, --seed).
-// Throws scenario::ScenarioError.
+// Loads a scenario file and applies the command line's overrides (`--set KEY=VALUE` texts, then
+// --agents, --seed). Throws scenario::ScenarioError.
 scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
-                                 std::optional<std::uint64_t> seed);
+                                 std::optional<std::uint64_t> seed, const std::vector<std::string>& sets = {});
 }  // namespace swarm::runtime
 
 #include <functional>

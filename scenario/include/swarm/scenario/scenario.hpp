@@ -157,10 +157,14 @@ struct Scenario {
 };
 
 // A rejected scenario. what() = "FILE:LINE: KEY: MESSAGE" (line 1-based; ":LINE" left out when
-// line == 0, "KEY: " left out when key is empty).
+// line == 0, "KEY: " left out when key is empty). A file with several errors gives one
+// ScenarioError holding them all: what() has one line each, file() .. message() are the first's.
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, int line, std::string key, std::string message);
+  explicit ScenarioError(const std::vector<ScenarioError>& errors);  // at least one
+  // Every error, in the file's order (this one alone when it holds no list).
+  std::vector<ScenarioError> errors() const;
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }
@@ -171,13 +175,26 @@ class ScenarioError : public std::runtime_error {
   int line_;
   std::string key_;
   std::string message_;
+  std::vector<ScenarioError> all_;  // empty for a single error
 };
 
-// Parse and validate; throws ScenarioError. `source_name` names the text in errors and becomes
-// source_path; `name` defaults to source_name's stem.
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name);
+// `--set KEY.PATH=VALUE` (e.g. "stop.max_steps=50", "faults[0].step=20", "agents.region.min=[0, 0]"):
+// VALUE, read as YAML, replaces or adds the key at the dotted path (list elements as key[i],
+// missing mappings are created) before the scenario is checked, so that a bad value is reported
+// under its key. Throws ScenarioError("--set", ...) when the text is not KEY=VALUE.
+struct Override {
+  std::string path;   // "stop.max_steps"
+  std::string value;  // "50"
+};
+Override parse_override(const std::string& text);
+
+// Parse and validate; throws ScenarioError with every error of the text. `source_name` names the
+// text in errors and becomes source_path; `name` defaults to source_name's stem. With overrides,
+// Scenario::text is the overridden document (what the run's processes read).
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        const std::vector<Override>& overrides = {});
 // Read and parse a file; throws ScenarioError (also when the file cannot be read).
-Scenario load_scenario_file(const std::string& path);
+Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides = {});
 
 // Start positions of `count` agents: the first `count` explicit positions (ScenarioError if
 // there are fewer), else uniform in the region, deterministic from the scenario's seed (agent

@@ -1,4 +1,4 @@
-# fault-drop-measurements: lose 20% of the agents' sensor readings for 100 steps.
+# fault-drop-readings: lose 20% of the agents' sensor readings for 100 steps.
 #
 # The setting (every fault-* scenario): thesis-6.3.2-mu1.3 (Sec. 6.3.2, the bowl, noise 5% -> 30%
 # at k = 80 -> 5% at k = 250) with five agents instead of three. Without faults the five ask for
@@ -13,7 +13,7 @@
 # holds the filter (state kept, the formation stands still for that step: ~67% of the steps with
 # five members), so the group advances more slowly but stays formed; the mission converges later
 # than without the fault; zero invariant violations.
-name: fault-drop-measurements
+name: fault-drop-readings
 description: Fault run, bowl, 5 agents (thesis-6.3.2-mu1.3 setting), drop 20% of swarm/reading for steps 100-199
 seed: 1
 

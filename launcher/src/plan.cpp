@@ -1,0 +1,82 @@
+// `swarm run --dry-run` and the run's progress texts: what a run would start, and how it reads
+// while it starts and once it has ended.
+#include <cstdio>
+#include <sstream>
+
+#include "swarm/agent/from_scenario.hpp"
+#include "swarm/launcher/run.hpp"
+#include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
+
+namespace swarm::launcher {
+
+RunPlan plan_run(const RunOptions& opts) {
+  RunPlan p;
+  p.scenario_path = scenario::resolve_scenario(opts.scenario, runtime::share_path("scenarios"));
+  const scenario::Scenario sc = runtime::load_scenario(p.scenario_path, opts.agents, opts.seed, opts.sets);
+  for (int id = 0; id < sc.agents.count; ++id)  // what the agents would refuse
+    (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
+  if (!opts.dds_config && sc.agents.count > kMaxAgentsPerDomain)
+    throw scenario::ScenarioError(
+        opts.agents ? "--agents" : p.scenario_path, 0, opts.agents ? "" : "agents.count",
+        std::to_string(sc.agents.count) + " agents do not fit in one DDS domain: the shipped config has room for " +
+            std::to_string(kDomainParticipants) + " participants per domain, and a run also has the field service, "
+            "the recorder and the launcher's observer, so at most " + std::to_string(kMaxAgentsPerDomain) +
+            " agents (a larger run needs a config of your own: --dds-config)");
+  p.name = sc.name;
+  p.seed = sc.seed;
+  p.agents = sc.agents.count;
+  p.strategy = sc.strategy.type;
+  p.field = sc.world.field.kind;
+  p.max_steps = sc.stop.max_steps;
+  p.domain = opts.domain ? std::to_string(*opts.domain)
+                         : "a free one of 1.." + std::to_string(runtime::kMaxDomain) + ", leased at the start";
+  p.run_dir = opts.out_dir.empty() ? "runs/" + sc.name + "-<date>-<time>-s" + std::to_string(sc.seed) : opts.out_dir;
+  p.processes = {"recorder", "field_service"};
+  for (int i = 0; i < sc.agents.count; ++i) p.processes.push_back("agent-" + std::to_string(i));
+  p.isolation = opts.isolation;
+  return p;
+}
+
+nlohmann::json plan_json(const RunPlan& p) {
+  return {{"dry_run", true},    {"scenario", p.name},         {"scenario_path", p.scenario_path},
+          {"seed", p.seed},     {"agents", p.agents},         {"strategy", p.strategy},
+          {"field", p.field},   {"max_steps", p.max_steps},   {"dds_domain", p.domain},
+          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}};
+}
+
+std::string format_plan(const RunPlan& p) {
+  std::ostringstream o;
+  o << "swarm run --dry-run: " << p.name << " (" << p.scenario_path << ") is valid; nothing was started\n"
+    << "  agents:     " << p.agents << " (" << p.strategy << " on a " << p.field << " field), seed " << p.seed
+    << ", at most " << p.max_steps << " steps\n"
+    << "  processes:  " << p.processes.size() << ": recorder, field_service";
+  if (p.agents > 0) o << ", agent-0" << (p.agents > 1 ? " .. agent-" + std::to_string(p.agents - 1) : "");
+  o << " (and the launcher's DDS observer)\n"
+    << "  DDS domain: " << p.domain << "\n"
+    << "  isolation:  " << p.isolation << "\n"
+    << "  run folder: " << p.run_dir << "\n";
+  return o.str();
+}
+
+std::string startup_progress(std::size_t discovered, std::size_t total, double seconds) {
+  char buf[160];
+  int len = std::snprintf(buf, sizeof buf, "starting agents: %zu/%zu discovered, %.1f s", discovered, total, seconds);
+  if (discovered > 0 && discovered < total) {
+    // At the pace so far (waves are discovered one after another).
+    const double left = seconds / static_cast<double>(discovered) * static_cast<double>(total - discovered);
+    std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", about %.0f s left", left);
+  }
+  return buf;
+}
+
+std::string final_agents_text(const AgentEnds& e, std::size_t total) {
+  std::string s = "agents " + std::to_string(e.finished) + "/" + std::to_string(total) + " finished";
+  if (e.failed > 0) s += ", " + std::to_string(e.failed) + " failed";
+  if (e.stopped > 0) s += ", " + std::to_string(e.stopped) + " stopped";
+  const std::size_t never = total - std::min(total, e.finished + e.failed + e.stopped);
+  if (never > 0) s += ", " + std::to_string(never) + " never started";
+  return s;
+}
+
+}  // namespace swarm::launcher

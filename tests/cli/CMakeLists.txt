@@ -1,0 +1,7 @@
+# The `swarm` command's own behaviour: flags, messages, exit codes, validate, --dry-run, runs,
+# completion, and the launcher's progress and summary texts. Fast: nothing here starts a swarm.
+swarm_add_test(cli_tests
+  SOURCES cli_test.cpp progress_text_test.cpp
+  LIBS swarm_launcher swarm_scenario nlohmann_json::nlohmann_json)
+# The README's programs are checked to exist in the full build.
+add_dependencies(cli_tests swarm swarm-coordinator swarm-recorder-bench)
