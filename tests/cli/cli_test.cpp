@@ -175,10 +175,15 @@ TEST(Overrides, AnUnknownOverriddenKeyGetsTheNearestValidOne) {
 }
 
 TEST(Overrides, SweepTakesThemToo) {
+  // The bowl demo reaches its source in about 30 steps; stopped after 3, no episode gets there.
+  const Result full = run_swarm({"sweep", "bowl", "--seeds", "1", "--json", "--quiet"});
+  ASSERT_EQ(full.code, 0) << full.err;
+  EXPECT_EQ(nlohmann::json::parse(full.out)["converged"], 1);
   const Result r = run_swarm({"sweep", "bowl", "--seeds", "1", "--json", "--quiet", "--max-steps", "3"});
-  ASSERT_EQ(r.code == 0 || r.code == 1, true) << r.err;
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_LE(j.dump().find("\"steps\""), j.dump().size());
+  EXPECT_EQ(j["converged"], 0) << r.out;
+  EXPECT_GT(j["final_distance"]["median"].get<double>(), 5.0) << "three steps from the start, far from the source";
   const Result bad = run_swarm({"sweep", "bowl", "--seeds", "1", "--set", "stop.max_steps=0"});
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("stop.max_steps"), std::string::npos) << bad.err;
@@ -365,7 +370,7 @@ TEST(Completion, BashCompletesSubcommandsOptionsAndScenarioNames) {
   ASSERT_EQ(r.code, 0) << r.err;
   write(dir / "swarm.bash", r.out);
   const std::string bin = std::string(SWARM_BIN_DIR) + "/swarm";
-  const std::string subs = complete(dir / "swarm.bash", bin + " ''");
+  const std::string subs = complete(dir / "swarm.bash", bin + " \"\"");
   for (const std::string s : {"run", "validate", "runs", "scenarios", "sweep", "compose", "completion", "report", "check"})
     EXPECT_NE(subs.find(s + "\n"), std::string::npos) << s << " in:\n" << subs;
   EXPECT_EQ(complete(dir / "swarm.bash", bin + " ru"), "run\nruns\n");

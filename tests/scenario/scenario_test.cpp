@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -268,6 +269,70 @@ TEST_F(ScenarioDir, AnUnknownNameIsAnErrorListingWhatWasTried) {
     EXPECT_NE(what.find("did you mean 'alpha'"), std::string::npos) << what;
     EXPECT_NE(what.find("shipped: alpha, zeta"), std::string::npos) << what;
   }
+}
+
+// ---- every error at once, and --set ---------------------------------------------------------
+
+TEST(ScenarioErrors, EveryBadValueAndUnknownKeyOfAFileIsReportedInTheFilesOrder) {
+  try {
+    (void)parse_scenario("field: {kind: bowl, offset: x}\n"
+                         "agents: {region: {min: [0, 0], max: [1, 1]}, motoin: unicycle}\n"
+                         "clock: {dt: -1}\n"
+                         "colck: {}\n",
+                         "many.yaml");
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    const auto all = e.errors();
+    ASSERT_EQ(all.size(), 4u) << e.what();
+    EXPECT_EQ(all[0].key(), "colck");  // the top level's keys are checked first
+    EXPECT_EQ(all[1].key(), "field.offset");
+    EXPECT_EQ(all[1].line(), 1);
+    EXPECT_EQ(all[2].key(), "agents.motoin");
+    EXPECT_EQ(all[3].key(), "clock.dt");
+    EXPECT_EQ(e.key(), "colck") << "the first error's fields";
+    const std::string what = e.what();
+    EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 3) << "one line per error";
+  }
+}
+
+TEST(ScenarioErrors, ACheckOnTheAgentsIsSkippedWhenTheAgentsSectionIsBad) {
+  try {
+    (void)parse_scenario("field: {kind: bowl}\nagents: {count: 0, region: {min: [0, 0], max: [1, 1]}}\n"
+                         "strategy: {type: cooperative}\n",
+                         "coop.yaml");
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.errors().size(), 1u) << e.what();  // not also "a cooperative group needs at least 3 agents"
+    EXPECT_EQ(e.key(), "agents.count");
+  }
+}
+
+TEST(ScenarioOverrides, SetReplacesAddsAndIndexesKeysAndTheTextIsTheOverriddenDocument) {
+  const Scenario s = parse_scenario(kMinimal, "min.yaml",
+                                    {parse_override("stop.max_steps=9"), parse_override("agents.region.max=[4, 5]"),
+                                     parse_override("noise={kind: gaussian, sigma: 0.5}")});
+  EXPECT_EQ(s.stop.max_steps, 9u);
+  EXPECT_EQ(s.agents.region_max.y(), 5.0);
+  EXPECT_EQ(s.world.noise.sigma, 0.5);
+  const Scenario again = parse_scenario(s.text, "copy.yaml");  // what the run's processes read
+  EXPECT_EQ(again.stop.max_steps, 9u);
+  EXPECT_EQ(again.agents.region_max.y(), 5.0);
+  const Scenario indexed = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 1]]}\n", "p.yaml",
+                                          {parse_override("agents.positions[1]=[3, 3]")});
+  EXPECT_EQ(indexed.agents.positions[1].x(), 3.0);
+}
+
+TEST(ScenarioOverrides, ABadOverrideIsNamedByItsKeyWithoutALine) {
+  try {
+    (void)parse_scenario(kMinimal, "min.yaml", {parse_override("stop.max_steps=0")});
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "stop.max_steps");
+    EXPECT_EQ(e.line(), 0) << "the value is not in the file";
+  }
+  EXPECT_THROW((void)parse_override("no-equals-sign"), ScenarioError);
+  EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("agents.positions[3]=[1, 1]")}), ScenarioError);
+  EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("field.kind.x=1")}), ScenarioError);
 }
 
 }  // namespace
