@@ -548,10 +548,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   s.seed = top.unsigned_integer("seed", s.seed);
 
   const bool field_ok = errors.collect([&] { s.world.field = parse_field(top.map("field")); });
-  const int dims = dims_of(s.world.field.kind);
+  // The agents' points have the field's dimension: they are checked when its kind is known.
+  std::string kind;
+  if (const YAML::Node f = top.node("field"); f.IsMap())
+    for (const auto& kv : f)
+      if (kv.first.Scalar() == "kind" && kv.second.IsScalar()) kind = kv.second.Scalar();
+  const auto kinds = field::field_kinds();
+  const bool kind_known = std::find(kinds.begin(), kinds.end(), kind) != kinds.end();
+  const int dims = dims_of(kind);
   if (top.has("noise")) errors.collect([&] { s.world.noise = parse_noise(top.map("noise")); });
   if (top.has("latency")) errors.collect([&] { s.world.latency = parse_latency(top.map("latency")); });
-  const bool agents_ok = field_ok && errors.collect([&] { s.agents = parse_agents(top.map("agents"), dims); });
+  const bool agents_ok = kind_known && errors.collect([&] { s.agents = parse_agents(top.map("agents"), dims); });
   if (top.has("strategy")) errors.collect([&] {
     const MapReader st = top.map("strategy");
     s.strategy = parse_strategy(st);
