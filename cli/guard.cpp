@@ -26,9 +26,18 @@ int guarded(const std::function<int()>& body, bool json) {
   try {
     return body();
   } catch (const scenario::ScenarioError& e) {  // a bad scenario or flag: nothing was started
+    // Every error of the file, one line each; with --json also as one object, the first error's
+    // place and the whole list.
+    for (const auto& one : e.errors()) std::fprintf(stderr, "error: %s
+", one.what());
     nlohmann::json j = error_json("bad_input", e.what(), runtime::kExitUsage);
     j["error"].update({{"file", e.file()}, {"line", e.line()}, {"key", e.key()}, {"reason", e.message()}});
-    return fail(std::move(j), e.what());
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& one : e.errors())
+      all.push_back({{"file", one.file()}, {"line", one.line()}, {"key", one.key()}, {"reason", one.message()}});
+    j["error"]["errors"] = all;
+    if (json) std::cout << j.dump(2) << std::endl;
+    return runtime::kExitUsage;
   } catch (const recorder::DatabaseError& e) {  // no such run, or not a run database
     return fail(error_json("bad_database", e.what(), runtime::kExitUsage), e.what());
   } catch (const std::exception& e) {
