@@ -71,8 +71,7 @@ void add_run(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   auto exports = std::make_shared<std::vector<std::string>>();
   run->add_option("--export", *exports,
-                  "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see
-"
+                  "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see\n"
                   "`swarm export --help`")
       ->check(CLI::IsMember({"mcap", "csv"}));
   run->callback([opts, agent_args, exports, flags, dry_run, &exit_code] {

@@ -28,8 +28,7 @@ int guarded(const std::function<int()>& body, bool json) {
   } catch (const scenario::ScenarioError& e) {  // a bad scenario or flag: nothing was started
     // Every error of the file, one line each; with --json also as one object, the first error's
     // place and the whole list.
-    for (const auto& one : e.errors()) std::fprintf(stderr, "error: %s
-", one.what());
+    for (const auto& one : e.errors()) std::fprintf(stderr, "error: %s\n", one.what());
     nlohmann::json j = error_json("bad_input", e.what(), runtime::kExitUsage);
     j["error"].update({{"file", e.file()}, {"line", e.line()}, {"key", e.key()}, {"reason", e.message()}});
     nlohmann::json all = nlohmann::json::array();

@@ -14,6 +14,7 @@
 
 #include "swarm/field/field.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm/surface/surface.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
