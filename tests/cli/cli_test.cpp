@@ -109,7 +109,7 @@ TEST(Validate, EveryErrorOfTheFileIsReportedWithItsLineAndKey) {
   const Result r = run_swarm({"validate", f.string()});
   EXPECT_EQ(r.code, 2);
   for (const std::string want : {"bad.yaml:3: noise.sigma: must be >= 0", "bad.yaml:4: agents.max_stpe: unknown key",
-                                 "bad.yaml:5: clock.dt: must be > 0", "bad.yaml:6: stop.max_steps: must be >= 1"})
+                                 "bad.yaml:5: clock.dt: must be in (0, 60], got 0", "bad.yaml:6: stop.max_steps: must be in [1, 10000000], got 0"})
     EXPECT_NE(r.err.find(want), std::string::npos) << "missing '" << want << "' in:\n" << r.err;
   EXPECT_NE(r.err.find("4 errors"), std::string::npos) << r.err;
 }
@@ -159,7 +159,7 @@ TEST(Overrides, ABadOverriddenValueIsReportedUnderItsKey) {
   const Result r = run_swarm({"validate", "bowl", "--set", "noise.percent=-3", "--set", "clock.dt=0"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("noise.percent: must be >= 0"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("clock.dt: must be > 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("clock.dt: must be in (0, 60], got 0"), std::string::npos) << r.err;
 }
 
 TEST(Overrides, ASetThatIsNotKeyEqualsValueIsRefused) {
@@ -218,8 +218,7 @@ TEST(Agents, MoreThanADomainHoldsAreRefusedWithTheReasonBeforeAnythingStarts) {
   const fs::path out = scratch("toomany") / "run";
   const Result r = run_swarm({"run", "bowl", "--agents", "248", "--out", out.string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("248 agents do not fit in one DDS domain"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("at most 247 agents"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--agents: must be in [1, 247] (250 DDS participants per domain), got 248"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out)) << "nothing started";
   EXPECT_EQ(run_swarm({"run", "bowl", "--agents", "247", "--dry-run"}).code, 0);
 }

@@ -167,7 +167,7 @@ TEST(SurfaceEpisode, RefusesSevenSymmetricAgentsWithTheConditionInTheMessage) {
   try {
     (void)run_episode(s, 1);
     FAIL() << "7 symmetric agents accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {  // (the agents' configuration refuses it, a ScenarioError)
     EXPECT_NE(std::string(e.what()).find("(138)"), std::string::npos) << e.what();
   }
 }
