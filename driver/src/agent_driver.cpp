@@ -8,7 +8,7 @@
 namespace swarm::driver {
 
 AgentDriver::AgentDriver(const agent::AgentConfig& cfg, const AgentDriverConfig& dc, AgentPort& port)
-    : logic_(cfg), dc_(dc), port_(port) {}
+    : logic_(cfg), dc_(dc), port_(port), peer_flags_(static_cast<std::size_t>(std::max(cfg.agent_count, 1)), 0) {}
 
 void AgentDriver::start(double time_s) { publish_pose(logic_.initial_pose(time_s)); }
 
@@ -43,12 +43,21 @@ void AgentDriver::on_clock(msg::Step step, bool stop, const std::string& reason)
 void AgentDriver::on_peer_pose(const msg::Pose& p) {
   if (p.agent_id == logic_.config().id) return;
   logic_.on_peer_pose(p);
-  seen_peers_.insert(p.agent_id);
-  if (live_peers_.insert(p.agent_id).second) logic_.set_live_peers(live_peers_);
+  if (p.agent_id >= peer_flags_.size()) peer_flags_.resize(p.agent_id + 1, 0);
+  std::uint8_t& f = peer_flags_[p.agent_id];
+  if (!(f & kSeen)) ++seen_peers_;
+  if (!(f & kLive)) {
+    f |= kSeen | kLive;
+    live_peers_.insert(p.agent_id);
+    logic_.set_live_peers(live_peers_);
+  }
 }
 
 void AgentDriver::on_peer_gone(msg::AgentId id) {
-  if (live_peers_.erase(id) > 0) logic_.set_live_peers(live_peers_);
+  if (id >= peer_flags_.size() || !(peer_flags_[id] & kLive)) return;
+  peer_flags_[id] &= static_cast<std::uint8_t>(~kLive);
+  live_peers_.erase(id);
+  logic_.set_live_peers(live_peers_);
 }
 
 void AgentDriver::on_peer_measurement(const msg::Measurement& m) {
@@ -66,8 +75,14 @@ void AgentDriver::on_switch(const msg::SwitchRequest& s) {
 void AgentDriver::refresh_membership() { logic_.on_membership(port_.membership()); }
 
 bool AgentDriver::poll(double now_s) {
+  if (!dc_.lockstep || stop_) {
+    refresh_membership();
+    return false;
+  }
+  // Nothing to act on (the step is done, or the clock or the reply has not come): the logic
+  // needs no news of the group service until it acts.
+  if (!(clock_step_ > acted_ && replied_through_ > acted_)) return false;
   refresh_membership();
-  if (!dc_.lockstep || stop_) return false;
   bool any = false;
   // Act at the world's step once the reply to the previous pose is in (or marked lost). An agent
   // that joins a running world (a restart) goes straight to the clock's step.

@@ -9,14 +9,14 @@ namespace swarm::driver {
 
 WorldDriver::WorldDriver(const field::World& world, const mission::Referee& referee, const WorldDriverConfig& c,
                          WorldPort& port)
-    : world_(world), referee_(referee), c_(c), port_(port) {}
+    : world_(world), referee_(referee), c_(c), port_(port), agents_(static_cast<std::size_t>(std::max(c.agents, 0))) {}
 
 WorldDriver::PoseVerdict WorldDriver::on_pose(const msg::Pose& p, double now_s, double age_s) {
   const msg::AgentId id = p.agent_id;
   if (id >= static_cast<msg::AgentId>(c_.agents)) return PoseVerdict::UnknownAgent;
   if (!p.position.allFinite()) return PoseVerdict::NotFinite;
-  auto [it, fresh] = agents_.try_emplace(id);
-  AgentState& a = it->second;
+  AgentState& a = agents_[id];
+  const bool fresh = !a.present;
   if (!fresh && p.incarnation < a.incarnation) return PoseVerdict::StaleIncarnation;
   if (!fresh && p.incarnation == a.incarnation && a.alive && p.step <= a.last_pose_step && a.last_pose_step > 0)
     return PoseVerdict::Duplicate;
@@ -27,9 +27,10 @@ WorldDriver::PoseVerdict WorldDriver::on_pose(const msg::Pose& p, double now_s, 
       event("agent_joined", k_, nlohmann::json{{"agent", id}, {"incarnation", p.incarnation}}.dump());
     }
     a = AgentState{};
+    a.present = true;
     a.incarnation = p.incarnation;
     a.joined = false;  // joins the barrier from the next step
-    answered_[id] = 0;
+    a.answered = 0;
   }
   a.alive = true;
   a.last_pose_step = p.step;
@@ -60,44 +61,50 @@ void WorldDriver::answer(const msg::Pose& p, double age_s) {
 }
 
 void WorldDriver::reading_sent(const msg::Reading& r) {
-  auto& a = answered_[r.agent_id];
+  if (r.agent_id >= agents_.size()) return;
+  auto& a = agents_[r.agent_id].answered;
   a = std::max(a, r.step + 1);
 }
 
 bool WorldDriver::on_agent_gone(msg::AgentId id) {
-  const auto it = agents_.find(id);
-  if (it == agents_.end() || !it->second.alive) return false;
-  it->second.alive = false;
+  if (id >= agents_.size() || !agents_[id].present || !agents_[id].alive) return false;
+  agents_[id].alive = false;
   event("agent_lost", k_, nlohmann::json{{"agent", id}}.dump());
   return true;
 }
 
 std::size_t WorldDriver::live_count() const {
-  return static_cast<std::size_t>(std::count_if(agents_.begin(), agents_.end(), [](const auto& kv) { return kv.second.alive; }));
+  return static_cast<std::size_t>(std::count_if(agents_.begin(), agents_.end(), [](const AgentState& a) { return a.present && a.alive; }));
 }
 
 std::vector<msg::Pose> WorldDriver::live_poses() const {
   std::vector<msg::Pose> out;
-  for (const auto& [id, a] : agents_)
-    if (a.alive) out.push_back(a.last_pose);
+  for (const auto& a : agents_)
+    if (a.present && a.alive) out.push_back(a.last_pose);
   return out;
+}
+
+const std::vector<msg::Pose>& WorldDriver::live_poses_scratch() {
+  scratch_.clear();
+  for (const auto& a : agents_)
+    if (a.present && a.alive) scratch_.push_back(a.last_pose);
+  return scratch_;
 }
 
 std::vector<msg::AgentId> WorldDriver::live_agents() const {
   std::vector<msg::AgentId> out;
-  for (const auto& [id, a] : agents_)
-    if (a.alive) out.push_back(id);
+  for (std::size_t id = 0; id < agents_.size(); ++id)
+    if (agents_[id].present && agents_[id].alive) out.push_back(static_cast<msg::AgentId>(id));
   return out;
 }
 
 msg::Step WorldDriver::answered(msg::AgentId id) const {
-  const auto it = answered_.find(id);
-  return it == answered_.end() ? 0 : it->second;
+  return id < agents_.size() ? agents_[id].answered : 0;
 }
 
 void WorldDriver::begin(double now_s) {
-  for (auto& [id, a] : agents_) {
-    a.joined = a.alive;
+  for (auto& a : agents_) {
+    a.joined = a.present && a.alive;
     a.last_heard_s = now_s;  // the step timeout counts from the start, not from step 0
   }
   started_ = true;
@@ -107,10 +114,11 @@ void WorldDriver::begin(double now_s) {
 
 bool WorldDriver::step_done(msg::Step k, double now_s) {
   bool done = true;
-  for (auto& [id, a] : agents_) {
-    if (!a.alive || !a.joined) continue;
+  for (std::size_t id = 0; id < agents_.size(); ++id) {
+    AgentState& a = agents_[id];
+    if (!a.present || !a.alive || !a.joined) continue;
     const bool posed = a.last_pose_step >= k;
-    const bool replied = answered(id) > k;
+    const bool replied = a.answered > k;
     if (posed && replied) continue;
     // Silent since its last pose or since this step's clock, whichever is later: a step that
     // waited for a dead agent must not count against the live ones.
@@ -147,13 +155,13 @@ void WorldDriver::judge_and_advance(double now_s) {
     stop_ = Stop{"all_agents_lost", true};
     return;
   }
-  const mission::Verdict v = referee_.judge(k_, live_poses());
+  const mission::Verdict v = referee_.judge(k_, live_poses_scratch());
   if (v.stop) {
     stop_ = Stop{v.reason, false};
     return;
   }
   ++k_;
-  for (auto& [id, a] : agents_) a.joined = a.joined || a.alive;  // returning agents join
+  for (auto& a : agents_) a.joined = a.joined || (a.present && a.alive);  // returning agents join
   publish_clock(k_, false, "");
   publish_targets(k_);
   step_started_s_ = now_s;

@@ -103,7 +103,7 @@ class AgentDriver {
   const std::string& waiting_for() const { return waiting_for_; }
   std::uint64_t forced_steps() const { return forced_steps_; }
   std::uint64_t drop_markers() const { return drop_markers_; }
-  std::size_t seen_peers() const { return seen_peers_.size(); }
+  std::size_t seen_peers() const { return seen_peers_; }
   std::vector<DriverNotice> take_notices() { return std::exchange(notices_, {}); }
 
  private:
@@ -118,7 +118,12 @@ class AgentDriver {
   // Readings not yet released, sorted by (deliver_step, step), equal keys in arrival order (a
   // sorted vector: it holds a reading or two and keeps its storage from step to step).
   std::vector<msg::Reading> buffered_;
-  std::set<msg::AgentId> live_peers_, seen_peers_;
+  // Per peer id: seen (a pose ever came) and live (its pose instance is alive); the set of live
+  // peers is what the logic is told, on a change only.
+  static constexpr std::uint8_t kSeen = 1, kLive = 2;
+  std::vector<std::uint8_t> peer_flags_;
+  std::set<msg::AgentId> live_peers_;
+  std::size_t seen_peers_ = 0;
   std::optional<msg::Step> pending_;  // the step being advanced (waiting for peers' data)
   double wait_started_s_ = 0.0;
   bool wait_noticed_ = false;

@@ -16,7 +16,6 @@
 // The start-up (waiting for the agents and the recorder) is the shell's: it calls begin() once
 // the run may start.
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,12 +88,14 @@ class WorldDriver {
 
  private:
   struct AgentState {
+    bool present = false;  // has posed (this life or an earlier one)
     std::uint32_t incarnation = 0;
     bool alive = true;
     bool joined = false;  // takes part in the lock-step barrier
     msg::Step last_pose_step = 0;
     msg::Pose last_pose;
     double last_heard_s = 0.0;
+    msg::Step answered = 0;  // replies out for every pose step < this
   };
   struct Stop {
     std::string reason;
@@ -104,6 +105,8 @@ class WorldDriver {
   bool step_done(msg::Step k, double now_s);
   void publish_clock(msg::Step k, bool stop, const std::string& reason);
   void publish_targets(msg::Step k);
+  // live_poses() into scratch_ (the judge of every step reuses its storage).
+  const std::vector<msg::Pose>& live_poses_scratch();
   void event(const std::string& kind, msg::Step k, const std::string& detail);
   // Judges step k_; stops, or publishes the clock of k_ + 1.
   void judge_and_advance(double now_s);
@@ -112,14 +115,14 @@ class WorldDriver {
   const mission::Referee& referee_;
   WorldDriverConfig c_;
   WorldPort& port_;
-  std::map<msg::AgentId, AgentState> agents_;
-  std::map<msg::AgentId, msg::Step> answered_;
+  std::vector<AgentState> agents_;  // by id (0..agents-1)
   bool started_ = false;
   bool step0_done_ = false;
   msg::Step k_ = 0;
   double step_started_s_ = 0.0;
   std::optional<Stop> stop_;
   std::uint64_t poses_ = 0, drops_ = 0;
+  std::vector<msg::Pose> scratch_;
 };
 
 }  // namespace swarm::driver
