@@ -19,11 +19,11 @@
 # error was 36 degrees (median), 33% of steps within +-20.
 # Thesis outcome (Fig. 39, 41): the centre converges to C = 20 and follows a circle; the
 # principal-direction error stays within +-20 degrees.
-# Measured over 20 seeds after step 1000, in process (swarm sweep thesis-7.4-cylinder --seeds 20
-# --settle 1000) / over processes (--mode dds, each run's second half): median |z(r_c) - C|
-# 0.19 / 0.20, median |direction error| 6.7 / 6.6 degrees; the median run keeps 99.6% / 97.8%
-# of its steps within +-20 (the thesis's band, at its 5% noise). Not every run: over processes 5
-# of 20 keep fewer than half their steps within +-20 (p90 of the direction error 31 degrees).
+# Measured over 40 seeds, each run's second half (the same figures in process and over processes:
+# `swarm sweep thesis-7.4-cylinder --seeds 40`, and `--mode dds` gives them episode by episode;
+# sim_surface_seeds_tests with SWARM_SURFACE_SEEDS=40): median |z(r_c) - C| 0.165, the median
+# run's |direction error| 3.8 degrees (the worst run's 9.6), the median run keeps 100% of its
+# steps within +-20 (the thesis's band, at its 5% noise) and every run at least 95.8%.
 name: thesis-7.4-cylinder
 description: Thesis Sec. 7.4 (Fig. 39, 41), six agents track a line of curvature on the cylinder z = 20
 seed: 1

@@ -12,10 +12,11 @@
 # +-20 (in process, 20 seeds). The height signal grows with the square of the side (6x at 1.5).
 # Thesis outcome (Fig. 40, 41): the centre converges to C = 20 and follows the line of curvature;
 # the principal-direction error stays within +-20 degrees.
-# Measured over 20 seeds, in process (swarm sweep thesis-7.4-ellipsoid --seeds 20, after step
-# 300): median |z(r_c) - C| 0.20 (settles), median |direction error| 6.6 degrees, the median run
-# keeps 99% of its steps within +-20 (the worst 79%); over processes (the same with --mode dds,
-# over each run's second half): 0.19, 6.9 degrees, the median run 100% within (the worst 76%).
+# Measured over 40 seeds, each run's second half (the same figures in process and over processes:
+# `swarm sweep thesis-7.4-ellipsoid --seeds 40`, `--mode dds` episode by episode;
+# sim_surface_seeds_tests with SWARM_SURFACE_SEEDS=40): median |z(r_c) - C| 0.170, the median
+# run's |direction error| 6.5 degrees (the worst 11.3), the median run keeps 99.8% of its steps
+# within +-20; 32 of 40 runs keep at least 90%, the worst 74.8%.
 name: thesis-7.4-ellipsoid
 description: Thesis Sec. 7.4 (Fig. 40, 41), six agents track a line of curvature on an ellipsoid z = 20
 seed: 1
