@@ -66,10 +66,10 @@ void WorldDriver::reading_sent(const msg::Reading& r) {
   a = std::max(a, r.step + 1);
 }
 
-bool WorldDriver::on_agent_gone(msg::AgentId id) {
+bool WorldDriver::on_agent_gone(msg::AgentId id, bool announce) {
   if (id >= agents_.size() || !agents_[id].present || !agents_[id].alive) return false;
   agents_[id].alive = false;
-  event("agent_lost", k_, nlohmann::json{{"agent", id}}.dump());
+  if (announce) event("agent_lost", k_, nlohmann::json{{"agent", id}}.dump());
   return true;
 }
 

@@ -293,7 +293,7 @@ struct FieldShell::Impl final : driver::WorldPort {
     while (driver.live_count() > 0 && Clock::now() < deadline) {
       waitset.wait(Ms(20));
       for (auto& s : poses.take())
-        if (!s.valid && !s.alive) driver.on_agent_gone(s.data.agent_id);
+        if (!s.valid && !s.alive) driver.on_agent_gone(s.data.agent_id, false);  // leaving: not lost
     }
     nlohmann::json rep = {
         {"process", "field_service"},

@@ -55,9 +55,10 @@ class WorldDriver {
   // A pose sample. now_s: the caller's monotonic time; age_s: how long the pose has been in
   // transit (counts toward its reading's delay; at most the whole delay).
   PoseVerdict on_pose(const msg::Pose& p, double now_s, double age_s = 0.0);
-  // The agent's pose instance is no longer alive (its process died or its lease expired).
-  // True if it was alive until now.
-  bool on_agent_gone(msg::AgentId id);
+  // The agent's pose instance is no longer alive (its process died or its lease expired): an
+  // event agent_lost, unless `announce` is false (the agents leaving a stopped world). True if
+  // it was alive until now.
+  bool on_agent_gone(msg::AgentId id, bool announce = true);
   void reading_sent(const msg::Reading& r);
 
   // The run starts: the agents present take part in the barrier (step 0 is their start poses).
