@@ -2,6 +2,7 @@
 #include <charconv>
 
 #include "commands.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 namespace swarm::cli {
 
@@ -32,22 +33,6 @@ void add_scenario_flags(CLI::App& cmd, ScenarioFlags& flags) {
       ->check(whole_number(1, 100000000));
 }
 
-namespace {
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-}  // namespace
 
 std::string suggest_option(const CLI::App& app, int argc, char** argv) {
   // The (nested) subcommand named on the line, else the app itself.
@@ -70,7 +55,7 @@ std::string suggest_option(const CLI::App& app, int argc, char** argv) {
     std::size_t best_d = std::string::npos;
     for (const auto& n : names) {
       const bool prefix = a.size() >= 4 && n.compare(0, a.size(), a) == 0;  // --agent for --agents
-      const std::size_t d = prefix ? 1 : edit_distance(a, n);
+      const std::size_t d = prefix ? 1 : scenario::edit_distance(a, n);
       if (d < best_d) best_d = d, best = n;
     }
     std::string where;

@@ -2,6 +2,7 @@
 // deploy/fastdds.xml: a Fast DDS reader receives every recorded sample of the run, each equal to
 // what swarm's recorder stored, field by field; a Fast DDS writer's events reach the recorder.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sqlite3.h>
 
 #include <regex>
@@ -49,6 +50,10 @@ std::string interop_scenario(const std::string& dir) {
   std::string yaml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   yaml = std::regex_replace(yaml, std::regex("max_steps: 600"), "max_steps: 280");
   yaml = std::regex_replace(yaml, std::regex("name: thesis-6.3.2-mu1.3"), "name: interop-6.3.2");
+  // The world does not wait for outside readers yet (issue 19, --observers): a reader that falls
+  // more steps behind than a topic's KEEP_LAST depth loses samples. 5 ms per reading keeps the
+  // run at a pace an outside process can follow on a loaded 2-core machine.
+  yaml += "\nlatency: {kind: constant, ms: 5}\n";
   return write_scenario(dir, "interop-6.3.2", yaml);
 }
 
@@ -69,6 +74,8 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
                                dir + "/interop.json"},
                               dir + "/reader.out");
   ASSERT_TRUE(wait_for_file(dir + "/reader.ready", 30s)) << "the Fast DDS reader did not start";
+  // The same reason: the outside reader gets the CPU before the run's processes (root in CI).
+  (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(reader.pid), -5);
   constexpr int kEvents = 5;
   Child writer = Child::start({interop_bin("swarm-fastdds-writer"), "--profile", profile(), "--domain", domain,
                                "--events", std::to_string(kEvents), "--source", "4242", "--ready",

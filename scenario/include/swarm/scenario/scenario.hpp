@@ -232,4 +232,7 @@ std::vector<ShippedScenario> list_scenarios(const std::string& dir);
 // .yaml); throws ScenarioError naming what was tried and the shipped names.
 std::string resolve_scenario(const std::string& name_or_path, const std::string& dir);
 
+// The Levenshtein distance between two words (the "did you mean" of unknown keys and flags).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
 }  // namespace swarm::scenario

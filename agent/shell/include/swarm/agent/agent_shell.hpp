@@ -5,10 +5,12 @@
 // what it publishes goes out. Everything that is about time and the wire lives here: waiting on
 // the DDS wait set, discovery before the first pose, the wall-clock timer, losing the world, and
 // the process's report. swarm-agent's main only parses flags and runs it.
+#include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
