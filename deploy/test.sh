@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Quick start, command 2: install what is needed, build, and run every test: the default suite
-# (unit + integration) and then the longer soak/fault suites behind their labels.
+# (unit + integration), then the longer soak/fault suites behind their labels, then the interop
+# label (Fast DDS beside a run) one test at a time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
-ctest --preset release -LE 'soak|fault'
+ctest --preset release -LE 'soak|fault|interop'
 ctest --preset release -L 'soak|fault' --no-tests=ignore
+# Another vendor's DDS beside a run, alone on the machine (tests/interop/CMakeLists.txt says why).
+ctest --preset release -L interop -j1 --no-tests=ignore

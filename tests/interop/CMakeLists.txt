@@ -32,10 +32,13 @@ foreach(prog reader writer)
   set_target_properties(swarm-fastdds-${prog} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${SWARM_INTEROP_BIN_DIR}")
 endforeach()
 
+# Label interop: run on its own (deploy/test.sh runs it last, one test at a time). The world does
+# not wait for outside readers yet (issue 19, --observers), so a Fast DDS reader that another
+# test's processes starve of the CPU can fall behind a topic's KEEP_LAST depth and lose samples.
 swarm_add_test(interop_tests
   SOURCES fastdds_interop_test.cpp idl_bounds_test.cpp
   LIBS swarm_dds swarm_idl swarm_runtime nlohmann_json::nlohmann_json SQLite::SQLite3
-  LABELS integration
+  LABELS interop
   TIMEOUT 180)
 target_compile_definitions(interop_tests PRIVATE SWARM_INTEROP_BIN_DIR="${SWARM_INTEROP_BIN_DIR}")
 add_dependencies(interop_tests swarm-fastdds-reader swarm-fastdds-writer swarm swarm-agent swarm-field-service
