@@ -2,8 +2,11 @@
 <!--
   A Fast DDS 2.9 profile for joining a swarm run from outside (docs/INTEROP.md): the Fast DDS
   counterpart of deploy/cyclonedds.xml.
-  * UDPv4 only, on the loopback interface only (builtin transports, i.e. shared memory and the
-    default UDP on every interface, off): swarm's processes listen on 127.0.0.1 and nowhere else.
+  * UDPv4 only, bound to the loopback interface only: the builtin transports (shared memory and
+    the default UDP on every interface) are off, the one UDPv4 transport has interfaceWhiteList
+    127.0.0.1 (Fast DDS 2.9's binding to an interface), and every unicast locator is 127.0.0.1;
+    there is no multicast locator. Checked with the interop reader: `ss -uanp` lists its three
+    sockets on 127.0.0.1 only, and /proc/net/igmp shows no multicast group joined.
   * The same well-known ports as swarm's Cyclone config: DomainGain 1000 (Fast DDS's default is
     250; Cyclone's config widens it so that 250 participant indices fit in one domain), so domain
     D, participant index i listen on 7400 + 1000 D + 10 + 2 i (discovery) and + 11 + 2 i (data).

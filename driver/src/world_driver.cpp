@@ -169,7 +169,7 @@ void WorldDriver::judge_and_advance(double now_s) {
 
 void WorldDriver::heartbeat() { publish_clock(k_, false, ""); }
 
-void WorldDriver::publish_stop() { publish_clock(k_, true, stop_ ? stop_->reason : std::string("stopped")); }
+void WorldDriver::publish_stop(const std::string& reason) { publish_clock(k_, true, stop_ ? stop_->reason : reason); }
 
 void WorldDriver::publish_clock(msg::Step k, bool stop, const std::string& reason) {
   msg::Clock c;

@@ -273,18 +273,7 @@ struct FieldShell::Impl final : driver::WorldPort {
       flush_due();
     }
     const Step k = driver.step();
-    if (driver.stopped()) driver.publish_stop();
-    else {
-      msg::Clock c;
-      c.step = k;
-      c.dt = sc.clock.dt;
-      c.time_s = sc.clock.lockstep ? static_cast<double>(k) * sc.clock.dt : runtime::wall_seconds();
-      c.live_agents = static_cast<std::uint32_t>(driver.live_count());
-      c.lockstep = sc.clock.lockstep;
-      c.stop = true;
-      c.reason = reason;
-      publish_clock(c);
-    }
+    driver.publish_stop(reason);
     const mission::Verdict v = driver.judge_now();
     log->info("stop at step {}: {} (closest agent {:.3f} from the source)", k, reason, v.min_distance);
     event("world_stopped", k, nlohmann::json{{"reason", reason}, {"min_distance", v.min_distance}}.dump());

@@ -69,8 +69,9 @@ class WorldDriver {
   void tick(double now_s);
   // Publishes the current clock again (the heartbeat of a waiting world, and step 0's clock).
   void heartbeat();
-  // Publishes the stop clock (once stopped(), after the shell delivered what is in flight).
-  void publish_stop();
+  // Publishes the stop clock, after the shell delivered what is in flight: with the stop's
+  // reason once stopped(), else with `reason` (the shell's: interrupted, no_agents).
+  void publish_stop(const std::string& reason = "stopped");
 
   bool started() const { return started_; }
   bool stopped() const { return stop_.has_value(); }
