@@ -63,6 +63,20 @@ json run_and_listen(const std::vector<std::string>& args, const std::string& dir
   return j;
 }
 
+// Waits until each of agents 0..n-1 has published a pose of step >= `step` (the run is under way).
+bool wait_for_steps(dds::Reader<msg::Pose>& poses, std::uint32_t n, msg::Step step, std::chrono::seconds timeout) {
+  std::map<msg::AgentId, msg::Step> last;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : poses.take())
+      if (s.valid && s.data.agent_id < n) last[s.data.agent_id] = std::max(last[s.data.agent_id], s.data.step);
+    if (last.size() == n && std::all_of(last.begin(), last.end(), [&](const auto& kv) { return kv.second >= step; }))
+      return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST(SwarmRun, BowlDemoReachesTheSourceWithFourProcessesAndLeavesNothingRunning) {
@@ -193,11 +207,15 @@ TEST(SwarmRun, CtrlCStopsEveryProcessAndExits130) {
          "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
          "stop: {max_steps: 10000, distance_tolerance: 0.01}\n";
   }
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", dir + "/run"}, dir + "/out.txt");
-  // Wait until the agents run, then interrupt the launcher as a terminal's Ctrl-C would.
-  for (int i = 0; i < 200 && processes_mentioning(dir + "/run").size() < 4; ++i) std::this_thread::sleep_for(20ms);
+  const runtime::DomainLease domain;
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Reader<msg::Pose> poses(p);
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", dir + "/run", "--domain",
+                          std::to_string(domain.domain())},
+                         dir + "/out.txt");
+  // Wait until every agent steps, then interrupt the launcher as a terminal's Ctrl-C would.
+  ASSERT_TRUE(wait_for_steps(poses, 3, 5, 60s)) << "the agents never stepped";
   EXPECT_GE(processes_mentioning(dir + "/run").size(), 4u);
-  std::this_thread::sleep_for(1500ms);
   ::kill(c.pid, SIGINT);
   EXPECT_EQ(c.wait(30s), 130);
   EXPECT_TRUE(processes_mentioning(dir + "/run").empty()) << "processes left after Ctrl-C";
@@ -219,21 +237,17 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
          "stop: {max_steps: 2000, distance_tolerance: 0.5}\non_agent_exit: continue\n";
   }
   const std::string run = dir + "/run";
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run}, dir + "/out.txt");
-  pid_t victim = 0;
-  for (int i = 0; i < 500 && victim == 0; ++i) {
-    if (const auto p = processes_mentioning(run, "--id 1 "); !p.empty()) victim = p.front();
-    std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_NE(victim, 0);
-  // Kill it mid-run: once the world has started stepping.
-  for (int i = 0; i < 1000; ++i) {
-    std::ifstream f(run + "/field_service.log");
-    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (log.find("agents present") != std::string::npos) break;
-    std::this_thread::sleep_for(10ms);
-  }
-  std::this_thread::sleep_for(300ms);
+  const runtime::DomainLease domain;
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Reader<msg::Pose> poses(p);
+  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain",
+                          std::to_string(domain.domain())},
+                         dir + "/out.txt");
+  // Kill agent 1 mid-run: once every agent has made a few steps.
+  ASSERT_TRUE(wait_for_steps(poses, 3, 5, 60s)) << "the agents never stepped";
+  const auto victims = processes_mentioning(run, "--id 1 ");
+  ASSERT_EQ(victims.size(), 1u);
+  const pid_t victim = victims.front();
   ::kill(victim, SIGKILL);
   const int rc = c.wait(60s);
   const json s = json::parse(c.output(), nullptr, false);

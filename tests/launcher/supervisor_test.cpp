@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -57,11 +58,23 @@ TEST(Supervisor, ReportsExitCodesAndSignals) {
 
 TEST(Supervisor, StopAllEndsEvenChildrenThatIgnoreSigterm) {
   Supervisor s;
-  const pid_t stubborn = s.start(sh("stubborn", "trap '' TERM; while :; do sleep 0.05; done"));
-  const pid_t polite = s.start(sh("polite", "while :; do sleep 0.05; done"));
-  std::this_thread::sleep_for(100ms);
+  // Each child says when it is set up (the stubborn one once it ignores SIGTERM).
+  const std::string ready = ::testing::TempDir() + "/stop-all-" + std::to_string(::getpid());
+  std::remove((ready + ".stubborn").c_str());
+  std::remove((ready + ".polite").c_str());
+  const pid_t stubborn = s.start(sh("stubborn", "trap '' TERM; : > " + ready + ".stubborn; while :; do sleep 0.05; done"));
+  const pid_t polite = s.start(sh("polite", ": > " + ready + ".polite; while :; do sleep 0.05; done"));
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (!(std::filesystem::exists(ready + ".stubborn") && std::filesystem::exists(ready + ".polite")) &&
+         std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(5ms);
+  ASSERT_TRUE(std::filesystem::exists(ready + ".stubborn")) << "the stubborn child never trapped SIGTERM";
   const auto exits = s.stop_all(300ms);
   EXPECT_EQ(exits.size(), 2u);
+  for (const auto& e : exits)
+    if (e.name == "stubborn") {
+      EXPECT_EQ(e.signal, SIGKILL) << "it ignored SIGTERM, so it was killed: " << e.describe();
+    }
   EXPECT_EQ(s.running(), 0u);
   EXPECT_FALSE(alive(stubborn));
   EXPECT_FALSE(alive(polite));
