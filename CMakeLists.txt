@@ -41,6 +41,7 @@ include(cmake/SwarmTesting.cmake)
 add_subdirectory(idl)            # swarm_idl: generated DDS types
 add_subdirectory(core)           # swarm_core: the pure mathematics
 add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
+add_subdirectory(wire)           # swarm_wire: ingress checks of every topic (pure)
 add_subdirectory(faults)         # swarm_faults: fault plans, schedule, transport rules (pure)
 add_subdirectory(field_service)  # swarm_field (pure world model) + swarm-field-service
 add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
