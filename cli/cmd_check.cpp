@@ -21,7 +21,8 @@ void add_check(CLI::App& app, int& exit_code) {
       "check",
       "Check the invariants of a recorded run: never an agent in two groups at once; never a group below\n"
       "its N_min without an event saying why; no reading delivered before it was taken; steps monotonic\n"
-      "per agent (per incarnation); every planned fault has a fault event. Prints each violation, and\n"
+      "per agent (per incarnation); every planned fault has a fault event. Prints each violation, the\n"
+      "samples the processes rejected at ingress (by topic, writer and reason; docs/SECURITY.md), and\n"
       "what the database lacks (docs/RECORDING.md, \"Incomplete and damaged databases\").\n"
       "Exit code: 0 none, 1 violations or an incomplete run (no end-of-run marker: the steps recorded\n"
       "are checked, the rest cannot be), 2 no such run or one that cannot be judged (damaged, truncated,\n"
@@ -35,7 +36,7 @@ void add_check(CLI::App& app, int& exit_code) {
       const check::Judgement j = check::judge_run(o->run);
       const auto& v = j.violations;
       if (o->json) {
-        std::cout << check::to_json(j).dump(2) << std::endl;
+        std::cout << check::to_json(j).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
       } else {
         for (const auto& p : j.integrity.problems) std::cout << "database: " << p << "\n";
         std::map<std::string, std::size_t> shown;
@@ -45,6 +46,17 @@ void add_check(CLI::App& app, int& exit_code) {
         for (const auto& [kind, n] : shown)
           if (o->max_per_kind != 0 && n > o->max_per_kind)
             std::cout << kind << ": ... and " << (n - o->max_per_kind) << " more\n";
+        if (!j.rejected.empty()) {
+          // Samples the processes' ingress checks dropped (docs/SECURITY.md): not violations of
+          // the run's invariants, but samples that never reached it.
+          std::uint64_t total = 0;
+          for (const auto& r : j.rejected) total += r.count;
+          std::cout << "rejected samples: " << total << "\n";
+          for (const auto& r : j.rejected)
+            std::cout << "  " << r.count << " " << r.topic << " by "
+                      << nlohmann::json(r.writer).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << ": "
+                      << r.reason << " (rejected by " << r.process << ")\n";
+        }
         std::cout << (v.empty() ? "no invariant violations" : std::to_string(v.size()) + " invariant violations")
                   << (j.integrity.finished ? "" : " in the steps recorded; the run is incomplete, the rest was not checked")
                   << std::endl;

@@ -11,6 +11,7 @@
 #include "swarm/field/field.hpp"
 #include "swarm/groups/group_shell.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/ingress.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
@@ -56,7 +57,12 @@ int main(int argc, char** argv) {
     cfg.incarnation = incarnation;
     cfg.observable_min = field::make_field(sc.world.field)->dims() == 3 ? 4 : 3;
     cfg.lease_s = lease_s;
-    dds::Participant participant;
+    dds::ParticipantOptions po;
+    po.identity = name;  // "coordinator-N": speaks for agent N on the group topics
+    po.agents = static_cast<std::uint32_t>(sc.agents.count);
+    po.max_steps = sc.stop.max_steps;
+    dds::Participant participant(po);
+    runtime::report_rejections(participant, log, {});  // logged; counted in the report below
     dds::Reader<msg::Clock> clock(participant);
     dds::WaitSet waitset(participant);
     groups::GroupShell shell(participant, static_cast<msg::AgentId>(id), cfg, log);
@@ -94,7 +100,8 @@ int main(int argc, char** argv) {
                            {"steps", step},
                            {"reason", reason},
                            {"topics", shell.topics_report()},
-                           {"groups", shell.groups_report(now)}});
+                           {"groups", shell.groups_report(now)},
+                           {"rejected", runtime::rejections_json(participant.ingress().counts())}});
     return rc;
   });
 }

@@ -18,6 +18,7 @@
     `swarm run` replaces it with one sized to the run (100 ms up to 20 processes, then growing
     with the square of the run; dds::heartbeat_ms_for_processes): 1 s costs a 16-agent run 2-3 s
     of start-up, because a discovery packet that arrives before its sender is known waits for it.
+  * samples above 1 MiB serialised are dropped by Cyclone (Internal/MaxSampleSize).
   Every swarm process and test loads this file unless the dds-config option or CYCLONEDDS_URI says otherwise.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -42,6 +43,10 @@
     </Discovery>
     <Internal>
       <HeartbeatInterval>1s</HeartbeatInterval>
+      <!-- Samples whose serialised size is above this are dropped by Cyclone itself, in either
+           direction (a 16 MiB string never reaches a reader's cache). swarm's largest sample is an
+           event of at most 64 KiB of detail (the ingress checks, docs/SECURITY.md). -->
+      <MaxSampleSize>1MiB</MaxSampleSize>
     </Internal>
     <Tracing>
       <Verbosity>warning</Verbosity>

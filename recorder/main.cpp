@@ -19,6 +19,7 @@
 #include "swarm/dds/topics.hpp"
 #include "swarm/recorder/run_database.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/ingress.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
@@ -40,6 +41,7 @@ class TapReader {
     dds_delete_qos(q);
     owned_ = dds::Entity(owned);
     r_ = r;
+    gate_ = dds::IngressGate<M, dds::Topic<M>>(p.ingress_ptr(), r_);
     cond_ = dds::Entity(dds::check(dds_create_readcondition(r_, DDS_ANY_STATE), "create read condition"));
     dds::check(dds_waitset_attach(waitset, cond_.get(), 0), "attach read condition");
   }
@@ -50,6 +52,8 @@ class TapReader {
       buf_.clear();
       dds::check(dds::Wire<M>::take(r_, buf_, 256), dds::Topic<M>::name);
       if (buf_.empty()) break;
+      const bool more = buf_.size() == 256;
+      gate_.filter(buf_);  // phantom agents, forged rows, outsiders: counted, never stored
       const double now = runtime::wall_seconds();
       for (const auto& s : buf_)
         if (s.valid) {
@@ -58,15 +62,15 @@ class TapReader {
           if constexpr (requires { s.data.agent_id; }) agents_.insert(s.data.agent_id);
           ++n;
         }
-      if (buf_.size() < 256) break;
+      if (!more) break;
     }
     received_ += n;
     return n;
   }
   std::uint64_t received() const { return received_; }
   // Who wrote through `publication`: the identity its writer announced (a swarm process's name,
-  // dds::writer_identity), once per writer; empty when it announced none (the database then
-  // names the writer from the sample, recorder::writer_of).
+  // dds::writer_identity), once per writer. Samples of writers that announced none are rejected
+  // by the ingress check before they get here.
   const std::string& writer_of(dds_instance_handle_t publication) {
     auto it = writers_.find(publication);
     if (it == writers_.end()) it = writers_.emplace(publication, dds::writer_identity(r_, publication)).first;
@@ -85,6 +89,7 @@ class TapReader {
   dds::Entity owned_;
   dds_entity_t r_ = 0;
   std::vector<dds::Sample<M>> buf_;
+  dds::IngressGate<M, dds::Topic<M>> gate_;
   std::map<dds_instance_handle_t, std::string> writers_;
   std::uint64_t received_ = 0;
   std::set<msg::AgentId> agents_;
@@ -126,6 +131,7 @@ struct Options {
   std::optional<std::uint64_t> seed;
   std::string command_line;
   std::string db_path;  // default RUN_DIR/run.db
+  std::optional<int> agents;  // the run's agents (--agents), for the ingress checks
   double drain_quiet_s = 0.3;
   double drain_max_s = 5.0;
   // Measured (swarm-recorder-bench): a commit costs about as much as 1000 row inserts, so
@@ -137,6 +143,17 @@ struct Options {
 int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr<spdlog::logger> log) {
   const std::string db_path = o.db_path.empty() ? flags.run_dir + "/run.db" : o.db_path;
   const bool reopen = std::filesystem::exists(db_path);
+  std::uint32_t agents = o.agents ? static_cast<std::uint32_t>(*o.agents) : 0;
+  msg::Step max_steps = 0;
+  if (!o.scenario_path.empty()) {
+    try {
+      const auto sc = runtime::load_scenario(o.scenario_path, o.agents, o.seed);
+      agents = static_cast<std::uint32_t>(sc.agents.count);
+      max_steps = sc.stop.max_steps;
+    } catch (const std::exception&) {
+      // (reported below, where the scenario is stored)
+    }
+  }
   recorder::RunDatabase db(db_path, reopen ? recorder::RunDatabase::Mode::Open : recorder::RunDatabase::Mode::Create,
                            {o.batch_rows, std::chrono::milliseconds(o.batch_ms)});
   if (reopen) {
@@ -167,7 +184,26 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     db.flush();
   }
 
-  dds::Participant participant;
+  dds::ParticipantOptions po;
+  po.identity = "recorder";
+  po.agents = agents;
+  po.max_steps = max_steps;
+  dds::Participant participant(po);
+  // A rejected sample: a warning once per (writer, reason), and a `sample_rejected` event of the
+  // recorder's own in run.db (swarm check counts them); the counts go into its report.
+  std::uint64_t rejection_seq = 0;
+  runtime::report_rejections(participant, log, [&](const std::string& detail, msg::Step) {
+    msg::Event e;
+    e.source_id = wire::kRecorderSource;
+    e.seq = ++rejection_seq;
+    e.step = participant.ingress().with_context([](const wire::Context& c) { return c.step; });
+    e.time_s = runtime::wall_seconds();
+    e.component = "recorder";
+    e.kind = "sample_rejected";
+    e.severity = 1;
+    e.detail = detail;
+    db.add(e, e.time_s, "recorder");
+  });
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
   const dds_entity_t ws = waitset.get();
@@ -236,6 +272,19 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   }
   db.flush();
 
+  if (participant.ingress().rejected() > 0) {
+    msg::Event e;
+    e.source_id = wire::kRecorderSource;
+    e.seq = ++rejection_seq;
+    e.step = participant.ingress().with_context([](const wire::Context& c) { return c.step; });
+    e.time_s = runtime::wall_seconds();
+    e.component = "recorder";
+    e.kind = "samples_rejected";
+    e.severity = 1;
+    e.detail = runtime::dump_wire_json(runtime::rejection_summary(participant.ingress()));
+    db.add(e, e.time_s, "recorder");
+    db.flush();
+  }
   const auto completeness = db.check_completeness(recorder::read_report_files(flags.run_dir));
   const nlohmann::json comp = recorder::completeness_json(completeness);
   db.end_run(runtime::wall_seconds(), "stopped by signal " + std::to_string(runtime::stop_signal()));
@@ -262,6 +311,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
         {"swarm/report", {{"received", reports.received()}}}}},
       {"by_writer", by_writer},
       {"completeness", comp},
+      {"rejected", runtime::rejections_json(participant.ingress().counts())},
   };
   runtime::write_report(flags.run_dir, "recorder", rep);
   if (comp["recorded_everything"].get<bool>())
@@ -292,9 +342,7 @@ int main(int argc, char** argv) {
   app.add_option("--batch-ms", o.batch_ms, "commit at least this often (ms)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--drain-quiet", o.drain_quiet_s, "on stop, drain until nothing arrived for this long (s)")
       ->capture_default_str();
-  // Accepted so that the launcher can pass every process the same flags.
-  std::optional<int> agents;
-  app.add_option("--agents", agents, "ignored (accepted for symmetry with the other processes)");
+  app.add_option("--agents", o.agents, "number of agents (overrides the scenario; bounds the agent ids it accepts)");
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     const std::string uri = runtime::apply_process_flags(flags);

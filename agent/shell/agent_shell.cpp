@@ -12,6 +12,7 @@
 #include "swarm/agent/membership.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/ingress.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 
@@ -66,7 +67,8 @@ struct CoopEndpoints {
 struct AgentShell::Endpoints {
   Endpoints(const scenario::Scenario& sc, const AgentShellOptions& o, const AgentConfig& cfg, bool peers,
             std::shared_ptr<spdlog::logger> log)
-      : participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id)}),
+      : participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id),
+                                            static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps}),
         pose_writer(participant),
         events(participant),
         report(participant),
@@ -110,6 +112,9 @@ AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o,
                   static_cast<driver::AgentPort&>(*this));
   const bool peers = driver_->logic().uses_peers();
   dds_ = std::make_unique<Endpoints>(sc, o, cfg, peers, log_);
+  runtime::report_rejections(dds_->participant, log_, [this](const std::string& detail, msg::Step) {
+    event("sample_rejected", detail, 1);
+  });
   dds_->groups.on_event([this](const groups::GroupEvent& e) {
     if (e.kind == groups::GroupEvent::Kind::Refused) {
       ++refused_;
@@ -332,11 +337,12 @@ void AgentShell::publish_event(const msg::Event& e) {
   dds_->events.write(out);
 }
 
-void AgentShell::event(const std::string& kind, const std::string& detail) {
+void AgentShell::event(const std::string& kind, const std::string& detail, std::int32_t severity) {
   msg::Event e;
   e.step = driver_ ? driver_->acted() : 0;
   e.kind = kind;
   e.detail = detail;
+  e.severity = severity;
   publish_event(e);
 }
 
@@ -369,6 +375,8 @@ void AgentShell::finish() {
   const std::string name = "agent-" + std::to_string(cfg.id);
   auto& d = *dds_;
   const auto& coop = d.coop;
+  if (d.participant.ingress().rejected() > 0)  // (before the event count below)
+    event("samples_rejected", runtime::dump_wire_json(runtime::rejection_summary(d.participant.ingress())), 1);
   nlohmann::json topics = {
       {"swarm/pose", {{"written", d.pose_writer.written()}, {"received", 0}}},
       {"swarm/measurement", {{"written", d.measurement_writer.written()}, {"received", coop ? coop->measurements.received() : 0}}},
@@ -396,6 +404,7 @@ void AgentShell::finish() {
       {"rss_mb", runtime::rss_mb()},
       {"topics", topics},
       {"groups", d.groups.groups_report(runtime::wall_seconds())},
+      {"rejected", runtime::rejections_json(d.participant.ingress().counts())},
   };
   runtime::write_report(o_.run_dir, name, rep);
   msg::PublisherReport pr;

@@ -15,6 +15,7 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain);
   po.config = dds_config;
+  po.identity = "agent-0";  // it stands in for agent 0: the field service accepts its poses by this identity
   dds::Participant p(po);
   dds::Writer<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::agent_partition(0));
@@ -75,6 +76,7 @@ void DeadlineObserver::loop() {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain_);
   po.config = dds_config_;
+  po.identity = "tool-bench";
   dds::Participant p(po);
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);

@@ -193,6 +193,33 @@ std::vector<Violation> check_database(sqlite3* db) {
   return out;
 }
 
+std::vector<Rejected> rejected_samples(sqlite3* db) {
+  // By process: the rows of its first rejections, replaced by its final count when it wrote one.
+  std::map<std::string, std::vector<Rejected>> firsts, finals;
+  Query q(db, "SELECT coalesce(writer, ''), kind, detail FROM events WHERE kind IN ('sample_rejected', 'samples_rejected') ORDER BY id");
+  while (q.next()) {
+    const json d = json::parse(q.s(2), nullptr, false);
+    if (!d.is_object()) continue;
+    const auto row = [&](const json& r) {
+      return Rejected{q.s(0), r.value("topic", std::string()), r.value("writer", std::string()), r.value("reason", std::string()),
+                      r.value("count", std::uint64_t{1})};
+    };
+    if (q.s(1) == "sample_rejected") {
+      firsts[q.s(0)].push_back(row(d));
+    } else if (d.contains("counts") && d["counts"].is_array()) {
+      auto& f = finals[q.s(0)];
+      f.clear();
+      for (const auto& r : d["counts"])
+        if (r.is_object()) f.push_back(row(r));
+    }
+  }
+  std::vector<Rejected> out;
+  for (auto& [process, rows] : firsts)
+    if (!finals.count(process)) out.insert(out.end(), rows.begin(), rows.end());
+  for (auto& [process, rows] : finals) out.insert(out.end(), rows.begin(), rows.end());
+  return out;
+}
+
 Judgement judge_run(const std::string& run_db_or_dir) {
   const std::string path = recorder::resolve_run_db(run_db_or_dir);
   recorder::RunDatabase db(path, recorder::RunDatabase::Mode::ReadOnly);
@@ -204,6 +231,7 @@ Judgement judge_run(const std::string& run_db_or_dir) {
     throw recorder::DatabaseError(path + ": cannot be judged: " + why);
   }
   j.violations = check_database(db.handle());
+  j.rejected = rejected_samples(db.handle());
   return j;
 }
 
@@ -222,6 +250,13 @@ json to_json(const std::vector<Violation>& v) {
 
 json to_json(const Judgement& j) {
   json out = to_json(j.violations);
+  std::uint64_t total = 0;
+  json list = json::array();
+  for (const auto& r : j.rejected) {
+    total += r.count;
+    list.push_back({{"process", r.process}, {"topic", r.topic}, {"writer", r.writer}, {"reason", r.reason}, {"count", r.count}});
+  }
+  out["rejected"] = {{"total", total}, {"list", list}};
   out["database"] = recorder::to_json(j.integrity);
   return out;
 }

@@ -22,6 +22,7 @@ void set_default_domain(dds_domainid_t domain) { g_default_domain.store(domain);
 dds_domainid_t default_domain() { return g_default_domain.load(); }
 
 Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity) {
+  ingress_->set_run(opts.agents, opts.max_steps);
   if (!opts.config.empty()) {
     // A domain this process already has (another participant of the same run, e.g. a bench's
     // probe beside the run's observer) keeps the configuration it was created with.
@@ -51,18 +52,7 @@ dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const char* 
 void Participant::interrupt() { dds_set_guardcondition(guard_.get(), true); }
 
 std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication) {
-  if (publication == 0) return {};
-  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
-  if (!ep) return {};
-  std::string id;
-  void* data = nullptr;
-  std::size_t size = 0;
-  if (ep->qos && dds_qget_userdata(ep->qos, &data, &size) && data) {
-    id.assign(static_cast<const char*>(data), size);
-    dds_free(data);
-  }
-  dds_builtintopic_free_endpoint(ep);
-  return id;
+  return matched_identity(reader, publication).value_or(std::string());
 }
 
 namespace detail {

@@ -18,6 +18,7 @@
 #include "swarm/field/world.hpp"
 #include "swarm/mission/referee.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/ingress.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 
@@ -49,7 +50,8 @@ struct FieldShell::Impl final : driver::WorldPort {
         world(sc.world, sc.seed),
         referee(sc.stop, world.field()),
         driver(world, referee, {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s}, *this),
-        participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "field_service"}),
+        participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "field_service",
+                                            static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps}),
         poses(participant),
         clock_writer(participant),
         events(participant),
@@ -64,6 +66,14 @@ struct FieldShell::Impl final : driver::WorldPort {
       reading_writers[id] = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(id));
     }
     if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
+    runtime::report_rejections(participant, log, [this](const std::string& detail, Step) {
+      msg::Event e;
+      e.step = driver.step();  // the world's step (the sample's own may be anything)
+      e.kind = "sample_rejected";
+      e.severity = 1;
+      e.detail = detail;
+      publish_event(e);
+    });
     runtime::set_stop_callback([this](int) { participant.interrupt(); });
   }
 
@@ -284,6 +294,14 @@ struct FieldShell::Impl final : driver::WorldPort {
       for (auto& s : poses.take())
         if (!s.valid && !s.alive) driver.on_agent_gone(s.data.agent_id, false);  // leaving: not lost
     }
+    if (participant.ingress().rejected() > 0) {
+      msg::Event e;
+      e.step = k;
+      e.kind = "samples_rejected";
+      e.severity = 1;
+      e.detail = runtime::dump_wire_json(runtime::rejection_summary(participant.ingress()));
+      publish_event(e);
+    }
     nlohmann::json rep = {
         {"process", "field_service"},
         {"pid", ::getpid()},
@@ -297,6 +315,7 @@ struct FieldShell::Impl final : driver::WorldPort {
           {"swarm/event", {{"written", events.written()}}}}},
     };
     if (targets) rep["topics"]["swarm/target"] = {{"written", targets->written()}};
+    rep["rejected"] = runtime::rejections_json(participant.ingress().counts());
     runtime::write_report(o.run_dir, "field_service", rep);
     msg::PublisherReport pr;
     pr.process = "field_service";

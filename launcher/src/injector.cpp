@@ -17,7 +17,7 @@ using nlohmann::json;
 using faults::Kind;
 
 namespace {
-constexpr std::uint32_t kLauncherSourceId = 0xFFFFFFF0u;  // swarm/event source of the launcher
+constexpr std::uint32_t kLauncherSourceId = wire::kLauncherSource;  // swarm/event source of the launcher
 constexpr double kResolveTimeoutS = 30.0;  // a group_* target that never appears: give up
 
 bool is_transport(Kind k) { return k == Kind::Drop || k == Kind::Delay || k == Kind::Partition; }
@@ -98,7 +98,7 @@ void FaultInjector::event(const std::string& kind, msg::Step step, json detail) 
   e.component = "launcher";
   e.kind = kind;
   e.severity = kind == "fault_not_injected" ? 2 : 1;
-  e.detail = detail.dump();
+  e.detail = detail.dump(-1, ' ', false, json::error_handler_t::replace);  // (it may hold wire strings)
   events_.write(e);
 }
 

@@ -63,6 +63,10 @@ class FaultInjector {
   // Continues every process it paused, answers pending commands and reports the launcher's
   // swarm/event count (swarm/report, for the recorder's loss check); call before stopping the run.
   void finish();
+  // A `sample_rejected` event of the launcher's own readers (runtime::report_rejections).
+  void report_rejection(nlohmann::json detail, msg::Step step) { event("sample_rejected", step, std::move(detail)); }
+  // The launcher's final `samples_rejected` count (runtime::rejection_summary).
+  void report_rejection_counts(nlohmann::json summary, msg::Step step) { event("samples_rejected", step, std::move(summary)); }
   // The faults fired: [{index, kind, target, process, step, time_s, origin}].
   const nlohmann::json& fired() const { return fired_; }
 

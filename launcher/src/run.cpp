@@ -25,6 +25,7 @@
 #include "swarm/mission/referee.hpp"
 #include "swarm/report/report.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/ingress.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
@@ -262,7 +263,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // Cyclone wakes its receive threads through the participant's own interface, and a participant
   // whose namespace has lost its veth never finishes dds_delete (a hang at the end and on Ctrl-C).
   std::optional<Observer> observer_holder;
-  observer_holder.emplace(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain), {}, netns ? netns_uri("observer") : dds_uri});
+  // "launcher": the identity of the observer's participant, on which the injector writes its
+  // events (fault_injected, ...): the other processes' ingress checks accept them by it.
+  observer_holder.emplace(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain), {}, netns ? netns_uri("observer") : dds_uri,
+                                                  "launcher", static_cast<std::uint32_t>(n), sc.stop.max_steps});
   Observer& observer = *observer_holder;
   in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
@@ -283,6 +287,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                                },
                                                nullptr, nullptr, nullptr, nullptr, nullptr});
   FaultInjector& injector = *injector_holder;
+  runtime::report_rejections(observer.participant(), log, [&](const std::string& detail, msg::Step) {
+    injector.report_rejection(json::parse(detail), observer.step());
+  });
   if (netns) {
     injector.set_network_hooks(
         [&](const std::vector<std::string>& a, const std::vector<std::string>& b) { netns->net->partition(a, b); },
@@ -448,6 +455,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     progress.update(progress_line(observer, referee, sc, "agents " + std::to_string(agents_alive) + "/" + std::to_string(n),
                                   elapsed()));
   }
+  if (observer.participant().ingress().rejected() > 0)
+    injector.report_rejection_counts(runtime::rejection_summary(observer.participant().ingress()), observer.step());
   injector.finish();  // continue what a fault paused, so that it can stop
   // Let the agents finish on the world's stop; then make sure nothing is left.
   if (!interrupted && !aborted && !none_started) {
@@ -552,6 +561,29 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (e.kind.rfind("fault", 0) == 0) faults.push_back({{"step", e.step}, {"kind", e.kind}, {"detail", json::parse(e.detail, nullptr, false)}});
   std::sort(rss.begin(), rss.end());
 
+  // Samples the processes' ingress checks rejected (docs/SECURITY.md), from their reports.
+  json rejected = {{"total", 0}, {"by", json::array()}};
+  const auto add_rejected = [&](const std::string& process, const json& list) {
+    if (!list.is_array()) return;
+    for (const auto& r : list) {
+      json row = r;
+      row["process"] = process;
+      rejected["total"] = rejected["total"].get<std::uint64_t>() + r.value("count", 0ULL);
+      rejected["by"].push_back(row);
+    }
+  };
+  add_rejected("field_service", field_rep.is_object() ? field_rep.value("rejected", json()) : json());
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "agent-" + std::to_string(i);
+    const json rep = read_json_file(fs::path(run_dir) / (name + ".report.json"));
+    if (rep.is_object()) add_rejected(name, rep.value("rejected", json()));
+  }
+  {
+    const json rec = read_json_file(fs::path(run_dir) / "recorder.report.json");
+    if (rec.is_object()) add_rejected("recorder", rec.value("rejected", json()));
+  }
+  add_rejected("launcher", runtime::rejections_json(observer.participant().ingress().counts()));
+
   json summary = {
       {"scenario", sc.name},
       {"scenario_path", path},
@@ -572,6 +604,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"report_dir", recorded["report_dir"]},
       {"pictures", recorded["pictures"]},
       {"process_failures", failures},
+      {"rejected", rejected},
       {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped},
                     {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
       {"startup",
@@ -584,6 +617,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   };
   if (tracking) summary["tracking"] = recorded.contains("tracking") ? recorded["tracking"] : json(nullptr);
   if (surface) summary["surface"] = recorded.contains("surface") ? recorded["surface"] : json(nullptr);
+  observer.participant().ingress().on_rejection({});
   injector_holder.reset();
   observer_holder.reset();
   if (netns) {  // every process and participant has ended: remove the namespaces now (and measure it)
@@ -596,7 +630,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   {
     std::ofstream f(fs::path(run_dir) / "summary.json");
-    f << summary.dump(2) << '\n';
+    f << summary.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
   }
   log->info("run ended: {} after {} steps", reason, steps);
   log->flush();
@@ -664,6 +698,20 @@ std::string format_summary(const json& s) {
     << ", invariant violations: " << s["invariant_violations"] << "\n";
   for (const auto& v : s["violations"]) o << "    ! " << v.get<std::string>() << "\n";
   for (const auto& f : s["process_failures"]) o << "    ! " << f.get<std::string>() << "\n";
+  if (s.contains("rejected") && s["rejected"].value("total", 0ULL) > 0) {
+    const auto& r = s["rejected"];
+    o << "  rejected samples: " << r["total"] << " (the ingress checks, docs/SECURITY.md)\n";
+    std::size_t shown = 0;
+    for (const auto& row : r["by"]) {
+      if (++shown > 10) {
+        o << "    ... " << (r["by"].size() - 10) << " more in summary.json\n";
+        break;
+      }
+      o << "    " << row.value("count", 0ULL) << " " << row.value("topic", std::string()) << " by "
+        << json(row.value("writer", std::string())).dump(-1, ' ', false, json::error_handler_t::replace) << ": "
+        << row.value("reason", std::string()) << " (at " << row.value("process", std::string()) << ")\n";
+    }
+  }
   if (s.contains("recording")) o << recording_text(s["recording"]);
   o << report::mission_text(s);
   if (s.contains("pictures") && !s["pictures"].empty()) {

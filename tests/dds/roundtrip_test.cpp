@@ -15,9 +15,13 @@ namespace {
 const runtime::DomainLease kDomain;
 const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
 
+// `identity`: the process the writer speaks for (the readers' ingress checks accept a sample by
+// the identity of its writer).
 template <typename M>
-M roundtrip(const M& m, const std::string& partition = {}) {
-  dds::Participant p;
+M roundtrip(const M& m, const std::string& identity, const std::string& partition = {}) {
+  dds::ParticipantOptions po;
+  po.identity = identity;
+  dds::Participant p(po);
   dds::Reader<M> r(p, partition);
   dds::Writer<M> w(p, partition);
   const auto deadline = std::chrono::steady_clock::now() + 5s;
@@ -46,7 +50,7 @@ TEST(DdsRoundTrip, PoseKeepsEveryField) {
   m.heading = 1.25;
   m.mode = msg::Mode::Cooperative;
   m.group_id = (7ULL << 32) | 3;
-  const msg::Pose r = roundtrip(m);
+  const msg::Pose r = roundtrip(m, "agent-7");
   EXPECT_EQ(r.agent_id, 7u);
   EXPECT_EQ(r.incarnation, 2u);
   EXPECT_EQ(r.step, m.step);
@@ -66,7 +70,7 @@ TEST(DdsRoundTrip, ReadingTravelsInItsAgentsPartition) {
   m.bearings = {0.1, -0.2};
   m.latency_ms = 5.5;
   m.dropped = false;
-  const msg::Reading r = roundtrip(m, dds::agent_partition(3));
+  const msg::Reading r = roundtrip(m, "field_service", dds::agent_partition(3));
   EXPECT_EQ(r.deliver_step, 6u);
   EXPECT_EQ(r.value, 42.5);
   EXPECT_EQ(r.bearings, m.bearings);
@@ -74,7 +78,9 @@ TEST(DdsRoundTrip, ReadingTravelsInItsAgentsPartition) {
 }
 
 TEST(DdsRoundTrip, AnotherAgentsPartitionDoesNotSeeTheReading) {
-  dds::Participant p;
+  dds::ParticipantOptions po;
+  po.identity = "field_service";
+  dds::Participant p(po);
   dds::Reader<msg::Reading> mine(p, dds::agent_partition(1));
   dds::Reader<msg::Reading> all(p, dds::kAllAgentsPartition);
   dds::Writer<msg::Reading> w(p, dds::agent_partition(2));
@@ -105,7 +111,7 @@ TEST(DdsRoundTrip, GroupMessageKeepsSequencesAndStrings) {
   m.members = {4, 1, 2};
   m.n_min = 3;
   m.reason = "committed";
-  const msg::GroupMessage r = roundtrip(m);
+  const msg::GroupMessage r = roundtrip(m, "agent-4");
   EXPECT_EQ(r.kind, msg::GroupMsgKind::Commit);
   EXPECT_EQ(r.recipients, m.recipients);
   EXPECT_EQ(r.members, m.members);
@@ -127,7 +133,7 @@ TEST(DdsRoundTrip, GroupEstimateKeepsTheFilterState) {
   m.targets = {{1, Vec3(1, 1, 0)}, {2, Vec3(2, 2, 0)}};
   m.snr = 12.0;
   m.filter = "hinf";
-  const msg::GroupEstimate r = roundtrip(m);
+  const msg::GroupEstimate r = roundtrip(m, "agent-2");
   EXPECT_EQ(r.covariance, m.covariance);
   ASSERT_EQ(r.targets.size(), 2u);
   EXPECT_EQ(r.targets[1].agent_id, 2u);
@@ -142,42 +148,44 @@ TEST(DdsRoundTrip, EventsStatesSwitchesReportsAndClock) {
   e.kind = "fault_injected";
   e.component = "launcher";
   e.detail = R"({"kind":"kill"})";
-  EXPECT_EQ(roundtrip(e).detail, e.detail);
+  EXPECT_EQ(roundtrip(e, "agent-0").detail, e.detail);
 
   msg::GroupState g;
   g.group_id = 9;
   g.members = {1, 2, 3};
+  g.estimator_id = 1;
   g.change = "formed";
-  EXPECT_EQ(roundtrip(g).members, g.members);
+  EXPECT_EQ(roundtrip(g, "agent-2").members, g.members);
 
   msg::SwitchRequest s;
   s.agent_id = 1;
   s.to = msg::Mode::Cooperative;
   s.n_min = 3;
   s.reason = "razumikhin";
-  EXPECT_EQ(roundtrip(s).n_min, 3u);
+  EXPECT_EQ(roundtrip(s, "agent-1").n_min, 3u);
 
   msg::PublisherReport pr;
   pr.process = "agent-1";
   pr.counts = {{"swarm/pose", 10, 20, 0}};
-  const auto prr = roundtrip(pr);
+  const auto prr = roundtrip(pr, "agent-1");
   ASSERT_EQ(prr.counts.size(), 1u);
   EXPECT_EQ(prr.counts[0].received, 20u);
 
   msg::Clock c;
   c.step = 17;
   c.stop = true;
+  c.dt = 0.1;
   c.reason = "converged";
-  EXPECT_EQ(roundtrip(c).reason, "converged");
+  EXPECT_EQ(roundtrip(c, "field_service").reason, "converged");
 
   msg::TargetState t;
   t.target_id = 1;
   t.velocity = Vec3(0.1, 0, 0);
-  EXPECT_EQ(roundtrip(t).velocity, t.velocity);
+  EXPECT_EQ(roundtrip(t, "field_service").velocity, t.velocity);
 
   msg::Measurement m;
   m.agent_id = 2;
   m.value = 1.5;
   m.noise_variance = 0.25;
-  EXPECT_EQ(roundtrip(m).noise_variance, 0.25);
+  EXPECT_EQ(roundtrip(m, "agent-2").noise_variance, 0.25);
 }

@@ -56,7 +56,12 @@ fdds::DataWriter* writer(fdds::DomainParticipant* p, fdds::Publisher* pub, const
   type.register_type(p);
   fdds::Topic* topic = p->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (!topic) throw std::runtime_error(std::string("cannot create topic ") + name);
-  fdds::DataWriter* w = pub->create_datawriter(topic, writer_qos(pub->get_default_datawriter_qos(), q));
+  fdds::DataWriterQos wq = writer_qos(pub->get_default_datawriter_qos(), q);
+  // The identity swarm's readers accept its samples by (docs/SECURITY.md): a tool, which writes
+  // events under a source id of its own and a report under its own name.
+  const std::string identity = "tool-fastdds";
+  wq.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(identity.begin(), identity.end()));
+  fdds::DataWriter* w = pub->create_datawriter(topic, wq);
   if (!w) throw std::runtime_error(std::string("cannot create a writer of ") + name);
   return w;
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -88,6 +89,14 @@ void wait_matched(dds::Writer<M>& w) {
   std::this_thread::sleep_for(200ms);
 }
 
+// A participant that speaks for `identity` (the recorder's ingress check accepts a sample by
+// the identity of its writer, docs/SECURITY.md).
+dds::ParticipantOptions as(const std::string& identity) {
+  dds::ParticipantOptions po;
+  po.identity = identity;
+  return po;
+}
+
 msg::Pose pose(msg::Step k) {
   msg::Pose p;
   p.agent_id = 0;
@@ -114,7 +123,7 @@ class RecorderProcess : public ::testing::Test {
 
 TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) {
   {
-    dds::Participant p;
+    dds::Participant p(as("agent-0"));
     dds::Writer<msg::Pose> poses(p);
     dds::Writer<msg::Measurement> measurements(p);
     dds::Writer<msg::Event> events(p);
@@ -154,18 +163,18 @@ TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) 
 TEST_F(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored) {
   nlohmann::json seen;
   {
-    dds::Participant p;
-    dds::Writer<msg::Pose> poses(p);
-    dds::Writer<msg::Clock> clock(p);
-    dds::Writer<msg::Reading> reading_3(p, dds::agent_partition(3));
+    dds::Participant agent(as("agent-0")), world(as("field_service"));
+    dds::Writer<msg::Pose> poses(agent);
+    dds::Writer<msg::Clock> clock(world);
+    dds::Writer<msg::Reading> reading_2(world, dds::agent_partition(2));
     wait_matched(poses);
     wait_matched(clock);
-    wait_matched(reading_3);
+    wait_matched(reading_2);
     poses.write(pose(0));
     clock.write(msg::Clock{});
     msg::Reading r;
-    r.agent_id = 3;
-    reading_3.write(r);
+    r.agent_id = 2;
+    reading_2.write(r);
     const auto end = std::chrono::steady_clock::now() + 10s;
     while (std::chrono::steady_clock::now() < end) {
       std::ifstream f(dir + "/recorder.seen.json");
@@ -177,8 +186,7 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored
     }
   }
   ASSERT_TRUE(seen.is_object());
-  EXPECT_EQ(seen["readings_for"], nlohmann::json::array({3})) << seen.dump();
-  // The recorder names a sample's process by its content: a clock is the world's, a pose its agent's.
+  EXPECT_EQ(seen["readings_for"], nlohmann::json::array({2})) << seen.dump();
   EXPECT_EQ(seen["clock_from"], nlohmann::json::array({"field_service"})) << seen.dump();
   EXPECT_EQ(seen["poses_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
   EXPECT_NE(rec->stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
@@ -186,7 +194,7 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockAndPerAgentReadingsItHasStored
 }
 
 TEST_F(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
-  dds::Participant p;
+  dds::Participant p(as("agent-0"));
   dds::Writer<msg::Pose> poses(p);
   wait_matched(poses);
   // Publish for a while, then kill the recorder while samples are still arriving.
@@ -211,5 +219,46 @@ TEST_F(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
   EXPECT_LT(recorder::scalar(db.handle(), "SELECT max(step) FROM poses"), static_cast<std::int64_t>(k));
   EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(DISTINCT step) FROM poses"), n);
   EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM runs"), 1);
+  fs::remove_all(dir);
+}
+
+// The validated wire (docs/SECURITY.md): a writer that announced no identity and a phantom agent
+// (id 7 in a run of 3) are rejected by the recorder itself, counted by writer and reason in its
+// report, and recorded as `sample_rejected` events; the legitimate pose beside them is stored.
+TEST_F(RecorderProcess, RejectsAndCountsAnOutsidersSamplesAndAPhantomAgentAndStoresOnlyTheRealPose) {
+  {
+    dds::Participant rogue, phantom(as("agent-7")), agent(as("agent-0"));
+    dds::Writer<msg::Pose> forged(rogue), ghost(phantom), real(agent);
+    dds::Writer<msg::Clock> forged_clock(rogue);
+    wait_matched(forged);
+    wait_matched(ghost);
+    wait_matched(real);
+    wait_matched(forged_clock);
+    for (msg::Step k = 0; k < 5; ++k) forged.write(pose(k));
+    msg::Clock stop;
+    stop.stop = true;
+    stop.reason = "converged";
+    forged_clock.write(stop);
+    msg::Pose p7 = pose(0);
+    p7.agent_id = 7;
+    ghost.write(p7);
+    real.write(pose(0));
+    std::this_thread::sleep_for(300ms);
+  }
+  ASSERT_NE(rec->stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
+  std::ifstream f(dir + "/recorder.report.json");
+  const auto rep = nlohmann::json::parse(f);
+  std::map<std::string, std::uint64_t> rejected;  // "topic writer reason" -> count
+  for (const auto& r : rep["rejected"])
+    rejected[r["topic"].get<std::string>() + " " + r["writer"].get<std::string>() + " " + r["reason"].get<std::string>()] +=
+        r["count"].get<std::uint64_t>();
+  EXPECT_EQ(rejected["swarm/pose  outsider"], 5u) << rep["rejected"].dump();
+  EXPECT_EQ(rejected["swarm/clock  outsider"], 1u) << rep["rejected"].dump();
+  EXPECT_EQ(rejected["swarm/pose agent-7 agent_out_of_range"], 1u) << rep["rejected"].dump();
+  recorder::RunDatabase db(dir + "/run.db");
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM poses"), 1);
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM clock"), 0);
+  // One event per (writer, reason): the outsider's (pose and clock together) and agent-7's.
+  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM events WHERE kind = 'sample_rejected' AND writer = 'recorder'"), 2);
   fs::remove_all(dir);
 }

@@ -20,6 +20,7 @@ const char* to_string(Reason r) {
     case Reason::bad_enum: return "bad_enum";
     case Reason::inconsistent_sizes: return "inconsistent_sizes";
     case Reason::not_member: return "not_member";
+    case Reason::bad_text: return "bad_text";
   }
   return "unknown";
 }
@@ -92,6 +93,8 @@ void Context::advance(msg::Step s, bool lockstep_clock) {
 namespace {
 // ---- building blocks ---------------------------------------------------------------------------
 bool fin(double v, const Limits& l) { return std::isfinite(v) && std::fabs(v) <= l.max_abs; }
+// Times are wall-clock seconds since the epoch (1.7e9 and growing) in wall-clock runs: finite only.
+bool time_ok(double t) { return std::isfinite(t); }
 bool fin(const Vec3& v, const Limits& l) { return fin(v.x(), l) && fin(v.y(), l) && fin(v.z(), l); }
 bool fin(const std::vector<double>& v, const Limits& l) {
   return std::all_of(v.begin(), v.end(), [&](double x) { return fin(x, l); });
@@ -111,6 +114,33 @@ bool kind_ok(msg::GroupMsgKind k) {
   return v >= static_cast<std::int32_t>(msg::GroupMsgKind::Request) && v <= static_cast<std::int32_t>(msg::GroupMsgKind::Merge);
 }
 bool text_ok(const std::string& s, const Limits& l) { return s.size() <= l.max_text; }
+// Valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+bool utf8_ok(const std::string& s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const auto* end = p + s.size();
+  while (p < end) {
+    const unsigned c = *p;
+    if (c < 0x80) { ++p; continue; }
+    int n = 0;
+    unsigned cp = 0;
+    if ((c & 0xE0) == 0xC0) { n = 1; cp = c & 0x1F; }
+    else if ((c & 0xF0) == 0xE0) { n = 2; cp = c & 0x0F; }
+    else if ((c & 0xF8) == 0xF0) { n = 3; cp = c & 0x07; }
+    else return false;
+    if (end - p <= n) return false;
+    for (int i = 1; i <= n; ++i) {
+      if ((p[i] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (p[i] & 0x3F);
+    }
+    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+      return false;
+    p += n + 1;
+  }
+  return true;
+}
+template <typename... S>
+bool texts_ok(const S&... s) { return (utf8_ok(s) && ...); }
 
 // The agent a writer speaks for, when it speaks for one (agent-N, coordinator-N).
 bool speaks_for(const Writer& w, msg::AgentId a, bool coordinator_too) {
@@ -149,7 +179,7 @@ Reason pose_common(const msg::Pose& m, const Publication& pub, const Context& c,
   if (const Reason r = writer_is(pub, m.agent_id, coordinator_too); r != Reason::accepted) return r;
   if (!agent_ok(m.agent_id, c)) return Reason::agent_out_of_range;
   if (!mode_ok(m.mode)) return Reason::bad_enum;
-  if (!fin(m.time_s, c.limits) || !fin(m.position, c.limits) || !fin(m.velocity, c.limits) || !fin(m.heading, c.limits))
+  if (!time_ok(m.time_s) || !fin(m.position, c.limits) || !fin(m.velocity, c.limits) || !fin(m.heading, c.limits))
     return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   return incarnation_ok(m.agent_id, m.incarnation, pub, c);
@@ -171,7 +201,7 @@ Reason check(const msg::Reading& m, const Publication& pub, const Context& c) {
   if (!agent_ok(m.agent_id, c)) return Reason::agent_out_of_range;
   if (m.bearings.size() > c.limits.max_bearings) return Reason::oversized;
   if (!fin(m.position, c.limits) || !fin(m.value, c.limits) || !fin(m.bearings, c.limits) ||
-      !fin(m.taken_time_s, c.limits) || !fin(m.delivered_time_s, c.limits) || !fin(m.latency_ms, c.limits))
+      !time_ok(m.taken_time_s) || !time_ok(m.delivered_time_s) || !fin(m.latency_ms, c.limits))
     return Reason::non_finite;
   if (m.deliver_step < m.step || m.deliver_step - m.step > c.limits.latency_steps) return Reason::step_out_of_window;
   if (!c.step_ok(m.step) || !c.step_ok(m.deliver_step)) return Reason::step_out_of_window;
@@ -196,7 +226,8 @@ Reason check(const msg::Clock& m, const Publication& pub, const Context& c) {
   if (pub.writer.role == Role::outsider) return Reason::outsider;
   if (pub.writer.role != Role::field_service) return Reason::wrong_writer;
   if (!text_ok(m.reason, c.limits)) return Reason::oversized;
-  if (!fin(m.time_s, c.limits) || !fin(m.dt, c.limits) || !(m.dt > 0.0)) return Reason::non_finite;
+  if (!texts_ok(m.reason)) return Reason::bad_text;
+  if (!time_ok(m.time_s) || !fin(m.dt, c.limits) || m.dt < 0.0) return Reason::non_finite;
   if (c.agents > 0 && m.live_agents > c.agents) return Reason::agent_out_of_range;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   if (c.step_known && m.lockstep && m.step > c.step + c.limits.clock_jump) return Reason::step_out_of_window;
@@ -210,11 +241,12 @@ Reason check(const msg::GroupMessage& m, const Publication& pub, const Context& 
   if (!kind_ok(m.kind)) return Reason::bad_enum;
   if (!text_ok(m.reason, c.limits) || !count_ok(m.recipients.size(), c) || !count_ok(m.members.size(), c))
     return Reason::oversized;
+  if (!texts_ok(m.reason)) return Reason::bad_text;
   if (!agents_ok(m.recipients, c) || !agents_ok(m.members, c)) return Reason::agent_out_of_range;
   if (c.agents > 0 && m.n_min > c.agents) return Reason::agent_out_of_range;
   // request_id = (requester << 32) | counter: the requester is an agent of the run.
   if (m.request_id != 0 && !agent_ok(static_cast<msg::AgentId>(m.request_id >> 32), c)) return Reason::agent_out_of_range;
-  if (!fin(m.time_s, c.limits)) return Reason::non_finite;
+  if (!time_ok(m.time_s)) return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   const auto inc = static_cast<std::uint32_t>(m.seq >> 32);
   const std::uint64_t counter = m.seq & 0xFFFFFFFFull;
@@ -236,6 +268,7 @@ Reason check(const msg::GroupState& m, const Publication& pub, const Context& c)
   if (!agent_ok(pub.writer.agent, c)) return Reason::agent_out_of_range;
   if (!text_ok(m.change, c.limits) || !text_ok(m.reason, c.limits) || !count_ok(m.members.size(), c))
     return Reason::oversized;
+  if (!texts_ok(m.change, m.reason)) return Reason::bad_text;
   if (!agents_ok(m.members, c) || !agent_ok(m.estimator_id, c)) return Reason::agent_out_of_range;
   if (c.agents > 0 && m.n_min > c.agents) return Reason::agent_out_of_range;
   if (!c.step_ok(m.step) || !c.step_ok(m.formed_step)) return Reason::step_out_of_window;
@@ -254,6 +287,7 @@ Reason check(const msg::GroupEstimate& m, const Publication& pub, const Context&
   if (m.state.size() > l.max_state || m.covariance.size() > l.max_state * l.max_state || m.hessian.size() > 9 ||
       !count_ok(m.targets.size(), c) || !text_ok(m.filter, l))
     return Reason::oversized;
+  if (!texts_ok(m.filter)) return Reason::bad_text;
   // The covariance is k x k over the first k <= dim(state) entries of the state (the group
   // filter: 3 of 3; tracking: 4 of 4; the level-surface filter: 4 of 10), or absent with it.
   const auto k = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(m.covariance.size()))));
@@ -279,6 +313,7 @@ Reason check(const msg::SwitchRequest& m, const Publication& pub, const Context&
   if (!agent_ok(m.agent_id, c)) return Reason::agent_out_of_range;
   if (!mode_ok(m.from) || !mode_ok(m.to)) return Reason::bad_enum;
   if (!text_ok(m.reason, c.limits)) return Reason::oversized;
+  if (!texts_ok(m.reason)) return Reason::bad_text;
   if (c.agents > 0 && m.n_min > c.agents) return Reason::agent_out_of_range;
   if (!fin(m.position, c.limits)) return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
@@ -298,12 +333,18 @@ Reason check(const msg::Event& m, const Publication& pub, const Context& c) {
     case Role::recorder: source = kRecorderSource; break;
     case Role::tool: source = kToolSource; break;
   }
-  if (m.source_id != source) return Reason::wrong_writer;
+  // A tool (a probe, another vendor's program) may pick its source id, but not one of the run's
+  // processes' (0 the field service, 1..agents the agents, the launcher's, the recorder's).
+  const bool tool_source_ok = w.role == Role::tool && m.source_id != kFieldServiceSource &&
+                              m.source_id != kLauncherSource && m.source_id != kRecorderSource &&
+                              (c.agents == 0 ? m.source_id > 0xFFFF : m.source_id > c.agents);
+  if (m.source_id != source && !tool_source_ok) return Reason::wrong_writer;
   if (is_agent_side(w) && !agent_ok(w.agent, c)) return Reason::agent_out_of_range;
   if (!text_ok(m.component, c.limits) || !text_ok(m.kind, c.limits) || m.detail.size() > c.limits.max_detail)
     return Reason::oversized;
+  if (!texts_ok(m.component, m.kind, m.detail)) return Reason::bad_text;
   if (m.severity < 0 || m.severity > 2) return Reason::bad_enum;
-  if (!fin(m.time_s, c.limits)) return Reason::non_finite;
+  if (!time_ok(m.time_s)) return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   if (!counter_ok(m.seq, pub.seq, pub.has_seq, c.limits)) return Reason::sequence;
   return Reason::accepted;
@@ -326,7 +367,13 @@ Reason check(const msg::PublisherReport& m, const Publication& pub, const Contex
   if (!text_ok(m.process, c.limits) || m.counts.size() > c.limits.max_topics) return Reason::oversized;
   for (const auto& t : m.counts)
     if (!text_ok(t.topic, c.limits)) return Reason::oversized;
-  if (pub.writer.role != Role::tool && parse_identity(m.process) != pub.writer) return Reason::wrong_writer;
+  if (!texts_ok(m.process)) return Reason::bad_text;
+  for (const auto& t : m.counts)
+    if (!texts_ok(t.topic)) return Reason::bad_text;
+  // A tool reports under a name of its own, never a swarm process's.
+  const Writer named = parse_identity(m.process);
+  if (pub.writer.role == Role::tool ? (named.role != Role::outsider && named.role != Role::tool) : named != pub.writer)
+    return Reason::wrong_writer;
   if (is_agent_side(pub.writer) && !agent_ok(pub.writer.agent, c)) return Reason::agent_out_of_range;
   return Reason::accepted;
 }
@@ -363,6 +410,16 @@ bool Rejections::add(std::string_view topic, std::string_view writer, Reason rea
         return false;
       }
     }
+  }
+  if (counts_.size() >= kMaxRejectionRows) {
+    // A flood of writers with new identities: the rest are counted together (and reported once).
+    for (auto& rc : counts_)
+      if (rc.writer == kOtherWriters && rc.reason == reason && rc.topic == topic) {
+        ++rc.count;
+        return false;
+      }
+    counts_.push_back(RejectionCount{std::string(topic), kOtherWriters, reason, 1});
+    return false;
   }
   counts_.push_back(RejectionCount{std::string(topic), std::string(writer), reason, 1});
   return fresh;

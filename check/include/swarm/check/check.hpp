@@ -30,9 +30,18 @@ inline const std::vector<std::string>& violation_kinds() {
   return k;
 }
 
+// Samples a process of the run rejected at ingress (docs/SECURITY.md), from its
+// `sample_rejected` events (one per writer and reason) or its final `samples_rejected` count.
+struct Rejected {
+  std::string process;  // who rejected them (the event's writer)
+  std::string topic, writer, reason;
+  std::uint64_t count = 0;
+};
+
 // The invariants of a run and what the database let the check see.
 struct Judgement {
   std::vector<Violation> violations;
+  std::vector<Rejected> rejected;
   // integrity.finished false: the violations are those of the steps recorded (up to
   // integrity.last_step); the rest of the run was not recorded, so it cannot be called clean.
   recorder::Integrity integrity;
@@ -45,10 +54,13 @@ Judgement judge_run(const std::string& run_db_or_dir);
 std::vector<Violation> check_run(const std::string& run_db_or_dir);
 // Checks an open run database.
 std::vector<Violation> check_database(sqlite3* db);
+// The rejected samples an open run database records.
+std::vector<Rejected> rejected_samples(sqlite3* db);
 
 // {"violations": N, "by_kind": {kind: n}, "list": [{kind, step, message}]}
 nlohmann::json to_json(const std::vector<Violation>& v);
-// to_json(j.violations) and "database": recorder::to_json(j.integrity).
+// to_json(j.violations), "rejected": {"total", "list": [{process, topic, writer, reason, count}]}
+// and "database": recorder::to_json(j.integrity).
 nlohmann::json to_json(const Judgement& j);
 
 }  // namespace swarm::check

@@ -5,11 +5,14 @@
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "swarm/dds/fault_gate.hpp"
+#include "swarm/dds/ingress.hpp"
 
 namespace swarm::dds {
 
@@ -73,6 +76,10 @@ struct ParticipantOptions {
   // USER_DATA of every writer it creates, so that a reader can tell who wrote a sample from its
   // publication handle (writer_identity) instead of trusting the sample's own fields.
   std::string identity;
+  // The run, for the ingress checks of this participant's readers (ingress.hpp): its agent count
+  // and step limit. 0: unknown (agent ids and steps are then only bounded by what is seen).
+  std::uint32_t agents = 0;
+  std::uint64_t max_steps = 0;
 };
 
 class Participant {
@@ -86,9 +93,14 @@ class Participant {
   void interrupt();
   dds_entity_t guard() const { return guard_.get(); }
   const std::string& identity() const { return identity_; }
+  // The ingress state of this participant's readers: rejections counted so far, the handler that
+  // hears of each new (writer, reason), the run's agent count.
+  Ingress& ingress() { return *ingress_; }
+  const std::shared_ptr<Ingress>& ingress_ptr() const { return ingress_; }
 
  private:
   std::string identity_;
+  std::shared_ptr<Ingress> ingress_ = std::make_shared<Ingress>();
   Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
   Entity guard_;
@@ -138,9 +150,11 @@ class Writer {
     auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     w_ = w;
+    if constexpr (std::is_same_v<M, msg::Clock>) ingress_ = p.ingress_ptr();
   }
   // Publishes m; throws DdsError on failure. The fault layer (fault_gate.hpp) may drop or delay it.
   void write(const M& m) {
+    if constexpr (std::is_same_v<M, msg::Clock>) ingress_->clock_written(m.step, m.lockstep);
     if (detail::faults_active()) [[unlikely]] {
       const faults::Decision d = detail::decide_write(T::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
       if (d.drop) {
@@ -182,6 +196,7 @@ class Writer {
   dds_entity_t w_ = 0;
   std::uint64_t written_ = 0;
   std::uint64_t fault_dropped_ = 0, fault_delayed_ = 0;
+  std::shared_ptr<Ingress> ingress_;  // Clock only: the step this process's checks compare with
 };
 
 template <typename M, typename T = Topic<M>>
@@ -191,11 +206,14 @@ class Reader {
     auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     r_ = r;
+    gate_ = IngressGate<M, T>(p.ingress_ptr(), r_);
   }
-  // Takes up to `max` samples (data and instance-state notifications, e.g. a writer that died).
+  // Takes up to `max` samples (data and instance-state notifications, e.g. a writer that died)
+  // that pass the topic's ingress check (ingress.hpp); the others are dropped and counted.
   std::vector<Sample<M>> take(std::size_t max = 1024) {
     std::vector<Sample<M>> out;
     check(Wire<M>::take(r_, out, max), T::name);
+    gate_.filter(out);
     if (detail::faults_active()) [[unlikely]] {
       // A partition: samples from agents on the other side never reach this process.
       std::erase_if(out, [this](const Sample<M>& s) {
@@ -209,6 +227,8 @@ class Reader {
   }
   // Samples the fault layer hid (a partition).
   std::uint64_t fault_ignored() const { return fault_ignored_; }
+  // Samples the ingress check rejected.
+  std::uint64_t rejected() const { return gate_.rejected(); }
   std::uint64_t received() const { return received_; }
   std::uint32_t matched_writers() const {
     dds_subscription_matched_status_t st{};
@@ -222,6 +242,7 @@ class Reader {
   dds_entity_t r_ = 0;
   std::uint64_t received_ = 0;
   std::uint64_t fault_ignored_ = 0;
+  IngressGate<M, T> gate_;
 };
 
 // Blocks until data arrives on any attached reader, the participant is interrupted, or a timeout.

@@ -34,6 +34,7 @@ SWARM_DDS_TOPIC(PublisherReport, "swarm/report")
 // (README "Performance" (d)). Not recorded: its samples are copies of poses the recorder has.
 struct PresenceTopic {
   static constexpr const char* name = "swarm/presence";
+  static constexpr bool presence = true;  // its ingress check: wire::check_presence
   static const dds_qos_t* qos();
 };
 

@@ -37,8 +37,9 @@ enum class Reason : std::uint8_t {
   bad_enum,                     // an enum value outside its type
   inconsistent_sizes,           // sizes that do not fit together (covariance != dim(state)^2, ...)
   not_member,                   // an estimator that is not among its group's members
+  bad_text,                     // a string that is not valid UTF-8 (it would end up in JSON and logs)
 };
-inline constexpr std::size_t kReasonCount = 12;
+inline constexpr std::size_t kReasonCount = 13;
 const char* to_string(Reason r);
 
 // The kinds of swarm process a writer can speak for (the identity grammar).
@@ -64,7 +65,8 @@ Writer parse_identity(std::string_view identity);
 // The identity a process announces for `w` (the inverse of parse_identity; outsider: "").
 std::string identity_of(const Writer& w);
 
-// The Event.source_id of each writer (0 the field service, N + 1 agent N, kLauncherSource).
+// The Event.source_id of each writer (0 the field service, N + 1 agent N, kLauncherSource, ...;
+// a tool: kToolSource or any id above the run's agents that is no process's).
 inline constexpr std::uint32_t kFieldServiceSource = 0;
 inline constexpr std::uint32_t kLauncherSource = 0xFFFFFFF0u;
 inline constexpr std::uint32_t kRecorderSource = 0xFFFFFFF1u;
@@ -162,6 +164,8 @@ struct RejectionCount {
   Reason reason = Reason::accepted;
   std::uint64_t count = 0;
 };
+inline constexpr std::size_t kMaxRejectionRows = 256;  // then further writers count as kOtherWriters
+inline constexpr const char* kOtherWriters = "(other writers)";
 class Rejections {
  public:
   // Counts one rejection; true if it is the first of (writer, reason) in this process.

@@ -60,7 +60,7 @@ class AgentShell final : private driver::AgentPort {
   double world_allowance_s() const;
   double now_s() const;
   void log_notices();
-  void event(const std::string& kind, const std::string& detail);
+  void event(const std::string& kind, const std::string& detail, std::int32_t severity = 0);
   void finish();
 
   const scenario::Scenario& sc_;
