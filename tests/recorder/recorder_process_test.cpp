@@ -252,8 +252,12 @@ TEST_F(RecorderProcess, RejectsAndCountsAnOutsidersSamplesAndAPhantomAgentAndSto
   for (const auto& r : rep["rejected"])
     rejected[r["topic"].get<std::string>() + " " + r["writer"].get<std::string>() + " " + r["reason"].get<std::string>()] +=
         r["count"].get<std::uint64_t>();
-  EXPECT_EQ(rejected["swarm/pose  outsider"], 5u) << rep["rejected"].dump();
-  EXPECT_EQ(rejected["swarm/clock  outsider"], 1u) << rep["rejected"].dump();
+  // Its samples, and the dispose of its instances when its writers go (autodispose) if that
+  // arrives while they are still known: 5 or 6 poses, 1 or 2 clocks.
+  EXPECT_GE(rejected["swarm/pose  outsider"], 5u) << rep["rejected"].dump();
+  EXPECT_LE(rejected["swarm/pose  outsider"], 6u) << rep["rejected"].dump();
+  EXPECT_GE(rejected["swarm/clock  outsider"], 1u) << rep["rejected"].dump();
+  EXPECT_LE(rejected["swarm/clock  outsider"], 2u) << rep["rejected"].dump();
   EXPECT_EQ(rejected["swarm/pose agent-7 agent_out_of_range"], 1u) << rep["rejected"].dump();
   recorder::RunDatabase db(dir + "/run.db");
   EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM poses"), 1);
