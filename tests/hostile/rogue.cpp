@@ -4,11 +4,12 @@
 // and at a chosen step publishes forged samples: the attacks of issue 17, one per --attack.
 //
 //   swarm-rogue --domain D [--config URI] --attack NAME [--identity STRING] [--at-step K]
-//               [--steps N] [--source X,Y] [--min-readers N] [--timeout S]
+//               [--steps N] [--source X,Y] [--min-readers N] [--partition P] [--timeout S]
 //
 // --identity is the USER_DATA of its writers: what a swarm process announces about itself
 // (dds::ParticipantOptions::identity, "agent-3", "field_service"), so the rogue can claim to be
-// one of them. It prints one JSON object (what it wrote, at which step) and exits 0 once every
+// one of them. --partition puts its writers in a partition (secure mode puts each process's
+// writers in its own: `agent.1`). It prints one JSON object (what it wrote, at which step) and exits 0 once every
 // forged sample was acknowledged by the readers it matched; 3 when the run ended (or --timeout
 // passed) before its clock reached --at-step; 2 on a bad flag; 1 on a DDS error.
 #include <dds/dds.h>
@@ -64,6 +65,7 @@ struct Options {
   std::string identity;
   std::uint64_t at_step = 5;
   std::uint64_t steps = 1;
+  std::string partition;           // of every writer; empty: the default partition
   std::uint32_t min_readers = 1;  // readers each writer of the attack must have matched first
   double source_x = 10, source_y = 10;
   double timeout_s = 60;
@@ -90,6 +92,7 @@ Options parse(int argc, char** argv) {
       else if (a == "--config") o.config = value();
       else if (a == "--attack") o.attack = value();
       else if (a == "--identity") o.identity = value();
+      else if (a == "--partition") o.partition = value();
       else if (a == "--at-step") o.at_step = std::stoull(value());
       else if (a == "--steps") o.steps = std::stoull(value());
       else if (a == "--timeout") o.timeout_s = std::stod(value());
@@ -124,7 +127,7 @@ dds_entity_t check(dds_entity_t rc, const std::string& what) {
 // --identity (as swarm processes do, dds/src/entity.cpp) and the topics' own QoS.
 class Rogue {
  public:
-  explicit Rogue(const Options& o) : identity_(o.identity), domain_(o.domain) {
+  explicit Rogue(const Options& o) : identity_(o.identity), partition_(o.partition), domain_(o.domain) {
     if (!o.config.empty()) {
       const dds_entity_t d = dds_create_domain(o.domain, o.config.c_str());
       if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) check(d, "create domain");
@@ -145,11 +148,11 @@ class Rogue {
     return topics_[name] = check(dds_create_topic(participant_, desc, name.c_str(), nullptr, nullptr), name);
   }
   template <typename M>
-  dds_entity_t writer(const dds_topic_descriptor_t* desc, const std::string& partition = {}) {
+  dds_entity_t writer(const dds_topic_descriptor_t* desc) {
     dds_qos_t* q = dds_create_qos();
     dds_copy_qos(q, swarm::dds::Topic<M>::qos());
     if (!identity_.empty()) dds_qset_userdata(q, identity_.data(), identity_.size());
-    const dds_entity_t w = dds_create_writer(parent(partition, true), topic<M>(desc), q, nullptr);
+    const dds_entity_t w = dds_create_writer(parent(partition_, true), topic<M>(desc), q, nullptr);
     dds_delete_qos(q);
     writers_.push_back(check(w, std::string("create writer ") + swarm::dds::Topic<M>::name));
     return w;
@@ -209,7 +212,25 @@ class Rogue {
     return check(e, "create publisher");
   }
 
+ public:
+  // Readers each writer has matched, by topic.
+  json matched() const {
+    json m = json::object();
+    for (dds_entity_t w : writers_) {
+      dds_publication_matched_status_t st{};
+      dds_get_publication_matched_status(w, &st);
+      const dds_entity_t t = dds_get_topic(w);
+      char name[128] = "";
+      dds_get_name(t, name, sizeof name);
+      m[name] = std::max<std::uint32_t>(m.value(name, 0u), st.current_count);
+    }
+    return m;
+  }
+
+ private:
+
   std::string identity_;
+  std::string partition_;
   dds_domainid_t domain_ = 0;
   dds_entity_t participant_ = 0;
   std::vector<dds_entity_t> extra_participants_;
@@ -346,7 +367,7 @@ int run(const Options& o) {
   if (!wait_for_step(o.at_step, group_attack)) {
     std::cout << json{{"attack", o.attack}, {"attacked", false},
                       {"why", seen.stopped ? "the run stopped first" : "timeout before the run's step"},
-                      {"last_step", seen.clock ? json(seen.clock->step) : json(nullptr)}}
+                      {"last_step", seen.clock ? json(seen.clock->step) : json(nullptr)}, {"matched", rogue.matched()}}
                      .dump()
               << std::endl;
     return 3;
@@ -558,7 +579,7 @@ int run(const Options& o) {
   }
   rogue.wait_for_acks(std::chrono::seconds(10));
   std::cout << json{{"attack", o.attack}, {"attacked", true}, {"identity", o.identity}, {"steps", at.steps},
-                    {"written", at.written}, {"refused", at.refused}}
+                    {"written", at.written}, {"refused", at.refused}, {"matched", rogue.matched()}}
                    .dump()
             << std::endl;
   return 0;
