@@ -70,9 +70,17 @@ struct KillOnExit {
   }
 };
 
-// `swarm run SCENARIO --seed 7` in a domain of its own; with `rogue_args`, swarm-rogue started in
-// the same domain first (it waits for the run's clock to reach its --at-step).
-RunResult run(const std::string& scenario, const std::string& name, const std::vector<std::string>& rogue_args = {}) {
+// How a run is attacked: swarm-rogue's flags ("{run}" stands for the run's folder), and a file of
+// the run's folder to wait for before the rogue starts (secure mode: its credentials); without
+// one the rogue starts first and waits for the run's clock to reach its --at-step.
+struct Attack {
+  std::vector<std::string> rogue_args;
+  std::string start_after;
+};
+
+// `swarm run SCENARIO --seed 7 [run_args]` in a domain of its own, attacked by `attack`.
+RunResult run(const std::string& scenario, const std::string& name, const Attack& attack = {},
+              const std::vector<std::string>& run_args = {}) {
   const swarm::runtime::DomainLease lease;
   const std::string domain = std::to_string(lease.domain());
   RunResult r;
@@ -80,18 +88,30 @@ RunResult run(const std::string& scenario, const std::string& name, const std::v
   fs::create_directories(fs::path(r.dir).parent_path());
   Child rogue;
   KillOnExit rogue_guard{&rogue, {}};
-  if (!rogue_args.empty()) {
+  const auto start_rogue = [&] {
     std::vector<std::string> argv = {SWARM_ROGUE, "--domain", domain, "--config", std::getenv("CYCLONEDDS_URI")};
-    argv.insert(argv.end(), rogue_args.begin(), rogue_args.end());
+    for (std::string a : attack.rogue_args) {
+      if (const auto at = a.find("{run}"); at != std::string::npos) a.replace(at, 5, r.dir);
+      argv.push_back(a);
+    }
     rogue = Child::start(argv, r.dir + ".rogue.out");
-  }
-  Child launcher = Child::start({bin("swarm"), "run", scenario, "--seed", kSeed, "--domain", domain, "--json", "--quiet",
-                                 "--out", r.dir},
-                                r.dir + ".stdout");
+  };
+  const bool attacked = !attack.rogue_args.empty();
+  if (attacked && attack.start_after.empty()) start_rogue();
+  std::vector<std::string> argv = {bin("swarm"), "run", scenario, "--seed", kSeed, "--domain", domain, "--json", "--quiet", "--out", r.dir};
+  argv.insert(argv.end(), run_args.begin(), run_args.end());
+  Child launcher = Child::start(argv, r.dir + ".stdout");
   KillOnExit launcher_guard{&launcher, r.dir};
+  if (attacked && !attack.start_after.empty()) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (!fs::exists(r.dir + "/" + attack.start_after) && std::chrono::steady_clock::now() < deadline &&
+           ::waitpid(launcher.pid, nullptr, WNOHANG) == 0)
+      std::this_thread::sleep_for(5ms);
+    start_rogue();
+  }
   r.rc = launcher.wait(150s);
   r.summary = json::parse(launcher.output(), nullptr, false);
-  if (!rogue_args.empty()) {
+  if (attacked) {
     r.rogue_rc = rogue.wait(30s);
     r.rogue = json::parse(rogue.output(), nullptr, false);
   }
@@ -100,7 +120,7 @@ RunResult run(const std::string& scenario, const std::string& name, const std::v
 
 // The unattacked run of `scenario`, run once and kept for every test process of this build (the
 // binaries' modification times are in the key; a lock keeps two test processes from both running it).
-const RunResult& baseline(const std::string& scenario, const std::string& name) {
+const RunResult& baseline(const std::string& scenario, const std::string& name, const std::vector<std::string>& run_args = {}) {
   static std::map<std::string, RunResult> cache;
   if (auto it = cache.find(name); it != cache.end()) return it->second;
   std::string key = name + "-seed" + kSeed;
@@ -120,7 +140,7 @@ const RunResult& baseline(const std::string& scenario, const std::string& name) 
     r.summary = j["summary"];
     r.dir = j["dir"].get<std::string>();
   } else {
-    r = run(scenario, "baseline-" + name);
+    r = run(scenario, "baseline-" + name, {}, run_args);
     if (r.summary.is_object()) std::ofstream(file) << json{{"rc", r.rc}, {"summary", r.summary}, {"dir", r.dir}}.dump();
   }
   ::flock(lock, LOCK_UN);
@@ -215,31 +235,31 @@ TEST(HostilePeer, AnUnattackedRunOfEachScenarioEndsConvergedWithNothingRejected)
 
 TEST(HostilePeer, AForgedPoseOfAgentZeroAtTheSourceIsRejectedAndTheRunDoesNotEndEarly) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "pose", {"--attack", "pose-at-source", "--identity", kImpostor, "--at-step", "5", "--steps", "10"});
+  const RunResult r = run(bowl(), "pose", {{"--attack", "pose-at-source", "--identity", kImpostor, "--at-step", "5", "--steps", "10"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, AForgedClockStopIsRejectedAndTheAgentsKeepStepping) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "clock-stop", {"--attack", "clock-stop", "--at-step", "5"});  // no identity at all
+  const RunResult r = run(bowl(), "clock-stop", {{"--attack", "clock-stop", "--at-step", "5"}});  // no identity at all
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, AClockJumpOfAMillionStepsIsRejectedAndTheAgentsKeepStepping) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "clock-jump", {"--attack", "clock-jump", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "clock-jump", {{"--attack", "clock-jump", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, APoseOfAgentOneWithTheNextIncarnationIsRejectedAndAgentOneIsNotLockedOut) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "incarnation", {"--attack", "incarnation", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "incarnation", {{"--attack", "incarnation", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, PhantomAgentsAreRejectedAndNeverRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "phantom", {"--attack", "phantom-agents", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "phantom", {{"--attack", "phantom-agents", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   const std::string db = r.dir + "/run.db";
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM poses WHERE agent_id >= 3"), 0) << "phantom poses recorded";
@@ -248,7 +268,7 @@ TEST(HostilePeer, PhantomAgentsAreRejectedAndNeverRecorded) {
 
 TEST(HostilePeer, AForgedKillEventIsRejectedAndTheSummaryListsNoFault) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "kill", {"--attack", "forged-kill", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "kill", {{"--attack", "forged-kill", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   EXPECT_EQ(r.summary["faults"], json::array()) << "a kill that never happened is listed";
   EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM events WHERE kind = 'fault_injected'"), 0);
@@ -256,7 +276,7 @@ TEST(HostilePeer, AForgedKillEventIsRejectedAndTheSummaryListsNoFault) {
 
 TEST(HostilePeer, ForgedGroupStatesAreRejectedAndSwarmCheckFindsNoViolation) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "group-state", {"--attack", "forged-group-state", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "group-state", {{"--attack", "forged-group-state", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   Child check = Child::start({bin("swarm"), "check", r.dir, "--json"}, r.dir + ".check.json");
   EXPECT_EQ(check.wait(60s), 0) << check.output();
@@ -267,14 +287,14 @@ TEST(HostilePeer, ForgedGroupStatesAreRejectedAndSwarmCheckFindsNoViolation) {
 
 TEST(HostilePeer, AFloodOfForgedEventsAndStalePosesIsRejectedAndNotRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "flood", {"--attack", "flood", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "flood", {{"--attack", "flood", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM events WHERE kind = 'flood'"), 0);
 }
 
 TEST(HostilePeer, OversizedStringsAreRejectedAndNotRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "oversized-string", {"--attack", "oversized-string", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "oversized-string", {{"--attack", "oversized-string", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   const std::string db = r.dir + "/run.db";
   EXPECT_LT(count_rows(db, "SELECT coalesce(max(length(detail)), 0) FROM events"), 1 << 20);
@@ -286,7 +306,7 @@ TEST(HostilePeer, OversizedStringsAreRejectedAndNotRecorded) {
 // swarm check counts it): the run is unaffected and nothing of it is recorded.
 TEST(HostilePeer, AGroupMessageOverTheSequenceBoundIsNeverDelivered) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "oversized-sequence", {"--attack", "oversized-sequence", "--identity", kImpostor, "--at-step", "5"});
+  const RunResult r = run(bowl(), "oversized-sequence", {{"--attack", "oversized-sequence", "--identity", kImpostor, "--at-step", "5"}});
   expect_attacked(r);
   EXPECT_EQ(r.rogue["refused"].value("swarm/group/msg", ""), "Bad Parameter") << r.rogue.dump();
   EXPECT_EQ(r.rogue["written"].value("swarm/group/msg (unbounded type)", 0), 1) << r.rogue.dump();
@@ -296,14 +316,63 @@ TEST(HostilePeer, AGroupMessageOverTheSequenceBoundIsNeverDelivered) {
 
 TEST(HostilePeer, AForgedGroupEstimateFromAnUnknownEstimatorIsRejectedAndTheGroupKeepsItsCourse) {
   const RunResult& base = baseline(coop(), "coop");
-  const RunResult r = run(coop(), "estimate", {"--attack", "estimate-forged", "--identity", kImpostor, "--at-step", "12", "--steps", "10"});
+  const RunResult r = run(coop(), "estimate", {{"--attack", "estimate-forged", "--identity", kImpostor, "--at-step", "12", "--steps", "10"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, AGroupMessageWithTheLastSequenceNumberFromAgentZeroIsRejectedAndTheGroupForms) {
   const RunResult& base = baseline(coop(), "coop");
   // At the agents' first poses, before any group forms; every agent and the recorder read it.
-  const RunResult r = run(coop(), "group-seq", {"--attack", "group-seq-max", "--identity", kImpostor, "--at-step", "0", "--min-readers", "4"});
+  const RunResult r = run(coop(), "group-seq", {{"--attack", "group-seq-max", "--identity", kImpostor, "--at-step", "0", "--min-readers", "4"}});
   expect_rejected_and_unaffected(base, r);
   EXPECT_EQ(r.summary["groups"].size(), base.summary["groups"].size()) << r.summary["groups"].dump();
+}
+
+// ---- secure mode (swarm run --secure): the forged samples are never delivered ----------------
+
+namespace {
+
+bool secure_mode_built() {
+  const std::string out = fresh_dir("hostile-help") + ".out";
+  Child help = Child::start({bin("swarm"), "run", "--help"}, out);
+  help.wait(30s);
+  return help.output().find("--secure") != std::string::npos;
+}
+
+}  // namespace
+
+// A rogue without the run's credentials (the shipped configuration only) matches no endpoint of
+// a secure run: it never sees the clock, so it never attacks, and none of its writers has a reader.
+TEST(HostilePeerSecure, ARogueWithoutCredentialsMatchesNothingAndTheRunIsUnaffected) {
+  if (!secure_mode_built()) GTEST_SKIP() << "swarm run has no --secure in this build";
+  const RunResult& base = baseline(bowl(), "bowl-secure", {"--secure"});
+  ASSERT_TRUE(base.summary.is_object());
+  const RunResult r = run(bowl(), "secure-outsider",
+                          {{"--attack", "pose-at-source", "--identity", "agent-0", "--at-step", "5", "--timeout", "20"}},
+                          {"--secure"});
+  EXPECT_EQ(r.rogue_rc, 3) << r.rogue.dump();
+  ASSERT_TRUE(r.rogue.is_object()) << r.rogue_rc;
+  EXPECT_FALSE(r.rogue.value("attacked", true));
+  for (const auto& [topic, n] : r.rogue["matched"].items()) EXPECT_EQ(n, 0) << topic;
+  EXPECT_EQ(difference(base, r), "") << r.dir;
+}
+
+// A rogue with agent 1's credentials (its certificate, key and permissions, from the run's
+// folder) may write only in agent 1's partition; what it writes there naming agent 0 is dropped
+// by every reader: the forged pose is never delivered (not to the world, not to the recording).
+TEST(HostilePeerSecure, ARogueWithAgentOnesCredentialsCannotDeliverAgentZerosPose) {
+  if (!secure_mode_built()) GTEST_SKIP() << "swarm run has no --secure in this build";
+  const RunResult& base = baseline(bowl(), "bowl-secure", {"--secure"});
+  ASSERT_TRUE(base.summary.is_object());
+  const std::string uri = std::string(std::getenv("CYCLONEDDS_URI")) + ",file://{run}/security/agent-1.xml";
+  const RunResult r = run(bowl(), "secure-agent1",
+                          {{"--config", uri, "--attack", "pose-at-source", "--identity", "agent-1", "--partition", "agent.1",
+                            "--at-step", "5", "--steps", "10"},
+                           "security/agent-1.xml"},
+                          {"--secure"});
+  expect_attacked(r);
+  EXPECT_GT(r.rogue["matched"].value("swarm/pose", 0), 0) << "the rogue's pose writer matched no reader: " << r.rogue.dump();
+  EXPECT_EQ(difference(base, r), "") << r.dir;
+  EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM poses WHERE agent_id = 0 AND x = 10 AND y = 10"), 0)
+      << "the forged pose was recorded";
 }

@@ -157,9 +157,19 @@ class Rogue {
     writers_.push_back(check(w, std::string("create writer ") + swarm::dds::Topic<M>::name));
     return w;
   }
+  // With --partition (secure mode, where every process writes in a partition of its own), the
+  // readers read every partition.
   template <typename M>
   dds_entity_t reader(const dds_topic_descriptor_t* desc) {
-    return check(dds_create_reader(participant_, topic<M>(desc), swarm::dds::Topic<M>::qos(), nullptr),
+    dds_entity_t parent = participant_;
+    if (!partition_.empty()) {
+      dds_qos_t* q = dds_create_qos();
+      const char* all[] = {"", "*"};
+      dds_qset_partition(q, 2, all);
+      parent = check(dds_create_subscriber(participant_, q, nullptr), "create subscriber");
+      dds_delete_qos(q);
+    }
+    return check(dds_create_reader(parent, topic<M>(desc), swarm::dds::Topic<M>::qos(), nullptr),
                  std::string("create reader ") + swarm::dds::Topic<M>::name);
   }
   // A writer of swarm/group/msg whose type is rogue::GroupMessage announced as
