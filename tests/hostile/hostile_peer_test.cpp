@@ -292,24 +292,30 @@ TEST(HostilePeer, AFloodOfForgedEventsAndStalePosesIsRejectedAndNotRecorded) {
   EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM events WHERE kind = 'flood'"), 0);
 }
 
-TEST(HostilePeer, OversizedStringsAreRejectedAndNotRecorded) {
+// 16 MiB strings: rejected and counted where they arrive, or never sent at all (a configuration
+// whose MaxSampleSize is below them drops them in the rogue's own Cyclone, and in every receiver's).
+TEST(HostilePeer, OversizedStringsAreRejectedOrNeverDeliveredAndNotRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
   const RunResult r = run(bowl(), "oversized-string", {{"--attack", "oversized-string", "--identity", kImpostor, "--at-step", "5"}});
-  expect_rejected_and_unaffected(base, r);
+  ASSERT_EQ(r.rogue_rc, 0) << r.rogue.dump();
+  ASSERT_TRUE(r.rogue.value("attacked", false)) << r.rogue.dump();
+  EXPECT_EQ(difference(base, r), "") << r.dir;
   const std::string db = r.dir + "/run.db";
   EXPECT_LT(count_rows(db, "SELECT coalesce(max(length(detail)), 0) FROM events"), 1 << 20);
   EXPECT_LT(count_rows(db, "SELECT coalesce(max(length(reason)), 0) FROM clock"), 1 << 20);
+  EXPECT_TRUE(processes_mentioning(r.dir).empty()) << "processes of the run are left";
 }
 
 // Over the IDL's bound (MAX_AGENTS): the real type's writer refuses it, and a sample of an
-// unbounded look-alike type is dropped by every reader's deserializer (never delivered, so no
-// swarm check counts it): the run is unaffected and nothing of it is recorded.
+// unbounded look-alike type is dropped by every reader's deserializer (or, over the
+// configuration's MaxSampleSize, by the rogue's own Cyclone): never delivered, so nothing counts
+// it; the run is unaffected and nothing of it is recorded.
 TEST(HostilePeer, AGroupMessageOverTheSequenceBoundIsNeverDelivered) {
   const RunResult& base = baseline(bowl(), "bowl");
   const RunResult r = run(bowl(), "oversized-sequence", {{"--attack", "oversized-sequence", "--identity", kImpostor, "--at-step", "5"}});
-  expect_attacked(r);
+  ASSERT_EQ(r.rogue_rc, 0) << r.rogue.dump();
+  ASSERT_TRUE(r.rogue.value("attacked", false)) << r.rogue.dump();
   EXPECT_EQ(r.rogue["refused"].value("swarm/group/msg", ""), "Bad Parameter") << r.rogue.dump();
-  EXPECT_EQ(r.rogue["written"].value("swarm/group/msg (unbounded type)", 0), 1) << r.rogue.dump();
   EXPECT_EQ(difference(base, r), "") << r.dir;
   EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM group_messages"), 0);
 }
