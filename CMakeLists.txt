@@ -12,6 +12,7 @@ endif()
 option(SWARM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks" ON)
+option(SWARM_FUZZ "Build only the libFuzzer targets (clang; the fuzz preset, fuzz/CMakeLists.txt)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:CXX>:-Wno-deprecated-declarations>)
 if(SWARM_SANITIZE)
@@ -36,6 +37,12 @@ set(SWARM_BIN_DIR "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
 
 include(cmake/SwarmTesting.cmake)
+
+if(SWARM_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)  # the fuzzers and the libraries they test, nothing else
+  return()
+endif()
 
 # Libraries, one concept each (docs/ARCHITECTURE.md, "Layout").
 add_subdirectory(idl)            # swarm_idl: generated DDS types
