@@ -1,5 +1,6 @@
 #include "swarm/scenario/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -27,6 +28,50 @@ std::string format_error(const std::string& file, int line, const std::string& k
   out += ": ";
   if (!key.empty()) out += key + ": ";
   return out + message;
+}
+
+// Where each of the first `max` documents of `text` starts and where its root node is. Not
+// YAML::LoadAll: yaml-cpp 0.7 (Debian 12) loops forever in it, allocating a null document per turn,
+// on malformed text such as a leading ',' (the parser reports a document without consuming
+// anything; fixed upstream in jbeder/yaml-cpp#1319). Throws YAML::ParserException like YAML::Load.
+struct DocumentMarks {
+  YAML::Mark start, root;
+};
+class DocumentReader : public YAML::EventHandler {
+ public:
+  std::vector<DocumentMarks> docs;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    docs.push_back({m, m});
+    at_root_ = true;
+  }
+  void OnDocumentEnd() override { at_root_ = false; }
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (at_root_) docs.back().root = m;
+    at_root_ = false;
+  }
+  bool at_root_ = false;
+};
+
+std::vector<DocumentMarks> read_documents(const std::string& text, int max) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentReader reader;
+  for (int i = 0; i < max && parser.HandleNextDocument(reader); ++i) {
+  }
+  return reader.docs;
 }
 
 int dims_of(const std::string& kind) {
@@ -531,14 +576,19 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
                         const std::vector<Override>& overrides) {
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
     // A second document (after `---`) would be ignored: refuse it rather than run half a file.
+    const std::vector<DocumentMarks> docs = read_documents(yaml_text, 2);
+    if (docs.size() > 1 && docs[1].start.pos == docs[0].start.pos) {  // the parser is stuck
+      const YAML::Mark& at = docs[1].start;
+      throw ScenarioError(source_name, at.line >= 0 ? at.line + 1 : 0, "(yaml)",
+                          "malformed YAML: the parser cannot read past column " + std::to_string(at.column + 1));
+    }
     if (docs.size() > 1) {
-      const int line = docs[1].Mark().line >= 0 ? docs[1].Mark().line + 1 : 0;
+      const int line = docs[1].root.line >= 0 ? docs[1].root.line + 1 : 0;
       throw ScenarioError(source_name, line, "(yaml)",
                           "a scenario is one YAML document; a second one (after ---) starts here");
     }
-    if (!docs.empty()) root = docs.front();
+    root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(yaml)", e.msg);
   }

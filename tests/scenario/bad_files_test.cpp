@@ -53,6 +53,22 @@ TEST(Scenario, ALeadingDocumentMarkerIsOneDocument) {
   EXPECT_NO_THROW((void)parse_scenario("---\nfield: {kind: bowl}\nagents: {positions: [[0, 0]]}\n", "one.yaml"));
 }
 
+// yaml-cpp 0.7's LoadAll never returns on these (it allocates a null document per turn); the
+// loader reads at most two documents and names the place. Found by the scenario fuzzer
+// (fuzz/scenario_fuzzer.cpp).
+TEST(Scenario, MalformedYamlThatYamlCppLoopsOnIsRejectedNotHung) {
+  for (const char* text : {",\n", ",eed: 1\nagents: {positions: [[0, 0]]}\n"}) {
+    try {
+      (void)parse_scenario(text, "bad.yaml");
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.key(), "(yaml)") << e.what();
+      EXPECT_EQ(e.line(), 1) << e.what();
+      EXPECT_NE(e.message().find("malformed YAML"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Scenario, AnEmptyFileIsRejected) {
   EXPECT_THROW((void)parse_scenario("", "empty.yaml"), ScenarioError);
   EXPECT_THROW((void)parse_scenario("# only a comment\n", "empty.yaml"), ScenarioError);
