@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, command 2: install what is needed, build, and run every test: the default suite
 # (unit + integration), then the longer soak/fault suites behind their labels, then the interop
-# label (Fast DDS beside a run) one test at a time.
+# label (Fast DDS beside a run) one test at a time. Between them, the fuzzers: a clang configuration
+# of their own (the fuzz preset, fuzz/CMakeLists.txt), each run for a bounded time (60 s) on its
+# corpus; a crash, leak, UBSan error, out-of-memory or hang fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
@@ -9,5 +11,8 @@ cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release -LE 'soak|fault|interop'
 ctest --preset release -L 'soak|fault' --no-tests=ignore
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+ctest --preset fuzz
 # Another vendor's DDS beside a run, alone on the machine (tests/interop/CMakeLists.txt says why).
 ctest --preset release -L interop -j1 --no-tests=ignore

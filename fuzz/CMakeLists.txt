@@ -17,7 +17,7 @@ add_link_options(-fsanitize=address,undefined)
 
 # The libraries under test and what they link. EXCLUDE_FROM_ALL: only what a fuzzer links is built
 # (the process shells in these folders are not).
-foreach(dir core messages faults field_service scenario)
+foreach(dir idl core messages faults field_service scenario wire)
   add_subdirectory("${SWARM_SOURCE_DIR}/${dir}" "${CMAKE_CURRENT_BINARY_DIR}/lib/${dir}" EXCLUDE_FROM_ALL)
 endforeach()
 
@@ -77,3 +77,22 @@ file(WRITE "${SWARM_FUZZ_WORK}/scenario/yaml.dict"
 swarm_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS swarm_scenario swarm_field
                  SEEDS "${scenario_seeds}" "${SWARM_SOURCE_DIR}/scenarios"
                  DICT "${SWARM_FUZZ_WORK}/scenario/yaml.dict")
+
+# ---- the ingress checks (swarm_wire), on serialized samples --------------------------------------
+# swarm_fuzz_codec: CDR bytes <-> messages through Cyclone's deserialiser and swarm_dds's own
+# conversions (wire_codec.cpp compiles dds/src/topics.cpp). Seeds: every topic's samples as a run
+# writes them and the attacks of issue 17, written at build time by write_wire_seeds.
+add_library(swarm_fuzz_codec STATIC wire_codec.cpp)
+target_include_directories(swarm_fuzz_codec PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" PRIVATE "${SWARM_SOURCE_DIR}/dds/include")
+target_link_libraries(swarm_fuzz_codec PUBLIC swarm_messages PRIVATE swarm_idl swarm_faults swarm_wire CycloneDDS::ddsc)
+add_executable(write_wire_seeds write_wire_seeds.cpp)
+target_link_libraries(write_wire_seeds PRIVATE swarm_fuzz_codec)
+set(wire_seeds "${SWARM_FUZZ_WORK}/wire/seeds")
+add_custom_command(OUTPUT "${wire_seeds}/.written"
+                   COMMAND write_wire_seeds "${wire_seeds}"
+                   COMMAND ${CMAKE_COMMAND} -E touch "${wire_seeds}/.written"
+                   DEPENDS write_wire_seeds
+                   COMMENT "Writing the wire fuzzer's seeds (samples of every topic, the attacks of issue 17)")
+add_custom_target(wire_seeds ALL DEPENDS "${wire_seeds}/.written")
+
+swarm_add_fuzzer(wire SOURCES wire_fuzzer.cpp LIBS swarm_wire swarm_fuzz_codec SEEDS "${wire_seeds}")
