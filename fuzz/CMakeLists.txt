@@ -25,6 +25,7 @@ set(SWARM_FUZZ_WORK "${CMAKE_CURRENT_BINARY_DIR}/work")
 # swarm_add_fuzzer(NAME SOURCES ... LIBS ... SEEDS dir... [DICT file])
 # NAME_fuzzer, and the CTest test fuzz.NAME: NAME_fuzzer on work/NAME/corpus (where it adds what it
 # finds) and the seed folders, crash inputs in work/NAME/ (their paths are in the test's output).
+# fuzz/regressions/NAME/ holds inputs that once failed: every run replays them first.
 function(swarm_add_fuzzer name)
   cmake_parse_arguments(F "" "DICT" "SOURCES;LIBS;SEEDS" ${ARGN})
   add_executable(${name}_fuzzer ${F_SOURCES})
@@ -75,7 +76,7 @@ file(WRITE "${SWARM_FUZZ_WORK}/scenario/yaml.dict"
      "\"18446744073709551615\"\n\"#--set \"\n")
 
 swarm_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS swarm_scenario swarm_field
-                 SEEDS "${scenario_seeds}" "${SWARM_SOURCE_DIR}/scenarios"
+                 SEEDS "${scenario_seeds}" "${SWARM_SOURCE_DIR}/scenarios" "${CMAKE_CURRENT_SOURCE_DIR}/regressions/scenario"
                  DICT "${SWARM_FUZZ_WORK}/scenario/yaml.dict")
 
 # ---- the ingress checks (swarm_wire), on serialized samples --------------------------------------
@@ -95,4 +96,5 @@ add_custom_command(OUTPUT "${wire_seeds}/.written"
                    COMMENT "Writing the wire fuzzer's seeds (samples of every topic, the attacks of issue 17)")
 add_custom_target(wire_seeds ALL DEPENDS "${wire_seeds}/.written")
 
-swarm_add_fuzzer(wire SOURCES wire_fuzzer.cpp LIBS swarm_wire swarm_fuzz_codec SEEDS "${wire_seeds}")
+swarm_add_fuzzer(wire SOURCES wire_fuzzer.cpp LIBS swarm_wire swarm_fuzz_codec
+                 SEEDS "${wire_seeds}" "${CMAKE_CURRENT_SOURCE_DIR}/regressions/wire")

@@ -79,8 +79,16 @@ void verify(const msg::Pose& m, const Verifier& v, bool presence) {
   v.mode(m.mode);
   v.number(m.time_s), v.number(m.position), v.number(m.velocity), v.number(m.heading);
   v.step(m.step);
-  if (v.pub.has_incarnation) v.require(m.incarnation == v.pub.incarnation, "one incarnation per process");
-  v.require(m.incarnation >= v.ctx.newest_incarnation(m.agent_id), "no stale incarnation");
+  // One incarnation per process; a new process of an agent comes back with a newer one, not far
+  // beyond. (A known process keeps its incarnation after a newer one appeared: a forged newer
+  // incarnation must not lock the agent's own process out.)
+  if (v.pub.has_incarnation) {
+    v.require(m.incarnation == v.pub.incarnation, "one incarnation per process");
+  } else {
+    const std::uint32_t newest = v.ctx.newest_incarnation(m.agent_id);
+    v.require(m.incarnation >= newest && m.incarnation - newest <= v.ctx.limits.incarnation_ahead,
+              "a new process of an agent: no stale incarnation, none far ahead");
+  }
 }
 void verify(const msg::Reading& m, const Verifier& v) {
   v.written_by_field_service();

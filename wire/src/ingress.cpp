@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 namespace swarm::wire {
 
@@ -76,10 +77,16 @@ std::string identity_of(const Writer& w) {
 
 Context::Context(std::uint32_t agents_, msg::Step max_steps_) : agents(agents_), max_steps(max_steps_), incarnation(agents_, 0) {}
 
+namespace {
+// a + b, at most 2^64 - 1: a window beyond a step near 2^64 (a forged clock's) must not wrap
+// round to a small one that rejects every sample after it.
+msg::Step plus(msg::Step a, msg::Step b) { return a > std::numeric_limits<msg::Step>::max() - b ? std::numeric_limits<msg::Step>::max() : a + b; }
+}  // namespace
+
 bool Context::step_ok(msg::Step s) const {
   const msg::Step ahead = limits.step_ahead;
-  if (max_steps > 0 && s > max_steps + ahead) return false;
-  if (step_known && lockstep && s > step + ahead) return false;
+  if (max_steps > 0 && s > plus(max_steps, ahead)) return false;
+  if (step_known && lockstep && s > plus(step, ahead)) return false;
   return true;
 }
 
@@ -199,7 +206,7 @@ Reason check(const msg::Clock& m, const Publication& pub, const Context& c) {
   if (!fin(m.time_s, c.limits) || !fin(m.dt, c.limits) || !(m.dt > 0.0)) return Reason::non_finite;
   if (c.agents > 0 && m.live_agents > c.agents) return Reason::agent_out_of_range;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
-  if (c.step_known && m.lockstep && m.step > c.step + c.limits.clock_jump) return Reason::step_out_of_window;
+  if (c.step_known && m.lockstep && m.step > plus(c.step, c.limits.clock_jump)) return Reason::step_out_of_window;
   return Reason::accepted;
 }
 

@@ -1,0 +1,2 @@
+,eed: 1
+agents: {positions: [[0, 0]]}
