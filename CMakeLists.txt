@@ -52,6 +52,7 @@ add_subdirectory(surface)        # swarm_surface: 3D level-surface curve trackin
 add_subdirectory(agent)          # swarm_agent (pure logic) + swarm-agent
 add_subdirectory(driver)         # swarm_driver: the agent's and the world's step drivers (pure)
 add_subdirectory(dds)            # swarm_dds: RAII over the Cyclone C API, message conversion
+add_subdirectory(security)       # swarm_security: secure mode's run CA, identities, signed governance and permissions
 add_subdirectory(runtime)        # swarm_runtime: process shells' common parts (logging, config, signals)
 add_subdirectory(sim)            # swarm_sim: the in-memory bus and lock-step driver
 add_subdirectory(isolation)      # swarm_isolation: network namespaces per process, nft faults, compose files

@@ -51,6 +51,10 @@ void add_run(CLI::App& app, int& exit_code) {
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  run->add_flag("--secure", opts->secure,
+                "DDS Security: a CA, one identity and signed permissions per process made in RUN/security (0600);\n"
+                "each agent may write only its own samples, only the field service the clock and readings, and\n"
+                "outsiders without credentials match nothing (as the scenario's `security: secure`; docs/SECURITY.md)");
   run->add_option("--isolation", opts->isolation,
                   "none: every process on this machine's loopback (default). netns: every process (agents, field\n"
                   "service, recorder, and the launcher's observer) in a network namespace of its own, joined by a\n"

@@ -32,7 +32,8 @@ using SteadyClock = std::chrono::steady_clock;
 template <typename M>
 class TapReader {
  public:
-  TapReader(dds::Participant& p, dds_entity_t waitset, const std::string& partition = {}) {
+  TapReader(dds::Participant& p, dds_entity_t waitset, const std::string& partition = {})
+      : secure_(p.security() == dds::Security::secure) {
     dds_qos_t* q = dds_create_qos();
     dds_copy_qos(q, dds::Topic<M>::qos());
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
@@ -52,7 +53,7 @@ class TapReader {
       if (buf_.empty()) break;
       const double now = runtime::wall_seconds();
       for (const auto& s : buf_)
-        if (s.valid) {
+        if (s.valid && !forged(s)) {
           if constexpr (std::is_same_v<M, msg::PublisherReport>) db.add(s.data, now);
           else db.add(s.data, now, writer_of(s.publication));
           if constexpr (requires { s.data.agent_id; }) agents_.insert(s.data.agent_id);
@@ -64,6 +65,19 @@ class TapReader {
     return n;
   }
   std::uint64_t received() const { return received_; }
+  // Secure mode: a sample that names another agent than its writer's partition (dds::Reader::take
+  // drops the same); never stored.
+  bool forged(const dds::Sample<M>& s) {
+    if constexpr (dds::detail::names_its_writer<M>) {
+      const auto sender = dds::detail::sender_of(s.data);
+      if (secure_ && sender && !dds::detail::sender_matches_writer(r_, s.publication, *sender, writer_agents_)) {
+        ++forged_;
+        return true;
+      }
+    }
+    return false;
+  }
+  std::uint64_t forged_count() const { return forged_; }
   // Who wrote through `publication`: the identity its writer announced (a swarm process's name,
   // dds::writer_identity), once per writer; empty when it announced none (the database then
   // names the writer from the sample, recorder::writer_of).
@@ -87,6 +101,9 @@ class TapReader {
   std::vector<dds::Sample<M>> buf_;
   std::map<dds_instance_handle_t, std::string> writers_;
   std::uint64_t received_ = 0;
+  bool secure_ = false;
+  std::uint64_t forged_ = 0;
+  std::map<dds_instance_handle_t, std::optional<std::uint32_t>> writer_agents_;
   std::set<msg::AgentId> agents_;
 };
 
@@ -167,7 +184,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     db.flush();
   }
 
-  dds::Participant participant;
+  // (Its identity names no writer, it has none: in secure mode it is whose credentials these are.)
+  dds::Participant participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "recorder"});
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
   const dds_entity_t ws = waitset.get();
@@ -241,7 +259,11 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   db.end_run(runtime::wall_seconds(), "stopped by signal " + std::to_string(runtime::stop_signal()));
   nlohmann::json by_writer = nlohmann::json::object();
   for (const auto& [key, n] : db.counts()) by_writer[key.first][key.second] = n;
-  const nlohmann::json rep = {
+  // Secure mode: samples not stored because they named another agent than their writer.
+  const std::uint64_t forged = poses.forged_count() + readings.forged_count() + measurements.forged_count() +
+                               group_messages.forged_count() + estimates.forged_count() + switches.forged_count();
+  if (forged > 0) log->warn("secure mode: {} samples named another agent than their writer and were not stored", forged);
+  nlohmann::json rep = {
       {"process", "recorder"},
       {"pid", ::getpid()},
       {"database", db_path},
@@ -263,6 +285,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
       {"by_writer", by_writer},
       {"completeness", comp},
   };
+  if (participant.security() == dds::Security::secure) rep["forged_dropped"] = forged;
   runtime::write_report(flags.run_dir, "recorder", rep);
   if (comp["recorded_everything"].get<bool>())
     log->info("recorded everything: {} rows", db.rows());

@@ -23,6 +23,7 @@
 #include "swarm/launcher/supervisor.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
+#include "swarm/security/credentials.hpp"
 
 namespace swarm::bench {
 namespace fs = std::filesystem;
@@ -218,20 +219,34 @@ class Bench {
   }
 
   // ---- swarm: the field service answering one probe agent ----------------------------------------
-  RoundTrips field_service_round_trips(const std::string& name, double latency_ms, int samples, int warmup) const {
+  // `secure`: both with DDS Security (credentials made in RUN/security, as `swarm run --secure`).
+  RoundTrips field_service_round_trips(const std::string& name, double latency_ms, int samples, int warmup,
+                                       bool secure = false,
+                                       security::DataProtection data = security::DataProtection::encrypt) const {
     runtime::DomainLease lease;
     const std::string sc = scenario(name, 1, "{mode: wallclock, rate_hz: 1}", 1000000, latency_ms);
     const fs::path run_dir = dir_ / name;
+    fs::remove_all(run_dir);
     fs::create_directories(run_dir);
+    std::optional<security::RunCredentials> creds;
+    if (secure) creds.emplace(security::RunCredentials::create(run_dir / "security", lease.domain(), {"field_service", "agent-0"}, data));
+    const auto uri = [&](const std::string& who) {
+      return creds ? uri_for(2) + ",file://" + creds->config_file(who).string() : uri_for(2);
+    };
     launcher::Supervisor sup;
-    sup.start(child(name + "-field_service",
-                    {bin_ + "/swarm-field-service", "--scenario", sc, "--agents", "1", "--seed", "1", "--run-dir",
-                     run_dir.string(), "--log-level", "info", "--domain", std::to_string(lease.domain()),
-                     "--start-timeout", "60"},
-                    2));
+    launcher::ChildSpec world = child(name + "-field_service",
+                                      {bin_ + "/swarm-field-service", "--scenario", sc, "--agents", "1", "--seed", "1", "--run-dir",
+                                       run_dir.string(), "--log-level", "info", "--domain", std::to_string(lease.domain()),
+                                       "--start-timeout", "60"},
+                                      2);
+    if (secure) {
+      world.argv.insert(world.argv.end(), {"--security", "secure"});
+      world.env = {"CYCLONEDDS_URI=" + uri("field_service")};
+    }
+    sup.start(world);
     RoundTrips r;
     try {
-      r = pose_reading_round_trips(lease.domain(), uri_for(2), samples, warmup, latency_ms);
+      r = pose_reading_round_trips(lease.domain(), uri("agent-0"), samples, warmup, latency_ms, secure);
     } catch (...) {
       sup.stop_all(std::chrono::milliseconds(3000));
       throw;
@@ -241,8 +256,10 @@ class Bench {
   }
 
   // ---- swarm run --------------------------------------------------------------------------------
-  launcher::RunOutcome run(const std::string& scenario_path, const std::string& name, std::optional<int> domain) const {
+  launcher::RunOutcome run(const std::string& scenario_path, const std::string& name, std::optional<int> domain,
+                          bool secure = false) const {
     launcher::RunOptions o;
+    o.secure = secure;
     o.scenario = scenario_path;
     o.out_dir = (dir_ / name).string();
     fs::remove_all(o.out_dir);
@@ -407,6 +424,58 @@ json run_bench(const BenchOptions& options) {
     result["startup"] = startup;
   }
 
+  // (g) secure mode (docs/SECURITY.md): the round trip of (a) and the start-up of (e), plain and
+  // secure, measured one after the other (--quick only with --only secure: CI's quick bench stays as it was).
+  if (b.want("secure") && (!quick || options.only.count("secure") > 0)) {
+    json sec = json::object();
+    const int samples = quick ? 300 : 3000, warmup = quick ? 30 : 200;
+    json rt = json::object();
+    for (const bool secure : {false, true}) {
+      const std::string mode = secure ? "secure" : "plain";
+      b.say("pose -> reading round trip through swarm-field-service, " + mode + " ...");
+      const RoundTrips r = b.field_service_round_trips("secure-roundtrip-" + mode, 0.0, samples, warmup, secure);
+      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)}, {"p99", quantile(r.rtt_us, 0.99)}, {"samples", r.rtt_us.size()}, {"lost", r.lost}};
+    }
+    // What the payload's protection costs: secure mode with the samples signed only, or neither
+    // signed nor encrypted (discovery still encrypted, access control still on).
+    for (const auto& [mode, data] : {std::pair{"secure_sign", security::DataProtection::sign},
+                                     std::pair{"secure_none", security::DataProtection::none}}) {
+      b.say(std::string("pose -> reading round trip through swarm-field-service, ") + mode + " ...");
+      const RoundTrips r = b.field_service_round_trips(std::string("secure-roundtrip-") + mode, 0.0, samples, warmup, true, data);
+      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)}, {"p99", quantile(r.rtt_us, 0.99)}, {"samples", r.rtt_us.size()}, {"lost", r.lost}};
+    }
+    rt["ratio_median"] = ratio(rt["secure"]["median"].get<double>(), rt["plain"]["median"].get<double>());
+    rt["ratio_p99"] = ratio(rt["secure"]["p99"].get<double>(), rt["plain"]["p99"].get<double>());
+    sec["roundtrip_us"] = rt;
+    json st = json::object();
+    for (const int n : quick ? std::vector<int>{3} : std::vector<int>{16, 48}) {
+      json row = json::object();
+      for (const bool secure : {false, true}) {
+        if (runtime::stop_requested()) break;
+        const std::string mode = secure ? "secure" : "plain";
+        b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + mode + " ...");
+        const std::string name = "secure-startup-" + std::to_string(n) + "-" + mode;
+        const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", 100, 0.0), name, std::nullopt, secure);
+        const json& s = out.summary;
+        row[mode] = {{"ready_s", s["startup"]["all_agents_ready_s"]}, {"wall_time_s", s["wall_time_s"]},
+                     {"steps_per_s", lockstep_rate(b.dir() / name)}, {"steps", s["steps"]},
+                     {"credentials_s", s["security"].value("credentials_s", json(nullptr))},
+                     {"rss_mb", s["startup"]["rss_mb_per_agent_median"]},
+                     {"process_failures", s["process_failures"].size()}};
+      }
+      const auto r = [&](const char* key) {
+        return row.contains("secure") && row["secure"][key].is_number() && row["plain"][key].is_number()
+                   ? ratio(row["secure"][key].get<double>(), row["plain"][key].get<double>())
+                   : json(nullptr);
+      };
+      row["ratio_ready"] = r("ready_s");
+      row["ratio_steps_per_s"] = r("steps_per_s");
+      st[std::to_string(n)] = row;
+    }
+    sec["startup"] = st;
+    result["secure"] = sec;
+  }
+
   // (d) wall-clock deadline misses.
   if (b.want("wallclock")) {
     json wall = json::object();
@@ -524,6 +593,25 @@ std::string format_bench(const json& r) {
       row("    rss_mb per agent (median)", num(v["rss_mb"], "%.1f"), num(raw.value("rss_mb", json(nullptr)), "%.1f"),
           num(v["ratio_rss"], "%.2f"), "< 12 MB");
     }
+  if (r.contains("secure")) {
+    // Columns: secure, plain, secure / plain.
+    const auto& rt = r["secure"]["roundtrip_us"];
+    row("(g) secure: round trip median, us", num(rt["secure"]["median"], "%.1f"), num(rt["plain"]["median"], "%.1f") + " plain",
+        num(rt["ratio_median"], "%.2f"), "");
+    row("    p99, us", num(rt["secure"]["p99"], "%.1f"), num(rt["plain"]["p99"], "%.1f") + " plain", num(rt["ratio_p99"], "%.2f"), "");
+    for (const char* mode : {"secure_sign", "secure_none"})
+      if (rt.contains(mode))
+        row(std::string("    median, us, data ") + (std::string(mode) == "secure_sign" ? "signed only" : "not protected"),
+            num(rt[mode]["median"], "%.1f"), num(rt["plain"]["median"], "%.1f") + " plain", "", "");
+    for (const auto& [k, v] : r["secure"]["startup"].items()) {
+      if (!v.contains("secure")) continue;
+      row("(g) secure: start-up ready_s, " + k + " agents", num(v["secure"]["ready_s"], "%.2f"), num(v["plain"]["ready_s"], "%.2f") + " plain",
+          num(v["ratio_ready"], "%.2f"), "");
+      row("    lock-step steps/s", num(v["secure"]["steps_per_s"], "%.1f"), num(v["plain"]["steps_per_s"], "%.1f") + " plain",
+          num(v["ratio_steps_per_s"], "%.2f"), "");
+      row("    credentials made in, s", num(v["secure"]["credentials_s"], "%.3f"), "", "", "");
+    }
+  }
   if (r.contains("formation"))
     for (const auto& [k, v] : r["formation"].items()) {
       if (v.contains("error")) { row("(f) group formation, " + k + " agents", "error", "n/a", "", v["error"].get<std::string>()); continue; }

@@ -11,10 +11,15 @@
 namespace swarm::bench {
 using Clock = std::chrono::steady_clock;
 
-RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms) {
+RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms,
+                                    bool secure) {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain);
   po.config = dds_config;
+  if (secure) {
+    po.identity = "agent-0";
+    po.security = dds::Security::secure;
+  }
   dds::Participant p(po);
   dds::Writer<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::agent_partition(0));

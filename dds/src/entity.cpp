@@ -1,9 +1,12 @@
 #include "swarm/dds/entity.hpp"
 
+#include "swarm/dds/topics.hpp"
+
 #include <string>
 
 #include <atomic>
 #include <cstring>
+#include <stdexcept>
 
 namespace swarm::dds {
 
@@ -17,11 +20,38 @@ dds_entity_t check(dds_entity_t rc, const char* what) {
 
 namespace {
 std::atomic<dds_domainid_t> g_default_domain{0};
-}
+std::atomic<Security> g_default_security{Security::plain};
+// The participant QoS property that marks a secure-mode participant, so that writer_identity can
+// tell from a reader alone (Cyclone ignores properties outside "dds.sec."; not propagated).
+constexpr const char* kSecureProperty = "swarm.security";
+constexpr const char* kAgentPrefix = "agent.";
+}  // namespace
 void set_default_domain(dds_domainid_t domain) { g_default_domain.store(domain); }
 dds_domainid_t default_domain() { return g_default_domain.load(); }
+void set_default_security(Security s) { g_default_security.store(s); }
+Security default_security() { return g_default_security.load(); }
 
-Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity) {
+std::string process_partition(const std::string& identity) {
+  if (identity.rfind("agent-", 0) == 0) return kAgentPrefix + identity.substr(6);
+  return identity;
+}
+
+std::string partition_identity(const std::string& partition) {
+  if (partition_agent(partition)) return "agent-" + partition.substr(6);
+  return partition;
+}
+
+std::optional<std::uint32_t> partition_agent(const std::string& partition) {
+  if (partition.rfind(kAgentPrefix, 0) != 0 || partition.size() == 6 || partition.size() > 16) return std::nullopt;
+  if (partition.find_first_not_of("0123456789", 6) != std::string::npos) return std::nullopt;
+  const unsigned long long id = std::stoull(partition.substr(6));
+  if (id > UINT32_MAX) return std::nullopt;
+  return static_cast<std::uint32_t>(id);
+}
+
+Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity), security_(opts.security) {
+  if (security_ == Security::secure && identity_.empty())
+    throw std::invalid_argument("secure mode: a participant needs the identity of its process (its writers' partition)");
   if (!opts.config.empty()) {
     // A domain this process already has (another participant of the same run, e.g. a bench's
     // probe beside the run's observer) keeps the configuration it was created with.
@@ -34,9 +64,13 @@ Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identi
   dds_qos_t* qos = dds_create_qos();
   if (opts.lease.count() > 0)
     dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(static_cast<std::int64_t>(opts.lease.count())));
+  if (security_ == Security::secure) dds_qset_prop(qos, kSecureProperty, "secure");
   const dds_entity_t p = dds_create_participant(opts.domain, qos, nullptr);
   dds_delete_qos(qos);
-  p_ = Entity(check(p, "create participant (is CYCLONEDDS_URI valid?)"));
+  p_ = Entity(check(p, security_ == Security::secure
+                           ? "create participant in secure mode (are the credentials in CYCLONEDDS_URI's <Security> valid? "
+                             "Cyclone's log says why not)"
+                           : "create participant (is CYCLONEDDS_URI valid?)"));
   guard_ = Entity(check(dds_create_guardcondition(p_.get()), "create guard condition"));
 }
 
@@ -50,8 +84,57 @@ dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const char* 
 
 void Participant::interrupt() { dds_set_guardcondition(guard_.get(), true); }
 
+namespace {
+bool secure_reader(dds_entity_t reader) {
+  const dds_entity_t p = dds_get_participant(reader);
+  if (p < 0) return false;
+  dds_qos_t* q = dds_create_qos();
+  char* value = nullptr;
+  const bool secure = dds_get_qos(p, q) == DDS_RETCODE_OK && dds_qget_prop(q, kSecureProperty, &value);
+  dds_free(value);
+  dds_delete_qos(q);
+  return secure;
+}
+}  // namespace
+
+std::string writer_partition(dds_entity_t reader, dds_instance_handle_t publication) {
+  if (publication == 0) return {};
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (!ep) return {};
+  std::string partition;
+  uint32_t n = 0;
+  char** ps = nullptr;
+  if (ep->qos && dds_qget_partition(ep->qos, &n, &ps)) {
+    if (n > 0 && ps[0]) partition = ps[0];
+    for (uint32_t i = 0; i < n; ++i) dds_free(ps[i]);
+    dds_free(ps);
+  }
+  dds_builtintopic_free_endpoint(ep);
+  return partition;
+}
+
+namespace detail {
+bool sender_matches_writer(dds_entity_t reader, dds_instance_handle_t publication, std::uint32_t sender,
+                           std::map<dds_instance_handle_t, std::optional<std::uint32_t>>& cache) {
+  auto it = cache.find(publication);
+  if (it == cache.end()) it = cache.emplace(publication, partition_agent(writer_partition(reader, publication))).first;
+  return !it->second || *it->second == sender;
+}
+}  // namespace detail
+
 std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication) {
   if (publication == 0) return {};
+  if (secure_reader(reader)) {
+    const std::string partition = writer_partition(reader, publication);
+    if (partition.empty()) return {};
+    // Readings travel in the partition of the agent they are for, and only the field service
+    // may publish them (its permissions; docs/SECURITY.md).
+    char topic[64] = "";
+    if (partition_agent(partition) && dds_get_name(dds_get_topic(reader), topic, sizeof topic) >= 0 &&
+        std::string(topic) == Topic<msg::Reading>::name)
+      return "field_service";
+    return partition_identity(partition);
+  }
   dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
   if (!ep) return {};
   std::string id;
@@ -83,21 +166,30 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
   if (qos) dds_copy_qos(q, qos);
   if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
   dds_entity_t parent = p.get(), pub = 0;
-  if (!partition.empty()) parent = pub = partition_parent(p, partition, true);
+  const std::string in = partition.empty() && p.security() == Security::secure ? process_partition(p.identity()) : partition;
+  if (!in.empty()) parent = pub = partition_parent(p, in, true);
   const dds_entity_t w = dds_create_writer(parent, topic, q, nullptr);
   dds_delete_qos(q);
   if (w < 0 && pub) dds_delete(pub);
+  if (w < 0 && p.security() == Security::secure) {
+    char name[256] = "";
+    dds_get_name(topic, name, sizeof name);
+    const std::string what = std::string("create writer of ") + name + " in partition '" + in +
+                             "' (secure mode: this process's permissions do not allow it?)";
+    check(w, what.c_str());
+  }
   check(w, "create writer");
   return {pub ? pub : w, w};
 }
 
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition) {
-  if (partition.empty()) {
+  const std::string in = partition.empty() && p.security() == Security::secure ? std::string("*") : partition;
+  if (in.empty()) {
     const dds_entity_t r = check(dds_create_reader(p.get(), topic, qos, nullptr), "create reader");
     return {r, r};
   }
-  const dds_entity_t sub = partition_parent(p, partition, false);
+  const dds_entity_t sub = partition_parent(p, in, false);
   const dds_entity_t r = dds_create_reader(sub, topic, qos, nullptr);
   if (r < 0) dds_delete(sub);
   return {sub, check(r, "create reader")};

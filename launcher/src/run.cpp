@@ -29,6 +29,7 @@
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/security/credentials.hpp"
 
 namespace swarm::launcher {
 namespace fs = std::filesystem;
@@ -224,7 +225,25 @@ RunOutcome run_scenario(const RunOptions& opts) {
     // and for large runs the lease and heartbeats (dds::sizing_fragment).
     dds_uri += "," + dds::sizing_fragment(n + 3);  // agents, field service, recorder, launcher
   }
+  // Secure mode: the run's CA, every process's identity and permissions, before anything starts
+  // (a folder where they cannot be written, or an OpenSSL failure, stops the run here).
+  const bool secure = opts.secure || sc.security == scenario::Security::secure;
+  std::optional<security::RunCredentials> credentials;
+  const auto t_credentials = SteadyClock::now();
+  if (secure) {
+    std::vector<std::string> processes = {"field_service", "recorder", "launcher"};
+    for (int i = 0; i < n; ++i) processes.push_back("agent-" + std::to_string(i));
+    credentials.emplace(security::RunCredentials::create(fs::path(run_dir) / "security", domain, processes));
+  }
+  const double credentials_s = std::chrono::duration<double>(SteadyClock::now() - t_credentials).count();
+  // A process's DDS config in secure mode: the run's, then its own <Security> (RUN_DIR/security/NAME.xml).
+  const auto secured = [&credentials](std::string uri, const std::string& process) {
+    if (credentials) uri += ",file://" + credentials->config_file(process).string();
+    return uri;
+  };
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
+  if (credentials)
+    log->info("secure mode: credentials of {} processes in {} ({:.3f} s)", n + 3, credentials->dir().string(), credentials_s);
   log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed,
             domain, dds_uri);
 
@@ -262,7 +281,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // Cyclone wakes its receive threads through the participant's own interface, and a participant
   // whose namespace has lost its veth never finishes dds_delete (a hang at the end and on Ctrl-C).
   std::optional<Observer> observer_holder;
-  observer_holder.emplace(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain), {}, netns ? netns_uri("observer") : dds_uri});
+  observer_holder.emplace(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain), {},
+                                                  secured(netns ? netns_uri("observer") : dds_uri, "launcher"),
+                                                  secure ? "launcher" : "", secure ? dds::Security::secure : dds::Security::plain});
   Observer& observer = *observer_holder;
   in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
@@ -307,6 +328,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                  std::string("--log-level"), opts.log_level, std::string("--domain"),
                                  std::to_string(domain)})
       argv.push_back(a);
+    if (secure) argv.insert(argv.end(), {"--security", "secure"});
     return argv;
   };
   const auto child = [&](const std::string& name, std::vector<std::string> argv) {
@@ -319,9 +341,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (name != "recorder") c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
     if (netns) {
       c.netns_path = netns->net->netns_path(name);
-      c.env.push_back("CYCLONEDDS_URI=" + netns_uri(name));
+      c.env.push_back("CYCLONEDDS_URI=" + secured(netns_uri(name), name));
     } else {
-      c.env.push_back("CYCLONEDDS_URI=" + dds_uri);
+      c.env.push_back("CYCLONEDDS_URI=" + secured(dds_uri, name));
     }
     return c;
   };
@@ -579,6 +601,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},
         {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(rss.back())}}},
       {"isolation", isolation_summary},
+      {"security", secure ? json{{"mode", "secure"}, {"credentials_dir", credentials->dir().string()}, {"credentials_s", credentials_s}}
+                          : json{{"mode", "plain"}}},
       {"dds_domain", domain},
       {"run_dir", run_dir},
   };

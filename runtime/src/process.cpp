@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "swarm/dds/config.hpp"
@@ -30,6 +31,11 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
       ->capture_default_str();
   app.add_option("--faults", flags.faults_file,
                  "fault rules of this process (JSON, watched; written by `swarm run`, docs/FAULTS.md)");
+  app.add_option("--security", flags.security,
+                 "plain, or secure: DDS Security with the credentials in the DDS config, each writer in its "
+                 "process's partition (docs/SECURITY.md)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Security>{{"plain", dds::Security::plain},
+                                                                               {"secure", dds::Security::secure}}));
 }
 
 std::string executable_dir() {
@@ -60,6 +66,7 @@ std::string apply_process_flags(const ProcessFlags& flags) {
       throw std::runtime_error("SWARM_DDS_DOMAIN must be 0.." + std::to_string(kMaxDomain));
   }
   dds::set_default_domain(static_cast<dds_domainid_t>(domain));
+  dds::set_default_security(flags.security);
   if (!flags.faults_file.empty()) watch_fault_file(flags.faults_file);
   return dds::use_config(flags.dds_config, share_path("deploy/cyclonedds.xml"));
 }

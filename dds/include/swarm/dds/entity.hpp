@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -57,6 +59,26 @@ struct Topic;
 void set_default_domain(dds_domainid_t domain);
 dds_domainid_t default_domain();
 
+// Plain: the wire as it always was (no partitions beyond the readings' "agent.N"; outside DDS
+// readers read it as is, docs/INTEROP.md). Secure: DDS Security (the domain's configuration holds
+// this process's credentials, swarm_security), and because DDS permissions are per topic and
+// partition, not per key, every writer goes in its process's own partition (process_partition:
+// "agent.3", "field_service", "launcher"), which its signed permissions alone allow it to publish
+// in, and every reader reads all partitions ("*"). A reader then knows the writer of a sample from
+// the writer's partition, and drops a sample whose agent is not that writer's (Reader::take).
+// docs/SECURITY.md, "Secure mode".
+enum class Security { plain, secure };
+// Set once from the process's --security flag (runtime::apply_process_flags).
+void set_default_security(Security s);
+Security default_security();
+// The partition of a process's writers in secure mode: "agent-3" -> "agent.3", any other
+// identity as it is ("field_service").
+std::string process_partition(const std::string& identity);
+// The identity whose writers use `partition` (process_partition's inverse; "agent.3" -> "agent-3").
+std::string partition_identity(const std::string& partition);
+// The agent whose writers use `partition` ("agent.3" -> 3), if it is an agent's.
+std::optional<std::uint32_t> partition_agent(const std::string& partition);
+
 struct ParticipantOptions {
   dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
@@ -73,6 +95,8 @@ struct ParticipantOptions {
   // USER_DATA of every writer it creates, so that a reader can tell who wrote a sample from its
   // publication handle (writer_identity) instead of trusting the sample's own fields.
   std::string identity;
+  // Secure: every writer in process_partition(identity), readers in "*" (see Security).
+  Security security = default_security();
 };
 
 class Participant {
@@ -86,9 +110,11 @@ class Participant {
   void interrupt();
   dds_entity_t guard() const { return guard_.get(); }
   const std::string& identity() const { return identity_; }
+  Security security() const { return security_; }
 
  private:
   std::string identity_;
+  Security security_ = Security::plain;
   Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
   Entity guard_;
@@ -107,8 +133,12 @@ struct Sample {
 };
 
 // The identity (ParticipantOptions::identity) of the writer of publication `publication` that
-// `reader` has matched; empty when the writer announced none or is not matched (any more).
+// `reader` has matched; empty when the writer announced none or is not matched (any more). In
+// secure mode it is the identity of the writer's partition (partition_identity), which the
+// writer's signed permissions vouch for, not the USER_DATA it announced.
 std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication);
+// The partition of a matched publication (its first; empty: the default partition or unknown).
+std::string writer_partition(dds_entity_t reader, dds_instance_handle_t publication);
 
 namespace detail {
 // With a non-empty partition, the endpoint lives in its own publisher/subscriber of that
@@ -118,6 +148,18 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
                                                   const std::string& partition);
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition);
+
+// Topics whose every sample names its writer (Pose and presence: agent_id; Measurement,
+// SwitchRequest; GroupMessage: sender; GroupEstimate: estimator_id; Reading: the agent whose
+// partition it travels in): in secure mode a sample whose agent is not its writer's is dropped.
+template <typename M>
+constexpr bool names_its_writer = requires(const M& m) { m.agent_id; } || requires(const M& m) { m.sender; } ||
+                                  requires(const M& m) { m.estimator_id; m.targets; };
+
+// Secure mode: whether a sample of `sender` from `publication` may be delivered (the writer's
+// partition is no agent's, or that agent's). `cache`: the writer's agent per publication.
+bool sender_matches_writer(dds_entity_t reader, dds_instance_handle_t publication, std::uint32_t sender,
+                           std::map<dds_instance_handle_t, std::optional<std::uint32_t>>& cache);
 }  // namespace detail
 
 // The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private).
@@ -187,7 +229,7 @@ class Writer {
 template <typename M, typename T = Topic<M>>
 class Reader {
  public:
-  explicit Reader(Participant& p, const std::string& partition = {}) {
+  explicit Reader(Participant& p, const std::string& partition = {}) : secure_(p.security() == Security::secure) {
     auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     r_ = r;
@@ -204,9 +246,21 @@ class Reader {
         return hide;
       });
     }
+    if constexpr (detail::names_its_writer<M>) {
+      if (secure_) {
+        std::erase_if(out, [this](const Sample<M>& s) {
+          const auto sender = detail::sender_of(s.data);
+          const bool forged = s.valid && sender && !detail::sender_matches_writer(r_, s.publication, *sender, writer_agents_);
+          forged_ += forged ? 1 : 0;
+          return forged;
+        });
+      }
+    }
     for (const auto& s : out) received_ += s.valid ? 1 : 0;
     return out;
   }
+  // Secure mode: samples dropped because they named another agent than their writer's.
+  std::uint64_t forged() const { return forged_; }
   // Samples the fault layer hid (a partition).
   std::uint64_t fault_ignored() const { return fault_ignored_; }
   std::uint64_t received() const { return received_; }
@@ -218,10 +272,13 @@ class Reader {
   dds_entity_t get() const { return r_; }
 
  private:
+  bool secure_ = false;
   Entity owned_;
   dds_entity_t r_ = 0;
   std::uint64_t received_ = 0;
   std::uint64_t fault_ignored_ = 0;
+  std::uint64_t forged_ = 0;
+  std::map<dds_instance_handle_t, std::optional<std::uint32_t>> writer_agents_;
 };
 
 // Blocks until data arrives on any attached reader, the participant is interrupted, or a timeout.

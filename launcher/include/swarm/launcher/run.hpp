@@ -30,6 +30,9 @@ struct RunOptions {
   // "netns": every process (and the launcher's observer) in a network namespace of its own,
   // joined by a bridge, each with a generated Cyclone config (isolation/, docs/DEPLOYMENT.md).
   std::string isolation = "none";
+  // --secure: DDS Security with credentials made for this run in RUN_DIR/security (as the
+  // scenario's `security: secure`; docs/SECURITY.md, "Secure mode").
+  bool secure = false;
 };
 
 struct RunOutcome {

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "swarm/dds/entity.hpp"
+
 namespace swarm::runtime {
 
 // Exit codes of every swarm process (README, "Exit codes").
@@ -24,6 +26,9 @@ struct ProcessFlags {
   std::string run_dir = ".";              // --run-dir: logs and the end-of-process report go here
   int domain = -1;                        // --domain: DDS domain (-1: $SWARM_DDS_DOMAIN, else 0)
   std::string faults_file;                // --faults FILE: this process's fault rules (runtime/faults.hpp)
+  // --security plain|secure: secure mode's partitions (dds::Security); the credentials come with
+  // the DDS config (RUN/security/NAME.xml, appended to CYCLONEDDS_URI by `swarm run --secure`).
+  dds::Security security = dds::Security::plain;
 };
 
 // Highest DDS domain id the shipped config leaves room for (ports 7400 + 1000 d + ...).
@@ -44,7 +49,7 @@ class DomainLease {
   int fd_ = -1;
 };
 
-// Adds --dds-config, --domain, --log-level, --run-dir and --faults to `app`.
+// Adds --dds-config, --domain, --log-level, --run-dir, --faults and --security to `app`.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 // A file shipped with swarm (e.g. "deploy/cyclonedds.xml", "scenarios"): looked up under

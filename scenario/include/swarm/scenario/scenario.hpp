@@ -163,6 +163,10 @@ struct StopSpec {
   bool require_all = false;                  // any agent (false) or every agent (true)
 };
 
+// `security:` the run's DDS wire: plain, or DDS Security with a run CA and per-process
+// permissions (docs/SECURITY.md, "Secure mode"; `swarm run --secure` sets it too).
+enum class Security { plain, secure };
+
 struct Scenario {
   std::string name, description, source_path, text;
   std::uint64_t seed = 1;
@@ -172,6 +176,7 @@ struct Scenario {
   ClockSpec clock;
   StopSpec stop;
   std::string on_agent_exit = "continue";  // or "abort"
+  Security security = Security::plain;
   std::vector<faults::Fault> faults;        // `faults:` (docs/FAULTS.md)
   std::vector<faults::ScriptedHelp> script; // `script:` scripted requests for help
 };

@@ -1,0 +1,43 @@
+// Secure mode's partitions (dds/entity.hpp): which process a writer's partition stands for.
+#include <gtest/gtest.h>
+
+#include "swarm/dds/topics.hpp"
+
+using namespace swarm;
+
+TEST(SecurePartitions, AnAgentWritesInItsOwnPartitionAndEveryOtherProcessInOneNamedAfterIt) {
+  EXPECT_EQ(dds::process_partition("agent-3"), "agent.3");
+  EXPECT_EQ(dds::process_partition("agent-3"), dds::agent_partition(3));
+  EXPECT_EQ(dds::process_partition("field_service"), "field_service");
+  EXPECT_EQ(dds::partition_identity("agent.3"), "agent-3");
+  EXPECT_EQ(dds::partition_identity("launcher"), "launcher");
+}
+
+TEST(SecurePartitions, OnlyAnAgentsOwnPartitionNamesAnAgent) {
+  EXPECT_EQ(dds::partition_agent("agent.0"), 0u);
+  EXPECT_EQ(dds::partition_agent("agent.4294967295"), 4294967295u);
+  EXPECT_FALSE(dds::partition_agent("agent.4294967296"));
+  EXPECT_FALSE(dds::partition_agent("agent.*"));
+  EXPECT_FALSE(dds::partition_agent("agent."));
+  EXPECT_FALSE(dds::partition_agent("agent.1x"));
+  EXPECT_FALSE(dds::partition_agent("field_service"));
+  EXPECT_FALSE(dds::partition_agent(""));
+}
+
+TEST(SecurePartitions, TopicsWhoseSamplesNameTheirWriterAreCheckedAndTheOthersAreNot) {
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::Pose>);
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::Measurement>);
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::GroupMessage>);
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::GroupEstimate>);
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::SwitchRequest>);
+  EXPECT_TRUE(dds::detail::names_its_writer<msg::Reading>);
+  EXPECT_FALSE(dds::detail::names_its_writer<msg::GroupState>);  // written by a member about its group
+  EXPECT_FALSE(dds::detail::names_its_writer<msg::Event>);
+  EXPECT_FALSE(dds::detail::names_its_writer<msg::Clock>);
+}
+
+TEST(SecurePartitions, ASecureParticipantNeedsTheIdentityOfItsProcess) {
+  dds::ParticipantOptions po;
+  po.security = dds::Security::secure;
+  EXPECT_THROW(dds::Participant p(po), std::invalid_argument);
+}
