@@ -10,7 +10,9 @@
 //     agent 1's credentials: tries a writer of swarm/pose in agent 0's partition, then writes agent
 //     0's pose at (1000, 1000) from its own partition until FILE exists.
 // Prints one JSON object on stdout; exit 0 when it ran, 1 when it could not.
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -64,6 +66,23 @@ bool done(const Args& a, Clock::time_point t0) {
          std::chrono::duration<double>(Clock::now() - t0).count() > a.timeout_s;
 }
 
+// Endpoints matched by `e` (a reader: writers; a writer: readers) of participants other than `self`
+// (the probe's own readers match its own writers).
+std::uint32_t foreign_matches(dds_entity_t e, dds_entity_t self, bool reader) {
+  dds_guid_t own{};
+  dds_get_guid(self, &own);
+  dds_instance_handle_t hs[64];
+  const dds_return_t n = reader ? dds_get_matched_publications(e, hs, 64) : dds_get_matched_subscriptions(e, hs, 64);
+  std::uint32_t foreign = 0;
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+    dds_builtintopic_endpoint_t* ep = reader ? dds_get_matched_publication_data(e, hs[i]) : dds_get_matched_subscription_data(e, hs[i]);
+    if (!ep) continue;
+    foreign += std::memcmp(&ep->participant_key, &own, sizeof own) != 0 ? 1 : 0;
+    dds_builtintopic_free_endpoint(ep);
+  }
+  return foreign;
+}
+
 json outsider(const Args& a) {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(a.domain);
@@ -76,10 +95,12 @@ json outsider(const Args& a) {
   std::uint64_t samples = 0, written = 0;
   const auto t0 = Clock::now();
   for (msg::Step k = 1; !done(a, t0); ++k) {
-    matched_writers = std::max({matched_writers, poses.matched_writers(), all_poses.matched_writers(), readings.matched_writers()});
-    matched_readers = std::max({matched_readers, pose_writer.matched_readers(), pose_writer_0.matched_readers()});
+    matched_writers = std::max({matched_writers, foreign_matches(poses.get(), p.get(), true),
+                                foreign_matches(all_poses.get(), p.get(), true), foreign_matches(readings.get(), p.get(), true)});
+    matched_readers = std::max({matched_readers, foreign_matches(pose_writer.get(), p.get(), false),
+                                foreign_matches(pose_writer_0.get(), p.get(), false)});
     for (auto* r : {&poses, &all_poses})
-      for (const auto& s : r->take()) samples += s.valid ? 1 : 0;
+      for (const auto& s : r->take()) samples += s.valid && s.data.position.x() < 100.0 ? 1 : 0;  // not its own
     for (const auto& s : readings.take()) samples += s.valid ? 1 : 0;
     pose_writer.write(far_pose_of_agent_0(k));
     pose_writer_0.write(far_pose_of_agent_0(k));

@@ -197,9 +197,9 @@ TEST(SecureRun, ARunFolderWhereKeysCannotBeWrittenIsRefusedBeforeAnythingStarts)
   LiveRun r = start_run(scenario_path("bowl"), dir, d.domain(), {"--secure"});
   const int rc = r.child.wait(60s);
   EXPECT_TRUE(rc == 1 || rc == 2) << rc;
-  const json out = last_json_line(r.child.output());
+  const json out = json::parse(r.child.output(), nullptr, false);
   ASSERT_TRUE(out.is_object()) << r.child.output();
-  EXPECT_NE(out.dump().find("security"), std::string::npos) << out;
+  EXPECT_NE(out.dump().find("secure mode: cannot create " + dir + "/security"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/run.db"));
   expect_nothing_left(dir);
 }
