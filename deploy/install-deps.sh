@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   cyclonedds-dev cyclonedds-tools          # DDS C API, idlc, ddsperf
+  libddsc0debian libssl-dev openssl        # secure mode: Cyclone's DDS Security plugins, libcrypto (docs/SECURITY.md)
   libeigen3-dev                            # fixed-size linear algebra
   libspdlog-dev libfmt-dev                 # logging
   libyaml-cpp-dev                          # scenario files
