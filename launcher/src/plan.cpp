@@ -35,6 +35,7 @@ RunPlan plan_run(const RunOptions& opts) {
   p.processes = {"recorder", "field_service"};
   for (int i = 0; i < sc.agents.count; ++i) p.processes.push_back("agent-" + std::to_string(i));
   p.isolation = opts.isolation;
+  p.security = opts.secure || sc.security == scenario::Security::secure ? "secure" : "plain";
   return p;
 }
 
@@ -42,7 +43,7 @@ nlohmann::json plan_json(const RunPlan& p) {
   return {{"dry_run", true},    {"scenario", p.name},         {"scenario_path", p.scenario_path},
           {"seed", p.seed},     {"agents", p.agents},         {"strategy", p.strategy},
           {"field", p.field},   {"max_steps", p.max_steps},   {"dds_domain", p.domain},
-          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}};
+          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}, {"security", p.security}};
 }
 
 std::string format_plan(const RunPlan& p) {
@@ -55,6 +56,7 @@ std::string format_plan(const RunPlan& p) {
   o << " (and the launcher's DDS observer)\n"
     << "  DDS domain: " << p.domain << "\n"
     << "  isolation:  " << p.isolation << "\n"
+    << "  security:   " << p.security << (p.security == "secure" ? " (credentials in RUN/security; docs/SECURITY.md)" : "") << "\n"
     << "  run folder: " << p.run_dir << "\n";
   return o.str();
 }

@@ -1,6 +1,6 @@
 # Secure mode (docs/SECURITY.md): the credentials (unit), and real secure runs with probes that try
 # to join without credentials or to forge another agent's samples (integration, a few seconds each).
-swarm_add_test(security_tests SOURCES credentials_test.cpp partitions_test.cpp LIBS swarm_security swarm_dds)
+swarm_add_test(security_tests SOURCES credentials_test.cpp partitions_test.cpp LIBS swarm_security swarm_dds swarm_scenario)
 
 add_executable(secure_probe secure_probe.cpp)
 target_link_libraries(secure_probe PRIVATE swarm_dds nlohmann_json::nlohmann_json)

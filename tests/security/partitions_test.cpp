@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "swarm/dds/topics.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 using namespace swarm;
 
@@ -40,4 +41,11 @@ TEST(SecurePartitions, ASecureParticipantNeedsTheIdentityOfItsProcess) {
   dds::ParticipantOptions po;
   po.security = dds::Security::secure;
   EXPECT_THROW(dds::Participant p(po), std::invalid_argument);
+}
+
+TEST(SecureScenario, TheSecuritySwitchIsPlainByDefaultAndAnythingButPlainOrSecureIsRefused) {
+  const std::string base = "field: {kind: bowl, center: [10, 10], weights: [1, 2]}\nagents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
+  EXPECT_EQ(scenario::parse_scenario(base, "plain.yaml").security, scenario::Security::plain);
+  EXPECT_EQ(scenario::parse_scenario(base + "security: secure\n", "secure.yaml").security, scenario::Security::secure);
+  EXPECT_THROW((void)scenario::parse_scenario(base + "security: encrypted\n", "bad.yaml"), scenario::ScenarioError);
 }

@@ -68,6 +68,7 @@ struct RunPlan {
   std::string run_dir;                 // --out, or the pattern of the default
   std::vector<std::string> processes;  // in start order
   std::string isolation;
+  std::string security;                // "plain", or "secure" (--secure or the scenario's `security:`)
 };
 RunPlan plan_run(const RunOptions& opts);
 nlohmann::json plan_json(const RunPlan& plan);
