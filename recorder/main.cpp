@@ -184,6 +184,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     db.flush();
   }
 
+  // (In secure mode its identity is whose credentials these are; it writes no samples itself.)
   dds::ParticipantOptions po;
   po.identity = "recorder";
   po.agents = agents;
@@ -290,7 +291,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   db.end_run(runtime::wall_seconds(), "stopped by signal " + std::to_string(runtime::stop_signal()));
   nlohmann::json by_writer = nlohmann::json::object();
   for (const auto& [key, n] : db.counts()) by_writer[key.first][key.second] = n;
-  const nlohmann::json rep = {
+  nlohmann::json rep = {
       {"process", "recorder"},
       {"pid", ::getpid()},
       {"database", db_path},

@@ -48,6 +48,8 @@ void Ingress::count(const char* topic, const std::string& writer, wire::Reason r
 
 std::optional<std::string> matched_identity(dds_entity_t reader, dds_instance_handle_t publication) {
   if (publication == 0) return std::nullopt;
+  // Secure mode: who the writer's signed permissions say it is, not what it announced.
+  if (auto id = secure_identity(reader, publication)) return id;
   dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
   if (!ep) return std::nullopt;
   std::string id;

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <memory>
 #include <string>
@@ -60,6 +62,26 @@ struct Topic;
 void set_default_domain(dds_domainid_t domain);
 dds_domainid_t default_domain();
 
+// Plain: the wire as it always was (no partitions beyond the readings' "agent.N"; outside DDS
+// readers read it as is, docs/INTEROP.md). Secure: DDS Security (the domain's configuration holds
+// this process's credentials, swarm_security), and because DDS permissions are per topic and
+// partition, not per key, every writer goes in its process's own partition (process_partition:
+// "agent.3", "field_service", "launcher"), which its signed permissions alone allow it to publish
+// in, and every reader reads all partitions ("*"). A reader then knows the writer of a sample from
+// the writer's partition (writer_identity), and the ingress check (ingress.hpp) rejects a sample
+// whose agent is not that writer's. docs/SECURITY.md, "Secure mode".
+enum class Security { plain, secure };
+// Set once from the process's --security flag (runtime::apply_process_flags).
+void set_default_security(Security s);
+Security default_security();
+// The partition of a process's writers in secure mode: "agent-3" -> "agent.3", any other
+// identity as it is ("field_service").
+std::string process_partition(const std::string& identity);
+// The identity whose writers use `partition` (process_partition's inverse; "agent.3" -> "agent-3").
+std::string partition_identity(const std::string& partition);
+// The agent whose writers use `partition` ("agent.3" -> 3), if it is an agent's.
+std::optional<std::uint32_t> partition_agent(const std::string& partition);
+
 struct ParticipantOptions {
   dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
@@ -80,6 +102,8 @@ struct ParticipantOptions {
   // and step limit. 0: unknown (agent ids and steps are then only bounded by what is seen).
   std::uint32_t agents = 0;
   std::uint64_t max_steps = 0;
+  // Secure: every writer in process_partition(identity), readers in "*" (see Security).
+  Security security = default_security();
 };
 
 class Participant {
@@ -93,6 +117,7 @@ class Participant {
   void interrupt();
   dds_entity_t guard() const { return guard_.get(); }
   const std::string& identity() const { return identity_; }
+  Security security() const { return security_; }
   // The ingress state of this participant's readers: rejections counted so far, the handler that
   // hears of each new (writer, reason), the run's agent count.
   Ingress& ingress() { return *ingress_; }
@@ -100,6 +125,7 @@ class Participant {
 
  private:
   std::string identity_;
+  Security security_ = Security::plain;
   std::shared_ptr<Ingress> ingress_ = std::make_shared<Ingress>();
   Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
@@ -119,8 +145,12 @@ struct Sample {
 };
 
 // The identity (ParticipantOptions::identity) of the writer of publication `publication` that
-// `reader` has matched; empty when the writer announced none or is not matched (any more).
+// `reader` has matched; empty when the writer announced none or is not matched (any more). In
+// secure mode it is the identity of the writer's partition (partition_identity), which the
+// writer's signed permissions vouch for, not the USER_DATA it announced.
 std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publication);
+// The partition of a matched publication (its first; empty: the default partition or unknown).
+std::string writer_partition(dds_entity_t reader, dds_instance_handle_t publication);
 
 namespace detail {
 // With a non-empty partition, the endpoint lives in its own publisher/subscriber of that
@@ -130,6 +160,11 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
                                                   const std::string& partition);
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition);
+
+// Secure mode: the identity of the writer of `publication` from its partition, which its signed
+// permissions alone allow it to publish in (the readings' "agent.N" partition: "field_service");
+// nullopt when `reader`'s participant is not a secure one.
+std::optional<std::string> secure_identity(dds_entity_t reader, dds_instance_handle_t publication);
 }  // namespace detail
 
 // The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private).

@@ -30,6 +30,9 @@ struct RunOptions {
   // "netns": every process (and the launcher's observer) in a network namespace of its own,
   // joined by a bridge, each with a generated Cyclone config (isolation/, docs/DEPLOYMENT.md).
   std::string isolation = "none";
+  // --secure: DDS Security with credentials made for this run in RUN_DIR/security (as the
+  // scenario's `security: secure`; docs/SECURITY.md, "Secure mode").
+  bool secure = false;
 };
 
 struct RunOutcome {
@@ -65,6 +68,7 @@ struct RunPlan {
   std::string run_dir;                 // --out, or the pattern of the default
   std::vector<std::string> processes;  // in start order
   std::string isolation;
+  std::string security;                // "plain", or "secure" (--secure or the scenario's `security:`)
 };
 RunPlan plan_run(const RunOptions& opts);
 nlohmann::json plan_json(const RunPlan& plan);
