@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "plot.hpp"
 #include "run_data.hpp"
@@ -28,7 +29,9 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr double kLeft = 80, kRight = 30, kTop = 40, kBottom = 60;
+constexpr double kLeft = 80, kRight = 30, kTop = 50, kBottom = 60;
+
+Box plot_area(int w, int h) { return {kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom}; }
 
 struct Bounds {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
@@ -55,28 +58,97 @@ std::unique_ptr<field::Field> field_of(const RunData& r, std::string& why) {
   }
 }
 
-// Trajectories over the field's contour map (x-y plane; 3D fields drawn without the map).
-void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field::Field* f) {
-  Bounds b;
-  for (const auto& [a, ps] : r.poses)
-    for (const auto& p : ps) b.add(p.x, p.y);
-  std::vector<field::Source> sources;
-  if (f) sources = f->minima();
-  for (const auto& s : sources) b.add(s.position.x(), s.position.y());
-  if (b.empty()) b = Bounds{0, 1, 0, 1};
-  // Pad 8% and keep the aspect ratio of the plot area (equal scales).
-  const double pw = w - kLeft - kRight, ph = h - kTop - kBottom;
-  double cx = (b.x0 + b.x1) / 2, cy = (b.y0 + b.y1) / 2;
+// Equal scales over the bounds (padded 8%) in a pixel rectangle.
+Axes equal_axes(const Box& a, const Bounds& b) {
+  const double cx = (b.x0 + b.x1) / 2, cy = (b.y0 + b.y1) / 2;
   double sx = std::max(1e-6, (b.x1 - b.x0) * 1.16), sy = std::max(1e-6, (b.y1 - b.y0) * 1.16);
-  if (sx / sy > pw / ph)
-    sy = sx * ph / pw;
+  if (sx / sy > a.w / a.h)
+    sy = sx * a.h / a.w;
   else
-    sx = sy * pw / ph;
-  const Axes ax(kLeft, kTop, pw, ph, cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2);
+    sx = sy * a.w / a.h;
+  return Axes(a.x, a.y, a.w, a.h, cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2);
+}
+
+// Where each group's cooperation started (its centre at its first estimate) and ended (at its
+// last, when it dissolved or the run ended in cooperation).
+struct CoopPoint {
+  double x, y;
+  std::int64_t step;
+};
+std::pair<std::vector<CoopPoint>, std::vector<CoopPoint>> coop_points(const RunData& r) {
+  std::vector<CoopPoint> start, back;
+  for (const auto& [g, es] : r.estimates) {
+    if (es.empty()) continue;
+    start.push_back({es.front().cx, es.front().cy, es.front().step});
+    const auto it = r.group_info.find(g);
+    if (it != r.group_info.end() && it->second.dissolved_step >= 0) back.push_back({es.back().cx, es.back().cy, es.back().step});
+  }
+  return {start, back};
+}
+
+constexpr Rgb kRequest{0.1, 0.1, 0.1}, kCoop{0.05, 0.45, 0.1}, kBack{0.75, 0.1, 0.55}, kSource{0.85, 0.05, 0.05};
+
+// Trajectories over the field's contour map (x-y plane; 3D fields drawn without the map and
+// without sources: the level-surface mission has none to find).
+void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field::Field* f) {
+  const bool map = f && f->dims() == 2;
+  Bounds b;
+  Shapes data;
+  for (const auto& [a, ps] : r.poses) {
+    std::vector<double> xs, ys;
+    for (const auto& p : ps) b.add(p.x, p.y), xs.push_back(p.x), ys.push_back(p.y);
+    data.line(xs, ys);
+    if (!ps.empty()) data.point(xs.front(), ys.front()), data.point(xs.back(), ys.back());
+  }
+  std::vector<field::Source> sources;
+  if (map) sources = f->minima();
+  for (const auto& s : sources) b.add(s.position.x(), s.position.y()), data.point(s.position.x(), s.position.y());
+  for (const auto& s : r.switches) data.point(s.x, s.y);
+  const auto [coop, back] = coop_points(r);
+  for (const auto& c : coop) data.point(c.x, c.y);
+  for (const auto& c : back) data.point(c.x, c.y);
+  bool centres = false;
+  for (const auto& [g, es] : r.estimates) {
+    std::vector<double> xs, ys;
+    for (const auto& e : es) xs.push_back(e.cx), ys.push_back(e.cy);
+    data.line(xs, ys);
+    centres = centres || es.size() > 1;
+  }
+  if (b.empty()) b = Bounds{0, 1, 0, 1};
+  // Formations at intervals: members of a group at the same step joined in angular order.
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::pair<double, double>>> formation;  // (step, group)
+  const std::int64_t every = std::max<std::int64_t>(1, r.max_step / 8);
+  for (const auto& [a, ps] : r.poses)
+    for (const auto& p : ps)
+      if (p.group != 0 && p.step % every == 0) formation[{p.step, p.group}].push_back({p.x, p.y});
+  std::erase_if(formation, [](const auto& kv) { return kv.second.size() < 2; });
+
+  Legend items;
+  std::size_t ci = 0;
+  for (const auto& [a, ps] : r.poses) items.push_back({palette(ci++), "agent " + std::to_string(a)});
+  items.push_back({{0.1, 0.1, 0.1}, "start", Glyph::Circle});
+  items.push_back({{0.1, 0.1, 0.1}, "end", Glyph::Dot});
+  if (!sources.empty()) items.push_back({kSource, sources.size() == 1 ? "source" : "sources", Glyph::Star});
+  if (!r.switches.empty()) items.push_back({kRequest, "request to cooperate", Glyph::Triangle});
+  if (!coop.empty()) items.push_back({kCoop, "cooperation starts", Glyph::Square});
+  if (!back.empty()) items.push_back({kBack, "back to individual", Glyph::Diamond});
+  if (centres) items.push_back({{0, 0, 0}, "formation centre"});
+  if (!formation.empty()) items.push_back({{0.1, 0.1, 0.1}, "formation", Glyph::Dashed});
+
+  Box area = plot_area(w, h);
+  Box bar{};
+  if (map) {  // the colour bar at the right
+    bar = {area.x + area.w - 16, area.y, 16, area.h};
+    area.w -= 90;
+  }
+  const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) { return equal_axes(a, b); });
+  const Axes& ax = pl.axes;
+  if (!map) ax.grid(cr);  // with a map, over the map
+  if (map) bar.x = area.x + area.w + 24;
   cairo_save(cr);
   ax.clip(cr);
-  if (f && f->dims() == 2) {
-    const int nx = 160, ny = std::max(20, static_cast<int>(160 * ph / pw));
+  if (map) {
+    const int nx = 160, ny = std::max(20, static_cast<int>(160 * ax.ph() / ax.pw()));
     std::vector<double> g(static_cast<std::size_t>(nx) * ny);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int j = 0; j < ny; ++j)
@@ -87,31 +159,29 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
         if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
       }
     // Colour and contour levels on a log scale above the minimum (bowls and wells both read well).
-    const auto scaled = [&](double v) { return std::log1p(std::max(0.0, v - lo)) / std::log1p(std::max(1e-12, hi - lo)); };
-    const double cw = ax.pw() / nx, ch = ax.ph() / ny;
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const Rgb c = colormap(scaled(g[static_cast<std::size_t>(j) * nx + i]));
-        set_color(cr, {0.55 + 0.45 * c.r, 0.55 + 0.45 * c.g, 0.55 + 0.45 * c.b});  // pale, so paths stand out
-        cairo_rectangle(cr, ax.px() + i * cw, ax.py() + ax.ph() - (j + 1) * ch, cw + 0.5, ch + 0.5);
-        cairo_fill(cr);
-      }
+    const double span = std::log1p(std::max(1e-12, hi - lo));
+    const auto scaled = [lo, span](double v) { return std::log1p(std::max(0.0, v - lo)) / span; };
+    const auto pale = [](double t) {
+      const Rgb c = colormap(t);
+      return Rgb{0.55 + 0.45 * c.r, 0.55 + 0.45 * c.g, 0.55 + 0.45 * c.b};  // pale, so paths stand out
+    };
+    std::vector<Rgb> cells(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) cells[i] = pale(scaled(g[i]));
+    raster(cr, ax, cells, nx, ny);
+    ax.grid(cr);
     cairo_set_source_rgba(cr, 0.25, 0.25, 0.25, 0.6);
     cairo_set_line_width(cr, 0.8);
-    for (int k = 1; k <= 12; ++k) contour(cr, ax, g, nx, ny, lo + std::expm1(k / 13.0 * std::log1p(hi - lo)));
+    for (int k = 1; k <= 12; ++k) contour(cr, ax, g, nx, ny, lo + std::expm1(k / 13.0 * span), k % 2 == 0);
+    cairo_restore(cr);
+    colour_bar(cr, bar, lo, hi, scaled, "field value z", pale);
+    cairo_save(cr);
+    ax.clip(cr);
   }
-  // Formations at intervals: members of a group at the same step joined in angular order.
-  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::pair<double, double>>> formation;  // (step, group)
-  const std::int64_t every = std::max<std::int64_t>(1, r.max_step / 8);
-  for (const auto& [a, ps] : r.poses)
-    for (const auto& p : ps)
-      if (p.group != 0 && p.step % every == 0) formation[{p.step, p.group}].push_back({p.x, p.y});
   cairo_set_source_rgba(cr, 0.1, 0.1, 0.1, 0.8);
   cairo_set_line_width(cr, 1.2);
   const double dash[] = {4.0, 3.0};
   cairo_set_dash(cr, dash, 2, 0);
   for (auto& [key, pts] : formation) {
-    if (pts.size() < 2) continue;
     double mx = 0, my = 0;
     for (auto& [x, y] : pts) mx += x, my += y;
     mx /= static_cast<double>(pts.size());
@@ -124,11 +194,9 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
   }
   cairo_set_dash(cr, nullptr, 0, 0);
   // Paths, start (open circle) and end (dot) of each agent.
-  std::vector<std::pair<Rgb, std::string>> items;
-  std::size_t ci = 0;
+  ci = 0;
   for (const auto& [a, ps] : r.poses) {
     const Rgb c = palette(ci++);
-    items.push_back({c, "agent " + std::to_string(a)});
     std::vector<double> xs, ys;
     for (const auto& p : ps) xs.push_back(p.x), ys.push_back(p.y);
     set_color(cr, c);
@@ -140,77 +208,134 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
       marker_circle(cr, ax.X(xs.back()), ax.Y(ys.back()), 4, true);
     }
   }
-  // Switch points (triangles) and sources (red stars).
+  // The formation centre's path while cooperating (Fig. 20's black line).
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 2.2);
+  for (const auto& [g, es] : r.estimates) {
+    std::vector<double> xs, ys;
+    for (const auto& e : es) xs.push_back(e.cx), ys.push_back(e.cy);
+    polyline(cr, ax, xs, ys);
+  }
+  // Requests (open triangles), cooperation starts (green squares) and ends (magenta diamonds),
+  // sources (red stars).
+  const auto outlined = [&](Rgb fill) {
+    set_color(cr, fill);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.2);
+    cairo_stroke(cr);
+  };
   for (const auto& s : r.switches) {
     marker_triangle(cr, ax.X(s.x), ax.Y(s.y), 8);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1.5);
-    cairo_stroke(cr);
+    outlined({1, 1, 1});
   }
-  for (const auto& s : sources) {
-    marker_star(cr, ax.X(s.position.x()), ax.Y(s.position.y()), 10);
-    cairo_set_source_rgb(cr, 0.85, 0.05, 0.05);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1);
-    cairo_stroke(cr);
-  }
+  for (const auto& c : coop) marker_square(cr, ax.X(c.x), ax.Y(c.y), 6), outlined(kCoop);
+  for (const auto& c : back) marker_diamond(cr, ax.X(c.x), ax.Y(c.y), 8), outlined(kBack);
+  for (const auto& s : sources) marker_star(cr, ax.X(s.position.x()), ax.Y(s.position.y()), 10), outlined(kSource);
   cairo_restore(cr);
-  legend(cr, ax, items);
-  ax.frame(cr, "Trajectories: " + r.scenario_name + " (seed " + std::to_string(r.seed) +
-                   "); o start, * source, triangle switch, dashed formation",
-           "x", "y");
+  legend(cr, pl, items);
+  ax.frame(cr, "Trajectories: " + r.scenario_name + " (seed " + std::to_string(r.seed) + ")", "x", "y");
 }
 
-void vertical_switch_lines(cairo_t* cr, const Axes& ax, const RunData& r) {
+// The faults (shaded windows, dashed lines for instants, each labelled) and the switches (thin red
+// dashes) of the run, over a plot whose x axis is the step.
+constexpr Rgb kFault{0.45, 0.3, 0.0}, kSwitch{0.8, 0.1, 0.1};
+void event_marks(cairo_t* cr, const Axes& ax, const RunData& r) {
   cairo_save(cr);
   ax.clip(cr);
-  cairo_set_source_rgba(cr, 0.8, 0.1, 0.1, 0.7);
-  cairo_set_line_width(cr, 1.2);
   const double dash[] = {5.0, 4.0};
-  cairo_set_dash(cr, dash, 2, 0);
   std::set<std::int64_t> steps;
   for (const auto& s : r.switches) steps.insert(s.step);
+  set_color(cr, kSwitch, 0.6);
+  cairo_set_line_width(cr, 1.0);
+  cairo_set_dash(cr, dash, 2, 0);
   for (auto k : steps) {
     cairo_move_to(cr, ax.X(static_cast<double>(k)), ax.py());
     cairo_line_to(cr, ax.X(static_cast<double>(k)), ax.py() + ax.ph());
   }
   cairo_stroke(cr);
+  int row = 0;
+  for (const auto& m : r.marks) {
+    const double x0 = ax.X(static_cast<double>(m.step));
+    if (m.window) {
+      const double x1 = ax.X(static_cast<double>(m.end >= 0 ? m.end : static_cast<std::int64_t>(ax.x1())));
+      set_color(cr, kFault, 0.12);
+      cairo_rectangle(cr, x0, ax.py(), std::max(1.5, x1 - x0), ax.ph());
+      cairo_fill(cr);
+    } else {
+      set_color(cr, kFault, 0.9);
+      cairo_set_line_width(cr, 1.5);
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_move_to(cr, x0, ax.py());
+      cairo_line_to(cr, x0, ax.py() + ax.ph());
+      cairo_stroke(cr);
+    }
+    set_color(cr, kFault);
+    text(cr, x0 + 3, ax.py() + ax.ph() - 8 - 13 * (row++ % 3), m.label, 10);
+  }
   cairo_restore(cr);
 }
 
-// Each agent's readings and each group's filtered value over steps; switch steps as lines.
+// The legend lines of event_marks.
+void event_items(const RunData& r, Legend& items) {
+  if (!r.switches.empty()) items.push_back({kSwitch, "switch request", Glyph::Dashed});
+  if (std::any_of(r.marks.begin(), r.marks.end(), [](const auto& m) { return m.window; }))
+    items.push_back({kFault, "fault window", Glyph::Band});
+  if (std::any_of(r.marks.begin(), r.marks.end(), [](const auto& m) { return !m.window; }))
+    items.push_back({kFault, "kill / restart", Glyph::Dashed});
+}
+
+// A log axis when positive values span more than two decades.
+bool spans_decades(double lo, double hi) { return lo > 0 && hi / lo > 100; }
+
+// Each agent's readings and each group's filtered value over steps; switches and faults marked.
 void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, lo_pos = lo;
   std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0;
+  Shapes data;
   const auto span = [&](std::int64_t s, double v) {
     if (!std::isfinite(v)) return;
     lo = std::min(lo, v), hi = std::max(hi, v), s0 = std::min(s0, s), s1 = std::max(s1, s);
+    if (v > 0) lo_pos = std::min(lo_pos, v);
   };
-  for (const auto& [a, rs] : r.readings)
-    for (const auto& x : rs) span(x.step, x.value);
-  for (const auto& [g, es] : r.estimates)
-    for (const auto& e : es) span(e.step, e.value);
+  for (const auto& [a, rs] : r.readings) {
+    std::vector<double> xs, ys;
+    for (const auto& x : rs) span(x.step, x.value), xs.push_back(static_cast<double>(x.step)), ys.push_back(x.value);
+    data.line(xs, ys);
+  }
+  for (const auto& [g, es] : r.estimates) {
+    std::vector<double> xs, ys;
+    for (const auto& e : es) span(e.step, e.value), xs.push_back(static_cast<double>(e.step)), ys.push_back(e.value);
+    data.line(xs, ys);
+  }
   if (s0 > s1) s0 = 0, s1 = 1, lo = 0, hi = 1;
-  const Axes ax(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, static_cast<double>(s0), static_cast<double>(s1),
-                lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo));
-  std::vector<std::pair<Rgb, std::string>> items;
+  const bool log_y = spans_decades(lo, hi);
+  Legend items;
+  std::size_t ci = 0;
+  for (const auto& [a, rs] : r.readings) items.push_back({palette(ci++), "agent " + std::to_string(a)});
+  for (const auto& [g, es] : r.estimates) items.push_back({{0, 0, 0}, r.group_name(g) + " (filtered)"});
+  event_items(r, items);
+  const auto make = [&](const Box& a) {
+    if (log_y) return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo_pos / 1.5, hi * 1.5, true);
+    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo));
+  };
+  const Placement pl = place_legend(cr, plot_area(w, h), items, data, make);
+  const Axes& ax = pl.axes;
+  ax.grid(cr);
+  event_marks(cr, ax, r);
   cairo_save(cr);
   ax.clip(cr);
-  std::size_t ci = 0;
+  // Many agents: thinner, translucent lines, so the ones beneath still show.
+  const bool many = r.readings.size() > 4;
+  ci = 0;
   for (const auto& [a, rs] : r.readings) {
-    const Rgb c = palette(ci++);
-    items.push_back({c, "agent " + std::to_string(a)});
     std::vector<double> xs, ys;
     for (const auto& x : rs) xs.push_back(static_cast<double>(x.step)), ys.push_back(x.value);
-    set_color(cr, c, 0.85);
-    cairo_set_line_width(cr, 1.2);
+    set_color(cr, palette(ci++), many ? 0.7 : 0.85);
+    cairo_set_line_width(cr, many ? 0.9 : 1.2);
     polyline(cr, ax, xs, ys);
   }
   for (const auto& [g, es] : r.estimates) {
-    items.push_back({{0, 0, 0}, "group " + std::to_string(g) + " filtered"});
     std::vector<double> xs, ys;
     for (const auto& e : es) xs.push_back(static_cast<double>(e.step)), ys.push_back(e.value);
     cairo_set_source_rgb(cr, 0, 0, 0);
@@ -218,31 +343,68 @@ void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
     polyline(cr, ax, xs, ys);
   }
   cairo_restore(cr);
-  vertical_switch_lines(cr, ax, r);
-  legend(cr, ax, items);
-  ax.frame(cr, "Readings over steps (dashed red: switches)", "step", "reading");
+  legend(cr, pl, items);
+  ax.frame(cr, "Readings over steps: " + r.scenario_name + (log_y ? " (log scale)" : ""), "step", "reading z");
+}
+
+// The SNR back-switch threshold of a group: mu times its SNR at T_s + r_c (Alg. 6.2.1), T_s its
+// first estimate's step. Nothing before that step was reached.
+std::optional<double> snr_threshold(const std::vector<EstimatePoint>& es, const scenario::SwitchingParams& sp) {
+  if (es.empty()) return std::nullopt;
+  const std::int64_t ref_step = es.front().step + sp.r_c;
+  for (const auto& e : es)
+    if (e.step >= ref_step && std::isfinite(e.snr)) return sp.mu * e.snr;
+  return std::nullopt;
 }
 
 // One series per group over steps: covariance trace or SNR.
-void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace) {
+void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, const scenario::SwitchingParams* sp) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0;
-  for (const auto& [g, es] : r.estimates)
+  Shapes data;
+  std::map<std::int64_t, double> thresholds;
+  for (const auto& [g, es] : r.estimates) {
+    std::vector<double> xs, ys;
     for (const auto& e : es) {
       const double v = trace ? e.trace : e.snr;
       if (!std::isfinite(v) || (trace && !e.has_trace)) continue;
       lo = std::min(lo, v), hi = std::max(hi, v), s0 = std::min(s0, e.step), s1 = std::max(s1, e.step);
+      xs.push_back(static_cast<double>(e.step)), ys.push_back(v);
     }
+    data.line(xs, ys);
+    if (!trace && sp && sp->switch_back)
+      if (const auto t = snr_threshold(es, *sp)) thresholds[g] = *t, lo = std::min(lo, *t), hi = std::max(hi, *t);
+  }
   if (s0 > s1) s0 = 0, s1 = 1, lo = 0, hi = 1;
-  const Axes ax(kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom, static_cast<double>(s0), static_cast<double>(s1),
-                std::min(0.0, lo), hi + 0.05 * (hi - std::min(0.0, lo)));
-  std::vector<std::pair<Rgb, std::string>> items;
-  cairo_save(cr);
-  ax.clip(cr);
+  const bool log_y = trace && spans_decades(lo, hi);
+  Legend items;
   std::size_t ci = 0;
   for (const auto& [g, es] : r.estimates) {
+    items.push_back({palette(ci), r.group_name(g)});
+    if (thresholds.count(g)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "threshold %.2g x SNR(T_s + %d)", sp->mu, sp->r_c);
+      items.push_back({palette(ci), buf, Glyph::Dashed});
+    }
+    ++ci;
+  }
+  for (const auto& [g, t] : thresholds) data.line({static_cast<double>(s0), static_cast<double>(s1)}, {t, t});
+  event_items(r, items);
+  // The data's own range (an SNR in dB may be negative; its axis does not start at a false 0).
+  const double pad = 0.06 * std::max(hi - lo, 1e-9);
+  const auto make = [&](const Box& a) {
+    if (log_y) return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo / 1.5, hi * 1.5, true);
+    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), trace ? std::min(0.0, lo) : lo - pad, hi + pad);
+  };
+  const Placement pl = place_legend(cr, plot_area(w, h), items, data, make);
+  const Axes& ax = pl.axes;
+  ax.grid(cr);
+  event_marks(cr, ax, r);
+  cairo_save(cr);
+  ax.clip(cr);
+  ci = 0;
+  for (const auto& [g, es] : r.estimates) {
     const Rgb c = palette(ci++);
-    items.push_back({c, "group " + std::to_string(g)});
     std::vector<double> xs, ys;
     for (const auto& e : es) {
       xs.push_back(static_cast<double>(e.step));
@@ -251,12 +413,21 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace) 
     set_color(cr, c);
     cairo_set_line_width(cr, 2);
     polyline(cr, ax, xs, ys);
+    if (const auto t = thresholds.find(g); t != thresholds.end()) {
+      const double dash[] = {6.0, 4.0};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_line_width(cr, 1.5);
+      // From the reference step on: the back-switch is checked only after it.
+      polyline(cr, ax, {static_cast<double>(es.front().step + sp->r_c), static_cast<double>(s1)}, {t->second, t->second});
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
   }
   cairo_restore(cr);
-  vertical_switch_lines(cr, ax, r);
-  legend(cr, ax, items);
-  ax.frame(cr, trace ? "Trace of the group filter's covariance P_k" : "Average SNR of each group (eq. 99-100)", "step",
-           trace ? "trace P" : "SNR");
+  legend(cr, pl, items);
+  ax.frame(cr,
+           trace ? "Trace of the group filter's covariance P_k" + std::string(log_y ? " (log scale)" : "")
+                 : "Average SNR of each group (eq. 99-100) and the back-switch threshold (Alg. 6.2.1)",
+           "step", trace ? "trace P" : "average SNR (dB)");
 }
 
 json summarise(const RunData& r, const field::Field* f) {
@@ -285,7 +456,10 @@ json summarise(const RunData& r, const field::Field* f) {
     switches.push_back({{"agent", s.agent}, {"step", s.step}, {"from", s.from}, {"to", s.to}, {"reason", s.reason}});
   json groups = json::array();
   for (const auto& [g, es] : r.estimates) {
-    json j = {{"group", g}, {"estimates", es.size()}};
+    const GroupInfo* gi = r.group_info.count(g) ? &r.group_info.at(g) : nullptr;
+    json j = {{"group", g}, {"name", r.group_name(g)}, {"estimates", es.size()}};
+    if (gi && gi->leader >= 0) j["leader"] = gi->leader;
+    if (gi && gi->formed_step >= 0) j["formed_step"] = gi->formed_step;
     if (!es.empty()) {
       j["first_step"] = es.front().step;
       j["last_step"] = es.back().step;
@@ -387,6 +561,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   std::optional<tracking::TrackEpisode> track;
   std::optional<surface::SurfaceEpisode> surf;
   std::optional<scenario::Scenario> surf_scenario;
+  std::optional<scenario::SwitchingParams> switching;  // a switching run's back-switch (the SNR threshold)
   std::string why;
   std::unique_ptr<field::Field> f;
   recorder::Integrity integrity;
@@ -407,6 +582,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
       if (!r.scenario_text.empty()) sc = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
     } catch (const std::exception&) {
     }
+    if (sc && sc->strategy.type == "switching") switching = sc->strategy.switching;
     track = tracking_run(db.handle(), sc && sc->strategy.type == "track_bearing" ? &sc->strategy.track : nullptr);
     if (!track && f && f->dims() == 3) {
       surf = surface_run(db.handle(), *f);
@@ -421,27 +597,26 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (ec) throw std::runtime_error(out.out_dir + ": " + ec.message());
   const auto base = [&](const char* name) { return (fs::path(out.out_dir) / name).string(); };
   const int w = opts.width, h = opts.height;
+  const MissionPictureOptions mo{w, h, opts.svg, opts.pdf, &out.layouts};
+  const auto picture = [&](const char* name, const std::function<void(cairo_t*, int, int)>& draw) {
+    render(base(name), w, h, opts.svg, draw, out.files, opts.pdf, &out.layouts);
+  };
   if (!track) {  // a tracking run's readings carry bearings; its field is not read
-    render(base("trajectories"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); },
-           out.files);
-    render(base("readings"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); }, out.files);
+    picture("trajectories", [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); });
+    picture("readings", [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); });
   }
   if (!r.estimates.empty()) {
-    render(base("covariance"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true); },
-           out.files);
+    picture("covariance", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true, nullptr); });
     if (!track && !surf)
-      render(base("snr"), w, h, opts.svg, [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false); },
-             out.files);
+      picture("snr", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false, switching ? &*switching : nullptr); });
   }
   if (surf) {  // a 3D level-surface run (Ch. VII): the pictures and figures of an in-process episode
     for (auto& file : surface_pictures(*surf, *surf_scenario, out.out_dir,
-                                       r.scenario_name + " (seed " + std::to_string(r.seed) + ")",
-                                       MissionPictureOptions{w, h, opts.svg}))
+                                       r.scenario_name + " (seed " + std::to_string(r.seed) + ")", mo))
       out.files.push_back(std::move(file));
   }
   if (track) {  // a tracking run (Sec. 6.4): the pictures and figures of an in-process episode
-    for (auto& file : tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")",
-                                        MissionPictureOptions{w, h, opts.svg}))
+    for (auto& file : tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")", mo))
       out.files.push_back(std::move(file));
   }
   out.summary = summarise(r, f.get());

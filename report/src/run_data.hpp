@@ -29,6 +29,20 @@ struct SwitchPoint {
   double x = 0, y = 0;
   std::string from, to, reason;
 };
+// A group as a reader knows it: who formed it, when, and how many it had.
+struct GroupInfo {
+  std::int64_t leader = -1;       // the agent whose request formed it (the id's high 32 bits), -1 unknown
+  std::int64_t formed_step = -1;  // -1 unknown
+  std::int64_t members = 0;       // the most it had
+  std::int64_t dissolved_step = -1;
+  std::string name;               // "group of agent 3 @ step 40": readable, unique in the run
+};
+// A fault or event to mark on the plots over steps: at `step`, until `end` for a window.
+struct EventMark {
+  std::int64_t step = 0, end = -1;  // end -1: an instant (kill, restart) or a window that never ended
+  bool window = false;              // pause, partition, drop, delay
+  std::string label;                // "kill agent-3", "partition 0,1"
+};
 
 struct RunData {
   std::string scenario_name, scenario_text, command_line, swarm_version, dds_version;
@@ -37,13 +51,21 @@ struct RunData {
   std::map<std::int64_t, std::vector<PosePoint>> poses;        // agent -> by arrival
   std::map<std::int64_t, std::vector<ReadingPoint>> readings;  // agent -> by step (not dropped)
   std::map<std::int64_t, std::vector<EstimatePoint>> estimates;  // group -> by step
+  std::map<std::int64_t, GroupInfo> group_info;                // every group of estimates or group_states
   std::vector<SwitchPoint> switches;
+  std::vector<EventMark> marks;  // faults and restarts, by step
   std::int64_t groups = 0, events = 0, faults = 0, dropped_readings = 0;
   std::int64_t max_step = 0;
   bool has_completeness = false;
   bool recorded_everything = true;
   std::vector<std::string> missing;
+  // The group's readable name ("group <id>" when the run never announced it).
+  std::string group_name(std::int64_t g) const;
 };
+
+// "group of agent L @ step S" for a group the protocol formed (its id carries the requesting
+// agent in the high 32 bits), "group N" for a small id (the tracking team's pairs).
+std::string readable_group_name(std::int64_t id, std::int64_t formed_step);
 
 RunData load_run(sqlite3* db);
 

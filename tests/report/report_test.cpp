@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "swarm/recorder/run_database.hpp"
 #include "swarm/report/report.hpp"
@@ -19,8 +20,8 @@ using recorder::RunDatabase;
 
 namespace {
 
-std::string bowl_text() {
-  std::ifstream f(std::string(SWARM_SOURCE_DIR) + "/scenarios/bowl.yaml");
+std::string scenario_text(const std::string& name = "bowl") {
+  std::ifstream f(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
@@ -28,12 +29,14 @@ std::string bowl_text() {
 
 struct SeededRun {
   fs::path dir;
-  explicit SeededRun(bool with_groups) {
+  // group: the recorded group's id (the protocol's ids carry the requesting agent in the high 32
+  // bits); scenario: a shipped scenario's name, whose field and strategy the report reads.
+  explicit SeededRun(bool with_groups, const std::string& scenario = "bowl", msg::GroupId group = 1) {
     dir = fs::temp_directory_path() / ("swarm-report-test-" + std::to_string(::getpid()) + "-" +
                                        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
     fs::create_directories(dir);
     RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Create, {});
-    db.begin_run({"bowl", bowl_text(), 7, "swarm run bowl", "0.1.0", "Cyclone DDS 0.10.2", 1.0});
+    db.begin_run({scenario, scenario_text(scenario), 7, "swarm run bowl", "0.1.0", "Cyclone DDS 0.10.2", 1.0});
     // Three agents walk from (1,1) towards the source (10,10), in a group from step 10.
     for (msg::Step k = 0; k <= 30; ++k)
       for (msg::AgentId a = 0; a < 3; ++a) {
@@ -42,7 +45,7 @@ struct SeededRun {
         p.step = k;
         const double t = k / 30.0;
         p.position = Vec3(1 + 9 * t + 0.5 * std::cos(2.1 * a), 1 + 9 * t + 0.5 * std::sin(2.1 * a), 0);
-        p.group_id = with_groups && k >= 10 ? 1 : 0;
+        p.group_id = with_groups && k >= 10 ? group : 0;
         p.mode = p.group_id ? msg::Mode::Cooperative : msg::Mode::Individual;
         db.add(p);
         msg::Reading r;
@@ -54,7 +57,7 @@ struct SeededRun {
         db.add(r);
         if (with_groups && k >= 10 && a == 0) {
           msg::GroupEstimate e;
-          e.group_id = 1;
+          e.group_id = group;
           e.step = k;
           e.value = r.value - 2;
           e.state = {e.value, 0, 0};
@@ -64,6 +67,12 @@ struct SeededRun {
         }
       }
     if (with_groups) {
+      msg::GroupState g;
+      g.group_id = group;
+      g.members = {0, 1, 2};
+      g.formed_step = 10;
+      g.step = 10;
+      db.add(g);
       msg::SwitchRequest s;
       s.agent_id = 0;
       s.step = 10;
@@ -220,4 +229,156 @@ TEST(Report, AfterARunWithoutItsEndMarkerTheRecordingSaysIncomplete) {
   sql(run.dir, "UPDATE runs SET ended_wall_s = NULL");
   const auto j = report::after_run(run.dir.string(), {400, 300, false});
   EXPECT_FALSE(j["recording"]["integrity"]["finished"].get<bool>());
+}
+
+// ---- Figures fit for a paper: where the legend and the title go, names, units, marks, sizes ----
+
+namespace {
+
+const report::PictureLayout& layout_of(const report::ReportResult& r, const std::string& name) {
+  for (const auto& l : r.layouts)
+    if (l.name == name) return l;
+  throw std::runtime_error("no layout for " + name);
+}
+
+bool has_text(const report::PictureLayout& l, const std::string& part) {
+  return std::any_of(l.texts.begin(), l.texts.end(), [&](const auto& t) { return t.text.find(part) != std::string::npos; });
+}
+
+// A PNG's pixels, read once.
+struct Pixels {
+  cairo_surface_t* s;
+  explicit Pixels(const std::string& png) : s(cairo_image_surface_create_from_png(png.c_str())) {}
+  ~Pixels() { cairo_surface_destroy(s); }
+  Pixels(const Pixels&) = delete;
+  Pixels& operator=(const Pixels&) = delete;
+  // The grey level at (x, y); red_excess: how much redder than grey it is.
+  double grey(int x, int y, double* red_excess = nullptr) const {
+    const auto px = *reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(s) + y * cairo_image_surface_get_stride(s) + 4 * x);
+    const double r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
+    if (red_excess) *red_excess = r - (g + b) / 2;
+    return (r + g + b) / 3;
+  }
+};
+
+void add_event(const fs::path& dir, msg::Step step, const std::string& kind, const std::string& detail) {
+  RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Open);
+  msg::Event e;
+  e.step = step;
+  e.kind = kind;
+  e.component = "launcher";
+  e.detail = detail;
+  db.add(e);
+}
+
+}  // namespace
+
+TEST(ReportFigures, TheLegendDoesNotCoverTheSourceOrTheFinalPositions) {
+  SeededRun run(false);  // the agents end at the source (10, 10), the top right of the data
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  const auto& l = layout_of(out, "trajectories");
+  ASSERT_EQ(l.plots.size(), 1u);
+  ASSERT_EQ(l.legends.size(), 1u);
+  const auto& plot = l.plots[0];
+  const auto& box = l.legends[0];
+  const auto& agents = out.summary["agents"];
+  for (const auto& a : agents) {
+    const auto& p = a["final_position"];
+    EXPECT_FALSE(box.contains(plot.X(p[0].get<double>()), plot.Y(p[1].get<double>()))) << a.dump();
+  }
+  const double sx = plot.X(10), sy = plot.Y(10);
+  EXPECT_FALSE(box.contains(sx, sy));
+  // And the source's star is there to be seen in the picture: red at its centre.
+  double red = 0;
+  Pixels((run.dir / "report" / "trajectories.png").string()).grey(static_cast<int>(sx), static_cast<int>(sy), &red);
+  EXPECT_GT(red, 80) << "no red star at the source";
+}
+
+TEST(ReportFigures, AtWidth500NoTitleOrLabelIsCutOff) {
+  SeededRun run(true);
+  const auto out = report::make_report(run.dir.string(), "", {500, 400, false, false});
+  for (const auto& l : out.layouts) {
+    ASSERT_FALSE(l.texts.empty()) << l.name;
+    for (const auto& t : l.texts) EXPECT_TRUE(t.box.inside(l.width, l.height)) << l.name << ": \"" << t.text << "\" leaves the picture";
+    // In the picture itself: ink in the title band, none in its outermost columns.
+    const Pixels png((run.dir / "report" / (l.name + ".png")).string());
+    int dark = 0, edge = 0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < l.width; ++x) {
+        const bool ink = png.grey(x, y) < 128;
+        dark += ink;
+        edge += ink && (x < 3 || x >= l.width - 3);
+      }
+    EXPECT_GT(dark, 50) << l.name << ": no title";
+    EXPECT_EQ(edge, 0) << l.name << ": the title runs off the picture";
+  }
+}
+
+TEST(ReportFigures, GroupsAreNamedByWhoFormedThemAndWhenInPicturesAndJson) {
+  const msg::GroupId id = (3ull << 32) | 1;  // 12884901889: agent 3's first request
+  SeededRun run(true, "bowl", id);
+  const auto out = report::make_report(run.dir.string(), "", {640, 480, false, false});
+  ASSERT_EQ(out.summary["estimates"].size(), 1u);
+  EXPECT_EQ(out.summary["estimates"][0]["name"], "group of agent 3 @ step 10");
+  EXPECT_EQ(out.summary["estimates"][0]["leader"], 3);
+  EXPECT_EQ(out.summary["estimates"][0]["group"], id);  // the id stays, for queries
+  for (const char* name : {"readings", "covariance", "snr"}) {
+    const auto& l = layout_of(out, name);
+    EXPECT_TRUE(has_text(l, "group of agent 3 @ step 10")) << name;
+    EXPECT_FALSE(has_text(l, "12884901889")) << name;
+  }
+}
+
+TEST(ReportFigures, TheSnrPlotHasItsUnitItsOwnRangeAndTheSwitchingThreshold) {
+  // A switching run (mu = 1.3, r_c = 20): cooperation from step 10, SNR 0.1 k, so the reference
+  // at step 30 is 3.0 and the threshold 3.9.
+  SeededRun run(true, "thesis-6.3.2-mu1.3");
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  const auto& l = layout_of(out, "snr");
+  ASSERT_EQ(l.plots.size(), 1u);
+  EXPECT_GT(l.plots[0].y0, 0.5) << "the axis starts at a false 0";
+  EXPECT_GE(l.plots[0].y1, 3.9) << "the threshold is above the plot";
+  EXPECT_TRUE(has_text(l, "(dB)"));
+  EXPECT_TRUE(has_text(l, "threshold 1.3 x SNR(T_s + 20)"));
+}
+
+TEST(ReportFigures, FaultsAreMarkedOnEveryPlotOverSteps) {
+  SeededRun run(true);
+  add_event(run.dir, 15, "fault_injected", R"({"fault":"partition","index":0,"agents":[0,1]})");
+  add_event(run.dir, 20, "fault_ended", R"({"fault":"window_end","index":0,"of":"partition"})");
+  add_event(run.dir, 25, "fault_injected", R"({"fault":"kill","index":1,"target":"agent-2","process":"agent-2"})");
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  for (const char* name : {"readings", "covariance", "snr"}) {
+    const auto& l = layout_of(out, name);
+    EXPECT_TRUE(has_text(l, "partition 0,1")) << name;
+    EXPECT_TRUE(has_text(l, "kill agent-2")) << name;
+    EXPECT_TRUE(has_text(l, "fault window")) << name;
+  }
+}
+
+TEST(ReportFigures, TheTrajectoryMapIsAFewHundredKilobytesAndHasAPdf) {
+  SeededRun run(false);
+  const auto out = report::make_report(run.dir.string(), "", {1000, 750, true, true});
+  const auto svg = run.dir / "report" / "trajectories.svg", pdf = run.dir / "report" / "trajectories.pdf";
+  ASSERT_TRUE(fs::exists(svg));
+  EXPECT_LT(fs::file_size(svg), 400u * 1024) << "the contour map is not simplified";
+  ASSERT_TRUE(fs::exists(pdf));
+  std::ifstream f(pdf);
+  std::string magic(4, '\0');
+  f.read(magic.data(), 4);
+  EXPECT_EQ(magic, "%PDF");
+  EXPECT_GT(fs::file_size(pdf), 2000u);
+  // The field has a colour bar and labelled contours.
+  const auto& l = layout_of(out, "trajectories");
+  EXPECT_TRUE(has_text(l, "field value z"));
+}
+
+TEST(ReportFigures, ADimensionalRunHasNoSourceOrSwitchLegendThatDoesNotApply) {
+  SeededRun run(false, "thesis-7.4-cylinder");  // a 3D field: no source to seek, no switches
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  const auto& l = layout_of(out, "trajectories");
+  EXPECT_FALSE(has_text(l, "source"));
+  EXPECT_FALSE(has_text(l, "switch"));
+  EXPECT_FALSE(has_text(l, "request"));
+  EXPECT_TRUE(has_text(l, "agent 0"));
 }

@@ -10,11 +10,12 @@
 //                         (x-y, x-z, y-z slices through the path's mean; Fig. 39-40 kinds)
 //     surface_value       z(r_c) (true and the filter's) over steps, with C
 //     surface_direction   principal-direction error over steps with +-20 degrees (Fig. 41)
-// Each picture is base + ".png" (and ".svg" with svg). Throws std::runtime_error when a file
+// Each picture is base + ".png" (and ".svg" with svg, ".pdf" with pdf). Throws std::runtime_error when a file
 // cannot be written.
 #include <string>
 #include <vector>
 
+#include "swarm/report/layout.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/surface/episode.hpp"
 #include "swarm/tracking/episode.hpp"
@@ -25,6 +26,8 @@ struct MissionPictureOptions {
   int width = 1000;
   int height = 750;
   bool svg = false;
+  bool pdf = false;
+  std::vector<PictureLayout>* layouts = nullptr;  // when given, each picture's layout is appended
 };
 
 // Writes into out_dir (created); returns the files written.

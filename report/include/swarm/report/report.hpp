@@ -9,8 +9,12 @@
 //   "tracking" object in the summary (figures, final true and estimated target, merge steps,
 //   group-target distance over steps)
 //   summary.json / summary.txt
-// Each picture is a PNG (and an SVG with ReportOptions::svg).
+// Each picture is a PNG (and an SVG and a PDF with ReportOptions::svg and pdf). Legends sit where
+// the data is not (or outside the plot), groups are named by who formed them and when, and every
+// plot over steps marks the run's faults.
 #include <nlohmann/json.hpp>
+
+#include "swarm/report/layout.hpp"
 
 #include <string>
 #include <vector>
@@ -21,11 +25,13 @@ struct ReportOptions {
   int width = 1000;   // pixels of every picture
   int height = 750;
   bool svg = true;    // an SVG beside every PNG
+  bool pdf = true;    // and a PDF (vector, for a paper)
 };
 
 struct ReportResult {
   std::string out_dir;
   std::vector<std::string> files;  // every file written (pictures first, then the summaries)
+  std::vector<PictureLayout> layouts;  // where each picture's plots, legends and texts went
   nlohmann::json summary;          // also out_dir/summary.json
   std::string text;                // also out_dir/summary.txt
 };
