@@ -314,6 +314,9 @@ void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
   std::size_t ci = 0;
   for (const auto& [a, rs] : r.readings) items.push_back({palette(ci++), "agent " + std::to_string(a)});
   for (const auto& [g, es] : r.estimates) items.push_back({{0, 0, 0}, r.group_name(g) + " (filtered)"});
+  const bool many = r.readings.size() > 4;
+  constexpr std::size_t kMean = 9;
+  if (many) items.push_back({{0.5, 0.5, 0.5}, "faint: readings; bold: 9-step mean", Glyph::Band});
   event_items(r, items);
   const auto make = [&](const Box& a) {
     if (log_y) return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo_pos / 1.5, hi * 1.5, true);
@@ -325,15 +328,28 @@ void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
   event_marks(cr, ax, r);
   cairo_save(cr);
   ax.clip(cr);
-  // Many agents: thinner, translucent lines, so the ones beneath still show.
-  const bool many = r.readings.size() > 4;
+  // Many agents: the raw readings faint, each agent's running mean over kMean steps on top, so
+  // six noisy lines do not hide one another.
   ci = 0;
   for (const auto& [a, rs] : r.readings) {
     std::vector<double> xs, ys;
     for (const auto& x : rs) xs.push_back(static_cast<double>(x.step)), ys.push_back(x.value);
-    set_color(cr, palette(ci++), many ? 0.7 : 0.85);
-    cairo_set_line_width(cr, many ? 0.9 : 1.2);
+    set_color(cr, palette(ci), many ? 0.25 : 0.85);
+    cairo_set_line_width(cr, many ? 0.8 : 1.2);
     polyline(cr, ax, xs, ys);
+    if (many) {
+      std::vector<double> mean(ys.size());
+      double sum = 0;
+      for (std::size_t i = 0; i < ys.size(); ++i) {
+        sum += ys[i];
+        if (i >= kMean) sum -= ys[i - kMean];
+        mean[i] = sum / static_cast<double>(std::min(i + 1, kMean));
+      }
+      set_color(cr, palette(ci));
+      cairo_set_line_width(cr, 1.8);
+      polyline(cr, ax, xs, mean);
+    }
+    ++ci;
   }
   for (const auto& [g, es] : r.estimates) {
     std::vector<double> xs, ys;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "swarm/recorder/run_database.hpp"
+#include "swarm/report/mission.hpp"
 #include "swarm/report/report.hpp"
 
 namespace fs = std::filesystem;
@@ -31,7 +32,7 @@ struct SeededRun {
   fs::path dir;
   // group: the recorded group's id (the protocol's ids carry the requesting agent in the high 32
   // bits); scenario: a shipped scenario's name, whose field and strategy the report reads.
-  explicit SeededRun(bool with_groups, const std::string& scenario = "bowl", msg::GroupId group = 1) {
+  explicit SeededRun(bool with_groups, const std::string& scenario = "bowl", msg::GroupId group = 1, msg::AgentId agents = 3) {
     dir = fs::temp_directory_path() / ("swarm-report-test-" + std::to_string(::getpid()) + "-" +
                                        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
     fs::create_directories(dir);
@@ -39,7 +40,7 @@ struct SeededRun {
     db.begin_run({scenario, scenario_text(scenario), 7, "swarm run bowl", "0.1.0", "Cyclone DDS 0.10.2", 1.0});
     // Three agents walk from (1,1) towards the source (10,10), in a group from step 10.
     for (msg::Step k = 0; k <= 30; ++k)
-      for (msg::AgentId a = 0; a < 3; ++a) {
+      for (msg::AgentId a = 0; a < agents; ++a) {
         msg::Pose p;
         p.agent_id = a;
         p.step = k;
@@ -381,4 +382,70 @@ TEST(ReportFigures, ADimensionalRunHasNoSourceOrSwitchLegendThatDoesNotApply) {
   EXPECT_FALSE(has_text(l, "switch"));
   EXPECT_FALSE(has_text(l, "request"));
   EXPECT_TRUE(has_text(l, "agent 0"));
+}
+
+namespace {
+
+// A pair tracks a target moving along +x; a second, short-lived pair's estimate diverges far away.
+tracking::TrackEpisode diverging_episode() {
+  tracking::TrackEpisode e;
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    tracking::TrackStep s;
+    s.k = k;
+    const double tx = 3 + 0.1 * static_cast<double>(k);
+    s.targets = {tracking::Vec4(tx, 3, 0.1, 0)};
+    s.agents = {Vec2(tx - 2, 2), Vec2(tx - 2, 4)};
+    tracking::GroupState g;
+    g.id = 0;
+    g.members = {0, 1};
+    g.centre = Vec2(tx - 2, 3);
+    g.estimate = tracking::Vec4(tx + 0.2, 3.1, 0.09, 0.0);
+    g.distance = 2;
+    s.groups.push_back(g);
+    if (k < 5) {  // the short-lived pair: its estimate runs off to (500, -400)
+      tracking::GroupState d = g;
+      d.id = 1;
+      d.centre = Vec2(tx - 1, 1);
+      d.estimate = tracking::Vec4(100.0 * static_cast<double>(k), -80.0 * static_cast<double>(k), 5, 5);
+      s.groups.push_back(d);
+    }
+    e.distance.push_back(2);
+    e.position_error.push_back(0.2);
+    e.speed_estimate.push_back(0.09);
+    e.steps.push_back(std::move(s));
+  }
+  e.merge_steps = {5};
+  return e;
+}
+
+}  // namespace
+
+TEST(ReportFigures, TheTrackingViewIsNotSetByADivergedEstimateAndHasALegendAndFig33) {
+  const fs::path dir = fs::temp_directory_path() / ("swarm-report-track-" + std::to_string(::getpid()));
+  std::vector<report::PictureLayout> layouts;
+  report::MissionPictureOptions o;
+  o.layouts = &layouts;
+  const auto files = report::tracking_pictures(diverging_episode(), dir.string(), "pair", o);
+  EXPECT_TRUE(has(files, "tracking_speed.png"));  // Fig. 33: the estimated target speed
+  const report::PictureLayout* paths = nullptr;
+  for (const auto& l : layouts)
+    if (l.name == "tracking_paths") paths = &l;
+  ASSERT_NE(paths, nullptr);
+  ASSERT_EQ(paths->plots.size(), 1u);
+  const auto& p = paths->plots[0];
+  EXPECT_LT(p.x1 - p.x0, 40.0) << "the axes follow the diverged estimate to x = 400";
+  EXPECT_LT(p.y1 - p.y0, 40.0);
+  EXPECT_GT(p.x1, 6.9);  // the target's path is in view
+  EXPECT_TRUE(has_text(*paths, "agents at the end"));
+  EXPECT_TRUE(has_text(*paths, "merge"));
+  EXPECT_TRUE(has_text(*paths, "off the view"));
+  fs::remove_all(dir);
+}
+
+TEST(ReportFigures, SixAgentsReadingsShowEachAgentsRunningMean) {
+  SeededRun run(false, "thesis-7.4-cylinder", 1, 6);
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  const auto& l = layout_of(out, "readings");
+  EXPECT_TRUE(has_text(l, "agent 5"));
+  EXPECT_TRUE(has_text(l, "9-step mean"));
 }
