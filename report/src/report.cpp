@@ -33,6 +33,19 @@ constexpr double kLeft = 80, kRight = 30, kTop = 50, kBottom = 60;
 
 Box plot_area(int w, int h) { return {kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom}; }
 
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  void add(double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  void pad(double f) {
+    if (!(hi >= lo)) lo = 0, hi = 1;
+    const double d = std::max(1e-6, hi - lo);
+    lo -= f * d;
+    hi += f * d;
+  }
+};
+
 struct Bounds {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   void add(double x, double y) {
@@ -446,6 +459,71 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
            "step", trace ? "trace P" : "average SNR (dB)");
 }
 
+// Fig. 10: the spacing of neighbouring agents along the school's line q over steps (the agents
+// stand in id order along the line, Sec. 5.3; q of a pair is the unit vector through its outer
+// neighbours, as the strategy takes it locally), with the spacing a the school keeps.
+void draw_spacing(cairo_t* cr, int w, int h, const RunData& r, double a) {
+  std::vector<std::int64_t> ids;
+  std::map<std::int64_t, std::map<std::int64_t, std::pair<double, double>>> at;  // step -> agent -> (x, y), last life
+  for (const auto& [id, ps] : r.poses) {
+    ids.push_back(id);
+    for (const auto& p : ps) at[p.step][id] = {p.x, p.y};
+  }
+  const std::size_t n = ids.size();
+  std::vector<std::vector<double>> xs(n > 1 ? n - 1 : 0), ys(xs.size());
+  for (const auto& [step, pos] : at) {
+    if (pos.size() != n) continue;  // a step without every agent's pose
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      // q locally: through the pair's outer neighbours (the line may bend).
+      const auto& from = pos.at(ids[i > 0 ? i - 1 : 0]);
+      const auto& to = pos.at(ids[std::min(i + 2, n - 1)]);
+      const double qx = to.first - from.first, qy = to.second - from.second, len = std::hypot(qx, qy);
+      if (!(len > 1e-12)) continue;
+      const auto& p = pos.at(ids[i]);
+      const auto& q = pos.at(ids[i + 1]);
+      xs[i].push_back(static_cast<double>(step));
+      ys[i].push_back(((q.first - p.first) * qx + (q.second - p.second) * qy) / len);
+    }
+  }
+  Shapes data;
+  Range y;
+  double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    data.line(xs[i], ys[i]);
+    for (double v : ys[i]) y.add(v);
+    if (!xs[i].empty()) s0 = std::min(s0, xs[i].front()), s1 = std::max(s1, xs[i].back());
+  }
+  y.add(a);
+  y.pad(0.05);
+  Legend items;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    items.push_back({palette(i), "agents " + std::to_string(ids[i]) + "-" + std::to_string(ids[i + 1])});
+  items.push_back({{0, 0, 0}, "spacing a", Glyph::Dashed});
+  event_items(r, items);
+  const Placement pl = place_legend(cr, plot_area(w, h), items, data, [&](const Box& b) {
+    return Axes(b.x, b.y, b.w, b.h, std::isfinite(s0) ? s0 : 0, std::isfinite(s1) ? s1 : 1, y.lo, y.hi);
+  });
+  const Axes& ax = pl.axes;
+  ax.grid(cr);
+  event_marks(cr, ax, r);
+  cairo_save(cr);
+  ax.clip(cr);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    set_color(cr, palette(i));
+    cairo_set_line_width(cr, 1.6);
+    polyline(cr, ax, xs[i], ys[i]);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.2);
+  const double dash[] = {6.0, 4.0};
+  cairo_set_dash(cr, dash, 2, 0);
+  polyline(cr, ax, {ax.x0(), ax.x1()}, {a, a});
+  cairo_restore(cr);
+  legend(cr, pl, items);
+  ax.frame(cr, "Spacing of neighbouring agents along the school's line q (Fig. 10): " + r.scenario_name, "step",
+           "(r_j+1 - r_j) . q");
+}
+
 json summarise(const RunData& r, const field::Field* f) {
   json agents = json::array();
   for (const auto& [a, ps] : r.poses) {
@@ -578,6 +656,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   std::optional<surface::SurfaceEpisode> surf;
   std::optional<scenario::Scenario> surf_scenario;
   std::optional<scenario::SwitchingParams> switching;  // a switching run's back-switch (the SNR threshold)
+  std::optional<double> school_spacing;                // a fish school's spacing a (Fig. 10)
   std::string why;
   std::unique_ptr<field::Field> f;
   recorder::Integrity integrity;
@@ -599,6 +678,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
     } catch (const std::exception&) {
     }
     if (sc && sc->strategy.type == "switching") switching = sc->strategy.switching;
+    if (sc && sc->strategy.type.rfind("fish_", 0) == 0) school_spacing = sc->strategy.fish.spacing;
     track = tracking_run(db.handle(), sc && sc->strategy.type == "track_bearing" ? &sc->strategy.track : nullptr);
     if (!track && f && f->dims() == 3) {
       surf = surface_run(db.handle(), *f);
@@ -620,6 +700,8 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (!track) {  // a tracking run's readings carry bearings; its field is not read
     picture("trajectories", [&](cairo_t* cr, int W, int H) { draw_trajectories(cr, W, H, r, f.get()); });
     picture("readings", [&](cairo_t* cr, int W, int H) { draw_readings(cr, W, H, r); });
+    if (school_spacing && r.poses.size() >= 2)
+      picture("spacing", [&](cairo_t* cr, int W, int H) { draw_spacing(cr, W, H, r, *school_spacing); });
   }
   if (!r.estimates.empty()) {
     picture("covariance", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true, nullptr); });

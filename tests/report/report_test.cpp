@@ -449,3 +449,23 @@ TEST(ReportFigures, SixAgentsReadingsShowEachAgentsRunningMean) {
   EXPECT_TRUE(has_text(l, "agent 5"));
   EXPECT_TRUE(has_text(l, "9-step mean"));
 }
+
+TEST(ReportFigures, AFishSchoolGetsItsSpacingAlongTheLineFig10) {
+  SeededRun run(false, "thesis-5.4-eight", 1, 4);
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  EXPECT_TRUE(has(out.files, "spacing.png"));
+  const auto& l = layout_of(out, "spacing");
+  EXPECT_TRUE(has_text(l, "agents 0-1"));
+  EXPECT_TRUE(has_text(l, "agents 2-3"));
+  EXPECT_TRUE(has_text(l, "spacing a"));
+  SeededRun gradient(false);  // not a school: no spacing picture
+  EXPECT_FALSE(has(report::make_report(gradient.dir.string(), "", {400, 300, false, false}).files, "spacing.png"));
+}
+
+TEST(ReportFigures, ReadingsThatSpanDecadesGetALogAxis) {
+  SeededRun run(false);  // from about 160 at the start to below 1 at the source
+  sql(run.dir, "UPDATE readings SET value = abs(value) + 0.05");  // positive: a log axis can show them
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  EXPECT_TRUE(layout_of(out, "readings").plots.at(0).log_y);
+  EXPECT_TRUE(has_text(layout_of(out, "readings"), "log scale"));
+}
