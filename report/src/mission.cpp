@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include "plot.hpp"
@@ -68,6 +69,16 @@ Axes step_axes(const Box& a, std::size_t n, const std::vector<const std::vector<
   y.add(extra_hi);
   y.pad(0.05);
   return Axes(a.x, a.y, a.w, a.h, 0, static_cast<double>(std::max<std::size_t>(n, 2) - 1), y.lo, y.hi);
+}
+
+// The x of a run's step on a plot over the episode's step indices: the first index whose step is
+// at or after it (NaN when the step is after the episode).
+template <class Steps>
+std::function<double(std::int64_t)> index_of(const Steps& steps) {
+  return [&steps](std::int64_t k) {
+    const auto it = std::lower_bound(steps.begin(), steps.end(), k, [](const auto& s, std::int64_t v) { return static_cast<std::int64_t>(s.k) < v; });
+    return it == steps.end() ? std::nan("") : static_cast<double>(it - steps.begin());
+  };
 }
 
 std::vector<double> steps_of(std::size_t n) {
@@ -147,6 +158,7 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
     const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) { return equal_axes(a.x, a.y, a.w, a.h, vx, vy); });
     const Axes& ax = pl.axes;
     ax.grid(cr);
+    fault_marks(cr, ax, o.marks, index_of(e.steps));
     cairo_save(cr);
     ax.clip(cr);
     // Target paths (black), each group's estimate (thin, dashed) and centre (thick).
@@ -203,9 +215,11 @@ std::vector<std::string> tracking_pictures(const tracking::TrackEpisode& e, cons
       std::vector<const std::vector<double>*> ser;
       for (const auto& [v, item] : lines) data.line(xs, *v), items.push_back(item), ser.push_back(v);
       if (!e.merge_steps.empty()) items.push_back({{0.3, 0.3, 0.3}, "merge", Glyph::Dashed});
+      fault_items(o.marks, items);
       const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) { return step_axes(a, e.steps.size(), ser, 0.0, 0.0); });
       const Axes& ax = pl.axes;
       ax.grid(cr);
+      fault_marks(cr, ax, o.marks, index_of(e.steps));
       cairo_save(cr);
       ax.clip(cr);
       for (const auto& [v, item] : lines) {
@@ -312,12 +326,14 @@ std::vector<std::string> surface_pictures(const surface::SurfaceEpisode& e, cons
     Shapes data;
     data.line(xs, e.centre_value);
     data.line(xs, est);
-    const Legend items = {{palette(0), "true z(r_c)"}, {palette(1), "filter's z"}, {{0.5, 0.5, 0.5}, "C"}};
+    Legend items = {{palette(0), "true z(r_c)"}, {palette(1), "filter's z"}, {{0.5, 0.5, 0.5}, "C"}};
+    fault_items(o.marks, items);
     const Placement pl = place_legend(cr, Box{kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom}, items, data, [&](const Box& a) {
       return step_axes(a, e.centre_value.size(), {&e.centre_value, &est}, level, level);
     });
     const Axes& ax = pl.axes;
     ax.grid(cr);
+    fault_marks(cr, ax, o.marks, index_of(e.steps));
     cairo_save(cr);
     ax.clip(cr);
     set_color(cr, {0.5, 0.5, 0.5});
@@ -338,12 +354,14 @@ std::vector<std::string> surface_pictures(const surface::SurfaceEpisode& e, cons
     const auto xs = steps_of(e.direction_error.size());
     Shapes data;
     data.line(xs, e.direction_error);
-    const Legend items = {{palette(0), "beta - beta hat"}, {{0.5, 0.5, 0.5}, "+-20 deg"}};
+    Legend items = {{palette(0), "beta - beta hat"}, {{0.5, 0.5, 0.5}, "+-20 deg"}};
+    fault_items(o.marks, items);
     const Placement pl = place_legend(cr, Box{kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom}, items, data, [&](const Box& a) {
       return Axes(a.x, a.y, a.w, a.h, 0, static_cast<double>(std::max<std::size_t>(e.direction_error.size(), 2) - 1), -90, 90);
     });
     const Axes& ax = pl.axes;
     ax.grid(cr);
+    fault_marks(cr, ax, o.marks, index_of(e.steps));
     cairo_save(cr);
     ax.clip(cr);
     set_color(cr, {0.5, 0.5, 0.5});

@@ -1,5 +1,7 @@
 #include "plot.hpp"
 
+#include "swarm/report/mission.hpp"
+
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 
@@ -262,6 +264,41 @@ void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head)
   cairo_line_to(cr, x1 - head * std::cos(a + 0.4), y1 - head * std::sin(a + 0.4));
   cairo_close_path(cr);
   cairo_fill(cr);
+}
+
+void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks, const std::function<double(std::int64_t)>& x_of) {
+  cairo_save(cr);
+  ax.clip(cr);
+  const double dash[] = {5.0, 4.0};
+  int row = 0;
+  for (const auto& m : marks) {
+    const double x0 = ax.X(x_of(m.step));
+    if (!std::isfinite(x0)) continue;
+    if (m.window) {
+      const double x1 = m.end >= 0 ? ax.X(x_of(m.end)) : ax.px() + ax.pw();
+      set_color(cr, kFaultColour, 0.12);
+      cairo_rectangle(cr, x0, ax.py(), std::max(1.5, x1 - x0), ax.ph());
+      cairo_fill(cr);
+    } else {
+      set_color(cr, kFaultColour, 0.9);
+      cairo_set_line_width(cr, 1.5);
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_move_to(cr, x0, ax.py());
+      cairo_line_to(cr, x0, ax.py() + ax.ph());
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
+    set_color(cr, kFaultColour);
+    text(cr, x0 + 3, ax.py() + ax.ph() - 8 - 13 * (row++ % 3), m.label, 10);
+  }
+  cairo_restore(cr);
+}
+
+void fault_items(const std::vector<StepMark>& marks, Legend& items) {
+  if (std::any_of(marks.begin(), marks.end(), [](const auto& m) { return m.window; }))
+    items.push_back({kFaultColour, "fault window", Glyph::Band});
+  if (std::any_of(marks.begin(), marks.end(), [](const auto& m) { return !m.window; }))
+    items.push_back({kFaultColour, "kill / restart", Glyph::Dashed});
 }
 
 void Shapes::line(const std::vector<double>& xs, const std::vector<double>& ys) {

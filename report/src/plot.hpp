@@ -64,6 +64,12 @@ void marker_diamond(cairo_t* cr, double x, double y, double r);
 // An arrow from (x0, y0) to (x1, y1) in pixels with a filled head.
 void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head = 9);
 
+// Faults over a plot whose x axis is `x_of(step)`: windows shaded, instants as dashed lines, each
+// labelled at the bottom of the plot.
+struct StepMark;
+inline constexpr Rgb kFaultColour{0.45, 0.3, 0.0};
+void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks, const std::function<double(std::int64_t)>& x_of);
+
 // A legend line: a coloured glyph and its label.
 enum class Glyph { Line, Dashed, Dot, Circle, Star, Triangle, Square, Diamond, Band };
 struct LegendItem {
@@ -82,6 +88,9 @@ struct Shapes {
   void line(const std::vector<double>& xs, const std::vector<double>& ys);
   void point(double x, double y) { points.emplace_back(x, y); }
 };
+
+// The legend lines of fault_marks.
+void fault_items(const std::vector<StepMark>& marks, Legend& items);
 
 // A plot area and where its legend goes: inside it in a corner (or edge middle) that no data
 // crosses, else outside it (right of the plot when the picture is wide enough, else below), with

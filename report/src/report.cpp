@@ -252,7 +252,7 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
 
 // The faults (shaded windows, dashed lines for instants, each labelled) and the switches (thin red
 // dashes) of the run, over a plot whose x axis is the step.
-constexpr Rgb kFault{0.45, 0.3, 0.0}, kSwitch{0.8, 0.1, 0.1};
+constexpr Rgb kSwitch{0.8, 0.1, 0.1};
 void event_marks(cairo_t* cr, const Axes& ax, const RunData& r) {
   cairo_save(cr);
   ax.clip(cr);
@@ -267,35 +267,14 @@ void event_marks(cairo_t* cr, const Axes& ax, const RunData& r) {
     cairo_line_to(cr, ax.X(static_cast<double>(k)), ax.py() + ax.ph());
   }
   cairo_stroke(cr);
-  int row = 0;
-  for (const auto& m : r.marks) {
-    const double x0 = ax.X(static_cast<double>(m.step));
-    if (m.window) {
-      const double x1 = ax.X(static_cast<double>(m.end >= 0 ? m.end : static_cast<std::int64_t>(ax.x1())));
-      set_color(cr, kFault, 0.12);
-      cairo_rectangle(cr, x0, ax.py(), std::max(1.5, x1 - x0), ax.ph());
-      cairo_fill(cr);
-    } else {
-      set_color(cr, kFault, 0.9);
-      cairo_set_line_width(cr, 1.5);
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_move_to(cr, x0, ax.py());
-      cairo_line_to(cr, x0, ax.py() + ax.ph());
-      cairo_stroke(cr);
-    }
-    set_color(cr, kFault);
-    text(cr, x0 + 3, ax.py() + ax.ph() - 8 - 13 * (row++ % 3), m.label, 10);
-  }
   cairo_restore(cr);
+  fault_marks(cr, ax, r.marks, [](std::int64_t k) { return static_cast<double>(k); });
 }
 
 // The legend lines of event_marks.
 void event_items(const RunData& r, Legend& items) {
   if (!r.switches.empty()) items.push_back({kSwitch, "switch request", Glyph::Dashed});
-  if (std::any_of(r.marks.begin(), r.marks.end(), [](const auto& m) { return m.window; }))
-    items.push_back({kFault, "fault window", Glyph::Band});
-  if (std::any_of(r.marks.begin(), r.marks.end(), [](const auto& m) { return !m.window; }))
-    items.push_back({kFault, "kill / restart", Glyph::Dashed});
+  fault_items(r.marks, items);
 }
 
 // A log axis when positive values span more than two decades.
@@ -693,7 +672,7 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (ec) throw std::runtime_error(out.out_dir + ": " + ec.message());
   const auto base = [&](const char* name) { return (fs::path(out.out_dir) / name).string(); };
   const int w = opts.width, h = opts.height;
-  const MissionPictureOptions mo{w, h, opts.svg, opts.pdf, &out.layouts};
+  const MissionPictureOptions mo{w, h, opts.svg, opts.pdf, &out.layouts, r.marks};
   const auto picture = [&](const char* name, const std::function<void(cairo_t*, int, int)>& draw) {
     render(base(name), w, h, opts.svg, draw, out.files, opts.pdf, &out.layouts);
   };

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/report/mission.hpp"
+
 struct sqlite3;
 
 namespace swarm::report {
@@ -37,12 +39,8 @@ struct GroupInfo {
   std::int64_t dissolved_step = -1;
   std::string name;               // "group of agent 3 @ step 40": readable, unique in the run
 };
-// A fault or event to mark on the plots over steps: at `step`, until `end` for a window.
-struct EventMark {
-  std::int64_t step = 0, end = -1;  // end -1: an instant (kill, restart) or a window that never ended
-  bool window = false;              // pause, partition, drop, delay
-  std::string label;                // "kill agent-3", "partition 0,1"
-};
+// A fault to mark on the plots over steps (kill, pause, partition windows, restarts).
+using EventMark = StepMark;
 
 struct RunData {
   std::string scenario_name, scenario_text, command_line, swarm_version, dds_version;

@@ -425,6 +425,7 @@ TEST(ReportFigures, TheTrackingViewIsNotSetByADivergedEstimateAndHasALegendAndFi
   std::vector<report::PictureLayout> layouts;
   report::MissionPictureOptions o;
   o.layouts = &layouts;
+  o.marks = {{12, -1, false, "kill agent-1"}, {20, 30, true, "pause field_service"}};
   const auto files = report::tracking_pictures(diverging_episode(), dir.string(), "pair", o);
   EXPECT_TRUE(has(files, "tracking_speed.png"));  // Fig. 33: the estimated target speed
   const report::PictureLayout* paths = nullptr;
@@ -439,6 +440,11 @@ TEST(ReportFigures, TheTrackingViewIsNotSetByADivergedEstimateAndHasALegendAndFi
   EXPECT_TRUE(has_text(*paths, "agents at the end"));
   EXPECT_TRUE(has_text(*paths, "merge"));
   EXPECT_TRUE(has_text(*paths, "off the view"));
+  for (const auto& l : layouts)  // the faults on every plot over steps
+    if (l.name != "tracking_paths") {
+      EXPECT_TRUE(has_text(l, "kill agent-1")) << l.name;
+      EXPECT_TRUE(has_text(l, "pause field_service")) << l.name;
+    }
   fs::remove_all(dir);
 }
 

@@ -12,6 +12,7 @@
 //     surface_direction   principal-direction error over steps with +-20 degrees (Fig. 41)
 // Each picture is base + ".png" (and ".svg" with svg, ".pdf" with pdf). Throws std::runtime_error when a file
 // cannot be written.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,20 @@
 
 namespace swarm::report {
 
+// A fault to mark on the plots over steps: at `step` (the run's step), until `end` for a window.
+struct StepMark {
+  std::int64_t step = 0, end = -1;  // end -1: an instant (kill, restart) or a window that never ended
+  bool window = false;              // pause, partition, drop, delay
+  std::string label;                // "kill agent-3", "partition 0,1"
+};
+
 struct MissionPictureOptions {
   int width = 1000;
   int height = 750;
   bool svg = false;
   bool pdf = false;
   std::vector<PictureLayout>* layouts = nullptr;  // when given, each picture's layout is appended
+  std::vector<StepMark> marks;  // a recorded run's faults, marked on every plot over steps
 };
 
 // Writes into out_dir (created); returns the files written.
