@@ -388,14 +388,15 @@ Placement place_legend(cairo_t* cr, const Box& area, const Legend& items, const 
     const Box a2{area.x, area.y, area.w - lw - 14, area.h};
     return {make_axes(a2), {area.x + area.w - lw, area.y, lw, lh}, 1, true};
   }
-  // Outside, below the x axis's label, in as many columns as fit.
-  const int cols = std::max(1, static_cast<int>((area.w + 10) / (lw + 10)));
+  // Outside, below the x axis's label, in as many columns as the picture's width holds.
+  const double left = g_canvas_w > 0 ? 10 : area.x, room = g_canvas_w > 0 ? g_canvas_w - 20 : area.w;
+  const int cols = std::max(1, static_cast<int>((room + 10) / (lw + 10)));
   const std::size_t nrows = (std::min(items.size(), kLegendRows) + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols);
   const double bh = kRow * static_cast<double>(nrows) + 8;
-  if (area.h - bh - 46 >= 0.45 * area.h) {
+  if (area.h - bh - 46 >= 0.4 * area.h) {
     const Box a2{area.x, area.y, area.w, area.h - bh - 46};
-    const double bw = std::min(area.w, cols * (lw + 10) - 10);
-    return {make_axes(a2), {area.x + (area.w - bw) / 2, a2.y + a2.h + 46, bw, bh}, cols, true};
+    const double bw = std::min(room, cols * (lw + 10) - 10);
+    return {make_axes(a2), {left + (room - bw) / 2, a2.y + a2.h + 46, bw, bh}, cols, true};
   }
   return {ax, in, 1, false};  // no room anywhere: where it covers the least
 }

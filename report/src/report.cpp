@@ -157,7 +157,7 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
   const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) { return equal_axes(a, b); });
   const Axes& ax = pl.axes;
   if (!map) ax.grid(cr);  // with a map, over the map
-  if (map) bar.x = area.x + area.w + 24;
+  if (map) bar = {area.x + area.w + 24, ax.py(), 16, ax.ph()};  // beside the plot, as tall as it
   cairo_save(cr);
   ax.clip(cr);
   if (map) {

@@ -296,11 +296,12 @@ TEST(ReportFigures, TheLegendDoesNotCoverTheSourceOrTheFinalPositions) {
 }
 
 TEST(ReportFigures, AtWidth500NoTitleOrLabelIsCutOff) {
-  SeededRun run(true);
+  SeededRun run(true, "thesis-6.3.2-mu1.3");  // the longest legends: requests, cooperation, threshold
   const auto out = report::make_report(run.dir.string(), "", {500, 400, false, false});
   for (const auto& l : out.layouts) {
     ASSERT_FALSE(l.texts.empty()) << l.name;
     for (const auto& t : l.texts) EXPECT_TRUE(t.box.inside(l.width, l.height)) << l.name << ": \"" << t.text << "\" leaves the picture";
+    for (const auto& b : l.legends) EXPECT_TRUE(b.inside(l.width, l.height)) << l.name << ": the legend leaves the picture";
     // In the picture itself: ink in the title band, none in its outermost columns.
     const Pixels png((run.dir / "report" / (l.name + ".png")).string());
     int dark = 0, edge = 0;
