@@ -276,8 +276,10 @@ void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks
     if (!std::isfinite(x0)) continue;
     if (m.window) {
       const double x1 = m.end >= 0 ? ax.X(x_of(m.end)) : ax.px() + ax.pw();
-      set_color(cr, kFaultColour, 0.12);
-      cairo_rectangle(cr, x0, ax.py(), std::max(1.5, x1 - x0), ax.ph());
+      // A window of no steps (the world paused with it) still shows: a narrow, darker band.
+      const bool narrow = x1 - x0 < 4;
+      set_color(cr, kFaultColour, narrow ? 0.45 : 0.12);
+      cairo_rectangle(cr, narrow ? x0 - 1.5 : x0, ax.py(), narrow ? 3.0 : x1 - x0, ax.ph());
       cairo_fill(cr);
     } else {
       set_color(cr, kFaultColour, 0.9);
