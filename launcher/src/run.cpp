@@ -545,7 +545,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
                         {"reason", s.reason}});
   json groups = json::array();
   for (const auto& [id, g] : observer.groups())
-    groups.push_back({{"id", id}, {"members", g.members}, {"n_min", g.n_min}, {"formed_step", g.formed_step},
+    groups.push_back({{"id", id}, {"name", report::readable_group_name(static_cast<std::int64_t>(id), static_cast<std::int64_t>(g.formed_step))}, {"members", g.members}, {"n_min", g.n_min}, {"formed_step", g.formed_step},
                       {"dissolved_step", g.dissolved_step ? json(*g.dissolved_step) : json(nullptr)}, {"changes", g.changes}});
   json faults = json::array();
   for (const auto& e : observer.events())

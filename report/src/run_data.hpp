@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "swarm/report/mission.hpp"
+#include "swarm/report/report.hpp"
 
 struct sqlite3;
 
@@ -60,10 +61,6 @@ struct RunData {
   // The group's readable name ("group <id>" when the run never announced it).
   std::string group_name(std::int64_t g) const;
 };
-
-// "group of agent L @ step S" for a group the protocol formed (its id carries the requesting
-// agent in the high 32 bits), "group N" for a small id (the tracking team's pairs).
-std::string readable_group_name(std::int64_t id, std::int64_t formed_step);
 
 RunData load_run(sqlite3* db);
 

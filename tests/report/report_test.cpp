@@ -476,3 +476,9 @@ TEST(ReportFigures, ReadingsThatSpanDecadesGetALogAxis) {
   EXPECT_TRUE(layout_of(out, "readings").plots.at(0).log_y);
   EXPECT_TRUE(has_text(layout_of(out, "readings"), "log scale"));
 }
+
+TEST(ReportFigures, AGroupsReadableNameSaysWhoFormedItAndWhen) {
+  EXPECT_EQ(report::readable_group_name((3ll << 32) | 1, 40), "group of agent 3 @ step 40");
+  EXPECT_EQ(report::readable_group_name((12ll << 32) | (1 << 16) | 2, -1), "group of agent 12");
+  EXPECT_EQ(report::readable_group_name(2, 0), "group 2 @ step 0");  // a tracking pair
+}

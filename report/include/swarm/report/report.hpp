@@ -16,6 +16,7 @@
 
 #include "swarm/report/layout.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,12 @@ struct ReportResult {
 // database, std::runtime_error when a file cannot be written.
 ReportResult make_report(const std::string& run_db_or_dir, const std::string& out_dir = "",
                          const ReportOptions& opts = {});
+
+// A group's readable name: "group of agent L @ step S" for a group the protocol formed (its id
+// carries the requesting agent L in the high 32 bits; S the step it formed, left out when
+// negative), "group N" for a small id (the tracking team's pairs). The report's pictures and
+// summary and `swarm run`'s summary name groups so.
+std::string readable_group_name(std::int64_t id, std::int64_t formed_step);
 
 // The summary lines of a mission run (its "tracking" or "surface" object, as make_report and
 // `swarm run` put it; null when the recording had no figures), each starting with two spaces and
