@@ -250,8 +250,9 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
   ax.frame(cr, "Trajectories: " + r.scenario_name + " (seed " + std::to_string(r.seed) + ")", "x", "y");
 }
 
-// The faults (shaded windows, dashed lines for instants, each labelled) and the switches (thin red
-// dashes) of the run, over a plot whose x axis is the step.
+// The faults (shaded windows, dashed lines for instants, each labelled), the requests to
+// cooperate (thin red dashes) and the switches (solid lines) of the run, over a plot whose x axis
+// is the step.
 constexpr Rgb kSwitch{0.8, 0.1, 0.1};
 void event_marks(cairo_t* cr, const Axes& ax, const RunData& r) {
   cairo_save(cr);
@@ -267,13 +268,29 @@ void event_marks(cairo_t* cr, const Axes& ax, const RunData& r) {
     cairo_line_to(cr, ax.X(static_cast<double>(k)), ax.py() + ax.ph());
   }
   cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  // Where cooperation started (green) and went back to individual exploration (magenta): solid,
+  // unlike the dashed requests.
+  const auto [coop, back] = coop_points(r);
+  cairo_set_line_width(cr, 1.6);
+  for (const auto& [points, colour] : {std::pair{&coop, kCoop}, std::pair{&back, kBack}}) {
+    set_color(cr, colour, 0.8);
+    for (const auto& c : *points) {
+      cairo_move_to(cr, ax.X(static_cast<double>(c.step)), ax.py());
+      cairo_line_to(cr, ax.X(static_cast<double>(c.step)), ax.py() + ax.ph());
+    }
+    cairo_stroke(cr);
+  }
   cairo_restore(cr);
   fault_marks(cr, ax, r.marks, [](std::int64_t k) { return static_cast<double>(k); });
 }
 
 // The legend lines of event_marks.
 void event_items(const RunData& r, Legend& items) {
-  if (!r.switches.empty()) items.push_back({kSwitch, "switch request", Glyph::Dashed});
+  if (!r.switches.empty()) items.push_back({kSwitch, "request to cooperate", Glyph::Dashed});
+  const auto [coop, back] = coop_points(r);
+  if (!coop.empty()) items.push_back({kCoop, "cooperation starts"});
+  if (!back.empty()) items.push_back({kBack, "back to individual"});
   fault_items(r.marks, items);
 }
 

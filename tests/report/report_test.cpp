@@ -482,3 +482,13 @@ TEST(ReportFigures, AGroupsReadableNameSaysWhoFormedItAndWhen) {
   EXPECT_EQ(report::readable_group_name((12ll << 32) | (1 << 16) | 2, -1), "group of agent 12");
   EXPECT_EQ(report::readable_group_name(2, 0), "group 2 @ step 0");  // a tracking pair
 }
+
+TEST(ReportFigures, RequestsAndSwitchesAreMarkedApartAndTheCentresPathDrawn) {
+  SeededRun run(true);  // a request at step 10, the group's estimates (and centre) from step 10
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  for (const char* name : {"trajectories", "readings"}) {
+    EXPECT_TRUE(has_text(layout_of(out, name), "request to cooperate")) << name;
+    EXPECT_TRUE(has_text(layout_of(out, name), "cooperation starts")) << name;
+  }
+  EXPECT_TRUE(has_text(layout_of(out, "trajectories"), "formation centre"));  // Fig. 20's black line
+}
