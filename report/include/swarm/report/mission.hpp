@@ -5,6 +5,7 @@
 //     tracking_paths      target path, the groups' estimates and centres, agents' end positions,
 //                         merge points (Fig. 30-33 kinds)
 //     tracking_distance   group-target distance and estimate error over steps, merge steps
+//     tracking_speed      the estimated target speed against the true one (Fig. 33)
 //   surface_curve (Ch. VII, swarm_surface)
 //     surface_views       the level surface C and the centre's path in three projected views
 //                         (x-y, x-z, y-z slices through the path's mean; Fig. 39-40 kinds)

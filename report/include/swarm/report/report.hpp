@@ -3,9 +3,11 @@
 //   trajectories   agents' paths over the field's contour map, sources, switch points, formations
 //   readings       each agent's readings over steps, the groups' filtered values, switch steps
 //   covariance     trace of each group filter's covariance over steps   (only with estimates)
-//   snr            each group's average SNR over steps                  (only with estimates)
+//   snr            each group's average SNR (dB) over steps, with the back-switch threshold
+//                  of a switching run                                    (only with estimates)
+//   spacing        a fish school's spacing along its line q (Fig. 10)   (only fish_* runs)
 //   tracking runs (a recorded swarm/target, Sec. 6.4) instead of trajectories, readings and snr:
-//   tracking_paths, tracking_distance (as `swarm sweep --picture`, report/mission.hpp), and a
+//   tracking_paths, tracking_distance, tracking_speed (as `swarm sweep --picture`, report/mission.hpp), and a
 //   "tracking" object in the summary (figures, final true and estimated target, merge steps,
 //   group-target distance over steps)
 //   summary.json / summary.txt
