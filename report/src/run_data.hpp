@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "swarm/report/mission.hpp"
+#include "swarm/report/report.hpp"
+
 struct sqlite3;
 
 namespace swarm::report {
@@ -29,6 +32,16 @@ struct SwitchPoint {
   double x = 0, y = 0;
   std::string from, to, reason;
 };
+// A group as a reader knows it: who formed it, when, and how many it had.
+struct GroupInfo {
+  std::int64_t leader = -1;       // the agent whose request formed it (the id's high 32 bits), -1 unknown
+  std::int64_t formed_step = -1;  // -1 unknown
+  std::int64_t members = 0;       // the most it had
+  std::int64_t dissolved_step = -1;
+  std::string name;               // "group of agent 3 @ step 40": readable, unique in the run
+};
+// A fault to mark on the plots over steps (kill, pause, partition windows, restarts).
+using EventMark = StepMark;
 
 struct RunData {
   std::string scenario_name, scenario_text, command_line, swarm_version, dds_version;
@@ -37,12 +50,16 @@ struct RunData {
   std::map<std::int64_t, std::vector<PosePoint>> poses;        // agent -> by arrival
   std::map<std::int64_t, std::vector<ReadingPoint>> readings;  // agent -> by step (not dropped)
   std::map<std::int64_t, std::vector<EstimatePoint>> estimates;  // group -> by step
+  std::map<std::int64_t, GroupInfo> group_info;                // every group of estimates or group_states
   std::vector<SwitchPoint> switches;
+  std::vector<EventMark> marks;  // faults and restarts, by step
   std::int64_t groups = 0, events = 0, faults = 0, dropped_readings = 0;
   std::int64_t max_step = 0;
   bool has_completeness = false;
   bool recorded_everything = true;
   std::vector<std::string> missing;
+  // The group's readable name ("group <id>" when the run never announced it).
+  std::string group_name(std::int64_t g) const;
 };
 
 RunData load_run(sqlite3* db);
