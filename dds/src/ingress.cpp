@@ -1,5 +1,7 @@
 #include "swarm/dds/ingress.hpp"
 
+#include "swarm/dds/entity.hpp"  // secure_identity
+
 #include <utility>
 
 namespace swarm::dds {

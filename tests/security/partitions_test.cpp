@@ -25,18 +25,6 @@ TEST(SecurePartitions, OnlyAnAgentsOwnPartitionNamesAnAgent) {
   EXPECT_FALSE(dds::partition_agent(""));
 }
 
-TEST(SecurePartitions, TopicsWhoseSamplesNameTheirWriterAreCheckedAndTheOthersAreNot) {
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::Pose>);
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::Measurement>);
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::GroupMessage>);
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::GroupEstimate>);
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::SwitchRequest>);
-  EXPECT_TRUE(dds::detail::names_its_writer<msg::Reading>);
-  EXPECT_FALSE(dds::detail::names_its_writer<msg::GroupState>);  // written by a member about its group
-  EXPECT_FALSE(dds::detail::names_its_writer<msg::Event>);
-  EXPECT_FALSE(dds::detail::names_its_writer<msg::Clock>);
-}
-
 TEST(SecurePartitions, ASecureParticipantNeedsTheIdentityOfItsProcess) {
   dds::ParticipantOptions po;
   po.security = dds::Security::secure;

@@ -152,6 +152,11 @@ std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publicati
 // The partition of a matched publication (its first; empty: the default partition or unknown).
 std::string writer_partition(dds_entity_t reader, dds_instance_handle_t publication);
 
+// Secure mode: the identity of the writer of `publication` from its partition, which its signed
+// permissions alone allow it to publish in (the readings' "agent.N" partition: "field_service");
+// nullopt when `reader`'s participant is not a secure one, or the publication is not matched.
+std::optional<std::string> secure_identity(dds_entity_t reader, dds_instance_handle_t publication);
+
 namespace detail {
 // With a non-empty partition, the endpoint lives in its own publisher/subscriber of that
 // partition (e.g. "agent.7" for one agent's readings; "*" matches every partition). The
@@ -161,10 +166,6 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition);
 
-// Secure mode: the identity of the writer of `publication` from its partition, which its signed
-// permissions alone allow it to publish in (the readings' "agent.N" partition: "field_service");
-// nullopt when `reader`'s participant is not a secure one.
-std::optional<std::string> secure_identity(dds_entity_t reader, dds_instance_handle_t publication);
 }  // namespace detail
 
 // The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private).
