@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <optional>
 #include <fstream>
@@ -502,7 +503,11 @@ void apply_override(YAML::Node& root, const Override& o) {
       const std::string digits = close == std::string::npos ? "" : part.substr(p + 1, close - p - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
         throw bad("a list element is KEY[INDEX], e.g. faults[0]");
-      steps.push_back({"", std::stoul(digits)});
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+      if (ec != std::errc() || end != digits.data() + digits.size())  // std::stoul threw out_of_range here
+        throw bad("list index " + digits + " is too large");
+      steps.push_back({"", index});
     }
   }
   YAML::Node cur;

@@ -331,6 +331,9 @@ TEST(ScenarioOverrides, ABadOverrideIsNamedByItsKeyWithoutALine) {
     EXPECT_EQ(e.line(), 0) << "the value is not in the file";
   }
   EXPECT_THROW((void)parse_override("no-equals-sign"), ScenarioError);
+  // An index beyond 2^64 is a ScenarioError too, not std::out_of_range (found by the scenario fuzzer).
+  EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("faults[033333333333333333333333].kind=x")}),
+               ScenarioError);
   EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("agents.positions[3]=[1, 1]")}), ScenarioError);
   EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("field.kind.x=1")}), ScenarioError);
 }
