@@ -154,6 +154,12 @@ class Rogue {
     if (!identity_.empty()) dds_qset_userdata(q, identity_.data(), identity_.size());
     const dds_entity_t w = dds_create_writer(parent(partition_, true), topic<M>(desc), q, nullptr);
     dds_delete_qos(q);
+    // Secure mode: the credentials it holds may not allow this topic at all (agent 1's may not
+    // write the clock). That writer does not exist; a write through it is refused (and reported).
+    if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+      refused_writers_.push_back(swarm::dds::Topic<M>::name);
+      return 0;
+    }
     writers_.push_back(check(w, std::string("create writer ") + swarm::dds::Topic<M>::name));
     return w;
   }
@@ -224,15 +230,28 @@ class Rogue {
 
  public:
   // Readers each writer has matched, by topic.
+  // Readers of other participants that writer `w` has matched. Its own readers (of the clock,
+  // poses, groups) match its own writers: those are not counted.
+  std::uint32_t matched_others(dds_entity_t w) const {
+    dds_instance_handle_t own = 0;
+    dds_get_instance_handle(participant_, &own);
+    dds_instance_handle_t hs[512];
+    const dds_return_t n = dds_get_matched_subscriptions(w, hs, 512);
+    std::uint32_t others = 0;
+    for (dds_return_t i = 0; i < n && i < 512; ++i)
+      if (dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(w, hs[i])) {
+        others += ep->participant_instance_handle != own ? 1 : 0;
+        dds_builtintopic_free_endpoint(ep);
+      }
+    return others;
+  }
   json matched() const {
     json m = json::object();
     for (dds_entity_t w : writers_) {
-      dds_publication_matched_status_t st{};
-      dds_get_publication_matched_status(w, &st);
       const dds_entity_t t = dds_get_topic(w);
       char name[128] = "";
       dds_get_name(t, name, sizeof name);
-      m[name] = std::max<std::uint32_t>(m.value(name, 0u), st.current_count);
+      m[name] = std::max<std::uint32_t>(m.value(name, 0u), matched_others(w));
     }
     return m;
   }
@@ -247,6 +266,10 @@ class Rogue {
   std::uint32_t expected_readers_ = 1;
   std::map<std::string, dds_entity_t> topics_;
   std::vector<dds_entity_t> writers_;
+
+ public:
+  // Writers its credentials did not allow (secure mode), by topic.
+  std::vector<std::string> refused_writers_;
 };
 
 // Takes every sample of `reader` (C type T) and hands each valid one to `f`.
@@ -368,10 +391,8 @@ int run(const Options& o) {
   }();
   const auto match_deadline = Clock::now() + std::chrono::seconds(10);
   for (const dds_entity_t w : writers_of_attack)
-    for (dds_publication_matched_status_t st{}; Clock::now() < match_deadline; std::this_thread::sleep_for(std::chrono::milliseconds(1))) {
-      dds_get_publication_matched_status(w, &st);
-      if (st.current_count >= o.min_readers) break;
-    }
+    while (w > 0 && Clock::now() < match_deadline && rogue.matched_others(w) < o.min_readers)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
 
   const bool group_attack = o.attack == "estimate-forged";
   if (!wait_for_step(o.at_step, group_attack)) {
@@ -589,7 +610,7 @@ int run(const Options& o) {
   }
   rogue.wait_for_acks(std::chrono::seconds(10));
   std::cout << json{{"attack", o.attack}, {"attacked", true}, {"identity", o.identity}, {"steps", at.steps},
-                    {"written", at.written}, {"refused", at.refused}, {"matched", rogue.matched()}}
+                    {"written", at.written}, {"refused", at.refused}, {"matched", rogue.matched()}, {"writers_not_allowed", rogue.refused_writers_}}
                    .dump()
             << std::endl;
   return 0;
