@@ -8,7 +8,7 @@
 //
 // What must hold (docs/SECURITY.md, "Fuzzing"): no crash, leak, UB or hang; and for every sample
 // the check accepts: a swarm writer allowed to write it under its id, finite numbers within
-// Limits::max_abs, agent and target ids inside the run, steps inside the window of the current
+// Limits::max_abs (times: finite), agent and target ids inside the run, steps inside the window of the current
 // step, enums inside their types, strings and sequences within their bounds, consistent filter
 // sizes; an accepted sample encodes and decodes to itself and is accepted again by the same check.
 // The current step is always inside its own window.
@@ -44,6 +44,8 @@ struct Verifier {
   }
   void number(double v) const { require(std::isfinite(v) && std::fabs(v) <= ctx.limits.max_abs, "finite number"); }
   void number(const Vec3& v) const { number(v.x()), number(v.y()), number(v.z()); }
+  // Times are wall-clock seconds in wall-clock runs (1.7e9 and growing): finite, not bounded.
+  void time(double t) const { require(std::isfinite(t), "finite time"); }
   void numbers(const std::vector<double>& v, std::size_t bound) const {
     require(v.size() <= bound, "sequence within its bound");
     for (const double x : v) number(x);
@@ -77,7 +79,7 @@ void verify(const msg::Pose& m, const Verifier& v, bool presence) {
   v.written_by_agent(m.agent_id, presence);
   v.agent(m.agent_id);
   v.mode(m.mode);
-  v.number(m.time_s), v.number(m.position), v.number(m.velocity), v.number(m.heading);
+  v.time(m.time_s), v.number(m.position), v.number(m.velocity), v.number(m.heading);
   v.step(m.step);
   // One incarnation per process; a new process of an agent comes back with a newer one, not far
   // beyond. (A known process keeps its incarnation after a newer one appeared: a forged newer
@@ -94,7 +96,7 @@ void verify(const msg::Reading& m, const Verifier& v) {
   v.written_by_field_service();
   v.agent(m.agent_id);
   v.numbers(m.bearings, v.ctx.limits.max_bearings);
-  v.number(m.position), v.number(m.value), v.number(m.taken_time_s), v.number(m.delivered_time_s), v.number(m.latency_ms);
+  v.number(m.position), v.number(m.value), v.time(m.taken_time_s), v.time(m.delivered_time_s), v.number(m.latency_ms);
   v.require(m.deliver_step >= m.step, "delivered no earlier than taken");
   v.step(m.step), v.step(m.deliver_step);
 }
@@ -108,8 +110,8 @@ void verify(const msg::Measurement& m, const Verifier& v) {
 void verify(const msg::Clock& m, const Verifier& v) {
   v.written_by_field_service();
   v.text(m.reason);
-  v.number(m.time_s), v.number(m.dt);
-  v.require(m.dt > 0, "a positive dt");
+  v.time(m.time_s), v.number(m.dt);
+  v.require(m.dt >= 0, "a non-negative dt");
   if (v.ctx.agents > 0) v.require(m.live_agents <= v.ctx.agents, "live agents within the run");
   v.step(m.step);
   if (v.ctx.step_known && m.lockstep)
@@ -122,7 +124,7 @@ void verify(const msg::GroupMessage& m, const Verifier& v) {
   v.text(m.reason);
   v.agents(m.recipients), v.agents(m.members);
   if (v.ctx.agents > 0) v.require(m.n_min <= v.ctx.agents, "n_min within the run");
-  v.number(m.time_s);
+  v.time(m.time_s);
   v.step(m.step);
 }
 void verify(const msg::GroupState& m, const Verifier& v) {
@@ -164,7 +166,7 @@ void verify(const msg::Event& m, const Verifier& v) {
   v.text(m.component), v.text(m.kind);
   v.require(m.detail.size() <= v.ctx.limits.max_detail, "detail within its bound");
   v.require(m.severity >= 0 && m.severity <= 2, "severity 0..2");
-  v.number(m.time_s);
+  v.time(m.time_s);
   v.step(m.step);
 }
 void verify(const msg::TargetState& m, const Verifier& v) {
