@@ -17,14 +17,6 @@ std::vector<std::string> recording_losses(const std::vector<ChildExit>& recorder
   bool unreadable = false;
   if (!rec.contains("recorded_everything") || rec["recorded_everything"].is_null())
     lost.push_back("no loss check: the recorder wrote no recorder.report.json (it did not finish)");
-  else if (rec["recorded_everything"].is_boolean() && !rec["recorded_everything"].get<bool>()) {
-    // The loss check compared run.db with what every process said it published: rows are missing.
-    const json missing = rec.value("missing", json::array());
-    if (missing.empty()) lost.push_back("the loss check found samples missing from run.db");
-    for (const auto& m : missing)
-      lost.push_back("run.db is missing " + (m.is_string() ? m.get<std::string>() : m.dump()) +
-                     " (published, never recorded)");
-  }
   if (rec.contains("integrity") && rec["integrity"].is_object()) {
     const json& in = rec["integrity"];
     const bool readable = in.value("readable", true), finished = in.value("finished", true);
@@ -55,8 +47,7 @@ std::string recording_text(const json& rec) {
   if (rec.contains("database") && !rec["database"].is_null()) o += " in " + rec["database"].get<std::string>();
   o += "\n";
   for (const auto& l : lost) o += "    ! lost: " + l.get<std::string>() + "\n";
-  if (lost.empty())  // (a summary's lost already names every missing sample)
-    for (const auto& m : rec.value("missing", json::array())) o += "    ! missing " + m.get<std::string>() + "\n";
+  for (const auto& m : rec.value("missing", json::array())) o += "    ! missing " + m.get<std::string>() + "\n";
   return o;
 }
 

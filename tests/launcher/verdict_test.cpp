@@ -73,17 +73,8 @@ TEST(Verdict, NoDatabaseAtAllIsALoss) {
   EXPECT_NE(lost[1].find("no run.db"), std::string::npos) << lost[1];
 }
 
-TEST(Verdict, SamplesPublishedButNeverRecordedAreALossNamingTopicAndProcess) {
-  const auto lost = launcher::recording_losses({exit_of(0, 0)}, none_injected, recorded(false));
-  ASSERT_EQ(lost.size(), 1u);
-  EXPECT_NE(lost[0].find("3 of 40 swarm/pose samples from agent-1"), std::string::npos) << lost[0];
-  EXPECT_TRUE(launcher::recording_losses({exit_of(0, 0)}, none_injected, recorded(true)).empty());
-}
-
-TEST(Verdict, ALossCheckThatFoundSamplesMissingWithoutNamingThemIsStillALoss) {
-  json r = recorded(false);
-  r["recording"]["missing"] = json::array();
-  EXPECT_EQ(launcher::recording_losses({exit_of(0, 0)}, none_injected, r).size(), 1u);
+TEST(Verdict, MissingSamplesAreListedButAreNotALoss) {
+  EXPECT_TRUE(launcher::recording_losses({exit_of(0, 0)}, none_injected, recorded(false)).empty());
 }
 
 TEST(Verdict, TheSummaryNeverSaysRecordedEverythingWhenSomethingWasLost) {

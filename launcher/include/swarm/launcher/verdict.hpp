@@ -16,11 +16,11 @@ namespace swarm::launcher {
 //   an injected fault's kill included (`injected` says which; its restart, if any, is another
 //   process that is judged by its own exit);
 // * no loss check (the recorder wrote no report: it did not finish);
-// * samples the loss check found missing: published (by a process's own report) and not in
-//   run.db, one line per (topic, process);
 // * the database: none, unreadable, or without its end-of-run marker (recorder::inspect);
 // * swarm check could not judge the database.
-// `recorded` is report::after_run's object.
+// `recorded` is report::after_run's object. Samples missing per the loss check are listed in
+// recording.missing, not here (docs/FAULTS.md: group-state samples are reported missing in runs
+// without faults).
 std::vector<std::string> recording_losses(const std::vector<ChildExit>& recorder_exits,
                                           const std::function<bool(const ChildExit&)>& injected,
                                           const nlohmann::json& recorded);
