@@ -19,8 +19,8 @@ namespace swarm::launcher {
 // * the database: none, unreadable, or without its end-of-run marker (recorder::inspect);
 // * swarm check could not judge the database.
 // `recorded` is report::after_run's object. Samples missing per the loss check are listed in
-// recording.missing, not here (docs/FAULTS.md: group-state samples are reported missing in runs
-// without faults).
+// recording.missing, not here (docs/RECORDING.md, "The run's verdict": a volatile writer matched
+// after the world's first step loses its first samples, a start-up loss the gate does not cover).
 std::vector<std::string> recording_losses(const std::vector<ChildExit>& recorder_exits,
                                           const std::function<bool(const ChildExit&)>& injected,
                                           const nlohmann::json& recorded);
