@@ -120,7 +120,7 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM events WHERE source_id = 4242 AND component = 'fastdds' AND kind = "
                            "'interop_probe'"),
             kEvents);
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE topic = 'swarm/event' AND process = 'fastdds' AND "
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE topic = 'swarm/event' AND process = 'tool-fastdds' AND "
                            "status = 'complete'"),
             1);
   EXPECT_TRUE(processes_mentioning(run_dir).empty()) << "processes of the run are left";

@@ -83,7 +83,7 @@ int run(const Args& a) {
     if (events->write(&e) != true) throw std::runtime_error("writing an event failed");
   }
   sm::PublisherReport r;
-  r.process("fastdds");
+  r.process(identity);  // the report names the process as its writers announce it
   r.pid(static_cast<std::uint32_t>(::getpid()));
   sm::TopicCount c;
   c.topic("swarm/event");
