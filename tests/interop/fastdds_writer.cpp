@@ -50,6 +50,10 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
+// The identity swarm's readers accept its samples by (docs/SECURITY.md): a tool, which writes
+// events under a source id of its own and a report under this name.
+const std::string kIdentity = "tool-fastdds";
+
 template <class PubSub>
 fdds::DataWriter* writer(fdds::DomainParticipant* p, fdds::Publisher* pub, const char* name, const TopicQos& q) {
   fdds::TypeSupport type(new PubSub());
@@ -57,10 +61,7 @@ fdds::DataWriter* writer(fdds::DomainParticipant* p, fdds::Publisher* pub, const
   fdds::Topic* topic = p->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (!topic) throw std::runtime_error(std::string("cannot create topic ") + name);
   fdds::DataWriterQos wq = writer_qos(pub->get_default_datawriter_qos(), q);
-  // The identity swarm's readers accept its samples by (docs/SECURITY.md): a tool, which writes
-  // events under a source id of its own and a report under its own name.
-  const std::string identity = "tool-fastdds";
-  wq.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(identity.begin(), identity.end()));
+  wq.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(kIdentity.begin(), kIdentity.end()));
   fdds::DataWriter* w = pub->create_datawriter(topic, wq);
   if (!w) throw std::runtime_error(std::string("cannot create a writer of ") + name);
   return w;
@@ -83,7 +84,7 @@ int run(const Args& a) {
     if (events->write(&e) != true) throw std::runtime_error("writing an event failed");
   }
   sm::PublisherReport r;
-  r.process(identity);  // the report names the process as its writers announce it
+  r.process(kIdentity);  // the report names the process as its writers announce it
   r.pid(static_cast<std::uint32_t>(::getpid()));
   sm::TopicCount c;
   c.topic("swarm/event");
