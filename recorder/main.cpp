@@ -193,17 +193,21 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   // A rejected sample: a warning once per (writer, reason), and a `sample_rejected` event of the
   // recorder's own in run.db (swarm check counts them); the counts go into its report.
   std::uint64_t rejection_seq = 0;
-  runtime::report_rejections(participant, log, [&](const std::string& detail, msg::Step) {
+  // The recorder's own events (it has no event writer): stored straight into run.db.
+  const auto record_event = [&](const char* kind, const std::string& detail) {
     msg::Event e;
     e.source_id = wire::kRecorderSource;
     e.seq = ++rejection_seq;
     e.step = participant.ingress().with_context([](const wire::Context& c) { return c.step; });
     e.time_s = runtime::wall_seconds();
     e.component = "recorder";
-    e.kind = "sample_rejected";
+    e.kind = kind;
     e.severity = 1;
     e.detail = detail;
     db.add(e, e.time_s, "recorder");
+  };
+  runtime::report_rejections(participant, log, [&](const std::string& detail, msg::Step) {
+    record_event("sample_rejected", detail);
   });
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
@@ -274,16 +278,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   db.flush();
 
   if (participant.ingress().rejected() > 0) {
-    msg::Event e;
-    e.source_id = wire::kRecorderSource;
-    e.seq = ++rejection_seq;
-    e.step = participant.ingress().with_context([](const wire::Context& c) { return c.step; });
-    e.time_s = runtime::wall_seconds();
-    e.component = "recorder";
-    e.kind = "samples_rejected";
-    e.severity = 1;
-    e.detail = runtime::dump_wire_json(runtime::rejection_summary(participant.ingress()));
-    db.add(e, e.time_s, "recorder");
+    record_event("samples_rejected", runtime::dump_wire_json(runtime::rejection_summary(participant.ingress())));
     db.flush();
   }
   const auto completeness = db.check_completeness(recorder::read_report_files(flags.run_dir));

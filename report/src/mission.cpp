@@ -17,19 +17,6 @@ namespace {
 
 constexpr double kLeft = 80, kRight = 30, kTop = 50, kBottom = 60;
 
-struct Range {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  void add(double v) {
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  }
-  void pad(double f) {
-    if (!(hi >= lo)) lo = 0, hi = 1;
-    const double d = std::max(1e-6, hi - lo);
-    lo -= f * d;
-    hi += f * d;
-  }
-};
-
 // Equal-scale axes over the x and y ranges in the pixel rectangle.
 Axes equal_axes(double px, double py, double pw, double ph, Range x, Range y) {
   x.pad(0.08);

@@ -4,13 +4,31 @@
 // rendering of one picture to PNG, SVG and PDF.
 #include <cairo.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "swarm/report/layout.hpp"
 
 namespace swarm::report {
+
+// The range of the finite values added; pad(f) widens it by f of its width (an empty range
+// becomes [0, 1]).
+struct Range {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  void add(double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  void pad(double f) {
+    if (!(hi >= lo)) lo = 0, hi = 1;
+    const double d = std::max(1e-6, hi - lo);
+    lo -= f * d;
+    hi += f * d;
+  }
+};
 
 struct Rgb {
   double r, g, b;

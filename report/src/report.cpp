@@ -33,19 +33,6 @@ constexpr double kLeft = 80, kRight = 30, kTop = 50, kBottom = 60;
 
 Box plot_area(int w, int h) { return {kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom}; }
 
-struct Range {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  void add(double v) {
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  }
-  void pad(double f) {
-    if (!(hi >= lo)) lo = 0, hi = 1;
-    const double d = std::max(1e-6, hi - lo);
-    lo -= f * d;
-    hi += f * d;
-  }
-};
-
 struct Bounds {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   void add(double x, double y) {
