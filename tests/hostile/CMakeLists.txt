@@ -8,7 +8,7 @@ set_target_properties(swarm-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_B
 
 swarm_add_test(hostile_peer_tests
   SOURCES hostile_peer_test.cpp
-  LIBS swarm_runtime SQLite::SQLite3 nlohmann_json::nlohmann_json
+  LIBS swarm_runtime swarm_recorder nlohmann_json::nlohmann_json
   LABELS fault
   TIMEOUT 240)
 target_compile_definitions(hostile_peer_tests PRIVATE SWARM_ROGUE="$<TARGET_FILE:swarm-rogue>")

@@ -4,13 +4,14 @@
 // the same steps, reason and verdict, every agent's final position to 1e-9, nothing forged in the
 // recording, and the forged samples rejected and counted in the run's summary (plain mode).
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/file.h>
 
 #include <cmath>
 #include <functional>
 #include <optional>
 
+#include "swarm/recorder/query.hpp"
+#include "swarm/recorder/run_database.hpp"
 #include "../integration/swarm_process.hpp"
 #include "swarm/runtime/process.hpp"
 
@@ -188,17 +189,10 @@ std::uint64_t rejected_total(const json& summary) {
   return sum(summary["rejected"]);
 }
 
+// One number from the run's database (recorder::scalar over a read-only RunDatabase).
 std::int64_t count_rows(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  std::int64_t n = -1;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
-      n = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(db);
-  return n;
+  swarm::recorder::RunDatabase db(db_path, swarm::recorder::RunDatabase::Mode::ReadOnly);
+  return swarm::recorder::scalar(db.handle(), sql);
 }
 
 // The attack was carried out: the rogue saw the run's step and wrote at least one sample.

@@ -37,7 +37,7 @@ endforeach()
 # test's processes starve of the CPU can fall behind a topic's KEEP_LAST depth and lose samples.
 swarm_add_test(interop_tests
   SOURCES fastdds_interop_test.cpp idl_bounds_test.cpp
-  LIBS swarm_dds swarm_idl swarm_runtime nlohmann_json::nlohmann_json SQLite::SQLite3
+  LIBS swarm_dds swarm_idl swarm_runtime swarm_recorder nlohmann_json::nlohmann_json
   LABELS interop
   TIMEOUT 180)
 target_compile_definitions(interop_tests PRIVATE SWARM_INTEROP_BIN_DIR="${SWARM_INTEROP_BIN_DIR}")

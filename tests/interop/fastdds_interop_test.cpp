@@ -3,10 +3,11 @@
 // what swarm's recorder stored, field by field; a Fast DDS writer's events reach the recorder.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
-#include <sqlite3.h>
 
 #include <regex>
 
+#include "swarm/recorder/query.hpp"
+#include "swarm/recorder/run_database.hpp"
 #include "../integration/swarm_process.hpp"
 #include "swarm/runtime/process.hpp"
 
@@ -29,17 +30,10 @@ bool wait_for_file(const std::string& path, std::chrono::seconds timeout) {
   return false;
 }
 
+// One number from the run's database (recorder::scalar over a read-only RunDatabase).
 std::int64_t count_rows(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  std::int64_t n = -1;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
-      n = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(db);
-  return n;
+  recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
+  return recorder::scalar(db.handle(), sql);
 }
 
 // Sec. 6.3.2's run (3 agents that switch to a cooperative group near step 81 and back near 259),

@@ -97,6 +97,12 @@ dds::ParticipantOptions as(const std::string& identity) {
   return po;
 }
 
+// Every sample these writers wrote has reached the recorder (its reader acknowledged them), so
+// the recorder holds them before it is told to stop.
+void wait_acked(std::initializer_list<dds_entity_t> writers) {
+  for (const dds_entity_t w : writers) ASSERT_EQ(dds_wait_for_acks(w, DDS_SECS(10)), DDS_RETCODE_OK);
+}
+
 msg::Pose pose(msg::Step k) {
   msg::Pose p;
   p.agent_id = 0;
@@ -141,7 +147,7 @@ TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) 
     events.write(msg::Event{1, 1, 299, 0.0, "agent", "agent_stopped", 0, R"({"agent":0})"});
     report.write(msg::PublisherReport{"agent-0", static_cast<std::uint32_t>(::getpid()),
                                       {{"swarm/pose", 300, 0, 0}, {"swarm/measurement", 300, 0, 0}, {"swarm/event", 1, 0, 0}}});
-    std::this_thread::sleep_for(300ms);
+    wait_acked({poses.get(), measurements.get(), events.get(), report.get()});
   }
   const int status = rec->stop(SIGTERM, 20s);
   ASSERT_NE(status, -1) << "the recorder did not stop on SIGTERM";
@@ -243,7 +249,7 @@ TEST_F(RecorderProcess, RejectsAndCountsAnOutsidersSamplesAndAPhantomAgentAndSto
     p7.agent_id = 7;
     ghost.write(p7);
     real.write(pose(0));
-    std::this_thread::sleep_for(300ms);
+    wait_acked({forged.get(), ghost.get(), real.get(), forged_clock.get()});
   }
   ASSERT_NE(rec->stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
   std::ifstream f(dir + "/recorder.report.json");

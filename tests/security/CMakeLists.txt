@@ -7,6 +7,6 @@ target_link_libraries(secure_probe PRIVATE swarm_dds nlohmann_json::nlohmann_jso
 set_target_properties(secure_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
 
 swarm_add_test(secure_run_tests SOURCES secure_run_test.cpp
-  LIBS swarm_runtime SQLite::SQLite3 nlohmann_json::nlohmann_json
+  LIBS swarm_runtime swarm_recorder nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 300)
 add_dependencies(secure_run_tests swarm swarm-agent swarm-field-service swarm-recorder secure_probe)

@@ -1,10 +1,11 @@
 // `swarm run --secure` end to end: real processes with DDS Security on loopback, and probes
 // (secure_probe, a process of their own) that try to join or forge.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/stat.h>
 
 #include "swarm/runtime/process.hpp"
+#include "swarm/recorder/query.hpp"
+#include "swarm/recorder/run_database.hpp"
 #include "../integration/swarm_process.hpp"
 
 using namespace swarm;
@@ -68,33 +69,19 @@ json last_json_line(const std::string& text) {
 }
 
 // SELECT count(*) ... from a run database.
-long long count(const std::string& db_path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  long long n = -1;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
-      n = sqlite3_column_int64(st, 0);
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(db);
-  return n;
+// One number from the run's database (recorder::scalar over a read-only RunDatabase).
+std::int64_t count(const std::string& db_path, const std::string& sql) {
+  recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
+  return recorder::scalar(db.handle(), sql);
 }
 
 // Every pose of a run database, "agent step x y" a line, in order.
 std::string poses_of(const std::string& db_path) {
-  sqlite3* db = nullptr;
+  recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
+  recorder::Query q(db.handle(), "SELECT agent_id, step, x, y FROM poses ORDER BY agent_id, step");
   std::ostringstream out;
   out.precision(17);
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db, "SELECT agent_id, step, x, y FROM poses ORDER BY agent_id, step", -1, &st, nullptr) == SQLITE_OK)
-      while (sqlite3_step(st) == SQLITE_ROW)
-        out << sqlite3_column_int64(st, 0) << ' ' << sqlite3_column_int64(st, 1) << ' ' << sqlite3_column_double(st, 2)
-            << ' ' << sqlite3_column_double(st, 3) << '\n';
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(db);
+  while (q.next()) out << q.i(0) << ' ' << q.i(1) << ' ' << q.d(2) << ' ' << q.d(3) << '\n';
   return out.str();
 }
 
