@@ -231,7 +231,7 @@ void AgentShell::take_inputs() {
     }
     last_world_heard_ = Clock::now();
     world_gone_since_.reset();
-    driver_->on_clock(s.data.step, s.data.stop, s.data.reason);
+    driver_->on_clock(s.data.step, s.data.stop, s.data.reason, s.data.live_agents);
   }
   const double wall = runtime::wall_seconds();
   for (auto& s : dds_->peer_poses.take()) {

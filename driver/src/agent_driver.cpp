@@ -32,7 +32,8 @@ AgentDriver::ReadingVerdict AgentDriver::on_reading(const msg::Reading& r) {
   return ReadingVerdict::Accepted;
 }
 
-void AgentDriver::on_clock(msg::Step step, bool stop, const std::string& reason) {
+void AgentDriver::on_clock(msg::Step step, bool stop, const std::string& reason, std::uint32_t live_agents) {
+  if (step >= clock_step_) clock_live_ = live_agents;
   clock_step_ = std::max(clock_step_, step);
   if (stop) {
     stop_ = true;
@@ -123,6 +124,16 @@ bool AgentDriver::act(msg::Step k, bool force, double now_s) {
     e.detail = nlohmann::json{{"agent", logic_.config().id}, {"step", k}, {"waited_s", waited}, {"waiting_for", waiting_for_}}.dump();
     port_.publish_event(e);
   }
+  if (!force && dc_.lockstep && logic_.uses_peers()) {
+    if (std::string unseen = unseen_peers(); !unseen.empty()) {
+      waiting_for_ = std::move(unseen);
+      if (!wait_noticed_ && waited > 1.0) {
+        wait_noticed_ = true;
+        notices_.push_back({DriverNotice::Kind::Waiting, k, waited, waiting_for_});
+      }
+      return false;
+    }
+  }
   logic_.advance(k, static_cast<double>(k) * dc_.dt, force, progress_);
   route(progress_.out);
   if (!progress_.done) {
@@ -137,6 +148,15 @@ bool AgentDriver::act(msg::Step k, bool force, double now_s) {
   publish_pose(progress_.out.pose);
   acted_ = k;
   return true;
+}
+
+std::string AgentDriver::unseen_peers() const {
+  if (seen_peers_ + 1 >= clock_live_) return "";
+  std::string who;
+  for (std::size_t id = 0; id < peer_flags_.size(); ++id)
+    if (id != logic_.config().id && !(peer_flags_[id] & kSeen)) who += (who.empty() ? "" : ", ") + std::to_string(id);
+  return "a first pose of " + std::to_string(clock_live_ - 1 - seen_peers_) + " more of the world's " +
+         std::to_string(clock_live_) + " live agents (not yet heard: " + who + ")";
 }
 
 bool AgentDriver::route(agent::StepOutput& out) {

@@ -230,7 +230,7 @@ class Swarm final : public driver::WorldPort {
 
   // ---- driver::WorldPort ----
   void publish_clock(const msg::Clock& c) override {
-    for (auto& d : drivers_) d.on_clock(c.step, c.stop, c.reason);
+    for (auto& d : drivers_) d.on_clock(c.step, c.stop, c.reason, c.live_agents);
   }
   void send_reading(const msg::Reading& r, double) override {
     ++out_.readings;

@@ -77,7 +77,12 @@ class AgentDriver {
 
   // ---- inputs (samples already checked at the wire) ----
   ReadingVerdict on_reading(const msg::Reading& r);
-  void on_clock(msg::Step step, bool stop, const std::string& reason);
+  // live_agents: the agents the world counts as live in that clock (Clock.live_agents); in
+  // lock-step a step waits until a pose of that many agents (this one included) has come, so
+  // that a peer whose first poses reach this agent late (discovery is not symmetric: our reader
+  // may match its writer before its writer matches our reader) is not left out of the first
+  // steps by this agent and not by the others.
+  void on_clock(msg::Step step, bool stop, const std::string& reason, std::uint32_t live_agents);
   void on_peer_pose(const msg::Pose& p);
   // A peer whose pose instance is gone (its process died or left): a waiting step stops
   // waiting for it. The next pose of that peer makes it live again.
@@ -109,6 +114,9 @@ class AgentDriver {
  private:
   bool act(msg::Step k, bool force, double now_s);
   bool route(agent::StepOutput& out);
+  // Lock-step, a strategy that uses peers: the agents the world counts as live that no pose has
+  // come from yet ("" when none).
+  std::string unseen_peers() const;
   void publish_pose(msg::Pose p);
 
   agent::AgentLogic logic_;
@@ -129,6 +137,7 @@ class AgentDriver {
   bool wait_noticed_ = false;
   std::string waiting_for_;
   msg::Step clock_step_ = 0;
+  std::uint32_t clock_live_ = 0;  // Clock.live_agents of the newest clock
   msg::Step acted_ = 0;
   msg::Step replied_through_ = 0;  // replies received for every pose step < this
   bool stop_ = false;

@@ -1,0 +1,1 @@
+swarm_add_test(driver_tests SOURCES agent_driver_test.cpp LIBS swarm_driver swarm_scenario)
