@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "swarm/dds/config.hpp"
 #include "swarm/isolation/compose.hpp"
 #include "swarm/isolation/cyclone_config.hpp"
 #include "swarm/runtime/process.hpp"
@@ -21,21 +22,25 @@ void add_compose(CLI::App& app, int& exit_code) {
     std::string out = "compose.yaml";
     std::string image = "swarm:latest";
     std::string context;
+    std::string project;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
       "compose",
-      "Write a Docker compose file for SCENARIO: one service per agent (agent-0 ..), plus field-service and\n"
+      "Write a compose file for SCENARIO: one service per agent (agent-0 ..), plus field-service and\n"
       "recorder, on an internal bridge network. Each service gets the Cyclone DDS config of an isolated\n"
-      "process (its eth0, no multicast, every other service by name as a unicast peer) in CYCLONEDDS_URI.\n"
-      "The scenario is copied beside the file (scenario.yaml) and mounted; logs, reports and run.db go to\n"
-      "./run beside it. Then: docker compose -f FILE build && docker compose -f FILE up --exit-code-from\n"
-      "field-service. The image is deploy/Dockerfile (Debian 12). See docs/DEPLOYMENT.md.");
+      "process (its eth0, discovery by multicast on it, data unicast) in CYCLONEDDS_URI. The scenario is\n"
+      "copied beside the file (scenario.yaml) and mounted; logs, reports and run.db go to ./run beside it.\n"
+      "podman: deploy/podman/build-image.sh, then deploy/podman/run.sh FILE. Docker: the image is\n"
+      "deploy/Dockerfile (Debian 12); docker compose -f FILE up -d, then wait field-service, down -t 30.\n"
+      "See docs/DEPLOYMENT.md.");
   cmd->add_option("scenario", o->scenario, "a scenario file or a shipped scenario's name")->capture_default_str();
   cmd->add_option("--agents", o->agents, "number of agents (default: the scenario's)")->check(CLI::Range(1, 250));
   cmd->add_option("-o,--output", o->out, "the compose file to write (its folder gets scenario.yaml too)")->capture_default_str();
   cmd->add_option("--image", o->image, "image name of every service")->capture_default_str();
+  cmd->add_option("--project", o->project,
+                  "compose project name, the prefix of its containers and network (default: swarm-SCENARIO)");
   cmd->add_option("--context", o->context,
                   "build context, relative to the compose file (default: the swarm source tree this was built from)");
   cmd->add_flag("--json", o->json, "print one JSON object: the files written and the services");
@@ -55,7 +60,7 @@ void add_compose(CLI::App& app, int& exit_code) {
       isolation::ComposeOptions co;
       co.agents = sc.agents.count;
       co.image = o->image;
-      co.project = "swarm-" + sc.name;
+      co.project = o->project.empty() ? "swarm-" + sc.name : o->project;
       for (char& c : co.project)  // compose project names: lower-case letters, digits, '-', '_'
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) c = '-';
       for (char& c : co.project) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -64,6 +69,8 @@ void add_compose(CLI::App& app, int& exit_code) {
       co.build_context = o->context.empty() ? fs::relative(tree, out.parent_path()).string() : o->context;
       if (co.build_context.empty()) co.build_context = ".";
       co.command_line = "swarm compose --agents " + std::to_string(co.agents) + " " + o->scenario;
+      // The heartbeat `swarm run` gives a run of this size (the agents, the field service, the recorder).
+      co.dds_fragment = dds::timing_fragment(co.agents + 2);
       const std::string yaml = isolation::compose_yaml(co, isolation::read_text_file(runtime::share_path("deploy/cyclonedds.xml")));
       {
         std::ofstream f(out);
@@ -72,14 +79,18 @@ void add_compose(CLI::App& app, int& exit_code) {
       }
       if (o->json) {
         nlohmann::json services = nlohmann::json::array();
-        for (const auto& s : isolation::compose_services(co)) services.push_back({{"name", s.name}, {"command", s.command}, {"peers", s.peers}});
+        for (const auto& s : isolation::compose_services(co)) services.push_back({{"name", s.name}, {"container", co.project + "-" + s.name}, {"command", s.command}});
         std::cout << nlohmann::json{{"compose_file", out.string()}, {"scenario_file", scenario_copy.string()},
+                                    {"project", co.project}, {"network", co.project}, {"image", co.image},
                                     {"services", services}}.dump(2) << std::endl;
       } else {
         std::printf("wrote %s (%d agents + field-service + recorder) and %s\n", out.string().c_str(), co.agents,
                     scenario_copy.string().c_str());
-        std::printf("  docker compose -f %s build\n  docker compose -f %s up --exit-code-from field-service\n",
-                    out.string().c_str(), out.string().c_str());
+        std::printf("  podman: deploy/podman/build-image.sh --tag %s && deploy/podman/run.sh %s\n", co.image.c_str(),
+                    out.string().c_str());
+        std::printf("  Docker: docker compose -f %s up -d && docker compose -f %s wait field-service; "
+                    "docker compose -f %s down -t 30\n",
+                    out.string().c_str(), out.string().c_str(), out.string().c_str());
       }
       return static_cast<int>(runtime::kExitOk);
     });

@@ -1,5 +1,6 @@
 // `swarm compose`'s file parses as YAML, has one service per process, and every service's Cyclone
-// config lists exactly the other services as unicast peers.
+// config binds to its own interface and discovers the others by multicast on it (no unicast peers:
+// a container's name resolves only once it runs). tests/containers runs the file under podman.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -22,9 +23,11 @@ std::set<std::string> peers_of(const std::string& xml) {
 }
 }  // namespace
 
-TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderWithPeersByServiceName) {
+TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderDiscoveringByMulticastOnTheirInterface) {
   ComposeOptions o;
   o.agents = 5;
+  o.project = "swarm-test";
+  o.dds_fragment = "<Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>";
   const YAML::Node doc = YAML::Load(compose_yaml(o, shipped()));
   ASSERT_TRUE(doc["services"].IsMap());
   std::set<std::string> names;
@@ -36,13 +39,14 @@ TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderWithPeersByServiceNam
     const std::string name = kv.first.as<std::string>();
     const YAML::Node s = kv.second;
     const std::string xml = s["environment"]["CYCLONEDDS_URI"].as<std::string>();
-    std::set<std::string> others = names;
-    others.erase(name);
-    EXPECT_EQ(peers_of(xml), others) << name << ": its peers are every other service";
-    EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << name;
-    EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" />"), std::string::npos) << name;
+    EXPECT_TRUE(peers_of(xml).empty()) << name << ": no unicast peers";
+    EXPECT_NE(xml.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << name << ": discovery only";
+    EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << name;
     EXPECT_EQ(xml.rfind("<CycloneDDS", 0), 0u) << name << ": inline XML, as CYCLONEDDS_URI accepts";
+    EXPECT_EQ(xml.find("<!--"), std::string::npos) << name << ": no comments in the environment";
+    EXPECT_EQ(xml.substr(xml.size() - o.dds_fragment.size() - 1), "," + o.dds_fragment) << name << ": the run's heartbeat last";
     EXPECT_EQ(s["hostname"].as<std::string>(), name);
+    EXPECT_EQ(s["container_name"].as<std::string>(), "swarm-test-" + name) << "one name under every compose tool";
     EXPECT_EQ(s["networks"][0].as<std::string>(), "swarm");
     const YAML::Node cmd = s["command"];
     ASSERT_TRUE(cmd.IsSequence());
@@ -59,6 +63,7 @@ TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderWithPeersByServiceNam
     }
   }
   EXPECT_TRUE(doc["networks"]["swarm"]["internal"].as<bool>());
+  EXPECT_EQ(doc["networks"]["swarm"]["name"].as<std::string>(), "swarm-test");
   // Exactly one service builds the image.
   int builds = 0;
   for (const auto& kv : doc["services"]) builds += kv.second["build"] ? 1 : 0;
@@ -72,6 +77,10 @@ TEST(Compose, ServicesStartInOrderAndShareTheScenarioAndRunFolder) {
   EXPECT_FALSE(doc["services"]["recorder"]["depends_on"]);
   EXPECT_EQ(doc["services"]["field-service"]["depends_on"][0].as<std::string>(), "recorder");
   EXPECT_EQ(doc["services"]["agent-1"]["depends_on"][0].as<std::string>(), "agent-0");
+  // The world's first step waits for the recorder to hold every agent, as under `swarm run`.
+  std::vector<std::string> field;
+  for (const auto& a : doc["services"]["field-service"]["command"]) field.push_back(a.as<std::string>());
+  EXPECT_NE(std::find(field.begin(), field.end(), "--wait-for-recorder"), field.end());
   for (const auto& kv : doc["services"]) {
     EXPECT_EQ(kv.second["volumes"][0].as<std::string>(), "./scenario.yaml:/swarm/scenario.yaml:ro");
     EXPECT_EQ(kv.second["volumes"][1].as<std::string>(), "./run:/swarm/run");

@@ -46,3 +46,16 @@ TEST(CycloneConfig, RefusesABaseWithoutTheElementsToReplaceAndUnsafeNames) {
   EXPECT_THROW(cyclone_config(shipped(), CycloneSettings{"eth0\" evil=\"", {}, 3}), std::invalid_argument);
   EXPECT_THROW(cyclone_config(shipped(), CycloneSettings{"eth0", {"a\"/><x"}, 3}), std::invalid_argument);
 }
+
+TEST(CycloneConfig, MulticastDiscoveryMarksTheInterfaceAndKeepsTheDataUnicast) {
+  CycloneSettings s;
+  s.interface = "eth0";
+  s.multicast_discovery = true;
+  const std::string x = cyclone_config(shipped(), s);
+  EXPECT_NE(x.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << x;
+  EXPECT_NE(x.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << "discovery only, not data";
+  EXPECT_EQ(count(x, "<Peer "), 0);
+  EXPECT_EQ(x.find("127.0.0.1"), std::string::npos);
+  s.peers = {"agent-1"};
+  EXPECT_THROW(cyclone_config(shipped(), s), std::invalid_argument) << "peers and multicast discovery exclude each other";
+}

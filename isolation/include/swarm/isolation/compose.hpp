@@ -1,8 +1,9 @@
 #pragma once
-// `swarm compose`: a Docker compose file for users with Docker, one service per agent plus the
-// field service and the recorder, each with the Cyclone config of an isolated process (its own
-// interface, unicast peers = every other service by name, no multicast), inline in
-// CYCLONEDDS_URI.
+// `swarm compose`: a compose file (podman-compose, Docker Compose), one service per agent plus
+// the field service and the recorder on one internal network, each with the Cyclone config of an
+// isolated process inline in CYCLONEDDS_URI: its own interface, discovery by multicast on it (the
+// other containers' names resolve only once they run, so a start-up list of unicast peers by
+// name would miss those started later), data unicast, nothing routed off the network.
 #include <string>
 #include <vector>
 
@@ -21,15 +22,20 @@ struct ComposeOptions {
   std::string interface = "eth0";
   std::string log_level = "info";
   std::string command_line;                      // recorded in the file's header
+  // Appended to every service's config in CYCLONEDDS_URI (",<Internal>..."): the run's heartbeat
+  // (dds::timing_fragment), as `swarm run` gives its processes. Empty: the shipped file's.
+  std::string dds_fragment;
+  double start_timeout_s = 120;   // the field service's wait for every agent (containers start one by one)
+  double recorder_wait_s = 60;    // and for the recorder to hold a pose of each (--wait-for-recorder)
 };
 
 struct ComposeService {
   std::string name;                 // "agent-0", "field-service", "recorder"
   std::vector<std::string> command; // argv inside the container
-  std::vector<std::string> peers;   // its Cyclone peers (the other services)
 };
 
-// The services of a compose file with `agents` agents (recorder first, then the field service).
+// The services of a compose file with `agents` agents, in start order: the recorder, the field
+// service, then the agents.
 std::vector<ComposeService> compose_services(const ComposeOptions& o);
 
 // The compose file's text (YAML). `base_xml` is deploy/cyclonedds.xml.

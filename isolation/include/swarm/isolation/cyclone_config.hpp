@@ -10,12 +10,17 @@ namespace swarm::isolation {
 
 struct CycloneSettings {
   std::string interface = "eth0";   // the namespace's (or container's) one network interface
-  std::vector<std::string> peers;   // unicast peers: addresses or host names (compose service names)
+  std::vector<std::string> peers;   // unicast peers: addresses or host names
   // One process per namespace or container: every process gets participant index 0 of its own
   // address, so a few indices (for a tool run beside it, e.g. ddsperf) are enough. Unicast
   // discovery sends every announcement to every index's port of every peer, so this is the
   // traffic knob.
   int max_participant_index = 3;
+  // Discovery (SPDP) by multicast on `interface` instead of unicast peers (a container's own
+  // network, where the other containers' names resolve only once they have started): the
+  // interface is marked multicast-capable, AllowMulticast becomes "spdp" (the data stays
+  // unicast) and `peers` must be empty.
+  bool multicast_discovery = false;
 };
 
 // `base_xml` is the text of deploy/cyclonedds.xml. Throws std::runtime_error if it lacks the
