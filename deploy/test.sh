@@ -9,10 +9,13 @@ cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
-ctest --preset release -LE 'soak|fault|interop'
+ctest --preset release -LE 'soak|fault|interop|container'
 ctest --preset release -L 'soak|fault' --no-tests=ignore
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 ctest --preset fuzz
 # Another vendor's DDS beside a run, alone on the machine (tests/interop/CMakeLists.txt says why).
 ctest --preset release -L interop -j1 --no-tests=ignore
+# One container per process under podman (tests/containers): the image from this build, a thesis
+# run as containers against the process run, the host as before; alone, like interop.
+ctest --preset release -L container -j1

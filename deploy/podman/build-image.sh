@@ -42,17 +42,23 @@ for p in "${programs[@]}"; do
 done
 
 # ---- the packages the programs need --------------------------------------------------------------
+mapfile -t libs < <(for p in "${programs[@]}"; do ldd "$bin_dir/$p"; done | awk '/=> \//{print $3}' | sort -u)
+mapfile -t reals < <(readlink -f "${libs[@]}")
+# One dpkg -S for all (a call takes a while): each library's real file, under /usr/lib or /lib
+# (a package lists either; the two are one folder on Debian 12). Exact paths: a wildcard pattern
+# makes dpkg read every file list (12 s).
+owners="$(dpkg -S "${reals[@]}" "${reals[@]#/usr}" 2>/dev/null || true)"
 # libddsc0debian also holds the DDS Security plugins, which are loaded at run time (not in ldd).
-declare -A pkgs=([libddsc0debian]=1)
-while read -r lib; do
-  pkg=""
-  for cand in "$lib" "$(readlink -f "$lib")" "/usr$lib" "${lib#/usr}"; do
-    pkg="$(dpkg -S "$cand" 2>/dev/null | head -n1 | cut -d: -f1)" && [ -n "$pkg" ] && break
-  done
-  [ -n "$pkg" ] || { echo "build-image: no Debian package holds $lib" >&2; exit 1; }
-  pkgs[$pkg]=1
-done < <(for p in "${programs[@]}"; do ldd "$bin_dir/$p"; done | awk '/=> \//{print $3}' | sort -u)
-package_list="$(printf '%s\n' "${!pkgs[@]}" | sort | paste -sd, -)"
+packages="$(printf '%s\n' "${reals[@]}" | awk -v owners="$owners" '
+  BEGIN { n = split(owners, o, "\n"); for (k = 1; k <= n; ++k) { i = index(o[k], ": "); if (!i) continue;
+          pkg = substr(o[k], 1, i - 1); sub(/[:,].*/, "", pkg); path = substr(o[k], i + 2); sub(/^\/usr/, "", path); by[path] = pkg } }
+  { p = $0; sub(/^\/usr/, "", p); if (p in by) print by[p]; else print "MISSING " $0 }
+  END { print "libddsc0debian" }' | sort -u)"
+if grep -q '^MISSING ' <<<"$packages"; then
+  echo "build-image: no Debian package holds $(grep '^MISSING ' <<<"$packages" | cut -d' ' -f2 | paste -sd' ' -)" >&2
+  exit 1
+fi
+package_list="$(paste -sd, - <<<"$packages")"
 
 . /etc/os-release
 suite="${VERSION_CODENAME:?no VERSION_CODENAME in /etc/os-release}"
@@ -103,10 +109,15 @@ mkdir -p "$ctx/bin" "$ctx/share/swarm/deploy"
 for p in "${programs[@]}"; do strip --strip-debug -o "$ctx/bin/$p" "$bin_dir/$p"; done
 cp -r "$root/scenarios" "$ctx/share/swarm/scenarios"
 cp "$root/deploy/cyclonedds.xml" "$ctx/share/swarm/deploy/cyclonedds.xml"
-# --layers=false: one image on top of the base, no intermediate layers to leave behind.
+# --layers=false: one image on top of the base, no intermediate layers to leave behind; the
+# image the tag named before is removed once the new one has it (no untagged images pile up).
+previous="$(podman image inspect --format '{{.Id}}' "$tag" 2>/dev/null || true)"
 podman build --quiet --network none --layers=false --build-arg "BASE=$base" -f "$here/Containerfile" -t "$tag" "$ctx" >/dev/null
 rm -rf "$ctx"
 trap - EXIT
+if [ -n "$previous" ] && [ "$previous" != "$(podman image inspect --format '{{.Id}}' "$tag")" ]; then
+  podman rmi "$previous" >/dev/null 2>&1 || log "the previous $tag ($previous) is still used; kept"
+fi
 image_s=$(since "$t0")
 size_of() { podman image inspect --format '{{.Size}}' "$1"; }
 log "image $tag built in ${image_s} s ($(( $(size_of "$tag") / 1000000 )) MB, base $(( $(size_of "$base") / 1000000 )) MB)"
