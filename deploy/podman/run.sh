@@ -37,7 +37,9 @@ file="$(cd "$(dirname "$file")" && pwd)/$(basename "$file")"
 dir="$(dirname "$file")"
 out="$dir/podman-compose.log"
 : >"$out"
-log() { echo "run.sh: $*" >&2; }
+# (fd 3: this script's stderr, also inside commands whose output goes to $out)
+exec 3>&2
+log() { echo "run.sh: $*" >&3; }
 
 # The project (podman-compose 1.0 ignores the file's `name:`, so it is passed with -p), the
 # containers in start order, their images and the networks, from the file itself.
@@ -82,29 +84,40 @@ cleanup() {
   [ "$cleaned" -eq 1 ] && return
   cleaned=1
   local t=$(ms)
-  # The recorder last: SIGTERM, then it drains what is in flight and writes its report.
-  for c in "${containers[@]}"; do
-    [ "$c" = "$recorder" ] || podman stop -t 10 "$c" >>"$out" 2>&1
-  done
-  podman stop -t 30 "$recorder" >>"$out" 2>&1
-  for c in "${containers[@]}"; do
-    if [ -z "${code[$c]:-}" ]; then code[$c]="$(podman inspect --format '{{.State.ExitCode}}' "$c" 2>/dev/null || echo none)"; fi
-  done
-  podman-compose -p "$project" -f "$file" down -t 1 >>"$out" 2>&1
-  for c in "${containers[@]}"; do podman rm -f "$c" >>"$out" 2>&1; done
+  # The recorder last: SIGTERM, then it drains what is in flight and writes its report. One
+  # podman command for many containers (each call costs about half a second).
+  local others=()
+  for c in "${containers[@]}"; do [ "$c" = "$recorder" ] || others+=("$c"); done
+  podman stop --ignore -t 10 "${others[@]}" >>"$out" 2>&1
+  podman stop --ignore -t 30 "$recorder" >>"$out" 2>&1
+  local name exit_code
+  while read -r name exit_code; do
+    [ -n "${code[$name]:-}" ] || code[$name]="$exit_code"
+  done < <(podman inspect --format '{{.Name}} {{.State.ExitCode}}' "${containers[@]}" 2>/dev/null)
+  podman rm -f --ignore "${containers[@]}" >>"$out" 2>&1
   for n in "${networks[@]}"; do podman network exists "$n" && podman network rm -f "$n" >>"$out" 2>&1; done
   if [ "$(sysctl -n net.ipv4.ip_forward)" != "$forward_before" ]; then
     sysctl -q -w "net.ipv4.ip_forward=$forward_before" || log "could not set net.ipv4.ip_forward back to $forward_before"
   fi
   down_ms=$(( $(ms) - t ))
 }
-interrupted=0
-trap 'interrupted=1; log "interrupted: stopping the run"; cleanup; exit 130' INT TERM
+# The long commands run in the background and are waited for, so that a signal is handled at
+# once (bash runs a trap only between commands); the trap ends the one running first, so that
+# nothing is started after the clean-up.
+child=""
+in_background() { "$@" & child=$!; wait "$child"; local rc=$?; child=""; return $rc; }
+on_signal() {
+  log "interrupted: stopping the run"
+  [ -n "$child" ] && kill "$child" 2>/dev/null && wait "$child" 2>/dev/null
+  cleanup
+  exit 130
+}
+trap on_signal INT TERM HUP
 trap cleanup EXIT
 
 t0=$(ms)
 log "podman-compose up: ${#containers[@]} containers of $project (output: $out)"
-if ! podman-compose -p "$project" -f "$file" up -d --no-build >>"$out" 2>&1; then
+if ! in_background podman-compose -p "$project" -f "$file" up -d --no-build >>"$out" 2>&1; then
   log "podman-compose up failed (see $out)"
 fi
 up_ms=$(( $(ms) - t0 ))
@@ -113,13 +126,17 @@ for c in "${containers[@]}"; do podman container exists "$c" && running=$((runni
 log "$running/${#containers[@]} containers started in $(secs $up_ms) s"
 
 # The mission's end: the field service exits (0 converged or the course run, 1 not converged).
-rc=1
 if [ "$running" -eq "${#containers[@]}" ]; then
-  code[$field]="$(timeout "$timeout_s" podman wait "$field" 2>>"$out")" || log "the field service did not end within $timeout_s s"
+  in_background timeout "$timeout_s" podman wait "$field" >"$dir/.field.exit" 2>>"$out" ||
+    log "the field service did not end within $timeout_s s"
+  code[$field]="$(cat "$dir/.field.exit")"
+  rm -f "$dir/.field.exit"
   mission_ms=$(( $(ms) - t0 ))
   # The agents end on the world's stop by themselves.
   if [ ${#agents[@]} -gt 0 ]; then
-    mapfile -t ends < <(timeout 30 podman wait "${agents[@]}" 2>>"$out")
+    in_background timeout 30 podman wait "${agents[@]}" >"$dir/.agents.exit" 2>>"$out"
+    mapfile -t ends <"$dir/.agents.exit"
+    rm -f "$dir/.agents.exit"
     for k in "${!ends[@]}"; do code[${agents[$k]}]="${ends[$k]}"; done
   fi
 fi
