@@ -5,9 +5,11 @@
 #   docker build -f deploy/Dockerfile -t swarm:latest .        (from the repository's root)
 #   swarm compose --agents 3 bowl -o deploy/out/compose.yaml   (one container per process)
 #
-# Untested for build: the machine this project is developed on has no Docker engine. What is
-# checked there (tests/isolation/dockerfile_test.cpp): the instructions, the base image, that every
-# COPY source exists and every built target is a CMake target. See docs/DEPLOYMENT.md.
+# Untested for build: the machine this project is developed on has no Docker engine and no
+# registry; there deploy/podman/build-image.sh builds the image from the local build instead, and
+# tests/containers runs the compose file under podman. What is checked of this file
+# (tests/isolation/dockerfile_test.cpp): the instructions, the base image, that every COPY source
+# exists and every built target is a CMake target. See docs/DEPLOYMENT.md.
 FROM debian:12
 
 ENV DEBIAN_FRONTEND=noninteractive
