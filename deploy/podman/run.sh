@@ -83,7 +83,8 @@ cleaned=0
 cleanup() {
   [ "$cleaned" -eq 1 ] && return
   cleaned=1
-  local t=$(ms)
+  local t
+  t=$(ms)
   # The recorder last: SIGTERM, then it drains what is in flight and writes its report. One
   # podman command for many containers (each call costs about half a second).
   local others=()

@@ -79,10 +79,17 @@ class ContainerRun : public ::testing::Test {
     ::setenv("CONTAINERS_CONF", (kPodmanDir + "/containers.conf").c_str(), 1);
     before_ = Host::take();
   }
+  // What a failed or timed-out run (run.sh killed before its own clean-up) would leave: the
+  // project's containers, its network, the image, ip_forward. Nothing when run.sh cleaned up.
   void TearDown() override {
+    if (project_.empty()) return;
+    for (const auto& c : lines_of("podman", {"ps", "-a", "--format", "{{.Names}}", "--filter", "label=io.podman.compose.project=" + project_}))
+      run_command("podman", {"rm", "-f", c});
+    run_command("podman", {"network", "rm", "-f", project_});
     if (!image_.empty()) run_command("podman", {"rmi", "-f", image_});
+    run_command("sysctl", {"-q", "-w", "net.ipv4.ip_forward=" + before_.ip_forward.substr(0, before_.ip_forward.find('\n'))});
   }
-  std::string image_;
+  std::string project_, image_;
   Host before_;
 };
 
@@ -92,6 +99,7 @@ TEST_F(ContainerRun, ALockStepThesisRunAsContainersConvergesWithTheProcessRunsTr
   const std::string dir = fresh_dir("containers");
   std::filesystem::create_directories(dir);
   const std::string tag = "swarm-test-" + std::to_string(::getpid());
+  project_ = tag;
 
   // The image of this build.
   image_ = "localhost/" + tag + ":latest";
