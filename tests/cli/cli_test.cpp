@@ -285,6 +285,14 @@ TEST(Compose, TheScenarioIsMountedAsAPathNotAsANamedVolume) {
   EXPECT_TRUE(fs::exists(dir / "scenario.yaml"));
 }
 
+TEST(Compose, AScenarioWithFaultsIsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = scratch("compose-faults");
+  const Result r = run_swarm({"compose", "fault-kill-member", "-o", (dir / "compose.yaml").string()});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("faults"), std::string::npos) << r.out << r.err;
+  EXPECT_FALSE(fs::exists(dir / "compose.yaml"));
+}
+
 // ---- swarm runs -----------------------------------------------------------------------------
 
 namespace {
