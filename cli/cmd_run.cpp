@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,11 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--start-timeout", opts->start_timeout_s, "seconds the world waits for every agent to appear")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  auto observers = std::make_shared<std::optional<int>>();
+  run->add_option("--observers", *observers,
+                  "the world's first step waits (up to observers.timeout_s, 30 s) until N DDS readers from outside\n"
+                  "the run read its poses (as --set observers.count=N; docs/INTEROP.md)")
+      ->check(whole_number(0, scenario::kMaxObservers));
   run->add_option("--launch-wave", opts->launch_wave,
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
@@ -78,7 +84,7 @@ void add_run(CLI::App& app, int& exit_code) {
                   "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see\n"
                   "`swarm export --help`")
       ->check(CLI::IsMember({"mcap", "csv"}));
-  run->callback([opts, agent_args, exports, flags, dry_run, &exit_code] {
+  run->callback([opts, agent_args, exports, flags, dry_run, observers, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
         if (opts->dds_config)
@@ -92,6 +98,7 @@ void add_run(CLI::App& app, int& exit_code) {
         opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
       }
       opts->sets = flags->all();
+      if (*observers) opts->sets.push_back("observers.count=" + std::to_string(**observers));
       const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
       if (*dry_run) {
         if (opts->json) std::cout << launcher::plan_json(plan).dump(2) << std::endl;

@@ -172,12 +172,20 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition) {
   const std::string in = partition.empty() && p.security() == Security::secure ? std::string("*") : partition;
+  // A reader announces its process too, so that the world can tell the run's readers from an
+  // outside observer's (swarm run --observers; docs/INTEROP.md).
+  dds_qos_t* q = dds_create_qos();
+  if (qos) dds_copy_qos(q, qos);
+  if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
   if (in.empty()) {
-    const dds_entity_t r = check(dds_create_reader(p.get(), topic, qos, nullptr), "create reader");
+    const dds_entity_t r = dds_create_reader(p.get(), topic, q, nullptr);
+    dds_delete_qos(q);
+    check(r, "create reader");
     return {r, r};
   }
   const dds_entity_t sub = partition_parent(p, in, false);
-  const dds_entity_t r = dds_create_reader(sub, topic, qos, nullptr);
+  const dds_entity_t r = dds_create_reader(sub, topic, q, nullptr);
+  dds_delete_qos(q);
   if (r < 0) dds_delete(sub);
   return {sub, check(r, "create reader")};
 }

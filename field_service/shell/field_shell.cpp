@@ -9,10 +9,12 @@
 #include <optional>
 #include <queue>
 #include <set>
+#include <tuple>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "discovery.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/driver/world_driver.hpp"
 #include "swarm/field/world.hpp"
@@ -200,6 +202,8 @@ struct FieldShell::Impl final : driver::WorldPort {
                 o.start_timeout_s);
     log->info("all {} agents present after {:.3f} s", driver.live_count(), now_s());
     if (o.recorder_wait_s > 0.0) wait_for_recorder();
+    if (!runtime::stop_requested() && external_measurements_needed()) wait_for_external_agents();
+    if (!runtime::stop_requested() && sc.observers.count > 0) wait_for_observers();
     if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
     driver.begin(now_s());
     if (sc.clock.lockstep) {
@@ -276,6 +280,121 @@ struct FieldShell::Impl final : driver::WorldPort {
                 o.recorder_wait_s);
   }
 
+  // A strategy that uses its peers (every one but gradient: agent.hpp, uses_peers) steps on every
+  // live agent's measurement: an external agent's measurement writer must be there before the
+  // first step, as the swarm's own agents make sure of theirs before their first pose.
+  bool external_measurements_needed() const { return !sc.agents.external.empty() && sc.strategy.type != "gradient"; }
+
+  // External agents (scenario agents.external): the world has waited for their first poses with
+  // every other agent's; with a strategy that uses peers it waits (up to the start timeout) for
+  // their measurement writers too, discovered under their identity ("agent-N").
+  void wait_for_external_agents() {
+    DomainDiscovery d(participant.get());
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+    std::vector<int> missing;
+    while (!runtime::stop_requested()) {
+      d.update();
+      missing.clear();
+      for (const int id : sc.agents.external) {
+        const std::string who = "agent-" + std::to_string(id);
+        const bool found = std::any_of(d.writers().begin(), d.writers().end(), [&](const auto& w) {
+          return w.second.identity == who && w.second.topic == dds::Topic<msg::Measurement>::name;
+        });
+        if (!found) missing.push_back(id);
+      }
+      if (missing.empty()) {
+        log->info("every external agent's measurement writer is there after {:.3f} s", now_s());
+        return;
+      }
+      if (Clock::now() >= deadline) break;
+      pump(kPumpWait);
+    }
+    if (runtime::stop_requested()) return;
+    std::string who;
+    for (const int id : missing) who += (who.empty() ? "" : ", ") + std::to_string(id);
+    log->warn("no writer of {} announced as agent-N for external agent(s) {} after {:.1f} s; the world starts without "
+              "waiting longer (the swarm's agents step without their measurements)",
+              dds::Topic<msg::Measurement>::name, who, o.start_timeout_s);
+  }
+
+  // The start-up gate for outside observers (scenario observers, swarm run --observers N;
+  // docs/INTEROP.md, "Joining from the start"): the world's first step waits until N participants
+  // that are none of the run's processes (no endpoint of theirs announces a run identity) are
+  // ready: each has a reliable reader of swarm/pose in the default partition, each of its readers
+  // of a topic this process writes (clock, readings, events, targets) is matched by our writers
+  // of it, and every reader of our clock has acknowledged it (so the observer has matched our
+  // writers too: discovery is not symmetric). Poses are answered meanwhile. After
+  // observers.timeout_s the run goes on, with a warning naming what is missing.
+  void wait_for_observers() {
+    const auto want = static_cast<std::size_t>(sc.observers.count);
+    DomainDiscovery d(participant.get());
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.observers.timeout_s));
+    const double started_s = now_s();
+    std::vector<std::string> ready;
+    std::map<std::string, std::string> not_ready;  // participant -> what it lacks
+    bool acked = false;
+    while (!runtime::stop_requested()) {
+      d.update();
+      observers_status(d, ready, not_ready);
+      acked = dds_wait_for_acks(clock_writer.get(), 0) == DDS_RETCODE_OK;
+      if (ready.size() >= want && acked) {
+        log->info("{} outside observer(s) ready after {:.3f} s (waited {:.3f} s)", ready.size(), now_s(), now_s() - started_s);
+        observers_waited_s = now_s() - started_s;
+        return;
+      }
+      if (Clock::now() >= deadline) break;
+      pump(kPumpWait);
+    }
+    observers_waited_s = now_s() - started_s;
+    if (runtime::stop_requested()) return;
+    std::string what;
+    for (const auto& [p, lack] : not_ready) what += "; participant " + p + ": " + lack;
+    if (ready.size() >= want && !acked) what += "; a reader of swarm/clock has not acknowledged the world's clock";
+    if (not_ready.empty() && ready.size() < want)
+      what += "; no other outside participant is in the domain (is it in domain " + std::to_string(dds::default_domain()) +
+              ", with the run's ports? docs/INTEROP.md)";
+    log->warn("{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
+              "may miss the first samples)",
+              ready.size(), want, sc.observers.timeout_s, what);
+  }
+
+  // The outside participants that d knows of, ready or not (with what they lack).
+  void observers_status(const DomainDiscovery& d, std::vector<std::string>& ready, std::map<std::string, std::string>& not_ready) {
+    ready.clear();
+    not_ready.clear();
+    std::set<std::string> own;
+    for (const auto* m : {&d.readers(), &d.writers()})
+      for (const auto& [h, e] : *m)
+        if (is_run_identity(e.identity)) own.insert(e.participant);
+    // Our writers of each topic, with their partitions.
+    std::vector<std::tuple<std::string, std::string, std::set<std::string>>> ours = {
+        {dds::Topic<msg::Clock>::name, "", matched_reader_guids(clock_writer.get())},
+        {dds::Topic<msg::Event>::name, "", matched_reader_guids(events.get())}};
+    if (targets) ours.emplace_back(dds::Topic<msg::TargetState>::name, "", matched_reader_guids(targets->get()));
+    for (const auto& [id, w] : reading_writers)
+      ours.emplace_back(dds::Topic<msg::Reading>::name, dds::agent_partition(id), matched_reader_guids(w->get()));
+    std::map<std::string, std::vector<const DiscoveredEndpoint*>> outside;
+    for (const auto& [h, e] : d.readers())
+      if (!own.count(e.participant)) outside[e.participant].push_back(&e);
+    for (const auto& [p, readers] : outside) {
+      std::string lack;
+      const bool reads_poses = std::any_of(readers.begin(), readers.end(), [](const DiscoveredEndpoint* r) {
+        return r->topic == dds::Topic<msg::Pose>::name && r->reliable && partitions_match(r->partitions, "");
+      });
+      if (!reads_poses) lack = "no reliable reader of swarm/pose in the default partition";
+      for (const DiscoveredEndpoint* r : readers)
+        for (const auto& [topic, partition, matched] : ours)
+          if (r->topic == topic && partitions_match(r->partitions, partition) && !matched.count(r->guid)) {
+            lack += std::string(lack.empty() ? "" : ", ") + "its reader of " + topic +
+                    (partition.empty() ? "" : " (" + partition + ")") + " is not matched by the world's writer";
+            break;
+          }
+      if (lack.empty()) ready.push_back(p);
+      else not_ready[p] = lack;
+    }
+  }
+
   int finish(const std::string& reason, int code) {
     // Deliver what is still in flight, then tell everyone to stop.
     while (!pending.empty()) {
@@ -307,6 +426,7 @@ struct FieldShell::Impl final : driver::WorldPort {
         {"pid", ::getpid()},
         {"steps", k},
         {"reason", reason},
+        {"observers_wait_s", observers_waited_s},
         {"rss_mb", runtime::rss_mb()},
         {"topics",
          {{"swarm/pose", {{"received", poses_received}, {"rejected", poses_rejected}}},
@@ -347,6 +467,7 @@ struct FieldShell::Impl final : driver::WorldPort {
   std::map<AgentId, std::unique_ptr<dds::Writer<msg::Reading>>> reading_writers;
   std::priority_queue<PendingReply, std::vector<PendingReply>, std::greater<>> pending;
   std::uint64_t poses_received = 0, poses_rejected = 0, readings_written = 0, event_seq = 0;
+  double observers_waited_s = 0.0;  // the observers' start-up gate (wait_for_observers)
 };
 
 FieldShell::FieldShell(scenario::Scenario sc, const FieldShellOptions& o, std::shared_ptr<spdlog::logger> log)

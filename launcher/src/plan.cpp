@@ -33,7 +33,8 @@ RunPlan plan_run(const RunOptions& opts) {
                          : "a free one of 1.." + std::to_string(runtime::kMaxDomain) + ", leased at the start";
   p.run_dir = opts.out_dir.empty() ? "runs/" + sc.name + "-<date>-<time>-s" + std::to_string(sc.seed) : opts.out_dir;
   p.processes = {"recorder", "field_service"};
-  for (int i = 0; i < sc.agents.count; ++i) p.processes.push_back("agent-" + std::to_string(i));
+  for (int i = 0; i < sc.agents.count; ++i)
+    if (!sc.agents.is_external(i)) p.processes.push_back("agent-" + std::to_string(i));  // not external ones
   p.isolation = opts.isolation;
   p.security = opts.secure || sc.security == scenario::Security::secure ? "secure" : "plain";
   return p;

@@ -224,11 +224,20 @@ RunOutcome run_scenario(const RunOptions& opts) {
   if (shipped_config) {
     // Size the config to this run (its processes are alone in their domain): the index range,
     // and for large runs the lease and heartbeats (dds::sizing_fragment).
-    dds_uri += "," + dds::sizing_fragment(n + 3);  // agents, field service, recorder, launcher
+    // agents, field service, recorder, launcher, and the outside observers the world waits for
+    dds_uri += "," + dds::sizing_fragment(n + 3 + sc.observers.count);
   }
   // Secure mode: the run's CA, every process's identity and permissions, before anything starts
   // (a folder where they cannot be written, or an OpenSSL failure, stops the run here).
   const bool secure = opts.secure || sc.security == scenario::Security::secure;
+  // External agents (agents.external): their programs are not ours to start, and need ids the
+  // run has (after --agents) and the plain wire (they hold no credentials of the run's CA).
+  for (const int id : sc.agents.external)
+    if (id >= n)
+      throw scenario::ScenarioError(path, 0, "agents.external",
+                                    "agent " + std::to_string(id) + " is not one of the run's " + std::to_string(n) + " agents");
+  if (secure && !sc.agents.external.empty())
+    throw scenario::ScenarioError(path, 0, "agents.external", "external agents need plain mode (no --secure)");
   std::optional<security::RunCredentials> credentials;
   const auto t_credentials = SteadyClock::now();
   if (secure) {
@@ -414,9 +423,32 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // traffic (every announcement to every participant index) and CPU contention grow together;
   // waves keep each discovery round small.
   const int wave = std::max(1, opts.launch_wave);
+  if (!sc.agents.external.empty()) {
+    std::string ids;
+    for (const int id : sc.agents.external) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    log->info("external agent(s) {}: not started here; the world waits for their poses (docs/INTEROP.md)", ids);
+    progress.message("external agent(s) " + ids + ": start them in DDS domain " + std::to_string(domain) +
+                     "; the world waits for their poses (docs/INTEROP.md)");
+  }
+  if (sc.observers.count > 0)
+    progress.message("the world waits for " + std::to_string(sc.observers.count) + " outside observer(s) in DDS domain " +
+                     std::to_string(domain) + " (docs/INTEROP.md)");
+  // The poses the launcher has seen of the agents it started (external agents come when they come).
+  const auto started_seen = [&](int last) {
+    int seen = 0;
+    for (const auto& [id, p] : observer.poses())
+      if (static_cast<int>(id) < last && !sc.agents.is_external(static_cast<int>(id))) ++seen;
+    return seen;
+  };
+  const auto started_below = [&](int last) {
+    int c = 0;
+    for (int i = 0; i < last; ++i) c += sc.agents.is_external(i) ? 0 : 1;
+    return c;
+  };
   for (int first = 0; first < n && !runtime::stop_requested(); first += wave) {
     const int last = std::min(n, first + wave);
     for (int i = first; i < last; ++i) {
+      if (sc.agents.is_external(i)) continue;
       ChildSpec c = child("agent-" + std::to_string(i), {bin + "/swarm-agent", "--id", std::to_string(i)});
       for (const auto& [who, arg] : opts.agent_args)
         if (who == i) c.argv.push_back(arg);
@@ -426,7 +458,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       start(c);
     }
     const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10);
-    while (static_cast<int>(observer.poses().size()) < last && SteadyClock::now() < wave_deadline &&
+    while (started_seen(last) < started_below(last) && SteadyClock::now() < wave_deadline &&
            !runtime::stop_requested()) {
       observer.poll(std::chrono::milliseconds(20));
       // The world may already be stepping (it waits for the recorder, not for us): a planned fault
@@ -470,7 +502,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (runtime::stop_requested()) { interrupted = true; break; }
     if (aborted || field_done) break;
     const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
-    if (agents_alive == 0 && observer.step() == 0 && !observer.stopped()) {
+    if (agents_alive == 0 && started_below(n) > 0 && observer.step() == 0 && !observer.stopped()) {
       // Every agent process died before the world's first step (a binary that does not start, a
       // bad flag): the world would wait out its start timeout for nobody.
       none_started = true;
@@ -491,7 +523,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
-  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits), static_cast<std::size_t>(n)),
+  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits), static_cast<std::size_t>(started_below(n))),
                                 elapsed()), true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
@@ -550,8 +582,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
       }
     } else {
       a["mode"] = have ? msg::to_string(p.mode) : "unknown";
-      a["end"] = "no report (the process did not finish cleanly)";
+      a["end"] = sc.agents.is_external(i) ? "external (not started by swarm run)" : "no report (the process did not finish cleanly)";
     }
+    if (sc.agents.is_external(i)) a["external"] = true;
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
     a["distance_to_source"] =
         have && sc.world.targets.empty() && sc.strategy.type != "surface_curve" ? json(referee.distance_to_source(p.position)) : json(nullptr);

@@ -235,7 +235,7 @@ field::LatencySpec parse_latency(const MapReader& m) {
 // ---- agents, strategy, clock, stop ----------------------------------------------------------
 
 AgentsSpec parse_agents(const MapReader& m, int dims) {
-  m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate"});
+  m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate", "external"});
   AgentsSpec a;
   if (m.has("positions") && m.has("region"))
     m.fail_at("region", "give either positions or region, not both");
@@ -278,7 +278,31 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   if (m.has("max_turn_rate") && a.motion != "unicycle")
     m.fail_at("max_turn_rate", "applies to motion: unicycle only");
   a.max_turn_rate = m.number("max_turn_rate", a.max_turn_rate, Range::NonNegative);
+  if (m.has("external")) {
+    const auto items = m.sequence("external");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string at = m.key_path("external") + "[" + std::to_string(i) + "]";
+      const double v = MapReader::to_number(items[i], at, m.file(), Range::NonNegative);
+      if (v != static_cast<double>(static_cast<int>(v)) || v >= a.count)
+        detail::fail(m.file(), items[i], at,
+                     "an agent id in 0.." + std::to_string(a.count - 1) + " (agents.count is " + std::to_string(a.count) +
+                         "), got " + items[i].Scalar());
+      const int id = static_cast<int>(v);
+      if (std::find(a.external.begin(), a.external.end(), id) != a.external.end())
+        detail::fail(m.file(), items[i], at, "agent " + std::to_string(id) + " is listed twice");
+      a.external.push_back(id);
+    }
+    std::sort(a.external.begin(), a.external.end());
+  }
   return a;
+}
+
+ObserversSpec parse_observers(const MapReader& m) {
+  m.allow({"count", "timeout_s"});
+  ObserversSpec o;
+  o.count = static_cast<int>(m.unsigned_integer("count", 0, 0, kMaxObservers));
+  o.timeout_s = m.number_in("timeout_s", o.timeout_s, 0.0, kMaxObserverTimeoutS, true);
+  return o;
 }
 
 // One parser per strategy type; a new type adds a row here and a member to StrategySpec.
@@ -604,7 +628,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   detail::Errors errors;
   const MapReader top(root, "", source_name, &errors);
   top.allow({"name", "description", "seed", "field", "noise", "latency", "agents", "strategy", "clock", "stop",
-             "on_agent_exit", "security", "faults", "script"});
+             "on_agent_exit", "security", "observers", "faults", "script"});
 
   Scenario s;
   s.source_path = source_name;
@@ -681,6 +705,19 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
   s.security = top.choice("security", "plain", {"plain", "secure"}, "security mode") == "secure" ? Security::secure : Security::plain;
   if (agents_ok) errors.collect([&] { detail::parse_faults_section(top, s); });  // agent ids are checked
+  if (top.has("observers")) errors.collect([&] {
+    const MapReader o = top.map("observers");
+    s.observers = parse_observers(o);
+    if (agents_ok && s.agents.count + kProcessesBesideAgents + s.observers.count > kMaxParticipantsPerDomain)
+      o.fail_at("count", std::to_string(s.observers.count) + " observers beside " + std::to_string(s.agents.count) +
+                             " agents and " + std::to_string(kProcessesBesideAgents) + " other processes exceed the " +
+                             std::to_string(kMaxParticipantsPerDomain) + " DDS participants of a domain");
+  });
+  if (agents_ok && s.security == Security::secure && !s.agents.external.empty())
+    errors.collect([&] {
+      top.map("agents").fail_at("external", "external agents need plain mode (security: plain): a program outside the run has "
+                                            "no credentials of the run's CA");
+    });
 
   if (field_ok) errors.collect([&] {
     try {
@@ -700,6 +737,8 @@ Scenario load_scenario_file(const std::string& path, const std::vector<Override>
   text << in.rdbuf();
   return parse_scenario(text.str(), path, overrides);
 }
+
+bool AgentsSpec::is_external(int id) const { return std::binary_search(external.begin(), external.end(), id); }
 
 std::vector<Vec3> start_positions(const Scenario& s, int count) {
   if (count < 1) throw ScenarioError(s.source_path, 0, "agents.count", "need at least one agent");

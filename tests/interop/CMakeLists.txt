@@ -25,7 +25,7 @@ target_link_libraries(swarm_fastdds_types PUBLIC fastrtps fastcdr)
 target_compile_options(swarm_fastdds_types PRIVATE -w)  # generated code
 
 set(SWARM_INTEROP_BIN_DIR "${CMAKE_BINARY_DIR}/tests")
-foreach(prog reader writer)
+foreach(prog reader writer agent)
   add_executable(swarm-fastdds-${prog} fastdds_${prog}.cpp)
   target_link_libraries(swarm-fastdds-${prog} PRIVATE swarm_fastdds_types nlohmann_json::nlohmann_json SQLite::SQLite3
                         Threads::Threads)
@@ -41,5 +41,5 @@ swarm_add_test(interop_tests
   LABELS interop
   TIMEOUT 180)
 target_compile_definitions(interop_tests PRIVATE SWARM_INTEROP_BIN_DIR="${SWARM_INTEROP_BIN_DIR}")
-add_dependencies(interop_tests swarm-fastdds-reader swarm-fastdds-writer swarm swarm-agent swarm-field-service
+add_dependencies(interop_tests swarm-fastdds-reader swarm-fastdds-writer swarm-fastdds-agent swarm swarm-agent swarm-field-service
                  swarm-coordinator swarm-recorder)

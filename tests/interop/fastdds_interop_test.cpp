@@ -30,6 +30,11 @@ bool wait_for_file(const std::string& path, std::chrono::seconds timeout) {
   return false;
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
 // One number from the run's database (recorder::scalar over a read-only RunDatabase).
 std::int64_t count_rows(const std::string& db_path, const std::string& sql) {
   recorder::RunDatabase db(db_path, recorder::RunDatabase::Mode::ReadOnly);
@@ -44,9 +49,10 @@ std::string interop_scenario(const std::string& dir) {
   std::string yaml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   yaml = std::regex_replace(yaml, std::regex("max_steps: 600"), "max_steps: 280");
   yaml = std::regex_replace(yaml, std::regex("name: thesis-6.3.2-mu1.3"), "name: interop-6.3.2");
-  // The world does not wait for outside readers yet (issue 19, --observers): a reader that falls
-  // more steps behind than a topic's KEEP_LAST depth loses samples. 5 ms per reading keeps the
-  // run at a pace an outside process can follow on a loaded 2-core machine.
+  // The world waits for the outside reader to match before its first step (--observers 1), not
+  // for it to keep up afterwards: a reader that falls more steps behind than a topic's KEEP_LAST
+  // depth loses samples. 5 ms per reading keeps the run at a pace an outside process can follow
+  // on a loaded 2-core machine.
   yaml += "\nlatency: {kind: constant, ms: 5}\n";
   return write_scenario(dir, "interop-6.3.2", yaml);
 }
@@ -61,8 +67,8 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
   const runtime::DomainLease lease;
   const std::string domain = std::to_string(lease.domain());
 
-  // The outside programs start first and the run waits for nothing of theirs: they must be
-  // discovered by the run's processes before those write (docs/INTEROP.md, "Joining from the start").
+  // The outside programs start first, and the world's first step waits until the reader is
+  // matched (--observers 1; docs/INTEROP.md, "Joining from the start").
   Child reader = Child::start({interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain", domain,
                                "--ready", dir + "/reader.ready", "--run-db", run_dir + "/run.db", "--report",
                                dir + "/interop.json"},
@@ -77,7 +83,8 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
                               dir + "/writer.out");
   ASSERT_TRUE(wait_for_file(dir + "/writer.ready", 30s)) << "the Fast DDS writer did not start";
 
-  Child run = Child::start({bin("swarm"), "run", interop_scenario(dir), "--domain", domain, "--quiet", "--json", "--out", run_dir},
+  Child run = Child::start({bin("swarm"), "run", interop_scenario(dir), "--domain", domain, "--observers", "1", "--quiet",
+                            "--json", "--out", run_dir},
                            dir + "/run.out");
   const int run_rc = run.wait(120s);
   ::kill(writer.pid, SIGTERM);
@@ -89,6 +96,9 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
   const json summary = json::parse(run.output(), nullptr, false);
   ASSERT_TRUE(summary.is_object()) << run.output();
   EXPECT_EQ(summary.value("reason", ""), "max_steps") << run.output();
+  // The world's gate found the reader (and did not give up on it).
+  const std::string field_log = read_text(run_dir + "/field_service.log");
+  EXPECT_NE(field_log.find("1 outside observer(s) ready"), std::string::npos) << field_log;
 
   ASSERT_TRUE(std::filesystem::exists(dir + "/interop.json")) << "the Fast DDS reader wrote no report (exit " << reader_rc << ")";
   const json report = read_json(dir + "/interop.json");
@@ -118,4 +128,82 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
                            "status = 'complete'"),
             1);
   EXPECT_TRUE(processes_mentioning(run_dir).empty()) << "processes of the run are left";
+}
+
+// A Fast DDS program takes the place of agent 1 (agents.external: [1]): `swarm run` starts agent 0
+// only, the world waits for the outside agent's first pose, and the lock-step run goes to its end
+// with the outside agent answering every step; its poses and measurements are recorded in full and
+// the run has no invariant violation and no rejected sample.
+TEST(FastDdsInterop, AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
+  const std::string dir = fresh_dir("interop-external");
+  std::filesystem::create_directories(dir);
+  const std::string run_dir = dir + "/run";
+  const runtime::DomainLease lease;
+  const std::string domain = std::to_string(lease.domain());
+  constexpr int kSteps = 60;
+  const std::string scenario = write_scenario(dir, "external-agent", R"(name: external-agent
+seed: 5
+field: {kind: bowl, center: [10, 10], weights: [1, 2]}
+noise: {kind: gaussian, sigma: 0.01}
+agents:
+  positions: [[0, 0], [1, 0]]
+  max_step: 0.5
+  external: [1]
+strategy: {type: gradient, step: 0.5, perturbation: 0.01}
+clock: {mode: lockstep, dt: 0.1, step_timeout_s: 5}
+stop: {max_steps: )" + std::to_string(kSteps) + "}\n");
+
+  Child agent = Child::start({interop_bin("swarm-fastdds-agent"), "--profile", profile(), "--domain", domain, "--id", "1",
+                              "--start", "1,0", "--velocity", "0.05,0.05", "--ready", dir + "/agent.ready", "--report",
+                              dir + "/agent.json"},
+                             dir + "/agent.out");
+  ASSERT_TRUE(wait_for_file(dir + "/agent.ready", 30s)) << "the Fast DDS agent did not start";
+  Child run = Child::start({bin("swarm"), "run", scenario, "--domain", domain, "--quiet", "--json", "--out", run_dir},
+                           dir + "/run.out");
+  const int run_rc = run.wait(120s);
+  const int agent_rc = agent.wait(30s);
+  ASSERT_TRUE(run_rc == 0 || run_rc == 1) << run.output();
+  const json summary = json::parse(run.output(), nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << run.output();
+  EXPECT_EQ(summary.value("reason", ""), "max_steps") << run.output();
+  EXPECT_EQ(summary.value("steps", 0), kSteps);
+  EXPECT_EQ(summary["invariant_violations"], 0) << summary["violations"].dump();
+  EXPECT_EQ(summary["rejected"]["total"], 0) << summary["rejected"].dump();
+  EXPECT_TRUE(summary["recording"].value("complete", false)) << summary["recording"].dump();
+  EXPECT_TRUE(summary["agents"][1].value("external", false)) << summary["agents"].dump();
+  EXPECT_EQ(agent_rc, 0) << read_text(dir + "/agent.out");
+
+  // Every step of the outside agent is in the record, and so is every one of its measurements.
+  const std::string db = run_dir + "/run.db";
+  EXPECT_EQ(count_rows(db, "SELECT count(DISTINCT step) FROM poses WHERE agent_id = 1"), kSteps + 1);
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM readings WHERE agent_id = 1"), kSteps + 1);
+  EXPECT_GT(count_rows(db, "SELECT count(*) FROM measurements WHERE agent_id = 1"), kSteps - 1);
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE process = 'agent-1' AND status != 'complete'"), 0);
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE process = 'agent-1' AND topic = 'swarm/pose' AND "
+                           "status = 'complete'"),
+            1);
+  // swarm run started agent 0's process only.
+  EXPECT_FALSE(std::filesystem::exists(run_dir + "/agent-1.log"));
+  EXPECT_TRUE(processes_mentioning(run_dir).empty()) << "processes of the run are left";
+}
+
+// --observers with nobody outside: the world waits observers.timeout_s, then starts anyway and its
+// log names what was missing; the run itself is not harmed.
+TEST(FastDdsInterop, AWorldThatWaitsForAnObserverThatNeverComesStartsAfterItsTimeoutAndSaysWhy) {
+  const std::string dir = fresh_dir("interop-no-observer");
+  std::filesystem::create_directories(dir);
+  const std::string run_dir = dir + "/run";
+  Child run = Child::start({bin("swarm"), "run", "bowl", "--observers", "1", "--set", "observers.timeout_s=1", "--max-steps",
+                            "20", "--quiet", "--json", "--out", run_dir},
+                           dir + "/run.out");
+  const int rc = run.wait(60s);
+  ASSERT_TRUE(rc == 0 || rc == 1) << run.output();
+  const json summary = json::parse(run.output(), nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << run.output();
+  EXPECT_EQ(summary.value("steps", 0), 20) << run.output();
+  const std::string log = read_text(run_dir + "/field_service.log");
+  EXPECT_NE(log.find("0 of 1 outside observer(s) ready after 1.0 s"), std::string::npos) << log;
+  EXPECT_NE(log.find("no other outside participant is in the domain"), std::string::npos) << log;
+  const json field = read_json(run_dir + "/field_service.report.json");
+  EXPECT_GE(field.value("observers_wait_s", 0.0), 1.0) << field.dump();
 }

@@ -338,5 +338,42 @@ TEST(ScenarioOverrides, ABadOverrideIsNamedByItsKeyWithoutALine) {
   EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("field.kind.x=1")}), ScenarioError);
 }
 
+TEST(Scenario, ObserversAndExternalAgentsAreReadTyped) {
+  const Scenario none = parse_scenario(kMinimal, "min.yaml");
+  EXPECT_EQ(none.observers.count, 0);
+  EXPECT_TRUE(none.agents.external.empty());
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\n"
+      "agents: {count: 4, region: {min: [0, 0], max: [1, 1]}, external: [3, 1]}\n"
+      "observers: {count: 2, timeout_s: 5}\n",
+      "ext.yaml");
+  EXPECT_EQ(s.observers.count, 2);
+  EXPECT_DOUBLE_EQ(s.observers.timeout_s, 5.0);
+  EXPECT_EQ(s.agents.external, (std::vector<int>{1, 3}));
+  EXPECT_TRUE(s.agents.is_external(3));
+  EXPECT_FALSE(s.agents.is_external(0));
+  // `swarm run --observers N` is this override.
+  EXPECT_EQ(parse_scenario(kMinimal, "min.yaml", {parse_override("observers.count=1")}).observers.count, 1);
+}
+
+TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {
+  const auto with = [](const std::string& agents_tail, const std::string& extra = "") {
+    return "field: {kind: bowl}\nagents: {count: 2, region: {min: [0, 0], max: [1, 1]}" + agents_tail + "}\n" + extra;
+  };
+  const auto message = [](const std::string& text) {
+    try {
+      (void)parse_scenario(text, "ext.yaml");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message(with(", external: [2]")).find("agents.external[0]"), std::string::npos);
+  EXPECT_NE(message(with(", external: [0, 0]")).find("listed twice"), std::string::npos);
+  EXPECT_NE(message(with(", external: [1]", "security: secure\n")).find("plain mode"), std::string::npos);
+  EXPECT_NE(message(with("", "observers: {count: 1000}\n")).find("observers.count"), std::string::npos);
+  EXPECT_NE(message(with("", "observers: {count: 1, timeout_s: 0}\n")).find("observers.timeout_s"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace swarm::scenario

@@ -41,6 +41,11 @@ struct AgentsSpec {
   double max_step = 0.5;  // maximum step length per step
   std::string motion = "single_integrator";  // or "unicycle"
   double max_turn_rate = 0.0;  // rad/step, unicycle only; 0 = unlimited
+  // `external: [ids]`: agents that `swarm run` does not start (a robot, a ROS 2 node, another
+  // DDS program takes their place; docs/INTEROP.md, "An external agent"). The world waits for
+  // them as for any agent. Sorted, each in [0, count).
+  std::vector<int> external;
+  bool is_external(int id) const;
 };
 
 struct GradientParams {
@@ -163,6 +168,17 @@ struct StopSpec {
   bool require_all = false;                  // any agent (false) or every agent (true)
 };
 
+// `observers:` the world's first step waits until `count` DDS participants from outside the run
+// (not its agents, field service, recorder or launcher) read its poses and are matched by the
+// world's own writers, at most `timeout_s` (docs/INTEROP.md, "Joining from the start";
+// `swarm run --observers N` sets count).
+struct ObserversSpec {
+  int count = 0;
+  double timeout_s = 30.0;
+};
+inline constexpr int kMaxObservers = 64;
+inline constexpr double kMaxObserverTimeoutS = 3600.0;
+
 // `security:` the run's DDS wire: plain, or DDS Security with a run CA and per-process
 // permissions (docs/SECURITY.md, "Secure mode"; `swarm run --secure` sets it too).
 enum class Security { plain, secure };
@@ -177,6 +193,7 @@ struct Scenario {
   StopSpec stop;
   std::string on_agent_exit = "continue";  // or "abort"
   Security security = Security::plain;
+  ObserversSpec observers;
   std::vector<faults::Fault> faults;        // `faults:` (docs/FAULTS.md)
   std::vector<faults::ScriptedHelp> script; // `script:` scripted requests for help
 };

@@ -1,0 +1,107 @@
+#include "discovery.hpp"
+
+#include <fnmatch.h>
+
+#include <cstdio>
+
+namespace swarm::field {
+namespace {
+
+std::string hex(const dds_guid_t& g) {
+  std::string out;
+  char b[3];
+  for (unsigned char v : g.v) {
+    std::snprintf(b, sizeof b, "%02x", v);
+    out += b;
+  }
+  return out;
+}
+
+DiscoveredEndpoint endpoint_of(const dds_builtintopic_endpoint_t& e) {
+  DiscoveredEndpoint d;
+  d.participant = hex(e.participant_key);
+  d.guid = hex(e.key);
+  d.topic = e.topic_name ? e.topic_name : "";
+  if (e.qos) {
+    void* data = nullptr;
+    size_t size = 0;
+    if (dds_qget_userdata(e.qos, &data, &size) && data) d.identity.assign(static_cast<const char*>(data), size);
+    dds_free(data);
+    uint32_t n = 0;
+    char** ps = nullptr;
+    if (dds_qget_partition(e.qos, &n, &ps)) {
+      for (uint32_t i = 0; i < n; ++i) {
+        if (ps[i]) d.partitions.emplace_back(ps[i]);
+        dds_free(ps[i]);
+      }
+      dds_free(ps);
+    }
+    dds_reliability_kind_t kind = DDS_RELIABILITY_BEST_EFFORT;
+    dds_duration_t blocking = 0;
+    d.reliable = dds_qget_reliability(e.qos, &kind, &blocking) && kind == DDS_RELIABILITY_RELIABLE;
+  }
+  return d;
+}
+
+void take_into(dds_entity_t reader, std::map<dds_instance_handle_t, DiscoveredEndpoint>& out) {
+  constexpr int kBatch = 64;
+  for (;;) {
+    void* samples[kBatch] = {nullptr};
+    dds_sample_info_t info[kBatch];
+    const dds_return_t n = dds_take(reader, samples, info, kBatch, kBatch);
+    if (n <= 0) return;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (info[i].instance_state != DDS_IST_ALIVE) {
+        out.erase(info[i].instance_handle);
+      } else if (info[i].valid_data) {
+        out[info[i].instance_handle] = endpoint_of(*static_cast<const dds_builtintopic_endpoint_t*>(samples[i]));
+      }
+    }
+    dds_return_loan(reader, samples, n);
+    if (n < kBatch) return;
+  }
+}
+
+}  // namespace
+
+DomainDiscovery::DomainDiscovery(dds_entity_t participant)
+    : sub_reader_(dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)),
+      pub_reader_(dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)) {}
+
+DomainDiscovery::~DomainDiscovery() {
+  if (sub_reader_ > 0) dds_delete(sub_reader_);
+  if (pub_reader_ > 0) dds_delete(pub_reader_);
+}
+
+void DomainDiscovery::update() {
+  if (sub_reader_ > 0) take_into(sub_reader_, readers_);
+  if (pub_reader_ > 0) take_into(pub_reader_, writers_);
+}
+
+bool is_run_identity(const std::string& identity) {
+  if (identity == "field_service" || identity == "recorder" || identity == "launcher") return true;
+  return identity.size() > 6 && identity.rfind("agent-", 0) == 0 &&
+         identity.find_first_not_of("0123456789", 6) == std::string::npos;
+}
+
+bool partitions_match(const std::vector<std::string>& partitions, const std::string& partition) {
+  if (partitions.empty()) return partition.empty();
+  for (const auto& p : partitions)
+    if (p == partition || fnmatch(p.c_str(), partition.c_str(), 0) == 0) return true;
+  return false;
+}
+
+std::set<std::string> matched_reader_guids(dds_entity_t writer) {
+  std::set<std::string> out;
+  dds_instance_handle_t handles[256];
+  const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 256);
+  for (dds_return_t i = 0; i < n && i < 256; ++i) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, handles[i]);
+    if (!e) continue;
+    out.insert(hex(e->key));
+    dds_builtintopic_free_endpoint(e);
+  }
+  return out;
+}
+
+}  // namespace swarm::field
