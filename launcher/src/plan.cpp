@@ -1,6 +1,7 @@
 // `swarm run --dry-run` and the run's progress texts: what a run would start, and how it reads
 // while it starts and once it has ended.
 #include <cstdio>
+#include <algorithm>
 #include <sstream>
 
 #include "swarm/agent/from_scenario.hpp"
@@ -54,6 +55,12 @@ std::string format_plan(const RunPlan& p) {
     << ", at most " << p.max_steps << " steps\n"
     << "  processes:  " << p.processes.size() << ": recorder, field_service";
   if (p.agents > 0) o << ", agent-0" << (p.agents > 1 ? " .. agent-" + std::to_string(p.agents - 1) : "");
+  // External agents (agents.external) are the agents missing from the processes.
+  std::string external;
+  for (int i = 0; i < p.agents; ++i)
+    if (std::find(p.processes.begin(), p.processes.end(), "agent-" + std::to_string(i)) == p.processes.end())
+      external += (external.empty() ? "" : ", ") + std::to_string(i);
+  if (!external.empty()) o << " but the external agent(s) " << external;
   o << " (and the launcher's DDS observer)\n"
     << "  DDS domain: " << p.domain << "\n"
     << "  isolation:  " << p.isolation << "\n"
