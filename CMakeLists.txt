@@ -70,6 +70,9 @@ add_subdirectory(recorder)       # swarm_recorder (run database) + swarm-recorde
 add_subdirectory(report)         # swarm_report: pictures and summary from a run database
 add_subdirectory(check)          # swarm_check: invariants over a run database
 add_subdirectory(export)         # swarm_export: a run database to MCAP and CSV
+add_subdirectory(sweep)          # swarm_sweep: one episode of a sweep, in process or as a real run
+add_subdirectory(thesis)         # swarm_thesis: the thesis's reference results and tolerances (data)
+add_subdirectory(reproduce)      # swarm_reproduce: every thesis experiment against its reference
 add_subdirectory(bench)          # swarm_bench (`swarm bench`), swarm-bench-raw; bench_core if SWARM_BUILD_BENCH
 add_subdirectory(cli)            # swarm: the user's command
 

@@ -17,49 +17,18 @@
 
 #include "commands.hpp"
 #include "swarm/agent/from_scenario.hpp"
-#include "swarm/launcher/run.hpp"
 #include "swarm/report/mission.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
-#include "swarm/field/world.hpp"
-#include "swarm/report/mission_record.hpp"
-#include "swarm/sim/simulation.hpp"
+#include "swarm/sweep/episodes.hpp"
 
 namespace swarm::cli {
 namespace {
 
-struct EpisodeSummary {
-  std::uint64_t seed = 0;
-  bool converged = false;
-  std::uint64_t steps = 0;
-  double final_distance = 0.0;
-  std::vector<std::uint64_t> to_cooperative, to_individual;
-  std::vector<std::size_t> group_sizes;
-  std::string error;
-};
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-nlohmann::json dist(const std::vector<double>& v) {
-  if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
-  return {{"n", v.size()}, {"median", quantile(v, 0.5)}, {"p90", quantile(v, 0.9)},
-          {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
-}
-
-// Runs `worker` on `jobs` threads and waits for all of them.
-void run_on_threads(unsigned jobs, const std::function<void()>& worker) {
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-}
+using sweep::dist;
+using sweep::EpisodeSummary;
+using sweep::MissionSummary;
 
 // True (and counted in `failed`, the first five kept in `errors`) if episode `r` did not run.
 template <class Result>
@@ -68,159 +37,6 @@ bool did_not_run(const Result& r, std::size_t& failed, std::vector<std::string>&
   ++failed;
   if (errors.size() < 5) errors.push_back("seed " + std::to_string(r.seed) + ": " + r.error);
   return true;
-}
-
-EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed) {
-  scenario::Scenario s = base;
-  s.seed = seed;
-  EpisodeSummary e;
-  e.seed = seed;
-  try {
-    sim::EpisodeOptions o;
-    o.record_trajectories = false;
-    o.record_mission = false;
-    o.stop_requested = runtime::stop_requested;  // Ctrl-C ends a long episode, not only the next one
-    const sim::EpisodeResult r = sim::run_episode(s, o);
-    e.converged = r.converged;
-    e.steps = r.steps;
-    e.final_distance = r.final_distance;
-    e.to_cooperative = sim::cooperation_steps(r);
-    e.to_individual = sim::back_switch_steps(r);
-    // Each group's size when it formed, in the order of group ids (as `swarm run` lists them).
-    std::map<msg::GroupId, std::size_t> sizes;
-    for (const auto& g : r.groups)
-      if (g.kind == "committed") sizes.emplace(g.group_id, g.members.size());
-    for (const auto& [id, size] : sizes) e.group_sizes.push_back(size);
-  } catch (const std::exception& ex) {
-    e.error = ex.what();
-  }
-  return e;
-}
-
-// One quiet `swarm run` of seed `seed`, its folder under `runs_dir` as <name>-s<seed> ("" =
-// swarm run's default, runs/<name>-<time>-s<seed>).
-launcher::RunOptions dds_run(const std::string& scenario, const std::string& name, std::uint64_t seed,
-                             std::optional<int> agents, const std::string& runs_dir, const std::vector<std::string>& sets) {
-  launcher::RunOptions o;
-  o.scenario = scenario;
-  o.sets = sets;
-  o.seed = seed;
-  o.agents = agents;
-  o.out_dir = runs_dir.empty() ? std::string() : runs_dir + "/" + name + "-s" + std::to_string(seed);
-  o.json = true;
-  o.quiet = true;
-  return o;
-}
-
-EpisodeSummary run_dds(const std::string& scenario, const std::string& name, std::uint64_t seed,
-                       std::optional<int> agents, const std::string& runs_dir, const std::vector<std::string>& sets) {
-  EpisodeSummary e;
-  e.seed = seed;
-  try {
-    const launcher::RunOutcome r = launcher::run_scenario(dds_run(scenario, name, seed, agents, runs_dir, sets));
-    const auto& j = r.summary;
-    e.converged = j.value("converged", false);
-    e.steps = j.value("steps", 0ULL);
-    e.final_distance = j.value("final_distance", 0.0);
-    // The distinct steps of the switches to cooperation and back, in order (as sim's).
-    if (j.contains("switches"))
-      for (const auto& s : j["switches"]) {
-        const std::string from = s.value("from", ""), to = s.value("to", "");
-        const std::uint64_t st = s.value("step", 0ULL);
-        if (from == "individual" && to == "cooperative") e.to_cooperative.push_back(st);
-        if (from == "cooperative" && to == "individual") e.to_individual.push_back(st);
-      }
-    for (auto* v : {&e.to_cooperative, &e.to_individual}) {
-      std::sort(v->begin(), v->end());
-      v->erase(std::unique(v->begin(), v->end()), v->end());
-    }
-    if (j.contains("groups"))
-      for (const auto& g : j["groups"])
-        if (g.contains("members")) e.group_sizes.push_back(g["members"].size());
-    if (r.exit_code == runtime::kExitInterrupted) e.error = "interrupted";
-  } catch (const std::exception& ex) {
-    e.error = ex.what();
-  }
-  return e;
-}
-
-
-// ---- Missions: track_bearing (Sec. 6.4) and surface_curve (Ch. VII) ----------------------------
-// Each episode, in process (sim::run_episode, the processes' drivers on the in-memory bus) or as a
-// real `swarm run`, reports the figures the thesis reports for that mission. Both modes make
-// them with the same functions from the same kind of record (report/mission_record.hpp): what the
-// agents and the world published, read from the bus or from run.db.
-struct MissionSummary {
-  std::uint64_t seed = 0;
-  std::string error;
-  // track_bearing
-  double final_distance = 0.0;        // group-target distance at the last step
-  double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
-  double final_estimate_error = 0.0;  // at the last step
-  std::vector<std::uint64_t> merge_steps;
-  std::vector<tracking::TargetFigures> targets;  // per target (more than one: the figures above are target 0's)
-  // surface_curve, over the second half of the run
-  double level_error = 0.0;      // median |z(r_c) - C|
-  double max_level_error = 0.0;
-  double direction_error = 0.0;  // median |principal-direction error|, degrees
-  double within20 = 0.0;         // fraction of steps with |direction error| <= 20 degrees
-};
-
-bool is_mission(const std::string& type) { return type == "track_bearing" || type == "surface_curve"; }
-
-// A mission's figures from the summary's "tracking" or "surface" object (report::tracking_summary,
-// report::surface_summary), the same for both modes.
-void read_mission_figures(const nlohmann::json& t, bool track, MissionSummary& m) {
-  if (track) {
-    m.final_distance = t.value("final_distance", 0.0);
-    m.estimate_error = t.value("estimate_error_second_half", 0.0);
-    m.final_estimate_error = t.value("final_estimate_error", 0.0);
-    m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
-    for (const auto& x : t.value("targets", nlohmann::json::array()))
-      m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
-                                                  x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});
-  } else {
-    m.level_error = t.value("level_error_median", 0.0);
-    m.max_level_error = t.value("level_error_max", 0.0);
-    m.direction_error = t.value("direction_error_deg_median", 0.0);
-    m.within20 = t.value("fraction_within_20deg", 0.0);
-  }
-}
-
-// The episode the pictures and figures are made of (nullopt when the run published none).
-struct MissionEpisodes {
-  std::optional<tracking::TrackEpisode> track;
-  std::optional<surface::SurfaceEpisode> surface;
-};
-MissionEpisodes mission_episodes(const scenario::Scenario& s) {
-  const sim::EpisodeResult r = sim::run_episode(s);
-  const report::MissionRecord rec = report::mission_record(r);
-  MissionEpisodes e;
-  if (s.strategy.type == "track_bearing") {
-    e.track = report::tracking_episode(rec, &s.strategy.track);
-  } else {
-    const field::World world(s.world, s.seed);
-    e.surface = report::surface_episode(rec, world.field());
-  }
-  return e;
-}
-
-MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed) {
-  scenario::Scenario s = base;
-  s.seed = seed;
-  MissionSummary m;
-  m.seed = seed;
-  try {
-    const bool track = s.strategy.type == "track_bearing";
-    const MissionEpisodes e = mission_episodes(s);
-    if (track && !e.track) throw std::runtime_error("the episode published no tracking estimate");
-    if (!track && !e.surface) throw std::runtime_error("the episode published no surface estimate");
-    read_mission_figures(track ? report::tracking_summary(*e.track) : report::surface_summary(*e.surface, s.strategy.surface.level),
-                         track, m);
-  } catch (const std::exception& ex) {
-    m.error = ex.what();
-  }
-  return m;
 }
 
 struct SweepOptions {
@@ -237,29 +53,6 @@ struct SweepOptions {
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
   ScenarioFlags flags;  // --set, --max-steps
 };
-// A mission as one real multi-process `swarm run`: its summary's "tracking" or "surface" figures.
-MissionSummary run_mission_dds(const std::string& path, const std::string& name, std::uint64_t seed,
-                               std::optional<int> agents, const std::string& runs_dir, bool track,
-                               const std::vector<std::string>& sets) {
-  MissionSummary m;
-  m.seed = seed;
-  try {
-    const launcher::RunOutcome r = launcher::run_scenario(dds_run(path, name, seed, agents, runs_dir, sets));
-    const auto& j = r.summary;
-    const nlohmann::json t = j.value(track ? "tracking" : "surface", nlohmann::json());
-    if (r.exit_code == runtime::kExitInterrupted) {
-      m.error = "interrupted";
-    } else if (r.exit_code != runtime::kExitOk || !t.is_object()) {
-      m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " + std::to_string(r.exit_code) +
-                (t.is_object() ? "" : ", no mission figures") + "), see " + j.value("run_dir", std::string("its run folder"));
-    } else {
-      read_mission_figures(t, track, m);
-    }
-  } catch (const std::exception& ex) {
-    m.error = ex.what();
-  }
-  return m;
-}
 
 // The sweep of a mission: in-process episodes on every core, or (track_bearing) one `swarm run`
 // per seed; figures per episode, one summary.
@@ -280,14 +73,14 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n || runtime::stop_requested()) return;
-      results[i] = dds ? run_mission_dds(path, sc.name, o.first_seed + i, o.agents, o.runs_dir, track, o.flags.all())
-                       : run_mission(sc, o.first_seed + i);
+      results[i] = dds ? sweep::run_mission_dds({path, sc.name, o.first_seed + i, o.agents, o.runs_dir, o.flags.all()}, track)
+                       : sweep::run_mission(sc, o.first_seed + i);
       if (dds && !o.quiet && !o.json)
         std::fprintf(stderr, "%sswarm run %zu/%zu done", ::isatty(STDERR_FILENO) ? "\r" : (i ? "\n" : ""), i + 1, n),
             std::fflush(stderr);
     }
   };
-  run_on_threads(jobs, worker);
+  sweep::run_on_threads(jobs, worker);
   if (dds && !o.quiet && !o.json) std::fputc('\n', stderr);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (runtime::stop_requested()) return runtime::kExitInterrupted;
@@ -343,7 +136,7 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     scenario::Scenario s1 = sc;
     s1.seed = o.first_seed;
     const std::string title = sc.name + " seed " + std::to_string(o.first_seed);
-    const MissionEpisodes e = mission_episodes(s1);
+    const sweep::MissionEpisodes e = sweep::mission_episodes(s1);
     std::vector<std::string> files;
     if (e.track) files = report::tracking_pictures(*e.track, o.picture, title);
     else if (e.surface) files = report::surface_pictures(*e.surface, s1, o.picture, title);
@@ -458,7 +251,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt, o->flags.all());
-      if (is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
+      if (sweep::is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
       if (!o->picture.empty()) {
         std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
                              "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());
@@ -487,7 +280,8 @@ void add_sweep(CLI::App& app, int& exit_code) {
           const std::size_t i = next.fetch_add(1);
           if (i >= n || runtime::stop_requested()) return;
           const std::uint64_t seed = o->first_seed + i;
-          results[i] = dds ? run_dds(path, sc.name, seed, o->agents, o->runs_dir, o->flags.all()) : run_inprocess(sc, seed);
+          results[i] = dds ? sweep::run_dds({path, sc.name, seed, o->agents, o->runs_dir, o->flags.all()})
+                           : sweep::run_inprocess(sc, seed);
           const std::size_t f = finished.fetch_add(1) + 1;
           if (bar && (dds || f % 256 == 0)) {
             std::lock_guard<std::mutex> l(print);
@@ -495,7 +289,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
           }
         }
       };
-      run_on_threads(jobs, worker);
+      sweep::run_on_threads(jobs, worker);
       if (bar) progress(true);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (runtime::stop_requested()) return runtime::kExitInterrupted;

@@ -50,4 +50,5 @@ std::string export_line(const exporter::ExportResult& r);
 void add_validate(CLI::App& app, int& exit_code); // cmd_validate.cpp
 void add_runs(CLI::App& app, int& exit_code);     // cmd_runs.cpp
 void add_completion(CLI::App& app, int& exit_code);  // cmd_completion.cpp
+void add_reproduce(CLI::App& app, int& exit_code);   // cmd_reproduce.cpp
 }  // namespace swarm::cli

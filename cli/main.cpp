@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   swarm::cli::add_validate(app, exit_code);
   swarm::cli::add_runs(app, exit_code);
   swarm::cli::add_completion(app, exit_code);
+  swarm::cli::add_reproduce(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "swarm/sim/simulation.hpp"
+#include "swarm/thesis/reference.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
@@ -18,6 +20,13 @@ using swarm::testing::shipped;
 namespace {
 
 constexpr int kSeeds = 50;
+// "Reaches the source" (thesis/reference.hpp): the fraction of episodes swarm reproduce holds
+// every source-seeking experiment to, as a count of kSeeds.
+int must_reach(const std::string& scenario) {
+  const auto* e = thesis::by_scenario(scenario);
+  const double rate = thesis::check(e ? e->id : "5.4-pair", thesis::Metric::SuccessRate).lo;
+  return static_cast<int>(std::ceil(rate * kSeeds - 1e-9));
+}
 
 // The first committed group's N_min and size (0 when none formed).
 std::pair<std::uint32_t, std::size_t> first_group(const sim::EpisodeResult& r) {
@@ -56,7 +65,7 @@ Sweep sweep(scenario::Scenario s, int seeds = kSeeds) {
 class ShippedThesisScenario : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedThesisScenario, ReachesTheSourceInAtLeast95PercentOf50Seeds) {
-  EXPECT_GE(sweep(shipped(GetParam())).converged, 48);
+  EXPECT_GE(sweep(shipped(GetParam())).converged, must_reach(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Strategies, ShippedThesisScenario,
@@ -82,16 +91,16 @@ int successes(scenario::Scenario s) {
 TEST(CooperativeStrategy, AGroupFromTheFirstStepReachesTheLightInAtLeast95PercentOf50Seeds) {
   auto s = shipped("thesis-6.3.1-r5");
   s.strategy.type = "cooperative";
-  EXPECT_GE(successes(s), 48);
+  EXPECT_GE(successes(s), must_reach("thesis-6.3.1-r5"));
   s.strategy.switching.filter = "kalman";
-  EXPECT_GE(successes(s), 48);
+  EXPECT_GE(successes(s), must_reach("thesis-6.3.1-r5"));
 }
 
 TEST(FishRigid, TheRigidSchoolReachesTheBowlMinimumInAtLeast95PercentOf50Seeds) {
   auto s = shipped("thesis-5.4-eight");
   s.strategy.type = "fish_rigid";
   s.strategy.fish.kd = 1.0;
-  EXPECT_GE(successes(s), 48);
+  EXPECT_GE(successes(s), must_reach("thesis-5.4-eight"));
 }
 
 // Sec. 6.3.3 / Alg. 6.3.1: the shipped trial (seed 45) asks for help at k = 8 and gets exactly

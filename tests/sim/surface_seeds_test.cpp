@@ -15,6 +15,7 @@
 #include "swarm/field/field.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/surface.hpp"
+#include "swarm/thesis/reference.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
@@ -118,18 +119,24 @@ std::size_t runs_within(const Distribution& d, double fraction) {
   return static_cast<std::size_t>(std::count_if(d.within.begin(), d.within.end(), [&](double w) { return w >= fraction; }));
 }
 
-// Issue 16's target for Sec. 7.4 (Fig. 41, the thesis's +-20 degrees at 5% noise): the median run
-// keeps at least 90% of its second half's steps within +-20 degrees with a median error of at
-// most 10 degrees; and the tail, seed by seed, within the tolerances below (measured over 40 seeds
-// on the product path, see docs/SCENARIOS.md).
+// Issue 16's target for Sec. 7.4 (Fig. 41, the thesis's +-20 degrees at 5% noise), as `swarm
+// reproduce` holds it (thesis/reference.hpp): the median run keeps at least 90% of its second
+// half's steps within +-20 degrees with a median error of at most 10 degrees and |z(r_c) - C| below
+// 0.3; and the tail, seed by seed, within the tolerances below (measured over 40 seeds on the
+// product path, see docs/SCENARIOS.md).
+void expect_thesis_tolerances(const std::string& id, const Distribution& d) {
+  using thesis::Metric;
+  EXPECT_LE(median(d.direction), thesis::check(id, Metric::DirectionErrorDeg).hi);
+  EXPECT_GE(median(d.within), thesis::check(id, Metric::WithinTwentyDeg).lo);
+  EXPECT_LE(median(d.level), thesis::check(id, Metric::LevelError).hi) << "median |z(r_c) - C|";
+}
+
 TEST(SurfaceProductPath, CylinderTracksItsCircleWithinTwentyDegreesOverManySeeds) {
   const Distribution d = measure("thesis-7.4-cylinder");
-  EXPECT_LE(median(d.direction), 10.0);
-  EXPECT_GE(median(d.within), 0.9);
+  expect_thesis_tolerances("7.4-cylinder", d);
   // Measured: every one of 40 runs at least 95.8% within, median error at most 9.6 degrees.
   EXPECT_GE(runs_within(d, 0.9), d.within.size() * 9 / 10) << "runs with at least 90% of their steps within +-20";
   EXPECT_LE(Distribution::q(d.direction, 1.0), 15.0) << "the worst run's median error";
-  EXPECT_LT(median(d.level), 0.3) << "median |z(r_c) - C|";
   // The tracked line is a horizontal circle: the centre's height stays bounded (before the fix,
   // runs that swapped the lines of curvature climbed the cylinder to |height| 44).
   EXPECT_LT(Distribution::q(d.height, 1.0), 30.0);
@@ -137,13 +144,11 @@ TEST(SurfaceProductPath, CylinderTracksItsCircleWithinTwentyDegreesOverManySeeds
 
 TEST(SurfaceProductPath, EllipsoidTracksItsLineOfCurvatureWithinTwentyDegreesOverManySeeds) {
   const Distribution d = measure("thesis-7.4-ellipsoid");
-  EXPECT_LE(median(d.direction), 10.0);
-  EXPECT_GE(median(d.within), 0.9);
+  expect_thesis_tolerances("7.4-ellipsoid", d);
   // Measured: 32 of 40 runs at least 90% within, the worst 74.8%; the worst median error 11.3.
   EXPECT_GE(runs_within(d, 0.9), d.within.size() * 7 / 10) << "runs with at least 90% of their steps within +-20";
   EXPECT_GE(Distribution::q(d.within, 0.0), 0.6) << "the worst run's fraction within +-20";
   EXPECT_LE(Distribution::q(d.direction, 1.0), 15.0) << "the worst run's median error";
-  EXPECT_LT(median(d.level), 0.3) << "median |z(r_c) - C|";
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "swarm/field/target.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm/thesis/reference.hpp"
 #include "shipped.hpp"
 
 using namespace swarm;
@@ -62,9 +63,10 @@ TEST(TrackingInProcess, TheServiceCommitsThePairsAndTheirMergeAndEveryAgentMerge
   std::printf("[measured] switching, %d seeds: merge step median %.0f, final agents-target distance median %.3f\n",
               kSeeds, median(sim_merge), median(sim_distance));
   // Sec. 6.4.5: the pairs merge early in the run (the thesis's one run: near step 65; here the
-  // merge condition fails sooner, MISSION.md), and the group then holds its distance.
-  EXPECT_LT(median(sim_merge), 100.0);
-  EXPECT_LT(median(sim_distance), 4.5);
+  // merge condition fails sooner, MISSION.md), and the group then holds its distance: the
+  // tolerances of `swarm reproduce` (thesis/reference.hpp).
+  EXPECT_LE(median(sim_merge), thesis::check("6.4.5-switching", thesis::Metric::FirstMergeStep).hi);
+  EXPECT_LE(median(sim_distance), thesis::check("6.4.5-switching", thesis::Metric::FinalDistance).hi);
 }
 
 TEST(TrackingInProcess, APairWithoutMergeNeverMerges) {
