@@ -88,6 +88,10 @@ nlohmann::json tracking_summary(const tracking::TrackEpisode& e, std::size_t eve
   for (const auto& g : last.groups)
     groups.push_back({{"group", g.id}, {"members", g.members}, {"target", g.target}, {"centre", vec(g.centre)}, {"estimate", vec(g.estimate)},
                       {"distance", g.distance}, {"nees", g.nees}});
+  // Fig. 33: the estimated target speed once the estimate has settled, the mean over the last 100 steps.
+  double late_speed = 0.0;
+  const std::size_t n = e.speed_estimate.size(), from = n > 100 ? n - 100 : 0;
+  for (std::size_t i = from; i < n; ++i) late_speed += e.speed_estimate[i] / static_cast<double>(n - from);
   json series = json::array();
   for (std::size_t i = 0; i < e.steps.size(); ++i)
     if (i % std::max<std::size_t>(every, 1) == 0 || i + 1 == e.steps.size())
@@ -97,6 +101,7 @@ nlohmann::json tracking_summary(const tracking::TrackEpisode& e, std::size_t eve
           {"estimate_error_second_half", f.estimate_error},
           {"final_estimate_error", f.final_estimate_error},
           {"merge_steps", f.merge_steps},
+          {"speed_estimate_last_100", late_speed},
           {"targets", [&] {
              json a = json::array();
              for (const auto& t : f.targets)

@@ -85,6 +85,7 @@ std::vector<double> values(thesis::Metric m, const std::vector<sweep::MissionSum
       case M::EstimateError: v.push_back(e.estimate_error); break;
       case M::MergedRate: v.push_back(e.merge_steps.empty() ? 0.0 : 1.0); break;
       case M::FirstMergeStep: if (!e.merge_steps.empty()) v.push_back(static_cast<double>(e.merge_steps.front())); break;
+      case M::EstimatedSpeed: v.push_back(e.speed_estimate); break;
       case M::DirectionErrorDeg: v.push_back(e.direction_error); break;
       case M::WithinTwentyDeg: v.push_back(e.within20); break;
       case M::LevelError: v.push_back(e.level_error); break;

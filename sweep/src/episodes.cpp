@@ -88,6 +88,7 @@ void read_mission_figures(const nlohmann::json& t, bool track, MissionSummary& m
     m.estimate_error = t.value("estimate_error_second_half", 0.0);
     m.final_estimate_error = t.value("final_estimate_error", 0.0);
     m.merge_steps = t.value("merge_steps", std::vector<std::uint64_t>{});
+    m.speed_estimate = t.value("speed_estimate_last_100", 0.0);
     for (const auto& x : t.value("targets", nlohmann::json::array()))
       m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
                                                   x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});

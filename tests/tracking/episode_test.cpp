@@ -9,6 +9,7 @@
 #include "swarm/report/mission_record.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm/thesis/reference.hpp"
 #include "swarm/tracking/episode.hpp"
 
 namespace swarm::tracking {
@@ -92,7 +93,10 @@ TEST(TrackingScenarios, SwitchingPairsMergeIntoFourAndTheDistanceConverges) {
               "final distance %.3f, distance drift over the last 150 steps %.3f\n",
               merged, kSeeds, median(merge_step), median(speed), median(dist), median(drift));
   EXPECT_GE(merged, kSeeds * 2 / 3);
-  EXPECT_NEAR(median(speed), 0.1, 0.05);
+  // Fig. 33: the speed estimate approaches the target's 0.1 (thesis/reference.hpp).
+  const auto& fig33 = thesis::check("6.4.5-switching", thesis::Metric::EstimatedSpeed);
+  EXPECT_GE(median(speed), fig33.lo);
+  EXPECT_LE(median(speed), fig33.hi);
   EXPECT_LT(median(drift), 0.1);
 }
 

@@ -112,6 +112,7 @@ std::vector<Experiment> make() {
                {held(Metric::MergedRate, Source::Sweep, "the two pairs join into a group of four", 0.9, 1.0),
                 held(Metric::FirstMergeStep, Source::Sweep, "the switch at step k = 65", 0.0, 100.0,
                       "the thesis gives no r, K1, K2 for Alg. 6.4.1: with r = 20, K1 = 0, K2 = 1 the pairs' cost stops falling sooner"),
+                held(Metric::EstimatedSpeed, Source::Sweep, "the group of four's speed estimate approaches the target's 0.1", 0.05, 0.15),
                 converges},
                {{"Fig. 32", "tracking_paths", "The groups' trajectories and estimates in the switching strategy: two pairs, then one group of four."},
                 {"Fig. 33", "tracking_speed", "The target speed estimated by the group of four against the true 0.1."},
@@ -174,6 +175,7 @@ std::string metric_name(Metric m) {
     case Metric::EstimateError: return "estimate error, 2nd half";
     case Metric::MergedRate: return "pairs merged";
     case Metric::FirstMergeStep: return "first merge (step)";
+    case Metric::EstimatedSpeed: return "estimated target speed, last 100 steps";
     case Metric::DirectionErrorDeg: return "|principal-direction error| (deg)";
     case Metric::WithinTwentyDeg: return "steps within +-20 deg";
     case Metric::LevelError: return "|z(r_c) - C|";

@@ -28,6 +28,7 @@ enum class Metric {
   EstimateError,        // track_bearing: mean |estimate - target| over the second half
   MergedRate,           // track_bearing: fraction of episodes in which the pairs merged
   FirstMergeStep,       // track_bearing: step of the first merge
+  EstimatedSpeed,       // track_bearing: the first group's estimated target speed, mean over the last 100 steps
   DirectionErrorDeg,    // surface_curve: a run's median |principal-direction error| (2nd half), degrees
   WithinTwentyDeg,      // surface_curve: a run's fraction of steps within +-20 degrees (2nd half)
   LevelError,           // surface_curve: a run's median |z(r_c) - C| (2nd half)
