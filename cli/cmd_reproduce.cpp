@@ -111,7 +111,7 @@ void add_reproduce(CLI::App& app, int& exit_code) {
       const reproduce::Result r = reproduce::run(f->options, progress);
       if (show && tty) std::fputc('\n', stderr);
       if (r.interrupted) {
-        std::fprintf(stderr, "interrupted: nothing written\n");
+        std::fprintf(stderr, "interrupted: no report written\n");
         return static_cast<int>(runtime::kExitInterrupted);
       }
       if (f->json) {

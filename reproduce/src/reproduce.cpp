@@ -230,7 +230,7 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
   }
   fs::create_directories(o.out_dir);
 
-  // Expected cost of everything (in-process agent-steps), for the fraction and the ETA.
+  // The expected seconds of everything, for the fraction done and the ETA.
   double total = 0.0;
   for (const auto& w : work)
     total += episode_seconds(w.agent_steps()) * static_cast<double>(o.seeds) + (o.runs ? run_seconds(w.agent_steps()) : 0.0);

@@ -90,7 +90,8 @@ struct Result {
 // Runs the selected experiments and writes out_dir's files; `progress` is called from the
 // workers (serialised) as episodes finish. Throws std::invalid_argument for a bad `only`,
 // std::runtime_error when the files cannot be written. An interrupt (runtime::stop_requested)
-// ends the work early: the result says so and nothing is written.
+// ends the work early: the result says so, and the report files are not written (run folders
+// of the runs that happened stay under out_dir/runs).
 Result run(const Options& o, const std::function<void(const Progress&)>& progress = {});
 
 nlohmann::json to_json(const Result& r);
