@@ -133,7 +133,7 @@ nlohmann::json to_json(const Result& r) {
                   {"failed", e.failed},
                   {"errors", e.errors},
                   {"sweep_cpu_s", e.sweep_s},
-                  {"run", e.ran ? nlohmann::json{{"seed", e.run_seed}, {"dir", e.run_dir}, {"error", e.run_error}, {"wall_s", e.run_s}}
+                  {"run", e.ran ? nlohmann::json{{"seed", e.run_seed}, {"dir", e.run_dir}, {"error", e.run_error}, {"outcome", e.run_outcome}, {"wall_s", e.run_s}}
                                 : nlohmann::json(nullptr)},
                   {"checks", checks},
                   {"figures", figs},
@@ -171,7 +171,9 @@ std::string markdown(const Result& r) {
        "(`swarm report`); each caption says what the thesis's figure shows.\n";
   for (const auto& e : r.experiments) {
     o << "\n### " << e.experiment->id << ": " << e.experiment->title << "\n\n";
-    if (e.ran) o << "Run folder: `" << e.run_dir << "` (seed " << e.run_seed << ").\n\n";
+    if (e.ran)
+      o << "The multi-process run (seed " << e.run_seed << ", `" << e.run_dir << "`): "
+        << (e.run_outcome.empty() ? "did not run" : e.run_outcome) << ".\n\n";
     for (const auto& f : e.figures) {
       if (f.file.empty()) {
         o << "- " << f.figure.thesis << ": " << f.figure.caption << " (no `" << f.figure.picture << ".png`: "
@@ -212,7 +214,9 @@ std::string html(const Result& r) {
   o << "</table>\n";
   for (const auto& e : r.experiments) {
     o << "<h2 id=\"" << e.experiment->id << "\">" << e.experiment->id << ": " << html_escape(e.experiment->title) << "</h2>\n";
-    if (e.ran) o << "<p class=\"note\">Run folder <a href=\"" << e.run_dir << "\">" << e.run_dir << "</a> (seed " << e.run_seed << ")</p>\n";
+    if (e.ran)
+      o << "<p>The multi-process run (seed " << e.run_seed << ", <a href=\"" << e.run_dir << "\">" << e.run_dir
+        << "</a>): " << html_escape(e.run_outcome.empty() ? "did not run" : e.run_outcome) << ".</p>\n";
     for (const auto& x : e.errors) o << "<p class=\"fail\">" << html_escape(x) << "</p>\n";
     for (const auto& f : e.figures) {
       if (f.file.empty()) {

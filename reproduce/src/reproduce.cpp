@@ -100,6 +100,26 @@ std::size_t ran(const std::vector<T>& eps) {
   return static_cast<std::size_t>(std::count_if(eps.begin(), eps.end(), [](const T& e) { return e.error.empty(); }));
 }
 
+// What the multi-process run did, in one line.
+std::string outcome(const Work& w) {
+  char b[200];
+  if (w.track) {
+    std::snprintf(b, sizeof b, "final group-target distance %.2f, estimate error %.2f%s", w.run_mission.final_distance,
+                  w.run_mission.estimate_error,
+                  w.run_mission.merge_steps.empty() ? "" : (", merged at step " + std::to_string(w.run_mission.merge_steps.front())).c_str());
+  } else if (w.mission) {
+    std::snprintf(b, sizeof b, "|direction error| %.1f deg, %.0f%% of steps within +-20 deg, |z(r_c) - C| %.2f",
+                  w.run_mission.direction_error, 100.0 * w.run_mission.within20, w.run_mission.level_error);
+  } else {
+    std::string s = w.run.converged ? "reached the source after " + std::to_string(w.run.steps) + " steps"
+                                    : "did not reach the source in " + std::to_string(w.run.steps) + " steps";
+    if (!w.run.to_cooperative.empty()) s += ", first switch to cooperation at step " + std::to_string(w.run.to_cooperative.front());
+    if (!w.run.group_sizes.empty()) s += ", first group of " + std::to_string(w.run.group_sizes.front());
+    return s;
+  }
+  return b;
+}
+
 ExperimentResult evaluate(const Work& w, const Options& o) {
   ExperimentResult r;
   r.experiment = w.experiment;
@@ -121,6 +141,7 @@ ExperimentResult evaluate(const Work& w, const Options& o) {
     r.run_dir = "runs/" + w.scenario.name + "-s" + std::to_string(w.scenario.seed);
     r.run_error = w.mission ? w.run_mission.error : w.run.error;
     if (!r.run_error.empty()) r.errors.push_back("multi-process run: " + r.run_error);
+    else r.run_outcome = outcome(w);
   }
   bool ok = r.failed == 0 && r.run_error.empty();
   for (const auto& c : w.experiment->checks) {

@@ -71,6 +71,7 @@ struct ExperimentResult {
   std::uint64_t run_seed = 0;
   std::string run_dir;                     // relative to out_dir
   std::string run_error;
+  std::string run_outcome;                 // "reached the source after 306 steps", "|direction error| 4.1 deg, ..."
   double run_s = 0.0;
   std::vector<CheckResult> checks;
   std::vector<FigureResult> figures;
