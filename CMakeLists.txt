@@ -70,6 +70,7 @@ add_subdirectory(recorder)       # swarm_recorder (run database) + swarm-recorde
 add_subdirectory(report)         # swarm_report: pictures and summary from a run database
 add_subdirectory(check)          # swarm_check: invariants over a run database
 add_subdirectory(export)         # swarm_export: a run database to MCAP and CSV
+add_subdirectory(view)           # swarm_view, swarm_view_server: `swarm view`, the page and Foxglove WebSocket
 add_subdirectory(bench)          # swarm_bench (`swarm bench`), swarm-bench-raw; bench_core if SWARM_BUILD_BENCH
 add_subdirectory(cli)            # swarm: the user's command
 

@@ -78,7 +78,13 @@ void add_run(CLI::App& app, int& exit_code) {
                   "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see\n"
                   "`swarm export --help`")
       ->check(CLI::IsMember({"mcap", "csv"}));
-  run->callback([opts, agent_args, exports, flags, dry_run, &exit_code] {
+  auto view = std::make_shared<bool>(false);
+  auto view_flags = std::make_shared<ViewFlags>();
+  run->add_flag("--view", *view,
+                "watch the run in the browser or in Foxglove while it goes: prints the URL (on stderr); see\n"
+                "`swarm view --help`");
+  add_view_flags(*run, *view_flags, "view-");
+  run->callback([opts, agent_args, exports, flags, dry_run, view, view_flags, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
         if (opts->dds_config)
@@ -98,7 +104,18 @@ void add_run(CLI::App& app, int& exit_code) {
         else std::cout << launcher::format_plan(plan) << std::flush;
         return static_cast<int>(runtime::kExitOk);
       }
+      // --view: the view must know the run's folder before the run makes it.
+      std::unique_ptr<LiveView> live;
+      if (*view) {
+        if (opts->out_dir.empty()) opts->out_dir = default_run_dir(plan.name, plan.seed);
+        live = std::make_unique<LiveView>(opts->out_dir, *view_flags);
+        std::cerr << live->banner() << std::endl;
+      }
       launcher::RunOutcome out = launcher::run_scenario(*opts);
+      if (live) {
+        out.summary["view"] = live->url();
+        live.reset();
+      }
       // --export: after the run, from its run.db; a failed export makes the run's exit code 1.
       std::vector<std::string> lines;
       for (const auto& f : *exports) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "swarm/export/run_export.hpp"
@@ -50,4 +51,32 @@ std::string export_line(const exporter::ExportResult& r);
 void add_validate(CLI::App& app, int& exit_code); // cmd_validate.cpp
 void add_runs(CLI::App& app, int& exit_code);     // cmd_runs.cpp
 void add_completion(CLI::App& app, int& exit_code);  // cmd_completion.cpp
+void add_view(CLI::App& app, int& exit_code);     // cmd_view.cpp
+
+// The view's flags (`swarm view`, and `swarm run --view` with the prefix "view-").
+struct ViewFlags {
+  int port = 0;  // 0: one the system picks
+  std::string bind = "127.0.0.1";
+  double rate = 20.0;  // Foxglove replay, steps/s
+};
+void add_view_flags(CLI::App& cmd, ViewFlags& v, const std::string& prefix);
+// The folder `swarm run` makes when --out is not given (runs/NAME-YYYYmmdd-HHMMSS-sSEED, the
+// launcher's pattern), for --view, which must know it first.
+std::string default_run_dir(const std::string& scenario_name, std::uint64_t seed);
+// `swarm run --view`: the view of RUN_DIR/run.db served on a thread of its own while the run
+// records (it waits for the database to appear). Throws scenario::ScenarioError when the port
+// cannot be used; stops and joins on destruction.
+class LiveView {
+ public:
+  LiveView(const std::string& run_dir, const ViewFlags& flags);
+  ~LiveView();
+  LiveView(const LiveView&) = delete;
+  LiveView& operator=(const LiveView&) = delete;
+  std::string banner() const;  // "swarm view: http://127.0.0.1:PORT/ (Foxglove: ...)"
+  std::string url() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 }  // namespace swarm::cli

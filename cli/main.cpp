@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
       "  swarm analyze nmin --sigma 341 ...  N_min and friends (see swarm analyze --help)\n"
       "  swarm report RUN                    pictures of a recorded run\n"
       "  swarm check RUN                     the invariants of a recorded run\n"
-      "  swarm export RUN --format mcap      a recorded run for Foxglove (or --format csv, for pandas)\n",
+      "  swarm export RUN --format mcap      a recorded run for Foxglove (or --format csv, for pandas)\n"
+      "  swarm view RUN                      watch a run (live or finished) in the browser or in Foxglove\n",
       "swarm"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("swarm ") + SWARM_VERSION);
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   swarm::cli::add_validate(app, exit_code);
   swarm::cli::add_runs(app, exit_code);
   swarm::cli::add_completion(app, exit_code);
+  swarm::cli::add_view(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

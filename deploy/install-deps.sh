@@ -19,6 +19,7 @@ PACKAGES=(
   clang libclang-rt-14-dev                 # fuzzers: clang 14's libFuzzer, ASan and UBSan runtimes (the fuzz preset)
   iproute2 nftables procps                 # network-namespace isolation, fault injection
   libfastrtps-dev fastddsgen default-jre-headless  # interop tests: Fast DDS 2.9 and its IDL compiler (Java)
+  libboost-dev chromium                    # swarm view: Boost.Beast/Asio (header-only); its page tested in headless Chromium
 )
 
 missing=()

@@ -1,6 +1,6 @@
 # Tests, one folder per subject (unit tests beside nothing but their subject), plus integration
 # tests that start real processes over DDS on loopback. Labels: unit, integration, soak, fault.
-foreach(dir core wire field scenario strategies tracking surface coordinator agent driver dds security sim launcher isolation recorder report check export faults cli integration reliability interop hostile)
+foreach(dir core wire field scenario strategies tracking surface coordinator agent driver dds security sim launcher isolation recorder report check export view faults cli integration reliability interop hostile)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()
