@@ -23,7 +23,7 @@ chrome() {  # chrome VIRTUAL_MS ARGS...: a fresh headless browser, nothing share
   local ms=$1; shift
   local profile; profile=$(mktemp -d "$work/chrome.XXXX")
   timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --user-data-dir="$profile" --window-size=1400,900 --virtual-time-budget="$ms" "$@" 2>>"$work/chrome.err"
+    --user-data-dir="$profile" --window-size=1400,900 --virtual-time-budget="$ms" "$@" 2>>"$work/chrome.err" </dev/null
 }
 # The URL that a view printed into FILE (waits for the line, at most 30 s).
 url_in() {
@@ -40,9 +40,10 @@ url_in() {
 body_attr() { grep -o "<body[^>]*>" "$1" | grep -o "$2=\"[^\"]*\"" | cut -d'"' -f2; }
 
 if [ "$mode" = live ]; then
-  # Wall clock at 10 steps/s: the run takes about 8 s, long enough to be watched while it goes.
+  # Wall clock at 10 steps/s and a stop no agent reaches: the run takes 15 s, long enough to be
+  # watched while it goes.
   "$swarm" run "$scenario" --out "$run" --quiet --view --view-port 0 --set clock.mode=wallclock --set clock.rate_hz=10 \
-    --max-steps 80 >"$work/summary.txt" 2>"$work/run.err" &
+    --set stop.distance_tolerance=0.000001 --max-steps 150 >"$work/summary.txt" 2>"$work/run.err" &
   run_pid=$!
   view_pid=$run_pid
   url=$(url_in "$work/run.err")
@@ -78,7 +79,8 @@ rc=0
 "$swarm" view "$run" --port 0 --rate 5000 >"$work/view.out" 2>"$work/view.err" &
 view_pid=$!
 url=$(url_in "$work/view.out")
-port=$(echo "$url" | grep -o ':[0-9]*/' | tr -d ':/')
+port=${url##*:}
+port=${port%/}
 
 # ---- the page in headless Chromium ------------------------------------------------------------
 q() { sqlite3 -readonly "$run/run.db" "$1"; }
@@ -103,8 +105,11 @@ chrome 1500 --screenshot="$work/shot-1.png" "${url}?speed=1" >/dev/null
 chrome 2500 --screenshot="$work/shot-2.png" "${url}?speed=1" >/dev/null
 [ -s "$work/shot-1.png" ] && [ -s "$work/shot-2.png" ] || { echo "no screenshots"; exit 1; }
 if cmp -s "$work/shot-1.png" "$work/shot-2.png"; then echo "the two screenshots are the same: nothing moved"; exit 1; fi
-chrome 3000 --screenshot="$work/shot-end.png" "${url}?step=$last" >/dev/null
-[ -z "$screenshot" ] || cp "$work/shot-end.png" "$screenshot"
+# The picture for the README: in the middle of the cooperation when a group formed, else the end.
+shown=$(q "SELECT CASE WHEN count(*) > 0 THEN (min(step) + max(step)) / 2 ELSE $last END FROM estimates")
+chrome 3000 --screenshot="$work/shot.png" "${url}?step=$shown" >/dev/null
+[ -s "$work/shot.png" ] || { echo "no screenshot of step $shown"; exit 1; }
+[ -z "$screenshot" ] || cp "$work/shot.png" "$screenshot"
 
 # ---- Foxglove's client ------------------------------------------------------------------------
 node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run"
@@ -115,7 +120,7 @@ set +e
 "$swarm" view "$run" --port "$port" 2>"$work/err2.txt"; rc2=$?
 set -e
 [ "$rc1" -eq 2 ] && grep -q "no-such-run" "$work/err1.txt" || { echo "a missing run: exit $rc1, $(cat "$work/err1.txt")"; exit 1; }
-[ "$rc2" -eq 2 ] && grep -q -- "--port" "$work/err2.txt" || { echo "a port in use: exit $rc2, $(cat "$work/err2.txt")"; exit 1; }
+[ "$rc2" -eq 2 ] && grep -q -- "--port.*cannot listen on 127.0.0.1:$port" "$work/err2.txt" || { echo "a port in use: exit $rc2, $(cat "$work/err2.txt")"; exit 1; }
 
 kill -TERM "$view_pid"
 rc=0
