@@ -31,7 +31,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr auto kTick = std::chrono::milliseconds(50);  // the Foxglove streams' pace
-constexpr std::size_t kMaxQueued = 256;                 // frames queued per connection before it waits
+constexpr std::size_t kMaxQueued = 4096;                // frames queued per connection before it waits
 
 template <class... F>
 struct Overloaded : F... {
@@ -130,12 +130,15 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
     const auto& frames = sh_.timeline.frames();
     if (frames.empty()) return;
     std::int64_t until;
-    if (finished) {
+    if (finished && !followed_live_) {
       if (!started_) cursor_ = static_cast<double>(frames.begin()->first), started_ = true;
       else cursor_ += sh_.opts.rate * std::chrono::duration<double>(kTick).count();
       until = static_cast<std::int64_t>(std::floor(cursor_));
     } else {
-      until = sh_.timeline.last_step() - kSettleSteps;
+      // Live: up to the settled steps; a stream that followed a live run sends the rest at once
+      // when it ends.
+      followed_live_ = true;
+      until = finished ? sh_.timeline.last_step() : sh_.timeline.last_step() - kSettleSteps;
     }
     const RunInfo& info = sh_.source.info(sh_.timeline);
     for (auto it = frames.lower_bound(next_step_); it != frames.end() && it->first <= until; ++it) {
@@ -145,7 +148,7 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
       next_step_ = it->first + 1;
       if (out_.size() > kMaxQueued) break;
     }
-    if (finished) cursor_ = std::min(cursor_, static_cast<double>(next_step_));  // a held stream resumes, not jumps
+    if (started_) cursor_ = std::min(cursor_, static_cast<double>(next_step_));  // a held stream resumes, not jumps
   }
 
   void send(std::string data, bool binary) {
@@ -172,7 +175,7 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
   net::steady_timer timer_;
   std::deque<std::pair<std::string, bool>> out_;  // (frame, binary)
   std::map<std::uint32_t, foxglove::ChannelId> subs_;
-  bool playing_ = false, started_ = false, closed_ = false;
+  bool playing_ = false, started_ = false, closed_ = false, followed_live_ = false;
   double cursor_ = 0;
   std::int64_t next_step_ = 0;
 };
