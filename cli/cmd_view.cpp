@@ -73,7 +73,7 @@ struct LiveView::Impl {
   std::unique_ptr<view::Server> server;
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit Impl(const std::string& db) : source(db) {}
+  explicit Impl(const std::string& db) : source(db, /*starting=*/true) {}
 };
 
 LiveView::LiveView(const std::string& run_dir, const ViewFlags& flags)

@@ -40,10 +40,10 @@ url_in() {
 body_attr() { grep -o "<body[^>]*>" "$1" | grep -o "$2=\"[^\"]*\"" | cut -d'"' -f2; }
 
 if [ "$mode" = live ]; then
-  # Wall clock at 10 steps/s and a stop no agent reaches: the run takes 15 s, long enough to be
-  # watched while it goes.
+  # Wall clock at 10 steps/s and a stop no agent reaches: the run goes on (at most 5 minutes)
+  # until it has been watched, then it is interrupted.
   "$swarm" run "$scenario" --out "$run" --quiet --view --view-port 0 --set clock.mode=wallclock --set clock.rate_hz=10 \
-    --set stop.distance_tolerance=0.000001 --max-steps 150 >"$work/summary.txt" 2>"$work/run.err" &
+    --set stop.distance_tolerance=0.000001 --max-steps 3000 >"$work/summary.txt" 2>"$work/run.err" &
   run_pid=$!
   view_pid=$run_pid
   url=$(url_in "$work/run.err")
@@ -53,15 +53,16 @@ if [ "$mode" = live ]; then
     [ -n "$n" ] && [ "$n" -ge 10 ] && break
     sleep 0.1
   done
-  chrome 1500 --dump-dom "$url" >"$work/live.html"
+  chrome 1500 --dump-dom "$url" >"$work/live.html" || { echo "chromium failed on the live page"; exit 1; }
   live_step=$(body_attr "$work/live.html" data-step)
   agents=$(body_attr "$work/live.html" data-agents)
   errors=$(body_attr "$work/live.html" data-errors)
   grep -q '<span id="state">live</span>' "$work/live.html" || { echo "the page did not say live"; exit 1; }
+  kill -INT "$run_pid"
   rc=0
   wait "$run_pid" || rc=$?
   view_pid=""
-  [ "$rc" -le 1 ] || { echo "swarm run --view exited $rc: $(cat "$work/run.err")"; exit 1; }
+  [ "$rc" -eq 130 ] || { echo "swarm run --view exited $rc on SIGINT (not 130): $(cat "$work/run.err")"; exit 1; }
   want=$(sqlite3 -readonly "$run/run.db" "SELECT count(DISTINCT agent_id) FROM poses")
   last=$(sqlite3 -readonly "$run/run.db" "SELECT max(step) FROM poses")
   [ "$agents" = "$want" ] || { echo "live page drew $agents agents, the run has $want"; exit 1; }
@@ -90,7 +91,7 @@ steps=$(q "SELECT count(*) FROM (SELECT step FROM poses UNION SELECT step FROM r
           UNION SELECT step FROM estimates UNION SELECT step FROM group_states UNION SELECT step FROM events
           UNION SELECT step FROM clock UNION SELECT step FROM targets)")
 # At 1x the page plays the run's dt per step; 'step=LAST' shows the end at once.
-chrome 3000 --dump-dom "${url}?step=$last" >"$work/end.html"
+chrome 3000 --dump-dom "${url}?step=$last" >"$work/end.html" || { echo "chromium failed on the page"; exit 1; }
 [ "$(body_attr "$work/end.html" data-agents)" = "$agents" ] ||
   { echo "the page drew $(body_attr "$work/end.html" data-agents) agents, the run has $agents"; exit 1; }
 [ "$(body_attr "$work/end.html" data-frames)" = "$steps" ] ||

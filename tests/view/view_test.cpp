@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <variant>
@@ -221,6 +222,18 @@ TEST(ViewRunSource, ReadsARunDatabaseRowByRowAsItGrowsAndSeesItsEnd) {
   ASSERT_EQ(info.sources.size(), 1u);  // the bowl's minimum
   EXPECT_LE(info.bounds.x0, 0.0);
   EXPECT_GE(info.bounds.x1, 10.0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ViewRunSource, AStartingRunsFileWithoutItsSchemaYetIsWaitedForAndOtherwiseRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm-view-empty-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "run.db").string();
+  { std::ofstream(path) << ""; }  // the recorder has created the file, nothing more
+  RunSource starting(path, /*starting=*/true);
+  EXPECT_FALSE(starting.open());
+  RunSource finished(path);
+  EXPECT_THROW(finished.open(), recorder::DatabaseError);
   std::filesystem::remove_all(dir);
 }
 

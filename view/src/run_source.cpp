@@ -12,16 +12,22 @@ namespace swarm::view {
 
 using recorder::Query;
 
-RunSource::RunSource(std::string run_db) : path_(std::move(run_db)) {}
+RunSource::RunSource(std::string run_db, bool starting) : path_(std::move(run_db)), starting_(starting) {}
 RunSource::~RunSource() = default;
 
 bool RunSource::open() {
   if (db_ && !info_.name.empty()) return true;
   if (!db_) {
     if (!std::filesystem::exists(path_)) return false;
-    db_ = std::make_unique<recorder::RunDatabase>(path_, recorder::RunDatabase::Mode::ReadOnly);
+    try {
+      db_ = std::make_unique<recorder::RunDatabase>(path_, recorder::RunDatabase::Mode::ReadOnly);
+    } catch (const recorder::DatabaseError&) {
+      if (starting_) return false;  // created, its schema not yet written: later
+      throw;
+    }
   }
   read_run_row();
+  if (!info_.name.empty()) starting_ = false;
   return !info_.name.empty();
 }
 

@@ -19,7 +19,10 @@ namespace swarm::view {
 class RunSource {
  public:
   // `run_db`: the run's database file (recorder::resolve_run_db gives it for a run folder).
-  explicit RunSource(std::string run_db);
+  // `starting`: the run is starting (swarm run --view), so the file may exist before the
+  // recorder has written its schema and run row; open() then says false until they are there
+  // instead of throwing.
+  explicit RunSource(std::string run_db, bool starting = false);
   ~RunSource();
   RunSource(const RunSource&) = delete;
   RunSource& operator=(const RunSource&) = delete;
@@ -40,6 +43,7 @@ class RunSource {
  private:
   void read_run_row();
   std::string path_;
+  bool starting_ = false;
   std::unique_ptr<recorder::RunDatabase> db_;
   bool finished_ = false, drained_ = false;
   RunInfo info_;
