@@ -74,7 +74,8 @@ void add_completion(CLI::App& app, int& exit_code) {
       "Print a shell completion script for every subcommand, its options and the shipped scenarios' names:\n"
       "  source <(swarm completion bash)");
   cmd->add_option("shell", *shell, "the shell (bash)")->required()->check(CLI::IsMember({"bash"}));
-  cmd->callback([&app, &exit_code] {
+  // The callback holds `shell`: the option writes into it when the command line is parsed.
+  cmd->callback([shell, &app, &exit_code] {
     std::fputs(bash_script(app).c_str(), stdout);
     exit_code = runtime::kExitOk;
   });
