@@ -20,7 +20,7 @@ PACKAGES=(
   iproute2 nftables procps                 # network-namespace isolation, fault injection
   libfastrtps-dev fastddsgen default-jre-headless  # interop tests: Fast DDS 2.9 and its IDL compiler (Java)
   podman podman-compose runc netavark aardvark-dns iptables debootstrap  # containers: deploy/podman, tests/containers
-  chromium                                 # swarm reproduce's and swarm view's tests render pages headless
+  libboost-dev chromium                    # swarm view: Boost.Beast/Asio (header-only); swarm view's and swarm reproduce's pages tested in headless Chromium
 )
 
 missing=()
