@@ -1,5 +1,5 @@
 #pragma once
-// What swarm-fastdds-reader and swarm-fastdds-writer share: a Fast DDS 2.9 participant made from
+// What the Fast DDS programs (swarm-fastdds-reader, -writer, -agent) share: their main, a Fast DDS 2.9 participant made from
 // the shipped profile (deploy/fastdds.xml) alone, and the QoS of swarm's topics written out in
 // Fast DDS terms (docs/INTEROP.md, "QoS per topic"; dds/src/topics.cpp is the source).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -8,6 +8,8 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <csignal>
+#include <exception>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +23,26 @@ inline void on_signal(int) { g_stop = 1; }
 inline void install_stop_handlers() {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
+}
+
+// The main of each program: stop handlers, then `parse(argc, argv)` (exit 2 when it throws: bad
+// arguments) and `run(args)` (its exit code; 1 when it throws), errors on stderr after `name`.
+template <class Parse, class Run>
+int program_main(const char* name, int argc, char** argv, Parse parse, Run run) {
+  install_stop_handlers();
+  decltype(parse(argc, argv)) a;
+  try {
+    a = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
 }
 
 // A participant in `domain` with the profile "swarm_participant" of the XML file `profile`, and

@@ -420,19 +420,4 @@ int run(const Args& a) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  install_stop_handlers();
-  Args a;
-  try {
-    a = parse(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "swarm-fastdds-reader: " << e.what() << "\n";
-    return 2;
-  }
-  try {
-    return run(a);
-  } catch (const std::exception& e) {
-    std::cerr << "swarm-fastdds-reader: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return swarm::interop::program_main("swarm-fastdds-reader", argc, argv, parse, run); }
