@@ -9,7 +9,22 @@ namespace swarm::driver {
 
 WorldDriver::WorldDriver(const field::World& world, const mission::Referee& referee, const WorldDriverConfig& c,
                          WorldPort& port)
-    : world_(world), referee_(referee), c_(c), port_(port), agents_(static_cast<std::size_t>(std::max(c.agents, 0))) {}
+    : world_(world), referee_(referee), c_(c), port_(port), agents_(static_cast<std::size_t>(std::max(c.agents, 0))) {
+  if (c_.lockstep)
+    for (const msg::Step s : c_.holds) ++holds_[s];
+}
+
+void WorldDriver::release(msg::Step step) {
+  const auto it = holds_.find(step);
+  if (it == holds_.end()) return;
+  if (--it->second == 0) holds_.erase(it);
+}
+
+std::size_t WorldDriver::holds_pending() const {
+  std::size_t n = 0;
+  for (const auto& [step, count] : holds_) n += count;
+  return n;
+}
 
 WorldDriver::PoseVerdict WorldDriver::on_pose(const msg::Pose& p, double now_s, double age_s) {
   const msg::AgentId id = p.agent_id;
@@ -128,6 +143,12 @@ bool WorldDriver::step_done(msg::Step k, double now_s) {
       continue;
     }
     done = false;
+  }
+  if (const auto h = holds_.find(k); done && h != holds_.end()) {
+    if (now_s - step_started_s_ <= c_.step_timeout_s) return false;
+    event("fault_hold_timeout", k,
+          nlohmann::json{{"step", k}, {"unreleased", h->second}, {"timeout_s", c_.step_timeout_s}}.dump());
+    holds_.erase(h);
   }
   return done;
 }

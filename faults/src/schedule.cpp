@@ -17,6 +17,18 @@ std::size_t Schedule::add(Fault f) {
   return faults_.size() - 1;
 }
 
+std::vector<msg::Step> step_holds(const std::vector<Fault>& planned) {
+  std::vector<msg::Step> out;
+  for (const Fault& f : planned) {
+    if (!f.at_step || f.follow_up) continue;
+    out.push_back(*f.at_step);
+    const bool window = f.kind == Kind::Drop || f.kind == Kind::Delay || f.kind == Kind::Partition;
+    if (window && f.steps) out.push_back(*f.at_step + *f.steps);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<Firing> Schedule::due(msg::Step step, double t_s) {
   std::vector<Firing> out;
   // Follow-ups queued here can be due at once (a zero-length restart gap): loop until stable.

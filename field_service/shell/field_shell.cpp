@@ -17,6 +17,7 @@
 #include "discovery.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/driver/world_driver.hpp"
+#include "swarm/faults/schedule.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/mission/referee.hpp"
 #include "swarm/runtime/clock.hpp"
@@ -51,7 +52,9 @@ struct FieldShell::Impl final : driver::WorldPort {
         log(std::move(l)),
         world(sc.world, sc.seed),
         referee(sc.stop, world.field()),
-        driver(world, referee, {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s}, *this),
+        driver(world, referee,
+               {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s, faults::step_holds(sc.faults)},
+               *this),
         participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "field_service",
                                             static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps}),
         poses(participant),
@@ -68,6 +71,11 @@ struct FieldShell::Impl final : driver::WorldPort {
       reading_writers[id] = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(id));
     }
     if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
+    if (sc.clock.lockstep && driver.holds_pending() > 0) {
+      // The launcher's word that it acted on a fault planned by step (faults::step_holds).
+      fault_events.emplace(participant);
+      waitset.attach(*fault_events);
+    }
     runtime::report_rejections(participant, log, [this](const std::string& detail, Step) {
       msg::Event e;
       e.step = driver.step();  // the world's step (the sample's own may be anything)
@@ -163,6 +171,15 @@ struct FieldShell::Impl final : driver::WorldPort {
     }
   }
 
+  // The launcher's events of planned step faults release the world's hold at their step.
+  void take_fault_events() {
+    for (auto& e : fault_events->take()) {
+      if (!e.valid || e.data.component != "launcher" || e.data.kind.rfind("fault_", 0) != 0) continue;
+      const nlohmann::json d = nlohmann::json::parse(e.data.detail, nullptr, false);
+      if (d.is_object() && d.value(faults::kHeldKey, false)) driver.release(e.data.step);
+    }
+  }
+
   // One pass of I/O: take poses, answer them, publish replies that are due. Waits at most `wait`.
   // A delayed reply is waited for in the waitset until kSpin before it is due and then spun for
   // (at most kSpin of CPU per due time): a waitset timeout wakes 100-400 us late on a busy 2-core
@@ -173,6 +190,7 @@ struct FieldShell::Impl final : driver::WorldPort {
     if (!pending.empty()) until = std::min(until, pending.top().due - kSpin);
     if (until > now) waitset.wait(until - now);
     for (auto& s : poses.take()) on_pose(s);
+    if (fault_events) take_fault_events();
     if (!pending.empty() && pending.top().due - Clock::now() <= kSpin)
       while (Clock::now() < pending.top().due) {
       }
@@ -461,6 +479,7 @@ struct FieldShell::Impl final : driver::WorldPort {
   dds::Reader<msg::Pose> poses;
   dds::Writer<msg::Clock> clock_writer;
   dds::Writer<msg::Event> events;
+  std::optional<dds::Reader<msg::Event>> fault_events;  // lock-step runs with faults planned by step
   dds::Writer<msg::PublisherReport> report;
   std::optional<dds::Writer<msg::TargetState>> targets;
   dds::WaitSet waitset;

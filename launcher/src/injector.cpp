@@ -146,6 +146,9 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
   }
   json detail = {{"fault", faults::to_string(f.kind)}, {"index", firing.origin}, {"description", faults::describe(shown)},
                  {"origin", live ? "live" : "scenario"}, {"run_time_s", t_s}};
+  // A planned firing by step (not a retry of one whose target had not resolved): the world waits
+  // at this step for its event (faults::step_holds).
+  if (!live && f.at_step && !waiting_since_.count(firing.index)) detail[faults::kHeldKey] = true;
   if (!f.target.empty()) detail["target"] = f.target;
   const auto finish_reply = [&](bool ok, const std::string& error) {
     auto it = live_replies_.find(firing.index);
@@ -220,6 +223,12 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         // A role that does not exist yet: wait for it (a group forms), up to a limit.
         const double now = runtime::wall_seconds();
         auto [it, inserted] = waiting_since_.emplace(firing.index, now);
+        if (inserted) {  // said once: the world goes on (a group forms) while the fault waits
+          json d = detail;
+          d["reason"] = r.why;
+          d["waits_s"] = kResolveTimeoutS;
+          event("fault_waiting", step, d);
+        }
         if (follow_up) schedule_.set_time(*follow_up, std::numeric_limits<double>::infinity());
         if (now - it->second < kResolveTimeoutS) return;
         waiting_since_.erase(it);

@@ -12,10 +12,15 @@
 //     an agent silent for clock.step_timeout_s is declared dead (event agent_timeout), a restarted
 //     one (a new incarnation) joins the barrier at the next step; then the referee judges the
 //     poses of step k and the world stops or publishes the clock of k+1;
+//   - lock-step fault holds: a step at which the scenario schedules a fault is over only once
+//     the launcher has said it acted on it (release(), from its fault event), or after
+//     clock.step_timeout_s (event fault_hold_timeout): a fault "at step 20" happens at step 20,
+//     however late the launcher's process is scheduled, not when it next gets the CPU;
 //   - wall clock: tick() judges and publishes the next clock on the caller's timer.
 // The start-up (waiting for the agents and the recorder) is the shell's: it calls begin() once
 // the run may start.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +49,9 @@ struct WorldDriverConfig {
   bool lockstep = true;
   double dt = 0.1;
   double step_timeout_s = 5.0;
+  // Lock-step: the steps at which the world waits for release() (one entry per fault scheduled
+  // there; docs/FAULTS.md, "When a fault fires").
+  std::vector<msg::Step> holds;
 };
 
 class WorldDriver {
@@ -60,6 +68,11 @@ class WorldDriver {
   // it was alive until now.
   bool on_agent_gone(msg::AgentId id, bool announce = true);
   void reading_sent(const msg::Reading& r);
+  // The launcher acted on one fault scheduled at `step` (fired it, found it could not, or is
+  // waiting for its target): one hold of that step is released.
+  void release(msg::Step step);
+  // Holds not yet released (for the shell's report).
+  std::size_t holds_pending() const;
 
   // The run starts: the agents present take part in the barrier (step 0 is their start poses).
   void begin(double now_s);
@@ -125,6 +138,7 @@ class WorldDriver {
   std::optional<Stop> stop_;
   std::uint64_t poses_ = 0, drops_ = 0;
   std::vector<msg::Pose> scratch_;
+  std::map<msg::Step, std::size_t> holds_;  // step -> holds not yet released
 };
 
 }  // namespace swarm::driver

@@ -16,6 +16,16 @@ struct Firing {
   std::size_t origin = 0; // the fault a follow-up belongs to (its own index otherwise)
 };
 
+// Lock-step: the world steps at which planned faults fire when each fires on time (its `step`;
+// a window given in `steps` also ends at step + steps), one entry per firing. The world waits at
+// each until the launcher says it acted (WorldDriver holds; docs/FAULTS.md). Faults planned by
+// `time_s` have none.
+std::vector<msg::Step> step_holds(const std::vector<Fault>& planned);
+
+// The launcher's fault events whose detail says "held": the firings of step_holds(), which
+// release the world's hold at the event's step.
+constexpr const char* kHeldKey = "held";
+
 class Schedule {
  public:
   explicit Schedule(std::vector<Fault> planned = {});
