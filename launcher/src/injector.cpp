@@ -223,7 +223,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         // A role that does not exist yet: wait for it (a group forms), up to a limit.
         const double now = runtime::wall_seconds();
         auto [it, inserted] = waiting_since_.emplace(firing.index, now);
-        if (inserted) {  // said once: the world goes on (a group forms) while the fault waits
+        if (inserted && detail.contains(faults::kHeldKey)) {  // the world's hold ends; it goes on (a group forms) while the fault waits
           json d = detail;
           d["reason"] = r.why;
           d["waits_s"] = kResolveTimeoutS;

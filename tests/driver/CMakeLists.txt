@@ -1,1 +1,1 @@
-swarm_add_test(driver_tests SOURCES agent_driver_test.cpp LIBS swarm_driver swarm_scenario)
+swarm_add_test(driver_tests SOURCES agent_driver_test.cpp world_driver_test.cpp LIBS swarm_driver swarm_scenario swarm_faults)
