@@ -93,6 +93,20 @@ TEST(Nmin, ClampsToTheThreeDimensionalMinimaAndSkipsSevenForCurvature) {
   ADD_FAILURE() << "no sigma gave N = 7";
 }
 
+// A step barely above epsilon needs a huge group: the answer comes at once, without the
+// numerical check's N x N matrices (which once threw bad_alloc in an agent of a 24-agent swarm).
+TEST(Nmin, AHugeGroupSizeIsAnsweredWithoutTheNumericalCheck) {
+  NminInput in;
+  in.sigma = 3.0;
+  in.delta_z = 0.1001;
+  in.epsilon = 0.1;
+  const auto r = compute_nmin(in);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_GT(r->n_min, kNminNumericalCheckMax);
+  EXPECT_EQ(r->p1_numerical, -1.0);
+  EXPECT_GT(r->p1_closed_form, 0.0);
+}
+
 TEST(Nmin, RejectsBadInputsAndReportsImpossibleSteps) {
   NminInput in;
   in.sigma = 1.0;

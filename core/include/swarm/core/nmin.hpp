@@ -66,7 +66,8 @@ struct NminResult {
   NminVariant variant = NminVariant::Exact;
   double sigma_eff_required = 0.0;  // exact: sqrt(T), the largest admissible filtered std
   double p1_closed_form = 0.0;      // exact: P1(n_min) in closed form
-  double p1_numerical = -1.0;       // exact: P1 of the numerical Riccati for the formation (-1 if not run)
+  double p1_numerical = -1.0;       // exact: P1 of the numerical Riccati for the formation (-1 if not
+                                    // run: thesis variant, sigma 0, or n_min > kNminNumericalCheckMax)
   std::string warning;              // e.g. dz <= eps under the thesis variant
 };
 
@@ -74,6 +75,8 @@ struct NminResult {
 // Infeasible (no group size makes the step coherent: dz <= eps under the exact variant, or the
 // thesis's denominator m^2 X^4 - 4 s^4 <= 0).
 Expected<NminResult> compute_nmin(const NminInput& in);
+// The largest n_min whose numerical Riccati check compute_nmin runs (its matrices are N x N).
+inline constexpr int kNminNumericalCheckMax = 512;
 
 // The documented estimate of |z(r_{k+1}) - z(r_k)|: step size times the estimated gradient norm.
 double delta_z_estimate(double step, double grad_norm_estimate);
