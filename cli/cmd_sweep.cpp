@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -17,11 +18,14 @@
 
 #include "commands.hpp"
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/report/distribution.hpp"
 #include "swarm/report/mission.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sweep/episodes.hpp"
+#include "swarm/sweep/table.hpp"
+#include "swarm/thesis/reference.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -50,6 +54,7 @@ struct SweepOptions {
   bool quiet = false;
   bool episodes = false;
   std::string picture;  // missions: pictures of the first seed's episode into this folder
+  std::string out;      // the per-episode table (CSV, JSON) and the distributions' pictures
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
   ScenarioFlags flags;  // --set, --max-steps
 };
@@ -209,6 +214,55 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
   return failed ? runtime::kExitFailure : runtime::kExitOk;
 }
 
+// The thesis's figure for `metric` of the scenario's experiment, when it has one (Sec. 6.3's
+// reference results, thesis/reference.hpp).
+std::optional<report::ThesisMark> thesis_mark(const std::string& scenario, thesis::Metric metric, const char* prefix = "") {
+  const thesis::Experiment* e = thesis::by_scenario(scenario);
+  if (!e) return std::nullopt;
+  for (const auto& c : e->checks)
+    if (c.metric == metric && c.source == thesis::Source::Sweep && std::isfinite(c.lo) && std::isfinite(c.hi))
+      return report::ThesisMark{c.lo, c.hi, prefix + c.thesis};
+  return std::nullopt;
+}
+
+// --out DIR of a source-seeking sweep: DIR/episodes.csv, DIR/sweep.json (`j`, the object
+// `--json --episodes` prints) and a histogram of each figure. Returns the files written; throws
+// std::runtime_error naming a file that could not be written.
+std::vector<std::string> write_sweep_out(const std::string& dir, const std::string& scenario,
+                                         const std::vector<EpisodeSummary>& results, const nlohmann::json& j) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  const auto at = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  sweep::write_text(at("episodes.csv"), sweep::episodes_csv(results));
+  files.push_back(at("episodes.csv"));
+  sweep::write_text(at("sweep.json"), j.dump(2) + "\n");
+  files.push_back(at("sweep.json"));
+  std::vector<double> steps, coop, back, groups, dist_end;
+  for (const auto& r : results) {
+    if (!r.error.empty()) continue;
+    if (r.converged) steps.push_back(static_cast<double>(r.steps));
+    if (!r.to_cooperative.empty()) coop.push_back(static_cast<double>(r.to_cooperative.front()));
+    if (!r.to_individual.empty()) back.push_back(static_cast<double>(r.to_individual.front()));
+    for (auto g : r.group_sizes) groups.push_back(static_cast<double>(g));
+    dist_end.push_back(r.final_distance);
+  }
+  using thesis::Metric;
+  const std::vector<report::Distribution> pictures = {
+      {"steps_to_source", scenario + ": steps to the source (episodes that reached it)", "steps", steps, true,
+       thesis_mark(scenario, Metric::StepsToSource)},
+      {"first_switch_to_cooperative", scenario + ": first switch to cooperation", "step", coop, true,
+       thesis_mark(scenario, Metric::FirstCooperation)},
+      {"first_switch_back", scenario + ": first switch back to individual", "step", back, true,
+       thesis_mark(scenario, Metric::FirstBackSwitch)},
+      {"group_sizes", scenario + ": size of each committed group", "agents", groups, true,
+       thesis_mark(scenario, Metric::FirstGroupSize, "first group: ")},
+      {"final_distance", scenario + ": final distance to the source", "distance", dist_end, false, std::nullopt},
+  };
+  for (const auto& d : pictures)
+    for (auto& f : report::distribution_picture(d, dir)) files.push_back(std::move(f));
+  return files;
+}
+
 }  // namespace
 
 void add_sweep(CLI::App& app, int& exit_code) {
@@ -245,13 +299,25 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
+  cmd->add_option("--out", o->out,
+                  "source-seeking sweeps: write into this folder (made if missing) the per-episode table as\n"
+                  "episodes.csv (header, one row per episode, for pandas) and sweep.json (what --json --episodes\n"
+                  "prints), and histograms (PNG and PDF) of steps to the source, first switch to cooperation and\n"
+                  "back, group sizes and final distance, with the thesis's figure shaded where it reports one");
   cmd->add_option("--picture", o->picture,
                   "track_bearing, surface_curve: draw the first seed's episode into this folder (PNG)");
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt, o->flags.all());
-      if (sweep::is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
+      if (sweep::is_mission(sc.strategy.type)) {
+        if (!o->out.empty()) {
+          std::fprintf(stderr, "error: --out writes the table of a source-seeking sweep; a %s sweep prints its figures "
+                               "with --json --episodes\n", sc.strategy.type.c_str());
+          return runtime::kExitUsage;
+        }
+        return sweep_mission(sc, path, *o);
+      }
       if (!o->picture.empty()) {
         std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
                              "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());
@@ -259,6 +325,12 @@ void add_sweep(CLI::App& app, int& exit_code) {
       }
       // Bad scenario parameters for the agent logic show here, before any episode runs.
       for (int id = 0; id < sc.agents.count; ++id) (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
+      if (!o->out.empty()) {
+        if (const std::string why = sweep::prepare_out_dir(o->out); !why.empty()) {
+          std::fprintf(stderr, "error: --out %s: %s\n", o->out.c_str(), why.c_str());
+          return runtime::kExitUsage;
+        }
+      }
       const std::size_t n = o->seeds;
       std::vector<EpisodeSummary> results(n);
       std::atomic<std::size_t> next{0}, finished{0};
@@ -325,14 +397,21 @@ void add_sweep(CLI::App& app, int& exit_code) {
           {"jobs", jobs},
           {"episodes_per_min", elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0},
       };
-      if (o->episodes && o->json) {
-        nlohmann::json list = nlohmann::json::array();
-        for (const auto& r : results)
-          list.push_back({{"seed", r.seed}, {"converged", r.converged}, {"steps", r.steps},
-                          {"final_distance", r.final_distance}, {"to_cooperative", r.to_cooperative},
-                          {"to_individual", r.to_individual}, {"group_sizes", r.group_sizes}, {"error", r.error}});
-        j["list"] = list;
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& r : results) list.push_back(sweep::episode_json(r));
+      std::vector<std::string> written;
+      if (!o->out.empty()) {
+        nlohmann::json full = j;
+        full["list"] = list;
+        try {
+          written = write_sweep_out(o->out, sc.name, results, full);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "error: --out %s: %s\n", o->out.c_str(), e.what());
+          return runtime::kExitFailure;
+        }
+        j["files"] = written;
       }
+      if (o->episodes && o->json) j["list"] = list;
       if (o->json) {
         std::cout << j.dump(2) << std::endl;
       } else {
@@ -351,6 +430,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
         std::printf("  group size:                  %s\n", fmt(j["group_size"]).c_str());
         std::printf("  %.2f s, %.0f episodes/min\n", elapsed, j["episodes_per_min"].get<double>());
         for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
+        for (const auto& f : written) std::printf("  wrote: %s\n", f.c_str());
       }
       return failed ? runtime::kExitFailure : runtime::kExitOk;
     }, o->json);
