@@ -1,0 +1,139 @@
+// `swarm sweep --out DIR`: the per-episode table as CSV and JSON equal to what --json --episodes
+// prints, valid PNG histograms, and an --out that cannot be made refused before any episode runs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("swarm-sweep-out-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs `swarm ARGS...`, stdout and stderr captured apart.
+Result run_swarm(const std::vector<std::string>& args) {
+  const fs::path dir = scratch("io");
+  const fs::path out = dir / "out", err = dir / "err";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* o = std::fopen(out.c_str(), "w");
+    std::FILE* e = std::fopen(err.c_str(), "w");
+    if (!o || !e) ::_exit(126);
+    ::dup2(::fileno(o), STDOUT_FILENO);
+    ::dup2(::fileno(e), STDERR_FILENO);
+    std::vector<std::string> argv = {std::string(SWARM_BIN_DIR) + "/swarm"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> a;
+    for (auto& s : argv) a.push_back(s.data());
+    a.push_back(nullptr);
+    ::execv(a[0], a.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  fs::remove_all(dir);
+  return r;
+}
+
+// One CSV line split at its commas (the table quotes only its last field, the error).
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream s(line);
+  for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.emplace_back();
+  return f;
+}
+
+std::string first_or_empty(const nlohmann::json& steps) {
+  return steps.empty() ? std::string() : std::to_string(steps.front().get<std::uint64_t>());
+}
+
+TEST(SweepOut, WritesTheEpisodeTableAsCsvAndJsonEqualToTheEpisodesPrintedAndValidPngs) {
+  const fs::path dir = scratch("ok") / "made" / "here";  // --out makes missing folders
+  const Result r = run_swarm({"sweep", "thesis-6.3.1-r10", "--seeds", "5", "--quiet", "--json", "--episodes", "--out",
+                              dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json printed = nlohmann::json::parse(r.out);
+  ASSERT_EQ(printed["list"].size(), 5u);
+
+  // sweep.json is what --json --episodes printed (less the list of files written).
+  const nlohmann::json file = nlohmann::json::parse(slurp(dir / "sweep.json"));
+  ASSERT_TRUE(printed.contains("files"));
+  printed.erase("files");
+  EXPECT_EQ(file, printed);
+
+  std::stringstream csv(slurp(dir / "episodes.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "seed,converged,steps,final_distance,first_to_cooperative,first_to_individual,to_cooperative,"
+            "to_individual,group_sizes,error");
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(fields(line));
+  ASSERT_EQ(rows.size(), 5u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& e = file["list"][i];
+    const auto& row = rows[i];
+    ASSERT_EQ(row.size(), 10u) << i;
+    EXPECT_EQ(std::stoull(row[0]), e["seed"].get<std::uint64_t>());
+    EXPECT_EQ(row[1], e["converged"].get<bool>() ? "true" : "false");
+    EXPECT_EQ(std::stoull(row[2]), e["steps"].get<std::uint64_t>());
+    EXPECT_DOUBLE_EQ(std::stod(row[3]), e["final_distance"].get<double>());
+    EXPECT_EQ(row[4], first_or_empty(e["to_cooperative"]));
+    EXPECT_EQ(row[5], first_or_empty(e["to_individual"]));
+    EXPECT_EQ(row[9], "\"" + e["error"].get<std::string>() + "\"");
+  }
+
+  const std::string png_signature = "\x89PNG\r\n\x1a\n";
+  for (const char* name : {"steps_to_source", "first_switch_to_cooperative", "first_switch_back", "group_sizes",
+                           "final_distance"}) {
+    const fs::path png = dir / (std::string(name) + ".png");
+    ASSERT_TRUE(fs::exists(png)) << png;
+    EXPECT_GT(fs::file_size(png), 2000u) << png;
+    EXPECT_EQ(slurp(png).substr(0, 8), png_signature) << png;
+    EXPECT_TRUE(fs::exists(dir / (std::string(name) + ".pdf"))) << name;
+  }
+  fs::remove_all(dir.parent_path().parent_path());
+}
+
+TEST(SweepOut, AnOutThatCannotBeMadeIsBadInputBeforeAnyEpisodeRuns) {
+  const fs::path d = scratch("bad");
+  std::ofstream(d / "a-file") << "x";  // a folder cannot be made under a file, not even by root
+  const fs::path out = d / "a-file" / "sweep";
+  const Result r = run_swarm({"sweep", "thesis-6.3.1-r10", "--seeds", "5", "--out", out.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("reached the source"), std::string::npos) << r.out;  // no sweep, no summary
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(d);
+}
+
+}  // namespace
