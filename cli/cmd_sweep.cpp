@@ -247,16 +247,27 @@ std::vector<std::string> write_sweep_out(const std::string& dir, const std::stri
     dist_end.push_back(r.final_distance);
   }
   using thesis::Metric;
+  const std::size_t ran = dist_end.size();
+  // Out of the episodes that ran (the groups are counted on their own).
+  const auto picture = [&](const char* name, const std::string& what, const char* xlabel, std::vector<double> v,
+                           std::optional<report::ThesisMark> mark, bool integer = true, const char* counted = "episodes",
+                           std::size_t of = 0) {
+    report::Distribution d;
+    d.name = name, d.title = scenario + ": " + what, d.xlabel = xlabel, d.values = std::move(v);
+    d.integer = integer, d.counted = counted, d.of = of;
+    d.thesis = std::move(mark);
+    return d;
+  };
   const std::vector<report::Distribution> pictures = {
-      {"steps_to_source", scenario + ": steps to the source (episodes that reached it)", "steps", steps, true,
-       thesis_mark(scenario, Metric::StepsToSource)},
-      {"first_switch_to_cooperative", scenario + ": first switch to cooperation", "step", coop, true,
-       thesis_mark(scenario, Metric::FirstCooperation)},
-      {"first_switch_back", scenario + ": first switch back to individual", "step", back, true,
-       thesis_mark(scenario, Metric::FirstBackSwitch)},
-      {"group_sizes", scenario + ": size of each committed group", "agents", groups, true,
-       thesis_mark(scenario, Metric::FirstGroupSize, "first group: ")},
-      {"final_distance", scenario + ": final distance to the source", "distance", dist_end, false, std::nullopt},
+      picture("steps_to_source", "steps to the source (episodes that reached it)", "steps", steps,
+              thesis_mark(scenario, Metric::StepsToSource), true, "episodes", ran),
+      picture("first_switch_to_cooperative", "first switch to cooperation", "step", coop,
+              thesis_mark(scenario, Metric::FirstCooperation), true, "episodes", ran),
+      picture("first_switch_back", "first switch back to individual", "step", back,
+              thesis_mark(scenario, Metric::FirstBackSwitch), true, "episodes", ran),
+      picture("group_sizes", "size of each committed group", "agents", groups,
+              thesis_mark(scenario, Metric::FirstGroupSize, "first group: "), true, "groups"),
+      picture("final_distance", "final distance to the source", "distance", dist_end, std::nullopt, false, "episodes", ran),
   };
   for (const auto& d : pictures)
     for (auto& f : report::distribution_picture(d, dir)) files.push_back(std::move(f));

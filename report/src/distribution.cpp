@@ -54,13 +54,15 @@ std::vector<std::string> distribution_picture(const Distribution& d, const std::
 
   Range xr;
   xr.add(lo), xr.add(hi);
+  if (d.integer && hi - lo < 7) xr.add(0.5 * (lo + hi) - 3.5), xr.add(0.5 * (lo + hi) + 3.5);  // a lone bar stays a bar
   if (d.thesis) xr.add(d.thesis->lo), xr.add(d.thesis->hi);
   xr.pad(0.03);
   std::vector<std::string> files;
   const std::string base = (std::filesystem::path(out_dir) / d.name).string();
   render(base, width, height, false, [&](cairo_t* cr, int w, int h) {
     const Box area{kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom};
-    Legend items{{kBars, "episodes (" + std::to_string(v.size()) + ")", Glyph::Band}};
+    const std::string n = std::to_string(v.size()) + (d.of ? " of " + std::to_string(d.of) : std::string());
+    Legend items{{kBars, n + " " + d.counted, Glyph::Band}};
     if (!v.empty()) items.push_back({kMedian, "median " + number(median(v)), Glyph::Dashed});
     if (d.thesis)
       items.push_back({kThesis, "thesis: " + d.thesis->label + " (passes " + number(d.thesis->lo) + "-" +
@@ -70,8 +72,11 @@ std::vector<std::string> distribution_picture(const Distribution& d, const std::
     for (std::size_t i = 0; i < nbins; ++i) {
       const double x0 = lo + bw * static_cast<double>(i);
       data.line({x0, x0, x0 + bw, x0 + bw}, {0.0, static_cast<double>(counts[i]), static_cast<double>(counts[i]), 0.0});
+      for (int k = 1; k <= 4; ++k)  // the bar's inside too, so that the legend keeps off it
+        data.point(x0 + 0.5 * bw, 0.25 * k * static_cast<double>(counts[i]));
     }
-    const double ytop = std::max<double>(1.0, static_cast<double>(top)) * 1.15;
+    // At least 0..5 so that the count axis's ticks are whole numbers.
+    const double ytop = std::max(5.0, 1.15 * static_cast<double>(top));
     const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) {
       return Axes(a.x, a.y, a.w, a.h, xr.lo, xr.hi, 0.0, ytop);
     });

@@ -23,6 +23,8 @@ struct Distribution {
   std::string xlabel;  // "steps"
   std::vector<double> values;  // one per episode (or per group); non-finite values are left out
   bool integer = true;         // whole-number values: one bin per value when the range is small
+  std::string counted = "episodes";  // what a value is, for the legend ("groups")
+  std::size_t of = 0;                // out of how many (the legend says "2 of 5 episodes"; 0: not said)
   std::optional<ThesisMark> thesis;
 };
 
