@@ -288,13 +288,18 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "In lock-step both modes give the same trajectories for the same seed.\n\n"
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
+      "  swarm sweep thesis-6.3.1-r10 --seeds 50 --out sweep-r10\n"
+      "--out DIR writes DIR/episodes.csv (one row per episode), DIR/sweep.json (what --json --episodes prints)\n"
+      "and histograms DIR/{steps_to_source,first_switch_to_cooperative,first_switch_back,group_sizes,\n"
+      "final_distance}.png (and .pdf), the thesis's tolerance band shaded where it reports the figure.\n"
       "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) report their own figures, made the same\n"
       "way in both modes from what the agents published: group-target distance, estimate error and merge\n"
       "steps; level error and principal-direction error over the second half of each run.\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
       "  swarm sweep thesis-6.4.5-switching --seeds 5 --mode dds\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
-      "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");
+      "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run or an --out file could not\n"
+      "be written, 2 bad input (an --out folder that cannot be made or written: before any episode runs).");
   cmd->add_option("scenario", o->scenario, "a shipped scenario's name (swarm scenarios) or a YAML file")->required();
   cmd->add_option("--seeds", o->seeds, "number of episodes (seeds first-seed, first-seed+1, ...)")
       ->capture_default_str()
