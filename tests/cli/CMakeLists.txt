@@ -3,6 +3,6 @@
 # starts a swarm.
 swarm_add_test(cli_tests
   SOURCES cli_test.cpp progress_text_test.cpp sweep_out_test.cpp
-  LIBS swarm_launcher swarm_scenario nlohmann_json::nlohmann_json)
+  LIBS swarm_launcher swarm_scenario swarm_sweep nlohmann_json::nlohmann_json)
 # The README's programs are checked to exist in the full build.
 add_dependencies(cli_tests swarm swarm-coordinator swarm-recorder-bench)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/sweep/table.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -134,6 +136,32 @@ TEST(SweepOut, AnOutThatCannotBeMadeIsBadInputBeforeAnyEpisodeRuns) {
   EXPECT_EQ(r.out.find("reached the source"), std::string::npos) << r.out;  // no sweep, no summary
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(d);
+}
+
+TEST(SweepOut, AFileThatCannotBeWrittenIsAFailureAndNotReportedAsWritten) {
+  const fs::path d = scratch("unwritable");
+  fs::create_directories(d / "episodes.csv");  // a folder where the table goes: it cannot be written
+  const Result r = run_swarm({"sweep", "thesis-6.3.1-r10", "--seeds", "2", "--quiet", "--out", d.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find((d / "episodes.csv").string()), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("wrote:"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
+TEST(SweepTable, CsvQuotesTheErrorAndLeavesNeverSwitchedEmpty) {
+  swarm::sweep::EpisodeSummary ran;
+  ran.seed = 7, ran.converged = true, ran.steps = 40, ran.final_distance = 0.5;
+  ran.to_cooperative = {12, 30}, ran.to_individual = {20}, ran.group_sizes = {3, 2};
+  swarm::sweep::EpisodeSummary failed;
+  failed.seed = 8, failed.error = "bad \"x\", y";
+  const std::string csv = swarm::sweep::episodes_csv({ran, failed});
+  std::stringstream s(csv);
+  std::string header, a, b, rest;
+  std::getline(s, header), std::getline(s, a), std::getline(s, b);
+  EXPECT_EQ(a, "7,true,40,0.5,12,20,12 30,20,3 2,\"\"");
+  EXPECT_EQ(b, "8,false,0,0,,,,,,\"bad \"\"x\"\", y\"");
+  EXPECT_FALSE(std::getline(s, rest));
+  EXPECT_EQ(swarm::sweep::episode_json(ran)["to_cooperative"], nlohmann::json({12, 30}));
 }
 
 }  // namespace
