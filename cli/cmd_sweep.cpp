@@ -59,6 +59,63 @@ struct SweepOptions {
   ScenarioFlags flags;  // --set, --max-steps
 };
 
+// The thesis's figure for `metric` of the scenario's experiment, when it has one (Sec. 6.3's
+// reference results, thesis/reference.hpp).
+std::optional<report::ThesisMark> thesis_mark(const std::string& scenario, thesis::Metric metric, const char* prefix = "") {
+  const thesis::Experiment* e = thesis::by_scenario(scenario);
+  if (!e) return std::nullopt;
+  for (const auto& c : e->checks)
+    if (c.metric == metric && c.source == thesis::Source::Sweep && std::isfinite(c.lo) && std::isfinite(c.hi))
+      return report::ThesisMark{c.lo, c.hi, prefix + c.thesis};
+  return std::nullopt;
+}
+
+// --out DIR of a mission sweep: DIR/episodes.csv, DIR/sweep.json and the histograms of its
+// figures (target 0's for track_bearing). Throws std::runtime_error naming a file not written.
+std::vector<std::string> write_mission_out(const std::string& dir, const std::string& scenario, bool track,
+                                           const std::vector<MissionSummary>& results, const nlohmann::json& j) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  const auto at = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  sweep::write_text(at("episodes.csv"), sweep::missions_csv(results, track));
+  files.push_back(at("episodes.csv"));
+  sweep::write_text(at("sweep.json"), j.dump(2) + "\n");
+  files.push_back(at("sweep.json"));
+  using thesis::Metric;
+  std::vector<double> a, b, c;
+  for (const auto& r : results) {
+    if (!r.error.empty()) continue;
+    if (track) {
+      a.push_back(r.final_distance), b.push_back(r.estimate_error);
+      if (!r.merge_steps.empty()) c.push_back(static_cast<double>(r.merge_steps.front()));
+    } else {
+      a.push_back(r.level_error), b.push_back(r.direction_error), c.push_back(r.within20);
+    }
+  }
+  const std::size_t ran = a.size();
+  const auto picture = [&](const char* name, const std::string& what, const char* xlabel, std::vector<double> v,
+                           Metric metric, bool integer) {
+    report::Distribution d;
+    d.name = name, d.title = scenario + ": " + what, d.xlabel = xlabel, d.values = std::move(v);
+    d.integer = integer, d.of = ran, d.thesis = thesis_mark(scenario, metric);
+    return d;
+  };
+  const std::vector<report::Distribution> pictures =
+      track ? std::vector<report::Distribution>{
+                  picture("final_distance", "final group-target distance", "distance", a, Metric::FinalDistance, false),
+                  picture("estimate_error", "estimate error (second half)", "distance", b, Metric::EstimateError, false),
+                  picture("first_merge_step", "first merge", "step", c, Metric::FirstMergeStep, true)}
+            : std::vector<report::Distribution>{
+                  picture("level_error", "median |z(r_c) - C| (second half)", "level error", a, Metric::LevelError, false),
+                  picture("direction_error", "median |direction error| (second half)", "degrees", b,
+                          Metric::DirectionErrorDeg, false),
+                  picture("within_20deg", "fraction of steps within +-20 deg (second half)", "fraction", c,
+                          Metric::WithinTwentyDeg, false)};
+  for (const auto& d : pictures)
+    for (auto& f : report::distribution_picture(d, dir)) files.push_back(std::move(f));
+  return files;
+}
+
 // The sweep of a mission: in-process episodes on every core, or (track_bearing) one `swarm run`
 // per seed; figures per episode, one summary.
 runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string& path, const SweepOptions& o) {
@@ -68,6 +125,12 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     std::fprintf(stderr, "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
                          "its run folder (swarm report)\n");
     return runtime::kExitUsage;
+  }
+  if (!o.out.empty()) {
+    if (const std::string why = sweep::prepare_out_dir(o.out); !why.empty()) {
+      std::fprintf(stderr, "error: --out %s: %s\n", o.out.c_str(), why.c_str());
+      return runtime::kExitUsage;
+    }
   }
   const std::size_t n = o.seeds;
   std::vector<MissionSummary> results(n);
@@ -150,31 +213,21 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
   j["elapsed_s"] = elapsed;
   j["jobs"] = jobs;
   j["episodes_per_min"] = elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0;
-  if (o.episodes && o.json) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& r : results) {
-      nlohmann::json e = {{"seed", r.seed}, {"error", r.error}};
-      if (track) {
-        e["final_distance"] = r.final_distance;
-        e["estimate_error"] = r.estimate_error;
-        e["final_estimate_error"] = r.final_estimate_error;
-        e["merge_steps"] = r.merge_steps;
-        if (r.targets.size() > 1) {
-          nlohmann::json a = nlohmann::json::array();
-          for (const auto& t : r.targets)
-            a.push_back({{"target", t.target}, {"final_distance", t.final_distance}, {"estimate_error", t.estimate_error}});
-          e["targets"] = a;
-        }
-      } else {
-        e["level_error"] = r.level_error;
-        e["max_level_error"] = r.max_level_error;
-        e["direction_error_deg"] = r.direction_error;
-        e["fraction_within_20deg"] = r.within20;
-      }
-      list.push_back(e);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : results) list.push_back(sweep::mission_episode_json(r, track));
+  std::vector<std::string> written;
+  if (!o.out.empty()) {
+    nlohmann::json full = j;
+    full["list"] = list;
+    try {
+      written = write_mission_out(o.out, sc.name, track, results, full);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --out %s: %s\n", o.out.c_str(), e.what());
+      return runtime::kExitFailure;
     }
-    j["list"] = list;
+    j["files"] = written;
   }
+  if (o.episodes && o.json) j["list"] = list;
   if (o.json) {
     std::cout << j.dump(2) << std::endl;
   } else {
@@ -210,19 +263,9 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
     if (j.contains("pictures"))
       for (const auto& f : j["pictures"]) std::printf("  picture: %s\n", f.get<std::string>().c_str());
+    for (const auto& f : written) std::printf("  wrote: %s\n", f.c_str());
   }
   return failed ? runtime::kExitFailure : runtime::kExitOk;
-}
-
-// The thesis's figure for `metric` of the scenario's experiment, when it has one (Sec. 6.3's
-// reference results, thesis/reference.hpp).
-std::optional<report::ThesisMark> thesis_mark(const std::string& scenario, thesis::Metric metric, const char* prefix = "") {
-  const thesis::Experiment* e = thesis::by_scenario(scenario);
-  if (!e) return std::nullopt;
-  for (const auto& c : e->checks)
-    if (c.metric == metric && c.source == thesis::Source::Sweep && std::isfinite(c.lo) && std::isfinite(c.hi))
-      return report::ThesisMark{c.lo, c.hi, prefix + c.thesis};
-  return std::nullopt;
 }
 
 // --out DIR of a source-seeking sweep: DIR/episodes.csv, DIR/sweep.json (`j`, the object
@@ -316,24 +359,18 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
   cmd->add_option("--out", o->out,
-                  "source-seeking sweeps: write into this folder (made if missing) the per-episode table as\n"
+                  "write into this folder (made if missing) the per-episode table as\n"
                   "episodes.csv (header, one row per episode, for pandas) and sweep.json (what --json --episodes\n"
                   "prints), and histograms (PNG and PDF) of steps to the source, first switch to cooperation and\n"
-                  "back, group sizes and final distance, with the thesis's figure shaded where it reports one");
+                  "back, group sizes and final distance (a mission: its own figures), with the thesis's figure\n"
+                  "shaded where it reports one");
   cmd->add_option("--picture", o->picture,
                   "track_bearing, surface_curve: draw the first seed's episode into this folder (PNG)");
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       scenario::Scenario sc = runtime::load_scenario(path, o->agents, std::nullopt, o->flags.all());
-      if (sweep::is_mission(sc.strategy.type)) {
-        if (!o->out.empty()) {
-          std::fprintf(stderr, "error: --out writes the table of a source-seeking sweep; a %s sweep prints its figures "
-                               "with --json --episodes\n", sc.strategy.type.c_str());
-          return runtime::kExitUsage;
-        }
-        return sweep_mission(sc, path, *o);
-      }
+      if (sweep::is_mission(sc.strategy.type)) return sweep_mission(sc, path, *o);
       if (!o->picture.empty()) {
         std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
                              "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());

@@ -42,9 +42,14 @@ std::vector<std::string> distribution_picture(const Distribution& d, const std::
       lo = *mn - 0.5, hi = *mx + 0.5;
       nbins = static_cast<std::size_t>(std::lround(hi - lo));
     } else {
-      const double w = std::max(1e-9, *mx - *mn);
-      lo = *mn - 0.01 * w, hi = *mx + 0.01 * w;
-      nbins = 20;
+      // 20 bins over the values, but none narrower than a 60th of the view (values bunched in a
+      // wide thesis band stay visible as bars).
+      double view = *mx - *mn;
+      if (d.thesis) view = std::max({view, d.thesis->hi - *mn, *mx - d.thesis->lo, d.thesis->hi - d.thesis->lo});
+      const double bw = std::max({1e-9, (*mx - *mn) / 20.0, view / 60.0});
+      nbins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((*mx - *mn) / bw + 1e-9)));
+      const double mid = 0.5 * (*mn + *mx);
+      lo = mid - 0.5 * bw * static_cast<double>(nbins), hi = mid + 0.5 * bw * static_cast<double>(nbins);
     }
   }
   std::vector<std::size_t> counts(nbins, 0);

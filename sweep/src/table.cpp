@@ -54,6 +54,47 @@ std::string episodes_csv(const std::vector<EpisodeSummary>& episodes) {
   return out.str();
 }
 
+nlohmann::json mission_episode_json(const MissionSummary& r, bool track) {
+  nlohmann::json e = {{"seed", r.seed}, {"error", r.error}};
+  if (track) {
+    e["final_distance"] = r.final_distance;
+    e["estimate_error"] = r.estimate_error;
+    e["final_estimate_error"] = r.final_estimate_error;
+    e["merge_steps"] = r.merge_steps;
+    if (r.targets.size() > 1) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& t : r.targets)
+        a.push_back({{"target", t.target}, {"final_distance", t.final_distance}, {"estimate_error", t.estimate_error}});
+      e["targets"] = a;
+    }
+  } else {
+    e["level_error"] = r.level_error;
+    e["max_level_error"] = r.max_level_error;
+    e["direction_error_deg"] = r.direction_error;
+    e["fraction_within_20deg"] = r.within20;
+  }
+  return e;
+}
+
+std::string missions_csv(const std::vector<MissionSummary>& episodes, bool track) {
+  std::ostringstream out;
+  out.precision(17);
+  out << (track ? "seed,final_distance,estimate_error,final_estimate_error,first_merge_step,merge_steps,error\n"
+                : "seed,level_error,max_level_error,direction_error_deg,fraction_within_20deg,error\n");
+  for (const auto& r : episodes) {
+    out << r.seed << ',';
+    if (track) {
+      out << r.final_distance << ',' << r.estimate_error << ',' << r.final_estimate_error << ',';
+      if (!r.merge_steps.empty()) out << r.merge_steps.front();
+      out << ',' << joined(r.merge_steps) << ',';
+    } else {
+      out << r.level_error << ',' << r.max_level_error << ',' << r.direction_error << ',' << r.within20 << ',';
+    }
+    out << quoted(r.error) << '\n';
+  }
+  return out.str();
+}
+
 std::string prepare_out_dir(const std::string& dir) {
   namespace fs = std::filesystem;
   if (dir.empty()) return "--out is empty";

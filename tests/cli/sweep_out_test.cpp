@@ -125,6 +125,31 @@ TEST(SweepOut, WritesTheEpisodeTableAsCsvAndJsonEqualToTheEpisodesPrintedAndVali
   fs::remove_all(dir.parent_path().parent_path());
 }
 
+TEST(SweepOut, AMissionSweepWritesItsOwnFiguresTable) {
+  const fs::path dir = scratch("mission");
+  const Result r = run_swarm({"sweep", "thesis-6.4.5-four", "--seeds", "3", "--quiet", "--json", "--episodes", "--out",
+                              dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json file = nlohmann::json::parse(slurp(dir / "sweep.json"));
+  ASSERT_EQ(file["list"].size(), 3u);
+  EXPECT_EQ(file["list"], nlohmann::json::parse(r.out)["list"]);
+  std::stringstream csv(slurp(dir / "episodes.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "seed,final_distance,estimate_error,final_estimate_error,first_merge_step,merge_steps,error");
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::string line;
+    ASSERT_TRUE(std::getline(csv, line)) << i;
+    const auto row = fields(line);
+    ASSERT_EQ(row.size(), 7u) << line;
+    EXPECT_EQ(std::stoull(row[0]), file["list"][i]["seed"].get<std::uint64_t>());
+    EXPECT_DOUBLE_EQ(std::stod(row[1]), file["list"][i]["final_distance"].get<double>());
+  }
+  for (const char* name : {"final_distance", "estimate_error", "first_merge_step"})
+    EXPECT_EQ(slurp(dir / (std::string(name) + ".png")).substr(0, 8), "\x89PNG\r\n\x1a\n") << name;
+  fs::remove_all(dir);
+}
+
 TEST(SweepOut, AnOutThatCannotBeMadeIsBadInputBeforeAnyEpisodeRuns) {
   const fs::path d = scratch("bad");
   std::ofstream(d / "a-file") << "x";  // a folder cannot be made under a file, not even by root
