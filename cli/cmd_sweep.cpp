@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -17,11 +18,14 @@
 
 #include "commands.hpp"
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/report/distribution.hpp"
 #include "swarm/report/mission.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sweep/episodes.hpp"
+#include "swarm/sweep/table.hpp"
+#include "swarm/thesis/reference.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -50,9 +54,67 @@ struct SweepOptions {
   bool quiet = false;
   bool episodes = false;
   std::string picture;  // missions: pictures of the first seed's episode into this folder
+  std::string out;      // the per-episode table (CSV, JSON) and the distributions' pictures
   std::string runs_dir;  // --mode dds: the run folders' parent ("" = swarm run's default)
   ScenarioFlags flags;  // --set, --max-steps
 };
+
+// The thesis's figure for `metric` of the scenario's experiment, when it has one (Sec. 6.3's
+// reference results, thesis/reference.hpp).
+std::optional<report::ThesisMark> thesis_mark(const std::string& scenario, thesis::Metric metric, const char* prefix = "") {
+  const thesis::Experiment* e = thesis::by_scenario(scenario);
+  if (!e) return std::nullopt;
+  for (const auto& c : e->checks)
+    if (c.metric == metric && c.source == thesis::Source::Sweep && std::isfinite(c.lo) && std::isfinite(c.hi))
+      return report::ThesisMark{c.lo, c.hi, prefix + c.thesis};
+  return std::nullopt;
+}
+
+// --out DIR of a mission sweep: DIR/episodes.csv, DIR/sweep.json and the histograms of its
+// figures (target 0's for track_bearing). Throws std::runtime_error naming a file not written.
+std::vector<std::string> write_mission_out(const std::string& dir, const std::string& scenario, bool track,
+                                           const std::vector<MissionSummary>& results, const nlohmann::json& j) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  const auto at = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  sweep::write_text(at("episodes.csv"), sweep::missions_csv(results, track));
+  files.push_back(at("episodes.csv"));
+  sweep::write_text(at("sweep.json"), j.dump(2) + "\n");
+  files.push_back(at("sweep.json"));
+  using thesis::Metric;
+  std::vector<double> a, b, c;
+  for (const auto& r : results) {
+    if (!r.error.empty()) continue;
+    if (track) {
+      a.push_back(r.final_distance), b.push_back(r.estimate_error);
+      if (!r.merge_steps.empty()) c.push_back(static_cast<double>(r.merge_steps.front()));
+    } else {
+      a.push_back(r.level_error), b.push_back(r.direction_error), c.push_back(r.within20);
+    }
+  }
+  const std::size_t ran = a.size();
+  const auto picture = [&](const char* name, const std::string& what, const char* xlabel, std::vector<double> v,
+                           Metric metric, bool integer) {
+    report::Distribution d;
+    d.name = name, d.title = scenario + ": " + what, d.xlabel = xlabel, d.values = std::move(v);
+    d.integer = integer, d.of = ran, d.thesis = thesis_mark(scenario, metric);
+    return d;
+  };
+  const std::vector<report::Distribution> pictures =
+      track ? std::vector<report::Distribution>{
+                  picture("final_distance", "final group-target distance", "distance", a, Metric::FinalDistance, false),
+                  picture("estimate_error", "estimate error (second half)", "distance", b, Metric::EstimateError, false),
+                  picture("first_merge_step", "first merge", "step", c, Metric::FirstMergeStep, true)}
+            : std::vector<report::Distribution>{
+                  picture("level_error", "median |z(r_c) - C| (second half)", "level error", a, Metric::LevelError, false),
+                  picture("direction_error", "median |direction error| (second half)", "degrees", b,
+                          Metric::DirectionErrorDeg, false),
+                  picture("within_20deg", "fraction of steps within +-20 deg (second half)", "fraction", c,
+                          Metric::WithinTwentyDeg, false)};
+  for (const auto& d : pictures)
+    for (auto& f : report::distribution_picture(d, dir)) files.push_back(std::move(f));
+  return files;
+}
 
 // The sweep of a mission: in-process episodes on every core, or (track_bearing) one `swarm run`
 // per seed; figures per episode, one summary.
@@ -63,6 +125,12 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     std::fprintf(stderr, "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
                          "its run folder (swarm report)\n");
     return runtime::kExitUsage;
+  }
+  if (!o.out.empty()) {
+    if (const std::string why = sweep::prepare_out_dir(o.out); !why.empty()) {
+      std::fprintf(stderr, "error: --out %s: %s\n", o.out.c_str(), why.c_str());
+      return runtime::kExitUsage;
+    }
   }
   const std::size_t n = o.seeds;
   std::vector<MissionSummary> results(n);
@@ -145,31 +213,21 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
   j["elapsed_s"] = elapsed;
   j["jobs"] = jobs;
   j["episodes_per_min"] = elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0;
-  if (o.episodes && o.json) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& r : results) {
-      nlohmann::json e = {{"seed", r.seed}, {"error", r.error}};
-      if (track) {
-        e["final_distance"] = r.final_distance;
-        e["estimate_error"] = r.estimate_error;
-        e["final_estimate_error"] = r.final_estimate_error;
-        e["merge_steps"] = r.merge_steps;
-        if (r.targets.size() > 1) {
-          nlohmann::json a = nlohmann::json::array();
-          for (const auto& t : r.targets)
-            a.push_back({{"target", t.target}, {"final_distance", t.final_distance}, {"estimate_error", t.estimate_error}});
-          e["targets"] = a;
-        }
-      } else {
-        e["level_error"] = r.level_error;
-        e["max_level_error"] = r.max_level_error;
-        e["direction_error_deg"] = r.direction_error;
-        e["fraction_within_20deg"] = r.within20;
-      }
-      list.push_back(e);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : results) list.push_back(sweep::mission_episode_json(r, track));
+  std::vector<std::string> written;
+  if (!o.out.empty()) {
+    nlohmann::json full = j;
+    full["list"] = list;
+    try {
+      written = write_mission_out(o.out, sc.name, track, results, full);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --out %s: %s\n", o.out.c_str(), e.what());
+      return runtime::kExitFailure;
     }
-    j["list"] = list;
+    j["files"] = written;
   }
+  if (o.episodes && o.json) j["list"] = list;
   if (o.json) {
     std::cout << j.dump(2) << std::endl;
   } else {
@@ -205,8 +263,58 @@ runtime::ExitCode sweep_mission(const scenario::Scenario& sc, const std::string&
     for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
     if (j.contains("pictures"))
       for (const auto& f : j["pictures"]) std::printf("  picture: %s\n", f.get<std::string>().c_str());
+    for (const auto& f : written) std::printf("  wrote: %s\n", f.c_str());
   }
   return failed ? runtime::kExitFailure : runtime::kExitOk;
+}
+
+// --out DIR of a source-seeking sweep: DIR/episodes.csv, DIR/sweep.json (`j`, the object
+// `--json --episodes` prints) and a histogram of each figure. Returns the files written; throws
+// std::runtime_error naming a file that could not be written.
+std::vector<std::string> write_sweep_out(const std::string& dir, const std::string& scenario,
+                                         const std::vector<EpisodeSummary>& results, const nlohmann::json& j) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  const auto at = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  sweep::write_text(at("episodes.csv"), sweep::episodes_csv(results));
+  files.push_back(at("episodes.csv"));
+  sweep::write_text(at("sweep.json"), j.dump(2) + "\n");
+  files.push_back(at("sweep.json"));
+  std::vector<double> steps, coop, back, groups, dist_end;
+  for (const auto& r : results) {
+    if (!r.error.empty()) continue;
+    if (r.converged) steps.push_back(static_cast<double>(r.steps));
+    if (!r.to_cooperative.empty()) coop.push_back(static_cast<double>(r.to_cooperative.front()));
+    if (!r.to_individual.empty()) back.push_back(static_cast<double>(r.to_individual.front()));
+    for (auto g : r.group_sizes) groups.push_back(static_cast<double>(g));
+    dist_end.push_back(r.final_distance);
+  }
+  using thesis::Metric;
+  const std::size_t ran = dist_end.size();
+  // Out of the episodes that ran (the groups are counted on their own).
+  const auto picture = [&](const char* name, const std::string& what, const char* xlabel, std::vector<double> v,
+                           std::optional<report::ThesisMark> mark, bool integer = true, const char* counted = "episodes",
+                           std::size_t of = 0) {
+    report::Distribution d;
+    d.name = name, d.title = scenario + ": " + what, d.xlabel = xlabel, d.values = std::move(v);
+    d.integer = integer, d.counted = counted, d.of = of;
+    d.thesis = std::move(mark);
+    return d;
+  };
+  const std::vector<report::Distribution> pictures = {
+      picture("steps_to_source", "steps to the source (episodes that reached it)", "steps", steps,
+              thesis_mark(scenario, Metric::StepsToSource), true, "episodes", ran),
+      picture("first_switch_to_cooperative", "first switch to cooperation", "step", coop,
+              thesis_mark(scenario, Metric::FirstCooperation), true, "episodes", ran),
+      picture("first_switch_back", "first switch back to individual", "step", back,
+              thesis_mark(scenario, Metric::FirstBackSwitch), true, "episodes", ran),
+      picture("group_sizes", "size of each committed group", "agents", groups,
+              thesis_mark(scenario, Metric::FirstGroupSize, "first group: "), true, "groups"),
+      picture("final_distance", "final distance to the source", "distance", dist_end, std::nullopt, false, "episodes", ran),
+  };
+  for (const auto& d : pictures)
+    for (auto& f : report::distribution_picture(d, dir)) files.push_back(std::move(f));
+  return files;
 }
 
 }  // namespace
@@ -223,13 +331,18 @@ void add_sweep(CLI::App& app, int& exit_code) {
       "In lock-step both modes give the same trajectories for the same seed.\n\n"
       "  swarm sweep thesis-6.3.2-mu1.3 --seeds 1000\n"
       "  swarm sweep thesis-6.3.1-r20 --seeds 5 --mode dds --json\n"
+      "  swarm sweep thesis-6.3.1-r10 --seeds 50 --out sweep-r10\n"
+      "--out DIR writes DIR/episodes.csv (one row per episode), DIR/sweep.json (what --json --episodes prints)\n"
+      "and histograms DIR/{steps_to_source,first_switch_to_cooperative,first_switch_back,group_sizes,\n"
+      "final_distance}.png (and .pdf), the thesis's tolerance band shaded where it reports the figure.\n"
       "Missions track_bearing (Sec. 6.4) and surface_curve (Ch. VII) report their own figures, made the same\n"
       "way in both modes from what the agents published: group-target distance, estimate error and merge\n"
       "steps; level error and principal-direction error over the second half of each run.\n"
       "  swarm sweep thesis-6.4.5-four --seeds 20\n"
       "  swarm sweep thesis-6.4.5-switching --seeds 5 --mode dds\n"
       "  swarm sweep thesis-7.4-cylinder --seeds 20\n"
-      "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run, 2 bad input.");
+      "Exit code: 0 every episode ran (whatever it reached), 1 an episode failed to run or an --out file could not\n"
+      "be written, 2 bad input (an --out folder that cannot be made or written: before any episode runs).");
   cmd->add_option("scenario", o->scenario, "a shipped scenario's name (swarm scenarios) or a YAML file")->required();
   cmd->add_option("--seeds", o->seeds, "number of episodes (seeds first-seed, first-seed+1, ...)")
       ->capture_default_str()
@@ -245,6 +358,12 @@ void add_sweep(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_flag("--episodes", o->episodes, "with --json: include every episode's result");
+  cmd->add_option("--out", o->out,
+                  "write into this folder (made if missing) the per-episode table as\n"
+                  "episodes.csv (header, one row per episode, for pandas) and sweep.json (what --json --episodes\n"
+                  "prints), and histograms (PNG and PDF) of steps to the source, first switch to cooperation and\n"
+                  "back, group sizes and final distance (a mission: its own figures), with the thesis's figure\n"
+                  "shaded where it reports one");
   cmd->add_option("--picture", o->picture,
                   "track_bearing, surface_curve: draw the first seed's episode into this folder (PNG)");
   cmd->callback([o, &exit_code] {
@@ -259,6 +378,12 @@ void add_sweep(CLI::App& app, int& exit_code) {
       }
       // Bad scenario parameters for the agent logic show here, before any episode runs.
       for (int id = 0; id < sc.agents.count; ++id) (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
+      if (!o->out.empty()) {
+        if (const std::string why = sweep::prepare_out_dir(o->out); !why.empty()) {
+          std::fprintf(stderr, "error: --out %s: %s\n", o->out.c_str(), why.c_str());
+          return runtime::kExitUsage;
+        }
+      }
       const std::size_t n = o->seeds;
       std::vector<EpisodeSummary> results(n);
       std::atomic<std::size_t> next{0}, finished{0};
@@ -325,14 +450,21 @@ void add_sweep(CLI::App& app, int& exit_code) {
           {"jobs", jobs},
           {"episodes_per_min", elapsed > 0 ? 60.0 * static_cast<double>(n) / elapsed : 0.0},
       };
-      if (o->episodes && o->json) {
-        nlohmann::json list = nlohmann::json::array();
-        for (const auto& r : results)
-          list.push_back({{"seed", r.seed}, {"converged", r.converged}, {"steps", r.steps},
-                          {"final_distance", r.final_distance}, {"to_cooperative", r.to_cooperative},
-                          {"to_individual", r.to_individual}, {"group_sizes", r.group_sizes}, {"error", r.error}});
-        j["list"] = list;
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& r : results) list.push_back(sweep::episode_json(r));
+      std::vector<std::string> written;
+      if (!o->out.empty()) {
+        nlohmann::json full = j;
+        full["list"] = list;
+        try {
+          written = write_sweep_out(o->out, sc.name, results, full);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "error: --out %s: %s\n", o->out.c_str(), e.what());
+          return runtime::kExitFailure;
+        }
+        j["files"] = written;
       }
+      if (o->episodes && o->json) j["list"] = list;
       if (o->json) {
         std::cout << j.dump(2) << std::endl;
       } else {
@@ -351,6 +483,7 @@ void add_sweep(CLI::App& app, int& exit_code) {
         std::printf("  group size:                  %s\n", fmt(j["group_size"]).c_str());
         std::printf("  %.2f s, %.0f episodes/min\n", elapsed, j["episodes_per_min"].get<double>());
         for (const auto& e : errors) std::printf("  failed: %s\n", e.c_str());
+        for (const auto& f : written) std::printf("  wrote: %s\n", f.c_str());
       }
       return failed ? runtime::kExitFailure : runtime::kExitOk;
     }, o->json);
