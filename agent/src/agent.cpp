@@ -950,17 +950,18 @@ void AgentLogic::advance(msg::Step k, double time_s, bool force, Progress& pr) {
     fresh_.clear();
   } else {
     move = individual_move();
-    // Alg. 6.1.4: the Razumikhin condition on the readings that arrived since the last step. One
-    // group at a time (as in the thesis's runs): no request while a peer cooperates.
+    // Alg. 6.1.4: the Razumikhin condition on the readings that arrived since the last step.
+    // strategy.groups: one (the thesis's runs): no request while a peer cooperates.
     bool fired = false;
     if (raz_)
       for (const Sample& s : fresh_) fired = raz_->push(s.step, s.value) || fired;
     fresh_.clear();
     if (fired && mode_ == msg::Mode::Individual && !group_ && cfg_.strategy == Strategy::Switching) {
       bool peer_cooperating = false;
-      for (const auto& [id, poses] : peers_)
-        if (const msg::Pose* q = peer_pose_at(id, k - 1))
-          peer_cooperating |= q->group_id != 0 || q->mode == msg::Mode::Cooperative;
+      if (cfg_.switching.one_group)
+        for (const auto& [id, poses] : peers_)
+          if (const msg::Pose* q = peer_pose_at(id, k - 1))
+            peer_cooperating |= q->group_id != 0 || q->mode == msg::Mode::Cooperative;
       if (!peer_cooperating) {
         mode_ = msg::Mode::Requesting;
         request_step_ = k;

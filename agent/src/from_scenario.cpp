@@ -34,6 +34,7 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
   c.sizing.delta_z = sp.nmin.delta_z == "reading_difference" ? core::DeltaZEstimate::ReadingDifference
                                                              : core::DeltaZEstimate::StepTimesGradient;
   c.request_delay = sp.request_delay;
+  c.one_group = sp.groups == scenario::Groups::one;
   return c;
 }
 

@@ -24,7 +24,13 @@ NoiseModel::NoiseModel(NoiseSpec spec) : spec_(std::move(spec)) {
                    [](const NoiseChange& a, const NoiseChange& b) { return a.from_step < b.from_step; });
 }
 
-double NoiseModel::level(std::uint64_t step) const {
+bool NoiseRegion::contains(const Vec3& r, int dims) const {
+  for (int k = 0; k < std::min(dims, 3); ++k)
+    if (r[k] < min[k] || r[k] > max[k]) return false;
+  return true;
+}
+
+double NoiseModel::level(std::uint64_t step, const Vec3* at) const {
   double lvl = 0.0;
   switch (spec_.kind) {
     case NoiseSpec::Kind::None: return 0.0;
@@ -32,6 +38,9 @@ double NoiseModel::level(std::uint64_t step) const {
     case NoiseSpec::Kind::Uniform: lvl = spec_.half_width; break;
     case NoiseSpec::Kind::RelativePercent: lvl = spec_.percent; break;
   }
+  if (at)
+    for (const auto& r : spec_.regions)
+      if (r.contains(*at, spec_.dims)) return r.level;
   for (const auto& c : spec_.schedule) {
     if (c.from_step > step) break;
     lvl = c.level;
@@ -39,8 +48,8 @@ double NoiseModel::level(std::uint64_t step) const {
   return lvl;
 }
 
-double NoiseModel::sample(double z, std::uint64_t step, Rng& rng) const {
-  const double lvl = level(step);
+double NoiseModel::sample(double z, std::uint64_t step, Rng& rng, const Vec3* at) const {
+  const double lvl = level(step, at);
   switch (spec_.kind) {
     case NoiseSpec::Kind::None: return z;
     case NoiseSpec::Kind::Gaussian: return z + lvl * rng.normal();
@@ -54,8 +63,8 @@ double NoiseModel::sample(double z, std::uint64_t step, Rng& rng) const {
   return z;
 }
 
-double NoiseModel::variance(double z, std::uint64_t step) const {
-  const double lvl = level(step);
+double NoiseModel::variance(double z, std::uint64_t step, const Vec3* at) const {
+  const double lvl = level(step, at);
   switch (spec_.kind) {
     case NoiseSpec::Kind::None: return 0.0;
     case NoiseSpec::Kind::Gaussian: return lvl * lvl;

@@ -20,7 +20,7 @@ Answer World::answer(const msg::Pose& pose, double now_s) const {
 
   const double z = field_->value(pose.position);
   const auto [lo, hi] = field_->reading_range();
-  const double y = std::clamp(noise_.sample(z, pose.step, noise_rng), lo, hi);
+  const double y = std::clamp(noise_.sample(z, pose.step, noise_rng, &pose.position), lo, hi);
   const LatencySample lat = latency_.sample(latency_rng);
 
   Answer a;

@@ -130,7 +130,7 @@ field::FieldSpec parse_field(const MapReader& m) {
 
 // ---- noise ----------------------------------------------------------------------------------
 
-field::NoiseSpec parse_noise(const MapReader& m) {
+field::NoiseSpec parse_noise(const MapReader& m, int dims) {
   using K = field::NoiseSpec::Kind;
   field::NoiseSpec n;
   const std::string kind =
@@ -142,17 +142,17 @@ field::NoiseSpec parse_noise(const MapReader& m) {
     return n;
   }
   if (kind == "gaussian") {
-    m.allow({"kind", "sigma", "schedule"});
+    m.allow({"kind", "sigma", "schedule", "regions"});
     n.kind = K::Gaussian;
     n.sigma = m.required_number("sigma", Range::NonNegative);
     level_key = "sigma";
   } else if (kind == "uniform") {
-    m.allow({"kind", "half_width", "schedule"});
+    m.allow({"kind", "half_width", "schedule", "regions"});
     n.kind = K::Uniform;
     n.half_width = m.required_number("half_width", Range::NonNegative);
     level_key = "half_width";
   } else {
-    m.allow({"kind", "percent", "distribution", "schedule"});
+    m.allow({"kind", "percent", "distribution", "schedule", "regions"});
     n.kind = K::RelativePercent;
     n.percent = m.required_number("percent", Range::NonNegative);
     n.relative = m.choice("distribution", "uniform", {"uniform", "gaussian"}, "relative noise distribution") ==
@@ -174,6 +174,22 @@ field::NoiseSpec parse_noise(const MapReader& m) {
         c.fail_at("from_step", "steps must increase (previous change is at step " +
                                    std::to_string(n.schedule.back().from_step) + ")");
       n.schedule.push_back(change);
+    }
+  }
+  n.dims = dims;
+  if (m.has("regions")) {
+    const auto items = m.sequence("regions");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const MapReader r(items[i], m.key_path("regions") + "[" + std::to_string(i) + "]", m.file(), m.errors());
+      r.allow({"min", "max", level_key});
+      field::NoiseRegion region;
+      region.min = r.required_point("min", dims);
+      region.max = r.required_point("max", dims);
+      for (int k = 0; k < dims; ++k)
+        if (region.min[k] > region.max[k])
+          r.fail_at("max", "region max must be >= min in every coordinate (coordinate " + std::to_string(k) + ")");
+      region.level = r.required_number(level_key, Range::NonNegative);
+      n.regions.push_back(region);
     }
   }
   return n;
@@ -317,7 +333,7 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
                                    "filter", "gamma", "Q", "W", "V", "P0", "radius", "coop_step",
                                    "formation_gain", "nmin"};
   if (individual_phase)
-    for (const char* k : {"memory", "rho", "epsilon", "z_min", "simplified", "request_delay"}) keys.emplace_back(k);
+    for (const char* k : {"memory", "rho", "epsilon", "z_min", "simplified", "request_delay", "groups"}) keys.emplace_back(k);
   m.allow(keys);
   s.gradient.step = m.number("step", s.gradient.step, Range::Positive);
   s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
@@ -331,6 +347,7 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
     if (w.simplified && (w.rho > 0 || w.epsilon > 0))
       m.fail_at("simplified", "the simplified condition (Sec. 6.3.1) is rho = epsilon = 0");
     w.request_delay = static_cast<int>(m.unsigned_integer("request_delay", 0, 0, kMaxWindowSteps));
+    w.groups = m.choice("groups", "many", {"one", "many"}, "group policy") == "one" ? Groups::one : Groups::many;
   }
   w.switch_back = m.boolean("switch_back", individual_phase);
   w.mu = m.number("mu", w.mu, Range::Positive);
@@ -657,7 +674,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   const auto kinds = field::field_kinds();
   const bool kind_known = std::find(kinds.begin(), kinds.end(), kind) != kinds.end();
   const int dims = dims_of(kind);
-  if (top.has("noise")) errors.collect([&] { s.world.noise = parse_noise(top.map("noise")); });
+  if (top.has("noise")) errors.collect([&] { s.world.noise = parse_noise(top.map("noise"), dims); });
   if (top.has("latency")) errors.collect([&] { s.world.latency = parse_latency(top.map("latency")); });
   const bool agents_ok = kind_known && errors.collect([&] { s.agents = parse_agents(top.map("agents"), dims); });
   if (top.has("strategy")) errors.collect([&] {

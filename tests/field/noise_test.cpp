@@ -122,6 +122,34 @@ TEST(NoiseModel, GaussianScheduleChangesSigma) {
   EXPECT_NEAR(stats_of(noise_samples(m, 0.0, 300)).sd, 0.1, 0.0025);
 }
 
+// A region's level replaces the one in force (schedule included) for readings taken inside it;
+// a 2D field's region ignores z; without a position the regions are not consulted.
+TEST(NoiseModel, ARegionSetsTheLevelOfReadingsTakenInsideIt) {
+  NoiseSpec s;
+  s.kind = NoiseSpec::Kind::Gaussian;
+  s.sigma = 0.1;
+  s.schedule = {{50, 0.2}};
+  NoiseRegion east;
+  east.min = Vec3(0, -5, 0);
+  east.max = Vec3(10, 5, 0);
+  east.level = 3.0;
+  s.regions = {east};
+  s.dims = 2;
+  const NoiseModel m(s);
+  const Vec3 inside(4, 0, 7), outside(-1, 0, 0), edge(10, 5, 0);
+  EXPECT_DOUBLE_EQ(m.level(0, &inside), 3.0);
+  EXPECT_DOUBLE_EQ(m.level(60, &inside), 3.0);
+  EXPECT_DOUBLE_EQ(m.level(60, &edge), 3.0);
+  EXPECT_DOUBLE_EQ(m.level(0, &outside), 0.1);
+  EXPECT_DOUBLE_EQ(m.level(60, &outside), 0.2);
+  EXPECT_DOUBLE_EQ(m.level(60), 0.2);
+  EXPECT_DOUBLE_EQ(m.variance(1.0, 0, &inside), 9.0);
+  Rng rng(5);
+  std::vector<double> w;
+  for (int i = 0; i < 20000; ++i) w.push_back(m.sample(0.0, 0, rng, &inside));
+  EXPECT_NEAR(stats_of(w).sd, 3.0, 0.075);
+}
+
 TEST(NoiseModel, TheSameGeneratorStateGivesTheSameSample) {
   const NoiseModel m(relative(5));
   Rng a(99), b(99);

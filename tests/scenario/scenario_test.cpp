@@ -377,3 +377,28 @@ TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {
 
 }  // namespace
 }  // namespace swarm::scenario
+
+// strategy.groups (one | many, many by default) and noise regions are read typed; a region whose
+// max is below its min in a coordinate is refused with the key's path.
+TEST(Scenario, TheGroupPolicyAndNoiseRegionsAreReadTyped) {
+  const std::string base =
+      "field: {kind: bowl}\nagents: {count: 4, region: {min: [0, 0], max: [1, 1]}}\n";
+  const Scenario many = parse_scenario(base + "strategy: {type: switching}\n", "g.yaml");
+  EXPECT_EQ(many.strategy.switching.groups, Groups::many);
+  const Scenario one = parse_scenario(base + "strategy: {type: switching, groups: one}\n", "g.yaml");
+  EXPECT_EQ(one.strategy.switching.groups, Groups::one);
+  const Scenario r = parse_scenario(
+      base + "noise: {kind: gaussian, sigma: 0.1, regions: [{min: [0, -1], max: [2, 1], sigma: 3}]}\n", "r.yaml");
+  ASSERT_EQ(r.world.noise.regions.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.world.noise.regions[0].level, 3.0);
+  EXPECT_DOUBLE_EQ(r.world.noise.regions[0].max.x(), 2.0);
+  EXPECT_EQ(r.world.noise.dims, 2);
+  try {
+    (void)parse_scenario(base + "noise: {kind: gaussian, sigma: 0.1, regions: [{min: [3, 0], max: [2, 1], sigma: 3}]}\n",
+                         "bad.yaml");
+    FAIL() << "a region with max < min was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("noise.regions[0].max"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)parse_scenario(base + "strategy: {type: switching, groups: two}\n", "g.yaml"), ScenarioError);
+}

@@ -71,6 +71,7 @@ struct SwitchingConfig {
   bool nmin_all = true;            // Alg. 6.1.4 as in Sec. 6.3.1-6.3.2: every agent joins
   strategies::GroupSizing sizing;  // Alg. 6.3.1 S.4 otherwise
   int request_delay = 0;           // steps from the request to the first cooperative step
+  bool one_group = false;          // strategy.groups: one (no request while a peer cooperates)
 };
 
 // Bearings-only tracking (Sec. 6.4, Alg. 6.4.1): every agent keeps the whole team.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "swarm/core/random.hpp"
+#include "swarm/core/types.hpp"
 
 namespace swarm::field {
 
@@ -14,6 +15,17 @@ namespace swarm::field {
 struct NoiseChange {
   std::uint64_t from_step = 0;
   double level = 0.0;
+};
+
+// Inside the box [min, max] (every coordinate; a 2D field's z is ignored) the level is `level`
+// instead of the one in force: noise that depends on where the reading is taken (a bright lamp,
+// a turbulent corner). The first region that holds the position wins; the schedule applies
+// outside the regions.
+struct NoiseRegion {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+  double level = 0.0;
+  bool contains(const Vec3& r, int dims) const;
 };
 
 struct NoiseSpec {
@@ -28,6 +40,8 @@ struct NoiseSpec {
   double percent = 0.0;     // RelativePercent: percent of |z|
   Relative relative = Relative::Uniform;
   std::vector<NoiseChange> schedule;  // sorted by from_step (NoiseModel sorts a copy)
+  std::vector<NoiseRegion> regions;
+  int dims = 2;  // the field's dimension (regions of a 2D field ignore z)
 };
 
 const char* to_string(NoiseSpec::Kind k);  // none | gaussian | uniform | relative
@@ -36,12 +50,13 @@ const char* to_string(NoiseSpec::Relative r);  // uniform | gaussian
 class NoiseModel {
  public:
   explicit NoiseModel(NoiseSpec spec);
-  // A noisy reading of the true value z at `step`: z + w.
-  double sample(double z, std::uint64_t step, Rng& rng) const;
-  // Var(w) at (z, step).
-  double variance(double z, std::uint64_t step) const;
-  // The level in force at `step` (sigma, half_width or percent by kind).
-  double level(std::uint64_t step) const;
+  // A noisy reading of the true value z at `step`, taken at `at`: z + w. Without a position
+  // (`at` null) the regions are not consulted.
+  double sample(double z, std::uint64_t step, Rng& rng, const Vec3* at = nullptr) const;
+  // Var(w) at (z, step, at).
+  double variance(double z, std::uint64_t step, const Vec3* at = nullptr) const;
+  // The level in force at `step` and `at` (sigma, half_width or percent by kind).
+  double level(std::uint64_t step, const Vec3* at = nullptr) const;
   const NoiseSpec& spec() const { return spec_; }
 
  private:

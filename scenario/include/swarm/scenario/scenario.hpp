@@ -65,6 +65,12 @@ struct NminSpec {
   std::string delta_z = "step_gradient";  // |z(r_k+1) - z(r_k)|: step_gradient | reading_difference
 };
 
+// `strategy.groups:` how many groups a switching swarm holds at once. many: any agent whose
+// switching condition fires asks its free neighbours, so several groups run side by side (Alg.
+// 6.3.1: "the remaining agents continue individual exploration"); one: no agent asks while a
+// peer cooperates, as in the thesis's runs of Sec. 6.3 (one group per trial).
+enum class Groups { one, many };
+
 struct SwitchingParams {
   // Razumikhin switch (Alg. 6.1.4); simplified = the rho = epsilon = 0 form of Sec. 6.3.1.
   int memory = 20;        // r
@@ -73,6 +79,7 @@ struct SwitchingParams {
   double z_min = 0.0;
   bool simplified = true;
   int request_delay = 0;  // steps from the request to the first cooperative step
+  Groups groups = Groups::many;
   // SNR back-switch (Alg. 6.2.1).
   bool switch_back = true;
   double mu = 1.3;
