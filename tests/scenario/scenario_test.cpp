@@ -375,8 +375,6 @@ TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {
   EXPECT_NE(message(with("", "observers: {count: 1, timeout_s: 0}\n")).find("observers.timeout_s"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace swarm::scenario
 
 // strategy.groups (one | many, many by default) and noise regions are read typed; a region whose
 // max is below its min in a coordinate is refused with the key's path.
@@ -402,3 +400,6 @@ TEST(Scenario, TheGroupPolicyAndNoiseRegionsAreReadTyped) {
   }
   EXPECT_THROW((void)parse_scenario(base + "strategy: {type: switching, groups: two}\n", "g.yaml"), ScenarioError);
 }
+
+}  // namespace
+}  // namespace swarm::scenario
