@@ -140,7 +140,7 @@ TEST(FastDdsInterop, DISABLED_AFastDdsReaderReceivesEveryRecordedSampleEqualAndT
 // only, the world waits for the outside agent's first pose, and the lock-step run goes to its end
 // with the outside agent answering every step; its poses and measurements are recorded in full and
 // the run has no invariant violation and no rejected sample.
-// DISABLED (quarantined, issue 19): it failed in 2 of about 8 runs of the interop label on this
+// DISABLED (quarantined, issue 19): it failed in 1 (perhaps 2) of 10 runs of the interop label on this
 // machine at the end of stop 28, and there was no time left to find out why; the failing run's
 // output was not kept. Run it with --gtest_also_run_disabled_tests.
 TEST(FastDdsInterop, DISABLED_AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
