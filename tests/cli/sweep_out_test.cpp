@@ -13,56 +13,14 @@
 #include <vector>
 
 #include "swarm/sweep/table.hpp"
+#include "swarm_cli.hpp"
 
 namespace fs = std::filesystem;
 
+using namespace swarm::testing;
+
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("swarm-sweep-out-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-// Runs `swarm ARGS...`, stdout and stderr captured apart.
-Result run_swarm(const std::vector<std::string>& args) {
-  const fs::path dir = scratch("io");
-  const fs::path out = dir / "out", err = dir / "err";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* o = std::fopen(out.c_str(), "w");
-    std::FILE* e = std::fopen(err.c_str(), "w");
-    if (!o || !e) ::_exit(126);
-    ::dup2(::fileno(o), STDOUT_FILENO);
-    ::dup2(::fileno(e), STDERR_FILENO);
-    std::vector<std::string> argv = {std::string(SWARM_BIN_DIR) + "/swarm"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> a;
-    for (auto& s : argv) a.push_back(s.data());
-    a.push_back(nullptr);
-    ::execv(a[0], a.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove_all(dir);
-  return r;
-}
 
 // One CSV line split at its commas (the table quotes only its last field, the error).
 std::vector<std::string> fields(const std::string& line) {
