@@ -131,12 +131,17 @@ class Rogue {
     if (!o.config.empty()) {
       const dds_entity_t d = dds_create_domain(o.domain, o.config.c_str());
       if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) check(d, "create domain");
+      if (d > 0) domain_entity_ = d;
     }
     participant_ = check(dds_create_participant(o.domain, nullptr, nullptr), "create participant");
   }
   ~Rogue() {
     for (dds_entity_t p : extra_participants_) dds_delete(p);
     dds_delete(participant_);
+    // A domain created with dds_create_domain outlives its participants: delete it too, or its
+    // threads still run (DDS Security's encrypting with OpenSSL) while exit() cleans OpenSSL up,
+    // which crashed the rogue with SIGSEGV after its work in about 1 of 2 secure runs.
+    if (domain_entity_ > 0) dds_delete(domain_entity_);
   }
   Rogue(const Rogue&) = delete;
   Rogue& operator=(const Rogue&) = delete;
@@ -261,6 +266,7 @@ class Rogue {
   std::string identity_;
   std::string partition_;
   dds_domainid_t domain_ = 0;
+  dds_entity_t domain_entity_ = 0;  // the domain created with --config (0: none)
   dds_entity_t participant_ = 0;
   std::vector<dds_entity_t> extra_participants_;
   std::uint32_t expected_readers_ = 1;
