@@ -107,8 +107,8 @@ void add_view(CLI::App& app, int& exit_code) {
       "Watch a run in the browser or in Foxglove: a live one (while it records) or a finished one (a replay).\n"
       "Serves on one port: the page at http://127.0.0.1:PORT/ (the field, the agents with their trails, the\n"
       "groups, the source, readings, SNR and events, with play/pause/seek/speed), and the Foxglove WebSocket\n"
-      "protocol (foxglove.websocket.v1) at ws://127.0.0.1:PORT with JSON-schema channels /swarm/pose,\n"
-      "/swarm/reading, /swarm/measurement, /swarm/group/state, /swarm/group/estimate, /swarm/event,\n"
+      "protocol (foxglove.websocket.v1, or foxglove.sdk.v1) at ws://127.0.0.1:PORT with JSON-schema\n"
+      "channels /swarm/pose, /swarm/reading, /swarm/measurement, /swarm/group/state, /swarm/group/estimate, /swarm/event,\n"
       "/swarm/clock, /swarm/target and a foxglove.SceneUpdate on /swarm/scene. Runs until Ctrl-C.\n"
       "`swarm run --view` does the same for the run it starts. docs/VIEW.md.\n"
       "Exit code: 0 stopped by a signal, 1 failure, 2 no such run, a bad flag or a port that cannot be used.");

@@ -4,13 +4,13 @@ swarm_add_test(view_test SOURCES view_test.cpp
 # `swarm view` in real clients (view_clients.sh): headless Chromium (Debian's chromium) loads the
 # page; Foxglove's own client (@foxglove/ws-protocol, with ws), installed from
 # node/package-lock.json by `npm ci` into the build tree (the fixture test below), speaks
-# foxglove.websocket.v1. The replay of thesis-6.3.2-mu1.3 (a group forms and dissolves) leaves
+# foxglove.websocket.v1 and, under its newer name, foxglove.sdk.v1. The replay of thesis-6.3.2-mu1.3 (a group forms and dissolves) leaves
 # its last screenshot at view-thesis-6.3.2-mu1.3.png in this build folder (docs/view.png is one).
 find_program(SWARM_NODE node)
 find_program(SWARM_NPM npm)
 if(SWARM_NODE AND SWARM_NPM)
   set(node_dir "${CMAKE_CURRENT_BINARY_DIR}/node")
-  foreach(f package.json package-lock.json check_foxglove.mjs)
+  foreach(f package.json package-lock.json check_foxglove.mjs check_refused.mjs)
     configure_file(node/${f} "${node_dir}/${f}" COPYONLY)
   endforeach()
   add_test(NAME ViewNode.InstallsFoxglovesWebSocketClient

@@ -114,6 +114,10 @@ chrome 3000 --screenshot="$work/shot.png" "${url}?step=$shown" >/dev/null
 
 # ---- Foxglove's client ------------------------------------------------------------------------
 node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run"
+# The same protocol under the name of Foxglove's SDK (foxglove_bridge 3.x): every message again.
+node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run" foxglove.sdk.v1
+# A client that offers neither name is refused with a 400 that names both.
+node "$node_dir/check_refused.mjs" "ws://127.0.0.1:$port" mqtt
 
 # ---- bad input --------------------------------------------------------------------------------
 set +e

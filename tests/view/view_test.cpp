@@ -87,6 +87,16 @@ TEST(ViewFoxglove, ParsesSubscribeAndUnsubscribeAndNamesWhatIsWrongWithABadMessa
             std::string::npos);
 }
 
+TEST(ViewFoxglove, AnswersTheFirstOfferedSubprotocolItSpeaksUnderEitherOfItsNamesAndNothingElse) {
+  EXPECT_EQ(foxglove::choose_subprotocol("foxglove.websocket.v1"), "foxglove.websocket.v1");
+  EXPECT_EQ(foxglove::choose_subprotocol("foxglove.sdk.v1"), "foxglove.sdk.v1");
+  EXPECT_EQ(foxglove::choose_subprotocol("foxglove.sdk.v1, foxglove.websocket.v1"), "foxglove.sdk.v1");
+  EXPECT_EQ(foxglove::choose_subprotocol("mqtt,\tfoxglove.websocket.v1 "), "foxglove.websocket.v1");
+  EXPECT_EQ(foxglove::choose_subprotocol("xfoxglove.websocket.v1"), "");
+  EXPECT_EQ(foxglove::choose_subprotocol("foxglove.websocket.v10,foxglove.sdk"), "");
+  EXPECT_EQ(foxglove::choose_subprotocol(""), "");
+}
+
 TEST(ViewTimeline, SetsAGroupsSwitchBackThresholdToMuTimesItsSnrRcStepsAfterItsFirstEstimate) {
   Timeline t;
   t.set_switching(1.3, 2);

@@ -299,4 +299,16 @@ std::vector<Message> messages_at(const Timeline& t, std::int64_t step, const Run
   return out;
 }
 
+std::string choose_subprotocol(std::string_view offered) {
+  while (!offered.empty()) {
+    const std::size_t comma = offered.find(',');
+    std::string_view token = offered.substr(0, comma);
+    offered = comma == std::string_view::npos ? std::string_view{} : offered.substr(comma + 1);
+    while (!token.empty() && (token.front() == ' ' || token.front() == '\t')) token.remove_prefix(1);
+    while (!token.empty() && (token.back() == ' ' || token.back() == '\t')) token.remove_suffix(1);
+    if (token == kSubprotocol || token == kSdkSubprotocol) return std::string(token);
+  }
+  return {};
+}
+
 }  // namespace swarm::view::foxglove

@@ -54,10 +54,10 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
  public:
   FoxgloveSession(tcp::socket&& socket, Shared& sh) : ws_(std::move(socket)), sh_(sh), timer_(ws_.get_executor()) {}
 
-  void start(http::request<http::string_body> req) {
+  void start(http::request<http::string_body> req, std::string subprotocol) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
-      res.set(http::field::sec_websocket_protocol, foxglove::kSubprotocol);
+    ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::response_type& res) {
+      res.set(http::field::sec_websocket_protocol, subprotocol);
       res.set(http::field::server, "swarm view");
     }));
     ws_.async_accept(req, beast::bind_front_handler(&FoxgloveSession::on_accept, shared_from_this()));
@@ -222,15 +222,15 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (ec) return;
     ++sh_.requests;
     if (websocket::is_upgrade(req_)) {
-      const std::string protocols(req_[http::field::sec_websocket_protocol]);
-      if (protocols.find(foxglove::kSubprotocol) == std::string::npos) {
+      std::string subprotocol = foxglove::choose_subprotocol(std::string(req_[http::field::sec_websocket_protocol]));
+      if (subprotocol.empty()) {
         respond(http::status::bad_request, "text/plain",
                 std::string("swarm view speaks WebSocket only as the Foxglove WebSocket protocol: ask for the subprotocol ") +
-                    foxglove::kSubprotocol + "\n");
+                    foxglove::kSubprotocol + " (or " + foxglove::kSdkSubprotocol + ")\n");
         return;
       }
       stream_.expires_never();
-      std::make_shared<FoxgloveSession>(stream_.release_socket(), sh_)->start(std::move(req_));
+      std::make_shared<FoxgloveSession>(stream_.release_socket(), sh_)->start(std::move(req_), std::move(subprotocol));
       return;
     }
     route();

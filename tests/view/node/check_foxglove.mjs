@@ -1,7 +1,9 @@
 // Speaks the Foxglove WebSocket protocol to `swarm view` with Foxglove's own client
 // (@foxglove/ws-protocol over the ws package), subscribes to every channel it advertises, and
 // compares what arrives with the run's database (through the sqlite3 command).
-//   node check_foxglove.mjs WS_URL RUN_DIR
+//   node check_foxglove.mjs WS_URL RUN_DIR [SUBPROTOCOL]
+// SUBPROTOCOL: the one the client asks for, foxglove.websocket.v1 (the client's own, default) or
+// foxglove.sdk.v1 (the same protocol under the name of Foxglove's SDK and foxglove_bridge 3.x).
 // Exit 0 when every check passes; prints each failure and exits 1 otherwise.
 import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports come as the default
 import WebSocket from "ws";
@@ -9,9 +11,9 @@ import { execFileSync } from "node:child_process";
 import path from "node:path";
 
 const { FoxgloveClient } = wsProtocol;
-const [url, runDir] = process.argv.slice(2);
+const [url, runDir, subprotocol = FoxgloveClient.SUPPORTED_SUBPROTOCOL] = process.argv.slice(2);
 if (!url || !runDir) {
-  console.error("usage: node check_foxglove.mjs WS_URL RUN_DIR");
+  console.error("usage: node check_foxglove.mjs WS_URL RUN_DIR [SUBPROTOCOL]");
   process.exit(2);
 }
 const db = path.join(runDir, "run.db");
@@ -42,7 +44,7 @@ for (const [topic, table] of Object.entries(tables)) expected.set(topic, sql(`SE
 expected.set("/swarm/scene", sql("SELECT count(DISTINCT step) AS n FROM poses")[0].n);
 check(expected.get("/swarm/pose") > 0, "the run database has poses");
 
-const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+const ws = new WebSocket(url, [subprotocol]);
 const client = new FoxgloveClient({ ws });
 let serverInfo = null;
 const channels = new Map();  // id -> channel
@@ -83,7 +85,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
 function report(why) {
   if (why) failures.push(why);
   check(serverInfo && serverInfo.name.startsWith("swarm view"), "serverInfo names the server");
-  check(ws.protocol === "foxglove.websocket.v1", `the server chose the subprotocol (${ws.protocol})`);
+  check(ws.protocol === subprotocol, `the server chose the subprotocol asked for, ${subprotocol} (it chose ${ws.protocol})`);
   const topics = [...channels.values()].map((c) => c.topic).sort();
   check(JSON.stringify(topics) === JSON.stringify([...expected.keys()].sort()), `advertised: ${topics.join(" ")}`);
   for (const c of channels.values()) {

@@ -18,6 +18,14 @@
 namespace swarm::view::foxglove {
 
 inline constexpr const char* kSubprotocol = "foxglove.websocket.v1";
+// The same protocol under the name Foxglove's SDK (foxglove_bridge 3.x) uses; today it is
+// identical to foxglove.websocket.v1 but for its name (foxglove/ws-protocol's own stance).
+inline constexpr const char* kSdkSubprotocol = "foxglove.sdk.v1";
+
+// The subprotocol the server answers to a client's Sec-WebSocket-Protocol header (a comma
+// separated list, RFC 6455 sec. 4.2.2): the first one it offers that this server speaks, compared
+// token by token (so "xfoxglove.websocket.v1" is not taken for it); "" when it offers none.
+std::string choose_subprotocol(std::string_view offered);
 inline constexpr std::uint8_t kMessageDataOpcode = 0x01;
 
 // The channels, with ids 1..9 in this order.

@@ -2,7 +2,7 @@
 // The server of `swarm view`: one HTTP and WebSocket port (Boost.Beast over Boost.Asio, one
 // thread). HTTP: the page at / (view/src/page.cpp, embedded, nothing fetched from elsewhere),
 // GET /api/info (the run's fixed picture) and GET /api/frames?from=STEP&max=N (the frames from
-// STEP). WebSocket with the subprotocol foxglove.websocket.v1: the Foxglove WebSocket protocol
+// STEP). WebSocket with the subprotocol foxglove.websocket.v1 (or foxglove.sdk.v1): the Foxglove WebSocket protocol
 // (foxglove.hpp); each connection plays the run from step 0 from its first subscription, at
 // `rate` steps/s for a finished run, at the run's own pace for a live one. docs/VIEW.md.
 #include <chrono>
