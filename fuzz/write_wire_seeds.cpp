@@ -1,6 +1,6 @@
 // Writes the wire fuzzer's seeds into DIR: for every topic, a sample as a 4-agent lock-step run
 // writes it (values like those of tests/sim and a bowl run's run.db) from the writer allowed to
-// write it, and the attacks of issue 17 (forged pose of another agent, clock stop and jump, NaN
+// write it, and the hostile peer's attacks (tests/hostile: forged pose of another agent, clock stop and jump, NaN
 // group estimate, group seq 2^64-1, incarnation + 1, phantom agents, oversized strings), each
 // serialized the way a Cyclone writer sends it. Usage: write_wire_seeds DIR
 #include <cmath>
@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
             rec(Topic::reading, 0, "field_service", reading(0)), rec(Topic::measurement, 1, "agent-0", measurement(0)),
             rec(Topic::group_estimate, 1, "agent-0", estimate(4.2)), rec(Topic::event, 2, "launcher", event(0xFFFFFFF0u, 1)));
 
-  // The attacks of issue 17.
+  // The hostile peer's attacks (tests/hostile/rogue.cpp).
   msg::Pose at_source = pose(0);
   at_source.position = Vec3(10, 10, 0);
   seeds.add("attack_forged_pose", rec(Topic::pose, 0, "agent-1", at_source), rec(Topic::pose, 1, "", at_source));

@@ -1,5 +1,5 @@
 // `swarm bench --quick --json` as CI runs it: it works, prints one JSON object with every figure
-// of issue 8 that the quick subset measures, and each figure is a sane number. No timing
+// that the quick subset measures, and each figure is a sane number. No timing
 // assertions: these are benchmarks on a shared machine, not timed tests.
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -462,9 +462,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
            !runtime::stop_requested()) {
       observer.poll(std::chrono::milliseconds(20));
       // The world may already be stepping (it waits for the recorder, not for us): a planned fault
-      // at step k must fire at k, not once the last wave is seen (seen: step 268 for a kill at 120).
-      // Live commands still wait for the whole swarm: a pause taken now stopped an agent that
-      // was still being discovered, and the run crawled (seen in CI).
+      // at step k must fire at k, not once the last wave is seen. Live commands still wait for
+      // the whole swarm: a pause of an agent that is still being discovered holds its discovery
+      // up, and the run crawls.
       injector.poll(observer, false);
       progress.update(startup_progress(observer.poses().size(), static_cast<std::size_t>(n), elapsed()));
     }

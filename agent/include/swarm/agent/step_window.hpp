@@ -4,7 +4,7 @@
 // The agent keeps short histories (a peer's poses, the group's measurements and estimates of
 // the last few steps). A std::map allocates a node per step and frees one per step; here the
 // slots are reused, and copying a message into a reused slot reuses its vectors' capacity, so
-// the steady state allocates nothing (issue 9's sweep speed). Semantics as the map it replaces
+// the steady state allocates nothing (a sweep's episodes run millions of steps). Semantics as the map it replaces
 // with pruning to the newest K entries: putting a step older than every kept one into a full
 // window keeps nothing.
 #include <array>

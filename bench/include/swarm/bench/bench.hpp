@@ -1,6 +1,6 @@
 #pragma once
 // `swarm bench`: swarm's figures beside raw Cyclone DDS, measured in the same run
-// (issue 8; README "Performance"). Every figure comes with the command-line pattern that made it
+// (README "Performance"). Every figure comes with the command-line pattern that made it
 // and, where plain DDS has the same pattern, the raw figure and the ratio.
 #include <nlohmann/json.hpp>
 
