@@ -4,11 +4,11 @@ add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE swarm_launcher swarm_runtime swarm_dds swarm_security)
+  PRIVATE swarm_core swarm_launcher swarm_runtime swarm_dds swarm_security)
 
 # swarm-bench-raw: the raw DDS baseline (C API and the generated types only).
 add_executable(swarm-bench-raw raw_dds.cpp)
-target_link_libraries(swarm-bench-raw PRIVATE swarm_idl)
+target_link_libraries(swarm-bench-raw PRIVATE swarm_idl swarm_core)
 
 # Micro-benchmarks of the pure core.
 if(SWARM_BUILD_BENCH)

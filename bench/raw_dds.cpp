@@ -23,6 +23,8 @@
 // Reliable QoS throughout; ping/pong keep last 1, volatile; mesh keep last 1, transient-local.
 // The DDS configuration is CYCLONEDDS_URI (swarm bench exports the shipped loopback-only file).
 #include <dds/dds.h>
+
+#include "swarm/core/quantile.hpp"
 #include <signal.h>
 #include <unistd.h>
 
@@ -197,11 +199,7 @@ int run_ping(const Args& a) {
       err.push_back(std::abs(us - a.delay_ms * 1000.0));
     }
   }
-  std::sort(rtt.begin(), rtt.end());
-  std::sort(err.begin(), err.end());
-  const auto pct = [](const std::vector<double>& v, double p) {
-    return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-  };
+  const auto pct = [](const std::vector<double>& v, double p) { return swarm::core::quantile(v, p).value_or(0.0); };
   std::printf("{\"median_us\": %.2f, \"p99_us\": %.2f, \"abs_error_p50_us\": %.2f, \"abs_error_p99_us\": %.2f, "
               "\"samples\": %zu, \"lost\": %d, \"rss_mb\": %.2f}\n",
               pct(rtt, 0.5), pct(rtt, 0.99), pct(err, 0.5), pct(err, 0.99), rtt.size(), lost, rss_mb());

@@ -3,4 +3,4 @@
 add_library(swarm_reproduce STATIC src/reproduce.cpp src/render.cpp)
 target_include_directories(swarm_reproduce PUBLIC include)
 target_link_libraries(swarm_reproduce PUBLIC swarm_thesis nlohmann_json::nlohmann_json
-  PRIVATE swarm_sweep swarm_scenario swarm_runtime Threads::Threads)
+  PRIVATE swarm_core swarm_sweep swarm_scenario swarm_runtime Threads::Threads)

@@ -3,4 +3,4 @@
 add_library(swarm_sweep STATIC src/episodes.cpp src/table.cpp)
 target_include_directories(swarm_sweep PUBLIC include)
 target_link_libraries(swarm_sweep PUBLIC nlohmann_json::nlohmann_json swarm_scenario swarm_tracking swarm_surface
-  PRIVATE swarm_sim swarm_launcher swarm_report swarm_runtime swarm_field Threads::Threads)
+  PRIVATE swarm_core swarm_sim swarm_launcher swarm_report swarm_runtime swarm_field Threads::Threads)

@@ -1,17 +1,12 @@
 #pragma once
-// Order statistics of a sample (pure).
-#include <algorithm>
-#include <cstddef>
+// The bench's figures of a sample: core::quantile (linear interpolation, the definition every
+// swarm figure uses), with 0 for an empty sample as the bench's tables print it.
 #include <vector>
+
+#include "swarm/core/quantile.hpp"
 
 namespace swarm::bench {
 
-// The q-quantile (0 <= q <= 1) by the nearest-rank rule; 0 for an empty sample.
-inline double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size()));
-  return v[std::min(v.size() - 1, i)];
-}
+inline double quantile(const std::vector<double>& v, double q) { return core::quantile(v, q).value_or(0.0); }
 
 }  // namespace swarm::bench

@@ -1,3 +1,4 @@
+#include "swarm/core/quantile.hpp"
 #include "swarm/launcher/run.hpp"
 
 #include <signal.h>
@@ -144,8 +145,8 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
     } else {
       std::vector<double> v;
       for (auto& x : d) v.push_back(x.second);
-      std::sort(v.begin(), v.end());
-      std::snprintf(buf, sizeof buf, " min %.2f median %.2f max %.2f", v.front(), v[v.size() / 2], v.back());
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      std::snprintf(buf, sizeof buf, " min %.2f median %.2f max %.2f", *lo, core::median(v).value_or(*lo), *hi);
       s << buf;
     }
   }
@@ -616,7 +617,6 @@ RunOutcome run_scenario(const RunOptions& opts) {
   json faults = json::array();
   for (const auto& e : observer.events())
     if (e.kind.rfind("fault", 0) == 0) faults.push_back({{"step", e.step}, {"kind", e.kind}, {"detail", json::parse(e.detail, nullptr, false)}});
-  std::sort(rss.begin(), rss.end());
 
   // Samples the processes' ingress checks rejected (docs/SECURITY.md), from their reports.
   json rejected = {{"total", 0}, {"by", json::array()}};
@@ -666,8 +666,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
                     {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
       {"startup",
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
-        {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(rss[rss.size() / 2])},
-        {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(rss.back())}}},
+        {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(*core::median(rss))},
+        {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(*std::max_element(rss.begin(), rss.end()))}}},
       {"isolation", isolation_summary},
       {"security", secure ? json{{"mode", "secure"}, {"credentials_dir", credentials->dir().string()}, {"credentials_s", credentials_s}}
                           : json{{"mode", "plain"}}},

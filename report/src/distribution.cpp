@@ -1,4 +1,5 @@
 // Histograms of a sweep's figures (report/distribution.hpp).
+#include "swarm/core/quantile.hpp"
 #include "swarm/report/distribution.hpp"
 
 #include <algorithm>
@@ -14,11 +15,7 @@ namespace {
 constexpr double kLeft = 80, kRight = 30, kTop = 50, kBottom = 60;
 constexpr Rgb kBars{0.25, 0.45, 0.75}, kMedian{0.1, 0.1, 0.1}, kThesis{0.85, 0.35, 0.1};
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median(const std::vector<double>& v) { return core::median(v).value_or(std::nan("")); }
 
 std::string number(double v) {
   char b[32];

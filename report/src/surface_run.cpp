@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "swarm/core/quantile.hpp"
 #include "tracking_run.hpp"
 
 namespace swarm::report {
@@ -21,10 +22,7 @@ nlohmann::json surface_summary(const surface::SurfaceEpisode& e, double level) {
     dv.push_back(std::abs(e.direction_error[k]));
     within += dv.back() <= 20.0;
   }
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
+  const auto median = [](const std::vector<double>& v) { return core::median(v).value_or(0.0); };
   const auto& last = e.steps.back();
   return {{"steps", n},
           {"from_step", from < n ? e.steps[from].k : 0},

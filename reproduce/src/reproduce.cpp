@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sweep/episodes.hpp"
@@ -50,9 +51,9 @@ Measured measure(std::vector<double> v, std::size_t of, bool rate) {
     m.value = m.p10 = m.p90 = of ? k / static_cast<double>(of) : std::nan("");
     return m;
   }
-  m.value = sweep::quantile(v, 0.5);
-  m.p10 = sweep::quantile(v, 0.1);
-  m.p90 = sweep::quantile(v, 0.9);
+  m.value = core::median(v).value_or(std::nan(""));
+  m.p10 = core::quantile(v, 0.1).value_or(std::nan(""));
+  m.p90 = core::quantile(v, 0.9).value_or(std::nan(""));
   return m;
 }
 

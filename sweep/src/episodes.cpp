@@ -1,5 +1,7 @@
 #include "swarm/sweep/episodes.hpp"
 
+#include "swarm/core/quantile.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -18,18 +20,10 @@ namespace swarm::sweep {
 
 bool is_mission(const std::string& type) { return type == "track_bearing" || type == "surface_curve"; }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 nlohmann::json dist(const std::vector<double>& v) {
   if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
-  return {{"n", v.size()}, {"median", quantile(v, 0.5)}, {"p90", quantile(v, 0.9)},
+  const auto number = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
+  return {{"n", v.size()}, {"median", number(core::median(v))}, {"p90", number(core::quantile(v, 0.9))},
           {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
 }
 

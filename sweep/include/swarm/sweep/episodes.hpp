@@ -77,8 +77,7 @@ EpisodeSummary run_dds(const DdsEpisode& e);
 // track: a track_bearing run (its summary's "tracking" figures), else surface_curve ("surface").
 MissionSummary run_mission_dds(const DdsEpisode& e, bool track);
 
-// Distributions of a sweep's figures.
-double quantile(std::vector<double> v, double q);  // linear interpolation; NaN for no values
+// Distributions of a sweep's figures (core::quantile's medians and p90s):
 // {"n", "median", "p90", "min", "max"} ({"n": 0, "median": null, "p90": null} for no values).
 nlohmann::json dist(const std::vector<double>& v);
 // Runs `worker` on `jobs` threads and waits for all of them.
