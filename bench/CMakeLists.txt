@@ -1,6 +1,6 @@
 # swarm_bench: `swarm bench` as a library (cli/cmd_bench.cpp is its shell): swarm's figures beside
 # raw Cyclone DDS, measured in the same run (README "Performance").
-add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp)
+add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp src/ddsperf.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json
@@ -27,4 +27,5 @@ if(SWARM_BUILD_TESTS)
     LABELS integration
     TIMEOUT 180)
   add_dependencies(bench_tests swarm swarm-bench-raw swarm-agent swarm-field-service swarm-recorder)
+  swarm_add_test(bench_unit_tests SOURCES tests/ddsperf_test.cpp LIBS swarm_bench nlohmann_json::nlohmann_json)
 endif()

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "probes.hpp"
+#include "swarm/bench/ddsperf.hpp"
 #include "stats.hpp"
 #include "swarm/dds/config.hpp"
 #include "swarm/launcher/run.hpp"
@@ -42,6 +43,16 @@ json read_json(const fs::path& p) {
 }
 
 // The last line of a file that parses as a JSON object (a tool's result line).
+// The first executable called `name` on PATH; "" when there is none.
+std::string find_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':'))
+    if (!dir.empty() && ::access((fs::path(dir) / name).c_str(), X_OK) == 0) return (fs::path(dir) / name).string();
+  return "";
+}
+
 json last_json_line(const fs::path& p) {
   std::ifstream f(p);
   std::string line;
@@ -151,6 +162,35 @@ class Bench {
     sup.stop_all(std::chrono::milliseconds(2000));
     json r = last_json_line(out);
     if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping" + tag + ".err)");
+    return r;
+  }
+
+  // Cyclone's own ping-pong (ddsperf, Debian's cyclonedds-tools) for `seconds`, in `mode`
+  // (listener: the sample is answered in the thread that received it; waitset: from an
+  // application thread), with the run's configuration: the machine's best round trip.
+  json ddsperf_pingpong(double seconds, const std::string& mode) const {
+    const std::string exe = find_in_path("ddsperf");
+    if (exe.empty()) return {{"error", "ddsperf not found on PATH (Debian's cyclonedds-tools installs it)"}};
+    runtime::DomainLease lease;
+    const std::string d = std::to_string(lease.domain());
+    const std::string secs = std::to_string(static_cast<int>(std::ceil(seconds)));
+    const std::string pong_secs = std::to_string(static_cast<int>(std::ceil(seconds)) + 5);
+    launcher::Supervisor sup;
+    sup.start(child("ddsperf-pong-" + mode, {exe, "-i", d, "-D", pong_secs, "pong", mode}, 2));
+    const std::string name = "ddsperf-ping-" + mode;
+    sup.start(child(name, {exe, "-i", d, "-D", secs, "ping", mode}, 2));
+    bool done = false;
+    for (const auto deadline = Clock::now() + std::chrono::duration<double>(seconds + 30.0); !done && Clock::now() < deadline;) {
+      for (const auto& e : sup.poll()) done = done || e.name == name;
+      if (runtime::stop_requested()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    sup.stop_all(std::chrono::milliseconds(2000));
+    std::ifstream f(dir_ / (name + ".out"));
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    json r = parse_ddsperf_ping(text);
+    if (!done && !r.contains("error")) r["warning"] = "ddsperf ping did not end in time";
+    if (r.contains("error")) r["error"] = r["error"].get<std::string>() + " (see " + (dir_ / (name + ".out")).string() + ")";
     return r;
   }
 
@@ -337,12 +377,25 @@ json run_bench(const BenchOptions& options) {
     result["raw_roundtrip_us"] = {{"median", raw["median_us"]}, {"p99", raw["p99_us"]}, {"samples", raw["samples"]}};
   }
   if (b.want("roundtrip")) {
+    // The machine's limit: Cyclone's own ddsperf, both receive paths (listener: taken in the
+    // receiving thread; waitset: handed to an application thread, as swarm's processes do).
+    json limit = json::object();
+    for (const std::string mode : {"listener", "waitset"}) {
+      b.say("ddsperf ping/pong (Cyclone's own), " + mode + " ...");
+      limit[mode] = b.ddsperf_pingpong(quick ? 3.0 : 10.0, mode);
+    }
+    result["ddsperf_roundtrip_us"] = limit;
     b.say("pose -> reading round trip through swarm-field-service ...");
     const RoundTrips rt = b.field_service_round_trips("roundtrip", 0.0, quick ? 500 : 5000, quick ? 50 : 200);
     const double med = quantile(rt.rtt_us, 0.5), p99 = quantile(rt.rtt_us, 0.99);
     result["roundtrip_us"] = {{"median", med}, {"p99", p99}, {"samples", rt.rtt_us.size()}, {"lost", rt.lost}};
     result["ratio_median"] = ratio(med, raw["median_us"].get<double>());
     result["ratio_p99"] = ratio(p99, raw["p99_us"].get<double>());
+    const json& best = limit["listener"];
+    if (best.contains("median_us")) {
+      result["ratio_median_ddsperf"] = ratio(med, best["median_us"].get<double>());
+      result["ratio_p99_ddsperf"] = ratio(p99, best["p99_us"].get<double>());
+    }
   }
 
   // (b) injected latency accuracy.
@@ -563,6 +616,19 @@ std::string format_bench(const json& r) {
     const auto& w = r["raw_roundtrip_us"];
     row("(a) pose->reading round trip median, us", num(s["median"], "%.1f"), num(w["median"], "%.1f"), num(r["ratio_median"], "%.2f"), "ratio <= 2");
     row("    p99, us", num(s["p99"], "%.1f"), num(w["p99"], "%.1f"), num(r["ratio_p99"], "%.2f"), "");
+    if (r.contains("ddsperf_roundtrip_us"))
+      for (const auto& [mode, d] : r["ddsperf_roundtrip_us"].items()) {
+        if (d.contains("error")) {
+          row("    ddsperf " + mode, d["error"].get<std::string>(), "", "", "");
+          continue;
+        }
+        const bool best = mode == "listener";
+        row("    vs ddsperf " + mode + ": median / p99, us", num(s["median"], "%.1f") + " / " + num(s["p99"], "%.1f"),
+            num(d["median_us"], "%.1f") + " / " + num(d["p99_us"], "%.1f"),
+            best ? num(r.value("ratio_median_ddsperf", json(nullptr)), "%.2f") + " / " + num(r.value("ratio_p99_ddsperf", json(nullptr)), "%.2f")
+                 : "",
+            best ? "<= 1.5 / <= 2" : "");
+      }
   }
   if (r.contains("latency_accuracy"))
     for (const auto& [k, v] : r["latency_accuracy"].items()) {

@@ -74,6 +74,14 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
   expect_number(r, "raw_roundtrip_us/p99", 0.0, 1e7);
   expect_number(r, "ratio_median", 0.0, 1e4);
   EXPECT_LE(r["roundtrip_us"]["median"].get<double>(), r["roundtrip_us"]["p99"].get<double>());
+  // ... and beside Cyclone's own ddsperf ping-pong (deploy/install-deps.sh installs cyclonedds-tools).
+  for (const char* mode : {"listener", "waitset"}) {
+    const std::string k = std::string("ddsperf_roundtrip_us/") + mode;
+    expect_number(r, k + "/median_us", 0.0, 1e6);
+    expect_number(r, k + "/p99_us", 0.0, 1e7);
+    expect_number(r, k + "/roundtrips", 1.0, 1e9);
+  }
+  expect_number(r, "ratio_median_ddsperf", 0.0, 1e5);
   // (b) injected latency accuracy (quick: 1 ms only).
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p50", -1e-9, 1e6);
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p99", -1e-9, 1e7);
