@@ -77,6 +77,23 @@ bool wait_for_steps(dds::Reader<msg::Pose>& poses, std::uint32_t n, msg::Step st
   return false;
 }
 
+// Waits until agent `id` is up (the reader has its start pose) and the world has published a
+// clock sample after that (the world's clock goes out at least once a second while it waits for
+// its agents, so the agent, which was up first, has heard the world by then).
+bool wait_for_agent_and_clock(dds::Reader<msg::Pose>& poses, dds::Reader<msg::Clock>& clock, msg::AgentId id,
+                              std::chrono::seconds timeout) {
+  bool agent_up = false;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : poses.take()) agent_up = agent_up || (s.valid && s.data.agent_id == id);
+    bool clocked = false;
+    for (const auto& s : clock.take()) clocked = clocked || s.valid;
+    if (agent_up && clocked) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST(SwarmRun, BowlDemoReachesTheSourceWithFourProcessesAndLeavesNothingRunning) {
@@ -269,6 +286,9 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   const runtime::DomainLease domain;
   const std::vector<std::string> common = {"--scenario", scenario_path("bowl"), "--agents", "2", "--run-dir", dir,
                                            "--domain", std::to_string(domain.domain())};
+  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Reader<msg::Pose> poses(p);
+  dds::Reader<msg::Clock> clock(p);
   auto with = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), common.begin(), common.end());
     return argv;
@@ -286,8 +306,9 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
       }
     }
   } cleanup{&agent, &field};
-  // Let the agent hear the waiting world's clock (step 0), then silence the world for 3 s.
-  std::this_thread::sleep_for(3s);
+  // Once the agent is up and has heard the waiting world's clock (step 0), silence the world for
+  // three times the agent's --world-timeout: the agent must still be there.
+  ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
   int status = 0;
   ASSERT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0) << "the agent exited before the world went silent";
   ::kill(field.pid, SIGSTOP);
@@ -323,6 +344,7 @@ TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWitho
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Pose> poses(p);
+  dds::Reader<msg::Clock> clock(p);
   const std::vector<std::string> common = {"--scenario", file, "--run-dir", dir, "--domain", std::to_string(domain.domain())};
   auto with = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), common.begin(), common.end());
@@ -343,7 +365,7 @@ TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWitho
   } cleanup{{&first, &second, &field}};
 
   // 1. The world waits for agent 1, which is not there: agent 0 waits too, without using the CPU.
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
   const double cpu0 = cpu_seconds(first.pid);
   std::this_thread::sleep_for(2s);
   const double waiting_cpu = cpu_seconds(first.pid) - cpu0;
