@@ -289,6 +289,12 @@ HelpRequest AgentLogic::size_request() {
     std::snprintf(why, sizeof why, "N_min %d (N > %.4f; sigma %.1f, |dz| %.1f)", c.n_min, c.bound,
                   std::sqrt(c.noise_variance), c.delta_z);
     h.reason = why;
+    // Alg. 4.4.4: with fewer agents than N_min, all of them form the group. The request never
+    // asks for more agents than the swarm has (the wire refuses such a request or switch).
+    if (h.n_min > all) {
+      h.n_min = all;
+      h.reason += ": more than the " + std::to_string(all) + " agents, every agent joins";
+    }
   } else {
     h.n_min = all;
     h.reason = "N_min not feasible (" + c.why + "): every agent joins";
