@@ -347,7 +347,7 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
     if (w.simplified && (w.rho > 0 || w.epsilon > 0))
       m.fail_at("simplified", "the simplified condition (Sec. 6.3.1) is rho = epsilon = 0");
     w.request_delay = static_cast<int>(m.unsigned_integer("request_delay", 0, 0, kMaxWindowSteps));
-    w.groups = m.choice("groups", "one", {"one", "many"}, "group policy") == "many" ? Groups::many : Groups::one;
+    w.groups = m.choice("groups", "many", {"one", "many"}, "group policy") == "many" ? Groups::many : Groups::one;
   }
   w.switch_back = m.boolean("switch_back", individual_phase);
   w.mu = m.number("mu", w.mu, Range::Positive);

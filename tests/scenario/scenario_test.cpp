@@ -376,15 +376,15 @@ TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {
 }
 
 
-// strategy.groups (one | many, one by default) and noise regions are read typed; a region whose
+// strategy.groups (one | many, many by default) and noise regions are read typed; a region whose
 // max is below its min in a coordinate is refused with the key's path.
 TEST(Scenario, TheGroupPolicyAndNoiseRegionsAreReadTyped) {
   const std::string base =
       "field: {kind: bowl}\nagents: {count: 4, region: {min: [0, 0], max: [1, 1]}}\n";
-  const Scenario one = parse_scenario(base + "strategy: {type: switching}\n", "g.yaml");
-  EXPECT_EQ(one.strategy.switching.groups, Groups::one);
-  const Scenario many = parse_scenario(base + "strategy: {type: switching, groups: many}\n", "g.yaml");
+  const Scenario many = parse_scenario(base + "strategy: {type: switching}\n", "g.yaml");
   EXPECT_EQ(many.strategy.switching.groups, Groups::many);
+  const Scenario one = parse_scenario(base + "strategy: {type: switching, groups: one}\n", "g.yaml");
+  EXPECT_EQ(one.strategy.switching.groups, Groups::one);
   const Scenario r = parse_scenario(
       base + "noise: {kind: gaussian, sigma: 0.1, regions: [{min: [0, -1], max: [2, 1], sigma: 3}]}\n", "r.yaml");
   ASSERT_EQ(r.world.noise.regions.size(), 1u);

@@ -65,11 +65,10 @@ struct NminSpec {
   std::string delta_z = "step_gradient";  // |z(r_k+1) - z(r_k)|: step_gradient | reading_difference
 };
 
-// `strategy.groups:` how many groups a switching swarm holds at once. one (the default): no
-// agent asks while a peer cooperates, as in the thesis's runs of Sec. 6.3 (one group per trial);
-// many: any agent whose switching condition fires asks its free neighbours, so several groups
-// can run side by side (Alg. 6.3.1). Not yet reproducible over DDS: a request made while another
-// group runs makes a process run part from the in-process one (docs/SCENARIOS.md).
+// `strategy.groups:` how many groups a switching swarm holds at once. many (the default): any
+// agent whose switching condition fires asks its free neighbours, so several groups can run side
+// by side (Alg. 6.3.1), each dissolving on its own SNR condition; one: no agent asks while a peer
+// cooperates, the thesis's runs of Sec. 6.3 (one group per trial), kept selectable.
 enum class Groups { one, many };
 
 struct SwitchingParams {
@@ -80,7 +79,7 @@ struct SwitchingParams {
   double z_min = 0.0;
   bool simplified = true;
   int request_delay = 0;  // steps from the request to the first cooperative step
-  Groups groups = Groups::one;
+  Groups groups = Groups::many;
   // SNR back-switch (Alg. 6.2.1).
   bool switch_back = true;
   double mu = 1.3;
