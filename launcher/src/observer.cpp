@@ -81,8 +81,8 @@ void Observer::on_group_state(const msg::GroupState& g) {
   rec.changes.push_back(g.change + " at step " + std::to_string(g.step) + (g.reason.empty() ? "" : ": " + g.reason));
   if (g.dissolved) {
     rec.dissolved_step = g.step;
-    for (auto m : g.members)
-      if (member_of_[m] == g.group_id) member_of_.erase(m);
+    for (auto m : g.members)  // (every member announces a dissolve: look up, never insert)
+      if (const auto it = member_of_.find(m); it != member_of_.end() && it->second == g.group_id) member_of_.erase(it);
     return;
   }
   for (auto [agent, gid] : std::map<msg::AgentId, msg::GroupId>(member_of_))
@@ -90,7 +90,8 @@ void Observer::on_group_state(const msg::GroupState& g) {
       member_of_.erase(agent);
   for (auto m : g.members) {
     auto it = member_of_.find(m);
-    if (it != member_of_.end() && it->second != g.group_id && !groups_[it->second].dissolved_step)
+    const auto other = it == member_of_.end() ? groups_.end() : groups_.find(it->second);
+    if (other != groups_.end() && other->first != g.group_id && !other->second.dissolved_step)
       violations_.push_back("agent " + std::to_string(m) + " in groups " + std::to_string(it->second) + " and " +
                             std::to_string(g.group_id) + " at once");
     member_of_[m] = g.group_id;

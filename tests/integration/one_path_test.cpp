@@ -131,7 +131,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"thesis-6.3.1-r60", 5}, Case{"thesis-6.3.2-mu1.1", 5}, Case{"thesis-6.3.2-mu1.3", 5},
                       Case{"thesis-6.3.3-p0.90", 5}, Case{"thesis-6.3.3-p0.91", 5}, Case{"thesis-6.4.5-pair", 3},
                       Case{"thesis-6.4.5-four", 3}, Case{"thesis-6.4.5-switching", 3}, Case{"tracking-two-targets", 3},
-                      Case{"thesis-7.4-cylinder", 2}, Case{"thesis-7.4-ellipsoid", 2}),
+                      Case{"thesis-7.4-cylinder", 2}, Case{"thesis-7.4-ellipsoid", 2},
+                      // strategy.groups: many at 24 agents: several groups at once (about 40-120 s).
+                      Case{"many-groups-24", 1}),
     [](const ::testing::TestParamInfo<Case>& i) {
       std::string n = i.param.scenario;
       for (char& ch : n)
