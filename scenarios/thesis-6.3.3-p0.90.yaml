@@ -29,6 +29,7 @@ strategy:
   perturbation: 0.05
   memory: 5
   request_delay: 1
+  groups: one  # the thesis's trial: one group; the other agents never ask (Sec. 6.3.3)
   switch_back: false
   filter: kalman
   Q: 1
