@@ -80,9 +80,11 @@ TEST(ManyGroups, SeveralDisjointGroupsRunAtOnceAndEachDissolvesOnItsOwn) {
   EXPECT_GE(alone, 2u);
   // Every dissolution is a group's own SNR back-switch.
   for (const auto& g : r.groups) {
-    if (g.kind == "dissolved") EXPECT_NE(g.reason.find("SNR"), std::string::npos) << g.reason;
+    if (g.kind == "dissolved") {
+      EXPECT_NE(g.reason.find("SNR"), std::string::npos) << g.reason;
+    }
   }
-  // Groups of N_min = 3 form: most of the swarm is never in one group.
+  // Small groups of their own N_min (3-5 agents) form, not one group of everyone.
   std::size_t small = 0;
   for (const auto& g : r.groups) small += g.kind == "committed" && g.members.size() <= 5;
   EXPECT_GE(small, 3u);

@@ -38,8 +38,8 @@ void expect_same_run(const sim::EpisodeResult& a, const sim::EpisodeResult& b, c
   EXPECT_EQ(b.forced_steps, 0u) << what;
 }
 
-void check_orders(const std::string& name, std::initializer_list<std::uint64_t> seeds) {
-  scenario::Scenario s = swarm::testing::shipped(name);
+void check_orders(scenario::Scenario s, std::initializer_list<std::uint64_t> seeds) {
+  const std::string name = s.name;
   for (const std::uint64_t seed : seeds) {
     s.seed = seed;
     const sim::EpisodeResult fixed = sim::run_episode(s);
@@ -49,6 +49,10 @@ void check_orders(const std::string& name, std::initializer_list<std::uint64_t> 
       expect_same_run(fixed, sim::run_episode(s, o), name + " seed " + std::to_string(seed) + ", order " + std::to_string(order));
     }
   }
+}
+
+void check_orders(const std::string& name, std::initializer_list<std::uint64_t> seeds) {
+  check_orders(swarm::testing::shipped(name), seeds);
 }
 
 }  // namespace
@@ -64,6 +68,15 @@ TEST(DeliveryOrder, TheSwitchBackToIndividualExplorationDoesNotDependOnWhenTheDi
 TEST(DeliveryOrder, SelfOrganisedGroupsFormAndDissolveTheSameWayInAnyOrder) {
   check_orders("thesis-6.3.3-p0.90", {1, 45});
   check_orders("thesis-6.3.1-r20", {1});
+}
+
+// strategy.groups: many: requests made while other groups run, groups side by side, each
+// dissolving on its own (and, in 6.3.3 seed 45, a refused request while the group runs).
+TEST(DeliveryOrder, ConcurrentGroupsFormAndDissolveTheSameWayInAnyOrder) {
+  check_orders("many-groups-24", {1, 2});
+  scenario::Scenario s = swarm::testing::shipped("thesis-6.3.3-p0.90");
+  s.strategy.switching.groups = scenario::Groups::many;
+  check_orders(s, {45, 4});
 }
 
 TEST(DeliveryOrder, TrackingPairsMergeAtTheSameStepInAnyOrder) { check_orders("thesis-6.4.5-switching", {1, 2}); }
