@@ -34,6 +34,7 @@ agents:
 
 strategy:
   type: switching
+  groups: one  # as the FAULTS.md runs were measured: no request while a peer cooperates
   step: 0.3
   perturbation: 0.05
   memory: 20
