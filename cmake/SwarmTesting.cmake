@@ -1,8 +1,9 @@
-# swarm_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
-# One GoogleTest executable; every TEST becomes a CTest test (gtest_discover_tests).
+# swarm_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s] [SERIAL])
+# One GoogleTest executable; every TEST becomes a CTest test (gtest_discover_tests). SERIAL: each
+# of its tests runs alone (RUN_SERIAL), never beside another test.
 include(GoogleTest)
 function(swarm_add_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
@@ -17,6 +18,6 @@ function(swarm_add_test name)
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${T_SERIAL}
                ENVIRONMENT "CYCLONEDDS_URI=file://${SWARM_SOURCE_DIR}/deploy/cyclonedds.xml")
 endfunction()
