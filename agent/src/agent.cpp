@@ -286,9 +286,9 @@ HelpRequest AgentLogic::size_request() {
   if (c.feasible) {
     h.n_min = static_cast<std::uint32_t>(c.n_min);
     char why[160];
-    std::snprintf(why, sizeof why, "N_min %d (N > %.4f; sigma %.1f, |dz| %.1f)", c.n_min, c.bound,
+    std::snprintf(why, sizeof why, "N_min %d (N > %.4f; sigma %.1f, |dz| %.1f; ", c.n_min, c.bound,
                   std::sqrt(c.noise_variance), c.delta_z);
-    h.reason = why;
+    h.reason = why + c.estimators + ")";
   } else {
     h.n_min = all;
     h.reason = "N_min not feasible (" + c.why + "): every agent joins";

@@ -22,17 +22,20 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
   c.group.radius = sp.radius;
   c.group.step = sp.step;
   c.group.formation_gain = sp.formation_gain;
-  c.nmin_all = sp.nmin.variant == "all";
-  c.sizing.variant = sp.nmin.variant == "exact" ? core::NminVariant::Exact : core::NminVariant::Thesis;
+  c.nmin_all = sp.nmin.variant == scenario::NminVariant::all;
+  c.sizing.variant = sp.nmin.variant == scenario::NminVariant::exact ? core::NminVariant::Exact : core::NminVariant::Thesis;
   c.sizing.p = sp.nmin.p;
   c.sizing.epsilon = sp.nmin.epsilon;
   c.sizing.m = sp.nmin.m;
   c.sizing.estimator =
-      sp.nmin.estimator == "sample" ? core::NoiseEstimator::SampleVariance : core::NoiseEstimator::Detrended;
+      sp.nmin.estimator == scenario::NminNoise::sample ? core::NoiseEstimator::SampleVariance : core::NoiseEstimator::Detrended;
   c.sizing.radius = sp.radius;
   c.sizing.slope_window = sp.memory + 1;
-  c.sizing.delta_z = sp.nmin.delta_z == "reading_difference" ? core::DeltaZEstimate::ReadingDifference
-                                                             : core::DeltaZEstimate::StepTimesGradient;
+  switch (sp.nmin.delta_z) {
+    case scenario::NminDeltaZ::step_gradient: c.sizing.delta_z = core::DeltaZEstimate::StepTimesGradient; break;
+    case scenario::NminDeltaZ::reading_difference: c.sizing.delta_z = core::DeltaZEstimate::ReadingDifference; break;
+    case scenario::NminDeltaZ::difference_rms: c.sizing.delta_z = core::DeltaZEstimate::DifferenceRms; break;
+  }
   c.request_delay = sp.request_delay;
   c.one_group = sp.groups == scenario::Groups::one;
   return c;

@@ -36,7 +36,20 @@ const char* to_string(NminVariant v) { return v == NminVariant::Thesis ? "thesis
 double delta_z_estimate(double step, double grad_norm_estimate) { return std::fabs(step * grad_norm_estimate); }
 
 const char* to_string(DeltaZEstimate d) {
-  return d == DeltaZEstimate::ReadingDifference ? "reading_difference" : "step_gradient";
+  switch (d) {
+    case DeltaZEstimate::StepTimesGradient: return "step_gradient";
+    case DeltaZEstimate::ReadingDifference: return "reading_difference";
+    case DeltaZEstimate::DifferenceRms: return "difference_rms";
+  }
+  return "unknown";
+}
+
+double difference_rms(const VecX& readings, int window) {
+  const Eigen::Index n = readings.size();
+  const Eigen::Index m = window <= 0 ? n : std::min<Eigen::Index>(n, window);
+  if (m < 2) return 0.0;
+  const VecX y = readings.tail(m);
+  return std::sqrt((y.tail(m - 1) - y.head(m - 1)).squaredNorm() / static_cast<double>(m - 1));
 }
 
 double posterior_field_variance(int n_agents, double sigma_v, double sigma_w) {
@@ -127,7 +140,7 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
 
 Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
                                       NminInput params, NoiseEstimator estimator, const DetrendOptions& detrend,
-                                      DeltaZEstimate delta_z) {
+                                      DeltaZEstimate delta_z, int delta_z_window) {
   if (path.cols() < 2 || path.cols() != readings.size())
     return bad("nmin_from_path needs one path point per reading and at least two of them");
   auto noise = estimate_noise_variance(readings, path, estimator, detrend);
@@ -135,10 +148,17 @@ Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, do
   const double step = (path.col(path.cols() - 1) - path.col(path.cols() - 2)).norm();
   params.sigma = std::sqrt(noise->variance);
   const Eigen::Index last = readings.size() - 1;
-  params.delta_z = delta_z == DeltaZEstimate::ReadingDifference ? std::fabs(readings[last] - readings[last - 1])
-                                                                : delta_z_estimate(step, grad_norm_estimate);
+  switch (delta_z) {
+    case DeltaZEstimate::StepTimesGradient: params.delta_z = delta_z_estimate(step, grad_norm_estimate); break;
+    case DeltaZEstimate::ReadingDifference: params.delta_z = std::fabs(readings[last] - readings[last - 1]); break;
+    case DeltaZEstimate::DifferenceRms: params.delta_z = difference_rms(readings, delta_z_window); break;
+  }
   auto r = compute_nmin(params);
-  if (!r) return r.error();
+  if (!r) {
+    Error e = r.error();
+    e.message += " (sigma from " + std::string(to_string(estimator)) + ", |dz| from " + to_string(delta_z) + ")";
+    return e;
+  }
   return NminFromPath{*r, *noise, params.delta_z};
 }
 

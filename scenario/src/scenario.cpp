@@ -368,14 +368,21 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
   if (m.has("nmin")) {
     const MapReader n = m.map("nmin");
     n.allow({"variant", "p", "epsilon", "m", "estimator", "delta_z"});
-    w.nmin.variant = n.choice("variant", w.nmin.variant, {"all", "thesis", "exact"}, "N_min variant");
+    const std::string variant = n.choice("variant", to_string(w.nmin.variant), {"all", "thesis", "exact"}, "N_min variant");
+    w.nmin.variant = variant == "all" ? NminVariant::all : variant == "thesis" ? NminVariant::thesis : NminVariant::exact;
     w.nmin.p = n.number("p", w.nmin.p, Range::Probability);
     if (w.nmin.p <= 0.0 || w.nmin.p >= 1.0) n.fail_at("p", "must be in (0, 1)");
     w.nmin.epsilon = n.number("epsilon", w.nmin.epsilon, Range::NonNegative);
     w.nmin.m = n.number("m", w.nmin.m, Range::Positive);
-    w.nmin.estimator = n.choice("estimator", w.nmin.estimator, {"detrended", "sample"}, "noise estimator");
-    w.nmin.delta_z = n.choice("delta_z", w.nmin.delta_z, {"step_gradient", "reading_difference"},
-                              "estimate of |z(r_k+1) - z(r_k)|");
+    w.nmin.estimator = n.choice("estimator", to_string(w.nmin.estimator), {"detrended", "sample"}, "noise estimator") == "sample"
+                           ? NminNoise::sample
+                           : NminNoise::detrended;
+    const std::string dz = n.choice("delta_z", to_string(w.nmin.delta_z),
+                                    {"step_gradient", "reading_difference", "difference_rms"},
+                                    "estimate of |z(r_k+1) - z(r_k)|");
+    w.nmin.delta_z = dz == "reading_difference" ? NminDeltaZ::reading_difference
+                     : dz == "difference_rms"   ? NminDeltaZ::difference_rms
+                                                : NminDeltaZ::step_gradient;
   }
 }
 
@@ -577,6 +584,24 @@ void apply_override(YAML::Node& root, const Override& o) {
 }
 
 }  // namespace
+
+const char* to_string(NminVariant v) {
+  switch (v) {
+    case NminVariant::all: return "all";
+    case NminVariant::thesis: return "thesis";
+    case NminVariant::exact: return "exact";
+  }
+  return "?";
+}
+const char* to_string(NminNoise e) { return e == NminNoise::sample ? "sample" : "detrended"; }
+const char* to_string(NminDeltaZ d) {
+  switch (d) {
+    case NminDeltaZ::step_gradient: return "step_gradient";
+    case NminDeltaZ::reading_difference: return "reading_difference";
+    case NminDeltaZ::difference_rms: return "difference_rms";
+  }
+  return "?";
+}
 
 std::vector<std::string> strategy_types() {
   std::vector<std::string> out;

@@ -17,9 +17,15 @@ double slope_along_path(const VecX& readings, const MatX& path, int window) {
   return sxx > 0 ? std::abs(ds.dot(y.array().matrix() - VecX::Constant(m, y.mean())) / sxx) : 0.0;
 }
 
+std::string describe(const GroupSizing& sizing) {
+  return std::string("eq. (102) ") + core::to_string(sizing.variant) + ", sigma " + core::to_string(sizing.estimator) +
+         ", |dz| " + core::to_string(sizing.delta_z);
+}
+
 GroupChoice choose_group(const VecX& readings, const MatX& path, const MatX& positions, int self,
                          const GroupSizing& sizing) {
   GroupChoice out;
+  out.estimators = describe(sizing);
   out.slope = slope_along_path(readings, path, sizing.slope_window);
   core::NminInput in;
   in.p = sizing.p;

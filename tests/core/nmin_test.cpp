@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "swarm/core/erf.hpp"
 #include "swarm/core/nmin.hpp"
@@ -9,46 +12,185 @@
 using namespace swarm::core;
 
 namespace {
-// Sec. 6.3.3 prints sigma = 341.0085 (labelled sigma_2, it is the reading-noise estimate of eq.
-// (46)) and N_min > 2.8429 for p = 0.9, eps = 50, m = 1.5; the field change of the step is not
-// printed, so it is recovered from the printed bound: dz = eps + erf^-1(p) ((16/b + 4) s^4 / m^2)^(1/4).
-constexpr double kSigma = 341.0085, kEps = 50.0, kM = 1.5, kBound = 2.8429;
-double sec633_delta_z() {
-  return kEps + erfinv(0.9) * std::pow((16.0 / kBound + 4.0) * std::pow(kSigma, 4) / (kM * kM), 0.25);
+
+// An independent check of eq. (47)/(102) and of the corrected form: no closed form of the thesis
+// is used, only Def. 3.1.4 (a seeking step is coherent when Pr(Yhat(r) - Yhat(r0) > eps) >
+// (1 + p) / 2) evaluated by Monte Carlo on simulated estimates.
+constexpr double kEps = 0.5, kM = 1.5;
+
+// N agents on a circle of radius 1 about the centre, simulated from the model of Ch. IV
+// (A = I: the state [z, grad z] is a random walk with V = sigma_2^2 I; agent i reads
+// z + (r_i - r_c) . grad z + w_i with W = sigma_3^2 I), filtered by a Kalman filter written
+// here from its textbook recursion. Returns the filter's error of z, one per step after burn-in.
+std::vector<double> simulated_kalman_errors(int n, double sigma3, int steps, std::uint64_t seed) {
+  const double sigma2 = sigma3 / kM;  // Lemma 4.4.2's assumption
+  swarm::Rng rng(seed);
+  Eigen::MatrixXd c(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    c.row(i) << 1.0, std::cos(a), std::sin(a);
+  }
+  Eigen::Vector3d x = Eigen::Vector3d::Zero(), xh = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d p = 100.0 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d v = sigma2 * sigma2 * Eigen::Matrix3d::Identity();
+  const Eigen::MatrixXd w = sigma3 * sigma3 * Eigen::MatrixXd::Identity(n, n);
+  std::vector<double> errors;
+  const int burn_in = 200;
+  for (int k = 0; k < burn_in + steps; ++k) {
+    for (int j = 0; j < 3; ++j) x(j) += rng.normal(0.0, sigma2);
+    Eigen::VectorXd y = c * x;
+    for (int i = 0; i < n; ++i) y(i) += rng.normal(0.0, sigma3);
+    p += v;  // predict (A = I)
+    const Eigen::MatrixXd s = c * p * c.transpose() + w;
+    const Eigen::MatrixXd gain = p * c.transpose() * s.inverse();
+    xh += gain * (y - c * xh);
+    p = (Eigen::Matrix3d::Identity() - gain * c) * p;
+    if (k >= burn_in) errors.push_back(xh(0) - x(0));
+  }
+  return errors;
 }
-NminInput sec633(double p, NminVariant v) {
-  NminInput in;
-  in.sigma = kSigma;
-  in.delta_z = sec633_delta_z();
-  in.p = p;
-  in.epsilon = kEps;
-  in.m = kM;
-  in.variant = v;
-  return in;
+
+// Pr(dz + e_b - e_a > eps) over pairs of errors `gap` steps apart (far enough to be
+// independent, as the proof of Prop. 4.4.3 treats the two estimates of a step).
+double coherent_fraction(const std::vector<double>& e, double dz, int gap) {
+  int hit = 0, n = 0;
+  for (std::size_t a = 0; a + gap < e.size(); ++a, ++n) hit += dz + e[a + gap] - e[a] > kEps;
+  return static_cast<double>(hit) / n;
 }
+
+double variance(const std::vector<double>& e) {
+  double s = 0.0;
+  for (double x : e) s += x * x;
+  return s / static_cast<double>(e.size());
+}
+
 }  // namespace
 
-TEST(Nmin, ThesisVariantReproducesSection633) {
-  const auto r90 = *compute_nmin(sec633(0.9, NminVariant::Thesis));
-  EXPECT_NEAR(r90.bound, kBound, 1e-9);
-  EXPECT_EQ(r90.n_min, 3);
-  EXPECT_FALSE(r90.clamped);
-  // The same step asked at p = 0.91: the thesis reports N_min = 4.
-  const auto r91 = *compute_nmin(sec633(0.91, NminVariant::Thesis));
-  EXPECT_EQ(r91.n_min, 4);
-  EXPECT_GT(r91.bound, 3.0);
-  EXPECT_LT(r91.bound, 4.0);
-  // With a 5 cm step that field change corresponds to a gradient norm of about 1.24e4 per metre.
-  EXPECT_NEAR(delta_z_estimate(0.05, sec633_delta_z() / 0.05), sec633_delta_z(), 1e-9);
+TEST(Nmin, TheCorrectedFilteredVarianceMatchesASimulatedCooperativeKalmanFilter) {
+  for (double sigma : {1.0, 4.0})
+    for (int n : {3, 5, 8}) {  // fewer than 3 agents cannot observe [z, grad z] (the clamp)
+      const auto e = simulated_kalman_errors(n, sigma, 40000, 17 + n);
+      // 40000 autocorrelated errors: a few percent of sampling error.
+      EXPECT_NEAR(variance(e), posterior_field_variance(n, sigma / kM, sigma),
+                  0.06 * posterior_field_variance(n, sigma / kM, sigma))
+          << "sigma " << sigma << ", N " << n;
+    }
 }
 
-TEST(Nmin, ExactVariantOnSection633NeedsOnlyTheObservableMinimum) {
-  const auto r = *compute_nmin(sec633(0.9, NminVariant::Exact));
-  EXPECT_LT(r.bound, 1.0);
-  EXPECT_EQ(r.n_min, 3);
-  EXPECT_TRUE(r.clamped);
-  EXPECT_FALSE(r.clamp_reason.empty());
-  EXPECT_NEAR(r.p1_numerical, r.p1_closed_form, 1e-9 * r.p1_closed_form);
+// The corrected N_min is the smallest group whose simulated filtered step is coherent (Def.
+// 3.1.4) at probability (1 + p) / 2, over a grid of sigma, dz and p. A grid point whose Monte
+// Carlo fraction at N or N - 1 lies within 4 sampling standard deviations of the threshold
+// cannot decide and is counted, not asserted; most must decide.
+TEST(Nmin, ExactNminIsTheSmallestGroupWhoseSimulatedFilteredStepIsCoherent) {
+  const int gap = 60, steps = 30000;
+  int decided = 0, cases = 0;
+  for (double sigma : {1.0, 2.5}) {
+    std::vector<std::vector<double>> errors(13);
+    for (int n = 3; n <= 12; ++n) errors[n] = simulated_kalman_errors(n, sigma, steps, 1000 + n);
+    for (double p : {0.8, 0.9})
+      for (double q : {0.55, 0.65, 0.75, 0.85, 0.95, 1.05}) {
+        const double dz = kEps + q * sigma;  // spans N_min from about 12 down to 3
+        NminInput in;
+        in.sigma = sigma;
+        in.delta_z = dz;
+        in.epsilon = kEps;
+        in.m = kM;
+        in.p = p;
+        const auto r = compute_nmin(in);
+        ASSERT_TRUE(r.has_value()) << r.error().message;
+        const int n = r->n_unclamped;
+        if (n < 3 || n > 12) continue;
+        ++cases;
+        const bool has_below = n - 1 >= 3;
+        const double thr = 0.5 * (1.0 + p);
+        // The filter's error is AR(1) with a coefficient 1 - K below 0.6 here: count a third of the pairs.
+        const double sd = std::sqrt(thr * (1.0 - thr) / ((steps - gap) / 3.0));
+        const double at_n = coherent_fraction(errors[n], dz, gap);
+        const double below = has_below ? coherent_fraction(errors[n - 1], dz, gap) : 0.0;
+        if (std::fabs(at_n - thr) < 4 * sd || (has_below && std::fabs(below - thr) < 4 * sd)) continue;
+        ++decided;
+        EXPECT_GT(at_n, thr) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min " << n << " is not coherent";
+        if (has_below) EXPECT_LT(below, thr) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min - 1 already is";
+      }
+  }
+  EXPECT_GE(cases, 16);
+  EXPECT_GE(decided, cases * 2 / 3) << decided << " of " << cases << " grid points decided";
+}
+
+// Eq. (47)/(102) as printed comes from Prop. 4.4.3's proof: sigma replaced by the printed
+// P(1)^(1/2) = (1 / sqrt(2m)) (1 + 4/N)^(1/4) sigma_3 in eq. (5). Its N_min is the smallest N
+// whose Monte Carlo step, with estimates of that standard deviation, is coherent.
+TEST(Nmin, ThesisNminIsTheSmallestGroupCoherentUnderThePrintedFilteredVariance) {
+  swarm::Rng rng(5);
+  const int draws = 200000;
+  int checked = 0;
+  for (double sigma : {1.0, 2.0})
+    for (double p : {0.9, 0.91})
+      for (double q : {1.2, 1.45, 1.55, 1.65, 1.75, 1.85, 1.95, 2.2}) {
+        const double dz = kEps + q * sigma;  // q = 1.2: infeasible; then N_min from about 30 down to 1
+        NminInput in;
+        in.sigma = sigma;
+        in.delta_z = dz;
+        in.epsilon = kEps;
+        in.m = kM;
+        in.p = p;
+        in.variant = NminVariant::Thesis;
+        const auto r = compute_nmin(in);
+        const auto coherent = [&](int n) {
+          const double sd = std::pow(1.0 + 4.0 / n, 0.25) * sigma / std::sqrt(2.0 * kM);
+          int hit = 0;
+          for (int i = 0; i < draws; ++i) hit += dz + rng.normal(0.0, sd) - rng.normal(0.0, sd) > kEps;
+          return static_cast<double>(hit) / draws;
+        };
+        const double thr = 0.5 * (1.0 + p);
+        if (!r) {
+          // Infeasible: even a very large group is not coherent.
+          EXPECT_EQ(r.error().code, swarm::ErrorCode::Infeasible);
+          EXPECT_LT(coherent(100000), thr + 0.003) << "sigma " << sigma << " dz " << dz;
+          continue;
+        }
+        const int n = r->n_unclamped;
+        if (n > 40) continue;
+        const double at_n = coherent(n), below = n > 1 ? coherent(n - 1) : 0.0;
+        const double sd = std::sqrt(thr * (1.0 - thr) / draws);
+        if (std::fabs(at_n - thr) < 4 * sd || std::fabs(below - thr) < 4 * sd) continue;
+        ++checked;
+        EXPECT_GT(at_n, thr) << "sigma " << sigma << " dz " << dz << " p " << p;
+        EXPECT_LT(below, thr) << "sigma " << sigma << " dz " << dz << " p " << p;
+      }
+  EXPECT_GE(checked, 8);
+}
+
+// Sec. 6.3.3's printed figures are one agent's estimate at one step: sigma = 341.0085 and
+// N_min > 2.8429 at p = 0.9 (eps = 50, m = 1.5); the step difference is not printed. Whatever
+// it was, eq. (102) is decreasing in |dz|, and the same inputs at p = 0.91 must give a larger
+// bound: the thesis's N_min = 4 at p = 0.91 is consistent with its N_min = 3 at p = 0.9 exactly
+// when |dz| lies in the interval found here by bisection on compute_nmin (no inversion of the
+// printed bound).
+TEST(Nmin, TheThesisFiguresOfSection633AreConsistentForAnIntervalOfStepDifferences) {
+  const auto n_at = [](double dz, double p) {
+    NminInput in;
+    in.sigma = 341.0085;
+    in.delta_z = dz;
+    in.epsilon = 50.0;
+    in.m = 1.5;
+    in.p = p;
+    in.variant = NminVariant::Thesis;
+    const auto r = compute_nmin(in);
+    return r ? r->n_unclamped : 1000;
+  };
+  int both = 0;
+  double lo = 1e9, hi = 0.0;
+  for (double dz = 400.0; dz < 900.0; dz += 0.5)
+    if (n_at(dz, 0.9) == 3 && n_at(dz, 0.91) == 4) {
+      ++both;
+      lo = std::min(lo, dz);
+      hi = std::max(hi, dz);
+    }
+  ASSERT_GT(both, 0);
+  // A narrow window: 2.8% of erf^-1(p) between the two p leaves about 2.7% of |dz| - eps.
+  EXPECT_LT((hi - lo) / (lo - 50.0), 0.04) << lo << " .. " << hi;
+  EXPECT_GT(hi, lo);
 }
 
 TEST(Nmin, ExactVariantIsTheSmallestGroupWhoseFilteredVarianceMeetsEq5) {

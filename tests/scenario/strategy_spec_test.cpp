@@ -26,7 +26,7 @@ TEST(ScenarioStrategy, SwitchingDefaultsAreTheSimplifiedRazumikhinWithKalman) {
   EXPECT_TRUE(s.strategy.switching.simplified);
   EXPECT_TRUE(s.strategy.switching.switch_back);
   EXPECT_EQ(s.strategy.switching.filter, "kalman");
-  EXPECT_EQ(s.strategy.switching.nmin.variant, "all");
+  EXPECT_EQ(s.strategy.switching.nmin.variant, scenario::NminVariant::all);
   EXPECT_DOUBLE_EQ(s.strategy.switching.step, s.strategy.gradient.step);
 }
 
@@ -74,7 +74,7 @@ TEST(ScenarioStrategy, ShippedThesisRunsCarryTheThesisParameters) {
 
   const Scenario p90 = shipped("thesis-6.3.3-p0.90");
   EXPECT_EQ(p90.agents.count, 5);
-  EXPECT_EQ(p90.strategy.switching.nmin.variant, "thesis");
+  EXPECT_EQ(p90.strategy.switching.nmin.variant, scenario::NminVariant::thesis);
   EXPECT_DOUBLE_EQ(p90.strategy.switching.nmin.p, 0.9);
   EXPECT_DOUBLE_EQ(p90.strategy.switching.nmin.epsilon, 50);
   EXPECT_DOUBLE_EQ(p90.strategy.switching.nmin.m, 1.5);

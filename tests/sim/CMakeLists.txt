@@ -3,3 +3,7 @@ swarm_add_test(sim_tests SOURCES simulation_test.cpp strategies_test.cpp trackin
 swarm_add_test(sim_surface_seeds_tests
   SOURCES surface_seeds_test.cpp
   LIBS swarm_sim swarm_surface swarm_thesis)
+# The thesis's Sec. 6.3 figures over seeds 1-50 on the in-process sweep library.
+swarm_add_test(sim_thesis_figures_tests
+  SOURCES thesis_figures_test.cpp
+  LIBS swarm_sweep swarm_thesis)

@@ -135,7 +135,7 @@ TEST(SelfOrganisation, AnInfeasibleNminGathersEveryAgentAndSaysWhy) {
   // The same trial with |dz| from step x |grad z|: no 5 cm step changes the field enough for
   // eq. (102), so the requester gathers every agent (Alg. 4.4.4, "if N < N_min").
   auto s = shipped("thesis-6.3.3-p0.90");
-  s.strategy.switching.nmin.delta_z = "step_gradient";
+  s.strategy.switching.nmin.delta_z = scenario::NminDeltaZ::step_gradient;
   const sim::EpisodeResult r = sim::run_episode(s, {false});
   const auto g = std::find_if(r.groups.begin(), r.groups.end(), [](const auto& x) { return x.kind == "committed"; });
   ASSERT_NE(g, r.groups.end());

@@ -10,11 +10,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Check held(Metric m, Source source, std::string text, double lo, double hi, std::string note = {}, bool informational = false) {
   return Check{m, source, std::move(text), lo, hi, std::move(note), informational};
 }
+Check with_figure(Check c, double figure) {
+  c.figure = figure;
+  return c;
+}
 
 // The thesis reports one trial (on robots, or one simulation) per experiment; swarm's median over
 // seeds passes a step count when it is within half of the thesis's figure either way.
 Check steps_near(Metric m, double thesis_steps, std::string text, std::string note = {}) {
-  return held(m, Source::Sweep, std::move(text), 0.5 * thesis_steps, 1.5 * thesis_steps, std::move(note));
+  return with_figure(held(m, Source::Sweep, std::move(text), 0.5 * thesis_steps, 1.5 * thesis_steps, std::move(note)),
+                     thesis_steps);
 }
 // "Reaches the source": in at least 95% of the episodes (48 of 50).
 Check reaches(std::string text) { return held(Metric::SuccessRate, Source::Sweep, std::move(text), 0.95, 1.0); }
@@ -61,15 +66,17 @@ std::vector<Experiment> make() {
   const std::string snr = "SNR of eq. (99) as the ratio of the window's sums (the printed per-step sum is dominated by near-zero residuals)";
   x.push_back({"6.3.2-mu1.3", "6.3.2", "thesis-6.3.2-mu1.3", "three agents, noise 5% -> 30% at k = 80 -> 5% at k = 250, r = 20, mu = 1.3",
                {reaches("the field minimum is found"),
-                held(Metric::FirstCooperation, Source::Sweep, "switch to cooperation at k = 81-86 (the noise rises at k = 80)", 80, 110),
-                held(Metric::FirstBackSwitch, Source::Sweep, "switch back to individual at k = 259 (the noise falls at k = 250)", 250, 320, snr),
+                with_figure(held(Metric::FirstCooperation, Source::Sweep, "switch to cooperation at k = 81-86 (the noise rises at k = 80)", 80, 110), 86),
+                with_figure(held(Metric::FirstBackSwitch, Source::Sweep, "switch back to individual at k = 259 (the noise falls at k = 250)", 250, 320, snr), 259),
                 steps_near(Metric::StepsToSource, 300, "the source in about 300 steps")},
                {{"Fig. 20", "trajectories", "Trajectories: the agents individually (colours) and the formation centre while cooperating (black)."},
                 {"Fig. 21", "readings", "Measurements: the agents switch to cooperation at k = 81 and back to individual exploration at k = 259."},
                 {"Fig. 22", "snr", "The average SNR, computed for 101 < k < 259; above mu = 1.3 times its reference the agents switch back."}}});
   x.push_back({"6.3.2-mu1.1", "6.3.2", "thesis-6.3.2-mu1.1", "the same with mu = 1.1: several switches",
                {reaches("the field minimum is found"),
-                held(Metric::CooperationSwitches, Source::Sweep, "three switches to cooperation (k = 86, 169, 215)", 2, kInf, snr),
+                with_figure(held(Metric::FirstCooperation, Source::Sweep, "first switch to cooperation at k = 86", 80, 110), 86),
+                with_figure(held(Metric::CooperationSwitches, Source::Sweep, "three switches to cooperation (k = 86, 169, 215)", 2, kInf, snr), 3),
+                with_figure(held(Metric::FirstBackSwitch, Source::Sweep, "first switch back at k = 146", 0, kInf, snr, true), 146),
                 steps_near(Metric::StepsToSource, 400, "about 400 steps")},
                {{"Fig. 23", "readings", "Measurements: switches to cooperation at k = 86, 169, 215 and back at k = 146, 198, 260."},
                 {"Fig. 24", "snr", "The average SNR estimated by the agents, with the back-switch threshold mu = 1.1."}}});
@@ -84,8 +91,11 @@ std::vector<Experiment> make() {
     Experiment e{"6.3.3-p" + p, "6.3.3", "thesis-6.3.3-p" + p, "five agents, Alg. 6.3.1: only N_min answer the call for help, p = " + p,
                  {reaches("the group reaches the light source"),
                   held(Metric::FirstGroupSize, Source::Run, "N_min = " + n + ": one group of " + n + " forms", s.n, s.n, trial),
-                  held(Metric::FirstGroupSize, Source::Sweep, "N_min = " + n + " (one trial)", -kInf, kInf,
-                        "over seeds 1..N eq. (102) is often infeasible and all five join (Alg. 4.4.4)", true)},
+                  with_figure(held(Metric::FirstGroupSize, Source::Sweep, "N_min = " + n + " (one trial)", -kInf, kInf,
+                                   "over seeds 1..N eq. (102) is often infeasible and all five join (Alg. 4.4.4); "
+                                   "docs/GROUP_FORMATION.md, \"Which estimate a run uses\"",
+                                   true),
+                              s.n)},
                  {}};
     if (p == "0.90") {
       e.figures.push_back({"Fig. 25", "trajectories", "Trajectories of five robots: N_min = 3, robots G, O and N form a group, the other two explore individually."});

@@ -82,12 +82,18 @@ inline constexpr int kNminNumericalCheckMax = 512;
 double delta_z_estimate(double step, double grad_norm_estimate);
 
 // How nmin_from_path estimates |z(r_{k+1}) - z(r_k)| of eq. (47)/(102), which no agent knows.
-//   StepTimesGradient: |r_M - r_{M-1}| times the estimated gradient norm (the default);
+//   StepTimesGradient: |r_M - r_{M-1}| times the estimated gradient norm (the default): an
+//     estimate of the field's own change over the step, the quantity eq. (102) asks for;
 //   ReadingDifference: |y(r_M) - y(r_{M-1})|, the difference of the last two noisy readings. This
 //     is what the thesis's Sec. 6.3.3 experiment must have used (its 5 cm step changed the light
 //     field by far less than the ~620 its figures imply); it is noise-dominated, so N_min varies
-//     from trial to trial.
-enum class DeltaZEstimate { StepTimesGradient, ReadingDifference };
+//     from trial to trial;
+//   DifferenceRms: sqrt(mean_j (y_{j+1} - y_j)^2) over the last `window` readings, the
+//     root-mean-square of the measured step differences (its expectation is about
+//     sqrt(dz^2 + 2 sigma^2)). A low-variance stand-in for ReadingDifference: like it, it
+//     measures the noise more than the field when dz << sigma (docs/GROUP_FORMATION.md,
+//     "Which estimate a run uses").
+enum class DeltaZEstimate { StepTimesGradient, ReadingDifference, DifferenceRms };
 const char* to_string(DeltaZEstimate d);
 
 // Correct steady-state posterior variance of z for N agents of a centred formation (eq. (43), corrected).
@@ -97,9 +103,10 @@ double posterior_field_variance(int n_agents, double sigma_v, double sigma_w);
 int observable_minimum(int dims, bool require_curvature = false);
 
 // Alg. 4.4.4 S.2 end to end for agent `self`: estimate sigma_3 from its own readings along its
-// path (the chosen estimator, default detrended), take delta_z = |r_M - r_{M-1}| times the
-// estimated gradient norm, and compute N_min with the rest of `params` (its sigma and delta_z are
-// overwritten). Needs at least two path points.
+// path (the chosen estimator, default detrended), estimate delta_z (`delta_z`; DifferenceRms over
+// the last `delta_z_window` readings, 0 = all of them), and compute N_min with the rest of
+// `params` (its sigma and delta_z are overwritten). Needs at least two path points. An
+// Infeasible error names the estimators that produced the inputs.
 struct NminFromPath {
   NminResult nmin;
   NoiseVarianceEstimate noise;
@@ -108,7 +115,11 @@ struct NminFromPath {
 Expected<NminFromPath> nmin_from_path(const VecX& readings, const MatX& path, double grad_norm_estimate,
                                       NminInput params, NoiseEstimator estimator = NoiseEstimator::Detrended,
                                       const DetrendOptions& detrend = {},
-                                      DeltaZEstimate delta_z = DeltaZEstimate::StepTimesGradient);
+                                      DeltaZEstimate delta_z = DeltaZEstimate::StepTimesGradient,
+                                      int delta_z_window = 0);
+
+// RMS of consecutive differences of the last `window` readings (0 = all); 0 with fewer than two.
+double difference_rms(const VecX& readings, int window = 0);
 
 // Alg. 4.4.4 S.2: agent `self` and its n_min - 1 nearest agents (Euclidean distance between the
 // columns of `positions`; ties broken by index, so every agent computes the same group). Returns

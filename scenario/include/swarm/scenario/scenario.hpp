@@ -56,13 +56,22 @@ struct GradientParams {
 // `switching` (individual gradient -> cooperative on the Razumikhin condition, Alg. 6.1.4; back on
 // the SNR, Alg. 6.2.1) and `cooperative` (cooperative from the start). The individual phase uses
 // GradientParams. Keys in docs/SCENARIOS.md.
+// The `nmin` keys, typed once parsed (docs/SCENARIOS.md).
+enum class NminVariant { all, thesis, exact };  // every agent joins | eq. (102) as printed | corrected eq. (43)
+enum class NminNoise { detrended, sample };     // sigma_3: residuals of a local fit | eq. (101) as printed
+// |z(r_k+1) - z(r_k)|: step x estimated |grad z| | |y(r_k+1) - y(r_k)| | RMS of the window's differences
+enum class NminDeltaZ { step_gradient, reading_difference, difference_rms };
+const char* to_string(NminVariant v);
+const char* to_string(NminNoise e);
+const char* to_string(NminDeltaZ d);
+
 struct NminSpec {
-  std::string variant = "all";  // all (every agent joins) | thesis (eq. (102)) | exact (corrected)
+  NminVariant variant = NminVariant::all;
   double p = 0.9;               // explorable probability
   double epsilon = 50;          // resolution of eq. (102)
   double m = 1.5;               // sigma_2 = sigma_3 / m
-  std::string estimator = "detrended";  // noise variance: detrended | sample (eq. (101))
-  std::string delta_z = "step_gradient";  // |z(r_k+1) - z(r_k)|: step_gradient | reading_difference
+  NminNoise estimator = NminNoise::detrended;
+  NminDeltaZ delta_z = NminDeltaZ::step_gradient;
 };
 
 // `strategy.groups:` how many groups a switching swarm holds at once. one (the default): no

@@ -6,7 +6,9 @@
 // least-squares slope of its last `slope_window` readings against arc length (an individual
 // moves along -grad z, so the slope along its path is |grad z|; a plane fit is ill-conditioned on
 // a nearly straight path), takes |z(r_k+1) - z(r_k)| = step x slope (core::nmin_from_path), and
-// computes N_min (core::compute_nmin, eq. (102) as printed or the corrected form). The group is
+// computes N_min (core::compute_nmin, eq. (102) as printed or the corrected form); with
+// `delta_z` ReadingDifference or DifferenceRms the readings give |dz| instead (core/nmin.hpp;
+// DifferenceRms over the whole path, the readings eq. (101) takes sigma from). The group is
 // itself and its N_min - 1 nearest agents (core::nearest_group); all agents when there are fewer
 // than N_min, or when no group size suffices (eq. (102) infeasible; `feasible` = false).
 #include <string>
@@ -38,7 +40,12 @@ struct GroupChoice {
   double delta_z = 0.0;         // the |z(r_k+1) - z(r_k)| estimate (when feasible)
   double bound = 0.0;           // N_min > bound (eq. (102) or the exact form), before clamping
   std::string why;              // the error when not feasible
+  std::string estimators;       // which formula and estimators sized the group (describe(sizing))
 };
+
+// "eq. (102) thesis, sigma sample_variance_eq46, |dz| reading_difference": the names a help
+// request's reason and its recorded event carry (the scenario keys' spellings).
+std::string describe(const GroupSizing& sizing);
 
 // Least-squares slope |dy/ds| of the last `window` readings against arc length along `path`
 // (dims x M, one column per reading); 0 with fewer than 2 readings or no motion.

@@ -48,6 +48,9 @@ struct Check {
   double hi = std::numeric_limits<double>::infinity();
   std::string note;            // the erratum or variant that changes the number ("" if none)
   bool informational = false;  // reported beside the thesis, not held to a tolerance
+  // The thesis's own number where it prints one (a step, a count, a group size), NaN otherwise:
+  // the many-seed tests hold swarm's median to it (tests/sim/thesis_figures_test.cpp).
+  double figure = std::numeric_limits<double>::quiet_NaN();
 };
 
 // A thesis figure and the picture of swarm's that corresponds to it: a picture of the report
