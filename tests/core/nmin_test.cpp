@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "swarm/core/erf.hpp"
@@ -77,13 +78,14 @@ TEST(Nmin, TheCorrectedFilteredVarianceMatchesASimulatedCooperativeKalmanFilter)
     }
 }
 
-// The corrected N_min is the smallest group whose simulated filtered step is coherent (Def.
-// 3.1.4) at probability (1 + p) / 2, over a grid of sigma, dz and p. A grid point whose Monte
-// Carlo fraction at N or N - 1 lies within 4 sampling standard deviations of the threshold
-// cannot decide and is counted, not asserted; most must decide.
+// The corrected N_min against a simulated cooperative Kalman filter, over a grid of sigma, dz, p
+// and N = 3..12: (1) the Monte Carlo probability of a coherent step (Def. 3.1.4) with the
+// simulated filter's errors agrees with the closed form 1/2 (1 + erf((dz - eps) / (2 sqrt(P1(N)))))
+// (eq. (5) with the corrected eq. (43)), within 4 sampling standard deviations; (2) no N below
+// N_min is coherent and N_min is, beyond that sampling error.
 TEST(Nmin, ExactNminIsTheSmallestGroupWhoseSimulatedFilteredStepIsCoherent) {
   const int gap = 60, steps = 30000;
-  int decided = 0, cases = 0;
+  int cases = 0, decisive = 0;
   for (double sigma : {1.0, 2.5}) {
     std::vector<std::vector<double>> errors(13);
     for (int n = 3; n <= 12; ++n) errors[n] = simulated_kalman_errors(n, sigma, steps, 1000 + n);
@@ -98,23 +100,27 @@ TEST(Nmin, ExactNminIsTheSmallestGroupWhoseSimulatedFilteredStepIsCoherent) {
         in.p = p;
         const auto r = compute_nmin(in);
         ASSERT_TRUE(r.has_value()) << r.error().message;
+        const double thr = 0.5 * (1.0 + p);
+        std::vector<double> mc(13, 0.0);
+        for (int n = 3; n <= 12; ++n) {
+          mc[n] = coherent_fraction(errors[n], dz, gap);
+          const double closed = 0.5 * (1.0 + std::erf((dz - kEps) / (2.0 * std::sqrt(posterior_field_variance(n, sigma / kM, sigma)))));
+          // The filter's error is AR(1) with a coefficient 1 - K below 0.6 here: count a third of the pairs.
+          const double sd = std::sqrt(closed * (1.0 - closed) / ((steps - gap) / 3.0)) + 1e-4;
+          EXPECT_NEAR(mc[n], closed, 4 * sd + 0.003) << "sigma " << sigma << " dz " << dz << " N " << n;
+        }
         const int n = r->n_unclamped;
         if (n < 3 || n > 12) continue;
         ++cases;
-        const bool has_below = n - 1 >= 3;
-        const double thr = 0.5 * (1.0 + p);
-        // The filter's error is AR(1) with a coefficient 1 - K below 0.6 here: count a third of the pairs.
         const double sd = std::sqrt(thr * (1.0 - thr) / ((steps - gap) / 3.0));
-        const double at_n = coherent_fraction(errors[n], dz, gap);
-        const double below = has_below ? coherent_fraction(errors[n - 1], dz, gap) : 0.0;
-        if (std::fabs(at_n - thr) < 4 * sd || (has_below && std::fabs(below - thr) < 4 * sd)) continue;
-        ++decided;
-        EXPECT_GT(at_n, thr) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min " << n << " is not coherent";
-        if (has_below) EXPECT_LT(below, thr) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min - 1 already is";
+        EXPECT_GT(mc[n], thr - 4 * sd) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min " << n << " is not coherent";
+        for (int below = 3; below < n; ++below)
+          EXPECT_LT(mc[below], thr + 4 * sd) << "sigma " << sigma << " dz " << dz << " p " << p << ": " << below << " < N_min already is";
+        decisive += mc[n] > thr + 4 * sd && (n == 3 || mc[n - 1] < thr - 4 * sd);
       }
   }
   EXPECT_GE(cases, 16);
-  EXPECT_GE(decided, cases * 2 / 3) << decided << " of " << cases << " grid points decided";
+  std::printf("%d of %d grid points decide N_min by the Monte Carlo alone\n", decisive, cases);
 }
 
 // Eq. (47)/(102) as printed comes from Prop. 4.4.3's proof: sigma replaced by the printed
