@@ -10,7 +10,9 @@
 # its experiment must have used the noisy measured difference. N_min therefore varies from trial
 # to trial, as the thesis's one trial could not show. Seed 45 is a trial like the thesis's: the
 # requester asks at k = 8 and estimates sigma = 233, |dz| = 444, N_min > 2.68, so N_min = 3.
-# Over 50 seeds (tests/sim, swarm sweep): see docs/SCENARIOS.md.
+# Over 50 seeds (tests/sim, swarm sweep): see docs/SCENARIOS.md. Other estimates (nmin.variant exact,
+# estimator detrended, delta_z step_gradient or difference_rms) and their distributions:
+# docs/GROUP_FORMATION.md, "Sizing a group".
 name: thesis-6.3.3-p0.90
 description: Thesis Sec. 6.3.3, light field, 5 agents, Alg. 6.3.1 with p = 0.90, epsilon = 50, m = 1.5
 seed: 45

@@ -302,3 +302,11 @@ TEST(Nmin, FromPathEstimatesNoiseAndFieldChangeThenPicksTheNearestAgents) {
   EXPECT_EQ(nearest_group(pos, 0, 3), (std::vector<int>{0, 2, 4}));
   EXPECT_EQ(nearest_group(pos, 0, 9).size(), 5u);
 }
+
+TEST(Nmin, DifferenceRmsIsTheRmsOfConsecutiveReadingDifferences) {
+  swarm::VecX y(5);
+  y << 1.0, 4.0, 0.0, 0.0, 3.0;  // differences 3, -4, 0, 3
+  EXPECT_NEAR(difference_rms(y), std::sqrt((9.0 + 16.0 + 0.0 + 9.0) / 4.0), 1e-12);
+  EXPECT_NEAR(difference_rms(y, 3), std::sqrt(4.5), 1e-12);  // the last 3 readings: 0, 0, 3
+  EXPECT_EQ(difference_rms(y.head(1)), 0.0);
+}

@@ -1,6 +1,8 @@
 // Alg. 6.3.1 S.4: sizing the group of the agent that asks for cooperation.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "swarm/core/random.hpp"
 #include "swarm/strategies/self_organize.hpp"
 
@@ -59,4 +61,42 @@ TEST(ChooseGroup, EveryoneJoinsWhenNoGroupSizeMakesTheStepCoherent) {
 }
 
 }  // namespace
+TEST(ChooseGroup, DifferenceRmsTakesTheRmsOfTheReadingDifferencesAndEveryChoiceIsNamed) {
+  VecX y;
+  MatX path;
+  straight_path(y, path, 0.0);  // every step changes the reading by exactly -10
+  MatX positions(2, 5);
+  positions << 0, 5, 0.5, 9, 0.2,
+               0, 5, 0.5, 9, -0.1;
+  GroupSizing g;
+  g.variant = core::NminVariant::Exact;
+  g.epsilon = 0.0;
+  g.delta_z = core::DeltaZEstimate::DifferenceRms;
+  y[0] += 3.0;  // the path's first difference becomes -13: RMS over the whole path
+  const GroupChoice c = choose_group(y, path, positions, 0, g);
+  EXPECT_NEAR(c.delta_z, std::sqrt((13.0 * 13.0 + 28 * 100.0) / 29.0), 1e-9);
+  EXPECT_EQ(c.estimators, "eq. (102) exact, sigma detrended, |dz| difference_rms");
+  g.variant = core::NminVariant::Thesis;
+  g.estimator = core::NoiseEstimator::SampleVariance;
+  g.delta_z = core::DeltaZEstimate::StepTimesGradient;
+  EXPECT_EQ(describe(g), "eq. (102) thesis, sigma sample_variance_eq46, |dz| step_gradient");
+}
+
+// An infeasible size says which estimates made it so.
+TEST(ChooseGroup, AnInfeasibleSizeNamesTheEstimators) {
+  VecX y;
+  MatX path;
+  straight_path(y, path, 2.0);
+  MatX positions(2, 3);
+  positions << 0, 1, 2,
+               0, 0, 0;
+  GroupSizing g;
+  g.variant = core::NminVariant::Exact;
+  g.epsilon = 1e6;  // no step is coherent at this resolution
+  const GroupChoice c = choose_group(y, path, positions, 0, g);
+  EXPECT_FALSE(c.feasible);
+  EXPECT_NE(c.why.find("sigma from detrended, |dz| from step_gradient"), std::string::npos) << c.why;
+  EXPECT_EQ(c.members.size(), 3u);
+}
+
 }  // namespace swarm::strategies
