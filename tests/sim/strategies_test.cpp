@@ -114,6 +114,9 @@ void expect_one_group_of(const char* name, std::uint32_t n_min) {
     if (g.kind == "committed") committed.push_back(&g);
   ASSERT_EQ(committed.size(), 1u) << name;
   EXPECT_EQ(committed[0]->n_min, n_min) << committed[0]->reason;
+  // The reason names the formula and both estimators the scenario chose.
+  EXPECT_NE(committed[0]->reason.find("eq. (102) thesis, sigma sample_variance_eq46, |dz| reading_difference"), std::string::npos)
+      << committed[0]->reason;
   EXPECT_EQ(committed[0]->members.size(), n_min);
   const auto& members = committed[0]->members;
   for (const auto& w : r.switches) {
@@ -135,7 +138,7 @@ TEST(SelfOrganisation, AnInfeasibleNminGathersEveryAgentAndSaysWhy) {
   // The same trial with |dz| from step x |grad z|: no 5 cm step changes the field enough for
   // eq. (102), so the requester gathers every agent (Alg. 4.4.4, "if N < N_min").
   auto s = shipped("thesis-6.3.3-p0.90");
-  s.strategy.switching.nmin.delta_z = "step_gradient";
+  s.strategy.switching.nmin.delta_z = scenario::NminDeltaZ::step_gradient;
   const sim::EpisodeResult r = sim::run_episode(s, {false});
   const auto g = std::find_if(r.groups.begin(), r.groups.end(), [](const auto& x) { return x.kind == "committed"; });
   ASSERT_NE(g, r.groups.end());
