@@ -76,6 +76,14 @@ class TapReader {
     if (it == writers_.end()) it = writers_.emplace(publication, dds::writer_identity(r_, publication)).first;
     return it->second;
   }
+  // The identities of the writers this reader has matched (whether or not they wrote yet).
+  std::set<std::string> matched_identities() {
+    std::set<std::string> out;
+    dds_instance_handle_t hs[1024];
+    const dds_return_t n = dds_get_matched_publications(r_, hs, 1024);
+    for (dds_return_t i = 0; i < n && i < 1024; ++i) out.insert(writer_of(hs[i]));
+    return out;
+  }
   // The agents (agent_id) of the samples stored so far, for topics keyed by agent.
   const std::set<msg::AgentId>& agents() const { return agents_; }
   std::uint32_t matched_writers() const {
@@ -236,10 +244,14 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   log->info("recording into {} (pid {})", db_path, ::getpid());
 
   // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, those whose
-  // poses and clock samples it has, and the agents it has a reading for, rewritten when one is
-  // added, so that a launcher (or the world) can hold back until the recorder has matched them.
+  // poses and clock samples it has, the agents it has a reading for, and the processes whose
+  // measurement writers it has matched (a volatile topic: a measurement written before that is
+  // lost), rewritten when one is added, so that a launcher (or the world) can hold back until the
+  // recorder has matched them.
   std::size_t seen_count = 0, posed_count = 0, clocked_count = 0, readings_count = 0;
+  std::set<std::string> measured;
   const auto write_seen = [&] {
+    std::set<std::string> m = measurements.matched_identities();
     std::set<std::string> seen, posed, clocked;
     for (const auto& [key, n] : db.counts()) {
       seen.insert(key.second);
@@ -247,14 +259,16 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
       if (key.first == "swarm/clock") clocked.insert(key.second);
     }
     if (seen.size() == seen_count && posed.size() == posed_count && clocked.size() == clocked_count &&
-        readings.agents().size() == readings_count)
+        readings.agents().size() == readings_count && m == measured)
       return;
+    measured = std::move(m);
     seen_count = seen.size();
     posed_count = posed.size();
     clocked_count = clocked.size();
     readings_count = readings.agents().size();
     const nlohmann::json j = {{"pid", ::getpid()},       {"processes", seen},    {"poses_from", posed},
-                              {"clock_from", clocked}, {"readings_for", readings.agents()}};
+                              {"clock_from", clocked}, {"readings_for", readings.agents()},
+                              {"measurement_writers_from", measured}};
     const std::string path = flags.run_dir + "/recorder.seen.json";
     std::ofstream(path + ".tmp") << j.dump() << "\n";
     std::filesystem::rename(path + ".tmp", path);
@@ -262,7 +276,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   while (!runtime::stop_requested()) {
     dds_attach_t xs[4];
     dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.batch_ms)), "waitset wait");
-    if (drain_all() > 0) write_seen();
+    drain_all();
+    write_seen();
     db.tick();
   }
   // Drain: keep taking until nothing arrived for drain_quiet_s (at most drain_max_s).

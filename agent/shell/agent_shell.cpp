@@ -10,6 +10,7 @@
 
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/agent/membership.hpp"
+#include "swarm/dds/discovery.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/ingress.hpp"
@@ -142,6 +143,11 @@ int AgentShell::run() {
     return runtime::kExitInterrupted;
   }
   driver_->start(0.0);
+  if (!wait_for_observers()) {
+    reason_ = "interrupted";
+    finish();
+    return runtime::kExitInterrupted;
+  }
   last_world_heard_ = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
   // Wall clock: the agent's own timer, started by the world's first step.
@@ -290,6 +296,68 @@ bool AgentShell::wait_for_peers() {
   return true;
 }
 
+// After the step-0 pose, when the run expects outside observers (scenario observers, swarm run
+// --observers N; docs/INTEROP.md, "Joining from the start"): discovery between this process and an
+// observer runs on its own, in both directions, so the world's own matches say nothing of ours.
+// Wait until N outside participants (none of the run's identities) are matched by every one of
+// our writers of a topic they read (pose, measurement, events, estimates, switches:
+// dds::observers_status) and have acknowledged our step-0 pose (so they have matched our writers
+// too; the pose is transient-local, so a reader matched after it was written still gets it).
+// Then say so with an agent_observed event, which the world's first step waits for. A restarted
+// agent joins a running world and does not wait; after observers.timeout_s, or once the world has
+// started without us, the event says what was missing. False if interrupted.
+bool AgentShell::wait_for_observers() {
+  if (sc_.observers.count <= 0 || o_.incarnation > 0) return true;
+  const auto want = static_cast<std::size_t>(sc_.observers.count);
+  const std::string whose = "agent " + std::to_string(o_.id);
+  std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Pose>::name, "", dds_->pose_writer.get()},
+                                           {dds::Topic<msg::Measurement>::name, "", dds_->measurement_writer.get()},
+                                           {dds::Topic<msg::Event>::name, "", dds_->events.get()}};
+  if (dds_->coop) {
+    ours.push_back({dds::Topic<msg::GroupEstimate>::name, "", dds_->coop->estimate_writer.get()});
+    ours.push_back({dds::Topic<msg::SwitchRequest>::name, "", dds_->coop->switch_writer.get()});
+  }
+  dds::DomainDiscovery d(dds_->participant.get());
+  const double started_s = now_s();
+  const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.observers.timeout_s);
+  dds::ObserversStatus st;
+  bool acked = false, gave_up = false;
+  while (true) {
+    if (runtime::stop_requested()) return false;
+    d.update();
+    st = dds::observers_status(d, ours, whose);
+    acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
+    if (st.ready.size() >= want && acked) break;
+    if (Clock::now() >= deadline || driver_->clock_step() > 0) {
+      gave_up = true;
+      break;
+    }
+    dds_->waitset.wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+  observers_wait_s_ = now_s() - started_s;
+  std::string missing;
+  if (gave_up) {
+    missing = fmt::format("{} of {} outside observer(s) matched by its writers after {:.1f} s", st.ready.size(), want,
+                          observers_wait_s_);
+    for (const auto& [p, lack] : st.not_ready) missing += "; participant " + p + ": " + lack;
+    if (st.ready.size() >= want && !acked) missing += "; a reader of swarm/pose has not acknowledged its step-0 pose";
+    if (driver_->clock_step() > 0) missing += " (the world started without waiting longer)";
+    log_->warn("{}: {}; going on (an observer may miss this agent's first samples)", whose, missing);
+  } else {
+    log_->info("{} outside observer(s) matched by this agent's writers after {:.3f} s (waited {:.3f} s)", st.ready.size(),
+               now_s(), observers_wait_s_);
+  }
+  event("agent_observed", nlohmann::json{{"agent", o_.id},
+                                         {"matched", !gave_up},
+                                         {"observers", st.ready.size()},
+                                         {"waited_s", observers_wait_s_},
+                                         {"missing", missing}}
+                              .dump());
+  return true;
+}
+
 // How long the field service may be silent (or its clock writer gone) before the agent gives
 // up. Until the world's first step: the whole start-up of the swarm (the world waits up to its
 // start timeout for every agent's first pose, and in a run of a hundred processes discovery
@@ -401,6 +469,7 @@ void AgentShell::finish() {
       {"late_steps", late_steps_},
       {"n_min", logic.last_n_min()},
       {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
+      {"observers_wait_s", observers_wait_s_},
       {"rss_mb", runtime::rss_mb()},
       {"topics", topics},
       {"groups", d.groups.groups_report(runtime::wall_seconds())},

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "discovery.hpp"
+#include "swarm/dds/discovery.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/driver/world_driver.hpp"
 #include "swarm/faults/schedule.hpp"
@@ -71,8 +71,9 @@ struct FieldShell::Impl final : driver::WorldPort {
       reading_writers[id] = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(id));
     }
     if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
-    if (sc.clock.lockstep && driver.holds_pending() > 0) {
-      // The launcher's word that it acted on a fault planned by step (faults::step_holds).
+    if ((sc.clock.lockstep && driver.holds_pending() > 0) || sc.observers.count > 0) {
+      // The launcher's word that it acted on a fault planned by step (faults::step_holds), and
+      // the agents' word that their writers are matched by the outside observers (agent_observed).
       fault_events.emplace(participant);
       waitset.attach(*fault_events);
     }
@@ -171,11 +172,18 @@ struct FieldShell::Impl final : driver::WorldPort {
     }
   }
 
-  // The launcher's events of planned step faults release the world's hold at their step.
+  // The launcher's events of planned step faults release the world's hold at their step; the
+  // agents' agent_observed events feed the observers' start-up gate (wait_for_observers).
   void take_fault_events() {
     for (auto& e : fault_events->take()) {
-      if (!e.valid || e.data.component != "launcher" || e.data.kind.rfind("fault_", 0) != 0) continue;
+      if (!e.valid) continue;
       const nlohmann::json d = nlohmann::json::parse(e.data.detail, nullptr, false);
+      if (e.data.component == "agent" && e.data.kind == "agent_observed" && d.is_object() && d.contains("agent") &&
+          d["agent"].is_number_unsigned()) {
+        agents_observed[d["agent"].get<AgentId>()] = {d.value("matched", false), d.value("missing", std::string())};
+        continue;
+      }
+      if (e.data.component != "launcher" || e.data.kind.rfind("fault_", 0) != 0) continue;
       if (d.is_object() && d.value(faults::kHeldKey, false)) driver.release(e.data.step);
     }
   }
@@ -248,10 +256,13 @@ struct FieldShell::Impl final : driver::WorldPort {
   // recorder has stored a pose of every agent present (RUN_DIR/recorder.seen.json "poses_from")
   // and one of our clock samples ("clock_from"; the heartbeat publishes one every second) and of
   // our readings for every agent we have answered ("readings_for": one reading writer per agent),
-  // so that a late discovery between the recorder and one agent, or one of our writers, cannot
-  // lose that writer's first steps (a writer matched after more steps than its transient-local
-  // depth). Poses are answered meanwhile. After recorder_wait_s the run goes on, with a warning
-  // naming who is unseen.
+  // and has matched every agent's measurement writer ("measurement_writers_from"), so that a late
+  // discovery between the recorder and one agent, or one of our writers, cannot lose that writer's
+  // first steps (a writer matched after more steps than its transient-local depth, or at all
+  // after the first sample of a volatile topic: an external agent's writers are announced one by
+  // one, and the recorder can have its pose writer seconds before its measurement writer). Poses
+  // are answered meanwhile. After recorder_wait_s the run goes on, with a warning naming who is
+  // unseen.
   void wait_for_recorder() {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
     const std::string path = o.run_dir + "/recorder.seen.json";
@@ -259,7 +270,7 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::set<AgentId> read;
     bool clock_seen = false;
     while (!runtime::stop_requested()) {
-      std::set<std::string> seen;
+      std::set<std::string> seen, measured;
       {
         std::ifstream f(path);
         const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
@@ -272,11 +283,15 @@ struct FieldShell::Impl final : driver::WorldPort {
         if (j.is_object() && j.contains("readings_for") && j["readings_for"].is_array())
           for (const auto& a : j["readings_for"])
             if (a.is_number_unsigned()) read.insert(a.get<AgentId>());
+        if (j.is_object() && j.contains("measurement_writers_from") && j["measurement_writers_from"].is_array())
+          for (const auto& p : j["measurement_writers_from"])
+            if (p.is_string()) measured.insert(p.get<std::string>());
       }
       unseen.clear();
       for (const AgentId id : driver.live_agents()) {
         const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
-        if (!seen.count("agent-" + std::to_string(id)) || (reading_out && !read.count(id))) unseen.push_back(id);
+        const std::string who = "agent-" + std::to_string(id);
+        if (!seen.count(who) || !measured.count(who) || (reading_out && !read.count(id))) unseen.push_back(id);
       }
       if (unseen.empty() && clock_seen) {
         log->info("the recorder has every agent after {:.3f} s", now_s());
@@ -289,7 +304,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::string who;
     for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
     if (!unseen.empty())
-      log->warn("the recorder has not stored a pose of agent(s) {}, or our reading for it, after {:.1f} s; the world "
+      log->warn("the recorder has not stored a pose of agent(s) {}, or our reading for it, or matched its measurement "
+                "writer, after {:.1f} s; the world "
                 "starts without waiting longer (their first samples may be missing from the recording)",
                 who, o.recorder_wait_s);
     if (!clock_seen)
@@ -307,7 +323,7 @@ struct FieldShell::Impl final : driver::WorldPort {
   // every other agent's; with a strategy that uses peers it waits (up to the start timeout) for
   // their measurement writers too, discovered under their identity ("agent-N").
   void wait_for_external_agents() {
-    DomainDiscovery d(participant.get());
+    dds::DomainDiscovery d(participant.get());
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
     std::vector<int> missing;
     while (!runtime::stop_requested()) {
@@ -336,29 +352,38 @@ struct FieldShell::Impl final : driver::WorldPort {
   }
 
   // The start-up gate for outside observers (scenario observers, swarm run --observers N;
-  // docs/INTEROP.md, "Joining from the start"): the world's first step waits until N participants
-  // that are none of the run's processes (no endpoint of theirs announces a run identity) are
-  // ready: each has a reliable reader of swarm/pose in the default partition, each of its readers
-  // of a topic this process writes (clock, readings, events, targets) is matched by our writers
-  // of it, and every reader of our clock has acknowledged it (so the observer has matched our
-  // writers too: discovery is not symmetric). Poses are answered meanwhile. After
-  // observers.timeout_s the run goes on, with a warning naming what is missing.
+  // docs/INTEROP.md, "Joining from the start"): the world's first step waits until
+  //  - N participants that are none of the run's processes (no endpoint of theirs announces a run
+  //    identity) are ready for the world: each has a reliable reader of swarm/pose in the default
+  //    partition, and each of its readers of a topic this process writes (clock, readings, events,
+  //    targets) is matched by our writer of it (dds::observers_status);
+  //  - every reader of our clock has acknowledged it (so the observer has matched our writers
+  //    too: discovery is not symmetric);
+  //  - every agent of the swarm's own has said, with its agent_observed event, that its writers
+  //    have matched the observers and that the observers acknowledged its first pose (each
+  //    process discovers the observers on its own; AgentShell::wait_for_observers). External
+  //    agents (agents.external) are not asked.
+  // Poses are answered meanwhile. After observers.timeout_s the run goes on, with a warning naming
+  // what is missing.
   void wait_for_observers() {
     const auto want = static_cast<std::size_t>(sc.observers.count);
-    DomainDiscovery d(participant.get());
+    dds::DomainDiscovery d(participant.get());
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.observers.timeout_s));
     const double started_s = now_s();
-    std::vector<std::string> ready;
-    std::map<std::string, std::string> not_ready;  // participant -> what it lacks
+    dds::ObserversStatus st;
     bool acked = false;
+    std::vector<AgentId> unreported;
     while (!runtime::stop_requested()) {
       d.update();
-      observers_status(d, ready, not_ready);
+      st = dds::observers_status(d, observed_writers(), "the world");
       acked = dds_wait_for_acks(clock_writer.get(), 0) == DDS_RETCODE_OK;
-      if (ready.size() >= want && acked) {
-        log->info("{} outside observer(s) ready after {:.3f} s (waited {:.3f} s)", ready.size(), now_s(), now_s() - started_s);
+      unreported = agents_unreported();
+      if (st.ready.size() >= want && acked && unreported.empty()) {
         observers_waited_s = now_s() - started_s;
+        log->info("{} outside observer(s) ready after {:.3f} s (waited {:.3f} s){}", st.ready.size(), now_s(),
+                  observers_waited_s, agents_observed_summary());
+        warn_unmatched_agents();
         return;
       }
       if (Clock::now() >= deadline) break;
@@ -367,50 +392,49 @@ struct FieldShell::Impl final : driver::WorldPort {
     observers_waited_s = now_s() - started_s;
     if (runtime::stop_requested()) return;
     std::string what;
-    for (const auto& [p, lack] : not_ready) what += "; participant " + p + ": " + lack;
-    if (ready.size() >= want && !acked) what += "; a reader of swarm/clock has not acknowledged the world's clock";
-    if (not_ready.empty() && ready.size() < want)
+    for (const auto& [p, lack] : st.not_ready) what += "; participant " + p + ": " + lack;
+    if (st.ready.size() >= want && !acked) what += "; a reader of swarm/clock has not acknowledged the world's clock";
+    if (st.not_ready.empty() && st.ready.size() < want)
       what += "; no other outside participant is in the domain (is it in domain " + std::to_string(dds::default_domain()) +
               ", with the run's ports? docs/INTEROP.md)";
+    for (const AgentId id : unreported) what += "; agent " + std::to_string(id) + " has not said whether the observers matched its writers";
+    warn_unmatched_agents();
     log->warn("{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
               "may miss the first samples)",
-              ready.size(), want, sc.observers.timeout_s, what);
+              st.ready.size(), want, sc.observers.timeout_s, what);
   }
 
-  // The outside participants that d knows of, ready or not (with what they lack).
-  void observers_status(const DomainDiscovery& d, std::vector<std::string>& ready, std::map<std::string, std::string>& not_ready) {
-    ready.clear();
-    not_ready.clear();
-    std::set<std::string> own;
-    for (const auto* m : {&d.readers(), &d.writers()})
-      for (const auto& [h, e] : *m)
-        if (is_run_identity(e.identity)) own.insert(e.participant);
-    // Our writers of each topic, with their partitions.
-    std::vector<std::tuple<std::string, std::string, std::set<std::string>>> ours = {
-        {dds::Topic<msg::Clock>::name, "", matched_reader_guids(clock_writer.get())},
-        {dds::Topic<msg::Event>::name, "", matched_reader_guids(events.get())}};
-    if (targets) ours.emplace_back(dds::Topic<msg::TargetState>::name, "", matched_reader_guids(targets->get()));
-    for (const auto& [id, w] : reading_writers)
-      ours.emplace_back(dds::Topic<msg::Reading>::name, dds::agent_partition(id), matched_reader_guids(w->get()));
-    std::map<std::string, std::vector<const DiscoveredEndpoint*>> outside;
-    for (const auto& [h, e] : d.readers())
-      if (!own.count(e.participant)) outside[e.participant].push_back(&e);
-    for (const auto& [p, readers] : outside) {
-      std::string lack;
-      const bool reads_poses = std::any_of(readers.begin(), readers.end(), [](const DiscoveredEndpoint* r) {
-        return r->topic == dds::Topic<msg::Pose>::name && r->reliable && partitions_match(r->partitions, "");
-      });
-      if (!reads_poses) lack = "no reliable reader of swarm/pose in the default partition";
-      for (const DiscoveredEndpoint* r : readers)
-        for (const auto& [topic, partition, matched] : ours)
-          if (r->topic == topic && partitions_match(r->partitions, partition) && !matched.count(r->guid)) {
-            lack += std::string(lack.empty() ? "" : ", ") + "its reader of " + topic +
-                    (partition.empty() ? "" : " (" + partition + ")") + " is not matched by the world's writer";
-            break;
-          }
-      if (lack.empty()) ready.push_back(p);
-      else not_ready[p] = lack;
-    }
+  // Our writers that observers read (dds::observers_status).
+  std::vector<dds::ObservedWriter> observed_writers() const {
+    std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Clock>::name, "", clock_writer.get()},
+                                             {dds::Topic<msg::Event>::name, "", events.get()}};
+    if (targets) ours.push_back({dds::Topic<msg::TargetState>::name, "", targets->get()});
+    for (const auto& [id, w] : reading_writers) ours.push_back({dds::Topic<msg::Reading>::name, dds::agent_partition(id), w->get()});
+    return ours;
+  }
+
+  // The live agents of the swarm's own (not external) that have not sent agent_observed yet.
+  std::vector<AgentId> agents_unreported() const {
+    std::vector<AgentId> out;
+    for (const AgentId id : driver.live_agents())
+      if (!agents_observed.count(id) &&
+          std::find(sc.agents.external.begin(), sc.agents.external.end(), static_cast<int>(id)) == sc.agents.external.end())
+        out.push_back(id);
+    return out;
+  }
+
+  std::string agents_observed_summary() const {
+    std::size_t n = 0;
+    for (const auto& [id, r] : agents_observed) n += r.matched ? 1 : 0;
+    return fmt::format(", the writers of {} agent(s) matched by them", n);
+  }
+
+  // An agent whose own gate gave up (its agent_observed event says what it lacked).
+  void warn_unmatched_agents() const {
+    for (const auto& [id, r] : agents_observed)
+      if (!r.matched)
+        log->warn("agent {} started without every observer matched: {} (that observer may miss its first samples)", id,
+                  r.missing);
   }
 
   int finish(const std::string& reason, int code) {
@@ -487,6 +511,11 @@ struct FieldShell::Impl final : driver::WorldPort {
   std::priority_queue<PendingReply, std::vector<PendingReply>, std::greater<>> pending;
   std::uint64_t poses_received = 0, poses_rejected = 0, readings_written = 0, event_seq = 0;
   double observers_waited_s = 0.0;  // the observers' start-up gate (wait_for_observers)
+  struct AgentObserved {
+    bool matched = false;
+    std::string missing;  // what its gate lacked, when it gave up
+  };
+  std::map<AgentId, AgentObserved> agents_observed;  // the agents' agent_observed events
 };
 
 FieldShell::FieldShell(scenario::Scenario sc, const FieldShellOptions& o, std::shared_ptr<spdlog::logger> log)

@@ -1,8 +1,9 @@
 #pragma once
-// What the world's participant has discovered of the DDS domain (the DCPSSubscription and
-// DCPSPublication built-in topics): who reads and writes which topic, under which identity. The
-// field service's start-up uses it to wait for outside observers (`observers:`, swarm run
-// --observers) and for the writers of external agents (`agents.external`), docs/INTEROP.md.
+// What a participant has discovered of the DDS domain (the DCPSSubscription and DCPSPublication
+// built-in topics): who reads and writes which topic, under which identity. The start-up gates
+// use it: the field service waits for outside observers (`observers:`, swarm run --observers) and
+// for the writers of external agents (`agents.external`); each agent waits until its own writers
+// have matched the observers' readers (docs/INTEROP.md, "Joining from the start").
 //
 // Every swarm process announces its identity ("agent-3", "field_service", "recorder",
 // "launcher") in the USER_DATA of its readers and writers (dds::ParticipantOptions::identity);
@@ -15,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace swarm::field {
+namespace swarm::dds {
 
 struct DiscoveredEndpoint {
   std::string participant;              // the participant's GUID, as hex
@@ -54,4 +55,22 @@ bool partitions_match(const std::vector<std::string>& partitions, const std::str
 // The GUIDs (hex) of the readers that `writer` has matched.
 std::set<std::string> matched_reader_guids(dds_entity_t writer);
 
-}  // namespace swarm::field
+// One of our writers that outside observers may read: its topic, its partition ("" = default).
+struct ObservedWriter {
+  std::string topic;
+  std::string partition;
+  dds_entity_t writer = 0;
+};
+
+// The outside participants that a DomainDiscovery knows of (those none of whose endpoints
+// announces a run identity and that have a reader), split into the ready ones and the others with
+// what they lack. Ready: a reliable reader of swarm/pose in the default partition, and each of its
+// readers of a topic in `ours` (in a matching partition) matched by our writer of it. `whose`
+// names our side in the lacks ("the world", "agent 3").
+struct ObserversStatus {
+  std::vector<std::string> ready;               // participants (GUID hex)
+  std::map<std::string, std::string> not_ready;  // participant -> what it lacks
+};
+ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours, const std::string& whose);
+
+}  // namespace swarm::dds

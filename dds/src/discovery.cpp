@@ -1,10 +1,13 @@
-#include "discovery.hpp"
+#include "swarm/dds/discovery.hpp"
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <cstdio>
 
-namespace swarm::field {
+#include "swarm/dds/topics.hpp"
+
+namespace swarm::dds {
 namespace {
 
 std::string hex(const dds_guid_t& g) {
@@ -104,4 +107,35 @@ std::set<std::string> matched_reader_guids(dds_entity_t writer) {
   return out;
 }
 
-}  // namespace swarm::field
+ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours, const std::string& whose) {
+  ObserversStatus st;
+  std::set<std::string> own;
+  for (const auto* m : {&d.readers(), &d.writers()})
+    for (const auto& [h, e] : *m)
+      if (is_run_identity(e.identity)) own.insert(e.participant);
+  std::vector<std::set<std::string>> matched;
+  matched.reserve(ours.size());
+  for (const auto& w : ours) matched.push_back(matched_reader_guids(w.writer));
+  std::map<std::string, std::vector<const DiscoveredEndpoint*>> outside;
+  for (const auto& [h, e] : d.readers())
+    if (!own.count(e.participant)) outside[e.participant].push_back(&e);
+  for (const auto& [p, readers] : outside) {
+    std::string lack;
+    const bool reads_poses = std::any_of(readers.begin(), readers.end(), [](const DiscoveredEndpoint* r) {
+      return r->topic == Topic<msg::Pose>::name && r->reliable && partitions_match(r->partitions, "");
+    });
+    if (!reads_poses) lack = "no reliable reader of swarm/pose in the default partition";
+    for (const DiscoveredEndpoint* r : readers)
+      for (std::size_t i = 0; i < ours.size(); ++i)
+        if (r->topic == ours[i].topic && partitions_match(r->partitions, ours[i].partition) && !matched[i].count(r->guid)) {
+          lack += std::string(lack.empty() ? "" : ", ") + "its reader of " + ours[i].topic +
+                  (ours[i].partition.empty() ? "" : " (" + ours[i].partition + ")") + " is not matched by " + whose + "'s writer";
+          break;
+        }
+    if (lack.empty()) st.ready.push_back(p);
+    else st.not_ready[p] = lack;
+  }
+  return st;
+}
+
+}  // namespace swarm::dds
