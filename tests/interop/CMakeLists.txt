@@ -32,8 +32,8 @@ foreach(prog reader writer agent)
   set_target_properties(swarm-fastdds-${prog} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${SWARM_INTEROP_BIN_DIR}")
 endforeach()
 
-# Label interop: run on its own (deploy/test.sh runs it last, one test at a time). The world does
-# not wait for outside readers yet (issue 19, --observers), so a Fast DDS reader that another
+# Label interop: run on its own (deploy/test.sh runs it last, one test at a time). The world waits
+# for outside readers to match (--observers), not to keep up, so a Fast DDS reader that another
 # test's processes starve of the CPU can fall behind a topic's KEEP_LAST depth and lose samples.
 swarm_add_test(interop_tests
   SOURCES fastdds_interop_test.cpp idl_bounds_test.cpp

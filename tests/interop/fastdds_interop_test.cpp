@@ -59,13 +59,12 @@ std::string interop_scenario(const std::string& dir) {
 
 }  // namespace
 
-// DISABLED (quarantined, a known bug, issue 19): it fails in about 1 clean-clone run of 3 on this
-// machine. `--observers 1` makes the world wait until the reader matches the world's writers, but
-// nothing waits until each agent's writers have matched it: in the failing run agent 1's poses
-// and measurements reached the Fast DDS reader only from about step 100 on (464 of 2,979 samples
-// missing, every one of agent 1's). The fix is for each agent to report its writers' matches of
-// the observers before its first pose. Run it with --gtest_also_run_disabled_tests.
-TEST(FastDdsInterop, DISABLED_AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorderStoresAFastDdsWritersEvents) {
+// Every sample of a run reaches an outside reader started before it: `--observers 1` makes the
+// world's first step wait until the reader has matched the world's writers and every agent has
+// said (agent_observed) that the reader has matched its writers and acknowledged its step-0 pose
+// (each process discovers the reader on its own; before the agents' gate, agent 1's poses and
+// measurements once reached the reader only from about step 100 on).
+TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorderStoresAFastDdsWritersEvents) {
   const std::string dir = fresh_dir("interop");
   std::filesystem::create_directories(dir);
   const std::string run_dir = dir + "/run";
@@ -105,6 +104,7 @@ TEST(FastDdsInterop, DISABLED_AFastDdsReaderReceivesEveryRecordedSampleEqualAndT
   // The world's gate found the reader (and did not give up on it).
   const std::string field_log = read_text(run_dir + "/field_service.log");
   EXPECT_NE(field_log.find("1 outside observer(s) ready"), std::string::npos) << field_log;
+  EXPECT_NE(field_log.find("the writers of 3 agent(s) matched by them"), std::string::npos) << field_log;
 
   ASSERT_TRUE(std::filesystem::exists(dir + "/interop.json")) << "the Fast DDS reader wrote no report (exit " << reader_rc << ")";
   const json report = read_json(dir + "/interop.json");
@@ -125,8 +125,11 @@ TEST(FastDdsInterop, DISABLED_AFastDdsReaderReceivesEveryRecordedSampleEqualAndT
     EXPECT_GT(report["topics"][topic]["recorded"].get<int>(), 0) << topic << " has no sample in this run";
   EXPECT_EQ(reader_rc, 0);
 
-  // The Fast DDS writer's events are in the recording, and its report makes them complete.
+  // Every agent's gate found the reader (and did not give up on it).
   const std::string db = run_dir + "/run.db";
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM events WHERE kind = 'agent_observed' AND json_extract(detail, '$.matched') = 1"),
+            3);
+  // The Fast DDS writer's events are in the recording, and its report makes them complete.
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM events WHERE source_id = 4242 AND component = 'fastdds' AND kind = "
                            "'interop_probe'"),
             kEvents);
@@ -140,10 +143,12 @@ TEST(FastDdsInterop, DISABLED_AFastDdsReaderReceivesEveryRecordedSampleEqualAndT
 // only, the world waits for the outside agent's first pose, and the lock-step run goes to its end
 // with the outside agent answering every step; its poses and measurements are recorded in full and
 // the run has no invariant violation and no rejected sample.
-// DISABLED (quarantined, issue 19): it failed in 1 (perhaps 2) of 10 runs of the interop label on this
-// machine at the end of stop 28, and there was no time left to find out why; the failing run's
-// output was not kept. Run it with --gtest_also_run_disabled_tests.
-TEST(FastDdsInterop, DISABLED_AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
+// The world's recorder gate waits until the recorder has matched the outside agent's measurement
+// writer (recorder.seen.json measurement_writers_from): a Fast DDS participant announces its
+// writers one by one, and the recorder once had its pose writer (and its step-0 pose, from the
+// transient-local history) 2.8 s after start-up but matched its volatile measurement writer only
+// after the step-0 measurement was written, so 60 of 61 were recorded.
+TEST(FastDdsInterop, AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
   const std::string dir = fresh_dir("interop-external");
   std::filesystem::create_directories(dir);
   const std::string run_dir = dir + "/run";
@@ -215,4 +220,16 @@ TEST(FastDdsInterop, AWorldThatWaitsForAnObserverThatNeverComesStartsAfterItsTim
   EXPECT_NE(log.find("no other outside participant is in the domain"), std::string::npos) << log;
   const json field = read_json(run_dir + "/field_service.report.json");
   EXPECT_GE(field.value("observers_wait_s", 0.0), 1.0) << field.dump();
+  // Each agent waited for the observer too (its gate started before the world's), gave up, and
+  // said so. (Whether the world's warning quotes the agent's reason or says that the agent has not
+  // reported depends on whose timeout passes first.)
+  for (int id = 0; id < 3; ++id) {
+    const std::string name = "agent-" + std::to_string(id);
+    const json agent = read_json(run_dir + "/" + name + ".report.json");
+    EXPECT_GE(agent.value("observers_wait_s", 0.0), 1.0) << agent.dump();
+    const std::string agent_log = read_text(run_dir + "/" + name + ".log");
+    EXPECT_NE(agent_log.find("agent " + std::to_string(id) + ": 0 of 1 outside observer(s) matched by its writers"),
+              std::string::npos)
+        << agent_log;
+  }
 }
