@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "swarm/dds/topics.hpp"
+#include "swarm/wire/ingress.hpp"
 
 namespace swarm::dds {
 namespace {
@@ -82,9 +83,8 @@ void DomainDiscovery::update() {
 }
 
 bool is_run_identity(const std::string& identity) {
-  if (identity == "field_service" || identity == "recorder" || identity == "launcher") return true;
-  return identity.size() > 6 && identity.rfind("agent-", 0) == 0 &&
-         identity.find_first_not_of("0123456789", 6) == std::string::npos;
+  const wire::Role r = wire::parse_identity(identity).role;
+  return r != wire::Role::outsider && r != wire::Role::tool;  // a tool (bench, check) may observe
 }
 
 bool partitions_match(const std::vector<std::string>& partitions, const std::string& partition) {

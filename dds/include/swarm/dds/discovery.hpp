@@ -5,8 +5,8 @@
 // for the writers of external agents (`agents.external`); each agent waits until its own writers
 // have matched the observers' readers (docs/INTEROP.md, "Joining from the start").
 //
-// Every swarm process announces its identity ("agent-3", "field_service", "recorder",
-// "launcher") in the USER_DATA of its readers and writers (dds::ParticipantOptions::identity);
+// Every swarm process announces its identity ("agent-3", "coordinator-3", "field_service",
+// "recorder", "launcher") in the USER_DATA of its readers and writers (dds::ParticipantOptions::identity);
 // a participant none of whose endpoints carries one of the run's identities is from outside.
 #include <dds/dds.h>
 
@@ -45,7 +45,8 @@ class DomainDiscovery {
   std::map<dds_instance_handle_t, DiscoveredEndpoint> readers_, writers_;
 };
 
-// Is `identity` one of the run's processes (agent-N, field_service, recorder, launcher)?
+// Is `identity` one of the run's processes (agent-N, coordinator-N, field_service, recorder,
+// launcher; wire::parse_identity)? A tool's ("tool-NAME") is not: it may be an observer.
 bool is_run_identity(const std::string& identity);
 
 // Does a reader in `partitions` (empty: the default partition; wildcards allowed) read what a
