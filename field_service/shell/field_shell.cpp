@@ -74,8 +74,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     if ((sc.clock.lockstep && driver.holds_pending() > 0) || sc.observers.count > 0) {
       // The launcher's word that it acted on a fault planned by step (faults::step_holds), and
       // the agents' word that their writers are matched by the outside observers (agent_observed).
-      fault_events.emplace(participant);
-      waitset.attach(*fault_events);
+      control_events.emplace(participant);
+      waitset.attach(*control_events);
     }
     runtime::report_rejections(participant, log, [this](const std::string& detail, Step) {
       msg::Event e;
@@ -174,8 +174,8 @@ struct FieldShell::Impl final : driver::WorldPort {
 
   // The launcher's events of planned step faults release the world's hold at their step; the
   // agents' agent_observed events feed the observers' start-up gate (wait_for_observers).
-  void take_fault_events() {
-    for (auto& e : fault_events->take()) {
+  void take_control_events() {
+    for (auto& e : control_events->take()) {
       if (!e.valid) continue;
       const nlohmann::json d = nlohmann::json::parse(e.data.detail, nullptr, false);
       if (e.data.component == "agent" && e.data.kind == "agent_observed" && d.is_object() && d.contains("agent") &&
@@ -198,7 +198,7 @@ struct FieldShell::Impl final : driver::WorldPort {
     if (!pending.empty()) until = std::min(until, pending.top().due - kSpin);
     if (until > now) waitset.wait(until - now);
     for (auto& s : poses.take()) on_pose(s);
-    if (fault_events) take_fault_events();
+    if (control_events) take_control_events();
     if (!pending.empty() && pending.top().due - Clock::now() <= kSpin)
       while (Clock::now() < pending.top().due) {
       }
@@ -359,10 +359,10 @@ struct FieldShell::Impl final : driver::WorldPort {
   //    targets) is matched by our writer of it (dds::observers_status);
   //  - every reader of our clock has acknowledged it (so the observer has matched our writers
   //    too: discovery is not symmetric);
-  //  - every agent of the swarm's own has said, with its agent_observed event, that its writers
-  //    have matched the observers and that the observers acknowledged its first pose (each
-  //    process discovers the observers on its own; AgentShell::wait_for_observers). External
-  //    agents (agents.external) are not asked.
+  //  - every agent of the swarm's own has reported, with its agent_observed event, that its
+  //    writers have matched the observers and the observers acknowledged its first pose, or that
+  //    it gave up and why (each process discovers the observers on its own;
+  //    AgentShell::wait_for_observers). External agents (agents.external) are not asked.
   // Poses are answered meanwhile. After observers.timeout_s the run goes on, with a warning naming
   // what is missing.
   void wait_for_observers() {
@@ -503,7 +503,7 @@ struct FieldShell::Impl final : driver::WorldPort {
   dds::Reader<msg::Pose> poses;
   dds::Writer<msg::Clock> clock_writer;
   dds::Writer<msg::Event> events;
-  std::optional<dds::Reader<msg::Event>> fault_events;  // lock-step runs with faults planned by step
+  std::optional<dds::Reader<msg::Event>> control_events;  // faults planned by step (lock-step), observers
   dds::Writer<msg::PublisherReport> report;
   std::optional<dds::Writer<msg::TargetState>> targets;
   dds::WaitSet waitset;

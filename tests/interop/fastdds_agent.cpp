@@ -4,15 +4,22 @@
 //
 //   swarm-fastdds-agent --profile deploy/fastdds.xml --domain D --id K --start X,Y[,Z]
 //                       [--velocity VX,VY[,VZ]] [--ready FILE] [--report FILE] [--participant-id I]
+//                       [--wait-recorder S]
 //
 // It announces itself as "agent-K" (USER_DATA of its writers: swarm's readers accept agent K's
-// poses and measurements only from that identity), publishes its step-0 pose at --start, and then
+// poses and measurements only from that identity). With --wait-recorder it waits (at most S
+// seconds) until its measurement writer has matched the recorder's reader (the reader announced
+// as "recorder"): measurements are volatile, and one written before the writer matched a reader
+// never reaches it; only this process knows its writers' matches (the world's recorder gate
+// waits for the recorder's side). It publishes its step-0 pose at --start, and then
 // acts as swarm's agents do in lock-step: once the clock is past its last step and the reading of
 // its last pose is in (swarm/reading, partition agent.K; a lost one comes as a marker), it moves
 // by --velocity (per step) and publishes the pose of the next step; every reading becomes a
 // measurement. On the stop clock it publishes its PublisherReport (the recorder's loss check) and
 // exits. Exit code: 0 after the stop clock, 1 on a failure, 2 on bad arguments, 3 no world.
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -29,6 +36,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <tuple>
 #include <thread>
@@ -46,6 +54,7 @@ struct Args {
   std::string profile, ready, report;
   int participant_id = -1, domain = -1;
   long id = -1;
+  double wait_recorder_s = 0.0;
   std::vector<double> start, velocity = {0.0, 0.0, 0.0};
 };
 
@@ -73,6 +82,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--velocity") a.velocity = point(k, v);
     else if (k == "--ready") a.ready = v;
     else if (k == "--report") a.report = v;
+    else if (k == "--wait-recorder") a.wait_recorder_s = std::stod(v);
     else throw std::invalid_argument("unknown option " + k);
   }
   if (a.profile.empty() || a.domain < 0 || a.id < 0 || a.start.empty())
@@ -111,6 +121,34 @@ class Into : public fdds::DataReaderListener {
   std::vector<typename PubSub::type>& q_;
 };
 
+// Which readers announced as "recorder" read swarm/measurement (discovery), and which readers
+// our measurement writer has matched: the recorder can take our measurements once both hold.
+class RecorderMatch : public fdds::DomainParticipantListener {
+ public:
+  void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    const auto& d = info.info;
+    const auto& u = d.m_qos.m_userData.data_vec();
+    if (d.topicName().to_string() != "swarm/measurement" || std::string(u.begin(), u.end()) != "recorder") return;
+    std::lock_guard<std::mutex> l(mu_);
+    const fdds::InstanceHandle_t h(d.guid());
+    if (info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER) recorder_.erase(h);
+    else recorder_.insert(h);
+  }
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
+    std::lock_guard<std::mutex> l(mu_);
+    if (info.current_count_change > 0) matched_.insert(info.last_subscription_handle);
+    else if (info.current_count_change < 0) matched_.erase(info.last_subscription_handle);
+  }
+  bool matched() {
+    std::lock_guard<std::mutex> l(mu_);
+    return std::any_of(recorder_.begin(), recorder_.end(), [&](const auto& h) { return matched_.count(h) > 0; });
+  }
+
+ private:
+  std::mutex mu_;
+  std::set<fdds::InstanceHandle_t> recorder_, matched_;
+};
+
 template <class PubSub>
 fdds::Topic* topic(fdds::DomainParticipant* p, const char* name) {
   fdds::TypeSupport type(new PubSub());
@@ -124,17 +162,21 @@ int run(const Args& a) {
   const auto id = static_cast<std::uint32_t>(a.id);
   const std::string identity = "agent-" + std::to_string(id);
   fdds::DomainParticipant* p = join(a.profile, a.domain, a.participant_id);
+  RecorderMatch recorder;
+  // Not data_on_readers: that status would go to this listener instead of the readers' own.
+  p->set_listener(&recorder, fdds::StatusMask::all() >> fdds::StatusMask::data_on_readers());
   // Writers: swarm's own QoS (dds/src/topics.cpp), the agent's identity in USER_DATA.
   fdds::Publisher* pub = p->create_publisher(p->get_default_publisher_qos());
-  const auto writer = [&](fdds::Topic* t, const TopicQos& q) {
+  const auto writer = [&](fdds::Topic* t, const TopicQos& q, fdds::DataWriterListener* l = nullptr) {
     fdds::DataWriterQos wq = writer_qos(pub->get_default_datawriter_qos(), q);
     wq.user_data().data_vec(Octets(identity.begin(), identity.end()));
-    fdds::DataWriter* w = pub->create_datawriter(t, wq);
+    fdds::DataWriter* w = pub->create_datawriter(t, wq, l);
     if (!w) throw std::runtime_error("cannot create a writer of " + t->get_name());
     return w;
   };
   fdds::DataWriter* poses = writer(topic<sm::PosePubSubType>(p, "swarm/pose"), {Durability::TransientLocal, 8});
-  fdds::DataWriter* measurements = writer(topic<sm::MeasurementPubSubType>(p, "swarm/measurement"), {Durability::Volatile, 32});
+  fdds::DataWriter* measurements =
+      writer(topic<sm::MeasurementPubSubType>(p, "swarm/measurement"), {Durability::Volatile, 32}, &recorder);
   fdds::DataWriter* reports = writer(topic<sm::PublisherReportPubSubType>(p, "swarm/report"), {Durability::TransientLocal, 1});
   // Readers: the world's clock, and this agent's readings (its own partition agent.K).
   Inbox in;
@@ -170,8 +212,16 @@ int run(const Args& a) {
     if (!poses->write(&pose)) throw std::runtime_error("writing a pose failed");
     ++poses_written;
   };
-  publish_pose();  // step 0: the world waits for it
   if (!a.ready.empty()) std::ofstream(a.ready) << "ready\n";
+  if (a.wait_recorder_s > 0) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait_recorder_s);
+    while (!g_stop && !recorder.matched() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!recorder.matched())
+      std::cerr << "swarm-fastdds-agent: the recorder's measurement reader is not matched after " << a.wait_recorder_s
+                << " s; going on\n";
+  }
+  publish_pose();  // step 0: the world waits for it
   std::cerr << "swarm-fastdds-agent: agent " << id << " in domain " << a.domain << " at step 0\n";
 
   std::uint64_t clock_step = 0, replied_through = 0, acted = 0;
