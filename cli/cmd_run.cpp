@@ -53,6 +53,12 @@ void add_run(CLI::App& app, int& exit_code) {
                   "the world's first step waits (up to observers.timeout_s, 30 s) until N DDS readers from outside\n"
                   "the run read its poses (as --set observers.count=N; docs/INTEROP.md)")
       ->check(whole_number(0, scenario::kMaxObservers));
+  auto ros2 = std::make_shared<bool>(false);
+  run->add_flag("--ros2", *ros2,
+                "ROS 2 naming: topics rt/swarm/... (ROS 2's /swarm/pose, ...), types swarm_msgs::msg::dds_::Pose_ ...\n"
+                "(package ros2/swarm_msgs), XCDR1, the same QoS, and standard mirrors (geometry_msgs/PoseStamped on\n"
+                "/swarm/agent_<id>/pose, ...) that ROS 2 tools show without a swarm package (as --set dds.naming=ros2;\n"
+                "docs/INTEROP.md, \"ROS 2\")");
   run->add_option("--launch-wave", opts->launch_wave,
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
@@ -90,7 +96,7 @@ void add_run(CLI::App& app, int& exit_code) {
                 "watch the run in the browser or in Foxglove while it goes: prints the URL (on stderr); see\n"
                 "`swarm view --help`");
   add_view_flags(*run, *view_flags, "view-");
-  run->callback([opts, agent_args, exports, flags, dry_run, observers, view, view_flags, &exit_code] {
+  run->callback([opts, agent_args, exports, flags, dry_run, observers, ros2, view, view_flags, &exit_code] {
     exit_code = guarded([&] {
       if (opts->isolation == "netns") {
         if (opts->dds_config)
@@ -105,6 +111,7 @@ void add_run(CLI::App& app, int& exit_code) {
       }
       opts->sets = flags->all();
       if (*observers) opts->sets.push_back("observers.count=" + std::to_string(**observers));
+      if (*ros2) opts->sets.push_back("dds.naming=ros2");
       const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
       if (*dry_run) {
         if (opts->json) std::cout << launcher::plan_json(plan).dump(2) << std::endl;

@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
+  python3                                  # idl/ros2_idl.py: the ROS 2 forms of idl/swarm.idl (at build time)
   cyclonedds-dev cyclonedds-tools          # DDS C API, idlc, ddsperf
   libddsc0debian libssl-dev openssl        # secure mode: Cyclone's DDS Security plugins, libcrypto (docs/SECURITY.md)
   libeigen3-dev                            # fixed-size linear algebra

@@ -37,7 +37,7 @@ class TapReader {
     dds_qos_t* q = dds_create_qos();
     dds_copy_qos(q, dds::Topic<M>::qos());
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-    auto [owned, r] = dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(), dds::Topic<M>::name), q, partition);
+    auto [owned, r] = dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(p.naming()), dds::Topic<M>::name), q, partition);
     dds_delete_qos(q);
     owned_ = dds::Entity(owned);
     r_ = r;

@@ -21,6 +21,9 @@ dds_entity_t check(dds_entity_t rc, const char* what) {
 namespace {
 std::atomic<dds_domainid_t> g_default_domain{0};
 std::atomic<Security> g_default_security{Security::plain};
+std::atomic<Naming> g_default_naming{Naming::swarm};
+// ROS 2's prefix of a topic's DDS name ("rt/" + the ROS name without its leading slash).
+constexpr const char* kRos2TopicPrefix = "rt/";
 // The participant QoS property that marks a secure-mode participant, so that writer_identity can
 // tell from a reader alone (Cyclone ignores properties outside "dds.sec."; not propagated).
 constexpr const char* kSecureProperty = "swarm.security";
@@ -30,6 +33,16 @@ void set_default_domain(dds_domainid_t domain) { g_default_domain.store(domain);
 dds_domainid_t default_domain() { return g_default_domain.load(); }
 void set_default_security(Security s) { g_default_security.store(s); }
 Security default_security() { return g_default_security.load(); }
+void set_default_naming(Naming n) { g_default_naming.store(n); }
+Naming default_naming() { return g_default_naming.load(); }
+
+std::string dds_topic_name(const std::string& name, Naming n) {
+  return n == Naming::ros2 ? kRos2TopicPrefix + name : name;
+}
+
+std::string swarm_topic_name(const std::string& dds_name) {
+  return dds_name.rfind(kRos2TopicPrefix, 0) == 0 ? dds_name.substr(3) : dds_name;
+}
 
 std::string process_partition(const std::string& identity) {
   if (identity.rfind("agent-", 0) == 0) return kAgentPrefix + identity.substr(6);
@@ -49,7 +62,8 @@ std::optional<std::uint32_t> partition_agent(const std::string& partition) {
   return static_cast<std::uint32_t>(id);
 }
 
-Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identity), security_(opts.security) {
+Participant::Participant(const ParticipantOptions& opts)
+    : identity_(opts.identity), security_(opts.security), naming_(opts.naming) {
   if (security_ == Security::secure && identity_.empty())
     throw std::invalid_argument("secure mode: a participant needs the identity of its process (its writers' partition)");
   ingress_->set_run(opts.agents, opts.max_steps);
@@ -78,7 +92,8 @@ Participant::Participant(const ParticipantOptions& opts) : identity_(opts.identi
 dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const char* name) {
   for (const auto& [n, t] : topics_)
     if (n == name) return t;
-  const dds_entity_t t = check(dds_create_topic(p_.get(), desc, name, nullptr, nullptr), name);
+  const std::string dds_name = dds_topic_name(name, naming_);
+  const dds_entity_t t = check(dds_create_topic(p_.get(), desc, dds_name.c_str(), nullptr, nullptr), dds_name.c_str());
   topics_.emplace_back(name, t);
   return t;
 }
@@ -126,7 +141,7 @@ std::optional<std::string> secure_identity(dds_entity_t reader, dds_instance_han
   // may publish them (its permissions; docs/SECURITY.md).
   char topic[64] = "";
   if (partition_agent(partition) && dds_get_name(dds_get_topic(reader), topic, sizeof topic) >= 0 &&
-      std::string(topic) == Topic<msg::Reading>::name)
+      swarm_topic_name(topic) == Topic<msg::Reading>::name)
     return std::string("field_service");
   return partition_identity(partition);
 }
@@ -137,6 +152,14 @@ std::string writer_identity(dds_entity_t reader, dds_instance_handle_t publicati
 
 namespace detail {
 namespace {
+// ROS 2 naming declares XCDR1 (plain CDR), the representation of ROS 2's own endpoints, instead
+// of leaving it to the type (swarm's @final types are XCDR1 anyway).
+void set_representation(const Participant& p, dds_qos_t* q) {
+  if (p.naming() != Naming::ros2) return;
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(q, 1, &xcdr1);
+}
+
 dds_entity_t partition_parent(Participant& p, const std::string& partition, bool publisher) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_partition1(q, partition.c_str());
@@ -152,6 +175,7 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
   dds_qos_t* q = dds_create_qos();
   if (qos) dds_copy_qos(q, qos);
   if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
+  set_representation(p, q);
   dds_entity_t parent = p.get(), pub = 0;
   const std::string in = partition.empty() && p.security() == Security::secure ? process_partition(p.identity()) : partition;
   if (!in.empty()) parent = pub = partition_parent(p, in, true);
@@ -177,6 +201,7 @@ std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t t
   dds_qos_t* q = dds_create_qos();
   if (qos) dds_copy_qos(q, qos);
   if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
+  set_representation(p, q);
   if (in.empty()) {
     const dds_entity_t r = dds_create_reader(p.get(), topic, q, nullptr);
     dds_delete_qos(q);

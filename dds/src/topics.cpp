@@ -5,6 +5,10 @@
 #include <cstring>
 
 #include "swarm.h"
+#include "swarm_ros2.h"
+// Each swarm_msgs_msg_dds__X_ (ROS 2 naming) is binary-identical to swarm_msg_X, so samples are
+// converted to and from swarm_msg_X alone and written or taken through either descriptor.
+#include "swarm_ros2_layout.hpp"
 
 namespace swarm::dds {
 namespace {
@@ -358,7 +362,9 @@ dds_return_t take_impl(dds_entity_t reader, std::vector<Sample<M>>& out, std::si
     return q;                                                                                  \
   }                                                                                            \
   template <>                                                                                  \
-  const dds_topic_descriptor_t* Wire<msg::Type>::descriptor() { return &swarm_msg_##Type##_desc; } \
+  const dds_topic_descriptor_t* Wire<msg::Type>::descriptor(Naming n) {                        \
+    return n == Naming::ros2 ? &swarm_msgs_msg_dds__##Type##__desc : &swarm_msg_##Type##_desc; \
+  }                                                                                            \
   template <>                                                                                  \
   dds_return_t Wire<msg::Type>::write(dds_entity_t w, const msg::Type& m) {                    \
     return write_impl<msg::Type, swarm_msg_##Type>(w, m, false);                               \

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "swarm/dds/entity.hpp"
+
 namespace swarm::field {
 namespace {
 
@@ -22,6 +24,8 @@ DiscoveredEndpoint endpoint_of(const dds_builtintopic_endpoint_t& e) {
   d.participant = hex(e.participant_key);
   d.guid = hex(e.key);
   d.topic = e.topic_name ? e.topic_name : "";
+  // A run of ROS 2 naming: "rt/swarm/pose" is swarm/pose (the world's checks compare swarm names).
+  if (dds::default_naming() == dds::Naming::ros2) d.topic = dds::swarm_topic_name(d.topic);
   if (e.qos) {
     void* data = nullptr;
     size_t size = 0;

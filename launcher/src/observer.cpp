@@ -52,6 +52,7 @@ void Observer::poll(std::chrono::milliseconds timeout) {
     if (s.valid) on_group_state(s.data);
   for (auto& s : switch_reader_.take())
     if (s.valid) switches_.push_back(s.data);
+  if (mirror_) mirror_->poll();
 }
 
 void Observer::on_pose(const msg::Pose& p) {

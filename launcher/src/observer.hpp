@@ -3,11 +3,13 @@
 // switches, and the invariants it can check live.
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "swarm/dds/ros2_mirror.hpp"
 #include "swarm/dds/topics.hpp"
 
 namespace swarm::launcher {
@@ -27,6 +29,13 @@ class Observer {
   explicit Observer(const dds::ParticipantOptions& p);
   // Waits up to `timeout` for samples and takes everything available.
   void poll(std::chrono::milliseconds timeout);
+  // With ROS 2 naming: also mirror poses, readings and estimates into ROS 2's standard messages
+  // (dds::Ros2Mirror), at every poll. The launcher does it because nothing of the run waits for
+  // it: the world's steps, the agents and the recorder are not slowed by the mirror's writes.
+  void mirror_ros2(std::uint32_t agents, double dt, std::function<double(const msg::Reading&)> reading_variance) {
+    mirror_ = std::make_unique<dds::Ros2Mirror>(participant_, agents, dt, std::move(reading_variance));
+  }
+  const dds::Ros2Mirror* mirror() const { return mirror_.get(); }
   // Its DDS participant (the fault injector publishes its events on it).
   dds::Participant& participant() { return participant_; }
 
@@ -57,6 +66,7 @@ class Observer {
   dds::Reader<msg::GroupState> groups_reader_;
   dds::Reader<msg::SwitchRequest> switch_reader_;
   dds::WaitSet waitset_;
+  std::unique_ptr<dds::Ros2Mirror> mirror_;
 
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   msg::Step clock_step_ = 0;

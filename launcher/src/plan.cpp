@@ -38,6 +38,10 @@ RunPlan plan_run(const RunOptions& opts) {
     if (!sc.agents.is_external(i)) p.processes.push_back("agent-" + std::to_string(i));  // not external ones
   p.isolation = opts.isolation;
   p.security = opts.secure || sc.security == scenario::Security::secure ? "secure" : "plain";
+  p.naming = sc.dds.naming == scenario::DdsNaming::ros2 ? "ros2" : "swarm";
+  if (p.security == "secure" && p.naming == "ros2")
+    throw scenario::ScenarioError(p.scenario_path, 0, "dds.naming", "ros2 naming needs plain mode (no --secure): the run's "
+                                                                    "signed permissions name swarm's topics");
   return p;
 }
 
@@ -45,7 +49,8 @@ nlohmann::json plan_json(const RunPlan& p) {
   return {{"dry_run", true},    {"scenario", p.name},         {"scenario_path", p.scenario_path},
           {"seed", p.seed},     {"agents", p.agents},         {"strategy", p.strategy},
           {"field", p.field},   {"max_steps", p.max_steps},   {"dds_domain", p.domain},
-          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}, {"security", p.security}};
+          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}, {"security", p.security},
+          {"dds_naming", p.naming}};
 }
 
 std::string format_plan(const RunPlan& p) {
@@ -65,6 +70,7 @@ std::string format_plan(const RunPlan& p) {
     << "  DDS domain: " << p.domain << "\n"
     << "  isolation:  " << p.isolation << "\n"
     << "  security:   " << p.security << (p.security == "secure" ? " (credentials in RUN/security; docs/SECURITY.md)" : "") << "\n"
+    << "  DDS naming: " << p.naming << (p.naming == "ros2" ? " (topics rt/swarm/..., types swarm_msgs::msg::dds_::*_, standard mirrors)" : "") << "\n"
     << "  run folder: " << p.run_dir << "\n";
   return o.str();
 }

@@ -238,6 +238,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                     "agent " + std::to_string(id) + " is not one of the run's " + std::to_string(n) + " agents");
   if (secure && !sc.agents.external.empty())
     throw scenario::ScenarioError(path, 0, "agents.external", "external agents need plain mode (no --secure)");
+  // ROS 2 naming (`dds: {naming: ros2}`, swarm run --ros2): every process, the launcher's observer
+  // among them, names topics and types as ROS 2 does (dds::Naming).
+  const dds::Naming naming = sc.dds.naming == scenario::DdsNaming::ros2 ? dds::Naming::ros2 : dds::Naming::swarm;
+  if (secure && naming == dds::Naming::ros2)
+    throw scenario::ScenarioError(path, 0, "dds.naming", "ros2 naming needs plain mode (no --secure): the run's signed "
+                                                         "permissions name swarm's topics");
   std::optional<security::RunCredentials> credentials;
   const auto t_credentials = SteadyClock::now();
   if (secure) {
@@ -297,9 +303,16 @@ RunOutcome run_scenario(const RunOptions& opts) {
     dds::ParticipantOptions po{static_cast<dds_domainid_t>(domain), {}, secured(netns ? netns_uri("observer") : dds_uri, "launcher"),
                                "launcher", static_cast<std::uint32_t>(n), sc.stop.max_steps};
     po.security = secure ? dds::Security::secure : dds::Security::plain;
+    po.naming = naming;
     observer_holder.emplace(po);
   }
   Observer& observer = *observer_holder;
+  // ROS 2 mirrors (docs/INTEROP.md, "ROS 2"): each reading's variance is the world's noise model's
+  // at its true value, where and when it was taken.
+  if (naming == dds::Naming::ros2)
+    observer.mirror_ros2(static_cast<std::uint32_t>(n), sc.clock.dt, [&world](const msg::Reading& r) {
+      return world.noise().variance(world.field().value(r.position), r.step, &r.position);
+    });
   in_observer_netns.reset();
   observer.expect_agents(static_cast<std::size_t>(n));
   // Faults (scenario `faults:`, live `swarm fault`): each process watches RUN_DIR/faults/NAME.json.
@@ -347,6 +360,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                  std::to_string(domain)})
       argv.push_back(a);
     if (secure) argv.insert(argv.end(), {"--security", "secure"});
+    if (naming == dds::Naming::ros2) argv.insert(argv.end(), {"--dds-naming", "ros2"});
     return argv;
   };
   const auto child = [&](const std::string& name, std::vector<std::string> argv) {
@@ -672,6 +686,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"security", secure ? json{{"mode", "secure"}, {"credentials_dir", credentials->dir().string()}, {"credentials_s", credentials_s}}
                           : json{{"mode", "plain"}}},
       {"dds_domain", domain},
+      {"dds_naming", naming == dds::Naming::ros2 ? json{{"naming", "ros2"},
+                                                        {"mirrored", {{"poses", observer.mirror()->written().poses},
+                                                                      {"readings", observer.mirror()->written().readings},
+                                                                      {"estimates", observer.mirror()->written().estimates}}}}
+                                                  : json{{"naming", "swarm"}}},
       {"run_dir", run_dir},
   };
   if (tracking) summary["tracking"] = recorded.contains("tracking") ? recorded["tracking"] : json(nullptr);

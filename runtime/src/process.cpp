@@ -36,6 +36,11 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
                  "process's partition (docs/SECURITY.md)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Security>{{"plain", dds::Security::plain},
                                                                                {"secure", dds::Security::secure}}));
+  app.add_option("--dds-naming", flags.naming,
+                 "swarm (topics swarm/pose, types swarm::msg::Pose), or ros2: ROS 2's names (rt/swarm/pose, "
+                 "swarm_msgs::msg::dds_::Pose_; docs/INTEROP.md, \"ROS 2\")")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Naming>{{"swarm", dds::Naming::swarm},
+                                                                             {"ros2", dds::Naming::ros2}}));
 }
 
 std::string executable_dir() {
@@ -67,6 +72,7 @@ std::string apply_process_flags(const ProcessFlags& flags) {
   }
   dds::set_default_domain(static_cast<dds_domainid_t>(domain));
   dds::set_default_security(flags.security);
+  dds::set_default_naming(flags.naming);
   if (!flags.faults_file.empty()) watch_fault_file(flags.faults_file);
   return dds::use_config(flags.dds_config, share_path("deploy/cyclonedds.xml"));
 }

@@ -645,7 +645,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   detail::Errors errors;
   const MapReader top(root, "", source_name, &errors);
   top.allow({"name", "description", "seed", "field", "noise", "latency", "agents", "strategy", "clock", "stop",
-             "on_agent_exit", "security", "observers", "faults", "script"});
+             "on_agent_exit", "security", "observers", "dds", "faults", "script"});
 
   Scenario s;
   s.source_path = source_name;
@@ -721,6 +721,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("stop")) errors.collect([&] { s.stop = parse_stop(top.map("stop")); });
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
   s.security = top.choice("security", "plain", {"plain", "secure"}, "security mode") == "secure" ? Security::secure : Security::plain;
+  if (top.has("dds")) errors.collect([&] {
+    const MapReader d = top.map("dds");
+    d.allow({"naming"});
+    s.dds.naming = d.choice("naming", "swarm", {"swarm", "ros2"}, "DDS naming") == "ros2" ? DdsNaming::ros2 : DdsNaming::swarm;
+  });
   if (agents_ok) errors.collect([&] { detail::parse_faults_section(top, s); });  // agent ids are checked
   if (top.has("observers")) errors.collect([&] {
     const MapReader o = top.map("observers");

@@ -82,6 +82,21 @@ std::string partition_identity(const std::string& partition);
 // The agent whose writers use `partition` ("agent.3" -> 3), if it is an agent's.
 std::optional<std::uint32_t> partition_agent(const std::string& partition);
 
+// Names on the wire. swarm: topics "swarm/pose", types "swarm::msg::Pose" (idl/swarm.idl).
+// ros2: ROS 2's conventions, so that ROS 2 tools see the run: topics "rt/swarm/pose" (the ROS
+// name /swarm/pose), types "swarm_msgs::msg::dds_::Pose_" (ros2/swarm_msgs), XCDR1 declared, the
+// same QoS, and the launcher mirrors poses, readings and estimates into ROS 2's standard messages
+// (ros2_mirror.hpp). The samples are the same bytes either way. Every process of a run uses the
+// run's naming (`swarm run --ros2`, scenario `dds: {naming: ros2}`; docs/INTEROP.md, "ROS 2").
+enum class Naming { swarm, ros2 };
+// Set once from the process's --dds-naming flag (runtime::apply_process_flags).
+void set_default_naming(Naming n);
+Naming default_naming();
+// The DDS topic name of swarm topic `name` ("swarm/pose") under naming `n` ("rt/swarm/pose").
+std::string dds_topic_name(const std::string& name, Naming n);
+// The swarm topic name of a DDS topic name of either naming ("rt/swarm/pose" -> "swarm/pose").
+std::string swarm_topic_name(const std::string& dds_name);
+
 struct ParticipantOptions {
   dds_domainid_t domain = default_domain();
   // Liveliness lease of the participant: a process that dies or is paused for longer is
@@ -104,14 +119,19 @@ struct ParticipantOptions {
   std::uint64_t max_steps = 0;
   // Secure: every writer in process_partition(identity), readers in "*" (see Security).
   Security security = default_security();
+  // The names of every topic and type this participant creates (Participant::topic).
+  Naming naming = default_naming();
 };
 
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& opts = {});
   dds_entity_t get() const { return p_.get(); }
-  // Topic entity for message type M, created once per participant.
+  // Topic entity of swarm topic `name` ("swarm/pose") with type `desc`, created once per
+  // participant, under the DDS name of the participant's naming (dds_topic_name). `desc` must be
+  // of that naming too (Wire<M>::descriptor(naming())).
   dds_entity_t topic(const dds_topic_descriptor_t* desc, const char* name);
+  Naming naming() const { return naming_; }
   // Wake up every WaitSet::wait of this participant's wait sets (e.g. from a signal handler
   // thread). Thread-safe.
   void interrupt();
@@ -126,6 +146,7 @@ class Participant {
  private:
   std::string identity_;
   Security security_ = Security::plain;
+  Naming naming_ = Naming::swarm;
   std::shared_ptr<Ingress> ingress_ = std::make_shared<Ingress>();
   Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
@@ -168,10 +189,12 @@ std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t t
 
 }  // namespace detail
 
-// The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private).
+// The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private). The
+// descriptor is swarm.idl's or, for Naming::ros2, its ROS 2 layout's (binary-identical C types,
+// so write and take are the same code for both).
 template <typename M>
 struct Wire {
-  static const dds_topic_descriptor_t* descriptor();
+  static const dds_topic_descriptor_t* descriptor(Naming n);
   static dds_return_t write(dds_entity_t writer, const M& m);
   static dds_return_t dispose(dds_entity_t writer, const M& m);
   static dds_return_t take(dds_entity_t reader, std::vector<Sample<M>>& out, std::size_t max);
@@ -183,7 +206,7 @@ template <typename M, typename T = Topic<M>>
 class Writer {
  public:
   explicit Writer(Participant& p, const std::string& partition = {}) {
-    auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
+    auto [owned, w] = detail::make_writer(p, p.topic(Wire<M>::descriptor(p.naming()), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     w_ = w;
     if constexpr (std::is_same_v<M, msg::Clock>) ingress_ = p.ingress_ptr();
@@ -239,7 +262,7 @@ template <typename M, typename T = Topic<M>>
 class Reader {
  public:
   explicit Reader(Participant& p, const std::string& partition = {}) {
-    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(), T::name), T::qos(), partition);
+    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(p.naming()), T::name), T::qos(), partition);
     owned_ = Entity(owned);
     r_ = r;
     gate_ = IngressGate<M, T>(p.ingress_ptr(), r_);

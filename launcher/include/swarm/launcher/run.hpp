@@ -69,6 +69,7 @@ struct RunPlan {
   std::vector<std::string> processes;  // in start order
   std::string isolation;
   std::string security;                // "plain", or "secure" (--secure or the scenario's `security:`)
+  std::string naming;                  // "swarm", or "ros2" (--ros2 or the scenario's `dds: {naming: ros2}`)
 };
 RunPlan plan_run(const RunOptions& opts);
 nlohmann::json plan_json(const RunPlan& plan);

@@ -29,6 +29,8 @@ struct ProcessFlags {
   // --security plain|secure: secure mode's partitions (dds::Security); the credentials come with
   // the DDS config (RUN/security/NAME.xml, appended to CYCLONEDDS_URI by `swarm run --secure`).
   dds::Security security = dds::Security::plain;
+  // --dds-naming swarm|ros2: the names of topics and types on the wire (dds::Naming), the run's.
+  dds::Naming naming = dds::Naming::swarm;
 };
 
 // Highest DDS domain id the shipped config leaves room for (ports 7400 + 1000 d + ...).
@@ -49,7 +51,7 @@ class DomainLease {
   int fd_ = -1;
 };
 
-// Adds --dds-config, --domain, --log-level, --run-dir, --faults and --security to `app`.
+// Adds --dds-config, --domain, --log-level, --run-dir, --faults, --security and --dds-naming to `app`.
 void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 // A file shipped with swarm (e.g. "deploy/cyclonedds.xml", "scenarios"): looked up under

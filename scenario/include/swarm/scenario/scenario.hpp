@@ -191,6 +191,15 @@ inline constexpr double kMaxObserverTimeoutS = 3600.0;
 // permissions (docs/SECURITY.md, "Secure mode"; `swarm run --secure` sets it too).
 enum class Security { plain, secure };
 
+// `dds: {naming: ros2}`: the names of the run's topics and types on the wire. swarm: "swarm/pose",
+// "swarm::msg::Pose". ros2: ROS 2's ("rt/swarm/pose", "swarm_msgs::msg::dds_::Pose_"), with ROS 2
+// standard-message mirrors, so that ROS 2 tools see the run (docs/INTEROP.md, "ROS 2";
+// `swarm run --ros2` sets it too).
+enum class DdsNaming { swarm, ros2 };
+struct DdsSpec {
+  DdsNaming naming = DdsNaming::swarm;
+};
+
 struct Scenario {
   std::string name, description, source_path, text;
   std::uint64_t seed = 1;
@@ -202,6 +211,7 @@ struct Scenario {
   std::string on_agent_exit = "continue";  // or "abort"
   Security security = Security::plain;
   ObserversSpec observers;
+  DdsSpec dds;
   std::vector<faults::Fault> faults;        // `faults:` (docs/FAULTS.md)
   std::vector<faults::ScriptedHelp> script; // `script:` scripted requests for help
 };

@@ -1,0 +1,6 @@
+# Generated from idl/swarm.idl by idl/ros2_idl.py: do not edit (the test
+# ros2_swarm_msgs_match_idl fails when this file differs from the IDL).
+string topic
+uint64 written
+uint64 received
+uint64 dropped

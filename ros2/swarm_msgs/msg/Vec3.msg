@@ -1,0 +1,5 @@
+# Generated from idl/swarm.idl by idl/ros2_idl.py: do not edit (the test
+# ros2_swarm_msgs_match_idl fails when this file differs from the IDL).
+float64 x
+float64 y
+float64 z
