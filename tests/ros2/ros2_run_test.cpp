@@ -178,13 +178,13 @@ class PlainRos2Reader {
   std::map<std::uint64_t, dds_entity_t> mirror_estimate_;
 };
 
-// Sec. 6.3.2's run (3 agents, a cooperative group from about step 81), cut at 110 steps: poses,
-// readings and group estimates all occur. 5 ms per reading keeps the pace one an outside reader
+// Sec. 6.3.2's run (3 agents that form a cooperative group and dissolve it), cut at 280 steps as
+// the interop test's: poses, readings and group estimates all occur. 5 ms per reading keeps the pace one an outside reader
 // follows on a loaded 2-core machine.
 std::string ros2_scenario(const std::string& dir) {
   std::ifstream f(scenario_path("thesis-6.3.2-mu1.3"));
   std::string yaml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  yaml = std::regex_replace(yaml, std::regex("max_steps: 600"), "max_steps: 110");
+  yaml = std::regex_replace(yaml, std::regex("max_steps: 600"), "max_steps: 280");
   yaml = std::regex_replace(yaml, std::regex("name: thesis-6.3.2-mu1.3"), "name: ros2-6.3.2");
   yaml += "\nlatency: {kind: constant, ms: 5}\n";
   return write_scenario(dir, "ros2-6.3.2", yaml);
@@ -238,9 +238,10 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
                                     std::to_string(lease.domain()), "--quiet", "--json", "--out", run_dir},
                                    dir + "/run.out");
   const std::string out = Child{0, dir + "/run.out"}.output();
-  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << ": " << out;  // 110 steps: max_steps (1) unless it converges
+  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << ": " << out;  // 280 steps end it before it converges (1)
   const json summary = json::parse(out, nullptr, false);
   ASSERT_TRUE(summary.is_object()) << out;
+  ASSERT_EQ(summary.value("reason", ""), "max_steps") << out;
   EXPECT_EQ(summary["dds_naming"]["naming"], "ros2") << summary["dds_naming"].dump();
   EXPECT_EQ(summary.value("violations", json::array()).size(), 0u) << summary.dump();
 
