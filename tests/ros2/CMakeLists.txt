@@ -10,7 +10,7 @@ set_tests_properties(ros2_swarm_msgs_match_idl PROPERTIES LABELS unit TIMEOUT 30
 
 swarm_add_test(ros2_unit_tests
   SOURCES ros2_names_test.cpp
-  LIBS swarm_dds swarm_idl swarm_scenario swarm_launcher)
+  LIBS swarm_dds swarm_idl swarm_scenario swarm_launcher swarm_runtime)
 
 swarm_add_test(ros2_run_tests
   SOURCES ros2_run_test.cpp

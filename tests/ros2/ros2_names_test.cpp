@@ -2,19 +2,55 @@
 // conversions the standard mirrors make (dds/ros2_mirror.hpp).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "swarm/dds/ros2_mirror.hpp"
 #include "swarm/launcher/run.hpp"
+#include "swarm/runtime/process.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm_ros2.h"
 
 using namespace swarm;
+using namespace std::chrono_literals;
 
 namespace {
+// A DDS domain of this test process's own.
+const runtime::DomainLease kDomain;
+
+// m written by a participant of naming `w` (as `identity`), read by one of naming `r`: the
+// sample, or nothing within `wait`.
+template <typename M>
+std::optional<M> across(const M& m, const std::string& identity, dds::Naming w, dds::Naming r,
+                        std::chrono::milliseconds wait = 5000ms) {
+  dds::ParticipantOptions wo;
+  wo.domain = kDomain.domain();
+  wo.identity = identity;
+  wo.naming = w;
+  dds::ParticipantOptions ro = wo;
+  ro.identity = "tool-test";
+  ro.naming = r;
+  dds::Participant pw(wo), pr(ro);
+  dds::Reader<M> reader(pr);
+  dds::Writer<M> writer(pw);
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  while (writer.matched_readers() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  writer.write(m);
+  dds::WaitSet ws(pr);
+  ws.attach(reader);
+  while (std::chrono::steady_clock::now() < deadline) {
+    ws.wait(50ms);
+    for (auto& s : reader.take())
+      if (s.valid) return s.data;
+  }
+  return std::nullopt;
+}
+
 template <typename M>
 std::string type_name(dds::Naming n) {
   return dds::Wire<M>::descriptor(n)->m_typename;
@@ -66,6 +102,44 @@ TEST(Ros2Names, BothNamingsDescribeTheSameSampleLayoutAndKeys) {
   same(dds::Wire<msg::PublisherReport>::descriptor(dds::Naming::swarm),
        dds::Wire<msg::PublisherReport>::descriptor(dds::Naming::ros2));
   EXPECT_EQ(dds::Wire<msg::Pose>::descriptor(dds::Naming::ros2)->m_nkeys, 1u);
+}
+
+TEST(Ros2Names, SamplesWithSequencesAndStringsCrossTheWireUnderRos2NamesUnchanged) {
+  msg::GroupEstimate e;
+  e.group_id = 5;
+  e.step = 10;
+  e.estimator_id = 2;
+  e.center = Vec3(1, 2, 0);
+  e.gradient = Vec3(0.5, -0.5, 0);
+  e.state = {3.5, 0.5, -0.5};
+  e.covariance = {1, 0, 0, 0, 2, 0, 0, 0, 3};
+  e.targets = {{1, Vec3(1, 1, 0)}, {2, Vec3(2, 2, 0)}};
+  e.filter = "hinf";
+  const auto r = across(e, "agent-2", dds::Naming::ros2, dds::Naming::ros2);
+  ASSERT_TRUE(r) << "no GroupEstimate under ROS 2 names";
+  EXPECT_EQ(r->covariance, e.covariance);
+  ASSERT_EQ(r->targets.size(), 2u);
+  EXPECT_EQ(r->targets[1].position, Vec3(2, 2, 0));
+  EXPECT_EQ(r->filter, "hinf");
+
+  msg::SwitchRequest s;  // `from` and `to` are from_mode and to_mode in ROS 2's layout
+  s.agent_id = 1;
+  s.from = msg::Mode::Individual;
+  s.to = msg::Mode::Cooperative;
+  s.reason = "razumikhin";
+  const auto rs = across(s, "agent-1", dds::Naming::ros2, dds::Naming::ros2);
+  ASSERT_TRUE(rs);
+  EXPECT_EQ(rs->from, msg::Mode::Individual);
+  EXPECT_EQ(rs->to, msg::Mode::Cooperative);
+  EXPECT_EQ(rs->reason, "razumikhin");
+}
+
+TEST(Ros2Names, AReaderOfTheOtherNamingGetsNothing) {
+  msg::Pose p;
+  p.agent_id = 0;
+  EXPECT_FALSE(across(p, "agent-0", dds::Naming::ros2, dds::Naming::swarm, 1000ms));
+  EXPECT_FALSE(across(p, "agent-0", dds::Naming::swarm, dds::Naming::ros2, 1000ms));
+  EXPECT_TRUE(across(p, "agent-0", dds::Naming::swarm, dds::Naming::swarm));
 }
 
 TEST(Ros2Names, TheScenarioKeyChoosesTheNamingAndRejectsAnUnknownOne) {
