@@ -232,9 +232,11 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
   std::filesystem::create_directories(dir);
   const std::string run_dir = dir + "/run";
   const runtime::DomainLease lease;
+  // The reader starts first, and the world's first step waits until it is matched (--observers
+  // 1, which finds it under ROS 2's topic names too).
   PlainRos2Reader reader(static_cast<dds_domainid_t>(lease.domain()));
   const int rc = run_while_reading(reader,
-                                   {bin("swarm"), "run", ros2_scenario(dir), "--ros2", "--domain",
+                                   {bin("swarm"), "run", ros2_scenario(dir), "--ros2", "--observers", "1", "--domain",
                                     std::to_string(lease.domain()), "--quiet", "--json", "--out", run_dir},
                                    dir + "/run.out");
   const std::string out = Child{0, dir + "/run.out"}.output();
