@@ -1,9 +1,10 @@
 #pragma once
-// What the in-process mission tests share: the shipped scenarios and a median.
-#include <algorithm>
+// What the in-process mission tests share: the shipped scenarios, a median and quantiles.
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/scenario/scenario.hpp"
 
 namespace swarm::testing {
@@ -12,12 +13,9 @@ inline scenario::Scenario shipped(const std::string& name) {
   return scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
-// The median (the mean of the middle two for an even count); -1 for none.
-inline double median(std::vector<double> v) {
-  if (v.empty()) return -1;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+// The median (core::median: the mean of the middle two for an even count); -1 for none.
+inline double median(const std::vector<double>& v) { return core::median(v).value_or(-1.0); }
+// The q-quantile (core::quantile); NaN for none.
+inline double quantile(const std::vector<double>& v, double q) { return core::quantile(v, q).value_or(std::nan("")); }
 
 }  // namespace swarm::testing

@@ -20,6 +20,7 @@
 
 using namespace swarm;
 using swarm::testing::median;
+using swarm::testing::quantile;
 using swarm::testing::shipped;
 
 namespace {
@@ -91,10 +92,10 @@ TEST(ThesisFigures, Section631Memory20SwitchIsAnOrdinaryDrawOfTheSimulatedSwitch
   const Figures f = sweep_of(shipped("thesis-6.3.1-r20"));
   const double k = figure("6.3.1-r20", thesis::Metric::FirstCooperation);
   ASSERT_GE(f.first_coop.size(), static_cast<std::size_t>(kSeeds / 10));
-  EXPECT_GE(k, sweep::quantile(f.first_coop, 0.1));
-  EXPECT_LE(k, sweep::quantile(f.first_coop, 0.9));
+  EXPECT_GE(k, quantile(f.first_coop, 0.1));
+  EXPECT_LE(k, quantile(f.first_coop, 0.9));
   std::printf("6.3.1-r20: %zu of %d switch, median %.1f (p10 %.1f, p90 %.1f), thesis %g\n", f.first_coop.size(), kSeeds,
-              median(f.first_coop), sweep::quantile(f.first_coop, 0.1), sweep::quantile(f.first_coop, 0.9), k);
+              median(f.first_coop), quantile(f.first_coop, 0.1), quantile(f.first_coop, 0.9), k);
 }
 
 // Sec. 6.3.1, memory 60: "long enough for the robot not to switch".
