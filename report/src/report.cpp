@@ -442,6 +442,75 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
            "step", trace ? "trace P" : "average SNR (dB)");
 }
 
+// Who was in which group from when to when: per agent, the runs of steps whose poses carry the
+// same group id (Pose.group_id; 0: in no group), in step order.
+struct Membership {
+  std::int64_t agent = 0, group = 0, from = 0, to = 0;
+};
+std::vector<Membership> memberships(const RunData& r) {
+  std::vector<Membership> out;
+  for (const auto& [agent, ps] : r.poses) {
+    std::vector<PosePoint> by_step(ps.begin(), ps.end());
+    std::stable_sort(by_step.begin(), by_step.end(), [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
+    std::optional<Membership> open;
+    for (const auto& p : by_step) {
+      if (open && p.group == open->group) {
+        open->to = p.step;
+        continue;
+      }
+      if (open) out.push_back(*open);
+      open.reset();
+      if (p.group != 0) open = Membership{agent, p.group, p.step, p.step};
+    }
+    if (open) out.push_back(*open);
+  }
+  return out;
+}
+
+// The group timeline: one row per agent, a bar per stretch of steps it spent in a group, in the
+// group's colour (the same as in the SNR and covariance plots), faults marked.
+void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
+  const std::vector<Membership> ms = memberships(r);
+  std::map<std::int64_t, std::size_t> colour;  // group -> palette index, in the groups' id order
+  for (const auto& [g, info] : r.group_info) colour.emplace(g, colour.size());
+  for (const auto& m : ms) colour.emplace(m.group, colour.size());
+  std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0, a0 = std::numeric_limits<std::int64_t>::max(), a1 = 0;
+  for (const auto& [agent, ps] : r.poses) {
+    a0 = std::min(a0, agent), a1 = std::max(a1, agent);
+    for (const auto& p : ps) s0 = std::min(s0, p.step), s1 = std::max(s1, p.step);
+  }
+  if (s0 > s1) s0 = 0, s1 = 1;
+  if (a0 > a1) a0 = 0, a1 = 0;
+  Shapes data;
+  for (const auto& m : ms)
+    data.line({static_cast<double>(m.from) - 0.5, static_cast<double>(m.to) + 0.5},
+              {static_cast<double>(m.agent), static_cast<double>(m.agent)});
+  Legend items;
+  for (const auto& [g, ci] : colour)
+    if (std::any_of(ms.begin(), ms.end(), [g = g](const Membership& m) { return m.group == g; }))
+      items.push_back({palette(ci), r.group_name(g)});
+  event_items(r, items);
+  const Placement pl = place_legend(cr, plot_area(w, h), items, data, [&](const Box& b) {
+    return Axes(b.x, b.y, b.w, b.h, static_cast<double>(s0) - 0.5, static_cast<double>(s1) + 0.5, static_cast<double>(a0) - 0.6,
+                static_cast<double>(a1) + 0.6);
+  });
+  const Axes& ax = pl.axes;
+  ax.grid(cr);
+  event_marks(cr, ax, r);
+  cairo_save(cr);
+  ax.clip(cr);
+  for (const auto& m : ms) {
+    set_color(cr, palette(colour.at(m.group)));
+    const double x0 = ax.X(static_cast<double>(m.from) - 0.5), x1 = ax.X(static_cast<double>(m.to) + 0.5);
+    const double y0 = ax.Y(static_cast<double>(m.agent) + 0.3), y1 = ax.Y(static_cast<double>(m.agent) - 0.3);
+    cairo_rectangle(cr, x0, std::min(y0, y1), std::max(1.0, x1 - x0), std::abs(y1 - y0));
+    cairo_fill(cr);
+  }
+  cairo_restore(cr);
+  legend(cr, pl, items);
+  ax.frame(cr, "Who was in which group, from when to when: " + r.scenario_name, "step", "agent");
+}
+
 // Fig. 10: the spacing of neighbouring agents along the school's line q over steps (the agents
 // stand in id order along the line, Sec. 5.3; q of a pair is the unit vector through its outer
 // neighbours, as the strategy takes it locally), with the spacing a the school keeps.
@@ -545,7 +614,11 @@ json summarise(const RunData& r, const field::Field* f) {
     }
     groups.push_back(j);
   }
-  return {{"scenario", r.scenario_name},
+  json timeline = json::array();
+  for (const auto& m : memberships(r))
+    timeline.push_back({{"agent", m.agent}, {"group", m.group}, {"name", r.group_name(m.group)}, {"from_step", m.from}, {"to_step", m.to}});
+  return {{"group_timeline", timeline},
+          {"scenario", r.scenario_name},
           {"seed", r.seed},
           {"command_line", r.command_line},
           {"versions", {{"swarm", r.swarm_version}, {"dds", r.dds_version}}},
@@ -686,6 +759,10 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
     if (school_spacing && r.poses.size() >= 2)
       picture("spacing", [&](cairo_t* cr, int W, int H) { draw_spacing(cr, W, H, r, *school_spacing); });
   }
+  if (!track && std::any_of(r.poses.begin(), r.poses.end(), [](const auto& kv) {
+        return std::any_of(kv.second.begin(), kv.second.end(), [](const PosePoint& p) { return p.group != 0; });
+      }))
+    picture("groups", [&](cairo_t* cr, int W, int H) { draw_group_timeline(cr, W, H, r); });
   if (!r.estimates.empty()) {
     picture("covariance", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true, nullptr); });
     if (!track && !surf)

@@ -174,6 +174,29 @@ TEST(Report, SummarisesAgentsSwitchesAndGroups) {
   EXPECT_NE(out.text.find("run of bowl (seed 7): 30 steps, 3 agents, 1 switches"), std::string::npos) << out.text;
 }
 
+TEST(Report, TheGroupTimelineSaysWhoWasInWhichGroupFromWhenToWhenInAPictureAndTheJson) {
+  SeededRun run(true);
+  const auto out = report::make_report(run.dir.string(), "", {640, 480, false});
+  ASSERT_TRUE(has(out.files, "groups.png"));
+  EXPECT_GT(read_png((run.dir / "report" / "groups.png").string()).variance, 100.0) << "the timeline looks blank";
+  const auto& t = out.summary["group_timeline"];
+  ASSERT_EQ(t.size(), 3u) << t.dump();
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(t[i]["agent"], i);
+    EXPECT_EQ(t[i]["group"], 1);
+    EXPECT_EQ(t[i]["from_step"], 10);  // the seeded agents join at step 10 and stay to the end
+    EXPECT_EQ(t[i]["to_step"], 30);
+    EXPECT_EQ(t[i]["name"], out.summary["estimates"][0]["name"]);
+  }
+}
+
+TEST(Report, WithoutGroupsThereIsNoGroupTimeline) {
+  SeededRun run(false);
+  const auto out = report::make_report(run.dir.string(), "", {400, 300, false});
+  EXPECT_FALSE(has(out.files, "groups.png"));
+  EXPECT_TRUE(out.summary["group_timeline"].empty());
+}
+
 TEST(Report, SaysWhenThereIsNoRunDatabase) {
   EXPECT_THROW(report::make_report("/nonexistent/run"), recorder::DatabaseError);
 }
@@ -188,7 +211,7 @@ TEST(Report, AfterARunGivesTheLossCheckTheViolationCountAndThePictures) {
   EXPECT_FALSE(j["recording"]["recorded_everything"].get<bool>());
   EXPECT_EQ(j["recording"]["missing"].size(), 1u);
   EXPECT_EQ(j["invariant_violations"], 0);
-  EXPECT_EQ(j["pictures"].size(), 4u);
+  EXPECT_EQ(j["pictures"].size(), 5u);  // trajectories, readings, groups, covariance, snr
   EXPECT_TRUE(j["errors"].empty()) << j["errors"].dump();
 }
 
