@@ -5,6 +5,10 @@
 #include <sys/resource.h>
 
 #include <regex>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <set>
 
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
@@ -57,7 +61,56 @@ std::string interop_scenario(const std::string& dir) {
   return write_scenario(dir, "interop-6.3.2", yaml);
 }
 
+// The local addresses ("ADDR:PORT", hex as the kernel prints them) of the UDP sockets that
+// process `pid` holds, from /proc/PID/fd and /proc/PID/net/udp and udp6 ("udp6 ..." marks an
+// IPv6 one), and the files of /dev/shm it holds open (a shared-memory transport's segments).
+struct Sockets {
+  std::vector<std::string> udp;
+  std::vector<std::string> shm;
+};
+Sockets sockets_of(pid_t pid) {
+  Sockets out;
+  std::set<std::string> inodes;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd")) {
+    std::error_code ec;
+    const std::string target = std::filesystem::read_symlink(e.path(), ec).string();
+    if (target.rfind("socket:[", 0) == 0) inodes.insert(target.substr(8, target.size() - 9));
+    if (target.rfind("/dev/shm/", 0) == 0) out.shm.push_back(target);
+  }
+  for (const std::string table : {"udp", "udp6"}) {
+    std::ifstream f("/proc/" + std::to_string(pid) + "/net/" + table);
+    std::string line;
+    std::getline(f, line);  // the header
+    while (std::getline(f, line)) {
+      std::istringstream in(line);
+      const std::vector<std::string> col{std::istream_iterator<std::string>(in), {}};
+      if (col.size() > 9 && inodes.count(col[9])) out.udp.push_back(table == "udp" ? col[1] : "udp6 " + col[1]);
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+// deploy/fastdds.xml keeps Fast DDS on loopback: every UDP socket of a participant made from it
+// is bound to 127.0.0.1 (0100007F), none is IPv6 or on 0.0.0.0, and no shared-memory segment is
+// open (the builtin transports are off).
+TEST(FastDdsInterop, TheShippedFastDdsProfileBindsEverySocketToLoopbackOnly) {
+  const std::string dir = fresh_dir("interop-loopback");
+  std::filesystem::create_directories(dir);
+  const runtime::DomainLease lease;
+  Child reader = Child::start({interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain",
+                               std::to_string(lease.domain()), "--ready", dir + "/reader.ready", "--run-db",
+                               dir + "/no-run.db", "--report", dir + "/interop.json"},
+                              dir + "/reader.out");
+  ASSERT_TRUE(wait_for_file(dir + "/reader.ready", 30s)) << "the Fast DDS reader did not start: " << read_text(dir + "/reader.out");
+  const Sockets s = sockets_of(reader.pid);
+  ::kill(reader.pid, SIGTERM);
+  reader.wait(10s);
+  ASSERT_FALSE(s.udp.empty()) << "no UDP socket found for the reader";
+  for (const auto& a : s.udp) EXPECT_EQ(a.substr(0, 9), "0100007F:") << "a socket not bound to 127.0.0.1: " << a;
+  EXPECT_TRUE(s.shm.empty()) << "shared memory open: " << s.shm.front();
+}
 
 // Every sample of a run reaches an outside reader started before it: `--observers 1` makes the
 // world's first step wait until the reader has matched the world's writers and every agent has
