@@ -39,7 +39,14 @@ std::optional<M> across(const M& m, const std::string& identity, dds::Naming w, 
   dds::Reader<M> reader(pr);
   dds::Writer<M> writer(pw);
   const auto deadline = std::chrono::steady_clock::now() + wait;
-  while (writer.matched_readers() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  // Both sides matched: two participants discover each other on their own, and a volatile reader
+  // that matches the writer after the write never gets the sample.
+  const auto reader_matched = [&] {
+    dds_subscription_matched_status_t st{};
+    return dds_get_subscription_matched_status(reader.get(), &st) == DDS_RETCODE_OK && st.current_count > 0;
+  };
+  while ((writer.matched_readers() == 0 || !reader_matched()) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
   writer.write(m);
   dds::WaitSet ws(pr);
   ws.attach(reader);
