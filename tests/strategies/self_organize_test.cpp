@@ -60,7 +60,6 @@ TEST(ChooseGroup, EveryoneJoinsWhenNoGroupSizeMakesTheStepCoherent) {
   EXPECT_EQ(c.members.front(), 1);
 }
 
-}  // namespace
 TEST(ChooseGroup, DifferenceRmsTakesTheRmsOfTheReadingDifferencesAndEveryChoiceIsNamed) {
   VecX y;
   MatX path;
@@ -99,4 +98,5 @@ TEST(ChooseGroup, AnInfeasibleSizeNamesTheEstimators) {
   EXPECT_EQ(c.members.size(), 3u);
 }
 
+}  // namespace
 }  // namespace swarm::strategies
