@@ -53,6 +53,18 @@ std::string find_in_path(const std::string& name) {
   return "";
 }
 
+// Polls `sup` until its child `name` has exited (true), or the bench is interrupted or `timeout`
+// has passed (false).
+bool wait_for_child(launcher::Supervisor& sup, const std::string& name, std::chrono::duration<double> timeout) {
+  for (const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout); Clock::now() < deadline;) {
+    for (const auto& e : sup.poll())
+      if (e.name == name) return true;
+    if (runtime::stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 json last_json_line(const fs::path& p) {
   std::ifstream f(p);
   std::string line;
@@ -153,12 +165,7 @@ class Bench {
                                      "--delay-ms", delay};
     if (delay_ms > 0.0) ping.insert(ping.end(), {"--warmup", "10"});
     sup.start(child("raw-ping" + tag, ping, 2));
-    for (const auto deadline = Clock::now() + std::chrono::seconds(120); Clock::now() < deadline;) {
-      bool ping_done = false;
-      for (const auto& e : sup.poll()) ping_done = ping_done || e.name == "raw-ping" + tag;
-      if (ping_done || runtime::stop_requested()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    wait_for_child(sup, "raw-ping" + tag, std::chrono::seconds(120));
     sup.stop_all(std::chrono::milliseconds(2000));
     json r = last_json_line(out);
     if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping" + tag + ".err)");
@@ -179,12 +186,7 @@ class Bench {
     sup.start(child("ddsperf-pong-" + mode, {exe, "-i", d, "-D", pong_secs, "pong", mode}, 2));
     const std::string name = "ddsperf-ping-" + mode;
     sup.start(child(name, {exe, "-i", d, "-D", secs, "ping", mode}, 2));
-    bool done = false;
-    for (const auto deadline = Clock::now() + std::chrono::duration<double>(seconds + 30.0); !done && Clock::now() < deadline;) {
-      for (const auto& e : sup.poll()) done = done || e.name == name;
-      if (runtime::stop_requested()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    const bool done = wait_for_child(sup, name, std::chrono::duration<double>(seconds + 30.0));
     sup.stop_all(std::chrono::milliseconds(2000));
     std::ifstream f(dir_ / (name + ".out"));
     const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -247,12 +249,7 @@ class Bench {
     std::vector<std::string> argv = {bin_ + "/swarm-bench-raw", "world", "--domain", d, "--n", std::to_string(n), "--count", std::to_string(steps)};
     if (rate_hz > 0) argv.insert(argv.end(), {"--rate-hz", std::to_string(rate_hz)});
     sup.start(child(tag, argv, n + 1));
-    for (const auto deadline = Clock::now() + std::chrono::seconds(300); Clock::now() < deadline;) {
-      bool done = false;
-      for (const auto& e : sup.poll()) done = done || e.name == tag;
-      if (done || runtime::stop_requested()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    wait_for_child(sup, tag, std::chrono::seconds(300));
     sup.stop_all(std::chrono::milliseconds(3000));
     const json r = last_json_line(out);
     return r.is_object() ? r : json{{"error", "swarm-bench-raw world gave no result (see " + out + " and " + tag + ".err)"}};
