@@ -70,6 +70,8 @@ struct FieldShell::Impl final : driver::WorldPort {
       const auto id = static_cast<AgentId>(i);
       reading_writers[id] = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(id));
     }
+    if (o.recorder_wait_s > 0.0)
+      for (const int id : sc.agents.external) held_for_recorder.insert(static_cast<AgentId>(id));
     if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
     if ((sc.clock.lockstep && driver.holds_pending() > 0) || sc.observers.count > 0) {
       // The launcher's word that it acted on a fault planned by step (faults::step_holds), and
@@ -125,6 +127,10 @@ struct FieldShell::Impl final : driver::WorldPort {
   }
 
   void publish_reading(msg::Reading r) {
+    if (held_for_recorder.count(r.agent_id)) {  // (wait_for_recorder releases it)
+      held_readings.push_back(r);
+      return;
+    }
     r.delivered_time_s = runtime::wall_seconds();
     auto& w = reading_writers[r.agent_id];
     if (!w) w = std::make_unique<dds::Writer<msg::Reading>>(participant, dds::agent_partition(r.agent_id));
@@ -228,6 +234,7 @@ struct FieldShell::Impl final : driver::WorldPort {
                 o.start_timeout_s);
     log->info("all {} agents present after {:.3f} s", driver.live_count(), now_s());
     if (o.recorder_wait_s > 0.0) wait_for_recorder();
+    release_held_readings(std::nullopt);
     if (!runtime::stop_requested() && external_measurements_needed()) wait_for_external_agents();
     if (!runtime::stop_requested() && sc.observers.count > 0) wait_for_observers();
     if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
@@ -287,6 +294,12 @@ struct FieldShell::Impl final : driver::WorldPort {
           for (const auto& p : j["measurement_writers_from"])
             if (p.is_string()) measured.insert(p.get<std::string>());
       }
+      for (const std::string& who : measured)
+        if (const auto id = agent_of(who); id && held_for_recorder.count(*id)) {
+          release_held_readings(*id);
+          log->info("the recorder has matched external agent {}'s measurement writer after {:.3f} s: its readings go out",
+                    *id, now_s());
+        }
       unseen.clear();
       for (const AgentId id : driver.live_agents()) {
         const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
@@ -318,6 +331,28 @@ struct FieldShell::Impl final : driver::WorldPort {
   // live agent's measurement: an external agent's measurement writer must be there before the
   // first step, as the swarm's own agents make sure of theirs before their first pose.
   bool external_measurements_needed() const { return !sc.agents.external.empty() && sc.strategy.type != "gradient"; }
+
+  // The readings held for an external agent (all of them with nullopt), published in the order
+  // they were answered.
+  void release_held_readings(std::optional<AgentId> id) {
+    if (id) held_for_recorder.erase(*id);
+    else held_for_recorder.clear();
+    std::vector<msg::Reading> out;
+    out.swap(held_readings);
+    for (const msg::Reading& r : out) publish_reading(r);  // (those still held go back)
+  }
+
+  // "agent-N" -> N.
+  static std::optional<AgentId> agent_of(const std::string& who) {
+    static const std::string prefix = "agent-";
+    if (who.rfind(prefix, 0) != 0 || who.size() == prefix.size()) return std::nullopt;
+    AgentId id = 0;
+    for (std::size_t i = prefix.size(); i < who.size(); ++i) {
+      if (who[i] < '0' || who[i] > '9' || id > 100000000u) return std::nullopt;
+      id = id * 10 + static_cast<AgentId>(who[i] - '0');
+    }
+    return id;
+  }
 
   // External agents (scenario agents.external): the world has waited for their first poses with
   // every other agent's; with a strategy that uses peers it waits (up to the start timeout) for
@@ -508,6 +543,13 @@ struct FieldShell::Impl final : driver::WorldPort {
   std::optional<dds::Writer<msg::TargetState>> targets;
   dds::WaitSet waitset;
   std::map<AgentId, std::unique_ptr<dds::Writer<msg::Reading>>> reading_writers;
+  // A recorded run holds an external agent's readings until the recorder has matched that agent's
+  // measurement writer (wait_for_recorder): the agent answers each reading with a measurement, and
+  // Cyclone's volatile reader never gets what a writer of another vendor wrote before the reader
+  // discovered that writer (the sample comes from an unknown writer and is dropped, and the
+  // writer's first heartbeat then marks it as history; docs/INTEROP.md, "An external agent").
+  std::set<AgentId> held_for_recorder;
+  std::vector<msg::Reading> held_readings;
   std::priority_queue<PendingReply, std::vector<PendingReply>, std::greater<>> pending;
   std::uint64_t poses_received = 0, poses_rejected = 0, readings_written = 0, event_seq = 0;
   double observers_waited_s = 0.0;  // the observers' start-up gate (wait_for_observers)

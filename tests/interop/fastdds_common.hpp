@@ -94,8 +94,10 @@ inline fdds::DataWriterQos writer_qos(fdds::DataWriterQos q, const TopicQos& t) 
   q.resource_limits().max_instances = 0;
   q.resource_limits().max_samples_per_instance = 0;
   q.writer_data_lifecycle().autodispose_unregistered_instances = true;
-  // Heartbeats every 100 ms, not Fast DDS's 3 s: a Cyclone reader takes a reliable writer's data
-  // only once it has seen one of its heartbeats. Measured with the external agent: the recorder
+  // Heartbeats every 100 ms, not Fast DDS's 3 s: a sample that reaches a Cyclone reader before that
+  // reader has discovered the writer is dropped, and a transient-local one is sent again only after
+  // the writer's next heartbeat (docs/INTEROP.md, "An external agent"). Measured with the external
+  // agent: the recorder
   // had its step-0 pose 2.6-3.0 s after start-up with 3 s, 0.08-1.03 s with 100 ms.
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   return q;

@@ -196,17 +196,11 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
 // only, the world waits for the outside agent's first pose, and the lock-step run goes to its end
 // with the outside agent answering every step; its poses and measurements are recorded in full and
 // the run has no invariant violation and no rejected sample.
-// DISABLED (quarantined, issue 19): it fails in 2-3 of 10 runs here, always the same way: the
-// recorder misses the Fast DDS agent's step-0 measurement (completeness of agent-1's
-// swarm/measurement `missing`, 60 of 61 recorded; poses, readings and everything else complete).
-// It is not a late match any more: the world's recorder gate waits until the recorder has matched
-// the agent's measurement writer (recorder.seen.json measurement_writers_from), and the agent
-// writes its step-0 pose only after its measurement writer has matched the recorder's reader
-// (--wait-recorder); a 100 ms heartbeat (fastdds_common.hpp) did not change the rate either.
-// Suspected, not shown: a Cyclone reader ignores a reliable writer's data until it has seen a
-// heartbeat of it and takes what came before as history a volatile reader does not get. A Cyclone
-// trace of the recorder in a failing run would tell. Run it with --gtest_also_run_disabled_tests.
-TEST(FastDdsInterop, DISABLED_AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
+// It also shows why the world holds an external agent's readings until the recorder has matched
+// its measurement writer: without that hold the recorder lost the agent's step-0 measurement in 4
+// of 12 runs (a Cyclone trace showed the sample arriving from a writer the recorder had not yet
+// discovered, and the writer's first heartbeat then marking it as history).
+TEST(FastDdsInterop, AFastDdsProgramTakesThePlaceOfAnExternalAgentInALockStepRun) {
   const std::string dir = fresh_dir("interop-external");
   std::filesystem::create_directories(dir);
   const std::string run_dir = dir + "/run";
