@@ -36,6 +36,7 @@ set(SWARM_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 set(SWARM_BIN_DIR "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
 
+include(GNUInstallDirs)
 include(cmake/SwarmTesting.cmake)
 
 if(SWARM_FUZZ)
@@ -76,6 +77,8 @@ add_subdirectory(reproduce)      # swarm_reproduce: every thesis experiment agai
 add_subdirectory(view)           # swarm_view, swarm_view_server: `swarm view`, the page and Foxglove WebSocket
 add_subdirectory(bench)          # swarm_bench (`swarm bench`), swarm-bench-raw; bench_core if SWARM_BUILD_BENCH
 add_subdirectory(cli)            # swarm: the user's command
+
+include(cmake/SwarmInstall.cmake)  # cmake --install: programs, share/swarm, swarm::core for find_package
 
 if(SWARM_BUILD_TESTS)
   enable_testing()

@@ -1,12 +1,10 @@
 # swarm_core: the mathematics of the thesis (Ch. III-IV and the strategies' math), pure:
 # no DDS, no logging, no clock. Inputs in, results out, deterministic for a seed.
-file(GLOB SWARM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-if(SWARM_CORE_SOURCES)
-  add_library(swarm_core STATIC ${SWARM_CORE_SOURCES})
-  target_include_directories(swarm_core PUBLIC include)
-  target_link_libraries(swarm_core PUBLIC Eigen3::Eigen)
-else()
-  add_library(swarm_core INTERFACE)
-  target_include_directories(swarm_core INTERFACE include)
-  target_link_libraries(swarm_core INTERFACE Eigen3::Eigen)
-endif()
+# Installed and exported as swarm::core (cmake/SwarmInstall.cmake).
+add_library(swarm_core STATIC
+  src/cooperative_filter.cpp src/erf.cpp src/explorability.cpp src/feasibility.cpp src/formation.cpp
+  src/information_dynamics.cpp src/nmin.cpp src/noise_variance.cpp)
+add_library(swarm::core ALIAS swarm_core)
+target_include_directories(swarm_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(swarm_core PUBLIC Eigen3::Eigen)
