@@ -1,19 +1,18 @@
 #include "swarm/reproduce/reproduce.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "swarm/core/quantile.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sweep/episodes.hpp"
+#include "swarm/sweep/pool.hpp"
 
 namespace fs = std::filesystem;
 
@@ -275,7 +274,7 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
 
   Result res;
   res.seeds = o.seeds;
-  res.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  res.jobs = sweep::jobs_for(o.jobs);
 
   // Phase 1: every experiment's in-process episodes, one queue for all cores (the long 7.4 ones first).
   std::vector<std::pair<std::size_t, std::uint64_t>> queue;  // (work index, seed)
@@ -284,26 +283,24 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return work[a].agent_steps() > work[b].agent_steps(); });
   for (const std::size_t i : order)
     for (std::uint64_t s = 1; s <= o.seeds; ++s) queue.emplace_back(i, s);
-  std::atomic<std::size_t> next{0};
-  sweep::run_on_threads(res.jobs, [&] {
-    for (;;) {
-      const std::size_t q = next.fetch_add(1);
-      if (q >= queue.size() || runtime::stop_requested()) return;
-      const auto [i, seed] = queue[q];
-      Work& w = work[i];
-      const auto t = Clock::now();
-      if (w.mission) w.missions[seed - 1] = sweep::run_mission(w.scenario, seed);
-      else w.episodes[seed - 1] = sweep::run_inprocess(w.scenario, seed);
-      const double s = since(t);
-      std::size_t k;
-      {
-        std::lock_guard<std::mutex> l(mu);
-        w.sweep_cpu_s += s;
-        k = ++episodes_done;
-      }
-      report(episode_seconds(w.agent_steps()), "sweeps: " + std::to_string(k) + "/" + std::to_string(episodes_total) + " episodes");
-    }
-  });
+  sweep::for_each_index(
+      queue.size(), res.jobs,
+      [&](std::size_t q) {
+        const auto [i, seed] = queue[q];
+        Work& w = work[i];
+        const auto t = Clock::now();
+        if (w.mission) w.missions[seed - 1] = sweep::run_mission(w.scenario, seed);
+        else w.episodes[seed - 1] = sweep::run_inprocess(w.scenario, seed);
+        const double s = since(t);
+        std::size_t k;
+        {
+          std::lock_guard<std::mutex> l(mu);
+          w.sweep_cpu_s += s;
+          k = ++episodes_done;
+        }
+        report(episode_seconds(w.agent_steps()), "sweeps: " + std::to_string(k) + "/" + std::to_string(episodes_total) + " episodes");
+      },
+      [] { return runtime::stop_requested(); });
   res.sweeps_s = since(t0);
 
   // Phase 2: one real multi-process run per experiment, one at a time (each takes the machine).

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
 #include "swarm/field/world.hpp"
 #include "swarm/launcher/run.hpp"
@@ -25,12 +24,6 @@ nlohmann::json dist(const std::vector<double>& v) {
   const auto number = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
   return {{"n", v.size()}, {"median", number(core::median(v))}, {"p90", number(core::quantile(v, 0.9))},
           {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
-}
-
-void run_on_threads(unsigned jobs, const std::function<void()>& worker) {
-  std::vector<std::thread> pool;
-  for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
 }
 
 EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed) {

@@ -81,6 +81,5 @@ MissionSummary run_mission_dds(const DdsEpisode& e, bool track);
 // {"n", "median", "p90", "min", "max"} ({"n": 0, "median": null, "p90": null} for no values).
 nlohmann::json dist(const std::vector<double>& v);
 // Runs `worker` on `jobs` threads and waits for all of them.
-void run_on_threads(unsigned jobs, const std::function<void()>& worker);
 
 }  // namespace swarm::sweep
