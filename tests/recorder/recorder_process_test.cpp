@@ -79,14 +79,22 @@ std::string fresh_dir(const std::string& name) {
   return d.string();
 }
 
-// The writer has matched the recorder's reader. The reader side matches the writer a moment
-// later; a sample sent in between reaches it only through the writer's transient-local history,
-// which for poses is one sample deep. Hence the pause (see docs/RECORDING.md, "Start-up").
+// The writer has matched the recorder's reader. Discovery is not symmetric: the reader side may
+// match the writer a moment later, and a sample sent in between reaches it only through the
+// writer's history (transient-local, KEEP_LAST 8 for poses; docs/RECORDING.md, "Start-up"). A test
+// that writes more samples than that first writes one and waits until it is acknowledged
+// (first_acked): then the reader has matched too.
 template <typename M>
 void wait_matched(dds::Writer<M>& w) {
   const auto end = std::chrono::steady_clock::now() + 10s;
   while (w.matched_readers() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
-  std::this_thread::sleep_for(200ms);
+  ASSERT_GT(w.matched_readers(), 0u) << "the recorder's reader never matched";
+}
+
+template <typename M>
+void first_acked(dds::Writer<M>& w, const M& first) {
+  w.write(first);
+  ASSERT_EQ(dds_wait_for_acks(w.get(), DDS_SECS(10)), DDS_RETCODE_OK) << "the recorder never acknowledged the first sample";
 }
 
 // A participant that speaks for `identity` (the recorder's ingress check accepts a sample by
@@ -138,7 +146,10 @@ TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) 
     wait_matched(measurements);
     wait_matched(events);
     wait_matched(report);
-    for (msg::Step k = 0; k < 300; ++k) {
+    // 300 of each, more than the topics' depths: the first of each acknowledged before the rest.
+    first_acked(poses, pose(0));
+    first_acked(measurements, msg::Measurement{});
+    for (msg::Step k = 1; k < 300; ++k) {
       poses.write(pose(k));
       msg::Measurement m;
       m.step = k;
