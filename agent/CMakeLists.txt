@@ -1,7 +1,20 @@
 # swarm_agent: the agent's decision logic, pure (driven by agent/main.cpp over DDS, or by
 # swarm_sim in one process). swarm-agent: the process, one per agent.
-add_library(swarm_agent STATIC src/agent.cpp src/from_scenario.cpp src/membership.cpp)
-target_include_directories(swarm_agent PUBLIC include)
+# One class per strategy over a shared core (src/strategy/; registry.cpp lists them).
+add_library(swarm_agent STATIC
+  src/agent.cpp
+  src/from_scenario.cpp
+  src/membership.cpp
+  src/strategy/core.cpp
+  src/strategy/registry.cpp
+  src/strategy/gradient.cpp
+  src/strategy/group_seeking.cpp
+  src/strategy/switching.cpp
+  src/strategy/cooperative.cpp
+  src/strategy/fish.cpp
+  src/strategy/tracking.cpp
+  src/strategy/surface.cpp)
+target_include_directories(swarm_agent PUBLIC include PRIVATE src)
 target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario swarm_strategies swarm_groups swarm_tracking swarm_surface PRIVATE nlohmann_json::nlohmann_json)
 
 # swarm_agent_shell: AgentShell, one agent over DDS (its driver, its endpoints, its group service).

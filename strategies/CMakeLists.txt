@@ -1,8 +1,9 @@
-# swarm_strategies: the pure exploration strategies of the thesis (Ch. V-VI): the Razumikhin
-# switch (Alg. 6.1.4) and the SNR back-switch (Alg. 6.2.1), the cooperative group step
-# (eq. (53) with the Ch. IV filters and the Jacobi formation), and fish-school gradient-free
-# seeking (eq. (54)-(90)). No DDS, no logging, no clock: inputs in, outputs out.
+# swarm_strategies: the pure exploration strategies of the thesis (Ch. V-VI): individual
+# gradient seeking (eq. (49)-(52)), the Razumikhin switch (Alg. 6.1.4) and the SNR back-switch
+# (Alg. 6.2.1), the cooperative group step (eq. (53) with the Ch. IV filters and the Jacobi
+# formation), and fish-school gradient-free seeking (eq. (54)-(90)). No DDS, no logging, no clock: inputs in, outputs out.
 add_library(swarm_strategies STATIC
+  src/gradient.cpp
   src/switching.cpp
   src/group_estimator.cpp
   src/fish.cpp

@@ -1,1 +1,1 @@
-swarm_add_test(agent_tests SOURCES gradient_test.cpp agent_logic_test.cpp from_scenario_test.cpp step_window_test.cpp estimator_takeover_test.cpp tracking_agent_test.cpp LIBS swarm_agent swarm_scenario)
+swarm_add_test(agent_tests SOURCES agent_logic_test.cpp from_scenario_test.cpp step_window_test.cpp estimator_takeover_test.cpp tracking_agent_test.cpp LIBS swarm_agent swarm_scenario)

@@ -1,3 +1,3 @@
 swarm_add_test(strategies_tests
-  SOURCES switching_test.cpp group_fish_test.cpp self_organize_test.cpp
+  SOURCES gradient_test.cpp switching_test.cpp group_fish_test.cpp self_organize_test.cpp
   LIBS swarm_strategies swarm_field)

@@ -1,10 +1,12 @@
 // The individual gradient estimator of eq. (50)-(52).
 #include <gtest/gtest.h>
 
-#include "swarm/agent/agent.hpp"
+#include <deque>
+
+#include "swarm/strategies/gradient.hpp"
 
 using swarm::Vec3;
-using namespace swarm::agent;
+using namespace swarm::strategies;
 
 namespace {
 double linear(const Vec3& r) { return 3.0 * r.x() - 2.0 * r.y() + 1.0; }
@@ -49,4 +51,27 @@ TEST(GradientEstimate, InThreeDimensionsSolvesInThePlaneOfTheMoves) {
   EXPECT_NEAR(g->x(), 1.0, 1e-12);
   EXPECT_NEAR(g->y(), 2.0, 1e-12);
   EXPECT_NEAR(g->z(), 0.0, 1e-12);  // unobservable from moves in the xy-plane
+}
+
+TEST(GradientSeeker, StepsTheLengthDelta1AgainstTheGradientOfThreeReadings) {
+  GradientParams p;
+  p.step = 0.4;
+  GradientSeeker seeker(p, 2, swarm::Rng(7));
+  const Vec3 r2(0, 0, 0), r1(0.5, 0.1, 0), r0(0.7, 0.6, 0);
+  const std::deque<PointReading> history{{1, r2, linear(r2)}, {2, r1, linear(r1)}, {3, r0, linear(r0)}};
+  const Vec3 move = seeker.move(history);
+  const Vec3 g(3.0, -2.0, 0.0);
+  EXPECT_NEAR((move + 0.4 * g.normalized()).norm(), 0.0, 1e-12);  // eq. (49)
+  ASSERT_TRUE(seeker.last_gradient().has_value());
+  EXPECT_NEAR((*seeker.last_gradient() - g).norm(), 0.0, 1e-12);
+}
+
+TEST(GradientSeeker, ExploresAStepOfLengthDelta1InThePlaneBeforeItHasTwoReadings) {
+  GradientParams p;
+  p.step = 0.3;
+  GradientSeeker seeker(p, 2, swarm::Rng(11));
+  const Vec3 move = seeker.move({});
+  EXPECT_NEAR(move.norm(), 0.3, 1e-12);
+  EXPECT_EQ(move.z(), 0.0);
+  EXPECT_FALSE(seeker.last_gradient().has_value());
 }
