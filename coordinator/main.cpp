@@ -39,7 +39,10 @@ int main(int argc, char** argv) {
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (overrides the scenario)");
   app.add_option("--incarnation", incarnation, "restart count of the agent (its Pose.incarnation)")->capture_default_str();
-  app.add_option("--lease", lease_s, "group membership lease, seconds")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--lease", lease_s,
+                 "group membership lease, seconds (of the world's steps, k * dt, when the scenario's clock is lock-step)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,
                  "STEP:NMIN: ask for a group of NMIN when the world's clock reaches STEP (scripted; fault runs)")
       ->check(groups::check_scripted_request);
@@ -57,6 +60,9 @@ int main(int argc, char** argv) {
     cfg.incarnation = incarnation;
     cfg.observable_min = field::make_field(sc.world.field)->dims() == 3 ? 4 : 3;
     cfg.lease_s = lease_s;
+    // A lock-step world: the protocol's time is its step's, as in every swarm-agent of the run
+    // (grants are compared across processes, so all must count in the same time).
+    if (sc.clock.lockstep) cfg.step_s = sc.clock.dt;
     dds::ParticipantOptions po;
     po.identity = name;  // "coordinator-N": speaks for agent N on the group topics
     po.agents = static_cast<std::uint32_t>(sc.agents.count);

@@ -8,7 +8,9 @@
 #
 # Fault: at step 120 the launcher kills group_estimator (the lowest-id member, the protocol's
 # leader: agent 0).
-# Expected: agent 1 no longer counts agent 0 when its lease expires (~0.5 s), becomes the leader
+# Expected: agent 1 no longer counts agent 0 once DDS reports agent 0's pose instance gone or the
+# world leaves it behind (~5 s: in lock-step the protocol's lease counts in the world's steps,
+# which wait for the dead agent; docs/GROUP_FORMATION.md, "Time"), becomes the leader
 # (group event estimator_moved, then member_lost), and continues the filter from agent 0's last
 # published estimate (agent event estimator_takeover, same state and covariance); the group goes on
 # with four members and the mission converges; zero invariant violations.

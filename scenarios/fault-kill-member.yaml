@@ -8,7 +8,9 @@
 #
 # Fault: at step 120 the launcher kills group_member (the highest-id member of the first live
 # group: agent 4).
-# Expected: the leader (agent 0) removes agent 4 when its lease expires (~0.5 s; group event
+# Expected: the leader (agent 0) removes agent 4 once DDS reports its pose instance gone or the
+# world leaves it behind (~5 s: in lock-step the protocol's lease counts in the world's steps,
+# which wait for the dead agent; docs/GROUP_FORMATION.md, "Time"; group event
 # member_lost, then "continued": 4 members >= the observable minimum 3, nobody free to recruit),
 # the estimator goes on with the four members from the same filter state; the world stalls until
 # the field service declares agent 4 gone (DDS lease, 5 s in deploy/cyclonedds.xml) and then goes

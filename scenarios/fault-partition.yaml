@@ -9,7 +9,8 @@
 # Fault: for steps 120-169 agents {0, 1} and agents {2, 3, 4} do not hear each other's cooperation
 # traffic (group protocol, measurements, estimates, switches; poses stay visible, see
 # docs/FAULTS.md).
-# Expected: each side stops counting the other when the leases expire (~0.5 s). Side {2, 3, 4}
+# Expected: each side stops counting the other when the leases expire (0.5 s of the world's steps,
+# which go on: every agent still poses). Side {2, 3, 4}
 # keeps the group (agent 2 becomes leader and takes the estimate over: 3 >= the observable minimum);
 # side {0, 1} is below the minimum and dissolves: both explore individually. After the heal the
 # individuals ask for help again when their Razumikhin condition fails. The mission converges;

@@ -36,9 +36,14 @@ groups::Config group_config(const AgentConfig& agent, bool lockstep) {
   groups::Config c;
   c.incarnation = agent.incarnation;
   c.observable_min = agent.strategy == Strategy::Tracking ? 2 : agent.dims == 3 ? 4 : 3;
-  // Lock-step: the requester's own choice of candidates is waited for (below the agent's forced
-  // step at half of the default step_timeout_s), so the group does not depend on timing.
-  if (lockstep) c.preferred_timeout_s = 1.5;
+  if (lockstep) {
+    // The protocol's time is the world step's (k * dt), the same in every process and in the
+    // in-process bus: a process stopped or starved while the world waits for it keeps its grants,
+    // and the answer waits stand still within a step (docs/GROUP_FORMATION.md, "Time").
+    c.step_s = agent.dt;
+    // The requester's own choice of candidates is waited for 15 steps, not 3.
+    c.preferred_timeout_s = 1.5;
+  }
   return c;
 }
 

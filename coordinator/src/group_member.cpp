@@ -98,7 +98,7 @@ msg::GroupMessage GroupMember::make(GroupMsgKind k, std::vector<AgentId> to, dou
   m.kind = k;
   m.recipients = std::move(to);
   m.step = step_;
-  m.time_s = now;
+  m.time_s = protocol_time(now);
   return m;
 }
 
@@ -181,10 +181,12 @@ std::uint64_t GroupMember::next_request_id() {
 }
 
 // We gave grants (Accept / Heartbeat / Commit) to someone who may still count us: wait until the
-// last of them has expired before promising ourselves to anyone else.
-void GroupMember::cool_down() {
-  available_after_ =
-      std::max(available_after_, last_grant_sent_ + cfg_.lease_s + cfg_.clock_margin_s);
+// last of them has expired before promising ourselves to anyone else. The wait is counted on
+// `now`: in lock-step the protocol's time stands still within a step, and a requester waits in
+// its step for an agent just released by a dissolved group (Config::step_s).
+void GroupMember::cool_down(double now) {
+  const double left = last_grant_sent_ + cfg_.lease_s + cfg_.clock_margin_s - protocol_time(now);
+  available_after_ = std::max(available_after_, now + left);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -208,7 +210,7 @@ bool GroupMember::grant_valid(AgentId a, double now) const {
   if (it == group_->grant.end()) return false;
   auto p = peers_.find(a);
   if (p != peers_.end() && p->second.lost) return false;
-  return it->second + cfg_.lease_s > now;
+  return it->second + cfg_.lease_s > protocol_time(now);
 }
 
 bool GroupMember::counts(AgentId a, double now) const {
@@ -255,7 +257,7 @@ std::vector<AgentId> GroupMember::free_candidates(const Pending& p, double now) 
   std::vector<std::pair<double, AgentId>> c;
   for (const auto& [id, peer] : peers_) {
     if (id == self_ || peer.lost || peer.group_id != 0) continue;
-    if (now - peer.pose_time_s > cfg_.pose_stale_s) continue;
+    if (protocol_time(now) - peer.pose_time_s > cfg_.pose_stale_s) continue;
     if (p.cands.count(id)) continue;
     if (group_ && contains(group_->view.members, id)) continue;
     c.emplace_back((peer.position - ref).squaredNorm(), id);
@@ -272,13 +274,14 @@ std::vector<AgentId> GroupMember::free_candidates(const Pending& p, double now) 
 // If we sent no grant for longer than a lease (the process was paused or starved), every holder
 // has stopped counting us: we are no longer a member, nor reserved.
 void GroupMember::check_silence(double now) {
-  if (role_ == Role::Member && group_ && now >= last_grant_sent_ + cfg_.lease_s) {
+  const double t = protocol_time(now);
+  if (role_ == Role::Member && group_ && t >= last_grant_sent_ + cfg_.lease_s) {
     leave_group(now, GroupEvent::Kind::Removed,
-                "silent for " + std::to_string(now - last_grant_sent_) +
+                "silent for " + std::to_string(t - last_grant_sent_) +
                     " s, longer than the lease (paused?): no longer counted");
   }
   if (role_ == Role::Reserved && reservation_ &&
-      now >= reservation_->last_accept_sent + cfg_.lease_s && !reservation_->withdrawing) {
+      t >= reservation_->accept_granted + cfg_.lease_s && !reservation_->withdrawing) {
     release_reservation(now, true, "silent longer than the lease");
   }
 }
@@ -295,7 +298,7 @@ void GroupMember::on_pose(const msg::Pose& p, double now) {
   if (known && p.incarnation < peer.incarnation) return;  // a stale sample of a past life
   peer.position = p.position;
   peer.group_id = p.group_id;
-  peer.pose_time_s = now;
+  peer.pose_time_s = protocol_time(now);
   peer.incarnation = p.incarnation;
   peer.lost = false;
 }
@@ -361,8 +364,7 @@ void GroupMember::accept(AgentId requester, std::uint64_t request_id, msg::Group
   r.group_id = gid;
   r.prio_time = prio;
   r.n_min = n_min;
-  r.last_heard = now;
-  r.last_accept_sent = now;
+  r.last_heard = protocol_time(now);
   reservation_ = r;
   if (waiting_ && waiting_->request_id == request_id) waiting_.reset();
   send_accept(now);
@@ -372,6 +374,7 @@ void GroupMember::accept(AgentId requester, std::uint64_t request_id, msg::Group
 void GroupMember::send_accept(double now) {
   auto& r = *reservation_;
   r.last_accept_sent = now;
+  r.accept_granted = protocol_time(now);
   auto a = make(GroupMsgKind::Accept, {r.requester}, now);
   a.request_id = r.request_id;
   a.group_id = r.group_id;
@@ -404,8 +407,7 @@ void GroupMember::send_merge(AgentId to, std::string why, double now) {
 }
 
 void GroupMember::release_reservation(double now, bool cool, const std::string& /*why*/) {
-  (void)now;
-  if (cool) cool_down();
+  if (cool) cool_down(now);
   reservation_.reset();
   if (role_ == Role::Reserved) role_ = Role::Free;
 }
@@ -421,7 +423,7 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
   if (role_ == Role::Reserved && reservation_) {
     auto& res = *reservation_;
     if (res.requester == m.sender && res.request_id == m.request_id) {
-      res.last_heard = now;
+      res.last_heard = protocol_time(now);
       if (!res.withdrawing) send_accept(now);
       return;
     }
@@ -440,9 +442,9 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
                                " of agent " + std::to_string(m.sender));
       }
       if (!waiting_ || older(m.time_s, m.sender, waiting_->prio_time, waiting_->requester))
-        waiting_ = Waiting{{m.sender, m.request_id, m.group_id, m.time_s, m.n_min}, now};
+        waiting_ = Waiting{{m.sender, m.request_id, m.group_id, m.time_s, m.n_min}, protocol_time(now)};
       else if (waiting_->request_id == m.request_id)
-        waiting_->heard = now;
+        waiting_->heard = protocol_time(now);
       return;
     } else {
       refuse("reserved for older request " + std::to_string(res.request_id) + " of agent " +
@@ -460,7 +462,7 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
   }
   // Free.
   if (quiet(now)) return;  // not yet free to promise anything: stay silent, the requester resends
-  if (waiting_ && now - waiting_->heard <= cfg_.reserve_timeout_s &&
+  if (waiting_ && protocol_time(now) - waiting_->heard <= cfg_.reserve_timeout_s &&
       waiting_->request_id != m.request_id &&
       older(waiting_->prio_time, waiting_->requester, m.time_s, m.sender)) {
     const Waiting w = *waiting_;
@@ -478,7 +480,7 @@ void GroupMember::handle_abort(const GroupMessage& m, double now) {
   // Only the requester holds our acceptance (grants to it), and it sends Abort only after it
   // stopped counting us: we are free at once.
   release_reservation(now, false, "released: " + m.reason);
-  if (waiting_ && now - waiting_->heard <= cfg_.reserve_timeout_s && !quiet(now)) {
+  if (waiting_ && protocol_time(now) - waiting_->heard <= cfg_.reserve_timeout_s && !quiet(now)) {
     const Waiting w = *waiting_;
     accept(w.requester, w.request_id, w.group_id, w.prio_time, w.n_min, now);
   }
@@ -500,11 +502,11 @@ void GroupMember::request_help(std::uint32_t n_min, double now, std::string reas
   Pending p;
   p.request_id = next_request_id();
   p.group_id = p.request_id;
-  p.prio_time = now;
+  p.prio_time = protocol_time(now);
   p.n_min = n;
   p.want = n - 1;
   p.started = std::max(now, available_after_);
-  p.deadline = p.started + cfg_.request_timeout_s;
+  p.deadline = protocol_time(now) + (p.started - now) + cfg_.request_timeout_s;
   p.reason = std::move(reason);
   p.preferred = std::move(preferred);
   if (n != n_min)
@@ -526,14 +528,14 @@ void GroupMember::start_recruit(std::uint32_t want, double now, const std::strin
   Pending p;
   p.request_id = next_request_id();
   p.group_id = group_->view.group_id;
-  p.prio_time = now;
+  p.prio_time = protocol_time(now);
   p.n_min = group_->view.n_min;
   p.want = want;
   p.recruit = true;
   p.merge = merge;
   p.preferred = std::move(preferred);
   p.started = now;
-  p.deadline = now + cfg_.request_timeout_s + (merge ? cfg_.lease_s + cfg_.clock_margin_s : 0.0);
+  p.deadline = protocol_time(now) + cfg_.request_timeout_s + (merge ? cfg_.lease_s + cfg_.clock_margin_s : 0.0);
   p.reason = why;
   pending_ = std::move(p);
   drive_pending(now);
@@ -591,16 +593,18 @@ double GroupMember::answer_wait(const Pending& p, AgentId candidate) const {
 void GroupMember::drive_pending(double now) {
   if (!pending_) return;
   Pending& p = *pending_;
+  const double t = protocol_time(now);
   // Acceptances whose grant ran out no longer count: the candidate may have given up on us.
   for (auto& [id, c] : p.cands)
-    if (c.state == CandState::Accepted && c.grant_time + cfg_.lease_s <= now) {
+    if (c.state == CandState::Accepted && c.grant_time + cfg_.lease_s <= t) {
       c.state = CandState::Asked;
-      c.first_asked = now;
+      c.first_asked = t;
+      c.first_asked_local = now;
     }
   std::uint32_t accepted = 0, active = 0;
   for (auto& [id, c] : p.cands) {
     if (c.state == CandState::Accepted) ++accepted, ++active;
-    if (c.state == CandState::Asked && now - c.first_asked < answer_wait(p, id)) ++active;
+    if (c.state == CandState::Asked && t - c.first_asked < answer_wait(p, id)) ++active;
   }
   // Ask more: preferred first, then the nearest free agents.
   std::vector<AgentId> fresh;
@@ -615,7 +619,8 @@ void GroupMember::drive_pending(double now) {
     }
     for (AgentId a : fresh) {
       Cand c;
-      c.first_asked = now;
+      c.first_asked = t;
+      c.first_asked_local = now;
       p.cands[a] = c;
     }
     // Still short: ask again those that were only temporarily unavailable.
@@ -623,7 +628,8 @@ void GroupMember::drive_pending(double now) {
       if (active + fresh.size() >= p.want) break;
       if (c.state != CandState::Refused || c.retry_at > now) continue;
       c.state = CandState::Asked;
-      c.first_asked = now;
+      c.first_asked = t;
+      c.first_asked_local = now;
       c.last_sent = -1e300;
       c.retry_at = 1e300;
       fresh.push_back(id);
@@ -662,15 +668,16 @@ void GroupMember::drive_pending(double now) {
   for (AgentId a : p.preferred)
     if (!p.cands.count(a)) exhausted = false;
   for (auto& [id, c] : p.cands) {
-    if (c.state == CandState::Asked && now - c.first_asked < std::max(cfg_.give_up_s, answer_wait(p, id))) exhausted = false;
+    if (c.state == CandState::Asked && (now - c.first_asked_local < cfg_.give_up_s || t - c.first_asked < answer_wait(p, id)))
+      exhausted = false;
     if (c.state == CandState::Refused && c.retry_at < 1e299) exhausted = false;
   }
   if (p.merge) exhausted = false;
-  if (exhausted || now >= p.deadline) {
+  if (exhausted || t >= p.deadline) {
     if (have >= cfg_.observable_min && (accepted > 0 || !p.recruit))
       finish_pending_commit(now);
     else
-      finish_pending_refuse(now, (now >= p.deadline ? "timed out: " : "no more free agents: ") +
+      finish_pending_refuse(now, (t >= p.deadline ? "timed out: " : "no more free agents: ") +
                                      std::to_string(accepted) + " of " + std::to_string(p.want) +
                                      " wanted agents accepted; " + std::to_string(have) +
                                      " < observable minimum " +
@@ -700,7 +707,7 @@ void GroupMember::finish_pending_commit(double now) {
     g.view.formed_step = step_;
     for (AgentId a : accepted) {
       g.grant[a] = p.cands[a].grant_time;
-      g.added[a] = now;
+      g.added[a] = protocol_time(now);
     }
     group_ = std::move(g);
     role_ = Role::Member;
@@ -719,7 +726,7 @@ void GroupMember::finish_pending_commit(double now) {
     c.n_min = p.n_min;
     c.reason = why;
     send(std::move(c));
-    group_->last_hb_sent = now;
+    group_->last_hb_sent = protocol_time(now);
     emit(GroupEvent::Kind::Committed, now, why, accepted, p.request_id);
     announce(now, n < p.n_min ? "formed_below_n_min" : "formed", why);
     return;
@@ -734,7 +741,7 @@ void GroupMember::finish_pending_commit(double now) {
   for (AgentId a : accepted) {
     g.view.members.push_back(a);
     g.grant[a] = p.cands[a].grant_time;
-    g.added[a] = now;
+    g.added[a] = protocol_time(now);
   }
   std::sort(g.view.members.begin(), g.view.members.end());
   g.view.members.erase(std::unique(g.view.members.begin(), g.view.members.end()),
@@ -749,7 +756,7 @@ void GroupMember::finish_pending_commit(double now) {
   c.n_min = g.view.n_min;
   c.reason = p.reason;
   send(std::move(c));
-  g.last_hb_sent = now;
+  g.last_hb_sent = protocol_time(now);
   emit(p.merge ? GroupEvent::Kind::Merged : GroupEvent::Kind::Recruited, now, p.reason, accepted,
        p.request_id);
   announce(now, p.merge ? "merged" : "recruited",
@@ -793,7 +800,7 @@ void GroupMember::adopt_view(std::uint32_t epoch, std::vector<AgentId> members,
                              std::uint32_t n_min, double now) {
   auto& g = *group_;
   for (AgentId a : members)
-    if (a != self_ && !contains(g.view.members, a)) g.added[a] = now;
+    if (a != self_ && !contains(g.view.members, a)) g.added[a] = protocol_time(now);
   for (AgentId a : g.view.members)
     if (!contains(members, a)) {
       g.grant.erase(a);
@@ -850,14 +857,14 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
     g.view.formed_time_s = now;
     g.view.formed_step = m.step;
     for (AgentId a : members)
-      if (a != self_) g.added[a] = now;
+      if (a != self_) g.added[a] = protocol_time(now);
     g.grant[m.sender] = m.time_s;
     group_ = std::move(g);
     role_ = Role::Member;
     waiting_.reset();
     group_->was_leader = leader(now) == self_;
     send_heartbeat(now, without(group_->view.members, self_));
-    group_->last_hb_sent = now;
+    group_->last_hb_sent = protocol_time(now);
     const bool recruit = res.group_id != res.request_id;
     emit(recruit ? GroupEvent::Kind::Joined : GroupEvent::Kind::Committed, now, m.reason, {self_},
          res.request_id);
@@ -933,7 +940,7 @@ void GroupMember::remove_members(const std::vector<AgentId>& gone, double now,
   }
   g.view.epoch += 1;
   send_heartbeat(now, without(g.view.members, self_));
-  g.last_hb_sent = now;
+  g.last_hb_sent = protocol_time(now);
   emit(GroupEvent::Kind::MemberLost, now, why, removed);
   after_shrink(now, why);
 }
@@ -974,9 +981,10 @@ void GroupMember::after_shrink(double now, const std::string& why) {
 
 void GroupMember::member_tick(double now) {
   auto& g = *group_;
-  if (now - g.last_hb_sent >= cfg_.heartbeat_interval_s) {
+  const double t = protocol_time(now);
+  if (t - g.last_hb_sent >= cfg_.heartbeat_interval_s) {
     send_heartbeat(now, without(g.view.members, self_));
-    g.last_hb_sent = now;
+    g.last_hb_sent = t;
   }
   const bool lead = leader(now) == self_;
   if (lead && !g.was_leader) {
@@ -993,7 +1001,7 @@ void GroupMember::member_tick(double now) {
     const double since = ad == g.added.end() ? -1e300 : ad->second;
     auto gr = g.grant.find(a);
     const double heard = gr == g.grant.end() ? -1e300 : gr->second;
-    if (now >= std::max(since, heard) + cfg_.lease_s || peers_[a].lost) gone.push_back(a);
+    if (t >= std::max(since, heard) + cfg_.lease_s || peers_[a].lost) gone.push_back(a);
   }
   if (!gone.empty()) {
     const bool estimator_moved = std::any_of(gone.begin(), gone.end(), [&](AgentId a) { return a < self_; });
@@ -1002,7 +1010,7 @@ void GroupMember::member_tick(double now) {
   }
   if (!group_) return;
   if (merge_) {
-    if (now - merge_->started > cfg_.merge_timeout_s) {
+    if (t - merge_->started > cfg_.merge_timeout_s) {
       merge_.reset();
     } else if (now - merge_->last_sent >= cfg_.retransmit_s) {
       send_merge(merge_->other_leader, merge_->reason, now);
@@ -1027,7 +1035,7 @@ void GroupMember::leave_group(double now, GroupEvent::Kind why_kind, const std::
   group_.reset();
   merge_.reset();
   role_ = Role::Free;
-  cool_down();
+  cool_down(now);
 }
 
 void GroupMember::dissolve(double now, std::string reason) {
@@ -1069,7 +1077,7 @@ void GroupMember::request_merge(msg::GroupId other_group, AgentId other_leader, 
   if (role_ != Role::Member || !group_ || leader(now) != self_ || other_leader == self_ ||
       other_group == group_->view.group_id)
     return;
-  merge_ = MergeProposal{other_group, other_leader, now, -1e300, std::move(reason)};
+  merge_ = MergeProposal{other_group, other_leader, protocol_time(now), -1e300, std::move(reason)};
   member_tick(now);
 }
 
@@ -1109,12 +1117,13 @@ void GroupMember::tick(double now) {
   boot(now);
   check_silence(now);
   last_tick_ = now;
+  const double t = protocol_time(now);
   if (role_ == Role::Reserved && reservation_) {
     auto& r = *reservation_;
-    if (now - r.last_heard > cfg_.reserve_timeout_s) {
+    if (t - r.last_heard > cfg_.reserve_timeout_s) {
       release_reservation(now, true, "requester silent");
     } else if (r.withdrawing) {
-      if (now - r.last_accept_sent >= cfg_.lease_s) {
+      if (t - r.accept_granted >= cfg_.lease_s) {
         // our acceptance has expired: nobody can count us any more
         release_reservation(now, true, "withdrawal unanswered");
       } else if (now - r.last_withdraw_sent >= cfg_.retransmit_s) {
@@ -1124,7 +1133,7 @@ void GroupMember::tick(double now) {
       send_accept(now);  // renew our acceptance (and recover a lost Abort or Commit)
     }
   }
-  if (waiting_ && now - waiting_->heard > cfg_.reserve_timeout_s) waiting_.reset();
+  if (waiting_ && t - waiting_->heard > cfg_.reserve_timeout_s) waiting_.reset();
   if (role_ == Role::Free && waiting_ && !quiet(now)) {
     const Waiting w = *waiting_;
     accept(w.requester, w.request_id, w.group_id, w.prio_time, w.n_min, now);

@@ -8,11 +8,11 @@ swarm_add_test(integration_tests
 add_dependencies(integration_tests swarm swarm-agent swarm-field-service swarm-coordinator swarm-recorder)
 
 # One path (docs/ARCHITECTURE.md): every shipped lock-step scenario, over DDS and in process,
-# episode by episode; ten runs of one seed beside a CPU hog (its own, controlled load). Long: the
-# soak label. SERIAL: beside another test of the label, a 2-core machine starves processes of
-# these runs for longer than the group protocol's wall-clock lease (0.5 s), which drops live
-# members and parts the run from the in-process one (seen at load average 16 here; a known bug
-# of lock-step runs, docs/GROUP_FORMATION.md).
+# episode by episode; ten runs of one seed beside a CPU hog (its own, controlled load); a group
+# member SIGSTOPped for three leases inside a step. Long: the soak label. SERIAL: beside another
+# test of the label, a 2-core machine can starve a process of these runs for longer than half of
+# clock.step_timeout_s, and a forced step can part the run from the in-process one (the group
+# protocol's lease no longer can: it counts in the world's steps, docs/GROUP_FORMATION.md, "Time").
 swarm_add_test(one_path_tests
   SOURCES one_path_test.cpp
   LIBS nlohmann_json::nlohmann_json

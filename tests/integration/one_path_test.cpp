@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <tuple>
 
 #include "swarm_process.hpp"
 
@@ -173,4 +175,65 @@ TEST(OnePathRepeat, TenRunsOfOneSeedGiveOneResultBesideACpuHog) {
     EXPECT_EQ(result["final_distance"], first["final_distance"]) << "run " << i;
     EXPECT_EQ(traj, trajectories.front()) << "run " << i << " took other trajectories";
   }
+}
+
+namespace {
+// The fault-* setting (thesis-6.3.2-mu1.3 with five agents, one group of five from k = 86, seed 1)
+// with one fault: at step 120 the highest-id member of the group (agent 4) is stopped (SIGSTOP)
+// for 1.5 s, three leases of the group protocol and below the agents' forced step (half of
+// clock.step_timeout_s, 5 s), then continued (SIGCONT).
+std::string stalled_member_scenario(const std::string& dir) {
+  std::ifstream in(scenario_path("fault-kill-member"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.find("\nfaults:")) + "\nfaults:\n  - {kind: pause, step: 120, target: group_member, duration_s: 1.5}\n";
+  const std::string name = "name: fault-kill-member";
+  text.replace(text.find(name), name.size(), "name: stalled-member");
+  return write_scenario(dir, "stalled-member", text);
+}
+}  // namespace
+
+// In lock-step the world waits for every live agent, and the group protocol's time is the world
+// step's: a member stopped for longer than the protocol's lease inside one step loses nothing
+// (before, its leader dropped it after 0.5 s of wall-clock silence and it left the group itself on
+// waking, `group_removed` "silent for ... longer than the lease (paused?)", and the run parted
+// from the in-process one). The in-process episode has no fault: the two must agree in every
+// field all the same.
+TEST(OnePathStall, AMemberStoppedLongerThanTheLeaseButShorterThanTheStepTimeoutChangesNothing) {
+  const std::string dir = fresh_dir("one-path-stall");
+  const std::string file = stalled_member_scenario(dir);
+  int rc_in = -1, rc_dds = -1;
+  const json in = run_swarm({"sweep", file, "--seeds", "1", "--json", "--quiet", "--episodes"}, dir + "/in", &rc_in, 300s);
+  const json dds = run_swarm({"sweep", file, "--seeds", "1", "--json", "--quiet", "--episodes", "--mode", "dds", "--runs-dir",
+                              dir + "/runs"},
+                             dir + "/dds", &rc_dds, 600s);
+  ASSERT_FALSE(in.is_discarded());
+  ASSERT_FALSE(dds.is_discarded());
+  EXPECT_EQ(rc_in, 0) << in.dump();
+  EXPECT_EQ(rc_dds, 0) << dds.dump();
+  ASSERT_EQ(dds["failed"].get<int>(), 0) << dds["errors"].dump();
+  EXPECT_EQ(difference(in["list"], dds["list"], "list"), "");
+  int runs = 0;
+  for (const auto& run : std::filesystem::directory_iterator(dir + "/runs")) {
+    ++runs;
+    const json s = read_json((run.path() / "summary.json").string());
+    // The stop happened, to a member of the group, and ended.
+    std::vector<std::string> faults;
+    for (const auto& f : s["faults"]) faults.push_back(f["kind"].get<std::string>() + ":" + f["detail"].value("fault", ""));
+    std::sort(faults.begin(), faults.end());
+    EXPECT_EQ(faults, (std::vector<std::string>{"fault_ended:resume", "fault_injected:pause"})) << s["faults"].dump(2);
+    for (const auto& f : s["faults"])
+      if (f["kind"] == "fault_injected") EXPECT_EQ(f["detail"].value("process", ""), "agent-4") << f.dump();
+    // Nobody left or lost the group, and no step was forced.
+    ASSERT_EQ(s["groups"].size(), 1u) << s["groups"].dump(2);
+    EXPECT_EQ(s["groups"][0]["members"].size(), 5u) << s["groups"].dump(2);
+    for (int a = 0; a < 5; ++a) {
+      const json rep = read_json((run.path() / ("agent-" + std::to_string(a) + ".report.json")).string());
+      const json& counts = rep["groups"]["event_counts"];
+      EXPECT_EQ(counts.value("removed", 0), 0) << "agent " << a << ": " << rep["groups"]["events"].dump(2);
+      EXPECT_EQ(counts.value("member_lost", 0), 0) << "agent " << a << ": " << rep["groups"]["events"].dump(2);
+      EXPECT_EQ(rep["forced_steps"].get<int>(), 0) << "agent " << a;
+    }
+    EXPECT_EQ(s["invariant_violations"].get<int>(), 0) << s["violations"].dump();
+  }
+  EXPECT_EQ(runs, 1);
 }

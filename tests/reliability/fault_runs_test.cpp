@@ -83,7 +83,12 @@ TEST(FaultRuns, KillingAGroupMemberMidCooperationLeavesTheGroupOfFourAndTheMissi
   const json& d = r.summary["faults"][0]["detail"];
   EXPECT_EQ(d["process"], "agent-4") << "the highest-id member of the group of five";
   EXPECT_GE(r.summary["faults"][0]["step"].get<int>(), 120);
-  EXPECT_TRUE(any_contains(group_changes(r.summary), "lease expired for [4]")) << r.summary["groups"].dump(2);
+  // In lock-step the protocol's lease counts in the world's steps, which wait for the dead agent:
+  // it is removed when DDS reports its pose instance gone or, once the world has left it behind,
+  // when the steps have run out its lease (docs/GROUP_FORMATION.md, "Time").
+  const auto changes = group_changes(r.summary);
+  EXPECT_TRUE(any_contains(changes, "member 4 lost") || any_contains(changes, "lease expired for [4]"))
+      << r.summary["groups"].dump(2);
   // The group estimate goes on with the four others (agent 4 is no longer a target).
   EXPECT_GT(count(r.dir, "SELECT count(*) FROM estimates WHERE step > 125 AND json_array_length(targets) = 4 AND NOT EXISTS "
                          "(SELECT 1 FROM json_each(targets) WHERE json_extract(value, '$.agent') = 4)"),
@@ -91,7 +96,8 @@ TEST(FaultRuns, KillingAGroupMemberMidCooperationLeavesTheGroupOfFourAndTheMissi
   const auto rec = recovery_of(r.dir);
   ASSERT_TRUE(rec);
   ASSERT_TRUE(rec->regroup_s && rec->estimate_s);
-  EXPECT_LT(*rec->regroup_s, 3.0) << "the leader removes a dead member when its lease (0.5 s) expires";
+  EXPECT_LT(*rec->regroup_s, 8.0) << "the leader removes a dead member once DDS (5 s participant lease) or the world "
+                                      "(clock.step_timeout_s 5 s, then a lease of steps) has left it behind";
   print_recovery("fault-kill-member", *rec);
 }
 

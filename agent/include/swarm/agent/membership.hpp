@@ -14,8 +14,9 @@ Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, co
 void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
 
 // Protocol configuration for an agent (observable minimum 3 in 2D, 4 in 3D, and 2 for bearings-only
-// tracking, whose pairs fix the target (Sec. 6.4.3.1); in lock-step runs the requester waits longer
-// for the candidates it chose, preferred_timeout_s).
+// tracking, whose pairs fix the target (Sec. 6.4.3.1); in lock-step runs the protocol's time is the
+// world step's, step_s = agent.dt, and the requester waits longer for the candidates it chose,
+// preferred_timeout_s).
 groups::Config group_config(const AgentConfig& agent, bool lockstep);
 
 }  // namespace swarm::agent

@@ -57,6 +57,18 @@ struct Config {
   // Incarnation of this process (the shell's restart counter; Pose.incarnation). It is encoded in
   // the high 32 bits of every seq number, so peers see a restart as a jump in seq.
   std::uint32_t incarnation = 0;
+  // Lock-step runs (> 0: the world's dt): the protocol's time is the world step's, step * step_s
+  // (set_step), the same in every process and in the in-process bus for the same step, and it
+  // stands still within a step. Grants and leases, heartbeats, the request's candidate, preferred
+  // and overall timeouts, reservations, merges and pose staleness count in it, so a process that
+  // is stopped or starved while the world waits for it (the world cannot step without a live
+  // agent) loses nothing; a dead agent is left behind by the world (clock.step_timeout_s), after
+  // which the steps, and so its lease, run out. What must still fire inside one step runs on the
+  // `now` passed in (the process's clock): retransmits, the quiet period after leaving a group or
+  // a reservation (a requester waits inside its step for a just-released agent), a request's
+  // give-up (commit with fewer once every candidate answered) and the re-asking of a candidate
+  // that refused for now. 0 (real time): everything runs on `now`. docs/GROUP_FORMATION.md, "Time".
+  double step_s = 0.0;
 };
 
 enum class Role {
@@ -133,8 +145,11 @@ class GroupMember {
                      std::string reason);
   // Timers: heartbeats, leases, retransmits, timeouts. Call every <= heartbeat_interval_s / 2.
   void tick(double now_s);
-  // Step stamped on outgoing messages and announcements (the shell's current step).
+  // Step stamped on outgoing messages and announcements (the shell's current step: the world's).
+  // With Config::step_s it is also the protocol's time.
   void set_step(msg::Step s) { step_ = s; }
+  // The protocol's time at `now`: step * step_s in lock-step, else now (grants carry it).
+  double protocol_time(double now) const { return cfg_.step_s > 0 ? static_cast<double>(step_) * cfg_.step_s : now; }
 
   // ---- outputs (drained by the caller) ----
   std::vector<msg::GroupMessage> take_outbox();
@@ -171,10 +186,11 @@ class GroupMember {
   enum class CandState { Asked, Accepted, Refused, Released };
   struct Cand {
     CandState state = CandState::Asked;
-    double first_asked = 0.0;
-    double last_sent = -1e300;
-    double grant_time = -1e300;  // sender's time of its latest Accept
-    double retry_at = 1e300;     // refused for now (reserved / requesting): ask again then
+    double first_asked = 0.0;        // protocol time (answer waits)
+    double first_asked_local = 0.0;  // now (give-up)
+    double last_sent = -1e300;       // now (retransmits)
+    double grant_time = -1e300;  // sender's protocol time of its latest Accept
+    double retry_at = 1e300;     // now; refused for now (reserved / requesting): ask again then
     std::string reason;
   };
   // A request for members: our own request for help, or (leader) a recruit / merge for our group.
@@ -187,8 +203,8 @@ class GroupMember {
     bool recruit = false;    // for an existing group
     bool merge = false;      // recruiting an absorbed group's members (do not give up early)
     std::vector<msg::AgentId> preferred;  // asked first (merge: the absorbed group's members)
-    double started = 0.0;
-    double deadline = 0.0;
+    double started = 0.0;   // now (give-up)
+    double deadline = 0.0;  // protocol time
     std::string reason;
     std::map<msg::AgentId, Cand> cands;
   };
@@ -200,17 +216,19 @@ class GroupMember {
     std::uint32_t n_min = 0;
   };
   struct Reservation : Ask {
-    double last_heard = 0.0;
-    double last_accept_sent = -1e300;
-    double last_withdraw_sent = -1e300;
+    double last_heard = 0.0;           // protocol time
+    double accept_granted = -1e300;    // protocol time of our latest Accept (the grant)
+    double last_accept_sent = -1e300;  // now (retransmits)
+    double last_withdraw_sent = -1e300;  // now (retransmits)
     bool withdrawing = false;  // we asked the requester to release us (preempted)
   };
   struct Waiting : Ask {  // best preempting request while we wait for our release
-    double heard = 0.0;
+    double heard = 0.0;  // protocol time
   };
+  // Times below are protocol times unless marked `now`.
   struct Group {
     GroupView view;
-    std::map<msg::AgentId, double> grant;  // latest grant time (sender's clock) from each member
+    std::map<msg::AgentId, double> grant;  // latest grant time (sender's stamp) from each member
     std::map<msg::AgentId, double> added;  // when each member entered our view (pruning grace)
     double last_hb_sent = -1e300;
     bool was_leader = false;
@@ -220,7 +238,7 @@ class GroupMember {
     msg::GroupId other_group = 0;
     msg::AgentId other_leader = 0;
     double started = 0.0;
-    double last_sent = -1e300;
+    double last_sent = -1e300;  // now (retransmits)
     std::string reason;
   };
 
@@ -270,15 +288,15 @@ class GroupMember {
   void send_withdraw(double now, std::string why);
   void send_merge(msg::AgentId to, std::string why, double now);
   std::uint64_t next_request_id();
-  void cool_down();
+  void cool_down(double now);
 
   msg::AgentId self_;
   Config cfg_;
   Role role_ = Role::Free;
   bool booted_ = false;
   double last_tick_ = -1e300;
-  double available_after_ = 0.0;
-  double last_grant_sent_ = -1e300;  // latest Accept/Heartbeat we sent (our promise)
+  double available_after_ = 0.0;     // now: the quiet period's end
+  double last_grant_sent_ = -1e300;  // protocol time of the latest Accept/Heartbeat we sent (our promise)
   msg::Step step_ = 0;
   Vec3 self_pos_ = Vec3::Zero();
   std::uint64_t seq_ = 0;
