@@ -87,6 +87,42 @@ std::pair<std::vector<CoopPoint>, std::vector<CoopPoint>> coop_points(const RunD
 }
 
 constexpr Rgb kRequest{0.1, 0.1, 0.1}, kCoop{0.05, 0.45, 0.1}, kBack{0.75, 0.1, 0.55}, kSource{0.85, 0.05, 0.05};
+// Individual exploration on the trajectory map of a run with groups.
+constexpr Rgb kIndividual{0.6, 0.6, 0.6};
+
+// One colour per group, in the groups' id order, never the grey of individual exploration: the
+// same in the trajectory map, the group timeline and the SNR and covariance plots.
+std::map<std::int64_t, Rgb> group_colours(const RunData& r) {
+  std::set<std::int64_t> ids;
+  for (const auto& [g, info] : r.group_info) ids.insert(g);
+  for (const auto& [a, ps] : r.poses)
+    for (const auto& p : ps)
+      if (p.group != 0) ids.insert(p.group);
+  std::map<std::int64_t, Rgb> out;
+  std::size_t i = 0;
+  for (const auto g : ids) {
+    if (i % 10 == 7) ++i;  // the palette's grey
+    out[g] = palette(i++);
+  }
+  return out;
+}
+
+// An agent's path cut where its group changes: (group, points), in step order; a segment takes
+// the group of the step it ends at.
+std::vector<std::pair<std::int64_t, std::vector<std::pair<double, double>>>> group_runs(const std::vector<PosePoint>& ps) {
+  std::vector<PosePoint> by_step(ps.begin(), ps.end());
+  std::stable_sort(by_step.begin(), by_step.end(), [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
+  std::vector<std::pair<std::int64_t, std::vector<std::pair<double, double>>>> out;
+  for (std::size_t i = 0; i < by_step.size(); ++i) {
+    const auto& p = by_step[i];
+    if (out.empty() || out.back().first != p.group) {
+      out.push_back({p.group, {}});
+      if (i > 0) out.back().second.push_back({by_step[i - 1].x, by_step[i - 1].y});
+    }
+    out.back().second.push_back({p.x, p.y});
+  }
+  return out;
+}
 
 // Trajectories over the field's contour map (x-y plane; 3D fields drawn without the map and
 // without sources: the level-surface mission has none to find).
@@ -123,9 +159,28 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
       if (p.group != 0 && p.step % every == 0) formation[{p.step, p.group}].push_back({p.x, p.y});
   std::erase_if(formation, [](const auto& kv) { return kv.second.size() < 2; });
 
+  // A run with groups: each agent's path in the colour of the group it was in at each step, grey
+  // while it explored alone; otherwise one colour per agent.
+  const bool by_group = std::any_of(r.poses.begin(), r.poses.end(), [](const auto& kv) {
+    return std::any_of(kv.second.begin(), kv.second.end(), [](const PosePoint& p) { return p.group != 0; });
+  });
+  const std::map<std::int64_t, Rgb> gc = by_group ? group_colours(r) : std::map<std::int64_t, Rgb>{};
   Legend items;
   std::size_t ci = 0;
-  for (const auto& [a, ps] : r.poses) items.push_back({palette(ci++), "agent " + std::to_string(a)});
+  if (by_group) {
+    std::set<std::int64_t> drawn;
+    for (const auto& [a, ps] : r.poses)
+      for (const auto& p : ps)
+        if (p.group != 0) drawn.insert(p.group);
+    constexpr std::size_t kMaxGroupItems = 8;
+    std::size_t n = 0;
+    for (const auto g : drawn)
+      if (n++ < kMaxGroupItems) items.push_back({gc.at(g), r.group_name(g)});
+    if (drawn.size() > kMaxGroupItems) items.push_back({{0.3, 0.3, 0.3}, "+" + std::to_string(drawn.size() - kMaxGroupItems) + " more groups"});
+    items.push_back({kIndividual, "individual exploration"});
+  } else {
+    for (const auto& [a, ps] : r.poses) items.push_back({palette(ci++), "agent " + std::to_string(a)});
+  }
   items.push_back({{0.1, 0.1, 0.1}, "start", Glyph::Circle});
   items.push_back({{0.1, 0.1, 0.1}, "end", Glyph::Dot});
   if (!sources.empty()) items.push_back({kSource, sources.size() == 1 ? "source" : "sources", Glyph::Star});
@@ -196,12 +251,22 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
   // Paths, start (open circle) and end (dot) of each agent.
   ci = 0;
   for (const auto& [a, ps] : r.poses) {
-    const Rgb c = palette(ci++);
+    const Rgb c = by_group ? Rgb{0.1, 0.1, 0.1} : palette(ci++);
     std::vector<double> xs, ys;
     for (const auto& p : ps) xs.push_back(p.x), ys.push_back(p.y);
-    set_color(cr, c);
     cairo_set_line_width(cr, 1.8);
-    polyline(cr, ax, xs, ys);
+    if (by_group) {
+      for (const auto& [g, pts] : group_runs(ps)) {
+        std::vector<double> gx, gy;
+        for (const auto& [x, y] : pts) gx.push_back(x), gy.push_back(y);
+        set_color(cr, g == 0 ? kIndividual : gc.at(g));
+        polyline(cr, ax, gx, gy);
+      }
+    } else {
+      set_color(cr, c);
+      polyline(cr, ax, xs, ys);
+    }
+    set_color(cr, c);
     if (!ps.empty()) {
       cairo_set_line_width(cr, 1.5);
       marker_circle(cr, ax.X(xs.front()), ax.Y(ys.front()), 5, false);
@@ -389,16 +454,15 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
   }
   if (s0 > s1) s0 = 0, s1 = 1, lo = 0, hi = 1;
   const bool log_y = trace && spans_decades(lo, hi);
+  const std::map<std::int64_t, Rgb> gc = group_colours(r);
   Legend items;
-  std::size_t ci = 0;
   for (const auto& [g, es] : r.estimates) {
-    items.push_back({palette(ci), r.group_name(g)});
+    items.push_back({gc.at(g), r.group_name(g)});
     if (thresholds.count(g)) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "threshold %.2g x SNR(T_s + %d)", sp->mu, sp->r_c);
-      items.push_back({palette(ci), buf, Glyph::Dashed});
+      items.push_back({gc.at(g), buf, Glyph::Dashed});
     }
-    ++ci;
   }
   for (const auto& [g, t] : thresholds) data.line({static_cast<double>(s0), static_cast<double>(s1)}, {t, t});
   event_items(r, items);
@@ -414,9 +478,8 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
   event_marks(cr, ax, r);
   cairo_save(cr);
   ax.clip(cr);
-  ci = 0;
   for (const auto& [g, es] : r.estimates) {
-    const Rgb c = palette(ci++);
+    const Rgb c = gc.at(g);
     std::vector<double> xs, ys;
     for (const auto& e : es) {
       xs.push_back(static_cast<double>(e.step));
@@ -467,13 +530,21 @@ std::vector<Membership> memberships(const RunData& r) {
   return out;
 }
 
+// A group change's label: "formed: REASON" / "dissolved: REASON", at most max_chars long.
+std::string change_label(const GroupChange& c, std::size_t max_chars) {
+  std::string s = (c.formed ? (c.change == "formed_below_n_min" ? "formed below N_min" : "formed") : "dissolved") +
+                  std::string(c.reason.empty() ? "" : ": ") + c.reason;
+  if (s.size() > max_chars) s = s.substr(0, max_chars > 3 ? max_chars - 3 : 0) + "...";
+  return s;
+}
+
 // The group timeline: one row per agent, a bar per stretch of steps it spent in a group, in the
-// group's colour (the same as in the SNR and covariance plots), faults marked.
+// group's colour (the same as in the trajectory map and the SNR and covariance plots), faults
+// marked, and on the row of each group's lowest member why it formed (above its bar's start) and
+// why it dissolved (below its bar's end), as the group announced it.
 void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
   const std::vector<Membership> ms = memberships(r);
-  std::map<std::int64_t, std::size_t> colour;  // group -> palette index, in the groups' id order
-  for (const auto& [g, info] : r.group_info) colour.emplace(g, colour.size());
-  for (const auto& m : ms) colour.emplace(m.group, colour.size());
+  const std::map<std::int64_t, Rgb> colour = group_colours(r);
   std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0, a0 = std::numeric_limits<std::int64_t>::max(), a1 = 0;
   for (const auto& [agent, ps] : r.poses) {
     a0 = std::min(a0, agent), a1 = std::max(a1, agent);
@@ -486,9 +557,9 @@ void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
     data.line({static_cast<double>(m.from) - 0.5, static_cast<double>(m.to) + 0.5},
               {static_cast<double>(m.agent), static_cast<double>(m.agent)});
   Legend items;
-  for (const auto& [g, ci] : colour)
+  for (const auto& [g, c] : colour)
     if (std::any_of(ms.begin(), ms.end(), [g = g](const Membership& m) { return m.group == g; }))
-      items.push_back({palette(ci), r.group_name(g)});
+      items.push_back({c, r.group_name(g)});
   event_items(r, items);
   const Placement pl = place_legend(cr, plot_area(w, h), items, data, [&](const Box& b) {
     return Axes(b.x, b.y, b.w, b.h, static_cast<double>(s0) - 0.5, static_cast<double>(s1) + 0.5, static_cast<double>(a0) - 0.6,
@@ -500,13 +571,36 @@ void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
   cairo_save(cr);
   ax.clip(cr);
   for (const auto& m : ms) {
-    set_color(cr, palette(colour.at(m.group)));
+    set_color(cr, colour.at(m.group));
     const double x0 = ax.X(static_cast<double>(m.from) - 0.5), x1 = ax.X(static_cast<double>(m.to) + 0.5);
     const double y0 = ax.Y(static_cast<double>(m.agent) + 0.3), y1 = ax.Y(static_cast<double>(m.agent) - 0.3);
     cairo_rectangle(cr, x0, std::min(y0, y1), std::max(1.0, x1 - x0), std::abs(y1 - y0));
     cairo_fill(cr);
   }
   cairo_restore(cr);
+  // The reasons, kept inside the plot (a label that would run off its right edge ends there).
+  std::map<std::int64_t, std::int64_t> lowest;  // group -> its lowest member
+  for (const auto& m : ms) {
+    auto [it, fresh] = lowest.emplace(m.group, m.agent);
+    if (!fresh) it->second = std::min(it->second, m.agent);
+  }
+  const double size = 9, left = ax.px(), right = ax.px() + ax.pw();
+  const auto max_chars = static_cast<std::size_t>(std::max(8.0, ax.pw() / (0.55 * size)));
+  for (const auto& c : r.group_changes) {
+    const auto row = lowest.find(c.group);
+    if (row == lowest.end()) continue;
+    const std::string label = change_label(c, max_chars);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, label.c_str(), &e);
+    const double agent = static_cast<double>(row->second);
+    double x = c.formed ? ax.X(static_cast<double>(c.step) - 0.5) : ax.X(static_cast<double>(c.step) + 0.5) - e.x_advance;
+    x = std::clamp(x, left + 2, std::max(left + 2, right - 2 - e.x_advance));
+    const double y = c.formed ? ax.Y(agent + 0.32) - 1 : ax.Y(agent - 0.32) + size;
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, x, y, label, size);
+  }
   legend(cr, pl, items);
   ax.frame(cr, "Who was in which group, from when to when: " + r.scenario_name, "step", "agent");
 }
@@ -617,7 +711,16 @@ json summarise(const RunData& r, const field::Field* f) {
   json timeline = json::array();
   for (const auto& m : memberships(r))
     timeline.push_back({{"agent", m.agent}, {"group", m.group}, {"name", r.group_name(m.group)}, {"from_step", m.from}, {"to_step", m.to}});
+  // Why each group formed and dissolved (the groups' announcements), as groups.png labels them.
+  json changes = json::array();
+  for (const auto& c : r.group_changes)
+    changes.push_back({{"group", c.group},
+                       {"name", r.group_name(c.group)},
+                       {"step", c.step},
+                       {"change", c.formed ? c.change : std::string("dissolved")},
+                       {"reason", c.reason}});
   return {{"group_timeline", timeline},
+          {"group_changes", changes},
           {"scenario", r.scenario_name},
           {"seed", r.seed},
           {"command_line", r.command_line},

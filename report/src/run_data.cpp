@@ -39,6 +39,19 @@ void load_groups(sqlite3* db, RunData& r) {
       if (!q.null(3)) g.dissolved_step = q.i(3);
     }
   }
+  {
+    // Why each group formed and dissolved: its first announcement of each (every member of a
+    // group that dissolves announces it).
+    Query q(db,
+            "SELECT group_id, step, change, reason, dissolved FROM group_states "
+            "WHERE change IN ('formed', 'formed_below_n_min') OR dissolved != 0 ORDER BY step, id");
+    std::set<std::pair<std::int64_t, bool>> seen;
+    while (q.next()) {
+      const bool formed = q.i(4) == 0;
+      if (!seen.insert({q.i(0), formed}).second) continue;
+      r.group_changes.push_back({q.i(0), q.i(1), formed, q.s(2), q.s(3)});
+    }
+  }
   for (const auto& [id, es] : r.estimates) {
     GroupInfo& g = r.group_info[id];
     if (g.formed_step < 0 && !es.empty()) g.formed_step = es.front().step;

@@ -40,6 +40,12 @@ struct GroupInfo {
   std::int64_t dissolved_step = -1;
   std::string name;               // "group of agent 3 @ step 40": readable, unique in the run
 };
+// A group's formation or dissolution as the group announced it (swarm/group/state: change, reason).
+struct GroupChange {
+  std::int64_t group = 0, step = 0;
+  bool formed = true;  // formed / formed_below_n_min; else dissolved
+  std::string change, reason;
+};
 // A fault to mark on the plots over steps (kill, pause, partition windows, restarts).
 using EventMark = StepMark;
 
@@ -52,6 +58,7 @@ struct RunData {
   std::map<std::int64_t, std::vector<EstimatePoint>> estimates;  // group -> by step
   std::map<std::int64_t, GroupInfo> group_info;                // every group of estimates or group_states
   std::vector<SwitchPoint> switches;
+  std::vector<GroupChange> group_changes;  // each group's first formation and dissolution, by step
   std::vector<EventMark> marks;  // faults and restarts, by step
   std::int64_t groups = 0, events = 0, faults = 0, dropped_readings = 0;
   std::int64_t max_step = 0;

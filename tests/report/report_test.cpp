@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -296,6 +297,79 @@ void add_event(const fs::path& dir, msg::Step step, const std::string& kind, con
 }
 
 }  // namespace
+
+namespace {
+// The seeded group's announcements: formed at step 10, dissolved at step 30, each with its reason.
+void add_group_reasons(const fs::path& dir) {
+  RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Open);
+  msg::GroupState formed;
+  formed.group_id = 1;
+  formed.epoch = 1;
+  formed.members = {0, 1, 2};
+  formed.formed_step = 10;
+  formed.step = 10;
+  formed.change = "formed";
+  formed.reason = "N_min 3 (N > 2.6756)";
+  db.add(formed);
+  for (msg::AgentId a = 0; a < 3; ++a) {  // every member announces the end: one label
+    msg::GroupState end = formed;
+    end.step = 30;
+    end.dissolved = true;
+    end.change = "dissolved";
+    end.reason = "SNR back-switch (Alg. 6.2.1)";
+    end.members = {a};
+    db.add(end);
+  }
+}
+}  // namespace
+
+TEST(Report, TheGroupTimelineSaysWhyEachGroupFormedAndDissolvedInThePictureAndTheJson) {
+  SeededRun run(true);
+  add_group_reasons(run.dir);
+  const auto out = report::make_report(run.dir.string(), "", {640, 480, false, false});
+  const auto& c = out.summary["group_changes"];
+  ASSERT_EQ(c.size(), 2u) << c.dump();
+  EXPECT_EQ(c[0]["change"], "formed");
+  EXPECT_EQ(c[0]["step"], 10);
+  EXPECT_EQ(c[0]["reason"], "N_min 3 (N > 2.6756)");
+  EXPECT_EQ(c[1]["change"], "dissolved");
+  EXPECT_EQ(c[1]["step"], 30);
+  EXPECT_EQ(c[1]["reason"], "SNR back-switch (Alg. 6.2.1)");
+  const auto& l = layout_of(out, "groups");
+  EXPECT_TRUE(has_text(l, "formed: N_min 3 (N > 2.6756)"));
+  EXPECT_TRUE(has_text(l, "dissolved: SNR back-switch (Alg. 6.2.1)"));
+  ASSERT_EQ(l.plots.size(), 1u);
+  for (const auto& t : l.texts) EXPECT_TRUE(t.box.inside(l.width, l.height)) << "\"" << t.text << "\" leaves the picture";
+  // At 300 pixels the labels are cut short, still inside the plot.
+  const auto narrow = report::make_report(run.dir.string(), "", {300, 260, false, false});
+  const auto& n = layout_of(narrow, "groups");
+  for (const auto& t : n.texts) EXPECT_TRUE(t.box.inside(n.width, n.height)) << "\"" << t.text << "\" leaves the picture";
+}
+
+TEST(Report, InARunWithGroupsEachTrajectorySegmentHasItsGroupsColourAndGreyWhenAlone) {
+  SeededRun run(true);  // individual for steps 0-9, group 1 from step 10
+  const auto out = report::make_report(run.dir.string(), "", {800, 600, false, false});
+  const auto& l = layout_of(out, "trajectories");
+  EXPECT_TRUE(has_text(l, "individual exploration"));
+  EXPECT_TRUE(has_text(l, out.summary["estimates"][0]["name"].get<std::string>()));
+  EXPECT_FALSE(has_text(l, "agent 0")) << "a group run's map is coloured by group, not by agent";
+  ASSERT_EQ(l.plots.size(), 1u);
+  // Agent 0 of the seeded run walks along (1.5 + 9t, 1 + 9t), t = k / 30: halfway between two
+  // steps alone its path is grey, halfway between two steps in group 1 it is blue (the first
+  // group's colour; palette 0).
+  const Pixels png((run.dir / "report" / "trajectories.png").string());
+  const auto rgb = [&](double t) {
+    const double x = l.plots[0].X(1.5 + 9 * t), y = l.plots[0].Y(1 + 9 * t);
+    const auto px = *reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(png.s) +
+                                                            static_cast<int>(y) * cairo_image_surface_get_stride(png.s) +
+                                                            4 * static_cast<int>(x));
+    return std::array<double, 3>{static_cast<double>((px >> 16) & 255), static_cast<double>((px >> 8) & 255),
+                                 static_cast<double>(px & 255)};
+  };
+  const auto alone = rgb(3.5 / 30), grouped = rgb(19.5 / 30);
+  EXPECT_LT(std::abs(alone[2] - alone[0]), 30) << "not grey: " << alone[0] << ", " << alone[1] << ", " << alone[2];
+  EXPECT_GT(grouped[2] - grouped[0], 60) << "not blue: " << grouped[0] << ", " << grouped[1] << ", " << grouped[2];
+}
 
 TEST(ReportFigures, TheLegendDoesNotCoverTheSourceOrTheFinalPositions) {
   SeededRun run(false);  // the agents end at the source (10, 10), the top right of the data
