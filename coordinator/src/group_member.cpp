@@ -210,7 +210,13 @@ bool GroupMember::grant_valid(AgentId a, double now) const {
   if (it == group_->grant.end()) return false;
   auto p = peers_.find(a);
   if (p != peers_.end() && p->second.lost) return false;
-  return it->second + cfg_.lease_s > protocol_time(now);
+  if (it->second + cfg_.lease_s > protocol_time(now)) return true;
+  // Lock-step: the protocol's messages travel beside the world's barrier, not in it, so a
+  // heartbeat can reach us several fast steps late; a grant also holds for lease_s of our own
+  // clock after it came (Group::added), and expires only once both have run out.
+  if (cfg_.step_s <= 0) return false;
+  const auto ad = group_->added.find(a);
+  return ad != group_->added.end() && now - ad->second < cfg_.lease_s;
 }
 
 bool GroupMember::counts(AgentId a, double now) const {
@@ -257,7 +263,7 @@ std::vector<AgentId> GroupMember::free_candidates(const Pending& p, double now) 
   std::vector<std::pair<double, AgentId>> c;
   for (const auto& [id, peer] : peers_) {
     if (id == self_ || peer.lost || peer.group_id != 0) continue;
-    if (protocol_time(now) - peer.pose_time_s > cfg_.pose_stale_s) continue;
+    if (now - peer.pose_time_s > cfg_.pose_stale_s) continue;
     if (p.cands.count(id)) continue;
     if (group_ && contains(group_->view.members, id)) continue;
     c.emplace_back((peer.position - ref).squaredNorm(), id);
@@ -275,13 +281,17 @@ std::vector<AgentId> GroupMember::free_candidates(const Pending& p, double now) 
 // has stopped counting us: we are no longer a member, nor reserved.
 void GroupMember::check_silence(double now) {
   const double t = protocol_time(now);
-  if (role_ == Role::Member && group_ && t >= last_grant_sent_ + cfg_.lease_s) {
+  // Lock-step: silent in both times (Group::last_hb_sent is our clock's time of our last heartbeat).
+  const bool both = cfg_.step_s > 0;
+  if (role_ == Role::Member && group_ && t >= last_grant_sent_ + cfg_.lease_s &&
+      (!both || now >= group_->last_hb_sent + cfg_.lease_s)) {
     leave_group(now, GroupEvent::Kind::Removed,
                 "silent for " + std::to_string(t - last_grant_sent_) +
                     " s, longer than the lease (paused?): no longer counted");
   }
   if (role_ == Role::Reserved && reservation_ &&
-      t >= reservation_->accept_granted + cfg_.lease_s && !reservation_->withdrawing) {
+      t >= reservation_->accept_granted + cfg_.lease_s && !reservation_->withdrawing &&
+      (!both || now >= reservation_->last_accept_sent + cfg_.lease_s)) {
     release_reservation(now, true, "silent longer than the lease");
   }
 }
@@ -298,7 +308,7 @@ void GroupMember::on_pose(const msg::Pose& p, double now) {
   if (known && p.incarnation < peer.incarnation) return;  // a stale sample of a past life
   peer.position = p.position;
   peer.group_id = p.group_id;
-  peer.pose_time_s = protocol_time(now);
+  peer.pose_time_s = now;
   peer.incarnation = p.incarnation;
   peer.lost = false;
 }
@@ -548,6 +558,7 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
         contains(group_->view.members, m.sender)) {
       // A late acceptance from someone we committed: it is still waiting for the Commit.
       group_->grant[m.sender] = std::max(group_->grant[m.sender], m.time_s);
+      if (cfg_.step_s > 0) group_->added[m.sender] = now;
       send_heartbeat(now, {m.sender});
       return;
     }
@@ -707,7 +718,7 @@ void GroupMember::finish_pending_commit(double now) {
     g.view.formed_step = step_;
     for (AgentId a : accepted) {
       g.grant[a] = p.cands[a].grant_time;
-      g.added[a] = protocol_time(now);
+      g.added[a] = now;
     }
     group_ = std::move(g);
     role_ = Role::Member;
@@ -726,7 +737,7 @@ void GroupMember::finish_pending_commit(double now) {
     c.n_min = p.n_min;
     c.reason = why;
     send(std::move(c));
-    group_->last_hb_sent = protocol_time(now);
+    group_->last_hb_sent = now;
     emit(GroupEvent::Kind::Committed, now, why, accepted, p.request_id);
     announce(now, n < p.n_min ? "formed_below_n_min" : "formed", why);
     return;
@@ -741,7 +752,7 @@ void GroupMember::finish_pending_commit(double now) {
   for (AgentId a : accepted) {
     g.view.members.push_back(a);
     g.grant[a] = p.cands[a].grant_time;
-    g.added[a] = protocol_time(now);
+    g.added[a] = now;
   }
   std::sort(g.view.members.begin(), g.view.members.end());
   g.view.members.erase(std::unique(g.view.members.begin(), g.view.members.end()),
@@ -756,7 +767,7 @@ void GroupMember::finish_pending_commit(double now) {
   c.n_min = g.view.n_min;
   c.reason = p.reason;
   send(std::move(c));
-  g.last_hb_sent = protocol_time(now);
+  g.last_hb_sent = now;
   emit(p.merge ? GroupEvent::Kind::Merged : GroupEvent::Kind::Recruited, now, p.reason, accepted,
        p.request_id);
   announce(now, p.merge ? "merged" : "recruited",
@@ -800,7 +811,7 @@ void GroupMember::adopt_view(std::uint32_t epoch, std::vector<AgentId> members,
                              std::uint32_t n_min, double now) {
   auto& g = *group_;
   for (AgentId a : members)
-    if (a != self_ && !contains(g.view.members, a)) g.added[a] = protocol_time(now);
+    if (a != self_ && !contains(g.view.members, a)) g.added[a] = now;
   for (AgentId a : g.view.members)
     if (!contains(members, a)) {
       g.grant.erase(a);
@@ -816,8 +827,10 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
   std::sort(members.begin(), members.end());
   if (role_ == Role::Member && group_ && group_->view.group_id == m.group_id) {
     auto& g = *group_;
-    if (contains(g.view.members, m.sender) || contains(members, m.sender))
+    if (contains(g.view.members, m.sender) || contains(members, m.sender)) {
       g.grant[m.sender] = std::max(g.grant[m.sender], m.time_s);
+      if (cfg_.step_s > 0 && contains(g.view.members, m.sender)) g.added[m.sender] = now;  // (grant_valid)
+    }
     if (better_view(m.epoch, members, g.view.epoch, g.view.members)) {
       if (!contains(members, self_)) {
         leave_group(now, GroupEvent::Kind::Removed,
@@ -857,14 +870,14 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
     g.view.formed_time_s = now;
     g.view.formed_step = m.step;
     for (AgentId a : members)
-      if (a != self_) g.added[a] = protocol_time(now);
+      if (a != self_) g.added[a] = now;
     g.grant[m.sender] = m.time_s;
     group_ = std::move(g);
     role_ = Role::Member;
     waiting_.reset();
     group_->was_leader = leader(now) == self_;
     send_heartbeat(now, without(group_->view.members, self_));
-    group_->last_hb_sent = protocol_time(now);
+    group_->last_hb_sent = now;
     const bool recruit = res.group_id != res.request_id;
     emit(recruit ? GroupEvent::Kind::Joined : GroupEvent::Kind::Committed, now, m.reason, {self_},
          res.request_id);
@@ -940,7 +953,7 @@ void GroupMember::remove_members(const std::vector<AgentId>& gone, double now,
   }
   g.view.epoch += 1;
   send_heartbeat(now, without(g.view.members, self_));
-  g.last_hb_sent = protocol_time(now);
+  g.last_hb_sent = now;
   emit(GroupEvent::Kind::MemberLost, now, why, removed);
   after_shrink(now, why);
 }
@@ -982,9 +995,11 @@ void GroupMember::after_shrink(double now, const std::string& why) {
 void GroupMember::member_tick(double now) {
   auto& g = *group_;
   const double t = protocol_time(now);
-  if (t - g.last_hb_sent >= cfg_.heartbeat_interval_s) {
+  // Due when either time has moved on by the interval (in lock-step a fast world runs many steps
+  // in one interval of our clock, a stopped one none: the grant must stay fresh in both).
+  if (now - g.last_hb_sent >= cfg_.heartbeat_interval_s || t - last_grant_sent_ >= cfg_.heartbeat_interval_s - 1e-9) {
     send_heartbeat(now, without(g.view.members, self_));
-    g.last_hb_sent = t;
+    g.last_hb_sent = now;
   }
   const bool lead = leader(now) == self_;
   if (lead && !g.was_leader) {
@@ -1001,7 +1016,10 @@ void GroupMember::member_tick(double now) {
     const double since = ad == g.added.end() ? -1e300 : ad->second;
     auto gr = g.grant.find(a);
     const double heard = gr == g.grant.end() ? -1e300 : gr->second;
-    if (t >= std::max(since, heard) + cfg_.lease_s || peers_[a].lost) gone.push_back(a);
+    // Lock-step: `since` is our clock's time of its latest grant (or of its joining our view).
+    const bool expired = cfg_.step_s > 0 ? t >= heard + cfg_.lease_s && now >= since + cfg_.lease_s
+                                         : now >= std::max(since, heard) + cfg_.lease_s;
+    if (expired || peers_[a].lost) gone.push_back(a);
   }
   if (!gone.empty()) {
     const bool estimator_moved = std::any_of(gone.begin(), gone.end(), [&](AgentId a) { return a < self_; });
@@ -1123,7 +1141,7 @@ void GroupMember::tick(double now) {
     if (t - r.last_heard > cfg_.reserve_timeout_s) {
       release_reservation(now, true, "requester silent");
     } else if (r.withdrawing) {
-      if (t - r.accept_granted >= cfg_.lease_s) {
+      if (t - r.accept_granted >= cfg_.lease_s && (cfg_.step_s <= 0 || now - r.last_accept_sent >= cfg_.lease_s)) {
         // our acceptance has expired: nobody can count us any more
         release_reservation(now, true, "withdrawal unanswered");
       } else if (now - r.last_withdraw_sent >= cfg_.retransmit_s) {
