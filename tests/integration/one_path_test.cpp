@@ -87,6 +87,20 @@ struct CpuHog {
   }
 };
 
+// `swarm sweep S --seeds N --episodes --json` in process and with --mode dds (runs in DIR/runs).
+struct Sweeps {
+  json in, dds;
+  int rc_in = -1, rc_dds = -1;
+};
+Sweeps sweep_both_ways(const std::string& scenario, int seeds, const std::string& dir, std::chrono::seconds dds_timeout) {
+  Sweeps w;
+  const std::string n = std::to_string(seeds);
+  w.in = run_swarm({"sweep", scenario, "--seeds", n, "--json", "--quiet", "--episodes"}, dir + "/in", &w.rc_in, 300s);
+  w.dds = run_swarm({"sweep", scenario, "--seeds", n, "--json", "--quiet", "--episodes", "--mode", "dds", "--runs-dir", dir + "/runs"},
+                    dir + "/dds", &w.rc_dds, dds_timeout);
+  return w;
+}
+
 struct Case {
   const char* scenario;
   int seeds;
@@ -104,12 +118,7 @@ class OnePath : public ::testing::TestWithParam<Case> {};
 TEST_P(OnePath, TheSweepOverDdsGivesTheInProcessSweepEpisodeByEpisode) {
   const Case c = GetParam();
   const std::string dir = fresh_dir(std::string("one-path-") + c.scenario);
-  const std::string seeds = std::to_string(c.seeds);
-  int rc_in = -1, rc_dds = -1;
-  const json in = run_swarm({"sweep", c.scenario, "--seeds", seeds, "--json", "--quiet", "--episodes"}, dir + "/in", &rc_in, 300s);
-  const json dds = run_swarm({"sweep", c.scenario, "--seeds", seeds, "--json", "--quiet", "--episodes", "--mode", "dds",
-                              "--runs-dir", dir + "/runs"},
-                             dir + "/dds", &rc_dds, 1500s);
+  const auto [in, dds, rc_in, rc_dds] = sweep_both_ways(c.scenario, c.seeds, dir, 1500s);
   ASSERT_FALSE(in.is_discarded());
   ASSERT_FALSE(dds.is_discarded());
   EXPECT_EQ(rc_in, 0) << in.dump();
@@ -201,11 +210,7 @@ std::string stalled_member_scenario(const std::string& dir) {
 TEST(OnePathStall, AMemberStoppedLongerThanTheLeaseButShorterThanTheStepTimeoutChangesNothing) {
   const std::string dir = fresh_dir("one-path-stall");
   const std::string file = stalled_member_scenario(dir);
-  int rc_in = -1, rc_dds = -1;
-  const json in = run_swarm({"sweep", file, "--seeds", "1", "--json", "--quiet", "--episodes"}, dir + "/in", &rc_in, 300s);
-  const json dds = run_swarm({"sweep", file, "--seeds", "1", "--json", "--quiet", "--episodes", "--mode", "dds", "--runs-dir",
-                              dir + "/runs"},
-                             dir + "/dds", &rc_dds, 600s);
+  const auto [in, dds, rc_in, rc_dds] = sweep_both_ways(file, 1, dir, 600s);
   ASSERT_FALSE(in.is_discarded());
   ASSERT_FALSE(dds.is_discarded());
   EXPECT_EQ(rc_in, 0) << in.dump();
