@@ -59,15 +59,18 @@ struct Config {
   std::uint32_t incarnation = 0;
   // Lock-step runs (> 0: the world's dt): the protocol's time is the world step's, step * step_s
   // (set_step), the same in every process and in the in-process bus for the same step, and it
-  // stands still within a step. Grants and leases, heartbeats, the request's candidate, preferred
-  // and overall timeouts, reservations, merges and pose staleness count in it, so a process that
-  // is stopped or starved while the world waits for it (the world cannot step without a live
-  // agent) loses nothing; a dead agent is left behind by the world (clock.step_timeout_s), after
-  // which the steps, and so its lease, run out. What must still fire inside one step runs on the
-  // `now` passed in (the process's clock): retransmits, the quiet period after leaving a group or
-  // a reservation (a requester waits inside its step for a just-released agent), a request's
-  // give-up (commit with fewer once every candidate answered) and the re-asking of a candidate
-  // that refused for now. 0 (real time): everything runs on `now`. docs/GROUP_FORMATION.md, "Time".
+  // stands still within a step. Grant stamps, reservations, the request's candidate, preferred
+  // and overall timeouts, merges and request priority count in it; a grant (and a member's own
+  // silence) expires only once both it and the holder's `now` have run out lease_s (the protocol's
+  // messages travel beside the world's barrier: a fast world can run a lease of steps before a
+  // heartbeat arrives), and heartbeats are due when either moved on by the interval. So a process
+  // stopped or starved while the world waits for it (the world cannot step without a live agent)
+  // loses nothing; a dead agent is left behind by the world (clock.step_timeout_s), after which
+  // both run out. What must still fire inside one step runs on `now` (the process's clock):
+  // retransmits, the quiet period after leaving a group or a reservation (a requester waits inside
+  // its step for a just-released agent), a request's give-up (commit with fewer once every
+  // candidate answered), the re-asking of a candidate that refused for now, and pose staleness.
+  // 0 (real time): everything runs on `now`. docs/GROUP_FORMATION.md, "Time".
   double step_s = 0.0;
 };
 
