@@ -5,6 +5,7 @@
 #include <string>
 
 #include <atomic>
+#include <mutex>
 #include <cstring>
 #include <stdexcept>
 
@@ -89,7 +90,19 @@ Participant::Participant(const ParticipantOptions& opts)
   guard_ = Entity(check(dds_create_guardcondition(p_.get()), "create guard condition"));
 }
 
+Participant::Participant(Participant& host, const ParticipantOptions& opts)
+    : identity_(opts.identity), security_(host.security_), naming_(host.naming_), host_(&host) {
+  if (security_ == Security::secure)
+    throw std::invalid_argument("secure mode: one process per identity (a pack of agents needs plain mode)");
+  ingress_->set_run(opts.agents, opts.max_steps);
+  guard_ = Entity(check(dds_create_guardcondition(host.get()), "create guard condition"));
+}
+
 dds_entity_t Participant::topic(const dds_topic_descriptor_t* desc, const char* name) {
+  if (host_) return host_->topic(desc, name);
+  // (A pack's agents create their endpoints on one host from their own threads.)
+  static std::mutex m;
+  std::lock_guard lock(m);
   for (const auto& [n, t] : topics_)
     if (n == name) return t;
   const std::string dds_name = dds_topic_name(name, naming_);

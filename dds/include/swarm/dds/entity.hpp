@@ -126,7 +126,13 @@ struct ParticipantOptions {
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& opts = {});
-  dds_entity_t get() const { return p_.get(); }
+  // Pack mode (swarm-agent --ids): a view of `host`'s DDS participant that speaks for another
+  // process identity (opts.identity, e.g. "agent-5"): the writers and readers created on it carry
+  // that identity in their USER_DATA, it has its own guard condition and ingress state (opts'
+  // agents and max_steps), and it shares the host's DDS participant (and so its lease), domain
+  // and topics. Deleting the view deletes only what was created on it. The host must outlive it.
+  Participant(Participant& host, const ParticipantOptions& opts);
+  dds_entity_t get() const { return host_ ? host_->get() : p_.get(); }
   // Topic entity of swarm topic `name` ("swarm/pose") with type `desc`, created once per
   // participant, under the DDS name of the participant's naming (dds_topic_name). `desc` must be
   // of that naming too (Wire<M>::descriptor(naming())).
@@ -148,6 +154,9 @@ class Participant {
   Security security_ = Security::plain;
   Naming naming_ = Naming::swarm;
   std::shared_ptr<Ingress> ingress_ = std::make_shared<Ingress>();
+  Participant* host_ = nullptr;  // a view's host (its topics, its DDS participant)
+  // A view's own entities (its endpoints' publishers and subscribers are their owners'); a host's
+  // are its participant's children.
   Entity domain_;  // with ParticipantOptions::config: the domain created with it (deleted last)
   Entity p_;
   Entity guard_;
