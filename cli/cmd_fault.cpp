@@ -49,7 +49,8 @@ void add_fault(CLI::App& app, int& exit_code) {
       "fault",
       "Inject a fault into a live run (started by `swarm run`, which applies it and records it as a\n"
       "swarm/event). Kinds:\n"
-      "  kill TARGET                 SIGKILL\n"
+      "  kill TARGET                 SIGKILL (an agent of a pack, --agents-per-process: only its logic stops)\n"
+      "  kill-process TARGET         SIGKILL the process of agent TARGET: a whole pack, every agent in it\n"
       "  pause TARGET [--for S]      SIGSTOP, SIGCONT after S seconds (0: until `resume`)\n"
       "  resume TARGET               SIGCONT\n"
       "  restart TARGET [--after S]  SIGKILL, then a new incarnation after S seconds (agents, recorder)\n"
@@ -65,10 +66,10 @@ void add_fault(CLI::App& app, int& exit_code) {
       "Topics: reading, measurement, pose, group/msg, group/estimate, switch, target.\n"
       "Exit code: 0 injected, 1 refused by the run (e.g. no group formed), 2 bad command or no live run.");
   cmd->add_option("run", o->run, "the run folder (as printed by swarm run)")->required();
-  cmd->add_option("kind", o->kind, "kill, pause, resume, restart, drop, delay, partition or skew")
+  cmd->add_option("kind", o->kind, "kill, kill-process, pause, resume, restart, drop, delay, partition or skew")
       ->required()
       ->check(CLI::IsMember(faults::kind_names()));
-  cmd->add_option("target", o->target, "the process (kill, pause, resume, restart, skew)");
+  cmd->add_option("target", o->target, "the process (kill, kill-process, pause, resume, restart, skew)");
   cmd->add_option("--for", o->for_s, "seconds: a pause's length, or a drop/delay/partition window");
   cmd->add_option("--steps", o->steps, "a drop/delay/partition window in world steps");
   cmd->add_option("--after", o->after_s, "restart: seconds between the kill and the new incarnation")->capture_default_str();

@@ -12,12 +12,12 @@ struct KindName {
   Kind kind;
   const char* name;
 };
-constexpr KindName kKinds[] = {{Kind::Kill, "kill"},   {Kind::Pause, "pause"}, {Kind::Resume, "resume"},
+constexpr KindName kKinds[] = {{Kind::Kill, "kill"},   {Kind::KillProcess, "kill-process"}, {Kind::Pause, "pause"}, {Kind::Resume, "resume"},
                                {Kind::Restart, "restart"}, {Kind::Drop, "drop"}, {Kind::Delay, "delay"},
                                {Kind::Partition, "partition"}, {Kind::Skew, "skew"}};
 
 bool is_process_kind(Kind k) {
-  return k == Kind::Kill || k == Kind::Pause || k == Kind::Resume || k == Kind::Restart || k == Kind::Skew;
+  return k == Kind::Kill || k == Kind::KillProcess || k == Kind::Pause || k == Kind::Resume || k == Kind::Restart || k == Kind::Skew;
 }
 bool is_window_kind(Kind k) { return k == Kind::Drop || k == Kind::Delay || k == Kind::Partition; }
 
@@ -49,6 +49,7 @@ std::vector<std::string> kind_names() {
 std::vector<std::string> keys_of(Kind k) {
   switch (k) {
     case Kind::Kill:
+    case Kind::KillProcess:
     case Kind::Resume: return {"target"};
     case Kind::Pause: return {"target", "duration_s"};
     case Kind::Restart: return {"target", "after_s"};
@@ -108,6 +109,9 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
       return FaultError{"target", f.target + ": the run has agents 0.." + std::to_string(agents - 1)};
     if (f.kind == Kind::Restart && infra && f.target == kFieldService)
       return FaultError{"target", "the field service holds the world's state and cannot be restarted mid-run; kill or pause it"};
+    if (f.kind == Kind::KillProcess && !a && !role)
+      return FaultError{"target", "kill-process kills the process of an agent (agent-N, group_member or group_estimator); "
+                                  "kill the field service or the recorder with kill"};
     if (f.kind == Kind::Skew && infra)
       return FaultError{"target", "only an agent's clock can be skewed (the field service's is the world's time)"};
   }

@@ -22,6 +22,9 @@ enum class Kind {
   Delay,      // hold one topic's samples delay_ms for a window
   Partition,  // `agents` hear nobody else and nobody else hears them, for a window
   Skew,       // shift an agent's clock (runtime::wall_seconds) by offset_s
+  // SIGKILL the process that runs `target` (agent-N): in pack mode (swarm run
+  // --agents-per-process K) the whole pack, every agent in it; otherwise the same as Kill.
+  KillProcess,
 };
 const char* to_string(Kind k);
 std::optional<Kind> kind_from_string(const std::string& s);
@@ -39,7 +42,7 @@ struct Fault {
   Kind kind = Kind::Kill;
   std::optional<msg::Step> at_step;   // fires once the world's clock reaches this step, or
   std::optional<double> at_time_s;    // this many seconds after the run started (exactly one)
-  std::string target;                 // kill/pause/resume/restart/skew: agent-N | field_service | recorder | group_member | group_estimator
+  std::string target;                 // kill/kill-process/pause/resume/restart/skew: agent-N | field_service | recorder | group_member | group_estimator
   double duration_s = 0.0;            // pause: how long; drop/delay/partition: window in seconds (or `steps`)
   std::optional<msg::Step> steps;     // drop/delay/partition: window in world steps
   double after_s = 0.5;               // restart: time between the kill and the new incarnation
