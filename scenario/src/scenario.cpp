@@ -251,8 +251,17 @@ field::LatencySpec parse_latency(const MapReader& m) {
 // ---- agents, strategy, clock, stop ----------------------------------------------------------
 
 AgentsSpec parse_agents(const MapReader& m, int dims) {
-  m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate", "external"});
+  m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate", "external", "per_process"});
   AgentsSpec a;
+  a.per_process = static_cast<int>(m.unsigned_integer("per_process", 1, 1, kMaxAgentsPerProcess));
+  // The domain holds processes: with one agent each, kMaxAgents agents; packed, more.
+  const std::uint64_t max_agents = a.per_process > 1 ? static_cast<std::uint64_t>(kMaxPackedAgents) : kMaxAgents;
+  const auto too_many = [&](std::uint64_t c) {
+    return c > max_agents || agent_processes(static_cast<int>(std::min<std::uint64_t>(c, kMaxPackedAgents)), a.per_process) > kMaxAgents;
+  };
+  const std::string packed_limit = "at most " + std::to_string(kMaxPackedAgents) + " agents in at most " +
+                                   std::to_string(kMaxAgents) + " processes of per_process " + std::to_string(a.per_process) +
+                                   " agents (a DDS domain holds " + std::to_string(kMaxParticipantsPerDomain) + " participants)";
   if (m.has("positions") && m.has("region"))
     m.fail_at("region", "give either positions or region, not both");
   if (!m.has("positions") && !m.has("region"))
@@ -260,7 +269,9 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   if (m.has("positions")) {
     const auto items = m.sequence("positions");
     if (items.empty()) m.fail_at("positions", "needs at least one position");
-    if (items.size() > static_cast<std::size_t>(kMaxAgents))
+    if (a.per_process > 1 && too_many(items.size()))
+      m.fail_at("positions", packed_limit + ", got " + std::to_string(items.size()) + " positions");
+    if (a.per_process == 1 && items.size() > static_cast<std::size_t>(kMaxAgents))
       m.fail_at("positions", "at most " + std::to_string(kMaxAgents) + " agents (" +
                                  std::to_string(kMaxParticipantsPerDomain) + " DDS participants per domain), got " +
                                  std::to_string(items.size()) + " positions");
@@ -279,7 +290,8 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   }
   if (m.has("count")) {
     const std::uint64_t c = m.unsigned_integer("count", 3, 1);
-    if (c > static_cast<std::uint64_t>(kMaxAgents))
+    if (a.per_process > 1 && too_many(c)) m.fail_at("count", packed_limit + ", got " + std::to_string(c));
+    if (a.per_process == 1 && c > static_cast<std::uint64_t>(kMaxAgents))
       m.fail_at("count", "at most " + std::to_string(kMaxAgents) + " agents (a DDS domain holds " +
                              std::to_string(kMaxParticipantsPerDomain) + " participants, " +
                              std::to_string(kProcessesBesideAgents) +
@@ -755,9 +767,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("observers")) errors.collect([&] {
     const MapReader o = top.map("observers");
     s.observers = parse_observers(o);
-    if (agents_ok && s.agents.count + kProcessesBesideAgents + s.observers.count > kMaxParticipantsPerDomain)
-      o.fail_at("count", std::to_string(s.observers.count) + " observers beside " + std::to_string(s.agents.count) +
-                             " agents and " + std::to_string(kProcessesBesideAgents) + " other processes exceed the " +
+    const int agent_procs = agent_processes(s.agents.count, s.agents.per_process);
+    if (agents_ok && agent_procs + kProcessesBesideAgents + s.observers.count > kMaxParticipantsPerDomain)
+      o.fail_at("count", std::to_string(s.observers.count) + " observers beside " + std::to_string(agent_procs) +
+                             (s.agents.per_process > 1 ? " agent processes" : " agents") + " and " +
+                             std::to_string(kProcessesBesideAgents) + " other processes exceed the " +
                              std::to_string(kMaxParticipantsPerDomain) + " DDS participants of a domain");
   });
   if (agents_ok && s.security == Security::secure && !s.agents.external.empty())

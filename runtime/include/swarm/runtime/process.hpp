@@ -69,6 +69,10 @@ std::string apply_process_flags(const ProcessFlags& flags);
 // Writes `report` to run_dir/<name>.report.json atomically (write + rename).
 void write_report(const std::string& run_dir, const std::string& name, const nlohmann::json& report);
 
+// Pack mode (swarm-agent --ids): the file through which the launcher halts one agent of a pack
+// (`agent`: "agent-N"), RUN_DIR/control/halt/agent-N, holding one word: kill, pause or run.
+std::string halt_file(const std::string& run_dir, const std::string& agent);
+
 }  // namespace swarm::runtime
 
 #include "swarm/scenario/scenario.hpp"

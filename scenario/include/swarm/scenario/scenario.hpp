@@ -21,6 +21,12 @@ namespace swarm::scenario {
 inline constexpr int kMaxParticipantsPerDomain = 250;
 inline constexpr int kProcessesBesideAgents = 3;
 inline constexpr int kMaxAgents = kMaxParticipantsPerDomain - kProcessesBesideAgents;
+// Pack mode (`agents.per_process`, swarm run --agents-per-process): the domain bounds the
+// processes, not the agents; at most this many agents in all, and in one process.
+inline constexpr int kMaxPackedAgents = 10000;
+inline constexpr int kMaxAgentsPerProcess = 1000;
+// The agent processes of `count` agents packed `per_process` to a process (the last may hold fewer).
+inline constexpr int agent_processes(int count, int per_process) { return (count + per_process - 1) / per_process; }
 // * Steps: 10^7 steps are 11 hours at the 258 steps/s measured for 16 agents (README,
 //   Performance), and k * dt stays exact to a micro-second (dt <= kMaxDt).
 inline constexpr std::uint64_t kMaxSteps = 10'000'000;
@@ -46,6 +52,10 @@ struct AgentsSpec {
   // them as for any agent. Sorted, each in [0, count).
   std::vector<int> external;
   bool is_external(int id) const;
+  // `per_process: K` (pack mode, docs/ARCHITECTURE.md "Pack mode"): K agents in each agent process,
+  // on one DDS participant; 1 (the default): one process per agent. swarm run
+  // --agents-per-process overrides it.
+  int per_process = 1;
 };
 
 struct GradientParams {
