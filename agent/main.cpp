@@ -3,10 +3,12 @@
 // group-formation service (docs/ARCHITECTURE.md, "One path"; docs/GROUP_FORMATION.md "Over DDS").
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 
+#include "swarm/agent/agent_pack.hpp"
 #include "swarm/agent/agent_shell.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
@@ -17,10 +19,13 @@ int main(int argc, char** argv) {
   CLI::App app{
       "swarm-agent: one agent of a swarm, its own process. Publishes its pose and measurements over\n"
       "DDS, receives its readings from the field service, and runs the scenario's strategy. Started by\n"
-      "`swarm run`; run it yourself (one per container, machine or robot) with the same scenario file.",
+      "`swarm run`; run it yourself (one per container, machine or robot) with the same scenario file.\n"
+      "With --ids, one process runs several agents on one DDS participant (pack mode, as `swarm run\n"
+      "--agents-per-process K` starts it), each with its own identity, endpoints, log and report.",
       "swarm-agent"};
   std::string scenario_path;
   unsigned id = 0;
+  std::vector<unsigned> ids;
   std::uint32_t incarnation = 0;
   std::optional<int> agents;
   std::optional<std::uint64_t> seed;
@@ -28,7 +33,12 @@ int main(int argc, char** argv) {
   std::string request_help;
   std::vector<double> start_at;
   runtime::ProcessFlags flags;
-  app.add_option("--id", id, "this agent's id, 0..agents-1")->required();
+  CLI::Option_group* which = app.add_option_group("agent", "which agent(s) this process runs: exactly one of");
+  which->add_option("--id", id, "this agent's id, 0..agents-1");
+  which->add_option("--ids", ids, "I,J,...: run these agents in this one process (pack mode; their scripted requests for "
+                                  "help come from the scenario's `script:`)")
+      ->delimiter(',');
+  which->require_option(1);
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (overrides the scenario)");
@@ -46,6 +56,30 @@ int main(int argc, char** argv) {
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
+    if (!ids.empty()) {
+      if (!request_help.empty() || !start_at.empty())
+        throw std::invalid_argument("--request-help and --start-at are for one agent (--id), not a pack (--ids)");
+      agent::PackOptions po;
+      for (unsigned i : ids) {
+        if (static_cast<int>(i) >= sc.agents.count)
+          throw std::invalid_argument("--ids: agent " + std::to_string(i) + " is not one of the run's " +
+                                      std::to_string(sc.agents.count) + " agents");
+        if (std::find(po.ids.begin(), po.ids.end(), i) != po.ids.end())
+          throw std::invalid_argument("--ids: agent " + std::to_string(i) + " is listed twice");
+        po.ids.push_back(i);
+      }
+      for (const auto& h : sc.script) po.scripted[h.agent] = groups::ScriptedRequest{h.step, h.n_min};
+      po.incarnation = incarnation;
+      po.run_dir = flags.run_dir;
+      po.world_timeout_s = world_timeout;
+      po.log_level = flags.log_level;
+      const std::string name = "pack-" + std::to_string(ids.front());
+      const std::string uri = runtime::apply_process_flags(flags);
+      log = runtime::setup_logging({name, flags.run_dir + "/" + name + ".log", flags.log_level, true});
+      log->info("swarm-agent pid {}: a pack of {} agents, scenario {} (DDS config {})", ::getpid(), ids.size(),
+                sc.source_path, uri);
+      return agent::run_pack(sc, po, log);
+    }
     const std::string name = "agent-" + std::to_string(id);
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({name, flags.run_dir + "/" + name + ".log", flags.log_level, true});

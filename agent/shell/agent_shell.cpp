@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -65,11 +66,18 @@ struct CoopEndpoints {
 };
 }  // namespace
 
+// The agent's participant: its own, or (pack mode) a view of its process's that speaks for it.
+dds::Participant participant_of(const scenario::Scenario& sc, const AgentShellOptions& o) {
+  const dds::ParticipantOptions po{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id),
+                                   static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps};
+  if (o.host) return dds::Participant(*o.host, po);
+  return dds::Participant(po);
+}
+
 struct AgentShell::Endpoints {
   Endpoints(const scenario::Scenario& sc, const AgentShellOptions& o, const AgentConfig& cfg, bool peers,
             std::shared_ptr<spdlog::logger> log)
-      : participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id),
-                                            static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps}),
+      : participant(participant_of(sc, o)),
         pose_writer(participant),
         events(participant),
         report(participant),
@@ -126,10 +134,19 @@ AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o,
                          {"subjects", e.subjects}, {"n_min", e.n_min}, {"reason", e.reason}}
               .dump());
   });
-  runtime::set_stop_callback([this](int) { dds_->participant.interrupt(); });
+  // (A pack's stop callback wakes all its agents.)
+  if (!o_.host) runtime::set_stop_callback([this](int) { interrupt(); });
 }
 
 AgentShell::~AgentShell() = default;
+
+void AgentShell::interrupt() { dds_->participant.interrupt(); }
+
+bool AgentShell::halted() {
+  while (halt_.load() == static_cast<int>(Halt::Pause) && !runtime::stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return halt_.load() == static_cast<int>(Halt::Kill);
+}
 
 double AgentShell::now_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
 
@@ -138,12 +155,14 @@ int AgentShell::run() {
   log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
              to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
   if (!wait_for_peers()) {
+    if (halted()) return kHalted;
     reason_ = "interrupted";
     finish();
     return runtime::kExitInterrupted;
   }
   driver_->start(0.0);
   if (!wait_for_observers()) {
+    if (halted()) return kHalted;
     reason_ = "interrupted";
     finish();
     return runtime::kExitInterrupted;
@@ -154,6 +173,7 @@ int AgentShell::run() {
   std::optional<Clock::time_point> next_tick;
   int rc = runtime::kExitOk;
   while (true) {
+    if (halted()) return kHalted;
     if (runtime::stop_requested()) {
       rc = runtime::kExitInterrupted;
       reason_ = "interrupted";
@@ -282,7 +302,7 @@ bool AgentShell::wait_for_peers() {
   };
   const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
   while (matched() < need) {
-    if (runtime::stop_requested()) return false;
+    if (runtime::stop_requested() || halted()) return false;
     if (Clock::now() >= deadline) {
       log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers; starting anyway",
                  kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers());
@@ -323,7 +343,7 @@ bool AgentShell::wait_for_observers() {
   dds::ObserversStatus st;
   bool acked = false, gave_up = false;
   while (true) {
-    if (runtime::stop_requested()) return false;
+    if (runtime::stop_requested() || halted()) return false;
     d.update();
     st = dds::observers_status(d, ours, whose);
     acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
@@ -470,7 +490,9 @@ void AgentShell::finish() {
       {"n_min", logic.last_n_min()},
       {"ready_s", ready_reported_ ? nlohmann::json(ready_s_) : nlohmann::json(nullptr)},
       {"observers_wait_s", observers_wait_s_},
-      {"rss_mb", runtime::rss_mb()},
+      {"rss_mb", runtime::rss_mb() / static_cast<double>(o_.pack_size)},  // (pack mode: the process's share per agent)
+      {"process_rss_mb", runtime::rss_mb()},
+      {"agents_in_process", o_.pack_size},
       {"topics", topics},
       {"groups", d.groups.groups_report(runtime::wall_seconds())},
       {"rejected", runtime::rejections_json(d.participant.ingress().counts())},

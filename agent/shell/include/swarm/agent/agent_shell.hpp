@@ -6,6 +6,7 @@
 // the DDS wait set, discovery before the first pose, the wall-clock timer, losing the world, and
 // the process's report. swarm-agent's main only parses flags and runs it.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -27,6 +28,11 @@ struct AgentShellOptions {
   double world_timeout_s = 10.0;                   // no clock for this long (from the first step): give up
   std::optional<groups::ScriptedRequest> scripted;  // --request-help STEP:NMIN
   std::optional<Vec3> start_at;                     // --start-at (a restarted agent resumes where it was)
+  // Pack mode (agent_pack.hpp): the process's one DDS participant, which this agent's endpoints
+  // share (through a view with its own identity, "agent-N"), and how many agents the process
+  // runs (its report's rss_mb is the process's share per agent). nullptr: a participant of its own.
+  dds::Participant* host = nullptr;
+  std::size_t pack_size = 1;
 };
 
 class AgentShell final : private driver::AgentPort {
@@ -37,8 +43,18 @@ class AgentShell final : private driver::AgentPort {
   AgentShell& operator=(const AgentShell&) = delete;
 
   // Runs until the world stops the run, the world is lost, or a stop is requested; returns the
-  // process's exit code (runtime::ExitCode).
+  // process's exit code (runtime::ExitCode), or kHalted after halt(Halt::Kill).
   int run();
+
+  // Pack mode: a fault on this agent alone (its pack's neighbours go on). Pause: the agent takes
+  // nothing and does nothing until Run; Kill: run() returns kHalted at once, without its end
+  // (no report, no agent_stopped event: as a killed process), and the caller deletes the shell,
+  // whose writers then dispose their instances. Thread-safe.
+  enum class Halt { Run, Pause, Kill };
+  static constexpr int kHalted = -9;
+  void halt(Halt h) { halt_.store(static_cast<int>(h)); }
+  // Wakes run() (a stop, a halt). Thread-safe.
+  void interrupt();
 
  private:
   // driver::AgentPort
@@ -63,6 +79,7 @@ class AgentShell final : private driver::AgentPort {
   void log_notices();
   void event(const std::string& kind, const std::string& detail, std::int32_t severity = 0);
   void finish();
+  bool halted();  // waits while paused; true once killed
 
   const scenario::Scenario& sc_;
   AgentShellOptions o_;
@@ -82,6 +99,7 @@ class AgentShell final : private driver::AgentPort {
   std::chrono::steady_clock::time_point last_world_heard_ = started_;
   std::optional<std::chrono::steady_clock::time_point> world_gone_since_;
   std::vector<std::array<double, 3>> trajectory_;
+  std::atomic<int> halt_{static_cast<int>(Halt::Run)};
 };
 
 }  // namespace swarm::agent
