@@ -17,7 +17,8 @@ void add_run(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<launcher::RunOptions>();
   CLI::App* run = app.add_subcommand(
       "run",
-      "Run a scenario: start the field service and one process per agent, show live progress, stop\n"
+      "Run a scenario: start the field service and one process per agent (or per K agents, with\n"
+      "--agents-per-process K), show live progress, stop\n"
       "cleanly at the end (or on Ctrl-C), print a summary. Everything of the run (logs, reports, the\n"
       "scenario used, summary.json) goes to the run folder.\n"
       "Exit code: 0 converged, 1 did not converge (process failures are listed in the summary), 2 bad scenario/flag, 130 interrupted.");
@@ -25,8 +26,16 @@ void add_run(CLI::App& app, int& exit_code) {
       ->required();
   run->add_option("--agents", opts->agents,
                   "number of agents (overrides the scenario); at most " + std::to_string(launcher::kMaxAgentsPerDomain) +
-                      " with the shipped DDS config")
+                      " with the shipped DDS config, or that many processes of --agents-per-process agents (at most " +
+                      std::to_string(scenario::kMaxPackedAgents) + ")")
       ->check(whole_number(1, 100000));
+  run->add_option("--agents-per-process", opts->agents_per_process,
+                  "pack mode: K agents in each agent process, on one DDS participant, each with its own identity, "
+                  "endpoints, log and report, so that the rest of the run sees the same topics, partitions and ids "
+                  "(overrides the scenario's agents.per_process; default 1, a process per agent). A kill or pause of one "
+                  "agent stops only its logic; kill-process kills its whole pack. Not with --secure, --isolation netns, "
+                  "--agent-arg, or transport and skew faults")
+      ->check(whole_number(1, scenario::kMaxAgentsPerProcess));
   auto flags = std::make_shared<ScenarioFlags>();
   add_scenario_flags(*run, *flags);
   auto dry_run = std::make_shared<bool>(false);

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/process.hpp"
 
 namespace swarm::launcher {
 namespace fs = std::filesystem;
@@ -32,6 +33,16 @@ void write_atomically(const fs::path& p, const std::string& text) {
 }
 }  // namespace
 
+std::string pack_mode_refusal(const faults::Fault& f, bool packed) {
+  if (!packed) return {};
+  if (f.kind == Kind::Skew)
+    return "skew needs one process per agent (a pack's agents share their process's clock); run without --agents-per-process";
+  if (is_transport(f.kind) && f.layer != "network")
+    return std::string(faults::to_string(f.kind)) + " in the transport layer needs one process per agent (a pack's agents "
+           "share their process's fault rules); run without --agents-per-process";
+  return {};
+}
+
 FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
                              dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks)
     : agents_(agents),
@@ -44,6 +55,7 @@ FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std
       schedule_(planned) {
   fs::create_directories(fs::path(run_dir_) / "faults");
   fs::create_directories(fs::path(run_dir_) / "control");
+  if (hooks_.pack_of) fs::create_directories(fs::path(run_dir_) / "control" / "halt");
   write_atomically(fs::path(run_dir_) / "control" / "launcher.json",
                    json{{"pid", ::getpid()}, {"agents", agents_}}.dump() + "\n");
   // Transport faults at a known step go into the files before anything starts: the processes
@@ -87,6 +99,10 @@ void FaultInjector::write_file(const std::string& process) {
   faults::ProcessFaults& pf = files_[process];
   pf.seed = seed_;
   write_atomically(fault_file(process), faults::to_json(pf).dump(1) + "\n");
+}
+
+void FaultInjector::halt(const std::string& agent, const char* what) {
+  write_atomically(runtime::halt_file(run_dir_, agent), std::string(what) + "\n");
 }
 
 void FaultInjector::event(const std::string& kind, msg::Step step, json detail) {
@@ -171,7 +187,8 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     switch (f.kind) {
       case Kind::Resume: {
         d["fault"] = "resume";
-        if (const auto pid = hooks_.pid_of(process)) ::kill(*pid, SIGCONT);
+        if (pack_of(process)) halt(process, "run");
+        else if (const auto pid = hooks_.pid_of(process)) ::kill(*pid, SIGCONT);
         paused_.erase(process);
         log_->info("fault ended: {} resumed", process);
         break;
@@ -212,6 +229,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
 
   switch (f.kind) {
     case Kind::Kill:
+    case Kind::KillProcess:
     case Kind::Pause:
     case Kind::Resume:
     case Kind::Restart:
@@ -253,7 +271,12 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         detail["offset_s"] = f.offset_s;
         break;
       }
-      const auto pid = hooks_.pid_of(r.process);
+      // Pack mode: the process is the agent's pack; kill-process kills it, every agent in it.
+      const std::optional<std::string> pack = pack_of(r.process);
+      const std::string process = f.kind == Kind::KillProcess && pack ? *pack : r.process;
+      if (pack) detail["pack"] = *pack;
+      if (f.kind == Kind::KillProcess) detail["killed_process"] = process;
+      const auto pid = hooks_.pid_of(process);
       if (!pid) {
         json d = detail;
         d["fault"] = "none";
@@ -266,8 +289,18 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         return;
       }
       detail["pid"] = *pid;
-      if (f.kind == Kind::Kill || f.kind == Kind::Restart) {
-        killed_.insert({r.process, *pid});
+      if (pack && f.kind != Kind::KillProcess) {
+        // One agent of a pack: its logic stops (or waits), its neighbours go on.
+        const bool stop = f.kind == Kind::Kill || f.kind == Kind::Restart;
+        halt(r.process, stop ? "kill" : f.kind == Kind::Pause ? "pause" : "run");
+        if (f.kind == Kind::Pause) {
+          paused_.insert(r.process);
+          detail["duration_s"] = f.duration_s;
+        } else {
+          paused_.erase(r.process);
+        }
+      } else if (f.kind == Kind::Kill || f.kind == Kind::KillProcess || f.kind == Kind::Restart) {
+        killed_.insert({process, *pid});
         ::kill(*pid, SIGKILL);
       } else if (f.kind == Kind::Pause) {
         ::kill(*pid, SIGSTOP);
@@ -365,6 +398,8 @@ void FaultInjector::take_commands(const Observer& obs) {
       f.at_step = 0;  // live: now
       if (const auto e = faults::validate(f, agents_))
         throw std::invalid_argument((e->key.empty() ? "" : e->key + ": ") + e->message);
+      if (const std::string why = pack_mode_refusal(f, hooks_.pack_of != nullptr); !why.empty())
+        throw std::invalid_argument(why);
       const std::size_t i = schedule_.add(f);
       live_replies_[i] = reply_path;
       live_.insert(i);
@@ -388,7 +423,8 @@ bool FaultInjector::caused(const ChildExit& e) const { return killed_.count({e.n
 
 void FaultInjector::finish() {
   for (const auto& p : paused_)
-    if (const auto pid = hooks_.pid_of(p)) ::kill(*pid, SIGCONT);
+    if (pack_of(p)) halt(p, "run");
+    else if (const auto pid = hooks_.pid_of(p)) ::kill(*pid, SIGCONT);
   paused_.clear();
   for (const auto& [i, path] : live_replies_)
     reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});

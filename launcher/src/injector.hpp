@@ -22,6 +22,11 @@
 #include "swarm/launcher/supervisor.hpp"
 
 namespace swarm::launcher {
+// Pack mode keeps one set of transport fault rules and one clock per process, not per agent: a
+// drop, delay or partition in the transport layer, or a skew, would hit a pack's neighbours too,
+// and is refused with the reason ("" when `f` is fine, or the run is not packed).
+std::string pack_mode_refusal(const faults::Fault& f, bool packed);
+
 
 class FaultInjector {
  public:
@@ -39,6 +44,12 @@ class FaultInjector {
     // remove that rule and return the packets dropped in that namespace.
     std::function<int(const std::string& process, double fraction)> drop_network;
     std::function<std::uint64_t(const std::string& process, int handle)> remove_drop_network;
+    // Pack mode (swarm run --agents-per-process K): the process that runs agent `process`
+    // ("pack-16" for "agent-17"), nullopt when it runs in a process of its own. A kill, pause or
+    // resume of a packed agent is sent to its pack (RUN_DIR/control/halt/agent-N,
+    // runtime::halt_file), not as a signal, so that its neighbours go on; kill-process SIGKILLs
+    // the pack. Unset: no packs.
+    std::function<std::optional<std::string>(const std::string& process)> pack_of;
   };
   // `planned` are the scenario's faults (validated against `agents`).
   FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
@@ -80,6 +91,11 @@ class FaultInjector {
   void take_commands(const Observer& obs);
   void reply(const std::string& reply_path, const nlohmann::json& j);
   void write_file(const std::string& process);
+  // Pack mode: tells `agent`'s pack to kill, pause or run it (agent_pack.hpp).
+  void halt(const std::string& agent, const char* what);
+  std::optional<std::string> pack_of(const std::string& process) const {
+    return hooks_.pack_of ? hooks_.pack_of(process) : std::nullopt;
+  }
   void event(const std::string& kind, msg::Step step, nlohmann::json detail);
   std::vector<std::string> processes() const;
 

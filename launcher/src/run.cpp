@@ -11,6 +11,8 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -155,16 +157,18 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
   return s.str();
 }
 
-// How each agent's last process ended (a restarted agent counts once, by its last incarnation).
-AgentEnds agent_ends(const std::vector<ChildExit>& exits) {
+// How each agent's last process ended (a restarted agent counts once, by its last incarnation;
+// a pack, pack_size(name) > 0, for each of its agents).
+AgentEnds agent_ends(const std::vector<ChildExit>& exits, const std::function<std::size_t(const std::string&)>& pack_size) {
   std::map<std::string, const ChildExit*> last;
   for (const auto& e : exits)
-    if (e.name.rfind("agent-", 0) == 0) last[e.name] = &e;
+    if (e.name.rfind("agent-", 0) == 0 || pack_size(e.name) > 0) last[e.name] = &e;
   AgentEnds ends;
   for (const auto& [name, e] : last) {
-    if (e->code == 0 && e->signal == 0) ++ends.finished;
-    else if (e->expected) ++ends.stopped;
-    else ++ends.failed;
+    const std::size_t agents = name.rfind("agent-", 0) == 0 ? 1 : pack_size(name);
+    if (e->code == 0 && e->signal == 0) ends.finished += agents;
+    else if (e->expected) ends.stopped += agents;
+    else ends.failed += agents;
   }
   return ends;
 }
@@ -193,11 +197,22 @@ std::string id_ranges(const std::vector<int>& ids) {
 RunOutcome run_scenario(const RunOptions& opts) {
   const std::string scenarios_dir = runtime::share_path("scenarios");
   const std::string path = scenario::resolve_scenario(opts.scenario, scenarios_dir);
-  scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed, opts.sets);
+  scenario::Scenario sc = load_run_scenario(opts, path);
   (void)agent::config_from_scenario(sc, 0);  // what the agents will refuse, refused here before anything starts
   const field::World world(sc.world, sc.seed);
   const mission::Referee referee(sc.stop, world.field());
   const int n = sc.agents.count;
+  // Pack mode (agents.per_process K > 1): one process per pack of K agents, "pack-FIRST".
+  const int per_process = sc.agents.per_process;
+  const std::vector<std::vector<int>> packs = agent_packs(sc);
+  const int agent_processes = per_process > 1 ? static_cast<int>(packs.size()) : n;
+  std::map<std::string, std::size_t> pack_sizes;
+  for (const auto& p : packs)
+    if (per_process > 1) pack_sizes["pack-" + std::to_string(p.front())] = p.size();
+  const auto pack_size = [&pack_sizes](const std::string& name) -> std::size_t {
+    const auto it = pack_sizes.find(name);
+    return it == pack_sizes.end() ? 0 : it->second;
+  };
 
   const std::string run_dir = opts.out_dir.empty() ? default_run_dir(sc) : opts.out_dir;
   // A second run would be appended to the first one's database (the recorder appends, for its own
@@ -226,7 +241,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     // Size the config to this run (its processes are alone in their domain): the index range,
     // and for large runs the lease and heartbeats (dds::sizing_fragment).
     // agents, field service, recorder, launcher, and the outside observers the world waits for
-    dds_uri += "," + dds::sizing_fragment(n + 3 + sc.observers.count);
+    dds_uri += "," + dds::sizing_fragment(agent_processes + 3 + sc.observers.count);
   }
   // Secure mode: the run's CA, every process's identity and permissions, before anything starts
   // (a folder where they cannot be written, or an OpenSSL failure, stops the run here).
@@ -324,6 +339,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "].layer",
                                     "a network-layer fault drops packets in the processes' network namespaces: run with --isolation netns");
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
+  // Pack mode: the pack process of each agent ("agent-17" -> "pack-16"), until it is restarted
+  // in a process of its own.
+  std::map<std::string, std::string> pack_of;
   std::optional<FaultInjector> injector_holder;
   injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
                           FaultInjector::Hooks{[&](const std::string& name) -> std::optional<pid_t> {
@@ -331,7 +349,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                                  return it == fault_pids.end() ? std::nullopt
                                                                                : std::optional<pid_t>(it->second);
                                                },
-                                               nullptr, nullptr, nullptr, nullptr, nullptr});
+                                               nullptr, nullptr, nullptr, nullptr, nullptr,
+                                               per_process > 1 ? std::function([&](const std::string& name) -> std::optional<std::string> {
+                                                 const auto it = pack_of.find(name);
+                                                 return it == pack_of.end() ? std::nullopt : std::optional<std::string>(it->second);
+                                               })
+                                                               : nullptr});
   FaultInjector& injector = *injector_holder;
   runtime::report_rejections(observer.participant(), log, [&](const std::string& detail, msg::Step) {
     injector.report_rejection(json::parse(detail), observer.step());
@@ -371,7 +394,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     c.stdout_path = run_dir + "/" + name + ".out";
     c.stderr_path = opts.quiet || opts.json ? run_dir + "/" + name + ".err" : "";
     c.log_path = run_dir + "/" + name + ".log";
-    if (name != "recorder") c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
+    if (name != "recorder" && name.rfind("pack-", 0) != 0) c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
     if (netns) {
       c.netns_path = netns->net->netns_path(name);
       c.env.push_back("CYCLONEDDS_URI=" + secured(netns_uri(name), name));
@@ -389,8 +412,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
     pids[c.name] = fault_pids[c.name] = sup.start(c);
     logs[c.name] = c.log_path;
   };
-  progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents, seed " + std::to_string(sc.seed) +
-                   " -> " + run_dir);
+  progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents" +
+                   (per_process > 1 ? " in " + std::to_string(packs.size()) + " processes of up to " + std::to_string(per_process) : "") +
+                   ", seed " + std::to_string(sc.seed) + " -> " + run_dir);
   // The recorder first, in a supervisor of its own (sup.wait_all waits for the mission's
   // processes only), and the world once its readers exist (RUN_DIR/recorder.ready).
   Supervisor recorder_sup;
@@ -421,6 +445,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       return fault_pids[name] = recorder_sup.start(rc);
     }
     const std::string id = name.substr(name.find('-') + 1);
+    pack_of.erase(name);  // a restarted agent of a pack runs in a process of its own
     ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
     // A restarted process, not a new robot: it resumes where its last pose put it.
     if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
@@ -460,7 +485,28 @@ RunOutcome run_scenario(const RunOptions& opts) {
     for (int i = 0; i < last; ++i) c += sc.agents.is_external(i) ? 0 : 1;
     return c;
   };
-  for (int first = 0; first < n && !runtime::stop_requested(); first += wave) {
+  // Pack mode: waves of `wave` pack processes.
+  for (std::size_t first = 0; per_process > 1 && first < packs.size() && !runtime::stop_requested(); first += static_cast<std::size_t>(wave)) {
+    const std::size_t last = std::min(packs.size(), first + static_cast<std::size_t>(wave));
+    for (std::size_t p = first; p < last; ++p) {
+      const std::string name = "pack-" + std::to_string(packs[p].front());
+      std::string ids;
+      for (const int i : packs[p]) ids += (ids.empty() ? "" : ",") + std::to_string(i);
+      start(child(name, {bin + "/swarm-agent", "--ids", ids}));
+      for (const int i : packs[p]) {
+        pack_of["agent-" + std::to_string(i)] = name;
+        fault_pids["agent-" + std::to_string(i)] = pids[name];
+      }
+    }
+    const int below = packs[last - 1].back() + 1;
+    const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10 + 2 * per_process);
+    while (started_seen(below) < started_below(below) && SteadyClock::now() < wave_deadline && !runtime::stop_requested()) {
+      observer.poll(std::chrono::milliseconds(20));
+      injector.poll(observer, false);
+      progress.update(startup_progress(observer.poses().size(), static_cast<std::size_t>(n), elapsed()));
+    }
+  }
+  for (int first = 0; per_process == 1 && first < n && !runtime::stop_requested(); first += wave) {
     const int last = std::min(n, first + wave);
     for (int i = first; i < last; ++i) {
       if (sc.agents.is_external(i)) continue;
@@ -516,7 +562,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
     }
     if (runtime::stop_requested()) { interrupted = true; break; }
     if (aborted || field_done) break;
-    const std::size_t agents_alive = std::count_if(alive.begin(), alive.end(), [](const std::string& s) { return s.rfind("agent-", 0) == 0; });
+    std::size_t agents_alive = 0;  // (a pack counts its agents)
+    for (const std::string& s : alive)
+      if (s.rfind("agent-", 0) == 0) ++agents_alive;
+      else if (s.rfind("pack-", 0) == 0) agents_alive += pack_size(s);
     if (agents_alive == 0 && started_below(n) > 0 && observer.step() == 0 && !observer.stopped()) {
       // Every agent process died before the world's first step (a binary that does not start, a
       // bad flag): the world would wait out its start timeout for nobody.
@@ -538,7 +587,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
-  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits), static_cast<std::size_t>(started_below(n))),
+  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits, pack_size), static_cast<std::size_t>(started_below(n))),
                                 elapsed()), true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
@@ -576,7 +625,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   for (int i = 0; i < n; ++i) {
     const std::string name = "agent-" + std::to_string(i);
     const json rep = read_json_file(fs::path(run_dir) / (name + ".report.json"));
-    json a = {{"id", i}, {"pid", pids[name]}};
+    json a = {{"id", i}, {"pid", pids.count(name) ? pids[name] : fault_pids[name]}};
+    if (const auto it = pack_of.find(name); it != pack_of.end()) a["process"] = it->second;
     msg::Pose p;
     p.agent_id = static_cast<msg::AgentId>(i);
     bool have = false;
@@ -678,6 +728,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"rejected", rejected},
       {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped},
                     {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
+      {"processes", {{"agent_processes", agent_processes}, {"agents_per_process", per_process}}},
       {"startup",
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(*core::median(rss))},
@@ -764,6 +815,11 @@ std::string format_summary(const json& s) {
   if (!silent.empty())
     o << "  " << silent.size() << (silent.size() == 1 ? " agent" : " agents")
       << " started but sent no pose and wrote no report (" << id_ranges(silent) << ")\n";
+  if (s.contains("processes")) {
+    const auto& pr = s["processes"];
+    o << "  processes: " << pr.value("agent_processes", 0) << " agent processes, "
+      << pr.value("agents_per_process", 1) << (pr.value("agents_per_process", 1) > 1 ? " agents each (pack mode)\n" : " agent each\n");
+  }
   const auto& m = s["messages"];
   o << "  messages: " << m["sent"] << " sent, " << m["received"] << " received, " << m["dropped"] << " dropped readings\n";
   const auto& st = s["startup"];

@@ -9,6 +9,10 @@
 #include <utility>
 #include <vector>
 
+namespace swarm::scenario {
+struct Scenario;
+}
+
 namespace swarm::launcher {
 
 struct RunOptions {
@@ -33,6 +37,9 @@ struct RunOptions {
   // --secure: DDS Security with credentials made for this run in RUN_DIR/security (as the
   // scenario's `security: secure`; docs/SECURITY.md, "Secure mode").
   bool secure = false;
+  // --agents-per-process K (pack mode; the scenario's `agents.per_process`): K agents in each
+  // agent process, on one DDS participant (agent_pack.hpp, docs/ARCHITECTURE.md "Pack mode").
+  std::optional<int> agents_per_process;
 };
 
 struct RunOutcome {
@@ -70,7 +77,18 @@ struct RunPlan {
   std::string isolation;
   std::string security;                // "plain", or "secure" (--secure or the scenario's `security:`)
   std::string naming;                  // "swarm", or "ros2" (--ros2 or the scenario's `dds: {naming: ros2}`)
+  int agents_per_process = 1;          // pack mode when > 1
 };
+
+// The run's scenario: opts.scenario with --set, --agents-per-process (as the override
+// agents.per_process, so that the run's copy of the scenario holds it), --agents and --seed.
+// Pack mode (agents.per_process > 1) is refused with a ScenarioError where it cannot work: secure
+// mode (one identity per participant), --isolation netns (a namespace per process), --agent-arg,
+// and the faults it cannot aim at one agent (pack_mode_refusal).
+scenario::Scenario load_run_scenario(const RunOptions& opts, const std::string& path);
+// The agent processes of a run: the ids of each (one each, or pack mode's K), external agents
+// left out.
+std::vector<std::vector<int>> agent_packs(const scenario::Scenario& sc);
 RunPlan plan_run(const RunOptions& opts);
 nlohmann::json plan_json(const RunPlan& plan);
 std::string format_plan(const RunPlan& plan);
