@@ -7,6 +7,15 @@ swarm_add_test(integration_tests
   TIMEOUT 300)
 add_dependencies(integration_tests swarm swarm-agent swarm-field-service swarm-coordinator swarm-recorder)
 
+# Pack mode (swarm run --agents-per-process K): packed runs against unpacked ones, faults on one
+# agent of a pack.
+swarm_add_test(pack_tests
+  SOURCES pack_test.cpp
+  LIBS swarm_recorder nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 600)
+add_dependencies(pack_tests swarm swarm-agent swarm-field-service swarm-recorder)
+
 # One path (docs/ARCHITECTURE.md): every shipped lock-step scenario, over DDS and in process,
 # episode by episode; ten runs of one seed beside a CPU hog (its own, controlled load). Long: the
 # soak label. SERIAL: beside another test of the label, a 2-core machine starves processes of

@@ -1,0 +1,125 @@
+// Pack mode (`swarm run --agents-per-process K`, docs/ARCHITECTURE.md "Pack mode"): K agents in
+// one process, on one DDS participant, seen by the rest of the run as K agents of their own.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <tuple>
+
+#include "swarm/recorder/run_database.hpp"
+#include "swarm_process.hpp"
+
+using namespace swarm;
+using namespace swarm::testing;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+namespace {
+struct Run {
+  int rc = -1;
+  json summary;
+  std::string dir;
+};
+
+Run swarm_run(const std::string& scenario, const std::string& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {bin("swarm"), "run", scenario, "--json", "--quiet", "--out", dir};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  Child c = Child::start(argv, dir + ".stdout");
+  Run r;
+  r.dir = dir;
+  r.rc = c.wait(240s);
+  r.summary = json::parse(c.output(), nullptr, false);
+  if (r.summary.is_discarded()) ADD_FAILURE() << "exit " << r.rc << ", stdout is not one JSON object:\n" << c.output();
+  return r;
+}
+
+// (agent, incarnation, step) -> (x, y) of every recorded pose.
+using Poses = std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, std::pair<double, double>>;
+Poses recorded_poses(const std::string& run_dir) {
+  recorder::RunDatabase db(recorder::resolve_run_db(run_dir), recorder::RunDatabase::Mode::ReadOnly);
+  recorder::Query q(db.handle(), "SELECT agent_id, incarnation, step, x, y FROM poses");
+  Poses out;
+  while (q.next()) out[{q.i(0), q.i(1), q.i(2)}] = {q.d(3), q.d(4)};
+  return out;
+}
+
+std::int64_t count(const std::string& run_dir, const std::string& sql) {
+  recorder::RunDatabase db(recorder::resolve_run_db(run_dir), recorder::RunDatabase::Mode::ReadOnly);
+  recorder::Query q(db.handle(), sql);
+  return q.next() ? q.i(0) : -1;
+}
+
+// Six agents in one cooperative group from the first step: every step needs every member's
+// measurement and the estimator's estimate, so a packed agent that saw anything differently
+// (a sample given to the wrong agent of its pack, a missed peer) would leave the trajectories.
+const char* kCooperativeSix =
+    "name: pack-six\nseed: 4\n"
+    "field: {kind: light, source: [2.0, 0.8], scale: 0.5, max: 5000}\n"
+    "noise: {kind: relative, percent: 3, distribution: gaussian}\n"
+    "agents: {count: 6, region: {min: [-1.5, -1.5], max: [-1.0, -1.0]}, max_step: 0.3}\n"
+    "strategy: {type: cooperative, step: 0.05, filter: kalman, Q: 1, W: 0.01, V: 0.01, P0: 1, radius: 0.2, coop_step: 0.05}\n"
+    "clock: {mode: lockstep, dt: 0.1}\n"
+    "stop: {max_steps: 120, distance_tolerance: 0.25, require: any}\n";
+}  // namespace
+
+TEST(PackMode, ThreeAgentsPerProcessRecordTheSamePosesAsOneProcessPerAgent) {
+  const std::string dir = fresh_dir("pack-lockstep");
+  const std::string file = write_scenario(dir, "six", kCooperativeSix);
+  const Run one = swarm_run(file, dir + "/k1", {"--seed", "4"});
+  const Run packed = swarm_run(file, dir + "/k3", {"--seed", "4", "--agents-per-process", "3"});
+  ASSERT_FALSE(one.summary.is_discarded());
+  ASSERT_FALSE(packed.summary.is_discarded());
+  EXPECT_EQ(packed.rc, one.rc) << packed.summary.dump(2);
+  EXPECT_EQ(packed.summary["processes"]["agent_processes"], 2) << packed.summary["processes"].dump();
+  EXPECT_EQ(packed.summary["processes"]["agents_per_process"], 3);
+  EXPECT_EQ(one.summary["processes"]["agent_processes"], 6);
+  EXPECT_TRUE(packed.summary["recording"]["complete"].get<bool>()) << packed.summary["recording"].dump(2);
+  EXPECT_TRUE(packed.summary["process_failures"].empty()) << packed.summary["process_failures"].dump(2);
+  EXPECT_EQ(packed.summary["steps"], one.summary["steps"]);
+  // Both packs ran their agents; each agent wrote its own report.
+  for (int i = 0; i < 6; ++i) {
+    const json rep = read_json(packed.dir + "/agent-" + std::to_string(i) + ".report.json");
+    ASSERT_TRUE(rep.is_object()) << "agent " << i;
+    EXPECT_EQ(rep["agents_in_process"], 3);
+  }
+  const Poses a = recorded_poses(one.dir), b = recorded_poses(packed.dir);
+  ASSERT_GT(a.size(), 6u * 10u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [key, xy] : a) {
+    const auto it = b.find(key);
+    ASSERT_NE(it, b.end()) << "agent " << std::get<0>(key) << " step " << std::get<2>(key) << " missing when packed";
+    ASSERT_EQ(it->second, xy) << "agent " << std::get<0>(key) << " leaves the unpacked trajectory at step " << std::get<2>(key);
+  }
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
+TEST(PackMode, KillingOneAgentOfAPackStopsOnlyThatAgentAndKillProcessStopsTheWholePack) {
+  const std::string dir = fresh_dir("pack-kill");
+  const std::string file = write_scenario(
+      dir, "kill",
+      "name: pack-kill\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: relative, percent: 1}\n"
+      "agents: {count: 6, region: {min: [-6, -6], max: [-5, -5]}, max_step: 0.3, per_process: 2}\n"
+      "strategy: {type: gradient, step: 0.05}\nclock: {mode: lockstep, dt: 0.1}\n"
+      "stop: {max_steps: 80, distance_tolerance: 0.01}\non_agent_exit: continue\n"
+      "faults:\n  - {kind: kill, step: 10, target: agent-1}\n  - {kind: kill-process, step: 20, target: agent-5}\n");
+  const Run r = swarm_run(file, dir + "/run", {});
+  ASSERT_FALSE(r.summary.is_discarded());
+  EXPECT_EQ(r.summary["processes"]["agent_processes"], 3);
+  EXPECT_EQ(r.summary["steps"], 80) << r.summary.dump(2);
+  // Neither fault is a failure of the run: the kill stopped one agent's logic (its pack went on
+  // and exited 0), kill-process was an injected SIGKILL.
+  EXPECT_TRUE(r.summary["process_failures"].empty()) << r.summary["process_failures"].dump(2);
+  ASSERT_EQ(r.summary["faults"].size(), 2u) << r.summary["faults"].dump(2);
+  EXPECT_EQ(r.summary["faults"][0]["detail"]["pack"], "pack-0") << r.summary["faults"].dump(2);
+  EXPECT_EQ(r.summary["faults"][1]["detail"]["killed_process"], "pack-4") << r.summary["faults"].dump(2);
+  const auto last_step = [&](int agent) {
+    return count(r.dir, "SELECT max(step) FROM poses WHERE agent_id = " + std::to_string(agent));
+  };
+  // Agent 1 stopped at the kill; agent 0, in its pack, and agents 2 and 3 went on to the end.
+  EXPECT_LE(last_step(1), 11);
+  for (int a : {0, 2, 3}) EXPECT_EQ(last_step(a), 80) << "agent " << a;
+  // Agents 4 and 5, the pack that kill-process hit, stopped there together.
+  for (int a : {4, 5}) EXPECT_LE(last_step(a), 21) << "agent " << a;
+  EXPECT_FALSE(read_json(r.dir + "/agent-1.report.json").is_object()) << "a killed agent writes no report";
+  EXPECT_TRUE(read_json(r.dir + "/agent-0.report.json").is_object());
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
