@@ -119,7 +119,7 @@ class Bench {
   }
 
   std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps,
-                       double latency_ms) const {
+                       double latency_ms, int per_process = 1) const {
     const double side = std::max(2.0, std::sqrt(agents / 3.0));
     const fs::path p = dir_ / (name + ".yaml");
     std::ofstream f(p);
@@ -131,7 +131,7 @@ class Bench {
       << "noise: {kind: none}\n"
       << "latency: {kind: constant, ms: " << latency_ms << "}\n"
       << "agents: {count: " << agents << ", region: {min: [0, 0], max: [" << side << ", " << side
-      << "]}, max_step: 0.01}\n"
+      << "]}, max_step: 0.01" << (per_process > 1 ? ", per_process: " + std::to_string(per_process) : std::string()) << "}\n"
       << "strategy: {type: gradient, step: 0.001, perturbation: 0.0001}\n"
       << "clock: " << clock << "\n"
       << "stop: {max_steps: " << max_steps << ", distance_tolerance: 0.0001}\n"
@@ -456,6 +456,39 @@ json run_bench(const BenchOptions& options) {
   }
   if (!lockstep.empty()) result["lockstep"] = lockstep;
 
+  // (h) pack mode (swarm run --agents-per-process K, docs/ARCHITECTURE.md "Pack mode"): the
+  // lock-step run of (c) with K agents in each process, K = 1 beside it. --quick: one small pack
+  // run, to check that it runs.
+  if (b.want("pack")) {
+    struct PackRun {
+      int agents, per_process, steps;
+    };
+    const std::vector<PackRun> runs = quick ? std::vector<PackRun>{{16, 8, 50}}
+                                            : std::vector<PackRun>{{128, 1, 50}, {128, 16, 50}, {1000, 16, 30}, {1000, 40, 30}};
+    json pack = json::object();
+    for (const PackRun& p : runs) {
+      if (runtime::stop_requested()) break;
+      const std::string key = std::to_string(p.agents) + "x" + std::to_string(p.per_process);
+      b.say("swarm run: " + std::to_string(p.agents) + " agents, " + std::to_string(p.per_process) +
+            " per process, lock-step, " + std::to_string(p.steps) + " steps ...");
+      const std::string name = "pack-" + key;
+      const double load0 = load_average();
+      const auto out = b.run(b.scenario(name, p.agents, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", p.steps, 0.0, p.per_process),
+                             name, std::nullopt);
+      const json& s = out.summary;
+      pack[key] = {{"agents", p.agents},
+                   {"agents_per_process", p.per_process},
+                   {"processes", s.value("processes", json::object()).value("agent_processes", json(nullptr))},
+                   {"steps", s["steps"]},
+                   {"reason", s["reason"]},
+                   {"steps_per_s", lockstep_rate(b.dir() / name)},
+                   {"wall_time_s", s["wall_time_s"]},
+                   {"load_average_before", load0}};
+      pack[key].update(startup_of(s));
+    }
+    result["pack"] = pack;
+  }
+
   // Raw DDS start-up beside (e): the same "everyone sees everyone's sample" pattern.
   if (!startup.empty()) {
     for (auto& [key, v] : startup.items()) {
@@ -640,6 +673,14 @@ std::string format_bench(const json& r) {
     for (const auto& [k, v] : r["lockstep"].items())
       row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"), num(v.value("raw_steps_per_s", json(nullptr)), "%.1f"),
           num(v.value("ratio", json(nullptr)), "%.2f"), k == "16" ? ">= 1000" : "");
+  if (r.contains("pack"))
+    for (const auto& [k, v] : r["pack"].items()) {
+      const std::string what = std::to_string(v["agents"].get<int>()) + " agents, " +
+                               std::to_string(v["agents_per_process"].get<int>()) + " per process";
+      row("(h) pack: ready_s, " + what, num(v["ready_s"], "%.2f"), "", "", v["agents"] == 1000 ? "<= 30 s" : "");
+      row("    lock-step steps/s", num(v["steps_per_s"], "%.1f"), "", "", v["agents"] == 1000 ? ">= 5" : "");
+      row("    rss_mb per agent (median)", num(v["rss_mb"], "%.2f"), "", "", "");
+    }
   if (r.contains("wallclock"))
     for (const auto& [k, v] : r["wallclock"].items())
       row("(d) deadline misses /10k agent-steps, " + std::to_string(v["agents"].get<int>()) + " agents " + k,
