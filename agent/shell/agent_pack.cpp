@@ -70,7 +70,7 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
   // Watch the halt files until every agent has ended.
   std::size_t running = pack.size();
   while (running > 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     running = 0;
     for (auto& m : pack) {
       if (m->done.load()) {
