@@ -58,11 +58,11 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
   });
   log->info("pack of {} agents ({}..{}) on one participant", pack.size(), o.ids.front(), o.ids.back());
   for (auto& m : pack)
-    m->thread = std::thread([p = m.get()] {
+    m->thread = std::thread([p = m.get(), log] {
       try {
         p->rc = p->shell->run();
       } catch (const std::exception& e) {
-        spdlog::get("agent-" + std::to_string(p->id))->error("{}", e.what());
+        log->error("agent {}: {}", p->id, e.what());
         p->rc = runtime::kExitFailure;
       }
       p->done.store(true);
