@@ -36,12 +36,12 @@ void install_stop_handlers() {
       int sig = 0;
       if (sigwait(&set, &sig) != 0) continue;
       request_stop(sig);
-      std::function<void(int)> cb;
-      {
-        std::lock_guard<std::mutex> lock(g_mutex);
-        cb = g_callback;
-      }
-      if (cb) cb(sig);
+      // Called under the lock: once set_stop_callback has replaced a callback, the old one is
+      // never running and never runs again, so it may capture what its owner destroys next (a
+      // pack's agents, a shell). (A copy called outside the lock could run on a pack that
+      // run_pack had already destroyed.)
+      std::lock_guard<std::mutex> lock(g_mutex);
+      if (g_callback) g_callback(sig);
     }
   }).detach();
   });

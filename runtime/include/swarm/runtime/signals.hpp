@@ -9,7 +9,9 @@ namespace swarm::runtime {
 // any thread exists (logging, DDS): threads started later inherit the blocked signal mask, so no
 // other thread takes the default action (termination) on a signal. Idempotent.
 void install_stop_handlers();
-// Sets the function run (on the helper thread) when a stop signal arrives.
+// Sets the function run (on the helper thread) when a stop signal arrives. Returns once a running
+// call of the previous function has ended; the previous function is not called again. The
+// function must not call set_stop_callback itself.
 void set_stop_callback(std::function<void(int)> on_signal);
 bool stop_requested();
 int stop_signal();  // the signal that asked us to stop, 0 if none
