@@ -55,12 +55,14 @@ void add_fault(CLI::App& app, int& exit_code) {
       "  restart TARGET [--after S]  SIGKILL, then a new incarnation after S seconds (agents, recorder)\n"
       "  drop --topic T --fraction F (--steps N | --for S)   drop a share of one topic's samples\n"
       "  drop TARGET --layer network --fraction F (--steps N | --for S)\n"
-      "                              drop a share of every packet TARGET sends (nft; --isolation netns)\n"
+      "                              drop a share of every packet TARGET sends (nft; --isolation netns or container)\n"
       "  delay --topic T --ms M (--steps N | --for S)        hold one topic's samples M ms\n"
       "  partition --agents 0,1 (--steps N | --for S) [--layer network]\n"
       "                              cut these agents off from the rest (network: nft between the\n"
-      "                              namespaces of an --isolation netns run, every packet)\n"
+      "                              namespaces of an --isolation netns or container run, every packet)\n"
       "  skew TARGET --offset S      shift an agent's clock by S seconds (0 undoes it)\n"
+      "In an --isolation container run, kill and restart are `podman kill` of the process's container,\n"
+      "pause and resume `podman pause` / `podman unpause` (its whole cgroup).\n"
       "TARGET: agent-N, field_service, recorder, group_member or group_estimator (the first live group's).\n"
       "Topics: reading, measurement, pose, group/msg, group/estimate, switch, target.\n"
       "Exit code: 0 injected, 1 refused by the run (e.g. no group formed), 2 bad command or no live run.");
@@ -76,7 +78,7 @@ void add_fault(CLI::App& app, int& exit_code) {
   cmd->add_option("--fraction", o->fraction, "drop: share of samples dropped, (0, 1]")->capture_default_str();
   cmd->add_option("--ms", o->delay_ms, "delay: milliseconds");
   cmd->add_option("--agents", o->agents, "partition: the agents cut off from the rest")->delimiter(',');
-  cmd->add_option("--layer", o->layer, "partition, drop: transport (swarm's readers and writers) or network (nft; --isolation netns runs)")
+  cmd->add_option("--layer", o->layer, "partition, drop: transport (swarm's readers and writers) or network (nft; --isolation netns or container runs)")
       ->capture_default_str();
   cmd->add_option("--offset", o->offset_s, "skew: seconds added to the agent's clock");
   cmd->add_option("--timeout", o->timeout_s, "seconds to wait for the launcher's answer")->capture_default_str();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "swarm/isolation/container.hpp"
 #include "swarm/isolation/netns.hpp"
 #include "swarm/launcher/run.hpp"
 #include "swarm/runtime/process.hpp"
@@ -70,10 +71,16 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--isolation", opts->isolation,
                   "none: every process on this machine's loopback (default). netns: every process (agents, field\n"
                   "service, recorder, and the launcher's observer) in a network namespace of its own, joined by a\n"
-                  "bridge in a namespace of its own, with a generated DDS config each; needs root; everything is\n"
-                  "removed at the end, on Ctrl-C, and by `swarm clean` after a crash (docs/DEPLOYMENT.md)")
+                  "bridge in a namespace of its own, with a generated DDS config each; needs root. container: every\n"
+                  "process in a podman container of its own (--image) on an internal podman network made for the\n"
+                  "run; needs root and podman. Everything is removed at the end, on Ctrl-C, and by `swarm clean`\n"
+                  "after a crash (docs/DEPLOYMENT.md)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "netns"}));
+      ->check(CLI::IsMember({"none", "netns", "container"}));
+  run->add_option("--image", opts->image,
+                  "--isolation container: the image to run (built from this build by\n"
+                  "deploy/podman/build-image.sh --tag IMAGE)")
+      ->capture_default_str();
   auto agent_args = std::make_shared<std::vector<std::string>>();
   run->add_option("--agent-arg", *agent_args,
                   "ID:ARG: pass ARG to agent ID's process (repeatable), e.g. --agent-arg 3:--request-help=20:3")
@@ -98,13 +105,17 @@ void add_run(CLI::App& app, int& exit_code) {
   add_view_flags(*run, *view_flags, "view-");
   run->callback([opts, agent_args, exports, flags, dry_run, observers, ros2, view, view_flags, &exit_code] {
     exit_code = guarded([&] {
-      if (opts->isolation == "netns") {
-        if (opts->dds_config)
-          throw scenario::ScenarioError("swarm run", 0, "--isolation",
-                                        "netns generates every process's DDS config; drop --dds-config");
+      if (opts->isolation != "none" && opts->dds_config)
+        throw scenario::ScenarioError("swarm run", 0, "--isolation",
+                                      opts->isolation + " generates every process's DDS config; drop --dds-config");
+      if (opts->isolation == "netns")
         if (const std::string why = isolation::unavailable_reason(); !why.empty())
           throw scenario::ScenarioError("swarm run", 0, "--isolation", "netns: " + why);
-      }
+      if (opts->isolation == "container")
+        if (const std::string why = isolation::container_unavailable_reason(
+                opts->image, runtime::share_path("deploy/podman/containers.conf"));
+            !why.empty())
+          throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
       for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
         const auto colon = a.find(':');
         opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));

@@ -4,6 +4,6 @@
 # state file per run so that a crashed launcher's leftovers are found and removed. Also the
 # compose-file generator for users with Docker (the same per-process Cyclone config, with peers
 # by service name).
-add_library(swarm_isolation STATIC src/command.cpp src/netns.cpp src/cyclone_config.cpp src/compose.cpp)
+add_library(swarm_isolation STATIC src/command.cpp src/netns.cpp src/cyclone_config.cpp src/compose.cpp src/container.cpp)
 target_include_directories(swarm_isolation PUBLIC include)
 target_link_libraries(swarm_isolation PRIVATE nlohmann_json::nlohmann_json)

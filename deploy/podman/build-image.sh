@@ -6,7 +6,9 @@
 #      of that package list, so it is built once and reused while the list stays the same
 #      (`podman rmi` it to rebuild);
 #   2. the swarm image on top of it (podman build --network none, deploy/podman/Containerfile):
-#      the built programs (debug info stripped), the scenarios and deploy/cyclonedds.xml.
+#      the built programs (debug info stripped), the scenarios and deploy/cyclonedds.xml, and the
+#      label io.swarm.programs (size and mtime of the programs a run starts), which
+#      `swarm run --isolation container` compares with its own programs.
 #
 #   deploy/podman/build-image.sh [--bin-dir build/release/bin] [--tag localhost/swarm:latest] [--json]
 #
@@ -25,7 +27,7 @@ while [ $# -gt 0 ]; do
     --bin-dir) bin_dir="$2"; shift 2 ;;
     --tag) tag="$2"; shift 2 ;;
     --json) json=1; shift ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "build-image: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -112,7 +114,10 @@ cp "$root/deploy/cyclonedds.xml" "$ctx/share/swarm/deploy/cyclonedds.xml"
 # --layers=false: one image on top of the base, no intermediate layers to leave behind; the
 # image the tag named before is removed once the new one has it (no untagged images pile up).
 previous="$(podman image inspect --format '{{.Id}}' "$tag" 2>/dev/null || true)"
-podman build --quiet --network none --layers=false --build-arg "BASE=$base" -f "$here/Containerfile" -t "$tag" "$ctx" >/dev/null
+# The programs it was built from (isolation::programs_fingerprint computes the same).
+fingerprint="$(for p in swarm-agent swarm-field-service swarm-recorder; do printf '%s:%s\n' "$p" "$(stat -c '%s:%Y' "$bin_dir/$p")"; done | paste -sd, -)"
+podman build --quiet --network none --layers=false --build-arg "BASE=$base" --label "io.swarm.programs=$fingerprint" \
+  -f "$here/Containerfile" -t "$tag" "$ctx" >/dev/null
 rm -rf "$ctx"
 trap - EXIT
 if [ -n "$previous" ] && [ "$previous" != "$(podman image inspect --format '{{.Id}}' "$tag")" ]; then

@@ -39,13 +39,26 @@ std::string describe_command(const std::string& tool, const std::vector<std::str
   return s;
 }
 
+std::vector<std::string> environment_with(const std::vector<std::string>& overrides) {
+  std::vector<std::string> out;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    const std::string key = kv.substr(0, kv.find('='));
+    bool overridden = false;
+    for (const auto& o : overrides) overridden = overridden || o.substr(0, o.find('=')) == key;
+    if (!overridden) out.push_back(kv);
+  }
+  out.insert(out.end(), overrides.begin(), overrides.end());
+  return out;
+}
+
 CommandResult run_command(const std::string& tool, const std::vector<std::string>& args, const std::string& input,
-                          const std::string& netns_path) {
+                          const std::string& netns_path, const std::vector<std::string>& env) {
   CommandResult r;
   const std::string exe = find_tool(tool);
   if (exe.empty()) {
     r.code = 127;
-    r.output = tool + " is not installed (Debian: iproute2 for ip, nftables for nft; deploy/install-deps.sh)";
+    r.output = tool + " is not installed (Debian: iproute2 for ip, nftables for nft, podman; deploy/install-deps.sh)";
     return r;
   }
   // Everything the child needs is prepared before fork: the launcher is multi-threaded, so the
@@ -55,6 +68,10 @@ CommandResult run_command(const std::string& tool, const std::vector<std::string
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_s = env.empty() ? std::vector<std::string>{} : environment_with(env);
+  std::vector<char*> envp;
+  for (auto& kv : env_s) envp.push_back(kv.data());
+  envp.push_back(nullptr);
   int ns_fd = -1;
   if (!netns_path.empty()) {
     ns_fd = ::open(netns_path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -91,7 +108,8 @@ CommandResult run_command(const std::string& tool, const std::vector<std::string
       (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
       ::_exit(127);
     }
-    ::execv(argv[0], argv.data());
+    if (env.empty()) ::execv(argv[0], argv.data());
+    else ::execve(argv[0], argv.data(), envp.data());
     static const char msg[] = "exec failed\n";
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);

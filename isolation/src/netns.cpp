@@ -20,6 +20,7 @@
 
 #include "swarm/isolation/command.hpp"
 #include "swarm/isolation/cyclone_config.hpp"
+#include "owner.hpp"
 
 namespace swarm::isolation {
 namespace fs = std::filesystem;
@@ -30,8 +31,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// The start time of a process (field 22 of /proc/PID/stat, clock ticks since boot): a pid and its
-// start time name one process, even after the pid is reused.
+}  // namespace
+
 std::uint64_t process_start_time(pid_t pid) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
   std::string line;
@@ -47,12 +48,16 @@ std::uint64_t process_start_time(pid_t pid) {
   return 0;
 }
 
+namespace {
+
 bool valid_member_name(const std::string& n) {
   if (n.empty() || n.size() > 40) return false;
   return std::all_of(n.begin(), n.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
   });
 }
+
+}  // namespace
 
 std::string random_prefix() {
   std::random_device rd;
@@ -61,6 +66,8 @@ std::string random_prefix() {
   std::snprintf(buf, sizeof buf, "%06x", static_cast<unsigned>(g() & 0xffffff));
   return std::string("swarm-") + buf;
 }
+
+namespace {
 
 // A leftover name of ours: swarm-<6 hex>-...
 const std::regex& our_netns_name() {
@@ -113,23 +120,41 @@ std::string unavailable_reason() {
 
 // ---- Network -------------------------------------------------------------------------------------
 
+void write_state_file(const std::string& path, json state) {
+  state["owner_pid"] = ::getpid();
+  state["owner_start"] = process_start_time(::getpid());
+  const fs::path tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << state.dump(2) << '\n';
+    if (!f) throw std::runtime_error("cannot write the isolation state file " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::vector<StateFile> read_state_files(const std::string& dir) {
+  std::vector<StateFile> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream f(e.path());
+    json j = json::parse(f, nullptr, false);
+    if (j.is_discarded() || !j.contains("prefix")) continue;
+    StateFile s;
+    s.path = e.path().string();
+    s.owner_pid = j.value("owner_pid", 0);
+    const std::uint64_t start = j.value("owner_start", std::uint64_t{0});
+    s.owner_alive = s.owner_pid > 0 && start != 0 && process_start_time(s.owner_pid) == start;
+    s.state = std::move(j);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 void Network::write_state() const {
   json m = json::array();
   for (const auto& x : members_) m.push_back({{"name", x.name}, {"netns", x.netns}, {"address", x.address}, {"port", x.port}});
-  const json j = {{"prefix", prefix_},
-                  {"owner_pid", ::getpid()},
-                  {"owner_start", process_start_time(::getpid())},
-                  {"subnet", subnet_},
-                  {"switch", switch_ns_},
-                  {"run_dir", run_dir_},
-                  {"members", m}};
-  const fs::path tmp = state_file_ + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << '\n';
-    if (!f) throw std::runtime_error("cannot write the isolation state file " + tmp.string());
-  }
-  fs::rename(tmp, state_file_);
+  write_state_file(state_file_, {{"prefix", prefix_}, {"subnet", subnet_}, {"switch", switch_ns_}, {"run_dir", run_dir_}, {"members", m}});
 }
 
 std::unique_ptr<Network> Network::create(const std::vector<std::string>& names, const NetworkOptions& opts) {
@@ -200,6 +225,21 @@ std::unique_ptr<Network> Network::attach(const std::string& state_file) {
                                    m["address"].get<std::string>(), m.value("port", std::string())});
   net->owning_ = false;
   return net;
+}
+
+std::unique_ptr<Network> Network::view(std::string prefix, std::vector<Member> members) {
+  std::unique_ptr<Network> net(new Network());
+  net->prefix_ = std::move(prefix);
+  net->members_ = std::move(members);
+  net->owning_ = false;
+  net->torn_down_ = true;  // nothing of it is ours to remove
+  return net;
+}
+
+void Network::set_netns_file(const std::string& name, const std::string& path) {
+  for (auto& m : members_)
+    if (m.name == name) { m.netns_file = path; return; }
+  throw std::out_of_range("no member '" + name + "' in isolated network " + prefix_);
 }
 
 Network::~Network() {
@@ -323,21 +363,16 @@ std::string Network::ruleset(const std::string& name) const {
 
 std::vector<RunNetworkState> list_runs(const std::string& state_dir) {
   std::vector<RunNetworkState> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(state_dir_or_default(state_dir), ec)) {
-    if (e.path().extension() != ".json") continue;
-    std::ifstream f(e.path());
-    const json j = json::parse(f, nullptr, false);
-    if (j.is_discarded() || !j.contains("prefix")) continue;
+  for (const auto& f : read_state_files(state_dir_or_default(state_dir))) {
+    const json& j = f.state;
     RunNetworkState s;
-    s.state_file = e.path().string();
+    s.state_file = f.path;
     s.prefix = j["prefix"].get<std::string>();
-    s.owner_pid = j.value("owner_pid", 0);
-    const std::uint64_t start = j.value("owner_start", std::uint64_t{0});
-    s.owner_alive = s.owner_pid > 0 && process_start_time(s.owner_pid) == start && start != 0;
+    s.owner_pid = f.owner_pid;
+    s.owner_alive = f.owner_alive;
     s.run_dir = j.value("run_dir", std::string());
     s.namespaces.push_back(j.value("switch", s.prefix + "-switch"));
-    for (const auto& m : j["members"]) s.namespaces.push_back(m["netns"].get<std::string>());
+    for (const auto& m : j.value("members", json::array())) s.namespaces.push_back(m["netns"].get<std::string>());
     out.push_back(std::move(s));
   }
   return out;
@@ -415,6 +450,24 @@ std::string RunNetwork::uri_of(const std::string& member) const {
   throw std::out_of_range("no Cyclone config for '" + member + "'");
 }
 
+std::vector<std::pair<std::string, std::string>> write_member_configs(const std::string& run_dir,
+                                                                     const std::vector<Member>& members,
+                                                                     const std::string& base_xml) {
+  const fs::path dir = fs::absolute(fs::path(run_dir) / "dds");
+  fs::create_directories(dir);
+  CycloneSettings cs;
+  for (const auto& m : members) cs.peers.push_back(m.address);  // its own included (harmless, and covers a second participant)
+  std::vector<std::pair<std::string, std::string>> uris;
+  for (const auto& m : members) {
+    const fs::path file = dir / (m.name + ".xml");
+    std::ofstream f(file);
+    f << cyclone_config(base_xml, cs);
+    if (!f) throw std::runtime_error("cannot write " + file.string());
+    uris.emplace_back(m.name, "file://" + file.string());
+  }
+  return uris;
+}
+
 RunNetwork create_run_network(const std::string& run_dir, int agents, int subnet, const std::string& base_config) {
   if (agents < 1 || agents > 247) throw std::invalid_argument("--isolation netns: 1..247 agents");
   const std::string base = read_text_file(base_config);
@@ -424,17 +477,7 @@ RunNetwork create_run_network(const std::string& run_dir, int agents, int subnet
   o.subnet = subnet;
   o.run_dir = fs::absolute(run_dir).string();
   rn.net = Network::create(run_members(agents), o);
-  const fs::path dir = fs::absolute(fs::path(run_dir) / "dds");
-  fs::create_directories(dir);
-  CycloneSettings cs;
-  cs.peers = rn.net->addresses();  // every member's, its own included (harmless, and covers a second participant)
-  for (const auto& m : rn.net->members()) {
-    const fs::path file = dir / (m.name + ".xml");
-    std::ofstream f(file);
-    f << cyclone_config(base, cs);
-    if (!f) throw std::runtime_error("cannot write " + file.string());
-    rn.config_uri.emplace_back(m.name, "file://" + file.string());
-  }
+  rn.config_uri = write_member_configs(run_dir, rn.net->members(), base);
   {
     json j = {{"mode", "netns"}, {"prefix", rn.net->prefix()}, {"switch", rn.net->switch_netns()},
               {"subnet", "10.77." + std::to_string(subnet) + ".0/24"}, {"state_file", rn.net->state_file()},

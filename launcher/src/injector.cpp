@@ -162,6 +162,18 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     live_replies_.erase(it);
   };
 
+  // The fault could not be injected: say why, drop its follow-up, answer its command.
+  const auto not_injected = [&](const std::string& why) {
+    json d = detail;
+    d["fault"] = "none";
+    d["planned"] = faults::to_string(f.kind);
+    d["reason"] = why;
+    event("fault_not_injected", step, d);
+    log_->warn("fault not injected: {}: {}", faults::describe(f), why);
+    if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
+    finish_reply(false, why);
+  };
+
   if (f.follow_up) {
     // The end of something that lasts.
     const std::string process = resolved_.count(firing.origin) ? resolved_[firing.origin] : std::string();
@@ -171,7 +183,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     switch (f.kind) {
       case Kind::Resume: {
         d["fault"] = "resume";
-        if (const auto pid = hooks_.pid_of(process)) ::kill(*pid, SIGCONT);
+        if (const auto pid = hooks_.pid_of(process)) (void)send(process, *pid, SIGCONT);
         paused_.erase(process);
         log_->info("fault ended: {} resumed", process);
         break;
@@ -254,28 +266,24 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         break;
       }
       const auto pid = hooks_.pid_of(r.process);
-      if (!pid) {
-        json d = detail;
-        d["fault"] = "none";
-        d["planned"] = faults::to_string(f.kind);
-        d["reason"] = r.process + " is not running";
-        event("fault_not_injected", step, d);
-        log_->warn("fault not injected: {}: {} is not running", faults::describe(f), r.process);
-        if (follow_up) schedule_.cancel(*follow_up);
-        finish_reply(false, r.process + " is not running");
-        return;
-      }
+      if (!pid) return not_injected(r.process + " is not running");
       detail["pid"] = *pid;
+      if (hooks_.container_of) detail["container"] = hooks_.container_of(r.process);
+      std::string failed;
       if (f.kind == Kind::Kill || f.kind == Kind::Restart) {
         killed_.insert({r.process, *pid});
-        ::kill(*pid, SIGKILL);
+        failed = send(r.process, *pid, SIGKILL);
       } else if (f.kind == Kind::Pause) {
-        ::kill(*pid, SIGSTOP);
-        paused_.insert(r.process);
+        failed = send(r.process, *pid, SIGSTOP);
+        if (failed.empty()) paused_.insert(r.process);
         detail["duration_s"] = f.duration_s;
       } else {
-        ::kill(*pid, SIGCONT);
+        failed = send(r.process, *pid, SIGCONT);
         paused_.erase(r.process);
+      }
+      if (!failed.empty()) {  // (a container's podman command failed: the fault did not happen)
+        killed_.erase({r.process, *pid});
+        return not_injected(failed);
       }
       break;
     }
@@ -284,17 +292,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Partition: {
       if (f.layer == "network") {
         // nft in the namespaces: from now, for every packet (not only the cooperation topics).
-        const auto not_injected = [&](const std::string& why) {
-          json d = detail;
-          d["fault"] = "none";
-          d["planned"] = faults::to_string(f.kind);
-          d["reason"] = why;
-          event("fault_not_injected", step, d);
-          log_->warn("fault not injected: {}: {}", faults::describe(f), why);
-          if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
-          finish_reply(false, why);
-        };
-        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns");
+        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns or container");
         detail["layer"] = "network";
         detail["from_step"] = step;
         try {
@@ -384,11 +382,17 @@ void FaultInjector::reply(const std::string& reply_path, const json& j) {
   }
 }
 
+std::string FaultInjector::send(const std::string& process, pid_t pid, int sig) {
+  if (hooks_.signal_process) return hooks_.signal_process(process, sig);
+  (void)::kill(pid, sig);  // (a process that has just ended: its exit is seen as usual)
+  return {};
+}
+
 bool FaultInjector::caused(const ChildExit& e) const { return killed_.count({e.name, e.pid}) > 0; }
 
 void FaultInjector::finish() {
   for (const auto& p : paused_)
-    if (const auto pid = hooks_.pid_of(p)) ::kill(*pid, SIGCONT);
+    if (const auto pid = hooks_.pid_of(p)) (void)send(p, *pid, SIGCONT);
   paused_.clear();
   for (const auto& [i, path] : live_replies_)
     reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});

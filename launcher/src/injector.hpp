@@ -39,12 +39,21 @@ class FaultInjector {
     // remove that rule and return the packets dropped in that namespace.
     std::function<int(const std::string& process, double fraction)> drop_network;
     std::function<std::uint64_t(const std::string& process, int handle)> remove_drop_network;
+    // Process faults on something other than a child process (--isolation container: podman kill,
+    // pause, unpause of the process's container). Returns "" or why it failed. Unset: kill(pid, sig).
+    std::function<std::string(const std::string& process, int sig)> signal_process;
+    // The name the fault's target runs under, for the event's detail (its container). Unset: none.
+    std::function<std::string(const std::string& process)> container_of;
   };
   // `planned` are the scenario's faults (validated against `agents`).
   FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
                 dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks);
   ~FaultInjector();
   void set_start_again(StartAgain f) { hooks_.start_again = std::move(f); }
+  void set_container_hooks(decltype(Hooks::signal_process) signal, decltype(Hooks::container_of) container_of) {
+    hooks_.signal_process = std::move(signal);
+    hooks_.container_of = std::move(container_of);
+  }
   void set_network_hooks(decltype(Hooks::partition_network) cut, decltype(Hooks::heal_network) heal,
                          decltype(Hooks::drop_network) drop, decltype(Hooks::remove_drop_network) undrop) {
     hooks_.partition_network = std::move(cut);
@@ -82,6 +91,8 @@ class FaultInjector {
   void write_file(const std::string& process);
   void event(const std::string& kind, msg::Step step, nlohmann::json detail);
   std::vector<std::string> processes() const;
+  // Sends `sig` to `process` (its pid, or its container through the hook); "" or why it failed.
+  std::string send(const std::string& process, pid_t pid, int sig);
 
   int agents_;
   std::uint64_t seed_;

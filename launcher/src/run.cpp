@@ -19,6 +19,8 @@
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/dds/config.hpp"
 #include "swarm/field/world.hpp"
+#include "swarm/isolation/container.hpp"
+#include "swarm/isolation/cyclone_config.hpp"
 #include "swarm/isolation/netns.hpp"
 #include "swarm/launcher/preflight.hpp"
 #include "swarm/launcher/supervisor.hpp"
@@ -188,6 +190,35 @@ std::string id_ranges(const std::vector<int>& ids) {
   return out;
 }
 
+// What an isolated run cannot do, refused before anything starts.
+void check_isolation(const RunOptions& opts, const scenario::Scenario& sc, const std::string& path) {
+  if (opts.isolation != "none" && opts.isolation != "netns" && opts.isolation != "container")
+    throw std::invalid_argument("--isolation must be none, netns or container, not '" + opts.isolation + "'");
+  if (opts.isolation != "none" && opts.dds_config)
+    throw std::invalid_argument("--isolation " + opts.isolation +
+                                " generates every process's DDS config; it cannot be combined with --dds-config");
+  if (opts.isolation != "container") return;
+  // The run's network is internal: nothing outside it reaches the processes.
+  if (!sc.agents.external.empty())
+    throw scenario::ScenarioError(path, 0, "agents.external",
+                                  "external agents cannot reach a container run's internal network: run without --isolation container");
+  if (sc.observers.count > 0)
+    throw scenario::ScenarioError(path, 0, "observers.count",
+                                  "outside observers cannot reach a container run's internal network: run without --isolation container");
+  const std::string why = isolation::container_unavailable_reason(opts.image, runtime::share_path("deploy/podman/containers.conf"));
+  if (!why.empty()) throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
+}
+
+// RUN_DIR/isolation.json of a container run: the network, each member's container and address.
+void write_container_isolation_json(const isolation::ContainerRun& c, const std::string& image, const std::string& run_dir) {
+  json m = json::array();
+  for (const auto& x : c.members()) m.push_back({{"name", x.name}, {"container", x.netns}, {"address", x.address}});
+  const json j = {{"mode", "container"}, {"prefix", c.prefix()},         {"network", c.network()}, {"subnet", c.subnet()},
+                  {"image", image},      {"state_file", c.state_file()}, {"members", m}};
+  std::ofstream f(fs::path(run_dir) / "isolation.json");
+  f << j.dump(2) << '\n';
+}
+
 }  // namespace
 
 RunOutcome run_scenario(const RunOptions& opts) {
@@ -198,8 +229,13 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const field::World world(sc.world, sc.seed);
   const mission::Referee referee(sc.stop, world.field());
   const int n = sc.agents.count;
+  check_isolation(opts, sc, path);  // before the run folder: a refused run leaves nothing
 
-  const std::string run_dir = opts.out_dir.empty() ? default_run_dir(sc) : opts.out_dir;
+  // (a container run: absolute, the path under which the run folder is mounted in every container)
+  const std::string run_dir = [&] {
+    const std::string d = opts.out_dir.empty() ? default_run_dir(sc) : opts.out_dir;
+    return opts.isolation == "container" ? fs::absolute(d).lexically_normal().string() : d;
+  }();
   // A second run would be appended to the first one's database (the recorder appends, for its own
   // restarts) and mix two runs' steps: refuse before anything starts.
   if (fs::exists(fs::path(run_dir) / "run.db"))
@@ -277,22 +313,54 @@ RunOutcome run_scenario(const RunOptions& opts) {
   }
   // --isolation netns: one network namespace per process (isolation/netns.hpp). The launcher stays
   // in the host's namespace; only its DDS observer joins one of its own ("observer").
-  if (opts.isolation != "none" && opts.isolation != "netns")
-    throw std::invalid_argument("--isolation must be none or netns, not '" + opts.isolation + "'");
-  if (opts.isolation == "netns" && opts.dds_config)
-    throw std::invalid_argument("--isolation netns generates every process's DDS config; it cannot be combined with --dds-config");
+  // --isolation container: one podman container per process (isolation/container.hpp), the
+  // observer in a container of its own that only holds its namespace.
   std::optional<isolation::RunNetwork> netns;
+  std::unique_ptr<isolation::ContainerRun> containers;
+  std::vector<std::pair<std::string, std::string>> member_configs;  // member -> its Cyclone config (isolated runs)
   std::optional<isolation::NetnsGuard> in_observer_netns;
   // A member's generated config (one participant index per namespace), and the run's heartbeat
   // (and a large run's lease).
-  const auto netns_uri = [&netns, timing = dds::timing_fragment(n + 3)](const std::string& member) {
-    return netns->uri_of(member) + "," + timing;
+  const auto netns_uri = [&member_configs, timing = dds::timing_fragment(n + 3)](const std::string& member) {
+    for (const auto& [name, uri] : member_configs)
+      if (name == member) return uri + "," + timing;
+    throw std::out_of_range("no Cyclone config for '" + member + "'");
   };
   if (opts.isolation == "netns") {
     netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
+    member_configs = netns->config_uri;
     log->info("isolation netns: prefix {}, {} namespaces set up in {:.3f} s (state {})", netns->net->prefix(),
               netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
     in_observer_netns.emplace(netns->net->netns_path("observer"));
+  }
+  const std::string containers_conf = runtime::share_path("deploy/podman/containers.conf");
+  if (opts.isolation == "container") {
+    const isolation::ContainerCleanResult cleaned = isolation::clean_container_leftovers(containers_conf);
+    if (!cleaned.removed_containers.empty() || !cleaned.removed_networks.empty())
+      log->warn("removed {} containers and {} podman networks left by a launcher that died", cleaned.removed_containers.size(),
+                cleaned.removed_networks.size());
+    for (const auto& e : cleaned.errors) log->warn("leftover: {}", e);
+    isolation::ContainerOptions co;
+    co.image = opts.image;
+    co.containers_conf = containers_conf;
+    co.run_dir = run_dir;
+    co.workdir = run_dir;
+    containers = isolation::ContainerRun::create(isolation::run_members(n), co);
+    member_configs = isolation::write_member_configs(run_dir, containers->members(), isolation::read_text_file(
+                                                                                          runtime::share_path("deploy/cyclonedds.xml")));
+    write_container_isolation_json(*containers, opts.image, run_dir);
+    log->info("isolation container: network {} ({}), image {}, the observer's container up in {:.3f} s (state {})",
+              containers->network(), containers->subnet(), opts.image, containers->setup_seconds(), containers->state_file());
+    // An image built from other programs than this launcher's runs other code (other trajectories).
+    const std::string built_from = containers->podman({"image", "inspect", "--format",
+                                                        std::string("{{index .Labels \"") + isolation::kProgramsLabel + "\"}}", opts.image})
+                                       .output;
+    if (built_from.substr(0, built_from.find('\n')) != isolation::programs_fingerprint(runtime::executable_dir())) {
+      log->warn("the image {} was not built from the programs in {}", opts.image, runtime::executable_dir());
+      progress.message("! the image " + opts.image + " was not built from the programs in " + runtime::executable_dir() +
+                       ": rebuild it with deploy/podman/build-image.sh --tag " + opts.image);
+    }
+    in_observer_netns.emplace(containers->observer_netns());
   }
   // The observer (and the injector's writers on its participant) must go before the namespaces:
   // Cyclone wakes its receive threads through the participant's own interface, and a participant
@@ -301,7 +369,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // "launcher": the identity of the observer's participant, on which the injector writes its
   // events (fault_injected, ...): the other processes' ingress checks accept them by it.
   {
-    dds::ParticipantOptions po{static_cast<dds_domainid_t>(domain), {}, secured(netns ? netns_uri("observer") : dds_uri, "launcher"),
+    dds::ParticipantOptions po{static_cast<dds_domainid_t>(domain), {}, secured(!member_configs.empty() ? netns_uri("observer") : dds_uri, "launcher"),
                                "launcher", static_cast<std::uint32_t>(n), sc.stop.max_steps};
     po.security = secure ? dds::Security::secure : dds::Security::plain;
     po.naming = naming;
@@ -320,9 +388,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
   for (std::size_t i = 0; i < sc.faults.size(); ++i)
     if (const auto e = faults::validate(sc.faults[i], n))
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
-    else if (sc.faults[i].layer == "network" && !netns)
+    else if (sc.faults[i].layer == "network" && !netns && !containers)
       throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "].layer",
-                                    "a network-layer fault drops packets in the processes' network namespaces: run with --isolation netns");
+                                    "a network-layer fault drops packets in the processes' network namespaces: run with --isolation "
+                                    "netns or --isolation container");
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
   std::optional<FaultInjector> injector_holder;
   injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
@@ -331,27 +400,35 @@ RunOutcome run_scenario(const RunOptions& opts) {
                                                  return it == fault_pids.end() ? std::nullopt
                                                                                : std::optional<pid_t>(it->second);
                                                },
-                                               nullptr, nullptr, nullptr, nullptr, nullptr});
+                                               nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr});
   FaultInjector& injector = *injector_holder;
   runtime::report_rejections(observer.participant(), log, [&](const std::string& detail, msg::Step) {
     injector.report_rejection(json::parse(detail), observer.step());
   });
-  if (netns) {
+  if (netns || containers) {
+    // nft in the members' namespaces: the run's own, or its containers' (looked up each time: a
+    // restarted container has a new one).
+    const auto net = [&]() -> isolation::Network& { return netns ? *netns->net : containers->fault_network(); };
     injector.set_network_hooks(
-        [&](const std::vector<std::string>& a, const std::vector<std::string>& b) { netns->net->partition(a, b); },
-        [&]() -> std::uint64_t {
+        [net](const std::vector<std::string>& a, const std::vector<std::string>& b) { net().partition(a, b); },
+        [net]() -> std::uint64_t {
+          isolation::Network& nw = net();
           std::uint64_t dropped = 0;
-          for (const auto& m : netns->net->members()) dropped += netns->net->dropped_packets(m.name);
-          netns->net->heal();
+          for (const auto& m : nw.members()) dropped += nw.dropped_packets(m.name);
+          nw.heal();
           return dropped;
         },
-        [&](const std::string& process, double fraction) { return netns->net->drop(process, fraction); },
-        [&](const std::string& process, int handle) -> std::uint64_t {
-          const std::uint64_t dropped = netns->net->dropped_packets(process);
-          netns->net->remove_drop(process, handle);
+        [net](const std::string& process, double fraction) { return net().drop(process, fraction); },
+        [net](const std::string& process, int handle) -> std::uint64_t {
+          isolation::Network& nw = net();
+          const std::uint64_t dropped = nw.dropped_packets(process);
+          nw.remove_drop(process, handle);
           return dropped;
         });
   }
+  if (containers)  // kill, pause, resume, restart: podman kill, pause, unpause of the process's container
+    injector.set_container_hooks([&](const std::string& process, int sig) { return containers->signal(process, sig); },
+                                 [&](const std::string& process) { return containers->current_container(process); });
   Supervisor sup;
   const std::string bin = runtime::executable_dir();
   const auto common = [&](std::vector<std::string> argv) {
@@ -364,7 +441,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     if (naming == dds::Naming::ros2) argv.insert(argv.end(), {"--dds-naming", "ros2"});
     return argv;
   };
-  const auto child = [&](const std::string& name, std::vector<std::string> argv) {
+  const auto child = [&](const std::string& name, std::vector<std::string> argv, std::uint32_t incarnation = 0) {
     ChildSpec c;
     c.name = name;
     c.argv = common(std::move(argv));
@@ -372,7 +449,13 @@ RunOutcome run_scenario(const RunOptions& opts) {
     c.stderr_path = opts.quiet || opts.json ? run_dir + "/" + name + ".err" : "";
     c.log_path = run_dir + "/" + name + ".log";
     if (name != "recorder") c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
-    if (netns) {
+    if (containers) {
+      // A foreground `podman run` of the program in the image: it ends with the container.
+      const std::string program = fs::path(c.argv.front()).filename().string();
+      const std::vector<std::string> args(c.argv.begin() + 1, c.argv.end());
+      c.argv = containers->run_argv(name, incarnation, program, args, {"CYCLONEDDS_URI=" + secured(netns_uri(name), name)});
+      c.env = containers->podman_env();
+    } else if (netns) {
       c.netns_path = netns->net->netns_path(name);
       c.env.push_back("CYCLONEDDS_URI=" + secured(netns_uri(name), name));
     } else {
@@ -398,7 +481,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
     logs[rc.name] = rc.log_path;
     fault_pids[rc.name] = recorder_sup.start(rc);
-    const auto ready_deadline = SteadyClock::now() + std::chrono::seconds(10);
+    // (a container's start takes a podman run, longer on a loaded machine)
+    const auto ready_deadline = SteadyClock::now() + std::chrono::seconds(containers ? 30 : 10);
     while (!fs::exists(fs::path(run_dir) / "recorder.ready") && SteadyClock::now() < ready_deadline &&
            !runtime::stop_requested() && recorder_sup.running() > 0)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -416,12 +500,13 @@ RunOutcome run_scenario(const RunOptions& opts) {
   bool interrupted = false, aborted = false, field_done = false, none_started = false;
   std::set<std::string> alive;
   injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
+    if (containers) containers->remove_current(name);  // the killed container (its address is free then)
     if (name == "recorder") {  // reopens run.db and appends
-      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario});
+      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario}, incarnation);
       return fault_pids[name] = recorder_sup.start(rc);
     }
     const std::string id = name.substr(name.find('-') + 1);
-    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)});
+    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)}, incarnation);
     // A restarted process, not a new robot: it resumes where its last pose put it.
     if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
       const Vec3& p = it->second.position;
@@ -577,6 +662,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
     const std::string name = "agent-" + std::to_string(i);
     const json rep = read_json_file(fs::path(run_dir) / (name + ".report.json"));
     json a = {{"id", i}, {"pid", pids[name]}};
+    if (containers) a["container"] = containers->current_container(name);
     msg::Pose p;
     p.agent_id = static_cast<msg::AgentId>(i);
     bool have = false;
@@ -705,6 +791,15 @@ RunOutcome run_scenario(const RunOptions& opts) {
     summary["isolation"].update({{"prefix", netns->net->prefix()}, {"namespaces", netns->net->members().size() + 1},
                                  {"setup_s", netns->net->setup_seconds()}, {"teardown_s", netns->net->teardown_seconds()}});
     log->info("isolation netns: torn down in {:.3f} s", netns->net->teardown_seconds());
+  }
+  if (containers) {  // every container has ended (the observer's last, after its participant)
+    const std::vector<std::string> left = containers->teardown();
+    for (const auto& what : left) summary["process_failures"].push_back(what + " (swarm clean)");
+    summary["isolation"].update({{"prefix", containers->prefix()}, {"network", containers->network()},
+                                 {"subnet", containers->subnet()}, {"image", opts.image},
+                                 {"containers", containers->members().size()}, {"setup_s", containers->setup_seconds()},
+                                 {"teardown_s", containers->teardown_seconds()}});
+    log->info("isolation container: torn down in {:.3f} s", containers->teardown_seconds());
   }
   {
     std::ofstream f(fs::path(run_dir) / "summary.json");

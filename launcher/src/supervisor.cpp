@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarm/isolation/command.hpp"
+
 namespace swarm::launcher {
 
 std::string ChildExit::describe() const {
@@ -37,14 +39,7 @@ pid_t Supervisor::start(const ChildSpec& spec) {
   std::vector<std::string> env_s;
   std::vector<char*> envp;
   if (!spec.env.empty()) {
-    for (char** e = environ; *e; ++e) {
-      const std::string kv = *e;
-      const std::string key = kv.substr(0, kv.find('='));
-      bool overridden = false;
-      for (const auto& o : spec.env) overridden = overridden || o.substr(0, o.find('=')) == key;
-      if (!overridden) env_s.push_back(kv);
-    }
-    for (const auto& o : spec.env) env_s.push_back(o);
+    env_s = isolation::environment_with(spec.env);
     for (auto& kv : env_s) envp.push_back(kv.data());
     envp.push_back(nullptr);
   }

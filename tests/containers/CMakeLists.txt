@@ -1,11 +1,13 @@
 # containers: one container per process under podman, for real (label container: root, podman,
-# podman-compose, debootstrap, netavark; deploy/install-deps.sh). Builds the image from this
-# build (the debootstrap base is cached between runs), runs a 5-agent thesis scenario as
-# containers, compares it with the process run, and checks that the host is as before. A few
-# minutes the first time (the base image), under one minute after; deploy/test.sh runs it alone.
+# podman-compose, debootstrap, runc, netavark; deploy/install-deps.sh). Builds the image from this
+# build once (the debootstrap base is cached between runs), runs a 5-agent thesis scenario as
+# containers through `swarm compose` + deploy/podman/run.sh and through `swarm run --isolation
+# container`, a container kill and a network partition beside the process fault runs, Ctrl-C and a
+# killed launcher + `swarm clean`, and checks each time that the host is as before. A few minutes
+# (more the first time: the base image); deploy/test.sh runs it alone.
 swarm_add_test(container_tests
-  SOURCES container_run_test.cpp
-  LIBS swarm_isolation nlohmann_json::nlohmann_json
+  SOURCES container_run_test.cpp container_launcher_test.cpp
+  LIBS swarm_isolation swarm_recorder nlohmann_json::nlohmann_json
   LABELS container
-  TIMEOUT 1200)
+  TIMEOUT 1500)
 add_dependencies(container_tests swarm swarm-agent swarm-field-service swarm-recorder swarm-coordinator)

@@ -9,12 +9,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <fstream>
-#include <set>
 
-#include "../integration/swarm_process.hpp"
-#include "swarm/isolation/command.hpp"
+#include "podman_host.hpp"
 
 using namespace swarm::testing;
 using namespace std::chrono_literals;
@@ -23,97 +20,37 @@ using swarm::isolation::run_command;
 
 namespace {
 
-const std::string kPodmanDir = std::string(SWARM_SOURCE_DIR) + "/deploy/podman";
-
-// Lines of a command's output, sorted (podman's listings).
-std::set<std::string> lines_of(const std::string& tool, const std::vector<std::string>& args) {
-  std::set<std::string> out;
-  std::istringstream in(run_command(tool, args).output);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.insert(line);
-  return out;
-}
-
-// What a run may change on the host and must put back.
-struct Host {
-  std::string ip_forward;
-  std::string ruleset;
-  std::set<std::string> containers, networks, images;
-  static Host take() {
-    Host h;
-    h.ip_forward = run_command("sysctl", {"-n", "net.ipv4.ip_forward"}).output;
-    h.ruleset = run_command("nft", {"list", "ruleset"}).output;
-    h.containers = lines_of("podman", {"ps", "-a", "--format", "{{.Names}}"});
-    h.networks = lines_of("podman", {"network", "ls", "--format", "{{.Name}}"});
-    // The debootstrap base is the image cache, kept on purpose (build-image.sh); every other
-    // image counts.
-    for (const auto& i : lines_of("podman", {"images", "-a", "--format", "{{.Repository}}:{{.Tag}} {{.ID}}"}))
-      if (i.rfind("localhost/swarm-base:", 0) != 0) h.images.insert(i);
-    return h;
-  }
-};
-
-// The last line of a script's stdout as JSON (its --json object), or a discarded value.
-json last_json_line(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return json::parse(last, nullptr, false);
-}
-
-std::vector<std::vector<double>> trajectory(const std::string& run_dir, int agent) {
-  const json rep = read_json(run_dir + "/agent-" + std::to_string(agent) + ".report.json");
-  std::vector<std::vector<double>> t;
-  for (const auto& p : rep["trajectory"]) t.push_back(p.get<std::vector<double>>());
-  return t;
-}
+// The image of this build, for every test of this program (podman_host.hpp).
+[[maybe_unused]] const ::testing::Environment* const kImage = ::testing::AddGlobalTestEnvironment(new PodmanImage);
 
 class ContainerRun : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ASSERT_EQ(::geteuid(), 0u) << "the container tests run podman as root (sudo ctest -L container)";
-    for (const char* tool : {"podman", "podman-compose", "debootstrap", "nft", "sysctl"})
-      ASSERT_FALSE(swarm::isolation::find_tool(tool).empty()) << tool << " is not installed: bash deploy/install-deps.sh";
-    // Every podman command of the test reads the shipped settings, as the scripts do.
-    ::setenv("CONTAINERS_CONF", (kPodmanDir + "/containers.conf").c_str(), 1);
-    before_ = Host::take();
-  }
+  void SetUp() override { before_ = Host::take(); }
   // What a failed or timed-out run (run.sh killed before its own clean-up) would leave: the
-  // project's containers, its network, the image, ip_forward. Nothing when run.sh cleaned up.
+  // project's containers, its network, ip_forward. Nothing when run.sh cleaned up.
   void TearDown() override {
     if (project_.empty()) return;
     for (const auto& c : lines_of("podman", {"ps", "-a", "--format", "{{.Names}}", "--filter", "label=io.podman.compose.project=" + project_}))
       run_command("podman", {"rm", "-f", c});
     run_command("podman", {"network", "rm", "-f", project_});
-    if (!image_.empty()) run_command("podman", {"rmi", "-f", image_});
     run_command("sysctl", {"-q", "-w", "net.ipv4.ip_forward=" + before_.ip_forward.substr(0, before_.ip_forward.find('\n'))});
   }
-  std::string project_, image_;
+  std::string project_;
   Host before_;
 };
 
 }  // namespace
 
-TEST_F(ContainerRun, ALockStepThesisRunAsContainersConvergesWithTheProcessRunsTrajectoriesAndLeavesTheHostAsItWas) {
+TEST_F(ContainerRun, AComposeFileUnderPodmanComposeConvergesWithTheProcessRunsTrajectoriesAndLeavesTheHostAsItWas) {
   const std::string dir = fresh_dir("containers");
   std::filesystem::create_directories(dir);
   const std::string tag = "swarm-test-" + std::to_string(::getpid());
   project_ = tag;
 
-  // The image of this build.
-  image_ = "localhost/" + tag + ":latest";
-  Child build = Child::start({kPodmanDir + "/build-image.sh", "--bin-dir", SWARM_BIN_DIR, "--tag", image_, "--json"},
-                             dir + "/build.json");
-  ASSERT_EQ(build.wait(900s), 0) << build.output();
-  const json b = last_json_line(build.output());
-  ASSERT_FALSE(b.is_discarded()) << build.output();
-  std::printf("[ measure ] build-image.sh: base %s (%.1f s), image %.1f s, %.0f MB (base %.0f MB)\n",
-              b["base_reused"].get<bool>() ? "reused" : "built", b["base_build_s"].get<double>(),
-              b["image_build_s"].get<double>(), b["image_bytes"].get<double>() / 1e6, b["base_bytes"].get<double>() / 1e6);
+  const std::string image = PodmanImage::tag();
 
   // The compose file, one container per process.
-  Child compose = Child::start({bin("swarm"), "compose", "thesis-6.3.3-p0.90", "-o", dir + "/compose.yaml", "--image", image_,
+  Child compose = Child::start({bin("swarm"), "compose", "thesis-6.3.3-p0.90", "-o", dir + "/compose.yaml", "--image", image,
                                 "--project", tag, "--json"},
                                dir + "/compose.json");
   ASSERT_EQ(compose.wait(60s), 0) << compose.output();
@@ -161,13 +98,6 @@ TEST_F(ContainerRun, ALockStepThesisRunAsContainersConvergesWithTheProcessRunsTr
     EXPECT_EQ(trajectory(run_dir, i), trajectory(dir + "/process", i)) << "agent " << i << ": the containers' trajectory differs";
 
   // Nothing of the run is left.
-  ASSERT_EQ(run_command("podman", {"rmi", image_}).code, 0);
-  image_.clear();
-  const Host after = Host::take();
-  EXPECT_EQ(after.containers, before_.containers) << "containers left";
-  EXPECT_EQ(after.networks, before_.networks) << "networks left";
-  EXPECT_EQ(after.images, before_.images) << "images left";
-  EXPECT_EQ(after.ip_forward, before_.ip_forward) << "net.ipv4.ip_forward not put back";
-  EXPECT_EQ(after.ruleset, before_.ruleset) << "the host's nft ruleset changed";
+  expect_host_as_before(before_);
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }

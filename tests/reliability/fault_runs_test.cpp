@@ -62,17 +62,6 @@ std::int64_t count(const std::string& dir, const std::string& sql) {
   return recorder::scalar(db.handle(), sql);
 }
 
-std::vector<std::string> group_changes(const json& summary) {
-  std::vector<std::string> out;
-  for (const auto& g : summary["groups"])
-    for (const auto& c : g["changes"]) out.push_back(c.get<std::string>());
-  return out;
-}
-
-bool any_contains(const std::vector<std::string>& v, const std::string& needle) {
-  return std::any_of(v.begin(), v.end(), [&](const std::string& s) { return s.find(needle) != std::string::npos; });
-}
-
 }  // namespace
 
 TEST(FaultRuns, KillingAGroupMemberMidCooperationLeavesTheGroupOfFourAndTheMissionCompletes) {

@@ -9,13 +9,27 @@
 //               waiting for a dead agent, or paused)
 #include <algorithm>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
 
 namespace swarm::testing {
+
+// Every group's changes in a run's summary ("lease expired for [4]", ...), in order.
+inline std::vector<std::string> group_changes(const nlohmann::json& summary) {
+  std::vector<std::string> out;
+  for (const auto& g : summary["groups"])
+    for (const auto& c : g["changes"]) out.push_back(c.get<std::string>());
+  return out;
+}
+
+inline bool any_contains(const std::vector<std::string>& v, const std::string& needle) {
+  return std::any_of(v.begin(), v.end(), [&](const std::string& s) { return s.find(needle) != std::string::npos; });
+}
 
 struct Recovery {
   std::string fault;            // the fault_injected event's description

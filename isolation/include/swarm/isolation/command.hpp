@@ -1,5 +1,5 @@
 #pragma once
-// Runs `ip` and `nft` (no shell): argv in, exit code and combined output out, optionally inside a
+// Runs `ip`, `nft` and `podman` (no shell): argv in, exit code and combined output out, optionally inside a
 // network namespace (setns in the child before exec). Each command gets its own process group and
 // a default signal mask, so a second Ctrl-C at the terminal cannot cut a teardown short.
 #include <string>
@@ -15,9 +15,14 @@ struct CommandResult {
 
 // `tool` is a bare name ("ip", "nft") looked up in /usr/sbin, /sbin, /usr/bin, /bin, then PATH.
 // `input` is written to the command's stdin (e.g. for `ip -batch -` or `nft -f -`).
-// `netns_path` (e.g. /run/netns/NAME): run the command inside that network namespace.
+// `netns_path` (e.g. /run/netns/NAME, or /proc/PID/ns/net of a container): run the command inside
+// that network namespace. `env`: "NAME=VALUE" set for the command only (e.g. podman's
+// CONTAINERS_CONF), on top of this process's environment.
 CommandResult run_command(const std::string& tool, const std::vector<std::string>& args, const std::string& input = {},
-                          const std::string& netns_path = {});
+                          const std::string& netns_path = {}, const std::vector<std::string>& env = {});
+
+// This process's environment with `overrides` ("NAME=VALUE") set: for execve.
+std::vector<std::string> environment_with(const std::vector<std::string>& overrides);
 
 // The full path of a tool, or "" when it is not installed.
 std::string find_tool(const std::string& tool);

@@ -26,6 +26,9 @@ struct Member {
   std::string netns;    // its namespace: <prefix>-<name>
   std::string address;  // its address on the run's subnet
   std::string port;     // its veth end in the switch namespace ("v3")
+  // Where its namespace is, when not /run/netns/<netns>: /proc/PID/ns/net of a container
+  // (Network::view; a restarted container has a new one).
+  std::string netns_file;
 };
 
 struct NetworkOptions {
@@ -50,6 +53,11 @@ class Network {
   // Opens the network of a running launcher from its state file, without owning it (no
   // teardown at destruction): for `swarm fault` on a live run.
   static std::unique_ptr<Network> attach(const std::string& state_file);
+  // The members of a network made by someone else (podman's, for --isolation container), for
+  // the nft faults only: no state file, no teardown. Each member's `netns_file` names its
+  // namespace.
+  static std::unique_ptr<Network> view(std::string prefix, std::vector<Member> members);
+  void set_netns_file(const std::string& name, const std::string& path);
   ~Network();  // an owning Network tears itself down
   Network(const Network&) = delete;
   Network& operator=(const Network&) = delete;
@@ -63,7 +71,10 @@ class Network {
   const std::string& switch_netns() const { return switch_ns_; }
   const std::vector<Member>& members() const { return members_; }
   const Member& member(const std::string& name) const;  // throws std::out_of_range
-  std::string netns_path(const std::string& name) const { return "/run/netns/" + member(name).netns; }
+  std::string netns_path(const std::string& name) const {
+    const Member& m = member(name);
+    return m.netns_file.empty() ? "/run/netns/" + m.netns : m.netns_file;
+  }
   std::vector<std::string> addresses() const;
   const std::string& state_file() const { return state_file_; }
   double setup_seconds() const { return setup_s_; }
@@ -146,6 +157,12 @@ struct RunNetwork {
   std::vector<std::pair<std::string, std::string>> config_uri;  // member -> file://RUN_DIR/dds/<member>.xml
   std::string uri_of(const std::string& member) const;
 };
+
+// Writes each member's Cyclone config into RUN_DIR/dds/<member>.xml: `base_xml` (deploy/cyclonedds.xml)
+// bound to eth0 with every member's address as a unicast peer. Returns member -> file:// URI.
+std::vector<std::pair<std::string, std::string>> write_member_configs(const std::string& run_dir,
+                                                                     const std::vector<Member>& members,
+                                                                     const std::string& base_xml);
 
 // Creates the network of a run (clean_leftovers() first) and writes each member's Cyclone
 // config (peers: every member's address) into RUN_DIR/dds/. `base_config` is deploy/cyclonedds.xml.

@@ -29,7 +29,10 @@ struct RunOptions {
   // "none": every process in the host's network namespace, DDS on loopback (the default).
   // "netns": every process (and the launcher's observer) in a network namespace of its own,
   // joined by a bridge, each with a generated Cyclone config (isolation/, docs/DEPLOYMENT.md).
+  // "container": every process (and the observer) in a podman container of its own on an internal
+  // podman network made for the run, from `image` (deploy/podman/build-image.sh).
   std::string isolation = "none";
+  std::string image = "localhost/swarm:latest";
   // --secure: DDS Security with credentials made for this run in RUN_DIR/security (as the
   // scenario's `security: secure`; docs/SECURITY.md, "Secure mode").
   bool secure = false;
