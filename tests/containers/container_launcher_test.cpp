@@ -34,6 +34,7 @@ SwarmRun swarm_run(const std::string& scenario, const std::string& dir, const st
                    std::chrono::seconds timeout = 300s) {
   SwarmRun r;
   r.dir = dir;
+  std::filesystem::create_directories(std::filesystem::path(dir).parent_path());  // (for DIR.stdout)
   std::vector<std::string> argv{bin("swarm"), "run", scenario, "--json", "--quiet", "--out", dir};
   argv.insert(argv.end(), extra.begin(), extra.end());
   Child c = Child::start(argv, dir + ".stdout");
