@@ -269,11 +269,19 @@ Network& ContainerRun::fault_network() {
     args.push_back(current_container(m.name));
     member_of[current_container(m.name)] = m.name;
   }
+  running_.clear();
   for (const auto& l : lines(podman(args).output)) {  // (a removed container is an error; the others print)
     std::istringstream s(l);
     std::string name, pid;
-    if (s >> name >> pid && member_of.count(name) && pid != "0") view_->set_netns_file(member_of[name], "/proc/" + pid + "/ns/net");
+    if (s >> name >> pid && member_of.count(name) && pid != "0") {
+      view_->set_netns_file(member_of[name], "/proc/" + pid + "/ns/net");
+      running_.insert(member_of[name]);
+    }
   }
+  // A member without a running container (between a restart's kill and its new start) has no
+  // namespace: never the host's. (No file there: nft fails and says so.)
+  for (const auto& m : members_)
+    if (!running_.count(m.name)) view_->set_netns_file(m.name, "/nonexistent/" + current_container(m.name));
   return *view_;
 }
 

@@ -410,7 +410,16 @@ RunOutcome run_scenario(const RunOptions& opts) {
     // restarted container has a new one).
     const auto net = [&]() -> isolation::Network& { return netns ? *netns->net : containers->fault_network(); };
     injector.set_network_hooks(
-        [net](const std::vector<std::string>& a, const std::vector<std::string>& b) { net().partition(a, b); },
+        [net, &containers](const std::vector<std::string>& a, const std::vector<std::string>& b) {
+          isolation::Network& nw = net();
+          if (!containers) return nw.partition(a, b);
+          // A container that is not running (a restart in progress) has nothing to cut.
+          const auto running = [&](std::vector<std::string> v) {
+            std::erase_if(v, [&](const std::string& m) { return !containers->in_fault_network(m); });
+            return v;
+          };
+          nw.partition(running(a), running(b));
+        },
         [net]() -> std::uint64_t {
           isolation::Network& nw = net();
           std::uint64_t dropped = 0;

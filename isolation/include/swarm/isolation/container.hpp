@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,8 @@ class ContainerRun {
   // The members as a Network for nft partitions and drops inside the containers' namespaces, the
   // namespaces looked up now (a restarted container has a new one).
   Network& fault_network();
+  // Whether `member`'s container was running at the last fault_network().
+  bool in_fault_network(const std::string& member) const { return running_.count(member) > 0; }
 
  private:
   ContainerRun() = default;
@@ -116,6 +119,7 @@ class ContainerRun {
   std::string ip_forward_before_;
   std::string observer_netns_;
   std::unique_ptr<Network> view_;
+  std::set<std::string> running_;  // members whose container runs (fault_network)
   bool torn_down_ = false;
   double setup_s_ = 0, teardown_s_ = 0;
 };
