@@ -42,7 +42,6 @@ std::string pack_mode_refusal(const faults::Fault& f, bool packed) {
            "share their process's fault rules); run without --agents-per-process";
   return {};
 }
-
 FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std::uint64_t seed, std::string run_dir,
                              dds::Participant& participant, std::shared_ptr<spdlog::logger> log, Hooks hooks)
     : agents_(agents),
@@ -54,8 +53,8 @@ FaultInjector::FaultInjector(std::vector<faults::Fault> planned, int agents, std
       report_(participant),
       schedule_(planned) {
   fs::create_directories(fs::path(run_dir_) / "faults");
-  fs::create_directories(fs::path(run_dir_) / "control");
   if (hooks_.pack_of) fs::create_directories(fs::path(run_dir_) / "control" / "halt");
+  fs::create_directories(fs::path(run_dir_) / "control");
   write_atomically(fs::path(run_dir_) / "control" / "launcher.json",
                    json{{"pid", ::getpid()}, {"agents", agents_}}.dump() + "\n");
   // Transport faults at a known step go into the files before anything starts: the processes
@@ -99,10 +98,6 @@ void FaultInjector::write_file(const std::string& process) {
   faults::ProcessFaults& pf = files_[process];
   pf.seed = seed_;
   write_atomically(fault_file(process), faults::to_json(pf).dump(1) + "\n");
-}
-
-void FaultInjector::halt(const std::string& agent, const char* what) {
-  write_atomically(runtime::halt_file(run_dir_, agent), std::string(what) + "\n");
 }
 
 void FaultInjector::event(const std::string& kind, msg::Step step, json detail) {
@@ -178,6 +173,18 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     live_replies_.erase(it);
   };
 
+  // The fault could not be injected: say why, drop its follow-up, answer its command.
+  const auto not_injected = [&](const std::string& why) {
+    json d = detail;
+    d["fault"] = "none";
+    d["planned"] = faults::to_string(f.kind);
+    d["reason"] = why;
+    event("fault_not_injected", step, d);
+    log_->warn("fault not injected: {}: {}", faults::describe(f), why);
+    if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
+    finish_reply(false, why);
+  };
+
   if (f.follow_up) {
     // The end of something that lasts.
     const std::string process = resolved_.count(firing.origin) ? resolved_[firing.origin] : std::string();
@@ -188,7 +195,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       case Kind::Resume: {
         d["fault"] = "resume";
         if (pack_of(process)) halt(process, "run");
-        else if (const auto pid = hooks_.pid_of(process)) ::kill(*pid, SIGCONT);
+        else if (const auto pid = hooks_.pid_of(process)) (void)send(process, *pid, SIGCONT);
         paused_.erase(process);
         log_->info("fault ended: {} resumed", process);
         break;
@@ -277,18 +284,10 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       if (pack) detail["pack"] = *pack;
       if (f.kind == Kind::KillProcess) detail["killed_process"] = process;
       const auto pid = hooks_.pid_of(process);
-      if (!pid) {
-        json d = detail;
-        d["fault"] = "none";
-        d["planned"] = faults::to_string(f.kind);
-        d["reason"] = r.process + " is not running";
-        event("fault_not_injected", step, d);
-        log_->warn("fault not injected: {}: {} is not running", faults::describe(f), r.process);
-        if (follow_up) schedule_.cancel(*follow_up);
-        finish_reply(false, r.process + " is not running");
-        return;
-      }
+      if (!pid) return not_injected(r.process + " is not running");
       detail["pid"] = *pid;
+      if (hooks_.container_of) detail["container"] = hooks_.container_of(process);
+      std::string failed;
       if (pack && f.kind != Kind::KillProcess) {
         // One agent of a pack: its logic stops (or waits), its neighbours go on.
         const bool stop = f.kind == Kind::Kill || f.kind == Kind::Restart;
@@ -301,14 +300,18 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         }
       } else if (f.kind == Kind::Kill || f.kind == Kind::KillProcess || f.kind == Kind::Restart) {
         killed_.insert({process, *pid});
-        ::kill(*pid, SIGKILL);
+        failed = send(process, *pid, SIGKILL);
       } else if (f.kind == Kind::Pause) {
-        ::kill(*pid, SIGSTOP);
-        paused_.insert(r.process);
+        failed = send(process, *pid, SIGSTOP);
+        if (failed.empty()) paused_.insert(r.process);
         detail["duration_s"] = f.duration_s;
       } else {
-        ::kill(*pid, SIGCONT);
+        failed = send(process, *pid, SIGCONT);
         paused_.erase(r.process);
+      }
+      if (!failed.empty()) {  // (a container's podman command failed: the fault did not happen)
+        killed_.erase({process, *pid});
+        return not_injected(failed);
       }
       break;
     }
@@ -317,17 +320,7 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Partition: {
       if (f.layer == "network") {
         // nft in the namespaces: from now, for every packet (not only the cooperation topics).
-        const auto not_injected = [&](const std::string& why) {
-          json d = detail;
-          d["fault"] = "none";
-          d["planned"] = faults::to_string(f.kind);
-          d["reason"] = why;
-          event("fault_not_injected", step, d);
-          log_->warn("fault not injected: {}: {}", faults::describe(f), why);
-          if (const auto follow_up = schedule_.follow_up_of(firing.index)) schedule_.cancel(*follow_up);
-          finish_reply(false, why);
-        };
-        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns");
+        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns or container");
         detail["layer"] = "network";
         detail["from_step"] = step;
         try {
@@ -419,12 +412,22 @@ void FaultInjector::reply(const std::string& reply_path, const json& j) {
   }
 }
 
+void FaultInjector::halt(const std::string& agent, const char* what) {
+  write_atomically(runtime::halt_file(run_dir_, agent), std::string(what) + "\n");
+}
+
+std::string FaultInjector::send(const std::string& process, pid_t pid, int sig) {
+  if (hooks_.signal_process) return hooks_.signal_process(process, sig);
+  (void)::kill(pid, sig);  // (a process that has just ended: its exit is seen as usual)
+  return {};
+}
+
 bool FaultInjector::caused(const ChildExit& e) const { return killed_.count({e.name, e.pid}) > 0; }
 
 void FaultInjector::finish() {
   for (const auto& p : paused_)
     if (pack_of(p)) halt(p, "run");
-    else if (const auto pid = hooks_.pid_of(p)) ::kill(*pid, SIGCONT);
+    else if (const auto pid = hooks_.pid_of(p)) (void)send(p, *pid, SIGCONT);
   paused_.clear();
   for (const auto& [i, path] : live_replies_)
     reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});

@@ -29,6 +29,7 @@ scenario::Scenario load_run_scenario(const RunOptions& opts, const std::string& 
   if (opts.secure || sc.security == scenario::Security::secure)
     refuse("pack mode needs plain mode: secure mode gives each process one identity and its permissions");
   if (opts.isolation == "netns") refuse("pack mode cannot be combined with --isolation netns (a namespace per process)");
+  if (opts.isolation == "container") refuse("pack mode cannot be combined with --isolation container (a container per process)");
   if (!opts.agent_args.empty()) refuse("--agent-arg needs one process per agent");
   for (std::size_t i = 0; i < sc.faults.size(); ++i)
     if (const std::string why = pack_mode_refusal(sc.faults[i], true); !why.empty())
