@@ -140,14 +140,21 @@ TEST_F(ContainerLauncher, AKilledAgentContainerLeavesTheGroupOfFourAsTheKilledPr
   EXPECT_EQ((*kill)["detail"]["process"], "agent-4");
   EXPECT_EQ((*kill)["detail"]["container"], c.summary["isolation"]["prefix"].get<std::string>() + "-agent-4") << "podman kill";
   EXPECT_EQ((*kill)["step"].get<int>(), 120) << "a planned fault holds the world at its step";
-  EXPECT_TRUE(any_contains(group_changes(c.summary), "lease expired for [4]")) << c.summary["groups"].dump(2);
+  // In lock-step the group's lease counts in the world's steps too (docs/GROUP_FORMATION.md, "Time:
+  // lock-step and real time"): the leader removes the dead member once DDS reports it gone (5 s
+  // participant lease) or the world leaves it behind, as in the process run (FaultRuns).
+  const auto lost = [](const json& summary) {
+    const auto changes = group_changes(summary);
+    return any_contains(changes, "member 4 lost") || any_contains(changes, "lease expired for [4]");
+  };
+  EXPECT_TRUE(lost(c.summary)) << c.summary["groups"].dump(2);
 
   const SwarmRun p = swarm_run("fault-kill-member", dir + "/process");
   expect_mission_completed(p);
-  EXPECT_TRUE(any_contains(group_changes(p.summary), "lease expired for [4]"));
+  EXPECT_TRUE(lost(p.summary)) << p.summary["groups"].dump(2);
   const auto rc = recovery_of(c.dir), rp = recovery_of(p.dir);
   ASSERT_TRUE(rc && rp && rc->regroup_s && rc->estimate_s);
-  EXPECT_LT(*rc->regroup_s, 3.0) << "the leader removes the dead member when its lease (0.5 s) expires";
+  EXPECT_LT(*rc->regroup_s, 8.0) << "the leader removes the dead member once DDS or the world has left it behind";
   print_recovery("fault-kill-member as containers", *rc);
   print_recovery("fault-kill-member as processes", *rp);
   std::printf("[ measure ] fault-kill-member: converged at step %d as containers, %d as processes\n",
