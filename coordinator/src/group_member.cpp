@@ -995,16 +995,13 @@ void GroupMember::after_shrink(double now, const std::string& why) {
 void GroupMember::member_tick(double now) {
   auto& g = *group_;
   const double t = protocol_time(now);
-  // Due when either time has moved on by the interval (in lock-step a fast world runs many steps
-  // in one interval of our clock, a stopped one none: the grant must stay fresh in both), but at
-  // most four times an interval of our clock: a world at hundreds of steps a second would
-  // otherwise get a heartbeat per member per step, and a reliable keep-all writer blocks once a
-  // dead reader (not yet declared gone) has left that many unacknowledged (the writes timed out:
-  // FaultRuns.LiveFaultCommands...). A receiver keeps a grant for lease_s of its own clock after
-  // it came (grant_valid), so the step-time stamp may lag.
-  const double since = now - g.last_hb_sent;
-  if (since >= cfg_.heartbeat_interval_s ||
-      (t - last_grant_sent_ >= cfg_.heartbeat_interval_s - 1e-9 && since >= cfg_.heartbeat_interval_s / 4)) {
+  // Due when our clock has moved on by the interval, or (lock-step) the world's time by half a
+  // lease: a stopped world moves no step, and a fast one runs many steps in one interval of our
+  // clock, so the grant must stay fresh in both. Half a lease of step time keeps the stamp of the
+  // last heartbeat before a stall within the lease; one per step (hundreds a second per member)
+  // filled a reliable keep-all writer's history while a killed reader was not yet declared gone,
+  // and the writes timed out (FaultRuns.LiveFaultCommands...).
+  if (now - g.last_hb_sent >= cfg_.heartbeat_interval_s || t - last_grant_sent_ >= cfg_.lease_s / 2 - 1e-9) {
     send_heartbeat(now, without(g.view.members, self_));
     g.last_hb_sent = now;
   }
