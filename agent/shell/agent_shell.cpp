@@ -297,22 +297,40 @@ bool AgentShell::wait_for_peers() {
   if (!forms_groups || o_.incarnation > 0) return true;
   const auto need = static_cast<std::uint32_t>(sc_.agents.count);
   const auto measurement_writers = [&] { return dds_->coop ? dds_->coop->measurements.matched_writers() : need; };
+  // ... and our measurement writer has matched every other agent's reader: discovery is not
+  // symmetric, and a measurement (volatile) written before our writer knows a peer's reader never
+  // reaches that peer, which then waits for it and forces its step (seen: OnePath
+  // thesis_6_4_5_four, "the measurement of step 0 of agent 3").
+  std::uint32_t external_peers = 0;
+  for (const int id : sc_.agents.external) external_peers += static_cast<msg::AgentId>(id) != o_.id;
+  const std::uint32_t readers_needed = need - 1 - std::min(need - 1, external_peers);
+  const std::string self = "agent-" + std::to_string(o_.id);
+  const auto measurement_readers = [&]() -> std::uint32_t {
+    if (!dds_->coop) return readers_needed;
+    std::uint32_t k = 0;
+    for (const auto& who : dds::matched_reader_identities(dds_->measurement_writer.get()))
+      k += who.rfind("agent-", 0) == 0 && who != self;
+    return k;
+  };
   const auto matched = [&] {
-    return std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
+    const std::uint32_t m = std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
+    return m >= need && measurement_readers() >= readers_needed ? need : std::min(m, need - 1);
   };
   const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
   while (matched() < need) {
     if (runtime::stop_requested() || halted()) return false;
     if (Clock::now() >= deadline) {
-      log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers; starting anyway",
-                 kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers());
+      log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
+                 "measurement readers; starting anyway",
+                 kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
+                 measurement_readers(), readers_needed);
       return true;
     }
     dds_->waitset.wait(std::chrono::milliseconds(10));
     take_inputs();
     dds_->groups.poll(runtime::wall_seconds(), 0);
   }
-  log_->debug("matched every agent's group, pose and measurement writers after {:.3f} s", now_s());
+  log_->debug("matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s", now_s());
   return true;
 }
 

@@ -110,6 +110,24 @@ std::set<std::string> matched_reader_guids(dds_entity_t writer) {
   return out;
 }
 
+std::set<std::string> matched_reader_identities(dds_entity_t writer) {
+  std::set<std::string> out;
+  dds_instance_handle_t handles[256];
+  const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 256);
+  for (dds_return_t i = 0; i < n && i < 256; ++i) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, handles[i]);
+    if (!e) continue;
+    void* data = nullptr;
+    size_t size = 0;
+    std::string identity;
+    if (e->qos && dds_qget_userdata(e->qos, &data, &size) && data) identity.assign(static_cast<const char*>(data), size);
+    dds_free(data);
+    out.insert(identity);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return out;
+}
+
 ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours, const std::string& whose) {
   ObserversStatus st;
   std::set<std::string> own;

@@ -55,6 +55,9 @@ bool partitions_match(const std::vector<std::string>& partitions, const std::str
 
 // The GUIDs (hex) of the readers that `writer` has matched.
 std::set<std::string> matched_reader_guids(dds_entity_t writer);
+// The identities (USER_DATA, "" for none) of the readers that `writer` has matched, local ones
+// included.
+std::set<std::string> matched_reader_identities(dds_entity_t writer);
 
 // One of our writers that outside observers may read: its topic, its partition ("" = default).
 struct ObservedWriter {
