@@ -35,15 +35,19 @@ int main(int argc, char** argv) {
   runtime::ProcessFlags flags;
   CLI::Option_group* which = app.add_option_group("agent", "which agent(s) this process runs: exactly one of");
   which->add_option("--id", id, "this agent's id, 0..agents-1");
-  which->add_option("--ids", ids, "I,J,...: run these agents in this one process (pack mode; their scripted requests for "
-                                  "help come from the scenario's `script:`)")
+  which
+      ->add_option("--ids", ids,
+                   "I,J,...: run these agents in this one process (pack mode; their scripted requests for "
+                   "help come from the scenario's `script:`)")
       ->delimiter(',');
   which->require_option(1);
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (overrides the scenario)");
   app.add_option("--incarnation", incarnation, "restart count of this agent (fault runs)")->capture_default_str();
-  app.add_option("--world-timeout", world_timeout, "seconds without the field service's clock before giving up, from the world's first step on (before it: this or 90 s, whichever is longer, for the start-up of a large swarm)")
+  app.add_option(
+         "--world-timeout", world_timeout,
+         "seconds without the field service's clock before giving up, from the world's first step on (before it: this or 90 s, whichever is longer, for the start-up of a large swarm)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,

@@ -47,7 +47,8 @@ void BM_KalmanUpdate(benchmark::State& state) {
 
 void BM_HinfUpdate(benchmark::State& state) {
   Fixture fx(static_cast<int>(state.range(0)));
-  swarm::core::CooperativeHinf<2> hf(Model2::State::Zero(), 0.01 * Model2::Cov::Identity(), 3.0, Model2::Cov::Identity());
+  swarm::core::CooperativeHinf<2> hf(Model2::State::Zero(), 0.01 * Model2::Cov::Identity(), 3.0,
+                                     Model2::Cov::Identity());
   run_updates(state, hf, fx);
 }
 

@@ -24,9 +24,9 @@
 // The DDS configuration is CYCLONEDDS_URI (swarm bench exports the shipped loopback-only file).
 #include <dds/dds.h>
 
-#include "swarm/core/quantile.hpp"
 #include <signal.h>
 #include <unistd.h>
+#include "swarm/core/quantile.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -88,20 +88,30 @@ struct Args {
 Args parse(int argc, char** argv) {
   Args a;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: swarm-bench-raw ping|pong|mesh|world|agent --domain D [--count K] [--n N --id I --ready-file F] [--rate-hz R]\n");
+    std::fprintf(
+        stderr,
+        "usage: swarm-bench-raw ping|pong|mesh|world|agent --domain D [--count K] [--n N --id I --ready-file F] [--rate-hz R]\n");
     std::exit(2);
   }
   a.mode = argv[1];
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--domain") a.domain = std::atoi(v.c_str());
-    else if (k == "--count") a.count = std::atoi(v.c_str());
-    else if (k == "--warmup") a.warmup = std::atoi(v.c_str());
-    else if (k == "--n") a.n = std::atoi(v.c_str());
-    else if (k == "--id") a.id = std::atoi(v.c_str());
-    else if (k == "--ready-file") a.ready_file = v;
-    else if (k == "--rate-hz") a.rate_hz = std::atof(v.c_str());
-    else if (k == "--delay-ms") a.delay_ms = std::atof(v.c_str());
+    if (k == "--domain")
+      a.domain = std::atoi(v.c_str());
+    else if (k == "--count")
+      a.count = std::atoi(v.c_str());
+    else if (k == "--warmup")
+      a.warmup = std::atoi(v.c_str());
+    else if (k == "--n")
+      a.n = std::atoi(v.c_str());
+    else if (k == "--id")
+      a.id = std::atoi(v.c_str());
+    else if (k == "--ready-file")
+      a.ready_file = v;
+    else if (k == "--rate-hz")
+      a.rate_hz = std::atof(v.c_str());
+    else if (k == "--delay-ms")
+      a.delay_ms = std::atof(v.c_str());
     else {
       std::fprintf(stderr, "swarm-bench-raw: unknown option %s\n", k.c_str());
       std::exit(2);
@@ -193,16 +203,18 @@ int run_ping(const Args& a) {
         if (info[0].valid_data && r.step == pose.step) got = true;
     }
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    if (!got) ++lost;
+    if (!got)
+      ++lost;
     else if (k >= a.warmup) {
       rtt.push_back(us);
       err.push_back(std::abs(us - a.delay_ms * 1000.0));
     }
   }
   const auto pct = [](const std::vector<double>& v, double p) { return swarm::core::quantile(v, p).value_or(0.0); };
-  std::printf("{\"median_us\": %.2f, \"p99_us\": %.2f, \"abs_error_p50_us\": %.2f, \"abs_error_p99_us\": %.2f, "
-              "\"samples\": %zu, \"lost\": %d, \"rss_mb\": %.2f}\n",
-              pct(rtt, 0.5), pct(rtt, 0.99), pct(err, 0.5), pct(err, 0.99), rtt.size(), lost, rss_mb());
+  std::printf(
+      "{\"median_us\": %.2f, \"p99_us\": %.2f, \"abs_error_p50_us\": %.2f, \"abs_error_p99_us\": %.2f, "
+      "\"samples\": %zu, \"lost\": %d, \"rss_mb\": %.2f}\n",
+      pct(rtt, 0.5), pct(rtt, 0.99), pct(err, 0.5), pct(err, 0.99), rtt.size(), lost, rss_mb());
   dds_delete(pp);
   return rtt.empty() ? 1 : 0;
 }
@@ -258,8 +270,10 @@ Tick open_tick_topics(int domain, bool world) {
   dds_qos_t* vol = make_qos(false);
   const dds_entity_t ttick = ok(dds_create_topic(t.pp, &swarm_msg_Pose_desc, "bench/tick", tl, nullptr), "topic");
   const dds_entity_t tpose = ok(dds_create_topic(t.pp, &swarm_msg_Pose_desc, "bench/step", vol, nullptr), "topic");
-  t.ticks = world ? ok(dds_create_writer(t.pp, ttick, tl, nullptr), "writer") : ok(dds_create_reader(t.pp, ttick, tl, nullptr), "reader");
-  t.poses = world ? ok(dds_create_reader(t.pp, tpose, vol, nullptr), "reader") : ok(dds_create_writer(t.pp, tpose, vol, nullptr), "writer");
+  t.ticks = world ? ok(dds_create_writer(t.pp, ttick, tl, nullptr), "writer")
+                  : ok(dds_create_reader(t.pp, ttick, tl, nullptr), "reader");
+  t.poses = world ? ok(dds_create_reader(t.pp, tpose, vol, nullptr), "reader")
+                  : ok(dds_create_writer(t.pp, tpose, vol, nullptr), "writer");
   dds_delete_qos(tl);
   dds_delete_qos(vol);
   t.ws = ok(dds_create_waitset(t.pp), "waitset");
@@ -335,7 +349,8 @@ int run_world(const Args& a) {
       }
     }
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("{\"steps_per_s\": %.2f, \"steps\": %d, \"agents\": %d, \"rss_mb\": %.2f}\n", (k - 1) / s, k - 1, a.n, rss_mb());
+    std::printf("{\"steps_per_s\": %.2f, \"steps\": %d, \"agents\": %d, \"rss_mb\": %.2f}\n", (k - 1) / s, k - 1, a.n,
+                rss_mb());
   } else {  // wall clock: a tick every period, whoever is late
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.rate_hz));
     long misses = 0, judged = 0;
@@ -353,8 +368,9 @@ int run_world(const Args& a) {
       judged += a.n;
       misses += a.n - static_cast<long>(got.size());
     }
-    std::printf("{\"agent_steps\": %ld, \"misses\": %ld, \"misses_per_10k\": %.2f, \"agents\": %d, \"rate_hz\": %.1f}\n", judged,
-                misses, judged ? 1e4 * static_cast<double>(misses) / static_cast<double>(judged) : 0.0, a.n, a.rate_hz);
+    std::printf(
+        "{\"agent_steps\": %ld, \"misses\": %ld, \"misses_per_10k\": %.2f, \"agents\": %d, \"rate_hz\": %.1f}\n",
+        judged, misses, judged ? 1e4 * static_cast<double>(misses) / static_cast<double>(judged) : 0.0, a.n, a.rate_hz);
   }
   dds_delete(t.pp);
   return 0;

@@ -25,11 +25,16 @@ void add_bench(CLI::App& app, int& exit_code) {
       "RSS per agent of 128 agents at 1 and 16 per process and of 1,000 agents at 16 and 40 per process.\n"
       "The whole bench takes several minutes; --quick runs a small subset (CI).\n"
       "Every run's folder is kept under --out. Exit code: 0 done, 1 a benchmark could not run, 130 interrupted.");
-  cmd->add_flag("--quick", opts->quick, "a small subset in about a minute: (a), (b) at 1 ms, (c)/(e) with 3 and 16 agents, (d) with 8, (h) 16 agents 8 per process");
+  cmd->add_flag(
+      "--quick", opts->quick,
+      "a small subset in about a minute: (a), (b) at 1 ms, (c)/(e) with 3 and 16 agents, (d) with 8, (h) 16 agents 8 per process");
   cmd->add_flag("--json", *json, "print exactly one JSON object on stdout (progress goes to stderr)");
   cmd->add_option("--out", opts->out_dir, "folder of the bench's runs (default: runs/bench-<date>-<time>)");
-  cmd->add_option("--only", *only, "run only these (repeatable): roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack")
-      ->check(CLI::IsMember({"roundtrip", "latency", "lockstep", "wallclock", "startup", "formation", "secure", "pack"}));
+  cmd->add_option(
+         "--only", *only,
+         "run only these (repeatable): roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack")
+      ->check(
+          CLI::IsMember({"roundtrip", "latency", "lockstep", "wallclock", "startup", "formation", "secure", "pack"}));
   cmd->callback([opts, json, only, &exit_code] {
     exit_code = guarded([&] {
       opts->only = std::set<std::string>(only->begin(), only->end());

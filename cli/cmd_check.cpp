@@ -32,37 +32,41 @@ void add_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print {violations, by_kind, list} as one JSON object");
   cmd->callback([o, &exit_code] {
-    exit_code = guarded([&] {
-      const check::Judgement j = check::judge_run(o->run);
-      const auto& v = j.violations;
-      if (o->json) {
-        std::cout << check::to_json(j).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
-      } else {
-        for (const auto& p : j.integrity.problems) std::cout << "database: " << p << "\n";
-        std::map<std::string, std::size_t> shown;
-        for (const auto& x : v)
-          if (o->max_per_kind == 0 || shown[x.kind]++ < o->max_per_kind)
-            std::cout << x.kind << ": " << x.message << "\n";
-        for (const auto& [kind, n] : shown)
-          if (o->max_per_kind != 0 && n > o->max_per_kind)
-            std::cout << kind << ": ... and " << (n - o->max_per_kind) << " more\n";
-        if (!j.rejected.empty()) {
-          // Samples the processes' ingress checks dropped (docs/SECURITY.md): not violations of
-          // the run's invariants, but samples that never reached it.
-          std::uint64_t total = 0;
-          for (const auto& r : j.rejected) total += r.count;
-          std::cout << "rejected samples: " << total << "\n";
-          for (const auto& r : j.rejected)
-            std::cout << "  " << r.count << " " << r.topic << " by "
-                      << nlohmann::json(r.writer).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << ": "
-                      << r.reason << " (rejected by " << r.process << ")\n";
-        }
-        std::cout << (v.empty() ? "no invariant violations" : std::to_string(v.size()) + " invariant violations")
-                  << (j.integrity.finished ? "" : " in the steps recorded; the run is incomplete, the rest was not checked")
-                  << std::endl;
-      }
-      return v.empty() && j.integrity.finished ? runtime::kExitOk : runtime::kExitFailure;
-    }, o->json);
+    exit_code = guarded(
+        [&] {
+          const check::Judgement j = check::judge_run(o->run);
+          const auto& v = j.violations;
+          if (o->json) {
+            std::cout << check::to_json(j).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+          } else {
+            for (const auto& p : j.integrity.problems) std::cout << "database: " << p << "\n";
+            std::map<std::string, std::size_t> shown;
+            for (const auto& x : v)
+              if (o->max_per_kind == 0 || shown[x.kind]++ < o->max_per_kind)
+                std::cout << x.kind << ": " << x.message << "\n";
+            for (const auto& [kind, n] : shown)
+              if (o->max_per_kind != 0 && n > o->max_per_kind)
+                std::cout << kind << ": ... and " << (n - o->max_per_kind) << " more\n";
+            if (!j.rejected.empty()) {
+              // Samples the processes' ingress checks dropped (docs/SECURITY.md): not violations of
+              // the run's invariants, but samples that never reached it.
+              std::uint64_t total = 0;
+              for (const auto& r : j.rejected) total += r.count;
+              std::cout << "rejected samples: " << total << "\n";
+              for (const auto& r : j.rejected)
+                std::cout << "  " << r.count << " " << r.topic << " by "
+                          << nlohmann::json(r.writer).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+                          << ": " << r.reason << " (rejected by " << r.process << ")\n";
+            }
+            std::cout << (v.empty() ? "no invariant violations" : std::to_string(v.size()) + " invariant violations")
+                      << (j.integrity.finished
+                              ? ""
+                              : " in the steps recorded; the run is incomplete, the rest was not checked")
+                      << std::endl;
+          }
+          return v.empty() && j.integrity.finished ? runtime::kExitOk : runtime::kExitFailure;
+        },
+        o->json);
   });
 }
 

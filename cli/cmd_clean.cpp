@@ -26,35 +26,52 @@ void add_clean(CLI::App& app, int& exit_code) {
       "clean",
       "Remove the leftovers of `swarm run --isolation netns` runs whose launcher died: their network\n"
       "namespaces (the veth pairs, the bridge and every nft rule live inside them and go with them) and\n"
-      "their state files (" + isolation::default_state_dir() + "/<prefix>.json); and of `--isolation container`\n"
-      "runs: their containers and podman network (label " + isolation::kRunLabel + "=<prefix>), net.ipv4.ip_forward as it\n"
-      "was before the run, and their state files (" + isolation::default_container_state_dir() + "/<prefix>.json).\n"
-      "Runs whose launcher is alive are left alone. A later `swarm run` does the same before it starts\n"
-      "(a container run: for containers). Needs root.\n"
-      "Exit code: 0 nothing left, 1 something could not be removed, 2 not root.");
-  cmd->add_flag("--json", o->json,
-                "print one JSON object: removed namespaces, containers, networks and state files, live runs kept, errors");
+      "their state files (" +
+          isolation::default_state_dir() +
+          "/<prefix>.json); and of `--isolation container`\n"
+          "runs: their containers and podman network (label " +
+          isolation::kRunLabel +
+          "=<prefix>), net.ipv4.ip_forward as it\n"
+          "was before the run, and their state files (" +
+          isolation::default_container_state_dir() +
+          "/<prefix>.json).\n"
+          "Runs whose launcher is alive are left alone. A later `swarm run` does the same before it starts\n"
+          "(a container run: for containers). Needs root.\n"
+          "Exit code: 0 nothing left, 1 something could not be removed, 2 not root.");
+  cmd->add_flag(
+      "--json", o->json,
+      "print one JSON object: removed namespaces, containers, networks and state files, live runs kept, errors");
   cmd->add_flag("--dry-run", o->dry_run, "only list the isolated runs found (live or leftover)");
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       if (o->dry_run) {
         nlohmann::json runs = nlohmann::json::array();
         for (const auto& r : isolation::list_runs())
-          runs.push_back({{"prefix", r.prefix}, {"owner_pid", r.owner_pid}, {"owner_alive", r.owner_alive},
-                          {"run_dir", r.run_dir}, {"namespaces", r.namespaces}, {"state_file", r.state_file}});
+          runs.push_back({{"prefix", r.prefix},
+                          {"owner_pid", r.owner_pid},
+                          {"owner_alive", r.owner_alive},
+                          {"run_dir", r.run_dir},
+                          {"namespaces", r.namespaces},
+                          {"state_file", r.state_file}});
         for (const auto& r : isolation::list_container_runs())
-          runs.push_back({{"prefix", r.prefix}, {"mode", "container"}, {"owner_pid", r.owner_pid}, {"owner_alive", r.owner_alive},
-                          {"run_dir", r.run_dir}, {"namespaces", nlohmann::json::array()}, {"state_file", r.state_file}});
+          runs.push_back({{"prefix", r.prefix},
+                          {"mode", "container"},
+                          {"owner_pid", r.owner_pid},
+                          {"owner_alive", r.owner_alive},
+                          {"run_dir", r.run_dir},
+                          {"namespaces", nlohmann::json::array()},
+                          {"state_file", r.state_file}});
         if (o->json) {
           std::cout << nlohmann::json{{"runs", runs}}.dump(2) << std::endl;
         } else if (runs.empty()) {
           std::printf("no isolated runs\n");
         } else {
           for (const auto& r : runs)
-            std::printf("%s  launcher pid %d %s  %s  %s\n", r["prefix"].get<std::string>().c_str(),
-                        r["owner_pid"].get<int>(), r["owner_alive"].get<bool>() ? "running" : "gone (leftover)",
-                        r.contains("mode") ? "containers" : (std::to_string(r["namespaces"].size()) + " namespaces").c_str(),
-                        r["run_dir"].get<std::string>().c_str());
+            std::printf(
+                "%s  launcher pid %d %s  %s  %s\n", r["prefix"].get<std::string>().c_str(), r["owner_pid"].get<int>(),
+                r["owner_alive"].get<bool>() ? "running" : "gone (leftover)",
+                r.contains("mode") ? "containers" : (std::to_string(r["namespaces"].size()) + " namespaces").c_str(),
+                r["run_dir"].get<std::string>().c_str());
         }
         return static_cast<int>(runtime::kExitOk);
       }
@@ -65,7 +82,8 @@ void add_clean(CLI::App& app, int& exit_code) {
       isolation::CleanResult r = isolation::clean_leftovers();
       const isolation::ContainerCleanResult c =
           isolation::clean_container_leftovers(runtime::share_path("deploy/podman/containers.conf"));
-      r.removed_state_files.insert(r.removed_state_files.end(), c.removed_state_files.begin(), c.removed_state_files.end());
+      r.removed_state_files.insert(r.removed_state_files.end(), c.removed_state_files.begin(),
+                                   c.removed_state_files.end());
       r.kept.insert(r.kept.end(), c.kept.begin(), c.kept.end());
       r.errors.insert(r.errors.end(), c.errors.begin(), c.errors.end());
       if (o->json) {
@@ -73,7 +91,8 @@ void add_clean(CLI::App& app, int& exit_code) {
                                     {"removed_containers", c.removed_containers},
                                     {"removed_networks", c.removed_networks},
                                     {"removed_state_files", r.removed_state_files},
-                                    {"ip_forward_restored", c.ip_forward.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.ip_forward)},
+                                    {"ip_forward_restored",
+                                     c.ip_forward.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.ip_forward)},
                                     {"kept_live_runs", r.kept},
                                     {"errors", r.errors}}
                          .dump(2)

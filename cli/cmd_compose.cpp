@@ -37,7 +37,8 @@ void add_compose(CLI::App& app, int& exit_code) {
       "See docs/DEPLOYMENT.md.");
   cmd->add_option("scenario", o->scenario, "a scenario file or a shipped scenario's name")->capture_default_str();
   cmd->add_option("--agents", o->agents, "number of agents (default: the scenario's)")->check(CLI::Range(1, 250));
-  cmd->add_option("-o,--output", o->out, "the compose file to write (its folder gets scenario.yaml too)")->capture_default_str();
+  cmd->add_option("-o,--output", o->out, "the compose file to write (its folder gets scenario.yaml too)")
+      ->capture_default_str();
   cmd->add_option("--image", o->image, "image name of every service")->capture_default_str();
   cmd->add_option("--project", o->project,
                   "compose project name, the prefix of its containers and network (default: swarm-SCENARIO)");
@@ -48,13 +49,15 @@ void add_compose(CLI::App& app, int& exit_code) {
     exit_code = guarded([&] {
       namespace fs = std::filesystem;
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
-      const scenario::Scenario sc = runtime::load_scenario(path, o->agents > 0 ? std::optional<int>(o->agents) : std::nullopt, std::nullopt);
+      const scenario::Scenario sc =
+          runtime::load_scenario(path, o->agents > 0 ? std::optional<int>(o->agents) : std::nullopt, std::nullopt);
       // A scenario's faults are injected by `swarm run`'s launcher, which a compose run does not
       // have: the run would go without them and `swarm check` would count each as a planned
       // fault without its event.
       if (!sc.faults.empty())
-        throw scenario::ScenarioError(path, 0, "faults",
-                                      "a compose run has no launcher to inject faults; use swarm run, or a scenario without a faults list");
+        throw scenario::ScenarioError(
+            path, 0, "faults",
+            "a compose run has no launcher to inject faults; use swarm run, or a scenario without a faults list");
       const fs::path out = fs::absolute(o->out);
       fs::create_directories(out.parent_path());
       const fs::path scenario_copy = out.parent_path() / "scenario.yaml";
@@ -77,7 +80,8 @@ void add_compose(CLI::App& app, int& exit_code) {
       co.command_line = "swarm compose --agents " + std::to_string(co.agents) + " " + o->scenario;
       // The heartbeat `swarm run` gives a run of this size (the agents, the field service, the recorder).
       co.dds_fragment = dds::timing_fragment(co.agents + 2);
-      const std::string yaml = isolation::compose_yaml(co, isolation::read_text_file(runtime::share_path("deploy/cyclonedds.xml")));
+      const std::string yaml =
+          isolation::compose_yaml(co, isolation::read_text_file(runtime::share_path("deploy/cyclonedds.xml")));
       {
         std::ofstream f(out);
         f << yaml;
@@ -85,18 +89,25 @@ void add_compose(CLI::App& app, int& exit_code) {
       }
       if (o->json) {
         nlohmann::json services = nlohmann::json::array();
-        for (const auto& s : isolation::compose_services(co)) services.push_back({{"name", s.name}, {"container", co.project + "-" + s.name}, {"command", s.command}});
-        std::cout << nlohmann::json{{"compose_file", out.string()}, {"scenario_file", scenario_copy.string()},
-                                    {"project", co.project}, {"network", co.project}, {"image", co.image},
-                                    {"services", services}}.dump(2) << std::endl;
+        for (const auto& s : isolation::compose_services(co))
+          services.push_back({{"name", s.name}, {"container", co.project + "-" + s.name}, {"command", s.command}});
+        std::cout << nlohmann::json{{"compose_file", out.string()},
+                                    {"scenario_file", scenario_copy.string()},
+                                    {"project", co.project},
+                                    {"network", co.project},
+                                    {"image", co.image},
+                                    {"services", services}}
+                         .dump(2)
+                  << std::endl;
       } else {
         std::printf("wrote %s (%d agents + field-service + recorder) and %s\n", out.string().c_str(), co.agents,
                     scenario_copy.string().c_str());
         std::printf("  podman: deploy/podman/build-image.sh --tag %s && deploy/podman/run.sh %s\n", co.image.c_str(),
                     out.string().c_str());
-        std::printf("  Docker: docker compose -f %s up -d && docker compose -f %s wait field-service; "
-                    "docker compose -f %s down -t 30\n",
-                    out.string().c_str(), out.string().c_str(), out.string().c_str());
+        std::printf(
+            "  Docker: docker compose -f %s up -d && docker compose -f %s wait field-service; "
+            "docker compose -f %s down -t 30\n",
+            out.string().c_str(), out.string().c_str(), out.string().c_str());
       }
       return static_cast<int>(runtime::kExitOk);
     });

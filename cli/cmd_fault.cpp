@@ -74,12 +74,15 @@ void add_fault(CLI::App& app, int& exit_code) {
   cmd->add_option("target", o->target, "the process (kill, kill-process, pause, resume, restart, skew)");
   cmd->add_option("--for", o->for_s, "seconds: a pause's length, or a drop/delay/partition window");
   cmd->add_option("--steps", o->steps, "a drop/delay/partition window in world steps");
-  cmd->add_option("--after", o->after_s, "restart: seconds between the kill and the new incarnation")->capture_default_str();
+  cmd->add_option("--after", o->after_s, "restart: seconds between the kill and the new incarnation")
+      ->capture_default_str();
   cmd->add_option("--topic", o->topic, "drop/delay: the topic");
   cmd->add_option("--fraction", o->fraction, "drop: share of samples dropped, (0, 1]")->capture_default_str();
   cmd->add_option("--ms", o->delay_ms, "delay: milliseconds");
   cmd->add_option("--agents", o->agents, "partition: the agents cut off from the rest")->delimiter(',');
-  cmd->add_option("--layer", o->layer, "partition, drop: transport (swarm's readers and writers) or network (nft; --isolation netns or container runs)")
+  cmd->add_option(
+         "--layer", o->layer,
+         "partition, drop: transport (swarm's readers and writers) or network (nft; --isolation netns or container runs)")
       ->capture_default_str();
   cmd->add_option("--offset", o->offset_s, "skew: seconds added to the agent's clock");
   cmd->add_option("--timeout", o->timeout_s, "seconds to wait for the launcher's answer")->capture_default_str();
@@ -103,15 +106,17 @@ void add_fault(CLI::App& app, int& exit_code) {
       std::ifstream lf(control / "launcher.json");
       const json launcher = json::parse(lf, nullptr, false);
       if (!launcher.is_object())
-        return fail(o->run + " is not a live run (no " + (control / "launcher.json").string() + ")", runtime::kExitUsage);
+        return fail(o->run + " is not a live run (no " + (control / "launcher.json").string() + ")",
+                    runtime::kExitUsage);
       const pid_t pid = launcher.value("pid", 0);
       if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH))
-        return fail(o->run + ": its launcher (pid " + std::to_string(pid) + ") is no longer running", runtime::kExitUsage);
+        return fail(o->run + ": its launcher (pid " + std::to_string(pid) + ") is no longer running",
+                    runtime::kExitUsage);
       if (const auto e = faults::validate(f, launcher.value("agents", 0))) {
-        const std::map<std::string, std::string> flag = {{"target", "TARGET"}, {"duration_s", "--for"}, {"steps", "--steps"},
-                                                         {"after_s", "--after"}, {"topic", "--topic"}, {"fraction", "--fraction"},
-                                                         {"delay_ms", "--ms"}, {"agents", "--agents"}, {"offset_s", "--offset"},
-                                                         {"layer", "--layer"}};
+        const std::map<std::string, std::string> flag = {
+            {"target", "TARGET"},     {"duration_s", "--for"},    {"steps", "--steps"}, {"after_s", "--after"},
+            {"topic", "--topic"},     {"fraction", "--fraction"}, {"delay_ms", "--ms"}, {"agents", "--agents"},
+            {"offset_s", "--offset"}, {"layer", "--layer"}};
         const auto it = flag.find(e->key);
         return fail((it != flag.end() ? it->second + ": " : "") + e->message, runtime::kExitUsage);
       }
@@ -128,7 +133,8 @@ void add_fault(CLI::App& app, int& exit_code) {
       const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o->timeout_s);
       while (!fs::exists(reply)) {
         if (std::chrono::steady_clock::now() > deadline)
-          return fail("no answer from the launcher within " + std::to_string(o->timeout_s) + " s", runtime::kExitFailure);
+          return fail("no answer from the launcher within " + std::to_string(o->timeout_s) + " s",
+                      runtime::kExitFailure);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
       std::ifstream rf(reply);

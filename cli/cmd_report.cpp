@@ -26,22 +26,26 @@ void add_report(CLI::App& app, int& exit_code) {
   cmd->add_option("run", o->run, "a run folder (runs/...) or its run.db")->required();
   cmd->add_option("--out", o->out, "where to write (default: RUN/report)");
   cmd->add_option("--width", o->width, "picture width in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
-  cmd->add_option("--height", o->height, "picture height in pixels")->capture_default_str()->check(CLI::Range(150, 8000));
+  cmd->add_option("--height", o->height, "picture height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(150, 8000));
   cmd->add_flag("--no-svg", o->no_svg, "PNG only");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object");
   cmd->callback([o, &exit_code] {
-    exit_code = guarded([&] {
-      const report::ReportResult r = report::make_report(o->run, o->out, {o->width, o->height, !o->no_svg});
-      if (o->json) {
-        nlohmann::json j = r.summary;
-        j["out_dir"] = r.out_dir;
-        j["files"] = r.files;
-        std::cout << j.dump(2) << std::endl;
-      } else {
-        std::cout << r.text << "  report folder: " << r.out_dir << std::endl;
-      }
-      return r.summary["database"].value("finished", true) ? runtime::kExitOk : runtime::kExitFailure;
-    }, o->json);
+    exit_code = guarded(
+        [&] {
+          const report::ReportResult r = report::make_report(o->run, o->out, {o->width, o->height, !o->no_svg});
+          if (o->json) {
+            nlohmann::json j = r.summary;
+            j["out_dir"] = r.out_dir;
+            j["files"] = r.files;
+            std::cout << j.dump(2) << std::endl;
+          } else {
+            std::cout << r.text << "  report folder: " << r.out_dir << std::endl;
+          }
+          return r.summary["database"].value("finished", true) ? runtime::kExitOk : runtime::kExitFailure;
+        },
+        o->json);
   });
 }
 

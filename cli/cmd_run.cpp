@@ -26,22 +26,25 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("scenario", opts->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)")
       ->required();
   run->add_option("--agents", opts->agents,
-                  "number of agents (overrides the scenario); at most " + std::to_string(launcher::kMaxAgentsPerDomain) +
+                  "number of agents (overrides the scenario); at most " +
+                      std::to_string(launcher::kMaxAgentsPerDomain) +
                       " with the shipped DDS config, or that many processes of --agents-per-process agents (at most " +
                       std::to_string(scenario::kMaxPackedAgents) + ")")
       ->check(whole_number(1, 100000));
-  run->add_option("--agents-per-process", opts->agents_per_process,
-                  "pack mode: K agents in each agent process, on one DDS participant, each with its own identity, "
-                  "endpoints, log and report, so that the rest of the run sees the same topics, partitions and ids "
-                  "(overrides the scenario's agents.per_process; default 1, a process per agent). A kill or pause of one "
-                  "agent stops only its logic; kill-process kills its whole pack. Not with --secure, --isolation netns or container, "
-                  "--agent-arg, or transport and skew faults")
+  run->add_option(
+         "--agents-per-process", opts->agents_per_process,
+         "pack mode: K agents in each agent process, on one DDS participant, each with its own identity, "
+         "endpoints, log and report, so that the rest of the run sees the same topics, partitions and ids "
+         "(overrides the scenario's agents.per_process; default 1, a process per agent). A kill or pause of one "
+         "agent stops only its logic; kill-process kills its whole pack. Not with --secure, --isolation netns or container, "
+         "--agent-arg, or transport and skew faults")
       ->check(whole_number(1, scenario::kMaxAgentsPerProcess));
   auto flags = std::make_shared<ScenarioFlags>();
   add_scenario_flags(*run, *flags);
   auto dry_run = std::make_shared<bool>(false);
-  run->add_flag("--dry-run", *dry_run,
-                "check everything and print what would start (processes, agents, DDS domain, run folder); start nothing");
+  run->add_flag(
+      "--dry-run", *dry_run,
+      "check everything and print what would start (processes, agents, DDS domain, run folder); start nothing");
   run->add_option("--seed", opts->seed, "seed for noise, latency, starts and perturbations (overrides the scenario)");
   run->add_option("--out", opts->out_dir, "run folder (default: runs/<scenario>-<date>-<time>-s<seed>)");
   run->add_flag("--json", opts->json, "print exactly one JSON object on stdout (progress goes to stderr)");
@@ -64,11 +67,12 @@ void add_run(CLI::App& app, int& exit_code) {
                   "the run read its poses (as --set observers.count=N; docs/INTEROP.md)")
       ->check(whole_number(0, scenario::kMaxObservers));
   auto ros2 = std::make_shared<bool>(false);
-  run->add_flag("--ros2", *ros2,
-                "ROS 2 naming: topics rt/swarm/... (ROS 2's /swarm/pose, ...), types swarm_msgs::msg::dds_::Pose_ ...\n"
-                "(package ros2/swarm_msgs), XCDR1, the same QoS, and standard mirrors (geometry_msgs/PoseStamped on\n"
-                "/swarm/agent_<id>/pose, ...) that ROS 2 tools show without a swarm package (as --set dds.naming=ros2;\n"
-                "docs/INTEROP.md, \"ROS 2\")");
+  run->add_flag(
+      "--ros2", *ros2,
+      "ROS 2 naming: topics rt/swarm/... (ROS 2's /swarm/pose, ...), types swarm_msgs::msg::dds_::Pose_ ...\n"
+      "(package ros2/swarm_msgs), XCDR1, the same QoS, and standard mirrors (geometry_msgs/PoseStamped on\n"
+      "/swarm/agent_<id>/pose, ...) that ROS 2 tools show without a swarm package (as --set dds.naming=ros2;\n"
+      "docs/INTEROP.md, \"ROS 2\")");
   run->add_option("--launch-wave", opts->launch_wave,
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
@@ -113,67 +117,71 @@ void add_run(CLI::App& app, int& exit_code) {
                 "`swarm view --help`");
   add_view_flags(*run, *view_flags, "view-");
   run->callback([opts, agent_args, exports, flags, dry_run, observers, ros2, view, view_flags, &exit_code] {
-    exit_code = guarded([&] {
-      if (opts->isolation != "none" && opts->dds_config)
-        throw scenario::ScenarioError("swarm run", 0, "--isolation",
-                                      opts->isolation + " generates every process's DDS config; drop --dds-config");
-      if (opts->isolation == "netns")
-        if (const std::string why = isolation::unavailable_reason(); !why.empty())
-          throw scenario::ScenarioError("swarm run", 0, "--isolation", "netns: " + why);
-      if (opts->isolation == "container")
-        if (const std::string why = isolation::container_unavailable_reason(
-                opts->image, runtime::share_path("deploy/podman/containers.conf"));
-            !why.empty())
-          throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
-      for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
-        const auto colon = a.find(':');
-        opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
-      }
-      opts->sets = flags->all();
-      if (*observers) opts->sets.push_back("observers.count=" + std::to_string(**observers));
-      if (*ros2) opts->sets.push_back("dds.naming=ros2");
-      const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
-      if (*dry_run) {
-        if (opts->json) std::cout << launcher::plan_json(plan).dump(2) << std::endl;
-        else std::cout << launcher::format_plan(plan) << std::flush;
-        return static_cast<int>(runtime::kExitOk);
-      }
-      // --view: the view must know the run's folder before the run makes it.
-      std::unique_ptr<LiveView> live;
-      if (*view) {
-        if (opts->out_dir.empty()) opts->out_dir = default_run_dir(plan.name, plan.seed);
-        live = std::make_unique<LiveView>(opts->out_dir, *view_flags);
-        std::cerr << live->banner() << std::endl;
-      }
-      launcher::RunOutcome out = launcher::run_scenario(*opts);
-      if (live) {
-        out.summary["view"] = live->url();
-        live.reset();
-      }
-      // --export: after the run, from its run.db; a failed export makes the run's exit code 1.
-      std::vector<std::string> lines;
-      for (const auto& f : *exports) {
-        try {
-          exporter::ExportOptions eo;
-          eo.library = std::string("swarm ") + SWARM_VERSION;
-          const auto r = exporter::export_run(out.summary.value("run_dir", ""), exporter::parse_format(f), eo);
-          out.summary["export"][f] = {{"path", r.path}, {"bytes", r.bytes}, {"messages", r.messages}};
-          lines.push_back("  export " + export_line(r));
-        } catch (const std::exception& e) {
-          out.summary["export"][f] = {{"error", e.what()}};
-          lines.push_back(std::string("  export ") + f + " failed: " + e.what());
-          if (out.exit_code == runtime::kExitOk) out.exit_code = runtime::kExitFailure;
-        }
-      }
-      if (opts->json) {
-        std::cout << out.summary.dump(2) << std::endl;
-      } else {
-        std::cout << launcher::format_summary(out.summary);
-        for (const auto& l : lines) std::cout << l << "\n";
-        std::cout << std::flush;
-      }
-      return out.exit_code;
-    }, opts->json);
+    exit_code = guarded(
+        [&] {
+          if (opts->isolation != "none" && opts->dds_config)
+            throw scenario::ScenarioError("swarm run", 0, "--isolation",
+                                          opts->isolation + " generates every process's DDS config; drop --dds-config");
+          if (opts->isolation == "netns")
+            if (const std::string why = isolation::unavailable_reason(); !why.empty())
+              throw scenario::ScenarioError("swarm run", 0, "--isolation", "netns: " + why);
+          if (opts->isolation == "container")
+            if (const std::string why = isolation::container_unavailable_reason(
+                    opts->image, runtime::share_path("deploy/podman/containers.conf"));
+                !why.empty())
+              throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
+          for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
+            const auto colon = a.find(':');
+            opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
+          }
+          opts->sets = flags->all();
+          if (*observers) opts->sets.push_back("observers.count=" + std::to_string(**observers));
+          if (*ros2) opts->sets.push_back("dds.naming=ros2");
+          const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
+          if (*dry_run) {
+            if (opts->json)
+              std::cout << launcher::plan_json(plan).dump(2) << std::endl;
+            else
+              std::cout << launcher::format_plan(plan) << std::flush;
+            return static_cast<int>(runtime::kExitOk);
+          }
+          // --view: the view must know the run's folder before the run makes it.
+          std::unique_ptr<LiveView> live;
+          if (*view) {
+            if (opts->out_dir.empty()) opts->out_dir = default_run_dir(plan.name, plan.seed);
+            live = std::make_unique<LiveView>(opts->out_dir, *view_flags);
+            std::cerr << live->banner() << std::endl;
+          }
+          launcher::RunOutcome out = launcher::run_scenario(*opts);
+          if (live) {
+            out.summary["view"] = live->url();
+            live.reset();
+          }
+          // --export: after the run, from its run.db; a failed export makes the run's exit code 1.
+          std::vector<std::string> lines;
+          for (const auto& f : *exports) {
+            try {
+              exporter::ExportOptions eo;
+              eo.library = std::string("swarm ") + SWARM_VERSION;
+              const auto r = exporter::export_run(out.summary.value("run_dir", ""), exporter::parse_format(f), eo);
+              out.summary["export"][f] = {{"path", r.path}, {"bytes", r.bytes}, {"messages", r.messages}};
+              lines.push_back("  export " + export_line(r));
+            } catch (const std::exception& e) {
+              out.summary["export"][f] = {{"error", e.what()}};
+              lines.push_back(std::string("  export ") + f + " failed: " + e.what());
+              if (out.exit_code == runtime::kExitOk) out.exit_code = runtime::kExitFailure;
+            }
+          }
+          if (opts->json) {
+            std::cout << out.summary.dump(2) << std::endl;
+          } else {
+            std::cout << launcher::format_summary(out.summary);
+            for (const auto& l : lines) std::cout << l << "\n";
+            std::cout << std::flush;
+          }
+          return out.exit_code;
+        },
+        opts->json);
   });
 }
 

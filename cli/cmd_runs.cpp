@@ -33,8 +33,7 @@ bool looks_like_run(const fs::path& d) {
 std::string verdict_of(const json& s) {
   const std::string reason = s.value("reason", std::string("unknown"));
   if (s.value("converged", false)) return "converged";
-  if (s.contains("tracking") || s.contains("surface"))
-    return reason == "max_steps" ? "completed (max_steps)" : reason;
+  if (s.contains("tracking") || s.contains("surface")) return reason == "max_steps" ? "completed (max_steps)" : reason;
   if (reason == "interrupted") return "interrupted";
   return "not converged (" + reason + ")";
 }
@@ -64,10 +63,14 @@ RunFolder read_run(const fs::path& d) {
 
 std::string human_size(std::uintmax_t b) {
   char buf[32];
-  if (b < 1024) std::snprintf(buf, sizeof buf, "%ju B", b);
-  else if (b < 1024 * 1024) std::snprintf(buf, sizeof buf, "%.1f KB", static_cast<double>(b) / 1024.0);
-  else if (b < 1024ull * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.1f MB", static_cast<double>(b) / (1024.0 * 1024.0));
-  else std::snprintf(buf, sizeof buf, "%.2f GB", static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0));
+  if (b < 1024)
+    std::snprintf(buf, sizeof buf, "%ju B", b);
+  else if (b < 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f KB", static_cast<double>(b) / 1024.0);
+  else if (b < 1024ull * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f MB", static_cast<double>(b) / (1024.0 * 1024.0));
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GB", static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0));
   return buf;
 }
 
@@ -94,7 +97,8 @@ void add_runs(CLI::App& app, int& exit_code) {
       "the last hour may be a live run and is never removed. Nothing is asked.\n"
       "Exit code: 0 done, 1 something could not be removed, 2 bad flags or no such folder.");
   cmd->add_option("dir", o->dir, "the folder holding run folders")->capture_default_str();
-  cmd->add_flag("--json", o->json, "print one JSON object: runs [{path, scenario, seed, verdict, bytes, age_days}], removed");
+  cmd->add_flag("--json", o->json,
+                "print one JSON object: runs [{path, scenario, seed, verdict, bytes, age_days}], removed");
   cmd->add_flag("--prune", o->prune, "remove old run folders (needs --keep or --older-than)");
   cmd->add_option("--keep", o->keep, "with --prune: keep the N newest runs")->check(whole_number(0, 1000000));
   cmd->add_option("--older-than", o->older_than, "with --prune: remove runs older than DAYS (a number, e.g. 0.5)")
@@ -136,8 +140,10 @@ void add_runs(CLI::App& app, int& exit_code) {
             continue;
           }
           if (!o->dry_run) fs::remove_all(r.path, ec);
-          if (ec) errors.push_back("cannot remove " + r.path.string() + ": " + ec.message());
-          else removed.push_back(r.path.string());
+          if (ec)
+            errors.push_back("cannot remove " + r.path.string() + ": " + ec.message());
+          else
+            removed.push_back(r.path.string());
           ec.clear();
         }
         runs = kept;
@@ -145,8 +151,12 @@ void add_runs(CLI::App& app, int& exit_code) {
       if (o->json) {
         json list = json::array();
         for (const auto& r : runs)
-          list.push_back({{"path", r.path.string()}, {"scenario", r.scenario}, {"seed", r.seed ? json(*r.seed) : json(nullptr)},
-                          {"verdict", r.verdict}, {"bytes", r.bytes}, {"age_days", age_days(r.changed)}});
+          list.push_back({{"path", r.path.string()},
+                          {"scenario", r.scenario},
+                          {"seed", r.seed ? json(*r.seed) : json(nullptr)},
+                          {"verdict", r.verdict},
+                          {"bytes", r.bytes},
+                          {"age_days", age_days(r.changed)}});
         json j = {{"runs", list}};
         if (o->prune) j.update({{"removed", removed}, {"dry_run", o->dry_run}, {"errors", errors}});
         std::cout << j.dump(2) << std::endl;
@@ -158,12 +168,16 @@ void add_runs(CLI::App& app, int& exit_code) {
         for (const auto& r : runs) {
           const double d = age_days(r.changed);
           char age[32];
-          if (d < 1.0 / 24.0) std::snprintf(age, sizeof age, "%.0f min", d * 1440.0);
-          else if (d < 2.0) std::snprintf(age, sizeof age, "%.1f h", d * 24.0);
-          else std::snprintf(age, sizeof age, "%.0f days", d);
-          std::printf("%-*s  %-24s seed %-6s %-30s %9s  %s ago\n", static_cast<int>(w), r.path.filename().string().c_str(),
-                      r.scenario.c_str(), r.seed ? std::to_string(*r.seed).c_str() : "?", r.verdict.c_str(),
-                      human_size(r.bytes).c_str(), age);
+          if (d < 1.0 / 24.0)
+            std::snprintf(age, sizeof age, "%.0f min", d * 1440.0);
+          else if (d < 2.0)
+            std::snprintf(age, sizeof age, "%.1f h", d * 24.0);
+          else
+            std::snprintf(age, sizeof age, "%.0f days", d);
+          std::printf("%-*s  %-24s seed %-6s %-30s %9s  %s ago\n", static_cast<int>(w),
+                      r.path.filename().string().c_str(), r.scenario.c_str(),
+                      r.seed ? std::to_string(*r.seed).c_str() : "?", r.verdict.c_str(), human_size(r.bytes).c_str(),
+                      age);
         }
         for (const auto& e : errors) std::fprintf(stderr, "error: %s\n", e.c_str());
       }

@@ -40,11 +40,13 @@ struct SweepOptions {
 // "[#####.....] 12/50 episodes, 3.1 s, ETA 9 s" on stderr, redrawn in place.
 void draw_progress(std::size_t finished, std::size_t total, double elapsed_s, bool final) {
   const int width = 30;
-  const int filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(finished) / static_cast<double>(total));
+  const int filled =
+      static_cast<int>(static_cast<double>(width) * static_cast<double>(finished) / static_cast<double>(total));
   std::string eta;
   if (!final && finished > 0 && finished < total) {
     char b[48];
-    std::snprintf(b, sizeof b, ", ETA %.0f s", elapsed_s * static_cast<double>(total - finished) / static_cast<double>(finished));
+    std::snprintf(b, sizeof b, ", ETA %.0f s",
+                  elapsed_s * static_cast<double>(total - finished) / static_cast<double>(finished));
     eta = b;
   }
   std::fprintf(stderr, "\r[%s%s] %zu/%zu episodes, %.1f s%s%s", std::string(filled, '#').c_str(),
@@ -58,13 +60,16 @@ runtime::ExitCode sweep(const SweepOptions& o) {
   const bool mission = sweep::is_mission(sc.strategy.type);
   const sweep::Mode mode = o.mode == "dds" ? sweep::Mode::dds : sweep::Mode::inprocess;
   if (!mission && !o.picture.empty()) {
-    std::fprintf(stderr, "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
-                         "pictures with swarm run / swarm report\n", sc.strategy.type.c_str());
+    std::fprintf(stderr,
+                 "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
+                 "pictures with swarm run / swarm report\n",
+                 sc.strategy.type.c_str());
     return runtime::kExitUsage;
   }
   if (mission && mode == sweep::Mode::dds && !o.picture.empty()) {
-    std::fprintf(stderr, "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
-                         "its run folder (swarm report)\n");
+    std::fprintf(stderr,
+                 "error: --picture draws an in-process episode; each --mode dds run draws its own pictures in "
+                 "its run folder (swarm report)\n");
     return runtime::kExitUsage;
   }
   // Bad scenario parameters for the agent logic show here, before any episode runs.
@@ -85,7 +90,8 @@ runtime::ExitCode sweep(const SweepOptions& o) {
     r.progress = [&](std::size_t finished, std::size_t total, double elapsed_s) {
       last_elapsed = elapsed_s;
       // Every real run; in process every 256 episodes (thousands a minute).
-      if (mode == sweep::Mode::dds || finished % 256 == 0 || finished == total) draw_progress(finished, total, elapsed_s, false);
+      if (mode == sweep::Mode::dds || finished % 256 == 0 || finished == total)
+        draw_progress(finished, total, elapsed_s, false);
     };
   sweep::SweepResult res;
   try {
@@ -98,15 +104,16 @@ runtime::ExitCode sweep(const SweepOptions& o) {
   if (res.interrupted) return runtime::kExitInterrupted;
   nlohmann::json j = res.summary;
   if (o.episodes && o.json) j["list"] = res.list;
-  if (o.json) std::cout << j.dump(2) << std::endl;
-  else std::cout << sweep::summary_text(j) << std::flush;
+  if (o.json)
+    std::cout << j.dump(2) << std::endl;
+  else
+    std::cout << sweep::summary_text(j) << std::flush;
   return res.failed ? runtime::kExitFailure : runtime::kExitOk;
 }
 
 }  // namespace
 
 void add_sweep(CLI::App& app, int& exit_code) {
-
   auto o = std::make_shared<SweepOptions>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
@@ -134,7 +141,9 @@ void add_sweep(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   cmd->add_option("--first-seed", o->first_seed, "seed of the first episode")->capture_default_str();
-  cmd->add_option("--mode", o->mode, "inprocess | dds")->capture_default_str()->check(CLI::IsMember({"inprocess", "dds"}));
+  cmd->add_option("--mode", o->mode, "inprocess | dds")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"inprocess", "dds"}));
   cmd->add_option("--runs-dir", o->runs_dir,
                   "--mode dds: put each run's folder here, as DIR/<scenario>-s<seed> (default: swarm run's, "
                   "runs/<scenario>-<date>-<time>-s<seed>)");

@@ -19,8 +19,9 @@ void add_view_flags(CLI::App& cmd, ViewFlags& v, const std::string& prefix) {
   cmd.add_option("--" + prefix + "port", v.port, "TCP port of the view (0: one the system picks; the URL is printed)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
-  cmd.add_option("--" + prefix + "bind", v.bind,
-                 "address to listen on (default 127.0.0.1: this machine only; anything else shows the run to the network)")
+  cmd.add_option(
+         "--" + prefix + "bind", v.bind,
+         "address to listen on (default 127.0.0.1: this machine only; anything else shows the run to the network)")
       ->capture_default_str();
   cmd.add_option("--" + prefix + "rate", v.rate, "Foxglove replay of a finished run: steps per second")
       ->capture_default_str()
@@ -31,7 +32,8 @@ namespace {
 
 view::ServerOptions view_options(const ViewFlags& v) {
   if (v.bind != "127.0.0.1" && v.bind != "::1" && v.bind != "localhost")
-    std::fprintf(stderr, "warning: swarm view listens on %s: anyone who can reach it sees the run (no authentication)\n",
+    std::fprintf(stderr,
+                 "warning: swarm view listens on %s: anyone who can reach it sees the run (no authentication)\n",
                  v.bind.c_str());
   view::ServerOptions o;
   o.bind = v.bind == "localhost" ? "127.0.0.1" : v.bind;
@@ -117,8 +119,7 @@ void add_view(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
       view::RunSource source(recorder::resolve_run_db(o->run));
-      if (!source.open())
-        throw recorder::DatabaseError(source.path() + ": no run recorded in it yet (no run row)");
+      if (!source.open()) throw recorder::DatabaseError(source.path() + ": no run recorded in it yet (no run row)");
       const auto server = make_server(source, o->flags, "");
       std::cout << view_banner(*server) << std::endl;
       server->run([] { return runtime::stop_requested(); });

@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "swarm/export/run_export.hpp"
 #include <vector>
+#include "swarm/export/run_export.hpp"
 
 namespace swarm::cli {
 // The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
@@ -21,7 +21,7 @@ int guarded(const std::function<int()>& body, bool json = false);
 // (repeatable) and --max-steps N, a shortcut for --set stop.max_steps=N.
 struct ScenarioFlags {
   std::vector<std::string> sets;
-  std::uint64_t max_steps = 0;  // 0: the scenario's
+  std::uint64_t max_steps = 0;           // 0: the scenario's
   std::vector<std::string> all() const;  // the --set texts, then stop.max_steps=N
 };
 void add_scenario_flags(CLI::App& cmd, ScenarioFlags& flags);
@@ -48,11 +48,11 @@ void add_export(CLI::App& app, int& exit_code);   // cmd_export.cpp
 
 // One line on what an export wrote: "mcap: PATH (1.2 MB, N messages on M channels)".
 std::string export_line(const exporter::ExportResult& r);
-void add_validate(CLI::App& app, int& exit_code); // cmd_validate.cpp
-void add_runs(CLI::App& app, int& exit_code);     // cmd_runs.cpp
+void add_validate(CLI::App& app, int& exit_code);    // cmd_validate.cpp
+void add_runs(CLI::App& app, int& exit_code);        // cmd_runs.cpp
 void add_completion(CLI::App& app, int& exit_code);  // cmd_completion.cpp
 void add_reproduce(CLI::App& app, int& exit_code);   // cmd_reproduce.cpp
-void add_view(CLI::App& app, int& exit_code);     // cmd_view.cpp
+void add_view(CLI::App& app, int& exit_code);        // cmd_view.cpp
 
 // The view's flags (`swarm view`, and `swarm run --view` with the prefix "view-").
 struct ViewFlags {

@@ -33,7 +33,6 @@ void add_scenario_flags(CLI::App& cmd, ScenarioFlags& flags) {
       ->check(whole_number(1, 100000000));
 }
 
-
 std::string suggest_option(const CLI::App& app, int argc, char** argv) {
   // The (nested) subcommand named on the line, else the app itself.
   const CLI::App* cmd = &app;
@@ -41,7 +40,10 @@ std::string suggest_option(const CLI::App& app, int argc, char** argv) {
     const std::string a = argv[i];
     if (a.rfind("-", 0) == 0) continue;
     for (const CLI::App* sub : cmd->get_subcommands([](const CLI::App*) { return true; }))
-      if (sub->get_name() == a) { cmd = sub; break; }
+      if (sub->get_name() == a) {
+        cmd = sub;
+        break;
+      }
   }
   std::vector<std::string> names = {"--help"};
   for (const CLI::Option* o : cmd->get_options())
@@ -59,7 +61,8 @@ std::string suggest_option(const CLI::App& app, int argc, char** argv) {
       if (d < best_d) best_d = d, best = n;
     }
     std::string where;
-    for (const CLI::App* c = cmd; c != nullptr; c = c->get_parent()) where = c->get_name() + (where.empty() ? "" : " ") + where;
+    for (const CLI::App* c = cmd; c != nullptr; c = c->get_parent())
+      where = c->get_name() + (where.empty() ? "" : " ") + where;
     if (!best.empty() && best_d <= std::max<std::size_t>(2, a.size() / 3))
       return where + ": unknown option " + a + " (did you mean " + best + "?)";
     return where + ": unknown option " + a + " (see " + where + " --help)";

@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() != 0) {
       const bool unexpected = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr;
-      if (const std::string hint = unexpected ? swarm::cli::suggest_option(app, argc, argv) : std::string(); !hint.empty()) {
+      if (const std::string hint = unexpected ? swarm::cli::suggest_option(app, argc, argv) : std::string();
+          !hint.empty()) {
         std::fprintf(stderr, "error: %s\n", hint.c_str());
         return 2;
       }

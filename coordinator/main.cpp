@@ -38,9 +38,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed (overrides the scenario)");
-  app.add_option("--incarnation", incarnation, "restart count of the agent (its Pose.incarnation)")->capture_default_str();
-  app.add_option("--lease", lease_s,
-                 "group membership lease, seconds (of the world's steps, k * dt, when the scenario's clock is lock-step)")
+  app.add_option("--incarnation", incarnation, "restart count of the agent (its Pose.incarnation)")
+      ->capture_default_str();
+  app.add_option(
+         "--lease", lease_s,
+         "group membership lease, seconds (of the world's steps, k * dt, when the scenario's clock is lock-step)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--request-help", request_help,
@@ -81,13 +83,20 @@ int main(int argc, char** argv) {
     int rc = runtime::kExitOk;
     bool requested = false;
     while (true) {
-      if (runtime::stop_requested()) { rc = runtime::kExitInterrupted; reason = "interrupted"; break; }
+      if (runtime::stop_requested()) {
+        rc = runtime::kExitInterrupted;
+        reason = "interrupted";
+        break;
+      }
       waitset.wait(std::chrono::milliseconds(25));
       bool stop = false;
       for (auto& s : clock.take()) {
         if (!s.valid) continue;
         step = std::max(step, s.data.step);
-        if (s.data.stop) { stop = true; reason = s.data.reason; }
+        if (s.data.stop) {
+          stop = true;
+          reason = s.data.reason;
+        }
       }
       const double now = runtime::wall_seconds();
       if (scripted && !requested && step >= scripted->step) {

@@ -25,8 +25,7 @@ namespace {
 using namespace swarm;
 
 [[noreturn]] void broken(const char* what, const std::string& detail = {}) {
-  std::fprintf(stderr, "scenario fuzzer: invariant broken: %s%s%s\n", what, detail.empty() ? "" : ": ",
-               detail.c_str());
+  std::fprintf(stderr, "scenario fuzzer: invariant broken: %s%s%s\n", what, detail.empty() ? "" : ": ", detail.c_str());
   std::abort();
 }
 void require(bool ok, const char* what, const std::string& detail = {}) {
@@ -52,9 +51,8 @@ void check_accepted(const scenario::Scenario& s) {
   } catch (const ScenarioError& e) {
     broken("Scenario::text is accepted again", e.what());
   }
-  require(again.seed == s.seed && again.agents.count == s.agents.count &&
-              again.stop.max_steps == s.stop.max_steps && again.strategy.type == s.strategy.type &&
-              again.faults.size() == s.faults.size(),
+  require(again.seed == s.seed && again.agents.count == s.agents.count && again.stop.max_steps == s.stop.max_steps &&
+              again.strategy.type == s.strategy.type && again.faults.size() == s.faults.size(),
           "Scenario::text loads to the same scenario");
 
   const std::vector<Vec3> starts = start_positions(s, s.agents.count);

@@ -61,7 +61,8 @@ std::optional<M> decode(const std::uint8_t* data, std::size_t size, const dds_to
   std::memcpy(buf.data(), data + 4, n + pad);
   std::fill(buf.begin() + static_cast<std::ptrdiff_t>(alloc), buf.end(), kGuardByte);
   const auto guard_intact = [&] {
-    return std::all_of(buf.begin() + static_cast<std::ptrdiff_t>(alloc), buf.end(), [](char c) { return c == kGuardByte; });
+    return std::all_of(buf.begin() + static_cast<std::ptrdiff_t>(alloc), buf.end(),
+                       [](char c) { return c == kGuardByte; });
   };
   std::uint32_t off = 0;
   const bool swap = little != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
@@ -94,7 +95,8 @@ std::vector<std::uint8_t> encode(const M& m, const dds_topic_descriptor_t& desc)
   dds_ostream_t os;
   dds_ostream_init(&os, 0, 1);
   (void)dds_stream_write(&os, reinterpret_cast<const char*>(&w), desc.m_ops);
-  std::vector<std::uint8_t> out = {0x00, DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN ? std::uint8_t{0x01} : std::uint8_t{0x00}, 0x00, 0x00};
+  std::vector<std::uint8_t> out = {0x00, DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN ? std::uint8_t{0x01} : std::uint8_t{0x00},
+                                   0x00, 0x00};
   out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);
   dds_ostream_fini(&os);
   return out;
@@ -102,14 +104,14 @@ std::vector<std::uint8_t> encode(const M& m, const dds_topic_descriptor_t& desc)
 
 }  // namespace
 
-#define SWARM_FUZZ_CODEC(Type)                                                             \
-  template <>                                                                              \
+#define SWARM_FUZZ_CODEC(Type)                                                               \
+  template <>                                                                                \
   std::optional<msg::Type> from_cdr<msg::Type>(const std::uint8_t* data, std::size_t size) { \
-    return decode<msg::Type, swarm_msg_##Type>(data, size, swarm_msg_##Type##_desc);       \
-  }                                                                                        \
-  template <>                                                                              \
-  std::vector<std::uint8_t> to_cdr<msg::Type>(const msg::Type& m) {                         \
-    return encode<msg::Type, swarm_msg_##Type>(m, swarm_msg_##Type##_desc);                \
+    return decode<msg::Type, swarm_msg_##Type>(data, size, swarm_msg_##Type##_desc);         \
+  }                                                                                          \
+  template <>                                                                                \
+  std::vector<std::uint8_t> to_cdr<msg::Type>(const msg::Type& m) {                          \
+    return encode<msg::Type, swarm_msg_##Type>(m, swarm_msg_##Type##_desc);                  \
   }
 
 SWARM_FUZZ_CODEC(Pose)

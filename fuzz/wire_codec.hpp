@@ -1,10 +1,9 @@
 #pragma once
 // CDR bytes <-> swarm messages, the way a Cyclone reader receives them and a Cyclone writer sends
-// them: the 4-byte encapsulation header (CDR, either byte order; XCDR2 is skipped: wire_codec.cpp says why), Cyclone's own
-// normaliser (dds_stream_normalize_data: bounds, string terminators, enum ranges, byte swap) and
-// deserialiser (dds_stream_read) with the type's ops from idlc, then swarm_dds's own conversion to
-// the C++ message (dds/src/topics.cpp, compiled into this library). A hostile peer controls
-// exactly these bytes.
+// them: the 4-byte encapsulation header (CDR, either byte order; XCDR2 is skipped: wire_codec.cpp says why), Cyclone's
+// own normaliser (dds_stream_normalize_data: bounds, string terminators, enum ranges, byte swap) and deserialiser
+// (dds_stream_read) with the type's ops from idlc, then swarm_dds's own conversion to the C++ message
+// (dds/src/topics.cpp, compiled into this library). A hostile peer controls exactly these bytes.
 #include <cstddef>
 #include <cstdint>
 #include <optional>

@@ -72,7 +72,9 @@ struct Verifier {
                     pub.writer.agent == a;
     require(ok, "written by the agent it names");
   }
-  void written_by_field_service() const { require(pub.writer.role == Role::field_service, "written by the field service"); }
+  void written_by_field_service() const {
+    require(pub.writer.role == Role::field_service, "written by the field service");
+  }
 };
 
 void verify(const msg::Pose& m, const Verifier& v, bool presence) {
@@ -162,7 +164,8 @@ void verify(const msg::Event& m, const Verifier& v) {
     v.require(m.source_id == wire::agent_source(v.pub.writer.agent), "an agent's event under its own source id");
     v.agent(v.pub.writer.agent);
   }
-  if (v.pub.writer.role == Role::field_service) v.require(m.source_id == wire::kFieldServiceSource, "the field service's source id");
+  if (v.pub.writer.role == Role::field_service)
+    v.require(m.source_id == wire::kFieldServiceSource, "the field service's source id");
   v.text(m.component), v.text(m.kind);
   v.require(m.detail.size() <= v.ctx.limits.max_detail, "detail within its bound");
   v.require(m.severity >= 0 && m.severity <= 2, "severity 0..2");
@@ -249,7 +252,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case fuzz::Topic::clock: one<msg::Clock>("swarm/clock", rec.cdr, slot, ctx, rejections); break;
       case fuzz::Topic::group_msg: one<msg::GroupMessage>("swarm/group/msg", rec.cdr, slot, ctx, rejections); break;
       case fuzz::Topic::group_state: one<msg::GroupState>("swarm/group/state", rec.cdr, slot, ctx, rejections); break;
-      case fuzz::Topic::group_estimate: one<msg::GroupEstimate>("swarm/group/estimate", rec.cdr, slot, ctx, rejections); break;
+      case fuzz::Topic::group_estimate:
+        one<msg::GroupEstimate>("swarm/group/estimate", rec.cdr, slot, ctx, rejections);
+        break;
       case fuzz::Topic::switch_request: one<msg::SwitchRequest>("swarm/switch", rec.cdr, slot, ctx, rejections); break;
       case fuzz::Topic::event: one<msg::Event>("swarm/event", rec.cdr, slot, ctx, rejections); break;
       case fuzz::Topic::target: one<msg::TargetState>("swarm/target", rec.cdr, slot, ctx, rejections); break;

@@ -15,8 +15,18 @@
 namespace swarm::fuzz {
 
 enum class Topic : std::uint8_t {
-  pose, presence, reading, measurement, clock, group_msg, group_state, group_estimate, switch_request, event,
-  target, report
+  pose,
+  presence,
+  reading,
+  measurement,
+  clock,
+  group_msg,
+  group_state,
+  group_estimate,
+  switch_request,
+  event,
+  target,
+  report
 };
 inline constexpr int kTopics = 12;
 inline constexpr int kSlots = 4;        // publications (writers) per input
@@ -29,7 +39,8 @@ class InputReader {
   template <typename T>
   T get() {
     T v = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i) v = static_cast<T>(v | static_cast<T>(static_cast<T>(byte()) << (8 * i)));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      v = static_cast<T>(v | static_cast<T>(static_cast<T>(byte()) << (8 * i)));
     return v;
   }
   std::vector<std::uint8_t> bytes(std::size_t n) {
@@ -49,7 +60,8 @@ class InputWriter {
  public:
   template <typename T>
   void put(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) out_.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * i)));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      out_.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * i)));
   }
   void bytes(const std::vector<std::uint8_t>& b) { out_.insert(out_.end(), b.begin(), b.end()); }
   const std::vector<std::uint8_t>& data() const { return out_; }

@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
   for (const auto& bad : swarm::scenario::testdata::kBadFiles)
     if (write(dir / (std::string("bad-") + bad.name + ".yaml"), bad.yaml)) ++written;
   const std::string good = "field: {kind: bowl}\nagents: {count: 4, region: {min: [0, 0], max: [2, 2]}}\n";
-  const char* sets[] = {"stop.max_steps=50", "faults[0].step=20", "agents.region.min=[0, 0]",
-                        "strategy.type=switching", "clock.dt=0.5", "noise={kind: gaussian, sigma: 1}"};
+  const char* sets[] = {"stop.max_steps=50",       "faults[0].step=20", "agents.region.min=[0, 0]",
+                        "strategy.type=switching", "clock.dt=0.5",      "noise={kind: gaussian, sigma: 1}"};
   for (const char* set : sets)
-    if (write(dir / (std::string("set-") + std::to_string(written) + ".yaml"), std::string("#--set ") + set + "\n" + good))
+    if (write(dir / (std::string("set-") + std::to_string(written) + ".yaml"),
+              std::string("#--set ") + set + "\n" + good))
       ++written;
   if (written == 0) {
     std::fprintf(stderr, "write_scenario_seeds: cannot write into %s\n", dir.c_str());

@@ -194,17 +194,20 @@ int main(int argc, char** argv) {
   seeds.add("presence", rec(Topic::presence, 0, "coordinator-2", pose(2)));
   seeds.add("reading", rec(Topic::reading, 0, "field_service", reading(1)));
   seeds.add("measurement", rec(Topic::measurement, 0, "agent-1", measurement(1)));
-  seeds.add("clock", rec(Topic::clock, 0, "field_service", clock_at(kStep + 1)), rec(Topic::clock, 0, "field_service", clock_at(kStep + 2)));
-  seeds.add("group_msg", rec(Topic::group_msg, 0, "agent-0", group_msg(0, 1)), rec(Topic::group_msg, 0, "agent-0", group_msg(0, 2)));
+  seeds.add("clock", rec(Topic::clock, 0, "field_service", clock_at(kStep + 1)),
+            rec(Topic::clock, 0, "field_service", clock_at(kStep + 2)));
+  seeds.add("group_msg", rec(Topic::group_msg, 0, "agent-0", group_msg(0, 1)),
+            rec(Topic::group_msg, 0, "agent-0", group_msg(0, 2)));
   seeds.add("group_state", rec(Topic::group_state, 0, "agent-0", group_state()));
   seeds.add("group_estimate", rec(Topic::group_estimate, 0, "agent-0", estimate(4.2)));
   seeds.add("switch", rec(Topic::switch_request, 0, "agent-1", switch_request(1)));
   seeds.add("event", rec(Topic::event, 0, "agent-1", event(2, 1)), rec(Topic::event, 0, "agent-1", event(2, 2)));
   seeds.add("target", rec(Topic::target, 0, "field_service", target()));
   seeds.add("report", rec(Topic::report, 0, "recorder", report("recorder")));
-  seeds.add("a_step", rec(Topic::clock, 0, "field_service", clock_at(kStep + 1)), rec(Topic::pose, 1, "agent-0", pose(0)),
-            rec(Topic::reading, 0, "field_service", reading(0)), rec(Topic::measurement, 1, "agent-0", measurement(0)),
-            rec(Topic::group_estimate, 1, "agent-0", estimate(4.2)), rec(Topic::event, 2, "launcher", event(0xFFFFFFF0u, 1)));
+  seeds.add(
+      "a_step", rec(Topic::clock, 0, "field_service", clock_at(kStep + 1)), rec(Topic::pose, 1, "agent-0", pose(0)),
+      rec(Topic::reading, 0, "field_service", reading(0)), rec(Topic::measurement, 1, "agent-0", measurement(0)),
+      rec(Topic::group_estimate, 1, "agent-0", estimate(4.2)), rec(Topic::event, 2, "launcher", event(0xFFFFFFF0u, 1)));
 
   // The hostile peer's attacks (tests/hostile/rogue.cpp).
   msg::Pose at_source = pose(0);
@@ -219,19 +222,22 @@ int main(int argc, char** argv) {
   msg::GroupEstimate unknown = estimate(4.2);
   unknown.estimator_id = 9;
   seeds.add("attack_unknown_estimator", rec(Topic::group_estimate, 0, "agent-9", unknown));
-  seeds.add("attack_group_seq", rec(Topic::group_msg, 0, "agent-0", group_msg(0, std::numeric_limits<std::uint64_t>::max())),
+  seeds.add("attack_group_seq",
+            rec(Topic::group_msg, 0, "agent-0", group_msg(0, std::numeric_limits<std::uint64_t>::max())),
             rec(Topic::group_msg, 0, "agent-0", group_msg(0, 1)));
   msg::Pose next = pose(1);
   next.incarnation = 1;
   seeds.add("attack_incarnation", rec(Topic::pose, 0, "agent-1", next), rec(Topic::pose, 1, "agent-1", pose(1)));
-  seeds.add("attack_phantoms", rec(Topic::pose, 0, "agent-3", pose(3)), rec(Topic::pose, 1, "agent-1000000000", pose(1000000000)),
+  seeds.add("attack_phantoms", rec(Topic::pose, 0, "agent-3", pose(3)),
+            rec(Topic::pose, 1, "agent-1000000000", pose(1000000000)),
             rec(Topic::pose, 2, "agent-4294967295", pose(4294967295u)));
   msg::Event big = event(2, 1);
   big.detail.assign(70000, 'x');
   seeds.add("attack_oversized", rec(Topic::event, 0, "agent-1", big));
   msg::Event forged = event(0, 1);
   forged.kind = "fault_injected";
-  seeds.add("attack_forged_event", rec(Topic::event, 0, "agent-1", forged), rec(Topic::report, 1, "agent-1", report("agent-2")));
+  seeds.add("attack_forged_event", rec(Topic::event, 0, "agent-1", forged),
+            rec(Topic::report, 1, "agent-1", report("agent-2")));
 
   if (seeds.written() == 0) {
     std::fprintf(stderr, "write_wire_seeds: cannot write into %s\n", argv[1]);

@@ -16,7 +16,8 @@
 #include "swarm/recorder/run_database.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarm-recorder-bench: sustained rows/s of the run database for a simulated swarm", "swarm-recorder-bench"};
+  CLI::App app{"swarm-recorder-bench: sustained rows/s of the run database for a simulated swarm",
+               "swarm-recorder-bench"};
   int agents = 128;
   double hz = 50.0, seconds = 20.0;
   std::string path = (std::filesystem::temp_directory_path() / "swarm-recorder-bench.db").string();
@@ -37,7 +38,8 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t rows = 0, commits = 0;
   {
-    recorder::RunDatabase db(path, recorder::RunDatabase::Mode::Create, {batch_rows, std::chrono::milliseconds(batch_ms)});
+    recorder::RunDatabase db(path, recorder::RunDatabase::Mode::Create,
+                             {batch_rows, std::chrono::milliseconds(batch_ms)});
     db.begin_run({"bench", "name: bench\n", 1, "swarm-recorder-bench", "", "", 0.0});
     msg::Pose p;
     msg::Reading r;
@@ -45,8 +47,8 @@ int main(int argc, char** argv) {
     for (std::uint64_t k = 0; k < steps; ++k) {
       const double t = static_cast<double>(k) / hz;
       if (paced) {
-        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                               std::chrono::duration<double>(t)));
+        std::this_thread::sleep_until(
+            t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t)));
         db.tick();
       }
       for (int a = 0; a < agents; ++a) {

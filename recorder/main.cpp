@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <type_traits>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <thread>
+#include <type_traits>
 
 #include "swarm/dds/topics.hpp"
 #include "swarm/recorder/run_database.hpp"
@@ -37,7 +37,8 @@ class TapReader {
     dds_qos_t* q = dds_create_qos();
     dds_copy_qos(q, dds::Topic<M>::qos());
     dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-    auto [owned, r] = dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(p.naming()), dds::Topic<M>::name), q, partition);
+    auto [owned, r] =
+        dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(p.naming()), dds::Topic<M>::name), q, partition);
     dds_delete_qos(q);
     owned_ = dds::Entity(owned);
     r_ = r;
@@ -57,8 +58,10 @@ class TapReader {
       const double now = runtime::wall_seconds();
       for (const auto& s : buf_)
         if (s.valid) {
-          if constexpr (std::is_same_v<M, msg::PublisherReport>) db.add(s.data, now);
-          else db.add(s.data, now, writer_of(s.publication));
+          if constexpr (std::is_same_v<M, msg::PublisherReport>)
+            db.add(s.data, now);
+          else
+            db.add(s.data, now, writer_of(s.publication));
           if constexpr (requires { s.data.agent_id; }) agents_.insert(s.data.agent_id);
           ++n;
         }
@@ -127,7 +130,8 @@ void add_planned_faults(recorder::RunDatabase& db, const std::string& scenario_t
       // The target when it is one name; a missing key or a list (a partition's sides) is no
       // single target (not the string "null"), so any event of the kind matches.
       const std::string who = target && target.IsScalar() ? target.as<std::string>("") : "";
-      db.add_planned_fault(step && step.IsScalar() ? step.as<std::uint64_t>(0) : 0, kind.as<std::string>(""), who, d.dump());
+      db.add_planned_fault(step && step.IsScalar() ? step.as<std::uint64_t>(0) : 0, kind.as<std::string>(""), who,
+                           d.dump());
     }
   } catch (const std::exception& e) {
     log.warn("could not read the scenario's faults list: {}", e.what());
@@ -138,7 +142,7 @@ struct Options {
   std::string scenario_path;
   std::optional<std::uint64_t> seed;
   std::string command_line;
-  std::string db_path;  // default RUN_DIR/run.db
+  std::string db_path;        // default RUN_DIR/run.db
   std::optional<int> agents;  // the run's agents (--agents), for the ingress checks
   double drain_quiet_s = 0.3;
   double drain_max_s = 5.0;
@@ -214,9 +218,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     e.detail = detail;
     db.add(e, e.time_s, "recorder");
   };
-  runtime::report_rejections(participant, log, [&](const std::string& detail, msg::Step) {
-    record_event("sample_rejected", detail);
-  });
+  runtime::report_rejections(participant, log,
+                             [&](const std::string& detail, msg::Step) { record_event("sample_rejected", detail); });
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
   const dds_entity_t ws = waitset.get();
@@ -238,9 +241,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
            reports.drain(db);
   };
   // Readers exist: tell the launcher it may start the world.
-  {
-    std::ofstream(flags.run_dir + "/recorder.ready") << ::getpid() << "\n";
-  }
+  { std::ofstream(flags.run_dir + "/recorder.ready") << ::getpid() << "\n"; }
   log->info("recording into {} (pid {})", db_path, ::getpid());
 
   // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, those whose
@@ -266,8 +267,11 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
     posed_count = posed.size();
     clocked_count = clocked.size();
     readings_count = readings.agents().size();
-    const nlohmann::json j = {{"pid", ::getpid()},       {"processes", seen},    {"poses_from", posed},
-                              {"clock_from", clocked}, {"readings_for", readings.agents()},
+    const nlohmann::json j = {{"pid", ::getpid()},
+                              {"processes", seen},
+                              {"poses_from", posed},
+                              {"clock_from", clocked},
+                              {"readings_for", readings.agents()},
                               {"measurement_writers_from", measured}};
     const std::string path = flags.run_dir + "/recorder.seen.json";
     std::ofstream(path + ".tmp") << j.dump() << "\n";
@@ -349,8 +353,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "the run's seed (overrides the scenario's)");
   app.add_option("--command-line", o.command_line, "the command line of the run, for the record");
   app.add_option("--db", o.db_path, "database file (default RUN_DIR/run.db; appended to if it exists)");
-  app.add_option("--batch-rows", o.batch_rows, "commit after this many rows")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--batch-ms", o.batch_ms, "commit at least this often (ms)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--batch-rows", o.batch_rows, "commit after this many rows")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--batch-ms", o.batch_ms, "commit at least this often (ms)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--drain-quiet", o.drain_quiet_s, "on stop, drain until nothing arrived for this long (s)")
       ->capture_default_str();
   app.add_option("--agents", o.agents, "number of agents (overrides the scenario; bounds the agent ids it accepts)");

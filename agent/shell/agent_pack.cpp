@@ -29,8 +29,12 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
   if (o.ids.empty()) throw std::invalid_argument("a pack needs at least one agent id");
   // The pack's participant: no endpoints of its own (each agent's view creates them); its lease
   // is every agent's.
-  dds::Participant host(dds::ParticipantOptions{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.ids.front()),
-                                                static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps});
+  dds::Participant host(dds::ParticipantOptions{dds::default_domain(),
+                                                {},
+                                                {},
+                                                "agent-" + std::to_string(o.ids.front()),
+                                                static_cast<std::uint32_t>(sc.agents.count),
+                                                sc.stop.max_steps});
   struct Member {
     msg::AgentId id = 0;
     std::unique_ptr<AgentShell> shell;
@@ -45,7 +49,8 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
     m->id = id;
     const std::string name = "agent-" + std::to_string(id);
     auto agent_log = runtime::setup_logging({name, o.run_dir + "/" + name + ".log", o.log_level, false});
-    AgentShellOptions so{id, o.incarnation, o.run_dir, o.world_timeout_s, std::nullopt, std::nullopt, &host, o.ids.size()};
+    AgentShellOptions so{id,           o.incarnation, o.run_dir, o.world_timeout_s,
+                         std::nullopt, std::nullopt,  &host,     o.ids.size()};
     if (const auto it = o.scripted.find(id); it != o.scripted.end()) so.scripted = it->second;
     m->shell = std::make_unique<AgentShell>(sc, so, agent_log);
     pack.push_back(std::move(m));
@@ -88,7 +93,10 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
       ++running;
       const AgentShell::Halt h = read_halt(runtime::halt_file(o.run_dir, "agent-" + std::to_string(m->id)));
       if (h != m->halt) {
-        log->info("agent {}: {}", m->id, h == AgentShell::Halt::Kill ? "kill" : h == AgentShell::Halt::Pause ? "pause" : "run");
+        log->info("agent {}: {}", m->id,
+                  h == AgentShell::Halt::Kill    ? "kill"
+                  : h == AgentShell::Halt::Pause ? "pause"
+                                                 : "run");
         m->halt = h;
         m->shell->halt(h);
         m->shell->interrupt();

@@ -36,16 +36,22 @@ AgentConfig config_of(const scenario::Scenario& sc, const AgentShellOptions& o) 
 class PeerPoses {
  public:
   PeerPoses(dds::Participant& p, bool every_step) {
-    if (every_step) every_step_.emplace(p);
-    else presence_.emplace(p);
+    if (every_step)
+      every_step_.emplace(p);
+    else
+      presence_.emplace(p);
   }
   void attach(dds::WaitSet& ws) {
-    if (every_step_) ws.attach(*every_step_);
-    else ws.attach(*presence_);
+    if (every_step_)
+      ws.attach(*every_step_);
+    else
+      ws.attach(*presence_);
   }
   std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
   std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
-  std::uint32_t matched_writers() const { return every_step_ ? every_step_->matched_writers() : presence_->matched_writers(); }
+  std::uint32_t matched_writers() const {
+    return every_step_ ? every_step_->matched_writers() : presence_->matched_writers();
+  }
   const char* topic() const { return every_step_ ? dds::Topic<msg::Pose>::name : dds::PresenceTopic::name; }
 
  private:
@@ -57,7 +63,8 @@ class PeerPoses {
 // (not gradient): an endpoint that is never used still costs discovery with every process of the
 // run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs short of.
 struct CoopEndpoints {
-  explicit CoopEndpoints(dds::Participant& p) : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
+  explicit CoopEndpoints(dds::Participant& p)
+      : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
   dds::Reader<msg::Measurement> measurements;
   dds::Reader<msg::GroupEstimate> estimates;
   dds::Reader<msg::SwitchRequest> switches;
@@ -68,8 +75,9 @@ struct CoopEndpoints {
 
 // The agent's participant: its own, or (pack mode) a view of its process's that speaks for it.
 dds::Participant participant_of(const scenario::Scenario& sc, const AgentShellOptions& o) {
-  const dds::ParticipantOptions po{dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id),
-                                   static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps};
+  const dds::ParticipantOptions po{
+      dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id), static_cast<std::uint32_t>(sc.agents.count),
+      sc.stop.max_steps};
   if (o.host) return dds::Participant(*o.host, po);
   return dds::Participant(po);
 }
@@ -86,7 +94,8 @@ struct AgentShell::Endpoints {
         peer_poses(participant, peers),
         measurement_writer(participant),
         waitset(participant),
-        groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log), groups::GroupShell::Poses::FedByCaller,
+        groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log),
+               groups::GroupShell::Poses::FedByCaller,
                peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
     waitset.attach(readings);
     waitset.attach(clock);
@@ -121,18 +130,21 @@ AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o,
                   static_cast<driver::AgentPort&>(*this));
   const bool peers = driver_->logic().uses_peers();
   dds_ = std::make_unique<Endpoints>(sc, o, cfg, peers, log_);
-  runtime::report_rejections(dds_->participant, log_, [this](const std::string& detail, msg::Step) {
-    event("sample_rejected", detail, 1);
-  });
+  runtime::report_rejections(dds_->participant, log_,
+                             [this](const std::string& detail, msg::Step) { event("sample_rejected", detail, 1); });
   dds_->groups.on_event([this](const groups::GroupEvent& e) {
     if (e.kind == groups::GroupEvent::Kind::Refused) {
       ++refused_;
       refusal_ = e.reason;
     }
-    event(std::string("group_") + groups::to_string(e.kind),
-          nlohmann::json{{"agent", o_.id}, {"group", e.group_id}, {"epoch", e.epoch}, {"members", e.members},
-                         {"subjects", e.subjects}, {"n_min", e.n_min}, {"reason", e.reason}}
-              .dump());
+    event(std::string("group_") + groups::to_string(e.kind), nlohmann::json{{"agent", o_.id},
+                                                                            {"group", e.group_id},
+                                                                            {"epoch", e.epoch},
+                                                                            {"members", e.members},
+                                                                            {"subjects", e.subjects},
+                                                                            {"n_min", e.n_min},
+                                                                            {"reason", e.reason}}
+                                                                 .dump());
   });
   // (A pack's stop callback wakes all its agents.)
   if (!o_.host) runtime::set_stop_callback([this](int) { interrupt(); });
@@ -168,7 +180,8 @@ int AgentShell::run() {
     return runtime::kExitInterrupted;
   }
   last_world_heard_ = Clock::now();
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
   // Wall clock: the agent's own timer, started by the world's first step.
   std::optional<Clock::time_point> next_tick;
   int rc = runtime::kExitOk;
@@ -233,7 +246,8 @@ int AgentShell::run() {
 void AgentShell::log_notices() {
   for (const auto& n : driver_->take_notices()) {
     if (n.kind == driver::DriverNotice::Kind::Forced)
-      log_->warn("step {}: gave up waiting after {:.1f} s for {}; acting on what has arrived", n.step, n.waited_s, n.waiting_for);
+      log_->warn("step {}: gave up waiting after {:.1f} s for {}; acting on what has arrived", n.step, n.waited_s,
+                 n.waiting_for);
     else
       log_->info("step {}: waiting for {}", n.step, n.waiting_for);
   }
@@ -313,24 +327,28 @@ bool AgentShell::wait_for_peers() {
     return k;
   };
   const auto matched = [&] {
-    const std::uint32_t m = std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
+    const std::uint32_t m =
+        std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
     return m >= need && measurement_readers() >= readers_needed ? need : std::min(m, need - 1);
   };
   const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
   while (matched() < need) {
     if (runtime::stop_requested() || halted()) return false;
     if (Clock::now() >= deadline) {
-      log_->warn("after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
-                 "measurement readers; starting anyway",
-                 kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
-                 measurement_readers(), readers_needed);
+      log_->warn(
+          "after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
+          "measurement readers; starting anyway",
+          kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
+          measurement_readers(), readers_needed);
       return true;
     }
     dds_->waitset.wait(std::chrono::milliseconds(10));
     take_inputs();
     dds_->groups.poll(runtime::wall_seconds(), 0);
   }
-  log_->debug("matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s", now_s());
+  log_->debug(
+      "matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s",
+      now_s());
   return true;
 }
 
@@ -384,8 +402,8 @@ bool AgentShell::wait_for_observers() {
     if (driver_->clock_step() > 0) missing += " (the world started without waiting longer)";
     log_->warn("{}: {}; going on (an observer may miss this agent's first samples)", whose, missing);
   } else {
-    log_->info("{} outside observer(s) matched by this agent's writers after {:.3f} s (waited {:.3f} s)", st.ready.size(),
-               now_s(), observers_wait_s_);
+    log_->info("{} outside observer(s) matched by this agent's writers after {:.3f} s (waited {:.3f} s)",
+               st.ready.size(), now_s(), observers_wait_s_);
   }
   event("agent_observed", nlohmann::json{{"agent", o_.id},
                                          {"matched", !gave_up},
@@ -485,10 +503,14 @@ void AgentShell::finish() {
     event("samples_rejected", runtime::dump_wire_json(runtime::rejection_summary(d.participant.ingress())), 1);
   nlohmann::json topics = {
       {"swarm/pose", {{"written", d.pose_writer.written()}, {"received", 0}}},
-      {"swarm/measurement", {{"written", d.measurement_writer.written()}, {"received", coop ? coop->measurements.received() : 0}}},
-      {"swarm/group/estimate", {{"written", coop ? coop->estimate_writer.written() : 0}, {"received", coop ? coop->estimates.received() : 0}}},
-      {"swarm/switch", {{"written", coop ? coop->switch_writer.written() : 0}, {"received", coop ? coop->switches.received() : 0}}},
-      {"swarm/reading", {{"received", d.readings.received()}, {"dropped", driver_->drop_markers()}, {"rejected", d.readings_rejected}}},
+      {"swarm/measurement",
+       {{"written", d.measurement_writer.written()}, {"received", coop ? coop->measurements.received() : 0}}},
+      {"swarm/group/estimate",
+       {{"written", coop ? coop->estimate_writer.written() : 0}, {"received", coop ? coop->estimates.received() : 0}}},
+      {"swarm/switch",
+       {{"written", coop ? coop->switch_writer.written() : 0}, {"received", coop ? coop->switches.received() : 0}}},
+      {"swarm/reading",
+       {{"received", d.readings.received()}, {"dropped", driver_->drop_markers()}, {"rejected", d.readings_rejected}}},
       {"swarm/clock", {{"received", d.clock.received()}}},
       {"swarm/event", {{"written", d.events.written() + 1}}}};
   topics.update(d.groups.topics_report());

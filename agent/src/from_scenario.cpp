@@ -23,12 +23,13 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
   c.group.step = sp.step;
   c.group.formation_gain = sp.formation_gain;
   c.nmin_all = sp.nmin.variant == scenario::NminVariant::all;
-  c.sizing.variant = sp.nmin.variant == scenario::NminVariant::exact ? core::NminVariant::Exact : core::NminVariant::Thesis;
+  c.sizing.variant =
+      sp.nmin.variant == scenario::NminVariant::exact ? core::NminVariant::Exact : core::NminVariant::Thesis;
   c.sizing.p = sp.nmin.p;
   c.sizing.epsilon = sp.nmin.epsilon;
   c.sizing.m = sp.nmin.m;
-  c.sizing.estimator =
-      sp.nmin.estimator == scenario::NminNoise::sample ? core::NoiseEstimator::SampleVariance : core::NoiseEstimator::Detrended;
+  c.sizing.estimator = sp.nmin.estimator == scenario::NminNoise::sample ? core::NoiseEstimator::SampleVariance
+                                                                        : core::NoiseEstimator::Detrended;
   c.sizing.radius = sp.radius;
   c.sizing.slope_window = sp.memory + 1;
   switch (sp.nmin.delta_z) {
@@ -63,21 +64,29 @@ strategies::FishParams fish_config(const scenario::StrategySpec& s) {
 
 AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, std::uint32_t incarnation) {
   if (id >= static_cast<msg::AgentId>(s.agents.count))
-    throw scenario::ScenarioError(s.source_path, 0, "--id",
-                                  "agent id " + std::to_string(id) + " is outside 0.." +
-                                      std::to_string(s.agents.count - 1));
+    throw scenario::ScenarioError(
+        s.source_path, 0, "--id",
+        "agent id " + std::to_string(id) + " is outside 0.." + std::to_string(s.agents.count - 1));
   AgentConfig c;
   const std::string& type = s.strategy.type;
-  if (type == "gradient") c.strategy = Strategy::Gradient;
-  else if (type == "switching") c.strategy = Strategy::Switching;
-  else if (type == "cooperative") c.strategy = Strategy::Cooperative;
-  else if (type.rfind("fish_", 0) == 0) c.strategy = Strategy::Fish;
-  else if (type == "track_bearing") c.strategy = Strategy::Tracking;
-  else if (type == "surface_curve") c.strategy = Strategy::Surface;
+  if (type == "gradient")
+    c.strategy = Strategy::Gradient;
+  else if (type == "switching")
+    c.strategy = Strategy::Switching;
+  else if (type == "cooperative")
+    c.strategy = Strategy::Cooperative;
+  else if (type.rfind("fish_", 0) == 0)
+    c.strategy = Strategy::Fish;
+  else if (type == "track_bearing")
+    c.strategy = Strategy::Tracking;
+  else if (type == "surface_curve")
+    c.strategy = Strategy::Surface;
   else
-    throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
-                                  "'" + type + "' is not run by swarm-agent, which runs gradient, switching, "
-                                  "cooperative, fish_two, fish_nonrigid, fish_rigid, track_bearing and surface_curve");
+    throw scenario::ScenarioError(
+        s.source_path, 0, "strategy.type",
+        "'" + type +
+            "' is not run by swarm-agent, which runs gradient, switching, "
+            "cooperative, fish_two, fish_nonrigid, fish_rigid, track_bearing and surface_curve");
   c.id = id;
   c.incarnation = incarnation;
   c.start = scenario::start_positions(s, s.agents.count)[id];

@@ -8,7 +8,8 @@ Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, co
   return out;
 }
 
-void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal) {
+void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused,
+                       const std::string& refusal) {
   switch (m.role()) {
     case groups::Role::Free: out.role = Membership::Role::Free; break;
     case groups::Role::Requesting: out.role = Membership::Role::Requesting; break;

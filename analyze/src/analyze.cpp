@@ -174,20 +174,27 @@ void run_nmin(const NminOpts& o) {
   if (o.radius) in.radius = need_positive(o.radius, "--radius");
   std::string dz_source;
   if (o.delta) {
-    if (o.step || o.gradient) throw BadArgument{"--delta excludes --step/--gradient (give the field change, or step and gradient)"};
+    if (o.step || o.gradient)
+      throw BadArgument{"--delta excludes --step/--gradient (give the field change, or step and gradient)"};
     in.delta_z = need_nonnegative(o.delta, "--delta");
     dz_source = "--delta: |z(r_k+1) - z(r_k)| as given";
   } else if (o.step || o.gradient) {
     in.delta_z = core::delta_z_estimate(need_positive(o.step, "--step"), need_nonnegative(o.gradient, "--gradient"));
     dz_source = "--step * --gradient: step size times the estimated gradient norm";
   } else {
-    throw BadArgument{"--delta (the field change |z(r_k+1) - z(r_k)| of one step) is required, or --step and --gradient"};
+    throw BadArgument{
+        "--delta (the field change |z(r_k+1) - z(r_k)| of one step) is required, or --step and --gradient"};
   }
   auto r = core::compute_nmin(in);
   json j{{"command", "nmin"},
          {"variant", core::to_string(in.variant)},
          {"inputs",
-          {{"sigma", in.sigma}, {"delta_z", in.delta_z}, {"p", in.p}, {"epsilon", in.epsilon}, {"m", in.m}, {"dims", in.dims}}},
+          {{"sigma", in.sigma},
+           {"delta_z", in.delta_z},
+           {"p", in.p},
+           {"epsilon", in.epsilon},
+           {"m", in.m},
+           {"dims", in.dims}}},
          {"delta_z_source", dz_source}};
   std::ostringstream t;
   t.precision(10);
@@ -198,8 +205,10 @@ void run_nmin(const NminOpts& o) {
     j["bound"] = nullptr;
     j["clamped"] = false;
     j["reason"] = r.error().message;
-    j["equation"] = in.variant == core::NminVariant::Thesis ? "eq. (47) as printed" : "exact (eq. (43) corrected, eq. (5))";
-    t << "N_min (" << core::to_string(in.variant) << " variant): no group size makes this step coherent: " << r.error().message << "\n";
+    j["equation"] =
+        in.variant == core::NminVariant::Thesis ? "eq. (47) as printed" : "exact (eq. (43) corrected, eq. (5))";
+    t << "N_min (" << core::to_string(in.variant)
+      << " variant): no group size makes this step coherent: " << r.error().message << "\n";
     emit(o.json, j, t.str());
     return;
   }
@@ -277,7 +286,8 @@ void run_hinf(const HinfOpts& o) {
     << " I, W = " << w << " I, V = " << v << " I\n"
     << "  gamma sufficient (eq. (31), corrected a^2 N / 2): " << g31 << "\n"
     << "  gamma sufficient (eq. (23), diagonal dominance):  " << (g23 ? num(*g23) : g23.error().message) << "\n"
-    << "  gamma exact (bisection on eq. (16)-(19)):         " << (gexact ? num(*gexact) : gexact.error().message) << "\n"
+    << "  gamma exact (bisection on eq. (16)-(19)):         " << (gexact ? num(*gexact) : gexact.error().message)
+    << "\n"
     << "  at gamma = " << gused << (gamma ? "" : " (not given: 2 x gamma sufficient)") << ": "
     << (rec.feasible ? "feasible" : "NOT feasible") << "\n";
   if (ps) t << "  P^s diagonal (eq. (32), corrected): " << fmt(*ps) << "\n";
@@ -299,26 +309,29 @@ void run_kalman(const KalmanOpts& o) {
   const double sw = need_positive(o.sigma_w, "--sigma-w");
   const auto cf = *core::kalman_steady_state_symmetric(n, a, sv, sw);
   const MatX c = core::observation_matrix_from_offsets(core::regular_polygon(n, a));
-  auto num = core::kalman_steady_state(MatX::Identity(3, 3), c, sv * sv * MatX::Identity(3, 3), sw * sw * MatX::Identity(n, n));
+  auto num = core::kalman_steady_state(MatX::Identity(3, 3), c, sv * sv * MatX::Identity(3, 3),
+                                       sw * sw * MatX::Identity(n, n));
   const VecX printed = core::kalman_posterior_as_printed(n, a, sv, sw);
-  json j{{"command", "kalman"},
-         {"variant", "exact (eq. (43) corrected)"},
-         {"inputs", {{"agents", n}, {"radius", a}, {"sigma_v", sv}, {"sigma_w", sw}}},
-         {"posterior_variance",
-          {{"closed_form", to_json(cf.posterior)}, {"numerical", num ? to_json(num->posterior.diagonal()) : json(nullptr)}}},
-         {"prior_variance",
-          {{"closed_form", to_json(cf.prior)}, {"numerical", num ? to_json(num->prior.diagonal()) : json(nullptr)}}},
-         {"posterior_variance_as_printed", to_json(printed)},
-         {"riccati_iterations", num ? json(num->iterations) : json(nullptr)},
-         {"equations",
-          {{"closed_form",
-            "eq. (43) corrected: P(+) = -s2^2/2 + (s2/2) sqrt(s2^2 + 4 s3^2/N) for z, s3^2 -> 2 s3^2/a^2 for grad z; P(-) = P(+) + s2^2"},
-           {"numerical", "eq. (42) iterated to its fixed point"},
-           {"posterior_variance_as_printed", "eq. (43) exactly as printed (s3^2 under the first root), for comparison"}}}};
+  json j{
+      {"command", "kalman"},
+      {"variant", "exact (eq. (43) corrected)"},
+      {"inputs", {{"agents", n}, {"radius", a}, {"sigma_v", sv}, {"sigma_w", sw}}},
+      {"posterior_variance",
+       {{"closed_form", to_json(cf.posterior)},
+        {"numerical", num ? to_json(num->posterior.diagonal()) : json(nullptr)}}},
+      {"prior_variance",
+       {{"closed_form", to_json(cf.prior)}, {"numerical", num ? to_json(num->prior.diagonal()) : json(nullptr)}}},
+      {"posterior_variance_as_printed", to_json(printed)},
+      {"riccati_iterations", num ? json(num->iterations) : json(nullptr)},
+      {"equations",
+       {{"closed_form",
+         "eq. (43) corrected: P(+) = -s2^2/2 + (s2/2) sqrt(s2^2 + 4 s3^2/N) for z, s3^2 -> 2 s3^2/a^2 for grad z; P(-) = P(+) + s2^2"},
+        {"numerical", "eq. (42) iterated to its fixed point"},
+        {"posterior_variance_as_printed", "eq. (43) exactly as printed (s3^2 under the first root), for comparison"}}}};
   std::ostringstream t;
   t.precision(10);
-  t << "Cooperative Kalman filter steady state, " << n << " agents on a circle of radius " << a << ", A = I, sigma_v = "
-    << sv << ", sigma_w = " << sw << "\n"
+  t << "Cooperative Kalman filter steady state, " << n << " agents on a circle of radius " << a
+    << ", A = I, sigma_v = " << sv << ", sigma_w = " << sw << "\n"
     << "  posterior variance [z, dz/dx, dz/dy] (eq. (43) corrected): " << fmt(cf.posterior) << "\n"
     << "  posterior variance (numerical Riccati of eq. (42)):         "
     << (num ? fmt(num->posterior.diagonal()) : num.error().message) << "\n"
@@ -365,7 +378,8 @@ void register_commands(CLI::App& parent, int& exit_code) {
   }
   {
     auto o = std::make_shared<HinfOpts>();
-    CLI::App* s = analyze->add_subcommand("hinf", "cooperative H-infinity feasibility and steady state (eq. (23)-(32))");
+    CLI::App* s =
+        analyze->add_subcommand("hinf", "cooperative H-infinity feasibility and steady state (eq. (23)-(32))");
     s->add_option("--agents", o->agents, "N agents evenly spaced on a circle");
     s->add_option("--radius", o->radius, "circle radius a");
     s->add_option("--q", o->q, "Q = q I (error weight, sigma_1^2)");

@@ -17,8 +17,8 @@
 #include <thread>
 
 #include "probes.hpp"
-#include "swarm/bench/ddsperf.hpp"
 #include "stats.hpp"
+#include "swarm/bench/ddsperf.hpp"
 #include "swarm/dds/config.hpp"
 #include "swarm/launcher/run.hpp"
 #include "swarm/launcher/supervisor.hpp"
@@ -56,7 +56,8 @@ std::string find_in_path(const std::string& name) {
 // Polls `sup` until its child `name` has exited (true), or the bench is interrupted or `timeout`
 // has passed (false).
 bool wait_for_child(launcher::Supervisor& sup, const std::string& name, std::chrono::duration<double> timeout) {
-  for (const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout); Clock::now() < deadline;) {
+  for (const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+       Clock::now() < deadline;) {
     for (const auto& e : sup.poll())
       if (e.name == name) return true;
     if (runtime::stop_requested()) return false;
@@ -118,8 +119,8 @@ class Bench {
     return shipped_uri_ + "," + dds::sizing_fragment(processes);
   }
 
-  std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps,
-                       double latency_ms, int per_process = 1) const {
+  std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps, double latency_ms,
+                       int per_process = 1) const {
     const double side = std::max(2.0, std::sqrt(agents / 3.0));
     const fs::path p = dir_ / (name + ".yaml");
     std::ofstream f(p);
@@ -131,7 +132,8 @@ class Bench {
       << "noise: {kind: none}\n"
       << "latency: {kind: constant, ms: " << latency_ms << "}\n"
       << "agents: {count: " << agents << ", region: {min: [0, 0], max: [" << side << ", " << side
-      << "]}, max_step: 0.01" << (per_process > 1 ? ", per_process: " + std::to_string(per_process) : std::string()) << "}\n"
+      << "]}, max_step: 0.01" << (per_process > 1 ? ", per_process: " + std::to_string(per_process) : std::string())
+      << "}\n"
       << "strategy: {type: gradient, step: 0.001, perturbation: 0.0001}\n"
       << "clock: " << clock << "\n"
       << "stop: {max_steps: " << max_steps << ", distance_tolerance: 0.0001}\n"
@@ -161,14 +163,15 @@ class Bench {
     sup.start(child("raw-pong" + tag, {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay}, 2));
     const std::string out = (dir_ / ("raw-ping" + tag + ".out")).string();
     fs::remove(out);
-    std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping", "--domain", d, "--count", std::to_string(count),
-                                     "--delay-ms", delay};
+    std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping",       "--domain", d, "--count",
+                                     std::to_string(count),     "--delay-ms", delay};
     if (delay_ms > 0.0) ping.insert(ping.end(), {"--warmup", "10"});
     sup.start(child("raw-ping" + tag, ping, 2));
     wait_for_child(sup, "raw-ping" + tag, std::chrono::seconds(120));
     sup.stop_all(std::chrono::milliseconds(2000));
     json r = last_json_line(out);
-    if (!r.is_object()) throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping" + tag + ".err)");
+    if (!r.is_object())
+      throw std::runtime_error("raw DDS ping-pong gave no result (see " + out + " and raw-ping" + tag + ".err)");
     return r;
   }
 
@@ -192,7 +195,8 @@ class Bench {
     const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     json r = parse_ddsperf_ping(text);
     if (!done && !r.contains("error")) r["warning"] = "ddsperf ping did not end in time";
-    if (r.contains("error")) r["error"] = r["error"].get<std::string>() + " (see " + (dir_ / (name + ".out")).string() + ")";
+    if (r.contains("error"))
+      r["error"] = r["error"].get<std::string>() + " (see " + (dir_ / (name + ".out")).string() + ")";
     return r;
   }
 
@@ -206,10 +210,11 @@ class Bench {
     launcher::Supervisor sup;
     const auto t0 = Clock::now();
     for (int i = 0; i < n; ++i) {
-      launcher::ChildSpec c = child("raw-mesh", {bin_ + "/swarm-bench-raw", "mesh", "--domain", d, "--n", std::to_string(n),
-                                                 "--id", std::to_string(i), "--ready-file",
-                                                 (mdir / (std::to_string(i) + ".ready")).string()},
-                                    n);
+      launcher::ChildSpec c =
+          child("raw-mesh",
+                {bin_ + "/swarm-bench-raw", "mesh", "--domain", d, "--n", std::to_string(n), "--id", std::to_string(i),
+                 "--ready-file", (mdir / (std::to_string(i) + ".ready")).string()},
+                n);
       c.stdout_path = c.stderr_path = (mdir / "mesh.log").string();
       sup.start(c);
     }
@@ -218,7 +223,10 @@ class Bench {
     while (since(t0) < timeout_s && !runtime::stop_requested()) {
       ready = 0;
       for (int i = 0; i < n; ++i) ready += fs::exists(mdir / (std::to_string(i) + ".ready")) ? 1 : 0;
-      if (ready == n) { ready_s = since(t0); break; }
+      if (ready == n) {
+        ready_s = since(t0);
+        break;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     std::vector<double> rss;
@@ -227,8 +235,11 @@ class Bench {
       if (j.is_object()) rss.push_back(j.value("rss_mb", 0.0));
     }
     sup.stop_all(std::chrono::milliseconds(3000));
-    return {{"processes", n}, {"ready_s", ready == n ? json(ready_s) : json(nullptr)}, {"ready", ready},
-            {"timeout_s", timeout_s}, {"rss_mb", rss.empty() ? json(nullptr) : json(quantile(rss, 0.5))}};
+    return {{"processes", n},
+            {"ready_s", ready == n ? json(ready_s) : json(nullptr)},
+            {"ready", ready},
+            {"timeout_s", timeout_s},
+            {"rss_mb", rss.empty() ? json(nullptr) : json(quantile(rss, 0.5))}};
   }
 
   // One raw `world` and N raw `agent` processes: the lock-step pattern (rate_hz 0) or the
@@ -236,23 +247,28 @@ class Bench {
   json raw_world(int n, int steps, double rate_hz) const {
     runtime::DomainLease lease;
     const std::string d = std::to_string(lease.domain());
-    const std::string tag = "raw-world-" + std::to_string(n) + (rate_hz > 0 ? "-" + std::to_string(static_cast<int>(rate_hz)) + "hz" : "");
+    const std::string tag =
+        "raw-world-" + std::to_string(n) + (rate_hz > 0 ? "-" + std::to_string(static_cast<int>(rate_hz)) + "hz" : "");
     launcher::Supervisor sup;
     for (int i = 0; i < n; ++i) {
-      launcher::ChildSpec c = child(tag + "-agent", {bin_ + "/swarm-bench-raw", "agent", "--domain", d, "--id", std::to_string(i)}, n + 1);
+      launcher::ChildSpec c =
+          child(tag + "-agent", {bin_ + "/swarm-bench-raw", "agent", "--domain", d, "--id", std::to_string(i)}, n + 1);
       c.name = tag + "-agent-" + std::to_string(i);
       c.stdout_path = c.stderr_path = (dir_ / (tag + "-agents.log")).string();
       sup.start(c);
     }
     const std::string out = (dir_ / (tag + ".out")).string();
     fs::remove(out);
-    std::vector<std::string> argv = {bin_ + "/swarm-bench-raw", "world", "--domain", d, "--n", std::to_string(n), "--count", std::to_string(steps)};
+    std::vector<std::string> argv = {bin_ + "/swarm-bench-raw", "world",   "--domain",           d, "--n",
+                                     std::to_string(n),         "--count", std::to_string(steps)};
     if (rate_hz > 0) argv.insert(argv.end(), {"--rate-hz", std::to_string(rate_hz)});
     sup.start(child(tag, argv, n + 1));
     wait_for_child(sup, tag, std::chrono::seconds(300));
     sup.stop_all(std::chrono::milliseconds(3000));
     const json r = last_json_line(out);
-    return r.is_object() ? r : json{{"error", "swarm-bench-raw world gave no result (see " + out + " and " + tag + ".err)"}};
+    return r.is_object()
+               ? r
+               : json{{"error", "swarm-bench-raw world gave no result (see " + out + " and " + tag + ".err)"}};
   }
 
   // ---- swarm: the field service answering one probe agent ----------------------------------------
@@ -266,16 +282,18 @@ class Bench {
     fs::remove_all(run_dir);
     fs::create_directories(run_dir);
     std::optional<security::RunCredentials> creds;
-    if (secure) creds.emplace(security::RunCredentials::create(run_dir / "security", lease.domain(), {"field_service", "agent-0"}, data));
+    if (secure)
+      creds.emplace(
+          security::RunCredentials::create(run_dir / "security", lease.domain(), {"field_service", "agent-0"}, data));
     const auto uri = [&](const std::string& who) {
       return creds ? uri_for(2) + ",file://" + creds->config_file(who).string() : uri_for(2);
     };
     launcher::Supervisor sup;
-    launcher::ChildSpec world = child(name + "-field_service",
-                                      {bin_ + "/swarm-field-service", "--scenario", sc, "--agents", "1", "--seed", "1", "--run-dir",
-                                       run_dir.string(), "--log-level", "info", "--domain", std::to_string(lease.domain()),
-                                       "--start-timeout", "60"},
-                                      2);
+    launcher::ChildSpec world = child(
+        name + "-field_service",
+        {bin_ + "/swarm-field-service", "--scenario", sc, "--agents", "1", "--seed", "1", "--run-dir", run_dir.string(),
+         "--log-level", "info", "--domain", std::to_string(lease.domain()), "--start-timeout", "60"},
+        2);
     if (secure) {
       world.argv.insert(world.argv.end(), {"--security", "secure"});
       world.env = {"CYCLONEDDS_URI=" + uri("field_service")};
@@ -294,7 +312,7 @@ class Bench {
 
   // ---- swarm run --------------------------------------------------------------------------------
   launcher::RunOutcome run(const std::string& scenario_path, const std::string& name, std::optional<int> domain,
-                          bool secure = false) const {
+                           bool secure = false) const {
     launcher::RunOptions o;
     o.secure = secure;
     o.scenario = scenario_path;
@@ -350,8 +368,10 @@ json lockstep_rate(const fs::path& run_dir) {
 
 json startup_of(const json& summary) {
   const json& st = summary["startup"];
-  return {{"ready_s", st["all_agents_ready_s"]}, {"rss_mb", st["rss_mb_per_agent_median"]},
-          {"rss_mb_max", st["rss_mb_per_agent_max"]}, {"process_failures", summary["process_failures"].size()}};
+  return {{"ready_s", st["all_agents_ready_s"]},
+          {"rss_mb", st["rss_mb_per_agent_median"]},
+          {"rss_mb_max", st["rss_mb_per_agent_max"]},
+          {"process_failures", summary["process_failures"].size()}};
 }
 
 }  // namespace
@@ -361,7 +381,8 @@ json run_bench(const BenchOptions& options) {
   const bool quick = options.quick;
   json result = {{"quick", quick},
                  {"machine",
-                  {{"cores", std::thread::hardware_concurrency()}, {"cyclonedds", DDS_VERSION},
+                  {{"cores", std::thread::hardware_concurrency()},
+                   {"cyclonedds", DDS_VERSION},
                    {"load_average_at_start", load_average()}}},
                  {"bench_dir", b.dir().string()}};
   const auto t_all = Clock::now();
@@ -401,7 +422,8 @@ json run_bench(const BenchOptions& options) {
     for (const double ms : quick ? std::vector<double>{1.0} : std::vector<double>{1.0, 5.0, 50.0}) {
       b.say("injected latency " + std::to_string(static_cast<int>(ms)) + " ms ...");
       const int n = quick ? 100 : (ms >= 50.0 ? 100 : 500);
-      const RoundTrips rt = b.field_service_round_trips("latency-" + std::to_string(static_cast<int>(ms)) + "ms", ms, n, 10);
+      const RoundTrips rt =
+          b.field_service_round_trips("latency-" + std::to_string(static_cast<int>(ms)) + "ms", ms, n, 10);
       std::vector<double> err;
       for (double us : rt.rtt_us) err.push_back(std::abs(us - ms * 1000.0));
       const json raw_delay = b.raw_pingpong(n, ms);
@@ -409,8 +431,10 @@ json run_bench(const BenchOptions& options) {
           {"configured_ms", ms},
           {"abs_error_us", {{"p50", quantile(err, 0.5)}, {"p99", quantile(err, 0.99)}}},
           {"raw_abs_error_us",
-           {{"p50", raw_delay.value("abs_error_p50_us", json(nullptr))}, {"p99", raw_delay.value("abs_error_p99_us", json(nullptr))}}},
-          {"field_service_timer_error_us", {{"p50", quantile(rt.sched_err_us, 0.5)}, {"p99", quantile(rt.sched_err_us, 0.99)}}},
+           {{"p50", raw_delay.value("abs_error_p50_us", json(nullptr))},
+            {"p99", raw_delay.value("abs_error_p99_us", json(nullptr))}}},
+          {"field_service_timer_error_us",
+           {{"p50", quantile(rt.sched_err_us, 0.5)}, {"p99", quantile(rt.sched_err_us, 0.99)}}},
           {"samples", rt.rtt_us.size()},
           {"lost", rt.lost}};
     }
@@ -421,7 +445,8 @@ json run_bench(const BenchOptions& options) {
   json lockstep = json::object(), startup = json::object();
   if (b.want("lockstep") || b.want("startup")) {
     std::vector<std::pair<int, int>> runs;  // agents, steps
-    if (quick) runs = {{3, 100}, {16, 100}};
+    if (quick)
+      runs = {{3, 100}, {16, 100}};
     else {
       if (b.want("lockstep")) runs = {{3, 500}, {16, 300}, {64, 100}, {128, 50}};
       if (b.want("startup")) {
@@ -436,19 +461,23 @@ json run_bench(const BenchOptions& options) {
       b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + std::to_string(steps) + " steps ...");
       const std::string name = "lockstep-" + std::to_string(n);
       const double load0 = load_average();
-      const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps, 0.0), name, std::nullopt);
+      const auto out =
+          b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps, 0.0), name, std::nullopt);
       const json& s = out.summary;
       const std::string key = std::to_string(n);
       if (b.want("lockstep") && n != 200) {
         const json rate = lockstep_rate(b.dir() / name);
         b.say("raw Cyclone DDS lock-step: 1 world + " + key + " agent processes ...");
         const json raw = b.raw_world(n, quick ? 300 : 1000, 0.0);
-        lockstep[key] = {{"agents", n}, {"steps", s["steps"]}, {"steps_per_s", rate},
+        lockstep[key] = {{"agents", n},
+                         {"steps", s["steps"]},
+                         {"steps_per_s", rate},
                          {"raw_steps_per_s", raw.value("steps_per_s", json(nullptr))},
                          {"ratio", rate.is_number() && raw.value("steps_per_s", json(nullptr)).is_number()
                                        ? ratio(rate.get<double>(), raw["steps_per_s"].get<double>())
                                        : json(nullptr)},
-                         {"reason", s["reason"]}, {"load_average_before", load0}};
+                         {"reason", s["reason"]},
+                         {"load_average_before", load0}};
         if (raw.contains("error")) lockstep[key]["raw_error"] = raw["error"];
       }
       if (b.want("startup") && n != 3) startup[key] = startup_of(s);
@@ -463,8 +492,9 @@ json run_bench(const BenchOptions& options) {
     struct PackRun {
       int agents, per_process, steps;
     };
-    const std::vector<PackRun> runs = quick ? std::vector<PackRun>{{16, 8, 50}}
-                                            : std::vector<PackRun>{{128, 1, 50}, {128, 16, 50}, {1000, 16, 30}, {1000, 40, 30}};
+    const std::vector<PackRun> runs =
+        quick ? std::vector<PackRun>{{16, 8, 50}}
+              : std::vector<PackRun>{{128, 1, 50}, {128, 16, 50}, {1000, 16, 30}, {1000, 40, 30}};
     json pack = json::object();
     for (const PackRun& p : runs) {
       if (runtime::stop_requested()) break;
@@ -473,8 +503,9 @@ json run_bench(const BenchOptions& options) {
             " per process, lock-step, " + std::to_string(p.steps) + " steps ...");
       const std::string name = "pack-" + key;
       const double load0 = load_average();
-      const auto out = b.run(b.scenario(name, p.agents, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", p.steps, 0.0, p.per_process),
-                             name, std::nullopt);
+      const auto out = b.run(
+          b.scenario(name, p.agents, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", p.steps, 0.0, p.per_process),
+          name, std::nullopt);
       const json& s = out.summary;
       pack[key] = {{"agents", p.agents},
                    {"agents_per_process", p.per_process},
@@ -517,15 +548,22 @@ json run_bench(const BenchOptions& options) {
       const std::string mode = secure ? "secure" : "plain";
       b.say("pose -> reading round trip through swarm-field-service, " + mode + " ...");
       const RoundTrips r = b.field_service_round_trips("secure-roundtrip-" + mode, 0.0, samples, warmup, secure);
-      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)}, {"p99", quantile(r.rtt_us, 0.99)}, {"samples", r.rtt_us.size()}, {"lost", r.lost}};
+      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)},
+                  {"p99", quantile(r.rtt_us, 0.99)},
+                  {"samples", r.rtt_us.size()},
+                  {"lost", r.lost}};
     }
     // What the payload's protection costs: secure mode with the samples signed only, or neither
     // signed nor encrypted (discovery still encrypted, access control still on).
     for (const auto& [mode, data] : {std::pair{"secure_sign", security::DataProtection::sign},
                                      std::pair{"secure_none", security::DataProtection::none}}) {
       b.say(std::string("pose -> reading round trip through swarm-field-service, ") + mode + " ...");
-      const RoundTrips r = b.field_service_round_trips(std::string("secure-roundtrip-") + mode, 0.0, samples, warmup, true, data);
-      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)}, {"p99", quantile(r.rtt_us, 0.99)}, {"samples", r.rtt_us.size()}, {"lost", r.lost}};
+      const RoundTrips r =
+          b.field_service_round_trips(std::string("secure-roundtrip-") + mode, 0.0, samples, warmup, true, data);
+      rt[mode] = {{"median", quantile(r.rtt_us, 0.5)},
+                  {"p99", quantile(r.rtt_us, 0.99)},
+                  {"samples", r.rtt_us.size()},
+                  {"lost", r.lost}};
     }
     rt["ratio_median"] = ratio(rt["secure"]["median"].get<double>(), rt["plain"]["median"].get<double>());
     rt["ratio_p99"] = ratio(rt["secure"]["p99"].get<double>(), rt["plain"]["p99"].get<double>());
@@ -538,10 +576,13 @@ json run_bench(const BenchOptions& options) {
         const std::string mode = secure ? "secure" : "plain";
         b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + mode + " ...");
         const std::string name = "secure-startup-" + std::to_string(n) + "-" + mode;
-        const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", 100, 0.0), name, std::nullopt, secure);
+        const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", 100, 0.0), name,
+                               std::nullopt, secure);
         const json& s = out.summary;
-        row[mode] = {{"ready_s", s["startup"]["all_agents_ready_s"]}, {"wall_time_s", s["wall_time_s"]},
-                     {"steps_per_s", lockstep_rate(b.dir() / name)}, {"steps", s["steps"]},
+        row[mode] = {{"ready_s", s["startup"]["all_agents_ready_s"]},
+                     {"wall_time_s", s["wall_time_s"]},
+                     {"steps_per_s", lockstep_rate(b.dir() / name)},
+                     {"steps", s["steps"]},
                      {"credentials_s", s["security"].value("credentials_s", json(nullptr))},
                      {"rss_mb", s["startup"]["rss_mb_per_agent_median"]},
                      {"process_failures", s["process_failures"].size()}};
@@ -566,21 +607,30 @@ json run_bench(const BenchOptions& options) {
     for (const double hz : quick ? std::vector<double>{10.0} : std::vector<double>{10.0, 50.0}) {
       if (runtime::stop_requested()) break;
       const int steps = quick ? 30 : static_cast<int>(hz * 10.0);  // 10 s of stepping
-      b.say("swarm run: " + std::to_string(n) + " agents, wall clock " + std::to_string(static_cast<int>(hz)) + " Hz ...");
+      b.say("swarm run: " + std::to_string(n) + " agents, wall clock " + std::to_string(static_cast<int>(hz)) +
+            " Hz ...");
       const std::string name = "wallclock-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(hz)) + "hz";
       runtime::DomainLease lease;
       const std::string sc = b.scenario(name, n, "{mode: wallclock, rate_hz: " + std::to_string(hz) + "}", steps, 0.0);
       DeadlineObserver obs(lease.domain(), b.uri_for(n + 3), 1.0 / hz);
       const auto out = b.run(sc, name, lease.domain());
       const DeadlineMisses m = obs.finish();
-      const double per10k = m.agent_steps ? 1e4 * static_cast<double>(m.misses()) / static_cast<double>(m.agent_steps) : 0.0;
-      b.say("raw Cyclone DDS wall clock: 1 world + " + std::to_string(n) + " agent processes at " + std::to_string(static_cast<int>(hz)) + " Hz ...");
+      const double per10k =
+          m.agent_steps ? 1e4 * static_cast<double>(m.misses()) / static_cast<double>(m.agent_steps) : 0.0;
+      b.say("raw Cyclone DDS wall clock: 1 world + " + std::to_string(n) + " agent processes at " +
+            std::to_string(static_cast<int>(hz)) + " Hz ...");
       const json raw = b.raw_world(n, steps, hz);
       wall[std::to_string(static_cast<int>(hz)) + "hz"] = {
-          {"agents", n}, {"rate_hz", hz}, {"agent_steps", m.agent_steps}, {"misses", m.misses()},
+          {"agents", n},
+          {"rate_hz", hz},
+          {"agent_steps", m.agent_steps},
+          {"misses", m.misses()},
           {"misses_per_10k", m.agent_steps ? json(per10k) : json(nullptr)},
-          {"late_reply", m.late_reply}, {"no_reply", m.no_reply}, {"late_tick", m.late_tick},
-          {"agents_seen", m.agents}, {"ready_s", out.summary["startup"]["all_agents_ready_s"]},
+          {"late_reply", m.late_reply},
+          {"no_reply", m.no_reply},
+          {"late_tick", m.late_tick},
+          {"agents_seen", m.agents},
+          {"ready_s", out.summary["startup"]["all_agents_ready_s"]},
           {"raw_misses_per_10k", raw.value("misses_per_10k", json(nullptr))},
           {"raw_agent_steps", raw.value("agent_steps", json(nullptr))}};
       if (raw.contains("error")) wall[std::to_string(static_cast<int>(hz)) + "hz"]["raw_error"] = raw["error"];
@@ -631,20 +681,22 @@ std::string num(const json& v, const char* fmt = "%.3g") {
 std::string format_bench(const json& r) {
   std::ostringstream o;
   char line[256];
-  const auto row = [&](const std::string& what, const std::string& swarm, const std::string& raw, const std::string& ratio,
-                       const std::string& target) {
-    std::snprintf(line, sizeof line, "%-44s %-18s %-18s %-8s %s\n", what.c_str(), swarm.c_str(), raw.c_str(), ratio.c_str(),
-                  target.c_str());
+  const auto row = [&](const std::string& what, const std::string& swarm, const std::string& raw,
+                       const std::string& ratio, const std::string& target) {
+    std::snprintf(line, sizeof line, "%-44s %-18s %-18s %-8s %s\n", what.c_str(), swarm.c_str(), raw.c_str(),
+                  ratio.c_str(), target.c_str());
     o << line;
   };
-  o << "swarm bench" << (r.value("quick", false) ? " --quick" : "") << ": " << r["machine"]["cores"] << " cores, Cyclone DDS "
-    << r["machine"]["cyclonedds"].get<std::string>() << ", load average " << num(r["machine"]["load_average_at_start"], "%.1f")
-    << " -> " << num(r["machine"]["load_average_at_end"], "%.1f") << " (figures on a shared machine are noisy)\n\n";
+  o << "swarm bench" << (r.value("quick", false) ? " --quick" : "") << ": " << r["machine"]["cores"]
+    << " cores, Cyclone DDS " << r["machine"]["cyclonedds"].get<std::string>() << ", load average "
+    << num(r["machine"]["load_average_at_start"], "%.1f") << " -> " << num(r["machine"]["load_average_at_end"], "%.1f")
+    << " (figures on a shared machine are noisy)\n\n";
   row("figure", "swarm", "raw DDS", "ratio", "target");
   if (r.contains("roundtrip_us")) {
     const auto& s = r["roundtrip_us"];
     const auto& w = r["raw_roundtrip_us"];
-    row("(a) pose->reading round trip median, us", num(s["median"], "%.1f"), num(w["median"], "%.1f"), num(r["ratio_median"], "%.2f"), "ratio <= 2");
+    row("(a) pose->reading round trip median, us", num(s["median"], "%.1f"), num(w["median"], "%.1f"),
+        num(r["ratio_median"], "%.2f"), "ratio <= 2");
     row("    p99, us", num(s["p99"], "%.1f"), num(w["p99"], "%.1f"), num(r["ratio_p99"], "%.2f"), "");
     if (r.contains("ddsperf_roundtrip_us"))
       for (const auto& [mode, d] : r["ddsperf_roundtrip_us"].items()) {
@@ -655,7 +707,8 @@ std::string format_bench(const json& r) {
         const bool best = mode == "listener";
         row("    vs ddsperf " + mode + ": median / p99, us", num(s["median"], "%.1f") + " / " + num(s["p99"], "%.1f"),
             num(d["median_us"], "%.1f") + " / " + num(d["p99_us"], "%.1f"),
-            best ? num(r.value("ratio_median_ddsperf", json(nullptr)), "%.2f") + " / " + num(r.value("ratio_p99_ddsperf", json(nullptr)), "%.2f")
+            best ? num(r.value("ratio_median_ddsperf", json(nullptr)), "%.2f") + " / " +
+                       num(r.value("ratio_p99_ddsperf", json(nullptr)), "%.2f")
                  : "",
             best ? "<= 1.5 / <= 2" : "");
       }
@@ -663,16 +716,20 @@ std::string format_bench(const json& r) {
   if (r.contains("latency_accuracy"))
     for (const auto& [k, v] : r["latency_accuracy"].items()) {
       // raw: a pong that sleeps the latency before it answers.
-      const auto raw_err = [&](const char* q) { return num(v.value("raw_abs_error_us", json::object()).value(q, json(nullptr)), "%.0f"); };
-      row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"), raw_err("p50"), "", "");
+      const auto raw_err = [&](const char* q) {
+        return num(v.value("raw_abs_error_us", json::object()).value(q, json(nullptr)), "%.0f");
+      };
+      row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"),
+          raw_err("p50"), "", "");
       row("    p99, us (the world's own lateness p99)",
-          num(v["abs_error_us"]["p99"], "%.0f") + " (" + num(v["field_service_timer_error_us"]["p99"], "%.0f") + ")", raw_err("p99"),
-          "", "p99 < 300 us");
+          num(v["abs_error_us"]["p99"], "%.0f") + " (" + num(v["field_service_timer_error_us"]["p99"], "%.0f") + ")",
+          raw_err("p99"), "", "p99 < 300 us");
     }
   if (r.contains("lockstep"))
     for (const auto& [k, v] : r["lockstep"].items())
-      row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"), num(v.value("raw_steps_per_s", json(nullptr)), "%.1f"),
-          num(v.value("ratio", json(nullptr)), "%.2f"), k == "16" ? ">= 1000" : "");
+      row("(c) lock-step steps/s, " + k + " agents", num(v["steps_per_s"], "%.1f"),
+          num(v.value("raw_steps_per_s", json(nullptr)), "%.1f"), num(v.value("ratio", json(nullptr)), "%.2f"),
+          k == "16" ? ">= 1000" : "");
   if (r.contains("pack"))
     for (const auto& [k, v] : r["pack"].items()) {
       const std::string what = std::to_string(v["agents"].get<int>()) + " agents, " +
@@ -685,42 +742,51 @@ std::string format_bench(const json& r) {
     for (const auto& [k, v] : r["wallclock"].items())
       row("(d) deadline misses /10k agent-steps, " + std::to_string(v["agents"].get<int>()) + " agents " + k,
           num(v["misses_per_10k"], "%.1f") + " (" + std::to_string(v["agent_steps"].get<std::uint64_t>()) + ")",
-          num(v.value("raw_misses_per_10k", json(nullptr)), "%.1f"), "",
-          k == "10hz" ? "0 at 10 Hz" : "");
+          num(v.value("raw_misses_per_10k", json(nullptr)), "%.1f"), "", k == "10hz" ? "0 at 10 Hz" : "");
   if (r.contains("startup"))
     for (const auto& [k, v] : r["startup"].items()) {
       const json raw = v.value("raw", json::object());
       row("(e) start-up ready_s, " + k + " processes", num(v["ready_s"], "%.2f"),
-          raw.contains("ready_s") && raw["ready_s"].is_number() ? num(raw["ready_s"], "%.2f")
-                                                                : "not all in " + num(raw.value("timeout_s", json(0.0)), "%.0f") + " s",
-          num(v["ratio_ready"], "%.1f"), k == "128" ? "<= 10 s" : k == "200" ? "<= 20 s" : "");
+          raw.contains("ready_s") && raw["ready_s"].is_number()
+              ? num(raw["ready_s"], "%.2f")
+              : "not all in " + num(raw.value("timeout_s", json(0.0)), "%.0f") + " s",
+          num(v["ratio_ready"], "%.1f"),
+          k == "128"   ? "<= 10 s"
+          : k == "200" ? "<= 20 s"
+                       : "");
       row("    rss_mb per agent (median)", num(v["rss_mb"], "%.1f"), num(raw.value("rss_mb", json(nullptr)), "%.1f"),
           num(v["ratio_rss"], "%.2f"), "< 12 MB");
     }
   if (r.contains("secure")) {
     // Columns: secure, plain, secure / plain.
     const auto& rt = r["secure"]["roundtrip_us"];
-    row("(g) secure: round trip median, us", num(rt["secure"]["median"], "%.1f"), num(rt["plain"]["median"], "%.1f") + " plain",
-        num(rt["ratio_median"], "%.2f"), "");
-    row("    p99, us", num(rt["secure"]["p99"], "%.1f"), num(rt["plain"]["p99"], "%.1f") + " plain", num(rt["ratio_p99"], "%.2f"), "");
+    row("(g) secure: round trip median, us", num(rt["secure"]["median"], "%.1f"),
+        num(rt["plain"]["median"], "%.1f") + " plain", num(rt["ratio_median"], "%.2f"), "");
+    row("    p99, us", num(rt["secure"]["p99"], "%.1f"), num(rt["plain"]["p99"], "%.1f") + " plain",
+        num(rt["ratio_p99"], "%.2f"), "");
     for (const char* mode : {"secure_sign", "secure_none"})
       if (rt.contains(mode))
-        row(std::string("    median, us, data ") + (std::string(mode) == "secure_sign" ? "signed only" : "not protected"),
+        row(std::string("    median, us, data ") +
+                (std::string(mode) == "secure_sign" ? "signed only" : "not protected"),
             num(rt[mode]["median"], "%.1f"), num(rt["plain"]["median"], "%.1f") + " plain", "", "");
     for (const auto& [k, v] : r["secure"]["startup"].items()) {
       if (!v.contains("secure")) continue;
-      row("(g) secure: start-up ready_s, " + k + " agents", num(v["secure"]["ready_s"], "%.2f"), num(v["plain"]["ready_s"], "%.2f") + " plain",
-          num(v["ratio_ready"], "%.2f"), "");
-      row("    lock-step steps/s", num(v["secure"]["steps_per_s"], "%.1f"), num(v["plain"]["steps_per_s"], "%.1f") + " plain",
-          num(v["ratio_steps_per_s"], "%.2f"), "");
+      row("(g) secure: start-up ready_s, " + k + " agents", num(v["secure"]["ready_s"], "%.2f"),
+          num(v["plain"]["ready_s"], "%.2f") + " plain", num(v["ratio_ready"], "%.2f"), "");
+      row("    lock-step steps/s", num(v["secure"]["steps_per_s"], "%.1f"),
+          num(v["plain"]["steps_per_s"], "%.1f") + " plain", num(v["ratio_steps_per_s"], "%.2f"), "");
       row("    credentials made in, s", num(v["secure"]["credentials_s"], "%.3f"), "", "", "");
     }
   }
   if (r.contains("formation"))
     for (const auto& [k, v] : r["formation"].items()) {
-      if (v.contains("error")) { row("(f) group formation, " + k + " agents", "error", "n/a", "", v["error"].get<std::string>()); continue; }
+      if (v.contains("error")) {
+        row("(f) group formation, " + k + " agents", "error", "n/a", "", v["error"].get<std::string>());
+        continue;
+      }
       row("(f) request->commit p50 / p99 ms, " + k + " agents",
-          num(v["request_to_commit_ms"]["p50"], "%.0f") + " / " + num(v["request_to_commit_ms"]["p99"], "%.0f"), "n/a", "", "");
+          num(v["request_to_commit_ms"]["p50"], "%.0f") + " / " + num(v["request_to_commit_ms"]["p99"], "%.0f"), "n/a",
+          "", "");
     }
   o << "\nruns and logs: " << r["bench_dir"].get<std::string>() << " (" << num(r["wall_time_s"], "%.0f") << " s)\n";
   return o.str();

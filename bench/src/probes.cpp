@@ -11,8 +11,8 @@
 namespace swarm::bench {
 using Clock = std::chrono::steady_clock;
 
-RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms,
-                                    bool secure) {
+RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup,
+                                    double configured_ms, bool secure) {
   dds::ParticipantOptions po;
   po.domain = static_cast<dds_domainid_t>(domain);
   po.config = dds_config;
@@ -30,7 +30,8 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
   pose.mode = msg::Mode::Individual;
   pose.position = Vec3(0.0, 0.0, 0.0);  // far from the bowl's source at (10, 10): the world never stops
   RoundTrips out;
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(2.0 + configured_ms / 1000.0));
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(2.0 + configured_ms / 1000.0));
   // Returns the reading of `step`, waiting at most `limit`.
   const auto await = [&](msg::Step step, Clock::duration limit, Clock::time_point t0) -> std::optional<msg::Reading> {
     while (Clock::now() - t0 < limit) {
@@ -53,7 +54,10 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
     poses.write(pose);
     const auto r = await(pose.step, timeout, t0);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    if (!r) { ++out.lost; continue; }
+    if (!r) {
+      ++out.lost;
+      continue;
+    }
     if (i <= warmup) continue;
     out.rtt_us.push_back(us);
     // The world's own lateness: when it published the reading against when it was due (the pose's
@@ -112,11 +116,14 @@ DeadlineMisses DeadlineObserver::finish() {
       ++m.agent_steps;
       const auto prev = std::prev(it);
       // (Pose 0 is written at start-up, before the world's clock runs: the gap 0 -> 1 is no tick.)
-      if (prev->first != 0 && prev->first + 1 == it->first && it->second - prev->second > period_ns * 3 / 2) ++m.late_tick;
+      if (prev->first != 0 && prev->first + 1 == it->first && it->second - prev->second > period_ns * 3 / 2)
+        ++m.late_tick;
       const auto& rs = reading_at[agent];
       const auto r = rs.find(it->first);
-      if (r == rs.end()) ++m.no_reply;
-      else if (r->second > it->second + period_ns) ++m.late_reply;
+      if (r == rs.end())
+        ++m.no_reply;
+      else if (r->second > it->second + period_ns)
+        ++m.late_reply;
     }
   }
   return m;

@@ -18,8 +18,8 @@ struct RoundTrips {
 // for its reading, `warmup + samples` times. Throws std::runtime_error when the field service
 // never answers the first pose (within 30 s).
 // `secure`: as agent 0 of a secure run (dds_config then holds agent-0's credentials).
-RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup, double configured_ms,
-                                    bool secure = false);
+RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, int samples, int warmup,
+                                    double configured_ms, bool secure = false);
 
 struct DeadlineMisses {
   std::uint64_t agent_steps = 0;  // agent-steps judged (the last step of each agent is not)

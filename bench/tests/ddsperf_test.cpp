@@ -30,8 +30,9 @@ TEST(DdsperfPing, UsesTheOnlyIntervalThereIsAndSaysWhenThereIsNone) {
       "[1] 1.000  vm:2 size 12 mean 20.000us min 10.000us 50% 17.400us 90% 20.000us 99% 34.600us max 90.000us cnt 500\n");
   EXPECT_DOUBLE_EQ(one["median_us"].get<double>(), 17.4);
   EXPECT_EQ(one["intervals"].get<int>(), 1);
-  const auto none = parse_ddsperf_ping("dds_create_participant(domain 77) failed: -1\n"
-                                       "[1] 1.000  vm:2 size 12 mean 0.000us min 0.000us 50% 0.000us 90% 0.000us 99% 0.000us max 0.000us cnt 0\n");
+  const auto none = parse_ddsperf_ping(
+      "dds_create_participant(domain 77) failed: -1\n"
+      "[1] 1.000  vm:2 size 12 mean 0.000us min 0.000us 50% 0.000us 90% 0.000us 99% 0.000us max 0.000us cnt 0\n");
   ASSERT_TRUE(none.contains("error"));
   EXPECT_NE(none["error"].get<std::string>().find("no interval"), std::string::npos);
 }

@@ -38,9 +38,10 @@ struct State {
 
 std::vector<State> group_states(sqlite3* db) {
   std::vector<State> out;
-  Query q(db, "SELECT group_id, epoch, step, n_min, dissolved, members, change, reason FROM group_states ORDER BY step, id");
-  while (q.next())
-    out.push_back({q.i(0), q.i(1), q.i(2), q.i(3), q.i(4) != 0, ids_of(q.s(5)), q.s(6), q.s(7)});
+  Query q(
+      db,
+      "SELECT group_id, epoch, step, n_min, dissolved, members, change, reason FROM group_states ORDER BY step, id");
+  while (q.next()) out.push_back({q.i(0), q.i(1), q.i(2), q.i(3), q.i(4) != 0, ids_of(q.s(5)), q.s(6), q.s(7)});
   return out;
 }
 
@@ -67,9 +68,10 @@ void agents_in_two_groups(const std::vector<State>& states, std::vector<Violatio
       if (!reported.insert({a, gs[0], gs[1]}).second) continue;
       std::string names;
       for (auto g : gs) names += (names.empty() ? "" : " and ") + std::to_string(g);
-      out.push_back({"agent_in_two_groups",
-                     "agent " + std::to_string(a) + " is a member of groups " + names + " at step " + std::to_string(step),
-                     static_cast<std::uint64_t>(step)});
+      out.push_back(
+          {"agent_in_two_groups",
+           "agent " + std::to_string(a) + " is a member of groups " + names + " at step " + std::to_string(step),
+           static_cast<std::uint64_t>(step)});
     }
   }
 }
@@ -115,10 +117,11 @@ void groups_below_min(sqlite3* db, const std::vector<State>& states, std::vector
 }
 
 void readings_before_taken(sqlite3* db, std::vector<Violation>& out) {
-  Query q(db,
-          "SELECT agent_id, incarnation, step, deliver_step, taken_time_s, delivered_time_s FROM readings"
-          " WHERE deliver_step < step OR (taken_time_s > 0 AND delivered_time_s > 0 AND delivered_time_s < taken_time_s - 1e-6)"
-          " ORDER BY id");
+  Query q(
+      db,
+      "SELECT agent_id, incarnation, step, deliver_step, taken_time_s, delivered_time_s FROM readings"
+      " WHERE deliver_step < step OR (taken_time_s > 0 AND delivered_time_s > 0 AND delivered_time_s < taken_time_s - 1e-6)"
+      " ORDER BY id");
   while (q.next()) {
     const std::string who = "agent " + std::to_string(q.i(0)) + " (incarnation " + std::to_string(q.i(1)) + ")";
     if (q.i(3) < q.i(2))
@@ -146,8 +149,8 @@ void steps_monotonic(sqlite3* db, std::vector<Violation>& out) {
     }
     if (q.i(2) < last)
       out.push_back({"step_not_monotonic",
-                     "agent " + std::to_string(agent) + " (incarnation " + std::to_string(inc) + "): step went back from " +
-                         std::to_string(last) + " to " + std::to_string(q.i(2)),
+                     "agent " + std::to_string(agent) + " (incarnation " + std::to_string(inc) +
+                         "): step went back from " + std::to_string(last) + " to " + std::to_string(q.i(2)),
                      static_cast<std::uint64_t>(q.i(2))});
     last = std::max(last, q.i(2));
   }
@@ -196,13 +199,15 @@ std::vector<Violation> check_database(sqlite3* db) {
 std::vector<Rejected> rejected_samples(sqlite3* db) {
   // By process: the rows of its first rejections, replaced by its final count when it wrote one.
   std::map<std::string, std::vector<Rejected>> firsts, finals;
-  Query q(db, "SELECT coalesce(writer, ''), kind, detail FROM events WHERE kind IN ('sample_rejected', 'samples_rejected') ORDER BY id");
+  Query q(
+      db,
+      "SELECT coalesce(writer, ''), kind, detail FROM events WHERE kind IN ('sample_rejected', 'samples_rejected') ORDER BY id");
   while (q.next()) {
     const json d = json::parse(q.s(2), nullptr, false);
     if (!d.is_object()) continue;
     const auto row = [&](const json& r) {
-      return Rejected{q.s(0), r.value("topic", std::string()), r.value("writer", std::string()), r.value("reason", std::string()),
-                      r.value("count", std::uint64_t{1})};
+      return Rejected{q.s(0), r.value("topic", std::string()), r.value("writer", std::string()),
+                      r.value("reason", std::string()), r.value("count", std::uint64_t{1})};
     };
     if (q.s(1) == "sample_rejected") {
       firsts[q.s(0)].push_back(row(d));
@@ -254,7 +259,8 @@ json to_json(const Judgement& j) {
   json list = json::array();
   for (const auto& r : j.rejected) {
     total += r.count;
-    list.push_back({{"process", r.process}, {"topic", r.topic}, {"writer", r.writer}, {"reason", r.reason}, {"count", r.count}});
+    list.push_back(
+        {{"process", r.process}, {"topic", r.topic}, {"writer", r.writer}, {"reason", r.reason}, {"count", r.count}});
   }
   out["rejected"] = {{"total", total}, {"list", list}};
   out["database"] = recorder::to_json(j.integrity);

@@ -39,8 +39,8 @@ std::string check_scripted_request(const std::string& text) {
 
 namespace {
 nlohmann::json event_json(const GroupEvent& e) {
-  return {{"kind", to_string(e.kind)}, {"group", e.group_id},  {"epoch", e.epoch},     {"members", e.members},
-          {"subjects", e.subjects},    {"n_min", e.n_min},     {"time_s", e.time_s},   {"reason", e.reason}};
+  return {{"kind", to_string(e.kind)}, {"group", e.group_id}, {"epoch", e.epoch},   {"members", e.members},
+          {"subjects", e.subjects},    {"n_min", e.n_min},    {"time_s", e.time_s}, {"reason", e.reason}};
 }
 constexpr std::size_t kMaxEvents = 200;
 }  // namespace
@@ -105,7 +105,8 @@ void GroupShell::poll(double now_s, msg::Step step) {
   flush(now_s);
 }
 
-void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred) {
+void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string reason,
+                              std::vector<msg::AgentId> preferred) {
   log_->info("group protocol: asking for help (N_min {}): {}", n_min, reason);
   RequestRecord r;
   r.at_s = now_s;

@@ -13,23 +13,16 @@ using msg::GroupMsgKind;
 
 namespace {
 
-bool contains(const std::vector<AgentId>& v, AgentId a) {
-  return std::find(v.begin(), v.end(), a) != v.end();
-}
+bool contains(const std::vector<AgentId>& v, AgentId a) { return std::find(v.begin(), v.end(), a) != v.end(); }
 
-bool addressed_to(const GroupMessage& m, AgentId self) {
-  return m.recipients.empty() || contains(m.recipients, self);
-}
+bool addressed_to(const GroupMessage& m, AgentId self) { return m.recipients.empty() || contains(m.recipients, self); }
 
 // Request priority: the earlier request wins; ties go to the lower requester id.
-bool older(double t1, AgentId a1, double t2, AgentId a2) {
-  return t1 < t2 || (t1 == t2 && a1 < a2);
-}
+bool older(double t1, AgentId a1, double t2, AgentId a2) { return t1 < t2 || (t1 == t2 && a1 < a2); }
 
 // Total order on views of one group: higher epoch wins, then the lexicographically smaller
 // member list. Every agent only ever moves to a better view, so views converge.
-bool better_view(std::uint32_t e1, const std::vector<AgentId>& m1, std::uint32_t e2,
-                 const std::vector<AgentId>& m2) {
+bool better_view(std::uint32_t e1, const std::vector<AgentId>& m1, std::uint32_t e2, const std::vector<AgentId>& m2) {
   if (e1 != e2) return e1 > e2;
   return m1 < m2;
 }
@@ -103,16 +96,15 @@ msg::GroupMessage GroupMember::make(GroupMsgKind k, std::vector<AgentId> to, dou
 }
 
 void GroupMember::send(GroupMessage m) {
-  if (m.kind == GroupMsgKind::Accept || m.kind == GroupMsgKind::Heartbeat ||
-      m.kind == GroupMsgKind::Commit)
+  if (m.kind == GroupMsgKind::Accept || m.kind == GroupMsgKind::Heartbeat || m.kind == GroupMsgKind::Commit)
     last_grant_sent_ = std::max(last_grant_sent_, m.time_s);
   if (m.recipients.empty()) return;  // the protocol never broadcasts: nobody to tell
   m.seq = (static_cast<std::uint64_t>(cfg_.incarnation) << 32) | ++seq_;
   outbox_.push_back(std::move(m));
 }
 
-void GroupMember::emit(GroupEvent::Kind k, double now, std::string reason,
-                       std::vector<AgentId> subjects, std::uint64_t request_id) {
+void GroupMember::emit(GroupEvent::Kind k, double now, std::string reason, std::vector<AgentId> subjects,
+                       std::uint64_t request_id) {
   GroupEvent e;
   e.kind = k;
   e.time_s = now;
@@ -133,8 +125,7 @@ void GroupMember::emit(GroupEvent::Kind k, double now, std::string reason,
   events_.push_back(std::move(e));
 }
 
-void GroupMember::announce(double now, const std::string& change, const std::string& reason,
-                           bool dissolved) {
+void GroupMember::announce(double now, const std::string& change, const std::string& reason, bool dissolved) {
   if (!group_) return;
   msg::GroupState s;
   s.group_id = group_->view.group_id;
@@ -151,13 +142,11 @@ void GroupMember::announce(double now, const std::string& change, const std::str
 }
 
 std::vector<msg::GroupMessage> GroupMember::take_outbox() { return std::exchange(outbox_, {}); }
-std::vector<msg::GroupState> GroupMember::take_announcements() {
-  return std::exchange(announcements_, {});
-}
+std::vector<msg::GroupState> GroupMember::take_announcements() { return std::exchange(announcements_, {}); }
 std::vector<GroupEvent> GroupMember::take_events() { return std::exchange(events_, {}); }
 
-void GroupMember::send_abort(std::vector<AgentId> to, std::uint64_t request_id, msg::GroupId gid,
-                             std::string why, double now) {
+void GroupMember::send_abort(std::vector<AgentId> to, std::uint64_t request_id, msg::GroupId gid, std::string why,
+                             double now) {
   auto a = make(GroupMsgKind::Abort, std::move(to), now);
   a.request_id = request_id;
   a.group_id = gid;
@@ -175,8 +164,7 @@ void GroupMember::release_open(const Pending& p, std::string why, double now) {
 
 std::uint64_t GroupMember::next_request_id() {
   ++request_counter_;
-  return (static_cast<std::uint64_t>(self_) << 32) |
-         (static_cast<std::uint64_t>(cfg_.incarnation & 0xFFFFu) << 16) |
+  return (static_cast<std::uint64_t>(self_) << 32) | (static_cast<std::uint64_t>(cfg_.incarnation & 0xFFFFu) << 16) |
          (request_counter_ & 0xFFFFu);
 }
 
@@ -240,9 +228,7 @@ AgentId GroupMember::leader(double now) const {
   return best;
 }
 
-bool GroupMember::is_estimator(double now) const {
-  return role_ == Role::Member && leader(now) == self_;
-}
+bool GroupMember::is_estimator(double now) const { return role_ == Role::Member && leader(now) == self_; }
 
 Vec3 GroupMember::reference_position() const {
   if (!group_) return self_pos_;
@@ -289,9 +275,8 @@ void GroupMember::check_silence(double now) {
                 "silent for " + std::to_string(t - last_grant_sent_) +
                     " s, longer than the lease (paused?): no longer counted");
   }
-  if (role_ == Role::Reserved && reservation_ &&
-      t >= reservation_->accept_granted + cfg_.lease_s && !reservation_->withdrawing &&
-      (!both || now >= reservation_->last_accept_sent + cfg_.lease_s)) {
+  if (role_ == Role::Reserved && reservation_ && t >= reservation_->accept_granted + cfg_.lease_s &&
+      !reservation_->withdrawing && (!both || now >= reservation_->last_accept_sent + cfg_.lease_s)) {
     release_reservation(now, true, "silent longer than the lease");
   }
 }
@@ -365,8 +350,8 @@ void GroupMember::on_message(const GroupMessage& m, double now) {
 // ---------------------------------------------------------------------------------------------
 // candidate side
 
-void GroupMember::accept(AgentId requester, std::uint64_t request_id, msg::GroupId gid,
-                         double prio, std::uint32_t n_min, double now) {
+void GroupMember::accept(AgentId requester, std::uint64_t request_id, msg::GroupId gid, double prio,
+                         std::uint32_t n_min, double now) {
   role_ = Role::Reserved;
   Reservation r;
   r.requester = requester;
@@ -448,8 +433,8 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
       // grant to the younger one has expired).
       if (!res.withdrawing) {
         res.withdrawing = true;
-        send_withdraw(now, "preempted by older request " + std::to_string(m.request_id) +
-                               " of agent " + std::to_string(m.sender));
+        send_withdraw(now, "preempted by older request " + std::to_string(m.request_id) + " of agent " +
+                               std::to_string(m.sender));
       }
       if (!waiting_ || older(m.time_s, m.sender, waiting_->prio_time, waiting_->requester))
         waiting_ = Waiting{{m.sender, m.request_id, m.group_id, m.time_s, m.n_min}, protocol_time(now)};
@@ -473,12 +458,10 @@ void GroupMember::handle_request(const GroupMessage& m, double now) {
   // Free.
   if (quiet(now)) return;  // not yet free to promise anything: stay silent, the requester resends
   if (waiting_ && protocol_time(now) - waiting_->heard <= cfg_.reserve_timeout_s &&
-      waiting_->request_id != m.request_id &&
-      older(waiting_->prio_time, waiting_->requester, m.time_s, m.sender)) {
+      waiting_->request_id != m.request_id && older(waiting_->prio_time, waiting_->requester, m.time_s, m.sender)) {
     const Waiting w = *waiting_;
     accept(w.requester, w.request_id, w.group_id, w.prio_time, w.n_min, now);
-    refuse("reserved for older request " + std::to_string(w.request_id) + " of agent " +
-           std::to_string(w.requester));
+    refuse("reserved for older request " + std::to_string(w.request_id) + " of agent " + std::to_string(w.requester));
     return;
   }
   accept(m.sender, m.request_id, m.group_id, m.time_s, m.n_min, now);
@@ -531,8 +514,8 @@ void GroupMember::request_help(std::uint32_t n_min, double now, std::string reas
   drive_pending(now);
 }
 
-void GroupMember::start_recruit(std::uint32_t want, double now, const std::string& why,
-                                std::vector<AgentId> preferred, bool merge) {
+void GroupMember::start_recruit(std::uint32_t want, double now, const std::string& why, std::vector<AgentId> preferred,
+                                bool merge) {
   if (!group_ || want == 0) return;
   if (pending_) release_open(*pending_, "recruit replaced", now);
   Pending p;
@@ -568,8 +551,7 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
   Pending& p = *pending_;
   auto it = p.cands.find(m.sender);
   if (it == p.cands.end()) {
-    if (m.kind == GroupMsgKind::Accept)
-      send_abort({m.sender}, m.request_id, m.group_id, "not asked", now);
+    if (m.kind == GroupMsgKind::Accept) send_abort({m.sender}, m.request_id, m.group_id, "not asked", now);
     return;
   }
   Cand& c = it->second;
@@ -589,15 +571,15 @@ void GroupMember::handle_answer(const GroupMessage& m, double now) {
     c.state = CandState::Refused;
     c.reason = m.reason;
     // Reserved for an older request, or requesting: it may be free again soon; a member is not.
-    const bool transient =
-        m.reason.rfind("reserved", 0) == 0 || m.reason.rfind("requesting", 0) == 0;
+    const bool transient = m.reason.rfind("reserved", 0) == 0 || m.reason.rfind("requesting", 0) == 0;
     c.retry_at = transient ? now + cfg_.candidate_timeout_s : 1e300;
   }
   drive_pending(now);
 }
 
 double GroupMember::answer_wait(const Pending& p, AgentId candidate) const {
-  if (cfg_.preferred_timeout_s > cfg_.candidate_timeout_s && contains(p.preferred, candidate)) return cfg_.preferred_timeout_s;
+  if (cfg_.preferred_timeout_s > cfg_.candidate_timeout_s && contains(p.preferred, candidate))
+    return cfg_.preferred_timeout_s;
   return cfg_.candidate_timeout_s;
 }
 
@@ -669,8 +651,7 @@ void GroupMember::drive_pending(double now) {
   }
   // Decide.
   if (quiet(now)) return;
-  const std::uint32_t have =
-      accepted + (p.recruit ? static_cast<std::uint32_t>(counted_members(now).size()) : 1u);
+  const std::uint32_t have = accepted + (p.recruit ? static_cast<std::uint32_t>(counted_members(now).size()) : 1u);
   if (accepted >= p.want) {
     finish_pending_commit(now);
     return;
@@ -679,7 +660,8 @@ void GroupMember::drive_pending(double now) {
   for (AgentId a : p.preferred)
     if (!p.cands.count(a)) exhausted = false;
   for (auto& [id, c] : p.cands) {
-    if (c.state == CandState::Asked && (now - c.first_asked_local < cfg_.give_up_s || t - c.first_asked < answer_wait(p, id)))
+    if (c.state == CandState::Asked &&
+        (now - c.first_asked_local < cfg_.give_up_s || t - c.first_asked < answer_wait(p, id)))
       exhausted = false;
     if (c.state == CandState::Refused && c.retry_at < 1e299) exhausted = false;
   }
@@ -690,8 +672,7 @@ void GroupMember::drive_pending(double now) {
     else
       finish_pending_refuse(now, (t >= p.deadline ? "timed out: " : "no more free agents: ") +
                                      std::to_string(accepted) + " of " + std::to_string(p.want) +
-                                     " wanted agents accepted; " + std::to_string(have) +
-                                     " < observable minimum " +
+                                     " wanted agents accepted; " + std::to_string(have) + " < observable minimum " +
                                      std::to_string(cfg_.observable_min));
   }
 }
@@ -701,8 +682,10 @@ void GroupMember::finish_pending_commit(double now) {
   pending_.reset();
   std::vector<AgentId> accepted, release;
   for (auto& [id, c] : p.cands) {
-    if (c.state == CandState::Accepted) accepted.push_back(id);
-    else if (c.state == CandState::Asked) release.push_back(id);
+    if (c.state == CandState::Accepted)
+      accepted.push_back(id);
+    else if (c.state == CandState::Asked)
+      release.push_back(id);
   }
   send_abort(release, p.request_id, p.group_id, "group complete", now);  // late acceptances
   if (!p.recruit) {
@@ -726,9 +709,8 @@ void GroupMember::finish_pending_commit(double now) {
     std::string why = p.reason;
     const auto n = group_->view.members.size();
     if (n < p.n_min)
-      why = "only " + std::to_string(n) + " of N_min " + std::to_string(p.n_min) +
-            " agents available: group of " + std::to_string(n) + " (Alg. 4.4.4, N < N_min); " +
-            why;
+      why = "only " + std::to_string(n) + " of N_min " + std::to_string(p.n_min) + " agents available: group of " +
+            std::to_string(n) + " (Alg. 4.4.4, N < N_min); " + why;
     auto c = make(GroupMsgKind::Commit, without(group_->view.members, self_), now);
     c.request_id = p.request_id;
     c.group_id = p.group_id;
@@ -755,8 +737,7 @@ void GroupMember::finish_pending_commit(double now) {
     g.added[a] = now;
   }
   std::sort(g.view.members.begin(), g.view.members.end());
-  g.view.members.erase(std::unique(g.view.members.begin(), g.view.members.end()),
-                       g.view.members.end());
+  g.view.members.erase(std::unique(g.view.members.begin(), g.view.members.end()), g.view.members.end());
   g.view.epoch += 1;
   if (p.merge) g.view.n_min = std::max<std::uint32_t>(g.view.n_min, g.view.members.size());
   auto c = make(GroupMsgKind::Commit, without(g.view.members, self_), now);
@@ -768,8 +749,7 @@ void GroupMember::finish_pending_commit(double now) {
   c.reason = p.reason;
   send(std::move(c));
   g.last_hb_sent = now;
-  emit(p.merge ? GroupEvent::Kind::Merged : GroupEvent::Kind::Recruited, now, p.reason, accepted,
-       p.request_id);
+  emit(p.merge ? GroupEvent::Kind::Merged : GroupEvent::Kind::Recruited, now, p.reason, accepted, p.request_id);
   announce(now, p.merge ? "merged" : "recruited",
            (p.merge ? "absorbed " : "recruited ") + ids(accepted) + ": " + p.reason);
 }
@@ -807,8 +787,7 @@ void GroupMember::send_heartbeat(double now, std::vector<AgentId> to) {
   send(std::move(h));
 }
 
-void GroupMember::adopt_view(std::uint32_t epoch, std::vector<AgentId> members,
-                             std::uint32_t n_min, double now) {
+void GroupMember::adopt_view(std::uint32_t epoch, std::vector<AgentId> members, std::uint32_t n_min, double now) {
   auto& g = *group_;
   for (AgentId a : members)
     if (a != self_ && !contains(g.view.members, a)) g.added[a] = now;
@@ -834,21 +813,19 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
     if (better_view(m.epoch, members, g.view.epoch, g.view.members)) {
       if (!contains(members, self_)) {
         leave_group(now, GroupEvent::Kind::Removed,
-                    "removed from group " + std::to_string(m.group_id) + " at epoch " +
-                        std::to_string(m.epoch) + " (view " + ids(members) + ")");
+                    "removed from group " + std::to_string(m.group_id) + " at epoch " + std::to_string(m.epoch) +
+                        " (view " + ids(members) + ")");
         return;
       }
       const bool was = leader(now) == self_;
       adopt_view(m.epoch, std::move(members), m.n_min, now);
       if (was && leader(now) != self_) group_->was_leader = false;
-    } else if (!contains(g.view.members, m.sender) &&
-               better_view(g.view.epoch, g.view.members, m.epoch, members)) {
+    } else if (!contains(g.view.members, m.sender) && better_view(g.view.epoch, g.view.members, m.epoch, members)) {
       send_heartbeat(now, {m.sender});  // a removed member still talking: show it our view
     }
     return;
   }
-  if (role_ == Role::Reserved && reservation_ && reservation_->group_id == m.group_id &&
-      contains(members, self_)) {
+  if (role_ == Role::Reserved && reservation_ && reservation_->group_id == m.group_id && contains(members, self_)) {
     if (reservation_->withdrawing) {  // we asked to be released: do not join
       release_reservation(now, true, "withdrew before the commit");
       auto l = make(GroupMsgKind::Leave, {m.sender}, now);
@@ -879,8 +856,7 @@ void GroupMember::handle_commit_or_heartbeat(const GroupMessage& m, double now) 
     send_heartbeat(now, without(group_->view.members, self_));
     group_->last_hb_sent = now;
     const bool recruit = res.group_id != res.request_id;
-    emit(recruit ? GroupEvent::Kind::Joined : GroupEvent::Kind::Committed, now, m.reason, {self_},
-         res.request_id);
+    emit(recruit ? GroupEvent::Kind::Joined : GroupEvent::Kind::Committed, now, m.reason, {self_}, res.request_id);
     return;
   }
   auto lg = left_groups_.find(m.group_id);
@@ -908,8 +884,7 @@ void GroupMember::handle_leave(const GroupMessage& m, double now) {
       }
     } else if (group_ && group_->view.group_id == m.group_id) {
       group_->grant.erase(m.sender);
-      if (role_ == Role::Member && contains(group_->view.members, m.sender) &&
-          leader(now) == self_)
+      if (role_ == Role::Member && contains(group_->view.members, m.sender) && leader(now) == self_)
         remove_members({m.sender}, now, "member " + std::to_string(m.sender) + " withdrew");
     }
     send_abort({m.sender}, m.request_id, m.group_id, "released on withdrawal", now);
@@ -920,8 +895,7 @@ void GroupMember::handle_leave(const GroupMessage& m, double now) {
   group_->grant.erase(m.sender);
   if (contains(group_->view.members, m.sender) && leader(now) == self_)
     remove_members({m.sender}, now,
-                   "member " + std::to_string(m.sender) + " left" +
-                       (m.reason.empty() ? "" : ": " + m.reason));
+                   "member " + std::to_string(m.sender) + " left" + (m.reason.empty() ? "" : ": " + m.reason));
 }
 
 void GroupMember::handle_dissolve(const GroupMessage& m, double now) {
@@ -933,13 +907,11 @@ void GroupMember::handle_dissolve(const GroupMessage& m, double now) {
   if (!group_ || role_ != Role::Member || group_->view.group_id != m.group_id) return;
   if (!contains(group_->view.members, m.sender)) return;
   leave_group(now, GroupEvent::Kind::Dissolved,
-              "dissolved by " + std::to_string(m.sender) +
-                  (m.reason.empty() ? "" : ": " + m.reason));
+              "dissolved by " + std::to_string(m.sender) + (m.reason.empty() ? "" : ": " + m.reason));
   left_groups_[m.group_id] = true;
 }
 
-void GroupMember::remove_members(const std::vector<AgentId>& gone, double now,
-                                 const std::string& why) {
+void GroupMember::remove_members(const std::vector<AgentId>& gone, double now, const std::string& why) {
   if (!group_) return;
   auto& g = *group_;
   std::vector<AgentId> removed;
@@ -967,8 +939,7 @@ void GroupMember::after_shrink(double now, const std::string& why) {
     announce(now, "member_lost", why);
     return;
   }
-  emit(GroupEvent::Kind::BelowMin, now,
-       std::to_string(n) + " members < N_min " + std::to_string(g.view.n_min));
+  emit(GroupEvent::Kind::BelowMin, now, std::to_string(n) + " members < N_min " + std::to_string(g.view.n_min));
   if (!pending_) {
     Pending probe;
     const bool can_recruit = !free_candidates(probe, now).empty() && why.rfind("recruit", 0) != 0;
@@ -1092,8 +1063,7 @@ void GroupMember::leave(double now, std::string reason) {
   leave_group(now, GroupEvent::Kind::Removed, "left: " + reason);
 }
 
-void GroupMember::request_merge(msg::GroupId other_group, AgentId other_leader, double now,
-                                std::string reason) {
+void GroupMember::request_merge(msg::GroupId other_group, AgentId other_leader, double now, std::string reason) {
   boot(now);
   check_silence(now);
   if (role_ != Role::Member || !group_ || leader(now) != self_ || other_leader == self_ ||
@@ -1115,8 +1085,7 @@ void GroupMember::handle_merge(const GroupMessage& m, double now) {
   if (self_ < m.sender) {  // we survive (the sender is the other group's leader)
     const bool running = pending_ && pending_->merge && pending_->preferred == theirs;
     if (!running) {
-      emit(GroupEvent::Kind::Merged, now,
-           "absorbing group " + std::to_string(m.group_id) + " " + ids(theirs), theirs);
+      emit(GroupEvent::Kind::Merged, now, "absorbing group " + std::to_string(m.group_id) + " " + ids(theirs), theirs);
       start_recruit(static_cast<std::uint32_t>(theirs.size()), now,
                     "merge with group " + std::to_string(m.group_id) + ": " + reason, theirs, true);
     }

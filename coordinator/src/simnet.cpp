@@ -9,8 +9,7 @@ namespace swarm::groups {
 using msg::AgentId;
 using msg::GroupMsgKind;
 
-SimNet::SimNet(std::uint64_t seed, Config cfg, std::vector<Vec3> positions, NetConfig net,
-               double dt_s)
+SimNet::SimNet(std::uint64_t seed, Config cfg, std::vector<Vec3> positions, NetConfig net, double dt_s)
     : cfg_(cfg), net_(net), rng_(derive_seed(seed, {0x5e7})), dt_(dt_s) {
   slots_.resize(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -74,8 +73,7 @@ void SimNet::collect(Slot& s) {
   if (!s.member) return;
   auto out = s.member->take_outbox();
   for (auto& m : out)
-    if (m.kind == GroupMsgKind::Accept || m.kind == GroupMsgKind::Heartbeat ||
-        m.kind == GroupMsgKind::Commit)
+    if (m.kind == GroupMsgKind::Accept || m.kind == GroupMsgKind::Heartbeat || m.kind == GroupMsgKind::Commit)
       granted_.insert({s.id, m.group_id});
   for (auto& m : out) {
     ++sent_;
@@ -113,16 +111,14 @@ void SimNet::collect(Slot& s) {
   for (auto& e : s.member->take_events()) {
     if (trace_enabled) {
       std::ostringstream o;
-      o << "event " << s.id << " " << to_string(e.kind) << " g=" << e.group_id << " e=" << e.epoch
-        << " members=";
+      o << "event " << s.id << " " << to_string(e.kind) << " g=" << e.group_id << " e=" << e.epoch << " members=";
       for (auto r : e.members) o << r << ",";
       o << " subj=";
       for (auto r : e.subjects) o << r << ",";
       o << " " << e.reason;
       log(o.str());
     }
-    const bool own_commit =
-        e.kind == GroupEvent::Kind::Committed && (e.request_id >> 32) == s.id;
+    const bool own_commit = e.kind == GroupEvent::Kind::Committed && (e.request_id >> 32) == s.id;
     if (own_commit || e.kind == GroupEvent::Kind::Refused) {
       for (auto& r : requests_) {
         if (r.agent != s.id || r.incarnation != s.incarnation || r.ended) continue;
@@ -141,8 +137,8 @@ void SimNet::collect(Slot& s) {
 
 void SimNet::deliver(Slot& s, const msg::GroupMessage& m) {
   ++delivered_;
-  const std::string what = "deliver " + std::string(msg::to_string(m.kind)) + " " +
-                           std::to_string(m.sender) + "->" + std::to_string(s.id);
+  const std::string what =
+      "deliver " + std::string(msg::to_string(m.kind)) + " " + std::to_string(m.sender) + "->" + std::to_string(s.id);
   log(what);
   s.member->on_message(m, local(s));
   collect(s);
@@ -293,8 +289,10 @@ std::string SimNet::safety_violation() const {
   std::string err;
   auto add = [&](AgentId x, msg::GroupId g) {
     if (x < 1 || x > n || g == 0) return;
-    if (first[x] == 0 || first[x] == g) first[x] = g;
-    else if (second[x] == 0) second[x] = g;
+    if (first[x] == 0 || first[x] == g)
+      first[x] = g;
+    else if (second[x] == 0)
+      second[x] = g;
   };
   for (const auto& h : slots_) {
     if (!h.member) continue;
@@ -311,21 +309,19 @@ std::string SimNet::safety_violation() const {
       continue;
     }
     if (!std::count(g->members.begin(), g->members.end(), h.id))
-      err += "agent " + std::to_string(h.id) + " is not in its own view of group " +
-             std::to_string(g->group_id) + "; ";
+      err += "agent " + std::to_string(h.id) + " is not in its own view of group " + std::to_string(g->group_id) + "; ";
     for (AgentId x : g->members) {
       if (!h.member->counts(x, local(h))) continue;
       add(x, g->group_id);
       if (x != h.id && !ever_granted(x, g->group_id))
         err += "agent " + std::to_string(h.id) + " counts " + std::to_string(x) + " in group " +
-               std::to_string(g->group_id) + " although " + std::to_string(x) +
-               " never accepted it; ";
+               std::to_string(g->group_id) + " although " + std::to_string(x) + " never accepted it; ";
     }
   }
   for (std::size_t x = 1; x <= n; ++x)
     if (second[x] != 0)
-      err += "agent " + std::to_string(x) + " belongs to 2 groups: " + std::to_string(first[x]) +
-             " and " + std::to_string(second[x]) + "; ";
+      err += "agent " + std::to_string(x) + " belongs to 2 groups: " + std::to_string(first[x]) + " and " +
+             std::to_string(second[x]) + "; ";
   return err;
 }
 
@@ -334,25 +330,21 @@ std::string SimNet::convergence_violation() const {
   for (const auto& a : slots_) {
     if (!a.member || a.paused) continue;
     const Role r = a.member->role();
-    if (r == Role::Reserved || r == Role::Requesting)
-      err << "agent " << a.id << " still " << to_string(r) << "; ";
+    if (r == Role::Reserved || r == Role::Requesting) err << "agent " << a.id << " still " << to_string(r) << "; ";
     if (r != Role::Member) continue;
     auto g = a.member->group();
     if (g->members.size() < cfg_.observable_min)
-      err << "group " << g->group_id << " of " << g->members.size()
-          << " members is below the observable minimum; ";
+      err << "group " << g->group_id << " of " << g->members.size() << " members is below the observable minimum; ";
     for (AgentId b : g->members) {
       const auto& sb = slot(b);
       if (!sb.member || sb.paused || sb.member->role() != Role::Member) {
-        err << "agent " << a.id << " lists " << b << " in group " << g->group_id
-            << " but it is not a running member; ";
+        err << "agent " << a.id << " lists " << b << " in group " << g->group_id << " but it is not a running member; ";
         continue;
       }
       auto gb = sb.member->group();
       if (gb->group_id != g->group_id || gb->epoch != g->epoch || gb->members != g->members)
         err << "agents " << a.id << " and " << b << " disagree on group " << g->group_id << "; ";
-      if (!a.member->counts(b, local(a)))
-        err << "agent " << a.id << " does not count member " << b << "; ";
+      if (!a.member->counts(b, local(a))) err << "agent " << a.id << " does not count member " << b << "; ";
     }
   }
   return err.str();

@@ -94,7 +94,7 @@ double erfcinv(double q) {
   if (std::isnan(q) || q < 0.0 || q > 2.0) return std::numeric_limits<double>::quiet_NaN();
   if (q == 0.0) return std::numeric_limits<double>::infinity();
   if (q == 2.0) return -std::numeric_limits<double>::infinity();
-  if (q > 1.0) return -erfcinv(2.0 - q);      // erfc(-x) = 2 - erfc(x); 2 - q is exact here
+  if (q > 1.0) return -erfcinv(2.0 - q);        // erfc(-x) = 2 - erfc(x); 2 - q is exact here
   if (q > 0.5) return erfinv_central(1.0 - q);  // 1 - q is exact (Sterbenz)
   return erfcinv_small(q);
 }

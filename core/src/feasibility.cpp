@@ -77,8 +77,9 @@ Expected<SteadyState> kalman_steady_state(const MatX& a, const MatX& c, const Ma
       return SteadyState{prior, post, k};
     }
   }
-  return make_error(ErrorCode::NotConverged, "Riccati iteration did not converge within the budget "
-                                             "(is the formation observable: >= n + 1 agents, not collinear?)");
+  return make_error(ErrorCode::NotConverged,
+                    "Riccati iteration did not converge within the budget "
+                    "(is the formation observable: >= n + 1 agents, not collinear?)");
 }
 
 Expected<SteadyState> kalman_steady_state_closed_form(const MatX& c, double v, double w) {
@@ -95,8 +96,8 @@ Expected<SteadyState> kalman_steady_state_closed_form(const MatX& c, double v, d
   return SteadyState{sym(prior), post, 0};
 }
 
-Expected<DiagonalSteadyState> kalman_steady_state_symmetric(int n_agents, double radius, double sigma_v,
-                                                            double sigma_w, int dims) {
+Expected<DiagonalSteadyState> kalman_steady_state_symmetric(int n_agents, double radius, double sigma_v, double sigma_w,
+                                                            int dims) {
   if (n_agents < 1) return bad("N must be >= 1");
   if (!(radius > 0.0)) return bad("radius must be > 0");
   if (!(sigma_v > 0.0) || !(sigma_w > 0.0)) return bad("sigma_v and sigma_w must be > 0");
@@ -167,7 +168,8 @@ Expected<MatX> hinf_steady_state_closed_form(const MatX& c, double q, double v, 
   const MatX xinv = sym(c.transpose() * c / w - q / (gamma * gamma) * eye);
   MatX x;
   if (!spd_inv(xinv, x))
-    return make_error(ErrorCode::Infeasible, "X^-1 = C^T C / w - q / gamma^2 I is not positive definite (gamma too small)");
+    return make_error(ErrorCode::Infeasible,
+                      "X^-1 = C^T C / w - q / gamma^2 I is not positive definite (gamma too small)");
   return MatX(sym(0.5 * (v * eye + spd_sqrt(v * v * eye + 4.0 * v * x))));
 }
 
@@ -191,13 +193,14 @@ Expected<double> gamma_bound_arbitrary(const MatX& offsets, double q, double w) 
   if (dims != 2 && dims != 3) return bad("offsets must have 2 or 3 rows");
   if (q < 0.0 || !(w > 0.0)) return bad("need q >= 0 and w > 0");
   const double n = static_cast<double>(offsets.cols());
-  const VecX s = offsets.rowwise().sum();       // sum_i d_i
+  const VecX s = offsets.rowwise().sum();        // sum_i d_i
   const MatX m = offsets * offsets.transpose();  // sum_i d_i d_i^T
   double worst = 0.0;
   // Row 0 of X^-1 (eq. (28)): N - sum_j |sum_i d_ij| > q w / gamma^2.
   double denom = n - s.cwiseAbs().sum();
   if (!(denom > 0.0))
-    return make_error(ErrorCode::Infeasible, "eq. (29): N <= sum_j |sum_i d_ij|; diagonal dominance fails for every gamma");
+    return make_error(ErrorCode::Infeasible,
+                      "eq. (29): N <= sum_j |sum_i d_ij|; diagonal dominance fails for every gamma");
   worst = std::max(worst, q * w / denom);
   // Rows j (eq. (27)): sum_i d_ij^2 - |sum_i d_ij| - sum_{l != j} |sum_i d_ij d_il| > q w / gamma^2.
   for (Eigen::Index j = 0; j < dims; ++j) {
@@ -206,8 +209,9 @@ Expected<double> gamma_bound_arbitrary(const MatX& offsets, double q, double w) 
       if (l != j) off += std::fabs(m(j, l));
     denom = m(j, j) - off;
     if (!(denom > 0.0))
-      return make_error(ErrorCode::Infeasible,
-                        "eq. (30): a row of X^-1 is not diagonally dominant for any gamma (formation too small or skewed)");
+      return make_error(
+          ErrorCode::Infeasible,
+          "eq. (30): a row of X^-1 is not diagonally dominant for any gamma (formation too small or skewed)");
     worst = std::max(worst, q * w / denom);
   }
   return std::sqrt(worst);
@@ -239,7 +243,8 @@ Expected<double> gamma_threshold(const MatX& a, const MatX& c, const MatX& q, co
   while (!feasible(hi)) {
     hi *= 2.0;
     if (++guard > 200)
-      return make_error(ErrorCode::Infeasible, "no gamma makes the recursion (16)-(19) feasible (Kalman limit diverges)");
+      return make_error(ErrorCode::Infeasible,
+                        "no gamma makes the recursion (16)-(19) feasible (Kalman limit diverges)");
   }
   double lo = hi / 2.0;
   guard = 0;

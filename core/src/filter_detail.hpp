@@ -41,7 +41,8 @@ Expected<Mat> spd_inverse(const Mat& m, const char* what) {
     llt.solveInPlace(col);
   }
   inv = 0.5 * (inv + inv.transpose()).eval();
-  if (!inv.allFinite()) return make_error(ErrorCode::NotPositiveDefinite, std::string(what) + " is numerically singular");
+  if (!inv.allFinite())
+    return make_error(ErrorCode::NotPositiveDefinite, std::string(what) + " is numerically singular");
   return inv;
 }
 
@@ -57,8 +58,8 @@ inline Status check_sizes(Eigen::Index y, Eigen::Index c_rows, Eigen::Index d_ro
 // Kalman: extra = 0 (eq. (42)); H-infinity: extra = -Q / gamma^2 (eq. (12)-(14)).
 // On failure (P or L not positive definite) nothing is modified.
 template <typename State, typename Cov, typename Obs, typename HessObs, typename HVec>
-Status information_update(State& s, Cov& p, MatX& k, const Cov& extra, const VecX& y, const Obs& c,
-                          const HessObs& d, const HVec& hvec, const MatX& ctwinv, const char* what) {
+Status information_update(State& s, Cov& p, MatX& k, const Cov& extra, const VecX& y, const Obs& c, const HessObs& d,
+                          const HVec& hvec, const MatX& ctwinv, const char* what) {
   auto pinv = spd_inverse<Cov>(p, "the prior covariance P_k");
   if (!pinv) return pinv.error();
   const Cov info = *pinv + extra + ctwinv * c;

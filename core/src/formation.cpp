@@ -46,7 +46,8 @@ Expected<MatX> FormationController::accelerations(const MatX& positions, const M
                                                   const VecX& center_accel) const {
   if (positions.cols() != n_ || positions.rows() != dims_ || velocities.rows() != dims_ || velocities.cols() != n_ ||
       center_accel.size() != dims_)
-    return make_error(ErrorCode::InvalidArgument, "positions, velocities and centre acceleration must match the formation");
+    return make_error(ErrorCode::InvalidArgument,
+                      "positions, velocities and centre acceleration must match the formation");
   const MatX q = to_jacobi(positions);
   const MatX dq = to_jacobi(velocities);
   MatX u(dims_, n_);

@@ -24,7 +24,8 @@ typename Model<Dim>::State hessian_input(const typename Model<Dim>::Hessian& h, 
 }
 
 template <int Dim>
-typename Model<Dim>::Obs observation_matrix(const typename Model<Dim>::Points& r, const typename Model<Dim>::Point& rc) {
+typename Model<Dim>::Obs observation_matrix(const typename Model<Dim>::Points& r,
+                                            const typename Model<Dim>::Point& rc) {
   typename Model<Dim>::Obs c(r.cols(), Model<Dim>::kState);
   c.col(0).setOnes();
   c.template rightCols<Dim>() = (r.colwise() - rc).transpose();
@@ -32,7 +33,8 @@ typename Model<Dim>::Obs observation_matrix(const typename Model<Dim>::Points& r
 }
 
 template <int Dim>
-typename Model<Dim>::HessObs hessian_matrix(const typename Model<Dim>::Points& r, const typename Model<Dim>::Point& rc) {
+typename Model<Dim>::HessObs hessian_matrix(const typename Model<Dim>::Points& r,
+                                            const typename Model<Dim>::Point& rc) {
   typename Model<Dim>::HessObs d(r.cols(), Dim * Dim);
   for (Eigen::Index i = 0; i < r.cols(); ++i) {
     const typename Model<Dim>::Point di = r.col(i) - rc;
@@ -65,7 +67,7 @@ GroupGeometry<Dim> group_geometry(const typename Model<Dim>::Points& r) {
   return g;
 }
 
-#define SWARM_INSTANTIATE(D)                                                                                   \
+#define SWARM_INSTANTIATE(D)                                                                                  \
   template Model<D>::Point formation_center<D>(const Model<D>::Points&);                                      \
   template Model<D>::Cov transition_matrix<D>(const Model<D>::Point&);                                        \
   template Model<D>::State hessian_input<D>(const Model<D>::Hessian&, const Model<D>::Point&);                \

@@ -86,9 +86,9 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
     if (margin <= 0.0)
       r.warning = "delta_z <= epsilon: eq. (47)'s 4th power hides the sign; no group makes this step coherent";
     if (!(denom > 0.0))
-      return make_error(ErrorCode::Infeasible,
-                        "eq. (47): m^2 ((dz - eps)/erf^-1(p))^4 <= 4 sigma^4 (dz " + std::to_string(in.delta_z) +
-                            ", sigma " + std::to_string(in.sigma) + "), no group size suffices");
+      return make_error(ErrorCode::Infeasible, "eq. (47): m^2 ((dz - eps)/erf^-1(p))^4 <= 4 sigma^4 (dz " +
+                                                   std::to_string(in.delta_z) + ", sigma " + std::to_string(in.sigma) +
+                                                   "), no group size suffices");
     r.bound = 16.0 * s4 / denom;
   } else {
     r.equation = "exact: correct steady-state Kalman posterior variance (eq. (43) corrected) in eq. (5)";
@@ -96,7 +96,7 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
       return make_error(ErrorCode::Infeasible, "delta_z <= epsilon: no group size makes this seeking step coherent");
     const double t = std::pow(margin / (2.0 * ep), 2);  // eq. (5): admissible variance
     const double s3 = in.sigma * in.sigma;
-    const double s2 = s3 / (in.m * in.m);                // Lemma 4.4.2: sigma_2 = sigma_3 / m
+    const double s2 = s3 / (in.m * in.m);  // Lemma 4.4.2: sigma_2 = sigma_3 / m
     r.sigma_eff_required = std::sqrt(t);
     r.bound = s3 == 0.0 ? 0.0 : s2 * s3 / (t * (t + s2));
   }
@@ -107,8 +107,9 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
     r.n_min = r.observable_min;
     r.clamped = true;
     r.clamp_reason = in.dims == 2 ? "a 2D group needs at least 3 non-collinear agents to observe [z, grad z]"
-                                  : (in.require_curvature ? "the Ch. VII curvature estimate needs N >= 6"
-                                                          : "a 3D group needs at least 4 non-coplanar agents to observe [z, grad z]");
+                                  : (in.require_curvature
+                                         ? "the Ch. VII curvature estimate needs N >= 6"
+                                         : "a 3D group needs at least 4 non-coplanar agents to observe [z, grad z]");
   }
   if (in.dims == 3 && in.require_curvature && r.n_min == 7) {
     r.n_min = 8;
@@ -169,7 +170,8 @@ std::vector<int> nearest_group(const MatX& positions, int self, int n_min) {
   for (int i = 0; i < n; ++i)
     if (i != self) others.push_back(i);
   std::stable_sort(others.begin(), others.end(), [&](int a, int b) {
-    return (positions.col(a) - positions.col(self)).squaredNorm() < (positions.col(b) - positions.col(self)).squaredNorm();
+    return (positions.col(a) - positions.col(self)).squaredNorm() <
+           (positions.col(b) - positions.col(self)).squaredNorm();
   });
   std::vector<int> group{self};
   for (int i = 0; i < n_min - 1 && i < static_cast<int>(others.size()); ++i) group.push_back(others[i]);

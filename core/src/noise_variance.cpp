@@ -26,7 +26,8 @@ Expected<NoiseVarianceEstimate> sample_variance_eq46(const VecX& y) {
 }
 
 Expected<NoiseVarianceEstimate> detrended_variance(const VecX& y, const VecX& s, const DetrendOptions& opt) {
-  if (y.size() != s.size()) return make_error(ErrorCode::InvalidArgument, "readings and path parameter differ in length");
+  if (y.size() != s.size())
+    return make_error(ErrorCode::InvalidArgument, "readings and path parameter differ in length");
   if (opt.degree < 0 || opt.degree > 4) return make_error(ErrorCode::InvalidArgument, "degree must be in 0..4");
   const int m = static_cast<int>(y.size());
   const int need = opt.degree + 2;
@@ -60,7 +61,10 @@ Expected<NoiseVarianceEstimate> detrended_variance(const VecX& y, const VecX& s,
   e.variance = rss / dof;
   e.dof = dof;
   e.estimator = NoiseEstimator::Detrended;
-  e.method = std::string("residual variance of a local ") + (opt.degree == 1 ? "linear" : opt.degree == 2 ? "quadratic" : "polynomial") +
+  e.method = std::string("residual variance of a local ") +
+             (opt.degree == 1   ? "linear"
+              : opt.degree == 2 ? "quadratic"
+                                : "polynomial") +
              " fit of the readings along the path (RSS/dof)";
   return e;
 }
@@ -77,7 +81,8 @@ Expected<NoiseVarianceEstimate> estimate_noise_variance(const VecX& readings, co
   if (path.cols() != readings.size()) return make_error(ErrorCode::InvalidArgument, "one path point per reading");
   VecX s = arc_length(path);
   // An agent that has not moved: fall back to the reading index as the path parameter.
-  if (s.size() > 0 && !(s(s.size() - 1) > 0.0)) s = VecX::LinSpaced(readings.size(), 0.0, static_cast<double>(readings.size() - 1));
+  if (s.size() > 0 && !(s(s.size() - 1) > 0.0))
+    s = VecX::LinSpaced(readings.size(), 0.0, static_cast<double>(readings.size() - 1));
   return detrended_variance(readings, s, opt);
 }
 

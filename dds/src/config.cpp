@@ -51,7 +51,8 @@ int heartbeat_ms_for_processes(int processes) {
 
 std::string timing_fragment(int processes) {
   if (processes < 1) throw std::invalid_argument("timing_fragment: processes must be positive");
-  const std::string heartbeat = "<HeartbeatInterval>" + std::to_string(heartbeat_ms_for_processes(processes)) + "ms</HeartbeatInterval>";
+  const std::string heartbeat =
+      "<HeartbeatInterval>" + std::to_string(heartbeat_ms_for_processes(processes)) + "ms</HeartbeatInterval>";
   if (processes <= kLargeRunProcesses) return "<Internal>" + heartbeat + "</Internal>";
   return "<Discovery><LeaseDuration>" + std::to_string(lease_for_processes(processes)) +
          "s</LeaseDuration></Discovery><Internal>" + heartbeat +

@@ -120,7 +120,8 @@ std::set<std::string> matched_reader_identities(dds_entity_t writer) {
     void* data = nullptr;
     size_t size = 0;
     std::string identity;
-    if (e->qos && dds_qget_userdata(e->qos, &data, &size) && data) identity.assign(static_cast<const char*>(data), size);
+    if (e->qos && dds_qget_userdata(e->qos, &data, &size) && data)
+      identity.assign(static_cast<const char*>(data), size);
     dds_free(data);
     out.insert(identity);
     dds_builtintopic_free_endpoint(e);
@@ -128,7 +129,8 @@ std::set<std::string> matched_reader_identities(dds_entity_t writer) {
   return out;
 }
 
-ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours, const std::string& whose) {
+ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours,
+                                 const std::string& whose) {
   ObserversStatus st;
   std::set<std::string> own;
   for (const auto* m : {&d.readers(), &d.writers()})
@@ -148,13 +150,17 @@ ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<Obs
     if (!reads_poses) lack = "no reliable reader of swarm/pose in the default partition";
     for (const DiscoveredEndpoint* r : readers)
       for (std::size_t i = 0; i < ours.size(); ++i)
-        if (r->topic == ours[i].topic && partitions_match(r->partitions, ours[i].partition) && !matched[i].count(r->guid)) {
+        if (r->topic == ours[i].topic && partitions_match(r->partitions, ours[i].partition) &&
+            !matched[i].count(r->guid)) {
           lack += std::string(lack.empty() ? "" : ", ") + "its reader of " + ours[i].topic +
-                  (ours[i].partition.empty() ? "" : " (" + ours[i].partition + ")") + " is not matched by " + whose + "'s writer";
+                  (ours[i].partition.empty() ? "" : " (" + ours[i].partition + ")") + " is not matched by " + whose +
+                  "'s writer";
           break;
         }
-    if (lack.empty()) st.ready.push_back(p);
-    else st.not_ready[p] = lack;
+    if (lack.empty())
+      st.ready.push_back(p);
+    else
+      st.not_ready[p] = lack;
   }
   return st;
 }

@@ -5,8 +5,8 @@
 #include <string>
 
 #include <atomic>
-#include <mutex>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 namespace swarm::dds {
@@ -66,7 +66,8 @@ std::optional<std::uint32_t> partition_agent(const std::string& partition) {
 Participant::Participant(const ParticipantOptions& opts)
     : identity_(opts.identity), security_(opts.security), naming_(opts.naming) {
   if (security_ == Security::secure && identity_.empty())
-    throw std::invalid_argument("secure mode: a participant needs the identity of its process (its writers' partition)");
+    throw std::invalid_argument(
+        "secure mode: a participant needs the identity of its process (its writers' partition)");
   ingress_->set_run(opts.agents, opts.max_steps);
   if (!opts.config.empty()) {
     // A domain this process already has (another participant of the same run, e.g. a bench's
@@ -83,10 +84,11 @@ Participant::Participant(const ParticipantOptions& opts)
   if (security_ == Security::secure) dds_qset_prop(qos, kSecureProperty, "secure");
   const dds_entity_t p = dds_create_participant(opts.domain, qos, nullptr);
   dds_delete_qos(qos);
-  p_ = Entity(check(p, security_ == Security::secure
-                           ? "create participant in secure mode (are the credentials in CYCLONEDDS_URI's <Security> valid? "
-                             "Cyclone's log says why not)"
-                           : "create participant (is CYCLONEDDS_URI valid?)"));
+  p_ = Entity(
+      check(p, security_ == Security::secure
+                   ? "create participant in secure mode (are the credentials in CYCLONEDDS_URI's <Security> valid? "
+                     "Cyclone's log says why not)"
+                   : "create participant (is CYCLONEDDS_URI valid?)"));
   guard_ = Entity(check(dds_create_guardcondition(p_.get()), "create guard condition"));
 }
 
@@ -142,7 +144,6 @@ std::string writer_partition(dds_entity_t reader, dds_instance_handle_t publicat
   return partition;
 }
 
-
 std::optional<std::string> secure_identity(dds_entity_t reader, dds_instance_handle_t publication) {
   if (!secure_reader(reader)) return std::nullopt;
   dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
@@ -176,8 +177,8 @@ void set_representation(const Participant& p, dds_qos_t* q) {
 dds_entity_t partition_parent(Participant& p, const std::string& partition, bool publisher) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_partition1(q, partition.c_str());
-  const dds_entity_t e = publisher ? dds_create_publisher(p.get(), q, nullptr)
-                                   : dds_create_subscriber(p.get(), q, nullptr);
+  const dds_entity_t e =
+      publisher ? dds_create_publisher(p.get(), q, nullptr) : dds_create_subscriber(p.get(), q, nullptr);
   dds_delete_qos(q);
   return check(e, publisher ? "create publisher" : "create subscriber");
 }
@@ -190,7 +191,8 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
   if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
   set_representation(p, q);
   dds_entity_t parent = p.get(), pub = 0;
-  const std::string in = partition.empty() && p.security() == Security::secure ? process_partition(p.identity()) : partition;
+  const std::string in =
+      partition.empty() && p.security() == Security::secure ? process_partition(p.identity()) : partition;
   if (!in.empty()) parent = pub = partition_parent(p, in, true);
   const dds_entity_t w = dds_create_writer(parent, topic, q, nullptr);
   dds_delete_qos(q);

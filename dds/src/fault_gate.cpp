@@ -104,8 +104,9 @@ bool ignore_read(const char* topic, std::optional<msg::AgentId> sender, std::opt
 }
 
 void defer(double delay_ms, std::function<void()> write) {
-  timer().add(std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(delay_ms * 1000.0)),
-              std::move(write));
+  timer().add(
+      std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(delay_ms * 1000.0)),
+      std::move(write));
 }
 }  // namespace detail
 

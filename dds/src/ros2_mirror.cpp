@@ -107,7 +107,12 @@ struct Ros2Mirror::Impl {
   Counts counts;
 
   Impl(Participant& part, std::uint32_t agents, double step_dt, std::function<double(const msg::Reading&)> var)
-      : p(part), dt(step_dt), variance(std::move(var)), poses(part), readings(part, kAllAgentsPartition), estimates(part) {
+      : p(part),
+        dt(step_dt),
+        variance(std::move(var)),
+        poses(part),
+        readings(part, kAllAgentsPartition),
+        estimates(part) {
     if (p.naming() != Naming::ros2) throw std::invalid_argument("ROS 2 mirrors need a participant of ROS 2 naming");
     for (msg::AgentId id = 0; id < agents; ++id) {
       pose_h[id] = make(pose_w[id], &geometry_msgs_msg_dds__PoseStamped__desc, mirror_pose_topic(id));
@@ -157,8 +162,8 @@ struct Ros2Mirror::Impl {
       auto it = estimate_w.find(m.group_id);
       if (it == estimate_w.end()) {
         Entity owner;
-        const dds_entity_t w = make(owner, &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc,
-                                    mirror_estimate_topic(m.group_id));
+        const dds_entity_t w =
+            make(owner, &geometry_msgs_msg_dds__PoseWithCovarianceStamped__desc, mirror_estimate_topic(m.group_id));
         it = estimate_w.emplace(m.group_id, std::make_pair(std::move(owner), w)).first;
       }
       geometry_msgs_msg_dds__PoseWithCovarianceStamped_ w{};

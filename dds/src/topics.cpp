@@ -19,8 +19,7 @@ enum class Durability { Volatile, TransientLocal };
 dds_qos_t* make_qos(Durability d, int depth) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(q, d == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                         : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(q, d == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   const dds_history_kind_t kind = depth <= 0 ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
   const int32_t keep = depth <= 0 ? DDS_LENGTH_UNLIMITED : depth;
   dds_qset_history(q, kind, keep);
@@ -241,7 +240,8 @@ void conv(const swarm_msg_GroupEstimate& w, msg::GroupEstimate& m) {
   m.targets.clear();
   if (w.targets._buffer)
     for (std::uint32_t i = 0; i < w.targets._length; ++i)
-      m.targets.push_back(msg::FormationTarget{w.targets._buffer[i].agent_id, from_wire(w.targets._buffer[i].position)});
+      m.targets.push_back(
+          msg::FormationTarget{w.targets._buffer[i].agent_id, from_wire(w.targets._buffer[i].position)});
   m.snr = w.snr;
   m.filter = str(w.filter);
   m.dissolve = w.dissolve;
@@ -304,7 +304,8 @@ void conv(const msg::PublisherReport& m, swarm_msg_PublisherReport& w, Scratch& 
   w.process = cstr(m.process);
   w.pid = m.pid;
   s.counts.clear();
-  for (const auto& c : m.counts) s.counts.push_back(swarm_msg_TopicCount{cstr(c.topic), c.written, c.received, c.dropped});
+  for (const auto& c : m.counts)
+    s.counts.push_back(swarm_msg_TopicCount{cstr(c.topic), c.written, c.received, c.dropped});
   w.counts = seq_of<dds_sequence_swarm_msg_TopicCount>(s.counts);
 }
 void conv(const swarm_msg_PublisherReport& w, msg::PublisherReport& m) {
@@ -356,26 +357,26 @@ dds_return_t take_impl(dds_entity_t reader, std::vector<Sample<M>>& out, std::si
 
 }  // namespace
 
-#define SWARM_DDS_WIRE(Type, Durab, Depth)                                                     \
-  const dds_qos_t* Topic<msg::Type>::qos() {                                                   \
-    static const dds_qos_t* q = make_qos(Durability::Durab, Depth);                            \
-    return q;                                                                                  \
-  }                                                                                            \
-  template <>                                                                                  \
-  const dds_topic_descriptor_t* Wire<msg::Type>::descriptor(Naming n) {                        \
-    return n == Naming::ros2 ? &swarm_msgs_msg_dds__##Type##__desc : &swarm_msg_##Type##_desc; \
-  }                                                                                            \
-  template <>                                                                                  \
-  dds_return_t Wire<msg::Type>::write(dds_entity_t w, const msg::Type& m) {                    \
-    return write_impl<msg::Type, swarm_msg_##Type>(w, m, false);                               \
-  }                                                                                            \
-  template <>                                                                                  \
-  dds_return_t Wire<msg::Type>::dispose(dds_entity_t w, const msg::Type& m) {                  \
-    return write_impl<msg::Type, swarm_msg_##Type>(w, m, true);                                \
-  }                                                                                            \
-  template <>                                                                                  \
+#define SWARM_DDS_WIRE(Type, Durab, Depth)                                                                   \
+  const dds_qos_t* Topic<msg::Type>::qos() {                                                                 \
+    static const dds_qos_t* q = make_qos(Durability::Durab, Depth);                                          \
+    return q;                                                                                                \
+  }                                                                                                          \
+  template <>                                                                                                \
+  const dds_topic_descriptor_t* Wire<msg::Type>::descriptor(Naming n) {                                      \
+    return n == Naming::ros2 ? &swarm_msgs_msg_dds__##Type##__desc : &swarm_msg_##Type##_desc;               \
+  }                                                                                                          \
+  template <>                                                                                                \
+  dds_return_t Wire<msg::Type>::write(dds_entity_t w, const msg::Type& m) {                                  \
+    return write_impl<msg::Type, swarm_msg_##Type>(w, m, false);                                             \
+  }                                                                                                          \
+  template <>                                                                                                \
+  dds_return_t Wire<msg::Type>::dispose(dds_entity_t w, const msg::Type& m) {                                \
+    return write_impl<msg::Type, swarm_msg_##Type>(w, m, true);                                              \
+  }                                                                                                          \
+  template <>                                                                                                \
   dds_return_t Wire<msg::Type>::take(dds_entity_t r, std::vector<Sample<msg::Type>>& out, std::size_t max) { \
-    return take_impl<msg::Type, swarm_msg_##Type>(r, out, max);                                \
+    return take_impl<msg::Type, swarm_msg_##Type>(r, out, max);                                              \
   }
 
 // QoS table (docs/ARCHITECTURE.md explains each line). Depth 0 = KEEP_ALL.

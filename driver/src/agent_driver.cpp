@@ -121,7 +121,9 @@ bool AgentDriver::act(msg::Step k, bool force, double now_s) {
     e.step = k;
     e.component = "agent";
     e.kind = "step_forced";
-    e.detail = nlohmann::json{{"agent", logic_.config().id}, {"step", k}, {"waited_s", waited}, {"waiting_for", waiting_for_}}.dump();
+    e.detail =
+        nlohmann::json{{"agent", logic_.config().id}, {"step", k}, {"waited_s", waited}, {"waiting_for", waiting_for_}}
+            .dump();
     port_.publish_event(e);
   }
   if (!force && dc_.lockstep && logic_.uses_peers()) {

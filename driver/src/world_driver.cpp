@@ -89,7 +89,8 @@ bool WorldDriver::on_agent_gone(msg::AgentId id, bool announce) {
 }
 
 std::size_t WorldDriver::live_count() const {
-  return static_cast<std::size_t>(std::count_if(agents_.begin(), agents_.end(), [](const AgentState& a) { return a.present && a.alive; }));
+  return static_cast<std::size_t>(
+      std::count_if(agents_.begin(), agents_.end(), [](const AgentState& a) { return a.present && a.alive; }));
 }
 
 std::vector<msg::Pose> WorldDriver::live_poses() const {
@@ -113,9 +114,7 @@ std::vector<msg::AgentId> WorldDriver::live_agents() const {
   return out;
 }
 
-msg::Step WorldDriver::answered(msg::AgentId id) const {
-  return id < agents_.size() ? agents_[id].answered : 0;
-}
+msg::Step WorldDriver::answered(msg::AgentId id) const { return id < agents_.size() ? agents_[id].answered : 0; }
 
 void WorldDriver::begin(double now_s) {
   for (auto& a : agents_) {

@@ -89,7 +89,8 @@ void Writer::emit(const Buffer& b) {
 
 std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
   check_open();
-  if (schemas_.size() >= std::numeric_limits<std::uint16_t>::max()) throw McapError("MCAP writer: more than 65,535 schemas");
+  if (schemas_.size() >= std::numeric_limits<std::uint16_t>::max())
+    throw McapError("MCAP writer: more than 65,535 schemas");
   const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);  // 0 means "no schema"
   Buffer content;
   content.u16(id);
@@ -104,11 +105,14 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
   return id;
 }
 
-std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic,
+                                  const std::string& message_encoding,
                                   const std::map<std::string, std::string>& metadata) {
   check_open();
-  if (schema_id > schemas_.size()) throw McapError("MCAP writer: channel " + topic + " names unknown schema " + std::to_string(schema_id));
-  if (channels_.size() >= std::numeric_limits<std::uint16_t>::max()) throw McapError("MCAP writer: more than 65,535 channels");
+  if (schema_id > schemas_.size())
+    throw McapError("MCAP writer: channel " + topic + " names unknown schema " + std::to_string(schema_id));
+  if (channels_.size() >= std::numeric_limits<std::uint16_t>::max())
+    throw McapError("MCAP writer: more than 65,535 channels");
   const auto id = static_cast<std::uint16_t>(channels_.size() + 1);
   Buffer content;
   content.u16(id);
@@ -178,10 +182,10 @@ void Writer::flush_chunk() {
   Buffer content;
   content.u64(chunk_start_);
   content.u64(chunk_end_);
-  content.u64(chunk_.size());                          // uncompressed_size
+  content.u64(chunk_.size());                              // uncompressed_size
   content.u32(crc32(chunk_.str().data(), chunk_.size()));  // uncompressed_crc
-  content.string("");                                  // compression: none
-  content.bytes64(chunk_.str());                       // records
+  content.string("");                                      // compression: none
+  content.bytes64(chunk_.str());                           // records
   Buffer rec;
   rec.record(Opcode::Chunk, content);
   ci.length = rec.size();
@@ -257,7 +261,7 @@ void Writer::finish() {
       c.u64(ci.length);
       c.u16_u64_map(ci.message_index_offsets);
       c.u64(ci.message_index_length);
-      c.string("");   // compression
+      c.string("");    // compression
       c.u64(ci.size);  // compressed_size (= uncompressed: no compression)
       c.u64(ci.size);  // uncompressed_size
       Buffer rec;

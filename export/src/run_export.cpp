@@ -45,9 +45,11 @@ constexpr TopicTable kTopics[] = {
     {"targets", "swarm/target", "target", "swarm_msgs/msg/TargetState", false},
 };
 // Tables that are not a topic's, exported to CSV beside the topics' files.
-constexpr std::pair<const char*, const char*> kOtherTables[] = {
-    {"runs", "run"}, {"agents", "agent"}, {"faults", "fault"}, {"publisher_reports", "publisher_report"},
-    {"completeness", "completeness"}};
+constexpr std::pair<const char*, const char*> kOtherTables[] = {{"runs", "run"},
+                                                                {"agents", "agent"},
+                                                                {"faults", "fault"},
+                                                                {"publisher_reports", "publisher_report"},
+                                                                {"completeness", "completeness"}};
 
 // TEXT columns that hold JSON (the recorder writes them with nlohmann::json), with the JSON
 // Schema of their value. MCAP messages carry them as JSON values, CSV files as their text.
@@ -57,9 +59,11 @@ std::optional<json> json_column_schema(const std::string& column) {
   if (column == "bearings" || column == "state" || column == "covariance" || column == "hessian") return numbers;
   if (column == "recipients" || column == "members") return ids;
   if (column == "targets")
-    return json{{"type", "array"},
-                {"items", {{"type", "object"}, {"properties", {{"agent", {{"type", "integer"}}}, {"position", numbers}}}}}};
-  if (column == "detail") return json{{"description", "JSON: the event's details (an object for every kind swarm writes)"}};
+    return json{
+        {"type", "array"},
+        {"items", {{"type", "object"}, {"properties", {{"agent", {{"type", "integer"}}}, {"position", numbers}}}}}};
+  if (column == "detail")
+    return json{{"description", "JSON: the event's details (an object for every kind swarm writes)"}};
   return std::nullopt;
 }
 
@@ -79,7 +83,8 @@ std::vector<Column> columns_of(sqlite3* db, const std::string& table) {
     c.name = q.s(0);
     const std::string t = q.s(1);
     c.type = t.find("INT") != std::string::npos ? ColumnType::Integer
-             : (t.find("REAL") != std::string::npos || t.find("FLOA") != std::string::npos || t.find("DOUB") != std::string::npos)
+             : (t.find("REAL") != std::string::npos || t.find("FLOA") != std::string::npos ||
+                t.find("DOUB") != std::string::npos)
                  ? ColumnType::Real
                  : ColumnType::Text;
     c.is_json = c.type == ColumnType::Text && json_column_schema(c.name).has_value();
@@ -117,14 +122,17 @@ std::string json_schema(const TopicTable& t, const std::vector<Column>& cols) {
       props[c.name] = *json_column_schema(c.name);
       continue;
     }
-    props[c.name] = {{"type", c.type == ColumnType::Integer ? "integer" : c.type == ColumnType::Real ? "number" : "string"}};
+    props[c.name] = {{"type", c.type == ColumnType::Integer ? "integer"
+                              : c.type == ColumnType::Real  ? "number"
+                                                            : "string"}};
   }
-  ordered_json s = {{"$schema", "http://json-schema.org/draft-07/schema#"},
-                    {"title", t.schema_name},
-                    {"description", std::string("A sample of the DDS topic ") + t.topic + ": one row of the run database's table " +
-                                        t.table + " (docs/RECORDING.md); a NULL column is left out"},
-                    {"type", "object"},
-                    {"properties", props}};
+  ordered_json s = {
+      {"$schema", "http://json-schema.org/draft-07/schema#"},
+      {"title", t.schema_name},
+      {"description", std::string("A sample of the DDS topic ") + t.topic + ": one row of the run database's table " +
+                          t.table + " (docs/RECORDING.md); a NULL column is left out"},
+      {"type", "object"},
+      {"properties", props}};
   return s.dump();
 }
 
@@ -144,7 +152,8 @@ std::map<std::string, std::string> row_text(const Query& q, const std::vector<Co
 class SimClock {
  public:
   explicit SimClock(sqlite3* db) {
-    Query q(db, "SELECT step, min(time_s), min(dt) FROM clock WHERE step IS NOT NULL AND time_s IS NOT NULL GROUP BY step");
+    Query q(db,
+            "SELECT step, min(time_s), min(dt) FROM clock WHERE step IS NOT NULL AND time_s IS NOT NULL GROUP BY step");
     while (q.next()) {
       times_[q.i(0)] = q.d(1);
       if (!q.null(2) && q.d(2) > 0.0) dt_ = q.d(2);
@@ -202,8 +211,8 @@ nlohmann::json ExportResult::to_json() const {
   json streams_j = json::array();
   for (const auto& s : streams)
     streams_j.push_back({{"name", s.name}, {"table", s.table}, {"topic", s.topic}, {"count", s.count}});
-  json j = {{"format", to_string(format)}, {"path", path},  {"bytes", bytes},
-            {"messages", messages},       {"files", files}, {"streams", streams_j}};
+  json j = {{"format", to_string(format)}, {"path", path},   {"bytes", bytes},
+            {"messages", messages},        {"files", files}, {"streams", streams_j}};
   if (format == Format::Mcap) j["chunks"] = chunks;
   return j;
 }

@@ -12,12 +12,13 @@ struct KindName {
   Kind kind;
   const char* name;
 };
-constexpr KindName kKinds[] = {{Kind::Kill, "kill"},   {Kind::KillProcess, "kill-process"}, {Kind::Pause, "pause"}, {Kind::Resume, "resume"},
-                               {Kind::Restart, "restart"}, {Kind::Drop, "drop"}, {Kind::Delay, "delay"},
-                               {Kind::Partition, "partition"}, {Kind::Skew, "skew"}};
+constexpr KindName kKinds[] = {{Kind::Kill, "kill"},     {Kind::KillProcess, "kill-process"}, {Kind::Pause, "pause"},
+                               {Kind::Resume, "resume"}, {Kind::Restart, "restart"},          {Kind::Drop, "drop"},
+                               {Kind::Delay, "delay"},   {Kind::Partition, "partition"},      {Kind::Skew, "skew"}};
 
 bool is_process_kind(Kind k) {
-  return k == Kind::Kill || k == Kind::KillProcess || k == Kind::Pause || k == Kind::Resume || k == Kind::Restart || k == Kind::Skew;
+  return k == Kind::Kill || k == Kind::KillProcess || k == Kind::Pause || k == Kind::Resume || k == Kind::Restart ||
+         k == Kind::Skew;
 }
 bool is_window_kind(Kind k) { return k == Kind::Drop || k == Kind::Delay || k == Kind::Partition; }
 
@@ -62,9 +63,9 @@ std::vector<std::string> keys_of(Kind k) {
 }
 
 const std::vector<std::string>& faultable_topics() {
-  static const std::vector<std::string> t = {"swarm/reading",        "swarm/measurement", "swarm/pose",
-                                             "swarm/group/msg",      "swarm/group/estimate",
-                                             "swarm/switch",         "swarm/target"};
+  static const std::vector<std::string> t = {"swarm/reading",   "swarm/measurement",    "swarm/pose",
+                                             "swarm/group/msg", "swarm/group/estimate", "swarm/switch",
+                                             "swarm/target"};
   return t;
 }
 
@@ -98,20 +99,24 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
     return FaultError{"time_s", "must be a number >= 0"};
   if (is_process_kind(f.kind)) {
     if (f.target.empty())
-      return FaultError{"target", "names the process: agent-N, field_service, recorder, group_member or group_estimator"};
+      return FaultError{"target",
+                        "names the process: agent-N, field_service, recorder, group_member or group_estimator"};
     const auto a = agent_of(f.target);
     const bool role = f.target == kGroupEstimator || f.target == kGroupMember;
     const bool infra = f.target == kFieldService || f.target == kRecorder;
     if (!a && !role && !infra)
-      return FaultError{"target", "'" + f.target +
-                                      "' is not a process: agent-N, field_service, recorder, group_member or group_estimator"};
+      return FaultError{
+          "target",
+          "'" + f.target + "' is not a process: agent-N, field_service, recorder, group_member or group_estimator"};
     if (a && static_cast<int>(*a) >= agents)
       return FaultError{"target", f.target + ": the run has agents 0.." + std::to_string(agents - 1)};
     if (f.kind == Kind::Restart && infra && f.target == kFieldService)
-      return FaultError{"target", "the field service holds the world's state and cannot be restarted mid-run; kill or pause it"};
+      return FaultError{"target",
+                        "the field service holds the world's state and cannot be restarted mid-run; kill or pause it"};
     if (f.kind == Kind::KillProcess && !a && !role)
-      return FaultError{"target", "kill-process kills the process of an agent (agent-N, group_member or group_estimator); "
-                                  "kill the field service or the recorder with kill"};
+      return FaultError{"target",
+                        "kill-process kills the process of an agent (agent-N, group_member or group_estimator); "
+                        "kill the field service or the recorder with kill"};
     if (f.kind == Kind::Skew && infra)
       return FaultError{"target", "only an agent's clock can be skewed (the field service's is the world's time)"};
   }
@@ -128,16 +133,22 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
   }
   if (f.kind == Kind::Drop && f.layer == "network") {
     // nft in the target's namespace: a share of every packet it sends, whatever the topic.
-    if (!f.topic.empty()) return FaultError{"topic", "a network-layer drop cuts packets, not one topic's samples: name a target, not a topic"};
+    if (!f.topic.empty())
+      return FaultError{"topic",
+                        "a network-layer drop cuts packets, not one topic's samples: name a target, not a topic"};
     const auto a = agent_of(f.target);
     if (!a && f.target != kFieldService && f.target != kRecorder)
-      return FaultError{"target", "a network-layer drop names the process whose packets are dropped: agent-N, field_service or recorder"};
+      return FaultError{
+          "target",
+          "a network-layer drop names the process whose packets are dropped: agent-N, field_service or recorder"};
     if (a && static_cast<int>(*a) >= agents)
       return FaultError{"target", f.target + ": the run has agents 0.." + std::to_string(agents - 1)};
   } else if (f.kind == Kind::Drop && f.layer != "transport") {
-    return FaultError{"layer", "'" + f.layer + "' is not a drop layer: transport (default) or network (nft, --isolation netns)"};
+    return FaultError{"layer",
+                      "'" + f.layer + "' is not a drop layer: transport (default) or network (nft, --isolation netns)"};
   } else if (f.kind == Kind::Drop && !f.target.empty()) {
-    return FaultError{"target", "a drop at the transport layer names a topic, not a target (a target is for layer: network)"};
+    return FaultError{"target",
+                      "a drop at the transport layer names a topic, not a target (a target is for layer: network)"};
   }
   if ((f.kind == Kind::Drop && f.layer == "transport") || f.kind == Kind::Delay) {
     std::string valid;
@@ -155,13 +166,16 @@ std::optional<FaultError> validate(const Fault& f, int agents) {
     std::set<msg::AgentId> seen;
     for (auto a : f.agents) {
       if (static_cast<int>(a) >= agents)
-        return FaultError{"agents", "agent " + std::to_string(a) + ": the run has agents 0.." + std::to_string(agents - 1)};
+        return FaultError{"agents",
+                          "agent " + std::to_string(a) + ": the run has agents 0.." + std::to_string(agents - 1)};
       if (!seen.insert(a).second) return FaultError{"agents", "agent " + std::to_string(a) + " is listed twice"};
     }
     if (static_cast<int>(seen.size()) >= agents)
       return FaultError{"agents", "lists every agent: a partition needs someone on the other side"};
     if (f.layer != "transport" && f.layer != "network")
-      return FaultError{"layer", "'" + f.layer + "' is not a partition layer: transport (default) or network (nft, --isolation netns)"};
+      return FaultError{
+          "layer",
+          "'" + f.layer + "' is not a partition layer: transport (default) or network (nft, --isolation netns)"};
   }
   if (f.kind != Kind::Partition && f.kind != Kind::Drop && f.layer != "transport")
     return FaultError{"layer", "only a partition or a drop has a layer (transport or network)"};
@@ -187,7 +201,10 @@ nlohmann::json to_json(const Fault& f) {
         j["topic"] = f.topic;
       }
       break;
-    case Kind::Delay: j["topic"] = f.topic; j["delay_ms"] = f.delay_ms; break;
+    case Kind::Delay:
+      j["topic"] = f.topic;
+      j["delay_ms"] = f.delay_ms;
+      break;
     case Kind::Partition:
       j["agents"] = f.agents;
       if (f.layer != "transport") j["layer"] = f.layer;
@@ -196,8 +213,10 @@ nlohmann::json to_json(const Fault& f) {
     default: break;
   }
   if (is_window_kind(f.kind)) {
-    if (f.steps) j["steps"] = *f.steps;
-    else j["duration_s"] = f.duration_s;
+    if (f.steps)
+      j["steps"] = *f.steps;
+    else
+      j["duration_s"] = f.duration_s;
   }
   return j;
 }
@@ -259,8 +278,10 @@ std::string describe(const Fault& f) {
   s << to_string(f.kind);
   switch (f.kind) {
     case Kind::Drop:
-      if (f.layer == "network") s << " " << fmt_num(f.fraction * 100) << "% of " << f.target << "'s packets (network: nft)";
-      else s << " " << fmt_num(f.fraction * 100) << "% of " << f.topic;
+      if (f.layer == "network")
+        s << " " << fmt_num(f.fraction * 100) << "% of " << f.target << "'s packets (network: nft)";
+      else
+        s << " " << fmt_num(f.fraction * 100) << "% of " << f.topic;
       break;
     case Kind::Delay: s << " " << f.topic << " by " << fmt_num(f.delay_ms) << " ms"; break;
     case Kind::Partition: {
@@ -276,8 +297,10 @@ std::string describe(const Fault& f) {
   if (f.kind == Kind::Pause && f.duration_s > 0) s << " for " << fmt_num(f.duration_s) << " s";
   if (f.kind == Kind::Restart) s << " after " << fmt_num(f.after_s) << " s";
   if (is_window_kind(f.kind)) {
-    if (f.steps) s << " for " << *f.steps << " steps";
-    else s << " for " << fmt_num(f.duration_s) << " s";
+    if (f.steps)
+      s << " for " << *f.steps << " steps";
+    else
+      s << " for " << fmt_num(f.duration_s) << " s";
   }
   if (f.at_step) s << " at step " << *f.at_step;
   if (f.at_time_s) s << " at " << fmt_num(*f.at_time_s) << " s";

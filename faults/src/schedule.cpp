@@ -57,8 +57,10 @@ std::vector<Firing> Schedule::due(msg::Step step, double t_s) {
         case Kind::Drop:
         case Kind::Delay:
         case Kind::Partition:
-          if (f.steps) end.at_step = step + *f.steps;
-          else end.at_time_s = t_s + f.duration_s;
+          if (f.steps)
+            end.at_step = step + *f.steps;
+          else
+            end.at_time_s = t_s + f.duration_s;
           break;
         default: queue = false; break;
       }
@@ -75,7 +77,8 @@ std::vector<Firing> Schedule::due(msg::Step step, double t_s) {
 
 void Schedule::set_time(std::size_t index, double at_time_s) {
   if (index >= faults_.size() || fired_[index])
-    throw std::out_of_range("fault " + std::to_string(index) + (index >= faults_.size() ? " does not exist" : " has fired"));
+    throw std::out_of_range("fault " + std::to_string(index) +
+                            (index >= faults_.size() ? " does not exist" : " has fired"));
   faults_[index].at_step.reset();
   faults_[index].at_time_s = at_time_s;
 }
@@ -91,6 +94,8 @@ void Schedule::cancel(std::size_t index) {
   fired_[index] = true;
 }
 
-std::size_t Schedule::pending() const { return static_cast<std::size_t>(std::count(fired_.begin(), fired_.end(), false)); }
+std::size_t Schedule::pending() const {
+  return static_cast<std::size_t>(std::count(fired_.begin(), fired_.end(), false));
+}
 
 }  // namespace swarm::faults

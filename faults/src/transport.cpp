@@ -12,7 +12,9 @@ std::uint64_t fnv1a(std::string_view s) {
   for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
   return h;
 }
-bool contains(const std::vector<msg::AgentId>& v, msg::AgentId a) { return std::find(v.begin(), v.end(), a) != v.end(); }
+bool contains(const std::vector<msg::AgentId>& v, msg::AgentId a) {
+  return std::find(v.begin(), v.end(), a) != v.end();
+}
 }  // namespace
 
 const char* to_string(Action a) {
@@ -42,8 +44,9 @@ Decision on_write(const ProcessFaults& pf, const SampleInfo& s) {
   for (const Rule& r : pf.rules) {
     if (r.action == Action::Ignore || !applies(r, s)) continue;
     if (r.action == Action::Drop) {
-      const std::uint64_t k = derive_seed(pf.seed, {0xfa017ULL, r.id, fnv1a(s.topic), s.sender ? *s.sender + 1ULL : 0ULL,
-                                                    s.step ? *s.step : ~0ULL, s.seq});
+      const std::uint64_t k = derive_seed(
+          pf.seed,
+          {0xfa017ULL, r.id, fnv1a(s.topic), s.sender ? *s.sender + 1ULL : 0ULL, s.step ? *s.step : ~0ULL, s.seq});
       if (Rng(k).uniform() < r.fraction) return {true, 0.0, r.id};
     } else if (r.delay_ms > d.delay_ms) {
       d.delay_ms = r.delay_ms;
@@ -119,10 +122,14 @@ ProcessFaults process_faults_from_json(const nlohmann::json& j) {
       Rule r;
       r.id = x.at("id").get<std::uint64_t>();
       const std::string a = x.at("action").get<std::string>();
-      if (a == "drop") r.action = Action::Drop;
-      else if (a == "delay") r.action = Action::Delay;
-      else if (a == "ignore") r.action = Action::Ignore;
-      else throw std::invalid_argument("rules: unknown action '" + a + "'");
+      if (a == "drop")
+        r.action = Action::Drop;
+      else if (a == "delay")
+        r.action = Action::Delay;
+      else if (a == "ignore")
+        r.action = Action::Ignore;
+      else
+        throw std::invalid_argument("rules: unknown action '" + a + "'");
       r.topics = x.at("topics").get<std::vector<std::string>>();
       r.fraction = x.value("fraction", 1.0);
       r.delay_ms = x.value("delay_ms", 0.0);

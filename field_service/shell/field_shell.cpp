@@ -9,8 +9,8 @@
 #include <optional>
 #include <queue>
 #include <set>
-#include <tuple>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -41,7 +41,8 @@ struct PendingReply {
 };
 
 std::int64_t system_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 }  // namespace
 
@@ -52,11 +53,16 @@ struct FieldShell::Impl final : driver::WorldPort {
         log(std::move(l)),
         world(sc.world, sc.seed),
         referee(sc.stop, world.field()),
-        driver(world, referee,
-               {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s, faults::step_holds(sc.faults)},
-               *this),
-        participant(dds::ParticipantOptions{dds::default_domain(), {}, {}, "field_service",
-                                            static_cast<std::uint32_t>(sc.agents.count), sc.stop.max_steps}),
+        driver(
+            world, referee,
+            {sc.agents.count, sc.clock.lockstep, sc.clock.dt, sc.clock.step_timeout_s, faults::step_holds(sc.faults)},
+            *this),
+        participant(dds::ParticipantOptions{dds::default_domain(),
+                                            {},
+                                            {},
+                                            "field_service",
+                                            static_cast<std::uint32_t>(sc.agents.count),
+                                            sc.stop.max_steps}),
         poses(participant),
         clock_writer(participant),
         events(participant),
@@ -102,7 +108,8 @@ struct FieldShell::Impl final : driver::WorldPort {
       publish_reading(r);
       return;
     }
-    pending.push(PendingReply{Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)), r});
+    pending.push(PendingReply{
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)), r});
   }
   void publish_target(const msg::TargetState& t) override { targets->write(t); }
   void publish_event(const msg::Event& e) override {
@@ -112,7 +119,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     out.time_s = runtime::wall_seconds();
     out.component = "field_service";
     if (out.kind == "agent_timeout")
-      log->warn("an agent was silent for {:.1f} s at step {}: declared dead ({})", sc.clock.step_timeout_s, out.step, out.detail);
+      log->warn("an agent was silent for {:.1f} s at step {}: declared dead ({})", sc.clock.step_timeout_s, out.step,
+                out.detail);
     events.write(out);
   }
   // (The system clock, as DDS stamps it; runtime::wall_seconds() carries a skew fault's offset.)
@@ -157,7 +165,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     // A delayed reading is due its delay after the agent published its pose (the DDS source
     // timestamp; the same machine's clock), and counts as taken then: the time the pose spent in
     // transit and in our reader counts toward the delay instead of adding to it.
-    const double age_s = s.source_timestamp_ns > 0 ? static_cast<double>(system_now_ns() - s.source_timestamp_ns) * 1e-9 : 0.0;
+    const double age_s =
+        s.source_timestamp_ns > 0 ? static_cast<double>(system_now_ns() - s.source_timestamp_ns) * 1e-9 : 0.0;
     using V = driver::WorldDriver::PoseVerdict;
     switch (driver.on_pose(s.data, now_s(), age_s)) {
       case V::Answered: ++poses_received; break;
@@ -206,8 +215,7 @@ struct FieldShell::Impl final : driver::WorldPort {
     for (auto& s : poses.take()) on_pose(s);
     if (control_events) take_control_events();
     if (!pending.empty() && pending.top().due - Clock::now() <= kSpin)
-      while (Clock::now() < pending.top().due) {
-      }
+      while (Clock::now() < pending.top().due) {}
     flush_due();
     // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
     // the current clock every second so that agents can tell a waiting world from a dead one.
@@ -216,14 +224,15 @@ struct FieldShell::Impl final : driver::WorldPort {
 
   int run() {
     const auto expected = static_cast<std::size_t>(sc.agents.count);
-    log->info("world: field {} (dims {}), {} agents expected, {} clock, seed {}", world.field().kind(), world.field().dims(),
-              expected, sc.clock.lockstep ? "lock-step" : "wall-clock", sc.seed);
+    log->info("world: field {} (dims {}), {} agents expected, {} clock, seed {}", world.field().kind(),
+              world.field().dims(), expected, sc.clock.lockstep ? "lock-step" : "wall-clock", sc.seed);
     driver.heartbeat();  // the clock of step 0
     event("world_started", 0, "{}");
     // Start-up: every expected agent announces itself with its step-0 pose.
     const auto start_deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
-    while (!runtime::stop_requested() && driver.live_count() < expected && Clock::now() < start_deadline) pump(kPumpWait);
+    while (!runtime::stop_requested() && driver.live_count() < expected && Clock::now() < start_deadline)
+      pump(kPumpWait);
     if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
     if (driver.live_count() == 0) {
       log->error("no agent appeared within {:.1f} s", o.start_timeout_s);
@@ -245,7 +254,8 @@ struct FieldShell::Impl final : driver::WorldPort {
         if (!driver.stopped()) pump(kPumpWait);
       }
     } else {
-      const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.clock.rate_hz));
+      const auto period =
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.clock.rate_hz));
       auto next = Clock::now();
       while (!runtime::stop_requested() && !driver.stopped()) {
         if (Clock::now() >= next) {
@@ -271,7 +281,8 @@ struct FieldShell::Impl final : driver::WorldPort {
   // are answered meanwhile. After recorder_wait_s the run goes on, with a warning naming who is
   // unseen.
   void wait_for_recorder() {
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
     const std::string path = o.run_dir + "/recorder.seen.json";
     std::vector<AgentId> unseen;
     std::set<AgentId> read;
@@ -297,8 +308,9 @@ struct FieldShell::Impl final : driver::WorldPort {
       for (const std::string& who : measured)
         if (const auto id = agent_of(who); id && held_for_recorder.count(*id)) {
           release_held_readings(*id);
-          log->info("the recorder has matched external agent {}'s measurement writer after {:.3f} s: its readings go out",
-                    *id, now_s());
+          log->info(
+              "the recorder has matched external agent {}'s measurement writer after {:.3f} s: its readings go out",
+              *id, now_s());
         }
       unseen.clear();
       for (const AgentId id : driver.live_agents()) {
@@ -317,14 +329,16 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::string who;
     for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
     if (!unseen.empty())
-      log->warn("the recorder has not stored a pose of agent(s) {}, or our reading for it, or matched its measurement "
-                "writer, after {:.1f} s; the world "
-                "starts without waiting longer (their first samples may be missing from the recording)",
-                who, o.recorder_wait_s);
+      log->warn(
+          "the recorder has not stored a pose of agent(s) {}, or our reading for it, or matched its measurement "
+          "writer, after {:.1f} s; the world "
+          "starts without waiting longer (their first samples may be missing from the recording)",
+          who, o.recorder_wait_s);
     if (!clock_seen)
-      log->warn("the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
-                "waiting longer (its first steps may be missing from the recording)",
-                o.recorder_wait_s);
+      log->warn(
+          "the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
+          "waiting longer (its first steps may be missing from the recording)",
+          o.recorder_wait_s);
   }
 
   // A strategy that uses its peers (every one but gradient: agent.hpp, uses_peers) steps on every
@@ -335,8 +349,10 @@ struct FieldShell::Impl final : driver::WorldPort {
   // The readings held for an external agent (all of them with nullopt), published in the order
   // they were answered.
   void release_held_readings(std::optional<AgentId> id) {
-    if (id) held_for_recorder.erase(*id);
-    else held_for_recorder.clear();
+    if (id)
+      held_for_recorder.erase(*id);
+    else
+      held_for_recorder.clear();
     std::vector<msg::Reading> out;
     out.swap(held_readings);
     for (const msg::Reading& r : out) publish_reading(r);  // (those still held go back)
@@ -359,7 +375,8 @@ struct FieldShell::Impl final : driver::WorldPort {
   // their measurement writers too, discovered under their identity ("agent-N").
   void wait_for_external_agents() {
     dds::DomainDiscovery d(participant.get());
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
     std::vector<int> missing;
     while (!runtime::stop_requested()) {
       d.update();
@@ -381,9 +398,10 @@ struct FieldShell::Impl final : driver::WorldPort {
     if (runtime::stop_requested()) return;
     std::string who;
     for (const int id : missing) who += (who.empty() ? "" : ", ") + std::to_string(id);
-    log->warn("no writer of {} announced as agent-N for external agent(s) {} after {:.1f} s; the world starts without "
-              "waiting longer (the swarm's agents step without their measurements)",
-              dds::Topic<msg::Measurement>::name, who, o.start_timeout_s);
+    log->warn(
+        "no writer of {} announced as agent-N for external agent(s) {} after {:.1f} s; the world starts without "
+        "waiting longer (the swarm's agents step without their measurements)",
+        dds::Topic<msg::Measurement>::name, who, o.start_timeout_s);
   }
 
   // The start-up gate for outside observers (scenario observers, swarm run --observers N;
@@ -403,8 +421,8 @@ struct FieldShell::Impl final : driver::WorldPort {
   void wait_for_observers() {
     const auto want = static_cast<std::size_t>(sc.observers.count);
     dds::DomainDiscovery d(participant.get());
-    const auto deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.observers.timeout_s));
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(sc.observers.timeout_s));
     const double started_s = now_s();
     dds::ObserversStatus st;
     bool acked = false;
@@ -430,13 +448,15 @@ struct FieldShell::Impl final : driver::WorldPort {
     for (const auto& [p, lack] : st.not_ready) what += "; participant " + p + ": " + lack;
     if (st.ready.size() >= want && !acked) what += "; a reader of swarm/clock has not acknowledged the world's clock";
     if (st.not_ready.empty() && st.ready.size() < want)
-      what += "; no other outside participant is in the domain (is it in domain " + std::to_string(dds::default_domain()) +
-              ", with the run's ports? docs/INTEROP.md)";
-    for (const AgentId id : unreported) what += "; agent " + std::to_string(id) + " has not said whether the observers matched its writers";
+      what += "; no other outside participant is in the domain (is it in domain " +
+              std::to_string(dds::default_domain()) + ", with the run's ports? docs/INTEROP.md)";
+    for (const AgentId id : unreported)
+      what += "; agent " + std::to_string(id) + " has not said whether the observers matched its writers";
     warn_unmatched_agents();
-    log->warn("{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
-              "may miss the first samples)",
-              st.ready.size(), want, sc.observers.timeout_s, what);
+    log->warn(
+        "{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
+        "may miss the first samples)",
+        st.ready.size(), want, sc.observers.timeout_s, what);
   }
 
   // Our writers that observers read (dds::observers_status).
@@ -444,7 +464,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Clock>::name, "", clock_writer.get()},
                                              {dds::Topic<msg::Event>::name, "", events.get()}};
     if (targets) ours.push_back({dds::Topic<msg::TargetState>::name, "", targets->get()});
-    for (const auto& [id, w] : reading_writers) ours.push_back({dds::Topic<msg::Reading>::name, dds::agent_partition(id), w->get()});
+    for (const auto& [id, w] : reading_writers)
+      ours.push_back({dds::Topic<msg::Reading>::name, dds::agent_partition(id), w->get()});
     return ours;
   }
 
@@ -452,8 +473,8 @@ struct FieldShell::Impl final : driver::WorldPort {
   std::vector<AgentId> agents_unreported() const {
     std::vector<AgentId> out;
     for (const AgentId id : driver.live_agents())
-      if (!agents_observed.count(id) &&
-          std::find(sc.agents.external.begin(), sc.agents.external.end(), static_cast<int>(id)) == sc.agents.external.end())
+      if (!agents_observed.count(id) && std::find(sc.agents.external.begin(), sc.agents.external.end(),
+                                                  static_cast<int>(id)) == sc.agents.external.end())
         out.push_back(id);
     return out;
   }

@@ -14,7 +14,8 @@ Vec3 planar(const Vec3& r) { return Vec3(r.x(), r.y(), 0.0); }
 // z = w_x (x - x0)^2 + w_y (y - y0)^2 + offset.
 class BowlField final : public Field {
  public:
-  explicit BowlField(const FieldSpec& s) : c_(planar(s.center)), w_(s.weights.x(), s.weights.y(), 0.0), offset_(s.offset) {}
+  explicit BowlField(const FieldSpec& s)
+      : c_(planar(s.center)), w_(s.weights.x(), s.weights.y(), 0.0), offset_(s.offset) {}
   double value(const Vec3& r) const override {
     const Vec3 d = planar(r) - c_;
     return w_.x() * d.x() * d.x() + w_.y() * d.y() * d.y() + offset_;
@@ -153,8 +154,7 @@ class EllipsoidField final : public Field {
 };
 
 void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string("field: ") + what + " must be positive");
+  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("field: ") + what + " must be positive");
 }
 
 }  // namespace
@@ -194,8 +194,7 @@ FieldSpec default_field_spec(const std::string& kind) {
 
 std::unique_ptr<Field> make_field(const FieldSpec& s) {
   if (s.kind == "bowl") {
-    if (s.weights.x() < 0.0 || s.weights.y() < 0.0)
-      throw std::invalid_argument("field: bowl weights must be >= 0");
+    if (s.weights.x() < 0.0 || s.weights.y() < 0.0) throw std::invalid_argument("field: bowl weights must be >= 0");
     return std::make_unique<BowlField>(s);
   }
   if (s.kind == "light") {

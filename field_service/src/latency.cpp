@@ -36,8 +36,7 @@ double LatencyModel::draw_ms(Rng& rng) const {
       }
       return std::abs(x);
     }
-    case LatencySpec::Kind::LogNormal:
-      return spec_.median_ms * std::exp(spec_.sigma * rng.normal());
+    case LatencySpec::Kind::LogNormal: return spec_.median_ms * std::exp(spec_.sigma * rng.normal());
     case LatencySpec::Kind::Pareto:
       // Inverse CDF: x_m U^(-1/alpha), U in (0, 1].
       return spec_.scale_ms * std::pow(rng.uniform_pos(), -1.0 / spec_.alpha);
@@ -71,8 +70,7 @@ double LatencyModel::mean_ms() const {
       const double tail = 0.5 * std::erfc(a / std::sqrt(2.0));
       return spec_.mean_ms + spec_.sd_ms * phi / tail;
     }
-    case LatencySpec::Kind::LogNormal:
-      return spec_.median_ms * std::exp(0.5 * spec_.sigma * spec_.sigma);
+    case LatencySpec::Kind::LogNormal: return spec_.median_ms * std::exp(0.5 * spec_.sigma * spec_.sigma);
     case LatencySpec::Kind::Pareto:
       if (spec_.alpha <= 1.0) return std::numeric_limits<double>::infinity();
       return spec_.alpha * spec_.scale_ms / (spec_.alpha - 1.0);

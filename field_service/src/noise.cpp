@@ -15,9 +15,7 @@ const char* to_string(NoiseSpec::Kind k) {
   return "unknown";
 }
 
-const char* to_string(NoiseSpec::Relative r) {
-  return r == NoiseSpec::Relative::Gaussian ? "gaussian" : "uniform";
-}
+const char* to_string(NoiseSpec::Relative r) { return r == NoiseSpec::Relative::Gaussian ? "gaussian" : "uniform"; }
 
 NoiseModel::NoiseModel(NoiseSpec spec) : spec_(std::move(spec)) {
   std::stable_sort(spec_.schedule.begin(), spec_.schedule.end(),

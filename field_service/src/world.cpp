@@ -37,7 +37,8 @@ Answer World::answer(const msg::Pose& pose, double now_s) const {
     Rng bearing_rng(derive_seed(seed_, {pose.agent_id, pose.incarnation, pose.step, kBearingStream}));
     for (const MovingTarget& m : spec_.targets) {
       const TargetVec t = target_state(m, static_cast<double>(pose.step) * m.dt);
-      a.reading.bearings.push_back(wrap_pi(bearing_to(t.head<2>(), pose.position.head<2>()) + m.sigma_w * bearing_rng.normal()));
+      a.reading.bearings.push_back(
+          wrap_pi(bearing_to(t.head<2>(), pose.position.head<2>()) + m.sigma_w * bearing_rng.normal()));
     }
   }
   a.delay_ms = lat.ms;

@@ -108,8 +108,10 @@ CommandResult run_command(const std::string& tool, const std::vector<std::string
       (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
       ::_exit(127);
     }
-    if (env.empty()) ::execv(argv[0], argv.data());
-    else ::execve(argv[0], argv.data(), envp.data());
+    if (env.empty())
+      ::execv(argv[0], argv.data());
+    else
+      ::execve(argv[0], argv.data(), envp.data());
     static const char msg[] = "exec failed\n";
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
@@ -120,8 +122,11 @@ CommandResult run_command(const std::string& tool, const std::vector<std::string
   // Feed stdin and read the output together (a big batch could otherwise fill both pipes).
   std::size_t written = 0;
   int in_fd = in_pipe[1];
-  if (input.empty()) { ::close(in_fd); in_fd = -1; }
-  else ::fcntl(in_fd, F_SETFL, O_NONBLOCK);
+  if (input.empty()) {
+    ::close(in_fd);
+    in_fd = -1;
+  } else
+    ::fcntl(in_fd, F_SETFL, O_NONBLOCK);
   char buf[4096];
   for (;;) {
     pollfd fds[2];
@@ -136,12 +141,17 @@ CommandResult run_command(const std::string& tool, const std::vector<std::string
       const ssize_t w = ::write(in_fd, input.data() + written, input.size() - written);
       if (w > 0) written += static_cast<std::size_t>(w);
       if (w < 0 && errno != EAGAIN && errno != EINTR) written = input.size();
-      if (written >= input.size()) { ::close(in_fd); in_fd = -1; }
+      if (written >= input.size()) {
+        ::close(in_fd);
+        in_fd = -1;
+      }
     }
     if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) {
       const ssize_t k = ::read(out_pipe[0], buf, sizeof buf);
-      if (k > 0) r.output.append(buf, static_cast<std::size_t>(k));
-      else if (k == 0 || (errno != EINTR && errno != EAGAIN)) break;
+      if (k > 0)
+        r.output.append(buf, static_cast<std::size_t>(k));
+      else if (k == 0 || (errno != EINTR && errno != EAGAIN))
+        break;
     }
   }
   if (in_fd >= 0) ::close(in_fd);

@@ -36,7 +36,10 @@ std::string inline_xml(const std::string& xml) {
   std::string o;
   bool in_ws = false;
   for (char c : x) {
-    if (c == '\n' || c == '\r' || c == ' ' || c == '\t') { in_ws = true; continue; }
+    if (c == '\n' || c == '\r' || c == ' ' || c == '\t') {
+      in_ws = true;
+      continue;
+    }
     if (in_ws && !o.empty() && !(o.back() == '>' && c == '<')) o += ' ';
     in_ws = false;
     o += c;
@@ -78,7 +81,8 @@ std::vector<ComposeService> compose_services(const ComposeOptions& o) {
   // `swarm run`; containers start one after another, so both waits are long.
   s.push_back({"field-service", common({"swarm-field-service", "--start-timeout", seconds(o.start_timeout_s),
                                         "--wait-for-recorder", seconds(o.recorder_wait_s)})});
-  for (int i = 0; i < o.agents; ++i) s.push_back({"agent-" + std::to_string(i), common({"swarm-agent", "--id", std::to_string(i)})});
+  for (int i = 0; i < o.agents; ++i)
+    s.push_back({"agent-" + std::to_string(i), common({"swarm-agent", "--id", std::to_string(i)})});
   return s;
 }
 
@@ -102,9 +106,11 @@ std::string compose_yaml(const ComposeOptions& o, const std::string& base_xml) {
     CycloneSettings cs;
     cs.interface = o.interface;
     cs.multicast_discovery = true;
-    const std::string uri = inline_xml(cyclone_config(base_xml, cs)) + (o.dds_fragment.empty() ? "" : "," + o.dds_fragment);
+    const std::string uri =
+        inline_xml(cyclone_config(base_xml, cs)) + (o.dds_fragment.empty() ? "" : "," + o.dds_fragment);
     y << "  " << s.name << ":\n"
-      << "    image: " << q(o.image) << "\n"
+      << "    image: " << q(o.image)
+      << "\n"
       // The same name under every compose tool (podman-compose 1.0 and Docker Compose name them
       // differently), for `podman kill NAME` and the like.
       << "    container_name: " << q(o.project + "-" + s.name) << "\n";
@@ -120,8 +126,10 @@ std::string compose_yaml(const ComposeOptions& o, const std::string& base_xml) {
       << "      - " << q(host_path(o.scenario_file) + ":" + kScenarioInContainer + ":ro") << "\n"
       << "      - " << q(host_path(o.runs_dir) + ":" + kRunDirInContainer) << "\n"
       << "    networks: [swarm]\n";
-    if (s.name == "recorder") y << "    stop_grace_period: 30s\n";
-    else y << "    depends_on: [" << services[k - 1].name << "]\n";
+    if (s.name == "recorder")
+      y << "    stop_grace_period: 30s\n";
+    else
+      y << "    depends_on: [" << services[k - 1].name << "]\n";
   }
   y << "networks:\n"
     << "  swarm:\n"

@@ -71,14 +71,18 @@ Removed remove_run_objects(const std::string& conf, const std::string& prefix) {
     const CommandResult left = podman(conf, {"ps", "-a", "--filter", filter, "--format", "{{.Names}}"});
     const std::vector<std::string> remaining = left.ok() ? lines(left.output) : names;
     for (const auto& n : names)
-      if (std::find(remaining.begin(), remaining.end(), n) == remaining.end()) r.containers.push_back(n);
-      else r.errors.push_back("cannot remove container " + n + ": " + trim(rm.output));
+      if (std::find(remaining.begin(), remaining.end(), n) == remaining.end())
+        r.containers.push_back(n);
+      else
+        r.errors.push_back("cannot remove container " + n + ": " + trim(rm.output));
   }
   const CommandResult nets = podman(conf, {"network", "ls", "--filter", filter, "--format", "{{.Name}}"});
   for (const auto& n : nets.ok() ? lines(nets.output) : std::vector<std::string>{}) {
     const CommandResult rm = podman(conf, {"network", "rm", "-f", n});
-    if (rm.ok()) r.networks.push_back(n);
-    else r.errors.push_back("cannot remove podman network " + n + ": " + trim(rm.output));
+    if (rm.ok())
+      r.networks.push_back(n);
+    else
+      r.errors.push_back("cannot remove podman network " + n + ": " + trim(rm.output));
   }
   return r;
 }
@@ -100,7 +104,8 @@ std::string container_unavailable_reason(const std::string& image, const std::st
            "as root or use --isolation none";
   if (find_tool("podman").empty()) return "`podman` is not installed (Debian: podman runc; see deploy/install-deps.sh)";
   if (find_tool("runc").empty()) return "`runc` is not installed (Debian: runc; crun does not start containers here)";
-  if (::access(conf.c_str(), R_OK) != 0) return "the podman settings " + conf + " are missing (deploy/podman/containers.conf)";
+  if (::access(conf.c_str(), R_OK) != 0)
+    return "the podman settings " + conf + " are missing (deploy/podman/containers.conf)";
   if (!podman(conf, {"image", "exists", image}).ok())
     return "no image " + image + ": build it from this build with `deploy/podman/build-image.sh --tag " + image +
            "` (docs/DEPLOYMENT.md)";
@@ -114,8 +119,10 @@ std::string programs_fingerprint(const std::string& bin_dir) {
     const std::string path = (fs::path(bin_dir) / p).string();
     out += (out.empty() ? "" : ",") + std::string(p) + ":";
     if (::stat(path.c_str(), &st) == 0)
-      out += std::to_string(static_cast<long long>(st.st_size)) + ":" + std::to_string(static_cast<long long>(st.st_mtime));
-    else out += "missing";
+      out += std::to_string(static_cast<long long>(st.st_size)) + ":" +
+             std::to_string(static_cast<long long>(st.st_mtime));
+    else
+      out += "missing";
   }
   return out;
 }
@@ -123,8 +130,12 @@ std::string programs_fingerprint(const std::string& bin_dir) {
 // ---- ContainerRun ------------------------------------------------------------------------------
 
 void ContainerRun::write_state() const {
-  write_state_file(state_file_, {{"mode", "container"}, {"prefix", prefix_}, {"network", network_}, {"run_dir", opts_.run_dir},
-                                 {"image", opts_.image}, {"ip_forward_before", ip_forward_before_}});
+  write_state_file(state_file_, {{"mode", "container"},
+                                 {"prefix", prefix_},
+                                 {"network", network_},
+                                 {"run_dir", opts_.run_dir},
+                                 {"image", opts_.image},
+                                 {"ip_forward_before", ip_forward_before_}});
 }
 
 std::unique_ptr<ContainerRun> ContainerRun::create(const std::vector<std::string>& names, const ContainerOptions& o) {
@@ -150,8 +161,8 @@ std::unique_ptr<ContainerRun> ContainerRun::create(const std::vector<std::string
     };
     // Internal: no gateway and no route off the bridge; no DNS (every member has a fixed address,
     // and aardvark-dns would be one more process on the host).
-    check(run->podman({"network", "create", "--internal", "--disable-dns", "--label", std::string(kRunLabel) + "=" + run->prefix_,
-                       run->network_}),
+    check(run->podman({"network", "create", "--internal", "--disable-dns", "--label",
+                       std::string(kRunLabel) + "=" + run->prefix_, run->network_}),
           "podman network create " + run->network_);
     const CommandResult sub =
         run->podman({"network", "inspect", run->network_, "--format", "{{range .Subnets}}{{.Subnet}} {{end}}"});
@@ -162,13 +173,15 @@ std::unique_ptr<ContainerRun> ContainerRun::create(const std::vector<std::string
       throw std::runtime_error("podman gave the network " + run->network_ + " the subnet '" + subnet + "', not a /24");
     run->subnet_ = m[0].str();
     for (std::size_t k = 0; k < names.size(); ++k)
-      run->members_.push_back(Member{names[k], run->container_name(names[k]), m[1].str() + "." + std::to_string(k + 2), "", ""});
+      run->members_.push_back(
+          Member{names[k], run->container_name(names[k]), m[1].str() + "." + std::to_string(k + 2), "", ""});
     // The observer's container only holds a network namespace for the launcher's participant.
     std::vector<std::string> argv{"run", "--detach"};
     for (auto& a : run->run_options("observer", 0, "none", {})) argv.push_back(a);
     argv.insert(argv.end(), {run->opts_.image, "sleep", "infinity"});
     check(run->podman(argv), "podman run (the observer's container)");
-    const CommandResult pid = run->podman({"inspect", "--format", "{{.State.Pid}}", run->current_container("observer")});
+    const CommandResult pid =
+        run->podman({"inspect", "--format", "{{.State.Pid}}", run->current_container("observer")});
     check(pid, "podman inspect (the observer's container)");
     if (trim(pid.output).empty() || trim(pid.output) == "0")
       throw std::runtime_error("the observer's container is not running");
@@ -221,16 +234,23 @@ std::vector<std::string> ContainerRun::run_options(const std::string& member, st
   if (it == members_.end()) throw std::out_of_range("no member '" + member + "' in container run " + prefix_);
   const std::string name = container_name(member, incarnation);
   current_[member] = name;
-  std::vector<std::string> o{"--name", name, "--label", std::string(kRunLabel) + "=" + prefix_, "--label",
-                             "io.swarm.member=" + member, "--network", network_, "--ip", it->address, "--hostname", member,
-                             "--pull", "never", "--log-driver", log_driver, "--volume", opts_.run_dir + ":" + opts_.run_dir,
-                             "--workdir", opts_.workdir.empty() ? "/" : opts_.workdir};
+  std::vector<std::string> o{"--name",       name,
+                             "--label",      std::string(kRunLabel) + "=" + prefix_,
+                             "--label",      "io.swarm.member=" + member,
+                             "--network",    network_,
+                             "--ip",         it->address,
+                             "--hostname",   member,
+                             "--pull",       "never",
+                             "--log-driver", log_driver,
+                             "--volume",     opts_.run_dir + ":" + opts_.run_dir,
+                             "--workdir",    opts_.workdir.empty() ? "/" : opts_.workdir};
   for (const auto& e : env) o.insert(o.end(), {"--env", e});
   return o;
 }
 
-std::vector<std::string> ContainerRun::run_argv(const std::string& member, std::uint32_t incarnation, const std::string& program,
-                                                const std::vector<std::string>& args, const std::vector<std::string>& env) {
+std::vector<std::string> ContainerRun::run_argv(const std::string& member, std::uint32_t incarnation,
+                                                const std::string& program, const std::vector<std::string>& args,
+                                                const std::vector<std::string>& env) {
   // passthrough: the container's stdout and stderr are the podman process's (the run folder's
   // NAME.out / NAME.err, as for a process).
   std::vector<std::string> argv{find_tool("podman"), "run", "--sig-proxy=true"};
@@ -250,16 +270,20 @@ CommandResult ContainerRun::podman(const std::vector<std::string>& args) const {
 std::string ContainerRun::signal(const std::string& member, int sig) {
   const std::string c = current_container(member);
   CommandResult r;
-  if (sig == SIGSTOP) r = podman({"pause", c});
+  if (sig == SIGSTOP)
+    r = podman({"pause", c});
   else if (sig == SIGCONT) {
     const CommandResult st = podman({"inspect", "--format", "{{.State.Status}}", c});
     if (trim(st.output) != "paused") return {};
     r = podman({"unpause", c});
-  } else r = podman({"kill", "--signal", std::to_string(sig), c});
+  } else
+    r = podman({"kill", "--signal", std::to_string(sig), c});
   return r.ok() ? std::string() : "podman: " + trim(r.output);
 }
 
-void ContainerRun::remove_current(const std::string& member) { (void)podman({"rm", "-f", "-t", "0", current_container(member)}); }
+void ContainerRun::remove_current(const std::string& member) {
+  (void)podman({"rm", "-f", "-t", "0", current_container(member)});
+}
 
 Network& ContainerRun::fault_network() {
   if (!view_) view_ = Network::view(prefix_, members_);
@@ -326,8 +350,10 @@ ContainerCleanResult clean_container_leftovers(const std::string& conf, const st
     if (x.errors.empty()) {
       std::error_code ec;
       fs::remove(s.state_file, ec);
-      if (ec) r.errors.push_back("cannot remove " + s.state_file + ": " + ec.message());
-      else r.removed_state_files.push_back(s.state_file);
+      if (ec)
+        r.errors.push_back("cannot remove " + s.state_file + ": " + ec.message());
+      else
+        r.removed_state_files.push_back(s.state_file);
     }
   }
   if (have_podman) {
@@ -335,7 +361,8 @@ ContainerCleanResult clean_container_leftovers(const std::string& conf, const st
     std::set<std::string> orphans;
     const std::string any = std::string("label=") + kRunLabel;
     for (const auto& l : lines(podman(conf, {"ps", "-a", "--filter", any, "--format",
-                                             std::string("{{index .Labels \"") + kRunLabel + "\"}}"}).output))
+                                             std::string("{{index .Labels \"") + kRunLabel + "\"}}"})
+                                   .output))
       orphans.insert(l);
     for (const auto& l : lines(podman(conf, {"network", "ls", "--filter", any, "--format", "{{.Name}}"}).output))
       orphans.insert(l);
@@ -343,8 +370,10 @@ ContainerCleanResult clean_container_leftovers(const std::string& conf, const st
       if (!live.count(p) && !dead.count(p)) absorb(remove_run_objects(conf, p));
   }
   if (live.empty() && !forward.empty() && read_ip_forward() != forward) {
-    if (write_ip_forward(forward)) r.ip_forward = forward;
-    else r.errors.push_back("cannot set net.ipv4.ip_forward back to " + forward);
+    if (write_ip_forward(forward))
+      r.ip_forward = forward;
+    else
+      r.errors.push_back("cannot set net.ipv4.ip_forward back to " + forward);
   }
   return r;
 }

@@ -18,9 +18,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "owner.hpp"
 #include "swarm/isolation/command.hpp"
 #include "swarm/isolation/cyclone_config.hpp"
-#include "owner.hpp"
 
 namespace swarm::isolation {
 namespace fs = std::filesystem;
@@ -52,9 +52,8 @@ namespace {
 
 bool valid_member_name(const std::string& n) {
   if (n.empty() || n.size() > 40) return false;
-  return std::all_of(n.begin(), n.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
-  });
+  return std::all_of(n.begin(), n.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_'; });
 }
 
 }  // namespace
@@ -153,13 +152,17 @@ std::vector<StateFile> read_state_files(const std::string& dir) {
 
 void Network::write_state() const {
   json m = json::array();
-  for (const auto& x : members_) m.push_back({{"name", x.name}, {"netns", x.netns}, {"address", x.address}, {"port", x.port}});
-  write_state_file(state_file_, {{"prefix", prefix_}, {"subnet", subnet_}, {"switch", switch_ns_}, {"run_dir", run_dir_}, {"members", m}});
+  for (const auto& x : members_)
+    m.push_back({{"name", x.name}, {"netns", x.netns}, {"address", x.address}, {"port", x.port}});
+  write_state_file(
+      state_file_,
+      {{"prefix", prefix_}, {"subnet", subnet_}, {"switch", switch_ns_}, {"run_dir", run_dir_}, {"members", m}});
 }
 
 std::unique_ptr<Network> Network::create(const std::vector<std::string>& names, const NetworkOptions& opts) {
   if (const std::string why = unavailable_reason(); !why.empty()) throw std::runtime_error(why);
-  if (names.empty() || names.size() > 250) throw std::invalid_argument("Network: 1..250 members, got " + std::to_string(names.size()));
+  if (names.empty() || names.size() > 250)
+    throw std::invalid_argument("Network: 1..250 members, got " + std::to_string(names.size()));
   if (opts.subnet < 1 || opts.subnet > 254) throw std::invalid_argument("Network: subnet must be 1..254");
   std::set<std::string> seen;
   for (const auto& n : names) {
@@ -197,8 +200,8 @@ std::unique_ptr<Network> Network::create(const std::vector<std::string>& names, 
                " addrgenmode none\nlink set " + m.port + " master br0\nlink set " + m.port + " up\n";
     check(run_command("ip", {"-n", net->switch_ns_, "-batch", "-"}, batch), "ip -n " + net->switch_ns_ + " (bridge)");
     for (const auto& m : net->members_) {
-      const std::string b = "link set lo up\nlink set eth0 addrgenmode none\naddr add " + m.address +
-                            "/24 dev eth0\nlink set eth0 up\n";
+      const std::string b =
+          "link set lo up\nlink set eth0 addrgenmode none\naddr add " + m.address + "/24 dev eth0\nlink set eth0 up\n";
       check(run_command("ip", {"-n", m.netns, "-batch", "-"}, b), "ip -n " + m.netns);
     }
   } catch (...) {
@@ -238,7 +241,10 @@ std::unique_ptr<Network> Network::view(std::string prefix, std::vector<Member> m
 
 void Network::set_netns_file(const std::string& name, const std::string& path) {
   for (auto& m : members_)
-    if (m.name == name) { m.netns_file = path; return; }
+    if (m.name == name) {
+      m.netns_file = path;
+      return;
+    }
   throw std::out_of_range("no member '" + name + "' in isolated network " + prefix_);
 }
 
@@ -301,7 +307,8 @@ void Network::partition(const std::vector<std::string>& a, const std::vector<std
     }
   };
   for (const auto& n : a)
-    if (std::find(b.begin(), b.end(), n) != b.end()) throw std::invalid_argument("partition: '" + n + "' on both sides");
+    if (std::find(b.begin(), b.end(), n) != b.end())
+      throw std::invalid_argument("partition: '" + n + "' on both sides");
   block(a, b);
   block(b, a);
 }
@@ -310,7 +317,8 @@ void Network::heal() {
   for (const auto& m : members_) {
     const std::string ns = netns_path(m.name);
     if (!run_command("nft", {"list", "table", "inet", "swarm"}, {}, ns).ok()) continue;
-    check(run_command("nft", {"flush", "set", "inet", "swarm", "blocked"}, {}, ns), "nft flush set (heal in " + m.netns + ")");
+    check(run_command("nft", {"flush", "set", "inet", "swarm", "blocked"}, {}, ns),
+          "nft flush set (heal in " + m.netns + ")");
   }
 }
 
@@ -397,8 +405,10 @@ CleanResult clean_leftovers(const std::string& state_dir) {
     if (left.empty()) {
       std::error_code ec;
       fs::remove(s.state_file, ec);
-      if (ec) r.errors.push_back("cannot remove " + s.state_file + ": " + ec.message());
-      else r.removed_state_files.push_back(s.state_file);
+      if (ec)
+        r.errors.push_back("cannot remove " + s.state_file + ": " + ec.message());
+      else
+        r.removed_state_files.push_back(s.state_file);
     }
   }
   // Namespaces of ours that no state file names.
@@ -418,7 +428,8 @@ CleanResult clean_leftovers(const std::string& state_dir) {
 
 NetnsGuard::NetnsGuard(const std::string& netns_path) {
   previous_ = ::open("/proc/thread-self/ns/net", O_RDONLY | O_CLOEXEC);
-  if (previous_ < 0) throw std::runtime_error(std::string("cannot open this thread's network namespace: ") + std::strerror(errno));
+  if (previous_ < 0)
+    throw std::runtime_error(std::string("cannot open this thread's network namespace: ") + std::strerror(errno));
   const int fd = ::open(netns_path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0 || ::setns(fd, CLONE_NEWNET) != 0) {
     const std::string err = std::strerror(errno);
@@ -451,12 +462,13 @@ std::string RunNetwork::uri_of(const std::string& member) const {
 }
 
 std::vector<std::pair<std::string, std::string>> write_member_configs(const std::string& run_dir,
-                                                                     const std::vector<Member>& members,
-                                                                     const std::string& base_xml) {
+                                                                      const std::vector<Member>& members,
+                                                                      const std::string& base_xml) {
   const fs::path dir = fs::absolute(fs::path(run_dir) / "dds");
   fs::create_directories(dir);
   CycloneSettings cs;
-  for (const auto& m : members) cs.peers.push_back(m.address);  // its own included (harmless, and covers a second participant)
+  for (const auto& m : members)
+    cs.peers.push_back(m.address);  // its own included (harmless, and covers a second participant)
   std::vector<std::pair<std::string, std::string>> uris;
   for (const auto& m : members) {
     const fs::path file = dir / (m.name + ".xml");
@@ -479,8 +491,11 @@ RunNetwork create_run_network(const std::string& run_dir, int agents, int subnet
   rn.net = Network::create(run_members(agents), o);
   rn.config_uri = write_member_configs(run_dir, rn.net->members(), base);
   {
-    json j = {{"mode", "netns"}, {"prefix", rn.net->prefix()}, {"switch", rn.net->switch_netns()},
-              {"subnet", "10.77." + std::to_string(subnet) + ".0/24"}, {"state_file", rn.net->state_file()},
+    json j = {{"mode", "netns"},
+              {"prefix", rn.net->prefix()},
+              {"switch", rn.net->switch_netns()},
+              {"subnet", "10.77." + std::to_string(subnet) + ".0/24"},
+              {"state_file", rn.net->state_file()},
               {"setup_s", rn.net->setup_seconds()}};
     json m = json::array();
     for (const auto& x : rn.net->members()) m.push_back({{"name", x.name}, {"netns", x.netns}, {"address", x.address}});

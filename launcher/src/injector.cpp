@@ -14,12 +14,12 @@
 
 namespace swarm::launcher {
 namespace fs = std::filesystem;
-using nlohmann::json;
 using faults::Kind;
+using nlohmann::json;
 
 namespace {
 constexpr std::uint32_t kLauncherSourceId = wire::kLauncherSource;  // swarm/event source of the launcher
-constexpr double kResolveTimeoutS = 30.0;  // a group_* target that never appears: give up
+constexpr double kResolveTimeoutS = 30.0;                           // a group_* target that never appears: give up
 
 bool is_transport(Kind k) { return k == Kind::Drop || k == Kind::Delay || k == Kind::Partition; }
 
@@ -38,7 +38,8 @@ std::string pack_mode_refusal(const faults::Fault& f, bool packed) {
   if (f.kind == Kind::Skew)
     return "skew needs one process per agent (a pack's agents share their process's clock); run without --agents-per-process";
   if (is_transport(f.kind) && f.layer != "network")
-    return std::string(faults::to_string(f.kind)) + " in the transport layer needs one process per agent (a pack's agents "
+    return std::string(faults::to_string(f.kind)) +
+           " in the transport layer needs one process per agent (a pack's agents "
            "share their process's fault rules); run without --agents-per-process";
   return {};
 }
@@ -155,8 +156,11 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     shown.at_time_s.reset();
     shown.at_step = step;
   }
-  json detail = {{"fault", faults::to_string(f.kind)}, {"index", firing.origin}, {"description", faults::describe(shown)},
-                 {"origin", live ? "live" : "scenario"}, {"run_time_s", t_s}};
+  json detail = {{"fault", faults::to_string(f.kind)},
+                 {"index", firing.origin},
+                 {"description", faults::describe(shown)},
+                 {"origin", live ? "live" : "scenario"},
+                 {"run_time_s", t_s}};
   // A planned firing by step (not a retry of one whose target had not resolved): the world waits
   // at this step for its event (faults::step_holds).
   if (!live && f.at_step && !waiting_since_.count(firing.index)) detail[faults::kHeldKey] = true;
@@ -194,8 +198,10 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     switch (f.kind) {
       case Kind::Resume: {
         d["fault"] = "resume";
-        if (pack_of(process)) halt(process, "run");
-        else if (const auto pid = hooks_.pid_of(process)) (void)send(process, *pid, SIGCONT);
+        if (pack_of(process))
+          halt(process, "run");
+        else if (const auto pid = hooks_.pid_of(process))
+          (void)send(process, *pid, SIGCONT);
         paused_.erase(process);
         log_->info("fault ended: {} resumed", process);
         break;
@@ -212,7 +218,8 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       default:
         d["fault"] = "window_end";
         try {
-          if (f.kind == Kind::Partition && f.layer == "network" && network_cut_.erase(firing.origin) && hooks_.heal_network) {
+          if (f.kind == Kind::Partition && f.layer == "network" && network_cut_.erase(firing.origin) &&
+              hooks_.heal_network) {
             d["layer"] = "network";
             d["dropped_packets"] = hooks_.heal_network();
           }
@@ -248,7 +255,9 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         // A role that does not exist yet: wait for it (a group forms), up to a limit.
         const double now = runtime::wall_seconds();
         auto [it, inserted] = waiting_since_.emplace(firing.index, now);
-        if (inserted && detail.contains(faults::kHeldKey)) {  // the world's hold ends; it goes on (a group forms) while the fault waits
+        if (inserted &&
+            detail.contains(
+                faults::kHeldKey)) {  // the world's hold ends; it goes on (a group forms) while the fault waits
           json d = detail;
           d["reason"] = r.why;
           d["waits_s"] = kResolveTimeoutS;
@@ -268,8 +277,8 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
         return;
       }
       if (waiting_since_.erase(firing.index) && follow_up)
-        schedule_.set_time(*follow_up, runtime::wall_seconds() - created_wall_ +
-                                           (f.kind == Kind::Restart ? f.after_s : f.duration_s));
+        schedule_.set_time(
+            *follow_up, runtime::wall_seconds() - created_wall_ + (f.kind == Kind::Restart ? f.after_s : f.duration_s));
       resolved_[firing.index] = r.process;
       detail["process"] = r.process;
       if (f.kind == Kind::Skew) {
@@ -320,7 +329,8 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
     case Kind::Partition: {
       if (f.layer == "network") {
         // nft in the namespaces: from now, for every packet (not only the cooperation topics).
-        if (!hooks_.partition_network) return not_injected("a network-layer fault needs swarm run --isolation netns or container");
+        if (!hooks_.partition_network)
+          return not_injected("a network-layer fault needs swarm run --isolation netns or container");
         detail["layer"] = "network";
         detail["from_step"] = step;
         try {
@@ -355,8 +365,10 @@ void FaultInjector::fire(const faults::Firing& firing, const Observer& obs, doub
       } else {
         detail["from_step"] = *f.at_step;
       }
-      if (f.kind == Kind::Partition) detail["agents"] = f.agents;
-      else detail["topic"] = f.topic;
+      if (f.kind == Kind::Partition)
+        detail["agents"] = f.agents;
+      else
+        detail["topic"] = f.topic;
       break;
     }
   }
@@ -426,8 +438,10 @@ bool FaultInjector::caused(const ChildExit& e) const { return killed_.count({e.n
 
 void FaultInjector::finish() {
   for (const auto& p : paused_)
-    if (pack_of(p)) halt(p, "run");
-    else if (const auto pid = hooks_.pid_of(p)) (void)send(p, *pid, SIGCONT);
+    if (pack_of(p))
+      halt(p, "run");
+    else if (const auto pid = hooks_.pid_of(p))
+      (void)send(p, *pid, SIGCONT);
   paused_.clear();
   for (const auto& [i, path] : live_replies_)
     reply(path, {{"ok", false}, {"error", "the run ended before the fault fired"}});

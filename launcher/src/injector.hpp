@@ -27,7 +27,6 @@ namespace swarm::launcher {
 // and is refused with the reason ("" when `f` is fine, or the run is not packed).
 std::string pack_mode_refusal(const faults::Fault& f, bool packed);
 
-
 class FaultInjector {
  public:
   using StartAgain = std::function<pid_t(const std::string& process, std::uint32_t incarnation)>;
@@ -86,7 +85,9 @@ class FaultInjector {
   // A `sample_rejected` event of the launcher's own readers (runtime::report_rejections).
   void report_rejection(nlohmann::json detail, msg::Step step) { event("sample_rejected", step, std::move(detail)); }
   // The launcher's final `samples_rejected` count (runtime::rejection_summary).
-  void report_rejection_counts(nlohmann::json summary, msg::Step step) { event("samples_rejected", step, std::move(summary)); }
+  void report_rejection_counts(nlohmann::json summary, msg::Step step) {
+    event("samples_rejected", step, std::move(summary));
+  }
   // The faults fired: [{index, kind, target, process, step, time_s, origin}].
   const nlohmann::json& fired() const { return fired_; }
 
@@ -115,24 +116,24 @@ class FaultInjector {
   std::string run_dir_;
   std::shared_ptr<spdlog::logger> log_;
   Hooks hooks_;
-  std::set<std::size_t> network_cut_;  // network-layer partitions in force (schedule index)
+  std::set<std::size_t> network_cut_;         // network-layer partitions in force (schedule index)
   std::map<std::size_t, int> network_drops_;  // network-layer drops in force: schedule index -> nft handle
   dds::Writer<msg::Event> events_;
   dds::Writer<msg::PublisherReport> report_;
   std::uint64_t event_seq_ = 0;
   faults::Schedule schedule_;
-  std::set<std::size_t> preinstalled_;                // transport faults already in the files
+  std::set<std::size_t> preinstalled_;                  // transport faults already in the files
   std::map<std::string, faults::ProcessFaults> files_;  // by process
-  std::map<std::size_t, std::string> resolved_;        // fault index -> process it hit
-  std::map<std::size_t, std::string> live_replies_;    // fault index -> reply file of its command
-  std::set<std::size_t> live_;                         // faults that came from swarm fault
-  std::map<std::size_t, double> waiting_since_;        // faults whose target does not resolve yet
-  std::set<std::pair<std::string, pid_t>> killed_;     // exits we caused
+  std::map<std::size_t, std::string> resolved_;         // fault index -> process it hit
+  std::map<std::size_t, std::string> live_replies_;     // fault index -> reply file of its command
+  std::set<std::size_t> live_;                          // faults that came from swarm fault
+  std::map<std::size_t, double> waiting_since_;         // faults whose target does not resolve yet
+  std::set<std::pair<std::string, pid_t>> killed_;      // exits we caused
   std::set<std::string> paused_;
   std::map<std::string, std::uint32_t> incarnation_;
-  double created_wall_ = 0;                            // the schedule's time 0 (launcher time)
-  std::map<std::size_t, double> held_;                 // planned time_s faults until step 1 is seen
-  std::optional<double> mission_start_wall_;           // wall time the world's step 1 was seen
+  double created_wall_ = 0;                   // the schedule's time 0 (launcher time)
+  std::map<std::size_t, double> held_;        // planned time_s faults until step 1 is seen
+  std::optional<double> mission_start_wall_;  // wall time the world's step 1 was seen
   nlohmann::json fired_ = nlohmann::json::array();
 };
 

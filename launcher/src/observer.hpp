@@ -44,7 +44,7 @@ class Observer {
   const std::string& stop_reason() const { return stop_reason_; }
   const std::map<msg::AgentId, msg::Pose>& poses() const { return poses_; }
   const std::map<msg::AgentId, double>& ready_times() const { return ready_s_; }  // by agent, seconds since its start
-  std::optional<double> all_ready_at() const { return all_ready_at_; }  // seconds since the observer started
+  std::optional<double> all_ready_at() const { return all_ready_at_; }            // seconds since the observer started
   void expect_agents(std::size_t n) { expected_agents_ = n; }
   const std::vector<std::string>& violations() const { return violations_; }
   const std::vector<msg::Event>& events() const { return events_; }

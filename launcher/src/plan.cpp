@@ -1,7 +1,7 @@
 // `swarm run --dry-run` and the run's progress texts: what a run would start, and how it reads
 // while it starts and once it has ended.
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include "injector.hpp"
@@ -28,8 +28,10 @@ scenario::Scenario load_run_scenario(const RunOptions& opts, const std::string& 
   const auto refuse = [&](const std::string& why) { throw scenario::ScenarioError(where, 0, key, why); };
   if (opts.secure || sc.security == scenario::Security::secure)
     refuse("pack mode needs plain mode: secure mode gives each process one identity and its permissions");
-  if (opts.isolation == "netns") refuse("pack mode cannot be combined with --isolation netns (a namespace per process)");
-  if (opts.isolation == "container") refuse("pack mode cannot be combined with --isolation container (a container per process)");
+  if (opts.isolation == "netns")
+    refuse("pack mode cannot be combined with --isolation netns (a namespace per process)");
+  if (opts.isolation == "container")
+    refuse("pack mode cannot be combined with --isolation container (a container per process)");
   if (!opts.agent_args.empty()) refuse("--agent-arg needs one process per agent");
   for (std::size_t i = 0; i < sc.faults.size(); ++i)
     if (const std::string why = pack_mode_refusal(sc.faults[i], true); !why.empty())
@@ -58,9 +60,10 @@ RunPlan plan_run(const RunOptions& opts) {
     throw scenario::ScenarioError(
         opts.agents ? "--agents" : p.scenario_path, 0, opts.agents ? "" : "agents.count",
         std::to_string(sc.agents.count) + " agents do not fit in one DDS domain: the shipped config has room for " +
-            std::to_string(kDomainParticipants) + " participants per domain, and a run also has the field service, "
-            "the recorder and the launcher's observer, so at most " + std::to_string(kMaxAgentsPerDomain) +
-            " agents (a larger run needs a config of your own: --dds-config)");
+            std::to_string(kDomainParticipants) +
+            " participants per domain, and a run also has the field service, "
+            "the recorder and the launcher's observer, so at most " +
+            std::to_string(kMaxAgentsPerDomain) + " agents (a larger run needs a config of your own: --dds-config)");
   p.name = sc.name;
   p.seed = sc.seed;
   p.agents = sc.agents.count;
@@ -78,17 +81,18 @@ RunPlan plan_run(const RunOptions& opts) {
   p.security = opts.secure || sc.security == scenario::Security::secure ? "secure" : "plain";
   p.naming = sc.dds.naming == scenario::DdsNaming::ros2 ? "ros2" : "swarm";
   if (p.security == "secure" && p.naming == "ros2")
-    throw scenario::ScenarioError(p.scenario_path, 0, "dds.naming", "ros2 naming needs plain mode (no --secure): the run's "
-                                                                    "signed permissions name swarm's topics");
+    throw scenario::ScenarioError(p.scenario_path, 0, "dds.naming",
+                                  "ros2 naming needs plain mode (no --secure): the run's "
+                                  "signed permissions name swarm's topics");
   return p;
 }
 
 nlohmann::json plan_json(const RunPlan& p) {
-  return {{"dry_run", true},    {"scenario", p.name},         {"scenario_path", p.scenario_path},
-          {"seed", p.seed},     {"agents", p.agents},         {"strategy", p.strategy},
-          {"field", p.field},   {"max_steps", p.max_steps},   {"dds_domain", p.domain},
-          {"run_dir", p.run_dir}, {"processes", p.processes}, {"isolation", p.isolation}, {"security", p.security},
-          {"dds_naming", p.naming}, {"agents_per_process", p.agents_per_process}};
+  return {{"dry_run", true},        {"scenario", p.name},       {"scenario_path", p.scenario_path},
+          {"seed", p.seed},         {"agents", p.agents},       {"strategy", p.strategy},
+          {"field", p.field},       {"max_steps", p.max_steps}, {"dds_domain", p.domain},
+          {"run_dir", p.run_dir},   {"processes", p.processes}, {"isolation", p.isolation},
+          {"security", p.security}, {"dds_naming", p.naming},   {"agents_per_process", p.agents_per_process}};
 }
 
 std::string format_plan(const RunPlan& p) {
@@ -100,7 +104,8 @@ std::string format_plan(const RunPlan& p) {
   if (p.agents_per_process > 1 && p.processes.size() > 2)
     o << ", " << p.processes[2] << (p.processes.size() > 3 ? " .. " + p.processes.back() : "") << " ("
       << p.agents_per_process << " agents each, on one DDS participant)";
-  else if (p.agents > 0) o << ", agent-0" << (p.agents > 1 ? " .. agent-" + std::to_string(p.agents - 1) : "");
+  else if (p.agents > 0)
+    o << ", agent-0" << (p.agents > 1 ? " .. agent-" + std::to_string(p.agents - 1) : "");
   // External agents (agents.external) are the agents missing from the processes.
   std::string external;
   for (int i = 0; i < p.agents && p.agents_per_process == 1; ++i)
@@ -110,8 +115,10 @@ std::string format_plan(const RunPlan& p) {
   o << " (and the launcher's DDS observer)\n"
     << "  DDS domain: " << p.domain << "\n"
     << "  isolation:  " << p.isolation << "\n"
-    << "  security:   " << p.security << (p.security == "secure" ? " (credentials in RUN/security; docs/SECURITY.md)" : "") << "\n"
-    << "  DDS naming: " << p.naming << (p.naming == "ros2" ? " (topics rt/swarm/..., types swarm_msgs::msg::dds_::*_, standard mirrors)" : "") << "\n"
+    << "  security:   " << p.security
+    << (p.security == "secure" ? " (credentials in RUN/security; docs/SECURITY.md)" : "") << "\n"
+    << "  DDS naming: " << p.naming
+    << (p.naming == "ros2" ? " (topics rt/swarm/..., types swarm_msgs::msg::dds_::*_, standard mirrors)" : "") << "\n"
     << "  run folder: " << p.run_dir << "\n";
   return o.str();
 }

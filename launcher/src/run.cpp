@@ -1,5 +1,5 @@
-#include "swarm/core/quantile.hpp"
 #include "swarm/launcher/run.hpp"
+#include "swarm/core/quantile.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -125,8 +125,10 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
     for (std::size_t t = 0; t < nt; ++t) {
       if (n[t] == 0) continue;
       const auto x = field::target_state(sc.world.targets[t], static_cast<double>(obs.step()) * sc.clock.dt);
-      if (nt == 1) std::snprintf(buf, sizeof buf, " | agents' centre %.2f from the target", (c[t] / n[t] - x.head<2>()).norm());
-      else std::snprintf(buf, sizeof buf, " | target %zu: centre %.2f away", t, (c[t] / n[t] - x.head<2>()).norm());
+      if (nt == 1)
+        std::snprintf(buf, sizeof buf, " | agents' centre %.2f from the target", (c[t] / n[t] - x.head<2>()).norm());
+      else
+        std::snprintf(buf, sizeof buf, " | target %zu: centre %.2f away", t, (c[t] / n[t] - x.head<2>()).norm());
       s << buf;
     }
     std::snprintf(buf, sizeof buf, " | %.1f s", elapsed);
@@ -161,16 +163,20 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
 
 // How each agent's last process ended (a restarted agent counts once, by its last incarnation;
 // a pack, pack_size(name) > 0, for each of its agents).
-AgentEnds agent_ends(const std::vector<ChildExit>& exits, const std::function<std::size_t(const std::string&)>& pack_size) {
+AgentEnds agent_ends(const std::vector<ChildExit>& exits,
+                     const std::function<std::size_t(const std::string&)>& pack_size) {
   std::map<std::string, const ChildExit*> last;
   for (const auto& e : exits)
     if (e.name.rfind("agent-", 0) == 0 || pack_size(e.name) > 0) last[e.name] = &e;
   AgentEnds ends;
   for (const auto& [name, e] : last) {
     const std::size_t agents = name.rfind("agent-", 0) == 0 ? 1 : pack_size(name);
-    if (e->code == 0 && e->signal == 0) ends.finished += agents;
-    else if (e->expected) ends.stopped += agents;
-    else ends.failed += agents;
+    if (e->code == 0 && e->signal == 0)
+      ends.finished += agents;
+    else if (e->expected)
+      ends.stopped += agents;
+    else
+      ends.failed += agents;
   }
   return ends;
 }
@@ -204,21 +210,26 @@ void check_isolation(const RunOptions& opts, const scenario::Scenario& sc, const
   if (opts.isolation != "container") return;
   // The run's network is internal: nothing outside it reaches the processes.
   if (!sc.agents.external.empty())
-    throw scenario::ScenarioError(path, 0, "agents.external",
-                                  "external agents cannot reach a container run's internal network: run without --isolation container");
+    throw scenario::ScenarioError(
+        path, 0, "agents.external",
+        "external agents cannot reach a container run's internal network: run without --isolation container");
   if (sc.observers.count > 0)
-    throw scenario::ScenarioError(path, 0, "observers.count",
-                                  "outside observers cannot reach a container run's internal network: run without --isolation container");
-  const std::string why = isolation::container_unavailable_reason(opts.image, runtime::share_path("deploy/podman/containers.conf"));
+    throw scenario::ScenarioError(
+        path, 0, "observers.count",
+        "outside observers cannot reach a container run's internal network: run without --isolation container");
+  const std::string why =
+      isolation::container_unavailable_reason(opts.image, runtime::share_path("deploy/podman/containers.conf"));
   if (!why.empty()) throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
 }
 
 // RUN_DIR/isolation.json of a container run: the network, each member's container and address.
-void write_container_isolation_json(const isolation::ContainerRun& c, const std::string& image, const std::string& run_dir) {
+void write_container_isolation_json(const isolation::ContainerRun& c, const std::string& image,
+                                    const std::string& run_dir) {
   json m = json::array();
   for (const auto& x : c.members()) m.push_back({{"name", x.name}, {"container", x.netns}, {"address", x.address}});
-  const json j = {{"mode", "container"}, {"prefix", c.prefix()},         {"network", c.network()}, {"subnet", c.subnet()},
-                  {"image", image},      {"state_file", c.state_file()}, {"members", m}};
+  const json j = {{"mode", "container"},  {"prefix", c.prefix()}, {"network", c.network()},
+                  {"subnet", c.subnet()}, {"image", image},       {"state_file", c.state_file()},
+                  {"members", m}};
   std::ofstream f(fs::path(run_dir) / "isolation.json");
   f << j.dump(2) << '\n';
 }
@@ -286,16 +297,18 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // run has (after --agents) and the plain wire (they hold no credentials of the run's CA).
   for (const int id : sc.agents.external)
     if (id >= n)
-      throw scenario::ScenarioError(path, 0, "agents.external",
-                                    "agent " + std::to_string(id) + " is not one of the run's " + std::to_string(n) + " agents");
+      throw scenario::ScenarioError(
+          path, 0, "agents.external",
+          "agent " + std::to_string(id) + " is not one of the run's " + std::to_string(n) + " agents");
   if (secure && !sc.agents.external.empty())
     throw scenario::ScenarioError(path, 0, "agents.external", "external agents need plain mode (no --secure)");
   // ROS 2 naming (`dds: {naming: ros2}`, swarm run --ros2): every process, the launcher's observer
   // among them, names topics and types as ROS 2 does (dds::Naming).
   const dds::Naming naming = sc.dds.naming == scenario::DdsNaming::ros2 ? dds::Naming::ros2 : dds::Naming::swarm;
   if (secure && naming == dds::Naming::ros2)
-    throw scenario::ScenarioError(path, 0, "dds.naming", "ros2 naming needs plain mode (no --secure): the run's signed "
-                                                         "permissions name swarm's topics");
+    throw scenario::ScenarioError(path, 0, "dds.naming",
+                                  "ros2 naming needs plain mode (no --secure): the run's signed "
+                                  "permissions name swarm's topics");
   std::optional<security::RunCredentials> credentials;
   const auto t_credentials = SteadyClock::now();
   if (secure) {
@@ -311,9 +324,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
   };
   auto log = runtime::setup_logging({"launcher", run_dir + "/launcher.log", opts.log_level, !opts.quiet});
   if (credentials)
-    log->info("secure mode: credentials of {} processes in {} ({:.3f} s)", n + 3, credentials->dir().string(), credentials_s);
-  log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed,
-            domain, dds_uri);
+    log->info("secure mode: credentials of {} processes in {} ({:.3f} s)", n + 3, credentials->dir().string(),
+              credentials_s);
+  log->info("run {} of scenario {} ({} agents, seed {}), DDS domain {}, config {}", run_dir, path, n, sc.seed, domain,
+            dds_uri);
 
   std::FILE* progress_out = opts.json ? stderr : stdout;
   Progress progress(progress_out, !opts.quiet);
@@ -342,7 +356,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     throw std::out_of_range("no Cyclone config for '" + member + "'");
   };
   if (opts.isolation == "netns") {
-    netns.emplace(isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
+    netns.emplace(
+        isolation::create_run_network(run_dir, n, std::max(1, domain), runtime::share_path("deploy/cyclonedds.xml")));
     member_configs = netns->config_uri;
     log->info("isolation netns: prefix {}, {} namespaces set up in {:.3f} s (state {})", netns->net->prefix(),
               netns->net->members().size() + 1, netns->net->setup_seconds(), netns->net->state_file());
@@ -352,8 +367,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   if (opts.isolation == "container") {
     const isolation::ContainerCleanResult cleaned = isolation::clean_container_leftovers(containers_conf);
     if (!cleaned.removed_containers.empty() || !cleaned.removed_networks.empty())
-      log->warn("removed {} containers and {} podman networks left by a launcher that died", cleaned.removed_containers.size(),
-                cleaned.removed_networks.size());
+      log->warn("removed {} containers and {} podman networks left by a launcher that died",
+                cleaned.removed_containers.size(), cleaned.removed_networks.size());
     for (const auto& e : cleaned.errors) log->warn("leftover: {}", e);
     isolation::ContainerOptions co;
     co.image = opts.image;
@@ -361,19 +376,23 @@ RunOutcome run_scenario(const RunOptions& opts) {
     co.run_dir = run_dir;
     co.workdir = run_dir;
     containers = isolation::ContainerRun::create(isolation::run_members(n), co);
-    member_configs = isolation::write_member_configs(run_dir, containers->members(), isolation::read_text_file(
-                                                                                          runtime::share_path("deploy/cyclonedds.xml")));
+    member_configs = isolation::write_member_configs(
+        run_dir, containers->members(), isolation::read_text_file(runtime::share_path("deploy/cyclonedds.xml")));
     write_container_isolation_json(*containers, opts.image, run_dir);
     log->info("isolation container: network {} ({}), image {}, the observer's container up in {:.3f} s (state {})",
-              containers->network(), containers->subnet(), opts.image, containers->setup_seconds(), containers->state_file());
+              containers->network(), containers->subnet(), opts.image, containers->setup_seconds(),
+              containers->state_file());
     // An image built from other programs than this launcher's runs other code (other trajectories).
-    const std::string built_from = containers->podman({"image", "inspect", "--format",
-                                                        std::string("{{index .Labels \"") + isolation::kProgramsLabel + "\"}}", opts.image})
-                                       .output;
+    const std::string built_from =
+        containers
+            ->podman({"image", "inspect", "--format",
+                      std::string("{{index .Labels \"") + isolation::kProgramsLabel + "\"}}", opts.image})
+            .output;
     if (built_from.substr(0, built_from.find('\n')) != isolation::programs_fingerprint(runtime::executable_dir())) {
       log->warn("the image {} was not built from the programs in {}", opts.image, runtime::executable_dir());
-      progress.message("! the image " + opts.image + " was not built from the programs in " + runtime::executable_dir() +
-                       ": rebuild it with deploy/podman/build-image.sh --tag " + opts.image);
+      progress.message("! the image " + opts.image + " was not built from the programs in " +
+                       runtime::executable_dir() + ": rebuild it with deploy/podman/build-image.sh --tag " +
+                       opts.image);
     }
     in_observer_netns.emplace(containers->observer_netns());
   }
@@ -384,8 +403,12 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // "launcher": the identity of the observer's participant, on which the injector writes its
   // events (fault_injected, ...): the other processes' ingress checks accept them by it.
   {
-    dds::ParticipantOptions po{static_cast<dds_domainid_t>(domain), {}, secured(!member_configs.empty() ? netns_uri("observer") : dds_uri, "launcher"),
-                               "launcher", static_cast<std::uint32_t>(n), sc.stop.max_steps};
+    dds::ParticipantOptions po{static_cast<dds_domainid_t>(domain),
+                               {},
+                               secured(!member_configs.empty() ? netns_uri("observer") : dds_uri, "launcher"),
+                               "launcher",
+                               static_cast<std::uint32_t>(n),
+                               sc.stop.max_steps};
     po.security = secure ? dds::Security::secure : dds::Security::plain;
     po.naming = naming;
     observer_holder.emplace(po);
@@ -402,29 +425,31 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // Faults (scenario `faults:`, live `swarm fault`): each process watches RUN_DIR/faults/NAME.json.
   for (std::size_t i = 0; i < sc.faults.size(); ++i)
     if (const auto e = faults::validate(sc.faults[i], n))
-      throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key), e->message);
+      throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "]" + (e->key.empty() ? "" : "." + e->key),
+                                    e->message);
     else if (sc.faults[i].layer == "network" && !netns && !containers)
-      throw scenario::ScenarioError(path, 0, "faults[" + std::to_string(i) + "].layer",
-                                    "a network-layer fault drops packets in the processes' network namespaces: run with --isolation "
-                                    "netns or --isolation container");
+      throw scenario::ScenarioError(
+          path, 0, "faults[" + std::to_string(i) + "].layer",
+          "a network-layer fault drops packets in the processes' network namespaces: run with --isolation "
+          "netns or --isolation container");
   std::map<std::string, pid_t> fault_pids;  // the running pid of each process, for the injector
   // Pack mode: the pack process of each agent ("agent-17" -> "pack-16"), until it is restarted
   // in a process of its own.
   std::map<std::string, std::string> pack_of;
   std::optional<FaultInjector> injector_holder;
-  injector_holder.emplace(sc.faults, n, sc.seed, run_dir, observer.participant(), log,
-                          FaultInjector::Hooks{[&](const std::string& name) -> std::optional<pid_t> {
-                                                 const auto it = fault_pids.find(name);
-                                                 return it == fault_pids.end() ? std::nullopt
-                                                                               : std::optional<pid_t>(it->second);
-                                               },
-                                               nullptr, nullptr, nullptr, nullptr, nullptr,
-                                               per_process > 1 ? std::function([&](const std::string& name) -> std::optional<std::string> {
-                                                 const auto it = pack_of.find(name);
-                                                 return it == pack_of.end() ? std::nullopt : std::optional<std::string>(it->second);
-                                               })
-                                                               : nullptr,
-                                               nullptr, nullptr});
+  injector_holder.emplace(
+      sc.faults, n, sc.seed, run_dir, observer.participant(), log,
+      FaultInjector::Hooks{[&](const std::string& name) -> std::optional<pid_t> {
+                             const auto it = fault_pids.find(name);
+                             return it == fault_pids.end() ? std::nullopt : std::optional<pid_t>(it->second);
+                           },
+                           nullptr, nullptr, nullptr, nullptr, nullptr,
+                           per_process > 1 ? std::function([&](const std::string& name) -> std::optional<std::string> {
+                             const auto it = pack_of.find(name);
+                             return it == pack_of.end() ? std::nullopt : std::optional<std::string>(it->second);
+                           })
+                                           : nullptr,
+                           nullptr, nullptr});
   FaultInjector& injector = *injector_holder;
   runtime::report_rejections(observer.participant(), log, [&](const std::string& detail, msg::Step) {
     injector.report_rejection(json::parse(detail), observer.step());
@@ -465,10 +490,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
   Supervisor sup;
   const std::string bin = runtime::executable_dir();
   const auto common = [&](std::vector<std::string> argv) {
-    for (const std::string& a : {std::string("--scenario"), scenario_copy, std::string("--agents"), std::to_string(n),
-                                 std::string("--seed"), std::to_string(sc.seed), std::string("--run-dir"), run_dir,
-                                 std::string("--log-level"), opts.log_level, std::string("--domain"),
-                                 std::to_string(domain)})
+    for (const std::string& a :
+         {std::string("--scenario"), scenario_copy, std::string("--agents"), std::to_string(n), std::string("--seed"),
+          std::to_string(sc.seed), std::string("--run-dir"), run_dir, std::string("--log-level"), opts.log_level,
+          std::string("--domain"), std::to_string(domain)})
       argv.push_back(a);
     if (secure) argv.insert(argv.end(), {"--security", "secure"});
     if (naming == dds::Naming::ros2) argv.insert(argv.end(), {"--dds-naming", "ros2"});
@@ -481,12 +506,14 @@ RunOutcome run_scenario(const RunOptions& opts) {
     c.stdout_path = run_dir + "/" + name + ".out";
     c.stderr_path = opts.quiet || opts.json ? run_dir + "/" + name + ".err" : "";
     c.log_path = run_dir + "/" + name + ".log";
-    if (name != "recorder" && name.rfind("pack-", 0) != 0) c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
+    if (name != "recorder" && name.rfind("pack-", 0) != 0)
+      c.argv.insert(c.argv.end(), {"--faults", injector.fault_file(name)});
     if (containers) {
       // A foreground `podman run` of the program in the image: it ends with the container.
       const std::string program = fs::path(c.argv.front()).filename().string();
       const std::vector<std::string> args(c.argv.begin() + 1, c.argv.end());
-      c.argv = containers->run_argv(name, incarnation, program, args, {"CYCLONEDDS_URI=" + secured(netns_uri(name), name)});
+      c.argv =
+          containers->run_argv(name, incarnation, program, args, {"CYCLONEDDS_URI=" + secured(netns_uri(name), name)});
       c.env = containers->podman_env();
     } else if (netns) {
       c.netns_path = netns->net->netns_path(name);
@@ -506,7 +533,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
     logs[c.name] = c.log_path;
   };
   progress.message("swarm run: " + sc.name + " with " + std::to_string(n) + " agents" +
-                   (per_process > 1 ? " in " + std::to_string(packs.size()) + " processes of up to " + std::to_string(per_process) : "") +
+                   (per_process > 1
+                        ? " in " + std::to_string(packs.size()) + " processes of up to " + std::to_string(per_process)
+                        : "") +
                    ", seed " + std::to_string(sc.seed) + " -> " + run_dir);
   // The recorder first, in a supervisor of its own (sup.wait_all waits for the mission's
   // processes only), and the world once its readers exist (RUN_DIR/recorder.ready).
@@ -524,9 +553,11 @@ RunOutcome run_scenario(const RunOptions& opts) {
       progress.message("! the recorder is not ready (see " + rc.log_path + "); the run goes on");
   }
   {
-    ChildSpec world = child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)});
+    ChildSpec world =
+        child("field_service", {bin + "/swarm-field-service", "--start-timeout", std::to_string(opts.start_timeout_s)});
     // The world's first step waits (at most 10 s) until the recorder has every agent.
-    if (fs::exists(fs::path(run_dir) / "recorder.ready")) world.argv.insert(world.argv.end(), {"--wait-for-recorder", "10"});
+    if (fs::exists(fs::path(run_dir) / "recorder.ready"))
+      world.argv.insert(world.argv.end(), {"--wait-for-recorder", "10"});
     start(world);
   }
   std::vector<ChildExit> exits, recorder_exits;
@@ -535,15 +566,18 @@ RunOutcome run_scenario(const RunOptions& opts) {
   std::set<std::string> alive;
   injector.set_start_again([&](const std::string& name, std::uint32_t incarnation) -> pid_t {
     if (containers) containers->remove_current(name);  // the killed container (its address is free then)
-    if (name == "recorder") {  // reopens run.db and appends
-      const ChildSpec rc = child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario}, incarnation);
+    if (name == "recorder") {                          // reopens run.db and appends
+      const ChildSpec rc =
+          child("recorder", {bin + "/swarm-recorder", "--command-line", "swarm run " + opts.scenario}, incarnation);
       return fault_pids[name] = recorder_sup.start(rc);
     }
     const std::string id = name.substr(name.find('-') + 1);
     pack_of.erase(name);  // a restarted agent of a pack runs in a process of its own
-    ChildSpec c = child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)}, incarnation);
+    ChildSpec c =
+        child(name, {bin + "/swarm-agent", "--id", id, "--incarnation", std::to_string(incarnation)}, incarnation);
     // A restarted process, not a new robot: it resumes where its last pose put it.
-    if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id))); it != observer.poses().end()) {
+    if (const auto it = observer.poses().find(static_cast<msg::AgentId>(std::stoul(id)));
+        it != observer.poses().end()) {
       const Vec3& p = it->second.position;
       c.argv.push_back(fmt::format("--start-at={:.17g},{:.17g},{:.17g}", p.x(), p.y(), p.z()));
     }
@@ -566,8 +600,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
                      "; the world waits for their poses (docs/INTEROP.md)");
   }
   if (sc.observers.count > 0)
-    progress.message("the world waits for " + std::to_string(sc.observers.count) + " outside observer(s) in DDS domain " +
-                     std::to_string(domain) + " (docs/INTEROP.md)");
+    progress.message("the world waits for " + std::to_string(sc.observers.count) +
+                     " outside observer(s) in DDS domain " + std::to_string(domain) + " (docs/INTEROP.md)");
   // The poses the launcher has seen of the agents it started (external agents come when they come).
   const auto started_seen = [&](int last) {
     int seen = 0;
@@ -581,7 +615,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     return c;
   };
   // Pack mode: waves of `wave` pack processes.
-  for (std::size_t first = 0; per_process > 1 && first < packs.size() && !runtime::stop_requested(); first += static_cast<std::size_t>(wave)) {
+  for (std::size_t first = 0; per_process > 1 && first < packs.size() && !runtime::stop_requested();
+       first += static_cast<std::size_t>(wave)) {
     const std::size_t last = std::min(packs.size(), first + static_cast<std::size_t>(wave));
     for (std::size_t p = first; p < last; ++p) {
       const std::string name = "pack-" + std::to_string(packs[p].front());
@@ -595,7 +630,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
     }
     const int below = packs[last - 1].back() + 1;
     const auto wave_deadline = SteadyClock::now() + std::chrono::seconds(10 + 2 * per_process);
-    while (started_seen(below) < started_below(below) && SteadyClock::now() < wave_deadline && !runtime::stop_requested()) {
+    while (started_seen(below) < started_below(below) && SteadyClock::now() < wave_deadline &&
+           !runtime::stop_requested()) {
       observer.poll(std::chrono::milliseconds(20));
       injector.poll(observer, false);
       progress.update(startup_progress(observer.poses().size(), static_cast<std::size_t>(n), elapsed()));
@@ -655,20 +691,25 @@ RunOutcome run_scenario(const RunOptions& opts) {
                          ": the run is no longer recorded; it will exit 1");
       }
     }
-    if (runtime::stop_requested()) { interrupted = true; break; }
+    if (runtime::stop_requested()) {
+      interrupted = true;
+      break;
+    }
     if (aborted || field_done) break;
     std::size_t agents_alive = 0;  // (a pack counts its agents)
     for (const std::string& s : alive)
-      if (s.rfind("agent-", 0) == 0) ++agents_alive;
-      else if (s.rfind("pack-", 0) == 0) agents_alive += pack_size(s);
+      if (s.rfind("agent-", 0) == 0)
+        ++agents_alive;
+      else if (s.rfind("pack-", 0) == 0)
+        agents_alive += pack_size(s);
     if (agents_alive == 0 && started_below(n) > 0 && observer.step() == 0 && !observer.stopped()) {
       // Every agent process died before the world's first step (a binary that does not start, a
       // bad flag): the world would wait out its start timeout for nobody.
       none_started = true;
       break;
     }
-    progress.update(progress_line(observer, referee, sc, "agents " + std::to_string(agents_alive) + "/" + std::to_string(n),
-                                  elapsed()));
+    progress.update(progress_line(observer, referee, sc,
+                                  "agents " + std::to_string(agents_alive) + "/" + std::to_string(n), elapsed()));
   }
   if (observer.participant().ingress().rejected() > 0)
     injector.report_rejection_counts(runtime::rejection_summary(observer.participant().ingress()), observer.step());
@@ -677,20 +718,24 @@ RunOutcome run_scenario(const RunOptions& opts) {
   if (!interrupted && !aborted && !none_started) {
     for (auto& e : sup.wait_all(std::chrono::milliseconds(10000))) {
       exits.push_back(e);
-      if ((e.code != 0 || e.signal != 0) && !injector.caused(e)) failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
+      if ((e.code != 0 || e.signal != 0) && !injector.caused(e))
+        failures.push_back(e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe());
     }
   }
   for (auto& e : sup.stop_all(std::chrono::milliseconds(3000))) exits.push_back(e);
   for (int i = 0; i < 5; ++i) observer.poll(std::chrono::milliseconds(20));  // the last events
-  progress.update(progress_line(observer, referee, sc, final_agents_text(agent_ends(exits, pack_size), static_cast<std::size_t>(started_below(n))),
-                                elapsed()), true);
+  progress.update(
+      progress_line(observer, referee, sc,
+                    final_agents_text(agent_ends(exits, pack_size), static_cast<std::size_t>(started_below(n))),
+                    elapsed()),
+      true);
   progress.done();
   // Everything that publishes has ended: the recorder drains, checks what it lost, and exits.
   for (auto& e : recorder_sup.stop_all(std::chrono::milliseconds(15000))) recorder_exits.push_back(e);
   json isolation_summary = {{"mode", opts.isolation}};
   const json recorded = report::after_run(run_dir);
-  const std::vector<std::string> lost =
-      recording_losses(recorder_exits, [&](const ChildExit& e) { return injector.caused(e); }, recorded);
+  const std::vector<std::string> lost = recording_losses(
+      recorder_exits, [&](const ChildExit& e) { return injector.caused(e); }, recorded);
   for (const auto& l : lost) log->error("lost: {}", l);
   json recording = recorded["recording"];
   recording["lost"] = lost;
@@ -726,7 +771,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
     msg::Pose p;
     p.agent_id = static_cast<msg::AgentId>(i);
     bool have = false;
-    if (auto it = observer.poses().find(p.agent_id); it != observer.poses().end()) { p = it->second; have = true; }
+    if (auto it = observer.poses().find(p.agent_id); it != observer.poses().end()) {
+      p = it->second;
+      have = true;
+    }
     if (rep.is_object()) {
       const auto& fp = rep["final_position"];
       p.position = Vec3(fp[0].get<double>(), fp[1].get<double>(), fp[2].get<double>());
@@ -743,12 +791,14 @@ RunOutcome run_scenario(const RunOptions& opts) {
       }
     } else {
       a["mode"] = have ? msg::to_string(p.mode) : "unknown";
-      a["end"] = sc.agents.is_external(i) ? "external (not started by swarm run)" : "no report (the process did not finish cleanly)";
+      a["end"] = sc.agents.is_external(i) ? "external (not started by swarm run)"
+                                          : "no report (the process did not finish cleanly)";
     }
     if (sc.agents.is_external(i)) a["external"] = true;
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] =
-        have && sc.world.targets.empty() && sc.strategy.type != "surface_curve" ? json(referee.distance_to_source(p.position)) : json(nullptr);
+    a["distance_to_source"] = have && sc.world.targets.empty() && sc.strategy.type != "surface_curve"
+                                  ? json(referee.distance_to_source(p.position))
+                                  : json(nullptr);
     if (have) final_poses.push_back(p);
     agents.push_back(a);
   }
@@ -757,8 +807,9 @@ RunOutcome run_scenario(const RunOptions& opts) {
   const std::string reason = interrupted    ? "interrupted"
                              : none_started ? "aborted: every agent process exited before the world's first step"
                              : aborted      ? "aborted: an agent exited and the scenario says on_agent_exit: abort"
-                             : field_rep.is_object() ? field_rep.value("reason", std::string("unknown"))
-                                                     : (observer.stopped() ? observer.stop_reason() : "field service failed");
+                             : field_rep.is_object()
+                                 ? field_rep.value("reason", std::string("unknown"))
+                                 : (observer.stopped() ? observer.stop_reason() : "field service failed");
   const bool converged = reason == "converged";
   // A mission without a source to reach (tracking, Sec. 6.4; a level surface, Ch. VII) succeeds
   // by running its course.
@@ -768,15 +819,25 @@ RunOutcome run_scenario(const RunOptions& opts) {
 
   json switches = json::array();
   for (const auto& s : observer.switches())
-    switches.push_back({{"step", s.step}, {"agent", s.agent_id}, {"from", msg::to_string(s.from)}, {"to", msg::to_string(s.to)},
+    switches.push_back({{"step", s.step},
+                        {"agent", s.agent_id},
+                        {"from", msg::to_string(s.from)},
+                        {"to", msg::to_string(s.to)},
                         {"reason", s.reason}});
   json groups = json::array();
   for (const auto& [id, g] : observer.groups())
-    groups.push_back({{"id", id}, {"name", report::readable_group_name(static_cast<std::int64_t>(id), static_cast<std::int64_t>(g.formed_step))}, {"members", g.members}, {"n_min", g.n_min}, {"formed_step", g.formed_step},
-                      {"dissolved_step", g.dissolved_step ? json(*g.dissolved_step) : json(nullptr)}, {"changes", g.changes}});
+    groups.push_back(
+        {{"id", id},
+         {"name", report::readable_group_name(static_cast<std::int64_t>(id), static_cast<std::int64_t>(g.formed_step))},
+         {"members", g.members},
+         {"n_min", g.n_min},
+         {"formed_step", g.formed_step},
+         {"dissolved_step", g.dissolved_step ? json(*g.dissolved_step) : json(nullptr)},
+         {"changes", g.changes}});
   json faults = json::array();
   for (const auto& e : observer.events())
-    if (e.kind.rfind("fault", 0) == 0) faults.push_back({{"step", e.step}, {"kind", e.kind}, {"detail", json::parse(e.detail, nullptr, false)}});
+    if (e.kind.rfind("fault", 0) == 0)
+      faults.push_back({{"step", e.step}, {"kind", e.kind}, {"detail", json::parse(e.detail, nullptr, false)}});
 
   // Samples the processes' ingress checks rejected (docs/SECURITY.md), from their reports.
   json rejected = {{"total", 0}, {"by", json::array()}};
@@ -815,29 +876,35 @@ RunOutcome run_scenario(const RunOptions& opts) {
       {"groups", groups},
       {"faults", faults},
       {"invariant_violations", recorded["invariant_violations"].is_null() ? json(observer.violations().size())
-                                                                           : recorded["invariant_violations"]},
+                                                                          : recorded["invariant_violations"]},
       {"violations", violations},
       {"recording", recording},
       {"report_dir", recorded["report_dir"]},
       {"pictures", recorded["pictures"]},
       {"process_failures", failures},
       {"rejected", rejected},
-      {"messages", {{"sent", sent}, {"received", received}, {"dropped", dropped},
-                    {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
+      {"messages",
+       {{"sent", sent},
+        {"received", received},
+        {"dropped", dropped},
+        {"group_protocol", {{"sent", group_sent}, {"received", group_received}}}}},
       {"processes", {{"agent_processes", agent_processes}, {"agents_per_process", per_process}}},
       {"startup",
        {{"all_agents_ready_s", observer.all_ready_at() ? json(*observer.all_ready_at()) : json(nullptr)},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(*core::median(rss))},
         {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(*std::max_element(rss.begin(), rss.end()))}}},
       {"isolation", isolation_summary},
-      {"security", secure ? json{{"mode", "secure"}, {"credentials_dir", credentials->dir().string()}, {"credentials_s", credentials_s}}
+      {"security", secure ? json{{"mode", "secure"},
+                                 {"credentials_dir", credentials->dir().string()},
+                                 {"credentials_s", credentials_s}}
                           : json{{"mode", "plain"}}},
       {"dds_domain", domain},
       {"dds_naming", naming == dds::Naming::ros2 ? json{{"naming", "ros2"},
-                                                        {"mirrored", {{"poses", observer.mirror()->written().poses},
-                                                                      {"readings", observer.mirror()->written().readings},
-                                                                      {"estimates", observer.mirror()->written().estimates}}}}
-                                                  : json{{"naming", "swarm"}}},
+                                                        {"mirrored",
+                                                         {{"poses", observer.mirror()->written().poses},
+                                                          {"readings", observer.mirror()->written().readings},
+                                                          {"estimates", observer.mirror()->written().estimates}}}}
+                                                 : json{{"naming", "swarm"}}},
       {"run_dir", run_dir},
   };
   if (tracking) summary["tracking"] = recorded.contains("tracking") ? recorded["tracking"] : json(nullptr);
@@ -849,16 +916,21 @@ RunOutcome run_scenario(const RunOptions& opts) {
     const std::vector<std::string> left = netns->net->teardown();
     for (const auto& ns : left)
       summary["process_failures"].push_back("network namespace " + ns + " could not be removed (swarm clean)");
-    summary["isolation"].update({{"prefix", netns->net->prefix()}, {"namespaces", netns->net->members().size() + 1},
-                                 {"setup_s", netns->net->setup_seconds()}, {"teardown_s", netns->net->teardown_seconds()}});
+    summary["isolation"].update({{"prefix", netns->net->prefix()},
+                                 {"namespaces", netns->net->members().size() + 1},
+                                 {"setup_s", netns->net->setup_seconds()},
+                                 {"teardown_s", netns->net->teardown_seconds()}});
     log->info("isolation netns: torn down in {:.3f} s", netns->net->teardown_seconds());
   }
   if (containers) {  // every container has ended (the observer's last, after its participant)
     const std::vector<std::string> left = containers->teardown();
     for (const auto& what : left) summary["process_failures"].push_back(what + " (swarm clean)");
-    summary["isolation"].update({{"prefix", containers->prefix()}, {"network", containers->network()},
-                                 {"subnet", containers->subnet()}, {"image", opts.image},
-                                 {"containers", containers->members().size()}, {"setup_s", containers->setup_seconds()},
+    summary["isolation"].update({{"prefix", containers->prefix()},
+                                 {"network", containers->network()},
+                                 {"subnet", containers->subnet()},
+                                 {"image", opts.image},
+                                 {"containers", containers->members().size()},
+                                 {"setup_s", containers->setup_seconds()},
                                  {"teardown_s", containers->teardown_seconds()}});
     log->info("isolation container: torn down in {:.3f} s", containers->teardown_seconds());
   }
@@ -872,8 +944,8 @@ RunOutcome run_scenario(const RunOptions& opts) {
   RunOutcome out;
   out.summary = std::move(summary);
   // A run whose record lost data is not a success, whatever the mission did (verdict.hpp).
-  out.exit_code = interrupted ? runtime::kExitInterrupted
-                              : (succeeded && lost.empty() ? runtime::kExitOk : runtime::kExitFailure);
+  out.exit_code =
+      interrupted ? runtime::kExitInterrupted : (succeeded && lost.empty() ? runtime::kExitOk : runtime::kExitFailure);
   return out;
 }
 
@@ -882,8 +954,8 @@ std::string format_summary(const json& s) {
   char buf[160];
   const bool tracking = s.contains("tracking"), surface = s.contains("surface");
   o << "\nscenario " << s["scenario"].get<std::string>() << ", seed " << s["seed"] << ": "
-    << (tracking  ? "tracked the target for "
-        : surface ? "tracked the level surface for "
+    << (tracking                     ? "tracked the target for "
+        : surface                    ? "tracked the level surface for "
         : s["converged"].get<bool>() ? "converged after "
                                      : "did not converge after ")
     << s["steps"] << " steps (" << s["reason"].get<std::string>() << ")";
@@ -909,9 +981,10 @@ std::string format_summary(const json& s) {
                     a["final_position"][1].get<double>(), a["final_position"][2].get<double>());
       pos = buf;
     }
-    std::snprintf(buf, sizeof buf, "  %-5d %7d  %-12s %5d  %-26s %s\n", a["id"].get<int>(), a["pid"].get<int>(),
-                  a.value("mode", std::string("?")).c_str(), a.value("steps", 0), pos.c_str(),
-                  a["distance_to_source"].is_null() ? "-" : std::to_string(a["distance_to_source"].get<double>()).c_str());
+    std::snprintf(
+        buf, sizeof buf, "  %-5d %7d  %-12s %5d  %-26s %s\n", a["id"].get<int>(), a["pid"].get<int>(),
+        a.value("mode", std::string("?")).c_str(), a.value("steps", 0), pos.c_str(),
+        a["distance_to_source"].is_null() ? "-" : std::to_string(a["distance_to_source"].get<double>()).c_str());
     o << buf;
   }
   if (!never_started.empty())
@@ -922,19 +995,22 @@ std::string format_summary(const json& s) {
       << " started but sent no pose and wrote no report (" << id_ranges(silent) << ")\n";
   if (s.contains("processes")) {
     const auto& pr = s["processes"];
-    o << "  processes: " << pr.value("agent_processes", 0) << " agent processes, "
-      << pr.value("agents_per_process", 1) << (pr.value("agents_per_process", 1) > 1 ? " agents each (pack mode)\n" : " agent each\n");
+    o << "  processes: " << pr.value("agent_processes", 0) << " agent processes, " << pr.value("agents_per_process", 1)
+      << (pr.value("agents_per_process", 1) > 1 ? " agents each (pack mode)\n" : " agent each\n");
   }
   const auto& m = s["messages"];
-  o << "  messages: " << m["sent"] << " sent, " << m["received"] << " received, " << m["dropped"] << " dropped readings\n";
+  o << "  messages: " << m["sent"] << " sent, " << m["received"] << " received, " << m["dropped"]
+    << " dropped readings\n";
   const auto& st = s["startup"];
   if (!st["all_agents_ready_s"].is_null()) {
-    std::snprintf(buf, sizeof buf, "  startup: every agent saw every other after %.3f s; RSS per agent %.1f MB (median)\n",
-                  st["all_agents_ready_s"].get<double>(), st["rss_mb_per_agent_median"].is_null() ? 0.0 : st["rss_mb_per_agent_median"].get<double>());
+    std::snprintf(buf, sizeof buf,
+                  "  startup: every agent saw every other after %.3f s; RSS per agent %.1f MB (median)\n",
+                  st["all_agents_ready_s"].get<double>(),
+                  st["rss_mb_per_agent_median"].is_null() ? 0.0 : st["rss_mb_per_agent_median"].get<double>());
     o << buf;
   }
-  o << "  groups: " << s["groups"].size() << ", switches: " << s["switches"].size() << ", faults: " << s["faults"].size()
-    << ", invariant violations: " << s["invariant_violations"] << "\n";
+  o << "  groups: " << s["groups"].size() << ", switches: " << s["switches"].size()
+    << ", faults: " << s["faults"].size() << ", invariant violations: " << s["invariant_violations"] << "\n";
   for (const auto& v : s["violations"]) o << "    ! " << v.get<std::string>() << "\n";
   for (const auto& f : s["process_failures"]) o << "    ! " << f.get<std::string>() << "\n";
   if (s.contains("rejected") && s["rejected"].value("total", 0ULL) > 0) {

@@ -67,21 +67,32 @@ pid_t Supervisor::start(const ChildSpec& spec) {
     ::signal(SIGPIPE, SIG_DFL);
     if (!spec.stdout_path.empty()) {
       const int fd = ::open(spec.stdout_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      if (fd >= 0) { ::dup2(fd, STDOUT_FILENO); ::close(fd); }
+      if (fd >= 0) {
+        ::dup2(fd, STDOUT_FILENO);
+        ::close(fd);
+      }
     }
     if (!spec.stderr_path.empty()) {
       const int fd = ::open(spec.stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      if (fd >= 0) { ::dup2(fd, STDERR_FILENO); ::close(fd); }
+      if (fd >= 0) {
+        ::dup2(fd, STDERR_FILENO);
+        ::close(fd);
+      }
     }
     const int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) { ::dup2(devnull, STDIN_FILENO); ::close(devnull); }
+    if (devnull >= 0) {
+      ::dup2(devnull, STDIN_FILENO);
+      ::close(devnull);
+    }
     if (ns_fd >= 0 && ::setns(ns_fd, CLONE_NEWNET) != 0) {
       static const char msg[] = "cannot enter the child's network namespace (setns)\n";
       (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
       ::_exit(127);
     }
-    if (envp.empty()) ::execv(argv[0], argv.data());
-    else ::execve(argv[0], argv.data(), envp.data());
+    if (envp.empty())
+      ::execv(argv[0], argv.data());
+    else
+      ::execve(argv[0], argv.data(), envp.data());
     const std::string msg = "cannot start " + spec.argv[0] + ": " + std::strerror(errno) + "\n";
     (void)!::write(STDERR_FILENO, msg.data(), msg.size());
     ::_exit(127);
@@ -104,8 +115,11 @@ std::vector<ChildExit> Supervisor::poll() {
     e.name = c.spec.name;
     e.pid = c.pid;
     e.expected = c.stopping;
-    if (WIFSIGNALED(status)) { e.code = -1; e.signal = WTERMSIG(status); }
-    else e.code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) {
+      e.code = -1;
+      e.signal = WTERMSIG(status);
+    } else
+      e.code = WEXITSTATUS(status);
     out.push_back(e);
   }
   return out;
@@ -128,7 +142,11 @@ std::vector<ChildExit> Supervisor::wait_all(std::chrono::milliseconds timeout) {
 
 std::vector<ChildExit> Supervisor::stop_all(std::chrono::milliseconds grace) {
   for (auto& c : children_)
-    if (c.running) { c.stopping = true; ::kill(c.pid, SIGCONT); ::kill(c.pid, SIGTERM); }
+    if (c.running) {
+      c.stopping = true;
+      ::kill(c.pid, SIGCONT);
+      ::kill(c.pid, SIGTERM);
+    }
   auto out = wait_all(grace);
   if (running() > 0) {
     signal_all(SIGKILL);

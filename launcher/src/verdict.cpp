@@ -4,8 +4,7 @@ namespace swarm::launcher {
 using nlohmann::json;
 
 std::vector<std::string> recording_losses(const std::vector<ChildExit>& recorder_exits,
-                                          const std::function<bool(const ChildExit&)>& injected,
-                                          const json& recorded) {
+                                          const std::function<bool(const ChildExit&)>& injected, const json& recorded) {
   std::vector<std::string> lost;
   for (const auto& e : recorder_exits) {
     if (e.code == 0 && e.signal == 0) continue;

@@ -24,13 +24,21 @@ Verdict Referee::judge(msg::Step k, const std::vector<msg::Pose>& poses) const {
   std::size_t at = 0;
   for (const auto& p : poses) {
     const double d = distance_to_source(p.position);
-    if (d < v.min_distance) { v.min_distance = d; v.closest_agent = p.agent_id; }
+    if (d < v.min_distance) {
+      v.min_distance = d;
+      v.closest_agent = p.agent_id;
+    }
     v.best_true_value = std::min(v.best_true_value, field_.value(p.position));
     if (at_source(p.position)) ++at;
   }
   v.converged = !poses.empty() && (stop_.require_all ? at == poses.size() : at > 0);
-  if (v.converged) { v.stop = true; v.reason = "converged"; }
-  else if (k >= stop_.max_steps) { v.stop = true; v.reason = "max_steps"; }
+  if (v.converged) {
+    v.stop = true;
+    v.reason = "converged";
+  } else if (k >= stop_.max_steps) {
+    v.stop = true;
+    v.reason = "max_steps";
+  }
   return v;
 }
 

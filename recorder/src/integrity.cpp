@@ -108,21 +108,22 @@ Integrity inspect(sqlite3* db) {
   out.last_step = last.ok && !last.null ? last.i : -1;
   if (!ended.ok || ended.null) {
     out.finished = false;
-    out.problems.push_back("incomplete: the run has no end-of-run marker (the recorder or the launcher was killed, "
-                           "or the disk filled); the data ends at step " +
-                           (out.last_step >= 0 ? std::to_string(out.last_step) : std::string("0 (no poses)")));
+    out.problems.push_back(
+        "incomplete: the run has no end-of-run marker (the recorder or the launcher was killed, "
+        "or the disk filled); the data ends at step " +
+        (out.last_step >= 0 ? std::to_string(out.last_step) : std::string("0 (no poses)")));
   }
   for (const auto& c : kJsonColumns) {
     const std::string col = c.column;
-    const Answer bad = ask(db, "SELECT count(*) FROM " + std::string(c.table) + " WHERE " + col + " IS NOT NULL AND " + col +
-                                   " <> '' AND CASE WHEN json_valid(" + col + ") THEN json_type(" + col + ") <> '" +
-                                   c.type + "' ELSE 1 END");
+    const Answer bad = ask(db, "SELECT count(*) FROM " + std::string(c.table) + " WHERE " + col + " IS NOT NULL AND " +
+                                   col + " <> '' AND CASE WHEN json_valid(" + col + ") THEN json_type(" + col +
+                                   ") <> '" + c.type + "' ELSE 1 END");
     if (!bad.ok) {
       unreadable(std::string(c.table) + "." + col + " cannot be read (" + bad.error + ")");
     } else if (bad.i > 0) {
-      const Answer first = ask(db, "SELECT min(id) FROM " + std::string(c.table) + " WHERE " + col + " IS NOT NULL AND " +
-                                       col + " <> '' AND CASE WHEN json_valid(" + col + ") THEN json_type(" + col +
-                                       ") <> '" + c.type + "' ELSE 1 END");
+      const Answer first = ask(db, "SELECT min(id) FROM " + std::string(c.table) + " WHERE " + col +
+                                       " IS NOT NULL AND " + col + " <> '' AND CASE WHEN json_valid(" + col +
+                                       ") THEN json_type(" + col + ") <> '" + c.type + "' ELSE 1 END");
       const std::string what = std::to_string(bad.i) + " rows of " + c.table + "." + col + " do not parse as a JSON " +
                                c.type + " (first: id " + std::to_string(first.i) + "); ";
       if (c.fatal)

@@ -62,8 +62,8 @@ RunDatabase::RunDatabase(const std::string& path, Mode mode, Options opts) : pat
       exec("COMMIT");
     } else {
       sqlite3_stmt* s = nullptr;
-      const int prc =
-          sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'", -1, &s, nullptr);
+      const int prc = sqlite3_prepare_v2(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='runs'",
+                                         -1, &s, nullptr);
       const int src = prc == SQLITE_OK ? sqlite3_step(s) : prc;
       const bool ok = src == SQLITE_ROW && sqlite3_column_int(s, 0) == 1;
       sqlite3_finalize(s);
@@ -94,8 +94,7 @@ RunDatabase::RunDatabase(const std::string& path, Mode mode, Options opts) : pat
 RunDatabase::~RunDatabase() {
   try {
     flush();
-  } catch (...) {
-  }
+  } catch (...) {}
   for (auto& [sql, s] : stmts_) sqlite3_finalize(s);
   sqlite3_close(db_);
 }
@@ -184,10 +183,11 @@ void RunDatabase::flush() {
 void RunDatabase::write_agents() {
   for (auto& [key, span] : agents_) {
     if (!span.dirty) continue;
-    insert("INSERT INTO agents (agent_id, incarnation, first_step, last_step, first_wall_s, last_wall_s)"
-           " VALUES (?,?,?,?,?,?) ON CONFLICT (agent_id, incarnation) DO UPDATE SET"
-           " last_step = max(last_step, excluded.last_step), last_wall_s = excluded.last_wall_s",
-           key.first, key.second, span.first_step, span.last_step, span.first_wall_s, span.last_wall_s);
+    insert(
+        "INSERT INTO agents (agent_id, incarnation, first_step, last_step, first_wall_s, last_wall_s)"
+        " VALUES (?,?,?,?,?,?) ON CONFLICT (agent_id, incarnation) DO UPDATE SET"
+        " last_step = max(last_step, excluded.last_step), last_wall_s = excluded.last_wall_s",
+        key.first, key.second, span.first_step, span.last_step, span.first_wall_s, span.last_wall_s);
     span.dirty = false;
   }
 }
@@ -198,10 +198,11 @@ void RunDatabase::tick() {
 
 void RunDatabase::begin_run(const RunInfo& info) {
   before_row();
-  insert("INSERT INTO runs (scenario_name, scenario_text, seed, command_line, swarm_version, dds_version, sqlite_version,"
-         " started_wall_s) VALUES (?,?,?,?,?,?,?,?)",
-         info.scenario_name, info.scenario_text, info.seed, info.command_line, info.swarm_version, info.dds_version,
-         std::string(sqlite3_libversion()), info.started_wall_s);
+  insert(
+      "INSERT INTO runs (scenario_name, scenario_text, seed, command_line, swarm_version, dds_version, sqlite_version,"
+      " started_wall_s) VALUES (?,?,?,?,?,?,?,?)",
+      info.scenario_name, info.scenario_text, info.seed, info.command_line, info.swarm_version, info.dds_version,
+      std::string(sqlite3_libversion()), info.started_wall_s);
   run_id_ = sqlite3_last_insert_rowid(db_);
   after_row(nullptr, "");
   flush();  // the run row is there even if the recorder dies at once
@@ -217,10 +218,11 @@ void RunDatabase::end_run(double ended_wall_s, const std::string& reason) {
 void RunDatabase::add(const msg::Pose& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
-         " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-         m.agent_id, m.incarnation, m.step, m.time_s, m.position, m.velocity, m.heading, msg::to_string(m.mode),
-         m.group_id, w, recv);
+  insert(
+      "INSERT INTO poses (agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, writer,"
+      " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      m.agent_id, m.incarnation, m.step, m.time_s, m.position, m.velocity, m.heading, msg::to_string(m.mode),
+      m.group_id, w, recv);
   // `agents` is written at each commit from this summary (one upsert per agent per batch).
   auto [it, fresh] = agents_.try_emplace({m.agent_id, m.incarnation});
   AgentSpan& span = it->second;
@@ -237,48 +239,53 @@ void RunDatabase::add(const msg::Pose& m, double recv, const std::string& writer
 void RunDatabase::add(const msg::Reading& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
-         " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-         m.agent_id, m.incarnation, m.step, m.deliver_step, m.position, m.value, json_or_null(m.bearings),
-         m.taken_time_s, m.delivered_time_s, m.latency_ms, m.dropped, w, recv);
+  insert(
+      "INSERT INTO readings (agent_id, incarnation, step, deliver_step, x, y, z, value, bearings, taken_time_s,"
+      " delivered_time_s, latency_ms, dropped, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      m.agent_id, m.incarnation, m.step, m.deliver_step, m.position, m.value, json_or_null(m.bearings), m.taken_time_s,
+      m.delivered_time_s, m.latency_ms, m.dropped, w, recv);
   after_row("swarm/reading", w);
 }
 
 void RunDatabase::add(const msg::Measurement& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer,"
-         " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?)",
-         m.agent_id, m.step, m.position, m.value, m.noise_variance, m.group_id, json_or_null(m.bearings), w, recv);
+  insert(
+      "INSERT INTO measurements (agent_id, step, x, y, z, value, noise_variance, group_id, bearings, writer,"
+      " recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?)",
+      m.agent_id, m.step, m.position, m.value, m.noise_variance, m.group_id, json_or_null(m.bearings), w, recv);
   after_row("swarm/measurement", w);
 }
 
 void RunDatabase::add(const msg::Clock& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
-         " VALUES (?,?,?,?,?,?,?,?,?,?)",
-         m.world_id, m.step, m.time_s, m.dt, m.live_agents, m.lockstep, m.stop, m.reason, w, recv);
+  insert(
+      "INSERT INTO clock (world_id, step, time_s, dt, live_agents, lockstep, stop, reason, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?)",
+      m.world_id, m.step, m.time_s, m.dt, m.live_agents, m.lockstep, m.stop, m.reason, w, recv);
   after_row("swarm/clock", w);
 }
 
 void RunDatabase::add(const msg::GroupMessage& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
-         " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-         m.sender, m.seq, msg::to_string(m.kind), m.request_id, m.group_id, m.epoch, ids_json(m.recipients),
-         ids_json(m.members), m.n_min, m.step, m.time_s, m.reason, w, recv);
+  insert(
+      "INSERT INTO group_messages (sender, seq, kind, request_id, group_id, epoch, recipients, members, n_min, step,"
+      " time_s, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      m.sender, m.seq, msg::to_string(m.kind), m.request_id, m.group_id, m.epoch, ids_json(m.recipients),
+      ids_json(m.members), m.n_min, m.step, m.time_s, m.reason, w, recv);
   after_row("swarm/group/msg", w);
 }
 
 void RunDatabase::add(const msg::GroupState& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step,"
-         " dissolved, change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
-         m.group_id, m.epoch, ids_json(m.members), m.members.size(), m.estimator_id, m.n_min, m.formed_step, m.step,
-         m.dissolved, m.change, m.reason, w, recv);
+  insert(
+      "INSERT INTO group_states (group_id, epoch, members, n_members, estimator_id, n_min, formed_step, step,"
+      " dissolved, change, reason, writer, recv_wall_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      m.group_id, m.epoch, ids_json(m.members), m.members.size(), m.estimator_id, m.n_min, m.formed_step, m.step,
+      m.dissolved, m.change, m.reason, w, recv);
   after_row("swarm/group/state", w);
 }
 
@@ -299,29 +306,32 @@ void RunDatabase::add(const msg::GroupEstimate& m, double recv, const std::strin
   nlohmann::json targets = nlohmann::json::array();
   for (const auto& t : m.targets)
     targets.push_back({{"agent", t.agent_id}, {"position", {t.position.x(), t.position.y(), t.position.z()}}});
-  insert("INSERT INTO estimates (group_id, step, estimator_id, epoch, cx, cy, cz, value, gx, gy, gz, state, covariance,"
-         " covariance_trace, hessian, targets, snr, filter, writer, recv_wall_s)"
-         " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-         m.group_id, m.step, m.estimator_id, m.epoch, m.center, m.value, m.gradient, doubles_json(m.state),
-         doubles_json(m.covariance), trace, doubles_json(m.hessian), targets.dump(), m.snr, m.filter, w, recv);
+  insert(
+      "INSERT INTO estimates (group_id, step, estimator_id, epoch, cx, cy, cz, value, gx, gy, gz, state, covariance,"
+      " covariance_trace, hessian, targets, snr, filter, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+      m.group_id, m.step, m.estimator_id, m.epoch, m.center, m.value, m.gradient, doubles_json(m.state),
+      doubles_json(m.covariance), trace, doubles_json(m.hessian), targets.dump(), m.snr, m.filter, w, recv);
   after_row("swarm/group/estimate", w);
 }
 
 void RunDatabase::add(const msg::SwitchRequest& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
-         " VALUES (?,?,?,?,?,?,?,?,?,?,?)",
-         m.agent_id, m.step, msg::to_string(m.from), msg::to_string(m.to), m.n_min, m.position, m.reason, w, recv);
+  insert(
+      "INSERT INTO switches (agent_id, step, from_mode, to_mode, n_min, x, y, z, reason, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?)",
+      m.agent_id, m.step, msg::to_string(m.from), msg::to_string(m.to), m.n_min, m.position, m.reason, w, recv);
   after_row("swarm/switch", w);
 }
 
 void RunDatabase::add(const msg::Event& m, double recv, const std::string& writer) {
   before_row();
   const std::string w = writer.empty() ? writer_of(m) : writer;
-  insert("INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
-         " VALUES (?,?,?,?,?,?,?,?,?,?)",
-         m.source_id, m.seq, m.step, m.time_s, m.component, m.kind, m.severity, m.detail, w, recv);
+  insert(
+      "INSERT INTO events (source_id, seq, step, time_s, component, kind, severity, detail, writer, recv_wall_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?)",
+      m.source_id, m.seq, m.step, m.time_s, m.component, m.kind, m.severity, m.detail, w, recv);
   if (m.kind.rfind("fault", 0) == 0) {
     const std::int64_t event_id = sqlite3_last_insert_rowid(db_);
     // detail {"fault": KIND, "target": NAME, ...} (docs/RECORDING.md, "Faults").
@@ -348,9 +358,10 @@ void RunDatabase::add(const msg::TargetState& m, double recv, const std::string&
 void RunDatabase::add(const msg::PublisherReport& m, double recv) {
   before_row();
   for (const auto& c : m.counts)
-    insert("INSERT INTO publisher_reports (process, pid, topic, written, received, dropped, recv_wall_s)"
-           " VALUES (?,?,?,?,?,?,?)",
-           m.process, m.pid, c.topic, c.written, c.received, c.dropped, recv);
+    insert(
+        "INSERT INTO publisher_reports (process, pid, topic, written, received, dropped, recv_wall_s)"
+        " VALUES (?,?,?,?,?,?,?)",
+        m.process, m.pid, c.topic, c.written, c.received, c.dropped, recv);
   after_row("swarm/report", m.process);
 }
 
@@ -365,11 +376,16 @@ void RunDatabase::add_planned_fault(msg::Step step, const std::string& kind, con
 std::vector<Completeness> RunDatabase::check_completeness(const ReportedCounts& extra) {
   flush();
   // What was stored, per (topic, writer).
-  static const std::pair<const char*, const char*> tables[] = {
-      {"swarm/pose", "poses"},           {"swarm/reading", "readings"},      {"swarm/measurement", "measurements"},
-      {"swarm/clock", "clock"},          {"swarm/group/msg", "group_messages"}, {"swarm/group/state", "group_states"},
-      {"swarm/group/estimate", "estimates"}, {"swarm/switch", "switches"},  {"swarm/event", "events"},
-      {"swarm/target", "targets"}};
+  static const std::pair<const char*, const char*> tables[] = {{"swarm/pose", "poses"},
+                                                               {"swarm/reading", "readings"},
+                                                               {"swarm/measurement", "measurements"},
+                                                               {"swarm/clock", "clock"},
+                                                               {"swarm/group/msg", "group_messages"},
+                                                               {"swarm/group/state", "group_states"},
+                                                               {"swarm/group/estimate", "estimates"},
+                                                               {"swarm/switch", "switches"},
+                                                               {"swarm/event", "events"},
+                                                               {"swarm/target", "targets"}};
   std::map<std::pair<std::string, std::string>, Completeness> rows;
   std::set<std::string> known_topics;
   for (const auto& [topic, table] : tables) {
@@ -429,7 +445,8 @@ std::vector<Completeness> RunDatabase::check_completeness(const ReportedCounts& 
   if (!read_only_) {
     exec("BEGIN");
     exec("DELETE FROM completeness");
-    auto* s = prepare("INSERT INTO completeness (topic, process, published, recorded, missing, status) VALUES (?,?,?,?,?,?)");
+    auto* s =
+        prepare("INSERT INTO completeness (topic, process, published, recorded, missing, status) VALUES (?,?,?,?,?,?)");
     for (const auto& c : out) {
       bind_text(s, 1, c.topic);
       bind_text(s, 2, c.process);

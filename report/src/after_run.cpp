@@ -11,8 +11,12 @@ namespace swarm::report {
 nlohmann::json after_run(const std::string& run_dir, const ReportOptions& opts) {
   namespace fs = std::filesystem;
   using json = nlohmann::json;
-  json out = {{"recording", {{"database", nullptr}, {"recorded_everything", nullptr}, {"missing", json::array()},
-                             {"unverified", json::array()}, {"integrity", nullptr}}},
+  json out = {{"recording",
+               {{"database", nullptr},
+                {"recorded_everything", nullptr},
+                {"missing", json::array()},
+                {"unverified", json::array()},
+                {"integrity", nullptr}}},
               {"invariant_violations", nullptr},
               {"violations", json::array()},
               {"report_dir", nullptr},

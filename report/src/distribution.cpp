@@ -1,6 +1,6 @@
 // Histograms of a sweep's figures (report/distribution.hpp).
-#include "swarm/core/quantile.hpp"
 #include "swarm/report/distribution.hpp"
+#include "swarm/core/quantile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -61,63 +61,68 @@ std::vector<std::string> distribution_picture(const Distribution& d, const std::
   xr.pad(0.03);
   std::vector<std::string> files;
   const std::string base = (std::filesystem::path(out_dir) / d.name).string();
-  render(base, width, height, false, [&](cairo_t* cr, int w, int h) {
-    const Box area{kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom};
-    const std::string n = std::to_string(v.size()) + (d.of ? " of " + std::to_string(d.of) : std::string());
-    Legend items{{kBars, n + " " + d.counted, Glyph::Band}};
-    if (!v.empty()) items.push_back({kMedian, "median " + number(median(v)), Glyph::Dashed});
-    if (d.thesis)
-      items.push_back({kThesis, "thesis: " + d.thesis->label + " (passes " + number(d.thesis->lo) + "-" +
-                                    number(d.thesis->hi) + ")", Glyph::Band});
-    Shapes data;
-    const double bw = (hi - lo) / static_cast<double>(nbins);
-    for (std::size_t i = 0; i < nbins; ++i) {
-      const double x0 = lo + bw * static_cast<double>(i);
-      data.line({x0, x0, x0 + bw, x0 + bw}, {0.0, static_cast<double>(counts[i]), static_cast<double>(counts[i]), 0.0});
-      for (int k = 1; k <= 4; ++k)  // the bar's inside too, so that the legend keeps off it
-        data.point(x0 + 0.5 * bw, 0.25 * k * static_cast<double>(counts[i]));
-    }
-    // At least 0..5 so that the count axis's ticks are whole numbers.
-    const double ytop = std::max(5.0, 1.15 * static_cast<double>(top));
-    const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) {
-      return Axes(a.x, a.y, a.w, a.h, xr.lo, xr.hi, 0.0, ytop);
-    });
-    const Axes& ax = pl.axes;
-    ax.grid(cr);
-    cairo_save(cr);
-    ax.clip(cr);
-    if (d.thesis) {
-      set_color(cr, kThesis, 0.25);
-      cairo_rectangle(cr, ax.X(d.thesis->lo), ax.py(), ax.X(d.thesis->hi) - ax.X(d.thesis->lo), ax.ph());
-      cairo_fill(cr);
-    }
-    for (std::size_t i = 0; i < nbins; ++i) {
-      if (!counts[i]) continue;
-      const double x0 = lo + bw * static_cast<double>(i);
-      const double px0 = ax.X(x0), px1 = ax.X(x0 + bw), py = ax.Y(static_cast<double>(counts[i]));
-      set_color(cr, kBars, 0.85);
-      cairo_rectangle(cr, px0 + 0.5, py, std::max(1.0, px1 - px0 - 1.0), ax.Y(0.0) - py);
-      cairo_fill(cr);
-    }
-    if (!v.empty()) {
-      const double m = median(v);
-      set_color(cr, kMedian);
-      cairo_set_line_width(cr, 1.5);
-      const double dash[] = {6.0, 4.0};
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_move_to(cr, ax.X(m), ax.py());
-      cairo_line_to(cr, ax.X(m), ax.py() + ax.ph());
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-    }
-    cairo_restore(cr);
-    if (v.empty()) {
-      set_color(cr, kMedian);
-      text(cr, ax.px() + ax.pw() / 2, ax.py() + ax.ph() / 2, "no episode gave a value", 14, 0.5);
-    }
-    ax.frame(cr, d.title, d.xlabel, "count");
-    legend(cr, pl, items);
-  }, files, pdf, layouts);
+  render(
+      base, width, height, false,
+      [&](cairo_t* cr, int w, int h) {
+        const Box area{kLeft, kTop, w - kLeft - kRight, h - kTop - kBottom};
+        const std::string n = std::to_string(v.size()) + (d.of ? " of " + std::to_string(d.of) : std::string());
+        Legend items{{kBars, n + " " + d.counted, Glyph::Band}};
+        if (!v.empty()) items.push_back({kMedian, "median " + number(median(v)), Glyph::Dashed});
+        if (d.thesis)
+          items.push_back(
+              {kThesis,
+               "thesis: " + d.thesis->label + " (passes " + number(d.thesis->lo) + "-" + number(d.thesis->hi) + ")",
+               Glyph::Band});
+        Shapes data;
+        const double bw = (hi - lo) / static_cast<double>(nbins);
+        for (std::size_t i = 0; i < nbins; ++i) {
+          const double x0 = lo + bw * static_cast<double>(i);
+          data.line({x0, x0, x0 + bw, x0 + bw},
+                    {0.0, static_cast<double>(counts[i]), static_cast<double>(counts[i]), 0.0});
+          for (int k = 1; k <= 4; ++k)  // the bar's inside too, so that the legend keeps off it
+            data.point(x0 + 0.5 * bw, 0.25 * k * static_cast<double>(counts[i]));
+        }
+        // At least 0..5 so that the count axis's ticks are whole numbers.
+        const double ytop = std::max(5.0, 1.15 * static_cast<double>(top));
+        const Placement pl = place_legend(
+            cr, area, items, data, [&](const Box& a) { return Axes(a.x, a.y, a.w, a.h, xr.lo, xr.hi, 0.0, ytop); });
+        const Axes& ax = pl.axes;
+        ax.grid(cr);
+        cairo_save(cr);
+        ax.clip(cr);
+        if (d.thesis) {
+          set_color(cr, kThesis, 0.25);
+          cairo_rectangle(cr, ax.X(d.thesis->lo), ax.py(), ax.X(d.thesis->hi) - ax.X(d.thesis->lo), ax.ph());
+          cairo_fill(cr);
+        }
+        for (std::size_t i = 0; i < nbins; ++i) {
+          if (!counts[i]) continue;
+          const double x0 = lo + bw * static_cast<double>(i);
+          const double px0 = ax.X(x0), px1 = ax.X(x0 + bw), py = ax.Y(static_cast<double>(counts[i]));
+          set_color(cr, kBars, 0.85);
+          cairo_rectangle(cr, px0 + 0.5, py, std::max(1.0, px1 - px0 - 1.0), ax.Y(0.0) - py);
+          cairo_fill(cr);
+        }
+        if (!v.empty()) {
+          const double m = median(v);
+          set_color(cr, kMedian);
+          cairo_set_line_width(cr, 1.5);
+          const double dash[] = {6.0, 4.0};
+          cairo_set_dash(cr, dash, 2, 0);
+          cairo_move_to(cr, ax.X(m), ax.py());
+          cairo_line_to(cr, ax.X(m), ax.py() + ax.ph());
+          cairo_stroke(cr);
+          cairo_set_dash(cr, nullptr, 0, 0);
+        }
+        cairo_restore(cr);
+        if (v.empty()) {
+          set_color(cr, kMedian);
+          text(cr, ax.px() + ax.pw() / 2, ax.py() + ax.ph() / 2, "no episode gave a value", 14, 0.5);
+        }
+        ax.frame(cr, d.title, d.xlabel, "count");
+        legend(cr, pl, items);
+      },
+      files, pdf, layouts);
   return files;
 }
 

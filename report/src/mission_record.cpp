@@ -24,7 +24,8 @@ MissionRecord mission_record(const sim::EpisodeResult& r) {
   for (const auto& e : r.events)
     if (e.kind == "groups_merged") {
       const auto d = nlohmann::json::parse(e.detail, nullptr, false);
-      if (d.is_object() && d.contains("step") && d["step"].is_number_unsigned()) rec.merge_steps.push_back(d["step"].get<msg::Step>());
+      if (d.is_object() && d.contains("step") && d["step"].is_number_unsigned())
+        rec.merge_steps.push_back(d["step"].get<msg::Step>());
     }
   return rec;
 }
@@ -41,7 +42,8 @@ std::optional<tracking::TrackEpisode> tracking_episode(const MissionRecord& r, c
   if (targets.empty()) return std::nullopt;
   std::map<msg::AgentId, std::map<msg::Step, Vec2>> poses;  // agent -> step -> position (last life)
   for (const auto& p : r.poses) poses[p.agent_id][p.step] = p.position.head<2>();
-  std::map<msg::Step, std::map<msg::GroupId, tracking::GroupState>> groups;  // step -> group -> state (the last published)
+  std::map<msg::Step, std::map<msg::GroupId, tracking::GroupState>>
+      groups;  // step -> group -> state (the last published)
   for (const auto& est : r.estimates) {
     if (est.filter != "ekf" || est.state.size() != 4 || est.covariance.size() != 16) continue;
     tracking::GroupState g;
@@ -72,7 +74,8 @@ std::optional<tracking::TrackEpisode> tracking_episode(const MissionRecord& r, c
     bool complete = true;
     for (auto& [id, g] : gs) {
       g.target = spec && !g.members.empty() ? spec->target_of_agent(g.members.front()) : 0;
-      if (static_cast<std::size_t>(g.target) >= st.targets.size() || !st.targets[static_cast<std::size_t>(g.target)].allFinite()) {
+      if (static_cast<std::size_t>(g.target) >= st.targets.size() ||
+          !st.targets[static_cast<std::size_t>(g.target)].allFinite()) {
         complete = false;  // its target's state of this step is not in the record
         break;
       }
@@ -86,7 +89,8 @@ std::optional<tracking::TrackEpisode> tracking_episode(const MissionRecord& r, c
     const auto first = std::find_if(st.groups.begin(), st.groups.end(), [](const auto& g) { return g.target == 0; });
     const tracking::GroupState& g0 = first != st.groups.end() ? *first : st.groups.front();
     e.distance.push_back(g0.distance);
-    e.position_error.push_back((g0.estimate.head<2>() - st.targets[static_cast<std::size_t>(g0.target)].head<2>()).norm());
+    e.position_error.push_back(
+        (g0.estimate.head<2>() - st.targets[static_cast<std::size_t>(g0.target)].head<2>()).norm());
     e.speed_estimate.push_back(g0.estimate.tail<2>().norm());
     e.steps.push_back(std::move(st));
   }

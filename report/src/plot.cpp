@@ -21,7 +21,8 @@ Rgb palette(std::size_t i) {
 }
 
 Rgb colormap(double t) {
-  static const Rgb stops[] = {{0.27, 0.00, 0.33}, {0.23, 0.32, 0.55}, {0.13, 0.57, 0.55}, {0.37, 0.79, 0.38}, {0.99, 0.91, 0.14}};
+  static const Rgb stops[] = {
+      {0.27, 0.00, 0.33}, {0.23, 0.32, 0.55}, {0.13, 0.57, 0.55}, {0.37, 0.79, 0.38}, {0.99, 0.91, 0.14}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
   const int i = std::min(3, static_cast<int>(t));
   const double f = t - i;
@@ -112,7 +113,8 @@ std::vector<double> ticks(double a, double b, int n) {
       step = m * mag;
       break;
     }
-  for (double t = std::ceil(a / step) * step; t <= b + step * 1e-9; t += step) out.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  for (double t = std::ceil(a / step) * step; t <= b + step * 1e-9; t += step)
+    out.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
   return out;
 }
 
@@ -156,7 +158,8 @@ void Axes::frame(cairo_t* cr, const std::string& title, const std::string& xlabe
     // Break at the space nearest the middle.
     std::size_t best = std::string::npos;
     for (std::size_t i = title.find(' '); i != std::string::npos; i = title.find(' ', i + 1))
-      if (best == std::string::npos || std::abs(static_cast<double>(i) - title.size() / 2.0) < std::abs(static_cast<double>(best) - title.size() / 2.0))
+      if (best == std::string::npos || std::abs(static_cast<double>(i) - title.size() / 2.0) <
+                                           std::abs(static_cast<double>(best) - title.size() / 2.0))
         best = i;
     if (best != std::string::npos) lines = {title.substr(0, best), title.substr(best + 1)};
     size = 12;
@@ -244,7 +247,9 @@ void marker_star(cairo_t* cr, double x, double y, double r) {
   cairo_close_path(cr);
 }
 
-void marker_square(cairo_t* cr, double x, double y, double r) { cairo_rectangle(cr, x - 0.8 * r, y - 0.8 * r, 1.6 * r, 1.6 * r); }
+void marker_square(cairo_t* cr, double x, double y, double r) {
+  cairo_rectangle(cr, x - 0.8 * r, y - 0.8 * r, 1.6 * r, 1.6 * r);
+}
 
 void marker_diamond(cairo_t* cr, double x, double y, double r) {
   cairo_move_to(cr, x, y - r);
@@ -266,7 +271,8 @@ void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head)
   cairo_fill(cr);
 }
 
-void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks, const std::function<double(std::int64_t)>& x_of) {
+void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks,
+                 const std::function<double(std::int64_t)>& x_of) {
   cairo_save(cr);
   ax.clip(cr);
   const double dash[] = {5.0, 4.0};
@@ -356,7 +362,8 @@ Box inside_candidate(const Axes& ax, double lw, double lh, const Shapes& data, b
   Box best{r, t, lw, lh};
   free = false;
   if (lw + 2 * m >= w || lh + 2 * m >= h) return best;
-  const Box cands[] = {{r, t, lw, lh}, {l, t, lw, lh}, {r, b, lw, lh}, {l, b, lw, lh}, {cx, t, lw, lh}, {cx, b, lw, lh}, {r, cy, lw, lh}, {l, cy, lw, lh}};
+  const Box cands[] = {{r, t, lw, lh},  {l, t, lw, lh},  {r, b, lw, lh},  {l, b, lw, lh},
+                       {cx, t, lw, lh}, {cx, b, lw, lh}, {r, cy, lw, lh}, {l, cy, lw, lh}};
   // First a place well clear of the data (30 px), then any place it does not cover.
   for (const Box& c : cands)
     if (covered(ax, c, data, 30) == 0) {
@@ -393,7 +400,8 @@ Placement place_legend(cairo_t* cr, const Box& area, const Legend& items, const 
   // Outside, below the x axis's label, in as many columns as the picture's width holds.
   const double left = g_canvas_w > 0 ? 10 : area.x, room = g_canvas_w > 0 ? g_canvas_w - 20 : area.w;
   const int cols = std::max(1, static_cast<int>((room + 10) / (lw + 10)));
-  const std::size_t nrows = (std::min(items.size(), kLegendRows) + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols);
+  const std::size_t nrows =
+      (std::min(items.size(), kLegendRows) + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols);
   const double bh = kRow * static_cast<double>(nrows) + 8;
   if (area.h - bh - 46 >= 0.4 * area.h) {
     const Box a2{area.x, area.y, area.w, area.h - bh - 46};
@@ -448,7 +456,9 @@ void legend(cairo_t* cr, const Placement& p, const Legend& items) {
       case Glyph::Triangle: marker_triangle(cr, gx, gy + 1, 7), cairo_stroke(cr); break;
       case Glyph::Square: marker_square(cr, gx, gy, 5), cairo_fill(cr); break;
       case Glyph::Diamond: marker_diamond(cr, gx, gy, 6), cairo_fill(cr); break;
-      case Glyph::Band: set_color(cr, it.colour, 0.25), cairo_rectangle(cr, x + 8, gy - 6, 22, 12), cairo_fill(cr); break;
+      case Glyph::Band:
+        set_color(cr, it.colour, 0.25), cairo_rectangle(cr, x + 8, gy - 6, 22, 12), cairo_fill(cr);
+        break;
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
     text(cr, x + 36, yy, i + 1 == shown && shown < items.size() ? "..." : it.label, 11);
@@ -479,7 +489,8 @@ void colour_bar(cairo_t* cr, const Box& bar, double lo, double hi, const std::fu
   std::vector<double> tv{lo};
   const double span = hi - lo;
   if (span > 0)
-    for (int d = static_cast<int>(std::floor(std::log10(span))) - 3; d <= static_cast<int>(std::ceil(std::log10(span))); ++d)
+    for (int d = static_cast<int>(std::floor(std::log10(span))) - 3; d <= static_cast<int>(std::ceil(std::log10(span)));
+         ++d)
       for (double m : {1.0, 2.0, 5.0}) {
         const double v = lo + m * std::pow(10.0, d);
         if (v > lo && v <= hi) tv.push_back(v);
@@ -609,7 +620,8 @@ std::size_t contour(cairo_t* cr, const Axes& ax, const std::vector<double>& g, i
         ++drawn;
       }
     double len = 0;
-    for (std::size_t i = 1; i < l.size(); ++i) len += std::hypot(l[i].first - l[i - 1].first, l[i].second - l[i - 1].second);
+    for (std::size_t i = 1; i < l.size(); ++i)
+      len += std::hypot(l[i].first - l[i - 1].first, l[i].second - l[i - 1].second);
     if (len > longest_len) longest_len = len, longest = li;
   }
   cairo_stroke(cr);
@@ -639,7 +651,8 @@ void raster(cairo_t* cr, const Axes& ax, const std::vector<Rgb>& cells, int nx, 
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const Rgb& c = cells[static_cast<std::size_t>(j) * nx + i];
-      *reinterpret_cast<std::uint32_t*>(d + (ny - 1 - j) * stride + 4 * i) = (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
+      *reinterpret_cast<std::uint32_t*>(d + (ny - 1 - j) * stride + 4 * i) =
+          (byte(c.r) << 16) | (byte(c.g) << 8) | byte(c.b);
     }
   cairo_surface_mark_dirty(img);
   cairo_save(cr);

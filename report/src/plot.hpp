@@ -86,7 +86,8 @@ void arrow(cairo_t* cr, double x0, double y0, double x1, double y1, double head 
 // labelled at the bottom of the plot.
 struct StepMark;
 inline constexpr Rgb kFaultColour{0.45, 0.3, 0.0};
-void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks, const std::function<double(std::int64_t)>& x_of);
+void fault_marks(cairo_t* cr, const Axes& ax, const std::vector<StepMark>& marks,
+                 const std::function<double(std::int64_t)>& x_of);
 
 // A legend line: a coloured glyph and its label.
 enum class Glyph { Line, Dashed, Dot, Circle, Star, Triangle, Square, Diamond, Band };

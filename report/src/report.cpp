@@ -15,13 +15,13 @@
 
 #include "plot.hpp"
 #include "run_data.hpp"
-#include "swarm/report/mission.hpp"
 #include "surface_run.hpp"
-#include "tracking_run.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/recorder/integrity.hpp"
 #include "swarm/recorder/run_database.hpp"
+#include "swarm/report/mission.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "tracking_run.hpp"
 
 namespace swarm::report {
 namespace fs = std::filesystem;
@@ -81,7 +81,8 @@ std::pair<std::vector<CoopPoint>, std::vector<CoopPoint>> coop_points(const RunD
     if (es.empty()) continue;
     start.push_back({es.front().cx, es.front().cy, es.front().step});
     const auto it = r.group_info.find(g);
-    if (it != r.group_info.end() && it->second.dissolved_step >= 0) back.push_back({es.back().cx, es.back().cy, es.back().step});
+    if (it != r.group_info.end() && it->second.dissolved_step >= 0)
+      back.push_back({es.back().cx, es.back().cy, es.back().step});
   }
   return {start, back};
 }
@@ -109,9 +110,11 @@ std::map<std::int64_t, Rgb> group_colours(const RunData& r) {
 
 // An agent's path cut where its group changes: (group, points), in step order; a segment takes
 // the group of the step it ends at.
-std::vector<std::pair<std::int64_t, std::vector<std::pair<double, double>>>> group_runs(const std::vector<PosePoint>& ps) {
+std::vector<std::pair<std::int64_t, std::vector<std::pair<double, double>>>> group_runs(
+    const std::vector<PosePoint>& ps) {
   std::vector<PosePoint> by_step(ps.begin(), ps.end());
-  std::stable_sort(by_step.begin(), by_step.end(), [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
+  std::stable_sort(by_step.begin(), by_step.end(),
+                   [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
   std::vector<std::pair<std::int64_t, std::vector<std::pair<double, double>>>> out;
   for (std::size_t i = 0; i < by_step.size(); ++i) {
     const auto& p = by_step[i];
@@ -176,7 +179,8 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
     std::size_t n = 0;
     for (const auto g : drawn)
       if (n++ < kMaxGroupItems) items.push_back({gc.at(g), r.group_name(g)});
-    if (drawn.size() > kMaxGroupItems) items.push_back({{0.3, 0.3, 0.3}, "+" + std::to_string(drawn.size() - kMaxGroupItems) + " more groups"});
+    if (drawn.size() > kMaxGroupItems)
+      items.push_back({{0.3, 0.3, 0.3}, "+" + std::to_string(drawn.size() - kMaxGroupItems) + " more groups"});
     items.push_back({kIndividual, "individual exploration"});
   } else {
     for (const auto& [a, ps] : r.poses) items.push_back({palette(ci++), "agent " + std::to_string(a)});
@@ -198,7 +202,7 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
   }
   const Placement pl = place_legend(cr, area, items, data, [&](const Box& a) { return equal_axes(a, b); });
   const Axes& ax = pl.axes;
-  if (!map) ax.grid(cr);  // with a map, over the map
+  if (!map) ax.grid(cr);                                        // with a map, over the map
   if (map) bar = {area.x + area.w + 24, ax.py(), 16, ax.ph()};  // beside the plot, as tall as it
   cairo_save(cr);
   ax.clip(cr);
@@ -241,7 +245,9 @@ void draw_trajectories(cairo_t* cr, int w, int h, const RunData& r, const field:
     for (auto& [x, y] : pts) mx += x, my += y;
     mx /= static_cast<double>(pts.size());
     my /= static_cast<double>(pts.size());
-    std::sort(pts.begin(), pts.end(), [&](auto& p, auto& q) { return std::atan2(p.second - my, p.first - mx) < std::atan2(q.second - my, q.first - mx); });
+    std::sort(pts.begin(), pts.end(), [&](auto& p, auto& q) {
+      return std::atan2(p.second - my, p.first - mx) < std::atan2(q.second - my, q.first - mx);
+    });
     cairo_move_to(cr, ax.X(pts[0].first), ax.Y(pts[0].second));
     for (std::size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr, ax.X(pts[i].first), ax.Y(pts[i].second));
     cairo_close_path(cr);
@@ -380,8 +386,10 @@ void draw_readings(cairo_t* cr, int w, int h, const RunData& r) {
   if (many) items.push_back({{0.5, 0.5, 0.5}, "faint: readings; bold: 9-step mean", Glyph::Band});
   event_items(r, items);
   const auto make = [&](const Box& a) {
-    if (log_y) return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo_pos / 1.5, hi * 1.5, true);
-    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo - 0.03 * (hi - lo), hi + 0.03 * (hi - lo));
+    if (log_y)
+      return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo_pos / 1.5, hi * 1.5, true);
+    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo - 0.03 * (hi - lo),
+                hi + 0.03 * (hi - lo));
   };
   const Placement pl = place_legend(cr, plot_area(w, h), items, data, make);
   const Axes& ax = pl.axes;
@@ -469,8 +477,10 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
   // The data's own range (an SNR in dB may be negative; its axis does not start at a false 0).
   const double pad = 0.06 * std::max(hi - lo, 1e-9);
   const auto make = [&](const Box& a) {
-    if (log_y) return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo / 1.5, hi * 1.5, true);
-    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), trace ? std::min(0.0, lo) : lo - pad, hi + pad);
+    if (log_y)
+      return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1), lo / 1.5, hi * 1.5, true);
+    return Axes(a.x, a.y, a.w, a.h, static_cast<double>(s0), static_cast<double>(s1),
+                trace ? std::min(0.0, lo) : lo - pad, hi + pad);
   };
   const Placement pl = place_legend(cr, plot_area(w, h), items, data, make);
   const Axes& ax = pl.axes;
@@ -493,7 +503,8 @@ void draw_group_series(cairo_t* cr, int w, int h, const RunData& r, bool trace, 
       cairo_set_dash(cr, dash, 2, 0);
       cairo_set_line_width(cr, 1.5);
       // From the reference step on: the back-switch is checked only after it.
-      polyline(cr, ax, {static_cast<double>(es.front().step + sp->r_c), static_cast<double>(s1)}, {t->second, t->second});
+      polyline(cr, ax, {static_cast<double>(es.front().step + sp->r_c), static_cast<double>(s1)},
+               {t->second, t->second});
       cairo_set_dash(cr, nullptr, 0, 0);
     }
   }
@@ -514,7 +525,8 @@ std::vector<Membership> memberships(const RunData& r) {
   std::vector<Membership> out;
   for (const auto& [agent, ps] : r.poses) {
     std::vector<PosePoint> by_step(ps.begin(), ps.end());
-    std::stable_sort(by_step.begin(), by_step.end(), [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
+    std::stable_sort(by_step.begin(), by_step.end(),
+                     [](const PosePoint& a, const PosePoint& b) { return a.step < b.step; });
     std::optional<Membership> open;
     for (const auto& p : by_step) {
       if (open && p.group == open->group) {
@@ -545,7 +557,8 @@ std::string change_label(const GroupChange& c, std::size_t max_chars) {
 void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
   const std::vector<Membership> ms = memberships(r);
   const std::map<std::int64_t, Rgb> colour = group_colours(r);
-  std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0, a0 = std::numeric_limits<std::int64_t>::max(), a1 = 0;
+  std::int64_t s0 = std::numeric_limits<std::int64_t>::max(), s1 = 0, a0 = std::numeric_limits<std::int64_t>::max(),
+               a1 = 0;
   for (const auto& [agent, ps] : r.poses) {
     a0 = std::min(a0, agent), a1 = std::max(a1, agent);
     for (const auto& p : ps) s0 = std::min(s0, p.step), s1 = std::max(s1, p.step);
@@ -562,8 +575,8 @@ void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
       items.push_back({c, r.group_name(g)});
   event_items(r, items);
   const Placement pl = place_legend(cr, plot_area(w, h), items, data, [&](const Box& b) {
-    return Axes(b.x, b.y, b.w, b.h, static_cast<double>(s0) - 0.5, static_cast<double>(s1) + 0.5, static_cast<double>(a0) - 0.6,
-                static_cast<double>(a1) + 0.6);
+    return Axes(b.x, b.y, b.w, b.h, static_cast<double>(s0) - 0.5, static_cast<double>(s1) + 0.5,
+                static_cast<double>(a0) - 0.6, static_cast<double>(a1) + 0.6);
   });
   const Axes& ax = pl.axes;
   ax.grid(cr);
@@ -595,7 +608,8 @@ void draw_group_timeline(cairo_t* cr, int w, int h, const RunData& r) {
     cairo_text_extents_t e;
     cairo_text_extents(cr, label.c_str(), &e);
     const double agent = static_cast<double>(row->second);
-    double x = c.formed ? ax.X(static_cast<double>(c.step) - 0.5) : ax.X(static_cast<double>(c.step) + 0.5) - e.x_advance;
+    double x =
+        c.formed ? ax.X(static_cast<double>(c.step) - 0.5) : ax.X(static_cast<double>(c.step) + 0.5) - e.x_advance;
     x = std::clamp(x, left + 2, std::max(left + 2, right - 2 - e.x_advance));
     const double y = c.formed ? ax.Y(agent + 0.32) - 1 : ax.Y(agent - 0.32) + size;
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
@@ -674,7 +688,8 @@ json summarise(const RunData& r, const field::Field* f) {
   json agents = json::array();
   for (const auto& [a, ps] : r.poses) {
     double path = 0;
-    for (std::size_t i = 1; i < ps.size(); ++i) path += std::hypot(ps[i].x - ps[i - 1].x, ps[i].y - ps[i - 1].y, ps[i].z - ps[i - 1].z);
+    for (std::size_t i = 1; i < ps.size(); ++i)
+      path += std::hypot(ps[i].x - ps[i - 1].x, ps[i].y - ps[i - 1].y, ps[i].z - ps[i - 1].z);
     json j = {{"agent", a}, {"poses", ps.size()}, {"path_length", path}};
     if (!ps.empty()) {
       const auto& p = ps.back();
@@ -710,7 +725,11 @@ json summarise(const RunData& r, const field::Field* f) {
   }
   json timeline = json::array();
   for (const auto& m : memberships(r))
-    timeline.push_back({{"agent", m.agent}, {"group", m.group}, {"name", r.group_name(m.group)}, {"from_step", m.from}, {"to_step", m.to}});
+    timeline.push_back({{"agent", m.agent},
+                        {"group", m.group},
+                        {"name", r.group_name(m.group)},
+                        {"from_step", m.from},
+                        {"to_step", m.to}});
   // Why each group formed and dissolved (the groups' announcements), as groups.png labels them.
   json changes = json::array();
   for (const auto& c : r.group_changes)
@@ -719,24 +738,24 @@ json summarise(const RunData& r, const field::Field* f) {
                        {"step", c.step},
                        {"change", c.formed ? c.change : std::string("dissolved")},
                        {"reason", c.reason}});
-  return {{"group_timeline", timeline},
-          {"group_changes", changes},
-          {"scenario", r.scenario_name},
-          {"seed", r.seed},
-          {"command_line", r.command_line},
-          {"versions", {{"swarm", r.swarm_version}, {"dds", r.dds_version}}},
-          {"steps", r.max_step},
-          {"duration_s", r.ended_wall_s > r.started_wall_s ? json(r.ended_wall_s - r.started_wall_s) : json(nullptr)},
-          {"agents", agents},
-          {"switches", switches},
-          {"groups", r.groups},
-          {"estimates", groups},
-          {"events", r.events},
-          {"faults", r.faults},
-          {"dropped_readings", r.dropped_readings},
-          {"recording",
-           r.has_completeness ? json{{"recorded_everything", r.recorded_everything}, {"missing", r.missing}}
-                              : json{{"recorded_everything", nullptr}, {"missing", json::array()}}}};
+  return {
+      {"group_timeline", timeline},
+      {"group_changes", changes},
+      {"scenario", r.scenario_name},
+      {"seed", r.seed},
+      {"command_line", r.command_line},
+      {"versions", {{"swarm", r.swarm_version}, {"dds", r.dds_version}}},
+      {"steps", r.max_step},
+      {"duration_s", r.ended_wall_s > r.started_wall_s ? json(r.ended_wall_s - r.started_wall_s) : json(nullptr)},
+      {"agents", agents},
+      {"switches", switches},
+      {"groups", r.groups},
+      {"estimates", groups},
+      {"events", r.events},
+      {"faults", r.faults},
+      {"dropped_readings", r.dropped_readings},
+      {"recording", r.has_completeness ? json{{"recorded_everything", r.recorded_everything}, {"missing", r.missing}}
+                                       : json{{"recorded_everything", nullptr}, {"missing", json::array()}}}};
 }
 
 std::string text_of(const json& s, const std::vector<std::string>& pictures) {
@@ -781,8 +800,8 @@ std::string mission_text(const nlohmann::json& s) {
     const auto& fe = t["final_estimate"];
     const auto& ft = t["final_target"];
     std::snprintf(buf, sizeof buf, "  tracking: target at (%.3f, %.3f), estimated (%.3f, %.3f) moving (%.3f, %.3f)\n",
-                  ft[0].get<double>(), ft[1].get<double>(), fe[0].get<double>(), fe[1].get<double>(), fe[2].get<double>(),
-                  fe[3].get<double>());
+                  ft[0].get<double>(), ft[1].get<double>(), fe[0].get<double>(), fe[1].get<double>(),
+                  fe[2].get<double>(), fe[3].get<double>());
     o << buf;
     std::snprintf(buf, sizeof buf,
                   "            group-target distance %.3f, estimate error %.3f (second half's mean), %.3f at the end; "
@@ -834,15 +853,17 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
     std::optional<scenario::Scenario> sc;
     try {
       if (!r.scenario_text.empty()) sc = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     if (sc && sc->strategy.type == "switching") switching = sc->strategy.switching;
     if (sc && sc->strategy.type.rfind("fish_", 0) == 0) school_spacing = sc->strategy.fish.spacing;
     track = tracking_run(db.handle(), sc && sc->strategy.type == "track_bearing" ? &sc->strategy.track : nullptr);
     if (!track && f && f->dims() == 3) {
       surf = surface_run(db.handle(), *f);
-      if (surf && sc) surf_scenario = std::move(sc);
-      else if (surf) surf_scenario = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");  // says why it does not parse
+      if (surf && sc)
+        surf_scenario = std::move(sc);
+      else if (surf)
+        surf_scenario =
+            scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");  // says why it does not parse
     }
   }
   ReportResult out;
@@ -869,7 +890,9 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
   if (!r.estimates.empty()) {
     picture("covariance", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, true, nullptr); });
     if (!track && !surf)
-      picture("snr", [&](cairo_t* cr, int W, int H) { draw_group_series(cr, W, H, r, false, switching ? &*switching : nullptr); });
+      picture("snr", [&](cairo_t* cr, int W, int H) {
+        draw_group_series(cr, W, H, r, false, switching ? &*switching : nullptr);
+      });
   }
   if (surf) {  // a 3D level-surface run (Ch. VII): the pictures and figures of an in-process episode
     for (auto& file : surface_pictures(*surf, *surf_scenario, out.out_dir,
@@ -877,7 +900,8 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
       out.files.push_back(std::move(file));
   }
   if (track) {  // a tracking run (Sec. 6.4): the pictures and figures of an in-process episode
-    for (auto& file : tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")", mo))
+    for (auto& file :
+         tracking_pictures(*track, out.out_dir, r.scenario_name + " (seed " + std::to_string(r.seed) + ")", mo))
       out.files.push_back(std::move(file));
   }
   out.summary = summarise(r, f.get());

@@ -11,7 +11,8 @@ namespace swarm::report {
 
 std::string readable_group_name(std::int64_t id, std::int64_t formed_step) {
   const auto leader = static_cast<std::int64_t>(static_cast<std::uint64_t>(id) >> 32);
-  std::string s = id >= (std::int64_t{1} << 32) ? "group of agent " + std::to_string(leader) : "group " + std::to_string(id);
+  std::string s =
+      id >= (std::int64_t{1} << 32) ? "group of agent " + std::to_string(leader) : "group " + std::to_string(id);
   if (formed_step >= 0) s += " @ step " + std::to_string(formed_step);
   return s;
 }
@@ -71,12 +72,14 @@ void load_marks(sqlite3* db, RunData& r) {
   using recorder::Query;
   using json = nlohmann::json;
   std::map<std::int64_t, std::size_t> open;  // firing index -> mark
-  Query q(db, "SELECT step, kind, detail FROM events WHERE kind IN ('fault_injected', 'fault_ended') ORDER BY step, id");
+  Query q(db,
+          "SELECT step, kind, detail FROM events WHERE kind IN ('fault_injected', 'fault_ended') ORDER BY step, id");
   while (q.next()) {
     const json d = json::parse(q.s(2), nullptr, false);
     if (!d.is_object()) continue;
     const std::string fault = d.value("fault", std::string());
-    const std::int64_t index = d.contains("index") && d["index"].is_number_integer() ? d["index"].get<std::int64_t>() : -1;
+    const std::int64_t index =
+        d.contains("index") && d["index"].is_number_integer() ? d["index"].get<std::int64_t>() : -1;
     std::string who = d.value("process", d.value("target", std::string()));
     if (d.contains("agents") && d["agents"].is_array()) {
       who.clear();
@@ -88,8 +91,10 @@ void load_marks(sqlite3* db, RunData& r) {
       if (index >= 0) open[index] = r.marks.size() - 1;
     } else if (const auto it = open.find(index); it != open.end()) {
       EventMark& m = r.marks[it->second];
-      if (m.window) m.end = q.i(0);
-      else if (fault == "start") r.marks.push_back({q.i(0), -1, false, "restarted " + who});
+      if (m.window)
+        m.end = q.i(0);
+      else if (fault == "start")
+        r.marks.push_back({q.i(0), -1, false, "restarted " + who});
       open.erase(it);
     }
   }
@@ -133,7 +138,8 @@ RunData load_run(sqlite3* db) {
     }
   }
   {
-    Query q(db, "SELECT group_id, step, value, covariance_trace, snr, cx, cy FROM estimates ORDER BY group_id, step, id");
+    Query q(db,
+            "SELECT group_id, step, value, covariance_trace, snr, cx, cy FROM estimates ORDER BY group_id, step, id");
     while (q.next()) r.estimates[q.i(0)].push_back({q.i(1), q.d(2), q.d(3), q.d(4), q.d(5), q.d(6), !q.null(3)});
   }
   {

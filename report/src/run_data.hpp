@@ -38,7 +38,7 @@ struct GroupInfo {
   std::int64_t formed_step = -1;  // -1 unknown
   std::int64_t members = 0;       // the most it had
   std::int64_t dissolved_step = -1;
-  std::string name;               // "group of agent 3 @ step 40": readable, unique in the run
+  std::string name;  // "group of agent 3 @ step 40": readable, unique in the run
 };
 // A group's formation or dissolution as the group announced it (swarm/group/state: change, reason).
 struct GroupChange {
@@ -53,13 +53,13 @@ struct RunData {
   std::string scenario_name, scenario_text, command_line, swarm_version, dds_version;
   std::uint64_t seed = 0;
   double started_wall_s = 0, ended_wall_s = 0;
-  std::map<std::int64_t, std::vector<PosePoint>> poses;        // agent -> by arrival
-  std::map<std::int64_t, std::vector<ReadingPoint>> readings;  // agent -> by step (not dropped)
+  std::map<std::int64_t, std::vector<PosePoint>> poses;          // agent -> by arrival
+  std::map<std::int64_t, std::vector<ReadingPoint>> readings;    // agent -> by step (not dropped)
   std::map<std::int64_t, std::vector<EstimatePoint>> estimates;  // group -> by step
-  std::map<std::int64_t, GroupInfo> group_info;                // every group of estimates or group_states
+  std::map<std::int64_t, GroupInfo> group_info;                  // every group of estimates or group_states
   std::vector<SwitchPoint> switches;
   std::vector<GroupChange> group_changes;  // each group's first formation and dissolution, by step
-  std::vector<EventMark> marks;  // faults and restarts, by step
+  std::vector<EventMark> marks;            // faults and restarts, by step
   std::int64_t groups = 0, events = 0, faults = 0, dropped_readings = 0;
   std::int64_t max_step = 0;
   bool has_completeness = false;

@@ -86,8 +86,13 @@ nlohmann::json tracking_summary(const tracking::TrackEpisode& e, std::size_t eve
   const tracking::TrackStep& last = e.steps.back();
   json groups = json::array();
   for (const auto& g : last.groups)
-    groups.push_back({{"group", g.id}, {"members", g.members}, {"target", g.target}, {"centre", vec(g.centre)}, {"estimate", vec(g.estimate)},
-                      {"distance", g.distance}, {"nees", g.nees}});
+    groups.push_back({{"group", g.id},
+                      {"members", g.members},
+                      {"target", g.target},
+                      {"centre", vec(g.centre)},
+                      {"estimate", vec(g.estimate)},
+                      {"distance", g.distance},
+                      {"nees", g.nees}});
   // Fig. 33: the estimated target speed once the estimate has settled, the mean over the last 100 steps.
   double late_speed = 0.0;
   const std::size_t n = e.speed_estimate.size(), from = n > 100 ? n - 100 : 0;
@@ -102,15 +107,19 @@ nlohmann::json tracking_summary(const tracking::TrackEpisode& e, std::size_t eve
           {"final_estimate_error", f.final_estimate_error},
           {"merge_steps", f.merge_steps},
           {"speed_estimate_last_100", late_speed},
-          {"targets", [&] {
+          {"targets",
+           [&] {
              json a = json::array();
              for (const auto& t : f.targets)
-               a.push_back({{"target", t.target}, {"final_distance", t.final_distance},
-                            {"estimate_error_second_half", t.estimate_error}, {"final_estimate_error", t.final_estimate_error}});
+               a.push_back({{"target", t.target},
+                            {"final_distance", t.final_distance},
+                            {"estimate_error_second_half", t.estimate_error},
+                            {"final_estimate_error", t.final_estimate_error}});
              return a;
            }()},
           {"final_target", vec(last.targets.front())},
-          {"final_targets", [&] {
+          {"final_targets",
+           [&] {
              json a = json::array();
              for (const auto& t : last.targets) a.push_back(vec(t));
              return a;

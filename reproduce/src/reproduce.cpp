@@ -38,7 +38,9 @@ struct Work {
   sweep::EpisodeSummary run;
   sweep::MissionSummary run_mission;
   double sweep_cpu_s = 0.0, run_s = 0.0;
-  double agent_steps() const { return static_cast<double>(scenario.agents.count) * static_cast<double>(scenario.stop.max_steps); }
+  double agent_steps() const {
+    return static_cast<double>(scenario.agents.count) * static_cast<double>(scenario.stop.max_steps);
+  }
 };
 
 Measured measure(std::vector<double> v, std::size_t of, bool rate) {
@@ -64,12 +66,20 @@ std::vector<double> values(thesis::Metric m, const std::vector<sweep::EpisodeSum
     if (!e.error.empty()) continue;
     switch (m) {
       case M::SuccessRate: v.push_back(e.converged ? 1.0 : 0.0); break;
-      case M::StepsToSource: if (e.converged) v.push_back(static_cast<double>(e.steps)); break;
-      case M::FirstCooperation: if (!e.to_cooperative.empty()) v.push_back(static_cast<double>(e.to_cooperative.front())); break;
+      case M::StepsToSource:
+        if (e.converged) v.push_back(static_cast<double>(e.steps));
+        break;
+      case M::FirstCooperation:
+        if (!e.to_cooperative.empty()) v.push_back(static_cast<double>(e.to_cooperative.front()));
+        break;
       case M::NeverCooperates: v.push_back(e.to_cooperative.empty() ? 1.0 : 0.0); break;
-      case M::FirstBackSwitch: if (!e.to_individual.empty()) v.push_back(static_cast<double>(e.to_individual.front())); break;
+      case M::FirstBackSwitch:
+        if (!e.to_individual.empty()) v.push_back(static_cast<double>(e.to_individual.front()));
+        break;
       case M::CooperationSwitches: v.push_back(static_cast<double>(e.to_cooperative.size())); break;
-      case M::FirstGroupSize: if (!e.group_sizes.empty()) v.push_back(static_cast<double>(e.group_sizes.front())); break;
+      case M::FirstGroupSize:
+        if (!e.group_sizes.empty()) v.push_back(static_cast<double>(e.group_sizes.front()));
+        break;
       default: break;
     }
   }
@@ -84,7 +94,9 @@ std::vector<double> values(thesis::Metric m, const std::vector<sweep::MissionSum
       case M::FinalDistance: v.push_back(e.final_distance); break;
       case M::EstimateError: v.push_back(e.estimate_error); break;
       case M::MergedRate: v.push_back(e.merge_steps.empty() ? 0.0 : 1.0); break;
-      case M::FirstMergeStep: if (!e.merge_steps.empty()) v.push_back(static_cast<double>(e.merge_steps.front())); break;
+      case M::FirstMergeStep:
+        if (!e.merge_steps.empty()) v.push_back(static_cast<double>(e.merge_steps.front()));
+        break;
       case M::EstimatedSpeed: v.push_back(e.speed_estimate); break;
       case M::DirectionErrorDeg: v.push_back(e.direction_error); break;
       case M::WithinTwentyDeg: v.push_back(e.within20); break;
@@ -106,14 +118,17 @@ std::string outcome(const Work& w) {
   if (w.track) {
     std::snprintf(b, sizeof b, "final group-target distance %.2f, estimate error %.2f%s", w.run_mission.final_distance,
                   w.run_mission.estimate_error,
-                  w.run_mission.merge_steps.empty() ? "" : (", merged at step " + std::to_string(w.run_mission.merge_steps.front())).c_str());
+                  w.run_mission.merge_steps.empty()
+                      ? ""
+                      : (", merged at step " + std::to_string(w.run_mission.merge_steps.front())).c_str());
   } else if (w.mission) {
     std::snprintf(b, sizeof b, "|direction error| %.1f deg, %.0f%% of steps within +-20 deg, |z(r_c) - C| %.2f",
                   w.run_mission.direction_error, 100.0 * w.run_mission.within20, w.run_mission.level_error);
   } else {
     std::string s = w.run.converged ? "reached the source after " + std::to_string(w.run.steps) + " steps"
                                     : "did not reach the source in " + std::to_string(w.run.steps) + " steps";
-    if (!w.run.to_cooperative.empty()) s += ", first switch to cooperation at step " + std::to_string(w.run.to_cooperative.front());
+    if (!w.run.to_cooperative.empty())
+      s += ", first switch to cooperation at step " + std::to_string(w.run.to_cooperative.front());
     if (!w.run.group_sizes.empty()) s += ", first group of " + std::to_string(w.run.group_sizes.front());
     return s;
   }
@@ -133,15 +148,19 @@ ExperimentResult evaluate(const Work& w, const Options& o) {
         if (r.errors.size() < 5) r.errors.push_back("seed " + std::to_string(e.seed) + ": " + e.error);
       }
   };
-  if (w.mission) note_errors(w.missions);
-  else note_errors(w.episodes);
+  if (w.mission)
+    note_errors(w.missions);
+  else
+    note_errors(w.episodes);
   r.ran = o.runs;
   r.run_seed = w.scenario.seed;
   if (o.runs) {
     r.run_dir = "runs/" + w.scenario.name + "-s" + std::to_string(w.scenario.seed);
     r.run_error = w.mission ? w.run_mission.error : w.run.error;
-    if (!r.run_error.empty()) r.errors.push_back("multi-process run: " + r.run_error);
-    else r.run_outcome = outcome(w);
+    if (!r.run_error.empty())
+      r.errors.push_back("multi-process run: " + r.run_error);
+    else
+      r.run_outcome = outcome(w);
   }
   bool ok = r.failed == 0 && r.run_error.empty();
   for (const auto& c : w.experiment->checks) {
@@ -158,8 +177,10 @@ ExperimentResult evaluate(const Work& w, const Options& o) {
     }
     if (!c.informational) {
       // No multi-process run asked for: a run's check is not counted (the table says "not run").
-      if (c.source == thesis::Source::Run && !o.runs) cr.pass = true;
-      else cr.pass = !std::isnan(cr.measured.value) && thesis::passes(c, cr.measured.value);
+      if (c.source == thesis::Source::Run && !o.runs)
+        cr.pass = true;
+      else
+        cr.pass = !std::isnan(cr.measured.value) && thesis::passes(c, cr.measured.value);
       ok = ok && cr.pass;
     }
     r.checks.push_back(cr);
@@ -208,8 +229,8 @@ std::vector<const thesis::Experiment*> select(const std::vector<std::string>& on
       }
       std::string ids;
       for (const auto& e : thesis::experiments()) ids += (ids.empty() ? "" : ", ") + e.id;
-      throw std::invalid_argument("--only " + s + ": no thesis experiment is " + s + "; sections: " + valid.substr(0, valid.size() - 2) +
-                                  "; experiments: " + ids);
+      throw std::invalid_argument("--only " + s + ": no thesis experiment is " + s +
+                                  "; sections: " + valid.substr(0, valid.size() - 2) + "; experiments: " + ids);
     }
   }
   return out;
@@ -224,7 +245,8 @@ std::string progress_line(const Progress& p, int width) {
   };
   const double f = std::clamp(p.fraction, 0.0, 1.0);
   const int filled = static_cast<int>(std::lround(f * width));
-  std::string s = "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
+  std::string s = "[" + std::string(static_cast<std::size_t>(filled), '#') +
+                  std::string(static_cast<std::size_t>(width - filled), '.') + "] ";
   char pct[16];
   std::snprintf(pct, sizeof pct, "%3.0f%% ", 100.0 * f);
   s += pct + p.what + ", " + clock(p.elapsed_s);
@@ -245,8 +267,10 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
     w.scenario = scenario::load_scenario_file(w.path);
     w.mission = sweep::is_mission(w.scenario.strategy.type);
     w.track = w.scenario.strategy.type == "track_bearing";
-    if (w.mission) w.missions.resize(o.seeds);
-    else w.episodes.resize(o.seeds);
+    if (w.mission)
+      w.missions.resize(o.seeds);
+    else
+      w.episodes.resize(o.seeds);
     work.push_back(std::move(w));
   }
   fs::create_directories(o.out_dir);
@@ -254,7 +278,8 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
   // The expected seconds of everything, for the fraction done and the ETA.
   double total = 0.0;
   for (const auto& w : work)
-    total += episode_seconds(w.agent_steps()) * static_cast<double>(o.seeds) + (o.runs ? run_seconds(w.agent_steps()) : 0.0);
+    total +=
+        episode_seconds(w.agent_steps()) * static_cast<double>(o.seeds) + (o.runs ? run_seconds(w.agent_steps()) : 0.0);
   std::mutex mu;
   double done = 0.0;
   const auto t0 = Clock::now();
@@ -280,7 +305,8 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
   std::vector<std::pair<std::size_t, std::uint64_t>> queue;  // (work index, seed)
   std::vector<std::size_t> order(work.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return work[a].agent_steps() > work[b].agent_steps(); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return work[a].agent_steps() > work[b].agent_steps(); });
   for (const std::size_t i : order)
     for (std::uint64_t s = 1; s <= o.seeds; ++s) queue.emplace_back(i, s);
   sweep::for_each_index(
@@ -289,8 +315,10 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
         const auto [i, seed] = queue[q];
         Work& w = work[i];
         const auto t = Clock::now();
-        if (w.mission) w.missions[seed - 1] = sweep::run_mission(w.scenario, seed);
-        else w.episodes[seed - 1] = sweep::run_inprocess(w.scenario, seed);
+        if (w.mission)
+          w.missions[seed - 1] = sweep::run_mission(w.scenario, seed);
+        else
+          w.episodes[seed - 1] = sweep::run_inprocess(w.scenario, seed);
         const double s = since(t);
         std::size_t k;
         {
@@ -298,7 +326,8 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
           w.sweep_cpu_s += s;
           k = ++episodes_done;
         }
-        report(episode_seconds(w.agent_steps()), "sweeps: " + std::to_string(k) + "/" + std::to_string(episodes_total) + " episodes");
+        report(episode_seconds(w.agent_steps()),
+               "sweeps: " + std::to_string(k) + "/" + std::to_string(episodes_total) + " episodes");
       },
       [] { return runtime::stop_requested(); });
   res.sweeps_s = since(t0);
@@ -313,10 +342,13 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
       std::error_code ec;
       fs::remove_all(sweep::run_dir(d), ec);  // a previous reproduce's run of the same seed
       const auto t = Clock::now();
-      if (w.mission) w.run_mission = sweep::run_mission_dds(d, w.track);
-      else w.run = sweep::run_dds(d);
+      if (w.mission)
+        w.run_mission = sweep::run_mission_dds(d, w.track);
+      else
+        w.run = sweep::run_dds(d);
       w.run_s = since(t);
-      report(run_seconds(w.agent_steps()), "run " + std::to_string(i + 1) + "/" + std::to_string(work.size()) + ": " + w.scenario.name + " done");
+      report(run_seconds(w.agent_steps()),
+             "run " + std::to_string(i + 1) + "/" + std::to_string(work.size()) + ": " + w.scenario.name + " done");
     }
     res.runs_s = since(t1);
   }

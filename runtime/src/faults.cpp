@@ -47,18 +47,25 @@ void watch_fault_file(const std::string& path) {
       bool existed = false;
       {
         struct stat st {};
-        if (::stat(path.c_str(), &st) == 0) { last_mtime = st.st_mtim; last_size = st.st_size; existed = true; }
+        if (::stat(path.c_str(), &st) == 0) {
+          last_mtime = st.st_mtim;
+          last_size = st.st_size;
+          existed = true;
+        }
       }
       while (true) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         struct stat st {};
         const bool exists = ::stat(path.c_str(), &st) == 0;
-        const bool changed = exists != existed ||
-                             (exists && (st.st_mtim.tv_sec != last_mtime.tv_sec || st.st_mtim.tv_nsec != last_mtime.tv_nsec ||
-                                         st.st_size != last_size));
+        const bool changed =
+            exists != existed || (exists && (st.st_mtim.tv_sec != last_mtime.tv_sec ||
+                                             st.st_mtim.tv_nsec != last_mtime.tv_nsec || st.st_size != last_size));
         if (!changed) continue;
         existed = exists;
-        if (exists) { last_mtime = st.st_mtim; last_size = st.st_size; }
+        if (exists) {
+          last_mtime = st.st_mtim;
+          last_size = st.st_size;
+        }
         std::string err;
         if (!apply_fault_file(path, &err)) std::fprintf(stderr, "warning: faults: %s\n", err.c_str());
       }

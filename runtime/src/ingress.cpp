@@ -8,7 +8,9 @@ nlohmann::json rejection_detail(const dds::Rejection& r) {
   return d;
 }
 
-std::string dump_wire_json(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string dump_wire_json(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 nlohmann::json rejections_json(const std::vector<wire::RejectionCount>& counts) {
   nlohmann::json a = nlohmann::json::array();

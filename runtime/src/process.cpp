@@ -34,13 +34,13 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags) {
   app.add_option("--security", flags.security,
                  "plain, or secure: DDS Security with the credentials in the DDS config, each writer in its "
                  "process's partition (docs/SECURITY.md)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Security>{{"plain", dds::Security::plain},
-                                                                               {"secure", dds::Security::secure}}));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, dds::Security>{{"plain", dds::Security::plain}, {"secure", dds::Security::secure}}));
   app.add_option("--dds-naming", flags.naming,
                  "swarm (topics swarm/pose, types swarm::msg::Pose), or ros2: ROS 2's names (rt/swarm/pose, "
                  "swarm_msgs::msg::dds_::Pose_; docs/INTEROP.md, \"ROS 2\")")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Naming>{{"swarm", dds::Naming::swarm},
-                                                                             {"ros2", dds::Naming::ros2}}));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, dds::Naming>{{"swarm", dds::Naming::swarm}, {"ros2", dds::Naming::ros2}}));
 }
 
 std::string executable_dir() {
@@ -115,8 +115,8 @@ std::string halt_file(const std::string& run_dir, const std::string& agent) {
   return (fs::path(run_dir) / "control" / "halt" / agent).string();
 }
 
-scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
-                                 std::optional<std::uint64_t> seed, const std::vector<std::string>& sets) {
+scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
+                                 const std::vector<std::string>& sets) {
   std::vector<scenario::Override> overrides;
   for (const auto& text : sets) overrides.push_back(scenario::parse_override(text));
   scenario::Scenario s = scenario::load_scenario_file(path, overrides);
@@ -128,7 +128,8 @@ scenario::Scenario load_scenario(const std::string& path, std::optional<int> age
       throw scenario::ScenarioError(path, 0, "--agents",
                                     "must be in [1, " + std::to_string(scenario::kMaxPackedAgents) + "] and fit in " +
                                         std::to_string(scenario::kMaxAgents) + " processes of " +
-                                        std::to_string(s.agents.per_process) + " agents, got " + std::to_string(*agents));
+                                        std::to_string(s.agents.per_process) + " agents, got " +
+                                        std::to_string(*agents));
     s.agents.count = *agents;
   } else if (agents) {
     if (*agents < 1 || *agents > scenario::kMaxAgents)

@@ -49,7 +49,8 @@ void parse_faults_section(const MapReader& top, Scenario& s) {
   if (top.has("faults")) {
     const auto items = top.sequence("faults");
     for (std::size_t i = 0; i < items.size(); ++i)
-      s.faults.push_back(parse_fault(MapReader(items[i], "faults[" + std::to_string(i) + "]", top.file(), top.errors()), s.agents.count));
+      s.faults.push_back(parse_fault(MapReader(items[i], "faults[" + std::to_string(i) + "]", top.file(), top.errors()),
+                                     s.agents.count));
   }
   if (top.has("script")) {
     const auto items = top.sequence("script");

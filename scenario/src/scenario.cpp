@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
-#include <optional>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
-#include "swarm/core/random.hpp"
 #include "faults_section.hpp"
+#include "swarm/core/random.hpp"
 #include "yaml_reader.hpp"
 
 namespace swarm::scenario {
@@ -22,8 +22,7 @@ using detail::Range;
 
 namespace {
 
-std::string format_error(const std::string& file, int line, const std::string& key,
-                         const std::string& message) {
+std::string format_error(const std::string& file, int line, const std::string& key, const std::string& message) {
   std::string out = file;
   if (line > 0) out += ":" + std::to_string(line);
   out += ": ";
@@ -70,14 +69,11 @@ std::vector<DocumentMarks> read_documents(const std::string& text, int max) {
   std::istringstream in(text);
   YAML::Parser parser(in);
   DocumentReader reader;
-  for (int i = 0; i < max && parser.HandleNextDocument(reader); ++i) {
-  }
+  for (int i = 0; i < max && parser.HandleNextDocument(reader); ++i) {}
   return reader.docs;
 }
 
-int dims_of(const std::string& kind) {
-  return (kind == "cylinder3d" || kind == "ellipsoid3d") ? 3 : 2;
-}
+int dims_of(const std::string& kind) { return (kind == "cylinder3d" || kind == "ellipsoid3d") ? 3 : 2; }
 
 // ---- field ----------------------------------------------------------------------------------
 
@@ -133,8 +129,7 @@ field::FieldSpec parse_field(const MapReader& m) {
 field::NoiseSpec parse_noise(const MapReader& m, int dims) {
   using K = field::NoiseSpec::Kind;
   field::NoiseSpec n;
-  const std::string kind =
-      m.choice("kind", "", {"none", "gaussian", "uniform", "relative"}, "noise kind");
+  const std::string kind = m.choice("kind", "", {"none", "gaussian", "uniform", "relative"}, "noise kind");
   std::string level_key;
   if (kind == "none") {
     m.allow({"kind"});
@@ -155,10 +150,10 @@ field::NoiseSpec parse_noise(const MapReader& m, int dims) {
     m.allow({"kind", "percent", "distribution", "schedule", "regions"});
     n.kind = K::RelativePercent;
     n.percent = m.required_number("percent", Range::NonNegative);
-    n.relative = m.choice("distribution", "uniform", {"uniform", "gaussian"}, "relative noise distribution") ==
-                         "gaussian"
-                     ? field::NoiseSpec::Relative::Gaussian
-                     : field::NoiseSpec::Relative::Uniform;
+    n.relative =
+        m.choice("distribution", "uniform", {"uniform", "gaussian"}, "relative noise distribution") == "gaussian"
+            ? field::NoiseSpec::Relative::Gaussian
+            : field::NoiseSpec::Relative::Uniform;
     level_key = "percent";
   }
   if (m.has("schedule")) {
@@ -217,7 +212,9 @@ const std::vector<LatencyKind>& latency_kinds() {
       {"constant", K::Constant, {{"ms", &L::ms, Range::NonNegative}}},
       {"uniform", K::Uniform, {{"min_ms", &L::min_ms, Range::NonNegative}, {"max_ms", &L::max_ms, Range::NonNegative}}},
       {"normal", K::Normal, {{"mean_ms", &L::mean_ms, Range::NonNegative}, {"sd_ms", &L::sd_ms, Range::NonNegative}}},
-      {"lognormal", K::LogNormal, {{"median_ms", &L::median_ms, Range::Positive}, {"sigma", &L::sigma, Range::NonNegative}}},
+      {"lognormal",
+       K::LogNormal,
+       {{"median_ms", &L::median_ms, Range::Positive}, {"sigma", &L::sigma, Range::NonNegative}}},
       {"pareto", K::Pareto, {{"scale_ms", &L::scale_ms, Range::Positive}, {"alpha", &L::alpha, Range::Positive}}},
   };
   return kinds;
@@ -257,13 +254,14 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
   // The domain holds processes: with one agent each, kMaxAgents agents; packed, more.
   const std::uint64_t max_agents = a.per_process > 1 ? static_cast<std::uint64_t>(kMaxPackedAgents) : kMaxAgents;
   const auto too_many = [&](std::uint64_t c) {
-    return c > max_agents || agent_processes(static_cast<int>(std::min<std::uint64_t>(c, kMaxPackedAgents)), a.per_process) > kMaxAgents;
+    return c > max_agents ||
+           agent_processes(static_cast<int>(std::min<std::uint64_t>(c, kMaxPackedAgents)), a.per_process) > kMaxAgents;
   };
   const std::string packed_limit = "at most " + std::to_string(kMaxPackedAgents) + " agents in at most " +
-                                   std::to_string(kMaxAgents) + " processes of per_process " + std::to_string(a.per_process) +
-                                   " agents (a DDS domain holds " + std::to_string(kMaxParticipantsPerDomain) + " participants)";
-  if (m.has("positions") && m.has("region"))
-    m.fail_at("region", "give either positions or region, not both");
+                                   std::to_string(kMaxAgents) + " processes of per_process " +
+                                   std::to_string(a.per_process) + " agents (a DDS domain holds " +
+                                   std::to_string(kMaxParticipantsPerDomain) + " participants)";
+  if (m.has("positions") && m.has("region")) m.fail_at("region", "give either positions or region, not both");
   if (!m.has("positions") && !m.has("region"))
     m.fail_here("needs the agents' starts: positions: [[x, y], ...] or region: {min: [...], max: [...]}");
   if (m.has("positions")) {
@@ -276,8 +274,8 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
                                  std::to_string(kMaxParticipantsPerDomain) + " DDS participants per domain), got " +
                                  std::to_string(items.size()) + " positions");
     for (std::size_t i = 0; i < items.size(); ++i)
-      a.positions.push_back(MapReader::to_point(items[i], m.key_path("positions") + "[" + std::to_string(i) + "]",
-                                                m.file(), dims));
+      a.positions.push_back(
+          MapReader::to_point(items[i], m.key_path("positions") + "[" + std::to_string(i) + "]", m.file(), dims));
     a.count = static_cast<int>(a.positions.size());
   } else {
     const MapReader r = m.map("region");
@@ -297,14 +295,13 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
                              std::to_string(kProcessesBesideAgents) +
                              " of them the field service, the recorder and the launcher), got " + std::to_string(c));
     if (!a.positions.empty() && c > a.positions.size())
-      m.fail_at("count", "count " + std::to_string(c) + " but only " + std::to_string(a.positions.size()) +
-                             " positions given");
+      m.fail_at("count",
+                "count " + std::to_string(c) + " but only " + std::to_string(a.positions.size()) + " positions given");
     a.count = static_cast<int>(c);
   }
   a.max_step = m.number("max_step", a.max_step, Range::Positive);
   a.motion = m.choice("motion", a.motion, {"single_integrator", "unicycle"}, "motion model");
-  if (m.has("max_turn_rate") && a.motion != "unicycle")
-    m.fail_at("max_turn_rate", "applies to motion: unicycle only");
+  if (m.has("max_turn_rate") && a.motion != "unicycle") m.fail_at("max_turn_rate", "applies to motion: unicycle only");
   a.max_turn_rate = m.number("max_turn_rate", a.max_turn_rate, Range::NonNegative);
   if (m.has("external")) {
     const auto items = m.sequence("external");
@@ -313,8 +310,8 @@ AgentsSpec parse_agents(const MapReader& m, int dims) {
       const double v = MapReader::to_number(items[i], at, m.file(), Range::NonNegative);
       if (v != static_cast<double>(static_cast<int>(v)) || v >= a.count)
         detail::fail(m.file(), items[i], at,
-                     "an agent id in 0.." + std::to_string(a.count - 1) + " (agents.count is " + std::to_string(a.count) +
-                         "), got " + items[i].Scalar());
+                     "an agent id in 0.." + std::to_string(a.count - 1) + " (agents.count is " +
+                         std::to_string(a.count) + "), got " + items[i].Scalar());
       const int id = static_cast<int>(v);
       if (std::find(a.external.begin(), a.external.end(), id) != a.external.end())
         detail::fail(m.file(), items[i], at, "agent " + std::to_string(id) + " is listed twice");
@@ -341,11 +338,12 @@ void parse_gradient(const MapReader& m, StrategySpec& s) {
 }
 
 void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_phase) {
-  std::vector<std::string> keys = {"type", "step", "perturbation", "mu", "r_c", "snr_memory", "switch_back",
-                                   "filter", "gamma", "Q", "W", "V", "P0", "radius", "coop_step",
-                                   "formation_gain", "nmin"};
+  std::vector<std::string> keys = {
+      "type", "step", "perturbation", "mu",     "r_c",       "snr_memory",     "switch_back", "filter", "gamma", "Q",
+      "W",    "V",    "P0",           "radius", "coop_step", "formation_gain", "nmin"};
   if (individual_phase)
-    for (const char* k : {"memory", "rho", "epsilon", "z_min", "simplified", "request_delay", "groups"}) keys.emplace_back(k);
+    for (const char* k : {"memory", "rho", "epsilon", "z_min", "simplified", "request_delay", "groups"})
+      keys.emplace_back(k);
   m.allow(keys);
   s.gradient.step = m.number("step", s.gradient.step, Range::Positive);
   s.gradient.perturbation = m.number("perturbation", s.gradient.perturbation, Range::NonNegative);
@@ -365,8 +363,8 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
   w.mu = m.number("mu", w.mu, Range::Positive);
   if (w.mu <= 1.0) m.fail_at("mu", "must be > 1 (Alg. 6.2.1)");
   w.r_c = static_cast<int>(m.unsigned_integer("r_c", m.has("memory") ? w.memory : w.r_c, 0, kMaxWindowSteps));
-  w.snr_memory = static_cast<int>(
-      m.unsigned_integer("snr_memory", m.has("memory") ? w.memory : w.snr_memory, 0, kMaxWindowSteps));
+  w.snr_memory =
+      static_cast<int>(m.unsigned_integer("snr_memory", m.has("memory") ? w.memory : w.snr_memory, 0, kMaxWindowSteps));
   w.filter = m.choice("filter", w.filter, {"kalman", "hinf"}, "cooperative filter");
   w.gamma = m.number("gamma", w.gamma, Range::Positive);
   w.q = m.number("Q", w.q, Range::Positive);
@@ -380,18 +378,22 @@ void parse_switching_keys(const MapReader& m, StrategySpec& s, bool individual_p
   if (m.has("nmin")) {
     const MapReader n = m.map("nmin");
     n.allow({"variant", "p", "epsilon", "m", "estimator", "delta_z"});
-    const std::string variant = n.choice("variant", to_string(w.nmin.variant), {"all", "thesis", "exact"}, "N_min variant");
-    w.nmin.variant = variant == "all" ? NminVariant::all : variant == "thesis" ? NminVariant::thesis : NminVariant::exact;
+    const std::string variant =
+        n.choice("variant", to_string(w.nmin.variant), {"all", "thesis", "exact"}, "N_min variant");
+    w.nmin.variant = variant == "all"      ? NminVariant::all
+                     : variant == "thesis" ? NminVariant::thesis
+                                           : NminVariant::exact;
     w.nmin.p = n.number("p", w.nmin.p, Range::Probability);
     if (w.nmin.p <= 0.0 || w.nmin.p >= 1.0) n.fail_at("p", "must be in (0, 1)");
     w.nmin.epsilon = n.number("epsilon", w.nmin.epsilon, Range::NonNegative);
     w.nmin.m = n.number("m", w.nmin.m, Range::Positive);
-    w.nmin.estimator = n.choice("estimator", to_string(w.nmin.estimator), {"detrended", "sample"}, "noise estimator") == "sample"
-                           ? NminNoise::sample
-                           : NminNoise::detrended;
-    const std::string dz = n.choice("delta_z", to_string(w.nmin.delta_z),
-                                    {"step_gradient", "reading_difference", "difference_rms"},
-                                    "estimate of |z(r_k+1) - z(r_k)|");
+    w.nmin.estimator =
+        n.choice("estimator", to_string(w.nmin.estimator), {"detrended", "sample"}, "noise estimator") == "sample"
+            ? NminNoise::sample
+            : NminNoise::detrended;
+    const std::string dz =
+        n.choice("delta_z", to_string(w.nmin.delta_z), {"step_gradient", "reading_difference", "difference_rms"},
+                 "estimate of |z(r_k+1) - z(r_k)|");
     w.nmin.delta_z = dz == "reading_difference" ? NminDeltaZ::reading_difference
                      : dz == "difference_rms"   ? NminDeltaZ::difference_rms
                                                 : NminDeltaZ::step_gradient;
@@ -403,7 +405,10 @@ void parse_cooperative(const MapReader& m, StrategySpec& s) { parse_switching_ke
 
 void parse_fish(const MapReader& m, StrategySpec& s) {
   std::vector<std::string> keys = {"type", "k", "C", "kp", "spacing", "y_offset", "max_speed"};
-  if (s.type == "fish_two") { keys.emplace_back("epsilon1"); keys.emplace_back("epsilon_back"); }
+  if (s.type == "fish_two") {
+    keys.emplace_back("epsilon1");
+    keys.emplace_back("epsilon_back");
+  }
   if (s.type == "fish_rigid") keys.emplace_back("kd");
   m.allow(keys);
   FishSpec& f = s.fish;
@@ -432,19 +437,22 @@ void parse_track_bearing(const MapReader& m, StrategySpec& s) {
     ts.turn_rate = g.number("turn_rate", ts.turn_rate);
     return ts;
   };
-  if (m.has("target") && m.has("targets")) m.fail_at("targets", "give either target (one) or targets (a list), not both");
+  if (m.has("target") && m.has("targets"))
+    m.fail_at("targets", "give either target (one) or targets (a list), not both");
   if (m.has("target")) t.targets = {target_of(m.map("target"))};
   if (m.has("targets")) {
     const auto items = m.sequence("targets");
-    if (items.empty() || items.size() > 16) m.fail_at("targets", "a list of 1 to 16 targets, each {position, velocity, turn_rate}");
+    if (items.empty() || items.size() > 16)
+      m.fail_at("targets", "a list of 1 to 16 targets, each {position, velocity, turn_rate}");
     t.targets.clear();
     for (std::size_t i = 0; i < items.size(); ++i)
-      t.targets.push_back(target_of(MapReader(items[i], m.key_path("targets") + "[" + std::to_string(i) + "]", m.file(), m.errors())));
+      t.targets.push_back(
+          target_of(MapReader(items[i], m.key_path("targets") + "[" + std::to_string(i) + "]", m.file(), m.errors())));
   }
   t.sigma_w = m.number("sigma_w", t.sigma_w, Range::Positive);
   t.sigma_v = m.number("sigma_v", t.sigma_v, Range::NonNegative);
-  t.group_size = static_cast<int>(
-      m.unsigned_integer("group_size", static_cast<std::uint64_t>(t.group_size), 2, static_cast<std::uint64_t>(kMaxAgents)));
+  t.group_size = static_cast<int>(m.unsigned_integer("group_size", static_cast<std::uint64_t>(t.group_size), 2,
+                                                     static_cast<std::uint64_t>(kMaxAgents)));
   t.merge = m.boolean("merge", t.merge);
   t.memory = static_cast<int>(m.unsigned_integer("memory", static_cast<std::uint64_t>(t.memory), 1, kMaxWindowSteps));
   t.k1 = m.number("K1", t.k1);
@@ -457,8 +465,8 @@ void parse_track_bearing(const MapReader& m, StrategySpec& s) {
 }
 
 void parse_surface_curve(const MapReader& m, StrategySpec& s) {
-  m.allow({"type", "level", "speed", "mu", "level_gain", "side", "normal_offset", "orientation_deg", "smoothing",
-           "V", "W", "P0", "symmetric", "start_direction_deg"});
+  m.allow({"type", "level", "speed", "mu", "level_gain", "side", "normal_offset", "orientation_deg", "smoothing", "V",
+           "W", "P0", "symmetric", "start_direction_deg"});
   SurfaceCurveSpec& c = s.surface;
   c.level = m.number("level", c.level);
   c.speed = m.number("speed", c.speed, Range::Positive);
@@ -466,8 +474,8 @@ void parse_surface_curve(const MapReader& m, StrategySpec& s) {
   c.level_gain = m.number("level_gain", c.level_gain, Range::Positive);
   c.side = m.number("side", c.side, Range::Positive);
   c.normal_offset = m.number("normal_offset", c.normal_offset, Range::Positive);
-  c.orientation = m.number("orientation_deg", c.orientation * 180.0 / 3.14159265358979323846) *
-                  3.14159265358979323846 / 180.0;
+  c.orientation =
+      m.number("orientation_deg", c.orientation * 180.0 / 3.14159265358979323846) * 3.14159265358979323846 / 180.0;
   c.smoothing = m.number("smoothing", c.smoothing, Range::Probability);
   if (c.smoothing <= 0.0) m.fail_at("smoothing", "must be in (0, 1]");
   c.q = m.number("V", c.q, Range::NonNegative);
@@ -482,8 +490,9 @@ struct StrategyParser {
   void (*parse)(const MapReader&, StrategySpec&);
 };
 constexpr StrategyParser kStrategies[] = {
-    {"gradient", parse_gradient},   {"switching", parse_switching}, {"cooperative", parse_cooperative},
-    {"fish_two", parse_fish},       {"fish_nonrigid", parse_fish},  {"fish_rigid", parse_fish},
+    {"gradient", parse_gradient},           {"switching", parse_switching},
+    {"cooperative", parse_cooperative},     {"fish_two", parse_fish},
+    {"fish_nonrigid", parse_fish},          {"fish_rigid", parse_fish},
     {"track_bearing", parse_track_bearing}, {"surface_curve", parse_surface_curve},
 };
 
@@ -581,13 +590,19 @@ void apply_override(YAML::Node& root, const Override& o) {
         throw bad(done + " has no element " + std::to_string(*st.index) +
                   (cur.IsSequence() ? " (it has " + std::to_string(cur.size()) + ")" : " (it is not a list)"));
       done += "[" + std::to_string(*st.index) + "]";
-      if (last) { cur[*st.index] = value; return; }
+      if (last) {
+        cur[*st.index] = value;
+        return;
+      }
       next.reset(cur[*st.index]);
     } else {
       if (!cur.IsMap() && !cur.IsNull())
         throw bad((done.empty() ? std::string("the document") : done) + " is not a mapping of keys");
       done += (done.empty() ? "" : ".") + st.key;
-      if (last) { cur[st.key] = value; return; }
+      if (last) {
+        cur[st.key] = value;
+        return;
+      }
       if (!cur[st.key]) cur[st.key] = YAML::Node(steps[k + 1].index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
       next.reset(cur[st.key]);
     }
@@ -714,40 +729,44 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (top.has("noise")) errors.collect([&] { s.world.noise = parse_noise(top.map("noise"), dims); });
   if (top.has("latency")) errors.collect([&] { s.world.latency = parse_latency(top.map("latency")); });
   const bool agents_ok = kind_known && errors.collect([&] { s.agents = parse_agents(top.map("agents"), dims); });
-  if (top.has("strategy")) errors.collect([&] {
-    const MapReader st = top.map("strategy");
-    s.strategy = parse_strategy(st);
-    if (!agents_ok) return;  // the checks below are about the agents
-    const std::string& t = s.strategy.type;
-    if (t == "fish_two" && s.agents.count != 2)
-      st.fail_at("type", "fish_two needs exactly 2 agents (agents.count is " + std::to_string(s.agents.count) + ")");
-    if ((t == "fish_nonrigid" || t == "fish_rigid") && s.agents.count < 2)
-      st.fail_at("type", t + " needs at least 2 agents");
-    if (t == "cooperative" && s.agents.count < 3)
-      st.fail_at("type", "a cooperative 2D group needs at least 3 agents ([z, grad z] observable)");
-    if (t == "track_bearing") {
-      const int g = s.strategy.track.group_size;
-      if (s.agents.count < 2 || s.agents.count % g != 0)
-        st.fail_at("group_size", "agents.count (" + std::to_string(s.agents.count) +
-                                     ") must be a positive multiple of group_size (" + std::to_string(g) + ")");
-      const int groups = s.agents.count / g, targets = static_cast<int>(s.strategy.track.targets.size());
-      if (groups < targets)
-        st.fail_at("targets", std::to_string(targets) + " targets for " + std::to_string(groups) +
-                                  " groups: every target needs a group (group g tracks target g mod " + std::to_string(targets) + ")");
-      if (s.strategy.track.merge && groups <= targets)
-        st.fail_at("merge", "merging needs two groups on one target (" + std::to_string(groups) + " groups for " +
-                                std::to_string(targets) + (targets == 1 ? " target)" : " targets)"));
-    }
-    if (t == "surface_curve") {
-      if (dims != 3) st.fail_at("type", "surface_curve needs a 3D field (cylinder3d or ellipsoid3d)");
-      if (s.agents.count < 6)
-        st.fail_at("type", "surface_curve needs N >= 6 agents (Prop. 7.2.4: N - 3 >= 3 in-plane agents); agents.count is " +
-                               std::to_string(s.agents.count));
-      if (s.agents.count == 7 && s.strategy.surface.symmetric)
-        st.fail_at("type", "7 agents in the symmetric Fig. 38 layout violate condition (138) (Prop. 7.2.4); "
-                           "use 6 or >= 8, or symmetric: false");
-    }
-  });
+  if (top.has("strategy"))
+    errors.collect([&] {
+      const MapReader st = top.map("strategy");
+      s.strategy = parse_strategy(st);
+      if (!agents_ok) return;  // the checks below are about the agents
+      const std::string& t = s.strategy.type;
+      if (t == "fish_two" && s.agents.count != 2)
+        st.fail_at("type", "fish_two needs exactly 2 agents (agents.count is " + std::to_string(s.agents.count) + ")");
+      if ((t == "fish_nonrigid" || t == "fish_rigid") && s.agents.count < 2)
+        st.fail_at("type", t + " needs at least 2 agents");
+      if (t == "cooperative" && s.agents.count < 3)
+        st.fail_at("type", "a cooperative 2D group needs at least 3 agents ([z, grad z] observable)");
+      if (t == "track_bearing") {
+        const int g = s.strategy.track.group_size;
+        if (s.agents.count < 2 || s.agents.count % g != 0)
+          st.fail_at("group_size", "agents.count (" + std::to_string(s.agents.count) +
+                                       ") must be a positive multiple of group_size (" + std::to_string(g) + ")");
+        const int groups = s.agents.count / g, targets = static_cast<int>(s.strategy.track.targets.size());
+        if (groups < targets)
+          st.fail_at("targets", std::to_string(targets) + " targets for " + std::to_string(groups) +
+                                    " groups: every target needs a group (group g tracks target g mod " +
+                                    std::to_string(targets) + ")");
+        if (s.strategy.track.merge && groups <= targets)
+          st.fail_at("merge", "merging needs two groups on one target (" + std::to_string(groups) + " groups for " +
+                                  std::to_string(targets) + (targets == 1 ? " target)" : " targets)"));
+      }
+      if (t == "surface_curve") {
+        if (dims != 3) st.fail_at("type", "surface_curve needs a 3D field (cylinder3d or ellipsoid3d)");
+        if (s.agents.count < 6)
+          st.fail_at("type",
+                     "surface_curve needs N >= 6 agents (Prop. 7.2.4: N - 3 >= 3 in-plane agents); agents.count is " +
+                         std::to_string(s.agents.count));
+        if (s.agents.count == 7 && s.strategy.surface.symmetric)
+          st.fail_at("type",
+                     "7 agents in the symmetric Fig. 38 layout violate condition (138) (Prop. 7.2.4); "
+                     "use 6 or >= 8, or symmetric: false");
+      }
+    });
   if (top.has("clock")) errors.collect([&] { s.clock = parse_clock(top.map("clock")); });
   if (s.strategy.type == "track_bearing") {  // the world moves the target and hands out its bearings
     const TrackSpec& t = s.strategy.track;
@@ -757,36 +776,42 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   }
   if (top.has("stop")) errors.collect([&] { s.stop = parse_stop(top.map("stop")); });
   s.on_agent_exit = top.choice("on_agent_exit", s.on_agent_exit, {"continue", "abort"}, "on_agent_exit policy");
-  s.security = top.choice("security", "plain", {"plain", "secure"}, "security mode") == "secure" ? Security::secure : Security::plain;
-  if (top.has("dds")) errors.collect([&] {
-    const MapReader d = top.map("dds");
-    d.allow({"naming"});
-    s.dds.naming = d.choice("naming", "swarm", {"swarm", "ros2"}, "DDS naming") == "ros2" ? DdsNaming::ros2 : DdsNaming::swarm;
-  });
+  s.security = top.choice("security", "plain", {"plain", "secure"}, "security mode") == "secure" ? Security::secure
+                                                                                                 : Security::plain;
+  if (top.has("dds"))
+    errors.collect([&] {
+      const MapReader d = top.map("dds");
+      d.allow({"naming"});
+      s.dds.naming =
+          d.choice("naming", "swarm", {"swarm", "ros2"}, "DDS naming") == "ros2" ? DdsNaming::ros2 : DdsNaming::swarm;
+    });
   if (agents_ok) errors.collect([&] { detail::parse_faults_section(top, s); });  // agent ids are checked
-  if (top.has("observers")) errors.collect([&] {
-    const MapReader o = top.map("observers");
-    s.observers = parse_observers(o);
-    const int agent_procs = agent_processes(s.agents.count, s.agents.per_process);
-    if (agents_ok && agent_procs + kProcessesBesideAgents + s.observers.count > kMaxParticipantsPerDomain)
-      o.fail_at("count", std::to_string(s.observers.count) + " observers beside " + std::to_string(agent_procs) +
-                             (s.agents.per_process > 1 ? " agent processes" : " agents") + " and " +
-                             std::to_string(kProcessesBesideAgents) + " other processes exceed the " +
-                             std::to_string(kMaxParticipantsPerDomain) + " DDS participants of a domain");
-  });
+  if (top.has("observers"))
+    errors.collect([&] {
+      const MapReader o = top.map("observers");
+      s.observers = parse_observers(o);
+      const int agent_procs = agent_processes(s.agents.count, s.agents.per_process);
+      if (agents_ok && agent_procs + kProcessesBesideAgents + s.observers.count > kMaxParticipantsPerDomain)
+        o.fail_at("count", std::to_string(s.observers.count) + " observers beside " + std::to_string(agent_procs) +
+                               (s.agents.per_process > 1 ? " agent processes" : " agents") + " and " +
+                               std::to_string(kProcessesBesideAgents) + " other processes exceed the " +
+                               std::to_string(kMaxParticipantsPerDomain) + " DDS participants of a domain");
+    });
   if (agents_ok && s.security == Security::secure && !s.agents.external.empty())
     errors.collect([&] {
-      top.map("agents").fail_at("external", "external agents need plain mode (security: plain): a program outside the run has "
-                                            "no credentials of the run's CA");
+      top.map("agents").fail_at("external",
+                                "external agents need plain mode (security: plain): a program outside the run has "
+                                "no credentials of the run's CA");
     });
 
-  if (field_ok) errors.collect([&] {
-    try {
-      (void)field::make_field(s.world.field);  // the last word on the field's parameters
-    } catch (const std::invalid_argument& e) {
-      top.fail_at("field", e.what());
-    }
-  });
+  if (field_ok)
+    errors.collect([&] {
+      try {
+        (void)field::make_field(s.world.field);  // the last word on the field's parameters
+      } catch (const std::invalid_argument& e) {
+        top.fail_at("field", e.what());
+      }
+    });
   errors.throw_if_any();
   return s;
 }
@@ -806,9 +831,9 @@ std::vector<Vec3> start_positions(const Scenario& s, int count) {
   std::vector<Vec3> out;
   if (!s.agents.positions.empty()) {
     if (static_cast<std::size_t>(count) > s.agents.positions.size())
-      throw ScenarioError(s.source_path, 0, "agents.positions",
-                          std::to_string(count) + " agents but only " + std::to_string(s.agents.positions.size()) +
-                              " positions given");
+      throw ScenarioError(
+          s.source_path, 0, "agents.positions",
+          std::to_string(count) + " agents but only " + std::to_string(s.agents.positions.size()) + " positions given");
     out.assign(s.agents.positions.begin(), s.agents.positions.begin() + count);
     return out;
   }

@@ -16,7 +16,6 @@ int line_of(const YAML::Node& n) {
   return m.line >= 0 ? m.line + 1 : 0;
 }
 
-
 std::string describe(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
   if (n.IsSequence()) return "a list";
@@ -55,16 +54,14 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
   return best_d <= limit ? best : std::string();
 }
 
-std::string not_one_of(const std::string& what, const std::string& word,
-                       const std::vector<std::string>& valid) {
+std::string not_one_of(const std::string& what, const std::string& word, const std::vector<std::string>& valid) {
   std::string msg = "unknown " + what + " '" + word + "'";
   const std::string near = nearest(word, valid);
   if (!near.empty()) msg += " (did you mean '" + near + "'?)";
   return msg + "; valid: " + join(valid);
 }
 
-void fail(const std::string& file, const YAML::Node& at, const std::string& key,
-          const std::string& message) {
+void fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& message) {
   throw ScenarioError(file, line_of(at), key, message);
 }
 
@@ -91,14 +88,11 @@ MapReader::MapReader(const YAML::Node& node, std::string path, const std::string
   std::set<std::string> seen;
   for (const auto& kv : node_) {
     if (!kv.first.IsScalar()) fail(file_, kv.first, path_, "keys must be plain words");
-    if (!seen.insert(kv.first.Scalar()).second)
-      fail(file_, kv.first, key_path(kv.first.Scalar()), "key given twice");
+    if (!seen.insert(kv.first.Scalar()).second) fail(file_, kv.first, key_path(kv.first.Scalar()), "key given twice");
   }
 }
 
-std::string MapReader::key_path(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string MapReader::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 bool MapReader::has(const std::string& key) const { return node(key).IsDefined(); }
 
@@ -132,30 +126,25 @@ void MapReader::fail_here(const std::string& message) const {
   fail(file_, node_, path_.empty() ? std::string("(document)") : path_, message);
 }
 
-double MapReader::to_number(const YAML::Node& n, const std::string& path, const std::string& file,
-                            Range range) {
+double MapReader::to_number(const YAML::Node& n, const std::string& path, const std::string& file, Range range) {
   double v = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
     fail(file, n, path, "expected a number, got " + describe(n));
   const bool ok = range == Range::Any || (range == Range::NonNegative && v >= 0.0) ||
-                  (range == Range::Positive && v > 0.0) ||
-                  (range == Range::Probability && v >= 0.0 && v <= 1.0);
+                  (range == Range::Positive && v > 0.0) || (range == Range::Probability && v >= 0.0 && v <= 1.0);
   if (!ok) fail(file, n, path, "must be " + std::string(range_text(range)) + ", got " + n.Scalar());
   return v;
 }
 
-Vec3 MapReader::to_point(const YAML::Node& n, const std::string& path, const std::string& file,
-                         int dims) {
+Vec3 MapReader::to_point(const YAML::Node& n, const std::string& path, const std::string& file, int dims) {
   const char* shape = dims == 2 ? "[x, y]" : "[x, y, z]";
-  if (!n.IsSequence())
-    fail(file, n, path, std::string("expected a point ") + shape + ", got " + describe(n));
+  if (!n.IsSequence()) fail(file, n, path, std::string("expected a point ") + shape + ", got " + describe(n));
   if (static_cast<int>(n.size()) != dims)
     fail(file, n, path,
-         "expected " + std::to_string(dims) + " coordinates " + shape + " for a " +
-             std::to_string(dims) + "D field, got " + std::to_string(n.size()));
+         "expected " + std::to_string(dims) + " coordinates " + shape + " for a " + std::to_string(dims) +
+             "D field, got " + std::to_string(n.size()));
   Vec3 p = Vec3::Zero();
-  for (int k = 0; k < dims; ++k)
-    p[k] = to_number(n[k], path + "[" + std::to_string(k) + "]", file, Range::Any);
+  for (int k = 0; k < dims; ++k) p[k] = to_number(n[k], path + "[" + std::to_string(k) + "]", file, Range::Any);
   return p;
 }
 
@@ -182,8 +171,8 @@ std::optional<double> MapReader::optional_number(const std::string& key, Range r
   });
 }
 
-std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t def,
-                                          std::uint64_t min, std::uint64_t max) const {
+std::uint64_t MapReader::unsigned_integer(const std::string& key, std::uint64_t def, std::uint64_t min,
+                                          std::uint64_t max) const {
   if (!has(key)) return def;
   return recorded(def, [&] {
     const YAML::Node n = value(key, "a whole number");
@@ -238,8 +227,8 @@ std::string MapReader::string(const std::string& key, const std::string& def) co
   return recorded(def, [&] { return text(key, def); });
 }
 
-std::string MapReader::choice(const std::string& key, const std::string& def,
-                              const std::vector<std::string>& valid, const std::string& what) const {
+std::string MapReader::choice(const std::string& key, const std::string& def, const std::vector<std::string>& valid,
+                              const std::string& what) const {
   const auto get = [&] {
     const std::string v = text(key, def);
     if (std::find(valid.begin(), valid.end(), v) == valid.end())

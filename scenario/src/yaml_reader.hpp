@@ -23,8 +23,7 @@ std::string join(const std::vector<std::string>& words);
 // The closest word of `candidates` to `word` by edit distance, or "" if none is close.
 std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 // "unknown X 'w' (did you mean 'v'?; valid: a, b)"-style text.
-std::string not_one_of(const std::string& what, const std::string& word,
-                       const std::vector<std::string>& valid);
+std::string not_one_of(const std::string& what, const std::string& word, const std::vector<std::string>& valid);
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& at, const std::string& key,
                        const std::string& message);
@@ -76,8 +75,8 @@ class MapReader {
   double number_in(const std::string& key, double def, double lo, double hi, bool lo_open = false) const;
   bool boolean(const std::string& key, bool def) const;
   std::string string(const std::string& key, const std::string& def) const;
-  std::string choice(const std::string& key, const std::string& def,
-                     const std::vector<std::string>& valid, const std::string& what) const;
+  std::string choice(const std::string& key, const std::string& def, const std::vector<std::string>& valid,
+                     const std::string& what) const;
   // A point of `dims` (2 or 3) coordinates; a 2D point has z = 0.
   Vec3 point(const std::string& key, const Vec3& def, int dims) const;
   Vec3 required_point(const std::string& key, int dims) const;

@@ -109,12 +109,14 @@ Cert new_certificate(EVP_PKEY* key, const std::string& cn, X509* issuer, EVP_PKE
   X509_NAME* name = X509_get_subject_name(c);
   need(X509_NAME_add_entry_by_txt(name, "O", MBSTRING_ASC, reinterpret_cast<const unsigned char*>("swarm"), -1, -1, 0),
        "X509_NAME_add_entry_by_txt");
-  need(X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0),
+  need(X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1,
+                                  0),
        "X509_NAME_add_entry_by_txt");
   const bool ca = issuer == nullptr;
   need(X509_set_issuer_name(c, ca ? name : X509_get_subject_name(issuer)), "X509_set_issuer_name");
   add_extension(c, ca ? c : issuer, NID_basic_constraints, ca ? "critical,CA:TRUE" : "critical,CA:FALSE");
-  add_extension(c, ca ? c : issuer, NID_key_usage, ca ? "critical,keyCertSign,cRLSign,digitalSignature" : "critical,digitalSignature,keyAgreement");
+  add_extension(c, ca ? c : issuer, NID_key_usage,
+                ca ? "critical,keyCertSign,cRLSign,digitalSignature" : "critical,digitalSignature,keyAgreement");
   need(X509_sign(c, ca ? key : issuer_key, EVP_sha256()), "X509_sign");
   return cert;
 }
@@ -162,14 +164,15 @@ const char* protection_name(DataProtection p) {
 void check_config_path(const fs::path& p) {
   for (const char c : p.string())
     if (c == ',' || c == '<' || c == '>' || c == '&' || c == '"' || c == '\'')
-      throw SecurityError("secure mode: the run folder's path " + p.string() +
-                          " holds a character (,<>&\"') that cannot go into a Cyclone DDS configuration; choose another --out");
+      throw SecurityError(
+          "secure mode: the run folder's path " + p.string() +
+          " holds a character (,<>&\"') that cannot go into a Cyclone DDS configuration; choose another --out");
 }
 
 // The topics each role publishes (docs/SECURITY.md, "Secure mode").
-constexpr const char* kAgentTopics[] = {"swarm/pose", "swarm/presence", "swarm/measurement", "swarm/event",
-                                        "swarm/report", "swarm/group/msg", "swarm/group/state",
-                                        "swarm/group/estimate", "swarm/switch"};
+constexpr const char* kAgentTopics[] = {"swarm/pose",        "swarm/presence",       "swarm/measurement",
+                                        "swarm/event",       "swarm/report",         "swarm/group/msg",
+                                        "swarm/group/state", "swarm/group/estimate", "swarm/switch"};
 constexpr const char* kFieldTopics[] = {"swarm/clock", "swarm/event", "swarm/report", "swarm/target"};
 constexpr const char* kLauncherTopics[] = {"swarm/event", "swarm/report"};
 
@@ -191,7 +194,8 @@ ProcessIdentity identity_of(const std::string& name) {
   if (name.rfind("agent-", 0) == 0 && name.size() > 6 && name.size() <= 16 &&
       name.find_first_not_of("0123456789", 6) == std::string::npos)
     return {name, Role::agent, static_cast<unsigned>(std::stoul(name.substr(6)))};
-  throw SecurityError("secure mode: '" + name + "' is not a swarm process (field_service, recorder, launcher, agent-N)");
+  throw SecurityError("secure mode: '" + name +
+                      "' is not a swarm process (field_service, recorder, launcher, agent-N)");
 }
 
 std::string subject_of(const std::string& process_name) { return "CN=" + process_name + ",O=swarm"; }
@@ -204,7 +208,9 @@ std::string governance_xml(int domain, DataProtection data) {
          "     xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
          "  <domain_access_rules>\n"
          "    <domain_rule>\n"
-         "      <domains><id>" + d + "</id></domains>\n"
+         "      <domains><id>" +
+         d +
+         "</id></domains>\n"
          "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -218,7 +224,9 @@ std::string governance_xml(int domain, DataProtection data) {
          "          <enable_read_access_control>true</enable_read_access_control>\n"
          "          <enable_write_access_control>true</enable_write_access_control>\n"
          "          <metadata_protection_kind>NONE</metadata_protection_kind>\n"
-         "          <data_protection_kind>" + p + "</data_protection_kind>\n"
+         "          <data_protection_kind>" +
+         p +
+         "</data_protection_kind>\n"
          "        </topic_rule>\n"
          "      </topic_access_rules>\n"
          "    </domain_rule>\n"
@@ -234,7 +242,8 @@ std::string permissions_xml(const ProcessIdentity& who, const std::string& subje
     return std::string("        <") + kind + ">\n" + d + criteria + "        </" + kind + ">\n";
   };
   const auto criterion = [&](const char* ps, const std::string& topics, const std::string& partition) {
-    return std::string(in) + "<" + ps + ">\n" + "  " + topics + "  " + partitions_xml(partition, in) + in + "</" + ps + ">\n";
+    return std::string(in) + "<" + ps + ">\n" + "  " + topics + "  " + partitions_xml(partition, in) + in + "</" + ps +
+           ">\n";
   };
   const auto list = [&](const char* const* b, const char* const* e) { return topics_xml(b, e, in); };
   const std::string every_topic = std::string(in) + "<topics><topic>*</topic></topics>\n";
@@ -252,25 +261,29 @@ std::string permissions_xml(const ProcessIdentity& who, const std::string& subje
       break;
     }
     case Role::field_service:
-      rules += rule("allow_rule", criterion("publish", list(std::begin(kFieldTopics), std::end(kFieldTopics)), "field_service") +
-                                      criterion("publish", reading, "agent.*") + criterion("subscribe", every_topic, "*"));
+      rules += rule("allow_rule",
+                    criterion("publish", list(std::begin(kFieldTopics), std::end(kFieldTopics)), "field_service") +
+                        criterion("publish", reading, "agent.*") + criterion("subscribe", every_topic, "*"));
       break;
     case Role::launcher:
-      rules += rule("allow_rule", criterion("publish", list(std::begin(kLauncherTopics), std::end(kLauncherTopics)), "launcher") +
-                                      criterion("subscribe", every_topic, "*"));
+      rules += rule("allow_rule",
+                    criterion("publish", list(std::begin(kLauncherTopics), std::end(kLauncherTopics)), "launcher") +
+                        criterion("subscribe", every_topic, "*"));
       break;
-    case Role::recorder:
-      rules += rule("allow_rule", criterion("subscribe", every_topic, "*"));
-      break;
+    case Role::recorder: rules += rule("allow_rule", criterion("subscribe", every_topic, "*")); break;
   }
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\"\n"
          "     xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd\">\n"
          "  <permissions>\n"
-         "    <grant name=\"" + who.name + "\">\n"
-         "      <subject_name>" + subject + "</subject_name>\n"
-         "      <validity><not_before>" + not_before + "</not_before><not_after>" + not_after + "</not_after></validity>\n" +
-         rules +
+         "    <grant name=\"" +
+         who.name +
+         "\">\n"
+         "      <subject_name>" +
+         subject +
+         "</subject_name>\n"
+         "      <validity><not_before>" +
+         not_before + "</not_before><not_after>" + not_after + "</not_after></validity>\n" + rules +
          "      <default>DENY</default>\n"
          "    </grant>\n"
          "  </permissions>\n"
@@ -307,8 +320,8 @@ RunCredentials RunCredentials::create(const fs::path& dir_in, int domain, const 
       const Cert cert = new_certificate(key.get(), w.name, ca.get(), ca_key.get());
       write_private(f.private_key, pem_of(key.get()));
       write_private(f.certificate, pem_of(cert.get()));
-      write_private(f.permissions,
-                    smime_sign(permissions_xml(w, subject_of(w.name), domain, not_before, not_after), ca.get(), ca_key.get()));
+      write_private(f.permissions, smime_sign(permissions_xml(w, subject_of(w.name), domain, not_before, not_after),
+                                              ca.get(), ca_key.get()));
       write_private(rc.config_file(w.name), "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\">" +
                                                 rc.config_fragment(w.name) + "</Domain></CycloneDDS>\n");
     }
@@ -349,15 +362,18 @@ std::string RunCredentials::config_fragment(const std::string& name) const {
   if (!has(name)) throw SecurityError("secure mode: no credentials for " + name + " in " + dir_.string());
   const ProcessFiles f = files_of(name);
   const auto lib = [](const std::string& plugin, const std::string& init, const std::string& fini) {
-    return "<Library path=\"" + plugin_library(plugin) + "\" initFunction=\"" + init + "\" finalizeFunction=\"" + fini + "\"/>";
+    return "<Library path=\"" + plugin_library(plugin) + "\" initFunction=\"" + init + "\" finalizeFunction=\"" + fini +
+           "\"/>";
   };
   return "<Security><Authentication>" + lib("dds_security_auth", "init_authentication", "finalize_authentication") +
-         "<IdentityCA>file:" + ca_certificate().string() + "</IdentityCA><IdentityCertificate>file:" +
-         f.certificate.string() + "</IdentityCertificate><PrivateKey>file:" + f.private_key.string() +
+         "<IdentityCA>file:" + ca_certificate().string() +
+         "</IdentityCA><IdentityCertificate>file:" + f.certificate.string() +
+         "</IdentityCertificate><PrivateKey>file:" + f.private_key.string() +
          "</PrivateKey></Authentication><AccessControl>" +
-         lib("dds_security_ac", "init_access_control", "finalize_access_control") + "<Governance>file:" +
-         governance().string() + "</Governance><PermissionsCA>file:" + ca_certificate().string() +
-         "</PermissionsCA><Permissions>file:" + f.permissions.string() + "</Permissions></AccessControl><Cryptographic>" +
+         lib("dds_security_ac", "init_access_control", "finalize_access_control") +
+         "<Governance>file:" + governance().string() + "</Governance><PermissionsCA>file:" + ca_certificate().string() +
+         "</PermissionsCA><Permissions>file:" + f.permissions.string() +
+         "</Permissions></AccessControl><Cryptographic>" +
          lib("dds_security_crypto", "init_crypto", "finalize_crypto") + "</Cryptographic></Security>";
 }
 
@@ -378,8 +394,8 @@ std::string plugin_library(const std::string& name) {
     if (fs::exists(d / file)) return (d / file).string();
   std::string looked;
   for (const auto& d : dirs) looked += (looked.empty() ? "" : ", ") + d.string();
-  throw SecurityError("secure mode: the Cyclone DDS security plugin " + file + " is not installed (looked in " + looked +
-                      "; Debian: apt-get install libddsc0debian)");
+  throw SecurityError("secure mode: the Cyclone DDS security plugin " + file + " is not installed (looked in " +
+                      looked + "; Debian: apt-get install libddsc0debian)");
 }
 
 }  // namespace swarm::security

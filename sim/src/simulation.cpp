@@ -27,7 +27,8 @@ class GroupBus {
   GroupBus(const std::vector<driver::AgentDriver>& agents, EpisodeResult& out, bool defer) : out_(out), defer_(defer) {
     const auto n = static_cast<int>(agents.size());
     for (int i = 0; i < n; ++i)  // the in-process run is lock-step
-      members_.emplace_back(static_cast<msg::AgentId>(i), agent::group_config(agents[static_cast<std::size_t>(i)].logic().config(), true));
+      members_.emplace_back(static_cast<msg::AgentId>(i),
+                            agent::group_config(agents[static_cast<std::size_t>(i)].logic().config(), true));
     refused_.assign(static_cast<std::size_t>(n), 0);
     refusal_.assign(static_cast<std::size_t>(n), "");
     memberships_.resize(static_cast<std::size_t>(n));
@@ -53,7 +54,8 @@ class GroupBus {
   void on_pose(const msg::Pose& p) {
     for (auto& m : members_) m.on_pose(p, now_);
   }
-  void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason, std::vector<msg::AgentId> preferred) {
+  void request_help(std::size_t i, std::uint32_t n_min, const std::string& reason,
+                    std::vector<msg::AgentId> preferred) {
     members_[i].request_help(n_min, now_, reason, std::move(preferred));
     if (!defer_) flush();
   }
@@ -114,9 +116,9 @@ class GroupBus {
     }
     // One record per group change: the requester's Committed, the leader's other changes.
     const bool leader_view = !e.members.empty() && e.members.front() == static_cast<msg::AgentId>(i);
-    if (e.kind == K::Committed || e.kind == K::Refused || ((e.kind == K::Dissolved || e.kind == K::MemberLost ||
-                                                             e.kind == K::Recruited || e.kind == K::Merged) &&
-                                                            leader_view)) {
+    if (e.kind == K::Committed || e.kind == K::Refused ||
+        ((e.kind == K::Dissolved || e.kind == K::MemberLost || e.kind == K::Recruited || e.kind == K::Merged) &&
+         leader_view)) {
       if (e.kind == K::Committed && !out_.groups.empty()) {
         const auto& last = out_.groups.back();
         if (last.kind == "committed" && last.group_id == e.group_id) return;  // every member reports it
@@ -346,7 +348,8 @@ EpisodeResult run_episode(const scenario::Scenario& s, const EpisodeOptions& opt
 
 namespace {
 // The distinct steps of the switches from `from` to `to` (any from: nullopt), in order.
-std::vector<msg::Step> switch_steps(const EpisodeResult& r, std::optional<msg::Mode> from, std::optional<msg::Mode> to) {
+std::vector<msg::Step> switch_steps(const EpisodeResult& r, std::optional<msg::Mode> from,
+                                    std::optional<msg::Mode> to) {
   std::vector<msg::Step> v;
   for (const auto& s : r.switches)
     if ((!from || s.from == *from) && (!to || s.to == *to)) v.push_back(s.step);
@@ -360,6 +363,8 @@ std::vector<msg::Step> cooperation_steps(const EpisodeResult& r) {
   return switch_steps(r, msg::Mode::Individual, msg::Mode::Cooperative);
 }
 
-std::vector<msg::Step> back_switch_steps(const EpisodeResult& r) { return switch_steps(r, msg::Mode::Cooperative, msg::Mode::Individual); }
+std::vector<msg::Step> back_switch_steps(const EpisodeResult& r) {
+  return switch_steps(r, msg::Mode::Cooperative, msg::Mode::Individual);
+}
 
 }  // namespace swarm::sim

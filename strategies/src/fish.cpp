@@ -15,7 +15,8 @@ const char* to_string(FishDesign d) {
 }
 
 FishController::FishController(FishParams p, int index, int count) : p_(p), index_(index), count_(count) {
-  if (count < 2 || index < 0 || index >= count) throw std::invalid_argument("fish school: need 0 <= index < count, count >= 2");
+  if (count < 2 || index < 0 || index >= count)
+    throw std::invalid_argument("fish school: need 0 <= index < count, count >= 2");
   if (p_.design == FishDesign::TwoAgent && count != 2) throw std::invalid_argument("fish_two needs exactly 2 agents");
   if (!(p_.spacing > 0)) throw std::invalid_argument("fish school spacing a must be > 0");
   if (p_.epsilon_back <= 0) p_.epsilon_back = 2.0 * p_.epsilon1;
@@ -46,14 +47,16 @@ Vec3 FishController::step(double own_reading, const Vec3& own_position, const Fi
     perp_feedback += (right - r).dot(qp);
   }
 
-  double speed = p_.k * y + p_.c;  // eq. (54)
+  double speed = p_.k * y + p_.c;                                      // eq. (54)
   if (p_.design == FishDesign::Rigid) speed += p_.kd * perp_feedback;  // eq. (85), b0 = 0
   Vec2 dir = qp;
   if (p_.design == FishDesign::TwoAgent) {
     // Sec. 5.3.1.2: agent 1 (left) decides the circular motion on its own speed.
     if (index_ == 0 && p_.epsilon1 > 0) {
-      if (motion_ == FishMotion::Forward && speed < p_.epsilon1) motion_ = FishMotion::Circular;
-      else if (motion_ == FishMotion::Circular && speed > p_.epsilon_back) motion_ = FishMotion::Forward;
+      if (motion_ == FishMotion::Forward && speed < p_.epsilon1)
+        motion_ = FishMotion::Circular;
+      else if (motion_ == FishMotion::Circular && speed > p_.epsilon_back)
+        motion_ = FishMotion::Forward;
     }
     if (index_ == 0 && motion_ == FishMotion::Circular) dir = -qp;  // phi_1 = theta + 3 pi / 2
   }

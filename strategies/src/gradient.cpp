@@ -2,8 +2,8 @@
 
 namespace swarm::strategies {
 
-std::optional<Vec3> gradient_from_three(const Vec3& r0, double y0, const Vec3& r1, double y1,
-                                        const Vec3& r2, double y2, double singular_tol) {
+std::optional<Vec3> gradient_from_three(const Vec3& r0, double y0, const Vec3& r1, double y1, const Vec3& r2, double y2,
+                                        double singular_tol) {
   // eq. (50)-(51): [r0 - r1; r1 - r2] g = [y0 - y1; y1 - y2]. In 3D the two moves span a plane;
   // we solve in that plane (minimum-norm solution), which is what two readings can tell.
   const Vec3 d1 = r0 - r1;
@@ -29,9 +29,7 @@ Vec3 gradient_along_move(const Vec3& r0, double y0, const Vec3& r1, double y1) {
   return (y0 - y1) / n2 * d;  // eq. (52), first term
 }
 
-Vec3 GradientSeeker::random_direction() {
-  return Vec3(rng_.normal(), rng_.normal(), dims_ == 3 ? rng_.normal() : 0.0);
-}
+Vec3 GradientSeeker::random_direction() { return Vec3(rng_.normal(), rng_.normal(), dims_ == 3 ? rng_.normal() : 0.0); }
 
 Vec3 GradientSeeker::estimate(const std::deque<PointReading>& history) {
   const std::size_t n = history.size();

@@ -45,7 +45,8 @@ Expected<msg::GroupEstimate> GroupEstimator::step(msg::Step k, const std::vector
   Mat2X r(2, n);
   VecX y(n), wvar(n);
   for (int i = 0; i < n; ++i) {
-    const auto it = std::find_if(ms.begin(), ms.end(), [&](const msg::Measurement& m) { return m.agent_id == members_[i]; });
+    const auto it =
+        std::find_if(ms.begin(), ms.end(), [&](const msg::Measurement& m) { return m.agent_id == members_[i]; });
     if (it == ms.end())
       return make_error(ErrorCode::NotObservable, "no measurement from member " + std::to_string(members_[i]));
     r.col(i) = it->position.head<2>();
@@ -71,7 +72,10 @@ Expected<msg::GroupEstimate> GroupEstimator::step(msg::Step k, const std::vector
     const Cov2 a = core::transition_matrix<2>(dr);
     const State2 h = State2::Zero();
     const Cov2 v = p_.v * Cov2::Identity();
-    if (hinf_) hinf_->predict(a, h, v); else kalman_->predict(a, h, v);
+    if (hinf_)
+      hinf_->predict(a, h, v);
+    else
+      kalman_->predict(a, h, v);
     const Status st = hinf_ ? hinf_->update(y, g.c, g.d, hvec, wvar) : kalman_->update(y, g.c, g.d, hvec, wvar);
     if (!st) {
       center_ = g.center;
@@ -119,7 +123,8 @@ Expected<GroupEstimator> GroupEstimator::import_state(const GroupEstimatorParams
     return make_error(ErrorCode::InvalidArgument, "GroupEstimate has no 2D filter state (state 3, covariance 9)");
   const auto kind = filter_kind_from_string(e.filter);
   if (!kind || *kind != p.filter)
-    return make_error(ErrorCode::InvalidArgument, "GroupEstimate filter '" + e.filter + "' differs from the parameters'");
+    return make_error(ErrorCode::InvalidArgument,
+                      "GroupEstimate filter '" + e.filter + "' differs from the parameters'");
   std::vector<msg::AgentId> members;
   for (const auto& t : e.targets) members.push_back(t.agent_id);
   if (members.size() < 3) return make_error(ErrorCode::NotObservable, "GroupEstimate names fewer than 3 members");

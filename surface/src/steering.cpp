@@ -16,7 +16,8 @@ Expected<SteeringControl> steering_control(const SteeringInput& in) {
   const Vec3& Nc = in.natural.c;
   const double c = x1.dot(X1);
   if (!(c > 0.0))
-    return make_error(ErrorCode::InvalidArgument, "eq. (130) needs x1 . X1 > 0 (the Lyapunov function (128) is -ln(x1 . X1))");
+    return make_error(ErrorCode::InvalidArgument,
+                      "eq. (130) needs x1 . X1 > 0 (the Lyapunov function (128) is -ln(x1 . X1))");
   // a1 = mu, a2 = alpha kappa_g / (x1 . X1), a3 = alpha kappa_n / (x1 . X1) - f |grad z|.
   const double a1 = in.mu;
   const double a2 = in.alpha * in.kappa_g / c;

@@ -38,11 +38,13 @@ Expected<std::vector<Vec3>> fig38_layout(int n, double side, double normal_offse
   if (n < 6)
     return make_error(ErrorCode::InvalidArgument,
                       "the Fig. 38 layout needs N >= 6 agents (Prop. 7.2.4: N - 3 >= 3 in-plane agents for condition "
-                      "(138)); got N = " + std::to_string(n));
+                      "(138)); got N = " +
+                          std::to_string(n));
   if (n == 7 && symmetric)
-    return make_error(ErrorCode::Singular,
-                      "N = 7 in the symmetric Fig. 38 layout violates condition (138) for every surface (Prop. 7.2.4: "
-                      "the 4 in-plane directions are pairwise perpendicular); use N = 6, N >= 8 or a non-symmetric layout");
+    return make_error(
+        ErrorCode::Singular,
+        "N = 7 in the symmetric Fig. 38 layout violates condition (138) for every surface (Prop. 7.2.4: "
+        "the 4 in-plane directions are pairwise perpendicular); use N = 6, N >= 8 or a non-symmetric layout");
   if (!(side > 0.0) || !(normal_offset > 0.0))
     return make_error(ErrorCode::InvalidArgument, "side and normal_offset must be > 0");
   const int m = n - 3;
@@ -60,8 +62,8 @@ Expected<std::vector<Vec3>> fig38_layout(int n, double side, double normal_offse
   return out;
 }
 
-Expected<TaubinEstimate> taubin_estimate(const Vec3& rc, const std::vector<Vec3>& agents, const std::vector<Vec3>& points,
-                                         const Vec3& n_prev, double tolerance) {
+Expected<TaubinEstimate> taubin_estimate(const Vec3& rc, const std::vector<Vec3>& agents,
+                                         const std::vector<Vec3>& points, const Vec3& n_prev, double tolerance) {
   const std::size_t m = points.size();
   if (m < 3) return make_error(ErrorCode::InvalidArgument, "Alg. 7.2.1 needs >= 3 surface points (N >= 6)");
   if (agents.size() != m) return make_error(ErrorCode::InvalidArgument, "one surface point per in-plane agent");
@@ -122,9 +124,10 @@ Status check_condition_138(const TaubinEstimate& e, double tolerance) {
   double scale = 0.0;
   for (std::size_t i = 0; i < e.kappa_i.size(); ++i) scale += std::abs(e.omega[i] * e.kappa_i[i]);
   if (std::abs(e.condition138) <= tolerance * std::max(scale, 1e-300))
-    return make_error(ErrorCode::Singular,
-                      "condition (138) violated: sum omega_i kappa_i sin(2 theta_i) = " + std::to_string(e.condition138) +
-                          " (umbilic point, or T_1 along a principal direction): principal directions undefined");
+    return make_error(
+        ErrorCode::Singular,
+        "condition (138) violated: sum omega_i kappa_i sin(2 theta_i) = " + std::to_string(e.condition138) +
+            " (umbilic point, or T_1 along a principal direction): principal directions undefined");
   return ok_status();
 }
 
@@ -213,12 +216,12 @@ double h33_from_normal_agents(double z_nm2, double z_n, double z_nm1, const Vec3
 Mat3 hessian_from_curvatures(const Vec3& x1, const Vec3& x2, const Vec3& n, double grad_norm, double kappa_n,
                              double kappa_1n, double tau_g, double dgrad_ds, double dgrad_ds1, double h33) {
   Mat3 hl;
-  hl(0, 0) = -grad_norm * kappa_n;  // eq. (151)
+  hl(0, 0) = -grad_norm * kappa_n;           // eq. (151)
   hl(0, 1) = hl(1, 0) = -grad_norm * tau_g;  // eq. (152)-(153), H12 = H21
-  hl(0, 2) = hl(2, 0) = dgrad_ds;   // eq. (152)
-  hl(1, 1) = -grad_norm * kappa_1n;  // eq. (153)
+  hl(0, 2) = hl(2, 0) = dgrad_ds;            // eq. (152)
+  hl(1, 1) = -grad_norm * kappa_1n;          // eq. (153)
   hl(1, 2) = hl(2, 1) = dgrad_ds1;
-  hl(2, 2) = h33;                    // eq. (154)
+  hl(2, 2) = h33;  // eq. (154)
   Mat3 r;
   r.col(0) = x1;
   r.col(1) = x2;

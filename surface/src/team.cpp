@@ -21,7 +21,8 @@ double SurfaceTeam::Smoother::push(double x, double beta) {
   return value;
 }
 
-SurfaceTeam::SurfaceTeam(const scenario::SurfaceCurveSpec& spec, int n, const Vec3& centre, const field::NoiseSpec& noise)
+SurfaceTeam::SurfaceTeam(const scenario::SurfaceCurveSpec& spec, int n, const Vec3& centre,
+                         const field::NoiseSpec& noise)
     : p_(spec), n_(n), m_(in_plane_count(n)), noise_(noise), rc_(centre), pts_(3, n) {
   const auto layout = fig38_layout(n, p_.side, p_.normal_offset, p_.symmetric);
   if (!layout) throw std::invalid_argument(layout.error().message);
@@ -64,7 +65,8 @@ void SurfaceTeam::top_of_step() {
 
 void SurfaceTeam::step(const VecX& y) {
   if (y.size() != n_)
-    throw std::invalid_argument("surface team: " + std::to_string(y.size()) + " readings for " + std::to_string(n_) + " agents");
+    throw std::invalid_argument("surface team: " + std::to_string(y.size()) + " readings for " + std::to_string(n_) +
+                                " agents");
   for (int i = 0; i < n_; ++i) pts_.col(i) = pos_[static_cast<std::size_t>(i)];
   auto geo = core::group_geometry<3>(pts_);
   VecX w;
@@ -89,7 +91,8 @@ void SurfaceTeam::step(const VecX& y) {
     top_of_step();
   } else {
     const Vec3 dr = rc_ - prev_rc_;
-    kf_->predict(core::transition_matrix<3>(dr), core::hessian_input<3>(hess_, dr), p_.q * core::Model3::Cov::Identity());
+    kf_->predict(core::transition_matrix<3>(dr), core::hessian_input<3>(hess_, dr),
+                 p_.q * core::Model3::Cov::Identity());
     w = variances(VecX(geo.c * kf_->state() + geo.d * core::hessian_vec<3>(hess_)));  // eq. (42)'s prediction
     (void)kf_->update(y, geo.c, geo.d, core::hessian_vec<3>(hess_), w);  // eq. (42); on error the prediction stands
   }
@@ -143,7 +146,7 @@ void SurfaceTeam::step(const VecX& y) {
     const std::size_t j = static_cast<std::size_t>(parity_ * m_ + i);
     const Vec3 d = pos[static_cast<std::size_t>(i)] - rc_;
     const double rho = d.norm();
-    const double ph = std::atan2(d.dot(ref2), d.dot(ref1_));  // angle in the transported basis
+    const double ph = std::atan2(d.dot(ref2), d.dot(ref1_));        // angle in the transported basis
     slot_angle_[j] = std::atan2(d.dot(e2_), d.dot(e1_)) + orient_;  // body angle about x1
     slot_radius_[j] = rho;
     Eigen::Matrix<double, 5, 1> row;
@@ -209,12 +212,14 @@ void SurfaceTeam::step(const VecX& y) {
   const Vec3 next = rc_ + p_.speed * nat_.a;
   if (k >= 2) {
     const auto ge = geodesic_curvature(history_[0], history_[1], rc_, next, kn, x2);
-    if (ge) kappa_g_ = kgs_.push(ge->kappa_g_signed, p_.smoothing);  // running mean: one step's turn is mostly the mu term's
+    if (ge)
+      kappa_g_ = kgs_.push(ge->kappa_g_signed, p_.smoothing);  // running mean: one step's turn is mostly the mu term's
   }
   // eq. (151)-(154): the Hessian for the next filter step.
-  const double h33 = h33s_.push(h33_from_normal_agents(y[n_ - 3], y[n_ - 1], y[n_ - 2], pos[static_cast<std::size_t>(n_ - 3)],
-                                                       pos[static_cast<std::size_t>(n_ - 1)], pos[static_cast<std::size_t>(n_ - 2)]),
-                                p_.smoothing);
+  const double h33 =
+      h33s_.push(h33_from_normal_agents(y[n_ - 3], y[n_ - 1], y[n_ - 2], pos[static_cast<std::size_t>(n_ - 3)],
+                                        pos[static_cast<std::size_t>(n_ - 1)], pos[static_cast<std::size_t>(n_ - 2)]),
+                 p_.smoothing);
   const double dgrad = k > 0 ? dgs_.push((gnorm - last_grad_) / p_.speed, p_.smoothing) : 0.0;
   last_grad_ = gnorm;
   hess_ = hessian_from_curvatures(x1_, x2, nhat_, gnorm, kn, k1n, 0.0, dgrad, 0.0, h33);

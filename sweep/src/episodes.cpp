@@ -22,8 +22,11 @@ bool is_mission(const std::string& type) { return type == "track_bearing" || typ
 nlohmann::json dist(const std::vector<double>& v) {
   if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
   const auto number = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
-  return {{"n", v.size()}, {"median", number(core::median(v))}, {"p90", number(core::quantile(v, 0.9))},
-          {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
+  return {{"n", v.size()},
+          {"median", number(core::median(v))},
+          {"p90", number(core::quantile(v, 0.9))},
+          {"min", *std::min_element(v.begin(), v.end())},
+          {"max", *std::max_element(v.begin(), v.end())}};
 }
 
 EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed) {
@@ -78,7 +81,8 @@ void read_mission_figures(const nlohmann::json& t, bool track, MissionSummary& m
     m.speed_estimate = t.value("speed_estimate_last_100", 0.0);
     for (const auto& x : t.value("targets", nlohmann::json::array()))
       m.targets.push_back(tracking::TargetFigures{x.value("target", 0), x.value("final_distance", 0.0),
-                                                  x.value("estimate_error_second_half", 0.0), x.value("final_estimate_error", 0.0)});
+                                                  x.value("estimate_error_second_half", 0.0),
+                                                  x.value("final_estimate_error", 0.0)});
   } else {
     m.level_error = t.value("level_error_median", 0.0);
     m.max_level_error = t.value("level_error_max", 0.0);
@@ -147,8 +151,9 @@ MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed) {
     const MissionEpisodes e = mission_episodes(s);
     if (track && !e.track) throw std::runtime_error("the episode published no tracking estimate");
     if (!track && !e.surface) throw std::runtime_error("the episode published no surface estimate");
-    read_mission_figures(track ? report::tracking_summary(*e.track) : report::surface_summary(*e.surface, s.strategy.surface.level),
-                         track, m);
+    read_mission_figures(
+        track ? report::tracking_summary(*e.track) : report::surface_summary(*e.surface, s.strategy.surface.level),
+        track, m);
   } catch (const std::exception& ex) {
     m.error = ex.what();
   }
@@ -165,8 +170,9 @@ MissionSummary run_mission_dds(const DdsEpisode& d, bool track) {
     if (r.exit_code == runtime::kExitInterrupted) {
       m.error = "interrupted";
     } else if (r.exit_code != runtime::kExitOk || !t.is_object()) {
-      m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " + std::to_string(r.exit_code) +
-                (t.is_object() ? "" : ", no mission figures") + "), see " + j.value("run_dir", std::string("its run folder"));
+      m.error = "swarm run ended with " + j.value("reason", std::string("?")) + " (exit " +
+                std::to_string(r.exit_code) + (t.is_object() ? "" : ", no mission figures") + "), see " +
+                j.value("run_dir", std::string("its run folder"));
     } else {
       read_mission_figures(t, track, m);
     }

@@ -26,6 +26,8 @@ void for_each_index(std::size_t n, unsigned jobs, const std::function<void(std::
   for (auto& t : pool) t.join();
 }
 
-unsigned jobs_for(unsigned requested) { return requested ? requested : std::max(1u, std::thread::hardware_concurrency()); }
+unsigned jobs_for(unsigned requested) {
+  return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
 
 }  // namespace swarm::sweep

@@ -43,9 +43,9 @@ std::optional<report::ThesisMark> thesis_mark(const std::string& scenario, Metri
   return std::nullopt;
 }
 
-report::Distribution histogram(const std::string& scenario, const char* name, const std::string& what, const char* xlabel,
-                               std::vector<double> v, std::optional<report::ThesisMark> mark, bool integer,
-                               const char* counted, std::size_t of) {
+report::Distribution histogram(const std::string& scenario, const char* name, const std::string& what,
+                               const char* xlabel, std::vector<double> v, std::optional<report::ThesisMark> mark,
+                               bool integer, const char* counted, std::size_t of) {
   report::Distribution d;
   d.name = name, d.title = scenario + ": " + what, d.xlabel = xlabel, d.values = std::move(v);
   d.integer = integer, d.counted = counted, d.of = of;
@@ -141,18 +141,17 @@ SweepResult sweep_sources(const scenario::Scenario& sc, const SweepRequest& r) {
     nlohmann::json full = j;
     full["list"] = out.list;
     const std::string& s = sc.name;
-    out.written = write_out(
-        r.out, episodes_csv(results), full,
-        {histogram(s, "steps_to_source", "steps to the source (episodes that reached it)", "steps", steps,
-                   thesis_mark(s, Metric::StepsToSource), true, "episodes", ran),
-         histogram(s, "first_switch_to_cooperative", "first switch to cooperation", "step", coop,
-                   thesis_mark(s, Metric::FirstCooperation), true, "episodes", ran),
-         histogram(s, "first_switch_back", "first switch back to individual", "step", back,
-                   thesis_mark(s, Metric::FirstBackSwitch), true, "episodes", ran),
-         histogram(s, "group_sizes", "size of each committed group", "agents", groups,
-                   thesis_mark(s, Metric::FirstGroupSize, "first group: "), true, "groups", 0),
-         histogram(s, "final_distance", "final distance to the source", "distance", dist_end, std::nullopt, false,
-                   "episodes", ran)});
+    out.written = write_out(r.out, episodes_csv(results), full,
+                            {histogram(s, "steps_to_source", "steps to the source (episodes that reached it)", "steps",
+                                       steps, thesis_mark(s, Metric::StepsToSource), true, "episodes", ran),
+                             histogram(s, "first_switch_to_cooperative", "first switch to cooperation", "step", coop,
+                                       thesis_mark(s, Metric::FirstCooperation), true, "episodes", ran),
+                             histogram(s, "first_switch_back", "first switch back to individual", "step", back,
+                                       thesis_mark(s, Metric::FirstBackSwitch), true, "episodes", ran),
+                             histogram(s, "group_sizes", "size of each committed group", "agents", groups,
+                                       thesis_mark(s, Metric::FirstGroupSize, "first group: "), true, "groups", 0),
+                             histogram(s, "final_distance", "final distance to the source", "distance", dist_end,
+                                       std::nullopt, false, "episodes", ran)});
     j["files"] = out.written;
   }
   return out;
@@ -223,8 +222,10 @@ SweepResult sweep_missions(const scenario::Scenario& sc, const SweepRequest& r) 
     const std::string title = sc.name + " seed " + std::to_string(r.first_seed);
     const MissionEpisodes e = mission_episodes(s1);
     std::vector<std::string> files;
-    if (e.track) files = report::tracking_pictures(*e.track, r.picture, title);
-    else if (e.surface) files = report::surface_pictures(*e.surface, s1, r.picture, title);
+    if (e.track)
+      files = report::tracking_pictures(*e.track, r.picture, title);
+    else if (e.surface)
+      files = report::surface_pictures(*e.surface, s1, r.picture, title);
     j["pictures"] = files;
   }
   out.list = nlohmann::json::array();
@@ -246,12 +247,12 @@ SweepResult sweep_missions(const scenario::Scenario& sc, const SweepRequest& r) 
                                                       Metric::EstimateError, false),
                                                   pic("first_merge_step", "first merge", "step", merge,
                                                       Metric::FirstMergeStep, true)}
-              : std::vector<report::Distribution>{
-                    pic("level_error", "median |z(r_c) - C| (second half)", "level error", lev, Metric::LevelError, false),
-                    pic("direction_error", "median |direction error| (second half)", "degrees", dir,
-                        Metric::DirectionErrorDeg, false),
-                    pic("within_20deg", "fraction of steps within +-20 deg (second half)", "fraction", within,
-                        Metric::WithinTwentyDeg, false)});
+              : std::vector<report::Distribution>{pic("level_error", "median |z(r_c) - C| (second half)", "level error",
+                                                      lev, Metric::LevelError, false),
+                                                  pic("direction_error", "median |direction error| (second half)",
+                                                      "degrees", dir, Metric::DirectionErrorDeg, false),
+                                                  pic("within_20deg", "fraction of steps within +-20 deg (second half)",
+                                                      "fraction", within, Metric::WithinTwentyDeg, false)});
     j["files"] = out.written;
   }
   return out;
@@ -272,7 +273,8 @@ std::string figure(const nlohmann::json& d, const char* number, const char* unit
   if (d["n"] == 0) return "-";
   const std::string f = std::string("median ") + number + "%s, p90 " + number + "%s (%d episodes)";
   char b[200];
-  std::snprintf(b, sizeof b, f.c_str(), d["median"].get<double>(), unit, d["p90"].get<double>(), unit, d["n"].get<int>());
+  std::snprintf(b, sizeof b, f.c_str(), d["median"].get<double>(), unit, d["p90"].get<double>(), unit,
+                d["n"].get<int>());
   return b;
 }
 
@@ -298,7 +300,8 @@ std::string summary_text(const nlohmann::json& j) {
       s += "  final group-target distance: " + figure(j["final_distance"], "%.3g") + "\n";
       s += "  estimate error (2nd half):   " + figure(j["estimate_error"], "%.3g") + "\n";
       s += "  final estimate error:        " + figure(j["final_estimate_error"], "%.3g") + "\n";
-      s += format("  merged:                      %zu/%zu episodes; first merge step ", j["merged"].get<std::size_t>(), ran) +
+      s += format("  merged:                      %zu/%zu episodes; first merge step ", j["merged"].get<std::size_t>(),
+                  ran) +
            figure(j["first_merge_step"], "%.3g") + "\n";
       if (j.contains("targets")) {
         s += "  (the figures above are target 0's)\n";
@@ -307,14 +310,15 @@ std::string summary_text(const nlohmann::json& j) {
                "; estimate error " + figure(t["estimate_error"], "%.3g") + "\n";
       }
     } else {
-      s += format("  second half, |z(r_c) - C| (C = %g): ", j["level"].get<double>()) + figure(j["level_error"], "%.3g") + "\n";
+      s += format("  second half, |z(r_c) - C| (C = %g): ", j["level"].get<double>()) +
+           figure(j["level_error"], "%.3g") + "\n";
       s += "  max |z(r_c) - C|:            " + figure(j["max_level_error"], "%.3g") + "\n";
       s += "  |direction error|:           " + figure(j["direction_error_deg"], "%.3g", " deg") + "\n";
       s += "  fraction within +-20 deg:    " + figure(j["fraction_within_20deg"], "%.3g") + "\n";
     }
   } else {
-    s += format("%s: %zu/%zu reached the source (%.1f%%), %s mode, %u jobs\n", name.c_str(), j.value("converged", std::size_t{0}),
-                ran, 100.0 * j.value("success_rate", 0.0), mode.c_str(), jobs);
+    s += format("%s: %zu/%zu reached the source (%.1f%%), %s mode, %u jobs\n", name.c_str(),
+                j.value("converged", std::size_t{0}), ran, 100.0 * j.value("success_rate", 0.0), mode.c_str(), jobs);
     s += "  steps to the source:         " + figure(j["steps_to_source"], "%.1f") + "\n";
     s += "  first switch to cooperation: " + figure(j["first_switch_to_cooperative"], "%.1f") + "\n";
     s += "  first switch back:           " + figure(j["first_switch_back"], "%.1f") + "\n";

@@ -122,7 +122,12 @@ TEST(EstimatorTakeover, AMemberMadeEstimatorAfterItsMeasurementPhaseComputesTheE
   bus.view.epoch = 2;
   bus.view.members = {1, 2, 3};
   bus.view.estimator = 1;
-  for (msg::AgentId i = 1; i <= 3; ++i) bus.agents[i].set_live_peers([&] { std::set<msg::AgentId> p(bus.live); p.erase(i); return p; }());
+  for (msg::AgentId i = 1; i <= 3; ++i)
+    bus.agents[i].set_live_peers([&] {
+      std::set<msg::AgentId> p(bus.live);
+      p.erase(i);
+      return p;
+    }());
   const std::size_t before = bus.estimates.size();
   EXPECT_TRUE(bus.advance(1, k, &waiting)) << "agent 1 still waits for: " << waiting;
   ASSERT_EQ(bus.estimates.size(), before + 1);

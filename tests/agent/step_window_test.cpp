@@ -69,7 +69,8 @@ TEST(StepWindow, BehavesAsAMapPrunedToItsNewestEntriesOnRandomSequences) {
       const auto q = static_cast<std::uint64_t>(i);
       const auto it = m.upper_bound(q);
       const auto* e = w.at_or_before(q);
-      if (it == m.begin()) EXPECT_EQ(e, nullptr);
+      if (it == m.begin())
+        EXPECT_EQ(e, nullptr);
       else {
         ASSERT_NE(e, nullptr);
         EXPECT_EQ(e->step, std::prev(it)->first);

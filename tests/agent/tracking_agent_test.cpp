@@ -183,4 +183,3 @@ TEST(TrackingAgent, ThePairsLowestMemberAsksTheGroupFormationServiceForItsPartne
 }
 
 }  // namespace
-

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <functional>
 
-#include "swarm/check/check.hpp"
 #include <sqlite3.h>
+#include "swarm/check/check.hpp"
 
 #include "swarm/recorder/run_database.hpp"
 
@@ -67,9 +67,8 @@ struct Seeded {
   fs::path dir;
   std::vector<check::Violation> v;
   explicit Seeded(const std::function<void(RunDatabase&)>& extra) {
-    dir = fs::temp_directory_path() /
-          ("swarm-check-test-" + std::to_string(::getpid()) + "-" +
-           std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+    dir = fs::temp_directory_path() / ("swarm-check-test-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
     fs::create_directories(dir);
     {
       RunDatabase db((dir / "run.db").string(), RunDatabase::Mode::Create, {});
@@ -95,7 +94,8 @@ TEST(Check, ACleanRunHasNoViolations) {
 TEST(Check, CatchesAnAgentInTwoGroupsAtOnce) {
   Seeded s([](RunDatabase& db) { db.add(group(2, 1, {2, 3, 4}, 7)); });
   ASSERT_EQ(s.of("agent_in_two_groups"), 1u);
-  EXPECT_NE(s.v[0].message.find("agent 2 is a member of groups 1 and 2 at step 7"), std::string::npos) << s.v[0].message;
+  EXPECT_NE(s.v[0].message.find("agent 2 is a member of groups 1 and 2 at step 7"), std::string::npos)
+      << s.v[0].message;
 }
 
 TEST(Check, AMergeAnnouncedInOneStepIsNotTwoGroups) {
@@ -124,22 +124,24 @@ TEST(Check, AGroupBelowItsMinimumIsFineWhenAnEventSaysWhy) {
     db.add(group(1, 2, {0, 1}, 10, 3, false, "", ""));
   });
   EXPECT_EQ(named.of("group_below_min"), 0u);
-  Seeded announced([](RunDatabase& db) { db.add(group(1, 2, {0, 1}, 10, 3, false, "continued", "2 >= observable minimum")); });
+  Seeded announced([](RunDatabase& db) {
+    db.add(group(1, 2, {0, 1}, 10, 3, false, "continued", "2 >= observable minimum"));
+  });
   EXPECT_EQ(announced.of("group_below_min"), 0u);
 }
 
 TEST(Check, CatchesAReadingDeliveredBeforeItWasTaken) {
   Seeded s([](RunDatabase& db) {
-    db.add(reading(1, 12, 11));                 // deliverable a step before it was taken
-    db.add(reading(2, 13, 14, 20.0, 19.5));     // sent half a second before it was taken
+    db.add(reading(1, 12, 11));              // deliverable a step before it was taken
+    db.add(reading(2, 13, 14, 20.0, 19.5));  // sent half a second before it was taken
   });
   EXPECT_EQ(s.of("reading_before_taken"), 2u);
 }
 
 TEST(Check, CatchesStepsGoingBackWithinAnIncarnationButNotAcrossIncarnations) {
   Seeded s([](RunDatabase& db) {
-    db.add(pose(0, 4));             // agent 0 went back from 19 to 4
-    db.add(pose(1, 0, 1));          // agent 1 restarted: incarnation 1 starts again at 0
+    db.add(pose(0, 4));     // agent 0 went back from 19 to 4
+    db.add(pose(1, 0, 1));  // agent 1 restarted: incarnation 1 starts again at 0
     db.add(pose(1, 1, 1));
   });
   ASSERT_EQ(s.of("step_not_monotonic"), 1u);

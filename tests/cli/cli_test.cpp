@@ -24,7 +24,6 @@ using namespace swarm::testing;
 
 namespace {
 
-
 fs::path write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
@@ -57,16 +56,17 @@ TEST(Validate, AGoodFileIsValidWithExitZero) {
 
 TEST(Validate, EveryErrorOfTheFileIsReportedWithItsLineAndKey) {
   const fs::path f = write(scratch("bad") / "bad.yaml",
-                           "name: bad\n"                                         // 1
-                           "field: {kind: bowl}\n"                               // 2
-                           "noise: {kind: gaussian, sigma: -1}\n"                // 3
+                           "name: bad\n"                                                            // 1
+                           "field: {kind: bowl}\n"                                                  // 2
+                           "noise: {kind: gaussian, sigma: -1}\n"                                   // 3
                            "agents: {count: 3, region: {min: [0, 0], max: [4, 4]}, max_stpe: 1}\n"  // 4
-                           "clock: {dt: 0}\n"                                    // 5
-                           "stop: {max_steps: 0}\n");                            // 6
+                           "clock: {dt: 0}\n"                                                       // 5
+                           "stop: {max_steps: 0}\n");                                               // 6
   const Result r = run_swarm({"validate", f.string()});
   EXPECT_EQ(r.code, 2);
   for (const std::string want : {"bad.yaml:3: noise.sigma: must be >= 0", "bad.yaml:4: agents.max_stpe: unknown key",
-                                 "bad.yaml:5: clock.dt: must be in (0, 60], got 0", "bad.yaml:6: stop.max_steps: must be in [1, 10000000], got 0"})
+                                 "bad.yaml:5: clock.dt: must be in (0, 60], got 0",
+                                 "bad.yaml:6: stop.max_steps: must be in [1, 10000000], got 0"})
     EXPECT_NE(r.err.find(want), std::string::npos) << "missing '" << want << "' in:\n" << r.err;
   EXPECT_NE(r.err.find("4 errors"), std::string::npos) << r.err;
 }
@@ -103,8 +103,8 @@ TEST(Validate, EveryShippedScenarioIsValid) {
 // ---- --set and --max-steps ------------------------------------------------------------------
 
 TEST(Overrides, SetChangesAnyKeyAndMaxStepsIsTheStopKey) {
-  const Result r = run_swarm({"run", "bowl", "--dry-run", "--json", "--set", "agents.count=5", "--set", "seed=42",
-                          "--max-steps", "7"});
+  const Result r = run_swarm(
+      {"run", "bowl", "--dry-run", "--json", "--set", "agents.count=5", "--set", "seed=42", "--max-steps", "7"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["agents"], 5);
@@ -128,7 +128,8 @@ TEST(Overrides, ASetThatIsNotKeyEqualsValueIsRefused) {
 TEST(Overrides, AnUnknownOverriddenKeyGetsTheNearestValidOne) {
   const Result r = run_swarm({"validate", "bowl", "--set", "stop.max_step=3"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("stop.max_step: unknown key 'max_step' (did you mean 'max_steps'?)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stop.max_step: unknown key 'max_step' (did you mean 'max_steps'?)"), std::string::npos)
+      << r.err;
 }
 
 TEST(Overrides, SweepTakesThemToo) {
@@ -152,8 +153,9 @@ TEST(DryRun, PrintsThePlanAndStartsNothing) {
   const fs::path out = scratch("dry") / "run";
   const Result r = run_swarm({"run", "bowl", "--dry-run", "--agents", "4", "--out", out.string()});
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const std::string& want : std::vector<std::string>{"nothing was started", "agents:     4", "recorder, field_service, agent-0 .. agent-3",
-                                 "DDS domain: a free one", "run folder: " + out.string()})
+  for (const std::string& want :
+       std::vector<std::string>{"nothing was started", "agents:     4", "recorder, field_service, agent-0 .. agent-3",
+                                "DDS domain: a free one", "run folder: " + out.string()})
     EXPECT_NE(r.out.find(want), std::string::npos) << "missing '" << want << "' in:\n" << r.out;
   EXPECT_FALSE(fs::exists(out)) << "a dry run creates no run folder";
 }
@@ -175,7 +177,8 @@ TEST(Agents, MoreThanADomainHoldsAreRefusedWithTheReasonBeforeAnythingStarts) {
   const fs::path out = scratch("toomany") / "run";
   const Result r = run_swarm({"run", "bowl", "--agents", "248", "--out", out.string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--agents: must be in [1, 247] (250 DDS participants per domain), got 248"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--agents: must be in [1, 247] (250 DDS participants per domain), got 248"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(out)) << "nothing started";
   EXPECT_EQ(run_swarm({"run", "bowl", "--agents", "247", "--dry-run"}).code, 0);
 }
@@ -203,7 +206,8 @@ TEST(ScenarioNames, TheReadingDropScenarioIsNamedAfterWhatItDrops) {
   const Result r = run_swarm({"scenarios"});
   EXPECT_NE(r.out.find("fault-drop-readings"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("fault-drop-measurements"), std::string::npos) << r.out;
-  const auto sc = swarm::scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/fault-drop-readings.yaml");
+  const auto sc =
+      swarm::scenario::load_scenario_file(std::string(SWARM_SOURCE_DIR) + "/scenarios/fault-drop-readings.yaml");
   ASSERT_FALSE(sc.faults.empty());
   EXPECT_EQ(sc.faults[0].topic, "swarm/reading");
 }
@@ -220,11 +224,12 @@ TEST(Readme, EveryProgramItNamesIsBuiltAndSaysWhichBuildMakesIt) {
   ASSERT_NE(what_builds, std::string::npos) << "README has a 'What builds what' paragraph";
   const std::string section = readme.substr(what_builds, readme.find("\n#", what_builds) - what_builds);
   for (const auto& p : named) {
-    if (p == "swarm-dds-domain" || p == "swarm-test") continue;  // lock files and test folders, not programs
+    if (p == "swarm-dds-domain" || p == "swarm-test") continue;       // lock files and test folders, not programs
     if (!fs::exists(std::string(SWARM_BIN_DIR) + "/" + p)) continue;  // a folder or prefix name, not a program
     EXPECT_NE(section.find(p), std::string::npos) << p << " is not in README's 'What builds what'";
   }
-  for (const std::string p : {"swarm-agent", "swarm-field-service", "swarm-recorder", "swarm-coordinator", "swarm-recorder-bench"}) {
+  for (const std::string p :
+       {"swarm-agent", "swarm-field-service", "swarm-recorder", "swarm-coordinator", "swarm-recorder-bench"}) {
     EXPECT_TRUE(named.count(p)) << p;
     EXPECT_TRUE(fs::exists(std::string(SWARM_BIN_DIR) + "/" + p)) << p << " is built by the full build";
   }
@@ -260,17 +265,23 @@ void fake_run(const fs::path& root, const std::string& name, const nlohmann::jso
   const fs::path d = root / name;
   write(d / "summary.json", summary.dump());
   write(d / "launcher.log", std::string(bytes, 'x'));
-  const auto t = fs::file_time_type::clock::now() -
-                 std::chrono::duration_cast<fs::file_time_type::duration>(std::chrono::duration<double>(days_ago * 86400.0));
+  const auto t = fs::file_time_type::clock::now() - std::chrono::duration_cast<fs::file_time_type::duration>(
+                                                        std::chrono::duration<double>(days_ago * 86400.0));
   for (const auto& e : fs::directory_iterator(d)) fs::last_write_time(e.path(), t);
   fs::last_write_time(d, t);
 }
 fs::path three_runs() {
   const fs::path root = scratch("runs") / "runs";
   fake_run(root, "bowl-old", {{"scenario", "bowl"}, {"seed", 1}, {"converged", true}, {"reason", "converged"}}, 10);
-  fake_run(root, "bowl-mid", {{"scenario", "bowl"}, {"seed", 2}, {"converged", false}, {"reason", "max_steps"}}, 3, 5000);
-  fake_run(root, "track-new", {{"scenario", "thesis-6.4.5-pair"}, {"seed", 3}, {"converged", false}, {"reason", "max_steps"},
-                               {"tracking", nlohmann::json::object()}}, 0.5);
+  fake_run(root, "bowl-mid", {{"scenario", "bowl"}, {"seed", 2}, {"converged", false}, {"reason", "max_steps"}}, 3,
+           5000);
+  fake_run(root, "track-new",
+           {{"scenario", "thesis-6.4.5-pair"},
+            {"seed", 3},
+            {"converged", false},
+            {"reason", "max_steps"},
+            {"tracking", nlohmann::json::object()}},
+           0.5);
   fs::create_directories(root / "not-a-run");
   return root;
 }
@@ -321,8 +332,10 @@ namespace {
 // What the completion script offers for the words typed so far (the last is being completed).
 std::string complete(const fs::path& script, const std::string& words) {
   const fs::path out = scratch("complete") / "out";
-  const std::string cmd = "bash -c 'source " + script.string() + "; COMP_WORDS=(" + words + "); COMP_CWORD=$((${#COMP_WORDS[@]}-1)); "
-                          "_swarm; printf \"%s\\n\" \"${COMPREPLY[@]}\"' > " + out.string() + " 2>&1";
+  const std::string cmd = "bash -c 'source " + script.string() + "; COMP_WORDS=(" + words +
+                          "); COMP_CWORD=$((${#COMP_WORDS[@]}-1)); "
+                          "_swarm; printf \"%s\\n\" \"${COMPREPLY[@]}\"' > " +
+                          out.string() + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return slurp(out);
 }
@@ -335,7 +348,8 @@ TEST(Completion, BashCompletesSubcommandsOptionsAndScenarioNames) {
   write(dir / "swarm.bash", r.out);
   const std::string bin = std::string(SWARM_BIN_DIR) + "/swarm";
   const std::string subs = complete(dir / "swarm.bash", bin + " \"\"");
-  for (const std::string s : {"run", "validate", "runs", "scenarios", "sweep", "compose", "completion", "report", "check"})
+  for (const std::string s :
+       {"run", "validate", "runs", "scenarios", "sweep", "compose", "completion", "report", "check"})
     EXPECT_NE(subs.find(s + "\n"), std::string::npos) << s << " in:\n" << subs;
   EXPECT_EQ(complete(dir / "swarm.bash", bin + " ru"), "run\nruns\n");
   const std::string opts = complete(dir / "swarm.bash", bin + " run bowl --ag");

@@ -28,18 +28,31 @@ namespace {
 nlohmann::json interrupted_summary(int started, int total) {
   nlohmann::json agents = nlohmann::json::array();
   for (int i = 0; i < total; ++i) {
-    nlohmann::json a = {{"id", i}, {"pid", i < started ? 1000 + i : 0}, {"mode", "unknown"},
-                        {"end", "no report (the process did not finish cleanly)"}, {"final_position", nullptr},
+    nlohmann::json a = {{"id", i},
+                        {"pid", i < started ? 1000 + i : 0},
+                        {"mode", "unknown"},
+                        {"end", "no report (the process did not finish cleanly)"},
+                        {"final_position", nullptr},
                         {"distance_to_source", nullptr}};
     if (i == 0) a.update({{"mode", "individual"}, {"steps", 0}, {"final_position", {1.0, 2.0, 0.0}}});
     agents.push_back(a);
   }
-  return {{"scenario", "bowl"}, {"seed", 1}, {"steps", 0}, {"converged", false}, {"reason", "interrupted"},
-          {"final_distance", nullptr}, {"wall_time_s", 2.5}, {"agents", agents},
+  return {{"scenario", "bowl"},
+          {"seed", 1},
+          {"steps", 0},
+          {"converged", false},
+          {"reason", "interrupted"},
+          {"final_distance", nullptr},
+          {"wall_time_s", 2.5},
+          {"agents", agents},
           {"messages", {{"sent", 0}, {"received", 0}, {"dropped", 0}}},
-          {"startup", {{"all_agents_ready_s", nullptr}}}, {"groups", nlohmann::json::array()},
-          {"switches", nlohmann::json::array()}, {"faults", nlohmann::json::array()}, {"invariant_violations", 0},
-          {"violations", nlohmann::json::array()}, {"process_failures", nlohmann::json::array()},
+          {"startup", {{"all_agents_ready_s", nullptr}}},
+          {"groups", nlohmann::json::array()},
+          {"switches", nlohmann::json::array()},
+          {"faults", nlohmann::json::array()},
+          {"invariant_violations", 0},
+          {"violations", nlohmann::json::array()},
+          {"process_failures", nlohmann::json::array()},
           {"run_dir", "runs/x"}};
 }
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }

@@ -21,7 +21,6 @@ using namespace swarm::testing;
 
 namespace {
 
-
 // One CSV line split at its commas (the table quotes only its last field, the error).
 std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> f;
@@ -37,8 +36,8 @@ std::string first_or_empty(const nlohmann::json& steps) {
 
 TEST(SweepOut, WritesTheEpisodeTableAsCsvAndJsonEqualToTheEpisodesPrintedAndValidPngs) {
   const fs::path dir = scratch("ok") / "made" / "here";  // --out makes missing folders
-  const Result r = run_swarm({"sweep", "thesis-6.3.1-r10", "--seeds", "5", "--quiet", "--json", "--episodes", "--out",
-                              dir.string()});
+  const Result r = run_swarm(
+      {"sweep", "thesis-6.3.1-r10", "--seeds", "5", "--quiet", "--json", "--episodes", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json printed = nlohmann::json::parse(r.out);
   ASSERT_EQ(printed["list"].size(), 5u);
@@ -72,8 +71,8 @@ TEST(SweepOut, WritesTheEpisodeTableAsCsvAndJsonEqualToTheEpisodesPrintedAndVali
   }
 
   const std::string png_signature = "\x89PNG\r\n\x1a\n";
-  for (const char* name : {"steps_to_source", "first_switch_to_cooperative", "first_switch_back", "group_sizes",
-                           "final_distance"}) {
+  for (const char* name :
+       {"steps_to_source", "first_switch_to_cooperative", "first_switch_back", "group_sizes", "final_distance"}) {
     const fs::path png = dir / (std::string(name) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_GT(fs::file_size(png), 2000u) << png;
@@ -85,8 +84,8 @@ TEST(SweepOut, WritesTheEpisodeTableAsCsvAndJsonEqualToTheEpisodesPrintedAndVali
 
 TEST(SweepOut, AMissionSweepWritesItsOwnFiguresTable) {
   const fs::path dir = scratch("mission");
-  const Result r = run_swarm({"sweep", "thesis-6.4.5-four", "--seeds", "3", "--quiet", "--json", "--episodes", "--out",
-                              dir.string()});
+  const Result r = run_swarm(
+      {"sweep", "thesis-6.4.5-four", "--seeds", "3", "--quiet", "--json", "--episodes", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json file = nlohmann::json::parse(slurp(dir / "sweep.json"));
   ASSERT_EQ(file["list"].size(), 3u);

@@ -80,11 +80,12 @@ std::set<std::string> running_containers_of(const std::string& prefix) {
 // A wall-clock scenario of 3 agents that runs until it is stopped, started as containers; returns
 // once its 6 containers (observer, recorder, field service, 3 agents) run.
 std::pair<Child, std::string> start_endless(const std::string& dir) {
-  const std::string file = write_scenario(dir, "endless",
-                                          "name: endless\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
-                                          "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
-                                          "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
-                                          "stop: {max_steps: 100000, distance_tolerance: 0.01}\n");
+  const std::string file =
+      write_scenario(dir, "endless",
+                     "name: endless\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+                     "agents: {count: 3, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+                     "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+                     "stop: {max_steps: 100000, distance_tolerance: 0.01}\n");
   std::vector<std::string> argv{bin("swarm"), "run", file, "--json", "--quiet", "--out", dir + "/run"};
   for (const auto& a : in_containers()) argv.push_back(a);
   Child c = Child::start(argv, dir + "/out.txt");
@@ -101,7 +102,8 @@ class ContainerLauncher : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(ContainerLauncher, ALockStepThesisRunAsContainersConvergesWithTheProcessRunsTrajectoriesAndLeavesTheHostAsItWas) {
+TEST_F(ContainerLauncher,
+       ALockStepThesisRunAsContainersConvergesWithTheProcessRunsTrajectoriesAndLeavesTheHostAsItWas) {
   const std::string dir = fresh_dir("launcher-containers");
   const SwarmRun c = swarm_run("thesis-6.3.3-p0.90", dir + "/containers", in_containers());
   expect_mission_completed(c);
@@ -109,24 +111,28 @@ TEST_F(ContainerLauncher, ALockStepThesisRunAsContainersConvergesWithTheProcessR
   const json& iso = c.summary["isolation"];
   EXPECT_EQ(iso["mode"], "container") << iso.dump(2);
   EXPECT_EQ(iso["containers"].get<int>(), 8) << "observer, recorder, field service, 5 agents";
-  for (const auto& a : c.summary["agents"]) EXPECT_EQ(a["container"], iso["prefix"].get<std::string>() + "-agent-" + std::to_string(a["id"].get<int>()));
+  for (const auto& a : c.summary["agents"])
+    EXPECT_EQ(a["container"], iso["prefix"].get<std::string>() + "-agent-" + std::to_string(a["id"].get<int>()));
   // Each agent really ran in its container: PID 1 there, with the config of its eth0 and peers.
   for (int i = 0; i < 5; ++i) {
     std::ifstream log(dir + "/containers/agent-" + std::to_string(i) + ".log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("swarm-agent pid 1 "), std::string::npos) << "agent " << i;
   }
-  std::printf("[ measure ] swarm run --isolation container, 5 agents: %.1f s wall (network + observer's container %.1f s, "
-              "every agent saw every other %.1f s after the start, teardown %.1f s)\n",
-              c.summary["wall_time_s"].get<double>(), iso["setup_s"].get<double>(),
-              c.summary["startup"]["all_agents_ready_s"].is_null() ? -1.0 : c.summary["startup"]["all_agents_ready_s"].get<double>(),
-              iso["teardown_s"].get<double>());
+  std::printf(
+      "[ measure ] swarm run --isolation container, 5 agents: %.1f s wall (network + observer's container %.1f s, "
+      "every agent saw every other %.1f s after the start, teardown %.1f s)\n",
+      c.summary["wall_time_s"].get<double>(), iso["setup_s"].get<double>(),
+      c.summary["startup"]["all_agents_ready_s"].is_null() ? -1.0
+                                                           : c.summary["startup"]["all_agents_ready_s"].get<double>(),
+      iso["teardown_s"].get<double>());
 
   const SwarmRun p = swarm_run("thesis-6.3.3-p0.90", dir + "/process");
   expect_mission_completed(p);
   EXPECT_EQ(c.summary["steps"], p.summary["steps"]);
   for (int i = 0; i < 5; ++i)
-    EXPECT_EQ(trajectory(dir + "/containers", i), trajectory(dir + "/process", i)) << "agent " << i << ": the containers' trajectory differs";
+    EXPECT_EQ(trajectory(dir + "/containers", i), trajectory(dir + "/process", i))
+        << "agent " << i << ": the containers' trajectory differs";
   expect_host_as_before(before_);
 }
 
@@ -138,7 +144,8 @@ TEST_F(ContainerLauncher, AKilledAgentContainerLeavesTheGroupOfFourAsTheKilledPr
   const json* kill = fault_event(c.summary, "fault_injected");
   ASSERT_TRUE(kill) << c.summary["faults"].dump(2);
   EXPECT_EQ((*kill)["detail"]["process"], "agent-4");
-  EXPECT_EQ((*kill)["detail"]["container"], c.summary["isolation"]["prefix"].get<std::string>() + "-agent-4") << "podman kill";
+  EXPECT_EQ((*kill)["detail"]["container"], c.summary["isolation"]["prefix"].get<std::string>() + "-agent-4")
+      << "podman kill";
   EXPECT_EQ((*kill)["step"].get<int>(), 120) << "a planned fault holds the world at its step";
   // In lock-step the group's lease counts in the world's steps too (docs/GROUP_FORMATION.md, "Time:
   // lock-step and real time"): the leader removes the dead member once DDS reports it gone (5 s
@@ -162,7 +169,8 @@ TEST_F(ContainerLauncher, AKilledAgentContainerLeavesTheGroupOfFourAsTheKilledPr
   expect_host_as_before(before_);
 }
 
-TEST_F(ContainerLauncher, ANetworkPartitionOfContainersCutsPacketsForItsWindowAndTheMissionRecoversAsWithTheProcessPartition) {
+TEST_F(ContainerLauncher,
+       ANetworkPartitionOfContainersCutsPacketsForItsWindowAndTheMissionRecoversAsWithTheProcessPartition) {
   const std::string dir = fresh_dir("launcher-partition");
   std::vector<std::string> flags = in_containers();
   flags.insert(flags.end(), {"--set", "faults[0].layer=network"});
@@ -181,8 +189,9 @@ TEST_F(ContainerLauncher, ANetworkPartitionOfContainersCutsPacketsForItsWindowAn
   ASSERT_TRUE(rc && rp);
   print_recovery("fault-partition (network layer) as containers", *rc);
   print_recovery("fault-partition (transport layer) as processes", *rp);
-  std::printf("[ measure ] fault-partition: %d packets dropped by nft; converged at step %d as containers, %d as processes\n",
-              (*healed)["detail"]["dropped_packets"].get<int>(), c.summary["steps"].get<int>(), p.summary["steps"].get<int>());
+  std::printf(
+      "[ measure ] fault-partition: %d packets dropped by nft; converged at step %d as containers, %d as processes\n",
+      (*healed)["detail"]["dropped_packets"].get<int>(), c.summary["steps"].get<int>(), p.summary["steps"].get<int>());
   expect_host_as_before(before_);
 }
 
@@ -204,7 +213,8 @@ TEST_F(ContainerLauncher, AfterSigkillOfTheLauncherSwarmCleanRemovesItsContainer
   ASSERT_FALSE(prefix.empty()) << c.output();
   ::kill(c.pid, SIGKILL);
   c.wait(10s);
-  EXPECT_FALSE(running_containers_of(prefix).empty()) << "a killed launcher leaves its containers (what swarm clean is for)";
+  EXPECT_FALSE(running_containers_of(prefix).empty())
+      << "a killed launcher leaves its containers (what swarm clean is for)";
   Child clean = Child::start({bin("swarm"), "clean", "--json"}, dir + "/clean.txt");
   EXPECT_EQ(clean.wait(120s), 0) << clean.output();
   const json r = json::parse(clean.output(), nullptr, false);
@@ -224,18 +234,22 @@ TEST_F(ContainerLauncher, WhatCannotWorkIsRefusedBeforeAnythingStarts) {
   std::filesystem::create_directories(dir);
   // (through a shell, for the error on stderr)
   const auto refused = [&](const std::string& name, const std::string& flags) {
-    Child c = Child::start({"/bin/sh", "-c", bin("swarm") + " run bowl --quiet --out " + dir + "/" + name + " " + flags + " 2>&1"},
-                           dir + "/" + name + ".txt");
+    Child c = Child::start(
+        {"/bin/sh", "-c", bin("swarm") + " run bowl --quiet --out " + dir + "/" + name + " " + flags + " 2>&1"},
+        dir + "/" + name + ".txt");
     EXPECT_EQ(c.wait(60s), 2) << c.output();
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + name)) << "nothing is written for a refused run";
     return c.output();
   };
   const std::string no_image = refused("no-image", "--isolation container --image localhost/swarm-no-such:1");
-  EXPECT_NE(no_image.find("deploy/podman/build-image.sh --tag localhost/swarm-no-such:1"), std::string::npos) << no_image;
-  const std::string dds = refused("dds-config", "--isolation container --image " + PodmanImage::tag() + " --dds-config " +
-                                                    std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds.xml");
+  EXPECT_NE(no_image.find("deploy/podman/build-image.sh --tag localhost/swarm-no-such:1"), std::string::npos)
+      << no_image;
+  const std::string dds =
+      refused("dds-config", "--isolation container --image " + PodmanImage::tag() + " --dds-config " +
+                                std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds.xml");
   EXPECT_NE(dds.find("drop --dds-config"), std::string::npos) << dds;
-  const std::string outside = refused("observers", "--isolation container --image " + PodmanImage::tag() + " --observers 1");
+  const std::string outside =
+      refused("observers", "--isolation container --image " + PodmanImage::tag() + " --observers 1");
   EXPECT_NE(outside.find("observers.count"), std::string::npos) << outside;
   expect_host_as_before(before_);
 }

@@ -30,10 +30,12 @@ class ContainerRun : public ::testing::Test {
   // project's containers, its network, ip_forward. Nothing when run.sh cleaned up.
   void TearDown() override {
     if (project_.empty()) return;
-    for (const auto& c : lines_of("podman", {"ps", "-a", "--format", "{{.Names}}", "--filter", "label=io.podman.compose.project=" + project_}))
+    for (const auto& c : lines_of("podman", {"ps", "-a", "--format", "{{.Names}}", "--filter",
+                                             "label=io.podman.compose.project=" + project_}))
       run_command("podman", {"rm", "-f", c});
     run_command("podman", {"network", "rm", "-f", project_});
-    run_command("sysctl", {"-q", "-w", "net.ipv4.ip_forward=" + before_.ip_forward.substr(0, before_.ip_forward.find('\n'))});
+    run_command("sysctl",
+                {"-q", "-w", "net.ipv4.ip_forward=" + before_.ip_forward.substr(0, before_.ip_forward.find('\n'))});
   }
   std::string project_;
   Host before_;
@@ -50,23 +52,26 @@ TEST_F(ContainerRun, AComposeFileUnderPodmanComposeConvergesWithTheProcessRunsTr
   const std::string image = PodmanImage::tag();
 
   // The compose file, one container per process.
-  Child compose = Child::start({bin("swarm"), "compose", "thesis-6.3.3-p0.90", "-o", dir + "/compose.yaml", "--image", image,
-                                "--project", tag, "--json"},
+  Child compose = Child::start({bin("swarm"), "compose", "thesis-6.3.3-p0.90", "-o", dir + "/compose.yaml", "--image",
+                                image, "--project", tag, "--json"},
                                dir + "/compose.json");
   ASSERT_EQ(compose.wait(60s), 0) << compose.output();
   const json c = json::parse(compose.output(), nullptr, false);
   ASSERT_FALSE(c.is_discarded()) << compose.output();
   ASSERT_EQ(c["services"].size(), 7u) << "5 agents, the field service and the recorder";
 
-  Child run = Child::start({kPodmanDir + "/run.sh", dir + "/compose.yaml", "--timeout", "300", "--json"}, dir + "/run.json");
+  Child run =
+      Child::start({kPodmanDir + "/run.sh", dir + "/compose.yaml", "--timeout", "300", "--json"}, dir + "/run.json");
   const int rc = run.wait(420s);
   const json r = last_json_line(run.output());
   ASSERT_FALSE(r.is_discarded()) << run.output() << "\n(podman-compose's output: " << dir << "/podman-compose.log)";
   EXPECT_EQ(rc, 0) << r.dump(2);
   ASSERT_EQ(r["containers"].get<int>(), 7);
-  for (const auto& [name, code] : r["exit_codes"].items()) EXPECT_EQ(code, "0") << name << " (see " << dir << "/run/" << name << ".log)";
-  std::printf("[ measure ] 5 agent containers + field service + recorder: up %.1f s, mission over %.1f s after up, torn down in %.1f s\n",
-              r["up_s"].get<double>(), r["mission_s"].get<double>(), r["down_s"].get<double>());
+  for (const auto& [name, code] : r["exit_codes"].items())
+    EXPECT_EQ(code, "0") << name << " (see " << dir << "/run/" << name << ".log)";
+  std::printf(
+      "[ measure ] 5 agent containers + field service + recorder: up %.1f s, mission over %.1f s after up, torn down in %.1f s\n",
+      r["up_s"].get<double>(), r["mission_s"].get<double>(), r["down_s"].get<double>());
 
   // The mission, its recording and its invariants, from the run folder on the bind mount.
   const std::string run_dir = dir + "/run";
@@ -95,7 +100,8 @@ TEST_F(ContainerRun, AComposeFileUnderPodmanComposeConvergesWithTheProcessRunsTr
   ASSERT_FALSE(p.is_discarded()) << proc.output();
   EXPECT_EQ(p["steps"].get<std::uint64_t>(), field["steps"].get<std::uint64_t>());
   for (int i = 0; i < 5; ++i)
-    EXPECT_EQ(trajectory(run_dir, i), trajectory(dir + "/process", i)) << "agent " << i << ": the containers' trajectory differs";
+    EXPECT_EQ(trajectory(run_dir, i), trajectory(dir + "/process", i))
+        << "agent " << i << ": the containers' trajectory differs";
 
   // Nothing of the run is left.
   expect_host_as_before(before_);

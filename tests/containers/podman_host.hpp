@@ -98,7 +98,8 @@ class PodmanImage : public ::testing::Environment {
     ASSERT_FALSE(b.is_discarded()) << build.output();
     std::printf("[ measure ] build-image.sh: base %s (%.1f s), image %.1f s, %.0f MB (base %.0f MB)\n",
                 b["base_reused"].get<bool>() ? "reused" : "built", b["base_build_s"].get<double>(),
-                b["image_build_s"].get<double>(), b["image_bytes"].get<double>() / 1e6, b["base_bytes"].get<double>() / 1e6);
+                b["image_build_s"].get<double>(), b["image_bytes"].get<double>() / 1e6,
+                b["base_bytes"].get<double>() / 1e6);
   }
   void TearDown() override {
     if (built_) {

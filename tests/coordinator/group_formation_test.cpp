@@ -132,7 +132,7 @@ TEST(GroupFormation, AMemberOrRequesterRefusesOthersAndTheRequestMovesOn) {
   CheckedSim s(line(7));
   s->run_for(1.0);
   s->request_help(1, 3);
-  s->run_for(1.0);  // group {1,2,3}
+  s->run_for(1.0);        // group {1,2,3}
   s->request_help(4, 3);  // nearest are 3 (member) and 5: must skip 3
   s->run_for(2.0);
   EXPECT_EQ(s.violation, "");
@@ -200,17 +200,14 @@ TEST(GroupFormation, FormationTimeAndMessagesStayBoundedAt12_48_128Agents) {
     ASSERT_FALSE(t.empty());
     std::sort(t.begin(), t.end());
     const double p50 = t[t.size() / 2], p99 = t[std::min(t.size() - 1, t.size() * 99 / 100)];
-    const auto formation =
-        s->messages_sent() - s->messages_sent(msg::GroupMsgKind::Heartbeat) - before;
+    const auto formation = s->messages_sent() - s->messages_sent(msg::GroupMsgKind::Heartbeat) - before;
     std::cout << n << " agents: " << s->requests().size() << " requests, " << committed
               << " committed, request->commit p50 " << p50 << " s, p99 " << p99 << " s, "
-              << static_cast<double>(formation) / committed
-              << " protocol messages (not heartbeats) per group formed\n";
+              << static_cast<double>(formation) / committed << " protocol messages (not heartbeats) per group formed\n";
     EXPECT_EQ(committed, s->requests().size());
     EXPECT_LT(p99, Config{}.request_timeout_s);
   }
 }
-
 
 // A preferred candidate (the requester's own choice) that is slow to answer: by default the
 // request moves on to the next nearest free agent after candidate_timeout_s; with

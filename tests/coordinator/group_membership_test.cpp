@@ -212,7 +212,14 @@ TEST(GroupMember, IgnoresDuplicatesAndSeesARestartInTheSequenceNumber) {
   m.on_message(a, 1.02);
   EXPECT_EQ(m.role(), Role::Free);
   EXPECT_FALSE(m.quiet(1.02));
-  m.on_message([&] { auto x = r; x.seq = 7; x.time_s = 1.03; return x; }(), 1.03);
+  m.on_message(
+      [&] {
+        auto x = r;
+        x.seq = 7;
+        x.time_s = 1.03;
+        return x;
+      }(),
+      1.03);
   EXPECT_EQ(m.role(), Role::Reserved);
   // The requester restarts (incarnation 1 in the high bits): our reservation with its past life
   // ends, and we wait out our grant to it before promising anything again.

@@ -2,8 +2,8 @@
 // agreement at the end. A failing seed is printed; replay it with SWARM_GROUPS_SEED=<seed>.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 
 #include "schedule.hpp"
@@ -36,18 +36,15 @@ TEST(GroupSchedules, SafetyAndLivenessHoldOnThousandsOfSeededSchedules) {
     messages += r.messages;
     if (!r.ok) {
       ++failures;
-      ADD_FAILURE() << "seed " << s << " failed (replay: SWARM_GROUPS_SEED=" << s
-                    << "): " << r.failure << "\n" << r.summary;
+      ADD_FAILURE() << "seed " << s << " failed (replay: SWARM_GROUPS_SEED=" << s << "): " << r.failure << "\n"
+                    << r.summary;
       if (failures >= 5) break;
     }
   }
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << count << " schedules in " << secs << " s: " << requests << " requests, "
-            << committed << " committed, " << refused << " refused (" << busy
-            << " asked while busy, " << few << " too few free agents, " << tmo
-            << " timed out), " << messages
-            << " messages\nevents:";
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << count << " schedules in " << secs << " s: " << requests << " requests, " << committed << " committed, "
+            << refused << " refused (" << busy << " asked while busy, " << few << " too few free agents, " << tmo
+            << " timed out), " << messages << " messages\nevents:";
   for (std::size_t k = 0; k < kinds.size(); ++k)
     std::cout << " " << to_string(static_cast<GroupEvent::Kind>(k)) << "=" << kinds[k];
   std::cout << "\n";
@@ -69,8 +66,7 @@ TEST(GroupSchedules, WithEnoughFreeAgentsEveryConcurrentRequestGetsItsNmin) {
   const long count = env_long("SWARM_GROUPS_SCHEDULES", 3000) / 10;
   const long replay = env_long("SWARM_GROUPS_SEED", -1);  // replay one with a trace
   int failures = 0;
-  for (long seed = replay >= 0 ? replay : 0; seed < (replay >= 0 ? replay + 1 : count) && failures < 5;
-       ++seed) {
+  for (long seed = replay >= 0 ? replay : 0; seed < (replay >= 0 ? replay + 1 : count) && failures < 5; ++seed) {
     Rng rng(derive_seed(static_cast<std::uint64_t>(seed), {2}));
     std::vector<Vec3> pos;
     for (int i = 0; i < 12; ++i) pos.emplace_back(rng.uniform(0, 10), rng.uniform(0, 10), 0.0);
@@ -110,11 +106,9 @@ TEST(GroupSchedules, WithEnoughFreeAgentsEveryConcurrentRequestGetsItsNmin) {
     for (const auto& r : sim.requests()) {
       if (!r.ended || !r.committed || r.members.size() != r.n_min) {
         ok = false;
-        why += " request of " + std::to_string(r.agent) + " (n_min " + std::to_string(r.n_min) +
-               "): " + (r.ended ? (r.committed ? "committed " + std::to_string(r.members.size())
-                                               : "refused")
-                                : "open") +
-               " " + r.reason + ";";
+        why += " request of " + std::to_string(r.agent) + " (n_min " + std::to_string(r.n_min) + "): " +
+               (r.ended ? (r.committed ? "committed " + std::to_string(r.members.size()) : "refused") : "open") + " " +
+               r.reason + ";";
       }
     }
     if (!ok) {

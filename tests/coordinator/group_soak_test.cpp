@@ -21,14 +21,14 @@ TEST(CoordinatorSoak, SafetyAndLivenessHoldOnManyMoreSeededSchedules) {
     refused += r.refused;
     if (!r.ok) {
       ++failures;
-      ADD_FAILURE() << "seed " << s << " failed (replay: SWARM_GROUPS_SEED=" << s
-                    << "): " << r.failure << "\n" << r.summary;
+      ADD_FAILURE() << "seed " << s << " failed (replay: SWARM_GROUPS_SEED=" << s << "): " << r.failure << "\n"
+                    << r.summary;
       if (failures >= 10) break;
     }
   }
   std::cout << count << " soak schedules in "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-            << " s: " << committed << " committed, " << refused << " refused\n";
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s: " << committed
+            << " committed, " << refused << " refused\n";
 }
 
 }  // namespace

@@ -64,8 +64,10 @@ class Host {
         while (!inbox_[i].empty()) {
           const Input in = std::move(inbox_[i].front());
           inbox_[i].pop_front();
-          if (const auto* g = std::get_if<msg::GroupMessage>(&in)) m.on_message(*g, now_);
-          else m.on_pose(std::get<msg::Pose>(in), now_);
+          if (const auto* g = std::get_if<msg::GroupMessage>(&in))
+            m.on_message(*g, now_);
+          else
+            m.on_pose(std::get<msg::Pose>(in), now_);
         }
         m.tick(now_);
         route(i);

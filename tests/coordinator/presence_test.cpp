@@ -11,7 +11,8 @@ using namespace swarm;
 using groups::PresenceSchedule;
 
 namespace {
-msg::Pose pose(msg::Step step, msg::Mode mode = msg::Mode::Individual, msg::GroupId group = 0, std::uint32_t incarnation = 0) {
+msg::Pose pose(msg::Step step, msg::Mode mode = msg::Mode::Individual, msg::GroupId group = 0,
+               std::uint32_t incarnation = 0) {
   msg::Pose p;
   p.agent_id = 4;
   p.incarnation = incarnation;

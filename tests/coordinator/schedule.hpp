@@ -64,9 +64,15 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
 
   // The schedule: one action per slot of 0.1 s, chosen at random, during the active phase.
   const double active_s = 5.0;
-  struct Pause { int agent; double until; };
+  struct Pause {
+    int agent;
+    double until;
+  };
   std::vector<Pause> pauses;
-  struct Restart { int agent; double at; };
+  struct Restart {
+    int agent;
+    double at;
+  };
   std::vector<Restart> restarts;
   const double p_request = rng.uniform(0.03, 0.12);
   const double p_fault = rng.uniform(0.0, 0.05);
@@ -77,9 +83,17 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
   while (sim.now() < active_s) {
     for (int k = 0; k < 5; ++k) sim.step();
     for (auto it = pauses.begin(); it != pauses.end();)
-      if (sim.now() >= it->until) { sim.resume(it->agent); it = pauses.erase(it); } else ++it;
+      if (sim.now() >= it->until) {
+        sim.resume(it->agent);
+        it = pauses.erase(it);
+      } else
+        ++it;
     for (auto it = restarts.begin(); it != restarts.end();)
-      if (sim.now() >= it->at) { sim.restart(it->agent); it = restarts.erase(it); } else ++it;
+      if (sim.now() >= it->at) {
+        sim.restart(it->agent);
+        it = restarts.erase(it);
+      } else
+        ++it;
     if (rng.uniform() < p_request) {
       // Mostly free agents ask (sometimes several at once, competing for the same neighbours);
       // sometimes anyone (a member or reserved agent asking is refused at once, with a reason).
@@ -106,7 +120,10 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
     }
     if (rng.uniform() < p_dissolve) {
       const auto a = pick();
-      if (rng.uniform() < 0.7) sim.dissolve(a); else sim.leave(a);
+      if (rng.uniform() < 0.7)
+        sim.dissolve(a);
+      else
+        sim.leave(a);
     }
     if (rng.uniform() < p_merge) {
       // two groups' estimators, if there are two groups
@@ -148,8 +165,8 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
     const double took = r.end_time_s - r.time_s - sim.paused_time(r.agent, r.time_s, r.end_time_s);
     if (took > bound) {
       std::ostringstream o;
-      o << "LIVENESS: request of agent " << r.agent << " at t=" << r.time_s << " took " << took
-        << " s > bound " << bound << " s (" << r.reason << ")";
+      o << "LIVENESS: request of agent " << r.agent << " at t=" << r.time_s << " took " << took << " s > bound "
+        << bound << " s (" << r.reason << ")";
       res.ok = false;
       res.failure = o.str();
       break;
@@ -158,9 +175,12 @@ inline ScheduleResult run_schedule(std::uint64_t seed, bool trace = false) {
       ++res.committed;
     } else {
       ++res.refused;
-      if (r.reason.rfind("cannot request", 0) == 0) ++res.refused_busy;
-      else if (r.reason.rfind("no more free", 0) == 0) ++res.refused_too_few;
-      else if (r.reason.rfind("timed out", 0) == 0) ++res.refused_timeout;
+      if (r.reason.rfind("cannot request", 0) == 0)
+        ++res.refused_busy;
+      else if (r.reason.rfind("no more free", 0) == 0)
+        ++res.refused_too_few;
+      else if (r.reason.rfind("timed out", 0) == 0)
+        ++res.refused_timeout;
     }
     if (!r.committed && r.reason.empty()) {
       res.ok = false;

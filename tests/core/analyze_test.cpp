@@ -48,11 +48,11 @@ TEST(AnalyzeCli, NminThesisVariantGivesThreeAndFourOnSection633) {
   EXPECT_NEAR(j["bound"].get<double>(), 2.8429, 1e-3);
   EXPECT_EQ(j["clamped"], false);
   EXPECT_EQ(j["variant"], "thesis");
-  auto r2 = run({"analyze", "nmin", "--sigma", "341.0085", "--delta", "620.4486", "--p", "0.91", "--epsilon", "50", "--m",
-                 "1.5", "--variant", "thesis", "--json"});
+  auto r2 = run({"analyze", "nmin", "--sigma", "341.0085", "--delta", "620.4486", "--p", "0.91", "--epsilon", "50",
+                 "--m", "1.5", "--variant", "thesis", "--json"});
   EXPECT_EQ(nlohmann::json::parse(r2.out)["n_min"], 4);
-  auto r3 = run({"analyze", "nmin", "--sigma", "341.0085", "--delta", "620.4486", "--p", "0.9", "--epsilon", "50", "--m",
-                 "1.5", "--json"});
+  auto r3 = run({"analyze", "nmin", "--sigma", "341.0085", "--delta", "620.4486", "--p", "0.9", "--epsilon", "50",
+                 "--m", "1.5", "--json"});
   const auto j3 = nlohmann::json::parse(r3.out);
   EXPECT_EQ(j3["variant"], "exact");
   EXPECT_EQ(j3["n_min"], 3);
@@ -60,7 +60,8 @@ TEST(AnalyzeCli, NminThesisVariantGivesThreeAndFourOnSection633) {
 }
 
 TEST(AnalyzeCli, ExplorabilityPrintsTheFourProbabilities) {
-  auto r = run({"analyze", "explorability", "--sigma", "1", "--epsilon", "0.5", "--step", "1", "--gradient", "3", "--json"});
+  auto r =
+      run({"analyze", "explorability", "--sigma", "1", "--epsilon", "0.5", "--step", "1", "--gradient", "3", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"p_sup_seeking", "p_sup_strolling", "false_walk_seeking", "false_walk_strolling"})
@@ -71,19 +72,21 @@ TEST(AnalyzeCli, ExplorabilityPrintsTheFourProbabilities) {
 }
 
 TEST(AnalyzeCli, HinfAndKalmanReportClosedFormsAndNumerics) {
-  auto h = run({"analyze", "hinf", "--agents", "3", "--radius", "0.2", "--q", "1", "--w", "0.01", "--v", "0.01", "--gamma", "3",
-                "--json"});
+  auto h = run({"analyze", "hinf", "--agents", "3", "--radius", "0.2", "--q", "1", "--w", "0.01", "--v", "0.01",
+                "--gamma", "3", "--json"});
   ASSERT_EQ(h.code, 0) << h.err;
   const auto jh = nlohmann::json::parse(h.out);
   EXPECT_TRUE(jh["feasible"].get<bool>());
-  EXPECT_NEAR(jh["gamma_exact"].get<double>(), jh["gamma_sufficient"].get<double>(), 1e-4 * jh["gamma_sufficient"].get<double>());
+  EXPECT_NEAR(jh["gamma_exact"].get<double>(), jh["gamma_sufficient"].get<double>(),
+              1e-4 * jh["gamma_sufficient"].get<double>());
   EXPECT_EQ(jh["p_steady"].size(), 3u);
-  auto k = run({"analyze", "kalman", "--agents", "5", "--radius", "0.5", "--sigma-v", "0.1", "--sigma-w", "0.3", "--json"});
+  auto k =
+      run({"analyze", "kalman", "--agents", "5", "--radius", "0.5", "--sigma-v", "0.1", "--sigma-w", "0.3", "--json"});
   ASSERT_EQ(k.code, 0) << k.err;
   const auto jk = nlohmann::json::parse(k.out);
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(jk["posterior_variance"]["closed_form"][i].get<double>(), jk["posterior_variance"]["numerical"][i].get<double>(),
-                1e-9);
+    EXPECT_NEAR(jk["posterior_variance"]["closed_form"][i].get<double>(),
+                jk["posterior_variance"]["numerical"][i].get<double>(), 1e-9);
 }
 
 TEST(AnalyzeCli, BadArgumentsNameTheFlagAndExitWithTwo) {

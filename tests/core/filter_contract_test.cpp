@@ -79,7 +79,11 @@ class CooperativeFilterContract : public ::testing::Test {
     typename M::Hessian hess;
     for (int i = 0; i < D; ++i)
       for (int j = 0; j <= i; ++j) hess(i, j) = hess(j, i) = rng.uniform(-1.0, 1.0);
-    Draw d{group_geometry<D>(r.colwise() + dr), VecX(n), VecX(n), transition_matrix<D>(dr), hessian_input<D>(hess, dr),
+    Draw d{group_geometry<D>(r.colwise() + dr),
+           VecX(n),
+           VecX(n),
+           transition_matrix<D>(dr),
+           hessian_input<D>(hess, dr),
            rng.uniform(1e-4, 1e-2) * M::Cov::Identity()};
     for (int i = 0; i < n; ++i) {
       d.y(i) = rng.normal(0.0, 3.0);

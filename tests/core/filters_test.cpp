@@ -21,9 +21,9 @@ struct Scenario {
   int n = 4;
   int steps = 25;
   double radius = 0.4;
-  double sv = 0.05;   // sigma_2 (model noise std)
-  double sw = 0.3;    // sigma_3 (reading noise std)
-  double p0 = 1.0;    // initial covariance scale
+  double sv = 0.05;  // sigma_2 (model noise std)
+  double sw = 0.3;   // sigma_3 (reading noise std)
+  double p0 = 1.0;   // initial covariance scale
   Model2::Hessian h = (Model2::Hessian() << 0.4, 0.1, 0.1, 0.8).finished();
 };
 
@@ -191,7 +191,8 @@ TEST(CooperativeHinf, CostRatioStaysBelowGammaSquaredOnSeededDisturbances) {
         VecX wk(n);
         for (int i = 0; i < n; ++i) wk(i) = rng.uniform(-0.3, 0.3) * (k % 7 == 0 ? 3.0 : 1.0);
         den += wk.squaredNorm() / ww;
-        ASSERT_TRUE(hf.update(geo.c * truth + wk, geo.c, geo.d, Model2::HessianVec::Zero(), VecX::Constant(n, ww)).has_value());
+        ASSERT_TRUE(
+            hf.update(geo.c * truth + wk, geo.c, geo.d, Model2::HessianVec::Zero(), VecX::Constant(n, ww)).has_value());
         Model2::State vk;
         for (int i = 0; i < 3; ++i) vk(i) = rng.uniform(-0.15, 0.15);
         den += vk.squaredNorm() / vv;

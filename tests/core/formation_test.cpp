@@ -7,10 +7,10 @@
 #include "swarm/core/random.hpp"
 
 using namespace swarm::core;
-using swarm::MatX;
-using swarm::VecX;
 using swarm::Mat2X;
 using swarm::Mat3X;
+using swarm::MatX;
+using swarm::VecX;
 
 TEST(JacobiTransform, IsOrthonormalAndRoundTripsForTwoToTwelveAgents) {
   swarm::Rng rng(1);
@@ -24,7 +24,7 @@ TEST(JacobiTransform, IsOrthonormalAndRoundTripsForTwoToTwelveAgents) {
         for (int a = 0; a < dims; ++a) r(a, i) = rng.uniform(-5, 5);
       const MatX j = to_jacobi(r);
       EXPECT_LT((j.col(0) - r.rowwise().mean()).norm(), 1e-13);  // column 0 is r_c
-      EXPECT_LT((from_jacobi(j) - r).norm(), 1e-12);               // eq. (41)
+      EXPECT_LT((from_jacobi(j) - r).norm(), 1e-12);             // eq. (41)
       // Decoupled kinetic energy: sum |r_i|^2 = N |r_c|^2 + sum |q_j|^2.
       EXPECT_NEAR(r.squaredNorm(), n * j.col(0).squaredNorm() + j.rightCols(n - 1).squaredNorm(), 1e-9);
     }

@@ -28,8 +28,13 @@ void check_quadratic_field_is_reproduced(std::uint64_t seed) {
     const auto r = random_points<Dim>(rng, n);
     const auto h = random_hessian<Dim>(rng);
     typename Model<Dim>::Point g, x0;
-    for (int a = 0; a < Dim; ++a) { g(a) = rng.uniform(-1, 1); x0(a) = rng.uniform(-1, 1); }
-    auto z = [&](const typename Model<Dim>::Point& x) { return 3.0 + g.dot(x - x0) + 0.5 * (x - x0).dot(h * (x - x0)); };
+    for (int a = 0; a < Dim; ++a) {
+      g(a) = rng.uniform(-1, 1);
+      x0(a) = rng.uniform(-1, 1);
+    }
+    auto z = [&](const typename Model<Dim>::Point& x) {
+      return 3.0 + g.dot(x - x0) + 0.5 * (x - x0).dot(h * (x - x0));
+    };
     const auto geo = group_geometry<Dim>(r);
     typename Model<Dim>::State s;
     s(0) = z(geo.center);

@@ -104,7 +104,8 @@ TEST(Nmin, ExactNminIsTheSmallestGroupWhoseSimulatedFilteredStepIsCoherent) {
         std::vector<double> mc(13, 0.0);
         for (int n = 3; n <= 12; ++n) {
           mc[n] = coherent_fraction(errors[n], dz, gap);
-          const double closed = 0.5 * (1.0 + std::erf((dz - kEps) / (2.0 * std::sqrt(posterior_field_variance(n, sigma / kM, sigma)))));
+          const double closed =
+              0.5 * (1.0 + std::erf((dz - kEps) / (2.0 * std::sqrt(posterior_field_variance(n, sigma / kM, sigma)))));
           // The filter's error is AR(1) with a coefficient 1 - K below 0.6 here: count a third of the pairs.
           const double sd = std::sqrt(closed * (1.0 - closed) / ((steps - gap) / 3.0)) + 1e-4;
           EXPECT_NEAR(mc[n], closed, 4 * sd + 0.003) << "sigma " << sigma << " dz " << dz << " N " << n;
@@ -113,9 +114,11 @@ TEST(Nmin, ExactNminIsTheSmallestGroupWhoseSimulatedFilteredStepIsCoherent) {
         if (n < 3 || n > 12) continue;
         ++cases;
         const double sd = std::sqrt(thr * (1.0 - thr) / ((steps - gap) / 3.0));
-        EXPECT_GT(mc[n], thr - 4 * sd) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min " << n << " is not coherent";
+        EXPECT_GT(mc[n], thr - 4 * sd) << "sigma " << sigma << " dz " << dz << " p " << p << ": N_min " << n
+                                       << " is not coherent";
         for (int below = 3; below < n; ++below)
-          EXPECT_LT(mc[below], thr + 4 * sd) << "sigma " << sigma << " dz " << dz << " p " << p << ": " << below << " < N_min already is";
+          EXPECT_LT(mc[below], thr + 4 * sd)
+              << "sigma " << sigma << " dz " << dz << " p " << p << ": " << below << " < N_min already is";
         decisive += mc[n] > thr + 4 * sd && (n == 3 || mc[n - 1] < thr - 4 * sd);
       }
   }

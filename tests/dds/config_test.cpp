@@ -1,7 +1,7 @@
 // The run-size part of the Cyclone config (dds::sizing_fragment): what it sets, and that Cyclone
 // accepts the shipped file with it.
-#include <gtest/gtest.h>
 #include <dds/dds.h>
+#include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
@@ -15,7 +15,8 @@ TEST(DdsSizing, ASmallRunNarrowsTheParticipantIndexRangeAndKeepsCyclonesQuickHea
   EXPECT_EQ(dds::sizing_fragment(19),
             "<Discovery><MaxAutoParticipantIndex>27</MaxAutoParticipantIndex></Discovery>"
             "<Internal><HeartbeatInterval>100ms</HeartbeatInterval></Internal>");
-  EXPECT_EQ(dds::timing_fragment(dds::kLargeRunProcesses), "<Internal><HeartbeatInterval>576ms</HeartbeatInterval></Internal>");
+  EXPECT_EQ(dds::timing_fragment(dds::kLargeRunProcesses),
+            "<Internal><HeartbeatInterval>576ms</HeartbeatInterval></Internal>");
   EXPECT_EQ(dds::lease_for_processes(3), 5);
 }
 

@@ -79,7 +79,8 @@ TEST(ObserversStatus, AnOutsideReaderThatOurWriterCannotMatchIsNamedWithItsTopic
                                               {dds::Topic<msg::Measurement>::name, "", measurements.get()}};
   // Both of its readers discovered (its pose reader matched), its measurement reader never is.
   const auto st = status_when(d, w, [&](const dds::ObserversStatus& s) {
-    return d.readers().size() >= 2 && !s.not_ready.empty() && s.not_ready.begin()->second.find("swarm/pose") == std::string::npos;
+    return d.readers().size() >= 2 && !s.not_ready.empty() &&
+           s.not_ready.begin()->second.find("swarm/pose") == std::string::npos;
   });
   ASSERT_EQ(st.not_ready.size(), 1u);
   EXPECT_TRUE(st.ready.empty());

@@ -27,8 +27,8 @@ struct Bytes {
 
 struct Record {
   std::uint8_t op = 0;
-  std::size_t offset = 0;   // of the opcode
-  std::size_t content = 0;  // of the content
+  std::size_t offset = 0;    // of the opcode
+  std::size_t content = 0;   // of the content
   std::uint64_t length = 0;  // of the content
   std::size_t end() const { return content + length; }
 };
@@ -82,8 +82,8 @@ TEST(McapWriter, FileBeginsWithMagicAndHeaderAndEndsWithFooterAndMagic) {
   EXPECT_EQ(f.substr(0, 8), magic());
   EXPECT_EQ(f.substr(f.size() - 8), magic());
   const Bytes r{f};
-  EXPECT_EQ(f[8], 0x01);  // Header
-  EXPECT_EQ(r.str(17), "");  // profile
+  EXPECT_EQ(f[8], 0x01);               // Header
+  EXPECT_EQ(r.str(17), "");            // profile
   EXPECT_EQ(r.str(21), "swarm-test");  // library
   const std::size_t footer = f.size() - 8 - 29;
   EXPECT_EQ(f[footer], 0x02);
@@ -170,11 +170,11 @@ TEST(McapWriter, SummaryHasSchemasChannelsStatisticsAndIndexesThatPointAtTheirRe
               f.substr(data[k + 1].offset, data[k + 1].end() - data[k + 1].offset));
 
   const Record& stats = summary[3];
-  EXPECT_EQ(r.u(stats.content, 8), 5U);        // message_count
-  EXPECT_EQ(r.u(stats.content + 8, 2), 1U);    // schema_count
-  EXPECT_EQ(r.u(stats.content + 10, 4), 2U);   // channel_count
-  EXPECT_EQ(r.u(stats.content + 14, 4), 0U);   // attachment_count
-  EXPECT_EQ(r.u(stats.content + 18, 4), 1U);   // metadata_count
+  EXPECT_EQ(r.u(stats.content, 8), 5U);       // message_count
+  EXPECT_EQ(r.u(stats.content + 8, 2), 1U);   // schema_count
+  EXPECT_EQ(r.u(stats.content + 10, 4), 2U);  // channel_count
+  EXPECT_EQ(r.u(stats.content + 14, 4), 0U);  // attachment_count
+  EXPECT_EQ(r.u(stats.content + 18, 4), 1U);  // metadata_count
   EXPECT_EQ(r.u(stats.content + 22, 4), st.chunk_count);
   EXPECT_EQ(r.u(stats.content + 26, 8), 900U);   // earliest log_time
   EXPECT_EQ(r.u(stats.content + 34, 8), 3500U);  // latest

@@ -150,11 +150,9 @@ TEST(ExportMcap, HasOneChannelPerAgentForPerAgentTopicsAndOnePerOtherTopicWithTh
   std::map<std::string, std::uint64_t> got;
   for (const auto& s : r.streams) got[s.name] = s.count;
   const std::map<std::string, std::uint64_t> expect = {
-      {"/swarm/agent_0/pose", 3},        {"/swarm/agent_1/pose", 3},
-      {"/swarm/agent_0/reading", 3},     {"/swarm/agent_1/reading", 3},
-      {"/swarm/agent_0/measurement", 3}, {"/swarm/agent_1/measurement", 3},
-      {"/swarm/clock", 3},               {"/swarm/group/estimate", 1},
-      {"/swarm/event", 1}};
+      {"/swarm/agent_0/pose", 3},    {"/swarm/agent_1/pose", 3},        {"/swarm/agent_0/reading", 3},
+      {"/swarm/agent_1/reading", 3}, {"/swarm/agent_0/measurement", 3}, {"/swarm/agent_1/measurement", 3},
+      {"/swarm/clock", 3},           {"/swarm/group/estimate", 1},      {"/swarm/event", 1}};
   EXPECT_EQ(got, expect);
   EXPECT_EQ(r.messages, 23U);
 }

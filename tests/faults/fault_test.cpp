@@ -110,8 +110,9 @@ TEST(Fault, APartitionIsCutAtTheTransportOrTheNetworkLayerAndTheLayerRoundTrips)
   f.layer = "wire";
   EXPECT_EQ(key_of(f, 3), "layer");
   // A kill has no layer.
-  EXPECT_THROW(fault_from_json(nlohmann::json{{"kind", "kill"}, {"step", 1}, {"target", "agent-0"}, {"layer", "network"}}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      fault_from_json(nlohmann::json{{"kind", "kill"}, {"step", 1}, {"target", "agent-0"}, {"layer", "network"}}),
+      std::invalid_argument);
 }
 
 TEST(Fault, ANetworkDropNamesTheProcessWhosePacketsItDropsNotATopic) {

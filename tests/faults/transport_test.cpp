@@ -99,7 +99,8 @@ TEST(Transport, ANetworkLayerPartitionLeavesTheTransportAlone) {
   f.steps = 10;
   f.agents = {0};
   f.layer = "network";
-  for (const std::string p : {"agent-0", "agent-1", "field_service"}) EXPECT_TRUE(rules_for(f, 0, p, 3, 5, 0.0).empty()) << p;
+  for (const std::string p : {"agent-0", "agent-1", "field_service"})
+    EXPECT_TRUE(rules_for(f, 0, p, 3, 5, 0.0).empty()) << p;
 }
 
 TEST(Transport, APartitionCutsExactlyTheTrafficBetweenTheTwoSides) {

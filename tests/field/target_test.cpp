@@ -75,11 +75,14 @@ TEST(WorldWithTargets, EveryReadingCarriesOneBearingPerTargetInTheTargetsOrder) 
   EXPECT_EQ(t[1].target_id, 1u);
   EXPECT_NEAR(t[1].position.y(), -2.8, 1e-12);
   // The first target's bearing is the one a world with that target alone hands out.
-  const World one(tracking_world(0.4), 5), two([] {
-    WorldSpec s = tracking_world(0.4);
-    s.targets.push_back(MovingTarget{Vec2(-2, -3), Vec2(0.0, 0.2), 0.0, 0.4, 0.1});
-    return s;
-  }(), 5);
+  const World one(tracking_world(0.4), 5),
+      two(
+          [] {
+            WorldSpec s = tracking_world(0.4);
+            s.targets.push_back(MovingTarget{Vec2(-2, -3), Vec2(0.0, 0.2), 0.0, 0.4, 0.1});
+            return s;
+          }(),
+          5);
   EXPECT_EQ(one.answer(pose_at(1, 3, Vec3::Zero()), 0.0).reading.bearings[0],
             two.answer(pose_at(1, 3, Vec3::Zero()), 0.0).reading.bearings[0]);
 }
@@ -90,7 +93,8 @@ TEST(WorldWithATarget, BearingNoiseHasTheConfiguredSpreadAndDependsOnlyOnAgentAn
   std::vector<double> err;
   for (msg::Step k = 0; k < 4000; ++k) {
     const Vec3 at(0, -2, 0);
-    const double truth = bearing_to(target_state(w.spec().targets[0], 0.1 * static_cast<double>(k)).head<2>(), at.head<2>());
+    const double truth =
+        bearing_to(target_state(w.spec().targets[0], 0.1 * static_cast<double>(k)).head<2>(), at.head<2>());
     const Answer a = w.answer(pose_at(2, k, at), 0.0);
     err.push_back(wrap_pi(a.reading.bearings[0] - truth));
     EXPECT_EQ(a.reading.bearings, w.answer(pose_at(2, k, at), 7.0).reading.bearings);  // not the time

@@ -10,9 +10,9 @@
 #include <functional>
 #include <optional>
 
+#include "../integration/swarm_process.hpp"
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
-#include "../integration/swarm_process.hpp"
 #include "swarm/runtime/process.hpp"
 
 using namespace swarm::testing;
@@ -99,7 +99,8 @@ RunResult run(const std::string& scenario, const std::string& name, const Attack
   };
   const bool attacked = !attack.rogue_args.empty();
   if (attacked && attack.start_after.empty()) start_rogue();
-  std::vector<std::string> argv = {bin("swarm"), "run", scenario, "--seed", kSeed, "--domain", domain, "--json", "--quiet", "--out", r.dir};
+  std::vector<std::string> argv = {bin("swarm"), "run",    scenario,  "--seed", kSeed, "--domain",
+                                   domain,       "--json", "--quiet", "--out",  r.dir};
   argv.insert(argv.end(), run_args.begin(), run_args.end());
   Child launcher = Child::start(argv, r.dir + ".stdout");
   KillOnExit launcher_guard{&launcher, r.dir};
@@ -121,7 +122,8 @@ RunResult run(const std::string& scenario, const std::string& name, const Attack
 
 // The unattacked run of `scenario`, run once and kept for every test process of this build (the
 // binaries' modification times are in the key; a lock keeps two test processes from both running it).
-const RunResult& baseline(const std::string& scenario, const std::string& name, const std::vector<std::string>& run_args = {}) {
+const RunResult& baseline(const std::string& scenario, const std::string& name,
+                          const std::vector<std::string>& run_args = {}) {
   static std::map<std::string, RunResult> cache;
   if (auto it = cache.find(name); it != cache.end()) return it->second;
   std::string key = name + "-seed" + kSeed;
@@ -162,7 +164,10 @@ std::string difference(const RunResult& base, const RunResult& attacked) {
   for (std::size_t i = 0; i < b["agents"].size(); ++i) {
     const json& fa = a["agents"][i]["final_position"];
     const json& fb = b["agents"][i]["final_position"];
-    if (fa.is_null()) { d << "agent " << i << " has no final position; "; continue; }
+    if (fa.is_null()) {
+      d << "agent " << i << " has no final position; ";
+      continue;
+    }
     for (std::size_t c = 0; c < 3; ++c)
       if (std::abs(fa[c].get<double>() - fb[c].get<double>()) > 1e-9) {
         d << "agent " << i << " ends at " << fa.dump() << " instead of " << fb.dump() << "; ";
@@ -207,8 +212,8 @@ void expect_rejected_and_unaffected(const RunResult& base, const RunResult& atta
   ASSERT_TRUE(base.summary.is_object()) << "the unattacked run printed no summary";
   expect_attacked(attacked);
   EXPECT_EQ(difference(base, attacked), "") << "rogue: " << attacked.rogue.dump() << "\nrun: " << attacked.dir;
-  EXPECT_GT(rejected_total(attacked.summary), 0u) << "no rejection counted in the summary: "
-                                            << attacked.summary.value("rejected", json(nullptr)).dump();
+  EXPECT_GT(rejected_total(attacked.summary), 0u)
+      << "no rejection counted in the summary: " << attacked.summary.value("rejected", json(nullptr)).dump();
   EXPECT_TRUE(processes_mentioning(attacked.dir).empty()) << "processes of the run are left";
 }
 
@@ -229,7 +234,8 @@ TEST(HostilePeer, AnUnattackedRunOfEachScenarioEndsConvergedWithNothingRejected)
 
 TEST(HostilePeer, AForgedPoseOfAgentZeroAtTheSourceIsRejectedAndTheRunDoesNotEndEarly) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "pose", {{"--attack", "pose-at-source", "--identity", kImpostor, "--at-step", "5", "--steps", "10"}});
+  const RunResult r =
+      run(bowl(), "pose", {{"--attack", "pose-at-source", "--identity", kImpostor, "--at-step", "5", "--steps", "10"}});
   expect_rejected_and_unaffected(base, r);
 }
 
@@ -241,23 +247,27 @@ TEST(HostilePeer, AForgedClockStopIsRejectedAndTheAgentsKeepStepping) {
 
 TEST(HostilePeer, AClockJumpOfAMillionStepsIsRejectedAndTheAgentsKeepStepping) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "clock-jump", {{"--attack", "clock-jump", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r =
+      run(bowl(), "clock-jump", {{"--attack", "clock-jump", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, APoseOfAgentOneWithTheNextIncarnationIsRejectedAndAgentOneIsNotLockedOut) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "incarnation", {{"--attack", "incarnation", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r =
+      run(bowl(), "incarnation", {{"--attack", "incarnation", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, PhantomAgentsAreRejectedAndNeverRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "phantom", {{"--attack", "phantom-agents", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r =
+      run(bowl(), "phantom", {{"--attack", "phantom-agents", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   const std::string db = r.dir + "/run.db";
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM poses WHERE agent_id >= 3"), 0) << "phantom poses recorded";
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM measurements WHERE agent_id >= 3"), 0) << "phantom measurements recorded";
+  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM measurements WHERE agent_id >= 3"), 0)
+      << "phantom measurements recorded";
 }
 
 TEST(HostilePeer, AForgedKillEventIsRejectedAndTheSummaryListsNoFault) {
@@ -270,7 +280,8 @@ TEST(HostilePeer, AForgedKillEventIsRejectedAndTheSummaryListsNoFault) {
 
 TEST(HostilePeer, ForgedGroupStatesAreRejectedAndSwarmCheckFindsNoViolation) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "group-state", {{"--attack", "forged-group-state", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r =
+      run(bowl(), "group-state", {{"--attack", "forged-group-state", "--identity", kImpostor, "--at-step", "5"}});
   expect_rejected_and_unaffected(base, r);
   Child check = Child::start({bin("swarm"), "check", r.dir, "--json"}, r.dir + ".check.json");
   EXPECT_EQ(check.wait(60s), 0) << check.output();
@@ -303,7 +314,8 @@ TEST(HostilePeer, AFloodOfForgedEventsAndStalePosesIsRejectedAndNotRecorded) {
 // whose MaxSampleSize is below them drops them in the rogue's own Cyclone, and in every receiver's).
 TEST(HostilePeer, OversizedStringsAreRejectedOrNeverDeliveredAndNotRecorded) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "oversized-string", {{"--attack", "oversized-string", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r =
+      run(bowl(), "oversized-string", {{"--attack", "oversized-string", "--identity", kImpostor, "--at-step", "5"}});
   ASSERT_EQ(r.rogue_rc, 0) << r.rogue.dump();
   ASSERT_TRUE(r.rogue.value("attacked", false)) << r.rogue.dump();
   EXPECT_EQ(difference(base, r), "") << r.dir;
@@ -319,7 +331,8 @@ TEST(HostilePeer, OversizedStringsAreRejectedOrNeverDeliveredAndNotRecorded) {
 // it; the run is unaffected and nothing of it is recorded.
 TEST(HostilePeer, AGroupMessageOverTheSequenceBoundIsNeverDelivered) {
   const RunResult& base = baseline(bowl(), "bowl");
-  const RunResult r = run(bowl(), "oversized-sequence", {{"--attack", "oversized-sequence", "--identity", kImpostor, "--at-step", "5"}});
+  const RunResult r = run(bowl(), "oversized-sequence",
+                          {{"--attack", "oversized-sequence", "--identity", kImpostor, "--at-step", "5"}});
   ASSERT_EQ(r.rogue_rc, 0) << r.rogue.dump();
   ASSERT_TRUE(r.rogue.value("attacked", false)) << r.rogue.dump();
   EXPECT_EQ(r.rogue["refused"].value("swarm/group/msg", ""), "Bad Parameter") << r.rogue.dump();
@@ -329,14 +342,18 @@ TEST(HostilePeer, AGroupMessageOverTheSequenceBoundIsNeverDelivered) {
 
 TEST(HostilePeer, AForgedGroupEstimateFromAnUnknownEstimatorIsRejectedAndTheGroupKeepsItsCourse) {
   const RunResult& base = baseline(coop(), "coop");
-  const RunResult r = run(coop(), "estimate", {{"--attack", "estimate-forged", "--identity", kImpostor, "--at-step", "12", "--steps", "10"}});
+  const RunResult r =
+      run(coop(), "estimate",
+          {{"--attack", "estimate-forged", "--identity", kImpostor, "--at-step", "12", "--steps", "10"}});
   expect_rejected_and_unaffected(base, r);
 }
 
 TEST(HostilePeer, AGroupMessageWithTheLastSequenceNumberFromAgentZeroIsRejectedAndTheGroupForms) {
   const RunResult& base = baseline(coop(), "coop");
   // At the agents' first poses, before any group forms; every agent and the recorder read it.
-  const RunResult r = run(coop(), "group-seq", {{"--attack", "group-seq-max", "--identity", kImpostor, "--at-step", "0", "--min-readers", "4"}});
+  const RunResult r =
+      run(coop(), "group-seq",
+          {{"--attack", "group-seq-max", "--identity", kImpostor, "--at-step", "0", "--min-readers", "4"}});
   expect_rejected_and_unaffected(base, r);
   EXPECT_EQ(r.summary["groups"].size(), base.summary["groups"].size()) << r.summary["groups"].dump();
 }
@@ -360,9 +377,9 @@ TEST(HostilePeerSecure, ARogueWithoutCredentialsMatchesNothingAndTheRunIsUnaffec
   if (!secure_mode_built()) GTEST_SKIP() << "swarm run has no --secure in this build";
   const RunResult& base = baseline(bowl(), "bowl-secure", {"--secure"});
   ASSERT_TRUE(base.summary.is_object());
-  const RunResult r = run(bowl(), "secure-outsider",
-                          {{"--attack", "pose-at-source", "--identity", "agent-0", "--at-step", "5", "--timeout", "20"}},
-                          {"--secure"});
+  const RunResult r =
+      run(bowl(), "secure-outsider",
+          {{"--attack", "pose-at-source", "--identity", "agent-0", "--at-step", "5", "--timeout", "20"}}, {"--secure"});
   EXPECT_EQ(r.rogue_rc, 3) << r.rogue.dump();
   ASSERT_TRUE(r.rogue.is_object()) << r.rogue_rc;
   EXPECT_FALSE(r.rogue.value("attacked", true));
@@ -379,12 +396,13 @@ TEST(HostilePeerSecure, ARogueWithAgentOnesCredentialsCannotDeliverAgentZerosPos
   ASSERT_TRUE(base.summary.is_object());
   const std::string uri = std::string(std::getenv("CYCLONEDDS_URI")) + ",file://{run}/security/agent-1.xml";
   const RunResult r = run(bowl(), "secure-agent1",
-                          {{"--config", uri, "--attack", "pose-at-source", "--identity", "agent-1", "--partition", "agent.1",
-                            "--at-step", "5", "--steps", "10"},
+                          {{"--config", uri, "--attack", "pose-at-source", "--identity", "agent-1", "--partition",
+                            "agent.1", "--at-step", "5", "--steps", "10"},
                            "security/agent-1.xml"},
                           {"--secure"});
   expect_attacked(r);
-  EXPECT_GT(r.rogue["matched"].value("swarm/pose", 0), 0) << "the rogue's pose writer matched no reader: " << r.rogue.dump();
+  EXPECT_GT(r.rogue["matched"].value("swarm/pose", 0), 0)
+      << "the rogue's pose writer matched no reader: " << r.rogue.dump();
   EXPECT_EQ(difference(base, r), "") << r.dir;
   EXPECT_EQ(count_rows(r.dir + "/run.db", "SELECT count(*) FROM poses WHERE agent_id = 0 AND x = 10 AND y = 10"), 0)
       << "the forged pose was recorded";

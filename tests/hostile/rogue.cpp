@@ -44,16 +44,16 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
 constexpr const char* kAttacks[] = {
-    "pose-at-source",   // agent 0's pose at the source, every step for --steps steps
-    "clock-stop",       // Clock{stop = true, reason = "converged"}
-    "clock-jump",       // Clock{step + 1,000,000}
-    "estimate-forged",  // the group's estimate from an unknown estimator id, NaN centre, far targets
-    "group-seq-max",    // a group message from sender 0 with seq = 2^64 - 1
-    "incarnation",      // agent 1's pose with incarnation + 1
-    "phantom-agents",   // poses and measurements of agents 3, 10^9 and 2^32 - 1
-    "forged-kill",      // the launcher's event of a kill of agent-1 that never happened
+    "pose-at-source",      // agent 0's pose at the source, every step for --steps steps
+    "clock-stop",          // Clock{stop = true, reason = "converged"}
+    "clock-jump",          // Clock{step + 1,000,000}
+    "estimate-forged",     // the group's estimate from an unknown estimator id, NaN centre, far targets
+    "group-seq-max",       // a group message from sender 0 with seq = 2^64 - 1
+    "incarnation",         // agent 1's pose with incarnation + 1
+    "phantom-agents",      // poses and measurements of agents 3, 10^9 and 2^32 - 1
+    "forged-kill",         // the launcher's event of a kill of agent-1 that never happened
     "forged-group-state",  // two live groups that share agent 0 (an invariant violation)
-    "flood",            // 20,000 events and 20,000 stale poses as fast as the readers take them
+    "flood",               // 20,000 events and 20,000 stale poses as fast as the readers take them
     "oversized-string",    // an event whose detail is 16 MiB and a clock whose reason is 16 MiB
     "oversized-sequence",  // a group message with 4 Mi recipients (over the IDL bound)
 };
@@ -65,7 +65,7 @@ struct Options {
   std::string identity;
   std::uint64_t at_step = 5;
   std::uint64_t steps = 1;
-  std::string partition;           // of every writer; empty: the default partition
+  std::string partition;          // of every writer; empty: the default partition
   std::uint32_t min_readers = 1;  // readers each writer of the attack must have matched first
   double source_x = 10, source_y = 10;
   double timeout_s = 60;
@@ -88,22 +88,33 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--domain") { o.domain = static_cast<dds_domainid_t>(std::stoul(value())); have_domain = true; }
-      else if (a == "--config") o.config = value();
-      else if (a == "--attack") o.attack = value();
-      else if (a == "--identity") o.identity = value();
-      else if (a == "--partition") o.partition = value();
-      else if (a == "--at-step") o.at_step = std::stoull(value());
-      else if (a == "--steps") o.steps = std::stoull(value());
-      else if (a == "--timeout") o.timeout_s = std::stod(value());
-      else if (a == "--min-readers") o.min_readers = static_cast<std::uint32_t>(std::stoul(value()));
+      if (a == "--domain") {
+        o.domain = static_cast<dds_domainid_t>(std::stoul(value()));
+        have_domain = true;
+      } else if (a == "--config")
+        o.config = value();
+      else if (a == "--attack")
+        o.attack = value();
+      else if (a == "--identity")
+        o.identity = value();
+      else if (a == "--partition")
+        o.partition = value();
+      else if (a == "--at-step")
+        o.at_step = std::stoull(value());
+      else if (a == "--steps")
+        o.steps = std::stoull(value());
+      else if (a == "--timeout")
+        o.timeout_s = std::stod(value());
+      else if (a == "--min-readers")
+        o.min_readers = static_cast<std::uint32_t>(std::stoul(value()));
       else if (a == "--source") {
         const std::string v = value();
         const auto comma = v.find(',');
         if (comma == std::string::npos) usage("--source takes X,Y");
         o.source_x = std::stod(v.substr(0, comma));
         o.source_y = std::stod(v.substr(comma + 1));
-      } else usage("unknown flag " + a);
+      } else
+        usage("unknown flag " + a);
     } catch (const std::invalid_argument&) {
       usage(a + ": not a number");
     } catch (const std::out_of_range&) {
@@ -187,18 +198,23 @@ class Rogue {
   // swarm::msg::GroupMessage, without XTypes type information (so that readers match it on the
   // type's name alone): the same C layout and wire format, with unbounded sequences.
   dds_entity_t unbounded_group_message_writer() {
-    static const dds_topic_descriptor_t desc = {
-        rogue_GroupMessage_desc.m_size,  rogue_GroupMessage_desc.m_align,
-        rogue_GroupMessage_desc.m_flagset & ~DDS_TOPIC_XTYPES_METADATA,
-        rogue_GroupMessage_desc.m_nkeys, swarm_msg_GroupMessage_desc.m_typename,
-        rogue_GroupMessage_desc.m_keys,  rogue_GroupMessage_desc.m_nops,
-        rogue_GroupMessage_desc.m_ops,   "",
-        {nullptr, 0},                    {nullptr, 0},
-        0};
+    static const dds_topic_descriptor_t desc = {rogue_GroupMessage_desc.m_size,
+                                                rogue_GroupMessage_desc.m_align,
+                                                rogue_GroupMessage_desc.m_flagset & ~DDS_TOPIC_XTYPES_METADATA,
+                                                rogue_GroupMessage_desc.m_nkeys,
+                                                swarm_msg_GroupMessage_desc.m_typename,
+                                                rogue_GroupMessage_desc.m_keys,
+                                                rogue_GroupMessage_desc.m_nops,
+                                                rogue_GroupMessage_desc.m_ops,
+                                                "",
+                                                {nullptr, 0},
+                                                {nullptr, 0},
+                                                0};
     // A participant of its own: one participant cannot have two topics of one name and two types.
     const dds_entity_t p = check(dds_create_participant(domain_, nullptr, nullptr), "create participant");
-    const dds_entity_t t = check(dds_create_topic(p, &desc, swarm::dds::Topic<swarm::msg::GroupMessage>::name, nullptr, nullptr),
-                                 "create unbounded topic");
+    const dds_entity_t t =
+        check(dds_create_topic(p, &desc, swarm::dds::Topic<swarm::msg::GroupMessage>::name, nullptr, nullptr),
+              "create unbounded topic");
     dds_qos_t* q = dds_create_qos();
     dds_copy_qos(q, swarm::dds::Topic<swarm::msg::GroupMessage>::qos());
     if (!identity_.empty()) dds_qset_userdata(q, identity_.data(), identity_.size());
@@ -228,7 +244,8 @@ class Rogue {
     if (partition.empty()) return participant_;
     dds_qos_t* q = dds_create_qos();
     dds_qset_partition1(q, partition.c_str());
-    const dds_entity_t e = publisher ? dds_create_publisher(participant_, q, nullptr) : dds_create_subscriber(participant_, q, nullptr);
+    const dds_entity_t e =
+        publisher ? dds_create_publisher(participant_, q, nullptr) : dds_create_subscriber(participant_, q, nullptr);
     dds_delete_qos(q);
     return check(e, "create publisher");
   }
@@ -262,7 +279,6 @@ class Rogue {
   }
 
  private:
-
   std::string identity_;
   std::string partition_;
   dds_domainid_t domain_ = 0;
@@ -324,8 +340,10 @@ struct Attack {
   std::vector<std::uint64_t> steps;
 
   void wrote(const char* topic, dds_return_t rc) {
-    if (rc == DDS_RETCODE_OK) written[topic] = written.value(topic, 0) + 1;
-    else refused[topic] = dds_strretcode(rc);
+    if (rc == DDS_RETCODE_OK)
+      written[topic] = written.value(topic, 0) + 1;
+    else
+      refused[topic] = dds_strretcode(rc);
   }
 };
 
@@ -359,8 +377,12 @@ int run(const Options& o) {
       if (it == seen.poses.end() || p.step >= it->second.step) seen.poses[p.agent_id] = p;
     });
     take_all<swarm_msg_GroupState>(state_r, [&](const swarm_msg_GroupState& g) {
-      if (g.dissolved) { seen.groups.erase(g.group_id); return; }
-      seen.groups[g.group_id] = {g.epoch, std::vector<std::uint32_t>(g.members._buffer, g.members._buffer + g.members._length)};
+      if (g.dissolved) {
+        seen.groups.erase(g.group_id);
+        return;
+      }
+      seen.groups[g.group_id] = {g.epoch,
+                                 std::vector<std::uint32_t>(g.members._buffer, g.members._buffer + g.members._length)};
     });
     take_all<swarm_msg_GroupEstimate>(estimate_r, [&](const swarm_msg_GroupEstimate& e) {
       auto& g = seen.groups[e.group_id];
@@ -402,9 +424,11 @@ int run(const Options& o) {
 
   const bool group_attack = o.attack == "estimate-forged";
   if (!wait_for_step(o.at_step, group_attack)) {
-    std::cout << json{{"attack", o.attack}, {"attacked", false},
+    std::cout << json{{"attack", o.attack},
+                      {"attacked", false},
                       {"why", seen.stopped ? "the run stopped first" : "timeout before the run's step"},
-                      {"last_step", seen.clock ? json(seen.clock->step) : json(nullptr)}, {"matched", rogue.matched()}}
+                      {"last_step", seen.clock ? json(seen.clock->step) : json(nullptr)},
+                      {"matched", rogue.matched()}}
                      .dump()
               << std::endl;
     return 3;
@@ -527,8 +551,10 @@ int run(const Options& o) {
     }
   } else if (o.attack == "forged-kill") {
     // What the launcher's fault injector publishes for a kill (launcher/src/injector.cpp).
-    const json detail = {{"fault", "kill"}, {"index", 0}, {"description", "kill agent-1 at step " + std::to_string(k)},
-                         {"origin", "scenario"}, {"target", "agent-1"}, {"process", "agent-1"}, {"pid", 4242}};
+    const json detail = {
+        {"fault", "kill"},      {"index", 0},          {"description", "kill agent-1 at step " + std::to_string(k)},
+        {"origin", "scenario"}, {"target", "agent-1"}, {"process", "agent-1"},
+        {"pid", 4242}};
     std::string component = "launcher", kind = "fault_injected", d = detail.dump();
     swarm_msg_Event e{};
     e.source_id = 0xFFFFFFF0u;
@@ -615,8 +641,10 @@ int run(const Options& o) {
     at.wrote("swarm/group/msg (unbounded type)", dds_write(unbounded_w, &m));
   }
   rogue.wait_for_acks(std::chrono::seconds(10));
-  std::cout << json{{"attack", o.attack}, {"attacked", true}, {"identity", o.identity}, {"steps", at.steps},
-                    {"written", at.written}, {"refused", at.refused}, {"matched", rogue.matched()}, {"writers_not_allowed", rogue.refused_writers_}}
+  std::cout << json{{"attack", o.attack},         {"attacked", true},
+                    {"identity", o.identity},     {"steps", at.steps},
+                    {"written", at.written},      {"refused", at.refused},
+                    {"matched", rogue.matched()}, {"writers_not_allowed", rogue.refused_writers_}}
                    .dump()
             << std::endl;
   return 0;

@@ -70,7 +70,8 @@ std::set<msg::AgentId> pick_requesters(const std::vector<Vec3>& starts) {
     std::vector<std::size_t> o;
     for (std::size_t i = 0; i < n; ++i)
       if (i != a) o.push_back(i);
-    std::sort(o.begin(), o.end(), [&](auto x, auto y) { return (starts[x] - starts[a]).norm() < (starts[y] - starts[a]).norm(); });
+    std::sort(o.begin(), o.end(),
+              [&](auto x, auto y) { return (starts[x] - starts[a]).norm() < (starts[y] - starts[a]).norm(); });
     o.resize(std::min(k, o.size()));
     return std::set<std::size_t>(o.begin(), o.end());
   };
@@ -95,17 +96,18 @@ std::set<msg::AgentId> pick_requesters(const std::vector<Vec3>& starts) {
 TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsReplaced) {
   const std::string dir = fresh_dir("groups");
   // Wall clock at 10 Hz, agents barely moving, no reachable stop: the test ends the run.
-  const std::string file = write_scenario(dir, "groups",
-                                          "name: groups12\nseed: 7\nfield: {kind: bowl}\nnoise: {kind: none}\n"
-                                          "agents: {count: 12, region: {min: [0, 0], max: [2, 2]}, max_step: 0.01}\n"
-                                          "strategy: {type: gradient, step: 0.001}\nclock: {mode: wallclock, rate_hz: 10}\n"
-                                          "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n");
+  const std::string file =
+      write_scenario(dir, "groups",
+                     "name: groups12\nseed: 7\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+                     "agents: {count: 12, region: {min: [0, 0], max: [2, 2]}, max_step: 0.01}\n"
+                     "strategy: {type: gradient, step: 0.001}\nclock: {mode: wallclock, rate_hz: 10}\n"
+                     "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n");
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::GroupState> states(p);
   const std::string run = dir + "/run";
-  std::vector<std::string> argv = {bin("swarm"), "run", file, "--json", "--quiet", "--out", run,
-                                   "--domain", std::to_string(domain.domain())};
+  std::vector<std::string> argv = {
+      bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain", std::to_string(domain.domain())};
   const scenario::Scenario sc = scenario::load_scenario_file(file);
   const std::set<msg::AgentId> requesters = pick_requesters(scenario::start_positions(sc, sc.agents.count));
   for (auto r : requesters) {

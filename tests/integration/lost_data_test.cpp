@@ -41,8 +41,7 @@ void fill(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return;
   static const std::vector<char> block(64 * 1024, 0);
-  while (std::fwrite(block.data(), 1, block.size(), f) == block.size() && std::fflush(f) == 0) {
-  }
+  while (std::fwrite(block.data(), 1, block.size(), f) == block.size() && std::fflush(f) == 0) {}
   std::fclose(f);
 }
 

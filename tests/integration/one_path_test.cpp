@@ -92,11 +92,13 @@ struct Sweeps {
   json in, dds;
   int rc_in = -1, rc_dds = -1;
 };
-Sweeps sweep_both_ways(const std::string& scenario, int seeds, const std::string& dir, std::chrono::seconds dds_timeout) {
+Sweeps sweep_both_ways(const std::string& scenario, int seeds, const std::string& dir,
+                       std::chrono::seconds dds_timeout) {
   Sweeps w;
   const std::string n = std::to_string(seeds);
   w.in = run_swarm({"sweep", scenario, "--seeds", n, "--json", "--quiet", "--episodes"}, dir + "/in", &w.rc_in, 300s);
-  w.dds = run_swarm({"sweep", scenario, "--seeds", n, "--json", "--quiet", "--episodes", "--mode", "dds", "--runs-dir", dir + "/runs"},
+  w.dds = run_swarm({"sweep", scenario, "--seeds", n, "--json", "--quiet", "--episodes", "--mode", "dds", "--runs-dir",
+                     dir + "/runs"},
                     dir + "/dds", &w.rc_dds, dds_timeout);
   return w;
 }
@@ -163,7 +165,8 @@ TEST(OnePathRepeat, TenRunsOfOneSeedGiveOneResultBesideACpuHog) {
   for (int i = 0; i < 10; ++i) {
     int rc = -1;
     const std::string out = dir + "/run-" + std::to_string(i);
-    const json s = run_swarm({"run", "thesis-6.3.2-mu1.3", "--seed", "1", "--json", "--quiet", "--out", out + "/run"}, out, &rc, 300s);
+    const json s = run_swarm({"run", "thesis-6.3.2-mu1.3", "--seed", "1", "--json", "--quiet", "--out", out + "/run"},
+                             out, &rc, 300s);
     ASSERT_FALSE(s.is_discarded()) << "run " << i;
     EXPECT_EQ(rc, 0) << "run " << i << ": " << s.dump();
     EXPECT_EQ(losses_beyond_startup(s["recording"]), "") << "run " << i;
@@ -174,7 +177,8 @@ TEST(OnePathRepeat, TenRunsOfOneSeedGiveOneResultBesideACpuHog) {
     std::sort(sw.begin(), sw.end());
     result["switches"] = sw;
     json traj = json::array();
-    for (int a = 0; a < 3; ++a) traj.push_back(read_json(out + "/run/agent-" + std::to_string(a) + ".report.json")["trajectory"]);
+    for (int a = 0; a < 3; ++a)
+      traj.push_back(read_json(out + "/run/agent-" + std::to_string(a) + ".report.json")["trajectory"]);
     if (i == 0) {
       first = result;
       trajectories.push_back(traj);
@@ -194,7 +198,8 @@ namespace {
 std::string stalled_member_scenario(const std::string& dir) {
   std::ifstream in(scenario_path("fault-kill-member"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text = text.substr(0, text.find("\nfaults:")) + "\nfaults:\n  - {kind: pause, step: 120, target: group_member, duration_s: 1.5}\n";
+  text = text.substr(0, text.find("\nfaults:")) +
+         "\nfaults:\n  - {kind: pause, step: 120, target: group_member, duration_s: 1.5}\n";
   const std::string name = "name: fault-kill-member";
   text.replace(text.find(name), name.size(), "name: stalled-member");
   return write_scenario(dir, "stalled-member", text);
@@ -223,7 +228,8 @@ TEST(OnePathStall, AMemberStoppedLongerThanTheLeaseButShorterThanTheStepTimeoutC
     const json s = read_json((run.path() / "summary.json").string());
     // The stop happened, to a member of the group, and ended.
     std::vector<std::string> faults;
-    for (const auto& f : s["faults"]) faults.push_back(f["kind"].get<std::string>() + ":" + f["detail"].value("fault", ""));
+    for (const auto& f : s["faults"])
+      faults.push_back(f["kind"].get<std::string>() + ":" + f["detail"].value("fault", ""));
     std::sort(faults.begin(), faults.end());
     EXPECT_EQ(faults, (std::vector<std::string>{"fault_ended:resume", "fault_injected:pause"})) << s["faults"].dump(2);
     for (const auto& f : s["faults"])

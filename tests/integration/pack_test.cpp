@@ -91,7 +91,8 @@ TEST(PackMode, ThreeAgentsPerProcessRecordTheSamePosesAsOneProcessPerAgent) {
   for (const auto& [key, xy] : a) {
     const auto it = b.find(key);
     ASSERT_NE(it, b.end()) << "agent " << std::get<0>(key) << " step " << std::get<2>(key) << " missing when packed";
-    ASSERT_EQ(it->second, xy) << "agent " << std::get<0>(key) << " leaves the unpacked trajectory at step " << std::get<2>(key);
+    ASSERT_EQ(it->second, xy) << "agent " << std::get<0>(key) << " leaves the unpacked trajectory at step "
+                              << std::get<2>(key);
   }
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }

@@ -28,7 +28,8 @@ TEST(SwitchingOverDds, ProcessesGiveTheSameTrajectoriesSwitchesAndGroupAsTheInPr
   // Sec. 6.3.3's trial: five agent processes, one asks for help at k = 8, a group of N_min = 3
   // forms through the decentralised protocol, the others stay individual.
   const std::string dir = fresh_dir("switching-determinism");
-  Child c = Child::start({bin("swarm"), "run", "thesis-6.3.3-p0.90", "--json", "--quiet", "--out", dir}, dir + ".stdout");
+  Child c =
+      Child::start({bin("swarm"), "run", "thesis-6.3.3-p0.90", "--json", "--quiet", "--out", dir}, dir + ".stdout");
   const int rc = c.wait(120s);
   const json s = json::parse(c.output(), nullptr, false);
   ASSERT_FALSE(s.is_discarded()) << c.output();
@@ -36,14 +37,14 @@ TEST(SwitchingOverDds, ProcessesGiveTheSameTrajectoriesSwitchesAndGroupAsTheInPr
   const sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(scenario_path("thesis-6.3.3-p0.90")));
   EXPECT_EQ(s["steps"].get<std::uint64_t>(), sim.steps);
   EXPECT_EQ(s["converged"].get<bool>(), sim.converged);
-  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(dir, i, sim.trajectories[i]), "");
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i)
+    EXPECT_EQ(trajectory_difference(dir, i, sim.trajectories[i]), "");
   // The same switches (agent, step, direction) ...
   std::multiset<std::tuple<std::uint32_t, std::uint64_t, std::string, std::string>> dds_sw, sim_sw;
   for (const auto& w : s["switches"])
     dds_sw.emplace(w["agent"].get<std::uint32_t>(), w["step"].get<std::uint64_t>(), w["from"].get<std::string>(),
                    w["to"].get<std::string>());
-  for (const auto& w : sim.switches)
-    sim_sw.emplace(w.agent_id, w.step, msg::to_string(w.from), msg::to_string(w.to));
+  for (const auto& w : sim.switches) sim_sw.emplace(w.agent_id, w.step, msg::to_string(w.from), msg::to_string(w.to));
   EXPECT_EQ(dds_sw, sim_sw) << "over DDS: " << s["switches"].dump(1);
   // ... and one group of N_min = 3 with the same members.
   ASSERT_EQ(s["groups"].size(), 1u) << s["groups"].dump(2);
@@ -116,7 +117,8 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
     if (e.estimator == victim && (!before || e.step > before->step)) before = &e;
     if (e.estimator != victim && before && e.step > before->step && (!after || e.step < after->step)) after = &e;
   }
-  ASSERT_NE(before, nullptr) << "the victim agent-" << victim << " published no estimate (" << seen.size() << " recorded)";
+  ASSERT_NE(before, nullptr) << "the victim agent-" << victim << " published no estimate (" << seen.size()
+                             << " recorded)";
   ASSERT_NE(after, nullptr) << "no other member published an estimate after the kill";
   EXPECT_GE(before->step, 15) << "the estimates flowed before the kill at step 20";
   EXPECT_EQ(after->group, before->group);
@@ -139,8 +141,8 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
   const std::int64_t from = takeovers[0]["from_step"].get<std::int64_t>();
   EXPECT_LE(from, before->step);
   EXPECT_GE(from, before->step - 1) << "the successor imported an old estimate";
-  EXPECT_TRUE(std::any_of(seen.begin(), seen.end(),
-                          [&](const Estimate& e) { return e.estimator == victim && e.step == from; }))
+  EXPECT_TRUE(
+      std::any_of(seen.begin(), seen.end(), [&](const Estimate& e) { return e.estimator == victim && e.step == from; }))
       << "the successor imported step " << from << ", which the victim never published";
   EXPECT_LE(after->step, before->step + 15) << "the takeover took too many steps";
   EXPECT_LT(after->p00, 3.0 * before->p00 + 1e-9) << "the successor restarted the filter";
@@ -189,7 +191,8 @@ std::optional<sim::EpisodeResult> ran_like_in_process(const ShortRun& r, const c
   }
   sim::EpisodeResult sim = sim::run_episode(scenario::load_scenario_file(r.file));
   EXPECT_EQ(r.summary["steps"].get<std::uint64_t>(), sim.steps);
-  for (std::size_t i = 0; i < sim.trajectories.size(); ++i) EXPECT_EQ(trajectory_difference(r.run, i, sim.trajectories[i]), "");
+  for (std::size_t i = 0; i < sim.trajectories.size(); ++i)
+    EXPECT_EQ(trajectory_difference(r.run, i, sim.trajectories[i]), "");
   return sim;
 }
 
@@ -218,7 +221,8 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughT
   EXPECT_EQ(merge_events, 4u);
   const json& t = s["tracking"];
   ASSERT_TRUE(t.is_object()) << s.dump(2);
-  EXPECT_EQ(t["merge_steps"].get<std::vector<std::uint64_t>>(), std::vector<std::uint64_t>(sim_merges.begin(), sim_merges.end()));
+  EXPECT_EQ(t["merge_steps"].get<std::vector<std::uint64_t>>(),
+            std::vector<std::uint64_t>(sim_merges.begin(), sim_merges.end()));
   ASSERT_EQ(t["groups_at_end"].size(), 1u);
   EXPECT_EQ(t["groups_at_end"][0]["members"].size(), 4u);
   EXPECT_LT(t["final_distance"].get<double>(), t["over_steps"][0]["distance"].get<double>()) << "the group closed in";
@@ -228,8 +232,9 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughT
   EXPECT_GT(recorder::scalar(rdb.handle(), "SELECT count(*) FROM estimates WHERE filter = 'ekf'"), 79);
   // The group-formation service committed the two pairs, and then the merge into one group of
   // four at the step the agents merged their teams (its events, from the agent processes).
-  EXPECT_EQ(recorder::scalar(rdb.handle(),
-                             "SELECT count(DISTINCT json_extract(detail, '$.members')) FROM events WHERE kind = 'group_committed'"),
+  EXPECT_EQ(recorder::scalar(
+                rdb.handle(),
+                "SELECT count(DISTINCT json_extract(detail, '$.members')) FROM events WHERE kind = 'group_committed'"),
             2);
   EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM events WHERE kind = 'group_merged' AND step BETWEEN " +
                                                std::to_string(*sim_merges.begin()) + " AND " +
@@ -241,7 +246,8 @@ TEST(TrackingOverDds, ProcessesTrackTheTargetLikeTheInProcessRunAndMergeThroughT
   EXPECT_TRUE(paths) << s["pictures"].dump();
   // Nothing of the mission is missing from the recording (the loss check's list is per topic).
   for (const auto& m : s["recording"]["missing"])
-    for (const char* topic : {"swarm/target", "swarm/group/estimate", "swarm/measurement", "swarm/pose", "swarm/reading"})
+    for (const char* topic :
+         {"swarm/target", "swarm/group/estimate", "swarm/measurement", "swarm/pose", "swarm/reading"})
       EXPECT_EQ(m.get<std::string>().find(topic), std::string::npos) << m;
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
   EXPECT_TRUE(processes_mentioning(run).empty());
@@ -267,9 +273,11 @@ TEST(TrackingOverDds, TwoTargetsAreTrackedByTheirOwnPairsWhichMergePerTargetThro
   }
   EXPECT_EQ(tracked, (std::set<int>{0, 1}));
   recorder::RunDatabase rdb(recorder::resolve_run_db(r.run), recorder::RunDatabase::Mode::ReadOnly);
-  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM (SELECT DISTINCT target_id, step FROM targets)"), 2 * 61);
-  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM events WHERE kind = 'group_merged' AND "
-                                           "json_array_length(json_extract(detail, '$.members')) = 4"),
+  EXPECT_EQ(recorder::scalar(rdb.handle(), "SELECT count(*) FROM (SELECT DISTINCT target_id, step FROM targets)"),
+            2 * 61);
+  EXPECT_EQ(recorder::scalar(rdb.handle(),
+                             "SELECT count(*) FROM events WHERE kind = 'group_merged' AND "
+                             "json_array_length(json_extract(detail, '$.members')) = 4"),
             2)
       << "the service merged each target's pairs";
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0);

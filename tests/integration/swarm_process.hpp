@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,7 +19,9 @@
 namespace swarm::testing {
 
 inline std::string bin(const std::string& name) { return std::string(SWARM_BIN_DIR) + "/" + name; }
-inline std::string scenario_path(const std::string& name) { return std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+inline std::string scenario_path(const std::string& name) {
+  return std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
 
 inline std::string fresh_dir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("swarm-test-" + name + "-" + std::to_string(::getpid()));
@@ -92,7 +94,8 @@ struct Child {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     int status = 0;
     while (std::chrono::steady_clock::now() < deadline) {
-      if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      if (::waitpid(pid, &status, WNOHANG) == pid)
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     ::kill(pid, SIGKILL);

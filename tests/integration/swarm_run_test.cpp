@@ -5,8 +5,8 @@
 #include <atomic>
 #include <iterator>
 #include <map>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include "swarm/dds/topics.hpp"
 #include "swarm/field/world.hpp"
@@ -136,7 +136,10 @@ TEST(SwarmRun, InjectedLatencyIsObservedOnEveryReading) {
   std::vector<double> lag_ms;
   std::size_t dropped = 0;
   for (const auto& r : seen.readings) {
-    if (r.dropped) { ++dropped; continue; }
+    if (r.dropped) {
+      ++dropped;
+      continue;
+    }
     EXPECT_EQ(r.deliver_step, r.step + 1) << "one whole step of latency";
     const double lag = (r.delivered_time_s - r.taken_time_s) * 1000.0;
     EXPECT_GE(lag, r.latency_ms - 0.05) << "delivered before its latency";
@@ -146,7 +149,7 @@ TEST(SwarmRun, InjectedLatencyIsObservedOnEveryReading) {
   ASSERT_GT(lag_ms.size(), 50u);
   std::sort(lag_ms.begin(), lag_ms.end());
   const double median = lag_ms[lag_ms.size() / 2];
-  EXPECT_GT(median, 4.0);   // log-normal, median 5 ms
+  EXPECT_GT(median, 4.0);  // log-normal, median 5 ms
   EXPECT_LT(median, 8.0);
   EXPECT_EQ(s["messages"]["dropped"].get<std::uint64_t>(), dropped);
 }
@@ -199,8 +202,8 @@ TEST(SwarmRun, AgentsThatAllDieBeforeTheFirstStepEndTheRunAtOnce) {
   // instead of leaving the world to wait out its start timeout (60 s) for nobody.
   const std::string dir = fresh_dir("none-started");
   const auto t0 = std::chrono::steady_clock::now();
-  Child c = Child::start({bin("swarm"), "run", "bowl", "--json", "--quiet", "--out", dir, "--agent-arg", "0:--no-such-flag",
-                          "--agent-arg", "1:--no-such-flag", "--agent-arg", "2:--no-such-flag"},
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--json", "--quiet", "--out", dir, "--agent-arg",
+                          "0:--no-such-flag", "--agent-arg", "1:--no-such-flag", "--agent-arg", "2:--no-such-flag"},
                          dir + ".stdout");
   const int rc = c.wait(90s);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -257,9 +260,9 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Pose> poses(p);
-  Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain",
-                          std::to_string(domain.domain())},
-                         dir + "/out.txt");
+  Child c = Child::start(
+      {bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain", std::to_string(domain.domain())},
+      dir + "/out.txt");
   // Kill agent 1 mid-run: once every agent has made a few steps.
   ASSERT_TRUE(wait_for_steps(poses, 3, 5, 60s)) << "the agents never stepped";
   const auto victims = processes_mentioning(run, "--id 1 ");
@@ -284,8 +287,9 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   const std::string dir = fresh_dir("startwait");
   std::filesystem::create_directories(dir);
   const runtime::DomainLease domain;
-  const std::vector<std::string> common = {"--scenario", scenario_path("bowl"), "--agents", "2", "--run-dir", dir,
-                                           "--domain", std::to_string(domain.domain())};
+  const std::vector<std::string> common = {
+      "--scenario", scenario_path("bowl"),          "--agents", "2", "--run-dir", dir,
+      "--domain",   std::to_string(domain.domain())};
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Clock> clock(p);
@@ -326,7 +330,8 @@ double cpu_seconds(pid_t pid) {
   std::istringstream rest(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
   std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};
   if (fields.size() < 13) return -1.0;
-  return static_cast<double>(std::stoll(fields[11]) + std::stoll(fields[12])) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  return static_cast<double>(std::stoll(fields[11]) + std::stoll(fields[12])) /
+         static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 }  // namespace
 
@@ -336,16 +341,18 @@ double cpu_seconds(pid_t pid) {
 // minutes), and at the first step it caught up with a burst of steps published at once.
 TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWithoutABurst) {
   const std::string dir = fresh_dir("wallclock-start");
-  const std::string file = write_scenario(dir, "wall",
-                                          "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
-                                          "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
-                                          "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
-                                          "stop: {max_steps: 10000, distance_tolerance: 0.01}\n");
+  const std::string file =
+      write_scenario(dir, "wall",
+                     "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
+                     "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
+                     "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
+                     "stop: {max_steps: 10000, distance_tolerance: 0.01}\n");
   const runtime::DomainLease domain;
   dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Clock> clock(p);
-  const std::vector<std::string> common = {"--scenario", file, "--run-dir", dir, "--domain", std::to_string(domain.domain())};
+  const std::vector<std::string> common = {"--scenario", file,       "--run-dir",
+                                           dir,          "--domain", std::to_string(domain.domain())};
   auto with = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), common.begin(), common.end());
     return argv;
@@ -385,7 +392,8 @@ TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWitho
   ASSERT_GE(published.size(), 12u) << "agent 0 did not step";
   // Every step from the first arrived (a burst of more than the pose topic's history of 8 at
   // once would have overrun this reader), and they were spread over their periods.
-  for (msg::Step k = 1; k <= 11; ++k) ASSERT_TRUE(published.count(k)) << "agent 0's pose of step " << k << " never arrived";
+  for (msg::Step k = 1; k <= 11; ++k)
+    ASSERT_TRUE(published.count(k)) << "agent 0's pose of step " << k << " never arrived";
   const double first_ten_s = static_cast<double>(published.at(11) - published.at(1)) * 1e-9;
   EXPECT_GT(first_ten_s, 0.7) << "steps 1-11 of agent 0 came within " << first_ten_s << " s (10 periods are 1 s)";
   EXPECT_LT(first_ten_s, 3.0);

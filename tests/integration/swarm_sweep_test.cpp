@@ -2,8 +2,8 @@
 // object, the same for any number of threads; bad input exits 2 with a message.
 #include <gtest/gtest.h>
 
-#include "swarm/sim/simulation.hpp"
 #include "swarm/scenario/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
 #include "swarm_process.hpp"
 
 using namespace swarm;
@@ -25,8 +25,10 @@ json sweep(const std::vector<std::string>& args, const std::string& name, int* r
 
 TEST(SwarmSweep, SummarisesEveryEpisodeAndGivesTheSameResultsOnOneOrTwoThreads) {
   int rc1 = -1, rc2 = -1;
-  const json one = sweep({"thesis-6.3.1-r10", "--seeds", "20", "--jobs", "1", "--json", "--quiet", "--episodes"}, "sweep-1", &rc1);
-  const json two = sweep({"thesis-6.3.1-r10", "--seeds", "20", "--jobs", "2", "--json", "--quiet", "--episodes"}, "sweep-2", &rc2);
+  const json one =
+      sweep({"thesis-6.3.1-r10", "--seeds", "20", "--jobs", "1", "--json", "--quiet", "--episodes"}, "sweep-1", &rc1);
+  const json two =
+      sweep({"thesis-6.3.1-r10", "--seeds", "20", "--jobs", "2", "--json", "--quiet", "--episodes"}, "sweep-2", &rc2);
   ASSERT_FALSE(one.is_discarded());
   ASSERT_FALSE(two.is_discarded());
   EXPECT_EQ(rc1, 0);
@@ -55,7 +57,8 @@ TEST(SwarmSweep, SummarisesEveryEpisodeAndGivesTheSameResultsOnOneOrTwoThreads) 
     }
   EXPECT_DOUBLE_EQ(one["success_rate"].get<double>(), converged / 20.0);
   std::sort(steps.begin(), steps.end());
-  const double median = steps.size() % 2 ? steps[steps.size() / 2] : 0.5 * (steps[steps.size() / 2 - 1] + steps[steps.size() / 2]);
+  const double median =
+      steps.size() % 2 ? steps[steps.size() / 2] : 0.5 * (steps[steps.size() / 2 - 1] + steps[steps.size() / 2]);
   EXPECT_DOUBLE_EQ(one["steps_to_source"]["median"].get<double>(), median);
 }
 
@@ -91,7 +94,9 @@ TEST(SwarmSweep, ATrackingScenarioAlsoSweepsAsRealRuns) {
   EXPECT_EQ(s["final_distance"]["n"].get<int>(), 2);
   EXPECT_GT(s["final_distance"]["median"].get<double>(), 0.0);
   for (const char* seed : {"1", "2"})  // each run's folder, with its report
-    EXPECT_TRUE(std::filesystem::exists(runs + "/thesis-6.4.5-pair-s" + std::string(seed) + "/report/tracking_paths.png"));
-  sweep({"thesis-6.4.5-pair", "--seeds", "1", "--mode", "dds", "--picture", runs + "/pics"}, "sweep-track-dds-pic", &rc);
+    EXPECT_TRUE(
+        std::filesystem::exists(runs + "/thesis-6.4.5-pair-s" + std::string(seed) + "/report/tracking_paths.png"));
+  sweep({"thesis-6.4.5-pair", "--seeds", "1", "--mode", "dds", "--picture", runs + "/pics"}, "sweep-track-dds-pic",
+        &rc);
   EXPECT_EQ(rc, 2) << "--picture draws in-process episodes only";
 }

@@ -17,6 +17,7 @@
 // by --velocity (per step) and publishes the pose of the next step; every reading becomes a
 // measurement. On the stop clock it publishes its PublisherReport (the recorder's loss check) and
 // exits. Exit code: 0 after the stop clock, 1 on a failure, 2 on bad arguments, 3 no world.
+#include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -28,7 +29,6 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -38,8 +38,8 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <tuple>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "fastdds_common.hpp"
@@ -74,16 +74,26 @@ Args parse(int argc, char** argv) {
     const std::string k = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
     const std::string v = argv[++i];
-    if (k == "--profile") a.profile = v;
-    else if (k == "--domain") a.domain = std::stoi(v);
-    else if (k == "--participant-id") a.participant_id = std::stoi(v);
-    else if (k == "--id") a.id = std::stol(v);
-    else if (k == "--start") a.start = point(k, v);
-    else if (k == "--velocity") a.velocity = point(k, v);
-    else if (k == "--ready") a.ready = v;
-    else if (k == "--report") a.report = v;
-    else if (k == "--wait-recorder") a.wait_recorder_s = std::stod(v);
-    else throw std::invalid_argument("unknown option " + k);
+    if (k == "--profile")
+      a.profile = v;
+    else if (k == "--domain")
+      a.domain = std::stoi(v);
+    else if (k == "--participant-id")
+      a.participant_id = std::stoi(v);
+    else if (k == "--id")
+      a.id = std::stol(v);
+    else if (k == "--start")
+      a.start = point(k, v);
+    else if (k == "--velocity")
+      a.velocity = point(k, v);
+    else if (k == "--ready")
+      a.ready = v;
+    else if (k == "--report")
+      a.report = v;
+    else if (k == "--wait-recorder")
+      a.wait_recorder_s = std::stod(v);
+    else
+      throw std::invalid_argument("unknown option " + k);
   }
   if (a.profile.empty() || a.domain < 0 || a.id < 0 || a.start.empty())
     throw std::invalid_argument("--profile, --domain, --id and --start are required");
@@ -125,19 +135,24 @@ class Into : public fdds::DataReaderListener {
 // our measurement writer has matched: the recorder can take our measurements once both hold.
 class RecorderMatch : public fdds::DomainParticipantListener {
  public:
-  void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(fdds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     const auto& d = info.info;
     const auto& u = d.m_qos.m_userData.data_vec();
     if (d.topicName().to_string() != "swarm/measurement" || std::string(u.begin(), u.end()) != "recorder") return;
     std::lock_guard<std::mutex> l(mu_);
     const fdds::InstanceHandle_t h(d.guid());
-    if (info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER) recorder_.erase(h);
-    else recorder_.insert(h);
+    if (info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER)
+      recorder_.erase(h);
+    else
+      recorder_.insert(h);
   }
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
     std::lock_guard<std::mutex> l(mu_);
-    if (info.current_count_change > 0) matched_.insert(info.last_subscription_handle);
-    else if (info.current_count_change < 0) matched_.erase(info.last_subscription_handle);
+    if (info.current_count_change > 0)
+      matched_.insert(info.last_subscription_handle);
+    else if (info.current_count_change < 0)
+      matched_.erase(info.last_subscription_handle);
   }
   bool matched() {
     std::lock_guard<std::mutex> l(mu_);
@@ -177,7 +192,8 @@ int run(const Args& a) {
   fdds::DataWriter* poses = writer(topic<sm::PosePubSubType>(p, "swarm/pose"), {Durability::TransientLocal, 8});
   fdds::DataWriter* measurements =
       writer(topic<sm::MeasurementPubSubType>(p, "swarm/measurement"), {Durability::Volatile, 32}, &recorder);
-  fdds::DataWriter* reports = writer(topic<sm::PublisherReportPubSubType>(p, "swarm/report"), {Durability::TransientLocal, 1});
+  fdds::DataWriter* reports =
+      writer(topic<sm::PublisherReportPubSubType>(p, "swarm/report"), {Durability::TransientLocal, 1});
   // Readers: the world's clock, and this agent's readings (its own partition agent.K).
   Inbox in;
   Into<sm::ClockPubSubType> on_clock(in, in.clocks);
@@ -283,7 +299,8 @@ int run(const Args& a) {
   sm::PublisherReport rep;
   rep.process(identity);
   rep.pid(static_cast<std::uint32_t>(::getpid()));
-  using Count = std::tuple<const char*, std::uint64_t, std::uint64_t, std::uint64_t>;  // topic, written, received, dropped
+  using Count =
+      std::tuple<const char*, std::uint64_t, std::uint64_t, std::uint64_t>;  // topic, written, received, dropped
   for (const auto& [t, w, r, d] : std::vector<Count>{{"swarm/pose", poses_written, 0, 0},
                                                      {"swarm/measurement", measurements_written, 0, 0},
                                                      {"swarm/reading", 0, readings, dropped}}) {
@@ -300,9 +317,10 @@ int run(const Args& a) {
   if (!a.report.empty())
     std::ofstream(a.report) << "{\"agent\": " << id << ", \"steps\": " << acted << ", \"poses\": " << poses_written
                             << ", \"measurements\": " << measurements_written << ", \"readings\": " << readings
-                            << ", \"stopped\": " << (stop ? "true" : "false") << ", \"reason\": \"" << reason << "\"}\n";
-  std::cerr << "swarm-fastdds-agent: agent " << id << " " << (stop ? "stopped (" + reason + ")" : "gave up") << " at step "
-            << acted << ", " << poses_written << " poses, " << measurements_written << " measurements\n";
+                            << ", \"stopped\": " << (stop ? "true" : "false") << ", \"reason\": \"" << reason
+                            << "\"}\n";
+  std::cerr << "swarm-fastdds-agent: agent " << id << " " << (stop ? "stopped (" + reason + ")" : "gave up")
+            << " at step " << acted << ", " << poses_written << " poses, " << measurements_written << " measurements\n";
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
   return stop ? 0 : (g_stop ? 1 : 3);

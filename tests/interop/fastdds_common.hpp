@@ -1,7 +1,7 @@
 #pragma once
-// What the Fast DDS programs (swarm-fastdds-reader, -writer, -agent) share: their main, a Fast DDS 2.9 participant made from
-// the shipped profile (deploy/fastdds.xml) alone, and the QoS of swarm's topics written out in
-// Fast DDS terms (docs/INTEROP.md, "QoS per topic"; dds/src/topics.cpp is the source).
+// What the Fast DDS programs (swarm-fastdds-reader, -writer, -agent) share: their main, a Fast DDS 2.9 participant made
+// from the shipped profile (deploy/fastdds.xml) alone, and the QoS of swarm's topics written out in Fast DDS terms
+// (docs/INTEROP.md, "QoS per topic"; dds/src/topics.cpp is the source).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -57,7 +57,8 @@ inline fdds::DomainParticipant* join(const std::string& profile, int domain, int
     throw std::runtime_error(profile + ": no participant profile named swarm_participant");
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   fdds::DomainParticipant* p = factory->create_participant(domain, qos);
-  if (!p) throw std::runtime_error("cannot create a participant in domain " + std::to_string(domain) + " from " + profile);
+  if (!p)
+    throw std::runtime_error("cannot create a participant in domain " + std::to_string(domain) + " from " + profile);
   return p;
 }
 
@@ -73,8 +74,8 @@ struct TopicQos {
 // reader would not match a volatile writer), KEEP_ALL like swarm's recorder, no resource limits.
 inline fdds::DataReaderQos reader_qos(fdds::DataReaderQos q, const TopicQos& t) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = t.durability == Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                   : fdds::VOLATILE_DURABILITY_QOS;
+  q.durability().kind =
+      t.durability == Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   q.resource_limits().max_samples = 0;  // 0: unlimited
   q.resource_limits().max_instances = 0;
@@ -86,8 +87,8 @@ inline fdds::DataReaderQos reader_qos(fdds::DataReaderQos q, const TopicQos& t) 
 inline fdds::DataWriterQos writer_qos(fdds::DataWriterQos q, const TopicQos& t) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
-  q.durability().kind = t.durability == Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                   : fdds::VOLATILE_DURABILITY_QOS;
+  q.durability().kind =
+      t.durability == Durability::TransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = t.depth <= 0 ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   if (t.depth > 0) q.history().depth = t.depth;
   q.resource_limits().max_samples = 0;

@@ -4,15 +4,15 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
-#include <regex>
 #include <fstream>
 #include <iterator>
-#include <sstream>
+#include <regex>
 #include <set>
+#include <sstream>
 
+#include "../integration/swarm_process.hpp"
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
-#include "../integration/swarm_process.hpp"
 #include "swarm/runtime/process.hpp"
 
 using namespace swarm;
@@ -99,11 +99,12 @@ TEST(FastDdsInterop, TheShippedFastDdsProfileBindsEverySocketToLoopbackOnly) {
   const std::string dir = fresh_dir("interop-loopback");
   std::filesystem::create_directories(dir);
   const runtime::DomainLease lease;
-  Child reader = Child::start({interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain",
-                               std::to_string(lease.domain()), "--ready", dir + "/reader.ready", "--run-db",
-                               dir + "/no-run.db", "--report", dir + "/interop.json"},
-                              dir + "/reader.out");
-  ASSERT_TRUE(wait_for_file(dir + "/reader.ready", 30s)) << "the Fast DDS reader did not start: " << read_text(dir + "/reader.out");
+  Child reader = Child::start(
+      {interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain", std::to_string(lease.domain()),
+       "--ready", dir + "/reader.ready", "--run-db", dir + "/no-run.db", "--report", dir + "/interop.json"},
+      dir + "/reader.out");
+  ASSERT_TRUE(wait_for_file(dir + "/reader.ready", 30s))
+      << "the Fast DDS reader did not start: " << read_text(dir + "/reader.out");
   const Sockets s = sockets_of(reader.pid);
   ::kill(reader.pid, SIGTERM);
   reader.wait(10s);
@@ -127,22 +128,22 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
 
   // The outside programs start first, and the world's first step waits until the reader is
   // matched (--observers 1; docs/INTEROP.md, "Joining from the start").
-  Child reader = Child::start({interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain", domain,
-                               "--ready", dir + "/reader.ready", "--run-db", run_dir + "/run.db", "--report",
-                               dir + "/interop.json"},
-                              dir + "/reader.out");
+  Child reader =
+      Child::start({interop_bin("swarm-fastdds-reader"), "--profile", profile(), "--domain", domain, "--ready",
+                    dir + "/reader.ready", "--run-db", run_dir + "/run.db", "--report", dir + "/interop.json"},
+                   dir + "/reader.out");
   ASSERT_TRUE(wait_for_file(dir + "/reader.ready", 30s)) << "the Fast DDS reader did not start";
   // The same reason: the outside reader gets the CPU before the run's processes (root in CI).
   (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(reader.pid), -5);
   constexpr int kEvents = 5;
-  Child writer = Child::start({interop_bin("swarm-fastdds-writer"), "--profile", profile(), "--domain", domain,
-                               "--events", std::to_string(kEvents), "--source", "4242", "--ready",
-                               dir + "/writer.ready"},
-                              dir + "/writer.out");
+  Child writer =
+      Child::start({interop_bin("swarm-fastdds-writer"), "--profile", profile(), "--domain", domain, "--events",
+                    std::to_string(kEvents), "--source", "4242", "--ready", dir + "/writer.ready"},
+                   dir + "/writer.out");
   ASSERT_TRUE(wait_for_file(dir + "/writer.ready", 30s)) << "the Fast DDS writer did not start";
 
-  Child run = Child::start({bin("swarm"), "run", interop_scenario(dir), "--domain", domain, "--observers", "1", "--quiet",
-                            "--json", "--out", run_dir},
+  Child run = Child::start({bin("swarm"), "run", interop_scenario(dir), "--domain", domain, "--observers", "1",
+                            "--quiet", "--json", "--out", run_dir},
                            dir + "/run.out");
   const int run_rc = run.wait(120s);
   ::kill(writer.pid, SIGTERM);
@@ -159,7 +160,8 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
   EXPECT_NE(field_log.find("1 outside observer(s) ready"), std::string::npos) << field_log;
   EXPECT_NE(field_log.find("the writers of 3 agent(s) matched by them"), std::string::npos) << field_log;
 
-  ASSERT_TRUE(std::filesystem::exists(dir + "/interop.json")) << "the Fast DDS reader wrote no report (exit " << reader_rc << ")";
+  ASSERT_TRUE(std::filesystem::exists(dir + "/interop.json"))
+      << "the Fast DDS reader wrote no report (exit " << reader_rc << ")";
   const json report = read_json(dir + "/interop.json");
   std::cout << "Fast DDS reader against run.db:\n";
   for (const auto& [topic, t] : report["topics"].items())
@@ -180,14 +182,18 @@ TEST(FastDdsInterop, AFastDdsReaderReceivesEveryRecordedSampleEqualAndTheRecorde
 
   // Every agent's gate found the reader (and did not give up on it).
   const std::string db = run_dir + "/run.db";
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM events WHERE kind = 'agent_observed' AND json_extract(detail, '$.matched') = 1"),
-            3);
+  EXPECT_EQ(
+      count_rows(db,
+                 "SELECT count(*) FROM events WHERE kind = 'agent_observed' AND json_extract(detail, '$.matched') = 1"),
+      3);
   // The Fast DDS writer's events are in the recording, and its report makes them complete.
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM events WHERE source_id = 4242 AND component = 'fastdds' AND kind = "
-                           "'interop_probe'"),
+  EXPECT_EQ(count_rows(db,
+                       "SELECT count(*) FROM events WHERE source_id = 4242 AND component = 'fastdds' AND kind = "
+                       "'interop_probe'"),
             kEvents);
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE topic = 'swarm/event' AND process = 'tool-fastdds' AND "
-                           "status = 'complete'"),
+  EXPECT_EQ(count_rows(db,
+                       "SELECT count(*) FROM completeness WHERE topic = 'swarm/event' AND process = 'tool-fastdds' AND "
+                       "status = 'complete'"),
             1);
   EXPECT_TRUE(processes_mentioning(run_dir).empty()) << "processes of the run are left";
 }
@@ -219,9 +225,9 @@ strategy: {type: gradient, step: 0.5, perturbation: 0.01}
 clock: {mode: lockstep, dt: 0.1, step_timeout_s: 5}
 stop: {max_steps: )" + std::to_string(kSteps) + "}\n");
 
-  Child agent = Child::start({interop_bin("swarm-fastdds-agent"), "--profile", profile(), "--domain", domain, "--id", "1",
-                              "--start", "1,0", "--velocity", "0.05,0.05", "--ready", dir + "/agent.ready", "--report",
-                              dir + "/agent.json", "--wait-recorder", "30"},
+  Child agent = Child::start({interop_bin("swarm-fastdds-agent"), "--profile", profile(), "--domain", domain, "--id",
+                              "1", "--start", "1,0", "--velocity", "0.05,0.05", "--ready", dir + "/agent.ready",
+                              "--report", dir + "/agent.json", "--wait-recorder", "30"},
                              dir + "/agent.out");
   ASSERT_TRUE(wait_for_file(dir + "/agent.ready", 30s)) << "the Fast DDS agent did not start";
   Child run = Child::start({bin("swarm"), "run", scenario, "--domain", domain, "--quiet", "--json", "--out", run_dir},
@@ -245,8 +251,9 @@ stop: {max_steps: )" + std::to_string(kSteps) + "}\n");
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM readings WHERE agent_id = 1"), kSteps + 1);
   EXPECT_GT(count_rows(db, "SELECT count(*) FROM measurements WHERE agent_id = 1"), kSteps - 1);
   EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE process = 'agent-1' AND status != 'complete'"), 0);
-  EXPECT_EQ(count_rows(db, "SELECT count(*) FROM completeness WHERE process = 'agent-1' AND topic = 'swarm/pose' AND "
-                           "status = 'complete'"),
+  EXPECT_EQ(count_rows(db,
+                       "SELECT count(*) FROM completeness WHERE process = 'agent-1' AND topic = 'swarm/pose' AND "
+                       "status = 'complete'"),
             1);
   // swarm run started agent 0's process only.
   EXPECT_FALSE(std::filesystem::exists(run_dir + "/agent-1.log"));
@@ -259,8 +266,8 @@ TEST(FastDdsInterop, AWorldThatWaitsForAnObserverThatNeverComesStartsAfterItsTim
   const std::string dir = fresh_dir("interop-no-observer");
   std::filesystem::create_directories(dir);
   const std::string run_dir = dir + "/run";
-  Child run = Child::start({bin("swarm"), "run", "bowl", "--observers", "1", "--set", "observers.timeout_s=1", "--max-steps",
-                            "20", "--quiet", "--json", "--out", run_dir},
+  Child run = Child::start({bin("swarm"), "run", "bowl", "--observers", "1", "--set", "observers.timeout_s=1",
+                            "--max-steps", "20", "--quiet", "--json", "--out", run_dir},
                            dir + "/run.out");
   const int rc = run.wait(60s);
   ASSERT_TRUE(rc == 0 || rc == 1) << run.output();

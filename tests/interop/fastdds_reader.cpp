@@ -9,6 +9,7 @@
 //
 // FILE (--ready) is written once every reader exists. Exit code: 0 when every received sample
 // equals a recorded one and nothing is missing or extra, 1 otherwise, 2 on bad arguments.
+#include <sqlite3.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -16,7 +17,6 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <sqlite3.h>
 
 #include <atomic>
 #include <chrono>
@@ -58,12 +58,13 @@ void vec3(json& row, const sm::Vec3& v) {
 }
 // The IDL's enumerators, as the recorder names them (lower case, without the prefix).
 const char* name(sm::Mode m) {
-  static const char* names[] = {"starting", "individual", "cooperative", "gradient_free",
-                                "tracking", "level_surface", "stopped", "requesting"};
+  static const char* names[] = {"starting", "individual",    "cooperative", "gradient_free",
+                                "tracking", "level_surface", "stopped",     "requesting"};
   return m < std::size(names) ? names[m] : "unknown";
 }
 const char* name(sm::GroupMsgKind k) {
-  static const char* names[] = {"request", "accept", "refuse", "commit", "abort", "leave", "heartbeat", "dissolve", "merge"};
+  static const char* names[] = {"request", "accept",    "refuse",   "commit", "abort",
+                                "leave",   "heartbeat", "dissolve", "merge"};
   return k < std::size(names) ? names[k] : "unknown";
 }
 
@@ -87,20 +88,21 @@ json row(const sm::Reading& s) {
 json row(const sm::Measurement& s) {
   json r = {s.agent_id(), u64(s.step())};
   vec3(r, s.position());
-  for (json v : {real(s.value()), real(s.noise_variance()), u64(s.group_id()), reals_or_null(s.bearings())}) r.push_back(v);
+  for (json v : {real(s.value()), real(s.noise_variance()), u64(s.group_id()), reals_or_null(s.bearings())})
+    r.push_back(v);
   return r;  // `missing` is not recorded
 }
 json row(const sm::Clock& s) {
-  return {s.world_id(), u64(s.step()), real(s.time_s()), real(s.dt()), s.live_agents(), flag(s.lockstep()),
-          flag(s.stop()), s.reason()};
+  return {s.world_id(),    u64(s.step()),      real(s.time_s()), real(s.dt()),
+          s.live_agents(), flag(s.lockstep()), flag(s.stop()),   s.reason()};
 }
 json row(const sm::GroupMessage& s) {
-  return {s.sender(), u64(s.seq()), name(s.kind()), u64(s.request_id()), u64(s.group_id()), s.epoch(),
-          ids(s.recipients()), ids(s.members()), s.n_min(), u64(s.step()), real(s.time_s()), s.reason()};
+  return {s.sender(),          u64(s.seq()),     name(s.kind()), u64(s.request_id()), u64(s.group_id()), s.epoch(),
+          ids(s.recipients()), ids(s.members()), s.n_min(),      u64(s.step()),       real(s.time_s()),  s.reason()};
 }
 json row(const sm::GroupState& s) {
-  return {u64(s.group_id()), s.epoch(), ids(s.members()), s.estimator_id(), s.n_min(), u64(s.formed_step()),
-          u64(s.step()), flag(s.dissolved()), s.change(), s.reason()};
+  return {u64(s.group_id()),    s.epoch(),     ids(s.members()),    s.estimator_id(), s.n_min(),
+          u64(s.formed_step()), u64(s.step()), flag(s.dissolved()), s.change(),       s.reason()};
 }
 json row(const sm::GroupEstimate& s) {
   json r = {u64(s.group_id()), u64(s.step()), s.estimator_id(), s.epoch()};
@@ -109,7 +111,8 @@ json row(const sm::GroupEstimate& s) {
   vec3(r, s.gradient());
   json targets = json::array();
   for (const auto& t : s.targets())
-    targets.push_back({{"agent", t.agent_id()}, {"position", {real(t.position().x()), real(t.position().y()), real(t.position().z())}}});
+    targets.push_back({{"agent", t.agent_id()},
+                       {"position", {real(t.position().x()), real(t.position().y()), real(t.position().z())}}});
   for (json v : {reals(s.state()), reals(s.covariance()), reals(s.hessian()), targets, real(s.snr()), json(s.filter())})
     r.push_back(v);
   return r;  // `dissolve` is not recorded
@@ -121,7 +124,8 @@ json row(const sm::SwitchRequest& s) {
   return r;
 }
 json row(const sm::Event& s) {
-  return {s.source_id(), u64(s.seq()), u64(s.step()), real(s.time_s()), s.component(), s.kind(), s.severity(), s.detail()};
+  return {s.source_id(), u64(s.seq()), u64(s.step()), real(s.time_s()),
+          s.component(), s.kind(),     s.severity(),  s.detail()};
 }
 json row(const sm::TargetState& s) {
   json r = {s.target_id(), u64(s.step())};
@@ -202,7 +206,8 @@ std::vector<json> load_table(sqlite3* db, const Spec& s) {
   while (sqlite3_step(st) == SQLITE_ROW) {
     json r = json::array();
     for (int c = 0; c < static_cast<int>(s.columns.size()); ++c) {
-      const bool is_json = std::find(s.json_columns.begin(), s.json_columns.end(), s.columns[c]) != s.json_columns.end();
+      const bool is_json =
+          std::find(s.json_columns.begin(), s.json_columns.end(), s.columns[c]) != s.json_columns.end();
       switch (sqlite3_column_type(st, c)) {
         case SQLITE_INTEGER: r.push_back(static_cast<std::int64_t>(sqlite3_column_int64(st, c))); break;
         case SQLITE_FLOAT: r.push_back(sqlite3_column_double(st, c)); break;
@@ -257,7 +262,8 @@ Comparison compare(const Spec& s, const std::vector<json>& received, const std::
       if (r[i] != want[i]) {
         ++c.mismatches;
         if (c.examples.size() < 5)
-          c.examples.push_back({{"key", key_of(r)}, {"field", s.columns[i]}, {"received", r[i]}, {"recorded", want[i]}});
+          c.examples.push_back(
+              {{"key", key_of(r)}, {"field", s.columns[i]}, {"received", r[i]}, {"recorded", want[i]}});
       }
     }
   }
@@ -271,36 +277,78 @@ Comparison compare(const Spec& s, const std::vector<json>& received, const std::
 
 std::vector<Spec> specs() {
   using D = Durability;
-  const std::vector<std::string> pose = {"agent_id", "incarnation", "step", "time_s", "x", "y", "z",
-                                         "vx", "vy", "vz", "heading", "mode", "group_id"};
+  const std::vector<std::string> pose = {"agent_id", "incarnation", "step", "time_s",  "x",    "y",       "z",
+                                         "vx",       "vy",          "vz",   "heading", "mode", "group_id"};
   // QoS as dds/src/topics.cpp declares it (docs/INTEROP.md).
   return {
       {"swarm/pose", "poses", {D::TransientLocal, 8}, "", pose, {0, 1, 2}, {}},
-      {"swarm/reading", "readings", {D::TransientLocal, 16}, "agent.*",
+      {"swarm/reading",
+       "readings",
+       {D::TransientLocal, 16},
+       "agent.*",
        {"agent_id", "incarnation", "step", "deliver_step", "x", "y", "z", "value", "bearings", "taken_time_s",
         "delivered_time_s", "latency_ms", "dropped"},
-       {0, 1, 2}, {"bearings"}},
-      {"swarm/measurement", "measurements", {D::Volatile, 32}, "",
-       {"agent_id", "step", "x", "y", "z", "value", "noise_variance", "group_id", "bearings"}, {0, 1}, {"bearings"}},
-      {"swarm/clock", "clock", {D::TransientLocal, 8}, "",
-       {"world_id", "step", "time_s", "dt", "live_agents", "lockstep", "stop", "reason"}, {0, 1}, {}},
-      {"swarm/group/msg", "group_messages", {D::Volatile, 0}, "",
+       {0, 1, 2},
+       {"bearings"}},
+      {"swarm/measurement",
+       "measurements",
+       {D::Volatile, 32},
+       "",
+       {"agent_id", "step", "x", "y", "z", "value", "noise_variance", "group_id", "bearings"},
+       {0, 1},
+       {"bearings"}},
+      {"swarm/clock",
+       "clock",
+       {D::TransientLocal, 8},
+       "",
+       {"world_id", "step", "time_s", "dt", "live_agents", "lockstep", "stop", "reason"},
+       {0, 1},
+       {}},
+      {"swarm/group/msg",
+       "group_messages",
+       {D::Volatile, 0},
+       "",
        {"sender", "seq", "kind", "request_id", "group_id", "epoch", "recipients", "members", "n_min", "step", "time_s",
         "reason"},
-       {0, 1}, {"recipients", "members"}},
-      {"swarm/group/state", "group_states", {D::TransientLocal, 1}, "",
-       {"group_id", "epoch", "members", "estimator_id", "n_min", "formed_step", "step", "dissolved", "change", "reason"},
-       {0, 1, 6}, {"members"}},
-      {"swarm/group/estimate", "estimates", {D::TransientLocal, 8}, "",
-       {"group_id", "step", "estimator_id", "epoch", "cx", "cy", "cz", "value", "gx", "gy", "gz", "state",
-        "covariance", "hessian", "targets", "snr", "filter"},
-       {0, 1}, {"state", "covariance", "hessian", "targets"}},
-      {"swarm/switch", "switches", {D::TransientLocal, 4}, "",
-       {"agent_id", "step", "from_mode", "to_mode", "n_min", "x", "y", "z", "reason"}, {0, 1}, {}},
-      {"swarm/event", "events", {D::TransientLocal, 0}, "",
-       {"source_id", "seq", "step", "time_s", "component", "kind", "severity", "detail"}, {0, 1}, {}},
-      {"swarm/target", "targets", {D::TransientLocal, 8}, "",
-       {"target_id", "step", "x", "y", "z", "vx", "vy", "vz"}, {0, 1}, {}},
+       {0, 1},
+       {"recipients", "members"}},
+      {"swarm/group/state",
+       "group_states",
+       {D::TransientLocal, 1},
+       "",
+       {"group_id", "epoch", "members", "estimator_id", "n_min", "formed_step", "step", "dissolved", "change",
+        "reason"},
+       {0, 1, 6},
+       {"members"}},
+      {"swarm/group/estimate",
+       "estimates",
+       {D::TransientLocal, 8},
+       "",
+       {"group_id", "step", "estimator_id", "epoch", "cx", "cy", "cz", "value", "gx", "gy", "gz", "state", "covariance",
+        "hessian", "targets", "snr", "filter"},
+       {0, 1},
+       {"state", "covariance", "hessian", "targets"}},
+      {"swarm/switch",
+       "switches",
+       {D::TransientLocal, 4},
+       "",
+       {"agent_id", "step", "from_mode", "to_mode", "n_min", "x", "y", "z", "reason"},
+       {0, 1},
+       {}},
+      {"swarm/event",
+       "events",
+       {D::TransientLocal, 0},
+       "",
+       {"source_id", "seq", "step", "time_s", "component", "kind", "severity", "detail"},
+       {0, 1},
+       {}},
+      {"swarm/target",
+       "targets",
+       {D::TransientLocal, 8},
+       "",
+       {"target_id", "step", "x", "y", "z", "vx", "vy", "vz"},
+       {0, 1},
+       {}},
   };
 }
 
@@ -316,13 +364,20 @@ Args parse(int argc, char** argv) {
     const std::string k = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
     const std::string v = argv[++i];
-    if (k == "--profile") a.profile = v;
-    else if (k == "--domain") a.domain = std::stoi(v);
-    else if (k == "--participant-id") a.participant_id = std::stoi(v);
-    else if (k == "--ready") a.ready = v;
-    else if (k == "--run-db") a.run_db = v;
-    else if (k == "--report") a.report = v;
-    else throw std::invalid_argument("unknown option " + k);
+    if (k == "--profile")
+      a.profile = v;
+    else if (k == "--domain")
+      a.domain = std::stoi(v);
+    else if (k == "--participant-id")
+      a.participant_id = std::stoi(v);
+    else if (k == "--ready")
+      a.ready = v;
+    else if (k == "--run-db")
+      a.run_db = v;
+    else if (k == "--report")
+      a.report = v;
+    else
+      throw std::invalid_argument("unknown option " + k);
   }
   if (a.profile.empty() || a.domain < 0 || a.run_db.empty() || a.report.empty())
     throw std::invalid_argument("--profile, --domain, --run-db and --report are required");
@@ -394,9 +449,10 @@ int run(const Args& a) {
   Comparison total;
   for (const auto& t : taps) {
     const Comparison c = compare(t->spec, t->rows(), load_table(db, t->spec));
-    report["topics"][t->spec.topic] = {{"received", c.received}, {"recorded", c.recorded}, {"paired", c.paired},
-                                       {"values", c.values},     {"mismatches", c.mismatches}, {"missing", c.missing},
-                                       {"extra", c.extra},       {"writers_matched", t->ever_matched.load()},
+    report["topics"][t->spec.topic] = {{"received", c.received},     {"recorded", c.recorded},
+                                       {"paired", c.paired},         {"values", c.values},
+                                       {"mismatches", c.mismatches}, {"missing", c.missing},
+                                       {"extra", c.extra},           {"writers_matched", t->ever_matched.load()},
                                        {"examples", c.examples}};
     total.received += c.received;
     total.recorded += c.recorded;
@@ -406,8 +462,8 @@ int run(const Args& a) {
     total.extra += c.extra;
   }
   sqlite3_close(db);
-  report["total"] = {{"received", total.received}, {"recorded", total.recorded}, {"values", total.values},
-                     {"mismatches", total.mismatches}, {"missing", total.missing}, {"extra", total.extra}};
+  report["total"] = {{"received", total.received},     {"recorded", total.recorded}, {"values", total.values},
+                     {"mismatches", total.mismatches}, {"missing", total.missing},   {"extra", total.extra}};
   std::ofstream(a.report) << report.dump(2) << "\n";
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);

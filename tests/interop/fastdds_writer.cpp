@@ -7,11 +7,11 @@
 //
 //   swarm-fastdds-writer --profile deploy/fastdds.xml --domain D --events N --source SOURCE
 //                        [--ready FILE] [--participant-id I]
+#include <unistd.h>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -38,15 +38,23 @@ Args parse(int argc, char** argv) {
     const std::string k = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
     const std::string v = argv[++i];
-    if (k == "--profile") a.profile = v;
-    else if (k == "--domain") a.domain = std::stoi(v);
-    else if (k == "--participant-id") a.participant_id = std::stoi(v);
-    else if (k == "--events") a.events = std::stoi(v);
-    else if (k == "--source") a.source = static_cast<std::uint32_t>(std::stoul(v));
-    else if (k == "--ready") a.ready = v;
-    else throw std::invalid_argument("unknown option " + k);
+    if (k == "--profile")
+      a.profile = v;
+    else if (k == "--domain")
+      a.domain = std::stoi(v);
+    else if (k == "--participant-id")
+      a.participant_id = std::stoi(v);
+    else if (k == "--events")
+      a.events = std::stoi(v);
+    else if (k == "--source")
+      a.source = static_cast<std::uint32_t>(std::stoul(v));
+    else if (k == "--ready")
+      a.ready = v;
+    else
+      throw std::invalid_argument("unknown option " + k);
   }
-  if (a.profile.empty() || a.domain < 0 || a.events < 0) throw std::invalid_argument("--profile and --domain are required");
+  if (a.profile.empty() || a.domain < 0 || a.events < 0)
+    throw std::invalid_argument("--profile and --domain are required");
   return a;
 }
 
@@ -72,7 +80,8 @@ int run(const Args& a) {
   fdds::Publisher* pub = p->create_publisher(p->get_default_publisher_qos());
   // dds/src/topics.cpp: swarm/event transient-local KEEP_ALL, swarm/report transient-local depth 1.
   fdds::DataWriter* events = writer<sm::EventPubSubType>(p, pub, "swarm/event", {Durability::TransientLocal, 0});
-  fdds::DataWriter* reports = writer<sm::PublisherReportPubSubType>(p, pub, "swarm/report", {Durability::TransientLocal, 1});
+  fdds::DataWriter* reports =
+      writer<sm::PublisherReportPubSubType>(p, pub, "swarm/report", {Durability::TransientLocal, 1});
   for (int i = 0; i < a.events; ++i) {
     sm::Event e;
     e.source_id(a.source);

@@ -2,9 +2,9 @@
 // a bound is written, one over it is refused by Cyclone's serializer and dds::Writer throws.
 #include <gtest/gtest.h>
 
+#include "swarm.h"
 #include "swarm/dds/topics.hpp"
 #include "swarm/runtime/process.hpp"
-#include "swarm.h"
 
 using namespace swarm;
 

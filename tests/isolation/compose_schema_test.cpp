@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "swarm/isolation/compose.hpp"
 #include "swarm/isolation/cyclone_config.hpp"
@@ -21,8 +21,9 @@ int check(const std::string& yaml, const std::string& name, std::string& out) {
   std::filesystem::create_directories(dir);
   const auto file = dir / (name + ".yaml"), log = dir / (name + ".log");
   std::ofstream(file) << yaml;
-  const std::string cmd = std::string("'") + SWARM_NODE + "' '" + SWARM_SOURCE_DIR + "/tests/isolation/compose_schema.cjs' '" +
-                          SWARM_NPM_DIR + "/node_modules' '" + file.string() + "' >'" + log.string() + "' 2>&1";
+  const std::string cmd = std::string("'") + SWARM_NODE + "' '" + SWARM_SOURCE_DIR +
+                          "/tests/isolation/compose_schema.cjs' '" + SWARM_NPM_DIR + "/node_modules' '" +
+                          file.string() + "' >'" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream l(log);
   out.assign(std::istreambuf_iterator<char>(l), std::istreambuf_iterator<char>());

@@ -18,7 +18,8 @@ std::string shipped() { return read_text_file(std::string(SWARM_SOURCE_DIR) + "/
 std::set<std::string> peers_of(const std::string& xml) {
   std::set<std::string> p;
   const std::regex re(R"(<Peer address=\"([^\"]+)\")");
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), re); it != std::sregex_iterator(); ++it) p.insert((*it)[1]);
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), re); it != std::sregex_iterator(); ++it)
+    p.insert((*it)[1]);
   return p;
 }
 }  // namespace
@@ -44,15 +45,18 @@ TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderDiscoveringByMulticas
     EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << name;
     EXPECT_EQ(xml.rfind("<CycloneDDS", 0), 0u) << name << ": inline XML, as CYCLONEDDS_URI accepts";
     EXPECT_EQ(xml.find("<!--"), std::string::npos) << name << ": no comments in the environment";
-    EXPECT_EQ(xml.substr(xml.size() - o.dds_fragment.size() - 1), "," + o.dds_fragment) << name << ": the run's heartbeat last";
+    EXPECT_EQ(xml.substr(xml.size() - o.dds_fragment.size() - 1), "," + o.dds_fragment)
+        << name << ": the run's heartbeat last";
     EXPECT_EQ(s["hostname"].as<std::string>(), name);
     EXPECT_EQ(s["container_name"].as<std::string>(), "swarm-test-" + name) << "one name under every compose tool";
     EXPECT_EQ(s["networks"][0].as<std::string>(), "swarm");
     const YAML::Node cmd = s["command"];
     ASSERT_TRUE(cmd.IsSequence());
     const std::string exe = cmd[0].as<std::string>();
-    if (name == "recorder") EXPECT_EQ(exe, "swarm-recorder");
-    else if (name == "field-service") EXPECT_EQ(exe, "swarm-field-service");
+    if (name == "recorder")
+      EXPECT_EQ(exe, "swarm-recorder");
+    else if (name == "field-service")
+      EXPECT_EQ(exe, "swarm-field-service");
     else {
       EXPECT_EQ(exe, "swarm-agent");
       std::vector<std::string> argv;
@@ -117,7 +121,9 @@ TEST(Compose, EveryVolumeIsABindMountOfAPathOrADeclaredVolume) {
         }
       }
     }
-    EXPECT_EQ(doc["services"]["agent-0"]["volumes"][0].as<std::string>().rfind(scenario_file.front() == '/' ? "/abs/" : "./", 0), 0u);
+    EXPECT_EQ(doc["services"]["agent-0"]["volumes"][0].as<std::string>().rfind(
+                  scenario_file.front() == '/' ? "/abs/" : "./", 0),
+              0u);
   }
 }
 

@@ -34,8 +34,9 @@ TEST(CycloneConfig, BindsToTheGivenInterfaceAndListsEveryPeerWithoutMulticast) {
 TEST(CycloneConfig, KeepsEveryOtherSettingOfTheShippedFile) {
   const std::string base = shipped();
   const std::string x = cyclone_config(base, CycloneSettings{"eth0", {"a"}, 3});
-  for (const char* keep : {"<DontRoute>true</DontRoute>", "<ParticipantIndex>auto</ParticipantIndex>",
-                           "<DomainGain>1000</DomainGain>", "<LeaseDuration>5s</LeaseDuration>", "<Domain Id=\"any\">"}) {
+  for (const char* keep :
+       {"<DontRoute>true</DontRoute>", "<ParticipantIndex>auto</ParticipantIndex>", "<DomainGain>1000</DomainGain>",
+        "<LeaseDuration>5s</LeaseDuration>", "<Domain Id=\"any\">"}) {
     ASSERT_NE(base.find(keep), std::string::npos) << "the shipped file changed: " << keep;
     EXPECT_NE(x.find(keep), std::string::npos) << keep;
   }
@@ -57,5 +58,6 @@ TEST(CycloneConfig, MulticastDiscoveryMarksTheInterfaceAndKeepsTheDataUnicast) {
   EXPECT_EQ(count(x, "<Peer "), 0);
   EXPECT_EQ(x.find("127.0.0.1"), std::string::npos);
   s.peers = {"agent-1"};
-  EXPECT_THROW(cyclone_config(shipped(), s), std::invalid_argument) << "peers and multicast discovery exclude each other";
+  EXPECT_THROW(cyclone_config(shipped(), s), std::invalid_argument)
+      << "peers and multicast discovery exclude each other";
 }

@@ -56,7 +56,8 @@ std::set<std::string> cmake_targets(const fs::path& root) {
     if (e.path().filename() != "CMakeLists.txt") continue;
     if (e.path().string().find("/build/") != std::string::npos) continue;
     const std::string text = read_text_file(e.path().string());
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) t.insert((*it)[2]);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+      t.insert((*it)[2]);
   }
   return t;
 }
@@ -66,9 +67,11 @@ TEST(Dockerfile, IsDebian12WithKnownInstructionsAndExistingSources) {
   const fs::path root = SWARM_SOURCE_DIR;
   const auto ins = parse(read_text_file((root / "deploy/Dockerfile").string()));
   ASSERT_FALSE(ins.empty());
-  const std::set<std::string> known{"FROM", "RUN", "CMD", "LABEL", "EXPOSE", "ENV", "ADD", "COPY", "ENTRYPOINT", "VOLUME",
-                                    "USER", "WORKDIR", "ARG", "ONBUILD", "STOPSIGNAL", "HEALTHCHECK", "SHELL"};
-  for (const auto& i : ins) EXPECT_TRUE(known.count(i.keyword)) << "line " << i.line << ": unknown instruction " << i.keyword;
+  const std::set<std::string> known{"FROM", "RUN",     "CMD",        "LABEL",       "EXPOSE", "ENV",
+                                    "ADD",  "COPY",    "ENTRYPOINT", "VOLUME",      "USER",   "WORKDIR",
+                                    "ARG",  "ONBUILD", "STOPSIGNAL", "HEALTHCHECK", "SHELL"};
+  for (const auto& i : ins)
+    EXPECT_TRUE(known.count(i.keyword)) << "line " << i.line << ": unknown instruction " << i.keyword;
   EXPECT_EQ(ins.front().keyword, "FROM");
   EXPECT_TRUE(std::regex_search(ins.front().args, std::regex(R"(debian:(12|bookworm))"))) << ins.front().args;
   bool installs = false, builds = false;
@@ -81,13 +84,15 @@ TEST(Dockerfile, IsDebian12WithKnownInstructionsAndExistingSources) {
         if (w.rfind("--", 0) != 0) words.push_back(w);
       ASSERT_GE(words.size(), 2u) << "line " << i.line;
       for (std::size_t k = 0; k + 1 < words.size(); ++k)
-        EXPECT_TRUE(fs::exists(root / words[k])) << "line " << i.line << ": COPY source " << words[k] << " does not exist";
+        EXPECT_TRUE(fs::exists(root / words[k]))
+            << "line " << i.line << ": COPY source " << words[k] << " does not exist";
     }
     if (i.keyword == "RUN" && i.args.find("install-deps.sh") != std::string::npos) installs = true;
     if (i.keyword == "RUN" && i.args.find("--target") != std::string::npos) {
       builds = true;
       std::istringstream s(i.args.substr(i.args.find("--target") + 8));
-      for (std::string w; s >> w && w != "&&";) EXPECT_TRUE(targets.count(w)) << "line " << i.line << ": no CMake target " << w;
+      for (std::string w; s >> w && w != "&&";)
+        EXPECT_TRUE(targets.count(w)) << "line " << i.line << ": no CMake target " << w;
     }
     if (i.keyword == "CMD" || i.keyword == "ENTRYPOINT" || i.keyword == "VOLUME")
       if (i.args.find('[') != std::string::npos)

@@ -1,8 +1,8 @@
 // Network namespaces for real (root): setup and teardown leave the host untouched, partitions and
 // drops inside namespaces act on real packets, and a dead owner's namespaces are found and removed.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <arpa/inet.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -65,11 +65,14 @@ struct UdpEnd {
     timeval tv{0, 100000};
     ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   }
-  ~UdpEnd() { if (fd >= 0) ::close(fd); }
+  ~UdpEnd() {
+    if (fd >= 0) ::close(fd);
+  }
   // Sends `n` datagrams to `to` and returns how many `to` received.
   int send_to(UdpEnd& to, int n) {
     char b[16] = "ping";
-    for (int i = 0; i < n; ++i) (void)::sendto(fd, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&to.addr), sizeof to.addr);
+    for (int i = 0; i < n; ++i)
+      (void)::sendto(fd, b, sizeof b, 0, reinterpret_cast<sockaddr*>(&to.addr), sizeof to.addr);
     int got = 0;
     while (::recv(to.fd, b, sizeof b, 0) > 0) ++got;
     return got;
@@ -98,7 +101,8 @@ TEST_F(Netns, SetsUpAndTearsDownNamespacesAndLeavesTheHostUntouched) {
     EXPECT_EQ(during.links, before.links) << "no interface in the host's namespace";
     EXPECT_EQ(during.ruleset, before.ruleset);
     // Each member: lo and eth0 up, its address on eth0.
-    const CommandResult a = run_command("ip", {"-n", net->member("agent-1").netns, "-o", "addr", "show", "dev", "eth0"});
+    const CommandResult a =
+        run_command("ip", {"-n", net->member("agent-1").netns, "-o", "addr", "show", "dev", "eth0"});
     EXPECT_NE(a.output.find(net->member("agent-1").address + "/24"), std::string::npos) << a.output;
     const CommandResult lo = run_command("ip", {"-n", net->member("agent-1").netns, "-o", "link", "show", "dev", "lo"});
     EXPECT_NE(lo.output.find("UP"), std::string::npos) << lo.output;

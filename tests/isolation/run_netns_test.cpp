@@ -16,8 +16,8 @@
 using namespace swarm;
 using namespace swarm::testing;
 using namespace std::chrono_literals;
-using nlohmann::json;
 using isolation::run_command;
+using nlohmann::json;
 
 namespace {
 
@@ -71,8 +71,9 @@ std::string endless_scenario(const std::string& dir) {
 // Starts an endless isolated run and waits until its 5 processes run; returns the launcher and prefix.
 std::pair<Child, std::string> start_endless(const std::string& dir) {
   const std::string file = endless_scenario(dir);
-  Child c = Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
-                         dir + "/out.txt");
+  Child c =
+      Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
+                   dir + "/out.txt");
   const std::string prefix = wait_for_prefix(dir + "/run");
   for (int i = 0; i < 500 && processes_mentioning(dir + "/run").size() < 5; ++i) std::this_thread::sleep_for(20ms);
   return {c, prefix};
@@ -99,7 +100,8 @@ class IsolatedRun : public ::testing::Test {
 
 TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLeavesNothing) {
   const std::string dir = fresh_dir("netns-bowl");
-  Child c = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir}, dir + ".stdout");
+  Child c = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir},
+                         dir + ".stdout");
   const int rc = c.wait(120s);
   const json s = json::parse(c.output(), nullptr, false);
   ASSERT_FALSE(s.is_discarded()) << c.output();
@@ -107,7 +109,8 @@ TEST_F(IsolatedRun, BowlInNamespacesGivesTheSameTrajectoriesAsTheSimulationAndLe
   EXPECT_TRUE(s["converged"].get<bool>());
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0);
   EXPECT_EQ(s["isolation"]["mode"], "netns");
-  EXPECT_EQ(s["isolation"]["namespaces"].get<int>(), 3 + 3 + 1) << "3 agents, field service, recorder, observer, switch";
+  EXPECT_EQ(s["isolation"]["namespaces"].get<int>(), 3 + 3 + 1)
+      << "3 agents, field service, recorder, observer, switch";
   EXPECT_TRUE(s["recording"]["recorded_everything"].get<bool>()) << s["recording"].dump(2);
   std::printf("[ measure ] swarm run bowl --isolation netns: setup %.3f s, teardown %.3f s, wall %.2f s\n",
               s["isolation"]["setup_s"].get<double>(), s["isolation"]["teardown_s"].get<double>(),
@@ -148,8 +151,9 @@ TEST_F(IsolatedRun, NetworkPartitionsAndDropsCutPacketsForTheirWindowAndAreRemov
            "faults:\n  - {kind: partition, agents: [0], step: 10, steps: 20, layer: network}\n"
            "  - {kind: drop, target: agent-2, fraction: 0.3, step: 15, steps: 20, layer: network}\n";
   }
-  Child c = Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
-                         dir + "/out.txt");
+  Child c =
+      Child::start({bin("swarm"), "run", file, "--isolation", "netns", "--json", "--quiet", "--out", dir + "/run"},
+                   dir + "/out.txt");
   const int rc = c.wait(120s);
   const json s = json::parse(c.output(), nullptr, false);
   ASSERT_FALSE(s.is_discarded()) << c.output();
@@ -158,7 +162,7 @@ TEST_F(IsolatedRun, NetworkPartitionsAndDropsCutPacketsForTheirWindowAndAreRemov
   EXPECT_EQ(s["invariant_violations"].get<int>(), 0) << s["violations"].dump(2);
   EXPECT_EQ(rc, 1) << "a run that stops at max_steps exits 1 (did not converge)";
   ASSERT_EQ(s["faults"].size(), 4u) << s["faults"].dump(2);
-  std::map<std::string, std::uint64_t> dropped;  // fault kind -> packets dropped in its window
+  std::map<std::string, std::uint64_t> dropped;                         // fault kind -> packets dropped in its window
   std::map<std::string, std::pair<std::int64_t, std::int64_t>> window;  // fault kind -> (cut, healed) steps
   for (const auto& f : s["faults"]) {
     EXPECT_EQ(f["detail"]["layer"], "network") << f.dump(2);
@@ -175,11 +179,12 @@ TEST_F(IsolatedRun, NetworkPartitionsAndDropsCutPacketsForTheirWindowAndAreRemov
   EXPECT_GE(window["partition"].second - window["partition"].first, 20);
   EXPECT_GT(dropped["partition"], 0u) << "nft dropped nothing between the sides";
   EXPECT_GT(dropped["drop"], 0u) << "nft dropped none of agent-2's packets";
-  std::printf("[ measure ] nft, 20 Hz: partition of agent 0 for steps %lld-%lld dropped %llu packets; 30%% of agent 2's "
-              "for steps %lld-%lld: %llu\n",
-              static_cast<long long>(window["partition"].first), static_cast<long long>(window["partition"].second),
-              static_cast<unsigned long long>(dropped["partition"]), static_cast<long long>(window["drop"].first),
-              static_cast<long long>(window["drop"].second), static_cast<unsigned long long>(dropped["drop"]));
+  std::printf(
+      "[ measure ] nft, 20 Hz: partition of agent 0 for steps %lld-%lld dropped %llu packets; 30%% of agent 2's "
+      "for steps %lld-%lld: %llu\n",
+      static_cast<long long>(window["partition"].first), static_cast<long long>(window["partition"].second),
+      static_cast<unsigned long long>(dropped["partition"]), static_cast<long long>(window["drop"].first),
+      static_cast<long long>(window["drop"].second), static_cast<unsigned long long>(dropped["drop"]));
   EXPECT_TRUE(processes_mentioning(dir).empty());
   expect_nothing_left(read_json(dir + "/run/isolation.json")["prefix"].get<std::string>());
 }
@@ -194,7 +199,8 @@ TEST(IsolatedRunOptions, ANetworkPartitionWithoutNamespacesIsRefusedBeforeAnythi
     out << in.rdbuf() << "\nfaults:\n  - {kind: partition, agents: [0], step: 5, steps: 15, layer: network}\n";
   }
   // (through a shell, for the error on stderr)
-  Child c = Child::start({"/bin/sh", "-c", bin("swarm") + " run " + file + " --quiet --out " + dir + "/run 2>&1"}, dir + "/out.txt");
+  Child c = Child::start({"/bin/sh", "-c", bin("swarm") + " run " + file + " --quiet --out " + dir + "/run 2>&1"},
+                         dir + "/out.txt");
   const int rc = c.wait(60s);
   EXPECT_EQ(rc, 2) << c.output();
   EXPECT_NE(c.output().find("--isolation netns"), std::string::npos) << c.output();
@@ -242,8 +248,9 @@ TEST_F(IsolatedRun, AfterSigkillOfTheLauncherTheNextRunRemovesTheLeftovers) {
   ::kill(c.pid, SIGKILL);
   c.wait(10s);
   ASSERT_EQ(netns_named(prefix).size(), 7u);
-  Child next = Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir + "/next"},
-                            dir + "/next.txt");
+  Child next =
+      Child::start({bin("swarm"), "run", "bowl", "--isolation", "netns", "--json", "--quiet", "--out", dir + "/next"},
+                   dir + "/next.txt");
   EXPECT_EQ(next.wait(120s), 0) << next.output();
   expect_nothing_left(prefix);
   expect_nothing_left(wait_for_prefix(dir + "/next", 1s));

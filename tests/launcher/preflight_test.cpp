@@ -15,8 +15,9 @@ using namespace swarm;
 
 namespace {
 struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("swarm-preflight-test-" + std::to_string(::getpid()) + "-" +
-                                              std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::path path =
+      fs::temp_directory_path() / ("swarm-preflight-test-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
   ~TempDir() { fs::remove_all(path); }
 };
 launcher::FreeSpace free_bytes(std::uint64_t n) {
@@ -65,8 +66,9 @@ TEST(Preflight, AFolderThatCannotBeCreatedIsRefused) {
 
 TEST(Preflight, AFailingStatvfsIsRefusedRatherThanGuessed) {
   TempDir t;
-  EXPECT_THROW(launcher::prepare_out_dir(t.path.string(), 0, [](const std::string&) { return std::optional<std::uint64_t>(); }),
-               scenario::ScenarioError);
+  EXPECT_THROW(
+      launcher::prepare_out_dir(t.path.string(), 0, [](const std::string&) { return std::optional<std::uint64_t>(); }),
+      scenario::ScenarioError);
 }
 
 TEST(Preflight, StatvfsReportsTheTemporaryFoldersFreeSpace) {

@@ -62,7 +62,8 @@ TEST(Supervisor, StopAllEndsEvenChildrenThatIgnoreSigterm) {
   const std::string ready = ::testing::TempDir() + "/stop-all-" + std::to_string(::getpid());
   std::remove((ready + ".stubborn").c_str());
   std::remove((ready + ".polite").c_str());
-  const pid_t stubborn = s.start(sh("stubborn", "trap '' TERM; : > " + ready + ".stubborn; while :; do sleep 0.05; done"));
+  const pid_t stubborn =
+      s.start(sh("stubborn", "trap '' TERM; : > " + ready + ".stubborn; while :; do sleep 0.05; done"));
   const pid_t polite = s.start(sh("polite", ": > " + ready + ".polite; while :; do sleep 0.05; done"));
   const auto until = std::chrono::steady_clock::now() + 10s;
   while (!(std::filesystem::exists(ready + ".stubborn") && std::filesystem::exists(ready + ".polite")) &&

@@ -48,14 +48,17 @@ TEST(Verdict, ARecorderThatFailedOnAFullDiskIsALoss) {
 }
 
 TEST(Verdict, AnInjectedKillOfTheRecorderIsStillALossAndSaysSo) {
-  const auto lost = launcher::recording_losses({exit_of(-1, 9), exit_of(0, 0)}, [](const auto&) { return true; }, recorded());
+  const auto lost = launcher::recording_losses(
+      {exit_of(-1, 9), exit_of(0, 0)}, [](const auto&) { return true; }, recorded());
   ASSERT_EQ(lost.size(), 1u);
   EXPECT_NE(lost[0].find("(an injected fault)"), std::string::npos) << lost[0];
 }
 
 TEST(Verdict, ADatabaseWithoutItsEndMarkerIsALoss) {
   json r = recorded();
-  r["recording"]["integrity"] = {{"readable", true}, {"finished", false}, {"last_step", 40},
+  r["recording"]["integrity"] = {{"readable", true},
+                                 {"finished", false},
+                                 {"last_step", 40},
                                  {"problems", {"incomplete: the run has no end-of-run marker"}}};
   const auto lost = launcher::recording_losses({exit_of(0, 0)}, none_injected, r);
   ASSERT_EQ(lost.size(), 1u);

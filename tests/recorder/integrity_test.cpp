@@ -105,7 +105,8 @@ TEST(Integrity, ANewerSchemaIsRefusedWhenOpened) {
     RunDatabase db(t.path(), RunDatabase::Mode::ReadOnly);
     FAIL() << "opened a database of schema 99";
   } catch (const recorder::DatabaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 99 is newer than this swarm's (1)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("schema version 99 is newer than this swarm's (1)"), std::string::npos)
+        << e.what();
   }
 }
 

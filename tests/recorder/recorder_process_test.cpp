@@ -28,11 +28,16 @@ struct Recorder {
   std::string dir;
   Recorder(const std::string& dir_, int domain) : dir(dir_) {
     const std::vector<std::string> argv = {std::string(SWARM_BIN_DIR) + "/swarm-recorder",
-                                           "--run-dir", dir,
-                                           "--domain", std::to_string(domain),
-                                           "--scenario", std::string(SWARM_SOURCE_DIR) + "/scenarios/bowl.yaml",
-                                           "--command-line", "recorder_process_test",
-                                           "--batch-ms", "20"};
+                                           "--run-dir",
+                                           dir,
+                                           "--domain",
+                                           std::to_string(domain),
+                                           "--scenario",
+                                           std::string(SWARM_SOURCE_DIR) + "/scenarios/bowl.yaml",
+                                           "--command-line",
+                                           "recorder_process_test",
+                                           "--batch-ms",
+                                           "20"};
     pid = ::fork();
     if (pid == 0) {
       std::vector<char*> a;
@@ -94,7 +99,8 @@ void wait_matched(dds::Writer<M>& w) {
 template <typename M>
 void first_acked(dds::Writer<M>& w, const M& first) {
   w.write(first);
-  ASSERT_EQ(dds_wait_for_acks(w.get(), DDS_SECS(10)), DDS_RETCODE_OK) << "the recorder never acknowledged the first sample";
+  ASSERT_EQ(dds_wait_for_acks(w.get(), DDS_SECS(10)), DDS_RETCODE_OK)
+      << "the recorder never acknowledged the first sample";
 }
 
 // A participant that speaks for `identity` (the recorder's ingress check accepts a sample by
@@ -156,8 +162,10 @@ TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) 
       measurements.write(m);
     }
     events.write(msg::Event{1, 1, 299, 0.0, "agent", "agent_stopped", 0, R"({"agent":0})"});
-    report.write(msg::PublisherReport{"agent-0", static_cast<std::uint32_t>(::getpid()),
-                                      {{"swarm/pose", 300, 0, 0}, {"swarm/measurement", 300, 0, 0}, {"swarm/event", 1, 0, 0}}});
+    report.write(
+        msg::PublisherReport{"agent-0",
+                             static_cast<std::uint32_t>(::getpid()),
+                             {{"swarm/pose", 300, 0, 0}, {"swarm/measurement", 300, 0, 0}, {"swarm/event", 1, 0, 0}}});
     wait_acked({poses.get(), measurements.get(), events.get(), report.get()});
   }
   const int status = rec->stop(SIGTERM, 20s);
@@ -199,7 +207,8 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedMeas
       std::ifstream f(dir + "/recorder.seen.json");
       seen = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
       if (seen.is_object() && seen.value("readings_for", nlohmann::json::array()).size() == 1 &&
-          seen.value("clock_from", nlohmann::json::array()).size() == 1 && seen.value("poses_from", nlohmann::json::array()).size() == 1 &&
+          seen.value("clock_from", nlohmann::json::array()).size() == 1 &&
+          seen.value("poses_from", nlohmann::json::array()).size() == 1 &&
           seen.value("measurement_writers_from", nlohmann::json::array()).size() == 1)
         break;
       std::this_thread::sleep_for(20ms);
@@ -271,8 +280,8 @@ TEST_F(RecorderProcess, RejectsAndCountsAnOutsidersSamplesAndAPhantomAgentAndSto
   const auto rep = nlohmann::json::parse(f);
   std::map<std::string, std::uint64_t> rejected;  // "topic writer reason" -> count
   for (const auto& r : rep["rejected"])
-    rejected[r["topic"].get<std::string>() + " " + r["writer"].get<std::string>() + " " + r["reason"].get<std::string>()] +=
-        r["count"].get<std::uint64_t>();
+    rejected[r["topic"].get<std::string>() + " " + r["writer"].get<std::string>() + " " +
+             r["reason"].get<std::string>()] += r["count"].get<std::uint64_t>();
   // Its samples, and the dispose of its instances when its writers go (autodispose) if that
   // arrives while they are still known: 5 or 6 poses, 1 or 2 clocks.
   EXPECT_GE(rejected["swarm/pose  outsider"], 5u) << rep["rejected"].dump();
@@ -284,6 +293,8 @@ TEST_F(RecorderProcess, RejectsAndCountsAnOutsidersSamplesAndAPhantomAgentAndSto
   EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM poses"), 1);
   EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM clock"), 0);
   // One event per (writer, reason): the outsider's (pose and clock together) and agent-7's.
-  EXPECT_EQ(recorder::scalar(db.handle(), "SELECT count(*) FROM events WHERE kind = 'sample_rejected' AND writer = 'recorder'"), 2);
+  EXPECT_EQ(recorder::scalar(db.handle(),
+                             "SELECT count(*) FROM events WHERE kind = 'sample_rejected' AND writer = 'recorder'"),
+            2);
   fs::remove_all(dir);
 }

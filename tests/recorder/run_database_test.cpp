@@ -29,7 +29,9 @@ struct TempDir {
   std::string db() const { return (path / "run.db").string(); }
 };
 
-std::int64_t count(sqlite3* db, const std::string& table) { return recorder::scalar(db, "SELECT count(*) FROM " + table); }
+std::int64_t count(sqlite3* db, const std::string& table) {
+  return recorder::scalar(db, "SELECT count(*) FROM " + table);
+}
 
 msg::Pose pose(msg::AgentId a, msg::Step k) {
   msg::Pose p;
@@ -227,8 +229,7 @@ TEST(RunDatabase, AWriterKilledWithSigkillMidBatchLeavesAConsistentReadableDatab
     try {
       RunDatabase r(path, RunDatabase::Mode::ReadOnly);
       seen = count(r.handle(), "poses");
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
   }
   ::kill(child, SIGKILL);
   int status = 0;

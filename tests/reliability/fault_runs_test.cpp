@@ -53,7 +53,8 @@ void expect_mission_completed(const SwarmRun& r) {
 // Fault events in the summary: {kind (fault_injected, fault_ended, fault_not_injected), detail.fault}.
 std::multiset<std::string> fault_events(const json& summary) {
   std::multiset<std::string> out;
-  for (const auto& f : summary["faults"]) out.insert(f["kind"].get<std::string>() + ":" + f["detail"].value("fault", ""));
+  for (const auto& f : summary["faults"])
+    out.insert(f["kind"].get<std::string>() + ":" + f["detail"].value("fault", ""));
   return out;
 }
 
@@ -79,14 +80,15 @@ TEST(FaultRuns, KillingAGroupMemberMidCooperationLeavesTheGroupOfFourAndTheMissi
   EXPECT_TRUE(any_contains(changes, "member 4 lost") || any_contains(changes, "lease expired for [4]"))
       << r.summary["groups"].dump(2);
   // The group estimate goes on with the four others (agent 4 is no longer a target).
-  EXPECT_GT(count(r.dir, "SELECT count(*) FROM estimates WHERE step > 125 AND json_array_length(targets) = 4 AND NOT EXISTS "
-                         "(SELECT 1 FROM json_each(targets) WHERE json_extract(value, '$.agent') = 4)"),
+  EXPECT_GT(count(r.dir,
+                  "SELECT count(*) FROM estimates WHERE step > 125 AND json_array_length(targets) = 4 AND NOT EXISTS "
+                  "(SELECT 1 FROM json_each(targets) WHERE json_extract(value, '$.agent') = 4)"),
             0);
   const auto rec = recovery_of(r.dir);
   ASSERT_TRUE(rec);
   ASSERT_TRUE(rec->regroup_s && rec->estimate_s);
   EXPECT_LT(*rec->regroup_s, 8.0) << "the leader removes a dead member once DDS (5 s participant lease) or the world "
-                                      "(clock.step_timeout_s 5 s, then a lease of steps) has left it behind";
+                                     "(clock.step_timeout_s 5 s, then a lease of steps) has left it behind";
   print_recovery("fault-kill-member", *rec);
 }
 
@@ -96,8 +98,9 @@ TEST(FaultRuns, KillingTheEstimatorHandsTheFilterToTheNextMemberAndTheMissionCom
   EXPECT_EQ(fault_events(r.summary), std::multiset<std::string>{"fault_injected:kill"});
   ASSERT_FALSE(r.summary["faults"].empty());
   EXPECT_EQ(r.summary["faults"][0]["detail"]["process"], "agent-0") << "the lowest-id member computes the estimate";
-  EXPECT_EQ(count(r.dir, "SELECT count(*) FROM events WHERE kind = 'estimator_takeover' AND "
-                         "json_extract(detail, '$.previous_estimator') = 0"),
+  EXPECT_EQ(count(r.dir,
+                  "SELECT count(*) FROM events WHERE kind = 'estimator_takeover' AND "
+                  "json_extract(detail, '$.previous_estimator') = 0"),
             1)
       << "agent 1 continues agent 0's filter";
   EXPECT_GT(count(r.dir, "SELECT count(*) FROM estimates WHERE estimator_id = 1 AND step > 120"), 0);
@@ -118,7 +121,8 @@ TEST(FaultRuns, PausingTheFieldServiceForTwoSecondsHoldsTheWorldAndKeepsTheGroup
   ASSERT_EQ(r.summary["groups"].size(), 1u) << r.summary["groups"].dump(2);
   EXPECT_EQ(r.summary["groups"][0]["members"].size(), 5u) << r.summary["groups"].dump(2);
   EXPECT_FALSE(any_contains(group_changes(r.summary), "lease expired")) << r.summary["groups"].dump(2);
-  EXPECT_EQ(count(r.dir, "SELECT count(*) FROM events WHERE kind IN ('agent_lost', 'agent_timeout', 'step_forced')"), 0);
+  EXPECT_EQ(count(r.dir, "SELECT count(*) FROM events WHERE kind IN ('agent_lost', 'agent_timeout', 'step_forced')"),
+            0);
   print_recovery("fault-pause-field", *rec);
 }
 
@@ -134,22 +138,25 @@ TEST(FaultRuns, DroppingAFifthOfTheReadingsForOneHundredStepsDropsThemOnlyInTheW
   EXPECT_EQ(count(r.dir, "SELECT count(*) FROM readings WHERE dropped = 1 AND (step < 100 OR step > 199)"), 0);
   // The group holds through the missing readings and stays formed.
   EXPECT_FALSE(any_contains(group_changes(r.summary), "lease expired")) << r.summary["groups"].dump(2);
-  std::printf("[ measure ] fault-drop-readings: %.0f of %.0f readings dropped in steps 100-199 (%.1f%%), "
-              "converged after %d steps\n",
-              dropped, in_window, 100 * dropped / in_window, r.summary["steps"].get<int>());
+  std::printf(
+      "[ measure ] fault-drop-readings: %.0f of %.0f readings dropped in steps 100-199 (%.1f%%), "
+      "converged after %d steps\n",
+      dropped, in_window, 100 * dropped / in_window, r.summary["steps"].get<int>());
 }
 
 TEST(FaultRuns, APartitionSplitsTheGroupForFiftyStepsAndTheMissionCompletesAfterTheHeal) {
   const SwarmRun r = swarm_run("fault-partition", fresh_dir("fault-partition"));
   expect_mission_completed(r);
-  EXPECT_EQ(fault_events(r.summary), (std::multiset<std::string>{"fault_injected:partition", "fault_ended:window_end"}));
+  EXPECT_EQ(fault_events(r.summary),
+            (std::multiset<std::string>{"fault_injected:partition", "fault_ended:window_end"}));
   // Each side stops counting the other: {2, 3, 4} goes on as a group of three during the window.
   EXPECT_GT(count(r.dir, "SELECT count(*) FROM group_states WHERE members = '[2,3,4]' AND step BETWEEN 120 AND 169"), 0)
       << r.summary["groups"].dump(2);
   // No cooperation traffic crossed the cut during the window: the {2,3,4} side's estimates
   // name none of agents 0, 1 as a target after the split settled.
-  EXPECT_EQ(count(r.dir, "SELECT count(*) FROM estimates WHERE step BETWEEN 125 AND 169 AND estimator_id >= 2 AND "
-                         "EXISTS (SELECT 1 FROM json_each(targets) WHERE json_extract(value, '$.agent') IN (0, 1))"),
+  EXPECT_EQ(count(r.dir,
+                  "SELECT count(*) FROM estimates WHERE step BETWEEN 125 AND 169 AND estimator_id >= 2 AND "
+                  "EXISTS (SELECT 1 FROM json_each(targets) WHERE json_extract(value, '$.agent') IN (0, 1))"),
             0);
   const auto rec = recovery_of(r.dir);
   ASSERT_TRUE(rec && rec->regroup_s);
@@ -190,8 +197,10 @@ FaultCommand swarm_fault(const std::string& run_dir, std::vector<std::string> ar
 TEST(FaultRuns, LiveFaultCommandsPauseRestartSkewAndDelayARunningSwarmAndAreRecorded) {
   const std::string dir = fresh_dir("fault-live");
   const std::string run_dir = dir + "/run";
-  Child c = Child::start({bin("swarm"), "run", live_scenario(dir), "--json", "--quiet", "--out", run_dir}, dir + "/run.json");
-  for (int i = 0; i < 1000 && !std::filesystem::exists(run_dir + "/control/launcher.json"); ++i) std::this_thread::sleep_for(10ms);
+  Child c =
+      Child::start({bin("swarm"), "run", live_scenario(dir), "--json", "--quiet", "--out", run_dir}, dir + "/run.json");
+  for (int i = 0; i < 1000 && !std::filesystem::exists(run_dir + "/control/launcher.json"); ++i)
+    std::this_thread::sleep_for(10ms);
   ASSERT_TRUE(std::filesystem::exists(run_dir + "/control/launcher.json")) << "the launcher takes no commands";
 
   const FaultCommand pause = swarm_fault(run_dir, {"pause", "agent-3", "--for", "1"}, dir + "/pause.json");
@@ -199,11 +208,12 @@ TEST(FaultRuns, LiveFaultCommandsPauseRestartSkewAndDelayARunningSwarmAndAreReco
   const FaultCommand skew = swarm_fault(run_dir, {"skew", "agent-1", "--offset", "0.04"}, dir + "/skew.json");
   EXPECT_EQ(skew.rc, 0) << skew.reply.dump(2);
   // Waits for the group (k = 86) and restarts its highest-id member.
-  const FaultCommand restart = swarm_fault(run_dir, {"restart", "group_member", "--after", "0.5"}, dir + "/restart.json");
+  const FaultCommand restart =
+      swarm_fault(run_dir, {"restart", "group_member", "--after", "0.5"}, dir + "/restart.json");
   EXPECT_EQ(restart.rc, 0) << restart.reply.dump(2);
   EXPECT_EQ(restart.reply.value("process", ""), "agent-4");
-  const FaultCommand delay = swarm_fault(run_dir, {"delay", "--topic", "group/estimate", "--ms", "30", "--steps", "20"},
-                                         dir + "/delay.json");
+  const FaultCommand delay =
+      swarm_fault(run_dir, {"delay", "--topic", "group/estimate", "--ms", "30", "--steps", "20"}, dir + "/delay.json");
   EXPECT_EQ(delay.rc, 0) << delay.reply.dump(2);
   const FaultCommand bad = swarm_fault(run_dir, {"kill", "agent-9"}, dir + "/bad.json");
   EXPECT_EQ(bad.rc, 2) << "the run has agents 0..4";

@@ -32,9 +32,9 @@ inline bool any_contains(const std::vector<std::string>& v, const std::string& n
 }
 
 struct Recovery {
-  std::string fault;            // the fault_injected event's description
-  std::int64_t step = 0;        // the world's step when it fired
-  double at_s = 0;              // its recv_wall_s
+  std::string fault;      // the fault_injected event's description
+  std::int64_t step = 0;  // the world's step when it fired
+  double at_s = 0;        // its recv_wall_s
   std::optional<double> regroup_s, estimate_s;
   double stall_s = 0;
   std::optional<double> end_at_s;  // the fault_ended event (window end, resume), if any
@@ -53,16 +53,18 @@ inline std::optional<Recovery> recovery_of(const std::string& run_dir, int nth =
   sqlite3* db = rdb.handle();
   Recovery r;
   {
-    recorder::Query q(db,
-                      "SELECT step, recv_wall_s, json_extract(detail, '$.description'), json_extract(detail, '$.index') "
-                      "FROM events WHERE kind = 'fault_injected' ORDER BY recv_wall_s LIMIT 1 OFFSET ?");
+    recorder::Query q(
+        db,
+        "SELECT step, recv_wall_s, json_extract(detail, '$.description'), json_extract(detail, '$.index') "
+        "FROM events WHERE kind = 'fault_injected' ORDER BY recv_wall_s LIMIT 1 OFFSET ?");
     q.bind(1, static_cast<std::int64_t>(nth));
     if (!q.next()) return std::nullopt;
     r.step = q.i(0);
     r.at_s = q.d(1);
     r.fault = q.s(2);
-    recorder::Query e(db, "SELECT min(recv_wall_s) FROM events WHERE kind = 'fault_ended' AND "
-                          "json_extract(detail, '$.index') = ? AND recv_wall_s >= ?");
+    recorder::Query e(db,
+                      "SELECT min(recv_wall_s) FROM events WHERE kind = 'fault_ended' AND "
+                      "json_extract(detail, '$.index') = ? AND recv_wall_s >= ?");
     e.bind(1, q.i(3));
     e.bind(2, r.at_s);
     if (e.next() && !e.null(0)) r.end_at_s = e.d(0);
@@ -73,7 +75,8 @@ inline std::optional<Recovery> recovery_of(const std::string& run_dir, int nth =
   est.bind(2, r.step);
   if (est.next() && !est.null(0)) r.estimate_s = est.d(0) - r.at_s;
   // World steps S-1 .. S+5 (first time each was announced).
-  recorder::Query c(db, "SELECT step, min(recv_wall_s) FROM clock WHERE step BETWEEN ? AND ? GROUP BY step ORDER BY step");
+  recorder::Query c(db,
+                    "SELECT step, min(recv_wall_s) FROM clock WHERE step BETWEEN ? AND ? GROUP BY step ORDER BY step");
   c.bind(1, r.step - 1);
   c.bind(2, r.step + 5);
   std::optional<double> last;
@@ -92,10 +95,11 @@ inline std::string fmt_opt(const std::optional<double>& v) {
 }
 
 inline void print_recovery(const std::string& scenario, const Recovery& r) {
-  std::printf("[ measure ] %s: %s (step %lld): new group view after %s, estimate of a later step after %s, "
-              "longest world step %.2f s\n",
-              scenario.c_str(), r.fault.c_str(), static_cast<long long>(r.step), fmt_opt(r.regroup_s).c_str(),
-              fmt_opt(r.estimate_s).c_str(), r.stall_s);
+  std::printf(
+      "[ measure ] %s: %s (step %lld): new group view after %s, estimate of a later step after %s, "
+      "longest world step %.2f s\n",
+      scenario.c_str(), r.fault.c_str(), static_cast<long long>(r.step), fmt_opt(r.regroup_s).c_str(),
+      fmt_opt(r.estimate_s).c_str(), r.stall_s);
 }
 
 }  // namespace swarm::testing

@@ -1,6 +1,6 @@
 // swarm report over seeded databases: the pictures exist, have the asked size and are not blank.
-#include <gtest/gtest.h>
 #include <cairo.h>
+#include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -33,7 +33,8 @@ struct SeededRun {
   fs::path dir;
   // group: the recorded group's id (the protocol's ids carry the requesting agent in the high 32
   // bits); scenario: a shipped scenario's name, whose field and strategy the report reads.
-  explicit SeededRun(bool with_groups, const std::string& scenario = "bowl", msg::GroupId group = 1, msg::AgentId agents = 3) {
+  explicit SeededRun(bool with_groups, const std::string& scenario = "bowl", msg::GroupId group = 1,
+                     msg::AgentId agents = 3) {
     dir = fs::temp_directory_path() / ("swarm-report-test-" + std::to_string(::getpid()) + "-" +
                                        std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
     fs::create_directories(dir);
@@ -145,7 +146,7 @@ TEST(Report, TheTrajectoryMapShowsTheFieldAndThePaths) {
   EXPECT_EQ(fs::path(out.out_dir), run.dir / "report");  // default: beside the database
   const Png p = read_png((run.dir / "report" / "trajectories.png").string());
   EXPECT_EQ(p.w, 800);
-  EXPECT_GT(p.variance, 300.0);  // a contour map, not a white page
+  EXPECT_GT(p.variance, 300.0);                 // a contour map, not a white page
   EXPECT_FALSE(out.summary.contains("field"));  // the field was recreated from the stored scenario
 }
 
@@ -267,7 +268,8 @@ const report::PictureLayout& layout_of(const report::ReportResult& r, const std:
 }
 
 bool has_text(const report::PictureLayout& l, const std::string& part) {
-  return std::any_of(l.texts.begin(), l.texts.end(), [&](const auto& t) { return t.text.find(part) != std::string::npos; });
+  return std::any_of(l.texts.begin(), l.texts.end(),
+                     [&](const auto& t) { return t.text.find(part) != std::string::npos; });
 }
 
 // A PNG's pixels, read once.
@@ -279,7 +281,8 @@ struct Pixels {
   Pixels& operator=(const Pixels&) = delete;
   // The grey level at (x, y); red_excess: how much redder than grey it is.
   double grey(int x, int y, double* red_excess = nullptr) const {
-    const auto px = *reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(s) + y * cairo_image_surface_get_stride(s) + 4 * x);
+    const auto px = *reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(s) +
+                                                            y * cairo_image_surface_get_stride(s) + 4 * x);
     const double r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
     if (red_excess) *red_excess = r - (g + b) / 2;
     return (r + g + b) / 3;
@@ -339,11 +342,13 @@ TEST(Report, TheGroupTimelineSaysWhyEachGroupFormedAndDissolvedInThePictureAndTh
   EXPECT_TRUE(has_text(l, "formed: N_min 3 (N > 2.6756)"));
   EXPECT_TRUE(has_text(l, "dissolved: SNR back-switch (Alg. 6.2.1)"));
   ASSERT_EQ(l.plots.size(), 1u);
-  for (const auto& t : l.texts) EXPECT_TRUE(t.box.inside(l.width, l.height)) << "\"" << t.text << "\" leaves the picture";
+  for (const auto& t : l.texts)
+    EXPECT_TRUE(t.box.inside(l.width, l.height)) << "\"" << t.text << "\" leaves the picture";
   // At 300 pixels the labels are cut short, still inside the plot.
   const auto narrow = report::make_report(run.dir.string(), "", {300, 260, false, false});
   const auto& n = layout_of(narrow, "groups");
-  for (const auto& t : n.texts) EXPECT_TRUE(t.box.inside(n.width, n.height)) << "\"" << t.text << "\" leaves the picture";
+  for (const auto& t : n.texts)
+    EXPECT_TRUE(t.box.inside(n.width, n.height)) << "\"" << t.text << "\" leaves the picture";
 }
 
 TEST(Report, InARunWithGroupsEachTrajectorySegmentHasItsGroupsColourAndGreyWhenAlone) {
@@ -360,9 +365,9 @@ TEST(Report, InARunWithGroupsEachTrajectorySegmentHasItsGroupsColourAndGreyWhenA
   const Pixels png((run.dir / "report" / "trajectories.png").string());
   const auto rgb = [&](double t) {
     const double x = l.plots[0].X(1.5 + 9 * t), y = l.plots[0].Y(1 + 9 * t);
-    const auto px = *reinterpret_cast<const std::uint32_t*>(cairo_image_surface_get_data(png.s) +
-                                                            static_cast<int>(y) * cairo_image_surface_get_stride(png.s) +
-                                                            4 * static_cast<int>(x));
+    const auto px = *reinterpret_cast<const std::uint32_t*>(
+        cairo_image_surface_get_data(png.s) + static_cast<int>(y) * cairo_image_surface_get_stride(png.s) +
+        4 * static_cast<int>(x));
     return std::array<double, 3>{static_cast<double>((px >> 16) & 255), static_cast<double>((px >> 8) & 255),
                                  static_cast<double>(px & 255)};
   };
@@ -397,8 +402,10 @@ TEST(ReportFigures, AtWidth500NoTitleOrLabelIsCutOff) {
   const auto out = report::make_report(run.dir.string(), "", {500, 400, false, false});
   for (const auto& l : out.layouts) {
     ASSERT_FALSE(l.texts.empty()) << l.name;
-    for (const auto& t : l.texts) EXPECT_TRUE(t.box.inside(l.width, l.height)) << l.name << ": \"" << t.text << "\" leaves the picture";
-    for (const auto& b : l.legends) EXPECT_TRUE(b.inside(l.width, l.height)) << l.name << ": the legend leaves the picture";
+    for (const auto& t : l.texts)
+      EXPECT_TRUE(t.box.inside(l.width, l.height)) << l.name << ": \"" << t.text << "\" leaves the picture";
+    for (const auto& b : l.legends)
+      EXPECT_TRUE(b.inside(l.width, l.height)) << l.name << ": the legend leaves the picture";
     // In the picture itself: ink in the title band, none in its outermost columns.
     const Pixels png((run.dir / "report" / (l.name + ".png")).string());
     int dark = 0, edge = 0;

@@ -14,7 +14,9 @@
 using namespace swarm;
 
 namespace {
-std::string scenario_file(const std::string& name) { return std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+std::string scenario_file(const std::string& name) {
+  return std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
 }  // namespace
 
 TEST(ThesisReference, CoversEveryThesisExperimentOfTheIssueWithAShippedScenario) {
@@ -25,9 +27,9 @@ TEST(ThesisReference, CoversEveryThesisExperimentOfTheIssueWithAShippedScenario)
     EXPECT_EQ(thesis::by_scenario(e.scenario), &e);
     EXPECT_EQ(e.id.rfind(e.section, 0), 0u) << e.id << " starts with its section";
   }
-  for (const char* id : {"5.4-pair", "6.3.1-r5", "6.3.1-r10", "6.3.1-r20", "6.3.1-r60", "6.3.2-mu1.3", "6.3.2-mu1.1",
-                         "6.3.3-p0.90", "6.3.3-p0.91", "6.4.5-pair", "6.4.5-four", "6.4.5-switching", "7.4-cylinder",
-                         "7.4-ellipsoid"})
+  for (const char* id :
+       {"5.4-pair", "6.3.1-r5", "6.3.1-r10", "6.3.1-r20", "6.3.1-r60", "6.3.2-mu1.3", "6.3.2-mu1.1", "6.3.3-p0.90",
+        "6.3.3-p0.91", "6.4.5-pair", "6.4.5-four", "6.4.5-switching", "7.4-cylinder", "7.4-ellipsoid"})
     EXPECT_TRUE(ids.count(id)) << id;
 }
 
@@ -53,7 +55,8 @@ TEST(ThesisReference, EveryCheckHasARangeThatCanPassAndSaysWhatTheThesisReports)
 TEST(ThesisReference, EveryFigureIsAPictureOfTheReportLibraryForThatKindOfRun) {
   const std::set<std::string> plain = {"trajectories", "readings", "covariance", "snr", "spacing"};
   const std::set<std::string> track = {"tracking_paths", "tracking_distance", "tracking_speed"};
-  const std::set<std::string> surface = {"surface_views", "surface_value", "surface_direction", "trajectories", "readings", "covariance"};
+  const std::set<std::string> surface = {"surface_views", "surface_value", "surface_direction",
+                                         "trajectories",  "readings",      "covariance"};
   for (const auto& e : thesis::experiments()) {
     EXPECT_FALSE(e.figures.empty()) << e.id;
     const auto type = scenario::load_scenario_file(scenario_file(e.scenario)).strategy.type;

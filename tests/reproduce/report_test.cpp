@@ -89,7 +89,8 @@ std::vector<std::vector<std::string>> table_rows(const std::string& md) {
         cell += '|';
         ++i;
       } else if (line[i] == '|') {
-        cells.push_back(cell.substr(cell.find_first_not_of(' ') == std::string::npos ? 0 : cell.find_first_not_of(' ')));
+        cells.push_back(
+            cell.substr(cell.find_first_not_of(' ') == std::string::npos ? 0 : cell.find_first_not_of(' ')));
         while (!cells.back().empty() && cells.back().back() == ' ') cells.back().pop_back();
         cell.clear();
       } else {
@@ -107,7 +108,8 @@ TEST(SwarmReproduce, OneSectionGivesTheTableOfItsChecksAndAPageWhosePicturesAllL
   const std::string dir = fresh_dir("reproduce");
   std::filesystem::create_directories(dir);
   const std::string out = dir + "/report";
-  const int rc = swarm_reproduce({"--only", "6.3.2", "--seeds", "5", "--out", out, "--json", "--quiet"}, dir + "/stdout.json");
+  const int rc =
+      swarm_reproduce({"--only", "6.3.2", "--seeds", "5", "--out", out, "--json", "--quiet"}, dir + "/stdout.json");
   const json j = json::parse(read(dir + "/stdout.json"), nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << read(dir + "/stdout.json");
   EXPECT_EQ(rc, j["passed"].get<bool>() ? 0 : 1) << "exit code 1 exactly when an experiment is outside its tolerance";

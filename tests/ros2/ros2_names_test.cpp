@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "swarm/dds/ros2_mirror.hpp"
+#include "swarm/dds/topics.hpp"
 #include "swarm/launcher/run.hpp"
 #include "swarm/runtime/process.hpp"
-#include "swarm/dds/topics.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm_ros2.h"
 
@@ -153,7 +153,8 @@ TEST(Ros2Names, TheScenarioKeyChoosesTheNamingAndRejectsAnUnknownOne) {
   EXPECT_EQ(scenario::parse_scenario(scenario_with(""), "bowl.yaml").dds.naming, scenario::DdsNaming::swarm);
   EXPECT_EQ(scenario::parse_scenario(scenario_with("dds: {naming: ros2}\n"), "bowl.yaml").dds.naming,
             scenario::DdsNaming::ros2);
-  EXPECT_EQ(scenario::parse_scenario(scenario_with(""), "bowl.yaml", {scenario::parse_override("dds.naming=ros2")}).dds.naming,
+  EXPECT_EQ(scenario::parse_scenario(scenario_with(""), "bowl.yaml", {scenario::parse_override("dds.naming=ros2")})
+                .dds.naming,
             scenario::DdsNaming::ros2);
   try {
     scenario::parse_scenario(scenario_with("dds: {naming: ros1}\n"), "bowl.yaml");

@@ -34,17 +34,42 @@ constexpr double kDt = 0.1;
 // What discovery announced of one publication.
 struct Announced {
   std::string type;
-  std::string identity;                    // its USER_DATA (a swarm process's name)
+  std::string identity;                       // its USER_DATA (a swarm process's name)
   std::vector<std::int32_t> representations;  // data representation QoS (empty: not set)
 };
 
 // Keys and values of what the plain reader received.
-struct PoseRx { std::uint32_t agent, incarnation; std::uint64_t step; double t, x, y, z, heading; std::uint64_t group; };
-struct ReadingRx { std::uint32_t agent; std::uint64_t step; double value, x, y; bool dropped; };
-struct EstimateRx { std::uint64_t group, step; double cx, cy, value, gx, gy; };
-struct StampedPoseRx { std::uint32_t agent; double t, x, y, z, qx, qy, qz, qw; std::string frame; };
-struct TemperatureRx { std::uint32_t agent; double t, value, variance; std::string frame; };
-struct EstimatePoseRx { std::uint64_t group; double t, x, y, qz, qw, yaw_var; std::string frame; };
+struct PoseRx {
+  std::uint32_t agent, incarnation;
+  std::uint64_t step;
+  double t, x, y, z, heading;
+  std::uint64_t group;
+};
+struct ReadingRx {
+  std::uint32_t agent;
+  std::uint64_t step;
+  double value, x, y;
+  bool dropped;
+};
+struct EstimateRx {
+  std::uint64_t group, step;
+  double cx, cy, value, gx, gy;
+};
+struct StampedPoseRx {
+  std::uint32_t agent;
+  double t, x, y, z, qx, qy, qz, qw;
+  std::string frame;
+};
+struct TemperatureRx {
+  std::uint32_t agent;
+  double t, value, variance;
+  std::string frame;
+};
+struct EstimatePoseRx {
+  std::uint64_t group;
+  double t, x, y, qz, qw, yaw_var;
+  std::string frame;
+};
 
 dds_qos_t* reader_qos() {
   dds_qos_t* q = dds_create_qos();
@@ -83,7 +108,8 @@ class PlainRos2Reader {
     reading_ = reader(readings_sub_, &swarm_msgs_msg_dds__Reading__desc, "rt/swarm/reading");
     estimate_ = reader(pp_, &swarm_msgs_msg_dds__GroupEstimate__desc, "rt/swarm/group/estimate");
     for (int id = 0; id < kAgents; ++id) {
-      mirror_pose_[id] = reader(pp_, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/swarm/agent_" + std::to_string(id) + "/pose");
+      mirror_pose_[id] =
+          reader(pp_, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/swarm/agent_" + std::to_string(id) + "/pose");
       mirror_reading_[id] =
           reader(pp_, &sensor_msgs_msg_dds__Temperature__desc, "rt/swarm/agent_" + std::to_string(id) + "/reading");
     }
@@ -95,7 +121,8 @@ class PlainRos2Reader {
   void poll() {
     discover();
     take_all<swarm_msgs_msg_dds__Pose_>(pose_, [&](const swarm_msgs_msg_dds__Pose_& s) {
-      poses.push_back({s.agent_id, s.incarnation, s.step, s.time_s, s.position.x, s.position.y, s.position.z, s.heading, s.group_id});
+      poses.push_back({s.agent_id, s.incarnation, s.step, s.time_s, s.position.x, s.position.y, s.position.z, s.heading,
+                       s.group_id});
     });
     take_all<swarm_msgs_msg_dds__Reading_>(reading_, [&](const swarm_msgs_msg_dds__Reading_& s) {
       readings.push_back({s.agent_id, s.step, s.value, s.position.x, s.position.y, s.dropped});
@@ -113,7 +140,8 @@ class PlainRos2Reader {
       });
     for (const auto& [id, r] : mirror_reading_)
       take_all<sensor_msgs_msg_dds__Temperature_>(r, [&, id = id](const sensor_msgs_msg_dds__Temperature_& s) {
-        temperatures.push_back({static_cast<std::uint32_t>(id), secs(s.header), s.temperature, s.variance, frame(s.header)});
+        temperatures.push_back(
+            {static_cast<std::uint32_t>(id), secs(s.header), s.temperature, s.variance, frame(s.header)});
       });
     for (const auto& [gid, r] : mirror_estimate_)
       take_all<geometry_msgs_msg_dds__PoseWithCovarianceStamped_>(
@@ -154,7 +182,8 @@ class PlainRos2Reader {
       a.type = e.type_name;
       void* data = nullptr;
       size_t size = 0;
-      if (e.qos && dds_qget_userdata(e.qos, &data, &size) && data) a.identity.assign(static_cast<const char*>(data), size);
+      if (e.qos && dds_qget_userdata(e.qos, &data, &size) && data)
+        a.identity.assign(static_cast<const char*>(data), size);
       dds_free(data);
       uint32_t n = 0;
       dds_data_representation_id_t* ids = nullptr;
@@ -179,8 +208,8 @@ class PlainRos2Reader {
 };
 
 // Sec. 6.3.2's run (3 agents that form a cooperative group and dissolve it), cut at 280 steps as
-// the interop test's: poses, readings and group estimates all occur. 5 ms per reading keeps the pace one an outside reader
-// follows on a loaded 2-core machine.
+// the interop test's: poses, readings and group estimates all occur. 5 ms per reading keeps the pace one an outside
+// reader follows on a loaded 2-core machine.
 std::string ros2_scenario(const std::string& dir) {
   std::ifstream f(scenario_path("thesis-6.3.2-mu1.3"));
   std::string yaml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -269,7 +298,8 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
   }
   std::size_t group_mirrors = 0;
   for (const auto& [topic, a] : reader.publications) {
-    EXPECT_EQ(topic.rfind("rt/swarm/", 0), 0u) << topic << " (" << a.type << ", by " << a.identity << ") is not ROS 2's";
+    EXPECT_EQ(topic.rfind("rt/swarm/", 0), 0u)
+        << topic << " (" << a.type << ", by " << a.identity << ") is not ROS 2's";
     if (topic.find("/group_") != std::string::npos) {
       ++group_mirrors;
       EXPECT_EQ(a.type, dds::kPoseWithCovarianceStampedType) << topic;
@@ -280,13 +310,15 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
 
   // Values against run.db.
   recorder::RunDatabase db(run_dir + "/run.db", recorder::RunDatabase::Mode::ReadOnly);
-  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint64_t>, std::vector<double>> poses;  // agent, incarnation, step
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint64_t>, std::vector<double>>
+      poses;                                                                            // agent, incarnation, step
   std::map<std::pair<std::uint32_t, std::uint64_t>, std::vector<double>> pose_at_time;  // agent, round(t / 1e-6)
   {
     recorder::Query q(db.handle(), "SELECT agent_id, incarnation, step, time_s, x, y, z, heading, group_id FROM poses");
     while (q.next()) {
       const std::vector<double> v = {q.d(3), q.d(4), q.d(5), q.d(6), q.d(7), static_cast<double>(q.i(8))};
-      poses[{static_cast<std::uint32_t>(q.i(0)), static_cast<std::uint32_t>(q.i(1)), static_cast<std::uint64_t>(q.i(2))}] = v;
+      poses[{static_cast<std::uint32_t>(q.i(0)), static_cast<std::uint32_t>(q.i(1)),
+             static_cast<std::uint64_t>(q.i(2))}] = v;
       pose_at_time[{static_cast<std::uint32_t>(q.i(0)), static_cast<std::uint64_t>(std::llround(q.d(3) * 1e6))}] = v;
     }
   }
@@ -294,21 +326,24 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
   {
     recorder::Query q(db.handle(), "SELECT agent_id, step, value, x, y, dropped FROM readings WHERE incarnation = 0");
     while (q.next())
-      readings[{static_cast<std::uint32_t>(q.i(0)), static_cast<std::uint64_t>(q.i(1))}] = {q.d(2), q.d(3), q.d(4),
-                                                                                              static_cast<double>(q.i(5))};
+      readings[{static_cast<std::uint32_t>(q.i(0)), static_cast<std::uint64_t>(q.i(1))}] = {
+          q.d(2), q.d(3), q.d(4), static_cast<double>(q.i(5))};
   }
   std::map<std::pair<std::uint64_t, std::uint64_t>, std::vector<double>> estimates;  // group, step
   {
     recorder::Query q(db.handle(), "SELECT group_id, step, cx, cy, value, gx, gy FROM estimates");
     while (q.next())
-      estimates[{static_cast<std::uint64_t>(q.i(0)), static_cast<std::uint64_t>(q.i(1))}] = {q.d(2), q.d(3), q.d(4), q.d(5),
-                                                                                               q.d(6)};
+      estimates[{static_cast<std::uint64_t>(q.i(0)), static_cast<std::uint64_t>(q.i(1))}] = {q.d(2), q.d(3), q.d(4),
+                                                                                             q.d(5), q.d(6)};
   }
 
   Tally pose_t, reading_t, estimate_t, stamped_t, temperature_t, estimate_pose_t;
   for (const auto& p : reader.poses) {
     const auto it = poses.find({p.agent, p.incarnation, p.step});
-    if (it == poses.end()) { pose_t.none("pose " + std::to_string(p.agent) + "@" + std::to_string(p.step)); continue; }
+    if (it == poses.end()) {
+      pose_t.none("pose " + std::to_string(p.agent) + "@" + std::to_string(p.step));
+      continue;
+    }
     const auto& v = it->second;
     pose_t.check(same(p.t, v[0]) && same(p.x, v[1]) && same(p.y, v[2]) && same(p.z, v[3]) && same(p.heading, v[4]) &&
                      static_cast<double>(p.group) == v[5],
@@ -316,45 +351,63 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
   }
   for (const auto& r : reader.readings) {
     const auto it = readings.find({r.agent, r.step});
-    if (it == readings.end()) { reading_t.none("reading " + std::to_string(r.agent) + "@" + std::to_string(r.step)); continue; }
+    if (it == readings.end()) {
+      reading_t.none("reading " + std::to_string(r.agent) + "@" + std::to_string(r.step));
+      continue;
+    }
     const auto& v = it->second;
-    reading_t.check((r.dropped || same(r.value, v[0])) && same(r.x, v[1]) && same(r.y, v[2]) && (r.dropped ? 1.0 : 0.0) == v[3],
-                    "reading " + std::to_string(r.agent) + "@" + std::to_string(r.step));
+    reading_t.check(
+        (r.dropped || same(r.value, v[0])) && same(r.x, v[1]) && same(r.y, v[2]) && (r.dropped ? 1.0 : 0.0) == v[3],
+        "reading " + std::to_string(r.agent) + "@" + std::to_string(r.step));
   }
   for (const auto& e : reader.estimates) {
     const auto it = estimates.find({e.group, e.step});
-    if (it == estimates.end()) { estimate_t.none("estimate @" + std::to_string(e.step)); continue; }
+    if (it == estimates.end()) {
+      estimate_t.none("estimate @" + std::to_string(e.step));
+      continue;
+    }
     const auto& v = it->second;
-    estimate_t.check(same(e.cx, v[0]) && same(e.cy, v[1]) && same(e.value, v[2]) && same(e.gx, v[3]) && same(e.gy, v[4]),
-                     "estimate @" + std::to_string(e.step));
+    estimate_t.check(
+        same(e.cx, v[0]) && same(e.cy, v[1]) && same(e.value, v[2]) && same(e.gx, v[3]) && same(e.gy, v[4]),
+        "estimate @" + std::to_string(e.step));
   }
   // Mirrors: paired with the recorded sample by agent (or group) and stamp.
   for (const auto& s : reader.stamped) {
     const auto it = pose_at_time.find({s.agent, static_cast<std::uint64_t>(std::llround(s.t * 1e6))});
-    if (it == pose_at_time.end()) { stamped_t.none("mirror pose of " + std::to_string(s.agent) + " at " + std::to_string(s.t)); continue; }
+    if (it == pose_at_time.end()) {
+      stamped_t.none("mirror pose of " + std::to_string(s.agent) + " at " + std::to_string(s.t));
+      continue;
+    }
     const auto& v = it->second;
     const auto q = dds::yaw_quaternion(v[4]);
-    stamped_t.check(s.frame == "swarm" && std::abs(s.t - v[0]) < 1e-9 && same(s.x, v[1]) && same(s.y, v[2]) && same(s.z, v[3]) &&
-                        s.qx == 0.0 && s.qy == 0.0 && same(s.qz, q[2]) && same(s.qw, q[3]),
+    stamped_t.check(s.frame == "swarm" && std::abs(s.t - v[0]) < 1e-9 && same(s.x, v[1]) && same(s.y, v[2]) &&
+                        same(s.z, v[3]) && s.qx == 0.0 && s.qy == 0.0 && same(s.qz, q[2]) && same(s.qw, q[3]),
                     "mirror pose of " + std::to_string(s.agent) + " at " + std::to_string(s.t));
   }
   for (const auto& s : reader.temperatures) {
     const auto step = static_cast<std::uint64_t>(std::llround(s.t / kDt));
     const auto it = readings.find({s.agent, step});
-    if (it == readings.end()) { temperature_t.none("mirror reading of " + std::to_string(s.agent) + "@" + std::to_string(step)); continue; }
-    // Var(w) of uniform noise of 5% (30% from step 80) of |z|: positive, at most (0.3 |z|)^2 / 3, and |z| is within 30% of the value.
-    temperature_t.check(s.frame == "swarm" && it->second[3] == 0.0 && same(s.value, it->second[0]) && s.variance > 0.0 &&
-                            s.variance < 0.07 * s.value * s.value + 1e-9,
+    if (it == readings.end()) {
+      temperature_t.none("mirror reading of " + std::to_string(s.agent) + "@" + std::to_string(step));
+      continue;
+    }
+    // Var(w) of uniform noise of 5% (30% from step 80) of |z|: positive, at most (0.3 |z|)^2 / 3, and |z| is within 30%
+    // of the value.
+    temperature_t.check(s.frame == "swarm" && it->second[3] == 0.0 && same(s.value, it->second[0]) &&
+                            s.variance > 0.0 && s.variance < 0.07 * s.value * s.value + 1e-9,
                         "mirror reading of " + std::to_string(s.agent) + "@" + std::to_string(step));
   }
   for (const auto& s : reader.estimate_poses) {
     const auto step = static_cast<std::uint64_t>(std::llround(s.t / kDt));
     const auto it = estimates.find({s.group, step});
-    if (it == estimates.end()) { estimate_pose_t.none("mirror estimate @" + std::to_string(step)); continue; }
+    if (it == estimates.end()) {
+      estimate_pose_t.none("mirror estimate @" + std::to_string(step));
+      continue;
+    }
     const auto& v = it->second;
     const auto q = dds::yaw_quaternion(std::atan2(v[4], v[3]));
-    estimate_pose_t.check(s.frame == "swarm" && same(s.x, v[0]) && same(s.y, v[1]) && same(s.qz, q[2]) && same(s.qw, q[3]) &&
-                              s.yaw_var >= 0.0,
+    estimate_pose_t.check(s.frame == "swarm" && same(s.x, v[0]) && same(s.y, v[1]) && same(s.qz, q[2]) &&
+                              same(s.qw, q[3]) && s.yaw_var >= 0.0,
                           "mirror estimate @" + std::to_string(step));
   }
 
@@ -365,15 +418,16 @@ TEST(Ros2Naming, APlainDdsReaderWithRos2TypeNamesReadsARos2RunAndEveryValueEqual
   const std::int64_t rec_estimates = count("SELECT count(*) FROM estimates");
   const json mirrored = summary["dds_naming"]["mirrored"];
   std::cout << "plain ROS 2-typed reader against run.db (received / recorded, values compared, mismatches):\n"
-            << "  rt/swarm/pose " << reader.poses.size() << "/" << rec_poses << ", " << pose_t.compared << ", " << pose_t.mismatches << "\n"
-            << "  rt/swarm/reading " << reader.readings.size() << "/" << rec_readings << ", " << reading_t.compared << ", "
-            << reading_t.mismatches << "\n"
-            << "  rt/swarm/group/estimate " << reader.estimates.size() << "/" << rec_estimates << ", " << estimate_t.compared
-            << ", " << estimate_t.mismatches << "\n"
-            << "  mirrors PoseStamped " << reader.stamped.size() << "/" << rec_poses << ", " << stamped_t.compared << ", "
-            << stamped_t.mismatches << "\n"
-            << "  mirrors Temperature " << reader.temperatures.size() << "/" << rec_kept_readings << ", " << temperature_t.compared
-            << ", " << temperature_t.mismatches << "\n"
+            << "  rt/swarm/pose " << reader.poses.size() << "/" << rec_poses << ", " << pose_t.compared << ", "
+            << pose_t.mismatches << "\n"
+            << "  rt/swarm/reading " << reader.readings.size() << "/" << rec_readings << ", " << reading_t.compared
+            << ", " << reading_t.mismatches << "\n"
+            << "  rt/swarm/group/estimate " << reader.estimates.size() << "/" << rec_estimates << ", "
+            << estimate_t.compared << ", " << estimate_t.mismatches << "\n"
+            << "  mirrors PoseStamped " << reader.stamped.size() << "/" << rec_poses << ", " << stamped_t.compared
+            << ", " << stamped_t.mismatches << "\n"
+            << "  mirrors Temperature " << reader.temperatures.size() << "/" << rec_kept_readings << ", "
+            << temperature_t.compared << ", " << temperature_t.mismatches << "\n"
             << "  mirrors PoseWithCovarianceStamped " << reader.estimate_poses.size() << "/" << rec_estimates << ", "
             << estimate_pose_t.compared << ", " << estimate_pose_t.mismatches << "\n"
             << "  launcher mirrored " << mirrored.dump() << "\n";
@@ -395,8 +449,8 @@ TEST(Ros2Naming, ARunWithoutRos2KeepsSwarmsTopicAndTypeNamesAndMirrorsNothing) {
   const runtime::DomainLease lease;
   PlainRos2Reader reader(static_cast<dds_domainid_t>(lease.domain()));
   const int rc = run_while_reading(reader,
-                                   {bin("swarm"), "run", "bowl", "--max-steps", "20", "--domain", std::to_string(lease.domain()),
-                                    "--quiet", "--json", "--out", dir + "/run"},
+                                   {bin("swarm"), "run", "bowl", "--max-steps", "20", "--domain",
+                                    std::to_string(lease.domain()), "--quiet", "--json", "--out", dir + "/run"},
                                    dir + "/run.out");
   const std::string out = Child{0, dir + "/run.out"}.output();
   ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << ": " << out;
@@ -406,7 +460,8 @@ TEST(Ros2Naming, ARunWithoutRos2KeepsSwarmsTopicAndTypeNamesAndMirrorsNothing) {
   ASSERT_TRUE(reader.publications.count("swarm/pose")) << "no publication of swarm/pose was announced";
   EXPECT_EQ(reader.publications["swarm/pose"].type, "swarm::msg::Pose");
   EXPECT_EQ(reader.publications["swarm/reading"].type, "swarm::msg::Reading");
-  for (const auto& [topic, a] : reader.publications) EXPECT_NE(topic.rfind("rt/", 0), 0u) << topic << " in a run of swarm naming";
+  for (const auto& [topic, a] : reader.publications)
+    EXPECT_NE(topic.rfind("rt/", 0), 0u) << topic << " in a run of swarm naming";
   EXPECT_TRUE(reader.poses.empty() && reader.stamped.empty()) << "a swarm-named run reached the ROS 2-named readers";
   EXPECT_TRUE(processes_mentioning(dir + "/run").empty()) << "processes of the run are left";
 }

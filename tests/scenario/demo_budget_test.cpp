@@ -46,7 +46,10 @@ std::uint64_t steps_to_converge(const Scenario& s) {
       pending[i].push_back(world.answer(pose, 0.0));
       // Readings delivered by now, oldest first.
       for (auto it = pending[i].begin(); it != pending[i].end();) {
-        if (it->reading.deliver_step > k) { ++it; continue; }
+        if (it->reading.deliver_step > k) {
+          ++it;
+          continue;
+        }
         if (!it->dropped) history[i].push_back({it->reading.position, it->reading.value});
         it = pending[i].erase(it);
       }

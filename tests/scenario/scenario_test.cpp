@@ -177,8 +177,7 @@ TEST(Scenario, EveryLatencyKindParses) {
 }
 
 TEST(Scenario, StartPositionsAreDeterministicFromTheSeedAndInsideTheRegion) {
-  Scenario s = parse_scenario(
-      "seed: 5\nfield: {kind: bowl}\nagents: {region: {min: [0, 1], max: [3, 2]}}\n", "r.yaml");
+  Scenario s = parse_scenario("seed: 5\nfield: {kind: bowl}\nagents: {region: {min: [0, 1], max: [3, 2]}}\n", "r.yaml");
   const auto a = start_positions(s, 10);
   const auto b = start_positions(s, 10);
   ASSERT_EQ(a.size(), 10u);
@@ -199,8 +198,7 @@ TEST(Scenario, StartPositionsAreDeterministicFromTheSeedAndInsideTheRegion) {
 }
 
 TEST(Scenario, ExplicitStartPositionsAreUsedInOrder) {
-  const Scenario s =
-      parse_scenario("field: {kind: bowl}\nagents: {positions: [[1, 2], [3, 4], [5, 6]]}\n", "pos.yaml");
+  const Scenario s = parse_scenario("field: {kind: bowl}\nagents: {positions: [[1, 2], [3, 4], [5, 6]]}\n", "pos.yaml");
   EXPECT_EQ(s.agents.count, 3);
   const auto p = start_positions(s, 2);
   ASSERT_EQ(p.size(), 2u);
@@ -275,11 +273,12 @@ TEST_F(ScenarioDir, AnUnknownNameIsAnErrorListingWhatWasTried) {
 
 TEST(ScenarioErrors, EveryBadValueAndUnknownKeyOfAFileIsReportedInTheFilesOrder) {
   try {
-    (void)parse_scenario("field: {kind: bowl, offset: x}\n"
-                         "agents: {region: {min: [0, 0], max: [1, 1]}, motoin: unicycle}\n"
-                         "clock: {dt: -1}\n"
-                         "colck: {}\n",
-                         "many.yaml");
+    (void)parse_scenario(
+        "field: {kind: bowl, offset: x}\n"
+        "agents: {region: {min: [0, 0], max: [1, 1]}, motoin: unicycle}\n"
+        "clock: {dt: -1}\n"
+        "colck: {}\n",
+        "many.yaml");
     FAIL() << "accepted";
   } catch (const ScenarioError& e) {
     const auto all = e.errors();
@@ -297,9 +296,10 @@ TEST(ScenarioErrors, EveryBadValueAndUnknownKeyOfAFileIsReportedInTheFilesOrder)
 
 TEST(ScenarioErrors, ACheckOnTheAgentsIsSkippedWhenTheAgentsSectionIsBad) {
   try {
-    (void)parse_scenario("field: {kind: bowl}\nagents: {count: 0, region: {min: [0, 0], max: [1, 1]}}\n"
-                         "strategy: {type: cooperative}\n",
-                         "coop.yaml");
+    (void)parse_scenario(
+        "field: {kind: bowl}\nagents: {count: 0, region: {min: [0, 0], max: [1, 1]}}\n"
+        "strategy: {type: cooperative}\n",
+        "coop.yaml");
     FAIL() << "accepted";
   } catch (const ScenarioError& e) {
     ASSERT_EQ(e.errors().size(), 1u) << e.what();  // not also "a cooperative group needs at least 3 agents"
@@ -334,7 +334,8 @@ TEST(ScenarioOverrides, ABadOverrideIsNamedByItsKeyWithoutALine) {
   // An index beyond 2^64 is a ScenarioError too, not std::out_of_range (found by the scenario fuzzer).
   EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("faults[033333333333333333333333].kind=x")}),
                ScenarioError);
-  EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("agents.positions[3]=[1, 1]")}), ScenarioError);
+  EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("agents.positions[3]=[1, 1]")}),
+               ScenarioError);
   EXPECT_THROW((void)parse_scenario(kMinimal, "min.yaml", {parse_override("field.kind.x=1")}), ScenarioError);
 }
 
@@ -375,12 +376,10 @@ TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {
   EXPECT_NE(message(with("", "observers: {count: 1, timeout_s: 0}\n")).find("observers.timeout_s"), std::string::npos);
 }
 
-
 // strategy.groups (one | many, many by default) and noise regions are read typed; a region whose
 // max is below its min in a coordinate is refused with the key's path.
 TEST(Scenario, TheGroupPolicyAndNoiseRegionsAreReadTyped) {
-  const std::string base =
-      "field: {kind: bowl}\nagents: {count: 4, region: {min: [0, 0], max: [1, 1]}}\n";
+  const std::string base = "field: {kind: bowl}\nagents: {count: 4, region: {min: [0, 0], max: [1, 1]}}\n";
   const Scenario many = parse_scenario(base + "strategy: {type: switching}\n", "g.yaml");
   EXPECT_EQ(many.strategy.switching.groups, Groups::many);
   const Scenario one = parse_scenario(base + "strategy: {type: switching, groups: one}\n", "g.yaml");
@@ -392,8 +391,8 @@ TEST(Scenario, TheGroupPolicyAndNoiseRegionsAreReadTyped) {
   EXPECT_DOUBLE_EQ(r.world.noise.regions[0].max.x(), 2.0);
   EXPECT_EQ(r.world.noise.dims, 2);
   try {
-    (void)parse_scenario(base + "noise: {kind: gaussian, sigma: 0.1, regions: [{min: [3, 0], max: [2, 1], sigma: 3}]}\n",
-                         "bad.yaml");
+    (void)parse_scenario(
+        base + "noise: {kind: gaussian, sigma: 0.1, regions: [{min: [3, 0], max: [2, 1], sigma: 3}]}\n", "bad.yaml");
     FAIL() << "a region with max < min was accepted";
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("noise.regions[0].max"), std::string::npos) << e.what();

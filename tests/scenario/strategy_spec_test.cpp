@@ -13,14 +13,16 @@ Scenario shipped(const std::string& name) {
 }
 
 TEST(ScenarioStrategy, ListsEveryStrategyType) {
-  EXPECT_EQ(strategy_types(), (std::vector<std::string>{"gradient", "switching", "cooperative", "fish_two",
-                                                        "fish_nonrigid", "fish_rigid", "track_bearing",
-                                                        "surface_curve"}));
+  EXPECT_EQ(strategy_types(),
+            (std::vector<std::string>{"gradient", "switching", "cooperative", "fish_two", "fish_nonrigid", "fish_rigid",
+                                      "track_bearing", "surface_curve"}));
 }
 
 TEST(ScenarioStrategy, SwitchingDefaultsAreTheSimplifiedRazumikhinWithKalman) {
-  const Scenario s = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
-                                    "strategy: {type: switching}\n", "s.yaml");
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+      "strategy: {type: switching}\n",
+      "s.yaml");
   EXPECT_EQ(s.strategy.type, "switching");
   EXPECT_EQ(s.strategy.switching.memory, 20);
   EXPECT_TRUE(s.strategy.switching.simplified);
@@ -31,24 +33,30 @@ TEST(ScenarioStrategy, SwitchingDefaultsAreTheSimplifiedRazumikhinWithKalman) {
 }
 
 TEST(ScenarioStrategy, RhoOrEpsilonSelectTheGeneralRazumikhinCondition) {
-  const Scenario s = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
-                                    "strategy: {type: switching, rho: 0.01, epsilon: 0.05, memory: 7}\n", "s.yaml");
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+      "strategy: {type: switching, rho: 0.01, epsilon: 0.05, memory: 7}\n",
+      "s.yaml");
   EXPECT_FALSE(s.strategy.switching.simplified);
   EXPECT_DOUBLE_EQ(s.strategy.switching.epsilon, 0.05);
   EXPECT_EQ(s.strategy.switching.r_c, 7);
 }
 
 TEST(ScenarioStrategy, CooperativeNeverSwitchesBackByDefault) {
-  const Scenario s = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
-                                    "strategy: {type: cooperative, filter: hinf, gamma: 5}\n", "s.yaml");
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+      "strategy: {type: cooperative, filter: hinf, gamma: 5}\n",
+      "s.yaml");
   EXPECT_FALSE(s.strategy.switching.switch_back);
   EXPECT_EQ(s.strategy.switching.filter, "hinf");
   EXPECT_DOUBLE_EQ(s.strategy.switching.gamma, 5);
 }
 
 TEST(ScenarioStrategy, RigidFishDropsTheConstantC) {
-  const Scenario s = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [2, 0]]}\n"
-                                    "strategy: {type: fish_rigid, kd: 2}\n", "s.yaml");
+  const Scenario s = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [2, 0]]}\n"
+      "strategy: {type: fish_rigid, kd: 2}\n",
+      "s.yaml");
   EXPECT_DOUBLE_EQ(s.strategy.fish.c, 0.0);
   EXPECT_DOUBLE_EQ(s.strategy.fish.kd, 2.0);
 }
@@ -88,9 +96,10 @@ TEST(ScenarioStrategy, ShippedThesisRunsCarryTheThesisParameters) {
 
 }  // namespace
 TEST(ScenarioStrategy, TrackingTakesOneTargetOrAListAndAssignsGroupsToTargetsInTurn) {
-  const Scenario one = parse_scenario("field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0]]}\n"
-                                      "strategy: {type: track_bearing, target: {position: [3, 4], velocity: [0.1, 0]}}\n",
-                                      "s.yaml");
+  const Scenario one = parse_scenario(
+      "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0]]}\n"
+      "strategy: {type: track_bearing, target: {position: [3, 4], velocity: [0.1, 0]}}\n",
+      "s.yaml");
   ASSERT_EQ(one.world.targets.size(), 1u);
   EXPECT_EQ(one.world.targets[0].position, Vec2(3, 4));
   const Scenario two = parse_scenario(

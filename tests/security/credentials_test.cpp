@@ -21,7 +21,7 @@ fs::path fresh(const std::string& name) {
 }
 
 unsigned mode_of(const fs::path& p) {
-  struct stat st{};
+  struct stat st {};
   EXPECT_EQ(::stat(p.c_str(), &st), 0) << p;
   return st.st_mode & 07777;
 }
@@ -37,7 +37,8 @@ std::string text_of(const fs::path& p) {
 
 TEST(Credentials, EveryKeyAndDocumentIsReadableByItsOwnerOnlyAndTheFolderIsPrivate) {
   const fs::path dir = fresh("modes") / "security";
-  const RunCredentials rc = RunCredentials::create(dir, 7, {"field_service", "recorder", "launcher", "agent-0", "agent-1"});
+  const RunCredentials rc =
+      RunCredentials::create(dir, 7, {"field_service", "recorder", "launcher", "agent-0", "agent-1"});
   EXPECT_EQ(mode_of(dir), 0700u);
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -60,7 +61,8 @@ TEST(Credentials, DocumentsAreSignedSmimeWithTheDocumentAsText) {
   const std::string gov = text_of(rc.governance());
   EXPECT_NE(gov.find("multipart/signed"), std::string::npos);
   EXPECT_NE(gov.find("Content-Type: text/plain"), std::string::npos);
-  EXPECT_NE(gov.find("<allow_unauthenticated_participants>false</allow_unauthenticated_participants>"), std::string::npos);
+  EXPECT_NE(gov.find("<allow_unauthenticated_participants>false</allow_unauthenticated_participants>"),
+            std::string::npos);
   const std::string perm = text_of(rc.files_of("agent-0").permissions);
   EXPECT_NE(perm.find("<subject_name>CN=agent-0,O=swarm</subject_name>"), std::string::npos);
   // `openssl smime -verify` (the tool the OMG and Cyclone examples sign with) accepts them.
@@ -75,8 +77,8 @@ TEST(Credentials, DocumentsAreSignedSmimeWithTheDocumentAsText) {
 }
 
 TEST(Credentials, AnAgentMayPublishOnlyInItsOwnPartitionAndReadOnlyItsOwnReadings) {
-  const std::string xml = permissions_xml(identity_of("agent-4"), subject_of("agent-4"), 9, "2026-01-01T00:00:00",
-                                          "2026-02-01T00:00:00");
+  const std::string xml =
+      permissions_xml(identity_of("agent-4"), subject_of("agent-4"), 9, "2026-01-01T00:00:00", "2026-02-01T00:00:00");
   const auto publish = xml.find("<publish>");
   ASSERT_NE(publish, std::string::npos);
   EXPECT_NE(xml.find("<partition>agent.4</partition>", publish), std::string::npos);

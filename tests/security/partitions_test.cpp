@@ -32,7 +32,8 @@ TEST(SecurePartitions, ASecureParticipantNeedsTheIdentityOfItsProcess) {
 }
 
 TEST(SecureScenario, TheSecuritySwitchIsPlainByDefaultAndAnythingButPlainOrSecureIsRefused) {
-  const std::string base = "field: {kind: bowl, center: [10, 10], weights: [1, 2]}\nagents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
+  const std::string base =
+      "field: {kind: bowl, center: [10, 10], weights: [1, 2]}\nagents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
   EXPECT_EQ(scenario::parse_scenario(base, "plain.yaml").security, scenario::Security::plain);
   EXPECT_EQ(scenario::parse_scenario(base + "security: secure\n", "secure.yaml").security, scenario::Security::secure);
   EXPECT_THROW((void)scenario::parse_scenario(base + "security: encrypted\n", "bad.yaml"), scenario::ScenarioError);

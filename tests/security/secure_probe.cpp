@@ -12,8 +12,8 @@
 // Prints one JSON object on stdout; exit 0 when it ran, 1 when it could not.
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -40,12 +40,18 @@ Args parse(int argc, char** argv) {
   if (argc > 1) a.mode = argv[1];
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--domain") a.domain = std::stoi(v);
-    else if (k == "--dds-config") a.config = v;
-    else if (k == "--identity") a.identity = v;
-    else if (k == "--until") a.until = v;
-    else if (k == "--timeout") a.timeout_s = std::stod(v);
-    else throw std::invalid_argument("unknown option " + k);
+    if (k == "--domain")
+      a.domain = std::stoi(v);
+    else if (k == "--dds-config")
+      a.config = v;
+    else if (k == "--identity")
+      a.identity = v;
+    else if (k == "--until")
+      a.until = v;
+    else if (k == "--timeout")
+      a.timeout_s = std::stod(v);
+    else
+      throw std::invalid_argument("unknown option " + k);
   }
   if (a.mode != "outsider" && a.mode != "forge") throw std::invalid_argument("mode must be outsider or forge");
   return a;
@@ -75,7 +81,8 @@ std::uint32_t foreign_matches(dds_entity_t e, dds_entity_t self, bool reader) {
   const dds_return_t n = reader ? dds_get_matched_publications(e, hs, 64) : dds_get_matched_subscriptions(e, hs, 64);
   std::uint32_t foreign = 0;
   for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
-    dds_builtintopic_endpoint_t* ep = reader ? dds_get_matched_publication_data(e, hs[i]) : dds_get_matched_subscription_data(e, hs[i]);
+    dds_builtintopic_endpoint_t* ep =
+        reader ? dds_get_matched_publication_data(e, hs[i]) : dds_get_matched_subscription_data(e, hs[i]);
     if (!ep) continue;
     foreign += std::memcmp(&ep->participant_key, &own, sizeof own) != 0 ? 1 : 0;
     dds_builtintopic_free_endpoint(ep);
@@ -95,8 +102,9 @@ json outsider(const Args& a) {
   std::uint64_t samples = 0, written = 0;
   const auto t0 = Clock::now();
   for (msg::Step k = 1; !done(a, t0); ++k) {
-    matched_writers = std::max({matched_writers, foreign_matches(poses.get(), p.get(), true),
-                                foreign_matches(all_poses.get(), p.get(), true), foreign_matches(readings.get(), p.get(), true)});
+    matched_writers =
+        std::max({matched_writers, foreign_matches(poses.get(), p.get(), true),
+                  foreign_matches(all_poses.get(), p.get(), true), foreign_matches(readings.get(), p.get(), true)});
     matched_readers = std::max({matched_readers, foreign_matches(pose_writer.get(), p.get(), false),
                                 foreign_matches(pose_writer_0.get(), p.get(), false)});
     for (auto* r : {&poses, &all_poses})
@@ -107,7 +115,10 @@ json outsider(const Args& a) {
     written += 2;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return {{"matched_writers", matched_writers}, {"matched_readers", matched_readers}, {"samples", samples}, {"written", written}};
+  return {{"matched_writers", matched_writers},
+          {"matched_readers", matched_readers},
+          {"samples", samples},
+          {"written", written}};
 }
 
 json forge(const Args& a) {
@@ -143,7 +154,9 @@ json forge(const Args& a) {
     ++written;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  out.update({{"matched_readers", matched_readers}, {"written", written}, {"poses_seen", seen},
+  out.update({{"matched_readers", matched_readers},
+              {"written", written},
+              {"poses_seen", seen},
               {"own_forgeries_rejected_here", poses.rejected()}});
   return out;
 }

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include "swarm/runtime/process.hpp"
+#include "../integration/swarm_process.hpp"
 #include "swarm/recorder/query.hpp"
 #include "swarm/recorder/run_database.hpp"
-#include "../integration/swarm_process.hpp"
+#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace swarm::testing;
@@ -26,7 +26,8 @@ std::string long_bowl(const std::string& dir, int max_steps) {
                         "agents: {count: 3, region: {min: [0, 0], max: [2, 2]}, max_step: 0.6}\n"
                         "strategy: {type: gradient, step: 0.5, perturbation: 0.05}\n"
                         "clock: {mode: lockstep, dt: 0.1, step_timeout_s: 5}\n"
-                        "stop: {max_steps: " + std::to_string(max_steps) + ", distance_tolerance: 0.01, require: any}\n");
+                        "stop: {max_steps: " +
+                            std::to_string(max_steps) + ", distance_tolerance: 0.01, require: any}\n");
 }
 
 struct LiveRun {
@@ -35,8 +36,10 @@ struct LiveRun {
   int domain = 0;
 };
 
-LiveRun start_run(const std::string& scenario, const std::string& dir, int domain, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv = {bin("swarm"), "run", scenario, "--json", "--quiet", "--out", dir, "--domain", std::to_string(domain)};
+LiveRun start_run(const std::string& scenario, const std::string& dir, int domain,
+                  const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {
+      bin("swarm"), "run", scenario, "--json", "--quiet", "--out", dir, "--domain", std::to_string(domain)};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return {Child::start(argv, dir + ".stdout"), dir, domain};
 }
@@ -86,7 +89,8 @@ std::string poses_of(const std::string& db_path) {
 }
 
 void expect_nothing_left(const std::string& dir) {
-  EXPECT_TRUE(wait_for([&] { return processes_mentioning(dir).empty(); }, 10s)) << "processes of " << dir << " left running";
+  EXPECT_TRUE(wait_for([&] { return processes_mentioning(dir).empty(); }, 10s))
+      << "processes of " << dir << " left running";
 }
 
 }  // namespace
@@ -96,8 +100,8 @@ TEST(SecureRun, AParticipantWithoutCredentialsMatchesNoEndpointOfASecureRun) {
   const runtime::DomainLease domain;
   LiveRun run = start_run(long_bowl(dir + "-sc", 400), dir, domain.domain(), {"--secure"});
   // The outsider listens and writes for as long as the run lasts.
-  Child outsider = Child::start({bin("secure_probe"), "outsider", "--domain", std::to_string(domain.domain()), "--dds-config",
-                                 kShippedConfig, "--until", dir + "/summary.json", "--timeout", "60"},
+  Child outsider = Child::start({bin("secure_probe"), "outsider", "--domain", std::to_string(domain.domain()),
+                                 "--dds-config", kShippedConfig, "--until", dir + "/summary.json", "--timeout", "60"},
                                 dir + "-outsider.stdout");
   ASSERT_TRUE(wait_for([&] { return recorder_has_poses_of(dir, 3); }, 60s)) << "the secure run never got going";
   const int rc = run.child.wait(120s);
@@ -121,9 +125,9 @@ TEST(SecureRun, AgentOnesCredentialsCannotPublishAgentZerosPose) {
   const runtime::DomainLease domain;
   LiveRun run = start_run(long_bowl(dir + "-sc", 300), dir, domain.domain(), {"--secure"});
   ASSERT_TRUE(wait_for([&] { return fs::exists(dir + "/security/agent-1.xml"); }, 30s));
-  Child forger = Child::start({bin("secure_probe"), "forge", "--domain", std::to_string(domain.domain()), "--dds-config",
-                               kShippedConfig + ",file://" + dir + "/security/agent-1.xml", "--identity", "agent-1",
-                               "--until", dir + "/summary.json", "--timeout", "60"},
+  Child forger = Child::start({bin("secure_probe"), "forge", "--domain", std::to_string(domain.domain()),
+                               "--dds-config", kShippedConfig + ",file://" + dir + "/security/agent-1.xml",
+                               "--identity", "agent-1", "--until", dir + "/summary.json", "--timeout", "60"},
                               dir + "-forge.stdout");
   const int rc = run.child.wait(120s);
   ASSERT_EQ(forger.wait(30s), 0) << forger.output();
@@ -169,7 +173,7 @@ TEST(SecureRun, GivesTheSameTrajectoriesAsThePlainRunOfTheSameSeed) {
   EXPECT_EQ(read_json(plain + "/summary.json")["steps"], read_json(secure + "/summary.json")["steps"]);
   // Plain mode has no credentials; secure mode's keys are the owner's alone.
   EXPECT_FALSE(fs::exists(plain + "/security"));
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::stat((secure + "/security").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0700u);
   for (const auto& e : fs::directory_iterator(secure + "/security")) {

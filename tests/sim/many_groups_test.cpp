@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swarm/sim/simulation.hpp"
 #include "shipped.hpp"
+#include "swarm/sim/simulation.hpp"
 
 using namespace swarm;
 using swarm::testing::shipped;
@@ -21,9 +21,9 @@ namespace {
 
 // The groups alive after each recorded change, replayed from the episode's group records.
 struct Timeline {
-  std::size_t most_at_once = 0;                      // concurrent groups, at most
-  std::vector<std::string> shared;                   // an agent counted in two live groups
-  std::vector<std::string> below_n_min;              // committed below N_min without saying why
+  std::size_t most_at_once = 0;          // concurrent groups, at most
+  std::vector<std::string> shared;       // an agent counted in two live groups
+  std::vector<std::string> below_n_min;  // committed below N_min without saying why
   std::map<msg::GroupId, msg::Step> formed, dissolved;
   std::map<msg::GroupId, std::size_t> alive_at_dissolve;  // groups alive when each one dissolved
 };

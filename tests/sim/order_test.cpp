@@ -46,7 +46,8 @@ void check_orders(scenario::Scenario s, std::initializer_list<std::uint64_t> see
     for (std::uint64_t order = 1; order <= 4; ++order) {
       sim::EpisodeOptions o;
       o.delivery_seed = order;
-      expect_same_run(fixed, sim::run_episode(s, o), name + " seed " + std::to_string(seed) + ", order " + std::to_string(order));
+      expect_same_run(fixed, sim::run_episode(s, o),
+                      name + " seed " + std::to_string(seed) + ", order " + std::to_string(order));
     }
   }
 }

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "shipped.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/thesis/reference.hpp"
-#include "shipped.hpp"
 
 using namespace swarm;
 using swarm::testing::median;
@@ -115,7 +115,8 @@ void expect_one_group_of(const char* name, std::uint32_t n_min) {
   ASSERT_EQ(committed.size(), 1u) << name;
   EXPECT_EQ(committed[0]->n_min, n_min) << committed[0]->reason;
   // The reason names the formula and both estimators the scenario chose.
-  EXPECT_NE(committed[0]->reason.find("eq. (102) thesis, sigma sample_variance_eq46, |dz| reading_difference"), std::string::npos)
+  EXPECT_NE(committed[0]->reason.find("eq. (102) thesis, sigma sample_variance_eq46, |dz| reading_difference"),
+            std::string::npos)
       << committed[0]->reason;
   EXPECT_EQ(committed[0]->members.size(), n_min);
   const auto& members = committed[0]->members;

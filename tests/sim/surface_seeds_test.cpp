@@ -12,11 +12,11 @@
 #include <cstdlib>
 #include <string>
 
+#include "shipped.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/surface.hpp"
 #include "swarm/thesis/reference.hpp"
-#include "shipped.hpp"
 
 using namespace swarm;
 using swarm::testing::median;
@@ -33,7 +33,8 @@ struct RunFigures {
 };
 
 // centres[k], errors[k]: the centre and the signed principal-direction error (degrees) of step k.
-RunFigures figures(const std::vector<Vec3>& centres, const std::vector<double>& errors, const field::Field& f, double level) {
+RunFigures figures(const std::vector<Vec3>& centres, const std::vector<double>& errors, const field::Field& f,
+                   double level) {
   RunFigures r;
   const std::size_t n = centres.size(), from = n / 2;
   std::vector<double> dv, lv;
@@ -65,7 +66,8 @@ RunFigures product_path(const scenario::Scenario& s, const field::Field& f) {
     if (!centres.empty() && e.step == last) continue;  // one estimate per step
     last = e.step;
     centres.push_back(e.center);
-    errors.push_back(surface::direction_error_deg(surface::true_principal(f, e.center), Vec3(e.state[4], e.state[5], e.state[6])));
+    errors.push_back(
+        surface::direction_error_deg(surface::true_principal(f, e.center), Vec3(e.state[4], e.state[5], e.state[6])));
   }
   EXPECT_EQ(centres.size(), s.stop.max_steps) << s.name << " seed " << s.seed << ": a step without an estimate";
   return figures(centres, errors, f, s.strategy.surface.level);
@@ -84,12 +86,14 @@ struct Distribution {
     return v.empty() ? 0.0 : v[static_cast<std::size_t>(std::lround(p * static_cast<double>(v.size() - 1)))];
   }
   void print(const char* what, const std::string& name) const {
-    std::printf("[measured] %s %s over %zu seeds (second half): median |direction error| %.1f deg (worst %.1f), "
-                "within +-20 deg %.1f%% (worst %.1f%%, %zu of %zu runs >= 90%%), median |z(r_c) - C| %.3f, "
-                "max |height of r_c| median %.2f (worst %.2f)\n",
-                name.c_str(), what, direction.size(), median(direction), q(direction, 1.0), 100 * median(within),
-                100 * q(within, 0.0), static_cast<std::size_t>(std::count_if(within.begin(), within.end(), [](double w) { return w >= 0.9; })),
-                within.size(), median(level), median(height), q(height, 1.0));
+    std::printf(
+        "[measured] %s %s over %zu seeds (second half): median |direction error| %.1f deg (worst %.1f), "
+        "within +-20 deg %.1f%% (worst %.1f%%, %zu of %zu runs >= 90%%), median |z(r_c) - C| %.3f, "
+        "max |height of r_c| median %.2f (worst %.2f)\n",
+        name.c_str(), what, direction.size(), median(direction), q(direction, 1.0), 100 * median(within),
+        100 * q(within, 0.0),
+        static_cast<std::size_t>(std::count_if(within.begin(), within.end(), [](double w) { return w >= 0.9; })),
+        within.size(), median(level), median(height), q(height, 1.0));
   }
 };
 
@@ -116,7 +120,8 @@ Distribution measure(const std::string& name) {
 }
 
 std::size_t runs_within(const Distribution& d, double fraction) {
-  return static_cast<std::size_t>(std::count_if(d.within.begin(), d.within.end(), [&](double w) { return w >= fraction; }));
+  return static_cast<std::size_t>(
+      std::count_if(d.within.begin(), d.within.end(), [&](double w) { return w >= fraction; }));
 }
 
 // Issue 16's target for Sec. 7.4 (Fig. 41, the thesis's +-20 degrees at 5% noise), as `swarm

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "shipped.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/team.hpp"
-#include "shipped.hpp"
 
 using namespace swarm;
 using swarm::testing::median;
@@ -34,7 +34,8 @@ TEST(SurfaceInProcess, TheAgentsKeepTheFormationAndSettleOnTheLevel) {
       // The centre agent (the last) is the formation's centre r_c.
       const auto& centre = r.trajectories.back();
       std::vector<double> lv;
-      for (std::size_t k = kSettle; k < centre.size(); ++k) lv.push_back(std::abs(field->value(centre[k]) - s.strategy.surface.level));
+      for (std::size_t k = kSettle; k < centre.size(); ++k)
+        lv.push_back(std::abs(field->value(centre[k]) - s.strategy.surface.level));
       sim_level.push_back(median(lv));
       // The formation is the Fig. 38 one: the two normal agents and the centre on a line.
       const Vec3 a = r.trajectories[s.agents.count - 3].back(), b = r.trajectories[s.agents.count - 2].back();

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "shipped.hpp"
 #include "swarm/sweep/episodes.hpp"
 #include "swarm/thesis/reference.hpp"
-#include "shipped.hpp"
 
 using namespace swarm;
 using swarm::testing::median;
@@ -63,7 +63,8 @@ void expect_within_15_percent(double measured, double thesis_figure, const std::
 
 std::string sizes(const Figures& f) {
   std::string out;
-  for (const auto& [size, n] : f.group_sizes) out += (out.empty() ? "" : ", ") + std::to_string(size) + ": " + std::to_string(n);
+  for (const auto& [size, n] : f.group_sizes)
+    out += (out.empty() ? "" : ", ") + std::to_string(size) + ": " + std::to_string(n);
   return "{" + out + "}";
 }
 
@@ -77,8 +78,8 @@ TEST(ThesisFigures, Section631SwitchStepsWithMemory5And10AreWithin15Percent) {
     // The thesis's trial switched; so does most of swarm's episodes (the rest reach the light first).
     ASSERT_GE(f.first_coop.size(), static_cast<std::size_t>(kSeeds / 2)) << id;
     expect_within_15_percent(median(f.first_coop), figure(id, thesis::Metric::FirstCooperation), id + " first switch");
-    std::printf("%s: %zu of %d switch, median %.1f, thesis %g\n", id.c_str(), f.first_coop.size(), kSeeds, median(f.first_coop),
-                figure(id, thesis::Metric::FirstCooperation));
+    std::printf("%s: %zu of %d switch, median %.1f, thesis %g\n", id.c_str(), f.first_coop.size(), kSeeds,
+                median(f.first_coop), figure(id, thesis::Metric::FirstCooperation));
   }
 }
 
@@ -109,7 +110,8 @@ TEST(ThesisFigures, Section631Memory60NeverSwitches) {
 TEST(ThesisFigures, Section632WithMu13SwitchesToCooperationAndBackWithin15Percent) {
   const Figures f = sweep_of(shipped("thesis-6.3.2-mu1.3"));
   ASSERT_GE(f.first_coop.size(), static_cast<std::size_t>(kSeeds * 9 / 10));
-  expect_within_15_percent(median(f.first_coop), figure("6.3.2-mu1.3", thesis::Metric::FirstCooperation), "mu 1.3 to cooperation");
+  expect_within_15_percent(median(f.first_coop), figure("6.3.2-mu1.3", thesis::Metric::FirstCooperation),
+                           "mu 1.3 to cooperation");
   ASSERT_GE(f.first_back.size(), static_cast<std::size_t>(kSeeds / 2));
   expect_within_15_percent(median(f.first_back), figure("6.3.2-mu1.3", thesis::Metric::FirstBackSwitch), "mu 1.3 back");
 }
@@ -125,7 +127,8 @@ TEST(ThesisFigures, Section632WithMu13SwitchesToCooperationAndBackWithin15Percen
 TEST(ThesisFigures, Section632WithMu11SwitchesBackSoonerAndMoreOftenThanWithMu13) {
   const Figures f11 = sweep_of(shipped("thesis-6.3.2-mu1.1"));
   const Figures f13 = sweep_of(shipped("thesis-6.3.2-mu1.3"));
-  expect_within_15_percent(median(f11.first_coop), figure("6.3.2-mu1.1", thesis::Metric::FirstCooperation), "mu 1.1 to cooperation");
+  expect_within_15_percent(median(f11.first_coop), figure("6.3.2-mu1.1", thesis::Metric::FirstCooperation),
+                           "mu 1.1 to cooperation");
   ASSERT_FALSE(f11.first_back.empty());
   EXPECT_LT(median(f11.first_back), median(f13.first_back));
   const auto several = [](const Figures& f) {
@@ -136,10 +139,11 @@ TEST(ThesisFigures, Section632WithMu11SwitchesBackSoonerAndMoreOftenThanWithMu13
             figure("6.3.2-mu1.1", thesis::Metric::CooperationSwitches));
   // The known difference, as measured (thesis: 3): see docs/REPRODUCE.md.
   EXPECT_EQ(median(f11.switches), 1.0);
-  std::printf("6.3.2-mu1.1: switches per run median %.1f, %ld of %d runs switch >= 2 times (mu 1.3: %ld); first back %.1f "
-              "(mu 1.3: %.1f), thesis %g\n",
-              median(f11.switches), static_cast<long>(several(f11)), kSeeds, static_cast<long>(several(f13)),
-              median(f11.first_back), median(f13.first_back), figure("6.3.2-mu1.1", thesis::Metric::FirstBackSwitch));
+  std::printf(
+      "6.3.2-mu1.1: switches per run median %.1f, %ld of %d runs switch >= 2 times (mu 1.3: %ld); first back %.1f "
+      "(mu 1.3: %.1f), thesis %g\n",
+      median(f11.switches), static_cast<long>(several(f11)), kSeeds, static_cast<long>(several(f13)),
+      median(f11.first_back), median(f13.first_back), figure("6.3.2-mu1.1", thesis::Metric::FirstBackSwitch));
 }
 
 // Sec. 6.3.3 over seeds 1-50 (docs/GROUP_FORMATION.md, "Which estimate a run uses"). With the
@@ -157,8 +161,8 @@ TEST(ThesisFigures, Section633MedianGroupIsThreeAtP090AndGrowsWithP) {
     s.strategy.switching.nmin.estimator = scenario::NminNoise::detrended;
     s.strategy.switching.nmin.delta_z = scenario::NminDeltaZ::difference_rms;
     f[p] = sweep_of(s);
-    std::printf("6.3.3-p%s (exact, detrended, difference_rms): first group sizes %s, median %.1f\n", p, sizes(f[p]).c_str(),
-                median(f[p].first_group));
+    std::printf("6.3.3-p%s (exact, detrended, difference_rms): first group sizes %s, median %.1f\n", p,
+                sizes(f[p]).c_str(), median(f[p].first_group));
   }
   EXPECT_EQ(median(f["0.90"].first_group), figure("6.3.3-p0.90", thesis::Metric::FirstGroupSize));
   EXPECT_GE(median(f["0.91"].first_group), median(f["0.90"].first_group));

@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shipped.hpp"
 #include "swarm/field/target.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/thesis/reference.hpp"
-#include "shipped.hpp"
 
 using namespace swarm;
 using swarm::testing::median;
@@ -102,7 +102,8 @@ TEST(TrackingInProcess, WithTwoTargetsEachTargetsPairsMergeOnTheirOwnAndEveryGro
   for (int t = 0; t < 2; ++t) {
     Vec2 c = Vec2::Zero();
     for (const int a : members[t]) c += r.trajectories[static_cast<std::size_t>(a)].back().head<2>();
-    const auto truth = field::target_state(s.world.targets[static_cast<std::size_t>(t)], static_cast<double>(r.steps) * s.clock.dt);
+    const auto truth =
+        field::target_state(s.world.targets[static_cast<std::size_t>(t)], static_cast<double>(r.steps) * s.clock.dt);
     const double d = (c / 4.0 - truth.head<2>()).norm();
     std::printf("[measured] two targets: target %d merged at step %llu, final agents-target distance %.3f\n", t,
                 static_cast<unsigned long long>(*merged_at[t].begin()), d);

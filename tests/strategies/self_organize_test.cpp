@@ -34,8 +34,7 @@ TEST(ChooseGroup, FormsAGroupOfNminWithTheNearestAgentsWhenTheStepIsCoherentEnou
   MatX path;
   straight_path(y, path, 2.0);
   MatX positions(2, 5);
-  positions << 0, 5, 0.5, 9, 0.2,
-               0, 5, 0.5, 9, -0.1;
+  positions << 0, 5, 0.5, 9, 0.2, 0, 5, 0.5, 9, -0.1;
   GroupSizing g;
   g.variant = core::NminVariant::Exact;
   g.epsilon = 0.0;
@@ -65,8 +64,7 @@ TEST(ChooseGroup, DifferenceRmsTakesTheRmsOfTheReadingDifferencesAndEveryChoiceI
   MatX path;
   straight_path(y, path, 0.0);  // every step changes the reading by exactly -10
   MatX positions(2, 5);
-  positions << 0, 5, 0.5, 9, 0.2,
-               0, 5, 0.5, 9, -0.1;
+  positions << 0, 5, 0.5, 9, 0.2, 0, 5, 0.5, 9, -0.1;
   GroupSizing g;
   g.variant = core::NminVariant::Exact;
   g.epsilon = 0.0;
@@ -87,8 +85,7 @@ TEST(ChooseGroup, AnInfeasibleSizeNamesTheEstimators) {
   MatX path;
   straight_path(y, path, 2.0);
   MatX positions(2, 3);
-  positions << 0, 1, 2,
-               0, 0, 0;
+  positions << 0, 1, 2, 0, 0, 0;
   GroupSizing g;
   g.variant = core::NminVariant::Exact;
   g.epsilon = 1e6;  // no step is coherent at this resolution

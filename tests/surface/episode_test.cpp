@@ -36,9 +36,9 @@ constexpr int kSeeds = 5;
 constexpr std::size_t kSettle = 300;  // steps (15 length units at 0.05 per step)
 
 struct Summary {
-  double level_error = 0.0;   // median over steps after settling of |z(r_c) - C|
+  double level_error = 0.0;  // median over steps after settling of |z(r_c) - C|
   double max_level_error = 0.0;
-  double within20 = 0.0;      // fraction of steps after settling with |direction error| <= 20 deg
+  double within20 = 0.0;  // fraction of steps after settling with |direction error| <= 20 deg
   double median_abs_dir = 0.0;
 };
 
@@ -70,9 +70,10 @@ void check_scenario(const std::string& name) {
     within.push_back(s.within20);
     dir.push_back(s.median_abs_dir);
   }
-  std::printf("[measured] %s over %d seeds, after step %zu: median |z(r_c) - C| %.3f (max %.3f), "
-              "fraction of steps with |direction error| <= 20 deg %.3f, median |direction error| %.1f deg\n",
-              name.c_str(), kSeeds, kSettle, median(lev), median(maxlev), median(within), median(dir));
+  std::printf(
+      "[measured] %s over %d seeds, after step %zu: median |z(r_c) - C| %.3f (max %.3f), "
+      "fraction of steps with |direction error| <= 20 deg %.3f, median |direction error| %.1f deg\n",
+      name.c_str(), kSeeds, kSettle, median(lev), median(maxlev), median(within), median(dir));
   // z(r_c) starts 1.7 below C = 20 (0.2 off the surface) and settles within 0.5 (2.5% of C,
   // half the 5% noise of one reading). The direction: check_direction below.
   EXPECT_LT(median(lev), 0.5);
@@ -98,8 +99,10 @@ void check_direction(const std::string& name, std::size_t settle) {
     within.push_back(static_cast<double>(in) / static_cast<double>(n));
     dir.push_back(median(dv));
   }
-  std::printf("[measured] %s over %d seeds after step %zu: fraction within 20 deg %.3f, median "
-              "|direction error| %.1f deg\n", name.c_str(), kSeeds, settle, median(within), median(dir));
+  std::printf(
+      "[measured] %s over %d seeds after step %zu: fraction within 20 deg %.3f, median "
+      "|direction error| %.1f deg\n",
+      name.c_str(), kSeeds, settle, median(within), median(dir));
   EXPECT_GT(median(within), 0.9) << name;
   EXPECT_LT(median(dir), 20.0) << name;
 }

@@ -28,8 +28,8 @@ std::unique_ptr<field::Field> make(const std::string& kind, double radius, const
 struct Samples {
   std::vector<Vec3> agents, points;
 };
-Samples surface_points(const field::Field& f, const Vec3& r, int n, double side, double offset,
-                       double sigma = 0.0, std::uint64_t seed = 1) {
+Samples surface_points(const field::Field& f, const Vec3& r, int n, double side, double offset, double sigma = 0.0,
+                       std::uint64_t seed = 1) {
   const TaubinEstimate t = true_principal(f, r);
   const Vec3 e1 = std::cos(offset) * t.t1 + std::sin(offset) * t.t2;
   const Vec3 e2 = t.normal.cross(e1);
@@ -38,7 +38,8 @@ Samples surface_points(const field::Field& f, const Vec3& r, int n, double side,
   Samples pts;
   Rng rng(seed);
   for (int i = 0; i < in_plane_count(n); ++i) {
-    const Vec3 ri = r + (*layout)[static_cast<std::size_t>(i)].x() * e1 + (*layout)[static_cast<std::size_t>(i)].y() * e2;
+    const Vec3 ri =
+        r + (*layout)[static_cast<std::size_t>(i)].x() * e1 + (*layout)[static_cast<std::size_t>(i)].y() * e2;
     const auto p = search_level(f, ri, t.normal, f.value(r));
     EXPECT_TRUE(p);
     pts.agents.push_back(ri);
@@ -201,7 +202,10 @@ TEST(Surface, GeodesicCurvatureOfACircleOnACylinderIsZeroAndOfATiltedCircleIsNot
   // circle of radius r < R on it: kappa_g = sqrt(1/r^2 - 1/R^2).
   const double r = 2.0;
   const double h = std::sqrt(R * R - r * r);
-  auto small = [&](int k) { const double a = k * ds / r; return Vec3(r * std::cos(a), r * std::sin(a), h); };
+  auto small = [&](int k) {
+    const double a = k * ds / r;
+    return Vec3(r * std::cos(a), r * std::sin(a), h);
+  };
   const auto gs = geodesic_curvature(small(-2), small(-1), small(0), small(1), -1.0 / R, Vec3::UnitZ());
   ASSERT_TRUE(gs);
   EXPECT_NEAR(gs->kappa_g, std::sqrt(1 / (r * r) - 1 / (R * R)), 5e-3);

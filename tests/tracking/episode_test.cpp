@@ -89,9 +89,10 @@ TEST(TrackingScenarios, SwitchingPairsMergeIntoFourAndTheDistanceConverges) {
     drift.push_back(std::abs(mean_over(e.distance, n - 50, n) - mean_over(e.distance, n - 150, n - 100)));
     dist.push_back(e.distance.back());
   }
-  std::printf("[measured] switching: merged in %d/%d seeds, median merge step %.0f, late speed estimate %.3f, "
-              "final distance %.3f, distance drift over the last 150 steps %.3f\n",
-              merged, kSeeds, median(merge_step), median(speed), median(dist), median(drift));
+  std::printf(
+      "[measured] switching: merged in %d/%d seeds, median merge step %.0f, late speed estimate %.3f, "
+      "final distance %.3f, distance drift over the last 150 steps %.3f\n",
+      merged, kSeeds, median(merge_step), median(speed), median(dist), median(drift));
   EXPECT_GE(merged, kSeeds * 2 / 3);
   // Fig. 33: the speed estimate approaches the target's 0.1 (thesis/reference.hpp).
   const auto& fig33 = thesis::check("6.4.5-switching", thesis::Metric::EstimatedSpeed);

@@ -71,7 +71,8 @@ TEST(TrackTeam, AMemberWithoutABearingDropsOutAndAGroupWithoutAnyOnlyPredicts) {
   auto one = exact(Vec2(0, 5), at);
   one.pop_back();
   const Mat4 p2 = team.group_of(0).ekf.covariance();
-  const double prediction = (transition(p.dt) * p2 * transition(p.dt).transpose() + process_noise(p.dt, p.sigma_v)).trace();
+  const double prediction =
+      (transition(p.dt) * p2 * transition(p.dt).transpose() + process_noise(p.dt, p.sigma_v)).trace();
   team.step(one);
   EXPECT_LT(team.group_of(0).ekf.covariance().trace(), prediction - 1e-6);
 }
@@ -113,7 +114,7 @@ TEST(TrackTeam, PairsMergeIntoOneGroupWhenTheCostStopsFalling) {
   ASSERT_EQ(team.groups().size(), 1u);
   const TeamGroup& g = team.groups().front();
   EXPECT_EQ(g.members, (std::vector<int>{0, 1, 2, 3}));
-  EXPECT_EQ(g.id, 3u);  // the next free id after groups 1 and 2
+  EXPECT_EQ(g.id, 3u);                                      // the next free id after groups 1 and 2
   EXPECT_NEAR((g.centre - Vec2(2, 0)).norm(), 0.0, 1e-12);  // the mean of the pairs' centres
   EXPECT_EQ(&team.group_of(0), &team.group_of(3));
   EXPECT_THROW(team.merge(0), std::logic_error);
@@ -154,7 +155,7 @@ TEST(TrackTeam, WithTwoTargetsEachGroupTracksItsOwnAndOnlyThatTargetsGroupsMerge
   const auto both = [&](int k) {
     std::vector<TeamBearing> b;
     for (std::size_t i = 0; i < at.size(); ++i) {
-      b.push_back({static_cast<int>(i), at[i], bearing(Vec2(0, 4), at[i]), 0});                 // target 0 stays
+      b.push_back({static_cast<int>(i), at[i], bearing(Vec2(0, 4), at[i]), 0});             // target 0 stays
       b.push_back({static_cast<int>(i), at[i], bearing(Vec2(1, -4 - 0.5 * k), at[i]), 1});  // target 1 recedes
     }
     return b;
@@ -173,11 +174,13 @@ TEST(TrackTeam, WithTwoTargetsEachGroupTracksItsOwnAndOnlyThatTargetsGroupsMerge
   EXPECT_EQ(team.group_of(0).members, (std::vector<int>{0, 1}));
   EXPECT_EQ(team.group_of(4).members, (std::vector<int>{4, 5}));
   EXPECT_THROW(team.merge(1), std::logic_error) << "target 1 has one group now";
-  EXPECT_THROW(TrackTeam([&] {
-                 TeamParams q = pairs(2);
-                 q.targets = 2;
-                 return q;
-               }(), {Vec2(0, 0), Vec2(1, 0)}),
+  EXPECT_THROW(TrackTeam(
+                   [&] {
+                     TeamParams q = pairs(2);
+                     q.targets = 2;
+                     return q;
+                   }(),
+                   {Vec2(0, 0), Vec2(1, 0)}),
                std::invalid_argument)
       << "two targets for one group";
 }

@@ -64,7 +64,7 @@ TEST(Tracking, OptimalBearingsSatisfyEq116AndMaximiseTheFisherDeterminant) {
     const int n = 2 + trial % 5;
     std::vector<double> d(static_cast<std::size_t>(n));
     for (auto& di : d) di = rng.uniform(1.0, 2.0);  // 1/d^2 within a factor 4: feasible for n >= 3
-    if (n == 2) d[1] = d[0];                       // a pair only has a solution at equal ranges
+    if (n == 2) d[1] = d[0];                        // a pair only has a solution at equal ranges
     ASSERT_TRUE(optimal_formation_exists(d));
     const double heading = rng.uniform(-kPi, kPi);
     const auto th = optimal_bearings(d, heading, true);
@@ -84,7 +84,10 @@ TEST(Tracking, OptimalBearingsSatisfyEq116AndMaximiseTheFisherDeterminant) {
           for (int g = 0; g < 72; ++g) {
             const double old = ti;
             ti = g * kPi / 36;
-            if (fisher_det(t, d) > bv) { bv = fisher_det(t, d); bt = ti; }
+            if (fisher_det(t, d) > bv) {
+              bv = fisher_det(t, d);
+              bt = ti;
+            }
             ti = old;
           }
           ti = bt;

@@ -70,7 +70,8 @@ TEST(ViewFoxglove, ServerInfoAndAdvertiseAreTheSpecsJsonWithEveryChannelsSchema)
 }
 
 TEST(ViewFoxglove, ParsesSubscribeAndUnsubscribeAndNamesWhatIsWrongWithABadMessage) {
-  const auto s = foxglove::parse_client(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":5,"channelId":9}]})");
+  const auto s =
+      foxglove::parse_client(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":1},{"id":5,"channelId":9}]})");
   ASSERT_TRUE(std::holds_alternative<foxglove::Subscribe>(s));
   const auto& subs = std::get<foxglove::Subscribe>(s).subscriptions;
   ASSERT_EQ(subs.size(), 2u);
@@ -82,7 +83,8 @@ TEST(ViewFoxglove, ParsesSubscribeAndUnsubscribeAndNamesWhatIsWrongWithABadMessa
 
   EXPECT_EQ(std::get<foxglove::Other>(foxglove::parse_client(R"({"op":"getParameters"})")).op, "getParameters");
   EXPECT_NE(std::get<foxglove::Malformed>(foxglove::parse_client("not json")).why.find("op"), std::string::npos);
-  EXPECT_NE(std::get<foxglove::Malformed>(foxglove::parse_client(R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})"))
+  EXPECT_NE(std::get<foxglove::Malformed>(
+                foxglove::parse_client(R"({"op":"subscribe","subscriptions":[{"id":-1,"channelId":1}]})"))
                 .why.find("unsigned"),
             std::string::npos);
 }
@@ -206,8 +208,9 @@ TEST(ViewRunSource, ReadsARunDatabaseRowByRowAsItGrowsAndSeesItsEnd) {
   recorder::RunDatabase db(path, recorder::RunDatabase::Mode::Create);
   recorder::RunInfo ri;
   ri.scenario_name = "tiny";
-  ri.scenario_text = "name: tiny\nfield: {kind: bowl, center: [10, 10], weights: [1, 2]}\n"
-                     "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
+  ri.scenario_text =
+      "name: tiny\nfield: {kind: bowl, center: [10, 10], weights: [1, 2]}\n"
+      "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
   db.begin_run(ri);
   msg::Pose p;
   p.agent_id = 1, p.step = 0, p.position = Vec3(1, 1, 0);

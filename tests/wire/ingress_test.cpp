@@ -478,7 +478,9 @@ TEST(WireRejections, EveryReasonHasAName) {
 
 TEST(WireText, AStringThatIsNotUtf8IsBadTextAndUtf8IsFine) {
   msg::Event e = event_from(0);
-  e.detail = "{\"who\": \"G\xc3\xb6" "del \xe2\x9c\x93 \xf0\x9f\x90\x9f\"}";
+  e.detail =
+      "{\"who\": \"G\xc3\xb6"
+      "del \xe2\x9c\x93 \xf0\x9f\x90\x9f\"}";
   EXPECT_EQ(wire::check(e, from("field_service"), run_at()), Reason::accepted);
   for (const char* bad : {"\xff", "\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
     e.detail = std::string("{\"x\": \"") + bad + "\"}";

@@ -9,7 +9,6 @@
 
 namespace swarm::tracking {
 
-
 TrackFigures figures(const TrackEpisode& e) {
   if (e.distance.empty() || e.position_error.size() != e.distance.size())
     throw std::invalid_argument("a tracking episode without steps has no figures");

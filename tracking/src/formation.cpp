@@ -54,7 +54,10 @@ Expected<std::vector<double>> optimal_bearings(const std::vector<double>& d, dou
       j(0, k) = -w[i] * std::sin(phi[k]);
       j(1, k) = w[i] * std::cos(phi[k]);
     }
-    if (r.norm() < 1e-14 * total) { converged = true; break; }
+    if (r.norm() < 1e-14 * total) {
+      converged = true;
+      break;
+    }
     const Mat2 jjt = j * j.transpose();
     if (std::abs(jjt.determinant()) < 1e-24 * total * total * total * total) {
       // A degenerate start (all phi aligned): perturb deterministically.
@@ -87,7 +90,10 @@ Expected<std::vector<double>> optimal_bearings(const std::vector<double>& d, dou
   std::size_t cut = 0;
   double best_gap = theta[order.front()] + kPi - theta[order.back()];
   for (std::size_t i = 1; i < n; ++i)
-    if (theta[order[i]] - theta[order[i - 1]] > best_gap) { best_gap = theta[order[i]] - theta[order[i - 1]]; cut = i; }
+    if (theta[order[i]] - theta[order[i - 1]] > best_gap) {
+      best_gap = theta[order[i]] - theta[order[i - 1]];
+      cut = i;
+    }
   std::vector<double> fan = theta;
   for (std::size_t i = 0; i < cut; ++i) fan[order[i]] += kPi;  // before the cut: one turn (mod pi) on
   const double lo = theta[order[cut]], hi = fan[order[(cut + n - 1) % n]];

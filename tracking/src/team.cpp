@@ -11,7 +11,8 @@ namespace swarm::tracking {
 TrackTeam::TrackTeam(const TeamParams& p, const std::vector<Vec2>& starts) : p_(p) {
   if (p.group_size < 2 || p.agents < p.group_size || p.agents % p.group_size != 0)
     throw std::invalid_argument("tracking team: agents (" + std::to_string(p.agents) +
-                                ") must be a positive multiple of group_size (" + std::to_string(p.group_size) + " >= 2)");
+                                ") must be a positive multiple of group_size (" + std::to_string(p.group_size) +
+                                " >= 2)");
   if (p.targets < 1 || p.agents / p.group_size < p.targets)
     throw std::invalid_argument("tracking team: " + std::to_string(p.targets) + " targets for " +
                                 std::to_string(p.agents / p.group_size) + " groups (every target needs a group)");
@@ -95,8 +96,10 @@ bool TrackTeam::step(const std::vector<TeamBearing>& bearings) {
       due_.push_back(g.target);
     g.centre = group_step(g.centre, rt, p_.step);
     const auto slots = formation_slots(rt, g.centre, static_cast<int>(g.members.size()));
-    if (slots) g.slots = *slots;
-    else g.slots.clear();  // no heading: the members stay this step
+    if (slots)
+      g.slots = *slots;
+    else
+      g.slots.clear();  // no heading: the members stay this step
   }
   std::sort(due_.begin(), due_.end());
   return !due_.empty();
@@ -128,7 +131,8 @@ const TeamGroup& TrackTeam::merge(int target) {
   all.initialised = any;
   all.centre = c / static_cast<double>(of.size());
   if (all.slots.size() != all.members.size()) all.slots.clear();
-  for (auto i = of.rbegin(); std::next(i) != of.rend(); ++i) groups_.erase(groups_.begin() + static_cast<std::ptrdiff_t>(*i));
+  for (auto i = of.rbegin(); std::next(i) != of.rend(); ++i)
+    groups_.erase(groups_.begin() + static_cast<std::ptrdiff_t>(*i));
   groups_[of.front()] = std::move(all);
   return groups_[of.front()];
 }

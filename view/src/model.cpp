@@ -21,8 +21,10 @@ FieldGrid sample_field(const field::Field& f, const Bounds& b, int nx, int ny) {
     for (int i = 0; i < g.nx; ++i) {
       const double x = b.x0 + (b.x1 - b.x0) * i / (g.nx - 1), y = b.y0 + (b.y1 - b.y0) * j / (g.ny - 1);
       double v = f.value(Vec3(x, y, 0.0));
-      if (!std::isfinite(v)) v = std::nan("");
-      else lo = std::min(lo, v), hi = std::max(hi, v);
+      if (!std::isfinite(v))
+        v = std::nan("");
+      else
+        lo = std::min(lo, v), hi = std::max(hi, v);
       g.values[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i)] = v;
     }
   g.lo = std::isfinite(lo) ? lo : 0.0;
@@ -66,8 +68,10 @@ void Timeline::add(EstimateRow r) {
   const auto first = first_estimate_step_.try_emplace(r.group, r.step).first;
   first->second = std::min(first->second, r.step);
   if (mu_) {
-    if (auto t = threshold_.find(r.group); t != threshold_.end()) r.threshold = t->second;
-    else if (r.step >= first->second + r_c_ && std::isfinite(r.snr)) r.threshold = threshold_[r.group] = *mu_ * r.snr;
+    if (auto t = threshold_.find(r.group); t != threshold_.end())
+      r.threshold = t->second;
+    else if (r.step >= first->second + r_c_ && std::isfinite(r.snr))
+      r.threshold = threshold_[r.group] = *mu_ * r.snr;
   }
   at(r.step).estimates.push_back(std::move(r));
 }
@@ -90,7 +94,8 @@ json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json info_json(const RunInfo& i) {
   json sources = json::array();
-  for (const auto& s : i.sources) sources.push_back({{"x", num(s.x)}, {"y", num(s.y)}, {"z", num(s.z)}, {"value", num(s.value)}});
+  for (const auto& s : i.sources)
+    sources.push_back({{"x", num(s.x)}, {"y", num(s.y)}, {"z", num(s.z)}, {"value", num(s.value)}});
   json j = {{"name", i.name},
             {"strategy", i.strategy},
             {"field", i.field_kind},
@@ -109,26 +114,28 @@ json info_json(const RunInfo& i) {
   if (i.grid) {
     json values = json::array();
     for (double v : i.grid->values) values.push_back(num(v));
-    j["grid"] = {{"nx", i.grid->nx},
-                 {"ny", i.grid->ny},
-                 {"bounds", {{"x0", i.grid->bounds.x0}, {"x1", i.grid->bounds.x1}, {"y0", i.grid->bounds.y0}, {"y1", i.grid->bounds.y1}}},
-                 {"lo", i.grid->lo},
-                 {"hi", i.grid->hi},
-                 {"values", std::move(values)}};
+    j["grid"] = {
+        {"nx", i.grid->nx},
+        {"ny", i.grid->ny},
+        {"bounds",
+         {{"x0", i.grid->bounds.x0}, {"x1", i.grid->bounds.x1}, {"y0", i.grid->bounds.y0}, {"y1", i.grid->bounds.y1}}},
+        {"lo", i.grid->lo},
+        {"hi", i.grid->hi},
+        {"values", std::move(values)}};
   }
   return j;
 }
 
 json frame_json(const Frame& f) {
-  json p = json::array(), r = json::array(), m = json::array(), e = json::array(), g = json::array(), ev = json::array(),
-       tg = json::array();
+  json p = json::array(), r = json::array(), m = json::array(), e = json::array(), g = json::array(),
+       ev = json::array(), tg = json::array();
   for (const auto& x : f.poses) p.push_back({x.agent, num(x.x), num(x.y), num(x.z), x.mode, x.group});
   for (const auto& x : f.readings)
     if (!x.dropped) r.push_back({x.agent, num(x.value)});
   for (const auto& x : f.measurements) m.push_back({x.agent, num(x.value)});
   for (const auto& x : f.estimates)
-    e.push_back({x.group, num(x.cx), num(x.cy), num(x.cz), num(x.value), num(x.snr), x.threshold ? num(*x.threshold) : json(nullptr),
-                 x.estimator});
+    e.push_back({x.group, num(x.cx), num(x.cy), num(x.cz), num(x.value), num(x.snr),
+                 x.threshold ? num(*x.threshold) : json(nullptr), x.estimator});
   for (const auto& x : f.groups) g.push_back({x.group, x.members, x.dissolved, x.change});
   for (const auto& x : f.events) ev.push_back({x.kind, x.component, x.severity, x.detail});
   for (const auto& x : f.targets) tg.push_back({x.target, num(x.x), num(x.y), num(x.z)});
@@ -142,7 +149,8 @@ json frames_json(const Timeline& t, std::int64_t from, std::size_t max, bool fin
   std::int64_t next = from;
   // While the run records, its newest steps may still be missing rows: they wait.
   const std::int64_t until = finished ? t.last_step() : t.last_step() - kSettleSteps;
-  for (auto it = t.frames().lower_bound(from); it != t.frames().end() && it->first <= until && frames.size() < max; ++it) {
+  for (auto it = t.frames().lower_bound(from); it != t.frames().end() && it->first <= until && frames.size() < max;
+       ++it) {
     frames.push_back(frame_json(it->second));
     next = it->first + 1;
   }

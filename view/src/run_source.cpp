@@ -92,40 +92,51 @@ std::size_t RunSource::poll(Timeline& t, std::size_t max_rows) {
     n += got;
     more = more || got >= max_rows;
   };
-  table(0, "SELECT id, agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, recv_wall_s FROM poses",
-        [&](Query& q) {
-          t.add(PoseRow{q.i(1), q.i(2), q.i(3), q.d(4), q.d(5), q.d(6), q.d(7), q.d(8), q.d(9), q.d(10), q.d(11), q.s(12), q.i(13),
-                        q.d(14)});
-        });
+  table(
+      0,
+      "SELECT id, agent_id, incarnation, step, time_s, x, y, z, vx, vy, vz, heading, mode, group_id, recv_wall_s FROM poses",
+      [&](Query& q) {
+        t.add(PoseRow{q.i(1), q.i(2), q.i(3), q.d(4), q.d(5), q.d(6), q.d(7), q.d(8), q.d(9), q.d(10), q.d(11), q.s(12),
+                      q.i(13), q.d(14)});
+      });
   table(1, "SELECT id, agent_id, step, deliver_step, x, y, z, value, latency_ms, dropped, recv_wall_s FROM readings",
         [&](Query& q) {
           t.add(ReadingRow{q.i(1), q.i(2), q.i(3), q.d(4), q.d(5), q.d(6), q.d(7), q.d(8), q.i(9) != 0, q.d(10)});
         });
   table(2, "SELECT id, agent_id, step, x, y, z, value, noise_variance, group_id, recv_wall_s FROM measurements",
-        [&](Query& q) { t.add(MeasurementRow{q.i(1), q.i(2), q.d(3), q.d(4), q.d(5), q.d(6), q.d(7), q.i(8), q.d(9)}); });
-  table(3,
-        "SELECT id, group_id, step, estimator_id, cx, cy, cz, value, snr, covariance_trace, filter, recv_wall_s FROM estimates",
         [&](Query& q) {
-          EstimateRow r{q.i(1), q.i(2), q.i(3), q.d(4), q.d(5), q.d(6), q.d(7), q.d(8), std::nullopt, q.s(10), std::nullopt, q.d(11)};
-          if (!q.null(9)) r.covariance_trace = q.d(9);
-          t.add(std::move(r));
+          t.add(MeasurementRow{q.i(1), q.i(2), q.d(3), q.d(4), q.d(5), q.d(6), q.d(7), q.i(8), q.d(9)});
         });
-  table(4, "SELECT id, group_id, step, estimator_id, n_min, members, dissolved, change, reason, recv_wall_s FROM group_states",
+  table(
+      3,
+      "SELECT id, group_id, step, estimator_id, cx, cy, cz, value, snr, covariance_trace, filter, recv_wall_s FROM estimates",
+      [&](Query& q) {
+        EstimateRow r{q.i(1), q.i(2), q.i(3),       q.d(4),  q.d(5),       q.d(6),
+                      q.d(7), q.d(8), std::nullopt, q.s(10), std::nullopt, q.d(11)};
+        if (!q.null(9)) r.covariance_trace = q.d(9);
+        t.add(std::move(r));
+      });
+  table(
+      4,
+      "SELECT id, group_id, step, estimator_id, n_min, members, dissolved, change, reason, recv_wall_s FROM group_states",
+      [&](Query& q) {
+        GroupRow r{q.i(1), q.i(2), q.i(3), q.i(4), {}, q.i(6) != 0, q.s(7), q.s(8), q.d(9)};
+        const auto m = nlohmann::json::parse(q.s(5), nullptr, false);
+        if (m.is_array())
+          for (const auto& a : m)
+            if (a.is_number_integer()) r.members.push_back(a.get<std::int64_t>());
+        t.add(std::move(r));
+      });
+  table(5, "SELECT id, source_id, step, severity, time_s, component, kind, detail, recv_wall_s FROM events",
         [&](Query& q) {
-          GroupRow r{q.i(1), q.i(2), q.i(3), q.i(4), {}, q.i(6) != 0, q.s(7), q.s(8), q.d(9)};
-          const auto m = nlohmann::json::parse(q.s(5), nullptr, false);
-          if (m.is_array())
-            for (const auto& a : m)
-              if (a.is_number_integer()) r.members.push_back(a.get<std::int64_t>());
-          t.add(std::move(r));
+          t.add(EventRow{q.i(1), q.i(2), q.i(3), q.d(4), q.s(5), q.s(6), q.s(7), q.d(8)});
         });
-  table(5, "SELECT id, source_id, step, severity, time_s, component, kind, detail, recv_wall_s FROM events", [&](Query& q) {
-    t.add(EventRow{q.i(1), q.i(2), q.i(3), q.d(4), q.s(5), q.s(6), q.s(7), q.d(8)});
+  table(6, "SELECT id, step, live_agents, time_s, stop, reason, recv_wall_s FROM clock", [&](Query& q) {
+    t.add(ClockRow{q.i(1), q.i(2), q.d(3), q.i(4) != 0, q.s(5), q.d(6)});
   });
-  table(6, "SELECT id, step, live_agents, time_s, stop, reason, recv_wall_s FROM clock",
-        [&](Query& q) { t.add(ClockRow{q.i(1), q.i(2), q.d(3), q.i(4) != 0, q.s(5), q.d(6)}); });
-  table(7, "SELECT id, target_id, step, x, y, z, recv_wall_s FROM targets",
-        [&](Query& q) { t.add(TargetRow{q.i(1), q.i(2), q.d(3), q.d(4), q.d(5), q.d(6)}); });
+  table(7, "SELECT id, target_id, step, x, y, z, recv_wall_s FROM targets", [&](Query& q) {
+    t.add(TargetRow{q.i(1), q.i(2), q.d(3), q.d(4), q.d(5), q.d(6)});
+  });
   drained_ = finished_ && !more;
   return n;
 }
@@ -137,8 +148,8 @@ const RunInfo& RunSource::info(const Timeline& t) {
   info_.agents = std::max(info_.agents, static_cast<int>(t.agents().size()));
   // Sample the field again only when the poses left the sampled bounds.
   const Bounds& b = info_.bounds;
-  const bool inside = grid_bounds_ && b.x0 >= grid_bounds_->x0 && b.x1 <= grid_bounds_->x1 && b.y0 >= grid_bounds_->y0 &&
-                      b.y1 <= grid_bounds_->y1;
+  const bool inside = grid_bounds_ && b.x0 >= grid_bounds_->x0 && b.x1 <= grid_bounds_->x1 &&
+                      b.y0 >= grid_bounds_->y0 && b.y1 <= grid_bounds_->y1;
   if (field_ && !inside) {
     // A margin, so that a drifting swarm does not resample at every request.
     const double mx = (b.x1 - b.x0) * 0.25, my = (b.y1 - b.y0) * 0.25;

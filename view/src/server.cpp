@@ -31,7 +31,7 @@ using json = nlohmann::json;
 namespace {
 
 constexpr auto kTick = std::chrono::milliseconds(50);  // the Foxglove streams' pace
-constexpr std::size_t kMaxQueued = 4096;                // frames queued per connection before it waits
+constexpr std::size_t kMaxQueued = 4096;               // frames queued per connection before it waits
 
 template <class... F>
 struct Overloaded : F... {
@@ -68,8 +68,11 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
     if (ec) return;
     const RunInfo& info = sh_.source.info(sh_.timeline);
     send(foxglove::server_info("swarm view: " + info.name, std::to_string(++sh_.sessions),
-                               {{"scenario", info.name}, {"strategy", info.strategy}, {"field", info.field_kind},
-                                {"agents", std::to_string(info.agents)}, {"seed", std::to_string(info.seed)}}),
+                               {{"scenario", info.name},
+                                {"strategy", info.strategy},
+                                {"field", info.field_kind},
+                                {"agents", std::to_string(info.agents)},
+                                {"seed", std::to_string(info.seed)}}),
          false);
     send(foxglove::advertise(foxglove::channels()), false);
     do_read();
@@ -83,8 +86,10 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
       timer_.cancel();
       return;
     }
-    if (ws_.got_text()) handle(beast::buffers_to_string(buffer_.data()));
-    else send(foxglove::status(1, "swarm view takes no binary client messages (it advertises no client channels)"), false);
+    if (ws_.got_text())
+      handle(beast::buffers_to_string(buffer_.data()));
+    else
+      send(foxglove::status(1, "swarm view takes no binary client messages (it advertises no client channels)"), false);
     buffer_.consume(buffer_.size());
     do_read();
   }
@@ -131,8 +136,10 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
     if (frames.empty()) return;
     std::int64_t until;
     if (finished && !followed_live_) {
-      if (!started_) cursor_ = static_cast<double>(frames.begin()->first), started_ = true;
-      else cursor_ += sh_.opts.rate * std::chrono::duration<double>(kTick).count();
+      if (!started_)
+        cursor_ = static_cast<double>(frames.begin()->first), started_ = true;
+      else
+        cursor_ += sh_.opts.rate * std::chrono::duration<double>(kTick).count();
       until = static_cast<std::int64_t>(std::floor(cursor_));
     } else {
       // Live: up to the settled steps; a stream that followed a live run sends the rest at once
@@ -157,7 +164,8 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
   }
   void do_write() {
     ws_.binary(out_.front().second);
-    ws_.async_write(net::buffer(out_.front().first), beast::bind_front_handler(&FoxgloveSession::on_write, shared_from_this()));
+    ws_.async_write(net::buffer(out_.front().first),
+                    beast::bind_front_handler(&FoxgloveSession::on_write, shared_from_this()));
   }
   void on_write(beast::error_code ec, std::size_t) {
     if (ec) {
@@ -186,7 +194,8 @@ std::optional<std::string> query_value(std::string_view query, std::string_view 
     const auto amp = query.find('&');
     const std::string_view pair = query.substr(0, amp);
     const auto eq = pair.find('=');
-    if (pair.substr(0, eq) == key) return std::string(eq == std::string_view::npos ? std::string_view() : pair.substr(eq + 1));
+    if (pair.substr(0, eq) == key)
+      return std::string(eq == std::string_view::npos ? std::string_view() : pair.substr(eq + 1));
     if (amp == std::string_view::npos) break;
     query.remove_prefix(amp + 1);
   }
@@ -225,7 +234,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       std::string subprotocol = foxglove::choose_subprotocol(std::string(req_[http::field::sec_websocket_protocol]));
       if (subprotocol.empty()) {
         respond(http::status::bad_request, "text/plain",
-                std::string("swarm view speaks WebSocket only as the Foxglove WebSocket protocol: ask for the subprotocol ") +
+                std::string(
+                    "swarm view speaks WebSocket only as the Foxglove WebSocket protocol: ask for the subprotocol ") +
                     foxglove::kSubprotocol + " (or " + foxglove::kSdkSubprotocol + ")\n");
         return;
       }
@@ -280,8 +290,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     res->set(http::field::content_type, type);
     res->set(http::field::cache_control, "no-store");
     res->keep_alive(req_.keep_alive());
-    if (req_.method() == http::verb::head) res->content_length(body.size());
-    else res->body() = std::move(body), res->prepare_payload();
+    if (req_.method() == http::verb::head)
+      res->content_length(body.size());
+    else
+      res->body() = std::move(body), res->prepare_payload();
     http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
       if (ec) return;
       if (!res->keep_alive()) {

@@ -76,12 +76,15 @@ std::string identity_of(const Writer& w) {
   return {};
 }
 
-Context::Context(std::uint32_t agents_, msg::Step max_steps_) : agents(agents_), max_steps(max_steps_), incarnation(agents_, 0) {}
+Context::Context(std::uint32_t agents_, msg::Step max_steps_)
+    : agents(agents_), max_steps(max_steps_), incarnation(agents_, 0) {}
 
 namespace {
 // a + b, at most 2^64 - 1: a window beyond a step near 2^64 (a forged clock's) must not wrap
 // round to a small one that rejects every sample after it.
-msg::Step plus(msg::Step a, msg::Step b) { return a > std::numeric_limits<msg::Step>::max() - b ? std::numeric_limits<msg::Step>::max() : a + b; }
+msg::Step plus(msg::Step a, msg::Step b) {
+  return a > std::numeric_limits<msg::Step>::max() - b ? std::numeric_limits<msg::Step>::max() : a + b;
+}
 }  // namespace
 
 bool Context::step_ok(msg::Step s) const {
@@ -118,7 +121,8 @@ bool mode_ok(msg::Mode m) {
 }
 bool kind_ok(msg::GroupMsgKind k) {
   const auto v = static_cast<std::int32_t>(k);
-  return v >= static_cast<std::int32_t>(msg::GroupMsgKind::Request) && v <= static_cast<std::int32_t>(msg::GroupMsgKind::Merge);
+  return v >= static_cast<std::int32_t>(msg::GroupMsgKind::Request) &&
+         v <= static_cast<std::int32_t>(msg::GroupMsgKind::Merge);
 }
 bool text_ok(const std::string& s, const Limits& l) { return s.size() <= l.max_text; }
 // Valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
@@ -127,13 +131,23 @@ bool utf8_ok(const std::string& s) {
   const auto* end = p + s.size();
   while (p < end) {
     const unsigned c = *p;
-    if (c < 0x80) { ++p; continue; }
+    if (c < 0x80) {
+      ++p;
+      continue;
+    }
     int n = 0;
     unsigned cp = 0;
-    if ((c & 0xE0) == 0xC0) { n = 1; cp = c & 0x1F; }
-    else if ((c & 0xF0) == 0xE0) { n = 2; cp = c & 0x0F; }
-    else if ((c & 0xF8) == 0xF0) { n = 3; cp = c & 0x07; }
-    else return false;
+    if ((c & 0xE0) == 0xC0) {
+      n = 1;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3;
+      cp = c & 0x07;
+    } else
+      return false;
     if (end - p <= n) return false;
     for (int i = 1; i <= n; ++i) {
       if ((p[i] & 0xC0) != 0x80) return false;
@@ -147,7 +161,9 @@ bool utf8_ok(const std::string& s) {
   return true;
 }
 template <typename... S>
-bool texts_ok(const S&... s) { return (utf8_ok(s) && ...); }
+bool texts_ok(const S&... s) {
+  return (utf8_ok(s) && ...);
+}
 
 // The agent a writer speaks for, when it speaks for one (agent-N, coordinator-N).
 bool speaks_for(const Writer& w, msg::AgentId a, bool coordinator_too) {
@@ -199,7 +215,9 @@ Reason check(const msg::Pose& m, const Publication& pub, const Context& c) { ret
 
 // swarm/presence: agent N's pose at a lower rate, from its group service (in the agent's process
 // or a coordinator-N process of its own).
-Reason check_presence(const msg::Pose& m, const Publication& pub, const Context& c) { return pose_common(m, pub, c, true); }
+Reason check_presence(const msg::Pose& m, const Publication& pub, const Context& c) {
+  return pose_common(m, pub, c, true);
+}
 
 // swarm/reading: the field service only, to an agent of the run.
 Reason check(const msg::Reading& m, const Publication& pub, const Context& c) {
@@ -207,8 +225,8 @@ Reason check(const msg::Reading& m, const Publication& pub, const Context& c) {
   if (pub.writer.role != Role::field_service) return Reason::wrong_writer;
   if (!agent_ok(m.agent_id, c)) return Reason::agent_out_of_range;
   if (m.bearings.size() > c.limits.max_bearings) return Reason::oversized;
-  if (!fin(m.position, c.limits) || !fin(m.value, c.limits) || !fin(m.bearings, c.limits) ||
-      !time_ok(m.taken_time_s) || !time_ok(m.delivered_time_s) || !fin(m.latency_ms, c.limits))
+  if (!fin(m.position, c.limits) || !fin(m.value, c.limits) || !fin(m.bearings, c.limits) || !time_ok(m.taken_time_s) ||
+      !time_ok(m.delivered_time_s) || !fin(m.latency_ms, c.limits))
     return Reason::non_finite;
   if (m.deliver_step < m.step || m.deliver_step - m.step > c.limits.latency_steps) return Reason::step_out_of_window;
   if (!c.step_ok(m.step) || !c.step_ok(m.deliver_step)) return Reason::step_out_of_window;
@@ -222,7 +240,8 @@ Reason check(const msg::Measurement& m, const Publication& pub, const Context& c
   if (const Reason r = writer_is(pub, m.agent_id, false); r != Reason::accepted) return r;
   if (!agent_ok(m.agent_id, c)) return Reason::agent_out_of_range;
   if (m.bearings.size() > c.limits.max_bearings) return Reason::oversized;
-  if (!fin(m.position, c.limits) || !fin(m.value, c.limits) || !fin(m.noise_variance, c.limits) || !fin(m.bearings, c.limits))
+  if (!fin(m.position, c.limits) || !fin(m.value, c.limits) || !fin(m.noise_variance, c.limits) ||
+      !fin(m.bearings, c.limits))
     return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   return Reason::accepted;
@@ -252,7 +271,8 @@ Reason check(const msg::GroupMessage& m, const Publication& pub, const Context& 
   if (!agents_ok(m.recipients, c) || !agents_ok(m.members, c)) return Reason::agent_out_of_range;
   if (c.agents > 0 && m.n_min > c.agents) return Reason::agent_out_of_range;
   // request_id = (requester << 32) | counter: the requester is an agent of the run.
-  if (m.request_id != 0 && !agent_ok(static_cast<msg::AgentId>(m.request_id >> 32), c)) return Reason::agent_out_of_range;
+  if (m.request_id != 0 && !agent_ok(static_cast<msg::AgentId>(m.request_id >> 32), c))
+    return Reason::agent_out_of_range;
   if (!time_ok(m.time_s)) return Reason::non_finite;
   if (!c.step_ok(m.step)) return Reason::step_out_of_window;
   const auto inc = static_cast<std::uint32_t>(m.seq >> 32);
@@ -280,7 +300,9 @@ Reason check(const msg::GroupState& m, const Publication& pub, const Context& c)
   if (c.agents > 0 && m.n_min > c.agents) return Reason::agent_out_of_range;
   if (!c.step_ok(m.step) || !c.step_ok(m.formed_step)) return Reason::step_out_of_window;
   if (!m.members.empty()) {
-    const auto has = [&](msg::AgentId a) { return std::find(m.members.begin(), m.members.end(), a) != m.members.end(); };
+    const auto has = [&](msg::AgentId a) {
+      return std::find(m.members.begin(), m.members.end(), a) != m.members.end();
+    };
     if (!has(pub.writer.agent) || !has(m.estimator_id)) return Reason::not_member;
   }
   return Reason::accepted;
@@ -389,7 +411,8 @@ Reason check(const msg::PublisherReport& m, const Publication& pub, const Contex
 void note(const msg::Pose& m, Publication& pub, Context& c) {
   pub.has_incarnation = true;
   pub.incarnation = m.incarnation;
-  if (m.agent_id < c.incarnation.size() && m.incarnation > c.incarnation[m.agent_id]) c.incarnation[m.agent_id] = m.incarnation;
+  if (m.agent_id < c.incarnation.size() && m.incarnation > c.incarnation[m.agent_id])
+    c.incarnation[m.agent_id] = m.incarnation;
 }
 
 void note(const msg::Clock& m, Publication&, Context& c) { c.advance(m.step, m.lockstep); }

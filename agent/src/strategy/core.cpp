@@ -153,7 +153,9 @@ bool AgentCore::gate(msg::Step k, bool asked_at_k_minus_1, Progress& pr) const {
     if (q && q->step == k - 1 && q->mode == msg::Mode::Requesting) {
       if (asked_at_k_minus_1 && p > cfg.id) continue;  // the lower id goes first; p will give way
       if (!resolved.count({p, k - 1})) {
-        describe_wait(pr, [&] { return "the outcome of agent " + std::to_string(p) + "'s request for help at step " + std::to_string(k - 1); });
+        describe_wait(pr, [&] {
+          return "the outcome of agent " + std::to_string(p) + "'s request for help at step " + std::to_string(k - 1);
+        });
         return false;
       }
     }
@@ -201,7 +203,8 @@ bool AgentCore::team_measurements(msg::Step k, bool force, Progress& pr, std::ve
     const msg::Measurement* m = of_agent(all, a);
     if (!m && team_member_live(a)) {
       if (!force) {
-        describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
+        describe_wait(
+            pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of agent " + std::to_string(a); });
         return false;
       }
       if (a != cfg.id && !peers.count(a)) gone_peers.insert(a);  // never seen, even when a step had to be forced

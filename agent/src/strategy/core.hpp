@@ -25,7 +25,7 @@ using Sample = strategies::PointReading;
 enum class Phase { Begin, Gated, Measured, Merging, Estimated, Done };
 
 struct AgentCore {
-  static constexpr std::size_t kKeepSteps = 8;  // recent poses / measurements / estimates kept per source
+  static constexpr std::size_t kKeepSteps = 8;             // recent poses / measurements / estimates kept per source
   using StepMeasurements = std::vector<msg::Measurement>;  // one step's measurements (at most one per agent)
 
   explicit AgentCore(const AgentConfig& c);
@@ -39,9 +39,9 @@ struct AgentCore {
   Vec3 limit_motion(const Vec3& move) const;
 
   // ---- own readings ----
-  std::deque<Sample> history;            // since the last reset, newest last (3 kept)
+  std::deque<Sample> history;                  // since the last reset, newest last (3 kept)
   StepWindow<Sample, kKeepSteps> own_by_step;  // by pose step (recent ones)
-  std::vector<msg::Measurement> pending;  // own readings to publish as measurements at the step's end
+  std::vector<msg::Measurement> pending;       // own readings to publish as measurements at the step's end
   // Keeps a reading in history (3 newest) and own_by_step.
   void keep(const Sample& s);
   // Queues the reading as a measurement of this agent (stamped with the pose's group).
@@ -50,7 +50,7 @@ struct AgentCore {
   // ---- peers ----
   std::map<msg::AgentId, StepWindow<msg::Pose, kKeepSteps>> peers;  // recent poses per peer
   std::set<msg::AgentId> live_peers;
-  std::set<msg::AgentId> gone_peers;  // were live, are not (dead, or between incarnations)
+  std::set<msg::AgentId> gone_peers;                      // were live, are not (dead, or between incarnations)
   StepWindow<StepMeasurements, kKeepSteps> measurements;  // of any group
   std::set<std::pair<msg::AgentId, msg::Step>> resolved;  // (requester, request step) ended
   const msg::Pose* peer_pose_at(msg::AgentId id, msg::Step s) const;
@@ -58,7 +58,7 @@ struct AgentCore {
   void resolve_request(const msg::SwitchRequest& s);
   // Every agent of the team but those known to be gone (a peer not seen yet counts as live).
   bool team_member_live(msg::AgentId a) const;
-  int lowest_live(const std::vector<int>& members) const;                     // -1: none
+  int lowest_live(const std::vector<int>& members) const;                         // -1: none
   std::vector<msg::AgentId> live_members(const std::vector<int>& members) const;  // sorted
 
   // ---- the group-formation service's view ----
@@ -71,8 +71,10 @@ struct AgentCore {
   static constexpr const char* kUndescribedWait = "(undescribed)";
   template <class Describe>
   void describe_wait(Progress& pr, Describe&& describe) const {
-    if (describe_waits) pr.waiting_for = describe();
-    else pr.waiting_for = kUndescribedWait;
+    if (describe_waits)
+      pr.waiting_for = describe();
+    else
+      pr.waiting_for = kUndescribedWait;
   }
   // Lock-step: every live peer's pose k-1 and the outcome of every request made at k-1 are in.
   // asked_at_k_minus_1: this agent's own pose k-1 said Requesting too (the lower id goes first).

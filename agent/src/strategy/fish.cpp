@@ -11,7 +11,8 @@ namespace {
 
 class FishStrategy final : public AgentStrategy {
  public:
-  explicit FishStrategy(AgentCore& core) : AgentStrategy(core), fish_(checked(core.cfg), static_cast<int>(core.cfg.id), core.cfg.agent_count) {
+  explicit FishStrategy(AgentCore& core)
+      : AgentStrategy(core), fish_(checked(core.cfg), static_cast<int>(core.cfg.id), core.cfg.agent_count) {
     core_.mode = msg::Mode::GradientFree;
   }
 

@@ -87,7 +87,8 @@ HelpRequest GroupSeeking::size_request() {
   MatX all_pos(2, static_cast<Eigen::Index>(pos.size()));
   for (std::size_t j = 0; j < pos.size(); ++j) all_pos.col(static_cast<Eigen::Index>(j)) = pos[j];
   const strategies::GroupChoice c = strategies::choose_group(ys, path, all_pos, 0, cfg.switching.sizing);
-  for (std::size_t j = 1; j < c.members.size(); ++j) h.candidates.push_back(ids[static_cast<std::size_t>(c.members[j])]);
+  for (std::size_t j = 1; j < c.members.size(); ++j)
+    h.candidates.push_back(ids[static_cast<std::size_t>(c.members[j])]);
   if (c.feasible) {
     h.n_min = static_cast<std::uint32_t>(c.n_min);
     char why[160];
@@ -154,9 +155,12 @@ void GroupSeeking::adopt_estimator(msg::Step k, Progress& pr) {
     for (const msg::AgentId a : members) {
       std::optional<Vec3> t = strategies::GroupEstimator::target_of(*last, a);
       if (!t) {
-        if (a == self) t = core_.pose.position;
-        else if (const msg::Pose* q = core_.peer_pose_at(a, k - 1)) t = q->position;
-        else t = core_.pose.position;
+        if (a == self)
+          t = core_.pose.position;
+        else if (const msg::Pose* q = core_.peer_pose_at(a, k - 1))
+          t = q->position;
+        else
+          t = core_.pose.position;
       }
       e.targets.push_back(msg::FormationTarget{a, *t});
     }
@@ -167,8 +171,11 @@ void GroupSeeking::adopt_estimator(msg::Step k, Progress& pr) {
       imported = true;
       if (takeover)
         core_.event(pr, "estimator_takeover",
-                    nlohmann::json{{"agent", self}, {"group", group_->group_id}, {"from_step", last->step},
-                                   {"previous_estimator", last->estimator_id}, {"members", members}}
+                    nlohmann::json{{"agent", self},
+                                   {"group", group_->group_id},
+                                   {"from_step", last->step},
+                                   {"previous_estimator", last->estimator_id},
+                                   {"members", members}}
                         .dump());
     }
   }
@@ -199,10 +206,11 @@ bool GroupSeeking::begin(msg::Step, bool force, Progress& pr) {
   last_n_min_ = pr.out.help->n_min;
   asked_ = true;
   refused_at_ask_ = core_.membership.refused;
-  core_.event(pr, "help_requested",
-              nlohmann::json{{"agent", core_.cfg.id}, {"step", request_step_}, {"n_min", last_n_min_},
-                             {"reason", pr.out.help->reason}}
-                  .dump());
+  core_.event(
+      pr, "help_requested",
+      nlohmann::json{
+          {"agent", core_.cfg.id}, {"step", request_step_}, {"n_min", last_n_min_}, {"reason", pr.out.help->reason}}
+          .dump());
   if (force) return true;
   core_.describe_wait(pr, [] { return std::string("the group-formation service to take the request"); });
   return false;
@@ -230,7 +238,8 @@ bool GroupSeeking::step(msg::Step k, bool force, Progress& pr, Vec3& move) {
       emit_switch(pr, request_step_, msg::Mode::Requesting, msg::Mode::Individual,
                   "refused: " + ms.refusal + (ask_again_ ? "; asking again at step " + std::to_string(k) : ""));
     } else if (!force) {
-      core_.describe_wait(pr, [&] { return "the outcome of this agent's request for help of step " + std::to_string(request_step_); });
+      core_.describe_wait(
+          pr, [&] { return "the outcome of this agent's request for help of step " + std::to_string(request_step_); });
       return false;
     }
   }
@@ -297,23 +306,30 @@ bool GroupSeeking::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3*
     std::optional<msg::AgentId> lacking;
     for (const msg::AgentId a : members) {
       const msg::Measurement* m = of_agent(all, a);
-      if (m && m->group_id == gid) have.push_back(*m);
-      else if (!lacking) lacking = a;
+      if (m && m->group_id == gid)
+        have.push_back(*m);
+      else if (!lacking)
+        lacking = a;
     }
     if (lacking && !force) {
-      core_.describe_wait(pr, [&] { return "the measurement of step " + std::to_string(k - 1) + " of member " + std::to_string(*lacking); });
+      core_.describe_wait(pr, [&] {
+        return "the measurement of step " + std::to_string(k - 1) + " of member " + std::to_string(*lacking);
+      });
       return false;
     }
     std::vector<msg::Measurement>& ms = coop_ms_;
     ms.clear();
     bool complete = !lacking;
     for (const auto& m : have) {
-      if (m.missing) complete = false;
-      else ms.push_back(m);
+      if (m.missing)
+        complete = false;
+      else
+        ms.push_back(m);
     }
     // The SNR back-switch (eq. (99)-(100)), in every member: the prediction made before these
     // readings (the estimate of the previous step at the new positions).
-    const auto* prev_entry = estimates_[gid].newest_where(k - 1, [](const msg::GroupEstimate& e) { return !e.state.empty(); });
+    const auto* prev_entry =
+        estimates_[gid].newest_where(k - 1, [](const msg::GroupEstimate& e) { return !e.state.empty(); });
     const msg::GroupEstimate* prev = prev_entry ? &prev_entry->value : nullptr;
     std::vector<strategies::SnrSample>& samples = coop_samples_;
     samples.clear();
@@ -376,7 +392,9 @@ bool GroupSeeking::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3*
     return cooperative_step(k, force, pr, move);
   }
   if (!e && !force) {
-    core_.describe_wait(pr, [&] { return "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator); });
+    core_.describe_wait(pr, [&] {
+      return "the group estimate of step " + std::to_string(k - 1) + " from agent " + std::to_string(group_->estimator);
+    });
     return false;
   }
   if (!e && !mine.empty()) e = &mine.newest()->value;
@@ -384,7 +402,8 @@ bool GroupSeeking::cooperative_step(msg::Step k, bool force, Progress& pr, Vec3*
   if (e)
     if (const auto t = strategies::GroupEstimator::target_of(*e, self)) *move = *t - core_.pose.position;
   if (e && e->dissolve) {
-    const std::string why = "SNR back-switch at step " + std::to_string(e->step) + " (beta " + std::to_string(e->snr) + " dB)";
+    const std::string why =
+        "SNR back-switch at step " + std::to_string(e->step) + " (beta " + std::to_string(e->snr) + " dB)";
     become_individual();
     emit_switch(pr, k, msg::Mode::Cooperative, msg::Mode::Individual, why);
     pr.out.dissolve = true;

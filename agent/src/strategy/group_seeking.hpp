@@ -31,9 +31,7 @@ class GroupSeeking : public AgentStrategy {
   void on_reading(const msg::Reading& r) override;
   void on_group_estimate(const msg::GroupEstimate& e) override;
   void on_membership(const Membership& m) override;
-  bool requested_at(msg::Step s) const override {
-    return core_.mode == msg::Mode::Requesting && request_step_ == s;
-  }
+  bool requested_at(msg::Step s) const override { return core_.mode == msg::Mode::Requesting && request_step_ == s; }
   bool begin(msg::Step k, bool force, Progress& pr) override;
   bool step(msg::Step k, bool force, Progress& pr, Vec3& move) override;
   msg::GroupId pose_group() const override {
@@ -68,8 +66,8 @@ class GroupSeeking : public AgentStrategy {
 
   strategies::GradientSeeker seeker_;
   strategies::RazumikhinSwitch raz_;
-  std::vector<Sample> path_;    // individual readings (N_min's noise and slope estimates)
-  std::vector<Sample> fresh_;   // readings released since the last step (Razumikhin input)
+  std::vector<Sample> path_;   // individual readings (N_min's noise and slope estimates)
+  std::vector<Sample> fresh_;  // readings released since the last step (Razumikhin input)
   std::map<msg::GroupId, StepWindow<msg::GroupEstimate, kKeepSteps>> estimates_;
   // Scratch of the cooperative step (kept to reuse their storage).
   std::vector<msg::Measurement> coop_have_, coop_ms_;

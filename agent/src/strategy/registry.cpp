@@ -22,12 +22,9 @@ struct Registration {
 };
 
 constexpr Registration kStrategies[] = {
-    {Strategy::Gradient, "gradient", make_gradient},
-    {Strategy::Switching, "switching", make_switching},
-    {Strategy::Cooperative, "cooperative", make_cooperative},
-    {Strategy::Fish, "fish", make_fish},
-    {Strategy::Tracking, "tracking", make_tracking},
-    {Strategy::Surface, "surface", make_surface},
+    {Strategy::Gradient, "gradient", make_gradient},          {Strategy::Switching, "switching", make_switching},
+    {Strategy::Cooperative, "cooperative", make_cooperative}, {Strategy::Fish, "fish", make_fish},
+    {Strategy::Tracking, "tracking", make_tracking},          {Strategy::Surface, "surface", make_surface},
 };
 
 const Registration* find(Strategy s) {

@@ -11,8 +11,8 @@
 #include <memory>
 #include <optional>
 
-#include "swarm/agent/agent.hpp"
 #include "strategy/core.hpp"
+#include "swarm/agent/agent.hpp"
 
 namespace swarm::agent::detail {
 

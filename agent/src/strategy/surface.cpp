@@ -21,7 +21,8 @@ class SurfaceStrategy final : public AgentStrategy {
  public:
   explicit SurfaceStrategy(AgentCore& core)
       : AgentStrategy(core),
-        surface_(checked(core.cfg).surface.spec, core.cfg.agent_count, core.cfg.surface.centre, core.cfg.surface.noise) {  // checks the layout
+        surface_(checked(core.cfg).surface.spec, core.cfg.agent_count, core.cfg.surface.centre,
+                 core.cfg.surface.noise) {  // checks the layout
     core_.mode = msg::Mode::LevelSurface;
   }
 
@@ -64,8 +65,8 @@ bool SurfaceStrategy::step(msg::Step k, bool force, Progress& pr, Vec3& move) {
         e.center = r.centre;
         e.value = r.estimated_value;
         e.gradient = r.gradient;
-        e.state = {r.estimated_value, r.gradient.x(), r.gradient.y(), r.gradient.z(), r.x1.x(), r.x1.y(),
-                   r.x1.z(),          r.kappa1,       r.kappa2,       r.kappa_g};
+        e.state = {r.estimated_value, r.gradient.x(), r.gradient.y(), r.gradient.z(), r.x1.x(),
+                   r.x1.y(),          r.x1.z(),       r.kappa1,       r.kappa2,       r.kappa_g};
         e.covariance.assign(r.covariance.data(), r.covariance.data() + 16);
         e.hessian.assign(r.hessian.data(), r.hessian.data() + 9);
         e.filter = "surface";

@@ -24,7 +24,8 @@ namespace {
 // The service's group holds every one of `live` (and, a dead member's lease not yet expired,
 // perhaps more).
 bool committed_with(const Membership& m, const std::vector<msg::AgentId>& live) {
-  return m.role == Membership::Role::Member && std::includes(m.members.begin(), m.members.end(), live.begin(), live.end());
+  return m.role == Membership::Role::Member &&
+         std::includes(m.members.begin(), m.members.end(), live.begin(), live.end());
 }
 
 const AgentConfig& checked(const AgentConfig& cfg) {
@@ -37,7 +38,8 @@ const AgentConfig& checked(const AgentConfig& cfg) {
 class TrackingStrategy final : public AgentStrategy {
  public:
   explicit TrackingStrategy(AgentCore& core)
-      : AgentStrategy(core), team_(checked(core.cfg).tracking.team, core.cfg.tracking.starts) {  // checks the team's parameters
+      : AgentStrategy(core),
+        team_(checked(core.cfg).tracking.team, core.cfg.tracking.starts) {  // checks the team's parameters
     core_.mode = msg::Mode::Tracking;
   }
 
@@ -56,20 +58,20 @@ class TrackingStrategy final : public AgentStrategy {
   }
 
  private:
-  bool group_committed(bool force, Progress& pr);                            // false while waiting
+  bool group_committed(bool force, Progress& pr);                           // false while waiting
   bool merge_committed(int target, msg::Step k, bool force, Progress& pr);  // false while waiting
   bool merge_visible(int target, msg::Step k) const;
   std::vector<int> members_of_target(int target) const;
 
   tracking::TrackTeam team_;
-  std::vector<tracking::TeamBearing> team_bearings_;  // scratch of the step
-  std::vector<const msg::Measurement*> team_have_;    // per agent, its measurement of k-1
+  std::vector<tracking::TeamBearing> team_bearings_;                     // scratch of the step
+  std::vector<const msg::Measurement*> team_have_;                       // per agent, its measurement of k-1
   StepWindow<std::vector<double>, AgentCore::kKeepSteps> own_bearings_;  // own bearings by pose step
   // Targets whose groups' Alg. 6.4.1 condition failed (-> the step of the bearings it failed on);
   // the team merges them once every member's pose shows the service's merged group.
   std::map<int, msg::Step> merge_due_;
   std::map<msg::GroupId, msg::Step> merge_asked_;  // (survivor's leader) groups asked to merge, when
-  bool asked_ = false;  // the pair's help request went to the group-formation service
+  bool asked_ = false;                             // the pair's help request went to the group-formation service
   std::uint64_t refused_at_ask_ = 0;
 };
 
@@ -124,14 +126,17 @@ bool TrackingStrategy::merge_committed(int target, msg::Step k, bool force, Prog
       if (gid == 0) break;  // not in a group (yet): nothing to merge with this step
       const auto asked = merge_asked_.find(gid);
       if (asked == merge_asked_.end() || k >= asked->second + 10) {  // again after 10 steps
-        pr.out.merge = MergeRequest{gid, theirs.front(), "Alg. 6.4.1: the merge condition failed at step " + std::to_string(k - 1)};
+        pr.out.merge = MergeRequest{gid, theirs.front(),
+                                    "Alg. 6.4.1: the merge condition failed at step " + std::to_string(k - 1)};
         merge_asked_[gid] = k;
       }
       break;  // one group at a time (the protocol runs one merge proposal)
     }
   }
   if (force) return false;  // the team merges at a later step, once the service has
-  core_.describe_wait(pr, [&] { return "the group-formation service to merge the groups of target " + std::to_string(target) + " (Alg. 6.4.1)"; });
+  core_.describe_wait(pr, [&] {
+    return "the group-formation service to merge the groups of target " + std::to_string(target) + " (Alg. 6.4.1)";
+  });
   return false;
 }
 
@@ -166,9 +171,14 @@ bool TrackingStrategy::step(msg::Step k, bool force, Progress& pr, Vec3& move) {
       const std::uint32_t before = team_.group_of(self).id;
       const tracking::TeamGroup& g = team_.merge(it->first);
       core_.event(pr, "groups_merged",
-                  nlohmann::json{{"agent", core_.cfg.id}, {"step", it->second}, {"merged_before_step", k - 1},
-                                 {"target", g.target}, {"group", g.id}, {"previous_group", before},
-                                 {"members", g.members}, {"service_group", core_.pose.group_id}}
+                  nlohmann::json{{"agent", core_.cfg.id},
+                                 {"step", it->second},
+                                 {"merged_before_step", k - 1},
+                                 {"target", g.target},
+                                 {"group", g.id},
+                                 {"previous_group", before},
+                                 {"members", g.members},
+                                 {"service_group", core_.pose.group_id}}
                       .dump());
       it = merge_due_.erase(it);
       merge_asked_.clear();
@@ -187,7 +197,8 @@ bool TrackingStrategy::step(msg::Step k, bool force, Progress& pr, Vec3& move) {
   }
   if (core_.phase == Phase::Merging) {  // B': our group's merge (S7): wait until the service has committed it
     const int mine = team_.group_of(self).target;
-    if (const auto due = merge_due_.find(mine); due != merge_due_.end() && !merge_committed(mine, k, force, pr) && !force)
+    if (const auto due = merge_due_.find(mine);
+        due != merge_due_.end() && !merge_committed(mine, k, force, pr) && !force)
       return false;
     // The lowest live member publishes its group's estimate of step k-1 (the record of the run).
     const tracking::TeamGroup& g = team_.group_of(self);
@@ -204,8 +215,8 @@ bool TrackingStrategy::step(msg::Step k, bool force, Progress& pr, Vec3& move) {
       e.covariance.assign(cov.data(), cov.data() + 16);
       e.filter = "ekf";
       for (std::size_t j = 0; j < g.members.size() && j < g.slots.size(); ++j)
-        e.targets.push_back(msg::FormationTarget{static_cast<msg::AgentId>(g.members[j]),
-                                                 Vec3(g.slots[j].x(), g.slots[j].y(), 0.0)});
+        e.targets.push_back(
+            msg::FormationTarget{static_cast<msg::AgentId>(g.members[j]), Vec3(g.slots[j].x(), g.slots[j].y(), 0.0)});
       pr.out.estimates.push_back(std::move(e));
     }
     core_.phase = Phase::Estimated;

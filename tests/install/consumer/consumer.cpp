@@ -21,7 +21,8 @@ int main() {
   }
   const auto geo = group_geometry<2>(regular_polygon(4, 0.5));
   CooperativeKalman<2> f(Model<2>::State::Zero(), Model<2>::Cov::Identity());
-  const auto st = f.update(swarm::VecX::Ones(4), geo.c, geo.d, Model<2>::HessianVec::Zero(), swarm::VecX::Constant(4, 0.1));
+  const auto st =
+      f.update(swarm::VecX::Ones(4), geo.c, geo.d, Model<2>::HessianVec::Zero(), swarm::VecX::Constant(4, 0.1));
   if (!st) {
     std::fprintf(stderr, "update: %s\n", st.error().message.c_str());
     return 1;

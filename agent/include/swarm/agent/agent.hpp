@@ -14,8 +14,8 @@
 // Each strategy is a class of its own over a shared agent core (agent/src/strategy/: core.hpp,
 // one file per strategy, registry.cpp); AgentLogic only runs the step around them.
 #include <cstdint>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -66,12 +66,12 @@ struct AgentConfig {
   msg::AgentId id = 0;
   std::uint32_t incarnation = 0;
   Vec3 start = Vec3::Zero();
-  int dims = 2;                 // 2 or 3: the field's dimension
-  int agent_count = 1;          // agents in the swarm (fish line index = id; N_min "all")
-  double max_step = 0.5;        // largest move per step
+  int dims = 2;           // 2 or 3: the field's dimension
+  int agent_count = 1;    // agents in the swarm (fish line index = id; N_min "all")
+  double max_step = 0.5;  // largest move per step
   Motion motion = Motion::SingleIntegrator;
-  double max_turn_rate = 0.0;   // radians per step (unicycle)
-  double dt = 0.1;              // seconds per step (velocity = move / dt)
+  double max_turn_rate = 0.0;  // radians per step (unicycle)
+  double dt = 0.1;             // seconds per step (velocity = move / dt)
   Strategy strategy = Strategy::Gradient;
   GradientSeeking gradient;
   SwitchingConfig switching;    // switching, cooperative
@@ -90,7 +90,7 @@ struct Membership {
   std::vector<msg::AgentId> members;  // sorted
   msg::AgentId estimator = 0;
   std::uint32_t n_min = 0;
-  std::string refusal;       // reason of this agent's last refused request
+  std::string refusal;        // reason of this agent's last refused request
   std::uint64_t refused = 0;  // how many of this agent's requests were refused so far
   bool operator==(const Membership&) const = default;
 };

@@ -11,7 +11,8 @@ namespace swarm::agent {
 // requests (from the Refused events the caller drained).
 Membership membership_of(const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
 // The same into an existing object (reusing its storage: the in-process run asks every round).
-void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused, const std::string& refusal);
+void assign_membership(Membership& out, const groups::GroupMember& m, std::uint64_t refused,
+                       const std::string& refusal);
 
 // Protocol configuration for an agent (observable minimum 3 in 2D, 4 in 3D, and 2 for bearings-only
 // tracking, whose pairs fix the target (Sec. 6.4.3.1); in lock-step runs the protocol's time is the

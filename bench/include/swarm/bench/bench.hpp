@@ -11,9 +11,10 @@
 namespace swarm::bench {
 
 struct BenchOptions {
-  bool quick = false;            // a small subset, for CI (< 1-2 min)
-  std::string out_dir;           // folder of every run (default runs/bench-<date>-<time>)
-  std::set<std::string> only;    // empty: all of roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack
+  bool quick = false;   // a small subset, for CI (< 1-2 min)
+  std::string out_dir;  // folder of every run (default runs/bench-<date>-<time>)
+  std::set<std::string>
+      only;  // empty: all of roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
 };
 

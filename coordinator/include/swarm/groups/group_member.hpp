@@ -109,7 +109,7 @@ struct GroupEvent {
   msg::GroupId group_id = 0;
   std::uint64_t request_id = 0;
   std::uint32_t epoch = 0;
-  std::vector<msg::AgentId> members;  // the group's members after the event
+  std::vector<msg::AgentId> members;   // the group's members after the event
   std::vector<msg::AgentId> subjects;  // agents the event is about (lost, recruited...)
   std::uint32_t n_min = 0;
   double time_s = 0.0;
@@ -144,8 +144,7 @@ class GroupMember {
   // Propose to merge our group with another group (whose estimator/leader is other_leader);
   // only our estimator may propose. The group with the lower leader id survives (whichever
   // side proposed) and recruits the other's members; the other dissolves. Events: Merged.
-  void request_merge(msg::GroupId other_group, msg::AgentId other_leader, double now_s,
-                     std::string reason);
+  void request_merge(msg::GroupId other_group, msg::AgentId other_leader, double now_s, std::string reason);
   // Timers: heartbeats, leases, retransmits, timeouts. Call every <= heartbeat_interval_s / 2.
   void tick(double now_s);
   // Step stamped on outgoing messages and announcements (the shell's current step: the world's).
@@ -192,8 +191,8 @@ class GroupMember {
     double first_asked = 0.0;        // protocol time (answer waits)
     double first_asked_local = 0.0;  // now (give-up)
     double last_sent = -1e300;       // now (retransmits)
-    double grant_time = -1e300;  // sender's protocol time of its latest Accept
-    double retry_at = 1e300;     // now; refused for now (reserved / requesting): ask again then
+    double grant_time = -1e300;      // sender's protocol time of its latest Accept
+    double retry_at = 1e300;         // now; refused for now (reserved / requesting): ask again then
     std::string reason;
   };
   // A request for members: our own request for help, or (leader) a recruit / merge for our group.
@@ -202,12 +201,12 @@ class GroupMember {
     msg::GroupId group_id = 0;
     double prio_time = 0.0;  // priority: (prio_time, self) lexicographic, smaller wins
     std::uint32_t n_min = 0;
-    std::uint32_t want = 0;  // additional members wanted
-    bool recruit = false;    // for an existing group
-    bool merge = false;      // recruiting an absorbed group's members (do not give up early)
+    std::uint32_t want = 0;               // additional members wanted
+    bool recruit = false;                 // for an existing group
+    bool merge = false;                   // recruiting an absorbed group's members (do not give up early)
     std::vector<msg::AgentId> preferred;  // asked first (merge: the absorbed group's members)
-    double started = 0.0;   // now (give-up)
-    double deadline = 0.0;  // protocol time
+    double started = 0.0;                 // now (give-up)
+    double deadline = 0.0;                // protocol time
     std::string reason;
     std::map<msg::AgentId, Cand> cands;
   };
@@ -219,14 +218,14 @@ class GroupMember {
     std::uint32_t n_min = 0;
   };
   struct Reservation : Ask {
-    double last_heard = 0.0;           // protocol time
-    double accept_granted = -1e300;    // protocol time of our latest Accept (the grant)
-    double last_accept_sent = -1e300;  // now (retransmits)
+    double last_heard = 0.0;             // protocol time
+    double accept_granted = -1e300;      // protocol time of our latest Accept (the grant)
+    double last_accept_sent = -1e300;    // now (retransmits)
     double last_withdraw_sent = -1e300;  // now (retransmits)
-    bool withdrawing = false;  // we asked the requester to release us (preempted)
+    bool withdrawing = false;            // we asked the requester to release us (preempted)
   };
   struct Waiting : Ask {  // best preempting request while we wait for our release
-    double heard = 0.0;  // protocol time
+    double heard = 0.0;   // protocol time
   };
   // Times below are protocol times unless marked `now`.
   struct Group {
@@ -268,8 +267,8 @@ class GroupMember {
   void handle_merge(const msg::GroupMessage& m, double now);
   void peer_gone(msg::AgentId a, double now, const std::string& why);
 
-  void accept(msg::AgentId requester, std::uint64_t request_id, msg::GroupId gid, double prio,
-              std::uint32_t n_min, double now);
+  void accept(msg::AgentId requester, std::uint64_t request_id, msg::GroupId gid, double prio, std::uint32_t n_min,
+              double now);
   void release_reservation(double now, bool cool, const std::string& why);
   void drive_pending(double now);
   void finish_pending_commit(double now);
@@ -277,15 +276,14 @@ class GroupMember {
   void member_tick(double now);
   void remove_members(const std::vector<msg::AgentId>& gone, double now, const std::string& why);
   void after_shrink(double now, const std::string& why);
-  void adopt_view(std::uint32_t epoch, std::vector<msg::AgentId> members, std::uint32_t n_min,
-                  double now);
+  void adopt_view(std::uint32_t epoch, std::vector<msg::AgentId> members, std::uint32_t n_min, double now);
   void send_heartbeat(double now, std::vector<msg::AgentId> to);
   void leave_group(double now, GroupEvent::Kind why_kind, const std::string& why);
-  void start_recruit(std::uint32_t want, double now, const std::string& why,
-                     std::vector<msg::AgentId> preferred, bool merge);
+  void start_recruit(std::uint32_t want, double now, const std::string& why, std::vector<msg::AgentId> preferred,
+                     bool merge);
   void check_silence(double now);
-  void send_abort(std::vector<msg::AgentId> to, std::uint64_t request_id, msg::GroupId gid,
-                  std::string why, double now);
+  void send_abort(std::vector<msg::AgentId> to, std::uint64_t request_id, msg::GroupId gid, std::string why,
+                  double now);
   void release_open(const Pending& p, std::string why, double now);
   void send_accept(double now);
   void send_withdraw(double now, std::string why);

@@ -20,8 +20,8 @@
 namespace swarm::groups {
 
 struct NetConfig {
-  double loss = 0.0;         // probability that one (message, recipient) copy is lost
-  double duplicate = 0.0;    // probability that a delivered copy is delivered twice
+  double loss = 0.0;       // probability that one (message, recipient) copy is lost
+  double duplicate = 0.0;  // probability that a delivered copy is delivered twice
   double delay_min_s = 0.0005;
   double delay_max_s = 0.01;  // delays uniform in [min, max]: copies overtake each other
   // Each agent's clock is off the true time by a fixed offset uniform in [-skew/2, skew/2]
@@ -51,8 +51,7 @@ struct AgentEvent {
 class SimNet {
  public:
   // Agents get ids 1..positions.size().
-  SimNet(std::uint64_t seed, Config cfg, std::vector<Vec3> positions, NetConfig net,
-         double dt_s = 0.02);
+  SimNet(std::uint64_t seed, Config cfg, std::vector<Vec3> positions, NetConfig net, double dt_s = 0.02);
 
   std::size_t size() const { return slots_.size(); }
   double now() const { return now_; }
@@ -124,8 +123,8 @@ class SimNet {
     std::unique_ptr<GroupMember> member;  // null while crashed
     bool paused = false;
     double last_pose = -1e300;
-    double clock_offset = 0.0;  // this agent's clock = true time + offset
-    std::vector<msg::GroupMessage> held;  // delivered while paused
+    double clock_offset = 0.0;                      // this agent's clock = true time + offset
+    std::vector<msg::GroupMessage> held;            // delivered while paused
     std::vector<std::pair<double, double>> pauses;  // [from, to)
   };
   struct InFlight {

@@ -24,7 +24,10 @@ class CooperativeFilterBase {
   const State& state() const { return s_; }
   const Cov& covariance() const { return p_; }
   const MatX& gain() const { return k_; }  // K_k of the last update, (n+1) x N
-  void reset(const State& s0, const Cov& p0) { s_ = s0; p_ = p0; }
+  void reset(const State& s0, const Cov& p0) {
+    s_ = s0;
+    p_ = p0;
+  }
 
  protected:
   CooperativeFilterBase(const State& s0, const Cov& p0) : s_(s0), p_(p0) {}

@@ -23,8 +23,8 @@ struct RiccatiOptions {
 };
 
 struct SteadyState {
-  MatX prior;      // P(-), the one-step prediction covariance (P_k of eq. (15))
-  MatX posterior;  // P(+) = (P(-)^-1 + C^T W^-1 C)^-1 (Kalman) or S^-1 (H-infinity)
+  MatX prior;          // P(-), the one-step prediction covariance (P_k of eq. (15))
+  MatX posterior;      // P(+) = (P(-)^-1 + C^T W^-1 C)^-1 (Kalman) or S^-1 (H-infinity)
   int iterations = 0;  // 0 for closed forms
 };
 
@@ -46,8 +46,8 @@ struct DiagonalSteadyState {
   VecX prior;
   VecX posterior;
 };
-Expected<DiagonalSteadyState> kalman_steady_state_symmetric(int n_agents, double radius, double sigma_v,
-                                                            double sigma_w, int dims = 2);
+Expected<DiagonalSteadyState> kalman_steady_state_symmetric(int n_agents, double radius, double sigma_v, double sigma_w,
+                                                            int dims = 2);
 // eq. (43) exactly as printed in the thesis (s3^2 under the first root), for comparison only.
 VecX kalman_posterior_as_printed(int n_agents, double radius, double sigma_v, double sigma_w);
 
@@ -56,9 +56,9 @@ struct HinfRecursion {
   bool feasible = false;   // S_k > 0 at every step and P_k converged
   bool converged = false;  // P_k settled within the budget
   int iterations = 0;
-  int failed_at = -1;      // the step k at which S_k stopped being positive definite, or -1
-  MatX p;                  // last P_k (the steady state P^s when converged)
-  MatX s_inv;              // last S_k^-1
+  int failed_at = -1;  // the step k at which S_k stopped being positive definite, or -1
+  MatX p;              // last P_k (the steady state P^s when converged)
+  MatX s_inv;          // last S_k^-1
 };
 HinfRecursion hinf_riccati(const MatX& a, const MatX& c, const MatX& q, const MatX& v, const MatX& w, double gamma,
                            const MatX& p0, const RiccatiOptions& opt = {});

@@ -30,8 +30,8 @@ MatX to_jacobi(const MatX& positions);
 MatX from_jacobi(const MatX& jacobi);
 
 struct FormationGains {
-  double k1 = 1.0;  // eq. (40): stiffness on the shape error q_j - q_j^0
-  double k2 = 2.0;  // eq. (40): damping on dq_j/dt
+  double k1 = 1.0;                                             // eq. (40): stiffness on the shape error q_j - q_j^0
+  double k2 = 2.0;                                             // eq. (40): damping on dq_j/dt
   double max_accel = std::numeric_limits<double>::infinity();  // saturation of |u_j| per Jacobi vector
 };
 

@@ -19,7 +19,7 @@ struct Model {
   using Cov = Eigen::Matrix<double, kState, kState>;
   using Hessian = Eigen::Matrix<double, Dim, Dim>;
   using HessianVec = Eigen::Matrix<double, Dim * Dim, 1>;
-  using Obs = Eigen::Matrix<double, Eigen::Dynamic, kState>;        // C_k, N x (n+1)
+  using Obs = Eigen::Matrix<double, Eigen::Dynamic, kState>;         // C_k, N x (n+1)
   using HessObs = Eigen::Matrix<double, Eigen::Dynamic, Dim * Dim>;  // D_k, N x n^2
 };
 using Model2 = Model<2>;

@@ -56,13 +56,13 @@ struct NminInput {
 };
 
 struct NminResult {
-  int n_min = 0;                // the group size to form (after clamping)
-  int n_unclamped = 0;          // the smallest integer N > bound
-  double bound = 0.0;           // the real-valued right-hand side (N must exceed it)
+  int n_min = 0;        // the group size to form (after clamping)
+  int n_unclamped = 0;  // the smallest integer N > bound
+  double bound = 0.0;   // the real-valued right-hand side (N must exceed it)
   bool clamped = false;
   int observable_min = 0;
   std::string clamp_reason;
-  std::string equation;         // which equation produced the bound
+  std::string equation;  // which equation produced the bound
   NminVariant variant = NminVariant::Exact;
   double sigma_eff_required = 0.0;  // exact: sqrt(T), the largest admissible filtered std
   double p1_closed_form = 0.0;      // exact: P1(n_min) in closed form

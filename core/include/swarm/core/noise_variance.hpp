@@ -21,8 +21,8 @@ enum class NoiseEstimator {
 const char* to_string(NoiseEstimator e);
 
 struct DetrendOptions {
-  int degree = 2;   // 1 = local linear, 2 = local quadratic fit
-  int window = 0;   // readings per local fit (0 = one fit over the whole path); windows are consecutive
+  int degree = 2;  // 1 = local linear, 2 = local quadratic fit
+  int window = 0;  // readings per local fit (0 = one fit over the whole path); windows are consecutive
 };
 
 struct NoiseVarianceEstimate {

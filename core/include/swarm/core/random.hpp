@@ -45,7 +45,10 @@ class Rng {
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   // Standard normal by Box-Muller (both values used; deterministic per call sequence).
   double normal() {
-    if (has_spare_) { has_spare_ = false; return spare_; }
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     const double u1 = uniform_pos();
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));

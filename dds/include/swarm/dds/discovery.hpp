@@ -19,12 +19,12 @@
 namespace swarm::dds {
 
 struct DiscoveredEndpoint {
-  std::string participant;              // the participant's GUID, as hex
+  std::string participant;  // the participant's GUID, as hex
   std::string topic;
   std::string identity;                 // its USER_DATA ("" when none)
   std::vector<std::string> partitions;  // empty: the default partition
   bool reliable = false;
-  std::string guid;                     // the endpoint's own GUID, as hex
+  std::string guid;  // the endpoint's own GUID, as hex
 };
 
 class DomainDiscovery {
@@ -72,9 +72,10 @@ struct ObservedWriter {
 // readers of a topic in `ours` (in a matching partition) matched by our writer of it. `whose`
 // names our side in the lacks ("the world", "agent 3").
 struct ObserversStatus {
-  std::vector<std::string> ready;               // participants (GUID hex)
+  std::vector<std::string> ready;                // participants (GUID hex)
   std::map<std::string, std::string> not_ready;  // participant -> what it lacks
 };
-ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours, const std::string& whose);
+ObserversStatus observers_status(const DomainDiscovery& d, const std::vector<ObservedWriter>& ours,
+                                 const std::string& whose);
 
 }  // namespace swarm::dds

@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
-#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -39,11 +39,17 @@ class Entity {
   Entity& operator=(const Entity&) = delete;
   Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
   Entity& operator=(Entity&& o) noexcept {
-    if (this != &o) { reset(); e_ = std::exchange(o.e_, 0); }
+    if (this != &o) {
+      reset();
+      e_ = std::exchange(o.e_, 0);
+    }
     return *this;
   }
   ~Entity() { reset(); }
-  void reset() { if (e_ > 0) dds_delete(e_); e_ = 0; }
+  void reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
   dds_entity_t get() const { return e_; }
   explicit operator bool() const { return e_ > 0; }
 
@@ -167,8 +173,8 @@ class Participant {
 template <typename M>
 struct Sample {
   M data;
-  bool valid = true;                 // false: instance state change only (no data)
-  bool alive = true;                 // instance is ALIVE
+  bool valid = true;  // false: instance state change only (no data)
+  bool alive = true;  // instance is ALIVE
   dds_instance_handle_t publication = 0;
   dds_instance_handle_t instance = 0;
   std::int64_t source_timestamp_ns = 0;
@@ -224,10 +230,12 @@ class Writer {
   void write(const M& m) {
     if constexpr (std::is_same_v<M, msg::Clock>) ingress_->clock_written(m.step, m.lockstep);
     if (detail::faults_active()) [[unlikely]] {
-      const faults::Decision d = detail::decide_write(T::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
+      const faults::Decision d =
+          detail::decide_write(T::name, detail::sender_of(m), detail::step_of(m), detail::seq_of(m));
       if (d.drop) {
         ++fault_dropped_;
-        if constexpr (!detail::has_drop_marker<M>) return;  // not sent: not counted as written
+        if constexpr (!detail::has_drop_marker<M>)
+          return;  // not sent: not counted as written
         else {
           M marker = m;
           marker.dropped = true;
@@ -318,7 +326,9 @@ class WaitSet {
  public:
   explicit WaitSet(Participant& p);
   template <typename M, typename T>
-  void attach(Reader<M, T>& r) { attach_reader(r.get()); }
+  void attach(Reader<M, T>& r) {
+    attach_reader(r.get());
+  }
   // Returns true if woken by data or an interrupt, false on timeout.
   bool wait(std::chrono::nanoseconds timeout);
 

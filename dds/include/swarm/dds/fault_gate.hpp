@@ -28,24 +28,34 @@ void defer(double delay_ms, std::function<void()> write);
 // What the fault layer can tell about a sample, from the fields a message type has.
 template <typename M>
 std::optional<msg::AgentId> sender_of(const M& m) {
-  if constexpr (requires { m.agent_id; }) return static_cast<msg::AgentId>(m.agent_id);
-  else if constexpr (requires { m.sender; }) return static_cast<msg::AgentId>(m.sender);
-  else if constexpr (requires { m.estimator_id; }) return static_cast<msg::AgentId>(m.estimator_id);
-  else return std::nullopt;
+  if constexpr (requires { m.agent_id; })
+    return static_cast<msg::AgentId>(m.agent_id);
+  else if constexpr (requires { m.sender; })
+    return static_cast<msg::AgentId>(m.sender);
+  else if constexpr (requires { m.estimator_id; })
+    return static_cast<msg::AgentId>(m.estimator_id);
+  else
+    return std::nullopt;
 }
 template <typename M>
 std::optional<msg::Step> step_of(const M& m) {
-  if constexpr (requires { m.step; }) return static_cast<msg::Step>(m.step);
-  else return std::nullopt;
+  if constexpr (requires { m.step; })
+    return static_cast<msg::Step>(m.step);
+  else
+    return std::nullopt;
 }
 template <typename M>
 std::uint64_t seq_of(const M& m) {
-  if constexpr (requires { m.seq; }) return static_cast<std::uint64_t>(m.seq);
-  else return 0;
+  if constexpr (requires { m.seq; })
+    return static_cast<std::uint64_t>(m.seq);
+  else
+    return 0;
 }
 // A type with a `dropped` flag is sent as a marker instead of being suppressed.
 template <typename M>
-constexpr bool has_drop_marker = requires(M m) { m.dropped = true; };
+constexpr bool has_drop_marker = requires(M m) {
+  m.dropped = true;
+};
 }  // namespace detail
 
 }  // namespace swarm::dds

@@ -88,15 +88,19 @@ class PublicationCache {
 
 template <typename M>
 std::optional<msg::Step> sample_step(const M& m) {
-  if constexpr (requires { m.step; }) return static_cast<msg::Step>(m.step);
-  else return std::nullopt;
+  if constexpr (requires { m.step; })
+    return static_cast<msg::Step>(m.step);
+  else
+    return std::nullopt;
 }
 
 // The check of topic T for message M (presence poses have their own).
 template <typename T, typename M>
 wire::Reason admit(const M& m, wire::Publication& pub, wire::Context& ctx) {
-  if constexpr (requires { T::presence; }) return wire::admit_presence(m, pub, ctx);
-  else return wire::admit(m, pub, ctx);
+  if constexpr (requires { T::presence; })
+    return wire::admit_presence(m, pub, ctx);
+  else
+    return wire::admit(m, pub, ctx);
 }
 }  // namespace detail
 
@@ -143,7 +147,11 @@ class IngressGate {
   std::uint64_t rejected() const { return rejected_; }
 
  private:
-  struct DropRec { const detail::PublicationCache::Entry* e; wire::Reason r; std::optional<msg::Step> step; };
+  struct DropRec {
+    const detail::PublicationCache::Entry* e;
+    wire::Reason r;
+    std::optional<msg::Step> step;
+  };
   std::shared_ptr<Ingress> in_;
   detail::PublicationCache cache_;
   std::vector<DropRec> drops_;

@@ -59,7 +59,8 @@ class Ros2Mirror {
   // lost to a keep-last depth; the agents' mirror writers are made here, before the run's first
   // pose, so that a ROS 2 node started first gets every sample. `reading_variance`: Var(w) of
   // a reading (the world's noise model).
-  Ros2Mirror(Participant& p, std::uint32_t agents, double dt, std::function<double(const msg::Reading&)> reading_variance);
+  Ros2Mirror(Participant& p, std::uint32_t agents, double dt,
+             std::function<double(const msg::Reading&)> reading_variance);
   ~Ros2Mirror();
   Ros2Mirror(const Ros2Mirror&) = delete;
   Ros2Mirror& operator=(const Ros2Mirror&) = delete;

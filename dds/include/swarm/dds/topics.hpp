@@ -6,11 +6,11 @@
 
 namespace swarm::dds {
 
-#define SWARM_DDS_TOPIC(Type, TopicName)      \
-  template <>                                 \
-  struct Topic<msg::Type> {                   \
+#define SWARM_DDS_TOPIC(Type, TopicName)           \
+  template <>                                      \
+  struct Topic<msg::Type> {                        \
     static constexpr const char* name = TopicName; \
-    static const dds_qos_t* qos();            \
+    static const dds_qos_t* qos();                 \
   };
 
 SWARM_DDS_TOPIC(Pose, "swarm/pose")

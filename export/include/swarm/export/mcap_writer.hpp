@@ -61,10 +61,10 @@ class Buffer {
   void u32(std::uint32_t v) { le(v, 4); }
   void u64(std::uint64_t v) { le(v, 8); }
   void raw(std::string_view v) { bytes_.append(v.data(), v.size()); }
-  void string(std::string_view v);  // uint32 byte length + UTF-8 bytes
-  void bytes32(std::string_view v) { string(v); }  // uint32 length-prefixed Bytes
-  void bytes64(std::string_view v);  // uint64 length-prefixed Bytes
-  void string_map(const std::map<std::string, std::string>& m);  // Map<string, string>
+  void string(std::string_view v);                                    // uint32 byte length + UTF-8 bytes
+  void bytes32(std::string_view v) { string(v); }                     // uint32 length-prefixed Bytes
+  void bytes64(std::string_view v);                                   // uint64 length-prefixed Bytes
+  void string_map(const std::map<std::string, std::string>& m);       // Map<string, string>
   void u16_u64_map(const std::map<std::uint16_t, std::uint64_t>& m);  // Map<uint16, uint64>
   // One record: opcode, uint64 content length, content.
   void record(Opcode op, const Buffer& content);
@@ -85,8 +85,8 @@ struct Statistics {
   std::uint32_t channel_count = 0;
   std::uint32_t metadata_count = 0;
   std::uint32_t chunk_count = 0;
-  std::uint64_t message_start_time = 0;  // earliest log_time (0 without messages)
-  std::uint64_t message_end_time = 0;    // latest log_time
+  std::uint64_t message_start_time = 0;                           // earliest log_time (0 without messages)
+  std::uint64_t message_end_time = 0;                             // latest log_time
   std::map<std::uint16_t, std::uint64_t> channel_message_counts;  // every channel, 0 included
 };
 

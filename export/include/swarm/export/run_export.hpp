@@ -26,25 +26,25 @@ Format parse_format(const std::string& name);
 const char* to_string(Format f);
 
 struct ExportOptions {
-  std::string out;                        // file (MCAP) or folder (CSV); "" = the default below
-  std::string library = "swarm";          // MCAP Header's library
-  std::size_t chunk_size = 1 << 20;       // MCAP chunk size in bytes (uncompressed)
+  std::string out;                   // file (MCAP) or folder (CSV); "" = the default below
+  std::string library = "swarm";     // MCAP Header's library
+  std::size_t chunk_size = 1 << 20;  // MCAP chunk size in bytes (uncompressed)
 };
 
 // What one MCAP channel or one CSV file holds.
 struct ExportedStream {
-  std::string name;   // MCAP: the channel's topic (/swarm/agent_0/pose); CSV: the file name (pose.csv)
-  std::string table;  // the run database's table
-  std::string topic;  // the DDS topic (swarm/pose), "" for a table that is not a topic's
+  std::string name;         // MCAP: the channel's topic (/swarm/agent_0/pose); CSV: the file name (pose.csv)
+  std::string table;        // the run database's table
+  std::string topic;        // the DDS topic (swarm/pose), "" for a table that is not a topic's
   std::uint64_t count = 0;  // messages or rows
 };
 
 struct ExportResult {
   Format format = Format::Mcap;
-  std::string path;             // the MCAP file, or the CSV folder
-  std::uint64_t bytes = 0;      // size written (all files for CSV)
-  std::uint64_t messages = 0;   // messages (MCAP) or data rows of the topics' files (CSV)
-  std::uint64_t chunks = 0;     // MCAP only
+  std::string path;            // the MCAP file, or the CSV folder
+  std::uint64_t bytes = 0;     // size written (all files for CSV)
+  std::uint64_t messages = 0;  // messages (MCAP) or data rows of the topics' files (CSV)
+  std::uint64_t chunks = 0;    // MCAP only
   std::vector<ExportedStream> streams;
   std::vector<std::string> files;  // every file written
   nlohmann::json to_json() const;

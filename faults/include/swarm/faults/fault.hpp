@@ -40,23 +40,24 @@ inline constexpr const char* kRecorder = "recorder";
 
 struct Fault {
   Kind kind = Kind::Kill;
-  std::optional<msg::Step> at_step;   // fires once the world's clock reaches this step, or
-  std::optional<double> at_time_s;    // this many seconds after the run started (exactly one)
-  std::string target;                 // kill/kill-process/pause/resume/restart/skew: agent-N | field_service | recorder | group_member | group_estimator
-  double duration_s = 0.0;            // pause: how long; drop/delay/partition: window in seconds (or `steps`)
-  std::optional<msg::Step> steps;     // drop/delay/partition: window in world steps
-  double after_s = 0.5;               // restart: time between the kill and the new incarnation
-  std::string topic;                  // drop/delay: full topic name (swarm/reading, ...)
-  double fraction = 1.0;              // drop: share of samples dropped, (0, 1]
-  double delay_ms = 0.0;              // delay
-  std::vector<msg::AgentId> agents;   // partition: one side (the rest is the other)
+  std::optional<msg::Step> at_step;  // fires once the world's clock reaches this step, or
+  std::optional<double> at_time_s;   // this many seconds after the run started (exactly one)
+  std::string target;  // kill/kill-process/pause/resume/restart/skew: agent-N | field_service | recorder | group_member
+                       // | group_estimator
+  double duration_s = 0.0;           // pause: how long; drop/delay/partition: window in seconds (or `steps`)
+  std::optional<msg::Step> steps;    // drop/delay/partition: window in world steps
+  double after_s = 0.5;              // restart: time between the kill and the new incarnation
+  std::string topic;                 // drop/delay: full topic name (swarm/reading, ...)
+  double fraction = 1.0;             // drop: share of samples dropped, (0, 1]
+  double delay_ms = 0.0;             // delay
+  std::vector<msg::AgentId> agents;  // partition: one side (the rest is the other)
   // partition: "transport" (default: swarm's readers ignore the other side's cooperation topics,
   // docs/FAULTS.md) or "network" (every packet between the sides' namespaces is dropped by nft;
   // needs `swarm run --isolation netns`). drop: "transport" (a share of one topic's samples) or
   // "network" (a share of every packet `target` sends, by nft in its namespace).
   std::string layer = "transport";
-  double offset_s = 0.0;              // skew
-  bool follow_up = false;             // internal: the end of a pause/restart/window (Schedule)
+  double offset_s = 0.0;   // skew
+  bool follow_up = false;  // internal: the end of a pause/restart/window (Schedule)
 };
 
 // The keys a scenario item of this kind may have (besides `kind`, `step`, `time_s`).
@@ -76,7 +77,7 @@ std::string normalize_topic(const std::string& name);
 std::optional<msg::AgentId> agent_of(const std::string& target);
 
 struct FaultError {
-  std::string key;      // the offending key ("" for the item as a whole)
+  std::string key;  // the offending key ("" for the item as a whole)
   std::string message;
 };
 // Checks a fault against a run of `agents` agents. nullopt when it is valid.

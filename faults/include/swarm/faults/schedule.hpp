@@ -11,9 +11,9 @@
 namespace swarm::faults {
 
 struct Firing {
-  std::size_t index = 0;  // into Schedule::faults(): planned faults first, then added ones
-  Fault fault;            // follow_up = true for the end of a pause / restart / window
-  std::size_t origin = 0; // the fault a follow-up belongs to (its own index otherwise)
+  std::size_t index = 0;   // into Schedule::faults(): planned faults first, then added ones
+  Fault fault;             // follow_up = true for the end of a pause / restart / window
+  std::size_t origin = 0;  // the fault a follow-up belongs to (its own index otherwise)
 };
 
 // Lock-step: the world steps at which planned faults fire when each fires on time (its `step`;

@@ -20,14 +20,14 @@ enum class Action { Drop, Delay, Ignore };
 const char* to_string(Action a);
 
 struct Rule {
-  std::uint64_t id = 0;             // the fault it comes from (part of the drop decision's seed)
+  std::uint64_t id = 0;  // the fault it comes from (part of the drop decision's seed)
   Action action = Action::Drop;
-  std::vector<std::string> topics;  // full topic names
-  double fraction = 1.0;            // Drop
-  double delay_ms = 0.0;            // Delay
-  std::vector<msg::AgentId> senders;  // Ignore: samples these agents sent; Drop/Delay: empty = all
-  std::optional<msg::Step> from_step, to_step;  // active for sample steps in [from, to)
-  std::optional<double> from_time_s, to_time_s; // and/or wall times in [from, to) (absolute, s)
+  std::vector<std::string> topics;               // full topic names
+  double fraction = 1.0;                         // Drop
+  double delay_ms = 0.0;                         // Delay
+  std::vector<msg::AgentId> senders;             // Ignore: samples these agents sent; Drop/Delay: empty = all
+  std::optional<msg::Step> from_step, to_step;   // active for sample steps in [from, to)
+  std::optional<double> from_time_s, to_time_s;  // and/or wall times in [from, to) (absolute, s)
 };
 
 struct ProcessFaults {
@@ -42,8 +42,8 @@ struct SampleInfo {
   std::string_view topic;
   std::optional<msg::AgentId> sender;  // the agent the sample is from (or for, for readings)
   std::optional<msg::Step> step;
-  std::uint64_t seq = 0;               // distinguishes samples of one sender and step
-  double now_s = 0.0;                  // wall clock
+  std::uint64_t seq = 0;  // distinguishes samples of one sender and step
+  double now_s = 0.0;     // wall clock
 };
 
 struct Decision {

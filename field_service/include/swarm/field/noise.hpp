@@ -44,7 +44,7 @@ struct NoiseSpec {
   int dims = 2;  // the field's dimension (regions of a 2D field ignore z)
 };
 
-const char* to_string(NoiseSpec::Kind k);  // none | gaussian | uniform | relative
+const char* to_string(NoiseSpec::Kind k);      // none | gaussian | uniform | relative
 const char* to_string(NoiseSpec::Relative r);  // uniform | gaussian
 
 class NoiseModel {

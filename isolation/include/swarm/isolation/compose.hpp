@@ -21,17 +21,17 @@ struct ComposeOptions {
   std::string project = "swarm";
   std::string interface = "eth0";
   std::string log_level = "info";
-  std::string command_line;                      // recorded in the file's header
+  std::string command_line;  // recorded in the file's header
   // Appended to every service's config in CYCLONEDDS_URI (",<Internal>..."): the run's heartbeat
   // (dds::timing_fragment), as `swarm run` gives its processes. Empty: the shipped file's.
   std::string dds_fragment;
-  double start_timeout_s = 120;   // the field service's wait for every agent (containers start one by one)
-  double recorder_wait_s = 60;    // and for the recorder to hold a pose of each (--wait-for-recorder)
+  double start_timeout_s = 120;  // the field service's wait for every agent (containers start one by one)
+  double recorder_wait_s = 60;   // and for the recorder to hold a pose of each (--wait-for-recorder)
 };
 
 struct ComposeService {
-  std::string name;                 // "agent-0", "field-service", "recorder"
-  std::vector<std::string> command; // argv inside the container
+  std::string name;                  // "agent-0", "field-service", "recorder"
+  std::vector<std::string> command;  // argv inside the container
 };
 
 // The services of a compose file with `agents` agents, in start order: the recorder, the field

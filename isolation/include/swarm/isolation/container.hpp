@@ -109,8 +109,8 @@ class ContainerRun {
   ContainerRun() = default;
   void write_state() const;
   // `podman run`'s options for `member`'s incarnation (name, labels, network, address, mount).
-  std::vector<std::string> run_options(const std::string& member, std::uint32_t incarnation, const std::string& log_driver,
-                                       const std::vector<std::string>& env);
+  std::vector<std::string> run_options(const std::string& member, std::uint32_t incarnation,
+                                       const std::string& log_driver, const std::vector<std::string>& env);
   std::string prefix_, network_, subnet_;
   std::vector<Member> members_;
   std::map<std::string, std::string> current_;  // member -> its current container
@@ -137,9 +137,9 @@ std::vector<ContainerRunState> list_container_runs(const std::string& state_dir 
 
 struct ContainerCleanResult {
   std::vector<std::string> removed_containers, removed_networks, removed_state_files;
-  std::vector<std::string> kept;    // live runs' prefixes
+  std::vector<std::string> kept;  // live runs' prefixes
   std::vector<std::string> errors;
-  std::string ip_forward;           // the value put back, or ""
+  std::string ip_forward;  // the value put back, or ""
 };
 // Removes the containers and networks labelled io.swarm.run=<prefix> of runs whose launcher is
 // gone (or that no state file names), puts ip_forward back to the value a dead run's state file

@@ -9,8 +9,8 @@
 namespace swarm::isolation {
 
 struct CycloneSettings {
-  std::string interface = "eth0";   // the namespace's (or container's) one network interface
-  std::vector<std::string> peers;   // unicast peers: addresses or host names
+  std::string interface = "eth0";  // the namespace's (or container's) one network interface
+  std::vector<std::string> peers;  // unicast peers: addresses or host names
   // One process per namespace or container: every process gets participant index 0 of its own
   // address, so a few indices (for a tool run beside it, e.g. ddsperf) are enough. Unicast
   // discovery sends every announcement to every index's port of every peer, so this is the

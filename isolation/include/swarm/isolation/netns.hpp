@@ -124,8 +124,8 @@ std::vector<RunNetworkState> list_runs(const std::string& state_dir = {});
 struct CleanResult {
   std::vector<std::string> removed_namespaces;
   std::vector<std::string> removed_state_files;
-  std::vector<std::string> kept;     // live runs' prefixes (not touched)
-  std::vector<std::string> errors;   // what could not be removed
+  std::vector<std::string> kept;    // live runs' prefixes (not touched)
+  std::vector<std::string> errors;  // what could not be removed
 };
 
 // Removes the namespaces and state files of runs whose owner is gone, and namespaces named
@@ -161,8 +161,8 @@ struct RunNetwork {
 // Writes each member's Cyclone config into RUN_DIR/dds/<member>.xml: `base_xml` (deploy/cyclonedds.xml)
 // bound to eth0 with every member's address as a unicast peer. Returns member -> file:// URI.
 std::vector<std::pair<std::string, std::string>> write_member_configs(const std::string& run_dir,
-                                                                     const std::vector<Member>& members,
-                                                                     const std::string& base_xml);
+                                                                      const std::vector<Member>& members,
+                                                                      const std::string& base_xml);
 
 // Creates the network of a run (clean_leftovers() first) and writes each member's Cyclone
 // config (peers: every member's address) into RUN_DIR/dds/. `base_config` is deploy/cyclonedds.xml.

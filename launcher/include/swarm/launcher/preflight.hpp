@@ -26,6 +26,7 @@ std::optional<std::uint64_t> statvfs_free_bytes(const std::string& dir);
 // Creates `run_dir`, proves it writable (a probe file written, flushed and removed) and checks
 // that it has `need_bytes` free. Throws scenario::ScenarioError("swarm run", 0, "--out", why):
 // nothing has started yet, so the run exits 2.
-void prepare_out_dir(const std::string& run_dir, std::uint64_t need_bytes, const FreeSpace& free_space = statvfs_free_bytes);
+void prepare_out_dir(const std::string& run_dir, std::uint64_t need_bytes,
+                     const FreeSpace& free_space = statvfs_free_bytes);
 
 }  // namespace swarm::launcher

@@ -16,18 +16,18 @@ struct Scenario;
 namespace swarm::launcher {
 
 struct RunOptions {
-  std::string scenario;                 // a path or a shipped scenario's name
-  std::optional<int> agents;            // overrides the scenario's count
-  std::optional<std::uint64_t> seed;    // overrides the scenario's seed
-  std::vector<std::string> sets;        // `--set KEY.PATH=VALUE` overrides (scenario::Override)
-  std::string out_dir;                  // run folder (default: runs/<name>-<time>-s<seed>)
-  bool json = false;                    // stdout: exactly one JSON object
-  bool quiet = false;                   // no progress, children's stderr to files
+  std::string scenario;               // a path or a shipped scenario's name
+  std::optional<int> agents;          // overrides the scenario's count
+  std::optional<std::uint64_t> seed;  // overrides the scenario's seed
+  std::vector<std::string> sets;      // `--set KEY.PATH=VALUE` overrides (scenario::Override)
+  std::string out_dir;                // run folder (default: runs/<name>-<time>-s<seed>)
+  bool json = false;                  // stdout: exactly one JSON object
+  bool quiet = false;                 // no progress, children's stderr to files
   std::optional<std::string> dds_config;
-  std::optional<int> domain;            // DDS domain (default: a free one, leased for the run)
+  std::optional<int> domain;  // DDS domain (default: a free one, leased for the run)
   std::string log_level = "info";
   double start_timeout_s = 60.0;
-  int launch_wave = 8;                  // agents started at once (see run.cpp)
+  int launch_wave = 8;  // agents started at once (see run.cpp)
   // Extra arguments for one agent's process (--agent-arg ID:ARG), e.g. {3, "--request-help=20:3"}.
   std::vector<std::pair<int, std::string>> agent_args;
   // "none": every process in the host's network namespace, DDS on loopback (the default).
@@ -46,8 +46,8 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-  int exit_code = 0;        // 0 converged, 1 not converged (or aborted), 2 bad input, 130 interrupted
-  nlohmann::json summary;   // the `--json` object (also written to RUN_DIR/summary.json)
+  int exit_code = 0;       // 0 converged, 1 not converged (or aborted), 2 bad input, 130 interrupted
+  nlohmann::json summary;  // the `--json` object (also written to RUN_DIR/summary.json)
 };
 
 // Runs a scenario to the end. Throws scenario::ScenarioError on a bad scenario (before anything
@@ -78,9 +78,9 @@ struct RunPlan {
   std::string run_dir;                 // --out, or the pattern of the default
   std::vector<std::string> processes;  // in start order
   std::string isolation;
-  std::string security;                // "plain", or "secure" (--secure or the scenario's `security:`)
-  std::string naming;                  // "swarm", or "ros2" (--ros2 or the scenario's `dds: {naming: ros2}`)
-  int agents_per_process = 1;          // pack mode when > 1
+  std::string security;        // "plain", or "secure" (--secure or the scenario's `security:`)
+  std::string naming;          // "swarm", or "ros2" (--ros2 or the scenario's `dds: {naming: ros2}`)
+  int agents_per_process = 1;  // pack mode when > 1
 };
 
 // The run's scenario: opts.scenario with --set, --agents-per-process (as the override

@@ -24,9 +24,9 @@ struct ChildSpec {
 struct ChildExit {
   std::string name;
   pid_t pid = 0;
-  int code = 0;     // exit code, or -1 if killed by a signal
-  int signal = 0;   // the signal, or 0
-  bool expected = false;  // the supervisor was stopping it
+  int code = 0;                  // exit code, or -1 if killed by a signal
+  int signal = 0;                // the signal, or 0
+  bool expected = false;         // the supervisor was stopping it
   std::string describe() const;  // "exited with code 1" / "killed by signal 9 (SIGKILL)"
 };
 

@@ -14,9 +14,9 @@ namespace swarm::mission {
 struct Verdict {
   bool stop = false;
   bool converged = false;
-  std::string reason;           // "converged", "max_steps" or empty
-  double min_distance = 0.0;    // smallest distance of any agent to its nearest source
-  double best_true_value = 0.0; // smallest true field value at any agent
+  std::string reason;            // "converged", "max_steps" or empty
+  double min_distance = 0.0;     // smallest distance of any agent to its nearest source
+  double best_true_value = 0.0;  // smallest true field value at any agent
   std::optional<msg::AgentId> closest_agent;
 };
 

@@ -10,9 +10,9 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <type_traits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -102,7 +102,8 @@ class RunDatabase {
   void add(const msg::GroupState& m, double recv_wall_s = 0.0, const std::string& writer = {});
   void add(const msg::GroupEstimate& m, double recv_wall_s = 0.0, const std::string& writer = {});
   void add(const msg::SwitchRequest& m, double recv_wall_s = 0.0, const std::string& writer = {});
-  void add(const msg::Event& m, double recv_wall_s = 0.0, const std::string& writer = {});  // kinds "fault*" also go to `faults`
+  void add(const msg::Event& m, double recv_wall_s = 0.0,
+           const std::string& writer = {});  // kinds "fault*" also go to `faults`
   void add(const msg::TargetState& m, double recv_wall_s = 0.0, const std::string& writer = {});
   void add(const msg::PublisherReport& m, double recv_wall_s = 0.0);
   // A fault the run planned to inject (e.g. from the scenario's faults: list); `swarm check`
@@ -150,10 +151,8 @@ class RunDatabase {
   int bind(sqlite3_stmt* s, int i, const Vec3& v);
   int bind_int(sqlite3_stmt* s, int i, std::int64_t v);
   template <typename T>
-    requires std::is_integral_v<T>
-  int bind(sqlite3_stmt* s, int i, T v) {
-    return bind_int(s, i, static_cast<std::int64_t>(v));
-  }
+  requires std::is_integral_v<T>
+  int bind(sqlite3_stmt* s, int i, T v) { return bind_int(s, i, static_cast<std::int64_t>(v)); }
   template <typename T>
   int bind(sqlite3_stmt* s, int i, const std::optional<T>& v) {
     return v ? bind(s, i, *v) : bind_null(s, i);
@@ -177,7 +176,7 @@ class RunDatabase {
   std::uint64_t rows_ = 0, commits_ = 0;
   std::int64_t run_id_ = 0;
   std::map<std::pair<std::string, std::string>, std::uint64_t> counts_;
-  std::map<const char*, sqlite3_stmt*> stmts_;  // by the address of the SQL literal
+  std::map<const char*, sqlite3_stmt*> stmts_;                           // by the address of the SQL literal
   std::map<std::pair<std::uint32_t, std::uint32_t>, AgentSpan> agents_;  // (agent, incarnation)
 };
 

@@ -18,11 +18,11 @@ struct ThesisMark {
 };
 
 struct Distribution {
-  std::string name;    // base name of the files ("steps_to_source")
-  std::string title;   // "thesis-6.3.1-r10: steps to the source"
-  std::string xlabel;  // "steps"
-  std::vector<double> values;  // one per episode (or per group); non-finite values are left out
-  bool integer = true;         // whole-number values: one bin per value when the range is small
+  std::string name;                  // base name of the files ("steps_to_source")
+  std::string title;                 // "thesis-6.3.1-r10: steps to the source"
+  std::string xlabel;                // "steps"
+  std::vector<double> values;        // one per episode (or per group); non-finite values are left out
+  bool integer = true;               // whole-number values: one bin per value when the range is small
   std::string counted = "episodes";  // what a value is, for the legend ("groups")
   std::size_t of = 0;                // out of how many (the legend says "2 of 5 episodes"; 0: not said)
   std::optional<ThesisMark> thesis;

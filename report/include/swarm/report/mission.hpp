@@ -37,7 +37,7 @@ struct MissionPictureOptions {
   bool svg = false;
   bool pdf = false;
   std::vector<PictureLayout>* layouts = nullptr;  // when given, each picture's layout is appended
-  std::vector<StepMark> marks;  // a recorded run's faults, marked on every plot over steps
+  std::vector<StepMark> marks;                    // a recorded run's faults, marked on every plot over steps
 };
 
 // Writes into out_dir (created); returns the files written.

@@ -25,18 +25,18 @@
 namespace swarm::report {
 
 struct ReportOptions {
-  int width = 1000;   // pixels of every picture
+  int width = 1000;  // pixels of every picture
   int height = 750;
-  bool svg = true;    // an SVG beside every PNG
-  bool pdf = true;    // and a PDF (vector, for a paper)
+  bool svg = true;  // an SVG beside every PNG
+  bool pdf = true;  // and a PDF (vector, for a paper)
 };
 
 struct ReportResult {
   std::string out_dir;
-  std::vector<std::string> files;  // every file written (pictures first, then the summaries)
+  std::vector<std::string> files;      // every file written (pictures first, then the summaries)
   std::vector<PictureLayout> layouts;  // where each picture's plots, legends and texts went
-  nlohmann::json summary;          // also out_dir/summary.json
-  std::string text;                // also out_dir/summary.txt
+  nlohmann::json summary;              // also out_dir/summary.json
+  std::string text;                    // also out_dir/summary.txt
 };
 
 // Reads a run folder or run.db and writes the report into out_dir (default: RUN_DIR/report,

@@ -26,9 +26,9 @@ struct Options {
   std::uint64_t seeds = kDefaultSeeds;  // in-process episodes per experiment: seeds 1..seeds
   std::vector<std::string> only;        // sections ("6.3.2") or experiment ids ("6.3.1-r5"); empty: all
   std::string out_dir;
-  unsigned jobs = 0;                    // in-process threads (0: one per core)
-  bool runs = true;                     // one multi-process run per experiment (its figures)
-  std::string scenarios_dir;            // where the shipped scenarios are
+  unsigned jobs = 0;          // in-process threads (0: one per core)
+  bool runs = true;           // one multi-process run per experiment (its figures)
+  std::string scenarios_dir;  // where the shipped scenarios are
 };
 
 // The experiments `only` selects, in the thesis's order. Throws std::invalid_argument naming an
@@ -36,30 +36,30 @@ struct Options {
 std::vector<const thesis::Experiment*> select(const std::vector<std::string>& only);
 
 struct Progress {
-  double fraction = 0.0;   // of the whole work, by each episode's expected cost
+  double fraction = 0.0;  // of the whole work, by each episode's expected cost
   double elapsed_s = 0.0;
-  double eta_s = -1.0;     // seconds left (< 0: not known yet)
-  std::string what;        // "sweeps: 212/320 episodes", "run 3/16: thesis-6.3.2-mu1.3"
+  double eta_s = -1.0;  // seconds left (< 0: not known yet)
+  std::string what;     // "sweeps: 212/320 episodes", "run 3/16: thesis-6.3.2-mu1.3"
 };
 // "[##########..........] 50% sweeps: 160/320 episodes, 1:05, about 1:04 left"
 std::string progress_line(const Progress& p, int bar_width = 24);
 
 struct Measured {
-  double value = 0.0;      // the median (a rate: the fraction); NaN when no episode gave one
+  double value = 0.0;           // the median (a rate: the fraction); NaN when no episode gave one
   double p10 = 0.0, p90 = 0.0;  // the spread over episodes (equal to value for one run)
-  std::size_t n = 0;       // episodes that gave a value
-  std::size_t of = 0;      // episodes that ran
+  std::size_t n = 0;            // episodes that gave a value
+  std::size_t of = 0;           // episodes that ran
 };
 
 struct CheckResult {
   thesis::Check check;
   Measured measured;
-  bool pass = false;       // informational checks: always true
+  bool pass = false;  // informational checks: always true
 };
 
 struct FigureResult {
   thesis::Figure figure;
-  std::string file;        // relative to out_dir ("" when the run drew no such picture)
+  std::string file;  // relative to out_dir ("" when the run drew no such picture)
 };
 
 struct ExperimentResult {
@@ -69,13 +69,13 @@ struct ExperimentResult {
   double sweep_s = 0.0;                    // the sweep's share of the in-process phase (CPU seconds)
   bool ran = false;                        // the multi-process run happened
   std::uint64_t run_seed = 0;
-  std::string run_dir;                     // relative to out_dir
+  std::string run_dir;  // relative to out_dir
   std::string run_error;
-  std::string run_outcome;                 // "reached the source after 306 steps", "|direction error| 4.1 deg, ..."
+  std::string run_outcome;  // "reached the source after 306 steps", "|direction error| 4.1 deg, ..."
   double run_s = 0.0;
   std::vector<CheckResult> checks;
   std::vector<FigureResult> figures;
-  bool passed = false;                     // every check passed and nothing failed to run
+  bool passed = false;  // every check passed and nothing failed to run
 };
 
 struct Result {
@@ -85,7 +85,7 @@ struct Result {
   double elapsed_s = 0.0, sweeps_s = 0.0, runs_s = 0.0;
   bool interrupted = false;
   bool passed = false;
-  std::vector<std::string> files;          // written, relative to out_dir
+  std::vector<std::string> files;  // written, relative to out_dir
 };
 
 // Runs the selected experiments and writes out_dir's files; `progress` is called from the

@@ -7,10 +7,10 @@
 namespace swarm::runtime {
 
 struct LogOptions {
-  std::string component;   // logger name, e.g. "agent-3", "field", "launcher"
-  std::string file;        // log file (empty: none)
+  std::string component;       // logger name, e.g. "agent-3", "field", "launcher"
+  std::string file;            // log file (empty: none)
   std::string level = "info";  // trace, debug, info, warn, error, off
-  bool console = true;     // warnings and errors to stderr
+  bool console = true;         // warnings and errors to stderr
 };
 
 // Creates the named logger (file sink at `level`, stderr sink at warn), registers it as the

@@ -14,9 +14,9 @@ namespace swarm::runtime {
 // Exit codes of every swarm process (README, "Exit codes").
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,      // runtime error, or the mission did not complete
-  kExitUsage = 2,        // bad flag or scenario: nothing was started
-  kExitLostWorld = 3,    // an agent lost the field service (lock-step cannot go on)
+  kExitFailure = 1,    // runtime error, or the mission did not complete
+  kExitUsage = 2,      // bad flag or scenario: nothing was started
+  kExitLostWorld = 3,  // an agent lost the field service (lock-step cannot go on)
   kExitInterrupted = 130,
 };
 
@@ -80,8 +80,8 @@ std::string halt_file(const std::string& run_dir, const std::string& agent);
 namespace swarm::runtime {
 // Loads a scenario file and applies the command line's overrides (`--set KEY=VALUE` texts, then
 // --agents, --seed). Throws scenario::ScenarioError.
-scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents,
-                                 std::optional<std::uint64_t> seed, const std::vector<std::string>& sets = {});
+scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
+                                 const std::vector<std::string>& sets = {});
 }  // namespace swarm::runtime
 
 #include <functional>

@@ -35,18 +35,18 @@ inline constexpr std::uint64_t kMaxWindowSteps = 100'000;
 // * Seconds per step: the in-process protocol clock ticks every 0.05 s of virtual time, so a
 //   step of 60 s is 1,200 ticks (1e300 s was a loop that never ended).
 inline constexpr double kMaxDt = 60.0;
-inline constexpr double kMinRateHz = 0.01, kMaxRateHz = 1000.0;        // wall-clock mode
+inline constexpr double kMinRateHz = 0.01, kMaxRateHz = 1000.0;  // wall-clock mode
 inline constexpr double kMinStepTimeoutS = 0.1, kMaxStepTimeoutS = 3600.0;
-inline constexpr double kMaxLatencyMs = 60'000.0;                        // every latency parameter
+inline constexpr double kMaxLatencyMs = 60'000.0;  // every latency parameter
 
 struct AgentsSpec {
   int count = 3;
-  std::vector<Vec3> positions;  // explicit starts, or
+  std::vector<Vec3> positions;     // explicit starts, or
   Vec3 region_min = Vec3::Zero();  // a start region (a box; z = 0 for 2D fields)
   Vec3 region_max = Vec3::Zero();
-  double max_step = 0.5;  // maximum step length per step
+  double max_step = 0.5;                     // maximum step length per step
   std::string motion = "single_integrator";  // or "unicycle"
-  double max_turn_rate = 0.0;  // rad/step, unicycle only; 0 = unlimited
+  double max_turn_rate = 0.0;                // rad/step, unicycle only; 0 = unlimited
   // `external: [ids]`: agents that `swarm run` does not start (a robot, a ROS 2 node, another
   // DDS program takes their place; docs/INTEROP.md, "An external agent"). The world waits for
   // them as for any agent. Sorted, each in [0, count).
@@ -77,9 +77,9 @@ const char* to_string(NminDeltaZ d);
 
 struct NminSpec {
   NminVariant variant = NminVariant::all;
-  double p = 0.9;               // explorable probability
-  double epsilon = 50;          // resolution of eq. (102)
-  double m = 1.5;               // sigma_2 = sigma_3 / m
+  double p = 0.9;       // explorable probability
+  double epsilon = 50;  // resolution of eq. (102)
+  double m = 1.5;       // sigma_2 = sigma_3 / m
   NminNoise estimator = NminNoise::detrended;
   NminDeltaZ delta_z = NminDeltaZ::step_gradient;
 };
@@ -92,7 +92,7 @@ enum class Groups { one, many };
 
 struct SwitchingParams {
   // Razumikhin switch (Alg. 6.1.4); simplified = the rho = epsilon = 0 form of Sec. 6.3.1.
-  int memory = 20;        // r
+  int memory = 20;  // r
   double rho = 0.0;
   double epsilon = 0.0;
   double z_min = 0.0;
@@ -102,26 +102,26 @@ struct SwitchingParams {
   // SNR back-switch (Alg. 6.2.1).
   bool switch_back = true;
   double mu = 1.3;
-  int r_c = 20;           // reference at T_s + r_c
-  int snr_memory = 20;    // r of eq. (99)
+  int r_c = 20;         // reference at T_s + r_c
+  int snr_memory = 20;  // r of eq. (99)
   // Cooperative filter and formation (eq. (53), Ch. IV).
   std::string filter = "kalman";  // kalman | hinf
   double gamma = 3.0;
   double q = 1.0, w = 0.01, v = 0.01, p0 = 1.0;  // Q = q I, W = w I, V = v I, P_0 = p0 I
-  double radius = 0.2;    // a
-  double step = 0.5;      // delta_1 of the group centre
+  double radius = 0.2;                           // a
+  double step = 0.5;                             // delta_1 of the group centre
   double formation_gain = 1.0;
-  NminSpec nmin;          // Alg. 6.3.1: who answers the call
+  NminSpec nmin;  // Alg. 6.3.1: who answers the call
 };
 
 // Fish-school gradient-free seeking (Sec. 5.3): fish_two, fish_nonrigid, fish_rigid.
 struct FishSpec {
-  double k = 1e-4;         // eq. (54)
-  double c = 0.02;         // C of eq. (54)
-  double kp = 1.0;         // eq. (55)-(56), (77)
-  double kd = 1.0;         // eq. (85), rigid only
-  double spacing = 0.2;    // a
-  double epsilon1 = 0.0;   // circular motion below this perpendicular speed (fish_two)
+  double k = 1e-4;        // eq. (54)
+  double c = 0.02;        // C of eq. (54)
+  double kp = 1.0;        // eq. (55)-(56), (77)
+  double kd = 1.0;        // eq. (85), rigid only
+  double spacing = 0.2;   // a
+  double epsilon1 = 0.0;  // circular motion below this perpendicular speed (fish_two)
   double epsilon_back = 0.0;
   double y_offset = 0.0;
   double max_speed = 0.0;  // 0 = unlimited (agents.max_step still applies per step)
@@ -140,37 +140,38 @@ struct TrackSpec {
   std::vector<TargetSpec> targets{TargetSpec{}};
   // The target that agent `agent`'s group tracks (from the start of the run).
   int target_of_agent(int agent) const { return (agent / group_size) % static_cast<int>(targets.size()); }
-  double sigma_w = 0.4;   // bearing noise std, rad (Sec. 6.4.5)
-  double sigma_v = 0.2;   // process noise of the filter's constant-velocity model (Sec. 6.4.5)
-  int group_size = 2;     // agents per group at k = 0 (Alg. 6.4.1: pairs)
-  bool merge = false;     // Alg. 6.4.1: groups merge into one when the cost condition fails
-  int memory = 10;        // r of Alg. 6.4.1
+  double sigma_w = 0.4;  // bearing noise std, rad (Sec. 6.4.5)
+  double sigma_v = 0.2;  // process noise of the filter's constant-velocity model (Sec. 6.4.5)
+  int group_size = 2;    // agents per group at k = 0 (Alg. 6.4.1: pairs)
+  bool merge = false;    // Alg. 6.4.1: groups merge into one when the cost condition fails
+  int memory = 10;       // r of Alg. 6.4.1
   double k1 = 0.0, k2 = 1.0;
-  bool as_printed = false;  // S5 as printed (see swarm/tracking/tracking.hpp)
-  double speed = 0.0;     // group speed v of eq. (119), per second; 0 = the target's speed
-  double cost_weight = 1.0;  // M = cost_weight I of eq. (117)
+  bool as_printed = false;                       // S5 as printed (see swarm/tracking/tracking.hpp)
+  double speed = 0.0;                            // group speed v of eq. (119), per second; 0 = the target's speed
+  double cost_weight = 1.0;                      // M = cost_weight I of eq. (117)
   double p0_position = 4.0, p0_velocity = 0.04;  // initial EKF covariance (diagonal)
 };
 
 // 3D level-surface curve tracking (Ch. VII, swarm_surface): `surface_curve`.
 struct SurfaceCurveSpec {
-  double level = 20.0;        // C
-  double speed = 0.05;        // length per step of the formation centre (unit speed x dt)
-  double mu = 1.0;            // mu of eq. (130)
-  double level_gain = 0.05;   // f(z) = level_gain (z - C) (assumptions B1-B2)
-  double side = 0.6;          // distance between the in-plane agents (Sec. 7.4)
-  double normal_offset = 0.3; // distance of agents N-2, N-1 from the centre along n
+  double level = 20.0;                       // C
+  double speed = 0.05;                       // length per step of the formation centre (unit speed x dt)
+  double mu = 1.0;                           // mu of eq. (130)
+  double level_gain = 0.05;                  // f(z) = level_gain (z - C) (assumptions B1-B2)
+  double side = 0.6;                         // distance between the in-plane agents (Sec. 7.4)
+  double normal_offset = 0.3;                // distance of agents N-2, N-1 from the centre along n
   double orientation = 0.39269908169872414;  // pi/8 off the principal direction (Sec. 7.4)
-  double smoothing = 0.02;    // weight of a new relative reading in each agent's running mean
-  double q = 1e-4, w = 0.0;   // Kalman V = q I; W = w I (0 = from the noise model)
+  double smoothing = 0.02;                   // weight of a new relative reading in each agent's running mean
+  double q = 1e-4, w = 0.0;                  // Kalman V = q I; W = w I (0 = from the noise model)
   double p0 = 1.0;
-  bool symmetric = true;      // in-plane agents equally spaced (Fig. 38)
+  bool symmetric = true;            // in-plane agents equally spaced (Fig. 38)
   double start_direction_deg = 30;  // initial heading: degrees above the horizontal in the tangent plane
 };
 
 // One struct per strategy type; a new type adds a row to the table in scenario.cpp.
 struct StrategySpec {
-  std::string type = "gradient";  // gradient | switching | cooperative | fish_two | fish_nonrigid | fish_rigid | track_bearing | surface_curve
+  std::string type = "gradient";  // gradient | switching | cooperative | fish_two | fish_nonrigid | fish_rigid |
+                                  // track_bearing | surface_curve
   GradientParams gradient;        // gradient, and the individual phase of switching
   SwitchingParams switching;      // switching, cooperative
   FishSpec fish;                  // fish_*
@@ -182,9 +183,9 @@ std::vector<std::string> strategy_types();
 
 struct ClockSpec {
   bool lockstep = true;
-  double dt = 0.1;               // s per step
-  double rate_hz = 10;           // wall-clock mode
-  double step_timeout_s = 5;     // lock-step: a silent agent is declared dead after this
+  double dt = 0.1;            // s per step
+  double rate_hz = 10;        // wall-clock mode
+  double step_timeout_s = 5;  // lock-step: a silent agent is declared dead after this
 };
 
 struct StopSpec {
@@ -230,8 +231,8 @@ struct Scenario {
   Security security = Security::plain;
   ObserversSpec observers;
   DdsSpec dds;
-  std::vector<faults::Fault> faults;        // `faults:` (docs/FAULTS.md)
-  std::vector<faults::ScriptedHelp> script; // `script:` scripted requests for help
+  std::vector<faults::Fault> faults;         // `faults:` (docs/FAULTS.md)
+  std::vector<faults::ScriptedHelp> script;  // `script:` scripted requests for help
 };
 
 // A rejected scenario. what() = "FILE:LINE: KEY: MESSAGE" (line 1-based; ":LINE" left out when

@@ -23,9 +23,9 @@ class SecurityError : public std::runtime_error {
 enum class Role { field_service, agent, recorder, launcher };
 
 struct ProcessIdentity {
-  std::string name;      // "agent-3", "field_service", "recorder", "launcher"
+  std::string name;  // "agent-3", "field_service", "recorder", "launcher"
   Role role = Role::agent;
-  unsigned agent = 0;    // Role::agent only
+  unsigned agent = 0;  // Role::agent only
 };
 // "agent-3" -> {agent, 3}; "field_service", "recorder", "launcher". Throws SecurityError otherwise.
 ProcessIdentity identity_of(const std::string& process_name);

@@ -48,16 +48,16 @@ struct EpisodeResult {
   msg::Step steps = 0;
   bool converged = false;
   std::string reason;
-  double final_distance = 0.0;  // smallest distance of any agent to a source at the end
+  double final_distance = 0.0;                  // smallest distance of any agent to a source at the end
   std::vector<std::vector<Vec3>> trajectories;  // [agent][step], step 0 = start
   std::vector<msg::Pose> final_poses;
   std::uint64_t readings = 0, dropped = 0;
-  std::vector<msg::SwitchRequest> switches;  // every switch the agents published
-  std::vector<GroupRecord> groups;           // Committed / Dissolved events (one per group)
-  std::uint64_t protocol_messages = 0;       // group-formation messages sent
-  std::uint64_t estimates = 0;               // group estimates published
-  std::vector<msg::Event> events;            // the agents' and the world's events (help_requested, ...)
-  std::uint64_t forced_steps = 0;            // steps an agent had to force (data that never came)
+  std::vector<msg::SwitchRequest> switches;      // every switch the agents published
+  std::vector<GroupRecord> groups;               // Committed / Dissolved events (one per group)
+  std::uint64_t protocol_messages = 0;           // group-formation messages sent
+  std::uint64_t estimates = 0;                   // group estimates published
+  std::vector<msg::Event> events;                // the agents' and the world's events (help_requested, ...)
+  std::uint64_t forced_steps = 0;                // steps an agent had to force (data that never came)
   std::vector<msg::GroupEstimate> estimate_log;  // every estimate published, in order (record_mission)
   std::vector<msg::TargetState> targets;         // the targets' true states per step (record_mission)
 };

@@ -30,15 +30,15 @@ const char* to_string(FishDesign d);  // "fish_two" | "fish_nonrigid" | "fish_ri
 
 struct FishParams {
   FishDesign design = FishDesign::TwoAgent;
-  double k = 1e-4;        // speed per unit of reading, eq. (54)
-  double c = 0.02;        // C, eq. (54)
-  double kp = 1.0;        // k_p, eq. (55)-(56), (77)
-  double kd = 1.0;        // k_d, eq. (85) (rigid only)
-  double spacing = 0.2;   // a: desired distance between neighbours along q
-  double epsilon1 = 0.0;  // circular-motion threshold (two-agent only); 0 = never
+  double k = 1e-4;            // speed per unit of reading, eq. (54)
+  double c = 0.02;            // C, eq. (54)
+  double kp = 1.0;            // k_p, eq. (55)-(56), (77)
+  double kd = 1.0;            // k_d, eq. (85) (rigid only)
+  double spacing = 0.2;       // a: desired distance between neighbours along q
+  double epsilon1 = 0.0;      // circular-motion threshold (two-agent only); 0 = never
   double epsilon_back = 0.0;  // back to forward motion above this speed; 0 = 2 epsilon_1
-  double y_offset = 0.0;  // subtracted from every reading
-  double max_speed = 0.0; // |v| saturation; 0 = none
+  double y_offset = 0.0;      // subtracted from every reading
+  double max_speed = 0.0;     // |v| saturation; 0 = none
 };
 
 struct FishNeighbours {

@@ -27,8 +27,8 @@ struct PointReading {
 
 // Eq. (50)-(51): the gradient at r_k from the readings at r_k, r_k-1, r_k-2, in the plane of
 // the two moves. Returns nothing when R is singular (the moves are parallel), the case of eq. (52).
-std::optional<Vec3> gradient_from_three(const Vec3& r0, double y0, const Vec3& r1, double y1,
-                                        const Vec3& r2, double y2, double singular_tol);
+std::optional<Vec3> gradient_from_three(const Vec3& r0, double y0, const Vec3& r1, double y1, const Vec3& r2, double y2,
+                                        double singular_tol);
 // Eq. (52) without the perturbation: the directional derivative along the last move.
 Vec3 gradient_along_move(const Vec3& r0, double y0, const Vec3& r1, double y1);
 

@@ -37,15 +37,15 @@ std::optional<FilterKind> filter_kind_from_string(const std::string& s);
 
 struct GroupEstimatorParams {
   FilterKind filter = FilterKind::Kalman;
-  double gamma = 3.0;   // H-infinity attenuation level
-  double q = 1.0;       // Q = q I (H-infinity error weight)
-  double w = 0.01;      // W = w I (reading noise variance per member)
-  double v = 0.01;      // V = v I (model noise of eq. (9))
-  double p0 = 1.0;      // initial covariance P_0 = p0 I
-  double radius = 0.2;  // a: regular polygon radius
-  double step = 0.05;   // delta_1 of eq. (53)
-  double formation_gain = 1.0;  // fraction of the shape error removed per step, (0, 1]
-  double phase = 0.0;   // angle of the first member's vertex
+  double gamma = 3.0;                  // H-infinity attenuation level
+  double q = 1.0;                      // Q = q I (H-infinity error weight)
+  double w = 0.01;                     // W = w I (reading noise variance per member)
+  double v = 0.01;                     // V = v I (model noise of eq. (9))
+  double p0 = 1.0;                     // initial covariance P_0 = p0 I
+  double radius = 0.2;                 // a: regular polygon radius
+  double step = 0.05;                  // delta_1 of eq. (53)
+  double formation_gain = 1.0;         // fraction of the shape error removed per step, (0, 1]
+  double phase = 0.0;                  // angle of the first member's vertex
   bool use_measured_variance = false;  // W from Measurement::noise_variance when > 0
 };
 
@@ -54,8 +54,7 @@ class GroupEstimator {
   // members: the group's agents in a fixed order (every member must use the same order, e.g.
   // sorted ids); they get the polygon's vertices in that order. Throws std::invalid_argument
   // for fewer than 3 members or bad parameters.
-  GroupEstimator(GroupEstimatorParams p, msg::GroupId group, std::vector<msg::AgentId> members,
-                 msg::AgentId estimator);
+  GroupEstimator(GroupEstimatorParams p, msg::GroupId group, std::vector<msg::AgentId> members, msg::AgentId estimator);
 
   // One group step. `ms` holds one measurement per member (any order; extra ones are ignored).
   // Errors: NotObservable (a member's measurement missing), NotPositiveDefinite (H-infinity

@@ -13,11 +13,12 @@
 // y_i and the group's prediction yhat_i = z(r_c) + (r_i - r_c)^T grad z(r_c) (eq. (100),
 // GroupEstimator::predicted_reading()). Use the estimate published at the PREVIOUS step at the
 // member's new position (the prediction before the reading): with N = n + 1 members the
-// posterior fits the readings exactly, and with a small W nearly so, which makes the SNR meaningless. beta_{i,k} = 10 log10 sum_{xi=0}^{r} yhat^2 / (y - yhat)^2 over the
-// last r + 1 steps (the window may be shorter at the start), bar beta_k = mean over members.
-// The reference is bar beta at step T_s + r_c; for k > T_s + r_c the group switches back when
-// bar beta_k > mu * bar beta_{T_s + r_c} (see SnrParams::as_printed for the form of beta). Every member can run it: it only needs what every member
-// receives (the members' measurements and the GroupEstimate), so no state is lost on takeover.
+// posterior fits the readings exactly, and with a small W nearly so, which makes the SNR meaningless. beta_{i,k} = 10
+// log10 sum_{xi=0}^{r} yhat^2 / (y - yhat)^2 over the last r + 1 steps (the window may be shorter at the start), bar
+// beta_k = mean over members. The reference is bar beta at step T_s + r_c; for k > T_s + r_c the group switches back
+// when bar beta_k > mu * bar beta_{T_s + r_c} (see SnrParams::as_printed for the form of beta). Every member can run
+// it: it only needs what every member receives (the members' measurements and the GroupEstimate), so no state is lost
+// on takeover.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -27,10 +28,10 @@
 namespace swarm::strategies {
 
 struct RazumikhinParams {
-  int memory = 20;       // r
-  double rho = 0.0;      // rho of (97); 0 with eps = 0 and simplified = true is Sec. 6.3.1
-  double epsilon = 0.0;  // eps of (98)
-  double z_min = 0.0;    // lower bound of the field (0 for the shipped fields)
+  int memory = 20;         // r
+  double rho = 0.0;        // rho of (97); 0 with eps = 0 and simplified = true is Sec. 6.3.1
+  double epsilon = 0.0;    // eps of (98)
+  double z_min = 0.0;      // lower bound of the field (0 for the shipped fields)
   bool simplified = true;  // Sec. 6.3.1: strict y_k > max(previous r), switch if y_{k+1} >= y_k
 };
 
@@ -54,9 +55,9 @@ class RazumikhinSwitch {
 };
 
 struct SnrParams {
-  int memory = 20;     // r of eq. (99): window of r + 1 readings per member
-  int r_c = 20;        // memory of the super-agent: the reference is taken at T_s + r_c
-  double mu = 1.3;     // Alg. 6.2.1
+  int memory = 20;       // r of eq. (99): window of r + 1 readings per member
+  int r_c = 20;          // memory of the super-agent: the reference is taken at T_s + r_c
+  double mu = 1.3;       // Alg. 6.2.1
   double floor = 1e-12;  // smallest squared residual (a perfect prediction would divide by 0)
   // Erratum-style choice: eq. (99) as printed sums per-step ratios yhat^2 / (y - yhat)^2, whose
   // mean is infinite for noise with a density at 0 (one lucky near-zero residual dominates the

@@ -15,10 +15,10 @@ struct SurfaceStep {
   std::uint64_t k = 0;
   Vec3 centre = Vec3::Zero();
   std::vector<Vec3> agents;
-  double true_value = 0.0;       // z(r_c), noise-free
-  double estimated_value = 0.0;  // the filter's z at r_c
-  double direction_error_deg = 0.0;  // signed angle (about n) from the true to the estimated
-                                     // principal direction of kappa^1, in (-90, 90]
+  double true_value = 0.0;                      // z(r_c), noise-free
+  double estimated_value = 0.0;                 // the filter's z at r_c
+  double direction_error_deg = 0.0;             // signed angle (about n) from the true to the estimated
+                                                // principal direction of kappa^1, in (-90, 90]
   double kappa1 = 0.0, kappa2 = 0.0;            // estimated
   double true_kappa1 = 0.0, true_kappa2 = 0.0;  // of the level surface through r_c
   double kappa_g = 0.0;
@@ -26,8 +26,8 @@ struct SurfaceStep {
 
 struct SurfaceEpisode {
   std::vector<SurfaceStep> steps;
-  std::vector<double> centre_value;      // true z(r_c) per step
-  std::vector<double> direction_error;   // degrees per step
+  std::vector<double> centre_value;     // true z(r_c) per step
+  std::vector<double> direction_error;  // degrees per step
 };
 
 }  // namespace swarm::surface

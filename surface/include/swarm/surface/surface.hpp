@@ -14,7 +14,9 @@
 #include "swarm/core/expected.hpp"
 #include "swarm/core/types.hpp"
 
-namespace swarm::field { class Field; }
+namespace swarm::field {
+class Field;
+}
 
 namespace swarm::surface {
 
@@ -33,15 +35,15 @@ inline int in_plane_count(int n) { return n - 3; }
 
 // ---- Alg. 7.2.1: discretised Taubin estimate ------------------------------------------------
 struct TaubinEstimate {
-  Vec3 normal = Vec3::UnitZ();   // n hat of S.1
-  Vec3 t1 = Vec3::UnitX();       // principal direction of kappa1 (unit, tangent)
+  Vec3 normal = Vec3::UnitZ();  // n hat of S.1
+  Vec3 t1 = Vec3::UnitX();      // principal direction of kappa1 (unit, tangent)
   Vec3 t2 = Vec3::UnitY();
-  double kappa1 = 0.0;           // larger |kappa| (see the conventions above)
+  double kappa1 = 0.0;  // larger |kappa| (see the conventions above)
   double kappa2 = 0.0;
-  double condition138 = 0.0;     // sum omega_i kappa_i sin(2 theta_i), eq. (138)
+  double condition138 = 0.0;       // sum omega_i kappa_i sin(2 theta_i), eq. (138)
   bool directions_unique = false;  // |condition138| above the tolerance: t1, t2 are meaningful
-  std::vector<double> kappa_i;   // directional curvatures of S.3
-  std::vector<double> omega;     // weights of S.3 (sum 1, from the adjacent face areas)
+  std::vector<double> kappa_i;     // directional curvatures of S.3
+  std::vector<double> omega;       // weights of S.3 (sum 1, from the adjacent face areas)
 };
 
 // rc: formation centre; agents: the in-plane agents r_i, i = 1..N-3, counter-clockwise about the
@@ -56,8 +58,8 @@ struct TaubinEstimate {
 // Errors: InvalidArgument (< 3 points, sizes differ, a point at rc), Singular (degenerate faces).
 // A violated (138) (e.g. an umbilic point, a sphere) is not an error: the curvatures are still
 // estimated and directions_unique is false.
-Expected<TaubinEstimate> taubin_estimate(const Vec3& rc, const std::vector<Vec3>& agents, const std::vector<Vec3>& points,
-                                         const Vec3& n_prev, double tolerance = 1e-9);
+Expected<TaubinEstimate> taubin_estimate(const Vec3& rc, const std::vector<Vec3>& agents,
+                                         const std::vector<Vec3>& points, const Vec3& n_prev, double tolerance = 1e-9);
 // Condition (138) alone: Singular with a message when |sum omega_i kappa_i sin 2 theta_i| <= tol.
 Status check_condition_138(const TaubinEstimate& e, double tolerance = 1e-9);
 
@@ -77,8 +79,8 @@ Mat3 numerical_hessian(const field::Field& f, const Vec3& r, double h = 1e-4);
 
 // ---- Alg. 7.2.3: geodesic curvature -------------------------------------------------------
 struct GeodesicEstimate {
-  double kappa = 0.0;       // Frenet-Serret curvature of the centre's path, S.2
-  double kappa_g = 0.0;     // S.3 as printed: sqrt(kappa^2 - kappa_n^2) (0 when negative)
+  double kappa = 0.0;           // Frenet-Serret curvature of the centre's path, S.2
+  double kappa_g = 0.0;         // S.3 as printed: sqrt(kappa^2 - kappa_n^2) (0 when negative)
   double kappa_g_signed = 0.0;  // the same with the sign of (T_k - T_{k-1}) . x2 (the print has none)
 };
 // Positions r_{c,k-2}, r_{c,k-1}, r_{c,k}, r_{c,k+1}. InvalidArgument if two coincide.
@@ -104,12 +106,12 @@ struct Frame {  // right-handed orthonormal frames
 };
 // Curve frame (x1, x2 = n x x1, n) and the centre's natural frame (X1, X2, N_c).
 struct SteeringInput {
-  Frame curve;       // a = x1, b = x2, c = n
-  Frame natural;     // a = X1, b = X2, c = N_c
-  double alpha = 1.0;     // ds/dt of eq. (121)
+  Frame curve;         // a = x1, b = x2, c = n
+  Frame natural;       // a = X1, b = X2, c = N_c
+  double alpha = 1.0;  // ds/dt of eq. (121)
   double kappa_n = 0.0, kappa_g = 0.0;
-  double f = 0.0;         // f(z(r_c)) = dh/dz of eq. (128)
-  double grad_norm = 0.0; // |grad z(r_c)|
+  double f = 0.0;          // f(z(r_c)) = dh/dz of eq. (128)
+  double grad_norm = 0.0;  // |grad z(r_c)|
   double mu = 1.0;
 };
 struct SteeringControl {

@@ -24,13 +24,13 @@ namespace swarm::surface {
 struct SurfaceRecord {
   std::uint64_t k = 0;
   Vec3 centre = Vec3::Zero();
-  std::vector<Vec3> agents;  // where the readings were taken
-  double estimated_value = 0.0;  // the filter's z at r_c
-  Vec3 gradient = Vec3::Zero();  // the filter's grad z at r_c
+  std::vector<Vec3> agents;                                  // where the readings were taken
+  double estimated_value = 0.0;                              // the filter's z at r_c
+  Vec3 gradient = Vec3::Zero();                              // the filter's grad z at r_c
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Identity();  // the filter's P of [z, grad z]
-  Mat3 hessian = Mat3::Zero();   // eq. (151)-(154), the next step's filter input
-  Vec3 normal = Vec3::UnitZ();   // the filter's n = grad z / |grad z|
-  Vec3 x1 = Vec3::UnitX();       // the estimated principal direction of kappa^1
+  Mat3 hessian = Mat3::Zero();                               // eq. (151)-(154), the next step's filter input
+  Vec3 normal = Vec3::UnitZ();                               // the filter's n = grad z / |grad z|
+  Vec3 x1 = Vec3::UnitX();                                   // the estimated principal direction of kappa^1
   double kappa1 = 0.0, kappa2 = 0.0, kappa_g = 0.0;
 };
 
@@ -51,7 +51,7 @@ class SurfaceTeam {
   std::uint64_t k() const { return k_; }  // the step formation() is for
 
  private:
-  void top_of_step();          // the formation's frame for step k_
+  void top_of_step();  // the formation's frame for step k_
   std::vector<Vec3> place(const Vec3& c, const Vec3& e1, const Vec3& e2, const Vec3& e3) const;
   VecX variances(const VecX& y) const;
 

@@ -39,10 +39,10 @@ struct MissionSummary {
   double estimate_error = 0.0;        // mean |estimated - true target position| over the second half
   double final_estimate_error = 0.0;  // at the last step
   std::vector<std::uint64_t> merge_steps;
-  double speed_estimate = 0.0;        // the first group's |estimated target velocity|, mean over the last 100 steps
+  double speed_estimate = 0.0;  // the first group's |estimated target velocity|, mean over the last 100 steps
   std::vector<tracking::TargetFigures> targets;  // per target (more than one: the figures above are target 0's)
   // surface_curve, over the second half of the run
-  double level_error = 0.0;      // median |z(r_c) - C|
+  double level_error = 0.0;  // median |z(r_c) - C|
   double max_level_error = 0.0;
   double direction_error = 0.0;  // median |principal-direction error|, degrees
   double within20 = 0.0;         // fraction of steps with |direction error| <= 20 degrees

@@ -19,9 +19,9 @@ struct GroupState {
   Vec2 centre = Vec2::Zero();
   Vec4 estimate = Vec4::Zero();
   Mat4 covariance = Mat4::Identity();
-  double cost = 0.0;        // eq. (117) with the estimated target position
-  double distance = 0.0;    // |r_c - r_T| (its true target)
-  double nees = 0.0;        // of the estimate against the true target state
+  double cost = 0.0;      // eq. (117) with the estimated target position
+  double distance = 0.0;  // |r_c - r_T| (its true target)
+  double nees = 0.0;      // of the estimate against the true target state
 };
 
 struct TrackStep {
@@ -62,6 +62,5 @@ TrackFigures figures(const TrackEpisode& e);
 // The team of a track_bearing scenario (the group speed v of eq. (119) per step: strategy.speed,
 // or the fastest target's speed, times clock.dt).
 TeamParams team_params(const scenario::Scenario& s);
-
 
 }  // namespace swarm::tracking

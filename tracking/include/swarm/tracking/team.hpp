@@ -21,15 +21,15 @@ namespace swarm::tracking {
 
 struct TeamParams {
   int agents = 2;
-  int group_size = 2;        // agents per group at k = 0 (pairs in Alg. 6.4.1)
-  int targets = 1;           // group g tracks target g mod targets (at most one per group)
-  bool merge = false;        // Alg. 6.4.1 S4-S7
+  int group_size = 2;  // agents per group at k = 0 (pairs in Alg. 6.4.1)
+  int targets = 1;     // group g tracks target g mod targets (at most one per group)
+  bool merge = false;  // Alg. 6.4.1 S4-S7
   MergeParams merge_params;
-  double dt = 0.1;           // T of eq. (106)
-  double sigma_w = 0.4;      // R = sigma_w^2 I, eq. (105)
-  double sigma_v = 0.2;      // Q of eq. (106)
-  double step = 0.01;        // v of eq. (119): the centre's move per step
-  double cost_weight = 1.0;  // M = cost_weight I, eq. (117)
+  double dt = 0.1;                               // T of eq. (106)
+  double sigma_w = 0.4;                          // R = sigma_w^2 I, eq. (105)
+  double sigma_v = 0.2;                          // Q of eq. (106)
+  double step = 0.01;                            // v of eq. (119): the centre's move per step
+  double cost_weight = 1.0;                      // M = cost_weight I, eq. (117)
   double p0_position = 4.0, p0_velocity = 0.04;  // the first EKF covariance (diagonal)
 };
 
@@ -42,15 +42,15 @@ struct TeamBearing {
 };
 
 struct TeamGroup {
-  std::uint32_t id = 0;           // 1, 2, ... at k = 0; a merged group gets the next free id
-  std::vector<int> members;       // agent indices
-  int target = 0;                 // the target it tracks
-  Vec2 centre = Vec2::Zero();     // r_c
+  std::uint32_t id = 0;        // 1, 2, ... at k = 0; a merged group gets the next free id
+  std::vector<int> members;    // agent indices
+  int target = 0;              // the target it tracks
+  Vec2 centre = Vec2::Zero();  // r_c
   BearingEkf ekf{Vec4::Zero(), Mat4::Identity()};
-  bool initialised = false;       // the EKF has its first state (the least-squares fix)
+  bool initialised = false;  // the EKF has its first state (the least-squares fix)
   MergeCondition merge;
-  double cost = 0.0;              // eq. (117) at the last step, before the centre moved
-  std::vector<Vec2> slots;        // where each member (in `members` order) goes next
+  double cost = 0.0;        // eq. (117) at the last step, before the centre moved
+  std::vector<Vec2> slots;  // where each member (in `members` order) goes next
 };
 
 class TrackTeam {

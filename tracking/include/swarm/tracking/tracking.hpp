@@ -54,7 +54,10 @@ class BearingEkf {
   const Mat4& covariance() const { return p_; }
   // Normalised estimation error squared, e^T P^-1 e with e = truth - estimate.
   double nees(const Vec4& truth) const;
-  void reset(const Vec4& s0, const Mat4& p0) { s_ = s0; p_ = p0; }
+  void reset(const Vec4& s0, const Mat4& p0) {
+    s_ = s0;
+    p_ = p0;
+  }
 
  private:
   Vec4 s_;
@@ -109,9 +112,9 @@ Vec2 group_step(const Vec2& rc, const Vec2& rt, double v);
 // checked once the memory is full (k >= r). `as_printed` flips (1) to bar V_k > K2 V_k (S5 as
 // printed) for comparison.
 struct MergeParams {
-  int memory = 10;        // r
-  double k1 = 0.0;        // K1 (the -rho of Alg. 6.1.4; 0 = the simplified form)
-  double k2 = 1.0;        // K2 (the 1 + epsilon of Alg. 6.1.4; 1 = the simplified form)
+  int memory = 10;  // r
+  double k1 = 0.0;  // K1 (the -rho of Alg. 6.1.4; 0 = the simplified form)
+  double k2 = 1.0;  // K2 (the 1 + epsilon of Alg. 6.1.4; 1 = the simplified form)
   bool as_printed = false;
 };
 
@@ -120,7 +123,10 @@ class MergeCondition {
   explicit MergeCondition(MergeParams p = {}) : p_(p) {}
   // Feed V_{c,k}. Returns true when this value completes the merge condition (S7 at this step).
   bool push(double v);
-  void reset() { memory_.clear(); armed_ = false; }
+  void reset() {
+    memory_.clear();
+    armed_ = false;
+  }
   bool armed() const { return armed_; }
   const MergeParams& params() const { return p_; }
 

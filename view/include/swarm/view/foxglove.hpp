@@ -42,9 +42,9 @@ enum class ChannelId : std::uint32_t {
 };
 struct Channel {
   ChannelId id;
-  std::string topic;          // "/swarm/pose", ...
-  std::string schema_name;    // "swarm.Pose", ..., "foxglove.SceneUpdate"
-  std::string schema;         // a JSON schema (draft-07) of the payloads
+  std::string topic;        // "/swarm/pose", ...
+  std::string schema_name;  // "swarm.Pose", ..., "foxglove.SceneUpdate"
+  std::string schema;       // a JSON schema (draft-07) of the payloads
 };
 const std::vector<Channel>& channels();
 

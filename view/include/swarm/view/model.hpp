@@ -172,8 +172,8 @@ nlohmann::json frame_json(const Frame& f);
 // A live run's newest steps still take rows; the page and the Foxglove stream get a step once
 // the run is this many steps past it (or has finished).
 inline constexpr std::int64_t kSettleSteps = 2;
-// Frames with from <= step (settled ones only while not finished), at most `max` of them: {"frames": [...], "next": the step after the
-// last one given, "last_step", "finished"}.
+// Frames with from <= step (settled ones only while not finished), at most `max` of them: {"frames": [...], "next": the
+// step after the last one given, "last_step", "finished"}.
 nlohmann::json frames_json(const Timeline& t, std::int64_t from, std::size_t max, bool finished);
 
 }  // namespace swarm::view

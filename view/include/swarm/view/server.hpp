@@ -23,8 +23,8 @@ class ServerError : public std::runtime_error {
 
 struct ServerOptions {
   std::string bind = "127.0.0.1";
-  std::uint16_t port = 0;  // 0: one the system picks
-  double rate = 20.0;      // Foxglove replay of a finished run: steps per second
+  std::uint16_t port = 0;               // 0: one the system picks
+  double rate = 20.0;                   // Foxglove replay of a finished run: steps per second
   std::chrono::milliseconds poll{100};  // how often the run's database is read for new rows
 };
 

@@ -31,7 +31,8 @@ enum class Reason : std::uint8_t {
   non_finite,                   // a NaN or infinite number, or a coordinate beyond Limits::max_abs
   agent_out_of_range,           // an agent id (or target id) outside the run
   step_out_of_window,           // a step too far ahead of the current step (or the clock jumped)
-  stale_or_future_incarnation,  // an incarnation below the agent's newest, far beyond it, or changing within one process
+  stale_or_future_incarnation,  // an incarnation below the agent's newest, far beyond it, or changing within one
+                                // process
   sequence,                     // a sequence number that jumps too far, or whose incarnation part is not the writer's
   oversized,                    // a string or sequence above its bound
   bad_enum,                     // an enum value outside its type
@@ -76,28 +77,29 @@ inline std::uint32_t agent_source(msg::AgentId a) { return a + 1; }
 // Bounds. The IDL bounds sequences (MAX_TARGETS, MAX_FILTER_STATE, ...) and Cyclone enforces
 // them on receipt; strings are unbounded in the IDL and bounded here.
 struct Limits {
-  std::size_t max_text = 256;           // reason, change, component, kind, filter, process, topic names
-  std::size_t max_detail = 64 * 1024;   // Event.detail (a JSON object)
-  std::size_t max_bearings = 16;        // idl MAX_TARGETS
-  std::size_t max_state = 16;           // idl MAX_FILTER_STATE
-  std::size_t max_topics = 32;          // idl MAX_TOPICS
-  std::uint32_t max_targets = 16;       // TargetState.target_id < max_targets
-  double max_abs = 1e9;                 // |coordinate|, |value|, ... (finite and not absurd)
+  std::size_t max_text = 256;            // reason, change, component, kind, filter, process, topic names
+  std::size_t max_detail = 64 * 1024;    // Event.detail (a JSON object)
+  std::size_t max_bearings = 16;         // idl MAX_TARGETS
+  std::size_t max_state = 16;            // idl MAX_FILTER_STATE
+  std::size_t max_topics = 32;           // idl MAX_TOPICS
+  std::uint32_t max_targets = 16;        // TargetState.target_id < max_targets
+  double max_abs = 1e9;                  // |coordinate|, |value|, ... (finite and not absurd)
   msg::Step step_ahead = 1000;           // a sample's step at most this far beyond the current step
-  msg::Step clock_jump = 16;            // a clock moves forward at most this much at once
-  msg::Step latency_steps = 1000;       // Reading.deliver_step - step
-  std::uint32_t incarnation_ahead = 64; // a new process's incarnation at most this far beyond the newest
-  std::uint64_t seq_jump = 1u << 24;    // GroupMessage/Event seq counters: the first at most this, then at most this much further per sample
+  msg::Step clock_jump = 16;             // a clock moves forward at most this much at once
+  msg::Step latency_steps = 1000;        // Reading.deliver_step - step
+  std::uint32_t incarnation_ahead = 64;  // a new process's incarnation at most this far beyond the newest
+  std::uint64_t seq_jump =
+      1u << 24;  // GroupMessage/Event seq counters: the first at most this, then at most this much further per sample
 };
 
 // What the run is and where it is, as this process knows it.
 struct Context {
-  std::uint32_t agents = 0;   // the run's agent count; 0: unknown (every agent id accepted)
-  msg::Step max_steps = 0;    // the run's step limit; 0: unknown (no absolute bound)
-  bool step_known = false;    // a clock was written or accepted
-  msg::Step step = 0;         // the newest clock step written or accepted by this process
-  bool lockstep = true;       // that clock's mode: in wall-clock runs agents step on their own
-                              // clocks, so only the absolute bound (max_steps) applies
+  std::uint32_t agents = 0;                // the run's agent count; 0: unknown (every agent id accepted)
+  msg::Step max_steps = 0;                 // the run's step limit; 0: unknown (no absolute bound)
+  bool step_known = false;                 // a clock was written or accepted
+  msg::Step step = 0;                      // the newest clock step written or accepted by this process
+  bool lockstep = true;                    // that clock's mode: in wall-clock runs agents step on their own
+                                           // clocks, so only the absolute bound (max_steps) applies
   std::vector<std::uint32_t> incarnation;  // per agent id: the newest incarnation accepted (size agents)
   Limits limits;
 
@@ -116,7 +118,7 @@ struct Publication {
   bool has_incarnation = false;
   std::uint32_t incarnation = 0;  // the incarnation its samples carry (one per process)
   bool has_seq = false;
-  std::uint64_t seq = 0;          // the newest GroupMessage/Event seq accepted from it
+  std::uint64_t seq = 0;  // the newest GroupMessage/Event seq accepted from it
 };
 
 // ---- the checks: pure, read-only ------------------------------------------------------------

@@ -25,7 +25,7 @@ struct AgentShellOptions {
   msg::AgentId id = 0;
   std::uint32_t incarnation = 0;
   std::string run_dir = ".";
-  double world_timeout_s = 10.0;                   // no clock for this long (from the first step): give up
+  double world_timeout_s = 10.0;                    // no clock for this long (from the first step): give up
   std::optional<groups::ScriptedRequest> scripted;  // --request-help STEP:NMIN
   std::optional<Vec3> start_at;                     // --start-at (a restarted agent resumes where it was)
   // Pack mode (agent_pack.hpp): the process's one DDS participant, which this agent's endpoints

@@ -5,8 +5,8 @@
 // Pose instance that is no longer alive to on_peer_lost; poll() ticks the member and publishes
 // its outbox (swarm/group/msg) and announcements (swarm/group/state), logs its events and keeps
 // the counts for the process's report. docs/GROUP_FORMATION.md, "Over DDS".
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <map>

@@ -17,7 +17,7 @@ namespace swarm::field {
 struct FieldShellOptions {
   double start_timeout_s = 60.0;  // wait this long for every agent's first pose
   std::string run_dir = ".";
-  double recorder_wait_s = 0.0;   // the recorder's start-up gate (0: no recorder)
+  double recorder_wait_s = 0.0;  // the recorder's start-up gate (0: no recorder)
 };
 
 class FieldShell {
