@@ -17,6 +17,7 @@ PACKAGES=(
   libcairo2-dev                            # report pictures (PNG/SVG)
   libgtest-dev libgmock-dev googletest     # tests
   libbenchmark-dev                         # micro-benchmarks
+  clang-format clang-tidy                  # style by machine: deploy/style.sh (.clang-format, .clang-tidy)
   clang libclang-rt-14-dev                 # fuzzers: clang 14's libFuzzer, ASan and UBSan runtimes (the fuzz preset)
   iproute2 nftables procps                 # network-namespace isolation, fault injection
   libfastrtps-dev fastddsgen default-jre-headless  # interop tests: Fast DDS 2.9 and its IDL compiler (Java)

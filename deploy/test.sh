@@ -9,6 +9,8 @@ cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
+# Style by machine (docs/CONTRIBUTING.md): the tree is clang-formatted, the changed files clang-tidy clean.
+bash deploy/style.sh build/release
 ctest --preset release -LE 'soak|fault|interop|container'
 ctest --preset release -L 'soak|fault' --no-tests=ignore
 cmake --preset fuzz >/dev/null
