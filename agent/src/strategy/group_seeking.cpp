@@ -66,6 +66,11 @@ HelpRequest GroupSeeking::size_request() {
   if (everyone_joins()) {
     h.n_min = all;
     h.reason = "every agent joins (n_min: all)";
+    // Every other live agent, by id: the group is all of them, so whom to ask depends on no pose.
+    // (Left to the service, the candidates would be the free agents whose poses it has seen, and
+    // at step 0 over DDS that is whichever poses have arrived.)
+    for (msg::AgentId a = 0; a < all; ++a)
+      if (a != cfg.id && core_.team_member_live(a)) h.candidates.push_back(a);
     return h;
   }
   // Alg. 6.3.1 S.4: N_min from this agent's own readings along its path.

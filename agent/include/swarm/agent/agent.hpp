@@ -99,7 +99,8 @@ struct Membership {
 struct HelpRequest {
   std::uint32_t n_min = 0;
   std::string reason;
-  std::vector<msg::AgentId> candidates;  // the N_min - 1 nearest free agents at step k-1, nearest first
+  std::vector<msg::AgentId> candidates;  // asked first: the N_min - 1 nearest free agents at step k-1, nearest first
+                                         // (every other live agent, by id, when every agent joins)
 };
 
 // The logic asks its group-formation service to merge its group with another (tracking,
