@@ -125,6 +125,24 @@ TEST(CooperativeOverDds, KillingTheEstimatorHandsItsFilterStateToAnotherMember) 
   // Continuity: the successor imported the victim's last published estimate (its event says
   // which), its first estimate is for a later step, and the field-value variance carries on at
   // the scale it had reached.
+  // The group was every agent, from one request at step 0, whatever poses had arrived by then:
+  // the request names every other agent, so it depends on no start-up timing. (Events come from
+  // several writers, so their order in the recording is not the order they happened in.)
+  {
+    recorder::Query q(rdb.handle(),
+                      "SELECT kind, detail FROM events WHERE kind IN ('help_requested', 'group_refused', "
+                      "'group_committed')");
+    std::vector<json> requests, commits;
+    while (q.next()) {
+      const std::string kind = q.s(0);
+      (kind == "group_committed" ? commits : requests).push_back(json::parse(q.s(1)));
+      if (kind == "group_refused") ADD_FAILURE() << "refused: " << requests.back().dump();
+    }
+    ASSERT_EQ(requests.size(), 1u) << json(requests).dump();
+    EXPECT_EQ(requests[0]["step"], 0) << requests[0].dump();
+    EXPECT_EQ(commits.size(), 4u) << json(commits).dump();
+    for (const auto& c : commits) EXPECT_EQ(c["members"], json::array({0, 1, 2, 3})) << c.dump();
+  }
   std::vector<json> takeovers;
   {
     recorder::Query q(rdb.handle(), "SELECT detail FROM events WHERE kind = 'estimator_takeover' ORDER BY recv_wall_s");
