@@ -48,6 +48,7 @@ endif()
 # Libraries, one concept each (docs/ARCHITECTURE.md, "Layout").
 add_subdirectory(idl)            # swarm_idl: generated DDS types
 add_subdirectory(core)           # swarm_core: the pure mathematics
+add_subdirectory(spawn)          # swarm_spawn: fork/exec of child processes (launcher, isolation)
 add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
 add_subdirectory(wire)           # swarm_wire: ingress checks of every topic (pure)
 add_subdirectory(faults)         # swarm_faults: fault plans, schedule, transport rules (pure)

@@ -5,4 +5,4 @@ add_library(swarm_launcher STATIC src/supervisor.cpp src/run.cpp src/plan.cpp sr
 target_include_directories(swarm_launcher PUBLIC include)
 target_link_libraries(swarm_launcher
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE swarm_core swarm_faults swarm_isolation swarm_runtime swarm_dds swarm_security swarm_mission swarm_scenario swarm_field swarm_report swarm_agent)
+  PRIVATE swarm_core swarm_spawn swarm_faults swarm_isolation swarm_runtime swarm_dds swarm_security swarm_mission swarm_scenario swarm_field swarm_report swarm_agent)

@@ -1,29 +1,17 @@
 #include "swarm/launcher/supervisor.hpp"
 
-#include <fcntl.h>
-#include <sched.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstring>
 #include <deque>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
 
-#include "swarm/isolation/command.hpp"
+#include "swarm/spawn/spawn.hpp"
 
 namespace swarm::launcher {
 
-std::string ChildExit::describe() const {
-  if (signal != 0) {
-    const char* abbrev = sigabbrev_np(signal);
-    return "killed by signal " + std::to_string(signal) + (abbrev ? std::string(" (SIG") + abbrev + ")" : "");
-  }
-  return "exited with code " + std::to_string(code);
-}
+std::string ChildExit::describe() const { return spawn::Exit{code, signal}.describe(); }
 
 Supervisor::~Supervisor() {
   if (running() > 0) stop_all(std::chrono::milliseconds(2000));
@@ -31,74 +19,19 @@ Supervisor::~Supervisor() {
 
 pid_t Supervisor::start(const ChildSpec& spec) {
   if (spec.argv.empty()) throw std::invalid_argument("Supervisor::start: empty argv for " + spec.name);
-  std::vector<char*> argv;
-  for (const auto& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  // The child's environment and namespace are prepared here: between fork and exec the child of
-  // a multi-threaded process may only make system calls.
-  std::vector<std::string> env_s;
-  std::vector<char*> envp;
-  if (!spec.env.empty()) {
-    env_s = isolation::environment_with(spec.env);
-    for (auto& kv : env_s) envp.push_back(kv.data());
-    envp.push_back(nullptr);
+  spawn::Spec s;
+  s.argv = spec.argv;
+  s.env = spec.env;
+  s.netns_path = spec.netns_path;
+  s.stdout_path = spec.stdout_path;
+  s.stderr_path = spec.stderr_path;
+  s.die_with_parent = true;
+  pid_t pid = 0;
+  try {
+    pid = spawn::start(s);
+  } catch (const spawn::SpawnError& e) {
+    throw spawn::SpawnError(e.failure(), e.error(), spec.name + ": " + e.what());
   }
-  int ns_fd = -1;
-  if (!spec.netns_path.empty()) {
-    ns_fd = ::open(spec.netns_path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (ns_fd < 0)
-      throw std::runtime_error("cannot open network namespace " + spec.netns_path + " for " + spec.name + ": " +
-                               std::strerror(errno));
-  }
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    if (ns_fd >= 0) ::close(ns_fd);
-    throw std::runtime_error("fork failed for " + spec.name + ": " + std::strerror(errno));
-  }
-  if (pid == 0) {
-    // Child: own process group; die with the launcher; default signal mask and handlers.
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);  // the launcher died before prctl took effect
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::signal(SIGPIPE, SIG_DFL);
-    if (!spec.stdout_path.empty()) {
-      const int fd = ::open(spec.stdout_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, STDOUT_FILENO);
-        ::close(fd);
-      }
-    }
-    if (!spec.stderr_path.empty()) {
-      const int fd = ::open(spec.stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, STDERR_FILENO);
-        ::close(fd);
-      }
-    }
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) {
-      ::dup2(devnull, STDIN_FILENO);
-      ::close(devnull);
-    }
-    if (ns_fd >= 0 && ::setns(ns_fd, CLONE_NEWNET) != 0) {
-      static const char msg[] = "cannot enter the child's network namespace (setns)\n";
-      (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
-      ::_exit(127);
-    }
-    if (envp.empty())
-      ::execv(argv[0], argv.data());
-    else
-      ::execve(argv[0], argv.data(), envp.data());
-    const std::string msg = "cannot start " + spec.argv[0] + ": " + std::strerror(errno) + "\n";
-    (void)!::write(STDERR_FILENO, msg.data(), msg.size());
-    ::_exit(127);
-  }
-  if (ns_fd >= 0) ::close(ns_fd);
-  ::setpgid(pid, pid);  // also from the parent, so it holds before the child runs
   children_.push_back(Child{spec, pid, true, false});
   return pid;
 }
@@ -107,20 +40,10 @@ std::vector<ChildExit> Supervisor::poll() {
   std::vector<ChildExit> out;
   for (auto& c : children_) {
     if (!c.running) continue;
-    int status = 0;
-    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
-    if (r != c.pid) continue;
+    const std::optional<spawn::Exit> x = spawn::try_wait(c.pid);
+    if (!x) continue;
     c.running = false;
-    ChildExit e;
-    e.name = c.spec.name;
-    e.pid = c.pid;
-    e.expected = c.stopping;
-    if (WIFSIGNALED(status)) {
-      e.code = -1;
-      e.signal = WTERMSIG(status);
-    } else
-      e.code = WEXITSTATUS(status);
-    out.push_back(e);
+    out.push_back(ChildExit{c.spec.name, c.pid, x->code, x->signal, c.stopping});
   }
   return out;
 }

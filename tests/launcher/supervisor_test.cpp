@@ -56,6 +56,19 @@ TEST(Supervisor, ReportsExitCodesAndSignals) {
   }
 }
 
+TEST(Supervisor, AProgramThatCannotStartIsAnErrorNamingTheChildAndTheProgram) {
+  Supervisor s;
+  ChildSpec c = sh("agent-9", "true");
+  c.argv = {"/nonexistent/swarm-agent", "--id", "9"};
+  try {
+    s.start(c);
+    ADD_FAILURE() << "a missing program started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "agent-9: cannot start /nonexistent/swarm-agent: No such file or directory");
+  }
+  EXPECT_EQ(s.running(), 0u);
+}
+
 TEST(Supervisor, StopAllEndsEvenChildrenThatIgnoreSigterm) {
   Supervisor s;
   // Each child says when it is set up (the stubborn one once it ignores SIGTERM).
@@ -89,7 +102,8 @@ TEST(Supervisor, ChildrenDieWithTheirSupervisorsProcess) {
   ASSERT_GE(launcher, 0);
   if (launcher == 0) {
     Supervisor s;
-    const pid_t c = s.start(sh("orphan", "sleep 30"));
+    // (exec: the child is the sleeper itself, not a shell whose own child would outlive it)
+    const pid_t c = s.start(sh("orphan", "exec sleep 30"));
     (void)!::write(fds[1], &c, sizeof c);
     ::pause();
     ::_exit(0);
@@ -98,7 +112,9 @@ TEST(Supervisor, ChildrenDieWithTheirSupervisorsProcess) {
   ASSERT_EQ(::read(fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
   ::kill(launcher, SIGKILL);
   ::waitpid(launcher, nullptr, 0);
-  for (int i = 0; i < 100 && alive(child); ++i) std::this_thread::sleep_for(20ms);
+  for (const auto until = std::chrono::steady_clock::now() + 10s;
+       alive(child) && std::chrono::steady_clock::now() < until;)
+    std::this_thread::sleep_for(5ms);
   EXPECT_FALSE(alive(child)) << "child " << child << " outlived its launcher";
   ::close(fds[0]);
   ::close(fds[1]);

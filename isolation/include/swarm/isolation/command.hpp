@@ -1,7 +1,8 @@
 #pragma once
-// Runs `ip`, `nft` and `podman` (no shell): argv in, exit code and combined output out, optionally inside a
-// network namespace (setns in the child before exec). Each command gets its own process group and
-// a default signal mask, so a second Ctrl-C at the terminal cannot cut a teardown short.
+// Runs `ip`, `nft` and `podman` (no shell; swarm_spawn's run): argv in, exit code and combined output
+// out, optionally inside a network namespace (setns in the child before exec). Each command gets its
+// own process group and a default signal mask, so a second Ctrl-C at the terminal cannot cut a
+// teardown short.
 #include <string>
 #include <vector>
 
@@ -20,9 +21,6 @@ struct CommandResult {
 // CONTAINERS_CONF), on top of this process's environment.
 CommandResult run_command(const std::string& tool, const std::vector<std::string>& args, const std::string& input = {},
                           const std::string& netns_path = {}, const std::vector<std::string>& env = {});
-
-// This process's environment with `overrides` ("NAME=VALUE") set: for execve.
-std::vector<std::string> environment_with(const std::vector<std::string>& overrides);
 
 // The full path of a tool, or "" when it is not installed.
 std::string find_tool(const std::string& tool);

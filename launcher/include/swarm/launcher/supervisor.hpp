@@ -37,8 +37,9 @@ class Supervisor {
   Supervisor& operator=(const Supervisor&) = delete;
   ~Supervisor();  // kills whatever is still running
 
-  // Starts a child; throws std::runtime_error if it cannot (fork/exec failure is reported by
-  // the child exiting with code 127 and a message on its stderr).
+  // Starts a child; returns once its program runs. Throws spawn::SpawnError (a std::runtime_error
+  // that begins with the child's name) if it cannot: no such program, a namespace it cannot enter,
+  // an output file it cannot open.
   pid_t start(const ChildSpec& spec);
   // Reaps children that have exited since the last call.
   std::vector<ChildExit> poll();
