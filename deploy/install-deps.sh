@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev                       # --json output
   libcli11-dev                             # the swarm command line
   libsqlite3-dev sqlite3                   # the run recorder
+  libtinyxml2-dev                          # isolated runs: each process's Cyclone DDS config, edited as XML
   libcairo2-dev                            # report pictures (PNG/SVG)
   libgtest-dev libgmock-dev googletest     # tests
   libbenchmark-dev                         # micro-benchmarks

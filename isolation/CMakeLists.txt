@@ -7,4 +7,4 @@
 # network made for the run (container.cpp), with the same generated configs and nft faults.
 add_library(swarm_isolation STATIC src/command.cpp src/netns.cpp src/cyclone_config.cpp src/compose.cpp src/container.cpp)
 target_include_directories(swarm_isolation PUBLIC include)
-target_link_libraries(swarm_isolation PRIVATE nlohmann_json::nlohmann_json swarm_spawn)
+target_link_libraries(swarm_isolation PRIVATE nlohmann_json::nlohmann_json swarm_spawn tinyxml2::tinyxml2)

@@ -24,29 +24,6 @@ std::string q(const std::string& s) {
   return o + "\"";
 }
 
-// The inline form of a config for CYCLONEDDS_URI: the <CycloneDDS> element, without the XML
-// declaration and comments, whitespace between elements collapsed.
-std::string inline_xml(const std::string& xml) {
-  const auto root = xml.find("<CycloneDDS");
-  std::string x = root == std::string::npos ? xml : xml.substr(root);
-  for (auto c = x.find("<!--"); c != std::string::npos; c = x.find("<!--", c)) {
-    const auto end = x.find("-->", c);
-    x.erase(c, end == std::string::npos ? std::string::npos : end + 3 - c);
-  }
-  std::string o;
-  bool in_ws = false;
-  for (char c : x) {
-    if (c == '\n' || c == '\r' || c == ' ' || c == '\t') {
-      in_ws = true;
-      continue;
-    }
-    if (in_ws && !o.empty() && !(o.back() == '>' && c == '<')) o += ' ';
-    in_ws = false;
-    o += c;
-  }
-  return o;
-}
-
 // A bind mount's host side as compose reads it: a path (./x, ../x, /x, ~/x); a bare word would
 // be the name of a volume (which the file does not declare).
 std::string host_path(const std::string& p) {
@@ -107,7 +84,7 @@ std::string compose_yaml(const ComposeOptions& o, const std::string& base_xml) {
     cs.interface = o.interface;
     cs.multicast_discovery = true;
     const std::string uri =
-        inline_xml(cyclone_config(base_xml, cs)) + (o.dds_fragment.empty() ? "" : "," + o.dds_fragment);
+        inline_cyclone_config(cyclone_config(base_xml, cs)) + (o.dds_fragment.empty() ? "" : "," + o.dds_fragment);
     y << "  " << s.name << ":\n"
       << "    image: " << q(o.image)
       << "\n"

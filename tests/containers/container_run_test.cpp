@@ -89,7 +89,7 @@ TEST_F(ContainerRun, AComposeFileUnderPodmanComposeConvergesWithTheProcessRunsTr
     std::ifstream log(run_dir + "/agent-" + std::to_string(i) + ".log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("swarm-agent pid 1 "), std::string::npos) << "agent " << i;
-    EXPECT_NE(text.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << "agent " << i;
+    EXPECT_NE(text.find("<NetworkInterface name=\"eth0\" multicast=\"true\""), std::string::npos) << "agent " << i;
   }
 
   // The process run of the same seed: lock-step gives the same trajectories, step by step.

@@ -2,7 +2,7 @@
 # network namespaces for real (label fault: needs root, creates namespaces, runs swarms).
 swarm_add_test(isolation_tests
   SOURCES config_test.cpp compose_test.cpp dockerfile_test.cpp
-  LIBS swarm_isolation yaml-cpp)
+  LIBS swarm_isolation yaml-cpp tinyxml2::tinyxml2)
 swarm_add_test(isolation_netns_tests
   SOURCES netns_test.cpp run_netns_test.cpp
   LIBS swarm_isolation swarm_sim swarm_scenario nlohmann_json::nlohmann_json

@@ -42,7 +42,7 @@ TEST(Compose, OneServicePerAgentPlusFieldServiceAndRecorderDiscoveringByMulticas
     const std::string xml = s["environment"]["CYCLONEDDS_URI"].as<std::string>();
     EXPECT_TRUE(peers_of(xml).empty()) << name << ": no unicast peers";
     EXPECT_NE(xml.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << name << ": discovery only";
-    EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << name;
+    EXPECT_NE(xml.find("<NetworkInterface name=\"eth0\" multicast=\"true\""), std::string::npos) << name;
     EXPECT_EQ(xml.rfind("<CycloneDDS", 0), 0u) << name << ": inline XML, as CYCLONEDDS_URI accepts";
     EXPECT_EQ(xml.find("<!--"), std::string::npos) << name << ": no comments in the environment";
     EXPECT_EQ(xml.substr(xml.size() - o.dds_fragment.size() - 1), "," + o.dds_fragment)

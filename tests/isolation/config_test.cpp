@@ -1,8 +1,9 @@
 // The Cyclone DDS config of an isolated process is the shipped one with interface, peers and the
 // participant-index range replaced.
 #include <gtest/gtest.h>
+#include <tinyxml2.h>
 
-#include <regex>
+#include <sstream>
 
 #include "swarm/isolation/cyclone_config.hpp"
 
@@ -10,10 +11,50 @@ using namespace swarm::isolation;
 
 namespace {
 std::string shipped() { return read_text_file(std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds.xml"); }
-int count(const std::string& s, const std::string& what) {
-  int n = 0;
-  for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
+
+// A parsed config, asked by element path below <CycloneDDS>.
+struct Config {
+  tinyxml2::XMLDocument doc;
+  explicit Config(const std::string& xml) { EXPECT_EQ(doc.Parse(xml.c_str()), tinyxml2::XML_SUCCESS) << xml; }
+  const tinyxml2::XMLElement* at(const std::string& path) const {
+    const tinyxml2::XMLElement* e = doc.FirstChildElement("CycloneDDS");
+    std::istringstream names(path);
+    for (std::string name; e && std::getline(names, name, '/');) e = e->FirstChildElement(name.c_str());
+    return e;
+  }
+  std::string text(const std::string& path) const {
+    const auto* e = at(path);
+    return e && e->GetText() ? e->GetText() : "";
+  }
+  std::string attributes(const std::string& path) const {  // "name=eth0 multicast=true"
+    std::string s;
+    if (const auto* e = at(path))
+      for (const auto* a = e->FirstAttribute(); a; a = a->Next())
+        s += (s.empty() ? "" : " ") + std::string(a->Name()) + "=" + a->Value();
+    return s;
+  }
+  std::vector<std::string> peers() const {
+    std::vector<std::string> v;
+    if (const auto* p = at("Domain/Discovery/Peers"))
+      for (const auto* e = p->FirstChildElement(); e; e = e->NextSiblingElement())
+        v.push_back(std::string(e->Name()) + " " + (e->Attribute("address") ? e->Attribute("address") : ""));
+    return v;
+  }
+};
+
+// Every element with its attributes and text, one line each, in document order; comments left out.
+void outline(const tinyxml2::XMLElement* e, const std::string& indent, std::string& out) {
+  out += indent + e->Name();
+  for (const auto* a = e->FirstAttribute(); a; a = a->Next()) out += " " + std::string(a->Name()) + "=" + a->Value();
+  if (e->GetText()) out += " '" + std::string(e->GetText()) + "'";
+  out += "\n";
+  for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) outline(c, indent + "  ", out);
+}
+std::string outline(const std::string& xml) {
+  Config c(xml);
+  std::string out;
+  if (const auto* root = c.doc.FirstChildElement()) outline(root, "", out);
+  return out;
 }
 }  // namespace
 
@@ -22,28 +63,41 @@ TEST(CycloneConfig, BindsToTheGivenInterfaceAndListsEveryPeerWithoutMulticast) {
   s.interface = "eth0";
   s.peers = {"10.77.5.1", "10.77.5.2", "10.77.5.3"};
   const std::string x = cyclone_config(shipped(), s);
-  EXPECT_NE(x.find("<NetworkInterface name=\"eth0\" />"), std::string::npos) << x;
-  EXPECT_EQ(x.find("name=\"lo\""), std::string::npos) << "the loopback binding is replaced";
+  const Config c(x);
+  EXPECT_EQ(c.attributes("Domain/General/Interfaces/NetworkInterface"), "name=eth0") << x;
+  EXPECT_EQ(x.find("\"lo\""), std::string::npos) << "the loopback binding is replaced";
   EXPECT_EQ(x.find("127.0.0.1"), std::string::npos) << "the loopback peer is replaced";
-  for (const auto& p : s.peers) EXPECT_EQ(count(x, "<Peer address=\"" + p + "\" />"), 1) << p;
-  EXPECT_EQ(count(x, "<Peer "), 3);
-  EXPECT_NE(x.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
-  EXPECT_NE(x.find("<MaxAutoParticipantIndex>3</MaxAutoParticipantIndex>"), std::string::npos);
+  EXPECT_EQ(c.peers(), (std::vector<std::string>{"Peer 10.77.5.1", "Peer 10.77.5.2", "Peer 10.77.5.3"}));
+  EXPECT_EQ(c.text("Domain/General/AllowMulticast"), "false");
+  EXPECT_EQ(c.text("Domain/Discovery/MaxAutoParticipantIndex"), "3");
 }
 
 TEST(CycloneConfig, KeepsEveryOtherSettingOfTheShippedFile) {
   const std::string base = shipped();
   const std::string x = cyclone_config(base, CycloneSettings{"eth0", {"a"}, 3});
+  const Config b(base), c(x);
   for (const char* keep :
-       {"<DontRoute>true</DontRoute>", "<ParticipantIndex>auto</ParticipantIndex>", "<DomainGain>1000</DomainGain>",
-        "<LeaseDuration>5s</LeaseDuration>", "<Domain Id=\"any\">"}) {
-    ASSERT_NE(base.find(keep), std::string::npos) << "the shipped file changed: " << keep;
-    EXPECT_NE(x.find(keep), std::string::npos) << keep;
+       {"Domain/General/DontRoute", "Domain/Discovery/ParticipantIndex", "Domain/Discovery/Ports/DomainGain",
+        "Domain/Discovery/LeaseDuration", "Domain/Internal/HeartbeatInterval", "Domain/Internal/MaxSampleSize",
+        "Domain/Tracing/Verbosity"}) {
+    ASSERT_FALSE(b.text(keep).empty()) << "the shipped file changed: " << keep;
+    EXPECT_EQ(c.text(keep), b.text(keep)) << keep;
   }
+  EXPECT_EQ(c.attributes("Domain"), "Id=any");
+  EXPECT_EQ(c.attributes(""), "xmlns=https://cdds.io/config");
+}
+
+TEST(CycloneConfig, WithTheShippedSettingsItIsTheShippedFileElementForElement) {
+  // The loopback case: lo, the one peer 127.0.0.1, 250 indices give back what was read.
+  const std::string base = shipped();
+  const std::string x = cyclone_config(base, CycloneSettings{"lo", {"127.0.0.1"}, 250});
+  EXPECT_EQ(outline(x), outline(base));
+  EXPECT_NE(x.find("Generated by swarm"), std::string::npos) << "the opening comment says what the file is";
 }
 
 TEST(CycloneConfig, RefusesABaseWithoutTheElementsToReplaceAndUnsafeNames) {
   EXPECT_THROW(cyclone_config("<CycloneDDS><Domain/></CycloneDDS>", {}), std::runtime_error);
+  EXPECT_THROW(cyclone_config("<CycloneDDS><Domain>", {}), std::runtime_error) << "not XML";
   EXPECT_THROW(cyclone_config(shipped(), CycloneSettings{"eth0\" evil=\"", {}, 3}), std::invalid_argument);
   EXPECT_THROW(cyclone_config(shipped(), CycloneSettings{"eth0", {"a\"/><x"}, 3}), std::invalid_argument);
 }
@@ -53,11 +107,20 @@ TEST(CycloneConfig, MulticastDiscoveryMarksTheInterfaceAndKeepsTheDataUnicast) {
   s.interface = "eth0";
   s.multicast_discovery = true;
   const std::string x = cyclone_config(shipped(), s);
-  EXPECT_NE(x.find("<NetworkInterface name=\"eth0\" multicast=\"true\" />"), std::string::npos) << x;
-  EXPECT_NE(x.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << "discovery only, not data";
-  EXPECT_EQ(count(x, "<Peer "), 0);
+  const Config c(x);
+  EXPECT_EQ(c.attributes("Domain/General/Interfaces/NetworkInterface"), "name=eth0 multicast=true") << x;
+  EXPECT_EQ(c.text("Domain/General/AllowMulticast"), "spdp") << "discovery only, not data";
+  EXPECT_TRUE(c.peers().empty());
   EXPECT_EQ(x.find("127.0.0.1"), std::string::npos);
   s.peers = {"agent-1"};
   EXPECT_THROW(cyclone_config(shipped(), s), std::invalid_argument)
       << "peers and multicast discovery exclude each other";
+}
+
+TEST(CycloneConfig, TheInlineFormIsTheRootElementOnOneLineWithoutComments) {
+  const std::string x = inline_cyclone_config(cyclone_config(shipped(), CycloneSettings{"eth0", {}, 3, true}));
+  EXPECT_EQ(x.rfind("<CycloneDDS", 0), 0u) << x;
+  EXPECT_EQ(x.find('\n'), std::string::npos) << x;
+  EXPECT_EQ(x.find("<!--"), std::string::npos) << x;
+  EXPECT_EQ(outline(x), outline(cyclone_config(shipped(), CycloneSettings{"eth0", {}, 3, true})));
 }

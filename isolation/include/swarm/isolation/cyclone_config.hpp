@@ -2,7 +2,8 @@
 // The Cyclone DDS configuration of one isolated process (a network namespace here, a container
 // for compose): the shipped deploy/cyclonedds.xml with its interface, its unicast peers and its
 // participant-index range replaced, so that every other setting (no multicast, DontRoute,
-// DomainGain, the 5 s lease, tracing) stays exactly the shipped one.
+// DomainGain, the 5 s lease, tracing) stays exactly the shipped one. The file is read and written
+// as XML (tinyxml2), element by element.
 #include <string>
 #include <vector>
 
@@ -23,9 +24,15 @@ struct CycloneSettings {
   bool multicast_discovery = false;
 };
 
-// `base_xml` is the text of deploy/cyclonedds.xml. Throws std::runtime_error if it lacks the
-// elements to replace (NetworkInterface, Peers, MaxAutoParticipantIndex).
+// `base_xml` is the text of deploy/cyclonedds.xml. Throws std::runtime_error if it is not XML or
+// lacks an element to replace (Domain/General/Interfaces/NetworkInterface, Domain/Discovery/Peers,
+// Domain/Discovery/MaxAutoParticipantIndex, and with multicast discovery Domain/General/AllowMulticast),
+// std::invalid_argument for a bad interface, peer or index.
 std::string cyclone_config(const std::string& base_xml, const CycloneSettings& s);
+
+// The inline form of a config, as CYCLONEDDS_URI takes it: its <CycloneDDS> element on one line,
+// without the XML declaration and comments. Throws std::runtime_error if it is not XML.
+std::string inline_cyclone_config(const std::string& xml);
 
 // Reads a file into a string (throws std::runtime_error naming the file).
 std::string read_text_file(const std::string& path);
