@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "helpers.hpp"
+#include "swarm/core/quantile.hpp"
 
 namespace swarm::groups::testing {
 namespace {
@@ -198,8 +199,7 @@ TEST(GroupFormation, FormationTimeAndMessagesStayBoundedAt12_48_128Agents) {
         t.push_back(r.end_time_s - r.time_s);
       }
     ASSERT_FALSE(t.empty());
-    std::sort(t.begin(), t.end());
-    const double p50 = t[t.size() / 2], p99 = t[std::min(t.size() - 1, t.size() * 99 / 100)];
+    const double p50 = *core::quantile(t, 0.5), p99 = *core::quantile(t, 0.99);
     const auto formation = s->messages_sent() - s->messages_sent(msg::GroupMsgKind::Heartbeat) - before;
     std::cout << n << " agents: " << s->requests().size() << " requests, " << committed
               << " committed, request->commit p50 " << p50 << " s, p99 " << p99 << " s, "

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "swarm/core/quantile.hpp"
+
 namespace swarm::field::test {
 
 struct Stats {
@@ -21,7 +23,7 @@ inline Stats stats_of(std::vector<double> x) {
   std::sort(x.begin(), x.end());
   s.min = x.front();
   s.max = x.back();
-  s.median = x[x.size() / 2];
+  s.median = core::median(x).value_or(std::nan(""));
   return s;
 }
 

@@ -56,6 +56,8 @@ TEST(SwarmSweep, SummarisesEveryEpisodeAndGivesTheSameResultsOnOneOrTwoThreads) 
       steps.push_back(e["steps"].get<double>());
     }
   EXPECT_DOUBLE_EQ(one["success_rate"].get<double>(), converged / 20.0);
+  // Computed here, not with core::median: the sweep's median is checked against the definition
+  // (the mean of the two middle values of an even sample), not against itself.
   std::sort(steps.begin(), steps.end());
   const double median =
       steps.size() % 2 ? steps[steps.size() / 2] : 0.5 * (steps[steps.size() / 2 - 1] + steps[steps.size() / 2]);

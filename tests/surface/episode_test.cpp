@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/report/mission_record.hpp"
 #include "swarm/scenario/scenario.hpp"
@@ -27,10 +28,7 @@ SurfaceEpisode run_episode(scenario::Scenario s, std::uint64_t seed) {
   return *e;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+double median(const std::vector<double>& v) { return core::median(v).value_or(0.0); }
 
 constexpr int kSeeds = 5;
 constexpr std::size_t kSettle = 300;  // steps (15 length units at 0.05 per step)

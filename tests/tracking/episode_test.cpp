@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/report/mission_record.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
@@ -26,10 +27,7 @@ TrackEpisode run_episode(scenario::Scenario s, std::uint64_t seed) {
   return *e;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+double median(const std::vector<double>& v) { return core::median(v).value_or(0.0); }
 
 double mean_over(const std::vector<double>& v, std::size_t from, std::size_t to) {
   return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /

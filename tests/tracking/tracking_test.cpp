@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/core/random.hpp"
 #include "swarm/tracking/tracking.hpp"
 
@@ -220,8 +221,7 @@ McStats monte_carlo(int runs, int steps, double sigma_w, bool wrong_jacobian = f
     }
     final_err.push_back((ekf.state().head<2>() - truth.head<2>()).norm());
   }
-  std::sort(final_err.begin(), final_err.end());
-  return {nees_sum / nees_n, final_err[final_err.size() / 2]};
+  return {nees_sum / nees_n, *core::median(final_err)};
 }
 
 TEST(Tracking, EkfIsNeesConsistentOverMonteCarlo) {
