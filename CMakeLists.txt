@@ -14,12 +14,6 @@ option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks" ON)
 option(SWARM_FUZZ "Build only the libFuzzer targets (clang; the fuzz preset, fuzz/CMakeLists.txt)" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:CXX>:-Wno-deprecated-declarations>)
-if(SWARM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
@@ -39,10 +33,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
 
 include(GNUInstallDirs)
 include(cmake/SwarmTesting.cmake)
+include(cmake/SwarmBuildFlags.cmake)  # swarm_warnings, swarm_sanitizers: linked into every target at the end
 
 if(SWARM_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)  # the fuzzers and the libraries they test, nothing else
+  swarm_link_build_flags("${CMAKE_CURRENT_SOURCE_DIR}")
   return()
 endif()
 
@@ -86,3 +82,5 @@ if(SWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+swarm_link_build_flags("${CMAKE_CURRENT_SOURCE_DIR}")  # every target defined above (cmake/SwarmBuildFlags.cmake)

@@ -9,7 +9,9 @@ function(swarm_add_test name)
   endif()
   find_package(GTest REQUIRED)
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  # The build's options first (cmake/SwarmBuildFlags.cmake), before GoogleTest's own.
+  target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:swarm_warnings> $<BUILD_INTERFACE:swarm_sanitizers> ${T_LIBS}
+                                        GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     SWARM_SOURCE_DIR="${SWARM_SOURCE_DIR}" SWARM_BIN_DIR="${SWARM_BIN_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")

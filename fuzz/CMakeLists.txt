@@ -10,10 +10,11 @@ set(SWARM_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs as a CTest test
 set(SWARM_FUZZ_TIMEOUT 5 CACHE STRING "Seconds one input may take before it counts as a hang")
 
 # Everything compiled here is instrumented for coverage and checked by ASan and UBSan; UBSan
-# errors abort (they are failures, not warnings).
-add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                    -fno-omit-frame-pointer)
-add_link_options(-fsanitize=address,undefined)
+# errors abort (they are failures, not warnings). swarm_sanitizers is linked into every target of
+# this build (cmake/SwarmBuildFlags.cmake).
+target_compile_options(swarm_sanitizers INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                  -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_link_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined)
 
 # The libraries under test and what they link. EXCLUDE_FROM_ALL: only what a fuzzer links is built
 # (the process shells in these folders are not).
@@ -59,8 +60,20 @@ add_custom_command(OUTPUT "${scenario_seeds}/.written"
                    COMMENT "Writing the scenario fuzzer's seeds (the bad-file table)")
 add_custom_target(scenario_seeds ALL DEPENDS "${scenario_seeds}/.written")
 
-file(GLOB dict_sources CONFIGURE_DEPENDS "${SWARM_SOURCE_DIR}/scenario/src/*.cpp"
-     "${SWARM_SOURCE_DIR}/faults/src/*.cpp" "${SWARM_SOURCE_DIR}/field_service/src/*.cpp")
+# The sources are the loader's libraries' own lists (their CMakeLists name every file, no glob); a
+# change to one of them configures again, so the dictionary follows the keys.
+set(dict_sources)
+foreach(lib swarm_scenario swarm_faults swarm_field)
+  get_target_property(lib_dir ${lib} SOURCE_DIR)
+  get_target_property(lib_sources ${lib} SOURCES)
+  foreach(src IN LISTS lib_sources)
+    if(src MATCHES "\\.cpp$")
+      cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY "${lib_dir}")
+      list(APPEND dict_sources "${src}")
+    endif()
+  endforeach()
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dict_sources})
 set(words)
 foreach(src IN LISTS dict_sources)
   file(READ "${src}" text)

@@ -27,7 +27,8 @@ add_dependencies(swarm_idl swarm_idl_gen_generate)
 target_include_directories(swarm_idl PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc)
 set_target_properties(swarm_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(swarm_idl PRIVATE -Wno-pedantic)
+# Per source, so that it comes after the target's -Wpedantic (swarm_warnings, cmake/SwarmBuildFlags.cmake).
+set_source_files_properties(${_swarm_idl_sources} PROPERTIES COMPILE_OPTIONS -Wno-pedantic)
 
 # ros2/swarm_msgs/msg/*.msg (the colcon package) are generated from swarm.idl too, and kept in the
 # source tree so that the package builds without swarm: `cmake --build --preset release --target
