@@ -1,6 +1,6 @@
 # swarm_bench: `swarm bench` as a library (cli/cmd_bench.cpp is its shell): swarm's figures beside
 # raw Cyclone DDS, measured in the same run (README "Performance").
-add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp src/ddsperf.cpp)
+add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp src/ddsperf.cpp src/idle.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "idle.hpp"
 #include "probes.hpp"
 #include "stats.hpp"
 #include "swarm/bench/ddsperf.hpp"
@@ -638,6 +639,13 @@ json run_bench(const BenchOptions& options) {
     result["wallclock"] = wall;
   }
 
+  // (i) a wall-clock agent's CPU while the world waits for the rest of the swarm (idle.hpp).
+  if (b.want("idle")) {
+    b.say("swarm-agent waiting for the world (wall clock, 10 Hz) ...");
+    const std::string sc = b.scenario("idle-wait", 2, "{mode: wallclock, rate_hz: 10}", 100000, 0.0);
+    result["idle_wait"] = waiting_agent_cpu(b.bin(), b.dir().string(), sc, b.uri_for(3), quick ? 2.0 : 10.0);
+  }
+
   // (f) group formation: coordinator/tools/formation_bench.py (request -> committed).
   if (b.want("formation") && !quick) {
     json form = json::object();
@@ -777,6 +785,14 @@ std::string format_bench(const json& r) {
           num(v["plain"]["steps_per_s"], "%.1f") + " plain", num(v["ratio_steps_per_s"], "%.2f"), "");
       row("    credentials made in, s", num(v["secure"]["credentials_s"], "%.3f"), "", "", "");
     }
+  }
+  if (r.contains("idle_wait")) {
+    const auto& v = r["idle_wait"];
+    row("(i) wall-clock agent idle, waiting, CPU-s/s",
+        v.contains("error")
+            ? v["error"].get<std::string>()
+            : num(v["cpu_per_s"], "%.4f") + " (" + num(v["cpu_s"], "%.2f") + " in " + num(v["wall_s"], "%.0f") + " s)",
+        "", "", "< 0.075");
   }
   if (r.contains("formation"))
     for (const auto& [k, v] : r["formation"].items()) {

@@ -103,6 +103,10 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
   expect_number(r, "startup/16/raw/ready_s", 0.0, 600.0);
   expect_number(r, "startup/16/raw/rss_mb", 1.0, 1000.0);
   expect_number(r, "startup/16/ratio_ready", 0.0, 1e4);
+  // (i) a wall-clock agent's CPU while the world waits (quick: over 2 s).
+  expect_number(r, "idle_wait/cpu_s", -1e-9, 1e3);
+  expect_number(r, "idle_wait/cpu_per_s", -1e-9, 1e3);
+  expect_number(r, "idle_wait/wall_s", 1.0, 1e3);
   expect_number(r, "machine/cores", 0.0, 1e4);
 
   EXPECT_EQ(processes_mentioning(out.string()), 0) << "a process of the bench is still running";

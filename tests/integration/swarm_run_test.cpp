@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "swarm/core/quantile.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/runtime/process.hpp"
@@ -94,6 +95,40 @@ bool wait_for_agent_and_clock(dds::Reader<msg::Pose>& poses, dds::Reader<msg::Cl
   return false;
 }
 
+// Waits until the world has published its clock `n` more times (a waiting world repeats it once
+// a second, so that agents can tell a waiting world from a dead one).
+bool wait_for_clock_repeats(dds::Reader<msg::Clock>& clock, int n, std::chrono::seconds timeout) {
+  int seen = 0;
+  (void)clock.take();
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : clock.take()) seen += s.valid ? 1 : 0;
+    if (seen >= n) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+// How often the main thread of `pid` has given up the CPU of its own accord (-1: no such process).
+long voluntary_switches(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("voluntary_ctxt_switches:", 0) == 0) return std::stol(line.substr(line.find(':') + 1));
+  return -1;
+}
+
+// Waits until the main thread of `pid` has woken and slept again twice: a loop that waits at most
+// 25 ms at a time has then run since this call.
+bool wait_until_it_ran(pid_t pid, std::chrono::seconds timeout) {
+  const long before = voluntary_switches(pid);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (before >= 0 && std::chrono::steady_clock::now() < deadline) {
+    if (voluntary_switches(pid) >= before + 2) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST(SwarmRun, BowlDemoReachesTheSourceWithFourProcessesAndLeavesNothingRunning) {
@@ -147,8 +182,7 @@ TEST(SwarmRun, InjectedLatencyIsObservedOnEveryReading) {
     lag_ms.push_back(lag);
   }
   ASSERT_GT(lag_ms.size(), 50u);
-  std::sort(lag_ms.begin(), lag_ms.end());
-  const double median = lag_ms[lag_ms.size() / 2];
+  const double median = *core::median(lag_ms);
   EXPECT_GT(median, 4.0);  // log-normal, median 5 ms
   EXPECT_LT(median, 8.0);
   EXPECT_EQ(s["messages"]["dropped"].get<std::uint64_t>(), dropped);
@@ -316,30 +350,21 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   int status = 0;
   ASSERT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0) << "the agent exited before the world went silent";
   ::kill(field.pid, SIGSTOP);
-  std::this_thread::sleep_for(3s);
+  std::this_thread::sleep_for(3s);  // the silence under test (not a wait for anything)
+  // The agent's loop (which looks at the world's silence every 25 ms at most) has run since: it has
+  // seen a silence of 3 s, however late the machine scheduled it.
+  EXPECT_TRUE(wait_until_it_ran(agent.pid, 30s)) << "the agent's main thread never ran after the world went silent";
   EXPECT_EQ(::waitpid(agent.pid, &status, WNOHANG), 0)
       << "the agent gave up on a world that had not started (exit " << WEXITSTATUS(status) << ")";
   ::kill(field.pid, SIGCONT);
 }
 
-namespace {
-// CPU seconds (user + system) a process has used so far, from /proc/PID/stat.
-double cpu_seconds(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-  const std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::istringstream rest(stat.substr(stat.rfind(')') + 2));  // after "pid (comm) "
-  std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};
-  if (fields.size() < 13) return -1.0;
-  return static_cast<double>(std::stoll(fields[11]) + std::stoll(fields[12])) /
-         static_cast<double>(::sysconf(_SC_CLK_TCK));
-}
-}  // namespace
-
 // A wall-clock agent's timer starts at the world's first step. Before, it ran from the agent's
 // own start: while the world waited for the others, the agent's tick was overdue, it waited with
 // a timeout of zero (one core spent spinning per agent, which slowed a large start-up by
-// minutes), and at the first step it caught up with a burst of steps published at once.
-TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWithoutABurst) {
+// minutes; `swarm bench` (i) measures that CPU), and at the first step it caught up with a burst
+// of steps published at once.
+TEST(AgentProcess, AWallClockAgentThatWaitedForTheWorldStepsAtItsRateWithoutABurst) {
   const std::string dir = fresh_dir("wallclock-start");
   const std::string file =
       write_scenario(dir, "wall",
@@ -371,14 +396,11 @@ TEST(AgentProcess, AWallClockAgentWaitsIdleForTheWorldAndThenStepsAtItsRateWitho
     }
   } cleanup{{&first, &second, &field}};
 
-  // 1. The world waits for agent 1, which is not there: agent 0 waits too, without using the CPU.
+  // 1. The world waits for agent 1, which is not there: agent 0 waits too, for more world clock
+  // repeats (at least a second apart) than the pose history of 8 has room for periods (10 Hz),
+  // which is what a timer running from the agent's own start would have caught up on at once.
   ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
-  const double cpu0 = cpu_seconds(first.pid);
-  std::this_thread::sleep_for(2s);
-  const double waiting_cpu = cpu_seconds(first.pid) - cpu0;
-  ASSERT_GE(cpu0, 0.0);
-  // (Measured: 0.01 CPU-s now; 0.3 before, on an idle machine.)
-  EXPECT_LT(waiting_cpu, 0.15) << "agent 0 used " << waiting_cpu << " CPU-s in 2 s of waiting for the world";
+  ASSERT_TRUE(wait_for_clock_repeats(clock, 3, 30s)) << "the waiting world stopped repeating its clock";
 
   // 2. Agent 1 comes, the world starts: agent 0's steps come one per period, not all at once.
   second = Child::start(with({bin("swarm-agent"), "--id", "1"}), dir + "/agent1.out");

@@ -56,6 +56,19 @@ std::string wait_for_prefix(const std::string& run_dir, std::chrono::seconds tim
   return {};
 }
 
+// Waits until the run's recorder has stored poses of `agents` agents (RUN_DIR/recorder.seen.json):
+// the run is under way.
+bool wait_for_recorded_poses(const std::string& run_dir, std::size_t agents, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream f(run_dir + "/recorder.seen.json");
+    const json j = json::parse(f, nullptr, false);
+    if (!j.is_discarded() && j.is_object() && j.value("poses_from", json::array()).size() >= agents) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
 // A wall-clock scenario that runs until it is stopped.
 std::string endless_scenario(const std::string& dir) {
   std::filesystem::create_directories(dir);
@@ -214,7 +227,7 @@ TEST_F(IsolatedRun, CtrlCRemovesEveryNamespace) {
   ASSERT_FALSE(prefix.empty());
   EXPECT_EQ(netns_named(prefix).size(), 7u) << "switch, observer, recorder, field service, 3 agents";
   EXPECT_GE(processes_mentioning(dir + "/run").size(), 5u);
-  std::this_thread::sleep_for(1000ms);
+  ASSERT_TRUE(wait_for_recorded_poses(dir + "/run", 3, 60s)) << "the run never got under way";
   ::kill(c.pid, SIGINT);
   EXPECT_EQ(c.wait(30s), 130);
   EXPECT_TRUE(processes_mentioning(dir + "/run").empty());

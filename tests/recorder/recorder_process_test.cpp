@@ -227,13 +227,25 @@ TEST_F(RecorderProcess, KilledWithSigkillMidRunLeavesAReadableDatabase) {
   dds::Participant p(as("agent-0"));
   dds::Writer<msg::Pose> poses(p);
   wait_matched(poses);
-  // Publish for a while, then kill the recorder while samples are still arriving.
+  // Publish until the recorder has committed poses to run.db (a batch every 20 ms), and a few
+  // hundred more, then kill it while samples are still arriving.
   msg::Step k = 0;
-  const auto end = std::chrono::steady_clock::now() + 600ms;
-  while (std::chrono::steady_clock::now() < end) {
-    poses.write(pose(k++));
-    if (k % 50 == 0) std::this_thread::sleep_for(2ms);
+  const auto committed = [&] {
+    try {
+      recorder::RunDatabase db(dir + "/run.db", recorder::RunDatabase::Mode::ReadOnly);
+      return recorder::scalar(db.handle(), "SELECT count(*) FROM poses") > 0;
+    } catch (const std::exception&) {
+      return false;  // not created yet, or its schema not committed yet
+    }
+  };
+  bool stored = false;
+  for (const auto end = std::chrono::steady_clock::now() + 30s; !stored && std::chrono::steady_clock::now() < end;) {
+    for (int i = 0; i < 50; ++i) poses.write(pose(k++));
+    std::this_thread::sleep_for(2ms);  // (pacing, so that the writer's history does not block it)
+    stored = committed();
   }
+  ASSERT_TRUE(stored) << "the recorder committed no pose of " << k << " in 30 s";
+  for (int i = 0; i < 300; ++i) poses.write(pose(k++));
   const int status = rec->stop(SIGKILL, 10s);
   ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFSIGNALED(status));

@@ -14,7 +14,7 @@ struct BenchOptions {
   bool quick = false;   // a small subset, for CI (< 1-2 min)
   std::string out_dir;  // folder of every run (default runs/bench-<date>-<time>)
   std::set<std::string>
-      only;  // empty: all of roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack
+      only;  // empty: all of roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack, idle
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
 };
 
