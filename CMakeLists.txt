@@ -14,12 +14,6 @@ option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks" ON)
 option(SWARM_FUZZ "Build only the libFuzzer targets (clang; the fuzz preset, fuzz/CMakeLists.txt)" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:CXX>:-Wno-deprecated-declarations>)
-if(SWARM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
@@ -27,6 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(tinyxml2 REQUIRED)  # isolation/: the generated Cyclone DDS configs, read and written as XML
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
@@ -38,16 +33,19 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${SWARM_BIN_DIR}")
 
 include(GNUInstallDirs)
 include(cmake/SwarmTesting.cmake)
+include(cmake/SwarmBuildFlags.cmake)  # swarm_warnings, swarm_sanitizers: linked into every target at the end
 
 if(SWARM_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)  # the fuzzers and the libraries they test, nothing else
+  swarm_link_build_flags("${CMAKE_CURRENT_SOURCE_DIR}")
   return()
 endif()
 
 # Libraries, one concept each (docs/ARCHITECTURE.md, "Layout").
 add_subdirectory(idl)            # swarm_idl: generated DDS types
 add_subdirectory(core)           # swarm_core: the pure mathematics
+add_subdirectory(spawn)          # swarm_spawn: fork/exec of child processes (launcher, isolation)
 add_subdirectory(messages)       # swarm_messages: C++ message types shared by logic and transports
 add_subdirectory(wire)           # swarm_wire: ingress checks of every topic (pure)
 add_subdirectory(faults)         # swarm_faults: fault plans, schedule, transport rules (pure)
@@ -84,3 +82,5 @@ if(SWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+swarm_link_build_flags("${CMAKE_CURRENT_SOURCE_DIR}")  # every target defined above (cmake/SwarmBuildFlags.cmake)
