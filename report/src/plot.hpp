@@ -1,7 +1,8 @@
 #pragma once
 // A little plotting over cairo: axes with ticks (linear or log y), lines, markers, legends placed
 // where the data is not, a colour map with its bar, labelled and simplified contours, and the
-// rendering of one picture to PNG, SVG and PDF.
+// rendering of one picture to PNG, SVG and PDF. plot.cpp: axes, text, lines, markers, fault marks
+// and render; legend.cpp: legends; field_map.cpp: colour bar, contours and raster.
 #include <cairo.h>
 
 #include <algorithm>
@@ -71,6 +72,8 @@ class Axes {
 std::vector<double> ticks(double a, double b, int n = 6);
 
 void set_color(cairo_t* cr, Rgb c, double alpha = 1.0);
+// The advance width of s in the sans-serif font at `size`.
+double text_width(cairo_t* cr, const std::string& s, double size);
 // Text at (x, y) (baseline), align 0 left, 0.5 centred, 1 right. Returns its ink box.
 Box text(cairo_t* cr, double x, double y, const std::string& s, double size = 12, double align = 0.0);
 void polyline(cairo_t* cr, const Axes& ax, const std::vector<double>& xs, const std::vector<double>& ys);
@@ -143,6 +146,11 @@ std::size_t contour(cairo_t* cr, const Axes& ax, const std::vector<double>& grid
 // A raster image over the whole plot area: colour of each grid cell (row-major ny x nx, row 0 at
 // the bottom); one embedded image in SVG and PDF, not a rectangle per cell.
 void raster(cairo_t* cr, const Axes& ax, const std::vector<Rgb>& cells, int nx, int ny);
+
+// The picture render is painting: its width (0 outside render), and where its parts go (the
+// PNG's layout; null for the SVG and PDF and outside render).
+double canvas_width();
+PictureLayout* canvas_layout();
 
 // Renders `draw` (which gets the cairo context and the picture size) to base + ".png" and, if
 // asked, base + ".svg" and base + ".pdf"; appends the files written to `files`, and the layout of
