@@ -1,6 +1,16 @@
 # swarm_bench: `swarm bench` as a library (cli/cmd_bench.cpp is its shell): swarm's figures beside
 # raw Cyclone DDS, measured in the same run (README "Performance").
-add_library(swarm_bench STATIC src/bench.cpp src/probes.cpp src/ddsperf.cpp)
+add_library(swarm_bench STATIC
+  src/bench.cpp
+  src/harness.cpp
+  src/raw_patterns.cpp
+  src/roundtrip.cpp
+  src/lockstep.cpp
+  src/secure.cpp
+  src/wallclock.cpp
+  src/formation.cpp
+  src/probes.cpp
+  src/ddsperf.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json
