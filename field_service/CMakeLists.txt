@@ -5,7 +5,7 @@ target_include_directories(swarm_field PUBLIC include)
 target_link_libraries(swarm_field PUBLIC swarm_core swarm_messages)
 
 # swarm_field_shell: FieldShell, the world over DDS (its driver, its endpoints, its timing).
-add_library(swarm_field_shell STATIC shell/field_shell.cpp)
+add_library(swarm_field_shell STATIC shell/field_shell.cpp shell/startup_gates.cpp)
 target_include_directories(swarm_field_shell PUBLIC shell/include)
 target_link_libraries(swarm_field_shell PUBLIC swarm_scenario spdlog::spdlog PRIVATE swarm_driver swarm_dds swarm_runtime nlohmann_json::nlohmann_json)
 

@@ -1,0 +1,201 @@
+// The gates the world's first step waits on, while poses are answered: the recorder (a recorded
+// run), external agents' measurement writers, and outside observers; each gives up after its
+// timeout with a warning naming what is missing.
+#include <algorithm>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "field_shell_impl.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::field {
+namespace {
+using msg::AgentId;
+}  // namespace
+
+void FieldShell::Impl::wait_for_recorder() {
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
+  const std::string path = o.run_dir + "/recorder.seen.json";
+  std::vector<AgentId> unseen;
+  std::set<AgentId> read;
+  bool clock_seen = false;
+  while (!runtime::stop_requested()) {
+    std::set<std::string> seen, measured;
+    {
+      std::ifstream f(path);
+      const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
+      if (j.is_object() && j.contains("poses_from") && j["poses_from"].is_array())
+        for (const auto& p : j["poses_from"])
+          if (p.is_string()) seen.insert(p.get<std::string>());
+      if (j.is_object() && j.contains("clock_from") && j["clock_from"].is_array())
+        for (const auto& p : j["clock_from"]) clock_seen = clock_seen || p == "field_service";
+      read.clear();
+      if (j.is_object() && j.contains("readings_for") && j["readings_for"].is_array())
+        for (const auto& a : j["readings_for"])
+          if (a.is_number_unsigned()) read.insert(a.get<AgentId>());
+      if (j.is_object() && j.contains("measurement_writers_from") && j["measurement_writers_from"].is_array())
+        for (const auto& p : j["measurement_writers_from"])
+          if (p.is_string()) measured.insert(p.get<std::string>());
+    }
+    for (const std::string& who : measured)
+      if (const auto id = agent_of(who); id && held_for_recorder.count(*id)) {
+        release_held_readings(*id);
+        log->info("the recorder has matched external agent {}'s measurement writer after {:.3f} s: its readings go out",
+                  *id, now_s());
+      }
+    unseen.clear();
+    for (const AgentId id : driver.live_agents()) {
+      const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
+      const std::string who = "agent-" + std::to_string(id);
+      if (!seen.count(who) || !measured.count(who) || (reading_out && !read.count(id))) unseen.push_back(id);
+    }
+    if (unseen.empty() && clock_seen) {
+      log->info("the recorder has every agent after {:.3f} s", now_s());
+      return;
+    }
+    if (Clock::now() >= deadline) break;
+    pump(kPumpWait);
+  }
+  if (runtime::stop_requested()) return;
+  std::string who;
+  for (const AgentId id : unseen) who += (who.empty() ? "" : ", ") + std::to_string(id);
+  if (!unseen.empty())
+    log->warn(
+        "the recorder has not stored a pose of agent(s) {}, or our reading for it, or matched its measurement "
+        "writer, after {:.1f} s; the world "
+        "starts without waiting longer (their first samples may be missing from the recording)",
+        who, o.recorder_wait_s);
+  if (!clock_seen)
+    log->warn(
+        "the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
+        "waiting longer (its first steps may be missing from the recording)",
+        o.recorder_wait_s);
+}
+
+void FieldShell::Impl::release_held_readings(std::optional<AgentId> id) {
+  if (id)
+    held_for_recorder.erase(*id);
+  else
+    held_for_recorder.clear();
+  std::vector<msg::Reading> out;
+  out.swap(held_readings);
+  for (const msg::Reading& r : out) publish_reading(r);  // (those still held go back)
+}
+
+std::optional<AgentId> FieldShell::Impl::agent_of(const std::string& who) {
+  static const std::string prefix = "agent-";
+  if (who.rfind(prefix, 0) != 0 || who.size() == prefix.size()) return std::nullopt;
+  AgentId id = 0;
+  for (std::size_t i = prefix.size(); i < who.size(); ++i) {
+    if (who[i] < '0' || who[i] > '9' || id > 100000000u) return std::nullopt;
+    id = id * 10 + static_cast<AgentId>(who[i] - '0');
+  }
+  return id;
+}
+
+void FieldShell::Impl::wait_for_external_agents() {
+  dds::DomainDiscovery d(participant.get());
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+  std::vector<int> missing;
+  while (!runtime::stop_requested()) {
+    d.update();
+    missing.clear();
+    for (const int id : sc.agents.external) {
+      const std::string who = "agent-" + std::to_string(id);
+      const bool found = std::any_of(d.writers().begin(), d.writers().end(), [&](const auto& w) {
+        return w.second.identity == who && w.second.topic == dds::Topic<msg::Measurement>::name;
+      });
+      if (!found) missing.push_back(id);
+    }
+    if (missing.empty()) {
+      log->info("every external agent's measurement writer is there after {:.3f} s", now_s());
+      return;
+    }
+    if (Clock::now() >= deadline) break;
+    pump(kPumpWait);
+  }
+  if (runtime::stop_requested()) return;
+  std::string who;
+  for (const int id : missing) who += (who.empty() ? "" : ", ") + std::to_string(id);
+  log->warn(
+      "no writer of {} announced as agent-N for external agent(s) {} after {:.1f} s; the world starts without "
+      "waiting longer (the swarm's agents step without their measurements)",
+      dds::Topic<msg::Measurement>::name, who, o.start_timeout_s);
+}
+
+void FieldShell::Impl::wait_for_observers() {
+  const auto want = static_cast<std::size_t>(sc.observers.count);
+  dds::DomainDiscovery d(participant.get());
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.observers.timeout_s));
+  const double started_s = now_s();
+  dds::ObserversStatus st;
+  bool acked = false;
+  std::vector<AgentId> unreported;
+  while (!runtime::stop_requested()) {
+    d.update();
+    st = dds::observers_status(d, observed_writers(), "the world");
+    acked = dds_wait_for_acks(clock_writer.get(), 0) == DDS_RETCODE_OK;
+    unreported = agents_unreported();
+    if (st.ready.size() >= want && acked && unreported.empty()) {
+      observers_waited_s = now_s() - started_s;
+      log->info("{} outside observer(s) ready after {:.3f} s (waited {:.3f} s){}", st.ready.size(), now_s(),
+                observers_waited_s, agents_observed_summary());
+      warn_unmatched_agents();
+      return;
+    }
+    if (Clock::now() >= deadline) break;
+    pump(kPumpWait);
+  }
+  observers_waited_s = now_s() - started_s;
+  if (runtime::stop_requested()) return;
+  std::string what;
+  for (const auto& [p, lack] : st.not_ready) what += "; participant " + p + ": " + lack;
+  if (st.ready.size() >= want && !acked) what += "; a reader of swarm/clock has not acknowledged the world's clock";
+  if (st.not_ready.empty() && st.ready.size() < want)
+    what += "; no other outside participant is in the domain (is it in domain " +
+            std::to_string(dds::default_domain()) + ", with the run's ports? docs/INTEROP.md)";
+  for (const AgentId id : unreported)
+    what += "; agent " + std::to_string(id) + " has not said whether the observers matched its writers";
+  warn_unmatched_agents();
+  log->warn(
+      "{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
+      "may miss the first samples)",
+      st.ready.size(), want, sc.observers.timeout_s, what);
+}
+
+std::vector<dds::ObservedWriter> FieldShell::Impl::observed_writers() const {
+  std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Clock>::name, "", clock_writer.get()},
+                                           {dds::Topic<msg::Event>::name, "", events.get()}};
+  if (targets) ours.push_back({dds::Topic<msg::TargetState>::name, "", targets->get()});
+  for (const auto& [id, w] : reading_writers)
+    ours.push_back({dds::Topic<msg::Reading>::name, dds::agent_partition(id), w->get()});
+  return ours;
+}
+
+std::vector<AgentId> FieldShell::Impl::agents_unreported() const {
+  std::vector<AgentId> out;
+  for (const AgentId id : driver.live_agents())
+    if (!agents_observed.count(id) && std::find(sc.agents.external.begin(), sc.agents.external.end(),
+                                                static_cast<int>(id)) == sc.agents.external.end())
+      out.push_back(id);
+  return out;
+}
+
+std::string FieldShell::Impl::agents_observed_summary() const {
+  std::size_t n = 0;
+  for (const auto& [id, r] : agents_observed) n += r.matched ? 1 : 0;
+  return fmt::format(", the writers of {} agent(s) matched by them", n);
+}
+
+void FieldShell::Impl::warn_unmatched_agents() const {
+  for (const auto& [id, r] : agents_observed)
+    if (!r.matched)
+      log->warn("agent {} started without every observer matched: {} (that observer may miss its first samples)", id,
+                r.missing);
+}
+
+}  // namespace swarm::field
