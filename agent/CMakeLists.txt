@@ -19,7 +19,7 @@ target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenari
 
 # swarm_agent_shell: AgentShell, one agent over DDS (its driver, its endpoints, its group service),
 # and run_pack, K of them on one participant (pack mode).
-add_library(swarm_agent_shell STATIC shell/agent_shell.cpp shell/agent_pack.cpp)
+add_library(swarm_agent_shell STATIC shell/agent_shell.cpp shell/agent_startup.cpp shell/agent_pack.cpp)
 target_include_directories(swarm_agent_shell PUBLIC shell/include)
 target_link_libraries(swarm_agent_shell PUBLIC swarm_driver swarm_groups_dds spdlog::spdlog PRIVATE swarm_runtime nlohmann_json::nlohmann_json)
 

@@ -1,3 +1,6 @@
+// AgentShell: the agent's step loop over DDS (its inputs, the wall-clock timer, losing the
+// world), its AgentPort (what the driver publishes) and its stop with the process's report. The
+// start-up gates are in agent_startup.cpp, the endpoints in agent_endpoints.hpp.
 #include "swarm/agent/agent_shell.hpp"
 
 #include <unistd.h>
@@ -9,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "agent_endpoints.hpp"
 #include "swarm/agent/from_scenario.hpp"
 #include "swarm/agent/membership.hpp"
 #include "swarm/dds/discovery.hpp"
@@ -22,7 +26,6 @@ namespace swarm::agent {
 namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxTrajectory = 20000;
-constexpr double kPeerWaitS = 10.0;
 
 AgentConfig config_of(const scenario::Scenario& sc, const AgentShellOptions& o) {
   AgentConfig c = config_from_scenario(sc, o.id, o.incarnation);
@@ -30,50 +33,8 @@ AgentConfig config_of(const scenario::Scenario& sc, const AgentShellOptions& o) 
   return c;
 }
 
-// Peers' poses: every step's (swarm/pose) for a strategy that uses its peers; otherwise only
-// their presence (swarm/presence, a few times a second), which is all the group service needs
-// to pick candidates. A gradient agent of a 128-agent run does not take 127 poses a step.
-class PeerPoses {
- public:
-  PeerPoses(dds::Participant& p, bool every_step) {
-    if (every_step)
-      every_step_.emplace(p);
-    else
-      presence_.emplace(p);
-  }
-  void attach(dds::WaitSet& ws) {
-    if (every_step_)
-      ws.attach(*every_step_);
-    else
-      ws.attach(*presence_);
-  }
-  std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
-  std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
-  std::uint32_t matched_writers() const {
-    return every_step_ ? every_step_->matched_writers() : presence_->matched_writers();
-  }
-  const char* topic() const { return every_step_ ? dds::Topic<msg::Pose>::name : dds::PresenceTopic::name; }
-
- private:
-  std::optional<dds::Reader<msg::Pose>> every_step_;
-  std::optional<dds::Reader<msg::Pose, dds::PresenceTopic>> presence_;
-};
-
-// Reading peers' measurements, group estimates and switches only a strategy that uses peers does
-// (not gradient): an endpoint that is never used still costs discovery with every process of the
-// run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs short of.
-struct CoopEndpoints {
-  explicit CoopEndpoints(dds::Participant& p)
-      : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
-  dds::Reader<msg::Measurement> measurements;
-  dds::Reader<msg::GroupEstimate> estimates;
-  dds::Reader<msg::SwitchRequest> switches;
-  dds::Writer<msg::GroupEstimate> estimate_writer;
-  dds::Writer<msg::SwitchRequest> switch_writer;
-};
 }  // namespace
 
-// The agent's participant: its own, or (pack mode) a view of its process's that speaks for it.
 dds::Participant participant_of(const scenario::Scenario& sc, const AgentShellOptions& o) {
   const dds::ParticipantOptions po{
       dds::default_domain(), {}, {}, "agent-" + std::to_string(o.id), static_cast<std::uint32_t>(sc.agents.count),
@@ -81,47 +42,6 @@ dds::Participant participant_of(const scenario::Scenario& sc, const AgentShellOp
   if (o.host) return dds::Participant(*o.host, po);
   return dds::Participant(po);
 }
-
-struct AgentShell::Endpoints {
-  Endpoints(const scenario::Scenario& sc, const AgentShellOptions& o, const AgentConfig& cfg, bool peers,
-            std::shared_ptr<spdlog::logger> log)
-      : participant(participant_of(sc, o)),
-        pose_writer(participant),
-        events(participant),
-        report(participant),
-        readings(participant, dds::agent_partition(o.id)),
-        clock(participant),
-        peer_poses(participant, peers),
-        measurement_writer(participant),
-        waitset(participant),
-        groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log),
-               groups::GroupShell::Poses::FedByCaller,
-               peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
-    waitset.attach(readings);
-    waitset.attach(clock);
-    peer_poses.attach(waitset);
-    if (peers) {
-      coop.emplace(participant);
-      waitset.attach(coop->measurements);
-      waitset.attach(coop->estimates);
-      waitset.attach(coop->switches);
-    }
-    groups.attach(waitset);
-  }
-  dds::Participant participant;
-  dds::Writer<msg::Pose> pose_writer;
-  dds::Writer<msg::Event> events;
-  dds::Writer<msg::PublisherReport> report;
-  dds::Reader<msg::Reading> readings;
-  dds::Reader<msg::Clock> clock;
-  PeerPoses peer_poses;
-  // Every agent publishes its readings as measurements (the recording's field samples).
-  dds::Writer<msg::Measurement> measurement_writer;
-  std::optional<CoopEndpoints> coop;
-  dds::WaitSet waitset;
-  groups::GroupShell groups;
-  std::uint64_t readings_rejected = 0;
-};
 
 AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o, std::shared_ptr<spdlog::logger> log)
     : sc_(sc), o_(o), log_(std::move(log)) {
@@ -297,121 +217,6 @@ void AgentShell::take_inputs() {
     event("agent_ready", nlohmann::json{{"agent", o_.id}, {"ready_s", ready_s_}}.dump());
     log_->info("matched all {} peers after {:.3f} s", driver_->seen_peers(), ready_s_);
   }
-}
-
-// Before the first pose (which the world waits for): with a strategy that uses peers, wait until
-// our readers have matched every agent's writers (ours included) of the topics the strategy
-// waits on: group messages (a request for help at step 0 must reach every candidate), poses and
-// measurements (a team strategy steps on every live agent's measurement; a peer it has not seen
-// yet once the world runs at hundreds of steps a second could be left out of a step by this agent
-// and not by the others). A restarted agent joins a running world and does not wait; after
-// kPeerWaitS it goes on regardless. False if interrupted.
-bool AgentShell::wait_for_peers() {
-  const bool forms_groups = driver_->logic().uses_peers() || o_.scripted.has_value();
-  if (!forms_groups || o_.incarnation > 0) return true;
-  const auto need = static_cast<std::uint32_t>(sc_.agents.count);
-  const auto measurement_writers = [&] { return dds_->coop ? dds_->coop->measurements.matched_writers() : need; };
-  // ... and our measurement writer has matched every other agent's reader: discovery is not
-  // symmetric, and a measurement (volatile) written before our writer knows a peer's reader never
-  // reaches that peer, which then waits for it and forces its step (seen: OnePath
-  // thesis_6_4_5_four, "the measurement of step 0 of agent 3").
-  std::uint32_t external_peers = 0;
-  for (const int id : sc_.agents.external) external_peers += static_cast<msg::AgentId>(id) != o_.id;
-  const std::uint32_t readers_needed = need - 1 - std::min(need - 1, external_peers);
-  const std::string self = "agent-" + std::to_string(o_.id);
-  const auto measurement_readers = [&]() -> std::uint32_t {
-    if (!dds_->coop) return readers_needed;
-    std::uint32_t k = 0;
-    for (const auto& who : dds::matched_reader_identities(dds_->measurement_writer.get()))
-      k += who.rfind("agent-", 0) == 0 && who != self;
-    return k;
-  };
-  const auto matched = [&] {
-    const std::uint32_t m =
-        std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
-    return m >= need && measurement_readers() >= readers_needed ? need : std::min(m, need - 1);
-  };
-  const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
-  while (matched() < need) {
-    if (runtime::stop_requested() || halted()) return false;
-    if (Clock::now() >= deadline) {
-      log_->warn(
-          "after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
-          "measurement readers; starting anyway",
-          kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
-          measurement_readers(), readers_needed);
-      return true;
-    }
-    dds_->waitset.wait(std::chrono::milliseconds(10));
-    take_inputs();
-    dds_->groups.poll(runtime::wall_seconds(), 0);
-  }
-  log_->debug(
-      "matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s",
-      now_s());
-  return true;
-}
-
-// After the step-0 pose, when the run expects outside observers (scenario observers, swarm run
-// --observers N; docs/INTEROP.md, "Joining from the start"): discovery between this process and an
-// observer runs on its own, in both directions, so the world's own matches say nothing of ours.
-// Wait until N outside participants (none of the run's identities) are matched by every one of
-// our writers of a topic they read (pose, measurement, events, estimates, switches:
-// dds::observers_status) and have acknowledged our step-0 pose (so they have matched our writers
-// too; the pose is transient-local, so a reader matched after it was written still gets it).
-// Then say so with an agent_observed event, which the world's first step waits for. A restarted
-// agent joins a running world and does not wait; after observers.timeout_s, or once the world has
-// started without us, the event says what was missing. False if interrupted.
-bool AgentShell::wait_for_observers() {
-  if (sc_.observers.count <= 0 || o_.incarnation > 0) return true;
-  const auto want = static_cast<std::size_t>(sc_.observers.count);
-  const std::string whose = "agent " + std::to_string(o_.id);
-  std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Pose>::name, "", dds_->pose_writer.get()},
-                                           {dds::Topic<msg::Measurement>::name, "", dds_->measurement_writer.get()},
-                                           {dds::Topic<msg::Event>::name, "", dds_->events.get()}};
-  if (dds_->coop) {
-    ours.push_back({dds::Topic<msg::GroupEstimate>::name, "", dds_->coop->estimate_writer.get()});
-    ours.push_back({dds::Topic<msg::SwitchRequest>::name, "", dds_->coop->switch_writer.get()});
-  }
-  dds::DomainDiscovery d(dds_->participant.get());
-  const double started_s = now_s();
-  const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.observers.timeout_s);
-  dds::ObserversStatus st;
-  bool acked = false, gave_up = false;
-  while (true) {
-    if (runtime::stop_requested() || halted()) return false;
-    d.update();
-    st = dds::observers_status(d, ours, whose);
-    acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
-    if (st.ready.size() >= want && acked) break;
-    if (Clock::now() >= deadline || driver_->clock_step() > 0) {
-      gave_up = true;
-      break;
-    }
-    dds_->waitset.wait(std::chrono::milliseconds(10));
-    take_inputs();
-    dds_->groups.poll(runtime::wall_seconds(), 0);
-  }
-  observers_wait_s_ = now_s() - started_s;
-  std::string missing;
-  if (gave_up) {
-    missing = fmt::format("{} of {} outside observer(s) matched by its writers after {:.1f} s", st.ready.size(), want,
-                          observers_wait_s_);
-    for (const auto& [p, lack] : st.not_ready) missing += "; participant " + p + ": " + lack;
-    if (st.ready.size() >= want && !acked) missing += "; a reader of swarm/pose has not acknowledged its step-0 pose";
-    if (driver_->clock_step() > 0) missing += " (the world started without waiting longer)";
-    log_->warn("{}: {}; going on (an observer may miss this agent's first samples)", whose, missing);
-  } else {
-    log_->info("{} outside observer(s) matched by this agent's writers after {:.3f} s (waited {:.3f} s)",
-               st.ready.size(), now_s(), observers_wait_s_);
-  }
-  event("agent_observed", nlohmann::json{{"agent", o_.id},
-                                         {"matched", !gave_up},
-                                         {"observers", st.ready.size()},
-                                         {"waited_s", observers_wait_s_},
-                                         {"missing", missing}}
-                              .dump());
-  return true;
 }
 
 // How long the field service may be silent (or its clock writer gone) before the agent gives

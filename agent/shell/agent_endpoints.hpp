@@ -1,0 +1,101 @@
+#pragma once
+// AgentShell::Endpoints: the agent's DDS endpoints (its participant, its writers and readers, the
+// group service), shared by agent_shell.cpp (the step loop, the port, the stop) and
+// agent_startup.cpp (the start-up gates before the first pose and after it).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "swarm/agent/agent_shell.hpp"
+#include "swarm/agent/membership.hpp"
+#include "swarm/dds/topics.hpp"
+
+namespace swarm::agent {
+
+// Peers' poses: every step's (swarm/pose) for a strategy that uses its peers; otherwise only
+// their presence (swarm/presence, a few times a second), which is all the group service needs
+// to pick candidates. A gradient agent of a 128-agent run does not take 127 poses a step.
+class PeerPoses {
+ public:
+  PeerPoses(dds::Participant& p, bool every_step) {
+    if (every_step)
+      every_step_.emplace(p);
+    else
+      presence_.emplace(p);
+  }
+  void attach(dds::WaitSet& ws) {
+    if (every_step_)
+      ws.attach(*every_step_);
+    else
+      ws.attach(*presence_);
+  }
+  std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
+  std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
+  std::uint32_t matched_writers() const {
+    return every_step_ ? every_step_->matched_writers() : presence_->matched_writers();
+  }
+  const char* topic() const { return every_step_ ? dds::Topic<msg::Pose>::name : dds::PresenceTopic::name; }
+
+ private:
+  std::optional<dds::Reader<msg::Pose>> every_step_;
+  std::optional<dds::Reader<msg::Pose, dds::PresenceTopic>> presence_;
+};
+
+// Reading peers' measurements, group estimates and switches only a strategy that uses peers does
+// (not gradient): an endpoint that is never used still costs discovery with every process of the
+// run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs short of.
+struct CoopEndpoints {
+  explicit CoopEndpoints(dds::Participant& p)
+      : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
+  dds::Reader<msg::Measurement> measurements;
+  dds::Reader<msg::GroupEstimate> estimates;
+  dds::Reader<msg::SwitchRequest> switches;
+  dds::Writer<msg::GroupEstimate> estimate_writer;
+  dds::Writer<msg::SwitchRequest> switch_writer;
+};
+// The agent's participant: its own, or (pack mode) a view of its process's that speaks for it.
+dds::Participant participant_of(const scenario::Scenario& sc, const AgentShellOptions& o);
+
+struct AgentShell::Endpoints {
+  Endpoints(const scenario::Scenario& sc, const AgentShellOptions& o, const AgentConfig& cfg, bool peers,
+            std::shared_ptr<spdlog::logger> log)
+      : participant(participant_of(sc, o)),
+        pose_writer(participant),
+        events(participant),
+        report(participant),
+        readings(participant, dds::agent_partition(o.id)),
+        clock(participant),
+        peer_poses(participant, peers),
+        measurement_writer(participant),
+        waitset(participant),
+        groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log),
+               groups::GroupShell::Poses::FedByCaller,
+               peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
+    waitset.attach(readings);
+    waitset.attach(clock);
+    peer_poses.attach(waitset);
+    if (peers) {
+      coop.emplace(participant);
+      waitset.attach(coop->measurements);
+      waitset.attach(coop->estimates);
+      waitset.attach(coop->switches);
+    }
+    groups.attach(waitset);
+  }
+  dds::Participant participant;
+  dds::Writer<msg::Pose> pose_writer;
+  dds::Writer<msg::Event> events;
+  dds::Writer<msg::PublisherReport> report;
+  dds::Reader<msg::Reading> readings;
+  dds::Reader<msg::Clock> clock;
+  PeerPoses peer_poses;
+  // Every agent publishes its readings as measurements (the recording's field samples).
+  dds::Writer<msg::Measurement> measurement_writer;
+  std::optional<CoopEndpoints> coop;
+  dds::WaitSet waitset;
+  groups::GroupShell groups;
+  std::uint64_t readings_rejected = 0;
+};
+
+}  // namespace swarm::agent

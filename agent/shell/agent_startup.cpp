@@ -1,0 +1,134 @@
+// The agent's start-up gates: before its first pose, its peers' writers (and our measurement
+// writer matched by their readers); after it, the outside observers a run expects.
+#include <algorithm>
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+
+#include "agent_endpoints.hpp"
+#include "swarm/agent/agent_shell.hpp"
+#include "swarm/dds/discovery.hpp"
+#include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/signals.hpp"
+
+namespace swarm::agent {
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr double kPeerWaitS = 10.0;
+}  // namespace
+
+// Before the first pose (which the world waits for): with a strategy that uses peers, wait until
+// our readers have matched every agent's writers (ours included) of the topics the strategy
+// waits on: group messages (a request for help at step 0 must reach every candidate), poses and
+// measurements (a team strategy steps on every live agent's measurement; a peer it has not seen
+// yet once the world runs at hundreds of steps a second could be left out of a step by this agent
+// and not by the others). A restarted agent joins a running world and does not wait; after
+// kPeerWaitS it goes on regardless. False if interrupted.
+bool AgentShell::wait_for_peers() {
+  const bool forms_groups = driver_->logic().uses_peers() || o_.scripted.has_value();
+  if (!forms_groups || o_.incarnation > 0) return true;
+  const auto need = static_cast<std::uint32_t>(sc_.agents.count);
+  const auto measurement_writers = [&] { return dds_->coop ? dds_->coop->measurements.matched_writers() : need; };
+  // ... and our measurement writer has matched every other agent's reader: discovery is not
+  // symmetric, and a measurement (volatile) written before our writer knows a peer's reader never
+  // reaches that peer, which would then wait for it until it forces its step without it.
+  std::uint32_t external_peers = 0;
+  for (const int id : sc_.agents.external) external_peers += static_cast<msg::AgentId>(id) != o_.id;
+  const std::uint32_t readers_needed = need - 1 - std::min(need - 1, external_peers);
+  const std::string self = "agent-" + std::to_string(o_.id);
+  const auto measurement_readers = [&]() -> std::uint32_t {
+    if (!dds_->coop) return readers_needed;
+    std::uint32_t k = 0;
+    for (const auto& who : dds::matched_reader_identities(dds_->measurement_writer.get()))
+      k += who.rfind("agent-", 0) == 0 && who != self;
+    return k;
+  };
+  const auto matched = [&] {
+    const std::uint32_t m =
+        std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
+    return m >= need && measurement_readers() >= readers_needed ? need : std::min(m, need - 1);
+  };
+  const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
+  while (matched() < need) {
+    if (runtime::stop_requested() || halted()) return false;
+    if (Clock::now() >= deadline) {
+      log_->warn(
+          "after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
+          "measurement readers; starting anyway",
+          kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
+          measurement_readers(), readers_needed);
+      return true;
+    }
+    dds_->waitset.wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+  log_->debug(
+      "matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s",
+      now_s());
+  return true;
+}
+
+// After the step-0 pose, when the run expects outside observers (scenario observers, swarm run
+// --observers N; docs/INTEROP.md, "Joining from the start"): discovery between this process and an
+// observer runs on its own, in both directions, so the world's own matches say nothing of ours.
+// Wait until N outside participants (none of the run's identities) are matched by every one of
+// our writers of a topic they read (pose, measurement, events, estimates, switches:
+// dds::observers_status) and have acknowledged our step-0 pose (so they have matched our writers
+// too; the pose is transient-local, so a reader matched after it was written still gets it).
+// Then say so with an agent_observed event, which the world's first step waits for. A restarted
+// agent joins a running world and does not wait; after observers.timeout_s, or once the world has
+// started without us, the event says what was missing. False if interrupted.
+bool AgentShell::wait_for_observers() {
+  if (sc_.observers.count <= 0 || o_.incarnation > 0) return true;
+  const auto want = static_cast<std::size_t>(sc_.observers.count);
+  const std::string whose = "agent " + std::to_string(o_.id);
+  std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Pose>::name, "", dds_->pose_writer.get()},
+                                           {dds::Topic<msg::Measurement>::name, "", dds_->measurement_writer.get()},
+                                           {dds::Topic<msg::Event>::name, "", dds_->events.get()}};
+  if (dds_->coop) {
+    ours.push_back({dds::Topic<msg::GroupEstimate>::name, "", dds_->coop->estimate_writer.get()});
+    ours.push_back({dds::Topic<msg::SwitchRequest>::name, "", dds_->coop->switch_writer.get()});
+  }
+  dds::DomainDiscovery d(dds_->participant.get());
+  const double started_s = now_s();
+  const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.observers.timeout_s);
+  dds::ObserversStatus st;
+  bool acked = false, gave_up = false;
+  while (true) {
+    if (runtime::stop_requested() || halted()) return false;
+    d.update();
+    st = dds::observers_status(d, ours, whose);
+    acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
+    if (st.ready.size() >= want && acked) break;
+    if (Clock::now() >= deadline || driver_->clock_step() > 0) {
+      gave_up = true;
+      break;
+    }
+    dds_->waitset.wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+  observers_wait_s_ = now_s() - started_s;
+  std::string missing;
+  if (gave_up) {
+    missing = fmt::format("{} of {} outside observer(s) matched by its writers after {:.1f} s", st.ready.size(), want,
+                          observers_wait_s_);
+    for (const auto& [p, lack] : st.not_ready) missing += "; participant " + p + ": " + lack;
+    if (st.ready.size() >= want && !acked) missing += "; a reader of swarm/pose has not acknowledged its step-0 pose";
+    if (driver_->clock_step() > 0) missing += " (the world started without waiting longer)";
+    log_->warn("{}: {}; going on (an observer may miss this agent's first samples)", whose, missing);
+  } else {
+    log_->info("{} outside observer(s) matched by this agent's writers after {:.3f} s (waited {:.3f} s)",
+               st.ready.size(), now_s(), observers_wait_s_);
+  }
+  event("agent_observed", nlohmann::json{{"agent", o_.id},
+                                         {"matched", !gave_up},
+                                         {"observers", st.ready.size()},
+                                         {"waited_s", observers_wait_s_},
+                                         {"missing", missing}}
+                              .dump());
+  return true;
+}
+
+}  // namespace swarm::agent
