@@ -82,7 +82,7 @@ swarm_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS swarm_scenario swarm_
 # ---- the ingress checks (swarm_wire), on serialized samples --------------------------------------
 # swarm_fuzz_codec: CDR bytes <-> messages through Cyclone's deserialiser and swarm_dds's own
 # conversions (wire_codec.cpp compiles dds/src/topics.cpp). Seeds: every topic's samples as a run
-# writes them and the attacks of issue 17, written at build time by write_wire_seeds.
+# writes them and the hostile peer's attacks (docs/SECURITY.md), written at build time by write_wire_seeds.
 add_library(swarm_fuzz_codec STATIC wire_codec.cpp)
 target_include_directories(swarm_fuzz_codec PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" PRIVATE "${SWARM_SOURCE_DIR}/dds/include")
 target_link_libraries(swarm_fuzz_codec PUBLIC swarm_messages PRIVATE swarm_idl swarm_faults swarm_wire CycloneDDS::ddsc)
@@ -93,7 +93,7 @@ add_custom_command(OUTPUT "${wire_seeds}/.written"
                    COMMAND write_wire_seeds "${wire_seeds}"
                    COMMAND ${CMAKE_COMMAND} -E touch "${wire_seeds}/.written"
                    DEPENDS write_wire_seeds
-                   COMMENT "Writing the wire fuzzer's seeds (samples of every topic, the attacks of issue 17)")
+                   COMMENT "Writing the wire fuzzer's seeds (samples of every topic, the hostile peer's attacks)")
 add_custom_target(wire_seeds ALL DEPENDS "${wire_seeds}/.written")
 
 swarm_add_fuzzer(wire SOURCES wire_fuzzer.cpp LIBS swarm_wire swarm_fuzz_codec

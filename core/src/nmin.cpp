@@ -117,9 +117,9 @@ Expected<NminResult> compute_nmin(const NminInput& in) {
     r.clamp_reason = "Prop. 7.2.4: a symmetric layout of 7 agents makes the curvature estimate singular";
   }
 
-  // The numerical check builds N x N matrices: it runs for the group sizes a swarm forms (a
-  // bound of thousands from a step barely above epsilon once asked for 80 GB and threw bad_alloc
-  // in an agent), and beyond that p1_numerical stays -1.
+  // The numerical check builds N x N matrices: it runs for the group sizes a swarm forms, and
+  // beyond that p1_numerical stays -1 (a bound of thousands, from a step barely above epsilon,
+  // would need about 80 GB).
   if (in.variant == NminVariant::Exact && in.sigma > 0.0)
     r.p1_closed_form = posterior_field_variance(r.n_min, in.sigma / in.m, in.sigma);
   if (in.variant == NminVariant::Exact && in.sigma > 0.0 && r.n_min <= kNminNumericalCheckMax) {

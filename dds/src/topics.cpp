@@ -25,8 +25,8 @@ dds_qos_t* make_qos(Durability d, int depth) {
   dds_qset_history(q, kind, keep);
   // What a transient-local writer keeps for a reader that matches late (the recorder, a restarted
   // process) is set by the durability-service history, not the history above; Cyclone's default
-  // is the last sample per instance only, so a late match lost every earlier one (seen as
-  // recordings short of the first poses, readings and events in --isolation netns runs).
+  // is the last sample per instance only, so a late match would lose every earlier one (the
+  // recording would then lack the run's first poses, readings and events).
   if (d == Durability::TransientLocal)
     dds_qset_durability_service(q, 0, kind, keep, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   // A process that dies leaves its instances NOT_ALIVE_DISPOSED (autodispose), which the

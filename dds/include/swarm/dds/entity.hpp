@@ -68,7 +68,7 @@ struct Topic;
 void set_default_domain(dds_domainid_t domain);
 dds_domainid_t default_domain();
 
-// Plain: the wire as it always was (no partitions beyond the readings' "agent.N"; outside DDS
+// Plain: the open wire (no partitions beyond the readings' "agent.N"; outside DDS
 // readers read it as is, docs/INTEROP.md). Secure: DDS Security (the domain's configuration holds
 // this process's credentials, swarm_security), and because DDS permissions are per topic and
 // partition, not per key, every writer goes in its process's own partition (process_partition:

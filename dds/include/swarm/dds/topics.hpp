@@ -30,8 +30,8 @@ SWARM_DDS_TOPIC(PublisherReport, "swarm/report")
 // An agent's pose at a lower rate (groups::PresenceSchedule says when), for peers that only need
 // to know where everyone is: the group service of a gradient agent picks its nearest free agents
 // from it. Readers of every step's pose (the field service, the recorder, cooperating peers) read
-// swarm/pose. With 128 agents, every agent taking 127 poses a step was most of a run's traffic
-// (README "Performance" (d)). Not recorded: its samples are copies of poses the recorder has.
+// swarm/pose. With 128 agents, every agent taking 127 poses a step would be most of a run's
+// traffic (README "Performance" (d)). Not recorded: its samples are copies of poses the recorder has.
 struct PresenceTopic {
   static constexpr const char* name = "swarm/presence";
   static constexpr bool presence = true;  // its ingress check: wire::check_presence
