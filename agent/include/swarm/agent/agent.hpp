@@ -1,18 +1,9 @@
 #pragma once
 // AgentLogic: the agent's decision logic, pure (no DDS, no clock, no logging), driven by a
 // transport shell (agent/shell, or the in-memory bus of sim/) through driver::AgentDriver. The
-// step protocol and what each strategy waits for: docs/ARCHITECTURE.md, "Strategies". In short:
-//   1. on_reading() for each own reading delivered before step k (deliver_step < k), oldest first,
-//   2. on_peer_pose() / on_peer_measurement() / on_group_estimate() / on_switch() for what the
-//      rest of the swarm published, and on_membership() for what the group-formation service
-//      (a groups::GroupMember beside the logic) says about this agent,
-//   3. advance(k) until it says done: it returns, step by step, what to publish. A strategy that
-//      uses peers' data of step k-1 waits for that data: advance() returns done = false and names
-//      what it waits for; the shell calls it again when new input arrives. With force = true
-//      (wall-clock mode, or a shell that gave up waiting) it never waits and uses the latest data
-//      it has. act(k) = advance(k, force = true) in one call.
-// Each strategy is a class of its own over a shared agent core (agent/src/strategy/: core.hpp,
-// one file per strategy, registry.cpp); AgentLogic only runs the step around them.
+// step protocol (what is fed in, in which order, and what each strategy waits for) and the
+// classes of the strategies (agent/src/strategy/): docs/ARCHITECTURE.md, "Strategies: what an
+// agent waits for".
 #include <cstdint>
 #include <memory>
 #include <optional>
