@@ -1,6 +1,7 @@
 # swarm_groups: the decentralised group-formation protocol as a pure state machine (no DDS, no
 # logging, no clock): messages and time in, messages out. Protocol: docs/GROUP_FORMATION.md.
-add_library(swarm_groups STATIC src/group_member.cpp src/presence.cpp src/simnet.cpp)
+add_library(swarm_groups STATIC src/group_member.cpp src/group_candidate.cpp src/group_requester.cpp
+  src/group_membership.cpp src/presence.cpp src/simnet.cpp)
 target_include_directories(swarm_groups PUBLIC include)
 target_link_libraries(swarm_groups PUBLIC swarm_messages)
 

@@ -244,52 +244,57 @@ class GroupMember {
     std::string reason;
   };
 
+  // Plumbing, queries and inputs (group_member.cpp).
   void boot(double now);
   msg::GroupMessage make(msg::GroupMsgKind k, std::vector<msg::AgentId> to, double now) const;
   void send(msg::GroupMessage m);
   void emit(GroupEvent::Kind k, double now, std::string reason, std::vector<msg::AgentId> subjects = {},
             std::uint64_t request_id = 0);
   void announce(double now, const std::string& change, const std::string& reason, bool dissolved = false);
-
+  void cool_down(double now);
   bool grant_valid(msg::AgentId a, double now) const;
   msg::AgentId leader(double now) const;
+  void check_silence(double now);
+  void peer_gone(msg::AgentId a, double now, const std::string& why);
+
+  // Candidate side: answering requests, holding a reservation (group_candidate.cpp).
+  void handle_request(const msg::GroupMessage& m, double now);
+  void handle_abort(const msg::GroupMessage& m, double now);
+  void accept(msg::AgentId requester, std::uint64_t request_id, msg::GroupId gid, double prio, std::uint32_t n_min,
+              double now);
+  void send_accept(double now);
+  void send_withdraw(double now, std::string why);
+  void release_reservation(double now, bool cool, const std::string& why);
+  void candidate_tick(double now);  // the reservation's timers
+
+  // Requester side: our request, or (leader) a recruit or merge (group_requester.cpp).
+  void handle_answer(const msg::GroupMessage& m, double now);  // Accept / Refuse / Leave(withdraw)
+  void start_recruit(std::uint32_t want, double now, const std::string& why, std::vector<msg::AgentId> preferred,
+                     bool merge);
+  void drive_pending(double now);
+  void finish_pending_commit(double now);
+  void finish_pending_refuse(double now, const std::string& why);
   std::vector<msg::AgentId> free_candidates(const Pending& p, double now) const;
   // How long an asked candidate counts as about to answer (preferred_timeout_s or candidate_timeout_s).
   double answer_wait(const Pending& p, msg::AgentId candidate) const;
   Vec3 reference_position() const;
+  void send_abort(std::vector<msg::AgentId> to, std::uint64_t request_id, msg::GroupId gid, std::string why,
+                  double now);
+  void release_open(const Pending& p, std::string why, double now);
+  std::uint64_t next_request_id();
 
-  void handle_request(const msg::GroupMessage& m, double now);
-  void handle_answer(const msg::GroupMessage& m, double now);  // Accept / Refuse / Leave(withdraw)
+  // Member side: a committed group (group_membership.cpp).
   void handle_commit_or_heartbeat(const msg::GroupMessage& m, double now);
-  void handle_abort(const msg::GroupMessage& m, double now);
   void handle_leave(const msg::GroupMessage& m, double now);
   void handle_dissolve(const msg::GroupMessage& m, double now);
   void handle_merge(const msg::GroupMessage& m, double now);
-  void peer_gone(msg::AgentId a, double now, const std::string& why);
-
-  void accept(msg::AgentId requester, std::uint64_t request_id, msg::GroupId gid, double prio, std::uint32_t n_min,
-              double now);
-  void release_reservation(double now, bool cool, const std::string& why);
-  void drive_pending(double now);
-  void finish_pending_commit(double now);
-  void finish_pending_refuse(double now, const std::string& why);
   void member_tick(double now);
   void remove_members(const std::vector<msg::AgentId>& gone, double now, const std::string& why);
   void after_shrink(double now, const std::string& why);
   void adopt_view(std::uint32_t epoch, std::vector<msg::AgentId> members, std::uint32_t n_min, double now);
   void send_heartbeat(double now, std::vector<msg::AgentId> to);
   void leave_group(double now, GroupEvent::Kind why_kind, const std::string& why);
-  void start_recruit(std::uint32_t want, double now, const std::string& why, std::vector<msg::AgentId> preferred,
-                     bool merge);
-  void check_silence(double now);
-  void send_abort(std::vector<msg::AgentId> to, std::uint64_t request_id, msg::GroupId gid, std::string why,
-                  double now);
-  void release_open(const Pending& p, std::string why, double now);
-  void send_accept(double now);
-  void send_withdraw(double now, std::string why);
   void send_merge(msg::AgentId to, std::string why, double now);
-  std::uint64_t next_request_id();
-  void cool_down(double now);
 
   msg::AgentId self_;
   Config cfg_;
