@@ -27,7 +27,7 @@ struct RunOptions {
   std::optional<int> domain;  // DDS domain (default: a free one, leased for the run)
   std::string log_level = "info";
   double start_timeout_s = 60.0;
-  int launch_wave = 8;  // agents started at once (see run.cpp)
+  int launch_wave = 8;  // agents started at once (see plan.cpp, agent_waves)
   // Extra arguments for one agent's process (--agent-arg ID:ARG), e.g. {3, "--request-help=20:3"}.
   std::vector<std::pair<int, std::string>> agent_args;
   // "none": every process in the host's network namespace, DDS on loopback (the default).
