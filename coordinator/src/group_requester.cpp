@@ -185,36 +185,44 @@ void GroupMember::drive_pending(double now) {
     if (c.state == CandState::Accepted) ++accepted, ++active;
     if (c.state == CandState::Asked && t - c.first_asked < answer_wait(p, id)) ++active;
   }
-  // Ask more: preferred first, then the nearest free agents.
+  if (active < p.want) ask_more(p, active, now);
+  send_request(p, now);
+  decide_pending(accepted, now);
+}
+
+// Ask more: preferred first, then the nearest free agents.
+void GroupMember::ask_more(Pending& p, std::uint32_t active, double now) {
+  const double t = protocol_time(now);
   std::vector<AgentId> fresh;
-  if (active < p.want) {
-    for (AgentId a : p.preferred)
-      if (active + fresh.size() < p.want && a != self_ && !p.cands.count(a)) fresh.push_back(a);
-    if (active + fresh.size() < p.want && !p.merge) {
-      for (AgentId a : free_candidates(p, now)) {
-        if (active + fresh.size() >= p.want) break;
-        if (!contains(fresh, a)) fresh.push_back(a);
-      }
-    }
-    for (AgentId a : fresh) {
-      Cand c;
-      c.first_asked = t;
-      c.first_asked_local = now;
-      p.cands[a] = c;
-    }
-    // Still short: ask again those that were only temporarily unavailable.
-    for (auto& [id, c] : p.cands) {
+  for (AgentId a : p.preferred)
+    if (active + fresh.size() < p.want && a != self_ && !p.cands.count(a)) fresh.push_back(a);
+  if (active + fresh.size() < p.want && !p.merge) {
+    for (AgentId a : free_candidates(p, now)) {
       if (active + fresh.size() >= p.want) break;
-      if (c.state != CandState::Refused || c.retry_at > now) continue;
-      c.state = CandState::Asked;
-      c.first_asked = t;
-      c.first_asked_local = now;
-      c.last_sent = -1e300;
-      c.retry_at = 1e300;
-      fresh.push_back(id);
+      if (!contains(fresh, a)) fresh.push_back(a);
     }
   }
-  // (Re)send the request to everyone asked or accepted (keeps the reservations alive).
+  for (AgentId a : fresh) {
+    Cand c;
+    c.first_asked = t;
+    c.first_asked_local = now;
+    p.cands[a] = c;
+  }
+  // Still short: ask again those that were only temporarily unavailable.
+  for (auto& [id, c] : p.cands) {
+    if (active + fresh.size() >= p.want) break;
+    if (c.state != CandState::Refused || c.retry_at > now) continue;
+    c.state = CandState::Asked;
+    c.first_asked = t;
+    c.first_asked_local = now;
+    c.last_sent = -1e300;
+    c.retry_at = 1e300;
+    fresh.push_back(id);
+  }
+}
+
+// (Re)send the request to everyone asked or accepted (keeps the reservations alive).
+void GroupMember::send_request(Pending& p, double now) {
   std::vector<AgentId> to;
   for (auto& [id, c] : p.cands) {
     const bool ask = c.state == CandState::Asked || c.state == CandState::Accepted ||
@@ -235,7 +243,12 @@ void GroupMember::drive_pending(double now) {
     r.reason = p.reason;
     send(std::move(r));
   }
-  // Decide.
+}
+
+// Commit, refuse, or wait for more answers.
+void GroupMember::decide_pending(std::uint32_t accepted, double now) {
+  const Pending& p = *pending_;
+  const double t = protocol_time(now);
   if (quiet(now)) return;
   const std::uint32_t have = accepted + (p.recruit ? static_cast<std::uint32_t>(counted_members(now).size()) : 1u);
   if (accepted >= p.want) {

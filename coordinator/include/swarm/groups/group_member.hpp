@@ -271,7 +271,10 @@ class GroupMember {
   void handle_answer(const msg::GroupMessage& m, double now);  // Accept / Refuse / Leave(withdraw)
   void start_recruit(std::uint32_t want, double now, const std::string& why, std::vector<msg::AgentId> preferred,
                      bool merge);
-  void drive_pending(double now);
+  void drive_pending(double now);  // ask_more, send_request, decide_pending
+  void ask_more(Pending& p, std::uint32_t active, double now);
+  void send_request(Pending& p, double now);
+  void decide_pending(std::uint32_t accepted, double now);
   void finish_pending_commit(double now);
   void finish_pending_refuse(double now, const std::string& why);
   std::vector<msg::AgentId> free_candidates(const Pending& p, double now) const;
