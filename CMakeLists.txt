@@ -52,7 +52,8 @@ add_subdirectory(messages)       # swarm_messages: C++ message types shared by l
 add_subdirectory(wire)           # swarm_wire: ingress checks of every topic (pure)
 add_subdirectory(faults)         # swarm_faults: fault plans, schedule, transport rules (pure)
 add_subdirectory(field_service)  # swarm_field (pure world model) + swarm-field-service
-add_subdirectory(scenario)       # swarm_scenario: YAML scenarios
+add_subdirectory(config)         # swarm_config: a scenario's typed configuration (header-only)
+add_subdirectory(scenario)       # swarm_scenario: YAML scenarios -> swarm_config (the parser)
 add_subdirectory(mission)        # swarm_mission: the referee (stop condition, distances to sources)
 add_subdirectory(coordinator)    # swarm_groups (pure protocol) + swarm-coordinator
 add_subdirectory(strategies)     # swarm_strategies: switching, cooperative group step, fish-school seeking

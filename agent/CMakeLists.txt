@@ -15,7 +15,7 @@ add_library(swarm_agent STATIC
   src/strategy/tracking.cpp
   src/strategy/surface.cpp)
 target_include_directories(swarm_agent PUBLIC include PRIVATE src)
-target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_scenario swarm_strategies swarm_groups swarm_tracking swarm_surface PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_agent PUBLIC swarm_core swarm_messages swarm_config swarm_strategies swarm_groups swarm_tracking swarm_surface PRIVATE nlohmann_json::nlohmann_json)
 
 # swarm_agent_shell: AgentShell, one agent over DDS (its driver, its endpoints, its group service),
 # and run_pack, K of them on one participant (pack mode).
@@ -24,4 +24,4 @@ target_include_directories(swarm_agent_shell PUBLIC shell/include)
 target_link_libraries(swarm_agent_shell PUBLIC swarm_driver swarm_groups_dds spdlog::spdlog PRIVATE swarm_runtime nlohmann_json::nlohmann_json)
 
 add_executable(swarm-agent main.cpp)
-target_link_libraries(swarm-agent PRIVATE swarm_agent_shell swarm_runtime)
+target_link_libraries(swarm-agent PRIVATE swarm_agent_shell swarm_runtime swarm_scenario)

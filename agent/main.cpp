@@ -12,6 +12,7 @@
 #include "swarm/agent/agent_shell.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 using namespace swarm;
 
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
       ->expected(2, 3);
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
-    const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
+    const scenario::Scenario sc = scenario::load_scenario(scenario_path, agents, seed);
     if (!ids.empty()) {
       if (!request_help.empty() || !start_at.empty())
         throw std::invalid_argument("--request-help and --start-at are for one agent (--id), not a pack (--ids)");

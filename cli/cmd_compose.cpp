@@ -50,7 +50,7 @@ void add_compose(CLI::App& app, int& exit_code) {
       namespace fs = std::filesystem;
       const std::string path = scenario::resolve_scenario(o->scenario, runtime::share_path("scenarios"));
       const scenario::Scenario sc =
-          runtime::load_scenario(path, o->agents > 0 ? std::optional<int>(o->agents) : std::nullopt, std::nullopt);
+          scenario::load_scenario(path, o->agents > 0 ? std::optional<int>(o->agents) : std::nullopt, std::nullopt);
       // A scenario's faults are injected by `swarm run`'s launcher, which a compose run does not
       // have: the run would go without them and `swarm check` would count each as a planned
       // fault without its event.

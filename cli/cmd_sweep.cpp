@@ -56,14 +56,14 @@ void draw_progress(std::size_t finished, std::size_t total, double elapsed_s, bo
 
 runtime::ExitCode sweep(const SweepOptions& o) {
   const std::string path = scenario::resolve_scenario(o.scenario, runtime::share_path("scenarios"));
-  const scenario::Scenario sc = runtime::load_scenario(path, o.agents, std::nullopt, o.flags.all());
-  const bool mission = sweep::is_mission(sc.strategy.type);
+  const scenario::Scenario sc = scenario::load_scenario(path, o.agents, std::nullopt, o.flags.all());
+  const bool mission = scenario::is_mission(sc.strategy.type);
   const sweep::Mode mode = o.mode == "dds" ? sweep::Mode::dds : sweep::Mode::inprocess;
   if (!mission && !o.picture.empty()) {
     std::fprintf(stderr,
                  "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
                  "pictures with swarm run / swarm report\n",
-                 sc.strategy.type.c_str());
+                 to_string(sc.strategy.type));
     return runtime::kExitUsage;
   }
   if (mission && mode == sweep::Mode::dds && !o.picture.empty()) {

@@ -13,4 +13,4 @@ target_link_libraries(swarm_groups_dds PUBLIC swarm_groups swarm_dds spdlog::spd
 # swarm-coordinator: one GroupMember for one agent id over DDS, for agents whose own process
 # cannot embed it (e.g. a robot running foreign code that publishes its Pose).
 add_executable(swarm-coordinator main.cpp)
-target_link_libraries(swarm-coordinator PRIVATE swarm_groups_dds swarm_groups swarm_runtime swarm_field)
+target_link_libraries(swarm-coordinator PRIVATE swarm_groups_dds swarm_groups swarm_runtime swarm_scenario swarm_field)

@@ -15,6 +15,7 @@
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 int main(int argc, char** argv) {
   using namespace swarm;
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
     std::optional<groups::ScriptedRequest> scripted;
     if (!request_help.empty()) scripted = groups::parse_scripted_request(request_help);
-    const scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
+    const scenario::Scenario sc = scenario::load_scenario(scenario_path, agents, seed);
     const std::string name = "coordinator-" + std::to_string(id);
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({name, flags.run_dir + "/" + name + ".log", flags.log_level, true});

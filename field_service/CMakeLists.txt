@@ -7,7 +7,7 @@ target_link_libraries(swarm_field PUBLIC swarm_core swarm_messages)
 # swarm_field_shell: FieldShell, the world over DDS (its driver, its endpoints, its timing).
 add_library(swarm_field_shell STATIC shell/field_shell.cpp)
 target_include_directories(swarm_field_shell PUBLIC shell/include)
-target_link_libraries(swarm_field_shell PUBLIC swarm_scenario spdlog::spdlog PRIVATE swarm_driver swarm_dds swarm_runtime nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_field_shell PUBLIC swarm_config spdlog::spdlog PRIVATE swarm_driver swarm_dds swarm_runtime nlohmann_json::nlohmann_json)
 
 add_executable(swarm-field-service main.cpp)
-target_link_libraries(swarm-field-service PRIVATE swarm_field_shell swarm_runtime)
+target_link_libraries(swarm-field-service PRIVATE swarm_field_shell swarm_runtime swarm_scenario)

@@ -8,6 +8,7 @@
 #include "swarm/field/field_shell.hpp"
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 using namespace swarm;
 
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   runtime::add_process_flags(app, flags);
   return runtime::run_process(app, argc, argv, [&](std::shared_ptr<spdlog::logger>& log) {
-    scenario::Scenario sc = runtime::load_scenario(scenario_path, agents, seed);
+    scenario::Scenario sc = scenario::load_scenario(scenario_path, agents, seed);
     const std::string uri = runtime::apply_process_flags(flags);
     log = runtime::setup_logging({"field", flags.run_dir + "/field_service.log", flags.log_level, true});
     log->info("swarm-field-service pid {} scenario {} (DDS config {})", ::getpid(), sc.source_path, uri);

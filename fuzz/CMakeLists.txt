@@ -17,7 +17,7 @@ add_link_options(-fsanitize=address,undefined)
 
 # The libraries under test and what they link. EXCLUDE_FROM_ALL: only what a fuzzer links is built
 # (the process shells in these folders are not).
-foreach(dir idl core messages faults field_service scenario wire)
+foreach(dir idl core messages faults field_service config scenario wire)
   add_subdirectory("${SWARM_SOURCE_DIR}/${dir}" "${CMAKE_CURRENT_BINARY_DIR}/lib/${dir}" EXCLUDE_FROM_ALL)
 endforeach()
 
@@ -48,7 +48,8 @@ endfunction()
 
 # ---- scenario loader ---------------------------------------------------------------------------
 # Seeds: the bad-file table (written at build time by write_scenario_seeds) and the shipped
-# scenarios. Dictionary: every key and choice the loader knows, taken from its sources.
+# scenarios. Dictionary: every key and choice the loader knows, taken from its sources and the
+# enums' names (swarm_config).
 add_executable(write_scenario_seeds write_scenario_seeds.cpp)
 target_include_directories(write_scenario_seeds PRIVATE "${SWARM_SOURCE_DIR}/tests/scenario")
 set(scenario_seeds "${SWARM_FUZZ_WORK}/scenario/seeds")
@@ -60,6 +61,7 @@ add_custom_command(OUTPUT "${scenario_seeds}/.written"
 add_custom_target(scenario_seeds ALL DEPENDS "${scenario_seeds}/.written")
 
 file(GLOB dict_sources CONFIGURE_DEPENDS "${SWARM_SOURCE_DIR}/scenario/src/*.cpp"
+     "${SWARM_SOURCE_DIR}/config/include/swarm/config/*.hpp"
      "${SWARM_SOURCE_DIR}/faults/src/*.cpp" "${SWARM_SOURCE_DIR}/field_service/src/*.cpp")
 set(words)
 foreach(src IN LISTS dict_sources)

@@ -3,4 +3,4 @@
 # launcher and the in-memory simulation report with it.
 add_library(swarm_mission STATIC src/referee.cpp)
 target_include_directories(swarm_mission PUBLIC include)
-target_link_libraries(swarm_mission PUBLIC swarm_scenario swarm_field swarm_messages)
+target_link_libraries(swarm_mission PUBLIC swarm_config swarm_field swarm_messages)

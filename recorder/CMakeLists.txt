@@ -6,7 +6,7 @@ target_include_directories(swarm_recorder PUBLIC include)
 target_link_libraries(swarm_recorder PUBLIC swarm_messages nlohmann_json::nlohmann_json PRIVATE SQLite::SQLite3)
 
 add_executable(swarm-recorder main.cpp)
-target_link_libraries(swarm-recorder PRIVATE swarm_recorder swarm_runtime yaml-cpp)
+target_link_libraries(swarm-recorder PRIVATE swarm_recorder swarm_runtime swarm_scenario yaml-cpp)
 target_compile_definitions(swarm-recorder PRIVATE SWARM_VERSION="${PROJECT_VERSION}")
 
 add_executable(swarm-recorder-bench bench.cpp)

@@ -23,6 +23,7 @@
 #include "swarm/runtime/logging.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 namespace {
 using namespace swarm;
@@ -159,7 +160,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
   msg::Step max_steps = 0;
   if (!o.scenario_path.empty()) {
     try {
-      const auto sc = runtime::load_scenario(o.scenario_path, o.agents, o.seed);
+      const auto sc = scenario::load_scenario(o.scenario_path, o.agents, o.seed);
       agents = static_cast<std::uint32_t>(sc.agents.count);
       max_steps = sc.stop.max_steps;
     } catch (const std::exception&) {
@@ -179,7 +180,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr
       info.scenario_text = ss.str();
       info.scenario_name = std::filesystem::path(o.scenario_path).stem().string();
       try {
-        const auto sc = runtime::load_scenario(o.scenario_path, std::nullopt, o.seed);
+        const auto sc = scenario::load_scenario(o.scenario_path, std::nullopt, o.seed);
         info.scenario_name = sc.name;
         info.seed = sc.seed;
       } catch (const std::exception& e) {

@@ -4,4 +4,4 @@
 # law (eq. (130)), and the team that every agent of a surface_curve run steps (team.hpp).
 add_library(swarm_surface STATIC src/taubin.cpp src/steering.cpp src/team.cpp)
 target_include_directories(swarm_surface PUBLIC include)
-target_link_libraries(swarm_surface PUBLIC swarm_core swarm_field swarm_scenario)
+target_link_libraries(swarm_surface PUBLIC swarm_core swarm_field swarm_config)

@@ -4,4 +4,4 @@
 # in-process episode runner over a Scenario (deterministic for a seed).
 add_library(swarm_tracking STATIC src/bearing.cpp src/formation.cpp src/merge.cpp src/team.cpp src/episode.cpp)
 target_include_directories(swarm_tracking PUBLIC include)
-target_link_libraries(swarm_tracking PUBLIC swarm_core swarm_scenario swarm_field)
+target_link_libraries(swarm_tracking PUBLIC swarm_core swarm_config swarm_field)

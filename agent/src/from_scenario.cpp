@@ -13,7 +13,7 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
   c.snr.memory = sp.snr_memory;
   c.snr.r_c = sp.r_c;
   c.snr.mu = sp.mu;
-  c.group.filter = sp.filter == "hinf" ? strategies::FilterKind::Hinf : strategies::FilterKind::Kalman;
+  c.group.filter = sp.filter == scenario::Filter::hinf ? strategies::FilterKind::Hinf : strategies::FilterKind::Kalman;
   c.group.gamma = sp.gamma;
   c.group.q = sp.q;
   c.group.w = sp.w;
@@ -45,9 +45,9 @@ SwitchingConfig switching_config(const scenario::SwitchingParams& sp) {
 strategies::FishParams fish_config(const scenario::StrategySpec& s) {
   strategies::FishParams p;
   const auto& f = s.fish;
-  p.design = s.type == "fish_two"     ? strategies::FishDesign::TwoAgent
-             : s.type == "fish_rigid" ? strategies::FishDesign::Rigid
-                                      : strategies::FishDesign::NonRigid;
+  p.design = s.type == scenario::StrategyType::fish_two     ? strategies::FishDesign::TwoAgent
+             : s.type == scenario::StrategyType::fish_rigid ? strategies::FishDesign::Rigid
+                                                            : strategies::FishDesign::NonRigid;
   p.k = f.k;
   p.c = f.c;
   p.kp = f.kp;
@@ -68,25 +68,18 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
         s.source_path, 0, "--id",
         "agent id " + std::to_string(id) + " is outside 0.." + std::to_string(s.agents.count - 1));
   AgentConfig c;
-  const std::string& type = s.strategy.type;
-  if (type == "gradient")
-    c.strategy = Strategy::Gradient;
-  else if (type == "switching")
-    c.strategy = Strategy::Switching;
-  else if (type == "cooperative")
-    c.strategy = Strategy::Cooperative;
-  else if (type.rfind("fish_", 0) == 0)
-    c.strategy = Strategy::Fish;
-  else if (type == "track_bearing")
-    c.strategy = Strategy::Tracking;
-  else if (type == "surface_curve")
-    c.strategy = Strategy::Surface;
-  else
-    throw scenario::ScenarioError(
-        s.source_path, 0, "strategy.type",
-        "'" + type +
-            "' is not run by swarm-agent, which runs gradient, switching, "
-            "cooperative, fish_two, fish_nonrigid, fish_rigid, track_bearing and surface_curve");
+  using T = scenario::StrategyType;
+  const std::string type = to_string(s.strategy.type);
+  switch (s.strategy.type) {
+    case T::gradient: c.strategy = Strategy::Gradient; break;
+    case T::switching: c.strategy = Strategy::Switching; break;
+    case T::cooperative: c.strategy = Strategy::Cooperative; break;
+    case T::fish_two:
+    case T::fish_nonrigid:
+    case T::fish_rigid: c.strategy = Strategy::Fish; break;
+    case T::track_bearing: c.strategy = Strategy::Tracking; break;
+    case T::surface_curve: c.strategy = Strategy::Surface; break;
+  }
   c.id = id;
   c.incarnation = incarnation;
   c.start = scenario::start_positions(s, s.agents.count)[id];
@@ -95,13 +88,13 @@ AgentConfig config_from_scenario(const scenario::Scenario& s, msg::AgentId id, s
   if (c.strategy != Strategy::Gradient && c.strategy != Strategy::Surface && c.dims != 2)
     throw scenario::ScenarioError(s.source_path, 0, "strategy.type",
                                   "'" + type + "' runs on 2D fields; this field is 3D");
-  if (c.strategy == Strategy::Fish && type == "fish_two" && s.agents.count != 2)
+  if (s.strategy.type == T::fish_two && s.agents.count != 2)
     throw scenario::ScenarioError(s.source_path, 0, "agents.count", "fish_two needs exactly 2 agents");
   if ((c.strategy == Strategy::Cooperative || c.strategy == Strategy::Switching) && s.agents.count < 3)
     throw scenario::ScenarioError(s.source_path, 0, "agents.count",
                                   "'" + type + "' needs at least 3 agents ([z, grad z] observable in 2D)");
   c.max_step = s.agents.max_step;
-  c.motion = s.agents.motion == "unicycle" ? Motion::Unicycle : Motion::SingleIntegrator;
+  c.motion = s.agents.motion == scenario::Motion::unicycle ? Motion::Unicycle : Motion::SingleIntegrator;
   c.max_turn_rate = s.agents.max_turn_rate;
   c.dt = s.clock.dt;
   c.gradient.step = s.strategy.gradient.step;

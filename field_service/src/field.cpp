@@ -185,24 +185,37 @@ const std::vector<std::string>& field_kinds() {
   return kinds;
 }
 
-FieldSpec default_field_spec(const std::string& kind) {
+const char* to_string(FieldKind k) {
+  const auto i = static_cast<std::size_t>(k);
+  return i < field_kinds().size() ? field_kinds()[i].c_str() : "?";
+}
+
+std::optional<FieldKind> parse_field_kind(std::string_view word) {
+  for (std::size_t i = 0; i < field_kinds().size(); ++i)
+    if (word == field_kinds()[i]) return static_cast<FieldKind>(i);
+  return std::nullopt;
+}
+
+int dims_of(FieldKind k) { return k == FieldKind::cylinder3d || k == FieldKind::ellipsoid3d ? 3 : 2; }
+
+FieldSpec default_field_spec(FieldKind kind) {
   FieldSpec s;
   s.kind = kind;
-  if (kind == "cylinder3d" || kind == "ellipsoid3d") s.center = Vec3::Zero();
+  if (dims_of(kind) == 3) s.center = Vec3::Zero();
   return s;
 }
 
 std::unique_ptr<Field> make_field(const FieldSpec& s) {
-  if (s.kind == "bowl") {
+  if (s.kind == FieldKind::bowl) {
     if (s.weights.x() < 0.0 || s.weights.y() < 0.0) throw std::invalid_argument("field: bowl weights must be >= 0");
     return std::make_unique<BowlField>(s);
   }
-  if (s.kind == "light") {
+  if (s.kind == FieldKind::light) {
     require_positive(s.scale, "light scale");
     require_positive(s.max_reading, "light max_reading");
     return std::make_unique<LightField>(s);
   }
-  if (s.kind == "plume") {
+  if (s.kind == FieldKind::plume) {
     if (s.sources.empty()) throw std::invalid_argument("field: plume needs at least one source");
     for (const auto& p : s.sources) {
       require_positive(p.spread, "plume spread");
@@ -210,19 +223,17 @@ std::unique_ptr<Field> make_field(const FieldSpec& s) {
     }
     return std::make_unique<PlumeField>(s);
   }
-  if (s.kind == "cylinder3d") {
+  if (s.kind == FieldKind::cylinder3d) {
     require_positive(s.radius, "cylinder3d radius");
     require_positive(s.level, "cylinder3d level");
     return std::make_unique<CylinderField>(s);
   }
-  if (s.kind == "ellipsoid3d") {
+  if (s.kind == FieldKind::ellipsoid3d) {
     for (int k = 0; k < 3; ++k) require_positive(s.semi_axes[k], "ellipsoid3d semi_axes");
     require_positive(s.level, "ellipsoid3d level");
     return std::make_unique<EllipsoidField>(s);
   }
-  std::string valid;
-  for (const auto& k : field_kinds()) valid += (valid.empty() ? "" : ", ") + k;
-  throw std::invalid_argument("field: unknown kind '" + s.kind + "' (valid: " + valid + ")");
+  throw std::invalid_argument("field: unknown kind " + std::to_string(static_cast<int>(s.kind)));
 }
 
 }  // namespace swarm::field

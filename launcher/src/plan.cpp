@@ -21,7 +21,7 @@ scenario::Scenario load_run_scenario(const RunOptions& opts, const std::string& 
                                         std::to_string(*opts.agents_per_process));
     sets.push_back("agents.per_process=" + std::to_string(*opts.agents_per_process));
   }
-  scenario::Scenario sc = runtime::load_scenario(path, opts.agents, opts.seed, sets);
+  scenario::Scenario sc = scenario::load_scenario(path, opts.agents, opts.seed, sets);
   if (sc.agents.per_process <= 1) return sc;
   const std::string key = opts.agents_per_process ? "--agents-per-process" : "agents.per_process";
   const std::string where = opts.agents_per_process ? "swarm run" : path;
@@ -67,8 +67,8 @@ RunPlan plan_run(const RunOptions& opts) {
   p.name = sc.name;
   p.seed = sc.seed;
   p.agents = sc.agents.count;
-  p.strategy = sc.strategy.type;
-  p.field = sc.world.field.kind;
+  p.strategy = to_string(sc.strategy.type);
+  p.field = field::to_string(sc.world.field.kind);
   p.max_steps = sc.stop.max_steps;
   p.domain = opts.domain ? std::to_string(*opts.domain)
                          : "a free one of 1.." + std::to_string(runtime::kMaxDomain) + ", leased at the start";

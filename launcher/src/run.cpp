@@ -100,7 +100,7 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
   std::ostringstream s;
   char buf[64];
   s << "step " << obs.step() << " | " << agents;
-  if (sc.strategy.type == "surface_curve") {
+  if (sc.strategy.type == scenario::StrategyType::surface_curve) {
     // The formation's centre agent (the last) is r_c: the field there against the level C.
     const auto it = obs.poses().find(static_cast<msg::AgentId>(sc.agents.count - 1));
     if (it != obs.poses().end()) {
@@ -680,7 +680,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
         failures.push_back(what);
         log->warn("{}; last lines of its log:\n{}", what, Supervisor::tail(logs[e.name], 5));
         progress.message("! " + what + "; last lines of " + logs[e.name] + ":\n" + Supervisor::tail(logs[e.name], 5));
-        if (!is_field && sc.on_agent_exit == "abort") aborted = true;
+        if (!is_field && sc.on_agent_exit == scenario::OnAgentExit::abort) aborted = true;
       }
     }
     for (auto& e : recorder_sup.poll()) {  // the record of the rest of the run is lost (verdict.hpp)
@@ -796,9 +796,10 @@ RunOutcome run_scenario(const RunOptions& opts) {
     }
     if (sc.agents.is_external(i)) a["external"] = true;
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] = have && sc.world.targets.empty() && sc.strategy.type != "surface_curve"
-                                  ? json(referee.distance_to_source(p.position))
-                                  : json(nullptr);
+    a["distance_to_source"] =
+        have && sc.world.targets.empty() && sc.strategy.type != scenario::StrategyType::surface_curve
+            ? json(referee.distance_to_source(p.position))
+            : json(nullptr);
     if (have) final_poses.push_back(p);
     agents.push_back(a);
   }
@@ -814,7 +815,7 @@ RunOutcome run_scenario(const RunOptions& opts) {
   // A mission without a source to reach (tracking, Sec. 6.4; a level surface, Ch. VII) succeeds
   // by running its course.
   const bool tracking = !sc.world.targets.empty();
-  const bool surface = sc.strategy.type == "surface_curve";
+  const bool surface = sc.strategy.type == scenario::StrategyType::surface_curve;
   const bool succeeded = converged || ((tracking || surface) && reason == "max_steps");
 
   json switches = json::array();

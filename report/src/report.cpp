@@ -854,9 +854,10 @@ ReportResult make_report(const std::string& run_db_or_dir, const std::string& ou
     try {
       if (!r.scenario_text.empty()) sc = scenario::parse_scenario(r.scenario_text, r.scenario_name + ".yaml");
     } catch (const std::exception&) {}
-    if (sc && sc->strategy.type == "switching") switching = sc->strategy.switching;
-    if (sc && sc->strategy.type.rfind("fish_", 0) == 0) school_spacing = sc->strategy.fish.spacing;
-    track = tracking_run(db.handle(), sc && sc->strategy.type == "track_bearing" ? &sc->strategy.track : nullptr);
+    if (sc && sc->strategy.type == scenario::StrategyType::switching) switching = sc->strategy.switching;
+    if (sc && scenario::is_fish(sc->strategy.type)) school_spacing = sc->strategy.fish.spacing;
+    track = tracking_run(
+        db.handle(), sc && sc->strategy.type == scenario::StrategyType::track_bearing ? &sc->strategy.track : nullptr);
     if (!track && f && f->dims() == 3) {
       surf = surface_run(db.handle(), *f);
       if (surf && sc)

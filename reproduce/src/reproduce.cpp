@@ -265,8 +265,8 @@ Result run(const Options& o, const std::function<void(const Progress&)>& progres
     w.experiment = e;
     w.path = scenario::resolve_scenario(e->scenario, o.scenarios_dir);
     w.scenario = scenario::load_scenario_file(w.path);
-    w.mission = sweep::is_mission(w.scenario.strategy.type);
-    w.track = w.scenario.strategy.type == "track_bearing";
+    w.mission = scenario::is_mission(w.scenario.strategy.type);
+    w.track = w.scenario.strategy.type == scenario::StrategyType::track_bearing;
     if (w.mission)
       w.missions.resize(o.seeds);
     else

@@ -114,37 +114,9 @@ namespace swarm::runtime {
 std::string halt_file(const std::string& run_dir, const std::string& agent) {
   return (fs::path(run_dir) / "control" / "halt" / agent).string();
 }
-
-scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
-                                 const std::vector<std::string>& sets) {
-  std::vector<scenario::Override> overrides;
-  for (const auto& text : sets) overrides.push_back(scenario::parse_override(text));
-  scenario::Scenario s = scenario::load_scenario_file(path, overrides);
-  if (agents && s.agents.per_process > 1) {
-    // Pack mode: the domain bounds the processes (the scenario's agents.per_process, or swarm
-    // run --agents-per-process, which the launcher's copy of the scenario holds).
-    if (*agents < 1 || *agents > scenario::kMaxPackedAgents ||
-        scenario::agent_processes(*agents, s.agents.per_process) > scenario::kMaxAgents)
-      throw scenario::ScenarioError(path, 0, "--agents",
-                                    "must be in [1, " + std::to_string(scenario::kMaxPackedAgents) + "] and fit in " +
-                                        std::to_string(scenario::kMaxAgents) + " processes of " +
-                                        std::to_string(s.agents.per_process) + " agents, got " +
-                                        std::to_string(*agents));
-    s.agents.count = *agents;
-  } else if (agents) {
-    if (*agents < 1 || *agents > scenario::kMaxAgents)
-      throw scenario::ScenarioError(path, 0, "--agents",
-                                    "must be in [1, " + std::to_string(scenario::kMaxAgents) + "] (" +
-                                        std::to_string(scenario::kMaxParticipantsPerDomain) +
-                                        " DDS participants per domain), got " + std::to_string(*agents));
-    s.agents.count = *agents;
-  }
-  if (seed) s.seed = *seed;
-  (void)scenario::start_positions(s, s.agents.count);  // explicit positions: enough of them?
-  return s;
-}
 }  // namespace swarm::runtime
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/runtime/signals.hpp"
 
 namespace swarm::runtime {

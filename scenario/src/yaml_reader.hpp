@@ -77,6 +77,12 @@ class MapReader {
   std::string string(const std::string& key, const std::string& def) const;
   std::string choice(const std::string& key, const std::string& def, const std::vector<std::string>& valid,
                      const std::string& what) const;
+  // One of E's words (enum_names<E>()), as its enumerator: the one place a scenario's word becomes
+  // an enum. Another word is an error naming the file, the line, the key and E's words.
+  template <NamedEnum E>
+  E choice(const std::string& key, E def, const std::string& what) const {
+    return *parse_enum<E>(choice(key, to_string(def), enum_names<E>(), what));
+  }
   // A point of `dims` (2 or 3) coordinates; a 2D point has z = 0.
   Vec3 point(const std::string& key, const Vec3& def, int dims) const;
   Vec3 required_point(const std::string& key, int dims) const;

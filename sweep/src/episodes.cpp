@@ -17,8 +17,6 @@
 
 namespace swarm::sweep {
 
-bool is_mission(const std::string& type) { return type == "track_bearing" || type == "surface_curve"; }
-
 nlohmann::json dist(const std::vector<double>& v) {
   if (v.empty()) return {{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
   const auto number = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
@@ -132,7 +130,7 @@ MissionEpisodes mission_episodes(const scenario::Scenario& s) {
   const sim::EpisodeResult r = sim::run_episode(s);
   const report::MissionRecord rec = report::mission_record(r);
   MissionEpisodes e;
-  if (s.strategy.type == "track_bearing") {
+  if (s.strategy.type == scenario::StrategyType::track_bearing) {
     e.track = report::tracking_episode(rec, &s.strategy.track);
   } else {
     const field::World world(s.world, s.seed);
@@ -147,7 +145,7 @@ MissionSummary run_mission(const scenario::Scenario& base, std::uint64_t seed) {
   MissionSummary m;
   m.seed = seed;
   try {
-    const bool track = s.strategy.type == "track_bearing";
+    const bool track = s.strategy.type == scenario::StrategyType::track_bearing;
     const MissionEpisodes e = mission_episodes(s);
     if (track && !e.track) throw std::runtime_error("the episode published no tracking estimate");
     if (!track && !e.surface) throw std::runtime_error("the episode published no surface estimate");

@@ -158,7 +158,7 @@ SweepResult sweep_sources(const scenario::Scenario& sc, const SweepRequest& r) {
 }
 
 SweepResult sweep_missions(const scenario::Scenario& sc, const SweepRequest& r) {
-  const bool track = sc.strategy.type == "track_bearing";
+  const bool track = sc.strategy.type == scenario::StrategyType::track_bearing;
   const bool dds = r.mode == Mode::dds;
   const unsigned jobs = dds ? 1u : jobs_for(r.jobs);
   std::vector<MissionSummary> results(r.seeds);
@@ -194,7 +194,7 @@ SweepResult sweep_missions(const scenario::Scenario& sc, const SweepRequest& r) 
     }
   }
   nlohmann::json& j = out.summary = common(sc, r, out.failed, errors, elapsed, jobs);
-  j["mission"] = sc.strategy.type;
+  j["mission"] = to_string(sc.strategy.type);
   if (track) {
     j["final_distance"] = dist(fd);
     j["estimate_error"] = dist(ee);
@@ -283,7 +283,7 @@ std::string figure(const nlohmann::json& d, const char* number, const char* unit
 const char* to_string(Mode m) { return m == Mode::dds ? "dds" : "inprocess"; }
 
 SweepResult run_sweep(const scenario::Scenario& sc, const SweepRequest& r) {
-  return is_mission(sc.strategy.type) ? sweep_missions(sc, r) : sweep_sources(sc, r);
+  return scenario::is_mission(sc.strategy.type) ? sweep_missions(sc, r) : sweep_sources(sc, r);
 }
 
 std::string summary_text(const nlohmann::json& j) {
@@ -296,7 +296,7 @@ std::string summary_text(const nlohmann::json& j) {
     const std::string mission = j["mission"].get<std::string>();
     s += format("%s: %zu/%llu episodes ran, %s mission, %s mode, %u jobs\n", name.c_str(), ran,
                 static_cast<unsigned long long>(n), mission.c_str(), mode.c_str(), jobs);
-    if (mission == "track_bearing") {
+    if (scenario::parse_enum<scenario::StrategyType>(mission) == scenario::StrategyType::track_bearing) {
       s += "  final group-target distance: " + figure(j["final_distance"], "%.3g") + "\n";
       s += "  estimate error (2nd half):   " + figure(j["estimate_error"], "%.3g") + "\n";
       s += "  final estimate error:        " + figure(j["final_estimate_error"], "%.3g") + "\n";

@@ -1,7 +1,11 @@
 // The agent's configuration from a scenario file.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <utility>
+
 #include "swarm/agent/from_scenario.hpp"
+#include "swarm/scenario/scenario.hpp"
 
 using namespace swarm;
 
@@ -58,14 +62,25 @@ TEST(ConfigFromScenario, ASurfaceScenarioStartsEveryAgentOnItsSlotOfTheFirstForm
   EXPECT_NEAR((above.start - Vec3(4.3, 0, 0.3)).norm(), 0.0, 1e-12) << "agent N-1 on the normal line (z at k = 0)";
 }
 
-TEST(ConfigFromScenario, RefusesAStrategyTheAgentDoesNotRunNamingTheKey) {
-  scenario::Scenario s = shipped("bowl");
-  s.strategy.type = "levitate";  // every type the scenario parser accepts is run; a new one must be added here
-  try {
-    agent::config_from_scenario(s, 0);
-    FAIL() << "expected a ScenarioError";
-  } catch (const scenario::ScenarioError& e) {
-    EXPECT_EQ(e.key(), "strategy.type");
-    EXPECT_NE(std::string(e.what()).find("levitate"), std::string::npos);
+TEST(ConfigFromScenario, RunsEveryStrategyTypeAScenarioCanName) {
+  using T = scenario::StrategyType;
+  using S = agent::Strategy;
+  // A shipped scenario whose agents suit the type, and the agent's strategy it must run.
+  const std::map<T, std::pair<std::string, S>> runs = {
+      {T::gradient, {"bowl", S::Gradient}},
+      {T::switching, {"thesis-6.3.1-r5", S::Switching}},
+      {T::cooperative, {"thesis-6.3.1-r5", S::Cooperative}},
+      {T::fish_two, {"thesis-5.4-pair", S::Fish}},
+      {T::fish_nonrigid, {"thesis-5.4-eight", S::Fish}},
+      {T::fish_rigid, {"thesis-5.4-eight", S::Fish}},
+      {T::track_bearing, {"thesis-6.4.5-pair", S::Tracking}},
+      {T::surface_curve, {"thesis-7.4-cylinder", S::Surface}},
+  };
+  for (const std::string& name : scenario::strategy_types()) {
+    const T type = scenario::parse_enum<T>(name).value();
+    ASSERT_TRUE(runs.count(type)) << name << ": a new strategy type needs its agent strategy and a row here";
+    scenario::Scenario s = shipped(runs.at(type).first);
+    s.strategy.type = type;
+    EXPECT_EQ(agent::config_from_scenario(s, 0).strategy, runs.at(type).second) << name;
   }
 }

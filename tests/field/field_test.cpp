@@ -8,7 +8,7 @@
 namespace swarm::field {
 namespace {
 
-std::unique_ptr<Field> make(const std::string& kind) { return make_field(default_field_spec(kind)); }
+std::unique_ptr<Field> make(const std::string& kind) { return make_field(default_field_spec(*parse_field_kind(kind))); }
 
 TEST(Field, BowlIsTheThesisQuadratic) {
   const auto f = make("bowl");
@@ -44,7 +44,7 @@ TEST(Field, TwoDimensionalFieldsIgnoreTheThirdCoordinate) {
 
 TEST(Field, LightReadsZeroUnderTheBulbAndApproachesTheMaximumFarAway) {
   const auto f = make("light");
-  const FieldSpec s = default_field_spec("light");
+  const FieldSpec s = default_field_spec(FieldKind::light);
   EXPECT_DOUBLE_EQ(f->value(s.light_source), 0.0);
   EXPECT_NEAR(f->value(s.light_source + Vec3(1000, 0, 0)), 5000.0, 0.01);
   // Lower is brighter: readings rise monotonically with the distance to the bulb.
@@ -62,7 +62,7 @@ TEST(Field, LightReadsZeroUnderTheBulbAndApproachesTheMaximumFarAway) {
 }
 
 TEST(Field, LightFallsOffAsTheInverseSquareOfTheDistanceToTheBulb) {
-  FieldSpec s = default_field_spec("light");
+  FieldSpec s = default_field_spec(FieldKind::light);
   s.scale = 0.3;
   const auto f = make_field(s);
   const double d = 0.7;
@@ -71,7 +71,7 @@ TEST(Field, LightFallsOffAsTheInverseSquareOfTheDistanceToTheBulb) {
 }
 
 TEST(Field, PlumeHasItsMinimaAtTheSources) {
-  FieldSpec s = default_field_spec("plume");
+  FieldSpec s = default_field_spec(FieldKind::plume);
   s.base = 50;
   s.sources = {{Vec3(0, 0, 0), 30, 1.0}, {Vec3(8, 3, 0), 45, 1.5}};
   const auto f = make_field(s);
@@ -86,7 +86,7 @@ TEST(Field, PlumeHasItsMinimaAtTheSources) {
 }
 
 TEST(Field, PlumeMinimaAreTheLocalMinimaWhenPlumesOverlap) {
-  FieldSpec s = default_field_spec("plume");
+  FieldSpec s = default_field_spec(FieldKind::plume);
   s.sources = {{Vec3(0, 0, 0), 10, 1.0}, {Vec3(1.5, 0, 0), 10, 1.0}};
   const auto f = make_field(s);
   for (const auto& m : f->minima()) {
@@ -154,30 +154,30 @@ TEST_P(EveryFieldKind, NoPointNearTheMinimumIsLower) {
 INSTANTIATE_TEST_SUITE_P(Field, EveryFieldKind, ::testing::ValuesIn(field_kinds()),
                          [](const auto& info) { return info.param; });
 
-TEST(Field, MakeFieldRejectsAnUnknownKindListingTheValidOnes) {
-  FieldSpec s;
-  s.kind = "saddle";
-  try {
-    (void)make_field(s);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("saddle"), std::string::npos);
-    for (const auto& k : field_kinds()) EXPECT_NE(msg.find(k), std::string::npos) << k;
+TEST(Field, EveryKindsNameReadsBackToItsKindAndNoOtherNameReads) {
+  ASSERT_EQ(field_kinds().size(), 5u);
+  for (std::size_t i = 0; i < field_kinds().size(); ++i) {
+    const std::optional<FieldKind> k = parse_field_kind(field_kinds()[i]);
+    ASSERT_TRUE(k.has_value()) << field_kinds()[i];
+    EXPECT_EQ(static_cast<std::size_t>(*k), i);
+    EXPECT_EQ(to_string(*k), field_kinds()[i]);
+    EXPECT_EQ(make_field(default_field_spec(*k))->dims(), dims_of(*k)) << field_kinds()[i];
   }
+  EXPECT_FALSE(parse_field_kind("saddle").has_value());
+  EXPECT_FALSE(parse_field_kind("").has_value());
 }
 
 TEST(Field, MakeFieldRejectsNonPositiveShapes) {
-  FieldSpec light = default_field_spec("light");
+  FieldSpec light = default_field_spec(FieldKind::light);
   light.scale = 0;
   EXPECT_THROW((void)make_field(light), std::invalid_argument);
-  FieldSpec plume = default_field_spec("plume");
+  FieldSpec plume = default_field_spec(FieldKind::plume);
   plume.sources.clear();
   EXPECT_THROW((void)make_field(plume), std::invalid_argument);
-  FieldSpec cyl = default_field_spec("cylinder3d");
+  FieldSpec cyl = default_field_spec(FieldKind::cylinder3d);
   cyl.radius = -1;
   EXPECT_THROW((void)make_field(cyl), std::invalid_argument);
-  FieldSpec ell = default_field_spec("ellipsoid3d");
+  FieldSpec ell = default_field_spec(FieldKind::ellipsoid3d);
   ell.semi_axes = Vec3(1, 0, 1);
   EXPECT_THROW((void)make_field(ell), std::invalid_argument);
 }

@@ -115,7 +115,7 @@ TEST(World, NoiseDoesNotDependOnTheLatencySettings) {
 
 TEST(World, LightReadingsStayWithinTheSensorRange) {
   WorldSpec spec;
-  spec.field = default_field_spec("light");
+  spec.field = default_field_spec(FieldKind::light);
   spec.noise.kind = NoiseSpec::Kind::Gaussian;
   spec.noise.sigma = 300;
   const World w(spec, 1);
@@ -136,7 +136,8 @@ TEST(World, ReportsTheDistanceToTheNearestSource) {
 
 TEST(World, RejectsAnInvalidField) {
   WorldSpec spec;
-  spec.field.kind = "nope";
+  spec.field = default_field_spec(FieldKind::cylinder3d);
+  spec.field.radius = 0.0;
   EXPECT_THROW(World(spec, 1), std::invalid_argument);
 }
 

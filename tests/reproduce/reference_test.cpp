@@ -60,7 +60,9 @@ TEST(ThesisReference, EveryFigureIsAPictureOfTheReportLibraryForThatKindOfRun) {
   for (const auto& e : thesis::experiments()) {
     EXPECT_FALSE(e.figures.empty()) << e.id;
     const auto type = scenario::load_scenario_file(scenario_file(e.scenario)).strategy.type;
-    const auto& names = type == "track_bearing" ? track : type == "surface_curve" ? surface : plain;
+    const auto& names = type == scenario::StrategyType::track_bearing   ? track
+                        : type == scenario::StrategyType::surface_curve ? surface
+                                                                        : plain;
     for (const auto& f : e.figures) {
       EXPECT_TRUE(names.count(f.picture)) << e.id << ": " << f.picture;
       EXPECT_EQ(f.thesis.rfind("Fig. ", 0), 0u) << e.id;

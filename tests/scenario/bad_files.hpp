@@ -348,6 +348,46 @@ inline constexpr BadFile kBadFiles[] = {
      "agents: {positions: [[0, 0]]}\n"
      "on_agent_exit: explode\n",
      3, "on_agent_exit", "valid: continue, abort"},
+    // Every enum of swarm_config names its words when a file's word is none of them.
+    {"UnknownStrategyTypeListsEveryType",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "strategy: {type: levitate}\n",
+     3, "strategy.type",
+     "valid: gradient, switching, cooperative, fish_two, fish_nonrigid, fish_rigid, track_bearing, surface_curve"},
+    {"UnknownMotionModelListsTheModels",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]], motion: tank}\n",
+     2, "agents.motion", "valid: single_integrator, unicycle"},
+    {"UnknownNminEstimator",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  nmin: {estimator: median}\n",
+     5, "strategy.nmin.estimator", "valid: detrended, sample"},
+    {"UnknownNminDeltaZ",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy:\n"
+     "  type: switching\n"
+     "  nmin: {delta_z: guess}\n",
+     5, "strategy.nmin.delta_z", "valid: step_gradient, reading_difference, difference_rms"},
+    {"UnknownGroupPolicy",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
+     "strategy: {type: switching, groups: two}\n",
+     3, "strategy.groups", "valid: one, many"},
+    {"UnknownSecurityMode",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "security: signed\n",
+     3, "security", "valid: plain, secure"},
+    {"UnknownDdsNaming",
+     "field: {kind: bowl}\n"
+     "agents: {positions: [[0, 0]]}\n"
+     "dds: {naming: ros1}\n",
+     3, "dds.naming", "valid: swarm, ros2"},
     {"NegativeSeed",
      "seed: -3\n"
      "field: {kind: bowl}\n"

@@ -37,7 +37,7 @@ TEST(Scenario, BowlIsTheReadmeDemoOfTheThesisBowl) {
   EXPECT_EQ(world.field().kind(), "bowl");
   EXPECT_DOUBLE_EQ(world.field().value(Vec3(3, 4, 0)), 49.0 + 2 * 36.0);  // (x-10)^2 + 2(y-10)^2
   EXPECT_EQ(s.agents.count, 3);
-  EXPECT_EQ(s.strategy.type, "gradient");
+  EXPECT_EQ(s.strategy.type, StrategyType::gradient);
   EXPECT_EQ(s.world.noise.kind, field::NoiseSpec::Kind::RelativePercent);
   EXPECT_LE(s.world.noise.percent, 5.0);
   EXPECT_EQ(s.world.latency.kind, field::LatencySpec::Kind::Constant);
@@ -61,14 +61,14 @@ TEST(Scenario, AMinimalFileGetsTheDefaults) {
   EXPECT_EQ(s.source_path, "dir/minimal.yaml");
   EXPECT_EQ(s.text, kMinimal);
   EXPECT_EQ(s.seed, 1u);
-  EXPECT_EQ(s.world.field.kind, "bowl");
+  EXPECT_EQ(s.world.field.kind, field::FieldKind::bowl);
   EXPECT_TRUE(s.world.field.center.isApprox(Vec3(10, 10, 0)));
   EXPECT_EQ(s.world.noise.kind, field::NoiseSpec::Kind::None);
   EXPECT_EQ(s.world.latency.kind, field::LatencySpec::Kind::None);
   EXPECT_EQ(s.agents.count, 3);
   EXPECT_DOUBLE_EQ(s.agents.max_step, 0.5);
-  EXPECT_EQ(s.agents.motion, "single_integrator");
-  EXPECT_EQ(s.strategy.type, "gradient");
+  EXPECT_EQ(s.agents.motion, Motion::single_integrator);
+  EXPECT_EQ(s.strategy.type, StrategyType::gradient);
   EXPECT_DOUBLE_EQ(s.strategy.gradient.step, 0.5);
   EXPECT_DOUBLE_EQ(s.strategy.gradient.perturbation, 0.01);
   EXPECT_TRUE(s.clock.lockstep);
@@ -76,7 +76,7 @@ TEST(Scenario, AMinimalFileGetsTheDefaults) {
   EXPECT_EQ(s.stop.max_steps, 500u);
   EXPECT_FALSE(s.stop.value_tolerance.has_value());
   EXPECT_FALSE(s.stop.require_all);
-  EXPECT_EQ(s.on_agent_exit, "continue");
+  EXPECT_EQ(s.on_agent_exit, OnAgentExit::keep_running);
 }
 
 TEST(Scenario, EverySectionIsReadIntoTheSpec) {
@@ -122,7 +122,7 @@ on_agent_exit: abort
   EXPECT_DOUBLE_EQ(s.world.latency.drop_probability, 0.25);
   EXPECT_EQ(s.agents.count, 3);
   EXPECT_EQ(s.agents.positions.size(), 4u);
-  EXPECT_EQ(s.agents.motion, "unicycle");
+  EXPECT_EQ(s.agents.motion, Motion::unicycle);
   EXPECT_DOUBLE_EQ(s.agents.max_turn_rate, 0.4);
   EXPECT_DOUBLE_EQ(s.strategy.gradient.step, 0.3);
   EXPECT_FALSE(s.clock.lockstep);
@@ -130,7 +130,7 @@ on_agent_exit: abort
   EXPECT_EQ(s.stop.max_steps, 400u);
   EXPECT_DOUBLE_EQ(*s.stop.value_tolerance, 0.1);
   EXPECT_TRUE(s.stop.require_all);
-  EXPECT_EQ(s.on_agent_exit, "abort");
+  EXPECT_EQ(s.on_agent_exit, OnAgentExit::abort);
 }
 
 TEST(Scenario, EveryFieldKindParsesWithItsParameters) {

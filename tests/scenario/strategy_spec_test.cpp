@@ -23,11 +23,11 @@ TEST(ScenarioStrategy, SwitchingDefaultsAreTheSimplifiedRazumikhinWithKalman) {
       "field: {kind: bowl}\nagents: {positions: [[0, 0], [1, 0], [0, 1]]}\n"
       "strategy: {type: switching}\n",
       "s.yaml");
-  EXPECT_EQ(s.strategy.type, "switching");
+  EXPECT_EQ(s.strategy.type, StrategyType::switching);
   EXPECT_EQ(s.strategy.switching.memory, 20);
   EXPECT_TRUE(s.strategy.switching.simplified);
   EXPECT_TRUE(s.strategy.switching.switch_back);
-  EXPECT_EQ(s.strategy.switching.filter, "kalman");
+  EXPECT_EQ(s.strategy.switching.filter, Filter::kalman);
   EXPECT_EQ(s.strategy.switching.nmin.variant, scenario::NminVariant::all);
   EXPECT_DOUBLE_EQ(s.strategy.switching.step, s.strategy.gradient.step);
 }
@@ -48,7 +48,7 @@ TEST(ScenarioStrategy, CooperativeNeverSwitchesBackByDefault) {
       "strategy: {type: cooperative, filter: hinf, gamma: 5}\n",
       "s.yaml");
   EXPECT_FALSE(s.strategy.switching.switch_back);
-  EXPECT_EQ(s.strategy.switching.filter, "hinf");
+  EXPECT_EQ(s.strategy.switching.filter, Filter::hinf);
   EXPECT_DOUBLE_EQ(s.strategy.switching.gamma, 5);
 }
 
@@ -63,9 +63,9 @@ TEST(ScenarioStrategy, RigidFishDropsTheConstantC) {
 
 TEST(ScenarioStrategy, ShippedThesisRunsCarryTheThesisParameters) {
   const Scenario r5 = shipped("thesis-6.3.1-r5");
-  EXPECT_EQ(r5.strategy.type, "switching");
+  EXPECT_EQ(r5.strategy.type, StrategyType::switching);
   EXPECT_EQ(r5.strategy.switching.memory, 5);
-  EXPECT_EQ(r5.strategy.switching.filter, "hinf");
+  EXPECT_EQ(r5.strategy.switching.filter, Filter::hinf);
   EXPECT_DOUBLE_EQ(r5.strategy.switching.gamma, 3);
   EXPECT_DOUBLE_EQ(r5.strategy.switching.radius, 0.2);
   EXPECT_DOUBLE_EQ(r5.strategy.switching.w, 0.01);
@@ -88,9 +88,9 @@ TEST(ScenarioStrategy, ShippedThesisRunsCarryTheThesisParameters) {
   EXPECT_DOUBLE_EQ(p90.strategy.switching.nmin.m, 1.5);
   EXPECT_DOUBLE_EQ(shipped("thesis-6.3.3-p0.91").strategy.switching.nmin.p, 0.91);
 
-  EXPECT_EQ(shipped("thesis-5.4-pair").strategy.type, "fish_two");
+  EXPECT_EQ(shipped("thesis-5.4-pair").strategy.type, StrategyType::fish_two);
   const Scenario eight = shipped("thesis-5.4-eight");
-  EXPECT_EQ(eight.strategy.type, "fish_nonrigid");
+  EXPECT_EQ(eight.strategy.type, StrategyType::fish_nonrigid);
   EXPECT_EQ(eight.agents.count, 8);
 }
 

@@ -1,6 +1,7 @@
 // The in-process swarm: same logic and world as the processes, lock-step semantics.
 #include <gtest/gtest.h>
 
+#include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
 
 using namespace swarm;

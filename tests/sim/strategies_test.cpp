@@ -90,15 +90,15 @@ int successes(scenario::Scenario s) {
 
 TEST(CooperativeStrategy, AGroupFromTheFirstStepReachesTheLightInAtLeast95PercentOf50Seeds) {
   auto s = shipped("thesis-6.3.1-r5");
-  s.strategy.type = "cooperative";
+  s.strategy.type = scenario::StrategyType::cooperative;
   EXPECT_GE(successes(s), must_reach("thesis-6.3.1-r5"));
-  s.strategy.switching.filter = "kalman";
+  s.strategy.switching.filter = scenario::Filter::kalman;
   EXPECT_GE(successes(s), must_reach("thesis-6.3.1-r5"));
 }
 
 TEST(FishRigid, TheRigidSchoolReachesTheBowlMinimumInAtLeast95PercentOf50Seeds) {
   auto s = shipped("thesis-5.4-eight");
-  s.strategy.type = "fish_rigid";
+  s.strategy.type = scenario::StrategyType::fish_rigid;
   s.strategy.fish.kd = 1.0;
   EXPECT_GE(successes(s), must_reach("thesis-5.4-eight"));
 }

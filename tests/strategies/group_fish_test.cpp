@@ -144,7 +144,7 @@ TEST(GroupEstimator, PredictedReadingIsEq100) {
 // Two fish in the light field: the pair converges to the bulb and holds its distance a.
 TEST(FishPair, KeepsItsDistanceWithinTwoPercentWhileSeekingTheLight) {
   field::WorldSpec spec;
-  spec.field = field::default_field_spec("light");
+  spec.field = field::default_field_spec(field::FieldKind::light);
   spec.noise.kind = field::NoiseSpec::Kind::RelativePercent;
   spec.noise.percent = 5;
   const field::World w(spec, 3);

@@ -14,7 +14,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::unique_ptr<field::Field> make(const std::string& kind, double radius, const Vec3& axes) {
-  field::FieldSpec s = field::default_field_spec(kind);
+  field::FieldSpec s = field::default_field_spec(*field::parse_field_kind(kind));
   s.center = Vec3::Zero();
   s.level = 20.0;
   s.radius = radius;

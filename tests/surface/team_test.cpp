@@ -37,7 +37,7 @@ TEST(SurfaceTeam, TwoTeamsFedTheSameReadingsStayIdenticalAndFollowTheLevel) {
   // What lets every agent process keep the same formation: the team is a function of the
   // readings alone. Exact readings of the cylinder z = 20 (x^2 + y^2) / 4.5^2.
   field::FieldSpec fs;
-  fs.kind = "cylinder3d";
+  fs.kind = field::FieldKind::cylinder3d;
   fs.center = Vec3::Zero();
   fs.radius = 4.5;
   fs.level = 20;

@@ -44,11 +44,12 @@ void RunSource::read_run_row() {
   }
   try {
     const scenario::Scenario sc = scenario::parse_scenario(text, info_.name + ".yaml");
-    info_.strategy = sc.strategy.type;
+    info_.strategy = to_string(sc.strategy.type);
     info_.agents = sc.agents.count;
     info_.max_steps = sc.stop.max_steps;
     info_.dt = sc.clock.dt;
-    if (sc.strategy.type == "switching" || sc.strategy.type == "cooperative") {
+    using T = scenario::StrategyType;
+    if (sc.strategy.type == T::switching || sc.strategy.type == T::cooperative) {
       info_.mu = sc.strategy.switching.mu;
       info_.r_c = sc.strategy.switching.r_c;
     }
@@ -56,7 +57,7 @@ void RunSource::read_run_row() {
     std::shared_ptr<const field::Field> f = field::make_field(sc.world.field);
     info_.field_kind = f->kind();
     info_.dims = f->dims();
-    if (sc.strategy.type != "track_bearing" && sc.strategy.type != "surface_curve")
+    if (!scenario::is_mission(sc.strategy.type))
       for (const auto& s : f->minima()) {
         info_.sources.push_back({s.position.x(), s.position.y(), s.position.z(), s.value});
         fixed_points_.emplace_back(s.position.x(), s.position.y());

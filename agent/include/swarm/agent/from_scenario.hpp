@@ -1,6 +1,6 @@
 #pragma once
 #include "swarm/agent/agent.hpp"
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 
 namespace swarm::agent {
 // The configuration of agent `id` (0-based) in a scenario; throws scenario::ScenarioError.

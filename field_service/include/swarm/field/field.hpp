@@ -7,7 +7,9 @@
 // Sec. 5.4.1.4: "seeking for the maximum of the light field corresponds to finding the minimum
 // of the measured field"). Sources are minima.
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -50,9 +52,15 @@ struct PlumeSource {
   double spread = 3.0;       // standard deviation of the Gaussian, length units
 };
 
+// The kinds make_field knows, in documentation order.
+enum class FieldKind { bowl, light, plume, cylinder3d, ellipsoid3d };
+const char* to_string(FieldKind k);                                // "bowl", ..., "ellipsoid3d"
+std::optional<FieldKind> parse_field_kind(std::string_view word);  // nothing for another word
+int dims_of(FieldKind k);                                          // 3 for cylinder3d and ellipsoid3d, else 2
+
 // Parameters of every kind, each with the thesis's default. Only the kind's own fields are used.
 struct FieldSpec {
-  std::string kind = "bowl";  // bowl | light | plume | cylinder3d | ellipsoid3d
+  FieldKind kind = FieldKind::bowl;
 
   // bowl: z = w_x (x - x0)^2 + w_y (y - y0)^2 + offset; default = thesis Sec. 6.3.2,
   // z = (x-10)^2 + 2 (y-10)^2.
@@ -83,11 +91,11 @@ struct FieldSpec {
   Vec3 semi_axes = Vec3(4.5, 3.0, 2.0);
 };
 
-// The kinds make_field knows, in documentation order.
+// The names of the kinds, in documentation order.
 const std::vector<std::string>& field_kinds();
-// Throws std::invalid_argument on an unknown kind or a non-positive scale/radius/spread/axis.
+// Throws std::invalid_argument on a non-positive scale/radius/spread/axis (or a kind outside FieldKind).
 std::unique_ptr<Field> make_field(const FieldSpec& spec);
 // A FieldSpec with `kind`'s defaults (center (0,0,0) for the 3D kinds).
-FieldSpec default_field_spec(const std::string& kind);
+FieldSpec default_field_spec(FieldKind kind);
 
 }  // namespace swarm::field

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/messages.hpp"
-#include "swarm/scenario/scenario.hpp"
 
 namespace swarm::mission {
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/report/layout.hpp"
-#include "swarm/scenario/scenario.hpp"
 #include "swarm/surface/episode.hpp"
 #include "swarm/tracking/episode.hpp"
 

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/field/field.hpp"
 #include "swarm/messages.hpp"
-#include "swarm/scenario/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/surface/episode.hpp"
 #include "swarm/tracking/episode.hpp"

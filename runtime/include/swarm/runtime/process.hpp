@@ -75,15 +75,6 @@ std::string halt_file(const std::string& run_dir, const std::string& agent);
 
 }  // namespace swarm::runtime
 
-#include "swarm/scenario/scenario.hpp"
-
-namespace swarm::runtime {
-// Loads a scenario file and applies the command line's overrides (`--set KEY=VALUE` texts, then
-// --agents, --seed). Throws scenario::ScenarioError.
-scenario::Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
-                                 const std::vector<std::string>& sets = {});
-}  // namespace swarm::runtime
-
 #include <functional>
 #include <memory>
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/messages.hpp"
-#include "swarm/scenario/scenario.hpp"
 
 namespace swarm::sim {
 

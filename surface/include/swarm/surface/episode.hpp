@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 #include "swarm/surface/surface.hpp"
 
 namespace swarm::surface {

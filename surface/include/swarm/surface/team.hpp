@@ -13,9 +13,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/core/kalman.hpp"
 #include "swarm/field/noise.hpp"
-#include "swarm/scenario/scenario.hpp"
 #include "swarm/surface/surface.hpp"
 
 namespace swarm::surface {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 #include "swarm/surface/episode.hpp"
 #include "swarm/tracking/episode.hpp"
 
@@ -54,8 +54,8 @@ struct MissionEpisodes {
   std::optional<surface::SurfaceEpisode> surface;
 };
 
-// track_bearing and surface_curve report MissionSummary; every other strategy EpisodeSummary.
-bool is_mission(const std::string& strategy_type);
+// track_bearing and surface_curve (scenario::is_mission) report MissionSummary; every other
+// strategy EpisodeSummary.
 
 // In process, seed `seed` of `base`.
 EpisodeSummary run_inprocess(const scenario::Scenario& base, std::uint64_t seed);

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 
 namespace swarm::sweep {
 

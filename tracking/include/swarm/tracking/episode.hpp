@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 #include "swarm/tracking/team.hpp"
 #include "swarm/tracking/tracking.hpp"
 

@@ -15,9 +15,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "swarm/config/scenario.hpp"
 #include "swarm/driver/agent_driver.hpp"
 #include "swarm/groups/group_shell.hpp"
-#include "swarm/scenario/scenario.hpp"
 
 namespace swarm::agent {
 

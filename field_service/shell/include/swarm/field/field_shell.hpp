@@ -10,7 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "swarm/scenario/scenario.hpp"
+#include "swarm/config/scenario.hpp"
 
 namespace swarm::field {
 
