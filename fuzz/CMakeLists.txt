@@ -18,7 +18,7 @@ target_link_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined)
 
 # The libraries under test and what they link. EXCLUDE_FROM_ALL: only what a fuzzer links is built
 # (the process shells in these folders are not).
-foreach(dir idl core messages faults field_service scenario wire)
+foreach(dir idl core messages faults field_service config scenario wire)
   add_subdirectory("${SWARM_SOURCE_DIR}/${dir}" "${CMAKE_CURRENT_BINARY_DIR}/lib/${dir}" EXCLUDE_FROM_ALL)
 endforeach()
 
@@ -49,7 +49,8 @@ endfunction()
 
 # ---- scenario loader ---------------------------------------------------------------------------
 # Seeds: the bad-file table (written at build time by write_scenario_seeds) and the shipped
-# scenarios. Dictionary: every key and choice the loader knows, taken from its sources.
+# scenarios. Dictionary: every key and choice the loader knows, taken from its sources and the
+# enums' names (swarm_config).
 add_executable(write_scenario_seeds write_scenario_seeds.cpp)
 target_include_directories(write_scenario_seeds PRIVATE "${SWARM_SOURCE_DIR}/tests/scenario")
 set(scenario_seeds "${SWARM_FUZZ_WORK}/scenario/seeds")
@@ -72,6 +73,10 @@ foreach(lib swarm_scenario swarm_faults swarm_field)
       list(APPEND dict_sources "${src}")
     endif()
   endforeach()
+endforeach()
+# The enum words of the typed configuration (swarm_config is header-only: its headers, by name).
+foreach(hdr names.hpp scenario.hpp)
+  list(APPEND dict_sources "${SWARM_SOURCE_DIR}/config/include/swarm/config/${hdr}")
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dict_sources})
 set(words)

@@ -49,7 +49,7 @@ std::string progress_line(const Observer& obs, const mission::Referee& ref, cons
   std::ostringstream s;
   char buf[64];
   s << "step " << obs.step() << " | " << agents;
-  if (sc.strategy.type == "surface_curve") {
+  if (sc.strategy.type == scenario::StrategyType::surface_curve) {
     // The formation's centre agent (the last) is r_c: the field there against the level C.
     const auto it = obs.poses().find(static_cast<msg::AgentId>(sc.agents.count - 1));
     if (it != obs.poses().end()) {

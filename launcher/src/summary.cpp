@@ -102,7 +102,7 @@ AgentRows agent_rows(const LaunchPlan& plan, const mission::Referee& referee, co
     }
     if (sc.agents.is_external(i)) a["external"] = true;
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] = have && sc.world.targets.empty() && sc.strategy.type != "surface_curve"
+    a["distance_to_source"] = have && sc.world.targets.empty() && sc.strategy.type != scenario::StrategyType::surface_curve
                                   ? json(referee.distance_to_source(p.position))
                                   : json(nullptr);
     if (have) out.final_poses.push_back(p);
@@ -245,7 +245,7 @@ RunOutcome build_summary(const LaunchPlan& plan, const mission::Referee& referee
   // A mission without a source to reach (tracking, Sec. 6.4; a level surface, Ch. VII) succeeds
   // by running its course.
   const bool tracking = !sc.world.targets.empty();
-  const bool surface = sc.strategy.type == "surface_curve";
+  const bool surface = sc.strategy.type == scenario::StrategyType::surface_curve;
   const bool succeeded = converged || ((tracking || surface) && reason == "max_steps");
   const std::vector<double>& rss = agents.rss;
 
@@ -303,7 +303,7 @@ ExitVerdict judge_exit(const ChildExit& e, bool injected, const scenario::Scenar
   if (clean || injected) return v;
   v.failure = true;
   v.what = e.name + " (pid " + std::to_string(e.pid) + ") " + e.describe();
-  v.abort = e.name != "field_service" && sc.on_agent_exit == "abort";
+  v.abort = e.name != "field_service" && sc.on_agent_exit == scenario::OnAgentExit::abort;
   return v;
 }
 
