@@ -37,7 +37,7 @@ json run_bench(const BenchOptions& options) {
     const std::string sc = b.scenario("idle-wait", 2, "{mode: wallclock, rate_hz: 10}", 100000, 0.0);
     result["idle_wait"] = waiting_agent_cpu(b.bin(), b.dir().string(), sc, b.uri_for(3), quick ? 2.0 : 10.0);
   }
-  formation_bench(b, result);                      // (f)
+  formation_bench(b, result);  // (f)
   result["machine"]["load_average_at_end"] = load_average();
   result["wall_time_s"] = since(t_all);
   return result;

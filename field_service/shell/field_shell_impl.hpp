@@ -81,7 +81,9 @@ struct FieldShell::Impl final : driver::WorldPort {
   // A strategy that uses its peers (every one but gradient: agent.hpp, uses_peers) steps on every
   // live agent's measurement: an external agent's measurement writer must be there before the
   // first step, as the swarm's own agents make sure of theirs before their first pose.
-  bool external_measurements_needed() const { return !sc.agents.external.empty() && sc.strategy.type != scenario::StrategyType::gradient; }
+  bool external_measurements_needed() const {
+    return !sc.agents.external.empty() && sc.strategy.type != scenario::StrategyType::gradient;
+  }
 
   // The readings held for an external agent (all of them with nullopt), published in the order
   // they were answered.

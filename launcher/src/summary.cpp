@@ -102,9 +102,10 @@ AgentRows agent_rows(const LaunchPlan& plan, const mission::Referee& referee, co
     }
     if (sc.agents.is_external(i)) a["external"] = true;
     a["final_position"] = have ? json::array({p.position.x(), p.position.y(), p.position.z()}) : json(nullptr);
-    a["distance_to_source"] = have && sc.world.targets.empty() && sc.strategy.type != scenario::StrategyType::surface_curve
-                                  ? json(referee.distance_to_source(p.position))
-                                  : json(nullptr);
+    a["distance_to_source"] =
+        have && sc.world.targets.empty() && sc.strategy.type != scenario::StrategyType::surface_curve
+            ? json(referee.distance_to_source(p.position))
+            : json(nullptr);
     if (have) out.final_poses.push_back(p);
     out.rows.push_back(a);
   }
