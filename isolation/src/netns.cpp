@@ -1,3 +1,7 @@
+// The namespace network of a run, whole: create and attach (a state file per run), the nft fault
+// rules inside its namespaces, the clean-up of a killed launcher's leftovers, and a process's entry
+// into a namespace. One file (about 500 lines) because every part works on the same state file and
+// the same `ip`/`nft` helpers at its top; docs/DEPLOYMENT.md describes the network.
 #include "swarm/isolation/netns.hpp"
 
 #include <fcntl.h>
