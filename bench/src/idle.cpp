@@ -34,7 +34,8 @@ nlohmann::json waiting_agent_cpu(const std::string& bin, const std::string& dir,
                                  const std::string& dds_uri, double seconds) {
   const runtime::DomainLease lease;
   const std::string domain = std::to_string(lease.domain());
-  dds::ParticipantOptions po{static_cast<dds_domainid_t>(lease.domain())};
+  dds::ParticipantOptions po;
+  po.domain = static_cast<dds_domainid_t>(lease.domain());
   po.config = dds_uri;
   dds::Participant p(po);
   dds::Reader<msg::Pose> poses(p);

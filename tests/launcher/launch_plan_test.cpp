@@ -36,10 +36,6 @@ std::vector<std::string> names(const LaunchPlan& p) {
   return out;
 }
 
-bool has(const std::vector<std::string>& v, const std::string& s) {
-  return std::find(v.begin(), v.end(), s) != v.end();
-}
-
 }  // namespace
 
 TEST(LaunchPlan, AgentsStartInWavesOfTheLaunchWaveEachWaitingForTheAgentsBelowIt) {

@@ -596,3 +596,61 @@ TEST(ReportFigures, RequestsAndSwitchesAreMarkedApartAndTheCentresPathDrawn) {
   }
   EXPECT_TRUE(has_text(layout_of(out, "trajectories"), "formation centre"));  // Fig. 20's black line
 }
+
+TEST(Report, ReasonsThatWouldOverlapOnOneRowAreNumberedThereAndListedUnderThePlot) {
+  // Agent 0 is the lowest member of three groups one after the other, a few steps apart: their
+  // reasons would be written over each other on its row.
+  SeededRun run(false);
+  {
+    RunDatabase db((run.dir / "run.db").string(), RunDatabase::Mode::Open);
+    for (msg::GroupId g = 1; g <= 3; ++g) {
+      const auto from = static_cast<msg::Step>(4 + 7 * g), to = from + 4;
+      msg::GroupState formed;
+      formed.group_id = g;
+      formed.epoch = 1;
+      formed.members = {0, 1};
+      formed.formed_step = from;
+      formed.step = from;
+      formed.change = "formed";
+      formed.reason = "N_min 2 (N > 1.50" + std::to_string(g) + "; sigma 1.1, |dz| 2.3; eq. (102) exact)";
+      db.add(formed);
+      msg::GroupState end = formed;
+      end.step = to;
+      end.dissolved = true;
+      end.change = "dissolved";
+      end.reason = "SNR back-switch " + std::to_string(g) + " (Alg. 6.2.1)";
+      db.add(end);
+    }
+  }
+  for (int g = 1; g <= 3; ++g) {
+    const int from = 4 + 7 * g;
+    sql(run.dir, "UPDATE poses SET group_id = " + std::to_string(g) +
+                     ", mode = 'cooperative' WHERE agent_id IN (0, 1) AND step BETWEEN " + std::to_string(from) +
+                     " AND " + std::to_string(from + 4));
+  }
+  const auto out = report::make_report(run.dir.string(), "", {640, 480, false, false});
+  ASSERT_EQ(out.summary["group_changes"].size(), 6u) << out.summary["group_changes"].dump();
+  const auto& l = layout_of(out, "groups");
+  std::vector<const report::TextLayout*> reasons;
+  for (const auto& t : l.texts)
+    if (t.text.find("formed: ") != std::string::npos || t.text.find("dissolved: ") != std::string::npos)
+      reasons.push_back(&t);
+  ASSERT_EQ(reasons.size(), 6u);  // each reason once, whole
+  for (int g = 1; g <= 3; ++g) {
+    EXPECT_TRUE(has_text(l, "formed: N_min 2 (N > 1.50" + std::to_string(g)));
+    EXPECT_TRUE(has_text(l, "dissolved: SNR back-switch " + std::to_string(g)));
+  }
+  EXPECT_TRUE(has_text(l, "[1]"));
+  EXPECT_TRUE(has_text(l, "[6]"));
+  for (std::size_t i = 0; i < reasons.size(); ++i) {
+    const report::Box& a = reasons[i]->box;
+    EXPECT_TRUE(a.inside(l.width, l.height)) << reasons[i]->text;
+    // Listed under the plot.
+    EXPECT_GT(a.y, l.plots[0].area.y + l.plots[0].area.h) << reasons[i]->text;
+    for (std::size_t j = 0; j < i; ++j) {
+      const report::Box& b = reasons[j]->box;
+      EXPECT_FALSE(a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h)
+          << "\"" << reasons[i]->text << "\" overlaps \"" << reasons[j]->text << "\"";
+    }
+  }
+}
