@@ -153,7 +153,7 @@ struct Options {
   int batch_ms = 100;
 };
 
-int record(const Options& o, const runtime::ProcessFlags& flags, std::shared_ptr<spdlog::logger> log) {
+int record(const Options& o, const runtime::ProcessFlags& flags, const std::shared_ptr<spdlog::logger>& log) {
   const std::string db_path = o.db_path.empty() ? flags.run_dir + "/run.db" : o.db_path;
   const bool reopen = std::filesystem::exists(db_path);
   std::uint32_t agents = o.agents ? static_cast<std::uint32_t>(*o.agents) : 0;

@@ -90,7 +90,7 @@ std::string format_bench(const json& r) {
   if (r.contains("latency_accuracy"))
     for (const auto& [k, v] : r["latency_accuracy"].items()) {
       // raw: a pong that sleeps the latency before it answers.
-      const auto raw_err = [&](const char* q) {
+      const auto raw_err = [&v = v](const char* q) {
         return num(v.value("raw_abs_error_us", json::object()).value(q, json(nullptr)), "%.0f");
       };
       row("(b) injected " + k + ": |delivered-configured| p50, us", num(v["abs_error_us"]["p50"], "%.0f"),

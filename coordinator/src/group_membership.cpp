@@ -269,7 +269,7 @@ void GroupMember::leave_group(double now, GroupEvent::Kind why_kind, const std::
   cool_down(now);
 }
 
-void GroupMember::dissolve(double now, std::string reason) {
+void GroupMember::dissolve(double now, const std::string& reason) {
   boot(now);
   check_silence(now);
   if (role_ == Role::Requesting && pending_ && !pending_->recruit) {
@@ -288,7 +288,7 @@ void GroupMember::dissolve(double now, std::string reason) {
   leave_group(now, GroupEvent::Kind::Dissolved, reason);
 }
 
-void GroupMember::leave(double now, std::string reason) {
+void GroupMember::leave(double now, const std::string& reason) {
   boot(now);
   check_silence(now);
   if (role_ != Role::Member || !group_) return;

@@ -27,7 +27,7 @@ std::string q(const std::string& s) {
 // A bind mount's host side as compose reads it: a path (./x, ../x, /x, ~/x); a bare word would
 // be the name of a volume (which the file does not declare).
 std::string host_path(const std::string& p) {
-  if (p.rfind("./", 0) == 0 || p.rfind("../", 0) == 0 || p.rfind("/", 0) == 0 || p.rfind("~", 0) == 0 || p == ".")
+  if (p.rfind("./", 0) == 0 || p.rfind("../", 0) == 0 || p.rfind('/', 0) == 0 || p.rfind('~', 0) == 0 || p == ".")
     return p;
   return "./" + p;
 }

@@ -107,7 +107,7 @@ std::optional<surface::SurfaceEpisode> surface_episode(const MissionRecord& r, c
     if (est.filter == "surface" && est.state.size() == 10) by_step.emplace(est.step, &est);
   surface::SurfaceEpisode e;
   for (const auto& [step, est] : by_step) {
-    const auto x = [&](std::size_t i) { return est->state[i]; };
+    const auto x = [&est = est](std::size_t i) { return est->state[i]; };
     surface::SurfaceStep st;
     st.k = step;
     st.centre = est->center;

@@ -22,7 +22,7 @@ WorldSpec noisy_bowl() {
   return w;
 }
 
-msg::Pose pose(msg::AgentId agent, msg::Step step, Vec3 at = Vec3(3, 4, 0), std::uint32_t incarnation = 0) {
+msg::Pose pose(msg::AgentId agent, msg::Step step, const Vec3& at = Vec3(3, 4, 0), std::uint32_t incarnation = 0) {
   msg::Pose p;
   p.agent_id = agent;
   p.step = step;

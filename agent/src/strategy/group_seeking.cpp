@@ -159,20 +159,16 @@ void GroupSeeking::adopt_estimator(msg::Step k, Progress& pr) {
     e.targets.clear();
     for (const msg::AgentId a : members) {
       std::optional<Vec3> t = strategies::GroupEstimator::target_of(*last, a);
-      if (!t) {
-        if (a == self)
-          t = core_.pose.position;
-        else if (const msg::Pose* q = core_.peer_pose_at(a, k - 1))
-          t = q->position;
-        else
-          t = core_.pose.position;
+      if (!t) {  // where it was at step k-1, or where we are when we do not know (or it is us)
+        const msg::Pose* q = a == self ? nullptr : core_.peer_pose_at(a, k - 1);
+        t = q ? q->position : core_.pose.position;
       }
       e.targets.push_back(msg::FormationTarget{a, *t});
     }
     auto g = strategies::GroupEstimator::import_state(core_.cfg.switching.group, e, self);
     if (g) {
       const bool takeover = last->estimator_id != self;
-      estimator_.emplace(std::move(*g));
+      estimator_.emplace(*g);
       imported = true;
       if (takeover)
         core_.event(pr, "estimator_takeover",

@@ -138,9 +138,9 @@ class GroupMember {
   // free agents by the latest poses fill in for any that refuse or are missing.
   void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
   // Leave our group and tell it to dissolve (switch back to individual, Alg. 6.2.1).
-  void dissolve(double now_s, std::string reason);
+  void dissolve(double now_s, const std::string& reason);
   // Leave our group alone (the others continue or recruit).
-  void leave(double now_s, std::string reason);
+  void leave(double now_s, const std::string& reason);
   // Propose to merge our group with another group (whose estimator/leader is other_leader);
   // only our estimator may propose. The group with the lower leader id survives (whichever
   // side proposed) and recruits the other's members; the other dissolves. Events: Merged.
