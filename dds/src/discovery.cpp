@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "swarm/dds/entity.hpp"
 #include "swarm/dds/topics.hpp"
@@ -97,35 +100,39 @@ bool partitions_match(const std::vector<std::string>& partitions, const std::str
   return false;
 }
 
-std::set<std::string> matched_reader_guids(dds_entity_t writer) {
-  std::set<std::string> out;
-  dds_instance_handle_t handles[256];
-  const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 256);
-  for (dds_return_t i = 0; i < n && i < 256; ++i) {
-    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, handles[i]);
+namespace {
+// Calls f with the endpoint data of every reader `writer` has matched, however many there are.
+template <class F>
+void for_each_matched_reader(dds_entity_t writer, F&& f) {
+  const dds_return_t count = dds_get_matched_subscriptions(writer, nullptr, 0);
+  if (count <= 0) return;
+  std::vector<dds_instance_handle_t> handles(static_cast<std::size_t>(count) + 16);  // room for new matches
+  const dds_return_t n = dds_get_matched_subscriptions(writer, handles.data(), handles.size());
+  for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < handles.size(); ++i) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, handles[static_cast<std::size_t>(i)]);
     if (!e) continue;
-    out.insert(hex(e->key));
+    f(*e);
     dds_builtintopic_free_endpoint(e);
   }
+}
+}  // namespace
+
+std::set<std::string> matched_reader_guids(dds_entity_t writer) {
+  std::set<std::string> out;
+  for_each_matched_reader(writer, [&](const dds_builtintopic_endpoint_t& e) { out.insert(hex(e.key)); });
   return out;
 }
 
 std::set<std::string> matched_reader_identities(dds_entity_t writer) {
   std::set<std::string> out;
-  dds_instance_handle_t handles[256];
-  const dds_return_t n = dds_get_matched_subscriptions(writer, handles, 256);
-  for (dds_return_t i = 0; i < n && i < 256; ++i) {
-    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(writer, handles[i]);
-    if (!e) continue;
+  for_each_matched_reader(writer, [&](const dds_builtintopic_endpoint_t& e) {
     void* data = nullptr;
     size_t size = 0;
     std::string identity;
-    if (e->qos && dds_qget_userdata(e->qos, &data, &size) && data)
-      identity.assign(static_cast<const char*>(data), size);
+    if (e.qos && dds_qget_userdata(e.qos, &data, &size) && data) identity.assign(static_cast<const char*>(data), size);
     dds_free(data);
     out.insert(identity);
-    dds_builtintopic_free_endpoint(e);
-  }
+  });
   return out;
 }
 
