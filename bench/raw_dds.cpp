@@ -20,6 +20,10 @@
 //       {"agent_steps","misses","misses_per_10k"}.
 //   swarm-bench-raw agent --domain D --id I     answers every tick k with its pose of step k
 //
+// --receive listener|waitset (ping, pong, world, agent): where a sample is taken. listener (the
+// default): in Cyclone's receive thread, which answers it from there (ddsperf's listener mode, the
+// fastest path the machine has); waitset: by the main thread, woken from a wait set.
+//
 // Reliable QoS throughout; ping/pong keep last 1, volatile; mesh keep last 1, transient-local.
 // The DDS configuration is CYCLONEDDS_URI (swarm bench exports the shipped loopback-only file).
 #include <dds/dds.h>
@@ -32,10 +36,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <mutex>
 #include <set>
 #include <string>
 #include <thread>
@@ -83,6 +90,7 @@ struct Args {
   std::string ready_file;
   double rate_hz = 0.0;
   double delay_ms = 0.0;
+  bool listener = true;  // --receive listener|waitset
 };
 
 Args parse(int argc, char** argv) {
@@ -90,7 +98,8 @@ Args parse(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(
         stderr,
-        "usage: swarm-bench-raw ping|pong|mesh|world|agent --domain D [--count K] [--n N --id I --ready-file F] [--rate-hz R]\n");
+        "usage: swarm-bench-raw ping|pong|mesh|world|agent --domain D [--count K] [--n N --id I --ready-file F] [--rate-hz R] "
+        "[--receive listener|waitset]\n");
     std::exit(2);
   }
   a.mode = argv[1];
@@ -112,7 +121,12 @@ Args parse(int argc, char** argv) {
       a.rate_hz = std::atof(v.c_str());
     else if (k == "--delay-ms")
       a.delay_ms = std::atof(v.c_str());
-    else {
+    else if (k == "--receive" && (v == "listener" || v == "waitset"))
+      a.listener = v == "listener";
+    else if (k == "--receive") {
+      std::fprintf(stderr, "swarm-bench-raw: --receive must be listener or waitset, not %s\n", v.c_str());
+      std::exit(2);
+    } else {
       std::fprintf(stderr, "swarm-bench-raw: unknown option %s\n", k.c_str());
       std::exit(2);
     }
@@ -122,6 +136,30 @@ Args parse(int argc, char** argv) {
     std::exit(2);
   }
   return a;
+}
+
+// Runs `on_data` in the thread that delivered a sample to `reader` (Cyclone's receive thread).
+// The returned listener stays set until the participant goes.
+void listen(dds_entity_t reader, std::function<void()>& on_data) {
+  dds_listener_t* l = dds_create_listener(&on_data);
+  dds_lset_data_available(l, [](dds_entity_t, void* arg) { (*static_cast<std::function<void()>*>(arg))(); });
+  ok(dds_set_listener(reader, l), "set listener");
+  dds_delete_listener(l);
+}
+
+// Until SIGINT/SIGTERM: `answer` runs in the receive thread (listener) or here, woken by `ws`.
+void serve(const Args& a, dds_entity_t reader, dds_entity_t ws, std::function<void()> answer) {
+  if (a.listener) {
+    listen(reader, answer);
+    answer();  // what arrived before the listener
+    while (!g_stop) dds_sleepfor(DDS_MSECS(50));
+    ok(dds_set_listener(reader, nullptr), "unset listener");
+    return;
+  }
+  while (!g_stop) {
+    dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
+    answer();
+  }
 }
 
 int run_pong(const Args& a) {
@@ -137,8 +175,7 @@ int run_pong(const Args& a) {
   ok(dds_waitset_attach(ws, rc, 0), "attach");
   swarm_msg_Reading reply;
   std::memset(&reply, 0, sizeof reply);
-  while (!g_stop) {
-    dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
+  serve(a, rd, ws, [&] {
     swarm_msg_Pose pose;
     void* samples[1] = {&pose};
     dds_sample_info_t info[1];
@@ -153,7 +190,7 @@ int run_pong(const Args& a) {
       reply.value = pose.time_s;
       dds_write(wr, &reply);
     }
-  }
+  });
   dds_delete(pp);
   return 0;
 }
@@ -188,26 +225,68 @@ int run_ping(const Args& a) {
   std::vector<double> rtt, err;
   rtt.reserve(static_cast<std::size_t>(a.count));
   int lost = 0;
-  for (int k = 0; k < a.warmup + a.count && !g_stop; ++k) {
+  const int total = a.warmup + a.count;
+  // k: the round trip in flight; t0: when its ping went out. Under mu in listener mode.
+  int k = 0;
+  auto t0 = Clock::now();
+  std::mutex mu;
+  std::condition_variable cv;
+  const auto send = [&] {
     pose.step = static_cast<uint64_t>(k);
-    const auto t0 = Clock::now();
+    t0 = Clock::now();
     dds_write(wr, &pose);
-    bool got = false;
-    while (!got && Clock::now() - t0 < std::chrono::seconds(1)) {
-      dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200));
-      swarm_msg_Reading r;
-      std::memset(&r, 0, sizeof r);
-      void* samples[1] = {&r};
-      dds_sample_info_t info[1];
-      while (dds_take(rd, samples, info, 1, 1) > 0)
-        if (info[0].valid_data && r.step == pose.step) got = true;
-    }
+  };
+  const auto done = [&](bool got) {
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     if (!got)
       ++lost;
     else if (k >= a.warmup) {
       rtt.push_back(us);
       err.push_back(std::abs(us - a.delay_ms * 1000.0));
+    }
+    ++k;
+  };
+  // True when the reply of round trip k was among the samples taken.
+  const auto take_reply = [&] {
+    bool got = false;
+    swarm_msg_Reading r;
+    std::memset(&r, 0, sizeof r);
+    void* samples[1] = {&r};
+    dds_sample_info_t info[1];
+    while (dds_take(rd, samples, info, 1, 1) > 0)
+      if (info[0].valid_data && r.step == pose.step) got = true;
+    return got;
+  };
+  if (a.listener) {
+    // The next ping goes out from the thread that took the reply (ddsperf's ping listener mode).
+    std::function<void()> on_reply = [&] {
+      std::lock_guard<std::mutex> l(mu);
+      if (k >= total || !take_reply()) return;
+      done(true);
+      if (k < total) send();
+      cv.notify_one();
+    };
+    listen(rd, on_reply);
+    std::unique_lock<std::mutex> l(mu);
+    send();
+    while (k < total && !g_stop) {
+      const int before = k;
+      if (!cv.wait_for(l, std::chrono::seconds(1), [&] { return k != before; })) {
+        done(false);
+        if (k < total) send();
+      }
+    }
+    l.unlock();
+    ok(dds_set_listener(rd, nullptr), "unset listener");
+  } else {
+    for (; k < total && !g_stop;) {
+      send();
+      bool got = false;
+      while (!got && Clock::now() - t0 < std::chrono::seconds(1)) {
+        dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(200));
+        got = take_reply();
+      }
+      done(got);
     }
   }
   const auto pct = [](const std::vector<double>& v, double p) { return swarm::core::quantile(v, p).value_or(0.0); };
@@ -287,8 +366,7 @@ int run_agent(const Args& a) {
   swarm_msg_Pose me;
   std::memset(&me, 0, sizeof me);
   me.agent_id = static_cast<uint32_t>(a.id);
-  while (!g_stop) {
-    dds_waitset_wait(t.ws, nullptr, 0, DDS_MSECS(100));
+  serve(a, t.ticks, t.ws, [&] {
     swarm_msg_Pose tick;
     void* samples[1] = {&tick};
     dds_sample_info_t info[1];
@@ -297,7 +375,7 @@ int run_agent(const Args& a) {
       me.step = tick.step;
       dds_write(t.poses, &me);
     }
-  }
+  });
   dds_delete(t.pp);
   return 0;
 }
@@ -331,7 +409,41 @@ int run_world(const Args& a) {
     dds_waitset_wait(t.ws, nullptr, 0, DDS_MSECS(50));
     take_replies(0, answered);
   }
-  if (a.rate_hz <= 0.0) {  // lock-step: as fast as the slowest agent
+  if (a.rate_hz <= 0.0 && a.listener) {  // lock-step, the next tick from the thread that took the last pose
+    std::mutex mu;
+    std::condition_variable cv;
+    std::set<uint32_t> got;
+    int k = 1;
+    std::function<void()> on_pose = [&] {
+      std::lock_guard<std::mutex> l(mu);
+      if (k > a.count) return;
+      take_replies(tick.step, got);
+      if (static_cast<int>(got.size()) < a.n) return;
+      got.clear();
+      if (++k <= a.count) {
+        tick.step = static_cast<uint64_t>(k);
+        dds_write(t.ticks, &tick);
+      }
+      cv.notify_one();
+    };
+    std::unique_lock<std::mutex> l(mu);
+    listen(t.poses, on_pose);
+    const auto t0 = Clock::now();
+    tick.step = 1;
+    dds_write(t.ticks, &tick);
+    while (k <= a.count && !g_stop) {
+      const int before = k;
+      if (!cv.wait_for(l, std::chrono::seconds(10), [&] { return k != before; })) {
+        std::fprintf(stderr, "swarm-bench-raw: step %d: %zu of %d agents answered within 10 s\n", k, got.size(), a.n);
+        return 1;
+      }
+    }
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    l.unlock();
+    ok(dds_set_listener(t.poses, nullptr), "unset listener");
+    std::printf("{\"steps_per_s\": %.2f, \"steps\": %d, \"agents\": %d, \"rss_mb\": %.2f}\n", (k - 1) / s, k - 1, a.n,
+                rss_mb());
+  } else if (a.rate_hz <= 0.0) {  // lock-step, from a wait set
     const auto t0 = Clock::now();
     int k = 1;
     for (; k <= a.count && !g_stop; ++k) {

@@ -72,8 +72,11 @@ class Bench {
   launcher::ChildSpec child(const std::string& name, std::vector<std::string> argv, int processes) const;
 
   // ---- raw Cyclone DDS (raw_patterns.cpp) ------------------------------------------------------
+  // Where the raw processes take a sample: in Cyclone's receive thread, answering from there (the
+  // fastest path, ddsperf's listener mode), or from a wait set in their main thread.
+  enum class Receive { listener, waitset };
   // With delay_ms: the pong sleeps that long before it answers (the injected-latency pattern, (b)).
-  nlohmann::json raw_pingpong(int count, double delay_ms = 0.0) const;
+  nlohmann::json raw_pingpong(int count, double delay_ms = 0.0, Receive rx = Receive::listener) const;
   // Cyclone's own ping-pong (ddsperf, Debian's cyclonedds-tools) for `seconds`, in `mode`
   // (listener: the sample is answered in the thread that received it; waitset: from an
   // application thread), with the run's configuration: the machine's best round trip.
@@ -82,7 +85,7 @@ class Bench {
   nlohmann::json raw_mesh(int n, double timeout_s) const;
   // One raw `world` and N raw `agent` processes: the lock-step pattern (rate_hz 0) or the
   // wall-clock one, in plain DDS. Returns the world's result line (or {"error": ...}).
-  nlohmann::json raw_world(int n, int steps, double rate_hz) const;
+  nlohmann::json raw_world(int n, int steps, double rate_hz, Receive rx = Receive::listener) const;
 
   // ---- swarm: the field service answering one probe agent (roundtrip.cpp) ----------------------
   // `secure`: both with DDS Security (credentials made in RUN/security, as `swarm run --secure`).

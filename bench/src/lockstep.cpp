@@ -48,6 +48,8 @@ json lockstep_bench(const Bench& b, json& result) {
         const json rate = lockstep_rate(b.dir() / name);
         b.say("raw Cyclone DDS lock-step: 1 world + " + key + " agent processes ...");
         const json raw = b.raw_world(n, quick ? 300 : 1000, 0.0);
+        b.say("raw Cyclone DDS lock-step from wait sets: 1 world + " + key + " agent processes ...");
+        const json raw_ws = b.raw_world(n, quick ? 300 : 1000, 0.0, Bench::Receive::waitset);
         lockstep[key] = {{"agents", n},
                          {"steps", s["steps"]},
                          {"steps_per_s", rate},
@@ -55,9 +57,11 @@ json lockstep_bench(const Bench& b, json& result) {
                          {"ratio", rate.is_number() && raw.value("steps_per_s", json(nullptr)).is_number()
                                        ? ratio(rate.get<double>(), raw["steps_per_s"].get<double>())
                                        : json(nullptr)},
+                         {"raw_waitset_steps_per_s", raw_ws.value("steps_per_s", json(nullptr))},
                          {"reason", s["reason"]},
                          {"load_average_before", load0}};
         if (raw.contains("error")) lockstep[key]["raw_error"] = raw["error"];
+        if (raw_ws.contains("error")) lockstep[key]["raw_waitset_error"] = raw_ws["error"];
       }
       if (b.want("startup") && n != 3) startup[key] = startup_of(s);
     }

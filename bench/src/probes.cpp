@@ -2,9 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
+#include "swarm/dds/listener.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/runtime/clock.hpp"
 
@@ -21,49 +24,67 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
   dds::Participant p(po);
   dds::Writer<msg::Pose> poses(p);
   dds::Reader<msg::Reading> readings(p, dds::agent_partition(0));
-  dds::WaitSet ws(p);
-  ws.attach(readings);
 
-  msg::Pose pose;
-  pose.agent_id = 0;
-  pose.incarnation = 0;
-  pose.mode = msg::Mode::Individual;
-  pose.position = Vec3(0.0, 0.0, 0.0);  // far from the bowl's source at (10, 10): the world never stops
+  // As an agent does (docs/ARCHITECTURE.md, "The critical path"): the reading is taken in the
+  // thread that received it, and the next pose is written from there. This thread only starts
+  // the chain, and restarts it after a lost reading.
+  struct Chain {
+    std::mutex mu;
+    std::condition_variable cv;
+    msg::Pose pose;
+    Clock::time_point t0{};
+    int done = 0;  // readings received of steps 1..
+    bool step0 = false;
+  } c;
+  c.pose.agent_id = 0;
+  c.pose.incarnation = 0;
+  c.pose.mode = msg::Mode::Individual;
+  c.pose.position = Vec3(0.0, 0.0, 0.0);  // far from the bowl's source at (10, 10): the world never stops
+  const int total = warmup + samples;
   RoundTrips out;
+  // Under c.mu: writes the pose of `step`, timed from now.
+  const auto send = [&](msg::Step step) {
+    c.pose.step = step;
+    c.pose.time_s = runtime::wall_seconds();
+    c.t0 = Clock::now();
+    poses.write(c.pose);
+  };
+  dds::DataListener listener([&](dds_entity_t) {
+    std::lock_guard<std::mutex> l(c.mu);
+    for (auto& s : readings.take()) {
+      if (!s.valid || s.data.step != c.pose.step) continue;
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - c.t0).count();
+      if (c.pose.step == 0) {
+        c.step0 = true;
+      } else {
+        ++c.done;
+        if (c.done > warmup) {
+          out.rtt_us.push_back(us);
+          // The world's own lateness: when it published the reading against when it was due (the
+          // pose's publication, stamped just before the write, plus the configured latency).
+          out.sched_err_us.push_back(std::abs((s.data.delivered_time_s - c.pose.time_s) * 1e6 - configured_ms * 1e3));
+        }
+      }
+      if (c.step0 && c.done + out.lost < total) send(c.pose.step + 1);
+      c.cv.notify_one();
+    }
+  });
+  listener.attach(readings);
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(2.0 + configured_ms / 1000.0));
-  // Returns the reading of `step`, waiting at most `limit`.
-  const auto await = [&](msg::Step step, Clock::duration limit, Clock::time_point t0) -> std::optional<msg::Reading> {
-    while (Clock::now() - t0 < limit) {
-      ws.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(limit - (Clock::now() - t0)));
-      for (auto& s : readings.take())
-        if (s.valid && s.data.step == step) return s.data;
-    }
-    return std::nullopt;
-  };
+  std::unique_lock<std::mutex> l(c.mu);
   // Step 0: the world learns of this agent (discovery included, not timed).
-  pose.step = 0;
-  pose.time_s = runtime::wall_seconds();
-  poses.write(pose);
-  if (!await(0, std::chrono::seconds(30), Clock::now()))
+  send(0);
+  if (!c.cv.wait_for(l, std::chrono::seconds(30), [&] { return c.step0; }))
     throw std::runtime_error("the field service did not answer within 30 s (see its log in the bench folder)");
-  for (int i = 1; i <= warmup + samples; ++i) {
-    pose.step = static_cast<msg::Step>(i);
-    pose.time_s = runtime::wall_seconds();
-    const auto t0 = Clock::now();
-    poses.write(pose);
-    const auto r = await(pose.step, timeout, t0);
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    if (!r) {
-      ++out.lost;
-      continue;
-    }
-    if (i <= warmup) continue;
-    out.rtt_us.push_back(us);
-    // The world's own lateness: when it published the reading against when it was due (the pose's
-    // publication, stamped just before the write, plus the configured latency).
-    out.sched_err_us.push_back(std::abs((r->delivered_time_s - pose.time_s) * 1e6 - configured_ms * 1e3));
+  while (c.done + out.lost < total) {
+    const int progress = c.done + out.lost;
+    if (c.cv.wait_for(l, timeout, [&] { return c.done + out.lost != progress; })) continue;
+    ++out.lost;  // no reading of this step: go on with the next one
+    if (c.done + out.lost < total) send(c.pose.step + 1);
   }
+  l.unlock();
+  listener.detach();
   return out;
 }
 

@@ -19,18 +19,25 @@ namespace swarm::bench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json Bench::raw_pingpong(int count, double delay_ms) const {
+namespace {
+const char* receive_word(Bench::Receive rx) { return rx == Bench::Receive::listener ? "listener" : "waitset"; }
+}  // namespace
+
+json Bench::raw_pingpong(int count, double delay_ms, Receive rx) const {
   runtime::DomainLease lease;
   const std::string d = std::to_string(lease.domain());
   launcher::Supervisor sup;
   const std::string delay = std::to_string(delay_ms);
-  // Each pattern keeps its own logs: raw-ping.out, raw-ping-5ms.out, ...
-  const std::string tag = delay_ms > 0.0 ? "-" + std::to_string(static_cast<int>(delay_ms)) + "ms" : "";
-  sup.start(child("raw-pong" + tag, {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay}, 2));
+  // Each pattern keeps its own logs: raw-ping.out, raw-ping-5ms.out, raw-ping-waitset.out, ...
+  const std::string tag = (delay_ms > 0.0 ? "-" + std::to_string(static_cast<int>(delay_ms)) + "ms" : "") +
+                          (rx == Receive::waitset ? "-waitset" : "");
+  sup.start(
+      child("raw-pong" + tag,
+            {bin_ + "/swarm-bench-raw", "pong", "--domain", d, "--delay-ms", delay, "--receive", receive_word(rx)}, 2));
   const std::string out = (dir_ / ("raw-ping" + tag + ".out")).string();
   fs::remove(out);
-  std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping",       "--domain", d, "--count",
-                                   std::to_string(count),     "--delay-ms", delay};
+  std::vector<std::string> ping = {bin_ + "/swarm-bench-raw", "ping",       "--domain", d,           "--count",
+                                   std::to_string(count),     "--delay-ms", delay,      "--receive", receive_word(rx)};
   if (delay_ms > 0.0) ping.insert(ping.end(), {"--warmup", "10"});
   sup.start(child("raw-ping" + tag, ping, 2));
   wait_for_child(sup, "raw-ping" + tag, std::chrono::seconds(120));
@@ -103,23 +110,27 @@ json Bench::raw_mesh(int n, double timeout_s) const {
           {"rss_mb", rss.empty() ? json(nullptr) : json(quantile(rss, 0.5))}};
 }
 
-json Bench::raw_world(int n, int steps, double rate_hz) const {
+json Bench::raw_world(int n, int steps, double rate_hz, Receive rx) const {
   runtime::DomainLease lease;
   const std::string d = std::to_string(lease.domain());
-  const std::string tag =
-      "raw-world-" + std::to_string(n) + (rate_hz > 0 ? "-" + std::to_string(static_cast<int>(rate_hz)) + "hz" : "");
+  const std::string tag = "raw-world-" + std::to_string(n) +
+                          (rate_hz > 0 ? "-" + std::to_string(static_cast<int>(rate_hz)) + "hz" : "") +
+                          (rx == Receive::waitset ? "-waitset" : "");
   launcher::Supervisor sup;
   for (int i = 0; i < n; ++i) {
-    launcher::ChildSpec c =
-        child(tag + "-agent", {bin_ + "/swarm-bench-raw", "agent", "--domain", d, "--id", std::to_string(i)}, n + 1);
+    launcher::ChildSpec c = child(
+        tag + "-agent",
+        {bin_ + "/swarm-bench-raw", "agent", "--domain", d, "--id", std::to_string(i), "--receive", receive_word(rx)},
+        n + 1);
     c.name = tag + "-agent-" + std::to_string(i);
     c.stdout_path = c.stderr_path = (dir_ / (tag + "-agents.log")).string();
     sup.start(c);
   }
   const std::string out = (dir_ / (tag + ".out")).string();
   fs::remove(out);
-  std::vector<std::string> argv = {bin_ + "/swarm-bench-raw", "world",   "--domain",           d, "--n",
-                                   std::to_string(n),         "--count", std::to_string(steps)};
+  std::vector<std::string> argv = {
+      bin_ + "/swarm-bench-raw", "world",     "--domain",      d, "--n", std::to_string(n), "--count",
+      std::to_string(steps),     "--receive", receive_word(rx)};
   if (rate_hz > 0) argv.insert(argv.end(), {"--rate-hz", std::to_string(rate_hz)});
   sup.start(child(tag, argv, n + 1));
   wait_for_child(sup, tag, std::chrono::seconds(300));

@@ -61,7 +61,8 @@ void roundtrip_bench(const Bench& b, json& result) {
   if (b.want("roundtrip") || b.want("latency")) {
     b.say("raw Cyclone DDS ping-pong (two processes, reliable) ...");
     raw = b.raw_pingpong(quick ? 500 : 5000);
-    result["raw_roundtrip_us"] = {{"median", raw["median_us"]}, {"p99", raw["p99_us"]}, {"samples", raw["samples"]}};
+    result["raw_roundtrip_us"] = {
+        {"median", raw["median_us"]}, {"p99", raw["p99_us"]}, {"samples", raw["samples"]}, {"receive", "listener"}};
   }
   if (b.want("roundtrip")) {
     // The machine's limit: Cyclone's own ddsperf, both receive paths (listener: taken in the
@@ -72,6 +73,11 @@ void roundtrip_bench(const Bench& b, json& result) {
       limit[mode] = b.ddsperf_pingpong(quick ? 3.0 : 10.0, mode);
     }
     result["ddsperf_roundtrip_us"] = limit;
+    // The raw side as it was until issue 25: taken from a wait set, as swarm's processes did.
+    b.say("raw Cyclone DDS ping-pong from a wait set ...");
+    const json rw = b.raw_pingpong(quick ? 500 : 5000, 0.0, Bench::Receive::waitset);
+    result["raw_waitset_roundtrip_us"] = {
+        {"median", rw["median_us"]}, {"p99", rw["p99_us"]}, {"samples", rw["samples"]}};
     b.say("pose -> reading round trip through swarm-field-service ...");
     const RoundTrips rt = b.field_service_round_trips("roundtrip", 0.0, quick ? 500 : 5000, quick ? 50 : 200);
     const double med = quantile(rt.rtt_us, 0.5), p99 = quantile(rt.rtt_us, 0.99);

@@ -235,6 +235,19 @@ WaitSet::WaitSet(Participant& p) : ws_(check(dds_create_waitset(p.get()), "creat
   check(dds_waitset_attach(ws_.get(), p.guard(), 0), "attach guard");
 }
 
+GuardCondition::GuardCondition(Participant& p)
+    : g_(check(dds_create_guardcondition(p.get()), "create guard condition")) {}
+
+void GuardCondition::set() { check(dds_set_guardcondition(g_.get(), true), "set guard condition"); }
+
+bool GuardCondition::take() {
+  bool was = false;
+  check(dds_take_guardcondition(g_.get(), &was), "take guard condition");
+  return was;
+}
+
+void WaitSet::attach(GuardCondition& g) { check(dds_waitset_attach(ws_.get(), g.get(), 0), "attach guard condition"); }
+
 void WaitSet::attach_reader(dds_entity_t reader) {
   Entity rc(check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition"));
   check(dds_waitset_attach(ws_.get(), rc.get(), 0), "attach read condition");

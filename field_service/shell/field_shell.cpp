@@ -48,7 +48,7 @@ FieldShell::Impl::Impl(scenario::Scenario s, const FieldShellOptions& opts, std:
       events(participant),
       report(participant),
       waitset(participant) {
-  waitset.attach(poses);
+  waitset.attach(woken);
   // The scenario's agents' reading writers now, not at their first reading: discovery (the
   // recorder's, the agents') then runs while the agents start, and the first readings are not
   // left to a late match.
@@ -76,6 +76,24 @@ FieldShell::Impl::Impl(scenario::Scenario s, const FieldShellOptions& opts, std:
   runtime::set_stop_callback([this](int) { participant.interrupt(); });
 }
 
+void FieldShell::Impl::on_data(dds_entity_t reader) {
+  // (Under the listener's lock.) After the stop, finish() takes what is left (the agents leaving).
+  if (driver.stopped() || listener_error) return;
+  try {
+    if (reader != poses.get()) return;
+    for (auto& s : poses.take()) on_pose(s);
+    // Lock-step: the pose that completes the step's barrier sends the next clock from here.
+    if (sc.clock.lockstep) driver.poll(now_s());
+    // The start-up loop and gates count poses; the stop ends the main loop.
+    if (!driver.started() || driver.stopped()) wake();
+  } catch (...) {
+    // Not through Cyclone's C frames: the main thread rethrows it and the process exits as it
+    // would for an error of its own.
+    listener_error = std::current_exception();
+    wake();
+  }
+}
+
 void FieldShell::Impl::publish_clock(const msg::Clock& c) {
   last_clock_sent = Clock::now();
   clock_writer.write(c);
@@ -86,8 +104,9 @@ void FieldShell::Impl::send_reading(const msg::Reading& r, double delay_s) {
     publish_reading(r);
     return;
   }
-  pending.push(PendingReply{
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s)), r});
+  const auto due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay_s));
+  if (pending.empty() || due < pending.top().due) wake();  // the main thread waits for the earliest
+  pending.push(PendingReply{due, r});
 }
 
 void FieldShell::Impl::publish_event(const msg::Event& e) {
@@ -181,11 +200,20 @@ void FieldShell::Impl::pump(Clock::duration wait) {
   const auto now = Clock::now();
   auto until = now + wait;
   if (!pending.empty()) until = std::min(until, pending.top().due - kSpin);
-  if (until > now) waitset.wait(until - now);
-  for (auto& s : poses.take()) on_pose(s);
+  if (until > now) {
+    held.unlock();  // (the callback answers poses meanwhile)
+    waitset.wait(until - now);
+    held.lock();
+  }
+  woken.take();
   if (control_events) take_control_events();
-  if (!pending.empty() && pending.top().due - Clock::now() <= kSpin)
-    while (Clock::now() < pending.top().due) {}
+  if (listener_error) std::rethrow_exception(std::exchange(listener_error, nullptr));
+  if (!pending.empty() && pending.top().due - Clock::now() <= kSpin) {
+    const auto due = pending.top().due;
+    held.unlock();  // (the callback answers poses meanwhile)
+    while (Clock::now() < due) {}
+    held.lock();
+  }
   flush_due();
   // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
   // the current clock every second so that agents can tell a waiting world from a dead one.
@@ -193,11 +221,22 @@ void FieldShell::Impl::pump(Clock::duration wait) {
 }
 
 int FieldShell::Impl::run() {
+  held.lock();
+  struct Release {
+    std::unique_lock<dds::DataListener::Lock>& l;
+    ~Release() {
+      if (l.owns_lock()) l.unlock();
+    }
+  } release{held};
   const auto expected = static_cast<std::size_t>(sc.agents.count);
   log->info("world: field {} (dims {}), {} agents expected, {} clock, seed {}", world.field().kind(),
             world.field().dims(), expected, sc.clock.lockstep ? "lock-step" : "wall-clock", sc.seed);
   driver.heartbeat();  // the clock of step 0
   event("world_started", 0, "{}");
+  // From here on poses are taken where they arrive (on_data). What came before raised no
+  // callback: it is taken here.
+  listener.attach(poses);
+  for (auto& s : poses.take()) on_pose(s);
   // Start-up: every expected agent announces itself with its step-0 pose.
   const auto start_deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
@@ -239,6 +278,10 @@ int FieldShell::Impl::run() {
 }
 
 int FieldShell::Impl::finish(const std::string& reason, int code) {
+  // No callback from here on (detach waits for a running one, which needs the lock).
+  held.unlock();
+  listener.detach();
+  held.lock();
   // Deliver what is still in flight, then tell everyone to stop.
   while (!pending.empty()) {
     std::this_thread::sleep_until(pending.top().due);
@@ -251,8 +294,10 @@ int FieldShell::Impl::finish(const std::string& reason, int code) {
   event("world_stopped", k, nlohmann::json{{"reason", reason}, {"min_distance", v.min_distance}}.dump());
   // Give agents a moment to see the stop before this participant goes away.
   const auto deadline = Clock::now() + std::chrono::seconds(3);
+  dds::WaitSet leaving(participant);
+  leaving.attach(poses);
   while (driver.live_count() > 0 && Clock::now() < deadline) {
-    waitset.wait(Ms(20));
+    leaving.wait(Ms(20));
     for (auto& s : poses.take())
       if (!s.valid && !s.alive) driver.on_agent_gone(s.data.agent_id, false);  // leaving: not lost
   }

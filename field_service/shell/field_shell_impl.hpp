@@ -4,8 +4,10 @@
 // world's first step waits on: the recorder, external agents' measurement writers, outside
 // observers).
 #include <chrono>
+#include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <queue>
 #include <set>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "swarm/dds/discovery.hpp"
+#include "swarm/dds/listener.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/driver/world_driver.hpp"
 #include "swarm/field/field_shell.hpp"
@@ -58,10 +61,20 @@ struct FieldShell::Impl final : driver::WorldPort {
   // agents' agent_observed events feed the observers' start-up gate (wait_for_observers).
   void take_control_events();
 
-  // One pass of I/O: take poses, answer them, publish replies that are due. Waits at most `wait`.
-  // A delayed reply is waited for in the waitset until kSpin before it is due and then spun for
-  // (at most kSpin of CPU per due time): a waitset timeout wakes 100-400 us late on a busy 2-core
-  // machine, the spin a few us.
+  // The critical path (docs/ARCHITECTURE.md, "The critical path"): poses are taken in the thread
+  // that delivered them (Cyclone's receive thread, `listener`), answered there, and in lock-step
+  // the barrier is polled there, so the reading of a pose and the clock
+  // that a step's last pose completes go out without waking this process's main thread. The main
+  // thread holds the listener's lock (`held`) except while it waits in pump(); the callback runs
+  // under it. Control events (not on a step's critical path) stay on the main thread's wait set.
+  void on_data(dds_entity_t reader);
+  // Tells the main thread to look now (a pose during start-up, the stop, an earlier due reply).
+  void wake() { woken.set(); }
+
+  // One pass of the main thread's timed work: control events, publish replies that are due, the
+  // heartbeat. Waits at most `wait` (releasing the lock), or until woken. A delayed reply is waited for until kSpin
+  // before it is due and then spun for (at most kSpin of CPU per due time): a timed wait wakes
+  // 100-400 us late on a busy 2-core machine, the spin a few us. Rethrows what the callback threw.
   void pump(Clock::duration wait);
   int run();
 
@@ -158,6 +171,12 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::string missing;  // what its gate lacked, when it gave up
   };
   std::map<AgentId, AgentObserved> agents_observed;  // the agents' agent_observed events
+
+  dds::GuardCondition woken{participant};  // set by the callback: the main thread looks now
+  std::exception_ptr listener_error;       // thrown in the callback, rethrown by the main thread
+  // After the readers and state above: it goes before them, so no callback runs once they go.
+  dds::DataListener listener{[this](dds_entity_t r) { on_data(r); }};
+  std::unique_lock<dds::DataListener::Lock> held{listener.lock(), std::defer_lock};  // the main thread's
 };
 
 }  // namespace swarm::field

@@ -53,11 +53,9 @@ TEST(DdsDataListener, AnswersEverySampleFromItsCallbackInOrder) {
   dds::Reader<msg::Reading> answers(agent, dds::agent_partition(0));
   ASSERT_TRUE(matched(ask, poses));
   ASSERT_TRUE(matched(replies, answers));
-  std::mutex mu;
   std::atomic<int> callbacks{0};
   dds::DataListener listener([&](dds_entity_t reader) {
     EXPECT_EQ(reader, poses.get());
-    std::lock_guard<std::mutex> l(mu);
     ++callbacks;
     for (auto& s : poses.take()) {
       if (!s.valid) continue;
@@ -132,4 +130,60 @@ TEST(DdsDataListener, AfterDetachNoCallbackRunsAndTheSampleWaitsInTheReader) {
   EXPECT_EQ(later[0], 2u);
   EXPECT_EQ(callbacks.load(), before);
   EXPECT_EQ(taken.load(), 1);
+}
+
+// A write by a thread that holds the listener's lock can deliver to one of the listener's own
+// readers inside the write (Cyclone delivers to a local reader at once): that callback runs after
+// the holder lets go, not inside the write (where it would deadlock on the lock, or run in the
+// middle of the holder's own work).
+TEST(DdsDataListener, ASampleDeliveredInsideTheHoldersOwnWriteIsHandledWhenItLetsGo) {
+  dds::Participant p(as("field_service"));
+  dds::Reader<msg::Event> events(p);
+  dds::Writer<msg::Event> writer(p);
+  ASSERT_TRUE(matched(writer, events));
+  std::vector<std::uint64_t> seen;
+  bool in_write = false;
+  bool ran_inside_write = false;
+  dds::DataListener listener([&](dds_entity_t) {
+    ran_inside_write = ran_inside_write || in_write;
+    for (auto& s : events.take()) {
+      if (!s.valid) continue;
+      seen.push_back(s.data.seq);
+      // The callback's own write delivers to its own reader: deferred too.
+      if (s.data.seq < 5) {
+        msg::Event e = s.data;
+        ++e.seq;
+        in_write = true;
+        writer.write(e);
+        in_write = false;
+      }
+    }
+  });
+  listener.attach(events);
+  {
+    std::unique_lock<dds::DataListener::Lock> l(listener.lock());
+    msg::Event e;
+    e.kind = "probe";
+    e.component = "field_service";
+    e.seq = 1;
+    in_write = true;
+    writer.write(e);
+    in_write = false;
+    EXPECT_TRUE(seen.empty()) << "the callback ran inside the holder's write";
+  }
+  // The deferred callbacks ran when the lock was let go, one after another (in this thread: Cyclone
+  // delivers to a local reader inside the write).
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  for (;;) {
+    std::unique_lock<dds::DataListener::Lock> l(listener.lock());
+    if (seen.size() >= 5u || std::chrono::steady_clock::now() > deadline) break;
+    l.unlock();
+    std::this_thread::sleep_for(1ms);
+  }
+  std::unique_lock<dds::DataListener::Lock> l(listener.lock());
+  EXPECT_FALSE(ran_inside_write);
+  ASSERT_EQ(seen.size(), 5u);
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], i + 1);
+  l.unlock();
+  listener.detach();
 }

@@ -321,7 +321,22 @@ class Reader {
   IngressGate<M, T> gate_;
 };
 
-// Blocks until data arrives on any attached reader, the participant is interrupted, or a timeout.
+// A condition one thread sets to wake another's WaitSet::wait (a listener's callback telling the
+// main thread to look now). Thread-safe.
+class GuardCondition {
+ public:
+  explicit GuardCondition(Participant& p);
+  void set();
+  // Resets it; true when it was set.
+  bool take();
+  dds_entity_t get() const { return g_.get(); }
+
+ private:
+  Entity g_;
+};
+
+// Blocks until data arrives on any attached reader, an attached guard condition is set, the
+// participant is interrupted, or a timeout.
 class WaitSet {
  public:
   explicit WaitSet(Participant& p);
@@ -329,6 +344,7 @@ class WaitSet {
   void attach(Reader<M, T>& r) {
     attach_reader(r.get());
   }
+  void attach(GuardCondition& g);
   // Returns true if woken by data or an interrupt, false on timeout.
   bool wait(std::chrono::nanoseconds timeout);
 
