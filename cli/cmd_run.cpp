@@ -25,20 +25,8 @@ void add_run(CLI::App& app, int& exit_code) {
       "Exit code: 0 converged, 1 did not converge (process failures are listed in the summary), 2 bad scenario/flag, 130 interrupted.");
   run->add_option("scenario", opts->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)")
       ->required();
-  run->add_option("--agents", opts->agents,
-                  "number of agents (overrides the scenario); at most " +
-                      std::to_string(launcher::kMaxAgentsPerDomain) +
-                      " with the shipped DDS config, or that many processes of --agents-per-process agents (at most " +
-                      std::to_string(scenario::kMaxPackedAgents) + ")")
-      ->check(whole_number(1, 100000));
-  run->add_option(
-         "--agents-per-process", opts->agents_per_process,
-         "pack mode: K agents in each agent process, on one DDS participant, each with its own identity, "
-         "endpoints, log and report, so that the rest of the run sees the same topics, partitions and ids "
-         "(overrides the scenario's agents.per_process; default 1, a process per agent). A kill or pause of one "
-         "agent stops only its logic; kill-process kills its whole pack. Not with --secure, --isolation netns or container, "
-         "--agent-arg, or transport and skew faults")
-      ->check(whole_number(1, scenario::kMaxAgentsPerProcess));
+  auto checks = std::make_shared<RunCheckFlags>();
+  add_run_check_flags(*run, *opts, *checks);
   auto flags = std::make_shared<ScenarioFlags>();
   add_scenario_flags(*run, *flags);
   auto dry_run = std::make_shared<bool>(false);
@@ -49,9 +37,6 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--out", opts->out_dir, "run folder (default: runs/<scenario>-<date>-<time>-s<seed>)");
   run->add_flag("--json", opts->json, "print exactly one JSON object on stdout (progress goes to stderr)");
   run->add_flag("--quiet", opts->quiet, "no progress; processes' warnings go to their files in the run folder");
-  run->add_option("--dds-config", opts->dds_config,
-                  "Cyclone DDS XML config for every process (default: $CYCLONEDDS_URI, else the shipped "
-                  "loopback-only deploy/cyclonedds.xml)");
   run->add_option("--domain", opts->domain,
                   "DDS domain of the run (default: a free one, so that concurrent runs never mix)")
       ->check(CLI::Range(0, runtime::kMaxDomain));
@@ -61,50 +46,14 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--start-timeout", opts->start_timeout_s, "seconds the world waits for every agent to appear")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  auto observers = std::make_shared<std::optional<int>>();
-  run->add_option("--observers", *observers,
-                  "the world's first step waits (up to observers.timeout_s, 30 s) until N DDS readers from outside\n"
-                  "the run read its poses (as --set observers.count=N; docs/INTEROP.md)")
-      ->check(whole_number(0, scenario::kMaxObservers));
-  auto ros2 = std::make_shared<bool>(false);
-  run->add_flag(
-      "--ros2", *ros2,
-      "ROS 2 naming: topics rt/swarm/... (ROS 2's /swarm/pose, ...), types swarm_msgs::msg::dds_::Pose_ ...\n"
-      "(package ros2/swarm_msgs), XCDR1, the same QoS, and standard mirrors (geometry_msgs/PoseStamped on\n"
-      "/swarm/agent_<id>/pose, ...) that ROS 2 tools show without a swarm package (as --set dds.naming=ros2;\n"
-      "docs/INTEROP.md, \"ROS 2\")");
   run->add_option("--launch-wave", opts->launch_wave,
                   "agents started at once; the next wave starts when these are discovered")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  run->add_flag("--secure", opts->secure,
-                "DDS Security: a CA, one identity and signed permissions per process made in RUN/security (0600);\n"
-                "each agent may write only its own samples, only the field service the clock and readings, and\n"
-                "outsiders without credentials match nothing (as the scenario's `security: secure`; docs/SECURITY.md)");
-  run->add_option("--isolation", opts->isolation,
-                  "none: every process on this machine's loopback (default). netns: every process (agents, field\n"
-                  "service, recorder, and the launcher's observer) in a network namespace of its own, joined by a\n"
-                  "bridge in a namespace of its own, with a generated DDS config each; needs root. container: every\n"
-                  "process in a podman container of its own (--image) on an internal podman network made for the\n"
-                  "run; needs root and podman. Everything is removed at the end, on Ctrl-C, and by `swarm clean`\n"
-                  "after a crash (docs/DEPLOYMENT.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"none", "netns", "container"}));
   run->add_option("--image", opts->image,
                   "--isolation container: the image to run (built from this build by\n"
                   "deploy/podman/build-image.sh --tag IMAGE)")
       ->capture_default_str();
-  auto agent_args = std::make_shared<std::vector<std::string>>();
-  run->add_option("--agent-arg", *agent_args,
-                  "ID:ARG: pass ARG to agent ID's process (repeatable), e.g. --agent-arg 3:--request-help=20:3")
-      ->check([](const std::string& v) {
-        const auto colon = v.find(':');
-        if (colon == std::string::npos || colon == 0 || colon > 9 || colon + 1 == v.size() ||
-            v.find_first_not_of("0123456789") != colon)
-          return std::string("expected ID:ARG, got '" + v + "'");
-        return std::string();
-      })
-      ->allow_extra_args(false);
   auto exports = std::make_shared<std::vector<std::string>>();
   run->add_option("--export", *exports,
                   "at the end, export the recorded run (repeatable): mcap (RUN/run.mcap) or csv (RUN/csv/); see\n"
@@ -116,12 +65,15 @@ void add_run(CLI::App& app, int& exit_code) {
                 "watch the run in the browser or in Foxglove while it goes: prints the URL (on stderr); see\n"
                 "`swarm view --help`");
   add_view_flags(*run, *view_flags, "view-");
-  run->callback([opts, agent_args, exports, flags, dry_run, observers, ros2, view, view_flags, &exit_code] {
+  run->callback([opts, checks, exports, flags, dry_run, view, view_flags, &exit_code] {
     exit_code = guarded(
         [&] {
-          if (opts->isolation != "none" && opts->dds_config)
-            throw scenario::ScenarioError("swarm run", 0, "--isolation",
-                                          opts->isolation + " generates every process's DDS config; drop --dds-config");
+          opts->sets = flags->all();
+          checks->apply(*opts);
+          // The run's plan, as --dry-run and `swarm validate` check it: a bad scenario or flag,
+          // and nothing starts.
+          const launcher::RunPlan plan = launcher::plan_run(*opts);
+          // Then whether this machine can isolate the run.
           if (opts->isolation == "netns")
             if (const std::string why = isolation::unavailable_reason(); !why.empty())
               throw scenario::ScenarioError("swarm run", 0, "--isolation", "netns: " + why);
@@ -130,14 +82,6 @@ void add_run(CLI::App& app, int& exit_code) {
                     opts->image, runtime::share_path("deploy/podman/containers.conf"));
                 !why.empty())
               throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
-          for (const auto& a : *agent_args) {  // checked as ID:ARG (ID of at most 9 digits) above
-            const auto colon = a.find(':');
-            opts->agent_args.emplace_back(std::stoi(a.substr(0, colon)), a.substr(colon + 1));
-          }
-          opts->sets = flags->all();
-          if (*observers) opts->sets.push_back("observers.count=" + std::to_string(**observers));
-          if (*ros2) opts->sets.push_back("dds.naming=ros2");
-          const launcher::RunPlan plan = launcher::plan_run(*opts);  // a bad scenario or flag: nothing starts
           if (*dry_run) {
             if (opts->json)
               std::cout << launcher::plan_json(plan).dump(2) << std::endl;

@@ -10,38 +10,44 @@
 
 namespace swarm::cli {
 
-// `swarm validate`: every check `swarm run` makes before it starts anything, and every error of
-// the file at once.
+// `swarm validate`: every check `swarm run` makes before it starts anything, by the run's own plan
+// (launcher::plan_run, as `swarm run --dry-run`), and every error of the file at once.
 void add_validate(CLI::App& app, int& exit_code) {
   struct Opts {
-    std::string scenario;
-    std::optional<int> agents;
+    launcher::RunOptions run;
+    RunCheckFlags checks;
     ScenarioFlags flags;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
       "validate",
-      "Check a scenario as `swarm run` would before it starts anything (the file's keys and values, what\n"
-      "the agents accept, the room in a DDS domain), with the overrides given, and list every error.\n"
-      "Exit code: 0 valid, 2 not valid (every error is printed, each with its file, line and key).");
-  cmd->add_option("scenario", o->scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)");
-  cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(whole_number(1, 100000));
+      "Check a scenario as `swarm run` would before it starts anything, through the same plan as the run\n"
+      "and `swarm run --dry-run`: the file's keys and values, what the agents accept, the room in a DDS\n"
+      "domain, and what the run cannot do with the run flags given (a fault aimed at an agent the run does\n"
+      "not have, a network-layer fault without --isolation, external agents outside the run or with --secure\n"
+      "or --isolation container, pack mode with --secure, --isolation or --agent-arg). Give the flags that\n"
+      "you give `swarm run`: without them the check is of `swarm run SCENARIO` alone. It does not look at\n"
+      "this machine (root for --isolation netns, podman and the image for --isolation container) or at the\n"
+      "run folder; `swarm run --dry-run` checks the machine too.\n"
+      "Exit code: 0 valid, 2 not valid (every error is printed, each with its file, line and key), as\n"
+      "`swarm run` exits 2 for it.");
+  cmd->add_option("scenario", o->run.scenario, "a scenario file, or the name of a shipped one (see `swarm scenarios`)");
+  add_run_check_flags(*cmd, o->run, o->checks);
   add_scenario_flags(*cmd, o->flags);
   cmd->add_flag("--json", o->json, "print one JSON object: valid, errors [{file, line, key, message}], the plan");
   cmd->callback([o, &exit_code] {
     exit_code = guarded([&] {
-      if (o->scenario.empty()) {
+      if (o->run.scenario.empty()) {
         std::fprintf(stderr,
                      "error: swarm validate needs a scenario: a YAML file or a shipped scenario's name, e.g.\n"
                      "  swarm validate bowl\n  swarm validate my.yaml --set stop.max_steps=50\n"
                      "(`swarm scenarios` lists the shipped ones)\n");
         return static_cast<int>(runtime::kExitUsage);
       }
-      launcher::RunOptions ro;
-      ro.scenario = o->scenario;
-      ro.agents = o->agents;
+      launcher::RunOptions ro = o->run;
       ro.sets = o->flags.all();
+      o->checks.apply(ro);
       std::vector<scenario::ScenarioError> errors;
       std::optional<launcher::RunPlan> plan;
       try {

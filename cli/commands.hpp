@@ -4,10 +4,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
-
 #include <vector>
+
 #include "swarm/export/run_export.hpp"
+#include "swarm/launcher/run.hpp"
 
 namespace swarm::cli {
 // The one catch of every subcommand: runs body and returns its exit code; a ScenarioError or a
@@ -25,6 +27,18 @@ struct ScenarioFlags {
   std::vector<std::string> all() const;  // the --set texts, then stop.max_steps=N
 };
 void add_scenario_flags(CLI::App& cmd, ScenarioFlags& flags);
+// The flags of `swarm run` that change what it refuses before it starts, shared with `swarm
+// validate` so that validate checks the run it is told of (flags.cpp): --agents,
+// --agents-per-process, --dds-config, --observers, --ros2, --secure, --isolation, --agent-arg.
+struct RunCheckFlags {
+  std::vector<std::string> agent_args;  // ID:ARG texts
+  std::optional<int> observers;
+  bool ros2 = false;
+  // Into opts (after its --set texts): the --agent-arg pairs, --observers and --ros2 as their
+  // --set overrides.
+  void apply(launcher::RunOptions& opts) const;
+};
+void add_run_check_flags(CLI::App& cmd, launcher::RunOptions& opts, RunCheckFlags& flags);
 // A whole number in [min, max], refused in plain words ("--agents: must be a whole number from
 // 1 to 100000, got 0").
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max);

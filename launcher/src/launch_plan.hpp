@@ -61,12 +61,18 @@ struct LaunchPlan {
   int started_below(int last) const;
 };
 
-// Throws std::invalid_argument for a bad --isolation (or one combined with --dds-config) and
-// scenario::ScenarioError for what the run cannot do: external agents outside the run, in secure
-// mode or in a container run; outside observers in a container run; ros2 naming in secure mode;
-// a fault that does not validate, or a network-layer fault without --isolation. Whether podman can
-// run the image (--isolation container) is checked by the environment, not here.
+// Throws scenario::ScenarioError for a bad --isolation (or one combined with --dds-config) and for
+// what the run cannot do: external agents outside the run, in secure mode or in a container run;
+// outside observers in a container run; ros2 naming in secure mode; a fault that does not
+// validate, or a network-layer fault without --isolation. Whether this machine can isolate (root,
+// podman and the image) is checked by the environment, not here.
 LaunchPlan plan_launch(const RunOptions& opts, scenario::Scenario sc, std::string path);
+
+// The one plan of `swarm run`, `swarm run --dry-run` and `swarm validate` (plan_run): opts.scenario
+// found and loaded with the run's overrides (load_run_scenario), what every agent would refuse
+// (agent::config_from_scenario), the room in a DDS domain, then plan_launch. Each refusal is a
+// scenario::ScenarioError, thrown before the run has a folder, a domain or credentials.
+LaunchPlan checked_plan(const RunOptions& opts);
 
 // The arguments every process gets, after its own.
 std::vector<std::string> common_args(const LaunchPlan& plan, const std::string& scenario_copy,

@@ -61,10 +61,11 @@ namespace {
 // environment's to check).
 void check_isolation(const RunOptions& opts, const scenario::Scenario& sc, const std::string& path) {
   if (opts.isolation != "none" && opts.isolation != "netns" && opts.isolation != "container")
-    throw std::invalid_argument("--isolation must be none, netns or container, not '" + opts.isolation + "'");
+    throw scenario::ScenarioError("swarm run", 0, "--isolation",
+                                  "must be none, netns or container, not '" + opts.isolation + "'");
   if (opts.isolation != "none" && opts.dds_config)
-    throw std::invalid_argument("--isolation " + opts.isolation +
-                                " generates every process's DDS config; it cannot be combined with --dds-config");
+    throw scenario::ScenarioError("swarm run", 0, "--isolation",
+                                  opts.isolation + " generates every process's DDS config; drop --dds-config");
   if (opts.isolation != "container") return;
   // The run's network is internal: nothing outside it reaches the processes.
   if (!sc.agents.external.empty())
@@ -224,40 +225,43 @@ ProcessSpec restart_spec(const LaunchPlan& p, const RunOptions& opts, const std:
   return c;
 }
 
-RunPlan plan_run(const RunOptions& opts) {
-  RunPlan p;
-  p.scenario_path = scenario::resolve_scenario(opts.scenario, runtime::share_path("scenarios"));
-  const scenario::Scenario sc = load_run_scenario(opts, p.scenario_path);
+LaunchPlan checked_plan(const RunOptions& opts) {
+  const std::string path = scenario::resolve_scenario(opts.scenario, runtime::share_path("scenarios"));
+  scenario::Scenario sc = load_run_scenario(opts, path);
   for (int id = 0; id < sc.agents.count; ++id)  // what the agents would refuse
     (void)agent::config_from_scenario(sc, static_cast<msg::AgentId>(id));
   if (!opts.dds_config && scenario::agent_processes(sc.agents.count, sc.agents.per_process) > kMaxAgentsPerDomain)
     throw scenario::ScenarioError(
-        opts.agents ? "--agents" : p.scenario_path, 0, opts.agents ? "" : "agents.count",
+        opts.agents ? "--agents" : path, 0, opts.agents ? "" : "agents.count",
         std::to_string(sc.agents.count) + " agents do not fit in one DDS domain: the shipped config has room for " +
             std::to_string(kDomainParticipants) +
             " participants per domain, and a run also has the field service, "
             "the recorder and the launcher's observer, so at most " +
             std::to_string(kMaxAgentsPerDomain) + " agents (a larger run needs a config of your own: --dds-config)");
+  return plan_launch(opts, std::move(sc), path);
+}
+
+RunPlan plan_run(const RunOptions& opts) {
+  const LaunchPlan lp = checked_plan(opts);
+  const scenario::Scenario& sc = lp.sc;
+  RunPlan p;
+  p.scenario_path = lp.path;
   p.name = sc.name;
   p.seed = sc.seed;
-  p.agents = sc.agents.count;
+  p.agents = lp.agents;
   p.strategy = to_string(sc.strategy.type);
   p.field = field::to_string(sc.world.field.kind);
   p.max_steps = sc.stop.max_steps;
   p.domain = opts.domain ? std::to_string(*opts.domain)
                          : "a free one of 1.." + std::to_string(runtime::kMaxDomain) + ", leased at the start";
   p.run_dir = opts.out_dir.empty() ? "runs/" + sc.name + "-<date>-<time>-s" + std::to_string(sc.seed) : opts.out_dir;
-  p.processes = {"recorder", "field_service"};
-  p.agents_per_process = sc.agents.per_process;
-  for (const auto& pack : agent_packs(sc))  // (not external agents)
-    p.processes.push_back((p.agents_per_process > 1 ? "pack-" : "agent-") + std::to_string(pack.front()));
-  p.isolation = opts.isolation;
-  p.security = opts.secure || sc.security == scenario::Security::secure ? "secure" : "plain";
-  p.naming = sc.dds.naming == scenario::DdsNaming::ros2 ? "ros2" : "swarm";
-  if (p.security == "secure" && p.naming == "ros2")
-    throw scenario::ScenarioError(p.scenario_path, 0, "dds.naming",
-                                  "ros2 naming needs plain mode (no --secure): the run's "
-                                  "signed permissions name swarm's topics");
+  p.processes = {lp.recorder.name, lp.field_service.name};
+  for (const Wave& w : lp.waves)  // (not external agents)
+    for (const ProcessSpec& s : w.processes) p.processes.push_back(s.name);
+  p.agents_per_process = lp.per_process;
+  p.isolation = lp.isolation;
+  p.security = lp.secure ? "secure" : "plain";
+  p.naming = lp.naming == dds::Naming::ros2 ? "ros2" : "swarm";
   return p;
 }
 

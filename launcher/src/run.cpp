@@ -10,7 +10,6 @@
 #include "progress.hpp"
 #include "summary.hpp"
 #include "supervision.hpp"
-#include "swarm/agent/from_scenario.hpp"
 #include "swarm/field/world.hpp"
 #include "swarm/isolation/container.hpp"
 #include "swarm/launcher/verdict.hpp"
@@ -24,10 +23,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 RunOutcome run_scenario(const RunOptions& opts) {
-  const std::string path = scenario::resolve_scenario(opts.scenario, runtime::share_path("scenarios"));
-  scenario::Scenario sc = load_run_scenario(opts, path);
-  (void)agent::config_from_scenario(sc, 0);  // what the agents will refuse, refused here before anything starts
-  const LaunchPlan plan = plan_launch(opts, std::move(sc), path);
+  const LaunchPlan plan = checked_plan(opts);  // every refusal before anything starts
   if (opts.isolation == "container") {  // before the run folder: a refused run leaves nothing
     const std::string why =
         isolation::container_unavailable_reason(opts.image, runtime::share_path("deploy/podman/containers.conf"));

@@ -170,10 +170,16 @@ TEST(LaunchPlan, AnExternalAgentOutsideTheRunOrInSecureModeIsRefused) {
 TEST(LaunchPlan, AnUnknownIsolationOrOneWithADdsConfigOfTheUsersIsRefused) {
   launcher::RunOptions opts;
   opts.isolation = "vm";
-  EXPECT_THROW((void)plan(bowl(3), opts), std::invalid_argument);
+  EXPECT_THROW((void)plan(bowl(3), opts), scenario::ScenarioError);
   opts.isolation = "netns";
   opts.dds_config = "my.xml";
-  EXPECT_THROW((void)plan(bowl(3), opts), std::invalid_argument);
+  try {
+    (void)plan(bowl(3), opts);
+    FAIL() << "--isolation netns was accepted with --dds-config";
+  } catch (const scenario::ScenarioError& e) {  // (exit 2, as every refusal before the run starts)
+    EXPECT_EQ(e.key(), "--isolation");
+    EXPECT_NE(e.message().find("drop --dds-config"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LaunchPlan, Ros2NamingAddsItsFlagAndIsRefusedInSecureMode) {

@@ -64,9 +64,12 @@ std::string format_summary(const nlohmann::json& summary);
 inline constexpr int kDomainParticipants = 250;
 inline constexpr int kMaxAgentsPerDomain = kDomainParticipants - 3;
 
-// What `swarm run` would start, checked before anything starts: the scenario (with --set,
-// --agents, --seed), what the agents would refuse, and the room in a DDS domain. Throws
-// scenario::ScenarioError. `swarm run --dry-run` prints it.
+// What `swarm run` would start, checked before anything starts, by the same plan as the run's
+// (launch_plan.hpp, checked_plan): the scenario (with --set, --agents, --seed), what the agents
+// would refuse, the room in a DDS domain, and what the run cannot do with its flags (a fault that
+// does not validate, a network-layer fault without --isolation, external agents it cannot have,
+// pack mode where it cannot work). Throws scenario::ScenarioError. `swarm run --dry-run` prints
+// it; `swarm validate` checks a scenario with it.
 struct RunPlan {
   std::string scenario_path;
   std::string name;
