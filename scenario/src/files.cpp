@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "sections.hpp"
 #include "swarm/scenario/scenario.hpp"
 #include "yaml_reader.hpp"
 
@@ -30,11 +31,9 @@ Scenario load_scenario(const std::string& path, std::optional<int> agents, std::
   if (agents && s.agents.per_process > 1) {
     // Pack mode: the domain bounds the processes (the scenario's agents.per_process, or swarm
     // run --agents-per-process, which the launcher's copy of the scenario holds).
-    if (*agents < 1 || *agents > kMaxPackedAgents || agent_processes(*agents, s.agents.per_process) > kMaxAgents)
+    if (*agents < 1 || *agents > detail::max_run_agents(s.agents.per_process))
       throw ScenarioError(path, 0, "--agents",
-                          "must be in [1, " + std::to_string(kMaxPackedAgents) + "] and fit in " +
-                              std::to_string(kMaxAgents) + " processes of " + std::to_string(s.agents.per_process) +
-                              " agents, got " + std::to_string(*agents));
+                          detail::packed_agents_limit(s.agents.per_process) + ", got " + std::to_string(*agents));
     s.agents.count = *agents;
   } else if (agents) {
     if (*agents < 1 || *agents > kMaxAgents)

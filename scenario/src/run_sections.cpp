@@ -6,20 +6,22 @@
 
 namespace swarm::scenario::detail {
 
+std::string packed_agents_limit(int per_process) {
+  const std::string k = std::to_string(per_process);
+  if (max_run_agents(per_process) == kMaxPackedAgents)
+    return "at most " + std::to_string(kMaxPackedAgents) + " agents in pack mode (agents.per_process " + k + ")";
+  return "at most " + std::to_string(max_run_agents(per_process)) + " agents with agents.per_process " + k + " (" +
+         std::to_string(kMaxAgents) + " processes of " + k + " agents: a DDS domain holds " +
+         std::to_string(kMaxParticipantsPerDomain) + " participants)";
+}
+
 AgentsSpec parse_agents(const MapReader& m, int dims) {
   m.allow({"count", "positions", "region", "max_step", "motion", "max_turn_rate", "external", "per_process"});
   AgentsSpec a;
   a.per_process = static_cast<int>(m.unsigned_integer("per_process", 1, 1, kMaxAgentsPerProcess));
   // The domain holds processes: with one agent each, kMaxAgents agents; packed, more.
-  const std::uint64_t max_agents = a.per_process > 1 ? static_cast<std::uint64_t>(kMaxPackedAgents) : kMaxAgents;
-  const auto too_many = [&](std::uint64_t c) {
-    return c > max_agents ||
-           agent_processes(static_cast<int>(std::min<std::uint64_t>(c, kMaxPackedAgents)), a.per_process) > kMaxAgents;
-  };
-  const std::string packed_limit = "at most " + std::to_string(kMaxPackedAgents) + " agents in at most " +
-                                   std::to_string(kMaxAgents) + " processes of per_process " +
-                                   std::to_string(a.per_process) + " agents (a DDS domain holds " +
-                                   std::to_string(kMaxParticipantsPerDomain) + " participants)";
+  const auto too_many = [&](std::uint64_t c) { return c > static_cast<std::uint64_t>(max_run_agents(a.per_process)); };
+  const std::string packed_limit = packed_agents_limit(a.per_process);
   if (m.has("positions") && m.has("region")) m.fail_at("region", "give either positions or region, not both");
   if (!m.has("positions") && !m.has("region"))
     m.fail_here("needs the agents' starts: positions: [[x, y], ...] or region: {min: [...], max: [...]}");

@@ -19,6 +19,15 @@ field::NoiseSpec parse_noise(const MapReader& m, int dims);
 field::LatencySpec parse_latency(const MapReader& m);
 
 AgentsSpec parse_agents(const MapReader& m, int dims);
+// The most agents a run can have with `per_process` agents to a process: kMaxAgents processes of
+// them, and at most kMaxPackedAgents agents when packed.
+constexpr int max_run_agents(int per_process) {
+  if (per_process <= 1) return kMaxAgents;
+  return kMaxAgents * per_process < kMaxPackedAgents ? kMaxAgents * per_process : kMaxPackedAgents;
+}
+// Pack mode's limit on the agents (max_run_agents), in words: "at most 494 agents with
+// agents.per_process 2 (247 processes of 2 agents: a DDS domain holds 250 participants)".
+std::string packed_agents_limit(int per_process);
 ClockSpec parse_clock(const MapReader& m);
 StopSpec parse_stop(const MapReader& m);
 ObserversSpec parse_observers(const MapReader& m);

@@ -1,7 +1,7 @@
 // What `swarm run` refuses before it has a run folder, a DDS domain or credentials (a fault that
 // does not validate, a network-layer fault without --isolation, external agents the run cannot
 // have), refused alike by `swarm validate` and `swarm run --dry-run`, with the run's message and
-// exit code, leaving no folder and no process.
+// exit code, leaving no folder and no process; and pack mode's bad sizes on the command line.
 // Runs the built binary; nothing here starts a swarm.
 #include <gtest/gtest.h>
 #include <sys/prctl.h>
@@ -174,4 +174,46 @@ TEST(ValidateRunFlags, TheFlagsThatMakeAScenarioRunnableMakeItValid) {
             std::string::npos)
       << container.err;
   fs::remove_all(dir);
+}
+
+// ---- pack mode on the command line (--agents-per-process) -----------------------------------
+
+TEST(PackModeFlag, ABadSizeIsRefusedNamingTheFlagAndTheRange) {
+  const fs::path dir = scratch("pack-flag");
+  for (const std::string v : {"0", "-1", "1.5", "four", "1001", ""}) {
+    const std::string got = v.empty() ? "nothing" : v;
+    for (const std::string cmd : {"run", "validate"}) {
+      const Result r = run_swarm({cmd, "bowl", "--agents-per-process", v, "--out", "out"}, dir);
+      EXPECT_EQ(r.code, 2) << cmd << " '" << v << "': " << r.err;
+      EXPECT_NE(r.err.find("--agents-per-process: must be a whole number from 1 to 1000, got " + got),
+                std::string::npos)
+          << cmd << " '" << v << "': " << r.err;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(PackModeFlag, MorePacksThanADdsDomainHoldsAreRefusedWithTheLimitOfThatSize) {
+  const Result r = run_swarm({"run", "bowl", "--agents-per-process", "2", "--agents", "495", "--dry-run"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--agents: at most 494 agents with agents.per_process 2 (247 processes of 2 agents: a DDS "
+                       "domain holds 250 participants), got 495"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(run_swarm({"run", "bowl", "--agents-per-process", "2", "--agents", "494", "--dry-run"}).code, 0);
+  const Result many = run_swarm({"validate", "bowl", "--agents-per-process", "100", "--agents", "10001"});
+  EXPECT_EQ(many.code, 2);
+  EXPECT_NE(many.err.find("--agents: at most 10000 agents in pack mode (agents.per_process 100), got 10001"),
+            std::string::npos)
+      << many.err;
+}
+
+TEST(PackModeFlag, PackModeWhereItCannotWorkIsRefusedNamingTheFlag) {
+  for (const std::vector<std::string>& with :
+       std::vector<std::vector<std::string>>{{"--secure"}, {"--isolation", "netns"}, {"--agent-arg", "1:--verbose"}}) {
+    const Result r = run_swarm(cat({"validate", "bowl", "--agents-per-process", "2"}, with));
+    EXPECT_EQ(r.code, 2) << with[0];
+    EXPECT_NE(r.err.find("error: swarm run: --agents-per-process: "), std::string::npos) << with[0] << ": " << r.err;
+  }
 }

@@ -549,6 +549,52 @@ inline constexpr BadFile kBadFiles[] = {
      "  count: 248\n"
      "  region: {min: [0, 0], max: [1, 1]}\n",
      3, "agents.count", "at most 247 agents"},
+    // Pack mode (agents.per_process): K agents to a process, 1 to 1000, and the processes must fit
+    // in a DDS domain.
+    {"PackSizeZero",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 4\n"
+     "  per_process: 0\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     4, "agents.per_process", "must be in [1, 1000], got 0"},
+    {"PackSizeNegative",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 4\n"
+     "  per_process: -2\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     4, "agents.per_process", "expected a whole number in [1, 1000], got '-2'"},
+    {"PackSizeNotAWholeNumber",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 4\n"
+     "  per_process: 2.5\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     4, "agents.per_process", "expected a whole number in [1, 1000], got '2.5'"},
+    {"PackSizeAboveTheLimit",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 4\n"
+     "  per_process: 1001\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     4, "agents.per_process", "must be in [1, 1000], got 1001"},
+    {"MorePacksThanADdsDomainHolds",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 495\n"
+     "  per_process: 2\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count",
+     "at most 494 agents with agents.per_process 2 (247 processes of 2 agents: a DDS domain holds 250 "
+     "participants), got 495"},
+    {"MorePackedAgentsThanPackModeTakes",
+     "field: {kind: bowl}\n"
+     "agents:\n"
+     "  count: 10001\n"
+     "  per_process: 100\n"
+     "  region: {min: [0, 0], max: [1, 1]}\n",
+     3, "agents.count", "at most 10000 agents in pack mode (agents.per_process 100), got 10001"},
     {"ASecondYamlDocument",
      "field: {kind: bowl}\n"
      "agents: {positions: [[0, 0]]}\n"
