@@ -100,7 +100,7 @@ std::string suggest_option(const CLI::App& app, int argc, char** argv) {
   const CLI::App* cmd = &app;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("-", 0) == 0) continue;
+    if (a.rfind('-', 0) == 0) continue;
     for (const CLI::App* sub : cmd->get_subcommands([](const CLI::App*) { return true; }))
       if (sub->get_name() == a) {
         cmd = sub;
