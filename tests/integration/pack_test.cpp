@@ -129,3 +129,33 @@ TEST(PackMode, KillingOneAgentOfAPackStopsOnlyThatAgentAndKillProcessStopsTheWho
   EXPECT_TRUE(std::filesystem::exists(r.dir + "/agent-0.report.json"));
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }
+
+// A paused agent of a pack takes nothing and does nothing until it runs again, also where its
+// inputs arrive: its step's reading and clock are taken in the thread that delivered them (a
+// DataListener, docs/ARCHITECTURE.md "The critical path"), which must not act for it either.
+// Agent 1 is paused at step 10 and not resumed before the world's stop: the world goes on
+// without it after clock.step_timeout_s, its pack neighbour (agent 0) to the end.
+TEST(PackMode, APausedAgentOfAPackPosesNothingWhileItsNeighbourGoesOn) {
+  const std::string dir = fresh_dir("pack-pause");
+  const std::string file =
+      write_scenario(dir, "pause",
+                     "name: pack-pause\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: relative, percent: 1}\n"
+                     "agents: {count: 4, region: {min: [-6, -6], max: [-5, -5]}, max_step: 0.3, per_process: 2}\n"
+                     "strategy: {type: gradient, step: 0.05}\nclock: {mode: lockstep, dt: 0.1, step_timeout_s: 1}\n"
+                     "stop: {max_steps: 150, distance_tolerance: 0.01}\non_agent_exit: continue\n"
+                     "faults:\n  - {kind: pause, step: 10, target: agent-1}\n");
+  const Outcome r = swarm_run(file, dir + "/run", {});
+  ASSERT_FALSE(r.summary.is_discarded());
+  EXPECT_EQ(r.summary["processes"]["agent_processes"], 2);
+  EXPECT_EQ(r.summary["steps"], 150) << r.summary.dump(2);
+  ASSERT_GE(r.summary["faults"].size(), 1u) << r.summary["faults"].dump(2);
+  EXPECT_EQ(r.summary["faults"][0]["detail"]["pack"], "pack-0") << r.summary["faults"].dump(2);
+  const auto last_step = [&](int agent) {
+    return count(r.dir, "SELECT max(step) FROM poses WHERE agent_id = " + std::to_string(agent));
+  };
+  // The pack sees the halt within a few milliseconds (a few steps at this rate, as for a kill);
+  // an agent that went on acting from its listener would pose to the last step.
+  EXPECT_LT(last_step(1), 60);
+  for (int a : {0, 2, 3}) EXPECT_EQ(last_step(a), 150) << "agent " << a;
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
