@@ -71,20 +71,26 @@ struct AgentShell::Endpoints {
         peer_poses(participant, peers),
         measurement_writer(participant),
         gates(std::in_place, participant),
-        groups_waitset(participant),
+        loop_waitset(participant),
         groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log),
                groups::GroupShell::Poses::FedByCaller,
                peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
     if (peers) coop.emplace(participant);
-    attach_inputs(*gates);
+    gates->attach(readings);
+    gates->attach(clock);
+    attach_peer_inputs(*gates);
     groups.attach(*gates);
-    groups.attach(groups_waitset);
+    attach_peer_inputs(loop_waitset);
+    groups.attach(loop_waitset);
   }
-  // The readers of the step's inputs: the gates' wait set, then the step loop's listener.
+  // The world's samples (readings, clock) go to the step loop's listener; the peers' stay on its
+  // wait set. Cyclone delivers a sample of a writer of this process to its readers in the
+  // writer's thread, and holds a second sample for a reader whose listener is running until the
+  // callback returns: a step acted from a callback on a peers' reader writes our own pose (or
+  // measurement, estimate, switch) to that reader, and would wait for itself (or, in a pack,
+  // for a neighbour doing the same). The world is never in this process.
   template <typename To>
-  void attach_inputs(To& to) {
-    to.attach(readings);
-    to.attach(clock);
+  void attach_peer_inputs(To& to) {
     peer_poses.attach(to);
     if (coop) {
       to.attach(coop->measurements);
@@ -102,10 +108,10 @@ struct AgentShell::Endpoints {
   // Every agent publishes its readings as measurements (the recording's field samples).
   dds::Writer<msg::Measurement> measurement_writer;
   std::optional<CoopEndpoints> coop;
-  // The start-up gates wait on every reader (agent_startup.cpp); the step loop takes the step's
-  // inputs in `listener` and waits on the group service's readers only.
+  // The start-up gates wait on every reader (agent_startup.cpp); the step loop takes the world's
+  // samples in `listener` and waits on the peers' and the group service's readers.
   std::optional<dds::WaitSet> gates;
-  dds::WaitSet groups_waitset;
+  dds::WaitSet loop_waitset;
   groups::GroupShell groups;
   std::optional<dds::DataListener> listener;  // (last: it goes first, before the readers)
   std::uint64_t readings_rejected = 0;

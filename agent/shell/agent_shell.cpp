@@ -167,7 +167,8 @@ int AgentShell::run() {
     const Section s(*this);
     last_world_heard_ = Clock::now();
     dds_->listener.emplace([this](dds_entity_t) { on_inputs(); });
-    dds_->attach_inputs(*dds_->listener);
+    dds_->listener->attach(dds_->readings);
+    dds_->listener->attach(dds_->clock);
     pending_.store(true);  // what arrived before the listener raises no callback: taken on letting go
   }
   struct Detach {  // on every way out of the loop (never holding mu_); idempotent
@@ -185,7 +186,7 @@ int AgentShell::run() {
     // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2. (Until
     // the world's first step there is no tick to wake for.)
     const Clock::duration cap = std::chrono::milliseconds(25);
-    dds_->groups_waitset.wait(std::chrono::nanoseconds(
+    dds_->loop_waitset.wait(std::chrono::nanoseconds(
         next_tick ? std::clamp<Clock::duration>(*next_tick - Clock::now(), Clock::duration::zero(), cap) : cap));
     const Section s(*this);
     if (failure_) std::rethrow_exception(failure_);

@@ -75,15 +75,12 @@ class AgentShell final : private driver::AgentPort {
   msg::GroupId group_id() override;
 
   struct Endpoints;
-  // The step's inputs (readings, clock, peers' poses or presence, and for a strategy that uses
-  // peers their measurements, estimates and switches) are taken in a DataListener callback, in
-  // whichever thread delivered them, and in lock-step the driver acts there. Every access to the
-  // shell's and the driver's state, from that thread or run()'s, holds mu_ (a Section). A callback
-  // never blocks on mu_: it marks the inputs pending and, if another thread holds mu_ (or this one
-  // does: our own pose, written in a step, is delivered to our own reader at once), returns; the
-  // holder takes them when it lets go. So a callback nested in a write (Cyclone delivers to a
-  // reader of the same process in the writer's thread, as it holds that writer's locks) cannot
-  // deadlock against a neighbour of a pack doing the same.
+  // The world's samples (readings, clock) raise a DataListener callback in the thread that
+  // delivered them; it takes every input (the peers' too) and in lock-step the driver acts there.
+  // The peers' readers stay on run()'s wait set (agent_endpoints.hpp says why). Every access to
+  // the shell's and the driver's state, from that thread or run()'s, holds mu_ (a Section). A
+  // callback never blocks on mu_: it marks the inputs pending and, if another thread holds mu_
+  // (or this one does), returns; the holder takes them when it lets go.
   class Section;
   void on_inputs();     // the listener's callback
   void take_pending();  // while inputs are pending and mu_ is free: take them and act
