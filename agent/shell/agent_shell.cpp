@@ -106,8 +106,8 @@ double AgentShell::now_s() const { return std::chrono::duration<double>(Clock::n
 // The listener's callback, in the thread that delivered a sample of the step's inputs.
 void AgentShell::on_inputs() {
   pending_.store(true);
-  // Our own write in a step (a pose, a measurement) delivered to our own reader: the section
-  // that wrote it takes it when it lets go.
+  // A callback in a thread that already holds mu_ (none is expected: nothing in this process
+  // writes to the listener's readers) must not lock it again: the holder takes it as it lets go.
   if (holder_.load() == std::this_thread::get_id()) return;
   take_pending();
 }
