@@ -11,11 +11,13 @@ add_library(swarm_bench STATIC
   src/formation.cpp
   src/probes.cpp
   src/ddsperf.cpp
-  src/idle.cpp)
+  src/idle.cpp
+  src/scaling.cpp
+  src/scaling_table.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE swarm_core swarm_launcher swarm_runtime swarm_dds swarm_security)
+  PRIVATE swarm_core swarm_launcher swarm_runtime swarm_dds swarm_security swarm_report)
 
 # swarm-bench-raw: the raw DDS baseline (C API and the generated types only).
 add_executable(swarm-bench-raw raw_dds.cpp)
@@ -38,5 +40,13 @@ if(SWARM_BUILD_TESTS)
     LABELS integration
     TIMEOUT 180)
   add_dependencies(bench_tests swarm swarm-bench-raw swarm-agent swarm-field-service swarm-recorder)
-  swarm_add_test(bench_unit_tests SOURCES tests/ddsperf_test.cpp LIBS swarm_bench nlohmann_json::nlohmann_json)
+  # `swarm bench --scaling --quick --json`: the curve's rows, its CSV and its picture (about 30 s).
+  swarm_add_test(bench_scaling_tests
+    SOURCES tests/bench_scaling_test.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS integration
+    TIMEOUT 180)
+  add_dependencies(bench_scaling_tests swarm swarm-bench-raw swarm-agent swarm-field-service swarm-recorder)
+  swarm_add_test(bench_unit_tests SOURCES tests/ddsperf_test.cpp tests/scaling_table_test.cpp
+    LIBS swarm_bench nlohmann_json::nlohmann_json)
 endif()

@@ -1,9 +1,11 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "swarm/bench/bench.hpp"
+#include "swarm/bench/scaling.hpp"
 #include "swarm/runtime/process.hpp"
 #include "swarm/runtime/signals.hpp"
 
@@ -25,6 +27,10 @@ void add_bench(CLI::App& app, int& exit_code) {
       "RSS per agent of 128 agents at 1 and 16 per process and of 1,000 agents at 16 and 40 per process; (i) the CPU of a\n"
       "wall-clock agent while the world waits for the rest of the swarm.\n"
       "The whole bench takes several minutes; --quick runs a small subset (CI).\n"
+      "--scaling runs instead a scaling curve: the start-up of swarms of growing size (default 8 to 200 processes,\n"
+      "and 100 to 1,000 agents 16 per process), raw DDS beside each unpacked size, with ready time, CPU seconds,\n"
+      "UDP datagrams and RSS per agent against the number of agents, in OUT/scaling.csv and OUT/scaling.png\n"
+      "(about 15-30 minutes on 2 cores; with --quick: 4 and 8 processes and 32 agents packed, under a minute).\n"
       "Every run's folder is kept under --out. Exit code: 0 done, 1 a benchmark could not run, 130 interrupted.");
   cmd->add_flag(
       "--quick", opts->quick,
@@ -36,9 +42,50 @@ void add_bench(CLI::App& app, int& exit_code) {
          "run only these (repeatable): roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack, idle")
       ->check(CLI::IsMember(
           {"roundtrip", "latency", "lockstep", "wallclock", "startup", "formation", "secure", "pack", "idle"}));
-  cmd->callback([opts, json, only, &exit_code] {
+  CLI::Option* scaling = cmd->add_flag(
+      "--scaling", opts->scaling,
+      "the scaling curve (alone, unless --only names other benchmarks too): for each size, a lock-step swarm run\n"
+      "until every agent has seen every other (the start-up of (e); (h) for packed sizes) and, beside each unpacked\n"
+      "size, raw DDS processes doing the same (swarm-bench-raw mesh). Per size: ready time (or how many were\n"
+      "ready when it gave up), CPU seconds of the run's processes (user + system, from getrusage of the children),\n"
+      "UDP datagrams sent during it (/proc/net/snmp: the whole network namespace, so anything else sending on\n"
+      "this machine's loopback counts too) and RSS per agent (median). Writes OUT/scaling.csv and\n"
+      "OUT/scaling.png, and a `scaling` object with --json");
+  const auto sizes_check = [](const std::string& flag, bool packed) {
+    return [flag, packed](const std::string& v) {
+      try {
+        bench::parse_scaling_sizes(flag, v, packed);
+        return std::string();
+      } catch (const std::invalid_argument& e) {
+        return std::string(e.what()).substr(flag.size() + 2);  // CLI11 names the flag itself
+      }
+    };
+  };
+  auto sizes = std::make_shared<std::string>(), packed = std::make_shared<std::string>();
+  cmd->add_option("--scaling-sizes", *sizes,
+                  "LIST: the unpacked sizes of --scaling, process counts (one agent each) separated by commas, 2 to\n"
+                  "247 (default 8,16,32,64,128,200; --quick 4,8); none: no unpacked sizes (and no raw DDS)")
+      ->check(sizes_check("--scaling-sizes", false))
+      ->needs(scaling);
+  cmd->add_option(
+         "--scaling-packed", *packed,
+         "LIST: the packed sizes of --scaling, agent counts N or NxK (K agents per process, default 16),\n"
+         "e.g. 100,250,1000x40; at most 247 processes (default 100,250,500,1000; --quick 32); none: no packed sizes")
+      ->check(sizes_check("--scaling-packed", true))
+      ->needs(scaling);
+  cmd->add_option("--scaling-timeout", opts->scaling_timeout_s,
+                  "S: the start timeout of each size of --scaling: a swarm run whose agents have not all appeared by\n"
+                  "then steps on without the missing ones (its row says how many were ready by the end of the run);\n"
+                  "raw DDS's mesh is given up on after S (default 170, --quick 60)")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->needs(scaling);
+  cmd->callback([opts, json, only, sizes, packed, &exit_code] {
     exit_code = guarded([&] {
       opts->only = std::set<std::string>(only->begin(), only->end());
+      // --scaling alone runs only the curve; with --only, those benchmarks as well.
+      if (opts->scaling && opts->only.empty()) opts->only = {"scaling"};
+      if (!sizes->empty()) opts->scaling_sizes = bench::parse_scaling_sizes("--scaling-sizes", *sizes, false);
+      if (!packed->empty()) opts->scaling_packed = bench::parse_scaling_sizes("--scaling-packed", *packed, true);
       std::FILE* progress = *json ? stderr : stdout;
       opts->progress = [progress](const std::string& s) {
         std::fprintf(progress, "%s\n", s.c_str());

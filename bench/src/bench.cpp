@@ -38,6 +38,7 @@ json run_bench(const BenchOptions& options) {
     result["idle_wait"] = waiting_agent_cpu(b.bin(), b.dir().string(), sc, b.uri_for(3), quick ? 2.0 : 10.0);
   }
   formation_bench(b, result);  // (f)
+  scaling_bench(b, result);    // --scaling
   result["machine"]["load_average_at_end"] = load_average();
   result["wall_time_s"] = since(t_all);
   return result;
@@ -65,7 +66,13 @@ std::string format_bench(const json& r) {
     << " cores, Cyclone DDS " << r["machine"]["cyclonedds"].get<std::string>() << ", load average "
     << num(r["machine"]["load_average_at_start"], "%.1f") << " -> " << num(r["machine"]["load_average_at_end"], "%.1f")
     << " (figures on a shared machine are noisy)\n\n";
-  row("figure", "swarm", "raw DDS", "ratio", "target");
+  // (--scaling alone has only its own table, below.)
+  for (const char* k : {"roundtrip_us", "latency_accuracy", "lockstep", "pack", "wallclock", "startup", "secure",
+                        "idle_wait", "formation"})
+    if (r.contains(k)) {
+      row("figure", "swarm", "raw DDS", "ratio", "target");
+      break;
+    }
   if (r.contains("roundtrip_us")) {
     const auto& s = r["roundtrip_us"];
     const auto& w = r["raw_roundtrip_us"];
@@ -170,6 +177,7 @@ std::string format_bench(const json& r) {
           num(v["request_to_commit_ms"]["p50"], "%.0f") + " / " + num(v["request_to_commit_ms"]["p99"], "%.0f"), "n/a",
           "", "");
     }
+  if (r.contains("scaling")) o << format_scaling(r["scaling"]);
   o << "\nruns and logs: " << r["bench_dir"].get<std::string>() << " (" << num(r["wall_time_s"], "%.0f") << " s)\n";
   return o.str();
 }

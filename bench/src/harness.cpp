@@ -163,7 +163,7 @@ launcher::ChildSpec Bench::child(const std::string& name, std::vector<std::strin
 }
 
 launcher::RunOutcome Bench::run(const std::string& scenario_path, const std::string& name, std::optional<int> domain,
-                                bool secure) const {
+                                bool secure, double start_timeout_s) const {
   launcher::RunOptions o;
   o.secure = secure;
   o.scenario = scenario_path;
@@ -171,7 +171,7 @@ launcher::RunOutcome Bench::run(const std::string& scenario_path, const std::str
   fs::remove_all(o.out_dir);
   o.json = true;
   o.quiet = true;
-  o.start_timeout_s = 170.0;
+  o.start_timeout_s = start_timeout_s;
   o.domain = domain;
   // (`swarm run` sizes the shipped config itself when CYCLONEDDS_URI is not set.)
   return launcher::run_scenario(o);

@@ -4,7 +4,8 @@
 // patterns measured: raw Cyclone DDS and ddsperf in raw_patterns.cpp, swarm's round trip in
 // roundtrip.cpp, `swarm run` in harness.cpp) and the helpers that read the results. run_bench
 // (bench.cpp) runs one family of benchmarks after the other, one file each: roundtrip.cpp (a, b),
-// lockstep.cpp (c, e, h), secure.cpp (g), wallclock.cpp (d), formation.cpp (f).
+// lockstep.cpp (c, e, h), secure.cpp (g), wallclock.cpp (d), formation.cpp (f), scaling.cpp
+// (`--scaling`).
 #include <chrono>
 #include <filesystem>
 #include <optional>
@@ -91,8 +92,9 @@ class Bench {
                                        security::DataProtection data = security::DataProtection::encrypt) const;
 
   // ---- swarm run --------------------------------------------------------------------------------
+  // `start_timeout_s`: how long the world waits for every agent to appear (`--start-timeout`).
   launcher::RunOutcome run(const std::string& scenario_path, const std::string& name, std::optional<int> domain,
-                           bool secure = false) const;
+                           bool secure = false, double start_timeout_s = 170.0) const;
 
   const std::string& bin() const { return bin_; }
 
@@ -120,5 +122,7 @@ void secure_bench(const Bench& b, nlohmann::json& result);
 void wallclock_bench(const Bench& b, nlohmann::json& result);
 // (f) group formation.
 void formation_bench(const Bench& b, nlohmann::json& result);
+// `--scaling`: start-up, CPU, datagrams and RSS over a list of sizes, raw DDS beside (scaling.cpp).
+void scaling_bench(const Bench& b, nlohmann::json& result);
 
 }  // namespace swarm::bench

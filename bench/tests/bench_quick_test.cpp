@@ -13,33 +13,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_process.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Runs a shell command; its exit code and stdout.
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return {-1, out};
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-
-// Pids of live processes whose command line mentions `needle`.
-int processes_mentioning(const std::string& needle) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == ::getpid()) continue;
-    std::ifstream f(e.path() / "cmdline");
-    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (cmd.find(needle) != std::string::npos) ++n;
-  }
-  return n;
-}
+using swarm::bench::test::processes_mentioning;
+using swarm::bench::test::run;
 
 // A finite number > lo and < hi at `path` ("a/b/c") in j; fails naming the path otherwise.
 void expect_number(const json& j, const std::string& path, double lo, double hi) {

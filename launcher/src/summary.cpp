@@ -206,6 +206,7 @@ Observed observed(Observer& obs) {
   o.events = obs.events();
   o.violations = obs.violations();
   o.all_ready_at = obs.all_ready_at();
+  o.agents_ready = obs.ready_times().size();
   if (obs.mirror())
     o.mirrored = {{"poses", obs.mirror()->written().poses},
                   {"readings", obs.mirror()->written().readings},
@@ -279,6 +280,7 @@ RunOutcome build_summary(const LaunchPlan& plan, const mission::Referee& referee
       {"processes", {{"agent_processes", plan.agent_processes}, {"agents_per_process", plan.per_process}}},
       {"startup",
        {{"all_agents_ready_s", seen.all_ready_at ? json(*seen.all_ready_at) : json(nullptr)},
+        {"agents_ready", seen.agents_ready},
         {"rss_mb_per_agent_median", rss.empty() ? json(nullptr) : json(*core::median(rss))},
         {"rss_mb_per_agent_max", rss.empty() ? json(nullptr) : json(*std::max_element(rss.begin(), rss.end()))}}},
       {"isolation", {{"mode", plan.isolation}}},

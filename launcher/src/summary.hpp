@@ -28,6 +28,7 @@ struct Observed {
   std::vector<msg::Event> events;
   std::vector<std::string> violations;
   std::optional<double> all_ready_at;
+  std::size_t agents_ready = 0;        // agents that reported seeing every other (agent_ready events)
   nlohmann::json mirrored;             // ROS 2 naming: {poses, readings, estimates} written; else null
   nlohmann::json launcher_rejections;  // the observer's own ingress rejections (runtime::rejections_json)
 };

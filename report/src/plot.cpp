@@ -71,7 +71,10 @@ double text_width(cairo_t* cr, const std::string& s, double size) {
   return e.x_advance;
 }
 
-double PlotLayout::X(double x) const { return area.x + (x - x0) / (x1 - x0) * area.w; }
+double PlotLayout::X(double x) const {
+  if (log_x) return area.x + (std::log10(x) - std::log10(x0)) / (std::log10(x1) - std::log10(x0)) * area.w;
+  return area.x + (x - x0) / (x1 - x0) * area.w;
+}
 double PlotLayout::Y(double y) const {
   if (log_y) return area.y + area.h - (std::log10(y) - std::log10(y0)) / (std::log10(y1) - std::log10(y0)) * area.h;
   return area.y + area.h - (y - y0) / (y1 - y0) * area.h;
@@ -94,6 +97,29 @@ Axes::Axes(double px, double py, double pw, double ph, double x0, double x1, dou
   } else {
     widen(y0_, y1_);
   }
+}
+
+Axes& Axes::log_x(std::vector<double> ticks) {
+  log_x_ = true;
+  if (!(x1_ > 0) || !std::isfinite(x1_)) x1_ = 10;
+  if (!(x0_ > 0) || !std::isfinite(x0_) || x0_ >= x1_) x0_ = x1_ / 10;
+  log_x_ticks_.clear();
+  for (double t : ticks)
+    if (t >= x0_ && t <= x1_) log_x_ticks_.push_back(t);
+  return *this;
+}
+
+double Axes::X(double x) const {
+  if (log_x_) {
+    if (!(x > 0)) return std::nan("");
+    return px_ + (std::log10(x) - std::log10(x0_)) / (std::log10(x1_) - std::log10(x0_)) * pw_;
+  }
+  return px_ + (x - x0_) / (x1_ - x0_) * pw_;
+}
+
+std::vector<double> Axes::x_ticks() const {
+  if (!log_x_) return ticks(x0_, x1_);
+  return log_x_ticks_.empty() ? log_ticks(x0_, x1_) : log_x_ticks_;
 }
 
 double Axes::Y(double y) const {
@@ -149,7 +175,7 @@ void Axes::frame(cairo_t* cr, const std::string& title, const std::string& xlabe
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_rectangle(cr, px_, py_, pw_, ph_);
   cairo_stroke(cr);
-  for (double t : ticks(x0_, x1_)) text(cr, X(t), py_ + ph_ + 16, fmt_tick(t), 11, 0.5);
+  for (double t : x_ticks()) text(cr, X(t), py_ + ph_ + 16, fmt_tick(t), 11, 0.5);
   for (double t : yt) text(cr, px_ - 6, Y(t) + 4, fmt_tick(t), 11, 1.0);
   // The title: centred over the plot, smaller when it does not fit the picture, then on two lines.
   const double canvas = g_canvas_w > 0 ? g_canvas_w : px_ * 2 + pw_;
@@ -182,14 +208,14 @@ void Axes::frame(cairo_t* cr, const std::string& title, const std::string& xlabe
   text(cr, 0, 0, ylabel, 12, 0.5);
   cairo_restore(cr);
   cairo_restore(cr);
-  if (g_layout) g_layout->plots.push_back({{px_, py_, pw_, ph_}, x0_, x1_, y0_, y1_, log_y_});
+  if (g_layout) g_layout->plots.push_back({{px_, py_, pw_, ph_}, x0_, x1_, y0_, y1_, log_y_, log_x_});
 }
 
 void Axes::grid(cairo_t* cr) const {
   cairo_save(cr);
   cairo_set_line_width(cr, 1.0);
   cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.3);
-  for (double t : ticks(x0_, x1_)) {
+  for (double t : x_ticks()) {
     cairo_move_to(cr, X(t), py_);
     cairo_line_to(cr, X(t), py_ + ph_);
   }

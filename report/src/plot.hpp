@@ -45,7 +45,10 @@ class Axes {
   // Pixel rectangle of the plot area; data ranges (widened a little when empty). With log_y the y
   // range must be positive (it is clamped to a positive range) and the axis is in decades.
   Axes(double px, double py, double pw, double ph, double x0, double x1, double y0, double y1, bool log_y = false);
-  double X(double x) const { return px_ + (x - x0_) / (x1_ - x0_) * pw_; }
+  // Makes the x axis logarithmic (in decades; the x range is clamped to a positive one), with its
+  // ticks at `ticks` (the decades when empty): a scaling curve over 8 to 1,000 agents.
+  Axes& log_x(std::vector<double> ticks = {});
+  double X(double x) const;
   double Y(double y) const;
   // The grid lines at the ticks: drawn first, beneath the data.
   void grid(cairo_t* cr) const;
@@ -62,10 +65,14 @@ class Axes {
   double pw() const { return pw_; }
   double ph() const { return ph_; }
   bool log_y() const { return log_y_; }
+  bool is_log_x() const { return log_x_; }
 
  private:
+  std::vector<double> x_ticks() const;
   double px_, py_, pw_, ph_, x0_, x1_, y0_, y1_;
   bool log_y_;
+  bool log_x_ = false;
+  std::vector<double> log_x_ticks_;
 };
 
 // Nice tick values covering [a, b] (about n of them).

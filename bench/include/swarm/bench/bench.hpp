@@ -5,8 +5,12 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
+#include <vector>
+
+#include "swarm/bench/scaling.hpp"
 
 namespace swarm::bench {
 
@@ -16,6 +20,11 @@ struct BenchOptions {
   std::set<std::string>
       only;  // empty: all of roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack, idle
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
+  // `--scaling` (scaling.hpp): the start-up curve over these sizes (unset: default_scaling_sizes),
+  // each size given up on after scaling_timeout_s (0: 170 s, 60 s with quick).
+  bool scaling = false;
+  std::optional<std::vector<ScalingSize>> scaling_sizes, scaling_packed;
+  double scaling_timeout_s = 0.0;
 };
 
 // Runs the benchmarks and returns one JSON object (see README "Performance" for its keys).

@@ -18,6 +18,7 @@ struct PlotLayout {
   Box area;                               // the plot area (the frame)
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // its data ranges (y0, y1 in data units also on a log axis)
   bool log_y = false;
+  bool log_x = false;
   // Data coordinates to pixels, as the plot drew them.
   double X(double x) const;
   double Y(double y) const;
