@@ -24,7 +24,7 @@ using nlohmann::json;
 
 RunOutcome run_scenario(const RunOptions& opts) {
   const LaunchPlan plan = checked_plan(opts);  // every refusal before anything starts
-  if (opts.isolation == "container") {  // before the run folder: a refused run leaves nothing
+  if (opts.isolation == "container") {         // before the run folder: a refused run leaves nothing
     const std::string why =
         isolation::container_unavailable_reason(opts.image, runtime::share_path("deploy/podman/containers.conf"));
     if (!why.empty()) throw scenario::ScenarioError("swarm run", 0, "--isolation", "container: " + why);
