@@ -99,7 +99,7 @@ Axes::Axes(double px, double py, double pw, double ph, double x0, double x1, dou
   }
 }
 
-Axes& Axes::log_x(std::vector<double> ticks) {
+Axes& Axes::log_x(const std::vector<double>& ticks) {
   log_x_ = true;
   if (!(x1_ > 0) || !std::isfinite(x1_)) x1_ = 10;
   if (!(x0_ > 0) || !std::isfinite(x0_) || x0_ >= x1_) x0_ = x1_ / 10;

@@ -47,7 +47,7 @@ class Axes {
   Axes(double px, double py, double pw, double ph, double x0, double x1, double y0, double y1, bool log_y = false);
   // Makes the x axis logarithmic (in decades; the x range is clamped to a positive one), with its
   // ticks at `ticks` (the decades when empty): a scaling curve over 8 to 1,000 agents.
-  Axes& log_x(std::vector<double> ticks = {});
+  Axes& log_x(const std::vector<double>& ticks = {});
   double X(double x) const;
   double Y(double y) const;
   // The grid lines at the ticks: drawn first, beneath the data.
