@@ -9,6 +9,7 @@
 //   scenario.hpp, its text (what the run's processes read) is accepted again with the same
 //   values, every agent gets a finite start position and the world answers each start with a
 //   finite reading and a latency inside its range.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -35,8 +36,12 @@ bool finite(const Vec3& v) { return v.allFinite(); }
 
 void check_accepted(const scenario::Scenario& s) {
   using namespace swarm::scenario;
-  require(s.agents.count >= 1 && s.agents.count <= kMaxAgents, "agents.count in [1, kMaxAgents]",
-          std::to_string(s.agents.count));
+  // Pack mode (agents.per_process > 1) takes up to kMaxPackedAgents agents, in at most kMaxAgents
+  // processes; one process per agent, up to kMaxAgents.
+  require(s.agents.count >= 1 && s.agents.count <= (s.agents.per_process > 1 ? kMaxPackedAgents : kMaxAgents) &&
+              agent_processes(s.agents.count, std::max(1, s.agents.per_process)) <= kMaxAgents,
+          "agents.count in [1, kMaxAgents], or kMaxPackedAgents in at most kMaxAgents packs",
+          std::to_string(s.agents.count) + " agents, per_process " + std::to_string(s.agents.per_process));
   require(std::isfinite(s.clock.dt) && s.clock.dt > 0 && s.clock.dt <= kMaxDt, "clock.dt in (0, kMaxDt]");
   require(s.clock.rate_hz >= kMinRateHz && s.clock.rate_hz <= kMaxRateHz, "clock.rate_hz in range");
   require(s.clock.step_timeout_s >= kMinStepTimeoutS && s.clock.step_timeout_s <= kMaxStepTimeoutS,
