@@ -34,18 +34,12 @@ using SteadyClock = std::chrono::steady_clock;
 template <typename M>
 class TapReader {
  public:
-  TapReader(dds::Participant& p, dds_entity_t waitset, const std::string& partition = {}) {
-    dds_qos_t* q = dds_create_qos();
-    dds_copy_qos(q, dds::Topic<M>::qos());
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-    auto [owned, r] =
-        dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(p.naming()), dds::Topic<M>::name), q, partition);
-    dds_delete_qos(q);
+  explicit TapReader(dds::Participant& p, const std::string& partition = {}) {
+    auto [owned, r] = dds::detail::make_reader(p, p.topic(dds::Wire<M>::descriptor(p.naming()), dds::Topic<M>::name),
+                                               dds::Topic<M>::qos(), partition, /*keep_all=*/true);
     owned_ = dds::Entity(owned);
     r_ = r;
     gate_ = dds::IngressGate<M, dds::Topic<M>>(p.ingress_ptr(), r_);
-    cond_ = dds::Entity(dds::check(dds_create_readcondition(r_, DDS_ANY_STATE), "create read condition"));
-    dds::check(dds_waitset_attach(waitset, cond_.get(), 0), "attach read condition");
   }
   // Takes everything available into the database; returns the number of samples stored.
   std::size_t drain(recorder::RunDatabase& db) {
@@ -97,7 +91,6 @@ class TapReader {
   }
 
  private:
-  dds::Entity cond_;
   dds::Entity owned_;
   dds_entity_t r_ = 0;
   std::vector<dds::Sample<M>> buf_;
@@ -151,6 +144,9 @@ struct Options {
   // batches of 100 ms keep 128 agents at 50 Hz at a small CPU share; a SIGKILL loses <= 100 ms.
   std::size_t batch_rows = 10000;
   int batch_ms = 100;
+  // How often it takes what has arrived (and updates recorder.seen.json, which the world's
+  // start-up gate reads): a gate waits at most this long more.
+  int poll_ms = 10;
 };
 
 int record(const Options& o, const runtime::ProcessFlags& flags, const std::shared_ptr<spdlog::logger>& log) {
@@ -221,20 +217,24 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   };
   runtime::report_rejections(participant, log,
                              [&](const std::string& detail, msg::Step) { record_event("sample_rejected", detail); });
+  // The recorder wakes on a period (poll_ms) or a stop, never on a sample: its readers keep all
+  // (TapReader), so a sample waits in the reader's cache until the next drain and none is lost,
+  // and a run of thousands of samples a second does not wake the recorder thousands of times
+  // (a wake-up per sample cost every step's critical path a share of the machine's two cores).
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
   const dds_entity_t ws = waitset.get();
-  TapReader<msg::Pose> poses(participant, ws);
-  TapReader<msg::Reading> readings(participant, ws, dds::kAllAgentsPartition);
-  TapReader<msg::Measurement> measurements(participant, ws);
-  TapReader<msg::Clock> clock(participant, ws);
-  TapReader<msg::GroupMessage> group_messages(participant, ws);
-  TapReader<msg::GroupState> group_states(participant, ws);
-  TapReader<msg::GroupEstimate> estimates(participant, ws);
-  TapReader<msg::SwitchRequest> switches(participant, ws);
-  TapReader<msg::Event> events(participant, ws);
-  TapReader<msg::TargetState> targets(participant, ws);
-  TapReader<msg::PublisherReport> reports(participant, ws);
+  TapReader<msg::Pose> poses(participant);
+  TapReader<msg::Reading> readings(participant, dds::kAllAgentsPartition);
+  TapReader<msg::Measurement> measurements(participant);
+  TapReader<msg::Clock> clock(participant);
+  TapReader<msg::GroupMessage> group_messages(participant);
+  TapReader<msg::GroupState> group_states(participant);
+  TapReader<msg::GroupEstimate> estimates(participant);
+  TapReader<msg::SwitchRequest> switches(participant);
+  TapReader<msg::Event> events(participant);
+  TapReader<msg::TargetState> targets(participant);
+  TapReader<msg::PublisherReport> reports(participant);
   runtime::set_stop_callback([&participant](int) { participant.interrupt(); });
   const auto drain_all = [&] {
     return poses.drain(db) + readings.drain(db) + measurements.drain(db) + clock.drain(db) + group_messages.drain(db) +
@@ -280,7 +280,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   };
   while (!runtime::stop_requested()) {
     dds_attach_t xs[4];
-    dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.batch_ms)), "waitset wait");
+    dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.poll_ms)), "waitset wait");
     drain_all();
     write_seen();
     db.tick();
@@ -360,6 +360,9 @@ int main(int argc, char** argv) {
   app.add_option("--batch-ms", o.batch_ms, "commit at least this often (ms)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--poll-ms", o.poll_ms, "take what has arrived this often (ms); it never wakes per sample")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   app.add_option("--drain-quiet", o.drain_quiet_s, "on stop, drain until nothing arrived for this long (s)")
       ->capture_default_str();
   app.add_option("--agents", o.agents, "number of agents (overrides the scenario; bounds the agent ids it accepts)");

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -75,38 +74,16 @@ double load_average() {
 
 json ratio(double swarm, double raw) { return raw > 0.0 ? json(swarm / raw) : json(nullptr); }
 
-namespace {
-
-// Seconds of the day of a log line's "YYYY-MM-DDTHH:MM:SS.ffffff" stamp.
-std::optional<double> stamp_seconds(const std::string& line) {
-  static const std::regex re(R"(^\d{4}-\d{2}-\d{2}T(\d{2}):(\d{2}):(\d{2}\.\d+))");
-  std::smatch m;
-  if (!std::regex_search(line, m, re)) return std::nullopt;
-  return std::stod(m[1]) * 3600.0 + std::stod(m[2]) * 60.0 + std::stod(m[3]);
-}
-
-}  // namespace
-
-// Steps per second of a lock-step run: the field service's steps between "all agents present"
-// (the clock starts) and "stop at step K", from its log.
+// Steps per second of a lock-step run: the field service's steps over the time from its first
+// step (after every start-up gate: agents present, the recorder, observers) to its stop, as its
+// report states them (field_service.report.json "stepping"). The raw side times the same span.
 json lockstep_rate(const fs::path& run_dir) {
-  std::ifstream f(run_dir / "field_service.log");
-  std::string line;
-  std::optional<double> t_start, t_stop;
-  long steps = -1;
-  static const std::regex stop_re(R"(stop at step (\d+))");
-  while (std::getline(f, line)) {
-    if (!t_start && line.find("agents present after") != std::string::npos) t_start = stamp_seconds(line);
-    std::smatch m;
-    if (std::regex_search(line, m, stop_re)) {
-      t_stop = stamp_seconds(line);
-      steps = std::stol(m[1]);
-    }
-  }
-  if (!t_start || !t_stop || steps <= 0) return nullptr;
-  double dt = *t_stop - *t_start;
-  if (dt < 0) dt += 86400.0;
-  return dt > 0 ? json(static_cast<double>(steps) / dt) : json(nullptr);
+  std::ifstream f(run_dir / "field_service.report.json");
+  const json rep = json::parse(f, nullptr, false);
+  if (!rep.is_object() || !rep.contains("stepping") || !rep["stepping"].is_object()) return nullptr;
+  const json& st = rep["stepping"];
+  const double steps = st.value("steps", 0.0), dt = st.value("stop_s", 0.0) - st.value("first_step_s", 0.0);
+  return steps > 0 && dt > 0 ? json(steps / dt) : json(nullptr);
 }
 
 json startup_of(const json& summary) {

@@ -25,9 +25,9 @@ json lockstep_bench(const Bench& b, json& result) {
   if (b.want("lockstep") || b.want("startup")) {
     std::vector<std::pair<int, int>> runs;  // agents, steps
     if (quick)
-      runs = {{3, 100}, {16, 100}};
+      runs = {{3, 1000}, {16, 300}};
     else {
-      if (b.want("lockstep")) runs = {{3, 500}, {16, 300}, {64, 100}, {128, 50}};
+      if (b.want("lockstep")) runs = {{3, 3000}, {16, 1000}, {64, 300}, {128, 100}};
       if (b.want("startup")) {
         // Long enough for every agent to see every other's pose before its last step (the world
         // steps once it has every agent's first pose, not once the agents have met).

@@ -209,12 +209,13 @@ std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t t
 }
 
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
-                                                  const std::string& partition) {
+                                                  const std::string& partition, bool keep_all) {
   const std::string in = partition.empty() && p.security() == Security::secure ? std::string("*") : partition;
   // A reader announces its process too, so that the world can tell the run's readers from an
   // outside observer's (swarm run --observers; docs/INTEROP.md).
   dds_qos_t* q = dds_create_qos();
   if (qos) dds_copy_qos(q, qos);
+  if (keep_all) dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   if (!p.identity().empty()) dds_qset_userdata(q, p.identity().data(), p.identity().size());
   set_representation(p, q);
   if (in.empty()) {

@@ -255,7 +255,8 @@ int FieldShell::Impl::run() {
   if (!runtime::stop_requested() && external_measurements_needed()) wait_for_external_agents();
   if (!runtime::stop_requested() && sc.observers.count > 0) wait_for_observers();
   if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
-  driver.begin(now_s());
+  first_step_s = now_s();
+  driver.begin(*first_step_s);
   if (sc.clock.lockstep) {
     while (!runtime::stop_requested() && !driver.stopped()) {
       driver.poll(now_s());
@@ -273,6 +274,7 @@ int FieldShell::Impl::run() {
       if (!driver.stopped()) pump(std::max<Clock::duration>(Clock::duration::zero(), next - Clock::now()));
     }
   }
+  last_step_s = now_s();
   if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
   return finish(driver.stop_reason(), driver.failed() ? runtime::kExitFailure : runtime::kExitOk);
 }
@@ -315,6 +317,9 @@ int FieldShell::Impl::finish(const std::string& reason, int code) {
       {"steps", k},
       {"reason", reason},
       {"observers_wait_s", observers_waited_s},
+      {"stepping", first_step_s && last_step_s
+                       ? nlohmann::json{{"first_step_s", *first_step_s}, {"stop_s", *last_step_s}, {"steps", k}}
+                       : nlohmann::json(nullptr)},
       {"rss_mb", runtime::rss_mb()},
       {"topics",
        {{"swarm/pose", {{"received", poses_received}, {"rejected", poses_rejected}}},

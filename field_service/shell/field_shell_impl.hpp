@@ -166,6 +166,9 @@ struct FieldShell::Impl final : driver::WorldPort {
   std::priority_queue<PendingReply, std::vector<PendingReply>, std::greater<>> pending;
   std::uint64_t poses_received = 0, poses_rejected = 0, readings_written = 0, event_seq = 0;
   double observers_waited_s = 0.0;  // the observers' start-up gate (wait_for_observers)
+  // The stepping itself, in seconds since the start (now_s): from the first step (after every
+  // start-up gate) to the stop. `swarm bench` (c) divides the steps by it, as its raw side does.
+  std::optional<double> first_step_s, last_step_s;
   struct AgentObserved {
     bool matched = false;
     std::string missing;  // what its gate lacked, when it gave up

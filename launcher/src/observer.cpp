@@ -8,37 +8,50 @@ namespace swarm::launcher {
 
 Observer::Observer(const dds::ParticipantOptions& p)
     : participant_(p),
-      poses_reader_(participant_),
-      clock_reader_(participant_),
+      poses_reader_(participant_, {}, dds::History::KeepAll),
+      clock_reader_(participant_, {}, dds::History::KeepAll),
       events_reader_(participant_),
-      readings_reader_(participant_, dds::kAllAgentsPartition),
-      groups_reader_(participant_),
-      switch_reader_(participant_),
-      waitset_(participant_) {
-  waitset_.attach(poses_reader_);
-  waitset_.attach(clock_reader_);
-  waitset_.attach(events_reader_);
-  waitset_.attach(readings_reader_);
-  waitset_.attach(groups_reader_);
-  waitset_.attach(switch_reader_);
+      readings_reader_(participant_, dds::kAllAgentsPartition, dds::History::KeepAll),
+      groups_reader_(participant_, {}, dds::History::KeepAll),
+      switch_reader_(participant_, {}, dds::History::KeepAll),
+      waitset_(participant_) {}
+
+namespace {
+// Everything the reader holds (take returns at most its `max` at a time).
+template <typename R, typename F>
+void take_all(R& reader, F&& on_sample) {
+  constexpr std::size_t kBatch = 1024;
+  for (;;) {
+    auto samples = reader.take(kBatch);
+    for (auto& s : samples) on_sample(s);
+    if (samples.size() < kBatch) return;
+  }
 }
+}  // namespace
 
 void Observer::poll(std::chrono::milliseconds timeout) {
+  // A period, not a wake-up per sample (only a stop cuts it short): the readers keep all, so
+  // nothing is missed, and a run of thousands of samples a second does not wake the launcher
+  // (and its fault injector's look at the control folder) for each of them. That wake-up cost
+  // every lock-step step a share of the machine's cores (docs/ARCHITECTURE.md, "The critical
+  // path").
   waitset_.wait(timeout);
-  for (auto& s : clock_reader_.take()) {
-    if (!s.valid) continue;
+  take_all(clock_reader_, [&](auto& s) {
+    if (!s.valid) return;
     clock_step_ = std::max(clock_step_, s.data.step);
     if (s.data.stop) {
       stopped_ = true;
       stop_reason_ = s.data.reason;
     }
-  }
-  for (auto& s : poses_reader_.take())
+  });
+  take_all(poses_reader_, [&](auto& s) {
     if (s.valid) on_pose(s.data);
-  for (auto& s : readings_reader_.take())
+  });
+  take_all(readings_reader_, [&](auto& s) {
     if (s.valid) on_reading(s.data);
-  for (auto& s : events_reader_.take()) {
-    if (!s.valid) continue;
+  });
+  take_all(events_reader_, [&](auto& s) {
+    if (!s.valid) return;
     const msg::Event& e = s.data;
     if (e.kind == "agent_ready") {
       const auto d = nlohmann::json::parse(e.detail, nullptr, false);
@@ -47,11 +60,13 @@ void Observer::poll(std::chrono::milliseconds timeout) {
         all_ready_at_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     }
     events_.push_back(e);
-  }
-  for (auto& s : groups_reader_.take())
+  });
+  take_all(groups_reader_, [&](auto& s) {
     if (s.valid) on_group_state(s.data);
-  for (auto& s : switch_reader_.take())
+  });
+  take_all(switch_reader_, [&](auto& s) {
     if (s.valid) switches_.push_back(s.data);
+  });
   if (mirror_) mirror_->poll();
 }
 

@@ -200,9 +200,13 @@ namespace detail {
 std::pair<dds_entity_t, dds_entity_t> make_writer(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
                                                   const std::string& partition);
 std::pair<dds_entity_t, dds_entity_t> make_reader(Participant& p, dds_entity_t topic, const dds_qos_t* qos,
-                                                  const std::string& partition);
+                                                  const std::string& partition, bool keep_all = false);
 
 }  // namespace detail
+
+// A reader's history: the topic's (its KEEP_LAST depth, for a consumer that wants the newest), or
+// KEEP_ALL, for one that takes on a period and must see every sample (the launcher's observer).
+enum class History { Topic, KeepAll };
 
 // The generated-C side of topic M, implemented in topics.cpp (swarm.h stays private). The
 // descriptor is swarm.idl's or, for Naming::ros2, its ROS 2 layout's (binary-identical C types,
@@ -278,8 +282,9 @@ class Writer {
 template <typename M, typename T = Topic<M>>
 class Reader {
  public:
-  explicit Reader(Participant& p, const std::string& partition = {}) {
-    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(p.naming()), T::name), T::qos(), partition);
+  explicit Reader(Participant& p, const std::string& partition = {}, History h = History::Topic) {
+    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(p.naming()), T::name), T::qos(), partition,
+                                          h == History::KeepAll);
     owned_ = Entity(owned);
     r_ = r;
     gate_ = IngressGate<M, T>(p.ingress_ptr(), r_);
