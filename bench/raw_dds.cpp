@@ -263,15 +263,18 @@ int run_ping(const Args& a) {
       std::lock_guard<std::mutex> l(mu);
       if (k >= total || !take_reply()) return;
       done(true);
-      if (k < total) send();
-      cv.notify_one();
+      if (k < total)
+        send();
+      else
+        cv.notify_one();  // (only the end: a wake-up per round trip would put this thread on the chain)
     };
     listen(rd, on_reply);
     std::unique_lock<std::mutex> l(mu);
     send();
     while (k < total && !g_stop) {
       const int before = k;
-      if (!cv.wait_for(l, std::chrono::seconds(1), [&] { return k != before; })) {
+      if (cv.wait_for(l, std::chrono::seconds(1), [&] { return k >= total; })) break;
+      if (k == before) {  // no reply for 1 s: lost
         done(false);
         if (k < total) send();
       }
@@ -423,8 +426,9 @@ int run_world(const Args& a) {
       if (++k <= a.count) {
         tick.step = static_cast<uint64_t>(k);
         dds_write(t.ticks, &tick);
+      } else {
+        cv.notify_one();  // (only the end, as in ping)
       }
-      cv.notify_one();
     };
     std::unique_lock<std::mutex> l(mu);
     listen(t.poses, on_pose);
@@ -433,7 +437,7 @@ int run_world(const Args& a) {
     dds_write(t.ticks, &tick);
     while (k <= a.count && !g_stop) {
       const int before = k;
-      if (!cv.wait_for(l, std::chrono::seconds(10), [&] { return k != before; })) {
+      if (!cv.wait_for(l, std::chrono::seconds(10), [&] { return k > a.count; }) && k == before) {
         std::fprintf(stderr, "swarm-bench-raw: step %d: %zu of %d agents answered within 10 s\n", k, got.size(), a.n);
         return 1;
       }

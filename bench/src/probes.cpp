@@ -67,7 +67,9 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
         }
       }
       if (c.step0 && c.done + out.lost < total) send(c.pose.step + 1);
-      c.cv.notify_one();
+      // This thread is woken only for what it waits for (step 0, the end): a wake-up per round
+      // trip would put it, and its retaking of c.mu, on the chain's critical path.
+      if (c.pose.step == 0 || c.done + out.lost >= total) c.cv.notify_one();
     }
   });
   listener.attach(readings);
@@ -80,8 +82,9 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
     throw std::runtime_error("the field service did not answer within 30 s (see its log in the bench folder)");
   while (c.done + out.lost < total) {
     const int progress = c.done + out.lost;
-    if (c.cv.wait_for(l, timeout, [&] { return c.done + out.lost != progress; })) continue;
-    ++out.lost;  // no reading of this step: go on with the next one
+    if (c.cv.wait_for(l, timeout, [&] { return c.done + out.lost >= total; })) break;
+    if (c.done + out.lost != progress) continue;  // the chain went on
+    ++out.lost;                                   // no reading of this step for `timeout`: go on with the next one
     if (c.done + out.lost < total) send(c.pose.step + 1);
   }
   l.unlock();
