@@ -41,6 +41,11 @@ class TapReader {
     r_ = r;
     gate_ = dds::IngressGate<M, dds::Topic<M>>(p.ingress_ptr(), r_);
   }
+  // The reader's entity, for the wait set (attach_matches).
+  dds_entity_t get() const { return r_; }
+  // Learns the identities of the writers matched now (drain does it too, when it has samples), so
+  // that a writer that matched, wrote and left before the next drain keeps its identity.
+  void resolve() { gate_.refresh(); }
   // Takes everything available into the database; returns the number of samples stored.
   std::size_t drain(recorder::RunDatabase& db) {
     std::size_t n = 0;
@@ -217,7 +222,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   };
   runtime::report_rejections(participant, log,
                              [&](const std::string& detail, msg::Step) { record_event("sample_rejected", detail); });
-  // The recorder wakes on a period (poll_ms) or a stop, never on a sample: its readers keep all
+  // The recorder wakes on a period (poll_ms), a stop or a writer's match (resolve_all, below), never
+  // on a sample: its readers keep all
   // (TapReader), so a sample waits in the reader's cache until the next drain and none is lost,
   // and a run of thousands of samples a second does not wake the recorder thousands of times
   // (a wake-up per sample cost every step's critical path a share of the machine's two cores).
@@ -236,6 +242,18 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   TapReader<msg::TargetState> targets(participant);
   TapReader<msg::PublisherReport> reports(participant);
   runtime::set_stop_callback([&participant](int) { participant.interrupt(); });
+  // The wait set wakes on a writer's match (not on its samples): see resolve().
+  for (const dds_entity_t r :
+       {poses.get(), readings.get(), measurements.get(), clock.get(), group_messages.get(), group_states.get(),
+        estimates.get(), switches.get(), events.get(), targets.get(), reports.get()}) {
+    dds::check(dds_set_status_mask(r, DDS_SUBSCRIPTION_MATCHED_STATUS), "set status mask");
+    dds::check(dds_waitset_attach(ws, r, 0), "attach reader status");
+  }
+  const auto resolve_all = [&] {
+    poses.resolve(), readings.resolve(), measurements.resolve(), clock.resolve(), group_messages.resolve();
+    group_states.resolve(), estimates.resolve(), switches.resolve(), events.resolve(), targets.resolve();
+    reports.resolve();
+  };
   const auto drain_all = [&] {
     return poses.drain(db) + readings.drain(db) + measurements.drain(db) + clock.drain(db) + group_messages.drain(db) +
            group_states.drain(db) + estimates.drain(db) + switches.drain(db) + events.drain(db) + targets.drain(db) +
@@ -281,6 +299,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   while (!runtime::stop_requested()) {
     dds_attach_t xs[4];
     dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.poll_ms)), "waitset wait");
+    resolve_all();
     drain_all();
     write_seen();
     db.tick();
@@ -292,6 +311,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   auto last_data = t0;
   while (std::chrono::duration<double>(SteadyClock::now() - t0).count() < o.drain_max_s &&
          std::chrono::duration<double>(SteadyClock::now() - last_data).count() < o.drain_quiet_s) {
+    resolve_all();
     if (drain_all() > 0) last_data = SteadyClock::now();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

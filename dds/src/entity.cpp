@@ -255,6 +255,11 @@ void WaitSet::attach_reader(dds_entity_t reader) {
   conditions_.push_back(std::move(rc));
 }
 
+void WaitSet::attach_matches(dds_entity_t reader) {
+  check(dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS), "set status mask");
+  check(dds_waitset_attach(ws_.get(), reader, 0), "attach reader status");
+}
+
 bool WaitSet::wait(std::chrono::nanoseconds timeout) {
   dds_attach_t xs[8];
   const auto n = dds_waitset_wait(ws_.get(), xs, 8, static_cast<dds_duration_t>(timeout.count()));

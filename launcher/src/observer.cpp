@@ -14,7 +14,16 @@ Observer::Observer(const dds::ParticipantOptions& p)
       readings_reader_(participant_, dds::kAllAgentsPartition, dds::History::KeepAll),
       groups_reader_(participant_, {}, dds::History::KeepAll),
       switch_reader_(participant_, {}, dds::History::KeepAll),
-      waitset_(participant_) {}
+      waitset_(participant_) {
+  // Woken by a writer's match, not by its samples (poll): so that a writer that matches, writes
+  // and leaves between two polls is still known by its identity when its samples are taken.
+  waitset_.attach_matches(poses_reader_);
+  waitset_.attach_matches(clock_reader_);
+  waitset_.attach_matches(events_reader_);
+  waitset_.attach_matches(readings_reader_);
+  waitset_.attach_matches(groups_reader_);
+  waitset_.attach_matches(switch_reader_);
+}
 
 namespace {
 // Everything the reader holds (take returns at most its `max` at a time).
@@ -30,12 +39,22 @@ void take_all(R& reader, F&& on_sample) {
 }  // namespace
 
 void Observer::poll(std::chrono::milliseconds timeout) {
-  // A period, not a wake-up per sample (only a stop cuts it short): the readers keep all, so
+  // A period, not a wake-up per sample (a stop or a writer's match cuts it short): the readers keep all, so
   // nothing is missed, and a run of thousands of samples a second does not wake the launcher
   // (and its fault injector's look at the control folder) for each of them. That wake-up cost
   // every lock-step step a share of the machine's cores (docs/ARCHITECTURE.md, "The critical
   // path").
-  waitset_.wait(timeout);
+  const auto resolve = [this] {
+    poses_reader_.resolve_publications();
+    clock_reader_.resolve_publications();
+    events_reader_.resolve_publications();
+    readings_reader_.resolve_publications();
+    groups_reader_.resolve_publications();
+    switch_reader_.resolve_publications();
+  };
+  resolve();
+  waitset_.wait(timeout);  // (a match ends it early: the caller polls again)
+  resolve();
   take_all(clock_reader_, [&](auto& s) {
     if (!s.valid) return;
     clock_step_ = std::max(clock_step_, s.data.step);

@@ -27,7 +27,8 @@ class Observer {
  public:
   // A participant of its own, in the run's domain with the run's configuration.
   explicit Observer(const dds::ParticipantOptions& p);
-  // Waits `timeout` (a stop cuts it short; samples do not) and takes everything that has arrived.
+  // Waits `timeout` (a stop or a writer's match cuts it short; samples do not) and takes everything
+  // that has arrived.
   void poll(std::chrono::milliseconds timeout);
   // With ROS 2 naming: also mirror poses, readings and estimates into ROS 2's standard messages
   // (dds::Ros2Mirror), at every poll. The launcher does it because nothing of the run waits for

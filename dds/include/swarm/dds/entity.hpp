@@ -306,6 +306,9 @@ class Reader {
     for (const auto& s : out) received_ += s.valid ? 1 : 0;
     return out;
   }
+  // Learns the identities of the writers matched now (take does it too, when it has samples): a
+  // sample whose writer is gone before it is taken keeps its writer's identity.
+  void resolve_publications() { gate_.refresh(); }
   // Samples the fault layer hid (a partition).
   std::uint64_t fault_ignored() const { return fault_ignored_; }
   // Samples the ingress check rejected.
@@ -350,6 +353,14 @@ class WaitSet {
     attach_reader(r.get());
   }
   void attach(GuardCondition& g);
+  // Wakes when a writer matches or leaves reader `r`, not for its data: for a reader taken on a
+  // period, whose ingress check must learn a writer's identity while the writer is still matched
+  // (Reader::resolve_publications), even if the writer is gone by the next take.
+  template <typename M, typename T>
+  void attach_matches(Reader<M, T>& r) {
+    attach_matches(r.get());
+  }
+  void attach_matches(dds_entity_t reader);
   // Returns true if woken by data or an interrupt, false on timeout.
   bool wait(std::chrono::nanoseconds timeout);
 

@@ -111,6 +111,10 @@ class IngressGate {
  public:
   IngressGate() = default;
   IngressGate(std::shared_ptr<Ingress> in, dds_entity_t reader) : in_(std::move(in)), cache_(reader) {}
+  // Resolves the publications matched now (see PublicationCache::refresh).
+  void refresh() {
+    if (in_) cache_.refresh();
+  }
   // Drops the samples that fail the check, in place; returns how many it dropped.
   template <typename S>
   std::size_t filter(std::vector<S>& v) {
