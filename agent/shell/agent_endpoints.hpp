@@ -9,6 +9,7 @@
 
 #include "swarm/agent/agent_shell.hpp"
 #include "swarm/agent/membership.hpp"
+#include "swarm/dds/listener.hpp"
 #include "swarm/dds/topics.hpp"
 
 namespace swarm::agent {
@@ -24,11 +25,12 @@ class PeerPoses {
     else
       presence_.emplace(p);
   }
-  void attach(dds::WaitSet& ws) {
+  template <typename To>  // a dds::WaitSet or a dds::DataListener
+  void attach(To& to) {
     if (every_step_)
-      ws.attach(*every_step_);
+      to.attach(*every_step_);
     else
-      ws.attach(*presence_);
+      to.attach(*presence_);
   }
   std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
   std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
@@ -68,20 +70,33 @@ struct AgentShell::Endpoints {
         clock(participant),
         peer_poses(participant, peers),
         measurement_writer(participant),
-        waitset(participant),
+        gates(std::in_place, participant),
+        loop_waitset(participant),
         groups(participant, o.id, group_config(cfg, sc.clock.lockstep), std::move(log),
                groups::GroupShell::Poses::FedByCaller,
                peers ? groups::GroupShell::Presence::None : groups::GroupShell::Presence::Publish) {
-    waitset.attach(readings);
-    waitset.attach(clock);
-    peer_poses.attach(waitset);
-    if (peers) {
-      coop.emplace(participant);
-      waitset.attach(coop->measurements);
-      waitset.attach(coop->estimates);
-      waitset.attach(coop->switches);
+    if (peers) coop.emplace(participant);
+    gates->attach(readings);
+    gates->attach(clock);
+    attach_peer_inputs(*gates);
+    groups.attach(*gates);
+    attach_peer_inputs(loop_waitset);
+    groups.attach(loop_waitset);
+  }
+  // The world's samples (readings, clock) go to the step loop's listener; the peers' stay on its
+  // wait set. Cyclone delivers a sample of a writer of this process to its readers in the
+  // writer's thread, and holds a second sample for a reader whose listener is running until the
+  // callback returns: a step acted from a callback on a peers' reader writes our own pose (or
+  // measurement, estimate, switch) to that reader, and would wait for itself (or, in a pack,
+  // for a neighbour doing the same). The world is never in this process.
+  template <typename To>
+  void attach_peer_inputs(To& to) {
+    peer_poses.attach(to);
+    if (coop) {
+      to.attach(coop->measurements);
+      to.attach(coop->estimates);
+      to.attach(coop->switches);
     }
-    groups.attach(waitset);
   }
   dds::Participant participant;
   dds::Writer<msg::Pose> pose_writer;
@@ -93,8 +108,12 @@ struct AgentShell::Endpoints {
   // Every agent publishes its readings as measurements (the recording's field samples).
   dds::Writer<msg::Measurement> measurement_writer;
   std::optional<CoopEndpoints> coop;
-  dds::WaitSet waitset;
+  // The start-up gates wait on every reader (agent_startup.cpp); the step loop takes the world's
+  // samples in `listener` and waits on the peers' and the group service's readers.
+  std::optional<dds::WaitSet> gates;
+  dds::WaitSet loop_waitset;
   groups::GroupShell groups;
+  std::optional<dds::DataListener> listener;  // (last: it goes first, before the readers)
   std::uint64_t readings_rejected = 0;
 };
 

@@ -59,7 +59,7 @@ bool AgentShell::wait_for_peers() {
           measurement_readers(), readers_needed);
       return true;
     }
-    dds_->waitset.wait(std::chrono::milliseconds(10));
+    dds_->gates->wait(std::chrono::milliseconds(10));
     take_inputs();
     dds_->groups.poll(runtime::wall_seconds(), 0);
   }
@@ -105,7 +105,7 @@ bool AgentShell::wait_for_observers() {
       gave_up = true;
       break;
     }
-    dds_->waitset.wait(std::chrono::milliseconds(10));
+    dds_->gates->wait(std::chrono::milliseconds(10));
     take_inputs();
     dds_->groups.poll(runtime::wall_seconds(), 0);
   }

@@ -49,6 +49,26 @@ std::int64_t count(const std::string& run_dir, const std::string& sql) {
   return q.next() ? q.i(0) : -1;
 }
 
+std::int64_t last_pose_step(const std::string& run_dir, int agent) {
+  return count(run_dir, "SELECT max(step) FROM poses WHERE agent_id = " + std::to_string(agent));
+}
+
+// A gradient run of `agents` agents, two a process, to max_steps (its tolerance is never met),
+// with `faults` (YAML list items); the run's folder is DIR/run.
+Outcome packed_fault_run(const std::string& dir, int agents, int max_steps, const std::string& clock,
+                         const std::string& faults) {
+  const std::string file =
+      write_scenario(dir, "faults",
+                     "name: pack-faults\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: relative, percent: 1}\n"
+                     "agents: {count: " +
+                         std::to_string(agents) +
+                         ", region: {min: [-6, -6], max: [-5, -5]}, max_step: 0.3, per_process: 2}\n"
+                         "strategy: {type: gradient, step: 0.05}\nclock: " +
+                         clock + "\nstop: {max_steps: " + std::to_string(max_steps) +
+                         ", distance_tolerance: 0.01}\non_agent_exit: continue\nfaults:\n" + faults);
+  return swarm_run(file, dir + "/run", {});
+}
+
 // Six agents whose readings have noise, latency and drops, each from (seed, agent, step): a
 // packed agent given another agent's reading, or missing one, leaves the trajectories. (A
 // cooperative run would say more, but its step-0 request for help races with discovery under
@@ -99,14 +119,9 @@ TEST(PackMode, ThreeAgentsPerProcessRecordTheSamePosesAsOneProcessPerAgent) {
 
 TEST(PackMode, KillingOneAgentOfAPackStopsOnlyThatAgentAndKillProcessStopsTheWholePack) {
   const std::string dir = fresh_dir("pack-kill");
-  const std::string file = write_scenario(
-      dir, "kill",
-      "name: pack-kill\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: relative, percent: 1}\n"
-      "agents: {count: 6, region: {min: [-6, -6], max: [-5, -5]}, max_step: 0.3, per_process: 2}\n"
-      "strategy: {type: gradient, step: 0.05}\nclock: {mode: lockstep, dt: 0.1}\n"
-      "stop: {max_steps: 80, distance_tolerance: 0.01}\non_agent_exit: continue\n"
-      "faults:\n  - {kind: kill, step: 10, target: agent-1}\n  - {kind: kill-process, step: 20, target: agent-5}\n");
-  const Outcome r = swarm_run(file, dir + "/run", {});
+  const Outcome r = packed_fault_run(dir, 6, 80, "{mode: lockstep, dt: 0.1}",
+                                     "  - {kind: kill, step: 10, target: agent-1}\n"
+                                     "  - {kind: kill-process, step: 20, target: agent-5}\n");
   ASSERT_FALSE(r.summary.is_discarded());
   EXPECT_EQ(r.summary["processes"]["agent_processes"], 3);
   EXPECT_EQ(r.summary["steps"], 80) << r.summary.dump(2);
@@ -116,9 +131,7 @@ TEST(PackMode, KillingOneAgentOfAPackStopsOnlyThatAgentAndKillProcessStopsTheWho
   ASSERT_EQ(r.summary["faults"].size(), 2u) << r.summary["faults"].dump(2);
   EXPECT_EQ(r.summary["faults"][0]["detail"]["pack"], "pack-0") << r.summary["faults"].dump(2);
   EXPECT_EQ(r.summary["faults"][1]["detail"]["killed_process"], "pack-4") << r.summary["faults"].dump(2);
-  const auto last_step = [&](int agent) {
-    return count(r.dir, "SELECT max(step) FROM poses WHERE agent_id = " + std::to_string(agent));
-  };
+  const auto last_step = [&](int agent) { return last_pose_step(r.dir, agent); };
   // Agent 1 stopped at the kill (its pack sees the halt within a few milliseconds, a few steps at
   // this rate: 16 in one run); agent 0, in its pack, and agents 2 and 3 went on to the end.
   EXPECT_LT(last_step(1), 40);
@@ -127,5 +140,27 @@ TEST(PackMode, KillingOneAgentOfAPackStopsOnlyThatAgentAndKillProcessStopsTheWho
   for (int a : {4, 5}) EXPECT_LE(last_step(a), 21) << "agent " << a;
   EXPECT_FALSE(std::filesystem::exists(r.dir + "/agent-1.report.json")) << "a killed agent writes no report";
   EXPECT_TRUE(std::filesystem::exists(r.dir + "/agent-0.report.json"));
+  EXPECT_TRUE(processes_mentioning(dir).empty());
+}
+
+// A paused agent of a pack takes nothing and does nothing until it runs again, also where its
+// inputs arrive: its step's reading and clock are taken in the thread that delivered them (a
+// DataListener, docs/ARCHITECTURE.md "The critical path"), which must not act for it either.
+// Agent 1 is paused at step 10 and not resumed before the world's stop: the world goes on
+// without it after clock.step_timeout_s, its pack neighbour (agent 0) to the end.
+TEST(PackMode, APausedAgentOfAPackPosesNothingWhileItsNeighbourGoesOn) {
+  const std::string dir = fresh_dir("pack-pause");
+  const Outcome r = packed_fault_run(dir, 4, 150, "{mode: lockstep, dt: 0.1, step_timeout_s: 1}",
+                                     "  - {kind: pause, step: 10, target: agent-1}\n");
+  ASSERT_FALSE(r.summary.is_discarded());
+  EXPECT_EQ(r.summary["processes"]["agent_processes"], 2);
+  EXPECT_EQ(r.summary["steps"], 150) << r.summary.dump(2);
+  ASSERT_GE(r.summary["faults"].size(), 1u) << r.summary["faults"].dump(2);
+  EXPECT_EQ(r.summary["faults"][0]["detail"]["pack"], "pack-0") << r.summary["faults"].dump(2);
+  const auto last_step = [&](int agent) { return last_pose_step(r.dir, agent); };
+  // The pack sees the halt within a few milliseconds (a few steps at this rate, as for a kill);
+  // an agent that went on acting from its listener would pose to the last step.
+  EXPECT_LT(last_step(1), 60);
+  for (int a : {0, 2, 3}) EXPECT_EQ(last_step(a), 150) << "agent " << a;
   EXPECT_TRUE(processes_mentioning(dir).empty());
 }

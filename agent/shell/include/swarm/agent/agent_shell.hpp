@@ -2,15 +2,20 @@
 // AgentShell: one agent over DDS. It owns the agent's DDS endpoints and its group-formation
 // service (GroupShell), and is the AgentPort of the agent's pure driver (swarm_driver's
 // AgentDriver, the same driver the in-memory simulation runs): samples in, the driver decides,
-// what it publishes goes out. Everything that is about time and the wire lives here: waiting on
-// the DDS wait set, discovery before the first pose, the wall-clock timer, losing the world, and
-// the process's report. swarm-agent's main only parses flags and runs it.
+// what it publishes goes out. Everything that is about time and the wire lives here: taking the
+// step's inputs where they arrive (a dds::DataListener, in the thread that delivered them), the
+// wait on the group service's readers, discovery before the first pose, the wall-clock timer,
+// losing the world, and the process's report. swarm-agent's main only parses flags and runs it.
+// (docs/ARCHITECTURE.md, "The critical path".)
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -70,6 +75,15 @@ class AgentShell final : private driver::AgentPort {
   msg::GroupId group_id() override;
 
   struct Endpoints;
+  // The world's samples (readings, clock) raise a DataListener callback in the thread that
+  // delivered them; it takes every input (the peers' too) and in lock-step the driver acts there.
+  // The peers' readers stay on run()'s wait set (agent_endpoints.hpp says why). Every access to
+  // the shell's and the driver's state, from that thread or run()'s, holds mu_ (a Section). A
+  // callback never blocks on mu_: it marks the inputs pending and, if another thread holds mu_
+  // (or this one does), returns; the holder takes them when it lets go.
+  class Section;
+  void on_inputs();     // the listener's callback
+  void take_pending();  // while inputs are pending and mu_ is free: take them and act
   void take_inputs();
   bool wait_for_peers();
   bool wait_for_observers();
@@ -100,6 +114,10 @@ class AgentShell final : private driver::AgentPort {
   std::optional<std::chrono::steady_clock::time_point> world_gone_since_;
   std::vector<std::array<double, 3>> trajectory_;
   std::atomic<int> halt_{static_cast<int>(Halt::Run)};
+  std::mutex mu_;
+  std::atomic<std::thread::id> holder_{};  // the thread in a Section, if any
+  std::atomic<bool> pending_{false};       // inputs may be waiting in the listener's readers
+  std::exception_ptr failure_;             // thrown in a callback, rethrown by run()
 };
 
 }  // namespace swarm::agent
