@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -70,24 +71,6 @@ AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o,
   if (!o_.host) runtime::set_stop_callback([this](int) { interrupt(); });
 }
 
-// A thread's hold on mu_ (run()'s; the listener's callback takes it with try_lock, in
-// take_pending). On letting go, it takes the inputs a callback left pending meanwhile.
-class AgentShell::Section {
- public:
-  explicit Section(AgentShell& s) : s_(s), lock_(s.mu_) { s_.holder_.store(std::this_thread::get_id()); }
-  ~Section() {
-    s_.holder_.store(std::thread::id());
-    lock_.unlock();
-    s_.take_pending();
-  }
-  Section(const Section&) = delete;
-  Section& operator=(const Section&) = delete;
-
- private:
-  AgentShell& s_;
-  std::unique_lock<std::mutex> lock_;
-};
-
 AgentShell::~AgentShell() {
   // Before the driver and the endpoints go: no callback runs once detach() has returned.
   if (dds_ && dds_->listener) dds_->listener->detach();
@@ -103,38 +86,24 @@ bool AgentShell::halted() {
 
 double AgentShell::now_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
 
-// The listener's callback, in the thread that delivered a sample of the step's inputs.
+// The listener's callback, under the listener's lock: in the thread that delivered a reading or
+// the clock, or in run()'s as it lets go of the lock (dds::DataListener).
 void AgentShell::on_inputs() {
-  pending_.store(true);
-  // A callback in a thread that already holds mu_ (none is expected: nothing in this process
-  // writes to the listener's readers) must not lock it again: the holder takes it as it lets go.
-  if (holder_.load() == std::this_thread::get_id()) return;
-  take_pending();
-}
-
-void AgentShell::take_pending() {
-  const auto running = [this] { return halt_.load() == static_cast<int>(Halt::Run); };
-  // A paused or killed agent of a pack takes nothing here (run() takes what waited, once it runs).
-  while (pending_.load() && running()) {
-    std::unique_lock<std::mutex> lock(mu_, std::try_to_lock);
-    if (!lock.owns_lock()) return;  // its holder comes here when it lets go
-    holder_.store(std::this_thread::get_id());
-    try {
-      while (pending_.exchange(false) && running() && !failure_) {
-        take_inputs();
-        if (driver_->stop_requested()) {
-          interrupt();  // run() ends the loop
-        } else if (sc_.clock.lockstep) {
-          // The step the inputs complete is acted here: its pose goes out from this thread.
-          driver_->poll(now_s());
-        }
-      }
-    } catch (...) {
-      // Not into Cyclone's receive thread: run() throws it.
-      failure_ = std::current_exception();
-      interrupt();
+  // A paused or killed agent of a pack takes nothing here (run() takes what waited, once it
+  // runs); after a failure, nothing more.
+  if (halt_.load() != static_cast<int>(Halt::Run) || failure_) return;
+  try {
+    take_inputs();
+    if (driver_->stop_requested()) {
+      interrupt();  // run() ends the loop
+    } else if (sc_.clock.lockstep) {
+      // The step the inputs complete is acted here: its pose goes out from this thread.
+      driver_->poll(now_s());
     }
-    holder_.store(std::thread::id());
+  } catch (...) {
+    // Not into Cyclone's receive thread: run() throws it.
+    failure_ = std::current_exception();
+    interrupt();
   }
 }
 
@@ -161,20 +130,20 @@ int AgentShell::run() {
   std::optional<Clock::time_point> next_tick;
   // From here the listener takes the step's inputs; this thread does what time drives (the group
   // service, the wall-clock timer, losing the world, a forced step, the notices, the stop) and
-  // waits on the group service's readers without holding mu_.
+  // waits on the group service's readers without holding the listener's lock.
   dds_->gates.reset();
+  auto& listener = dds_->listener.emplace([this](dds_entity_t) { on_inputs(); });
   {
-    const Section s(*this);
+    const std::lock_guard<dds::DataListener::Lock> held(listener.lock());
     last_world_heard_ = Clock::now();
-    dds_->listener.emplace([this](dds_entity_t) { on_inputs(); });
-    dds_->listener->attach(dds_->readings);
-    dds_->listener->attach(dds_->clock);
-    pending_.store(true);  // what arrived before the listener raises no callback: taken on letting go
+    listener.attach(dds_->readings);
+    listener.attach(dds_->clock);
+    on_inputs();  // what arrived before the listener raises no callback
   }
-  struct Detach {  // on every way out of the loop (never holding mu_); idempotent
+  struct Detach {  // on every way out of the loop (never holding the lock); idempotent
     dds::DataListener& l;
     ~Detach() { l.detach(); }
-  } detach{*dds_->listener};
+  } detach{listener};
   int rc = runtime::kExitOk;
   while (true) {
     if (halted()) return kHalted;
@@ -188,7 +157,7 @@ int AgentShell::run() {
     const Clock::duration cap = std::chrono::milliseconds(25);
     dds_->loop_waitset.wait(std::chrono::nanoseconds(
         next_tick ? std::clamp<Clock::duration>(*next_tick - Clock::now(), Clock::duration::zero(), cap) : cap));
-    const Section s(*this);
+    const std::lock_guard<dds::DataListener::Lock> held(listener.lock());
     if (failure_) std::rethrow_exception(failure_);
     // (The listener takes the inputs as they come; this also takes what waited while paused.)
     take_inputs();
@@ -233,7 +202,7 @@ int AgentShell::run() {
                                 fmt::format("scripted --request-help {}:{}", o_.scripted->step, o_.scripted->n_min));
     }
   }
-  dds_->listener->detach();  // before the report, which reads what the callbacks write
+  listener.detach();  // before the report, which reads what the callbacks write
   finish();
   return rc;
 }

@@ -12,10 +12,8 @@
 #include <chrono>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -77,13 +75,11 @@ class AgentShell final : private driver::AgentPort {
   struct Endpoints;
   // The world's samples (readings, clock) raise a DataListener callback in the thread that
   // delivered them; it takes every input (the peers' too) and in lock-step the driver acts there.
-  // The peers' readers stay on run()'s wait set (agent_endpoints.hpp says why). Every access to
-  // the shell's and the driver's state, from that thread or run()'s, holds mu_ (a Section). A
-  // callback never blocks on mu_: it marks the inputs pending and, if another thread holds mu_
-  // (or this one does), returns; the holder takes them when it lets go.
-  class Section;
-  void on_inputs();     // the listener's callback
-  void take_pending();  // while inputs are pending and mu_ is free: take them and act
+  // The peers' readers stay on run()'s wait set (agent_endpoints.hpp says why). The callback runs
+  // under the listener's lock, which run() holds while it touches the shell's and the driver's
+  // state: a callback never blocks on it inside Cyclone (one that finds it held is run by run()'s
+  // thread as it lets go; dds/include/swarm/dds/listener.hpp).
+  void on_inputs();  // the listener's callback
   void take_inputs();
   bool wait_for_peers();
   bool wait_for_observers();
@@ -114,10 +110,7 @@ class AgentShell final : private driver::AgentPort {
   std::optional<std::chrono::steady_clock::time_point> world_gone_since_;
   std::vector<std::array<double, 3>> trajectory_;
   std::atomic<int> halt_{static_cast<int>(Halt::Run)};
-  std::mutex mu_;
-  std::atomic<std::thread::id> holder_{};  // the thread in a Section, if any
-  std::atomic<bool> pending_{false};       // inputs may be waiting in the listener's readers
-  std::exception_ptr failure_;             // thrown in a callback, rethrown by run()
+  std::exception_ptr failure_;  // thrown in a callback, rethrown by run()
 };
 
 }  // namespace swarm::agent
