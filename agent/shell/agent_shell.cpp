@@ -117,8 +117,7 @@ int AgentShell::run() {
     finish();
     return runtime::kExitInterrupted;
   }
-  driver_->start(0.0);
-  if (!wait_for_observers()) {
+  if (!start_observed()) {  // the step-0 pose, with the observers' gate around it
     if (halted()) return kHalted;
     reason_ = "interrupted";
     finish();

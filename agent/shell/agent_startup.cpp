@@ -1,5 +1,5 @@
 // The agent's start-up gates: before its first pose, its peers' writers (and our measurement
-// writer matched by their readers); after it, the outside observers a run expects.
+// writer matched by their readers); around it, the outside observers a run expects.
 #include <algorithm>
 #include <chrono>
 
@@ -69,18 +69,31 @@ bool AgentShell::wait_for_peers() {
   return true;
 }
 
-// After the step-0 pose, when the run expects outside observers (scenario observers, swarm run
-// --observers N; docs/INTEROP.md, "Joining from the start"): discovery between this process and an
-// observer runs on its own, in both directions, so the world's own matches say nothing of ours.
-// Wait until N outside participants (none of the run's identities) are matched by every one of
-// our writers of a topic they read (pose, measurement, events, estimates, switches:
-// dds::observers_status) and have acknowledged our step-0 pose (so they have matched our writers
-// too; the pose is transient-local, so a reader matched after it was written still gets it).
-// Then say so with an agent_observed event, which the world's first step waits for. A restarted
-// agent joins a running world and does not wait; after observers.timeout_s, or once the world has
-// started without us, the event says what was missing. False if interrupted.
-bool AgentShell::wait_for_observers() {
-  if (sc_.observers.count <= 0 || o_.incarnation > 0) return true;
+// The step-0 pose (the driver's start), and around it, when the run expects outside observers
+// (scenario observers, swarm run --observers N; docs/INTEROP.md, "Joining from the start"):
+// discovery between this process and an observer runs on its own, in both directions, so the
+// world's own matches say nothing of ours. Before the pose: wait until N outside participants
+// (none of the run's identities) are matched by every one of our writers of a topic they read
+// (pose, measurement, events, estimates, switches: dds::observers_status). After it: wait until
+// every reader of our pose has acknowledged it, which an observer does only once it has matched
+// our writer from its side too. Then say so with an agent_observed event, which the world's first
+// step waits for.
+//
+// The order is what makes the acknowledgement mean something: Cyclone takes a reader it matches
+// as having acknowledged everything written before (the match starts at the writer's latest
+// sequence number; the history goes out when the reader asks for it), so waiting for the acks
+// of a pose written before the observer's reader was matched returns at once. The agent then
+// said it was observed before the observer had matched its writers, the world started, and by
+// the time the observer matched the pose writer, some 10 steps later, KEEP_LAST(8) had let the
+// first poses go (a Fast DDS observer missed an agent's poses of steps 0-3; docs/ARCHITECTURE.md,
+// "The critical path"). A restarted agent joins a running world and does not wait; after
+// observers.timeout_s, or once the world has started without us, the event says what was
+// missing. False if interrupted (the pose may not have been written).
+bool AgentShell::start_observed() {
+  if (sc_.observers.count <= 0 || o_.incarnation > 0) {
+    driver_->start(0.0);
+    return true;
+  }
   const auto want = static_cast<std::size_t>(sc_.observers.count);
   const std::string whose = "agent " + std::to_string(o_.id);
   std::vector<dds::ObservedWriter> ours = {{dds::Topic<msg::Pose>::name, "", dds_->pose_writer.get()},
@@ -94,21 +107,36 @@ bool AgentShell::wait_for_observers() {
   const double started_s = now_s();
   const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.observers.timeout_s);
   dds::ObserversStatus st;
-  bool acked = false, gave_up = false;
-  while (true) {
-    if (runtime::stop_requested() || halted()) return false;
+  // Until `done`; false once interrupted, and `gave_up` at the deadline or once the world has
+  // started without us.
+  bool gave_up = false;
+  const auto wait_until = [&](const auto& done) {
+    while (true) {
+      if (runtime::stop_requested() || halted()) return false;
+      if (done()) return true;
+      if (Clock::now() >= deadline || driver_->clock_step() > 0) {
+        gave_up = true;
+        return true;
+      }
+      dds_->gates->wait(std::chrono::milliseconds(10));
+      take_inputs();
+      dds_->groups.poll(runtime::wall_seconds(), 0);
+    }
+  };
+  const bool matched = wait_until([&] {
     d.update();
     st = dds::observers_status(d, ours, whose);
-    acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
-    if (st.ready.size() >= want && acked) break;
-    if (Clock::now() >= deadline || driver_->clock_step() > 0) {
-      gave_up = true;
-      break;
-    }
-    dds_->gates->wait(std::chrono::milliseconds(10));
-    take_inputs();
-    dds_->groups.poll(runtime::wall_seconds(), 0);
-  }
+    return st.ready.size() >= want;
+  });
+  if (!matched) return false;
+  driver_->start(0.0);
+  // (After giving up on the matches, an acknowledgement proves nothing: the pose goes on.)
+  bool acked = false;
+  if (!gave_up && !wait_until([&] {
+        acked = dds_wait_for_acks(dds_->pose_writer.get(), 0) == DDS_RETCODE_OK;
+        return acked;
+      }))
+    return false;
   observers_wait_s_ = now_s() - started_s;
   std::string missing;
   if (gave_up) {

@@ -237,18 +237,21 @@ int FieldShell::Impl::run() {
   // callback: it is taken here.
   listener.attach(poses);
   for (auto& s : poses.take()) on_pose(s);
-  // Start-up: every expected agent announces itself with its step-0 pose.
+  // Start-up: every expected agent announces itself with its step-0 pose, which with outside
+  // observers it writes once they are matched, or after observers.timeout_s
+  // (AgentShell::start_observed): the world waits that much longer.
+  const double start_wait_s = o.start_timeout_s + (sc.observers.count > 0 ? sc.observers.timeout_s : 0.0);
   const auto start_deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(start_wait_s));
   while (!runtime::stop_requested() && driver.live_count() < expected && Clock::now() < start_deadline) pump(kPumpWait);
   if (runtime::stop_requested()) return finish("interrupted", runtime::kExitInterrupted);
   if (driver.live_count() == 0) {
-    log->error("no agent appeared within {:.1f} s", o.start_timeout_s);
+    log->error("no agent appeared within {:.1f} s", start_wait_s);
     return finish("no_agents", runtime::kExitFailure);
   }
   if (driver.live_count() < expected)
     log->warn("only {} of {} agents appeared within {:.1f} s; starting with those", driver.live_count(), expected,
-              o.start_timeout_s);
+              start_wait_s);
   log->info("all {} agents present after {:.3f} s", driver.live_count(), now_s());
   if (o.recorder_wait_s > 0.0) wait_for_recorder();
   release_held_readings(std::nullopt);

@@ -121,9 +121,10 @@ struct FieldShell::Impl final : driver::WorldPort {
   //  - every agent of the swarm's own has reported, with its agent_observed event, that its
   //    writers have matched the observers and the observers acknowledged its first pose, or that
   //    it gave up and why (each process discovers the observers on its own;
-  //    AgentShell::wait_for_observers). External agents (agents.external) are not asked.
-  // Poses are answered meanwhile. After observers.timeout_s the run goes on, with a warning naming
-  // what is missing.
+  //    AgentShell::start_observed). External agents (agents.external) are not asked.
+  // Poses are answered meanwhile. After observers.timeout_s, or once an agent has said it gave up
+  // on them (it waited observers.timeout_s before its first pose), the run goes on, with a warning
+  // naming what is missing.
   void wait_for_observers();
 
   // Our writers that observers read (dds::observers_status).

@@ -147,7 +147,11 @@ void FieldShell::Impl::wait_for_observers() {
       warn_unmatched_agents();
       return;
     }
-    if (Clock::now() >= deadline) break;
+    // An agent that gave up on them waited observers.timeout_s before its step-0 pose, which
+    // this gate comes after: the observers had their time.
+    const bool an_agent_gave_up = unreported.empty() && std::any_of(agents_observed.begin(), agents_observed.end(),
+                                                                    [](const auto& a) { return !a.second.matched; });
+    if (Clock::now() >= deadline || an_agent_gave_up) break;
     pump(kPumpWait);
   }
   observers_waited_s = now_s() - started_s;
@@ -164,7 +168,7 @@ void FieldShell::Impl::wait_for_observers() {
   log->warn(
       "{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "
       "may miss the first samples)",
-      st.ready.size(), want, sc.observers.timeout_s, what);
+      st.ready.size(), want, observers_waited_s, what);
 }
 
 std::vector<dds::ObservedWriter> FieldShell::Impl::observed_writers() const {

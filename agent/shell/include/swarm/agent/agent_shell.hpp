@@ -82,7 +82,7 @@ class AgentShell final : private driver::AgentPort {
   void on_inputs();  // the listener's callback
   void take_inputs();
   bool wait_for_peers();
-  bool wait_for_observers();
+  bool start_observed();
   bool world_lost() const;
   double world_allowance_s() const;
   double now_s() const;
@@ -103,7 +103,7 @@ class AgentShell final : private driver::AgentPort {
   std::uint64_t event_seq_ = 0, late_steps_ = 0;
   bool ready_reported_ = false;
   double ready_s_ = 0.0;
-  double observers_wait_s_ = 0.0;  // wait_for_observers
+  double observers_wait_s_ = 0.0;  // start_observed
   std::string reason_ = "stopped";
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_world_heard_ = started_;
