@@ -7,7 +7,10 @@
 //   swarm-fastdds-reader --profile deploy/fastdds.xml --domain D --ready FILE --run-db RUN/run.db
 //                        --report FILE [--participant-id I]
 //
-// FILE (--ready) is written once every reader exists. Exit code: 0 when every received sample
+// It says on stderr when each of its readers matched (or lost) a writer, by the writer's GUID and
+// the wall clock, so that a sample it missed can be set against the run's logs and the
+// recorder's receive times (run.db's recv_wall_s). FILE (--ready) is written once every reader
+// exists. Exit code: 0 when every received sample
 // equals a recorded one and nothing is missing or extra, 1 otherwise, 2 on bad arguments.
 #include <sqlite3.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -21,6 +24,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -156,6 +160,12 @@ class Tap : public fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& st) override {
     matched = st.current_count;
     ever_matched = st.total_count;
+    // When this reader matched (or lost) which writer, on the wall clock of the run's logs.
+    char guid[33];
+    for (int i = 0; i < 16; ++i) std::snprintf(guid + 2 * i, 3, "%02x", st.last_publication_handle.value[i]);
+    const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::fprintf(stderr, "swarm-fastdds-reader: %.6f %s writer %s %s\n", wall, spec.topic, guid,
+                 st.current_count_change >= 0 ? "matched" : "unmatched");
   }
   virtual std::vector<json> rows() = 0;
   virtual std::size_t size() = 0;
