@@ -43,7 +43,9 @@ void add_run(CLI::App& app, int& exit_code) {
   run->add_option("--log-level", opts->log_level, "log level of every process's log file")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  run->add_option("--start-timeout", opts->start_timeout_s, "seconds the world waits for every agent to appear")
+  run->add_option("--start-timeout", opts->start_timeout_s,
+                  "seconds the world waits for every agent to appear (observers.timeout_s more with outside "
+                  "observers: an agent writes its first pose once they are matched)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   run->add_option("--launch-wave", opts->launch_wave,

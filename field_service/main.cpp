@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--agents", agents, "number of agents (overrides the scenario)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the noise and latency (overrides the scenario)");
-  app.add_option("--start-timeout", start_timeout, "seconds to wait for every agent's first pose")
+  app.add_option("--start-timeout", start_timeout,
+                 "seconds to wait for every agent's first pose (the scenario's observers.timeout_s more when it "
+                 "has observers)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--wait-for-recorder", recorder_wait,
