@@ -135,6 +135,7 @@ void FieldShell::Impl::wait_for_observers() {
   dds::ObserversStatus st;
   bool acked = false;
   std::vector<AgentId> unreported;
+  bool an_agent_gave_up = false;
   while (!runtime::stop_requested()) {
     d.update();
     st = dds::observers_status(d, observed_writers(), "the world");
@@ -149,8 +150,8 @@ void FieldShell::Impl::wait_for_observers() {
     }
     // An agent that gave up on them waited observers.timeout_s before its step-0 pose, which
     // this gate comes after: the observers had their time.
-    const bool an_agent_gave_up = unreported.empty() && std::any_of(agents_observed.begin(), agents_observed.end(),
-                                                                    [](const auto& a) { return !a.second.matched; });
+    an_agent_gave_up = unreported.empty() && std::any_of(agents_observed.begin(), agents_observed.end(),
+                                                         [](const auto& a) { return !a.second.matched; });
     if (Clock::now() >= deadline || an_agent_gave_up) break;
     pump(kPumpWait);
   }
@@ -164,6 +165,7 @@ void FieldShell::Impl::wait_for_observers() {
             std::to_string(dds::default_domain()) + ", with the run's ports? docs/INTEROP.md)";
   for (const AgentId id : unreported)
     what += "; agent " + std::to_string(id) + " has not said whether the observers matched its writers";
+  if (an_agent_gave_up) what += "; the agents gave up on them after observers.timeout_s before their first pose";
   warn_unmatched_agents();
   log->warn(
       "{} of {} outside observer(s) ready after {:.1f} s{}; the world starts without waiting longer (an observer "

@@ -260,8 +260,10 @@ stop: {max_steps: )" + std::to_string(kSteps) + "}\n");
   EXPECT_TRUE(processes_mentioning(run_dir).empty()) << "processes of the run are left";
 }
 
-// --observers with nobody outside: the world waits observers.timeout_s, then starts anyway and its
-// log names what was missing; the run itself is not harmed.
+// --observers with nobody outside: each agent waits observers.timeout_s for the observer before
+// its first pose, gives up and says so; the world then starts without waiting again (about
+// observers.timeout_s after its start, not twice that) and its log names what was missing; the
+// run itself is not harmed.
 TEST(FastDdsInterop, AWorldThatWaitsForAnObserverThatNeverComesStartsAfterItsTimeoutAndSaysWhy) {
   const std::string dir = fresh_dir("interop-no-observer");
   std::filesystem::create_directories(dir);
@@ -275,13 +277,13 @@ TEST(FastDdsInterop, AWorldThatWaitsForAnObserverThatNeverComesStartsAfterItsTim
   ASSERT_TRUE(summary.is_object()) << run.output();
   EXPECT_EQ(summary.value("steps", 0), 20) << run.output();
   const std::string log = read_text(run_dir + "/field_service.log");
-  EXPECT_NE(log.find("0 of 1 outside observer(s) ready after 1.0 s"), std::string::npos) << log;
+  EXPECT_NE(log.find("0 of 1 outside observer(s) ready after"), std::string::npos) << log;
   EXPECT_NE(log.find("no other outside participant is in the domain"), std::string::npos) << log;
+  EXPECT_NE(log.find("the agents gave up on them"), std::string::npos) << log;
   const json field = read_json(run_dir + "/field_service.report.json");
-  EXPECT_GE(field.value("observers_wait_s", 0.0), 1.0) << field.dump();
-  // Each agent waited for the observer too (its gate started before the world's), gave up, and
-  // said so. (Whether the world's warning quotes the agent's reason or says that the agent has not
-  // reported depends on whose timeout passes first.)
+  const double first_step_s = field["stepping"].value("first_step_s", 0.0);
+  EXPECT_GE(first_step_s, 1.0) << field.dump();  // (the agents' first poses came after their wait)
+  // Each agent waited for the observer before its first pose, gave up, and said so.
   for (int id = 0; id < 3; ++id) {
     const std::string name = "agent-" + std::to_string(id);
     const json agent = read_json(run_dir + "/" + name + ".report.json");
