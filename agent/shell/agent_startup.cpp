@@ -123,12 +123,12 @@ bool AgentShell::start_observed() {
       dds_->groups.poll(runtime::wall_seconds(), 0);
     }
   };
-  const bool matched = wait_until([&] {
-    d.update();
-    st = dds::observers_status(d, ours, whose);
-    return st.ready.size() >= want;
-  });
-  if (!matched) return false;
+  if (!wait_until([&] {
+        d.update();
+        st = dds::observers_status(d, ours, whose);
+        return st.ready.size() >= want;
+      }))
+    return false;
   driver_->start(0.0);
   // (After giving up on the matches, an acknowledgement proves nothing: the pose goes on.)
   bool acked = false;
