@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -70,7 +71,10 @@ AgentShell::AgentShell(const scenario::Scenario& sc, const AgentShellOptions& o,
   if (!o_.host) runtime::set_stop_callback([this](int) { interrupt(); });
 }
 
-AgentShell::~AgentShell() = default;
+AgentShell::~AgentShell() {
+  // Before the driver and the endpoints go: no callback runs once detach() has returned.
+  if (dds_ && dds_->listener) dds_->listener->detach();
+}
 
 void AgentShell::interrupt() { dds_->participant.interrupt(); }
 
@@ -82,6 +86,27 @@ bool AgentShell::halted() {
 
 double AgentShell::now_s() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
 
+// The listener's callback, under the listener's lock: in the thread that delivered a reading or
+// the clock, or in run()'s as it lets go of the lock (dds::DataListener).
+void AgentShell::on_inputs() {
+  // A paused or killed agent of a pack takes nothing here (run() takes what waited, once it
+  // runs); after a failure, nothing more.
+  if (halt_.load() != static_cast<int>(Halt::Run) || failure_) return;
+  try {
+    take_inputs();
+    if (driver_->stop_requested()) {
+      interrupt();  // run() ends the loop
+    } else if (sc_.clock.lockstep) {
+      // The step the inputs complete is acted here: its pose goes out from this thread.
+      driver_->poll(now_s());
+    }
+  } catch (...) {
+    // Not into Cyclone's receive thread: run() throws it.
+    failure_ = std::current_exception();
+    interrupt();
+  }
+}
+
 int AgentShell::run() {
   const auto& cfg = driver_->logic().config();
   log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
@@ -92,18 +117,32 @@ int AgentShell::run() {
     finish();
     return runtime::kExitInterrupted;
   }
-  driver_->start(0.0);
-  if (!wait_for_observers()) {
+  if (!start_observed()) {  // the step-0 pose, with the observers' gate around it
     if (halted()) return kHalted;
     reason_ = "interrupted";
     finish();
     return runtime::kExitInterrupted;
   }
-  last_world_heard_ = Clock::now();
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.clock.rate_hz));
   // Wall clock: the agent's own timer, started by the world's first step.
   std::optional<Clock::time_point> next_tick;
+  // From here the listener takes the step's inputs; this thread does what time drives (the group
+  // service, the wall-clock timer, losing the world, a forced step, the notices, the stop) and
+  // waits on the group service's readers without holding the listener's lock.
+  dds_->gates.reset();
+  auto& listener = dds_->listener.emplace([this](dds_entity_t) { on_inputs(); });
+  {
+    const std::lock_guard<dds::DataListener::Lock> held(listener.lock());
+    last_world_heard_ = Clock::now();
+    listener.attach(dds_->readings);
+    listener.attach(dds_->clock);
+    on_inputs();  // what arrived before the listener raises no callback
+  }
+  struct Detach {  // on every way out of the loop (never holding the lock); idempotent
+    dds::DataListener& l;
+    ~Detach() { l.detach(); }
+  } detach{listener};
   int rc = runtime::kExitOk;
   while (true) {
     if (halted()) return kHalted;
@@ -115,8 +154,11 @@ int AgentShell::run() {
     // At most 25 ms: the group protocol ticks at least every heartbeat_interval_s / 2. (Until
     // the world's first step there is no tick to wake for.)
     const Clock::duration cap = std::chrono::milliseconds(25);
-    dds_->waitset.wait(std::chrono::nanoseconds(
+    dds_->loop_waitset.wait(std::chrono::nanoseconds(
         next_tick ? std::clamp<Clock::duration>(*next_tick - Clock::now(), Clock::duration::zero(), cap) : cap));
+    const std::lock_guard<dds::DataListener::Lock> held(listener.lock());
+    if (failure_) std::rethrow_exception(failure_);
+    // (The listener takes the inputs as they come; this also takes what waited while paused.)
     take_inputs();
     // Stamped with the world's step (common to all agents, also in wall-clock mode, where each
     // agent's own step count runs on its own timer).
@@ -133,7 +175,7 @@ int AgentShell::run() {
       break;
     }
     if (sc_.clock.lockstep) {
-      driver_->poll(now_s());
+      driver_->poll(now_s());  // a step the group service's view completes, or a forced one
     } else if (driver_->clock_step() > 0) {
       driver_->refresh_membership();
       const auto now = Clock::now();
@@ -159,6 +201,7 @@ int AgentShell::run() {
                                 fmt::format("scripted --request-help {}:{}", o_.scripted->step, o_.scripted->n_min));
     }
   }
+  listener.detach();  // before the report, which reads what the callbacks write
   finish();
   return rc;
 }

@@ -2,12 +2,15 @@
 // AgentShell: one agent over DDS. It owns the agent's DDS endpoints and its group-formation
 // service (GroupShell), and is the AgentPort of the agent's pure driver (swarm_driver's
 // AgentDriver, the same driver the in-memory simulation runs): samples in, the driver decides,
-// what it publishes goes out. Everything that is about time and the wire lives here: waiting on
-// the DDS wait set, discovery before the first pose, the wall-clock timer, losing the world, and
-// the process's report. swarm-agent's main only parses flags and runs it.
+// what it publishes goes out. Everything that is about time and the wire lives here: taking the
+// step's inputs where they arrive (a dds::DataListener, in the thread that delivered them), the
+// wait on the group service's readers, discovery before the first pose, the wall-clock timer,
+// losing the world, and the process's report. swarm-agent's main only parses flags and runs it.
+// (docs/ARCHITECTURE.md, "The critical path".)
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,9 +73,16 @@ class AgentShell final : private driver::AgentPort {
   msg::GroupId group_id() override;
 
   struct Endpoints;
+  // The world's samples (readings, clock) raise a DataListener callback in the thread that
+  // delivered them; it takes every input (the peers' too) and in lock-step the driver acts there.
+  // The peers' readers stay on run()'s wait set (agent_endpoints.hpp says why). The callback runs
+  // under the listener's lock, which run() holds while it touches the shell's and the driver's
+  // state: a callback never blocks on it inside Cyclone (one that finds it held is run by run()'s
+  // thread as it lets go; dds/include/swarm/dds/listener.hpp).
+  void on_inputs();  // the listener's callback
   void take_inputs();
   bool wait_for_peers();
-  bool wait_for_observers();
+  bool start_observed();
   bool world_lost() const;
   double world_allowance_s() const;
   double now_s() const;
@@ -93,13 +103,14 @@ class AgentShell final : private driver::AgentPort {
   std::uint64_t event_seq_ = 0, late_steps_ = 0;
   bool ready_reported_ = false;
   double ready_s_ = 0.0;
-  double observers_wait_s_ = 0.0;  // wait_for_observers
+  double observers_wait_s_ = 0.0;  // start_observed
   std::string reason_ = "stopped";
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_world_heard_ = started_;
   std::optional<std::chrono::steady_clock::time_point> world_gone_since_;
   std::vector<std::array<double, 3>> trajectory_;
   std::atomic<int> halt_{static_cast<int>(Halt::Run)};
+  std::exception_ptr failure_;  // thrown in a callback, rethrown by run()
 };
 
 }  // namespace swarm::agent
