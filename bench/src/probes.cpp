@@ -26,9 +26,8 @@ RoundTrips pose_reading_round_trips(int domain, const std::string& dds_config, i
   dds::Reader<msg::Reading> readings(p, dds::agent_partition(0));
 
   // The reading is taken in the thread that received it, and the next pose is written from there
-  // (docs/ARCHITECTURE.md, "The critical path": the world does the same; an agent still takes its
-  // reading from a wait set). This thread only starts the chain, and restarts it after a lost
-  // reading.
+  // (docs/ARCHITECTURE.md, "The critical path": the world and the agents do the same). This
+  // thread only starts the chain, ends it, and restarts it after a lost reading.
   struct Chain {
     std::mutex mu;
     std::condition_variable cv;
