@@ -133,13 +133,21 @@ void FieldShell::Impl::wait_for_observers() {
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.observers.timeout_s));
   const double started_s = now_s();
   dds::ObserversStatus st;
-  bool acked = false;
+  bool acked = false, clock_after_match = false;
   std::vector<AgentId> unreported;
   bool an_agent_gave_up = false;
   while (!runtime::stop_requested()) {
     d.update();
     st = dds::observers_status(d, observed_writers(), "the world");
-    acked = dds_wait_for_acks(clock_writer.get(), 0) == DDS_RETCODE_OK;
+    // Cyclone counts what a writer wrote before it matched a reader as acknowledged by that
+    // reader, so only a clock written after the observers matched proves that they have matched
+    // the world's writer from their side (the agents' gate, start_observed, does the same with
+    // its step-0 pose): the current clock again, once they are matched.
+    if (st.ready.size() >= want && !clock_after_match) {
+      driver.heartbeat();
+      clock_after_match = true;
+    }
+    acked = clock_after_match && dds_wait_for_acks(clock_writer.get(), 0) == DDS_RETCODE_OK;
     unreported = agents_unreported();
     if (st.ready.size() >= want && acked && unreported.empty()) {
       observers_waited_s = now_s() - started_s;
