@@ -223,10 +223,10 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   runtime::report_rejections(participant, log,
                              [&](const std::string& detail, msg::Step) { record_event("sample_rejected", detail); });
   // The recorder wakes on a period (poll_ms), a stop or a writer's match (resolve_all, below), never
-  // on a sample: its readers keep all
-  // (TapReader), so a sample waits in the reader's cache until the next drain and none is lost,
-  // and a run of thousands of samples a second does not wake the recorder thousands of times
-  // (a wake-up per sample cost every step's critical path a share of the machine's two cores).
+  // on a sample: its readers keep all (TapReader), so a sample waits in the reader's cache until
+  // the next drain and none is lost, and a run of thousands of samples a second does not wake the
+  // recorder thousands of times (a wake-up per sample cost every step's critical path a share of
+  // the machine's two cores).
   dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
   dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
   const dds_entity_t ws = waitset.get();
