@@ -84,7 +84,7 @@ json row(const sm::Pose& s) {
 json row(const sm::Reading& s) {
   json r = {s.agent_id(), s.incarnation(), u64(s.step()), u64(s.deliver_step())};
   vec3(r, s.position());
-  for (json v : {real(s.value()), reals_or_null(s.bearings()), real(s.taken_time_s()), real(s.delivered_time_s()),
+  for (const json& v : {real(s.value()), reals_or_null(s.bearings()), real(s.taken_time_s()), real(s.delivered_time_s()),
                  real(s.latency_ms()), flag(s.dropped())})
     r.push_back(v);
   return r;
@@ -92,7 +92,7 @@ json row(const sm::Reading& s) {
 json row(const sm::Measurement& s) {
   json r = {s.agent_id(), u64(s.step())};
   vec3(r, s.position());
-  for (json v : {real(s.value()), real(s.noise_variance()), u64(s.group_id()), reals_or_null(s.bearings())})
+  for (const json& v : {real(s.value()), real(s.noise_variance()), u64(s.group_id()), reals_or_null(s.bearings())})
     r.push_back(v);
   return r;  // `missing` is not recorded
 }
@@ -117,7 +117,7 @@ json row(const sm::GroupEstimate& s) {
   for (const auto& t : s.targets())
     targets.push_back({{"agent", t.agent_id()},
                        {"position", {real(t.position().x()), real(t.position().y()), real(t.position().z())}}});
-  for (json v : {reals(s.state()), reals(s.covariance()), reals(s.hessian()), targets, real(s.snr()), json(s.filter())})
+  for (const json& v : {reals(s.state()), reals(s.covariance()), reals(s.hessian()), targets, real(s.snr()), json(s.filter())})
     r.push_back(v);
   return r;  // `dissolve` is not recorded
 }
