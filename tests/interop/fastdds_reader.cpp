@@ -84,8 +84,8 @@ json row(const sm::Pose& s) {
 json row(const sm::Reading& s) {
   json r = {s.agent_id(), s.incarnation(), u64(s.step()), u64(s.deliver_step())};
   vec3(r, s.position());
-  for (const json& v : {real(s.value()), reals_or_null(s.bearings()), real(s.taken_time_s()), real(s.delivered_time_s()),
-                 real(s.latency_ms()), flag(s.dropped())})
+  for (const json& v : {real(s.value()), reals_or_null(s.bearings()), real(s.taken_time_s()),
+                        real(s.delivered_time_s()), real(s.latency_ms()), flag(s.dropped())})
     r.push_back(v);
   return r;
 }
@@ -117,7 +117,8 @@ json row(const sm::GroupEstimate& s) {
   for (const auto& t : s.targets())
     targets.push_back({{"agent", t.agent_id()},
                        {"position", {real(t.position().x()), real(t.position().y()), real(t.position().z())}}});
-  for (const json& v : {reals(s.state()), reals(s.covariance()), reals(s.hessian()), targets, real(s.snr()), json(s.filter())})
+  for (const json& v :
+       {reals(s.state()), reals(s.covariance()), reals(s.hessian()), targets, real(s.snr()), json(s.filter())})
     r.push_back(v);
   return r;  // `dissolve` is not recorded
 }
