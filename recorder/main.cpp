@@ -227,9 +227,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   // the next drain and none is lost, and a run of thousands of samples a second does not wake the
   // recorder thousands of times (a wake-up per sample cost every step's critical path a share of
   // the machine's two cores).
-  dds::Entity waitset(dds::check(dds_create_waitset(participant.get()), "create waitset"));
-  dds::check(dds_waitset_attach(waitset.get(), participant.guard(), 0), "attach guard");
-  const dds_entity_t ws = waitset.get();
+  dds::WaitSet waitset(participant);  // (the participant's guard: a stop)
   TapReader<msg::Pose> poses(participant);
   TapReader<msg::Reading> readings(participant, dds::kAllAgentsPartition);
   TapReader<msg::Measurement> measurements(participant);
@@ -245,10 +243,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
   // The wait set wakes on a writer's match (not on its samples): see resolve().
   for (const dds_entity_t r :
        {poses.get(), readings.get(), measurements.get(), clock.get(), group_messages.get(), group_states.get(),
-        estimates.get(), switches.get(), events.get(), targets.get(), reports.get()}) {
-    dds::check(dds_set_status_mask(r, DDS_SUBSCRIPTION_MATCHED_STATUS), "set status mask");
-    dds::check(dds_waitset_attach(ws, r, 0), "attach reader status");
-  }
+        estimates.get(), switches.get(), events.get(), targets.get(), reports.get()})
+    waitset.attach_matches(r);
   const auto resolve_all = [&] {
     poses.resolve(), readings.resolve(), measurements.resolve(), clock.resolve(), group_messages.resolve();
     group_states.resolve(), estimates.resolve(), switches.resolve(), events.resolve(), targets.resolve();
@@ -297,8 +293,7 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
     std::filesystem::rename(path + ".tmp", path);
   };
   while (!runtime::stop_requested()) {
-    dds_attach_t xs[4];
-    dds::check(dds_waitset_wait(ws, xs, 4, DDS_MSECS(o.poll_ms)), "waitset wait");
+    waitset.wait(std::chrono::milliseconds(o.poll_ms));
     resolve_all();
     drain_all();
     write_seen();

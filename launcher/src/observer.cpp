@@ -44,17 +44,15 @@ void Observer::poll(std::chrono::milliseconds timeout) {
   // (and its fault injector's look at the control folder) for each of them. That wake-up cost
   // every lock-step step a share of the machine's cores (docs/ARCHITECTURE.md, "The critical
   // path").
-  const auto resolve = [this] {
-    poses_reader_.resolve_publications();
-    clock_reader_.resolve_publications();
-    events_reader_.resolve_publications();
-    readings_reader_.resolve_publications();
-    groups_reader_.resolve_publications();
-    switch_reader_.resolve_publications();
-  };
-  resolve();
-  waitset_.wait(timeout);  // (a match ends it early: the caller polls again)
-  resolve();
+  // (A match ends the wait early, also one that came while the caller was busy: its status stays
+  // set until resolve_publications reads it. The caller polls again.)
+  waitset_.wait(timeout);
+  poses_reader_.resolve_publications();
+  clock_reader_.resolve_publications();
+  events_reader_.resolve_publications();
+  readings_reader_.resolve_publications();
+  groups_reader_.resolve_publications();
+  switch_reader_.resolve_publications();
   take_all(clock_reader_, [&](auto& s) {
     if (!s.valid) return;
     clock_step_ = std::max(clock_step_, s.data.step);
