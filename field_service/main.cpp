@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--wait-for-recorder", recorder_wait,
                  "before the first step, wait up to this many seconds until the recorder has stored a pose of "
-                 "every agent (RUN_DIR/recorder.seen.json); 0 = no recorder (swarm run passes it)")
+                 "every agent and matched its measurement and group-message writers (RUN_DIR/recorder.seen.json); "
+                 "0 = no recorder (swarm run passes it)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   runtime::add_process_flags(app, flags);

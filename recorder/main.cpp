@@ -261,13 +261,13 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
 
   // RUN_DIR/recorder.seen.json: the processes whose samples it has stored so far, those whose
   // poses and clock samples it has, the agents it has a reading for, and the processes whose
-  // measurement writers it has matched (a volatile topic: a measurement written before that is
-  // lost), rewritten when one is added, so that a launcher (or the world) can hold back until the
+  // measurement and group-message writers it has matched (the volatile topics: a sample written
+  // before that is lost), rewritten when one is added, so that a launcher (or the world) can hold back until the
   // recorder has matched them.
   std::size_t seen_count = 0, posed_count = 0, clocked_count = 0, readings_count = 0;
-  std::set<std::string> measured;
+  std::set<std::string> measured, grouped;
   const auto write_seen = [&] {
-    std::set<std::string> m = measurements.matched_identities();
+    std::set<std::string> m = measurements.matched_identities(), g = group_messages.matched_identities();
     std::set<std::string> seen, posed, clocked;
     for (const auto& [key, n] : db.counts()) {
       seen.insert(key.second);
@@ -275,9 +275,10 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
       if (key.first == "swarm/clock") clocked.insert(key.second);
     }
     if (seen.size() == seen_count && posed.size() == posed_count && clocked.size() == clocked_count &&
-        readings.agents().size() == readings_count && m == measured)
+        readings.agents().size() == readings_count && m == measured && g == grouped)
       return;
     measured = std::move(m);
+    grouped = std::move(g);
     seen_count = seen.size();
     posed_count = posed.size();
     clocked_count = clocked.size();
@@ -287,7 +288,8 @@ int record(const Options& o, const runtime::ProcessFlags& flags, const std::shar
                               {"poses_from", posed},
                               {"clock_from", clocked},
                               {"readings_for", readings.agents()},
-                              {"measurement_writers_from", measured}};
+                              {"measurement_writers_from", measured},
+                              {"group_writers_from", grouped}};
     const std::string path = flags.run_dir + "/recorder.seen.json";
     std::ofstream(path + ".tmp") << j.dump() << "\n";
     std::filesystem::rename(path + ".tmp", path);

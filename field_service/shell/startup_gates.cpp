@@ -22,7 +22,7 @@ void FieldShell::Impl::wait_for_recorder() {
   std::set<AgentId> read;
   bool clock_seen = false;
   while (!runtime::stop_requested()) {
-    std::set<std::string> seen, measured;
+    std::set<std::string> seen, measured, grouped;
     {
       std::ifstream f(path);
       const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
@@ -38,6 +38,9 @@ void FieldShell::Impl::wait_for_recorder() {
       if (j.is_object() && j.contains("measurement_writers_from") && j["measurement_writers_from"].is_array())
         for (const auto& p : j["measurement_writers_from"])
           if (p.is_string()) measured.insert(p.get<std::string>());
+      if (j.is_object() && j.contains("group_writers_from") && j["group_writers_from"].is_array())
+        for (const auto& p : j["group_writers_from"])
+          if (p.is_string()) grouped.insert(p.get<std::string>());
     }
     for (const std::string& who : measured)
       if (const auto id = agent_of(who); id && held_for_recorder.count(*id)) {
@@ -49,7 +52,12 @@ void FieldShell::Impl::wait_for_recorder() {
     for (const AgentId id : driver.live_agents()) {
       const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
       const std::string who = "agent-" + std::to_string(id);
-      if (!seen.count(who) || !measured.count(who) || (reading_out && !read.count(id))) unseen.push_back(id);
+      // (An external agent may have no group-message writer: it is not waited for.)
+      const bool grouped_or_external =
+          grouped.count(who) > 0 || std::find(sc.agents.external.begin(), sc.agents.external.end(),
+                                              static_cast<int>(id)) != sc.agents.external.end();
+      if (!seen.count(who) || !measured.count(who) || !grouped_or_external || (reading_out && !read.count(id)))
+        unseen.push_back(id);
     }
     if (unseen.empty() && clock_seen) {
       log->info("the recorder has every agent after {:.3f} s", now_s());
@@ -64,7 +72,7 @@ void FieldShell::Impl::wait_for_recorder() {
   if (!unseen.empty())
     log->warn(
         "the recorder has not stored a pose of agent(s) {}, or our reading for it, or matched its measurement "
-        "writer, after {:.1f} s; the world "
+        "or group-message writer, after {:.1f} s; the world "
         "starts without waiting longer (their first samples may be missing from the recording)",
         who, o.recorder_wait_s);
   if (!clock_seen)

@@ -23,6 +23,13 @@ using nlohmann::json;
 
 namespace {
 
+// A participant's options in the leased domain `d` (the rest as default).
+dds::ParticipantOptions on_domain(const runtime::DomainLease& d) {
+  dds::ParticipantOptions o;
+  o.domain = static_cast<dds_domainid_t>(d.domain());
+  return o;
+}
+
 struct Observed {
   std::vector<msg::Reading> readings;
 };
@@ -31,7 +38,7 @@ struct Observed {
 json run_and_listen(const std::vector<std::string>& args, const std::string& dir, Observed* seen, int* rc) {
   // Listen in the run's own DDS domain: lease one and hand it to swarm run.
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Participant p(on_domain(domain));
   dds::Reader<msg::Reading> readings(p, dds::kAllAgentsPartition);
   std::vector<std::string> argv = {bin("swarm"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
@@ -262,7 +269,7 @@ TEST(SwarmRun, CtrlCStopsEveryProcessAndExits130) {
          "stop: {max_steps: 10000, distance_tolerance: 0.01}\n";
   }
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Participant p(on_domain(domain));
   dds::Reader<msg::Pose> poses(p);
   Child c = Child::start({bin("swarm"), "run", file, "--json", "--quiet", "--out", dir + "/run", "--domain",
                           std::to_string(domain.domain())},
@@ -292,7 +299,7 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
   }
   const std::string run = dir + "/run";
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Participant p(on_domain(domain));
   dds::Reader<msg::Pose> poses(p);
   Child c = Child::start(
       {bin("swarm"), "run", file, "--json", "--quiet", "--out", run, "--domain", std::to_string(domain.domain())},
@@ -324,7 +331,7 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   const std::vector<std::string> common = {
       "--scenario", scenario_path("bowl"),          "--agents", "2", "--run-dir", dir,
       "--domain",   std::to_string(domain.domain())};
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Participant p(on_domain(domain));
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Clock> clock(p);
   auto with = [&](std::vector<std::string> argv) {
@@ -359,6 +366,74 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
   ::kill(field.pid, SIGCONT);
 }
 
+// The world's first step waits until the recorder has matched every agent's group-message writer
+// (RUN_DIR/recorder.seen.json, "group_writers_from"), as it waits for the measurement writers:
+// both topics are volatile, so a sample written before the recorder's reader matched the writer
+// never reaches it. Before, the gate left group messages out; a group that formed in the first
+// steps of a fast lock-step run lost all 13 of one agent's group messages from the recording (CI).
+TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgentsGroupMessageWriter) {
+  const std::string dir = fresh_dir("recorder-group-gate");
+  std::filesystem::create_directories(dir);
+  const runtime::DomainLease domain;
+  const std::vector<std::string> common = {
+      "--scenario", scenario_path("bowl"),          "--agents", "1", "--run-dir", dir,
+      "--domain",   std::to_string(domain.domain())};
+  dds::Participant p(on_domain(domain));
+  dds::Reader<msg::Pose> poses(p);
+  dds::Reader<msg::Clock> clock(p);
+  auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    return argv;
+  };
+  // The recorder's file as a recorder writes it (this test plays the recorder): everything the
+  // world waits for but agent 0's group-message writer.
+  const auto write_seen = [&](const json& group_writers) {
+    const json j = {{"pid", ::getpid()},
+                    {"processes", {"agent-0", "field_service"}},
+                    {"poses_from", {"agent-0"}},
+                    {"clock_from", {"field_service"}},
+                    {"readings_for", {0}},
+                    {"measurement_writers_from", {"agent-0"}},
+                    {"group_writers_from", group_writers}};
+    std::ofstream(dir + "/recorder.seen.json.tmp") << j.dump() << "\n";
+    std::filesystem::rename(dir + "/recorder.seen.json.tmp", dir + "/recorder.seen.json");
+  };
+  write_seen(json::array());
+  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60", "--wait-for-recorder", "60"}),
+                             dir + "/field.out");
+  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
+  struct Cleanup {
+    Child *a, *b;
+    ~Cleanup() {
+      for (Child* c : {a, b}) {
+        ::kill(c->pid, SIGTERM);
+        c->wait(10s);
+      }
+    }
+  } cleanup{&agent, &field};
+  ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
+  // The waiting world repeats its clock once a second: two repeats, and every one still at step 0.
+  msg::Step latest = 0;
+  int repeats = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (repeats < 2 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : clock.take())
+      if (s.valid) ++repeats, latest = std::max(latest, s.data.step);
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GE(repeats, 2) << "the waiting world stopped repeating its clock";
+  EXPECT_EQ(latest, 0u) << "the world stepped before the recorder had matched agent 0's group-message writer";
+  // The recorder matches it: the world steps.
+  write_seen(json::array({"agent-0"}));
+  const auto stepped_by = std::chrono::steady_clock::now() + 30s;
+  while (latest == 0 && std::chrono::steady_clock::now() < stepped_by) {
+    for (const auto& s : clock.take())
+      if (s.valid) latest = std::max(latest, s.data.step);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_GT(latest, 0u) << "the world never stepped once the recorder had matched every writer it waits for";
+}
+
 // A wall-clock agent's timer starts at the world's first step. Before, it ran from the agent's
 // own start: while the world waited for the others, the agent's tick was overdue, it waited with
 // a timeout of zero (one core spent spinning per agent, which slowed a large start-up by
@@ -373,7 +448,7 @@ TEST(AgentProcess, AWallClockAgentThatWaitedForTheWorldStepsAtItsRateWithoutABur
                      "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
                      "stop: {max_steps: 10000, distance_tolerance: 0.01}\n");
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::Participant p(on_domain(domain));
   dds::Reader<msg::Pose> poses(p);
   dds::Reader<msg::Clock> clock(p);
   const std::vector<std::string> common = {"--scenario", file,       "--run-dir",

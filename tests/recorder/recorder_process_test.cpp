@@ -185,8 +185,9 @@ TEST_F(RecorderProcess, RecordsEverySamplePublishedAndSaysItRecordedEverything) 
 
 // recorder.seen.json is what the world's start-up gate reads: whose poses and clock samples the
 // recorder has, which agents it has a reading for (each in its own partition, its own writer), and
-// whose measurement writers it has matched (a volatile topic: before any measurement is written).
-TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedMeasurementWritersItHas) {
+// whose measurement and group-message writers it has matched (the volatile topics: before any
+// sample is written).
+TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedVolatileWritersItHas) {
   nlohmann::json seen;
   {
     dds::Participant agent(as("agent-0")), world(as("field_service"));
@@ -194,6 +195,7 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedMeas
     dds::Writer<msg::Clock> clock(world);
     dds::Writer<msg::Reading> reading_2(world, dds::agent_partition(2));
     dds::Writer<msg::Measurement> measurements(agent);  // writes nothing
+    dds::Writer<msg::GroupMessage> group_messages(agent);  // writes nothing
     wait_matched(poses);
     wait_matched(clock);
     wait_matched(reading_2);
@@ -209,7 +211,8 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedMeas
       if (seen.is_object() && seen.value("readings_for", nlohmann::json::array()).size() == 1 &&
           seen.value("clock_from", nlohmann::json::array()).size() == 1 &&
           seen.value("poses_from", nlohmann::json::array()).size() == 1 &&
-          seen.value("measurement_writers_from", nlohmann::json::array()).size() == 1)
+          seen.value("measurement_writers_from", nlohmann::json::array()).size() == 1 &&
+          seen.value("group_writers_from", nlohmann::json::array()).size() == 1)
         break;
       std::this_thread::sleep_for(20ms);
     }
@@ -219,6 +222,7 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedMeas
   EXPECT_EQ(seen["clock_from"], nlohmann::json::array({"field_service"})) << seen.dump();
   EXPECT_EQ(seen["poses_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
   EXPECT_EQ(seen["measurement_writers_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
+  EXPECT_EQ(seen["group_writers_from"], nlohmann::json::array({"agent-0"})) << seen.dump();
   EXPECT_NE(rec->stop(SIGTERM, 20s), -1) << "the recorder did not stop on SIGTERM";
   fs::remove_all(dir);
 }
