@@ -23,9 +23,9 @@ void wallclock_bench(const Bench& b, json& result) {
   if (b.want("wallclock")) {
     json wall = json::object();
     const int n = quick ? 8 : 128;
-    for (const double hz : quick ? std::vector<double>{10.0} : std::vector<double>{10.0, 50.0}) {
+    for (const double hz : {10.0, 50.0}) {
       if (runtime::stop_requested()) break;
-      const int steps = quick ? 30 : static_cast<int>(hz * 10.0);  // 10 s of stepping
+      const int steps = static_cast<int>(hz * (quick ? 3.0 : 10.0));  // 3 s (quick) or 10 s of stepping
       b.say("swarm run: " + std::to_string(n) + " agents, wall clock " + std::to_string(static_cast<int>(hz)) +
             " Hz ...");
       const std::string name = "wallclock-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(hz)) + "hz";
