@@ -62,10 +62,14 @@ std::string bio_text(BIO* b) {
 }
 
 // Writes `text` to `path`, created 0600 (never readable by others, whatever the umask); refuses
-// to replace an existing file.
+// to replace an existing file. The file appears whole or not at all: it is written and synced
+// under a temporary name, then linked to `path` (a process that starts once `path` exists, as a
+// test's rogue does, read an empty config before: "create domain: Error").
 void write_private(const fs::path& path, const std::string& text) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0) throw SecurityError("cannot create " + path.string() + ": " + std::strerror(errno));
+  if (fs::exists(path)) throw SecurityError("cannot create " + path.string() + ": it exists");
+  const fs::path tmp = path.string() + ".writing";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) throw SecurityError("cannot create " + tmp.string() + ": " + std::strerror(errno));
   bool ok = ::fchmod(fd, 0600) == 0;
   for (std::size_t off = 0; ok && off < text.size();) {
     const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
@@ -73,9 +77,11 @@ void write_private(const fs::path& path, const std::string& text) {
     ok = n > 0;
     off += ok ? static_cast<std::size_t>(n) : 0;
   }
-  const int err = errno;
-  ok = (::fsync(fd) == 0) && ok;
+  int err = ok ? 0 : errno;
+  if (ok && ::fsync(fd) != 0) ok = false, err = errno;
   ::close(fd);
+  if (ok && ::link(tmp.c_str(), path.c_str()) != 0) ok = false, err = errno;  // (EEXIST: never replaced)
+  ::unlink(tmp.c_str());
   if (!ok) throw SecurityError("cannot write " + path.string() + ": " + std::strerror(err));
 }
 
