@@ -194,7 +194,7 @@ TEST_F(RecorderProcess, SeenFileNamesThePosesClockPerAgentReadingsAndMatchedVola
     dds::Writer<msg::Pose> poses(agent);
     dds::Writer<msg::Clock> clock(world);
     dds::Writer<msg::Reading> reading_2(world, dds::agent_partition(2));
-    dds::Writer<msg::Measurement> measurements(agent);  // writes nothing
+    dds::Writer<msg::Measurement> measurements(agent);     // writes nothing
     dds::Writer<msg::GroupMessage> group_messages(agent);  // writes nothing
     wait_matched(poses);
     wait_matched(clock);
