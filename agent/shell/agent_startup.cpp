@@ -2,6 +2,7 @@
 // writer matched by their readers); around it, the outside observers a run expects.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,9 @@ namespace swarm::agent {
 namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kPeerWaitS = 10.0;
+// The recorder is up before any agent starts (the launcher waits for its recorder.ready): this
+// bound only matters when it has died, and then the recording is lost anyway.
+constexpr double kRecorderWaitS = 30.0;
 }  // namespace
 
 // Before the first pose (which the world waits for): with a strategy that uses peers, wait until
@@ -66,6 +70,49 @@ bool AgentShell::wait_for_peers() {
   log_->debug(
       "matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s",
       now_s());
+  return true;
+}
+
+// Before the first pose, in a recorded run (RUN_DIR/recorder.ready, which the launcher waits for
+// before it starts any agent): wait until our writers of the volatile topics, measurements and
+// group messages, have matched the recorder's readers. Discovery is not symmetric: the recorder's
+// reader can have matched our writer (recorder.seen.json, which the world's first step waits for)
+// while our writer has not learnt of that reader yet, and a volatile sample written before then
+// never reaches the recorder. CI lost all 17 of one agent's group messages that way: a group
+// formed at step 10 of a fast lock-step run, more than a second after the world's recorder gate
+// had passed, and the other agents got every one of them. After kRecorderWaitS it goes on with a
+// warning (the loss check will name what is missing). False if interrupted.
+bool AgentShell::wait_for_recorder() {
+  std::error_code ec;
+  if (!std::filesystem::exists(o_.run_dir + "/recorder.ready", ec)) return true;
+  const std::pair<const char*, dds_entity_t> writers[] = {
+      {dds::Topic<msg::Measurement>::name, dds_->measurement_writer.get()},
+      {dds::Topic<msg::GroupMessage>::name, dds_->groups.message_writer()}};
+  std::string unmatched;
+  const auto matched = [&] {
+    unmatched.clear();
+    for (const auto& [topic, w] : writers)
+      if (!dds::matched_reader_identities(w).count("recorder"))
+        unmatched += (unmatched.empty() ? "" : ", ") + std::string(topic);
+    return unmatched.empty();
+  };
+  const double started_s = now_s();
+  if (!matched()) log_->info("a recorded run: waiting until the recorder's readers of {} are matched", unmatched);
+  const auto deadline = Clock::now() + std::chrono::duration<double>(kRecorderWaitS);
+  while (!matched()) {
+    if (runtime::stop_requested() || halted()) return false;
+    if (Clock::now() >= deadline) {
+      log_->warn(
+          "after {:.0f} s, our writers of {} have not matched the recorder; starting anyway (the recording may "
+          "miss their first samples)",
+          kRecorderWaitS, unmatched);
+      return true;
+    }
+    dds_->gates->wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+  log_->debug("the recorder's readers matched our volatile writers after {:.3f} s", now_s() - started_s);
   return true;
 }
 

@@ -434,6 +434,65 @@ TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgents
   EXPECT_GT(latest, 0u) << "the world never stepped once the recorder had matched every writer it waits for";
 }
 
+// ... and from the writers' side: in a recorded run (RUN_DIR/recorder.ready) an agent writes its
+// first pose only once its measurement and group-message writers have matched the recorder's
+// readers. Discovery is not symmetric: the recorder had matched an agent's group-message writer
+// (the gate above) while that writer had not learnt of the recorder's reader, and all 17 of the
+// agent's group messages were lost from the recording (CI, thesis-6.3.3-p0.91).
+TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsVolatileWriters) {
+  const std::string dir = fresh_dir("agent-recorder-gate");
+  std::filesystem::create_directories(dir);
+  const runtime::DomainLease domain;
+  const std::vector<std::string> common = {
+      "--scenario", scenario_path("bowl"),          "--agents", "1", "--run-dir", dir,
+      "--domain",   std::to_string(domain.domain())};
+  dds::Participant p(on_domain(domain));
+  dds::Reader<msg::Pose> poses(p);  // (transient-local: a pose written before it matched still comes)
+  auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    return argv;
+  };
+  std::ofstream(dir + "/recorder.ready") << "0\n";  // a launcher has started a recorder (not yet up)
+  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
+  Child recorder;
+  struct Cleanup {
+    Child *a, *b;
+    ~Cleanup() {
+      for (Child* c : {a, b})
+        if (c->pid > 0) {
+          ::kill(c->pid, SIGTERM);
+          c->wait(10s);
+        }
+    }
+  } cleanup{&agent, &recorder};
+  const auto log_has = [&](const std::string& text) {
+    std::ifstream f(dir + "/agent-0.log");
+    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return log.find(text) != std::string::npos;
+  };
+  const auto waiting_since = std::chrono::steady_clock::now();
+  while (!log_has("waiting until the recorder's readers") && std::chrono::steady_clock::now() < waiting_since + 30s)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(log_has("waiting until the recorder's readers")) << "the agent never waited for the recorder";
+  ASSERT_TRUE(wait_until_it_ran(agent.pid, 30s)) << "the agent's main thread never ran";
+  // The recorder comes: the agent's writers match its readers, and the first pose goes out, written
+  // (its DDS source timestamp, the wall clock) after the recorder was started.
+  const std::int64_t recorder_started_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  recorder = Child::start(with({bin("swarm-recorder")}), dir + "/recorder.out");
+  std::optional<std::int64_t> posed_ns;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!posed_ns && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : poses.take())
+      if (s.valid && s.data.agent_id == 0 && !posed_ns) posed_ns = s.source_timestamp_ns;
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(posed_ns.has_value()) << "agent 0 never posed once the recorder was up";
+  EXPECT_GE(*posed_ns, recorder_started_ns)
+      << "agent 0 posed " << (recorder_started_ns - *posed_ns) * 1e-9 << " s before the recorder was started";
+  EXPECT_FALSE(log_has("have not matched the recorder")) << "the agent went on after its timeout, not on the match";
+}
+
 // A wall-clock agent's timer starts at the world's first step. Before, it ran from the agent's
 // own start: while the world waited for the others, the agent's tick was overdue, it waited with
 // a timeout of zero (one core spent spinning per agent, which slowed a large start-up by

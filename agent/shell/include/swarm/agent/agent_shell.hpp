@@ -82,6 +82,7 @@ class AgentShell final : private driver::AgentPort {
   void on_inputs();  // the listener's callback
   void take_inputs();
   bool wait_for_peers();
+  bool wait_for_recorder();
   bool start_observed();
   bool world_lost() const;
   double world_allowance_s() const;

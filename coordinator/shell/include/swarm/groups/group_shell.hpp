@@ -80,6 +80,9 @@ class GroupShell {
   // The report's "groups" section: requests (with request-to-commit latency), events, role.
   nlohmann::json groups_report(double now_s) const;
   std::uint64_t messages_written() const { return msg_writer_.written(); }
+  // The group-message writer (a volatile topic: whose readers it has matched is the caller's
+  // start-up gate, dds::matched_reader_identities).
+  dds_entity_t message_writer() const { return msg_writer_.get(); }
   // Group-message writers our reader has matched (every agent's group shell, ours included).
   std::uint32_t matched_writers() const { return msg_reader_.matched_writers(); }
   std::uint64_t messages_received() const { return received_; }
