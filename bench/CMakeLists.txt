@@ -12,12 +12,14 @@ add_library(swarm_bench STATIC
   src/probes.cpp
   src/ddsperf.cpp
   src/idle.cpp
+  src/sweep_bench.cpp
   src/scaling.cpp
   src/scaling_table.cpp)
 target_include_directories(swarm_bench PUBLIC include)
 target_link_libraries(swarm_bench
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE swarm_core swarm_launcher swarm_runtime swarm_dds swarm_security swarm_report)
+  PRIVATE swarm_core swarm_launcher swarm_runtime swarm_dds swarm_security swarm_report swarm_scenario
+          swarm_sweep)
 
 # swarm-bench-raw: the raw DDS baseline (C API and the generated types only).
 add_executable(swarm-bench-raw raw_dds.cpp)

@@ -34,14 +34,15 @@ void add_bench(CLI::App& app, int& exit_code) {
       "Every run's folder is kept under --out. Exit code: 0 done, 1 a benchmark could not run, 130 interrupted.");
   cmd->add_flag(
       "--quick", opts->quick,
-      "a small subset in about a minute: (a), (b) at 1 ms, (c)/(e) with 3 and 16 agents, (d) with 8, (h) 16 agents 8 per process, (i) over 2 s");
+      "a small subset in about a minute: (a), (b) at 1 ms, (c)/(e) with 3 and 16 agents, (d) with 8, (h) 16 agents 8 per process, (i) over 2 s, (j) 1,000 agents");
   cmd->add_flag("--json", *json, "print exactly one JSON object on stdout (progress goes to stderr)");
   cmd->add_option("--out", opts->out_dir, "folder of the bench's runs (default: runs/bench-<date>-<time>)");
   cmd->add_option(
          "--only", *only,
-         "run only these (repeatable): roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack, idle")
-      ->check(CLI::IsMember(
-          {"roundtrip", "latency", "lockstep", "wallclock", "startup", "formation", "secure", "pack", "idle"}));
+         "run only these (repeatable): roundtrip, latency, lockstep, wallclock, startup, formation, secure, pack, idle, "
+         "sweep")
+      ->check(CLI::IsMember({"roundtrip", "latency", "lockstep", "wallclock", "startup", "formation", "secure", "pack",
+                             "idle", "sweep"}));
   CLI::Option* scaling = cmd->add_flag(
       "--scaling", opts->scaling,
       "the scaling curve (alone, unless --only names other benchmarks too): for each size, a lock-step swarm run\n"

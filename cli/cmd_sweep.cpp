@@ -56,9 +56,12 @@ void draw_progress(std::size_t finished, std::size_t total, double elapsed_s, bo
 
 runtime::ExitCode sweep(const SweepOptions& o) {
   const std::string path = scenario::resolve_scenario(o.scenario, runtime::share_path("scenarios"));
-  const scenario::Scenario sc = scenario::load_scenario(path, o.agents, std::nullopt, o.flags.all());
-  const bool mission = scenario::is_mission(sc.strategy.type);
   const sweep::Mode mode = o.mode == "dds" ? sweep::Mode::dds : sweep::Mode::inprocess;
+  // (In process, --agents is not bounded by a DDS domain: no process, no participant.)
+  const scenario::Scenario sc = scenario::load_scenario(
+      path, o.agents, std::nullopt, o.flags.all(),
+      mode == sweep::Mode::dds ? scenario::Deployment::Processes : scenario::Deployment::InProcess);
+  const bool mission = scenario::is_mission(sc.strategy.type);
   if (!mission && !o.picture.empty()) {
     std::fprintf(stderr,
                  "error: --picture draws track_bearing and surface_curve missions; a %s run draws its "
@@ -148,7 +151,10 @@ void add_sweep(CLI::App& app, int& exit_code) {
                   "--mode dds: put each run's folder here, as DIR/<scenario>-s<seed> (default: swarm run's, "
                   "runs/<scenario>-<date>-<time>-s<seed>)");
   cmd->add_option("--jobs", o->jobs, "threads for --mode inprocess (0: one per core)")->capture_default_str();
-  cmd->add_option("--agents", o->agents, "number of agents (overrides the scenario)")->check(whole_number(1, 100000));
+  cmd->add_option("--agents", o->agents,
+                  "number of agents (overrides the scenario): up to 10000 in process, as many as `swarm run` takes "
+                  "with --mode dds")
+      ->check(whole_number(1, 100000));
   add_scenario_flags(*cmd, o->flags);
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");

@@ -38,6 +38,7 @@ json run_bench(const BenchOptions& options) {
     result["idle_wait"] = waiting_agent_cpu(b.bin(), b.dir().string(), sc, b.uri_for(3), quick ? 2.0 : 10.0);
   }
   formation_bench(b, result);  // (f)
+  sweep_bench(b, result);      // (j)
   scaling_bench(b, result);    // --scaling
   result["machine"]["load_average_at_end"] = load_average();
   result["wall_time_s"] = since(t_all);
@@ -58,9 +59,9 @@ std::string format_bench(const json& r) {
   char line[256];
   const auto row = [&](const std::string& what, const std::string& swarm, const std::string& raw,
                        const std::string& ratio, const std::string& target) {
-    std::snprintf(line, sizeof line, "%-44s %-18s %-18s %-8s %s\n", what.c_str(), swarm.c_str(), raw.c_str(),
-                  ratio.c_str(), target.c_str());
-    o << line;
+    std::snprintf(line, sizeof line, "%-44s %-18s %-18s %-8s ", what.c_str(), swarm.c_str(), raw.c_str(),
+                  ratio.c_str());
+    o << line << target << "\n";  // (the target column may hold an error message of any length)
   };
   o << "swarm bench" << (r.value("quick", false) ? " --quick" : "") << ": " << r["machine"]["cores"]
     << " cores, Cyclone DDS " << r["machine"]["cyclonedds"].get<std::string>() << ", load average "
@@ -68,7 +69,7 @@ std::string format_bench(const json& r) {
     << " (figures on a shared machine are noisy)\n\n";
   // (--scaling alone has only its own table, below.)
   for (const char* k : {"roundtrip_us", "latency_accuracy", "lockstep", "pack", "wallclock", "startup", "secure",
-                        "idle_wait", "formation"})
+                        "idle_wait", "formation", "sweep"})
     if (r.contains(k)) {
       row("figure", "swarm", "raw DDS", "ratio", "target");
       break;
@@ -176,6 +177,16 @@ std::string format_bench(const json& r) {
       row("(f) request->commit p50 / p99 ms, " + k + " agents",
           num(v["request_to_commit_ms"]["p50"], "%.0f") + " / " + num(v["request_to_commit_ms"]["p99"], "%.0f"), "n/a",
           "", "");
+    }
+  if (r.contains("sweep"))
+    for (const auto& [k, v] : r["sweep"].items()) {
+      if (v.contains("error")) {
+        row("(j) in-process sweep, " + k, "error", "n/a", "", v["error"].get<std::string>());
+        continue;
+      }
+      row("(j) sweep " + k + ", " + num(v["agents"], "%.0f") + " agents, episodes/min",
+          num(v["episodes_per_min"], "%.2f") + " (" + num(v["mean_steps"], "%.0f") + " steps)", "n/a", "",
+          v["agents"].get<int>() >= 10000 ? ">= 1" : "");
     }
   if (r.contains("scaling")) o << format_scaling(r["scaling"]);
   o << "\nruns and logs: " << r["bench_dir"].get<std::string>() << " (" << num(r["wall_time_s"], "%.0f") << " s)\n";

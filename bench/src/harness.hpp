@@ -125,6 +125,8 @@ void secure_bench(const Bench& b, nlohmann::json& result);
 void wallclock_bench(const Bench& b, nlohmann::json& result);
 // (f) group formation.
 void formation_bench(const Bench& b, nlohmann::json& result);
+// (j) in-process sweeps of thousands of agents (sweep_bench.cpp).
+void sweep_bench(const Bench& b, nlohmann::json& result);
 // `--scaling`: start-up, CPU, datagrams and RSS over a list of sizes, raw DDS beside (scaling.cpp).
 void scaling_bench(const Bench& b, nlohmann::json& result);
 

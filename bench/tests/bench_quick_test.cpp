@@ -74,10 +74,12 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
     expect_number(r, std::string("lockstep/") + n + "/raw_steps_per_s", 0.0, 1e6);
     expect_number(r, std::string("lockstep/") + n + "/ratio", 0.0, 1e4);
   }
-  // (d) wall-clock deadline misses (quick: 8 agents at 10 Hz), swarm and raw.
-  expect_number(r, "wallclock/10hz/misses_per_10k", -1e-9, 1e4 + 1);
-  expect_number(r, "wallclock/10hz/raw_misses_per_10k", -1e-9, 1e4 + 1);
-  expect_number(r, "wallclock/10hz/agent_steps", 0.0, 1e9);
+  // (d) wall-clock deadline misses (quick: 8 agents at 10 and 50 Hz), swarm and raw.
+  for (const std::string hz : {"10hz", "50hz"}) {
+    expect_number(r, "wallclock/" + hz + "/misses_per_10k", -1e-9, 1e4 + 1);
+    expect_number(r, "wallclock/" + hz + "/raw_misses_per_10k", -1e-9, 1e4 + 1);
+    expect_number(r, "wallclock/" + hz + "/agent_steps", 1.0, 1e9);
+  }
   // (e) start-up and RSS per agent, swarm and raw, for 16 processes.
   expect_number(r, "startup/16/ready_s", 0.0, 600.0);
   expect_number(r, "startup/16/rss_mb", 1.0, 1000.0);
@@ -88,6 +90,13 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
   expect_number(r, "idle_wait/cpu_s", -1e-9, 1e3);
   expect_number(r, "idle_wait/cpu_per_s", -1e-9, 1e3);
   expect_number(r, "idle_wait/wall_s", 1.0, 1e3);
+  // (j) in-process sweeps (quick: 1,000 gradient agents, 240 agents forming groups): every
+  // episode ran and took steps.
+  for (const std::string k : {"gradient", "many_groups_240"}) {
+    expect_number(r, "sweep/" + k + "/episodes_per_min", 1e-9, 1e9);
+    expect_number(r, "sweep/" + k + "/mean_steps", 1.0, 1e6);
+    expect_number(r, "sweep/" + k + "/failed", -1e-9, 1e-9);
+  }
   expect_number(r, "machine/cores", 0.0, 1e4);
 
   EXPECT_EQ(processes_mentioning(out.string()), 0) << "a process of the bench is still running";

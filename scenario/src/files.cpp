@@ -24,11 +24,17 @@ Scenario load_scenario_file(const std::string& path, const std::vector<Override>
 }
 
 Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
-                       const std::vector<std::string>& sets) {
+                       const std::vector<std::string>& sets, Deployment where) {
   std::vector<Override> overrides;
   for (const auto& text : sets) overrides.push_back(parse_override(text));
   Scenario s = load_scenario_file(path, overrides);
-  if (agents && s.agents.per_process > 1) {
+  if (agents && where == Deployment::InProcess) {
+    if (*agents < 1 || *agents > kMaxInProcessAgents)
+      throw ScenarioError(
+          path, 0, "--agents",
+          "must be in [1, " + std::to_string(kMaxInProcessAgents) + "] in process, got " + std::to_string(*agents));
+    s.agents.count = *agents;
+  } else if (agents && s.agents.per_process > 1) {
     // Pack mode: the domain bounds the processes (the scenario's agents.per_process, or swarm
     // run --agents-per-process, which the launcher's copy of the scenario holds).
     if (*agents < 1 || *agents > detail::max_run_agents(s.agents.per_process))

@@ -34,6 +34,12 @@ inline constexpr int kMaxAgents = kMaxParticipantsPerDomain - kProcessesBesideAg
 // processes, not the agents; at most this many agents in all, and in one process.
 inline constexpr int kMaxPackedAgents = 10000;
 inline constexpr int kMaxAgentsPerProcess = 1000;
+// Where a scenario runs: as processes over DDS (swarm run, swarm sweep --mode dds), where the
+// domain bounds the agents, or in process (swarm sweep's default: the same drivers on an
+// in-memory bus, no participant at all), where only memory and time do: at most
+// kMaxInProcessAgents agents (through --agents; a file's agents.count is a run's).
+enum class Deployment { Processes, InProcess };
+inline constexpr int kMaxInProcessAgents = kMaxPackedAgents;
 // The agent processes of `count` agents packed `per_process` to a process (the last may hold fewer).
 inline constexpr int agent_processes(int count, int per_process) { return (count + per_process - 1) / per_process; }
 // * Steps: 10^7 steps are 11 hours at the 258 steps/s measured for 16 agents (README,

@@ -32,10 +32,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides = {});
 
 // What a process's main loads: the file with the command line's overrides (`--set KEY=VALUE`
-// texts, then --agents, --seed), its explicit start positions checked for the agents. Throws
-// ScenarioError.
+// texts, then --agents, --seed), its explicit start positions checked for the agents. --agents is
+// bounded by where it runs (Deployment). Throws ScenarioError.
 Scenario load_scenario(const std::string& path, std::optional<int> agents, std::optional<std::uint64_t> seed,
-                       const std::vector<std::string>& sets = {});
+                       const std::vector<std::string>& sets = {}, Deployment where = Deployment::Processes);
 
 struct ShippedScenario {
   std::string name;
