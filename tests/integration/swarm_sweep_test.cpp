@@ -74,6 +74,26 @@ TEST(SwarmSweep, AnUnknownScenarioOrABadModeExitsTwo) {
   EXPECT_EQ(rc, 2);
 }
 
+// In process there is no DDS participant, so a sweep takes more agents than a domain holds (up to
+// 10,000); --mode dds starts real processes and is refused beyond the domain, before anything runs.
+TEST(SwarmSweep, InProcessItSweepsMoreAgentsThanADomainHoldsAndOverDdsItRefusesThem) {
+  int rc = -1;
+  const json big = sweep({"bowl", "--agents", "1000", "--seeds", "2", "--max-steps", "10", "--json", "--quiet",
+                          "--episodes"},
+                         "sweep-1000", &rc);
+  ASSERT_FALSE(big.is_discarded());
+  EXPECT_EQ(rc, 0) << big.dump();
+  EXPECT_EQ(big["failed"].get<int>(), 0) << big.dump();
+  ASSERT_EQ(big["list"].size(), 2u) << big.dump();
+  for (const auto& e : big["list"]) EXPECT_EQ(e["steps"].get<int>(), 10) << e.dump();
+  const json over = sweep({"bowl", "--agents", "10001", "--seeds", "1", "--json"}, "sweep-10001", &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(over.dump().find("must be in [1, 10000] in process, got 10001"), std::string::npos) << over.dump();
+  const json dds = sweep({"bowl", "--agents", "1000", "--seeds", "1", "--mode", "dds", "--json"}, "sweep-dds-1000", &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(dds.dump().find("250 DDS participants per domain"), std::string::npos) << dds.dump();
+}
+
 TEST(SwarmSweep, ATrackingScenarioReportsItsOwnFigures) {
   int rc = -1;
   const json s = sweep({"thesis-6.4.5-pair", "--seeds", "3", "--json", "--quiet"}, "sweep-track", &rc);
