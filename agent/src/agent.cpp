@@ -87,6 +87,15 @@ void AgentLogic::set_live_peers(std::set<msg::AgentId> peers) {
   c.live_peers = std::move(peers);
 }
 
+void AgentLogic::add_live_peer(msg::AgentId p) {
+  core_->live_peers.insert(p);
+  core_->gone_peers.erase(p);
+}
+
+void AgentLogic::remove_live_peer(msg::AgentId p) {
+  if (core_->live_peers.erase(p) > 0) core_->gone_peers.insert(p);
+}
+
 // ---- the step ----
 
 Progress AgentLogic::advance(msg::Step k, double time_s, bool force) {

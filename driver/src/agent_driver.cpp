@@ -49,16 +49,14 @@ void AgentDriver::on_peer_pose(const msg::Pose& p) {
   if (!(f & kSeen)) ++seen_peers_;
   if (!(f & kLive)) {
     f |= kSeen | kLive;
-    live_peers_.insert(p.agent_id);
-    logic_.set_live_peers(live_peers_);
+    logic_.add_live_peer(p.agent_id);
   }
 }
 
 void AgentDriver::on_peer_gone(msg::AgentId id) {
   if (id >= peer_flags_.size() || !(peer_flags_[id] & kLive)) return;
   peer_flags_[id] &= static_cast<std::uint8_t>(~kLive);
-  live_peers_.erase(id);
-  logic_.set_live_peers(live_peers_);
+  logic_.remove_live_peer(id);
 }
 
 void AgentDriver::on_peer_measurement(const msg::Measurement& m) {

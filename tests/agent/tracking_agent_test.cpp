@@ -98,6 +98,44 @@ TEST(TrackingAgent, AtTheStartItWaitsForTeammatesItHasNotSeenYet) {
   EXPECT_EQ(p.out.estimates[0].state.size(), 4u);
 }
 
+// The driver tells the logic of its peers one at a time (add_live_peer, remove_live_peer): a step
+// then waits for exactly what it waits for when the logic is given the whole set each time.
+TEST(TrackingAgent, PeersAddedAndRemovedOneByOneAreWaitedForAsTheWholeSetIs) {
+  Agent0 one_by_one, whole_set;
+  for (msg::AgentId id : {1u, 2u, 3u}) one_by_one.logic.add_live_peer(id);
+  whole_set.logic.set_live_peers({1, 2, 3});
+  const auto both = [&](msg::Step k) {
+    const Progress a = one_by_one.logic.advance(k, 0.1 * static_cast<double>(k), false);
+    const Progress b = whole_set.logic.advance(k, 0.1 * static_cast<double>(k), false);
+    EXPECT_EQ(a.done, b.done);
+    EXPECT_EQ(a.waiting_for, b.waiting_for);
+    return a;
+  };
+  Progress p = both(1);
+  EXPECT_FALSE(p.done);
+  EXPECT_NE(p.waiting_for.find("agent 1"), std::string::npos) << p.waiting_for;
+  // Agent 3 goes; 1 and 2 pose step 0: neither waits for agent 3's pose.
+  one_by_one.logic.remove_live_peer(3);
+  whole_set.logic.set_live_peers({1, 2});
+  pose_of(one_by_one.logic, {1, 2});
+  pose_of(whole_set.logic, {1, 2});
+  p = both(1);
+  EXPECT_EQ(p.waiting_for.find("pose of step 0 of agent 3"), std::string::npos) << p.waiting_for;
+  // Agent 2 goes and comes back (a new incarnation): both wait for its measurement again.
+  one_by_one.logic.remove_live_peer(2);
+  one_by_one.logic.add_live_peer(2);
+  whole_set.logic.set_live_peers({1});
+  whole_set.logic.set_live_peers({1, 2});
+  for (msg::AgentId id : {1u, 2u}) {
+    one_by_one.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+    whole_set.logic.on_peer_measurement(bearing_of(id, 0, 1.1));
+  }
+  p = both(1);
+  // Removing a peer that is not live changes nothing.
+  one_by_one.logic.remove_live_peer(7);
+  p = both(1);
+}
+
 TEST(TrackingAgent, ATeammateNeverSeenEvenByAForcedStepIsNotWaitedForAgain) {
   // A peer that never started: the shell forces the step it blocks (after half the step
   // timeout); from then on the agent no longer waits for it, rather than forcing every step.

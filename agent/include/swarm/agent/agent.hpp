@@ -146,6 +146,11 @@ class AgentLogic {
   // known, and a waiting step waits only for what the strategy names explicitly.
   // A peer that leaves the set counts as gone until it is live again.
   void set_live_peers(std::set<msg::AgentId> peers);
+  // The same one peer at a time: `p` joins the set / leaves it. A driver that learns of its peers
+  // one by one calls these (a whole set per peer made the start of an N-agent in-process episode
+  // cost N^3: 206 s for the first 20 steps at 1,000 agents).
+  void add_live_peer(msg::AgentId p);
+  void remove_live_peer(msg::AgentId p);
 
   // Decide and take the move of step k (k >= 1); see the header comment.
   Progress advance(msg::Step k, double time_s, bool force);

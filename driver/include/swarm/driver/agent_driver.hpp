@@ -17,7 +17,6 @@
 //     what it asks of the group-formation service (help, dissolve, merge) to the port.
 #include <cstdint>
 #include <optional>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -126,11 +125,10 @@ class AgentDriver {
   // Readings not yet released, sorted by (deliver_step, step), equal keys in arrival order (a
   // sorted vector: it holds a reading or two and keeps its storage from step to step).
   std::vector<msg::Reading> buffered_;
-  // Per peer id: seen (a pose ever came) and live (its pose instance is alive); the set of live
-  // peers is what the logic is told, on a change only.
+  // Per peer id: seen (a pose ever came) and live (its pose instance is alive); the logic is told
+  // of a change only (add_live_peer, remove_live_peer).
   static constexpr std::uint8_t kSeen = 1, kLive = 2;
   std::vector<std::uint8_t> peer_flags_;
-  std::set<msg::AgentId> live_peers_;
   std::size_t seen_peers_ = 0;
   std::optional<msg::Step> pending_;  // the step being advanced (waiting for peers' data)
   double wait_started_s_ = 0.0;
