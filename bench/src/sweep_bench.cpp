@@ -67,10 +67,11 @@ void sweep_bench(const Bench& b, json& result) {
   cases.push_back({"gradient", b.scenario("sweep-gradient", 200, "{mode: lockstep}", 100, 0.0), n, 100, 2});
   // A shipped scenario where groups form and dissolve all the time (switching, strategy.groups:
   // many), at 240 and (full) 1,000 agents in its own region. Every agent takes every peer's pose
-  // each step (the strategy uses them), in process as over DDS: its cost grows as N^2, which is
-  // what the two sizes show; 10,000 agents would take hours.
+  // each step and keeps its last 8 (the strategy uses them), in process as over DDS: time and
+  // memory grow as N^2, which is what the two sizes show (1 GB at 1,000 agents; 10,000 would need
+  // about 100 GB).
   cases.push_back({"many_groups_240", runtime::share_path("scenarios/many-groups-24.yaml"), 240, quick ? 30 : 100, 1});
-  if (!quick) cases.push_back({"many_groups_1000", runtime::share_path("scenarios/many-groups-24.yaml"), 1000, 20, 1});
+  if (!quick) cases.push_back({"many_groups_1000", runtime::share_path("scenarios/many-groups-24.yaml"), 1000, 50, 1});
   json out = json::object();
   for (const SweepCase& c : cases) {
     if (runtime::stop_requested()) break;
