@@ -97,7 +97,7 @@ bool AgentShell::wait_for_recorder() {
     return unmatched.empty();
   };
   const double started_s = now_s();
-  if (!matched()) log_->info("a recorded run: waiting until the recorder's readers of {} are matched", unmatched);
+  if (!matched()) log_->debug("a recorded run: waiting until the recorder's readers of {} are matched", unmatched);
   const auto deadline = Clock::now() + std::chrono::duration<double>(kRecorderWaitS);
   while (!matched()) {
     if (runtime::stop_requested() || halted()) return false;

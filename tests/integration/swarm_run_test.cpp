@@ -453,7 +453,7 @@ TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsV
     return argv;
   };
   std::ofstream(dir + "/recorder.ready") << "0\n";  // a launcher has started a recorder (not yet up)
-  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
+  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0", "--log-level", "debug"}), dir + "/agent.out");
   Child recorder;
   struct Cleanup {
     Child *a, *b;
