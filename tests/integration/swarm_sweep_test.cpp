@@ -78,9 +78,9 @@ TEST(SwarmSweep, AnUnknownScenarioOrABadModeExitsTwo) {
 // 10,000); --mode dds starts real processes and is refused beyond the domain, before anything runs.
 TEST(SwarmSweep, InProcessItSweepsMoreAgentsThanADomainHoldsAndOverDdsItRefusesThem) {
   int rc = -1;
-  const json big = sweep({"bowl", "--agents", "1000", "--seeds", "2", "--max-steps", "10", "--json", "--quiet",
-                          "--episodes"},
-                         "sweep-1000", &rc);
+  const json big =
+      sweep({"bowl", "--agents", "1000", "--seeds", "2", "--max-steps", "10", "--json", "--quiet", "--episodes"},
+            "sweep-1000", &rc);
   ASSERT_FALSE(big.is_discarded());
   EXPECT_EQ(rc, 0) << big.dump();
   EXPECT_EQ(big["failed"].get<int>(), 0) << big.dump();
@@ -89,7 +89,8 @@ TEST(SwarmSweep, InProcessItSweepsMoreAgentsThanADomainHoldsAndOverDdsItRefusesT
   const json over = sweep({"bowl", "--agents", "10001", "--seeds", "1", "--json"}, "sweep-10001", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(over.dump().find("must be in [1, 10000] in process, got 10001"), std::string::npos) << over.dump();
-  const json dds = sweep({"bowl", "--agents", "1000", "--seeds", "1", "--mode", "dds", "--json"}, "sweep-dds-1000", &rc);
+  const json dds =
+      sweep({"bowl", "--agents", "1000", "--seeds", "1", "--mode", "dds", "--json"}, "sweep-dds-1000", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(dds.dump().find("250 DDS participants per domain"), std::string::npos) << dds.dump();
 }
