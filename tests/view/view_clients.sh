@@ -19,11 +19,23 @@ trap cleanup EXIT
 
 chromium_bin=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$chromium_bin" ] || { echo "chromium is not installed (deploy/install-deps.sh installs it)"; exit 1; }
-chrome() {  # chrome VIRTUAL_MS ARGS...: a fresh headless browser, nothing shared between calls
+# chrome VIRTUAL_MS ARGS...: a fresh headless browser, nothing shared between calls. Headless
+# Chromium itself sometimes hangs under load with --virtual-time-budget (seen once in ten runs beside
+# a busy loop: the screenshot call right after a page load that had worked sat for 60 s, with
+# nothing on its stderr but the D-Bus noise every call has); such a hang is retried once, with a
+# fresh profile, and said on stderr. A second hang, or any other failure, fails the test.
+chrome() {
   local ms=$1; shift
-  local profile; profile=$(mktemp -d "$work/chrome.XXXX")
-  timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --user-data-dir="$profile" --window-size=1400,900 --virtual-time-budget="$ms" "$@" 2>>"$work/chrome.err" </dev/null
+  local attempt rc profile
+  for attempt in 1 2; do
+    profile=$(mktemp -d "$work/chrome.XXXX")
+    rc=0
+    timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions \
+      --user-data-dir="$profile" --window-size=1400,900 --virtual-time-budget="$ms" "$@" 2>>"$work/chrome.err" </dev/null ||
+      rc=$?
+    [ "$rc" -eq 124 ] && [ "$attempt" -eq 1 ] || return "$rc"
+    echo "chromium hung for 60 s ($*); retrying once" >&2
+  done
 }
 # The URL that a view printed into FILE (waits for the line, at most 30 s).
 url_in() {
@@ -102,13 +114,13 @@ chrome 3000 --dump-dom "${url}?step=$last" >"$work/end.html" || { echo "chromium
 grep -q "<title>swarm view: " "$work/end.html" || { echo "no title"; exit 1; }
 
 # Two screenshots a virtual second apart while the replay plays: the agents moved between them.
-chrome 1500 --screenshot="$work/shot-1.png" "${url}?speed=1" >/dev/null
-chrome 2500 --screenshot="$work/shot-2.png" "${url}?speed=1" >/dev/null
+chrome 1500 --screenshot="$work/shot-1.png" "${url}?speed=1" >/dev/null || { echo "chromium failed on the first screenshot"; exit 1; }
+chrome 2500 --screenshot="$work/shot-2.png" "${url}?speed=1" >/dev/null || { echo "chromium failed on the second screenshot"; exit 1; }
 [ -s "$work/shot-1.png" ] && [ -s "$work/shot-2.png" ] || { echo "no screenshots"; exit 1; }
 if cmp -s "$work/shot-1.png" "$work/shot-2.png"; then echo "the two screenshots are the same: nothing moved"; exit 1; fi
 # The picture for the README: in the middle of the cooperation when a group formed, else the end.
 shown=$(q "SELECT CASE WHEN count(*) > 0 THEN (min(step) + max(step)) / 2 ELSE $last END FROM estimates")
-chrome 3000 --screenshot="$work/shot.png" "${url}?step=$shown" >/dev/null
+chrome 3000 --screenshot="$work/shot.png" "${url}?step=$shown" >/dev/null || { echo "chromium failed on the screenshot of step $shown"; exit 1; }
 [ -s "$work/shot.png" ] || { echo "no screenshot of step $shown"; exit 1; }
 [ -z "$screenshot" ] || cp "$work/shot.png" "$screenshot"
 
@@ -116,6 +128,9 @@ chrome 3000 --screenshot="$work/shot.png" "${url}?step=$shown" >/dev/null
 node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run"
 # The same protocol under the name of Foxglove's SDK (foxglove_bridge 3.x): every message again.
 node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run" foxglove.sdk.v1
+# Channels subscribed after the stream has started still get every message, from the first step
+# (a client subscribes one channel at a time; a tick of the stream can come between two).
+node "$node_dir/check_foxglove.mjs" "ws://127.0.0.1:$port" "$run" foxglove.websocket.v1 late
 # A client that offers neither name is refused with a 400 that names both.
 node "$node_dir/check_refused.mjs" "ws://127.0.0.1:$port" mqtt
 

@@ -8,10 +8,12 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <deque>
 #include <exception>
+#include <limits>
 #include <map>
 #include <optional>
 #include <variant>
@@ -102,7 +104,8 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
                          send(foxglove::status(2, "subscribe: no channel " + std::to_string(cid)), false);
                          continue;
                        }
-                       subs_[sid] = static_cast<foxglove::ChannelId>(cid);
+                       // From the run's first step, whenever it subscribes (tick()).
+                       subs_[sid] = {static_cast<foxglove::ChannelId>(cid), kFromTheStart};
                      }
                      playing_ = playing_ || !subs_.empty();
                    },
@@ -129,6 +132,10 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
 
   // Sends the steps that are due: a finished run at `rate` steps/s from step 0, a live one up to
   // its settled steps. A slow client holds the stream (nothing is dropped; the cursor waits).
+  // Each subscription has its own next step: one that comes after the stream started (a client
+  // subscribes channel by channel, and a tick can fall between two of them) gets its channel's
+  // earlier steps first, in step order, instead of missing them (Foxglove's own client lost step
+  // 0's clock, scene and events that way, under load).
   void tick() {
     if (!playing_ || subs_.empty() || out_.size() > kMaxQueued) return;
     const bool finished = sh_.source.finished();
@@ -148,11 +155,15 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
       until = finished ? sh_.timeline.last_step() : sh_.timeline.last_step() - kSettleSteps;
     }
     const RunInfo& info = sh_.source.info(sh_.timeline);
-    for (auto it = frames.lower_bound(next_step_); it != frames.end() && it->first <= until; ++it) {
+    std::int64_t from = next_step_;
+    for (const auto& [sid, s] : subs_) from = std::min(from, s.next_step);
+    for (auto it = frames.lower_bound(from); it != frames.end() && it->first <= until; ++it) {
       for (const auto& m : foxglove::messages_at(sh_.timeline, it->first, info))
-        for (const auto& [sid, cid] : subs_)
-          if (cid == m.channel) send(foxglove::message_data(sid, m.log_time_ns, m.payload), true);
-      next_step_ = it->first + 1;
+        for (const auto& [sid, s] : subs_)
+          if (s.channel == m.channel && s.next_step <= it->first)
+            send(foxglove::message_data(sid, m.log_time_ns, m.payload), true);
+      for (auto& [sid, s] : subs_) s.next_step = std::max(s.next_step, it->first + 1);
+      next_step_ = std::max(next_step_, it->first + 1);
       if (out_.size() > kMaxQueued) break;
     }
     if (started_) cursor_ = std::min(cursor_, static_cast<double>(next_step_));  // a held stream resumes, not jumps
@@ -182,7 +193,12 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
   Shared& sh_;
   net::steady_timer timer_;
   std::deque<std::pair<std::string, bool>> out_;  // (frame, binary)
-  std::map<std::uint32_t, foxglove::ChannelId> subs_;
+  struct Subscription {
+    foxglove::ChannelId channel;
+    std::int64_t next_step;  // the first step it has not been sent yet
+  };
+  static constexpr std::int64_t kFromTheStart = std::numeric_limits<std::int64_t>::min();
+  std::map<std::uint32_t, Subscription> subs_;
   bool playing_ = false, started_ = false, closed_ = false, followed_live_ = false;
   double cursor_ = 0;
   std::int64_t next_step_ = 0;

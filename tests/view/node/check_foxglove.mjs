@@ -1,9 +1,11 @@
 // Speaks the Foxglove WebSocket protocol to `swarm view` with Foxglove's own client
 // (@foxglove/ws-protocol over the ws package), subscribes to every channel it advertises, and
 // compares what arrives with the run's database (through the sqlite3 command).
-//   node check_foxglove.mjs WS_URL RUN_DIR [SUBPROTOCOL]
+//   node check_foxglove.mjs WS_URL RUN_DIR [SUBPROTOCOL [late]]
 // SUBPROTOCOL: the one the client asks for, foxglove.websocket.v1 (the client's own, default) or
 // foxglove.sdk.v1 (the same protocol under the name of Foxglove's SDK and foxglove_bridge 3.x).
+// late: subscribe to the first channel only, and to the others once its first message has come
+// (the stream has started): they must still get every message of the run.
 // Exit 0 when every check passes; prints each failure and exits 1 otherwise.
 import wsProtocol from "@foxglove/ws-protocol";  // CommonJS: its exports come as the default
 import WebSocket from "ws";
@@ -11,7 +13,7 @@ import { execFileSync } from "node:child_process";
 import path from "node:path";
 
 const { FoxgloveClient } = wsProtocol;
-const [url, runDir, subprotocol = FoxgloveClient.SUPPORTED_SUBPROTOCOL] = process.argv.slice(2);
+const [url, runDir, subprotocol = FoxgloveClient.SUPPORTED_SUBPROTOCOL, order = "at-once"] = process.argv.slice(2);
 if (!url || !runDir) {
   console.error("usage: node check_foxglove.mjs WS_URL RUN_DIR [SUBPROTOCOL]");
   process.exit(2);
@@ -63,14 +65,17 @@ const timer = setTimeout(() => finish("timed out after 60 s"), 60000);
 
 client.on("serverInfo", (info) => (serverInfo = info));
 client.on("error", (e) => failures.push("client error: " + e));
+const later = [];  // (late) the channels subscribed once the stream has started
 client.on("advertise", (cs) => {
   for (const c of cs) {
     channels.set(c.id, c);
     received.set(c.topic, []);
-    topicOf.set(client.subscribe(c.id), c.topic);
+    if (order === "late" && channels.size > 1) later.push(c);
+    else topicOf.set(client.subscribe(c.id), c.topic);
   }
 });
 client.on("message", ({ subscriptionId, timestamp, data }) => {
+  for (const c of later.splice(0)) topicOf.set(client.subscribe(c.id), c.topic);
   const topic = topicOf.get(subscriptionId);
   let msg = null;
   try {
