@@ -30,6 +30,42 @@ dds::ParticipantOptions on_domain(const runtime::DomainLease& d) {
   return o;
 }
 
+// What the tests that start swarm's processes by hand share: a fresh folder, a domain of their
+// own, the flags every process gets (scenario, agents, run folder, domain) and the test's own
+// participant in that domain, with a pose and a clock reader.
+struct ProcessBed {
+  ProcessBed(const std::string& name, const std::string& scenario, int agents)
+      : dir(fresh_dir(name)), participant(on_domain(domain)), poses(participant), clock(participant) {
+    std::filesystem::create_directories(dir);
+    common = {"--scenario", scenario, "--run-dir", dir, "--domain", std::to_string(domain.domain())};
+    if (agents > 0) common.insert(common.end(), {"--agents", std::to_string(agents)});
+  }
+  // `argv` with the common flags after it.
+  std::vector<std::string> with(std::vector<std::string> argv) const {
+    argv.insert(argv.end(), common.begin(), common.end());
+    return argv;
+  }
+  std::string dir;
+  runtime::DomainLease domain;
+  dds::Participant participant;
+  dds::Reader<msg::Pose> poses;
+  dds::Reader<msg::Clock> clock;
+  std::vector<std::string> common;
+};
+
+// Stops (SIGCONT, then SIGTERM) and reaps the children that were started, at the end of a test.
+struct StopOnExit {
+  std::vector<Child*> children;
+  ~StopOnExit() {
+    for (Child* c : children)
+      if (c->pid > 0) {
+        ::kill(c->pid, SIGCONT);
+        ::kill(c->pid, SIGTERM);
+        c->wait(10s);
+      }
+  }
+};
+
 struct Observed {
   std::vector<msg::Reading> readings;
 };
@@ -325,32 +361,14 @@ TEST(SwarmRun, AKilledAgentIsReportedAndTheOthersCarryOnToTheSource) {
 // longer than --world-timeout while the swarm is still starting; an agent that gave up then was
 // never seen by the world. Before the world's first step, an agent waits 90 s.
 TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeout) {
-  const std::string dir = fresh_dir("startwait");
-  std::filesystem::create_directories(dir);
-  const runtime::DomainLease domain;
-  const std::vector<std::string> common = {
-      "--scenario", scenario_path("bowl"),          "--agents", "2", "--run-dir", dir,
-      "--domain",   std::to_string(domain.domain())};
-  dds::Participant p(on_domain(domain));
-  dds::Reader<msg::Pose> poses(p);
-  dds::Reader<msg::Clock> clock(p);
-  auto with = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), common.begin(), common.end());
-    return argv;
-  };
+  ProcessBed bed("startwait", scenario_path("bowl"), 2);
+  const std::string& dir = bed.dir;
+  auto& poses = bed.poses;
+  auto& clock = bed.clock;
   // The world waits for two agents; only agent 0 comes.
-  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
-  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0", "--world-timeout", "1"}), dir + "/agent.out");
-  struct Cleanup {
-    Child *a, *b;
-    ~Cleanup() {
-      for (Child* c : {a, b}) {
-        ::kill(c->pid, SIGCONT);
-        ::kill(c->pid, SIGTERM);
-        c->wait(10s);
-      }
-    }
-  } cleanup{&agent, &field};
+  Child field = Child::start(bed.with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
+  Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0", "--world-timeout", "1"}), dir + "/agent.out");
+  const StopOnExit cleanup{{&agent, &field}};
   // Once the agent is up and has heard the waiting world's clock (step 0), silence the world for
   // three times the agent's --world-timeout: the agent must still be there.
   ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
@@ -372,19 +390,10 @@ TEST(AgentProcess, AWorldStillWaitingForItsAgentsIsNotGivenUpAfterTheWorldTimeou
 // never reaches it. Before, the gate left group messages out; a group that formed in the first
 // steps of a fast lock-step run lost all 13 of one agent's group messages from the recording (CI).
 TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgentsGroupMessageWriter) {
-  const std::string dir = fresh_dir("recorder-group-gate");
-  std::filesystem::create_directories(dir);
-  const runtime::DomainLease domain;
-  const std::vector<std::string> common = {
-      "--scenario", scenario_path("bowl"),          "--agents", "1", "--run-dir", dir,
-      "--domain",   std::to_string(domain.domain())};
-  dds::Participant p(on_domain(domain));
-  dds::Reader<msg::Pose> poses(p);
-  dds::Reader<msg::Clock> clock(p);
-  auto with = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), common.begin(), common.end());
-    return argv;
-  };
+  ProcessBed bed("recorder-group-gate", scenario_path("bowl"), 1);
+  const std::string& dir = bed.dir;
+  auto& poses = bed.poses;
+  auto& clock = bed.clock;
   // The recorder's file as a recorder writes it (this test plays the recorder): everything the
   // world waits for but agent 0's group-message writer.
   const auto write_seen = [&](const json& group_writers) {
@@ -399,18 +408,10 @@ TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgents
     std::filesystem::rename(dir + "/recorder.seen.json.tmp", dir + "/recorder.seen.json");
   };
   write_seen(json::array());
-  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60", "--wait-for-recorder", "60"}),
-                             dir + "/field.out");
-  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
-  struct Cleanup {
-    Child *a, *b;
-    ~Cleanup() {
-      for (Child* c : {a, b}) {
-        ::kill(c->pid, SIGTERM);
-        c->wait(10s);
-      }
-    }
-  } cleanup{&agent, &field};
+  Child field = Child::start(
+      bed.with({bin("swarm-field-service"), "--start-timeout", "60", "--wait-for-recorder", "60"}), dir + "/field.out");
+  Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
+  const StopOnExit cleanup{{&agent, &field}};
   ASSERT_TRUE(wait_for_agent_and_clock(poses, clock, 0, 60s)) << "agent 0 or the world never came up";
   // The waiting world repeats its clock once a second: two repeats, and every one still at step 0.
   msg::Step latest = 0;
@@ -440,31 +441,13 @@ TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgents
 // (the gate above) while that writer had not learnt of the recorder's reader, and all 17 of the
 // agent's group messages were lost from the recording (CI, thesis-6.3.3-p0.91).
 TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsVolatileWriters) {
-  const std::string dir = fresh_dir("agent-recorder-gate");
-  std::filesystem::create_directories(dir);
-  const runtime::DomainLease domain;
-  const std::vector<std::string> common = {
-      "--scenario", scenario_path("bowl"),          "--agents", "1", "--run-dir", dir,
-      "--domain",   std::to_string(domain.domain())};
-  dds::Participant p(on_domain(domain));
-  dds::Reader<msg::Pose> poses(p);  // (transient-local: a pose written before it matched still comes)
-  auto with = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), common.begin(), common.end());
-    return argv;
-  };
+  ProcessBed bed("agent-recorder-gate", scenario_path("bowl"), 1);
+  const std::string& dir = bed.dir;
+  auto& poses = bed.poses;                          // (transient-local: a pose written before it matched still comes)
   std::ofstream(dir + "/recorder.ready") << "0\n";  // a launcher has started a recorder (not yet up)
-  Child agent = Child::start(with({bin("swarm-agent"), "--id", "0", "--log-level", "debug"}), dir + "/agent.out");
+  Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0", "--log-level", "debug"}), dir + "/agent.out");
   Child recorder;
-  struct Cleanup {
-    Child *a, *b;
-    ~Cleanup() {
-      for (Child* c : {a, b})
-        if (c->pid > 0) {
-          ::kill(c->pid, SIGTERM);
-          c->wait(10s);
-        }
-    }
-  } cleanup{&agent, &recorder};
+  const StopOnExit cleanup{{&agent, &recorder}};
   const auto log_has = [&](const std::string& text) {
     std::ifstream f(dir + "/agent-0.log");
     const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -479,7 +462,7 @@ TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsV
   // (its DDS source timestamp, the wall clock) after the recorder was started.
   const std::int64_t recorder_started_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  recorder = Child::start(with({bin("swarm-recorder")}), dir + "/recorder.out");
+  recorder = Child::start(bed.with({bin("swarm-recorder")}), dir + "/recorder.out");
   std::optional<std::int64_t> posed_ns;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (!posed_ns && std::chrono::steady_clock::now() < deadline) {
@@ -499,36 +482,20 @@ TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsV
 // minutes; `swarm bench` (i) measures that CPU), and at the first step it caught up with a burst
 // of steps published at once.
 TEST(AgentProcess, AWallClockAgentThatWaitedForTheWorldStepsAtItsRateWithoutABurst) {
-  const std::string dir = fresh_dir("wallclock-start");
   const std::string file =
-      write_scenario(dir, "wall",
+      write_scenario(fresh_dir("wallclock-start-scenario"), "wall",
                      "name: wall\nseed: 3\nfield: {kind: bowl}\nnoise: {kind: none}\n"
                      "agents: {count: 2, region: {min: [0, 0], max: [1, 1]}, max_step: 0.05}\n"
                      "strategy: {type: gradient, step: 0.01}\nclock: {mode: wallclock, rate_hz: 10}\n"
                      "stop: {max_steps: 10000, distance_tolerance: 0.01}\n");
-  const runtime::DomainLease domain;
-  dds::Participant p(on_domain(domain));
-  dds::Reader<msg::Pose> poses(p);
-  dds::Reader<msg::Clock> clock(p);
-  const std::vector<std::string> common = {"--scenario", file,       "--run-dir",
-                                           dir,          "--domain", std::to_string(domain.domain())};
-  auto with = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), common.begin(), common.end());
-    return argv;
-  };
-  Child field = Child::start(with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
-  Child first = Child::start(with({bin("swarm-agent"), "--id", "0"}), dir + "/agent0.out");
+  ProcessBed bed("wallclock-start", file, 0);
+  const std::string& dir = bed.dir;
+  auto& poses = bed.poses;
+  auto& clock = bed.clock;
+  Child field = Child::start(bed.with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
+  Child first = Child::start(bed.with({bin("swarm-agent"), "--id", "0"}), dir + "/agent0.out");
   Child second;
-  struct Cleanup {
-    std::vector<Child*> children;
-    ~Cleanup() {
-      for (Child* c : children)
-        if (c->pid > 0) {
-          ::kill(c->pid, SIGTERM);
-          c->wait(10s);
-        }
-    }
-  } cleanup{{&first, &second, &field}};
+  const StopOnExit cleanup{{&first, &second, &field}};
 
   // 1. The world waits for agent 1, which is not there: agent 0 waits too, for more world clock
   // repeats (at least a second apart) than the pose history of 8 has room for periods (10 Hz),
@@ -537,7 +504,7 @@ TEST(AgentProcess, AWallClockAgentThatWaitedForTheWorldStepsAtItsRateWithoutABur
   ASSERT_TRUE(wait_for_clock_repeats(clock, 3, 30s)) << "the waiting world stopped repeating its clock";
 
   // 2. Agent 1 comes, the world starts: agent 0's steps come one per period, not all at once.
-  second = Child::start(with({bin("swarm-agent"), "--id", "1"}), dir + "/agent1.out");
+  second = Child::start(bed.with({bin("swarm-agent"), "--id", "1"}), dir + "/agent1.out");
   std::map<msg::Step, std::int64_t> published;  // agent 0: step -> its pose's source timestamp
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (published.size() < 12 && std::chrono::steady_clock::now() < deadline) {
