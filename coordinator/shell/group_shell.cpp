@@ -118,8 +118,8 @@ void GroupShell::request_help(std::uint32_t n_min, double now_s, std::string rea
   flush(now_s);
 }
 
-void GroupShell::dissolve(double now_s, std::string reason) {
-  member_.dissolve(now_s, std::move(reason));
+void GroupShell::dissolve(double now_s, const std::string& reason) {
+  member_.dissolve(now_s, reason);
   flush(now_s);
 }
 
@@ -129,8 +129,8 @@ void GroupShell::request_merge(msg::GroupId other_group, msg::AgentId other_lead
   flush(now_s);
 }
 
-void GroupShell::leave(double now_s, std::string reason) {
-  member_.leave(now_s, std::move(reason));
+void GroupShell::leave(double now_s, const std::string& reason) {
+  member_.leave(now_s, reason);
   flush(now_s);
 }
 

@@ -56,7 +56,7 @@ class FoxgloveSession : public std::enable_shared_from_this<FoxgloveSession> {
  public:
   FoxgloveSession(tcp::socket&& socket, Shared& sh) : ws_(std::move(socket)), sh_(sh), timer_(ws_.get_executor()) {}
 
-  void start(http::request<http::string_body> req, std::string subprotocol) {
+  void start(const http::request<http::string_body>& req, const std::string& subprotocol) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::response_type& res) {
       res.set(http::field::sec_websocket_protocol, subprotocol);
@@ -256,7 +256,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
         return;
       }
       stream_.expires_never();
-      std::make_shared<FoxgloveSession>(stream_.release_socket(), sh_)->start(std::move(req_), std::move(subprotocol));
+      std::make_shared<FoxgloveSession>(stream_.release_socket(), sh_)->start(req_, subprotocol);
       return;
     }
     route();

@@ -65,10 +65,10 @@ class GroupShell {
   void on_pose_sample(const dds::Sample<msg::Pose>& s, double now_s);
   // Scripted or strategy-driven request for help; the outcome is logged and kept for the report.
   void request_help(std::uint32_t n_min, double now_s, std::string reason, std::vector<msg::AgentId> preferred = {});
-  void dissolve(double now_s, std::string reason);
+  void dissolve(double now_s, const std::string& reason);
   // Propose to merge our group with another (GroupMember::request_merge: only a leader may).
   void request_merge(msg::GroupId other_group, msg::AgentId other_leader, double now_s, std::string reason);
-  void leave(double now_s, std::string reason);
+  void leave(double now_s, const std::string& reason);
 
   // Pose.group_id to publish: our group, 0 when not in one.
   msg::GroupId group_id() const;
