@@ -20,7 +20,7 @@ trap cleanup EXIT
 chromium_bin=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$chromium_bin" ] || { echo "chromium is not installed (deploy/install-deps.sh installs it)"; exit 1; }
 # chrome VIRTUAL_MS ARGS...: a fresh headless browser, nothing shared between calls. Headless
-# Chromium itself sometimes hangs under load with --virtual-time-budget (seen once in ten runs beside
+# Chromium itself sometimes hangs under load with --virtual-time-budget (seen once in a dozen runs beside
 # a busy loop: the screenshot call right after a page load that had worked sat for 60 s, with
 # nothing on its stderr but the D-Bus noise every call has); such a hang is retried once, with a
 # fresh profile, and said on stderr. A second hang, or any other failure, fails the test.
