@@ -66,6 +66,13 @@ class Bench {
     return shipped_uri_ + "," + dds::sizing_fragment(processes);
   }
 
+  // The clock of the lock-step runs of (c), (e), (g), (h) and --scaling. `start: met`: the world's
+  // first step waits until every agent has seen every other's pose, so that the start-up ends
+  // before the stepping, whatever the load: (e)'s ready time is there even when the stepping
+  // would be over before discovery (a loaded machine), and (c)'s steps/s, like the raw side's,
+  // carry no discovery traffic.
+  static constexpr const char* kLockstepClock = "{mode: lockstep, start: met, dt: 0.1, step_timeout_s: 30}";
+
   // A gradient scenario of `agents` agents in RUN/name.yaml; its path.
   std::string scenario(const std::string& name, int agents, const std::string& clock, int max_steps, double latency_ms,
                        int per_process = 1) const;

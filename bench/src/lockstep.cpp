@@ -40,8 +40,7 @@ json lockstep_bench(const Bench& b, json& result) {
       b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + std::to_string(steps) + " steps ...");
       const std::string name = "lockstep-" + std::to_string(n);
       const double load0 = load_average();
-      const auto out =
-          b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps, 0.0), name, std::nullopt);
+      const auto out = b.run(b.scenario(name, n, Bench::kLockstepClock, steps, 0.0), name, std::nullopt);
       const json& s = out.summary;
       const std::string key = std::to_string(n);
       if (b.want("lockstep") && n != 200) {
@@ -90,9 +89,8 @@ void pack_bench(const Bench& b, json& result) {
             " per process, lock-step, " + std::to_string(p.steps) + " steps ...");
       const std::string name = "pack-" + key;
       const double load0 = load_average();
-      const auto out = b.run(
-          b.scenario(name, p.agents, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", p.steps, 0.0, p.per_process),
-          name, std::nullopt);
+      const auto out =
+          b.run(b.scenario(name, p.agents, Bench::kLockstepClock, p.steps, 0.0, p.per_process), name, std::nullopt);
       const json& s = out.summary;
       pack[key] = {{"agents", p.agents},
                    {"agents_per_process", p.per_process},

@@ -82,9 +82,8 @@ json swarm_row(const Bench& b, const ScalingSize& s, double timeout_s) {
               {"steps", nullptr}};
   const Counters before;
   try {
-    const auto out = b.run(
-        b.scenario(name, s.agents, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", steps_for(s), 0.0, s.per_process),
-        name, std::nullopt, false, timeout_s);
+    const auto out = b.run(b.scenario(name, s.agents, Bench::kLockstepClock, steps_for(s), 0.0, s.per_process), name,
+                           std::nullopt, false, timeout_s);
     add_deltas(row, before);
     const json st = startup_of(out.summary);
     const json& startup = out.summary["startup"];

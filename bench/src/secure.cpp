@@ -58,8 +58,7 @@ void secure_bench(const Bench& b, json& result) {
         const std::string mode = secure ? "secure" : "plain";
         b.say("swarm run: " + std::to_string(n) + " agents, lock-step, " + mode + " ...");
         const std::string name = "secure-startup-" + std::to_string(n) + "-" + mode;
-        const auto out = b.run(b.scenario(name, n, "{mode: lockstep, dt: 0.1, step_timeout_s: 30}", 100, 0.0), name,
-                               std::nullopt, secure);
+        const auto out = b.run(b.scenario(name, n, Bench::kLockstepClock, 100, 0.0), name, std::nullopt, secure);
         const json& s = out.summary;
         row[mode] = {{"ready_s", s["startup"]["all_agents_ready_s"]},
                      {"wall_time_s", s["wall_time_s"]},

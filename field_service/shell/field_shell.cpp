@@ -59,9 +59,11 @@ FieldShell::Impl::Impl(scenario::Scenario s, const FieldShellOptions& opts, std:
   if (o.recorder_wait_s > 0.0)
     for (const int id : sc.agents.external) held_for_recorder.insert(static_cast<AgentId>(id));
   if (!sc.world.targets.empty()) targets.emplace(participant);  // tracking: the targets' true paths, for the record
-  if ((sc.clock.lockstep && driver.holds_pending() > 0) || sc.observers.count > 0) {
-    // The launcher's word that it acted on a fault planned by step (faults::step_holds), and
-    // the agents' word that their writers are matched by the outside observers (agent_observed).
+  if ((sc.clock.lockstep && driver.holds_pending() > 0) || sc.observers.count > 0 ||
+      sc.clock.start == scenario::StartWhen::met) {
+    // The launcher's word that it acted on a fault planned by step (faults::step_holds), the
+    // agents' word that their writers are matched by the outside observers (agent_observed), and
+    // that they have seen every other agent (agent_ready, for clock.start: met).
     control_events.emplace(participant);
     waitset.attach(*control_events);
   }
@@ -191,6 +193,12 @@ void FieldShell::Impl::take_control_events() {
       agents_observed[d["agent"].get<AgentId>()] = {d.value("matched", false), d.value("missing", std::string())};
       continue;
     }
+    // (Only an agent's own word counts: its events carry source_id = id + 1.)
+    if (e.data.component == "agent" && e.data.kind == "agent_ready" && d.is_object() && d.contains("agent") &&
+        d["agent"].is_number_unsigned() && d["agent"].get<std::uint64_t>() + 1 == e.data.source_id) {
+      agents_met.insert(d["agent"].get<AgentId>());
+      continue;
+    }
     if (e.data.component != "launcher" || e.data.kind.rfind("fault_", 0) != 0) continue;
     if (d.is_object() && d.value(faults::kHeldKey, false)) driver.release(e.data.step);
   }
@@ -253,6 +261,7 @@ int FieldShell::Impl::run() {
     log->warn("only {} of {} agents appeared within {:.1f} s; starting with those", driver.live_count(), expected,
               start_wait_s);
   log->info("all {} agents present after {:.3f} s", driver.live_count(), now_s());
+  if (!runtime::stop_requested() && sc.clock.start == scenario::StartWhen::met) wait_for_agents_met();
   if (o.recorder_wait_s > 0.0) wait_for_recorder();
   release_held_readings(std::nullopt);
   if (!runtime::stop_requested() && external_measurements_needed()) wait_for_external_agents();
@@ -320,6 +329,7 @@ int FieldShell::Impl::finish(const std::string& reason, int code) {
       {"steps", k},
       {"reason", reason},
       {"observers_wait_s", observers_waited_s},
+      {"met_wait_s", met_waited_s},
       {"stepping", first_step_s && last_step_s
                        ? nlohmann::json{{"first_step_s", *first_step_s}, {"stop_s", *last_step_s}, {"steps", k}}
                        : nlohmann::json(nullptr)},

@@ -127,6 +127,12 @@ struct FieldShell::Impl final : driver::WorldPort {
   // naming what is missing.
   void wait_for_observers();
 
+  // clock.start: met: the world's first step waits (up to the start timeout, poses answered
+  // meanwhile) until every live agent of the swarm's own (not external) has said, with its
+  // agent_ready event, that it has seen every other agent's pose; after it, the run goes on with a
+  // warning naming the agents that have not.
+  void wait_for_agents_met();
+
   // Our writers that observers read (dds::observers_status).
   std::vector<dds::ObservedWriter> observed_writers() const;
 
@@ -175,6 +181,8 @@ struct FieldShell::Impl final : driver::WorldPort {
     std::string missing;  // what its gate lacked, when it gave up
   };
   std::map<AgentId, AgentObserved> agents_observed;  // the agents' agent_observed events
+  std::set<AgentId> agents_met;                      // the agents' agent_ready events (clock.start: met)
+  double met_waited_s = 0.0;                         // wait_for_agents_met
 
   dds::GuardCondition woken{participant};  // set by the callback: the main thread looks now
   std::exception_ptr listener_error;       // thrown in the callback, rethrown by the main thread

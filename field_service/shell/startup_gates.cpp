@@ -198,6 +198,34 @@ std::vector<dds::ObservedWriter> FieldShell::Impl::observed_writers() const {
   return ours;
 }
 
+void FieldShell::Impl::wait_for_agents_met() {
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_timeout_s));
+  const double started_s = now_s();
+  std::vector<AgentId> unmet;
+  while (!runtime::stop_requested()) {
+    unmet.clear();
+    for (const AgentId id : driver.live_agents())
+      if (!agents_met.count(id) && std::find(sc.agents.external.begin(), sc.agents.external.end(),
+                                             static_cast<int>(id)) == sc.agents.external.end())
+        unmet.push_back(id);
+    if (unmet.empty() || Clock::now() >= deadline) break;
+    pump(kPumpWait);
+  }
+  met_waited_s = now_s() - started_s;
+  if (runtime::stop_requested()) return;
+  if (unmet.empty()) {
+    log->info("every agent has seen every other after {:.3f} s (waited {:.3f} s)", now_s(), met_waited_s);
+    return;
+  }
+  std::string who;
+  for (const AgentId id : unmet) who += (who.empty() ? "" : ", ") + std::to_string(id);
+  log->warn(
+      "clock.start is met, but after {:.1f} s {} agent(s) have not seen every other ({}); the world starts "
+      "without waiting longer",
+      met_waited_s, unmet.size(), who);
+}
+
 std::vector<AgentId> FieldShell::Impl::agents_unreported() const {
   std::vector<AgentId> out;
   for (const AgentId id : driver.live_agents())

@@ -92,9 +92,10 @@ ObserversSpec parse_observers(const MapReader& m) {
   return o;
 }
 ClockSpec parse_clock(const MapReader& m) {
-  m.allow({"mode", "dt", "rate_hz", "step_timeout_s"});
+  m.allow({"mode", "start", "dt", "rate_hz", "step_timeout_s"});
   ClockSpec c;
   c.lockstep = m.choice("mode", "lockstep", {"lockstep", "wallclock"}, "clock mode") == "lockstep";
+  c.start = m.choice("start", c.start, "clock start");
   c.dt = m.number_in("dt", c.dt, 0.0, kMaxDt, true);
   c.rate_hz = m.number_in("rate_hz", c.rate_hz, kMinRateHz, kMaxRateHz);
   c.step_timeout_s = m.number_in("step_timeout_s", c.step_timeout_s, kMinStepTimeoutS, kMaxStepTimeoutS);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <set>
@@ -433,6 +434,82 @@ TEST(FieldServiceProcess, TheFirstStepWaitsUntilTheRecorderHasMatchedEveryAgents
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_GT(latest, 0u) << "the world never stepped once the recorder had matched every writer it waits for";
+}
+
+// clock.start: met. The world's first step waits, after every agent's first pose, until every
+// agent has said (agent_ready) that it has seen every other's pose. `swarm bench` (e) measured
+// the start-up within its lock-step run, and in CI the stepping ended before the agents had met
+// (ready_s null). The test plays agent 1 from its own participant ("agent-1"): it poses, but its
+// presence, the pose a gradient agent 0 reads of it, is held back; so agent 0 never meets it.
+TEST(FieldServiceProcess, WithClockStartMetTheFirstStepWaitsUntilEveryAgentHasSeenEveryOther) {
+  const std::string scenario = write_scenario(fresh_dir("met-gate-scenario"), "met",
+                                              "name: met\n"
+                                              "field: {kind: bowl, center: [10, 10], weights: [1, 2]}\n"
+                                              "agents: {count: 2, region: {min: [0, 0], max: [2, 2]}}\n"
+                                              "strategy: {type: gradient, step: 0.5, perturbation: 0.05}\n"
+                                              "clock: {mode: lockstep, start: met, dt: 0.1, step_timeout_s: 30}\n"
+                                              "stop: {max_steps: 50}\n");
+  ProcessBed bed("met-gate", scenario, 2);
+  const std::string& dir = bed.dir;
+  auto& clock = bed.clock;
+  dds::ParticipantOptions as_agent_1 = on_domain(bed.domain);
+  as_agent_1.identity = "agent-1";
+  dds::Participant agent_1(as_agent_1);
+  dds::Writer<msg::Pose> pose_1(agent_1);
+  dds::Writer<msg::Pose, dds::PresenceTopic> presence_1(agent_1);
+  dds::Writer<msg::Event> events_1(agent_1);
+  Child field = Child::start(bed.with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
+  Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
+  const StopOnExit cleanup{{&agent, &field}};
+  const auto log_has = [&](const std::string& text) {
+    std::ifstream f(dir + "/field_service.log");
+    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return log.find(text) != std::string::npos;
+  };
+  const auto until = [](const std::function<bool()>& done, std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!done() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+    return done();
+  };
+  ASSERT_TRUE(until([&] { return pose_1.matched_readers() > 0 && events_1.matched_readers() > 0; }, 60s))
+      << "the world's pose and event readers never matched the test's writers";
+  msg::Pose p;
+  p.agent_id = 1;
+  p.position = Vec3(1, 1, 0);
+  pose_1.write(p);
+  // Agent 1's word that it has met agent 0, and a forged word for agent 0 (agent 1's writer, agent
+  // 0's id): the first counts, the second must not.
+  const auto ready = [](std::uint64_t seq, msg::AgentId who) {
+    return msg::Event{2, seq, 0, 0.0, "agent", "agent_ready", 0, json{{"agent", who}}.dump()};
+  };
+  events_1.write(ready(1, 1));
+  events_1.write(ready(2, 0));
+  ASSERT_TRUE(until([&] { return log_has("all 2 agents present"); }, 60s)) << "the world never saw both agents";
+  // The waiting world repeats its clock once a second: three clocks (the first and two repeats),
+  // every one still at step 0.
+  msg::Step latest = 0;
+  int clocks = 0;
+  (void)until(
+      [&] {
+        for (const auto& s : clock.take())
+          if (s.valid) ++clocks, latest = std::max(latest, s.data.step);
+        return clocks >= 3;
+      },
+      30s);
+  ASSERT_GE(clocks, 3) << "the waiting world stopped repeating its clock";
+  EXPECT_EQ(latest, 0u) << "the world stepped before agent 0 had seen agent 1";
+  // Agent 1's presence: agent 0 meets it and says so, and the world steps.
+  presence_1.write(p);
+  EXPECT_TRUE(until(
+      [&] {
+        for (const auto& s : clock.take())
+          if (s.valid) latest = std::max(latest, s.data.step);
+        return latest > 0;
+      },
+      30s))
+      << "the world never stepped once every agent had met every other";
+  EXPECT_TRUE(until([&] { return log_has("every agent has seen every other"); }, 30s))
+      << "the world stepped, but not through its gate";
 }
 
 // ... and from the writers' side: in a recorded run (RUN_DIR/recorder.ready) an agent writes its

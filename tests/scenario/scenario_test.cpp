@@ -72,6 +72,7 @@ TEST(Scenario, AMinimalFileGetsTheDefaults) {
   EXPECT_DOUBLE_EQ(s.strategy.gradient.step, 0.5);
   EXPECT_DOUBLE_EQ(s.strategy.gradient.perturbation, 0.01);
   EXPECT_TRUE(s.clock.lockstep);
+  EXPECT_EQ(s.clock.start, StartWhen::present);
   EXPECT_DOUBLE_EQ(s.clock.dt, 0.1);
   EXPECT_EQ(s.stop.max_steps, 500u);
   EXPECT_FALSE(s.stop.value_tolerance.has_value());
@@ -355,6 +356,23 @@ TEST(Scenario, ObserversAndExternalAgentsAreReadTyped) {
   EXPECT_FALSE(s.agents.is_external(0));
   // `swarm run --observers N` is this override.
   EXPECT_EQ(parse_scenario(kMinimal, "min.yaml", {parse_override("observers.count=1")}).observers.count, 1);
+}
+
+TEST(Scenario, TheClocksStartIsReadTypedAndAnotherWordIsAnErrorListingTheAllowedOnes) {
+  const std::string base = "field: {kind: bowl}\nagents: {count: 2, region: {min: [0, 0], max: [1, 1]}}\n";
+  EXPECT_EQ(parse_scenario(base + "clock: {start: met}\n", "met.yaml").clock.start, StartWhen::met);
+  EXPECT_EQ(parse_scenario(base + "clock: {start: present}\n", "p.yaml").clock.start, StartWhen::present);
+  EXPECT_EQ(parse_scenario(base, "p.yaml", {parse_override("clock.start=met")}).clock.start, StartWhen::met);
+  try {
+    (void)parse_scenario(base + "clock: {start: soon}\n", "soon.yaml");
+    FAIL() << "accepted clock.start: soon";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "clock.start");
+    EXPECT_EQ(e.line(), 3);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("present"), std::string::npos) << what;
+    EXPECT_NE(what.find("met"), std::string::npos) << what;
+  }
 }
 
 TEST(Scenario, AnExternalAgentOutsideTheRunOrTwiceOrInSecureModeIsRejected) {

@@ -245,8 +245,17 @@ struct StrategySpec {
 // The strategy types' names, in the order the docs list them.
 inline std::vector<std::string> strategy_types() { return enum_names<StrategyType>(); }
 
+// `clock.start`: what the world's first step waits for, besides the gates every run has (the
+// recorder's, the outside observers'). present: every agent's first pose. met: also every
+// agent's word that it has seen every other agent's pose (its agent_ready event), up to the start
+// timeout, so that no discovery traffic is left for the stepping (swarm bench (c) and (e)).
+enum class StartWhen { present, met };
+inline constexpr Named<StartWhen> kStartWhenNames[] = {{StartWhen::present, "present"}, {StartWhen::met, "met"}};
+constexpr std::span<const Named<StartWhen>> names_of(StartWhen) { return kStartWhenNames; }
+
 struct ClockSpec {
   bool lockstep = true;
+  StartWhen start = StartWhen::present;
   double dt = 0.1;            // s per step
   double rate_hz = 10;        // wall-clock mode
   double step_timeout_s = 5;  // lock-step: a silent agent is declared dead after this
