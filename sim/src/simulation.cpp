@@ -175,7 +175,7 @@ class Swarm final : public driver::WorldPort {
         out_(out),
         world_(s.world, s.seed),
         referee_(s.stop, world_.field()),
-        world_driver_(world_, referee_, {s.agents.count, true, s.clock.dt, s.clock.step_timeout_s}, *this) {
+        world_driver_(world_, referee_, {s.agents.count, true, s.clock.dt, s.clock.step_timeout_s, {}}, *this) {
     const auto n = static_cast<std::size_t>(s.agents.count);
     drivers_.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {

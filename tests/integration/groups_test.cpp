@@ -103,7 +103,9 @@ TEST(GroupsOverDds, ThreeConcurrentRequestsFormDisjointGroupsAndAKilledMemberIsR
                      "strategy: {type: gradient, step: 0.001}\nclock: {mode: wallclock, rate_hz: 10}\n"
                      "stop: {max_steps: 100000, distance_tolerance: 0.0001}\non_agent_exit: continue\n");
   const runtime::DomainLease domain;
-  dds::Participant p(dds::ParticipantOptions{static_cast<dds_domainid_t>(domain.domain())});
+  dds::ParticipantOptions on_domain;
+  on_domain.domain = static_cast<dds_domainid_t>(domain.domain());
+  dds::Participant p(on_domain);
   dds::Reader<msg::GroupState> states(p);
   const std::string run = dir + "/run";
   std::vector<std::string> argv = {
