@@ -107,14 +107,15 @@ void pack_bench(const Bench& b, json& result) {
 }
 
 void startup_bench(const Bench& b, json startup, json& result) {
-  const bool quick = b.opts().quick;
   // Raw DDS start-up beside (e): the same "everyone sees everyone's sample" pattern.
   if (!startup.empty()) {
     for (auto& [key, v] : startup.items()) {
       if (runtime::stop_requested()) break;
       const int n = std::stoi(key);
       b.say("raw Cyclone DDS: " + key + " processes, each matching every other's sample ...");
-      const json r = b.raw_mesh(n, quick ? 20.0 : 60.0);
+      // (60 s also in --quick: a mesh of 16 is ready in about a second, but on a loaded CI machine
+      // a tighter bound would turn the slowness into a missing figure.)
+      const json r = b.raw_mesh(n, 60.0);
       v["raw"] = r;
       v["ratio_ready"] = v["ready_s"].is_number() && r["ready_s"].is_number()
                              ? ratio(v["ready_s"].get<double>(), r["ready_s"].get<double>())
