@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,18 @@ constexpr double kPeerWaitS = 10.0;
 // bound only matters when it has died, and then the recording is lost anyway.
 constexpr double kRecorderWaitS = 30.0;
 }  // namespace
+
+AgentShell::GateWait AgentShell::wait_gate(Clock::time_point deadline, const std::function<bool()>& done,
+                                           const std::function<bool()>& give_up) {
+  while (true) {
+    if (runtime::stop_requested() || halted()) return GateWait::interrupted;
+    if (done()) return GateWait::done;
+    if (Clock::now() >= deadline || (give_up && give_up())) return GateWait::gave_up;
+    dds_->gates->wait(std::chrono::milliseconds(10));
+    take_inputs();
+    dds_->groups.poll(runtime::wall_seconds(), 0);
+  }
+}
 
 // Before the first pose (which the world waits for): with a strategy that uses peers, wait until
 // our readers have matched every agent's writers (ours included) of the topics the strategy
@@ -52,20 +65,17 @@ bool AgentShell::wait_for_peers() {
         std::min({dds_->groups.matched_writers(), dds_->peer_poses.matched_writers(), measurement_writers()});
     return m >= need && measurement_readers() >= readers_needed ? need : std::min(m, need - 1);
   };
-  const auto deadline = Clock::now() + std::chrono::duration<double>(kPeerWaitS);
-  while (matched() < need) {
-    if (runtime::stop_requested() || halted()) return false;
-    if (Clock::now() >= deadline) {
-      log_->warn(
-          "after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
-          "measurement readers; starting anyway",
-          kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
-          measurement_readers(), readers_needed);
-      return true;
-    }
-    dds_->gates->wait(std::chrono::milliseconds(10));
-    take_inputs();
-    dds_->groups.poll(runtime::wall_seconds(), 0);
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kPeerWaitS));
+  const GateWait w = wait_gate(deadline, [&] { return matched() >= need; });
+  if (w == GateWait::interrupted) return false;
+  if (w == GateWait::gave_up) {
+    log_->warn(
+        "after {:.0f} s, matched {} of {} agents' group, {} pose and {} measurement writers, and {} of {} other agents' "
+        "measurement readers; starting anyway",
+        kPeerWaitS, dds_->groups.matched_writers(), need, dds_->peer_poses.matched_writers(), measurement_writers(),
+        measurement_readers(), readers_needed);
+    return true;
   }
   log_->debug(
       "matched every agent's group, pose and measurement writers, and every other agent's measurement reader, after {:.3f} s",
@@ -98,19 +108,16 @@ bool AgentShell::wait_for_recorder() {
   };
   const double started_s = now_s();
   if (!matched()) log_->debug("a recorded run: waiting until the recorder's readers of {} are matched", unmatched);
-  const auto deadline = Clock::now() + std::chrono::duration<double>(kRecorderWaitS);
-  while (!matched()) {
-    if (runtime::stop_requested() || halted()) return false;
-    if (Clock::now() >= deadline) {
-      log_->warn(
-          "after {:.0f} s, our writers of {} have not matched the recorder; starting anyway (the recording may "
-          "miss their first samples)",
-          kRecorderWaitS, unmatched);
-      return true;
-    }
-    dds_->gates->wait(std::chrono::milliseconds(10));
-    take_inputs();
-    dds_->groups.poll(runtime::wall_seconds(), 0);
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kRecorderWaitS));
+  const GateWait w = wait_gate(deadline, matched);
+  if (w == GateWait::interrupted) return false;
+  if (w == GateWait::gave_up) {
+    log_->warn(
+        "after {:.0f} s, our writers of {} have not matched the recorder; starting anyway (the recording may "
+        "miss their first samples)",
+        kRecorderWaitS, unmatched);
+    return true;
   }
   log_->debug("the recorder's readers matched our volatile writers after {:.3f} s", now_s() - started_s);
   return true;
@@ -152,23 +159,16 @@ bool AgentShell::start_observed() {
   }
   dds::DomainDiscovery d(dds_->participant.get());
   const double started_s = now_s();
-  const auto deadline = Clock::now() + std::chrono::duration<double>(sc_.observers.timeout_s);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(sc_.observers.timeout_s));
   dds::ObserversStatus st;
   // Until `done`; false once interrupted, and `gave_up` at the deadline or once the world has
   // started without us.
   bool gave_up = false;
-  const auto wait_until = [&](const auto& done) {
-    while (true) {
-      if (runtime::stop_requested() || halted()) return false;
-      if (done()) return true;
-      if (Clock::now() >= deadline || driver_->clock_step() > 0) {
-        gave_up = true;
-        return true;
-      }
-      dds_->gates->wait(std::chrono::milliseconds(10));
-      take_inputs();
-      dds_->groups.poll(runtime::wall_seconds(), 0);
-    }
+  const auto wait_until = [&](const std::function<bool()>& done) {
+    const GateWait w = wait_gate(deadline, done, [&] { return driver_->clock_step() > 0; });
+    gave_up = gave_up || w == GateWait::gave_up;
+    return w != GateWait::interrupted;
   };
   if (!wait_until([&] {
         d.update();

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -84,6 +85,12 @@ class AgentShell final : private driver::AgentPort {
   bool wait_for_peers();
   bool wait_for_recorder();
   bool start_observed();
+  // The start-up gates' one wait loop (agent_startup.cpp): polls `done` every 10 ms or sooner,
+  // taking the inputs and ticking the group service meanwhile, until it holds (done), a stop or a
+  // kill (interrupted), or the deadline or `give_up` (gave_up).
+  enum class GateWait { done, gave_up, interrupted };
+  GateWait wait_gate(std::chrono::steady_clock::time_point deadline, const std::function<bool()>& done,
+                     const std::function<bool()>& give_up = {});
   bool world_lost() const;
   double world_allowance_s() const;
   double now_s() const;
