@@ -30,7 +30,10 @@ void wallclock_bench(const Bench& b, json& result) {
             " Hz ...");
       const std::string name = "wallclock-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(hz)) + "hz";
       runtime::DomainLease lease;
-      const std::string sc = b.scenario(name, n, "{mode: wallclock, rate_hz: " + std::to_string(hz) + "}", steps, 0.0);
+      // (`start: met`: the ticks are counted once the start-up is over, as the lock-step runs'
+      // steps are; a start-up of 128 processes that outlasted the stepping decided this figure.)
+      const std::string sc =
+          b.scenario(name, n, "{mode: wallclock, start: met, rate_hz: " + std::to_string(hz) + "}", steps, 0.0);
       DeadlineObserver obs(lease.domain(), b.uri_for(n + 3), 1.0 / hz);
       const auto out = b.run(sc, name, lease.domain());
       const DeadlineMisses m = obs.finish();
