@@ -136,7 +136,9 @@ struct FieldShell::Impl final : driver::WorldPort {
   // Our writers that observers read (dds::observers_status).
   std::vector<dds::ObservedWriter> observed_writers() const;
 
-  // The live agents of the swarm's own (not external) that have not sent agent_observed yet.
+  // The live agents of the swarm's own (not external: scenario agents.external).
+  std::vector<AgentId> own_live_agents() const;
+  // ... of them, those that have not sent agent_observed yet.
   std::vector<AgentId> agents_unreported() const;
 
   std::string agents_observed_summary() const;

@@ -53,9 +53,7 @@ void FieldShell::Impl::wait_for_recorder() {
       const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
       const std::string who = "agent-" + std::to_string(id);
       // (An external agent may have no group-message writer: it is not waited for.)
-      const bool grouped_or_external =
-          grouped.count(who) > 0 || std::find(sc.agents.external.begin(), sc.agents.external.end(),
-                                              static_cast<int>(id)) != sc.agents.external.end();
+      const bool grouped_or_external = grouped.count(who) > 0 || sc.agents.is_external(static_cast<int>(id));
       if (!seen.count(who) || !measured.count(who) || !grouped_or_external || (reading_out && !read.count(id)))
         unseen.push_back(id);
     }
@@ -205,10 +203,8 @@ void FieldShell::Impl::wait_for_agents_met() {
   std::vector<AgentId> unmet;
   while (!runtime::stop_requested()) {
     unmet.clear();
-    for (const AgentId id : driver.live_agents())
-      if (!agents_met.count(id) && std::find(sc.agents.external.begin(), sc.agents.external.end(),
-                                             static_cast<int>(id)) == sc.agents.external.end())
-        unmet.push_back(id);
+    for (const AgentId id : own_live_agents())
+      if (!agents_met.count(id)) unmet.push_back(id);
     if (unmet.empty() || Clock::now() >= deadline) break;
     pump(kPumpWait);
   }
@@ -226,12 +222,17 @@ void FieldShell::Impl::wait_for_agents_met() {
       met_waited_s, unmet.size(), who);
 }
 
-std::vector<AgentId> FieldShell::Impl::agents_unreported() const {
+std::vector<AgentId> FieldShell::Impl::own_live_agents() const {
   std::vector<AgentId> out;
   for (const AgentId id : driver.live_agents())
-    if (!agents_observed.count(id) && std::find(sc.agents.external.begin(), sc.agents.external.end(),
-                                                static_cast<int>(id)) == sc.agents.external.end())
-      out.push_back(id);
+    if (!sc.agents.is_external(static_cast<int>(id))) out.push_back(id);
+  return out;
+}
+
+std::vector<AgentId> FieldShell::Impl::agents_unreported() const {
+  std::vector<AgentId> out;
+  for (const AgentId id : own_live_agents())
+    if (!agents_observed.count(id)) out.push_back(id);
   return out;
 }
 

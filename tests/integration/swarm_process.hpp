@@ -108,6 +108,13 @@ struct Child {
   }
 };
 
+// True if the file at `path` (a process's log, say) contains `text` (false while it does not exist).
+inline bool file_has(const std::string& path, const std::string& text) {
+  std::ifstream f(path);
+  const std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return all.find(text) != std::string::npos;
+}
+
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   return nlohmann::json::parse(f);

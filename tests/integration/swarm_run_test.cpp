@@ -461,11 +461,7 @@ TEST(FieldServiceProcess, WithClockStartMetTheFirstStepWaitsUntilEveryAgentHasSe
   Child field = Child::start(bed.with({bin("swarm-field-service"), "--start-timeout", "60"}), dir + "/field.out");
   Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0"}), dir + "/agent.out");
   const StopOnExit cleanup{{&agent, &field}};
-  const auto log_has = [&](const std::string& text) {
-    std::ifstream f(dir + "/field_service.log");
-    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    return log.find(text) != std::string::npos;
-  };
+  const auto log_has = [&](const std::string& text) { return file_has(dir + "/field_service.log", text); };
   const auto until = [](const std::function<bool()>& done, std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (!done() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
@@ -525,11 +521,7 @@ TEST(AgentProcess, InARecordedRunTheFirstPoseWaitsUntilTheRecorderHasMatchedItsV
   Child agent = Child::start(bed.with({bin("swarm-agent"), "--id", "0", "--log-level", "debug"}), dir + "/agent.out");
   Child recorder;
   const StopOnExit cleanup{{&agent, &recorder}};
-  const auto log_has = [&](const std::string& text) {
-    std::ifstream f(dir + "/agent-0.log");
-    const std::string log((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    return log.find(text) != std::string::npos;
-  };
+  const auto log_has = [&](const std::string& text) { return file_has(dir + "/agent-0.log", text); };
   const auto waiting_since = std::chrono::steady_clock::now();
   while (!log_has("waiting until the recorder's readers") && std::chrono::steady_clock::now() < waiting_since + 30s)
     std::this_thread::sleep_for(10ms);
