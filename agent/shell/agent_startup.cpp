@@ -20,6 +20,7 @@ constexpr double kPeerWaitS = 10.0;
 // The recorder is up before any agent starts (the launcher waits for its recorder.ready): this
 // bound only matters when it has died, and then the recording is lost anyway.
 constexpr double kRecorderWaitS = 30.0;
+constexpr double kInStepWaitS = 5.0;
 }  // namespace
 
 AgentShell::GateWait AgentShell::wait_gate(Clock::time_point deadline, const std::function<bool()>& done,
@@ -90,8 +91,9 @@ bool AgentShell::wait_for_peers() {
 // while our writer has not learnt of that reader yet, and a volatile sample written before then
 // never reaches the recorder. CI lost all 17 of one agent's group messages that way: a group
 // formed at step 10 of a fast lock-step run, more than a second after the world's recorder gate
-// had passed, and the other agents got every one of them. After kRecorderWaitS it goes on with a
-// warning (the loss check will name what is missing). False if interrupted.
+// had passed, and the other agents got every one of them. (Matched is not yet in step: the next
+// gate, wait_for_readers_in_step.) After kRecorderWaitS it goes on with a warning (the loss check
+// will name what is missing). False if interrupted.
 bool AgentShell::wait_for_recorder() {
   std::error_code ec;
   if (!std::filesystem::exists(o_.run_dir + "/recorder.ready", ec)) return true;
@@ -120,6 +122,56 @@ bool AgentShell::wait_for_recorder() {
     return true;
   }
   log_->debug("the recorder's readers matched our volatile writers after {:.3f} s", now_s() - started_s);
+  return true;
+}
+
+// Before the first pose, after the gates above: our volatile writers (measurements, group
+// messages) in step with every reader they have matched, the recorder's and the peers'. A Cyclone
+// reader drops a writer's data until it has had a heartbeat from it, and takes the range of the
+// first heartbeat it gets as written before its time; its request for one (a pre-emptive
+// acknack, 10 ms after it matched the writer) is ignored if it arrives before the writer has
+// matched the reader, and is repeated a second later; and a writer that has written nothing sends
+// no heartbeat of its own. Matched on both sides (the world's recorder gate, wait_for_recorder)
+// is therefore not enough: CI's recording once lacked all 41 of one agent's group messages while
+// both peers got every one, and one sample of a writer was often lost at start-up. So each writer
+// disposes its own instance (our key and no data: every reader skips it, nothing records or counts
+// it) and we wait until every reader it has matched has acknowledged that, which a reader can only
+// do once it has our heartbeat. After kInStepWaitS (a reader that never acknowledges: a hostile
+// peer) it goes on with a warning. False if interrupted.
+bool AgentShell::wait_for_readers_in_step() {
+  msg::Measurement own{};
+  own.agent_id = o_.id;
+  dds_->measurement_writer.dispose(own);
+  dds_->groups.prime_message_writer();
+  const std::pair<const char*, dds_entity_t> writers[] = {
+      {dds::Topic<msg::Measurement>::name, dds_->measurement_writer.get()},
+      {dds::Topic<msg::GroupMessage>::name, dds_->groups.message_writer()}};
+  std::string unacked;
+  const auto acked = [&] {
+    unacked.clear();
+    for (const auto& [topic, w] : writers)
+      if (dds_wait_for_acks(w, 0) != DDS_RETCODE_OK) unacked += (unacked.empty() ? "" : ", ") + std::string(topic);
+    return unacked.empty();
+  };
+  const double started_s = now_s();
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kInStepWaitS));
+  const GateWait w = wait_gate(deadline, acked);
+  if (w == GateWait::interrupted) return false;
+  if (w == GateWait::gave_up) {
+    log_->warn(
+        "after {:.0f} s, not every reader matched by our writers of {} has acknowledged them; starting anyway (such a "
+        "reader may miss their first samples)",
+        kInStepWaitS, unacked);
+    return true;
+  }
+  const auto readers = [](dds_entity_t w) {
+    dds_publication_matched_status_t st{};
+    dds_get_publication_matched_status(w, &st);
+    return st.current_count;
+  };
+  log_->info("our measurement and group-message writers are in step with their {} and {} readers after {:.3f} s",
+             readers(writers[0].second), readers(writers[1].second), now_s() - started_s);
   return true;
 }
 

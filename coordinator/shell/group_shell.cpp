@@ -134,6 +134,12 @@ void GroupShell::leave(double now_s, const std::string& reason) {
   flush(now_s);
 }
 
+void GroupShell::prime_message_writer() {
+  msg::GroupMessage m{};
+  m.sender = self_;
+  msg_writer_.dispose(m);
+}
+
 msg::GroupId GroupShell::group_id() const {
   const auto g = member_.group();
   return g ? g->group_id : 0;

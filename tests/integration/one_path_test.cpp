@@ -21,16 +21,19 @@ using nlohmann::json;
 
 namespace {
 
-// What the recording lost beyond the one known start-up loss: a volatile writer (measurements,
-// group messages) that the recorder matches after the world's first step loses its first sample,
-// and under load so may the clock's first (docs/RECORDING.md, "Start-up" and "The run's
-// verdict"). One sample of a writer is tolerated; anything more is a loss and is returned.
+// What the recording lost, but for one sample of a transient-local writer: a sample lost on the
+// wire in a burst can be overwritten in its writer's history (the topic's depth) before its repair
+// (docs/RECORDING.md, "Start-up"). Nothing of a volatile writer (measurements, group messages) is
+// tolerated: the agents' in-step gate (wait_for_readers_in_step) is what stops their start-up loss,
+// and this is the test that saw it (all 41 of one agent's group messages).
 std::string losses_beyond_startup(const json& recording) {
   if (recording.value("recorded_everything", false)) return "";
   std::string out;
   for (const auto& m : recording.value("missing", json::array())) {
     const std::string t = m.get<std::string>();
-    if (t.rfind("1 of ", 0) != 0) out += t + "; ";
+    const bool is_volatile =
+        t.find(" swarm/measurement ") != std::string::npos || t.find(" swarm/group/msg ") != std::string::npos;
+    if (is_volatile || t.rfind("1 of ", 0) != 0) out += t + "; ";
   }
   if (recording.value("missing", json::array()).empty()) out = "recorded_everything is not true: " + recording.dump();
   return out;

@@ -84,6 +84,7 @@ class AgentShell final : private driver::AgentPort {
   void take_inputs();
   bool wait_for_peers();
   bool wait_for_recorder();
+  bool wait_for_readers_in_step();
   bool start_observed();
   // The start-up gates' one wait loop (agent_startup.cpp): polls `done` every 10 ms or sooner,
   // taking the inputs and ticking the group service meanwhile, until it holds (done), a stop or a

@@ -83,6 +83,10 @@ class GroupShell {
   // The group-message writer (a volatile topic: whose readers it has matched is the caller's
   // start-up gate, dds::matched_reader_identities).
   dds_entity_t message_writer() const { return msg_writer_.get(); }
+  // Disposes our own instance of swarm/group/msg: a sample with our key and no message, which every
+  // reader skips and nothing counts, but which each reader acknowledges only once it is in step
+  // with our writer (the agent's start-up gate, AgentShell::wait_for_readers_in_step).
+  void prime_message_writer();
   // Group-message writers our reader has matched (every agent's group shell, ours included).
   std::uint32_t matched_writers() const { return msg_reader_.matched_writers(); }
   std::uint64_t messages_received() const { return received_; }
