@@ -111,7 +111,6 @@ int AgentShell::run() {
   const auto& cfg = driver_->logic().config();
   log_->info("agent {} (incarnation {}) runs '{}' from ({:.3f}, {:.3f}, {:.3f})", cfg.id, cfg.incarnation,
              to_string(cfg.strategy), cfg.start.x(), cfg.start.y(), cfg.start.z());
-  prime_volatile_writers();
   if (!wait_for_peers() || !wait_for_recorder() || !wait_for_readers_in_step()) {
     if (halted()) return kHalted;
     reason_ = "interrupted";

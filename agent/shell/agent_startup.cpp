@@ -29,7 +29,6 @@ AgentShell::GateWait AgentShell::wait_gate(Clock::time_point deadline, const std
     if (runtime::stop_requested() || halted()) return GateWait::interrupted;
     if (done()) return GateWait::done;
     if (Clock::now() >= deadline || (give_up && give_up())) return GateWait::gave_up;
-    prime_volatile_writers();
     dds_->gates->wait(std::chrono::milliseconds(10));
     take_inputs();
     dds_->groups.poll(runtime::wall_seconds(), 0);
@@ -126,53 +125,34 @@ bool AgentShell::wait_for_recorder() {
   return true;
 }
 
-// Our volatile writers (measurements, group messages) in step with every reader they have
-// matched, the recorder's and the peers'. A Cyclone reader drops a writer's data until it has had
-// a heartbeat from it, and takes the range of the first heartbeat it gets as written before its
-// time; its request for one (a pre-emptive acknack, 10 ms after it matched the writer) is ignored
-// if it arrives before the writer has matched the reader, and is repeated a second later; and a
-// writer that has written nothing sends no heartbeat of its own. Matched on both sides (the
-// world's recorder gate, wait_for_recorder) is therefore not enough: CI's recording once lacked
-// all 41 of one agent's group messages while both peers got every one, and one sample of a writer
-// was often lost at start-up. So each writer disposes its own instance (our key and no data:
-// every reader skips it, nothing records or counts it) from the start and again whenever it has
-// matched another reader since (every gate's loop calls this), and the last gate before the first
-// pose waits until every matched reader has acknowledged the last one. Each new match needs its
-// own: Cyclone takes a reader it matches as having acknowledged what was written before, and a
-// writer whose samples are all acknowledged sends a new reader no heartbeat. True if it wrote one.
-bool AgentShell::prime_volatile_writers() {
-  const dds_entity_t writers[] = {dds_->measurement_writer.get(), dds_->groups.message_writer()};
-  bool wrote = false;
-  for (std::size_t i = 0; i < std::size(writers); ++i) {
-    dds_publication_matched_status_t st{};
-    dds_get_publication_matched_status(writers[i], &st);
-    if (primed_for_[i] && *primed_for_[i] == st.total_count) continue;
-    primed_for_[i] = st.total_count;
-    wrote = true;
-    if (i == 0) {
-      msg::Measurement own{};
-      own.agent_id = o_.id;
-      dds_->measurement_writer.dispose(own);
-    } else {
-      dds_->groups.prime_message_writer();
-    }
-  }
-  return wrote;
-}
-
-// ... the wait for it: every reader our volatile writers have matched has acknowledged their
-// last dispose, which a reader can only do once it has our heartbeat. (Primed from the start, the
-// exchange overlaps the other gates' discovery: written only here, it made a 16-agent start-up
-// 0.3-0.4 s slower.) After kInStepWaitS (a reader that never acknowledges: a hostile peer) it
-// goes on with a warning. False if interrupted.
+// Before the first pose, after the gates above: our volatile writers (measurements, group
+// messages) in step with every reader they have matched, the recorder's and the peers'. A Cyclone
+// reader drops a writer's data until it has had a heartbeat from it, and takes the range of the
+// first heartbeat it gets as written before its time; its request for one (a pre-emptive
+// acknack, 10 ms after it matched the writer) is ignored if it arrives before the writer has
+// matched the reader, and is repeated a second later; and a writer that has written nothing sends
+// no heartbeat of its own. Matched on both sides (the world's recorder gate, wait_for_recorder)
+// is therefore not enough: CI's recording once lacked all 41 of one agent's group messages while
+// both peers got every one, and one sample of a writer was often lost at start-up. So each writer
+// disposes its own instance (our key and no data: every reader skips it, nothing records or counts
+// it) and we wait until every reader it has matched has acknowledged that, which a reader can only
+// do once it has our heartbeat. After kInStepWaitS (a reader that never acknowledges: a hostile
+// peer) it goes on with a warning. False if interrupted.
 bool AgentShell::wait_for_readers_in_step() {
+  msg::Measurement own{};
+  own.agent_id = o_.id;
+  dds_->measurement_writer.dispose(own);
+  // A Fast DDS 2.9 reader of swarm/group/msg delivered no group message at all once it had been
+  // sent this dispose (the interop test's reader got none of 121; its measurements were whole), so
+  // with a reader that announced no swarm identity matched, the group writer is left unprimed, as
+  // before this gate (that reader, and those matched after it, may miss the first messages).
+  if (!dds::matched_reader_identities(dds_->groups.message_writer()).count("")) dds_->groups.prime_message_writer();
   const std::pair<const char*, dds_entity_t> writers[] = {
       {dds::Topic<msg::Measurement>::name, dds_->measurement_writer.get()},
       {dds::Topic<msg::GroupMessage>::name, dds_->groups.message_writer()}};
   std::string unacked;
   const auto acked = [&] {
     unacked.clear();
-    prime_volatile_writers();  // a reader matched since the last dispose needs its own
     for (const auto& [topic, w] : writers)
       if (dds_wait_for_acks(w, 0) != DDS_RETCODE_OK) unacked += (unacked.empty() ? "" : ", ") + std::string(topic);
     return unacked.empty();

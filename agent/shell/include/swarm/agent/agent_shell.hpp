@@ -84,7 +84,6 @@ class AgentShell final : private driver::AgentPort {
   void take_inputs();
   bool wait_for_peers();
   bool wait_for_recorder();
-  bool prime_volatile_writers();
   bool wait_for_readers_in_step();
   bool start_observed();
   // The start-up gates' one wait loop (agent_startup.cpp): polls `done` every 10 ms or sooner,
@@ -113,9 +112,6 @@ class AgentShell final : private driver::AgentPort {
   std::uint64_t event_seq_ = 0, late_steps_ = 0;
   bool ready_reported_ = false;
   double ready_s_ = 0.0;
-  // The matched-reader count (total_count) of the measurement and group-message writers at their
-  // last priming dispose (prime_volatile_writers).
-  std::optional<std::uint32_t> primed_for_[2];
   double observers_wait_s_ = 0.0;  // start_observed
   std::string reason_ = "stopped";
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
