@@ -169,13 +169,8 @@ bool AgentShell::wait_for_readers_in_step() {
         kInStepWaitS, unacked);
     return true;
   }
-  const auto readers = [](dds_entity_t w) {
-    dds_publication_matched_status_t st{};
-    dds_get_publication_matched_status(w, &st);
-    return st.current_count;
-  };
   log_->info("our measurement and group-message writers are in step with their {} and {} readers after {:.3f} s",
-             readers(writers[0].second), readers(writers[1].second), now_s() - started_s);
+             dds_->measurement_writer.matched_readers(), dds_->groups.message_readers(), now_s() - started_s);
   return true;
 }
 

@@ -87,6 +87,8 @@ class GroupShell {
   // reader skips and nothing counts, but which each reader acknowledges only once it is in step
   // with our writer (the agent's start-up gate, AgentShell::wait_for_readers_in_step).
   void prime_message_writer();
+  // Group-message readers our writer has matched.
+  std::uint32_t message_readers() const { return msg_writer_.matched_readers(); }
   // Group-message writers our reader has matched (every agent's group shell, ours included).
   std::uint32_t matched_writers() const { return msg_reader_.matched_writers(); }
   std::uint64_t messages_received() const { return received_; }
