@@ -35,6 +35,10 @@ void add_bench(CLI::App& app, int& exit_code) {
   cmd->add_flag(
       "--quick", opts->quick,
       "a small subset in about a minute: (a), (b) at 1 ms, (c)/(e) with 3 and 16 agents, (d) with 8, (h) 16 agents 8 per process, (i) over 2 s, (j) 1,000 agents");
+  cmd->add_flag("!--no-poll-idle", opts->poll_idle,
+                "measure (a) and (b) with the processors' idle states as they are (by default the bench holds\n"
+                "/dev/cpu_dma_latency at 0 while they run, so that an idle core polls instead of halting: needs root;\n"
+                "without it the JSON's cpu_idle says so and the figures carry the wake-up of a halted core)");
   cmd->add_flag("--json", *json, "print exactly one JSON object on stdout (progress goes to stderr)");
   cmd->add_option("--out", opts->out_dir, "folder of the bench's runs (default: runs/bench-<date>-<time>)");
   cmd->add_option(

@@ -80,6 +80,8 @@ std::string format_bench(const json& r) {
     row("(a) pose->reading round trip median, us", num(s["median"], "%.1f"), num(w["median"], "%.1f"),
         num(r["ratio_median"], "%.2f"), "ratio <= 2");
     row("    p99, us", num(s["p99"], "%.1f"), num(w["p99"], "%.1f"), num(r["ratio_p99"], "%.2f"), "");
+    if (r.contains("cpu_idle") && !r["cpu_idle"].value("poll", false))
+      row("    (idle cores halt: " + r["cpu_idle"].value("why", std::string("?")) + ")", "", "", "", "");
     if (r.contains("ddsperf_roundtrip_us"))
       for (const auto& [mode, d] : r["ddsperf_roundtrip_us"].items()) {
         if (d.contains("error")) {

@@ -2,8 +2,14 @@
 // ddsperf, and (b) the accuracy of an injected latency.
 #include "harness.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -17,6 +23,43 @@
 namespace swarm::bench {
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+namespace {
+// While it lives, the kernel's PM QoS latency limit is 0, so that idle processors poll instead of
+// halting (the request ends when the file is closed, by this or by the process's exit). On this
+// 2-core VM (cpuidle driver haltpoll) a sample that reaches a halted core waits for its wake-up:
+// ddsperf's listener round trip is 20-25 us with a core kept busy and 70-95 us on an idle machine,
+// and within one bench run one phase can find the cores awake and the next halted (ddsperf 24.9
+// us, swarm 89 us, in the same run). With the limit held, five runs gave ddsperf 24-25 us.
+class PollIdle {
+ public:
+  explicit PollIdle(bool want) {
+    if (!want) {
+      status_ = {{"poll", false}, {"why", "--no-poll-idle"}};
+      return;
+    }
+    fd_ = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    const std::int32_t zero = 0;
+    if (fd_ >= 0 && ::write(fd_, &zero, sizeof zero) == static_cast<ssize_t>(sizeof zero)) {
+      status_ = {{"poll", true}, {"how", "/dev/cpu_dma_latency held at 0 during (a) and (b)"}};
+      return;
+    }
+    status_ = {{"poll", false}, {"why", std::string("/dev/cpu_dma_latency: ") + std::strerror(errno)}};
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  ~PollIdle() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  PollIdle(const PollIdle&) = delete;
+  PollIdle& operator=(const PollIdle&) = delete;
+  const json& status() const { return status_; }
+
+ private:
+  int fd_ = -1;
+  json status_;
+};
+}  // namespace
 
 RoundTrips Bench::field_service_round_trips(const std::string& name, double latency_ms, int samples, int warmup,
                                             bool secure, security::DataProtection data) const {
@@ -56,6 +99,11 @@ RoundTrips Bench::field_service_round_trips(const std::string& name, double late
 
 void roundtrip_bench(const Bench& b, json& result) {
   const bool quick = b.opts().quick;
+  std::optional<PollIdle> idle;
+  if (b.want("roundtrip") || b.want("latency")) {
+    idle.emplace(b.opts().poll_idle);
+    result["cpu_idle"] = idle->status();
+  }
   // (a) pose -> reading round trip, beside raw DDS ping-pong.
   json raw = nullptr;
   if (b.want("roundtrip") || b.want("latency")) {

@@ -18,17 +18,34 @@ const char* kPing =
 TEST(DdsperfPing, TakesTheMedianOfTheIntervalsAfterTheFirstAndSumsTheirRoundTrips) {
   const auto r = parse_ddsperf_ping(kPing);
   ASSERT_FALSE(r.contains("error")) << r.dump();
-  EXPECT_DOUBLE_EQ(r["median_us"].get<double>(), 11.446);
-  EXPECT_DOUBLE_EQ(r["p99_us"].get<double>(), 25.424);
-  EXPECT_DOUBLE_EQ(r["p99_max_us"].get<double>(), 28.118);
+  // Round trips: twice the printed figures (below).
+  EXPECT_DOUBLE_EQ(r["median_us"].get<double>(), 2 * 11.446);
+  EXPECT_DOUBLE_EQ(r["printed_median_us"].get<double>(), 11.446);
+  EXPECT_DOUBLE_EQ(r["p99_us"].get<double>(), 2 * 25.424);
+  EXPECT_DOUBLE_EQ(r["p99_max_us"].get<double>(), 2 * 28.118);
   EXPECT_EQ(r["roundtrips"].get<std::uint64_t>(), 31312u + 27009u + 26146u);
   EXPECT_EQ(r["intervals"].get<int>(), 3);
+}
+
+// ddsperf prints half of each round trip. In a ping-pong each ping waits for the last pong, so
+// the round trips of an interval fill it: N x 2 x mean = 1 s. These are the last two lines of a
+// run on this machine (ddsperf 0.10.2, listener mode, 2026-12-25); had it printed whole round
+// trips, their count times their mean would cover half of each second.
+TEST(DdsperfPing, CountsTwiceThePrintedLatencyAsTheRoundTripBecauseTheRoundTripsThenFillEachSecond) {
+  const auto r = parse_ddsperf_ping(
+      "[5350] 4.000  vm:5340 size 12 mean 15.883us min 11.041us 50% 12.558us 90% 19.925us 99% 54.951us max 4719.429us "
+      "cnt 31314\n"
+      "[5350] 5.000  vm:5340 size 12 mean 15.006us min 10.766us 50% 11.993us 90% 18.752us 99% 52.698us max 2488.501us "
+      "cnt 33134\n");
+  ASSERT_FALSE(r.contains("error")) << r.dump();
+  EXPECT_NEAR(r["roundtrip_time_share"].get<double>(), 1.0, 0.01);  // 33,134 x 2 x 15.006 us in the second from 4 to 5
+  EXPECT_DOUBLE_EQ(r["median_us"].get<double>(), 2 * 11.993);
 }
 
 TEST(DdsperfPing, UsesTheOnlyIntervalThereIsAndSaysWhenThereIsNone) {
   const auto one = parse_ddsperf_ping(
       "[1] 1.000  vm:2 size 12 mean 20.000us min 10.000us 50% 17.400us 90% 20.000us 99% 34.600us max 90.000us cnt 500\n");
-  EXPECT_DOUBLE_EQ(one["median_us"].get<double>(), 17.4);
+  EXPECT_DOUBLE_EQ(one["median_us"].get<double>(), 34.8);
   EXPECT_EQ(one["intervals"].get<int>(), 1);
   const auto none = parse_ddsperf_ping(
       "dds_create_participant(domain 77) failed: -1\n"

@@ -25,6 +25,10 @@ struct BenchOptions {
   bool scaling = false;
   std::optional<std::vector<ScalingSize>> scaling_sizes, scaling_packed;
   double scaling_timeout_s = 0.0;
+  // (a) and (b) with the processors' idle states held at polling (/dev/cpu_dma_latency at 0 while
+  // they run, as cyclictest does): on this VM a round trip that finds a core halted costs 60-70 us
+  // more, and which phase of a run finds them halted decides the ratios. False: as the machine is.
+  bool poll_idle = true;
 };
 
 // Runs the benchmarks and returns one JSON object (see README "Performance" for its keys).
