@@ -224,8 +224,17 @@ void FieldShell::Impl::pump(Clock::duration wait) {
   }
   flush_due();
   // Heartbeat: while the world waits (for agents to appear, or for a slow agent), it repeats
-  // the current clock every second so that agents can tell a waiting world from a dead one.
-  if (Clock::now() - last_clock_sent > std::chrono::seconds(1)) driver.heartbeat();
+  // the current clock every second so that agents can tell a waiting world from a dead one. In a
+  // recorded run, not before the recorder has stored our first clock (at most kHeldHeartbeatMax):
+  // the recorder's reader, matched just after that clock was written, usually gets it a second
+  // later with Cyclone's periodic heartbeat, and a Cyclone reader that has had no heartbeat from
+  // a writer yet drops its data and counts the sample whose datagram brings it the first one
+  // among what it must not ask for. The repeat written at that moment was the one clock sample a
+  // recording lacked ("1 of N swarm/clock samples from field_service", every such recording kept
+  // from the last stops; waiting for the writer's acknowledgements does not help: Cyclone counts
+  // a reader as having acknowledged what was written before it matched).
+  const auto since = Clock::now() - last_clock_sent;
+  if (since > std::chrono::seconds(1) && (since > kHeldHeartbeatMax || recorder_has_clock())) driver.heartbeat();
 }
 
 int FieldShell::Impl::run() {

@@ -32,6 +32,8 @@ struct FieldShell::Impl final : driver::WorldPort {
   using Step = msg::Step;
   static constexpr Ms kPumpWait{20};
   static constexpr std::chrono::microseconds kSpin{300};
+  // How long the 1 s clock repeat waits for the recorder's first clock sample (pump).
+  static constexpr std::chrono::seconds kHeldHeartbeatMax{3};
 
   // A reading that goes out when it is due (an injected latency), earliest first.
   struct PendingReply {
@@ -90,6 +92,17 @@ struct FieldShell::Impl final : driver::WorldPort {
   // are answered meanwhile. After recorder_wait_s the run goes on, with a warning naming who is
   // unseen.
   void wait_for_recorder();
+  // What RUN_DIR/recorder.seen.json says the recorder has (empty sets when it is not there yet).
+  struct RecorderSeen {
+    std::set<std::string> posed, measured, grouped;
+    std::set<AgentId> read;
+    bool clock = false;  // it has stored a clock sample of ours
+  };
+  RecorderSeen recorder_seen() const;
+  // True once the recorder has stored a clock sample of ours (at once in a run without one):
+  // until then the clock's 1 s repeat waits (pump).
+  bool recorder_has_clock();
+  bool recorder_clock_seen = false;
 
   // A strategy that uses its peers (every one but gradient: agent.hpp, uses_peers) steps on every
   // live agent's measurement: an external agent's measurement writer must be there before the

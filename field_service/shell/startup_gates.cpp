@@ -14,35 +14,42 @@ namespace {
 using msg::AgentId;
 }  // namespace
 
+FieldShell::Impl::RecorderSeen FieldShell::Impl::recorder_seen() const {
+  RecorderSeen r;
+  std::ifstream f(o.run_dir + "/recorder.seen.json");
+  const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
+  if (!j.is_object()) return r;
+  const auto names = [&](const char* key, std::set<std::string>& out) {
+    if (j.contains(key) && j[key].is_array())
+      for (const auto& p : j[key])
+        if (p.is_string()) out.insert(p.get<std::string>());
+  };
+  names("poses_from", r.posed);
+  names("measurement_writers_from", r.measured);
+  names("group_writers_from", r.grouped);
+  std::set<std::string> clocked;
+  names("clock_from", clocked);
+  r.clock = clocked.count("field_service") > 0;
+  if (j.contains("readings_for") && j["readings_for"].is_array())
+    for (const auto& a : j["readings_for"])
+      if (a.is_number_unsigned()) r.read.insert(a.get<AgentId>());
+  return r;
+}
+
+bool FieldShell::Impl::recorder_has_clock() {
+  if (o.recorder_wait_s <= 0.0) return true;
+  if (!recorder_clock_seen) recorder_clock_seen = recorder_seen().clock;
+  return recorder_clock_seen;
+}
+
 void FieldShell::Impl::wait_for_recorder() {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.recorder_wait_s));
-  const std::string path = o.run_dir + "/recorder.seen.json";
   std::vector<AgentId> unseen;
-  std::set<AgentId> read;
-  bool clock_seen = false;
   while (!runtime::stop_requested()) {
-    std::set<std::string> seen, measured, grouped;
-    {
-      std::ifstream f(path);
-      const nlohmann::json j = f ? nlohmann::json::parse(f, nullptr, false) : nlohmann::json();
-      if (j.is_object() && j.contains("poses_from") && j["poses_from"].is_array())
-        for (const auto& p : j["poses_from"])
-          if (p.is_string()) seen.insert(p.get<std::string>());
-      if (j.is_object() && j.contains("clock_from") && j["clock_from"].is_array())
-        for (const auto& p : j["clock_from"]) clock_seen = clock_seen || p == "field_service";
-      read.clear();
-      if (j.is_object() && j.contains("readings_for") && j["readings_for"].is_array())
-        for (const auto& a : j["readings_for"])
-          if (a.is_number_unsigned()) read.insert(a.get<AgentId>());
-      if (j.is_object() && j.contains("measurement_writers_from") && j["measurement_writers_from"].is_array())
-        for (const auto& p : j["measurement_writers_from"])
-          if (p.is_string()) measured.insert(p.get<std::string>());
-      if (j.is_object() && j.contains("group_writers_from") && j["group_writers_from"].is_array())
-        for (const auto& p : j["group_writers_from"])
-          if (p.is_string()) grouped.insert(p.get<std::string>());
-    }
-    for (const std::string& who : measured)
+    const RecorderSeen r = recorder_seen();
+    recorder_clock_seen = recorder_clock_seen || r.clock;
+    for (const std::string& who : r.measured)
       if (const auto id = agent_of(who); id && held_for_recorder.count(*id)) {
         release_held_readings(*id);
         log->info("the recorder has matched external agent {}'s measurement writer after {:.3f} s: its readings go out",
@@ -53,11 +60,11 @@ void FieldShell::Impl::wait_for_recorder() {
       const bool reading_out = driver.answered(id) > 0;  // (a wall-clock drop sends none)
       const std::string who = "agent-" + std::to_string(id);
       // (An external agent may have no group-message writer: it is not waited for.)
-      const bool grouped_or_external = grouped.count(who) > 0 || sc.agents.is_external(static_cast<int>(id));
-      if (!seen.count(who) || !measured.count(who) || !grouped_or_external || (reading_out && !read.count(id)))
+      const bool grouped_or_external = r.grouped.count(who) > 0 || sc.agents.is_external(static_cast<int>(id));
+      if (!r.posed.count(who) || !r.measured.count(who) || !grouped_or_external || (reading_out && !r.read.count(id)))
         unseen.push_back(id);
     }
-    if (unseen.empty() && clock_seen) {
+    if (unseen.empty() && recorder_clock_seen) {
       log->info("the recorder has every agent after {:.3f} s", now_s());
       return;
     }
@@ -73,7 +80,7 @@ void FieldShell::Impl::wait_for_recorder() {
         "or group-message writer, after {:.1f} s; the world "
         "starts without waiting longer (their first samples may be missing from the recording)",
         who, o.recorder_wait_s);
-  if (!clock_seen)
+  if (!recorder_clock_seen)
     log->warn(
         "the recorder has not stored a clock sample of the world after {:.1f} s; the world starts without "
         "waiting longer (its first steps may be missing from the recording)",
