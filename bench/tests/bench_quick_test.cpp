@@ -66,9 +66,12 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
                      2 * r["ddsperf_roundtrip_us"][mode]["printed_median_us"].get<double>());
   }
   expect_number(r, "ratio_median_ddsperf", 0.0, 1e5);
-  // Whether idle cores polled during (a) and (b), and if not, why (CI runs as root: they did).
+  // Whether idle cores polled during (a) and (b), and if not, why: where the PM QoS file can be
+  // written (root, as in CI), they did.
   ASSERT_TRUE(r.contains("cpu_idle") && r["cpu_idle"].contains("poll")) << r.dump();
-  if (::geteuid() == 0) EXPECT_TRUE(r["cpu_idle"]["poll"].get<bool>()) << r["cpu_idle"].dump();
+  if (::access("/dev/cpu_dma_latency", W_OK) == 0)
+    EXPECT_TRUE(r["cpu_idle"]["poll"].get<bool>()) << r["cpu_idle"].dump();
+  if (!r["cpu_idle"]["poll"].get<bool>()) EXPECT_TRUE(r["cpu_idle"].contains("why")) << r["cpu_idle"].dump();
   // (b) injected latency accuracy (quick: 1 ms only).
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p50", -1e-9, 1e6);
   expect_number(r, "latency_accuracy/1ms/abs_error_us/p99", -1e-9, 1e7);
