@@ -30,7 +30,7 @@ namespace {
 // 2-core VM (cpuidle driver haltpoll) a sample that reaches a halted core waits for its wake-up:
 // ddsperf's listener round trip is 20-25 us with a core kept busy and 70-95 us on an idle machine,
 // and within one bench run one phase can find the cores awake and the next halted (ddsperf 24.9
-// us, swarm 89 us, in the same run). With the limit held, five runs gave ddsperf 24-25 us.
+// us, swarm 89 us, in the same run). With the limit held, four runs gave ddsperf 20-25 us.
 class PollIdle {
  public:
   explicit PollIdle(bool want) {
