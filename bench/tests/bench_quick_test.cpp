@@ -61,9 +61,10 @@ TEST(SwarmBenchQuick, PrintsOneJsonObjectWithEveryFigureBesideRawDdsAndLeavesNot
     expect_number(r, k + "/median_us", 0.0, 1e6);
     expect_number(r, k + "/p99_us", 0.0, 1e7);
     expect_number(r, k + "/roundtrips", 1.0, 1e9);
-    // The printed figures are half round trips (DdsperfPing.CountsTwiceThePrintedLatency...).
-    EXPECT_DOUBLE_EQ(r["ddsperf_roundtrip_us"][mode]["median_us"].get<double>(),
-                     2 * r["ddsperf_roundtrip_us"][mode]["printed_median_us"].get<double>());
+    // The evidence that ddsperf's printed figures are half round trips, reported in every run
+    // (its value is held to a captured run by DdsperfPing.CountsTwiceThePrintedLatency...).
+    expect_number(r, k + "/printed_median_us", 0.0, 1e6);
+    expect_number(r, k + "/roundtrip_time_share", 0.0, 10.0);
   }
   expect_number(r, "ratio_median_ddsperf", 0.0, 1e5);
   // Whether idle cores polled during (a) and (b), and if not, why: where the PM QoS file can be
