@@ -47,8 +47,13 @@ constexpr std::size_t kMaxEvents = 200;
 
 GroupShell::GroupShell(dds::Participant& p, msg::AgentId self, Config cfg, std::shared_ptr<spdlog::logger> log,
                        Poses poses, Presence presence)
-    : member_(self, cfg), log_(std::move(log)), msg_reader_(p), msg_writer_(p), state_writer_(p), self_(self) {
-  if (poses == Poses::OwnReader) poses_.emplace(p);
+    : member_(self, cfg),
+      log_(std::move(log)),
+      msg_reader_(p, std::string{}, dds::History::Topic, dds::Sharing::pack),
+      msg_writer_(p),
+      state_writer_(p),
+      self_(self) {
+  if (poses == Poses::OwnReader) poses_.emplace(p, std::string{}, dds::History::Topic, dds::Sharing::pack);
   if (presence == Presence::Publish) presence_writer_.emplace(p);
 }
 
@@ -173,6 +178,8 @@ nlohmann::json GroupShell::topics_report() const {
   return {{"swarm/group/msg",
            {{"written", msg_writer_.written()},
             {"received", received_},
+            // (pack mode) messages this agent's view of the pack's reader let go while it did not take
+            {"overflowed", msg_reader_.overflowed()},
             {"sent_by_kind", sent_by_kind_},
             {"received_by_kind", received_by_kind_}}},
           {"swarm/group/state", {{"written", state_writer_.written()}}},

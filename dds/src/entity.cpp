@@ -90,6 +90,7 @@ Participant::Participant(const ParticipantOptions& opts)
                      "Cyclone's log says why not)"
                    : "create participant (is CYCLONEDDS_URI valid?)"));
   guard_ = Entity(check(dds_create_guardcondition(p_.get()), "create guard condition"));
+  shared_ = std::make_shared<detail::SharedReaders>();
 }
 
 Participant::Participant(Participant& host, const ParticipantOptions& opts)
@@ -253,6 +254,10 @@ void WaitSet::attach_reader(dds_entity_t reader) {
   Entity rc(check(dds_create_readcondition(reader, DDS_ANY_STATE), "create read condition"));
   check(dds_waitset_attach(ws_.get(), rc.get(), 0), "attach read condition");
   conditions_.push_back(std::move(rc));
+}
+
+void WaitSet::attach_guard(dds_entity_t guard) {
+  check(dds_waitset_attach(ws_.get(), guard, 0), "attach shared reader guard");
 }
 
 void WaitSet::attach_matches(dds_entity_t reader) {

@@ -79,7 +79,7 @@ void PublicationCache::refresh() {
 }
 
 PublicationCache::Entry* PublicationCache::resolve(dds_instance_handle_t h) {
-  const std::optional<std::string> id = matched_identity(reader_, h);
+  const std::optional<std::string> id = resolver_ ? resolver_(h) : matched_identity(reader_, h);
   if (!id) return nullptr;
   Entry e;
   e.pub.writer = wire::parse_identity(*id);

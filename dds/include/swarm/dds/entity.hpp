@@ -2,14 +2,19 @@
 // RAII over Cyclone DDS entities, and typed readers and writers of swarm's messages.
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -129,6 +134,10 @@ struct ParticipantOptions {
   Naming naming = default_naming();
 };
 
+namespace detail {
+class SharedReaders;
+}
+
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& opts = {});
@@ -154,6 +163,10 @@ class Participant {
   // hears of each new (writer, reason), the run's agent count.
   Ingress& ingress() { return *ingress_; }
   const std::shared_ptr<Ingress>& ingress_ptr() const { return ingress_; }
+  // Pack mode: a view's host (nullptr: this participant is its process's own), and the readers
+  // its views share (Reader with Sharing::pack).
+  Participant* host() const { return host_; }
+  detail::SharedReaders& shared_readers() { return host_ ? host_->shared_readers() : *shared_; }
 
  private:
   std::string identity_;
@@ -167,6 +180,7 @@ class Participant {
   Entity p_;
   Entity guard_;
   std::vector<std::pair<std::string, dds_entity_t>> topics_;
+  std::shared_ptr<detail::SharedReaders> shared_;  // a host's (not a view's)
 };
 
 // A sample as read, with the parts of its sample info that callers use.
@@ -279,12 +293,219 @@ class Writer {
   std::shared_ptr<Ingress> ingress_;  // Clock only: the step this process's checks compare with
 };
 
+// Pack mode: may a reader created on a view of a pack's participant share one DDS reader with
+// the pack's other views? Sharing::pack: yes, for a reader of the default partition with the
+// topic's history that the views take from wait sets (not a DataListener). Each view's reader
+// then gets every sample of the one DDS reader (its own copy, kept to the topic's depth per
+// instance, as a reader of its own would), checked by its own ingress gate: the view cannot tell
+// the difference, and a peer's writer of a topic every agent reads is matched by one reader per
+// pack instead of one per agent (K-fold fewer matches, acknowledgements and heartbeats; README
+// "Performance" (h)). Ignored on a participant of its own. docs/ARCHITECTURE.md, "Pack mode".
+enum class Sharing { own, pack };
+
+namespace detail {
+// The host's shared readers, one per topic, kept while a view's reader uses it.
+class SharedReaders {
+ public:
+  template <typename S, typename Make>
+  std::shared_ptr<S> get(const std::string& key, Make make) {
+    std::lock_guard lock(mu_);
+    std::weak_ptr<void>& slot = readers_[key];
+    if (auto s = slot.lock()) return std::static_pointer_cast<S>(s);
+    std::shared_ptr<S> s = make();
+    slot = s;
+    return s;
+  }
+
+ private:
+  std::mutex mu_;
+  std::map<std::string, std::weak_ptr<void>> readers_;
+};
+
+// One DDS reader of topic T on a pack's host, whose samples every view's reader (a tap) gets.
+// Cyclone's listener takes them as they arrive, in whichever thread delivers them, and hands a
+// copy to each tap, whose guard condition wakes the view's wait sets. Nothing here writes or
+// blocks on anything but its own short locks, so a delivery inside a pack member's own write
+// (Cyclone delivers a local sample in the writer's thread) cannot wait for itself.
+template <typename M, typename T>
+class SharedReader {
+ public:
+  struct Tap {
+    std::mutex mu;
+    std::deque<Sample<M>> queue;
+    std::unordered_map<dds_instance_handle_t, std::uint32_t> per_instance;  // valid samples queued
+    Entity guard;                                                           // set while queue has samples
+    std::uint64_t overflowed = 0;
+  };
+  // At most this many samples wait for a view that does not take (a paused agent of a keep-all
+  // topic); the oldest go first.
+  static constexpr std::size_t kMaxQueued = 65536;
+  static constexpr std::size_t kBatch = 256;  // taken from the DDS reader at a time
+
+  SharedReader(Participant& host, dds_entity_t topic) {
+    auto [owned, r] = make_reader(host, topic, T::qos(), {}, false);
+    owned_ = Entity(owned);
+    r_ = r;
+    dds_history_kind_t kind = DDS_HISTORY_KEEP_LAST;
+    int32_t depth = 1;
+    if (dds_qget_history(T::qos(), &kind, &depth) && kind == DDS_HISTORY_KEEP_LAST && depth > 0)
+      depth_ = static_cast<std::uint32_t>(depth);
+    dds_durability_kind_t dur = DDS_DURABILITY_VOLATILE;
+    // A view that comes after the shared reader has taken a transient-local topic's history gets
+    // it from here, as a reader of its own would from the writers.
+    replay_ = depth_ > 0 && dds_qget_durability(T::qos(), &dur) && dur != DDS_DURABILITY_VOLATILE;
+    listener_ = dds_create_listener(this);
+    dds_lset_data_available(listener_, &SharedReader::on_data_available);
+    check(dds_set_listener(r_, listener_), "set shared reader listener");
+    pump();  // what arrived before the listener was set
+  }
+  SharedReader(const SharedReader&) = delete;
+  SharedReader& operator=(const SharedReader&) = delete;
+  ~SharedReader() {
+    (void)dds_set_listener(r_, nullptr);  // returns once a running callback has returned
+    dds_delete_listener(listener_);
+  }
+  dds_entity_t get() const { return r_; }
+
+  // A new view's tap, with the history a late reader of its own would get.
+  std::shared_ptr<Tap> add(Participant& view) {
+    auto t = std::make_shared<Tap>();
+    t->guard = Entity(check(dds_create_guardcondition(view.get()), "create shared reader guard"));
+    std::lock_guard lock(mu_);
+    if (replay_) {
+      std::vector<std::pair<std::uint64_t, const Sample<M>*>> kept;
+      for (const auto& [h, v] : history_)
+        for (const auto& [seq, s] : v) kept.emplace_back(seq, &s);
+      std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& k : kept) push(*t, *k.second);
+      if (!t->queue.empty()) dds_set_guardcondition(t->guard.get(), true);
+    }
+    taps_.push_back(t);
+    return t;
+  }
+  // Moves up to `max` of the tap's samples to `out`, oldest first.
+  void take(Tap& t, std::vector<Sample<M>>& out, std::size_t max) {
+    bool was = false;
+    (void)dds_take_guardcondition(t.guard.get(), &was);
+    std::lock_guard lock(t.mu);
+    while (!t.queue.empty() && out.size() < max) {
+      Sample<M>& s = t.queue.front();
+      if (s.valid) unqueue(t, s.instance);
+      out.push_back(std::move(s));
+      t.queue.pop_front();
+    }
+    if (!t.queue.empty()) dds_set_guardcondition(t.guard.get(), true);
+  }
+  // The identity of the writer of `publication`, learnt while it was matched.
+  std::optional<std::string> identity(dds_instance_handle_t publication) {
+    std::lock_guard lock(ids_mu_);
+    learn_writers();
+    if (const auto it = ids_.find(publication); it != ids_.end()) return it->second;
+    return matched_identity(r_, publication);
+  }
+
+ private:
+  static void on_data_available(dds_entity_t, void* arg) { static_cast<SharedReader*>(arg)->pump(); }
+  void pump() {
+    {
+      std::lock_guard lock(ids_mu_);
+      learn_writers();  // before the samples are taken, while their writers are matched
+    }
+    std::lock_guard lock(mu_);
+    for (;;) {
+      batch_.clear();
+      if (Wire<M>::take(r_, batch_, kBatch) < 0 || batch_.empty()) break;
+      if (replay_)
+        for (const auto& s : batch_) keep(s);
+      std::erase_if(taps_, [](const std::weak_ptr<Tap>& w) { return w.expired(); });
+      for (const auto& w : taps_) {
+        const auto t = w.lock();
+        if (!t) continue;
+        {
+          std::lock_guard tl(t->mu);
+          for (const auto& s : batch_) push(*t, s);
+        }
+        dds_set_guardcondition(t->guard.get(), true);
+      }
+      if (batch_.size() < kBatch) break;
+    }
+  }
+  // (under ids_mu_) the identities of writers matched since the last call.
+  void learn_writers() {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(r_, &st) < 0 || st.total_count == seen_total_) return;
+    seen_total_ = st.total_count;
+    std::vector<dds_instance_handle_t> hs(std::max<std::uint32_t>(st.current_count, 1) + 16);
+    const dds_return_t n = dds_get_matched_publications(r_, hs.data(), hs.size());
+    for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < hs.size(); ++i)
+      if (!ids_.count(hs[i]))
+        if (auto id = matched_identity(r_, hs[i])) ids_.emplace(hs[i], std::move(*id));
+  }
+  // (under mu_) the newest `depth_` samples of each instance, for views that come later.
+  void keep(const Sample<M>& s) {
+    if (!s.valid) {
+      if (!s.alive) history_.erase(s.instance);
+      return;
+    }
+    auto& v = history_[s.instance];
+    v.emplace_back(++seq_, s);
+    if (v.size() > depth_) v.pop_front();
+  }
+  // (under the tap's lock) the topic's KEEP_LAST depth per instance, as a reader's history keeps.
+  void push(Tap& t, const Sample<M>& s) {
+    if (s.valid && depth_ > 0 && t.per_instance[s.instance] >= depth_) {
+      const auto it = std::find_if(t.queue.begin(), t.queue.end(),
+                                   [&](const Sample<M>& q) { return q.valid && q.instance == s.instance; });
+      if (it != t.queue.end()) {
+        t.queue.erase(it);
+        unqueue(t, s.instance);
+      }
+    }
+    if (t.queue.size() >= kMaxQueued) {
+      if (t.queue.front().valid) unqueue(t, t.queue.front().instance);
+      t.queue.pop_front();
+      ++t.overflowed;
+    }
+    t.queue.push_back(s);
+    if (s.valid) ++t.per_instance[s.instance];
+  }
+  static void unqueue(Tap& t, dds_instance_handle_t h) {
+    const auto it = t.per_instance.find(h);
+    if (it != t.per_instance.end() && --it->second == 0) t.per_instance.erase(it);
+  }
+
+  Entity owned_;
+  dds_entity_t r_ = 0;
+  dds_listener_t* listener_ = nullptr;
+  std::uint32_t depth_ = 0;  // 0: keep all
+  bool replay_ = false;
+  std::mutex mu_;  // taps_, batch_, history_ (a tap's queue: its own lock, taken after this one)
+  std::vector<std::weak_ptr<Tap>> taps_;
+  std::vector<Sample<M>> batch_;
+  std::unordered_map<dds_instance_handle_t, std::deque<std::pair<std::uint64_t, Sample<M>>>> history_;
+  std::uint64_t seq_ = 0;
+  std::mutex ids_mu_;
+  std::uint32_t seen_total_ = 0;
+  std::unordered_map<dds_instance_handle_t, std::string> ids_;
+};
+}  // namespace detail
+
 template <typename M, typename T = Topic<M>>
 class Reader {
  public:
-  explicit Reader(Participant& p, const std::string& partition = {}, History h = History::Topic) {
-    auto [owned, r] = detail::make_reader(p, p.topic(Wire<M>::descriptor(p.naming()), T::name), T::qos(), partition,
-                                          h == History::KeepAll);
+  explicit Reader(Participant& p, const std::string& partition = {}, History h = History::Topic,
+                  Sharing sharing = Sharing::own) {
+    const dds_entity_t topic = p.topic(Wire<M>::descriptor(p.naming()), T::name);
+    if (sharing == Sharing::pack && p.host() && partition.empty() && h == History::Topic) {
+      shared_ = p.shared_readers().get<detail::SharedReader<M, T>>(
+          T::name, [&] { return std::make_shared<detail::SharedReader<M, T>>(*p.host(), topic); });
+      tap_ = shared_->add(p);
+      r_ = shared_->get();
+      gate_ = IngressGate<M, T>(p.ingress_ptr(), r_);
+      gate_.set_resolver([s = shared_.get()](dds_instance_handle_t pub) { return s->identity(pub); });
+      return;
+    }
+    auto [owned, r] = detail::make_reader(p, topic, T::qos(), partition, h == History::KeepAll);
     owned_ = Entity(owned);
     r_ = r;
     gate_ = IngressGate<M, T>(p.ingress_ptr(), r_);
@@ -293,7 +514,10 @@ class Reader {
   // that pass the topic's ingress check (ingress.hpp); the others are dropped and counted.
   std::vector<Sample<M>> take(std::size_t max = 1024) {
     std::vector<Sample<M>> out;
-    check(Wire<M>::take(r_, out, max), T::name);
+    if (tap_)
+      shared_->take(*tap_, out, max);
+    else
+      check(Wire<M>::take(r_, out, max), T::name);
     gate_.filter(out);
     if (detail::faults_active()) [[unlikely]] {
       // A partition: samples from agents on the other side never reach this process.
@@ -319,9 +543,21 @@ class Reader {
     dds_get_subscription_matched_status(r_, &st);
     return st.current_count;
   }
+  // The DDS reader (a pack's shared one, for a reader with Sharing::pack on a view).
   dds_entity_t get() const { return r_; }
+  // A shared reader's view: the guard condition set while it has samples, which wait sets
+  // attach instead of the reader (0: a reader of its own).
+  dds_entity_t shared_guard() const { return tap_ ? tap_->guard.get() : 0; }
+  // Samples a view that did not take lost to SharedReader::kMaxQueued (a shared reader's only).
+  std::uint64_t overflowed() const {
+    if (!tap_) return 0;
+    std::lock_guard lock(tap_->mu);
+    return tap_->overflowed;
+  }
 
  private:
+  std::shared_ptr<detail::SharedReader<M, T>> shared_;  // (before tap_: goes after it)
+  std::shared_ptr<typename detail::SharedReader<M, T>::Tap> tap_;
   Entity owned_;
   dds_entity_t r_ = 0;
   std::uint64_t received_ = 0;
@@ -350,7 +586,10 @@ class WaitSet {
   explicit WaitSet(Participant& p);
   template <typename M, typename T>
   void attach(Reader<M, T>& r) {
-    attach_reader(r.get());
+    if (r.shared_guard())
+      attach_guard(r.shared_guard());
+    else
+      attach_reader(r.get());
   }
   void attach(GuardCondition& g);
   // Wakes when a writer matches or leaves reader `r`, not for its data: for a reader taken on a
@@ -366,6 +605,7 @@ class WaitSet {
 
  private:
   void attach_reader(dds_entity_t reader);
+  void attach_guard(dds_entity_t guard);
   Entity ws_;
   std::vector<Entity> conditions_;
 };

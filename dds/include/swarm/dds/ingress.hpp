@@ -69,8 +69,13 @@ class PublicationCache {
     wire::Publication pub;
     std::string shown;  // identity for reports (truncated)
   };
+  // Who wrote a publication: its identity, nullopt when unknown (matched_identity by default).
+  using Resolver = std::function<std::optional<std::string>(dds_instance_handle_t)>;
   explicit PublicationCache(dds_entity_t reader = 0) : reader_(reader) {}
   void set_reader(dds_entity_t reader) { reader_ = reader; }
+  // A reader shared by a pack's views (SharedReader) resolves through the shared reader, which
+  // learns each writer while it is matched, however late a view takes its sample.
+  void set_resolver(Resolver r) { resolver_ = std::move(r); }
   // Resolves newly matched publications (one status call per take; discovery calls only for
   // publications not seen before), so that a writer that has gone since keeps its identity.
   void refresh();
@@ -80,6 +85,7 @@ class PublicationCache {
  private:
   Entry* resolve(dds_instance_handle_t h);
   dds_entity_t reader_ = 0;
+  Resolver resolver_;
   std::uint32_t seen_total_ = 0;
   dds_instance_handle_t last_h_ = 0;
   Entry* last_ = nullptr;
@@ -111,6 +117,7 @@ class IngressGate {
  public:
   IngressGate() = default;
   IngressGate(std::shared_ptr<Ingress> in, dds_entity_t reader) : in_(std::move(in)), cache_(reader) {}
+  void set_resolver(detail::PublicationCache::Resolver r) { cache_.set_resolver(std::move(r)); }
   // Resolves the publications matched now (see PublicationCache::refresh).
   void refresh() {
     if (in_) cache_.refresh();

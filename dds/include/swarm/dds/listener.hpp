@@ -23,6 +23,7 @@
 #include <atomic>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -52,8 +53,11 @@ class DataListener {
 
   // A sample already in the reader raises no callback until the next one arrives: take it
   // after attaching.
+  // Not a reader a pack shares (Sharing::pack): its views take from wait sets.
   template <typename M, typename T>
   void attach(Reader<M, T>& r) {
+    if (r.shared_guard())
+      throw std::logic_error("a DataListener takes from a reader of its own, not a pack's shared one");
     attach_reader(r.get());
   }
   // Stops the callbacks: returns once Cyclone runs none, and Cyclone calls none afterwards (what

@@ -3,7 +3,9 @@
 // one process, on one DDS participant. Each agent is an AgentShell of its own (its driver, its
 // logic, its group service, its readers and writers, its log and report), run on a thread of its
 // own, exactly as in a process of its own; only the DDS participant is shared, through a view per
-// agent that announces the agent's identity ("agent-N") in the USER_DATA of everything it creates.
+// agent that announces the agent's identity ("agent-N") in the USER_DATA of everything it creates,
+// and with it the readers of the topics every agent reads from every other (dds::Sharing::pack:
+// one DDS reader per pack, a copy of each sample for each agent's view, checked by the view).
 // So every writer still maps to its agent, and the world, the recorder, the observer and the
 // ingress checks see the same topics, partitions, keys and identities as in an unpacked run.
 //
