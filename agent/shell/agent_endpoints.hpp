@@ -16,21 +16,24 @@ namespace swarm::agent {
 
 // Peers' poses: every step's (swarm/pose) for a strategy that uses its peers; otherwise only
 // their presence (swarm/presence, a few times a second), which is all the group service needs
-// to pick candidates. A gradient agent of a 128-agent run does not take 127 poses a step.
+// to pick candidates. A gradient agent of a 128-agent run does not take 127 poses a step. In a
+// pack, one reader per process (dds::Sharing::pack).
 class PeerPoses {
  public:
   PeerPoses(dds::Participant& p, bool every_step) {
     if (every_step)
-      every_step_.emplace(p);
+      every_step_.emplace(p, std::string{}, dds::History::Topic, dds::Sharing::pack);
     else
-      presence_.emplace(p);
+      presence_.emplace(p, std::string{}, dds::History::Topic, dds::Sharing::pack);
   }
+  // Every step's poses wake the caller (a step waits on them). Presence does not: it is taken
+  // with the step's inputs and whenever the loop wakes anyway (at least every 25 ms), which is
+  // soon enough for what reads it (a candidate's position, stale after 1 s). Each presence
+  // sample woke every agent's thread before: at 1,000 agents, 2,000 samples a second to each of
+  // 1,000 threads (README "Performance" (h)).
   template <typename To>  // a dds::WaitSet or a dds::DataListener
   void attach(To& to) {
-    if (every_step_)
-      to.attach(*every_step_);
-    else
-      to.attach(*presence_);
+    if (every_step_) to.attach(*every_step_);
   }
   std::vector<dds::Sample<msg::Pose>> take() { return every_step_ ? every_step_->take() : presence_->take(); }
   std::uint64_t received() const { return every_step_ ? every_step_->received() : presence_->received(); }
@@ -47,9 +50,16 @@ class PeerPoses {
 // Reading peers' measurements, group estimates and switches only a strategy that uses peers does
 // (not gradient): an endpoint that is never used still costs discovery with every process of the
 // run (SEDP, a match per peer, memory), which is what a run of a hundred processes runs short of.
+// In a pack, the peers' readers are the pack's (dds::Sharing::pack), except the measurements':
+// the start-up gate counts the agents whose measurement readers our writer has matched
+// (wait_for_peers), by the identity each reader announces.
 struct CoopEndpoints {
   explicit CoopEndpoints(dds::Participant& p)
-      : measurements(p), estimates(p), switches(p), estimate_writer(p), switch_writer(p) {}
+      : measurements(p),
+        estimates(p, std::string{}, dds::History::Topic, dds::Sharing::pack),
+        switches(p, std::string{}, dds::History::Topic, dds::Sharing::pack),
+        estimate_writer(p),
+        switch_writer(p) {}
   dds::Reader<msg::Measurement> measurements;
   dds::Reader<msg::GroupEstimate> estimates;
   dds::Reader<msg::SwitchRequest> switches;

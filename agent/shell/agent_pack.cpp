@@ -1,8 +1,13 @@
 // Pack mode: K AgentShells on one DDS participant, one thread each. See agent_pack.hpp.
 #include "swarm/agent/agent_pack.hpp"
 
+#include <sys/stat.h>
+
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -23,9 +28,35 @@ AgentShell::Halt read_halt(const std::string& path) {
   if (word == "pause") return AgentShell::Halt::Pause;
   return AgentShell::Halt::Run;
 }
+
+// Whether the halt files may have changed since the last look: the launcher writes each one with a
+// rename into RUN_DIR/control/halt, which changes the folder's modification time. Reading K files
+// every 5 ms was about 1,000 file opens per 5 ms at 1,000 agents (`perf`: path lookups beside the
+// DDS work). The folder's time moves in the kernel's coarse clock ticks, so two changes within
+// one tick show one time: the files are read again while the time is recent (kRecent).
+class HaltWatch {
+ public:
+  explicit HaltWatch(std::string dir) : dir_(std::move(dir)) {}
+  bool changed() {
+    struct stat st {};
+    if (::stat(dir_.c_str(), &st) != 0) return false;  // no folder yet: no halt
+    const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+    timespec now{};
+    ::clock_gettime(CLOCK_REALTIME, &now);
+    const std::int64_t now_ns = static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+    const bool changed = mtime_ns != last_ns_ || now_ns - mtime_ns < kRecentNs;
+    last_ns_ = mtime_ns;
+    return changed;
+  }
+
+ private:
+  static constexpr std::int64_t kRecentNs = 200'000'000;
+  std::string dir_;
+  std::int64_t last_ns_ = -1;
+};
 }  // namespace
 
-int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr<spdlog::logger> log) {
+int run_pack(const scenario::Scenario& sc, const PackOptions& o, const std::shared_ptr<spdlog::logger>& log) {
   if (o.ids.empty()) throw std::invalid_argument("a pack needs at least one agent id");
   // The pack's participant: no endpoints of its own (each agent's view creates them); its lease
   // is every agent's.
@@ -73,9 +104,11 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
       p->done.store(true);
     });
   // Watch the halt files until every agent has ended.
+  HaltWatch halts(std::filesystem::path(runtime::halt_file(o.run_dir, "agent-0")).parent_path().string());
   std::size_t running = pack.size();
   while (running > 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const bool look = halts.changed();
     running = 0;
     for (auto& m : pack) {
       if (m->done.load()) {
@@ -91,6 +124,7 @@ int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr
         continue;
       }
       ++running;
+      if (!look) continue;
       const AgentShell::Halt h = read_halt(runtime::halt_file(o.run_dir, "agent-" + std::to_string(m->id)));
       if (h != m->halt) {
         log->info("agent {}: {}", m->id,

@@ -35,6 +35,6 @@ struct PackOptions {
 
 // Runs the pack until every agent has ended; returns the process's exit code: the first agent's
 // failure (runtime::ExitCode), else 0. `log` is the pack's own log (pack-FIRST.log).
-int run_pack(const scenario::Scenario& sc, const PackOptions& o, std::shared_ptr<spdlog::logger> log);
+int run_pack(const scenario::Scenario& sc, const PackOptions& o, const std::shared_ptr<spdlog::logger>& log);
 
 }  // namespace swarm::agent
