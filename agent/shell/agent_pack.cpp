@@ -33,7 +33,7 @@ AgentShell::Halt read_halt(const std::string& path) {
 // rename into RUN_DIR/control/halt, which changes the folder's modification time. Reading K files
 // every 5 ms was about 1,000 file opens per 5 ms at 1,000 agents (`perf`: path lookups beside the
 // DDS work). The folder's time moves in the kernel's coarse clock ticks, so two changes within
-// one tick show one time: the files are read again while the time is recent (kRecent).
+// one tick show one time: the files are read again while the time is recent (kRecentNs).
 class HaltWatch {
  public:
   explicit HaltWatch(std::string dir) : dir_(std::move(dir)) {}
