@@ -7,22 +7,15 @@
 #include <functional>
 #include <thread>
 
+#include "dds_test_support.hpp"
 #include "swarm/dds/discovery.hpp"
 #include "swarm/dds/topics.hpp"
-#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace std::chrono_literals;
 
 namespace {
-const runtime::DomainLease kDomain;
-const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
-
-dds::ParticipantOptions as(const std::string& identity) {
-  dds::ParticipantOptions po;
-  po.identity = identity;
-  return po;
-}
+using dds_test::as;
 
 // Measurements asked for as transient-local: no volatile writer (ours) can match such a reader.
 struct DurableMeasurements {

@@ -10,21 +10,14 @@
 #include <thread>
 #include <vector>
 
+#include "dds_test_support.hpp"
 #include "swarm/dds/topics.hpp"
-#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace std::chrono_literals;
 
 namespace {
-const runtime::DomainLease kDomain;
-const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
-
-dds::ParticipantOptions as(const std::string& identity) {
-  dds::ParticipantOptions po;
-  po.identity = identity;
-  return po;
-}
+using dds_test::as;
 
 template <typename W, typename R>
 bool matched(const W& w, const R& r) {

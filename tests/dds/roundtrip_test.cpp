@@ -4,17 +4,13 @@
 #include <chrono>
 #include <thread>
 
+#include "dds_test_support.hpp"
 #include "swarm/dds/topics.hpp"
-#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace std::chrono_literals;
 
 namespace {
-// Each test process takes a DDS domain of its own, so tests running in parallel never mix.
-const runtime::DomainLease kDomain;
-const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
-
 // `identity`: the process the writer speaks for (the readers' ingress checks accept a sample by
 // the identity of its writer).
 template <typename M>

@@ -9,23 +9,16 @@
 #include <thread>
 #include <vector>
 
+#include "dds_test_support.hpp"
 #include "swarm/dds/listener.hpp"
 #include "swarm/dds/topics.hpp"
-#include "swarm/runtime/process.hpp"
 
 using namespace swarm;
 using namespace std::chrono_literals;
 
 namespace {
-const runtime::DomainLease kDomain;
-const bool kDomainSet = (dds::set_default_domain(kDomain.domain()), true);
-
-dds::ParticipantOptions as(const std::string& identity) {
-  dds::ParticipantOptions po;
-  po.identity = identity;
-  po.agents = 8;
-  return po;
-}
+// A run of 8 agents: the ingress checks bound the agent ids.
+dds::ParticipantOptions as(const std::string& identity) { return dds_test::as(identity, 8); }
 
 template <typename Cond>
 bool eventually(Cond c) {
@@ -99,7 +92,7 @@ TEST(PackSharedReader, EachViewChecksItsSamplesWithItsOwnIngressGate) {
   View<msg::GroupMessage> a(host, "agent-0"), b(host, "agent-1");
   dds::Participant peer(as("agent-3"));
   dds::Writer<msg::GroupMessage> w(peer);
-  ASSERT_TRUE(eventually([&] { return a.reader.matched_writers() >= 1; }));
+  ASSERT_TRUE(eventually([&] { return w.matched_readers() >= 1 && a.reader.matched_writers() >= 1; }));
   w.write(message(3, 1));
   w.write(message(5, 1));  // agent 3's writer speaking for agent 5: forged
   w.write(message(3, 2));
@@ -122,7 +115,7 @@ TEST(PackSharedReader, AViewThatTakesAfterTheWriterLeftStillAcceptsItsSample) {
   {
     dds::Participant peer(as("agent-3"));
     dds::Writer<msg::GroupMessage> w(peer);
-    ASSERT_TRUE(eventually([&] { return a.reader.matched_writers() >= 1; }));
+    ASSERT_TRUE(eventually([&] { return w.matched_readers() >= 1 && a.reader.matched_writers() >= 1; }));
     w.write(message(3, 1));
     ASSERT_EQ(a.take_until(1).size(), 1u);
     ASSERT_EQ(dds_wait_for_acks(w.get(), DDS_SECS(10)), DDS_RETCODE_OK);
@@ -144,7 +137,7 @@ TEST(PackSharedReader, AViewKeepsTheTopicsDepthPerInstanceAndALateViewGetsTheHis
   Presence a(host, "agent-0"), b(host, "agent-1");
   dds::Participant peer(as("agent-3"));
   dds::Writer<msg::Pose, dds::PresenceTopic> w(peer);
-  ASSERT_TRUE(eventually([&] { return a.reader.matched_writers() >= 1; }));
+  ASSERT_TRUE(eventually([&] { return w.matched_readers() >= 1 && a.reader.matched_writers() >= 1; }));
   for (msg::Step k = 1; k <= 5; ++k) w.write(presence(3, k));
   ASSERT_TRUE(eventually([&] {
     for (auto& s : a.reader.take()) a.got.push_back(s);
